@@ -1,0 +1,2 @@
+# Third-party dependencies, found once and exposed as imported targets only.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,0 +1,1 @@
+riskplan_add_module(mdp DEPENDS Eigen3::Eigen)

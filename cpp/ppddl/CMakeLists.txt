@@ -1,0 +1,1 @@
+riskplan_add_module(ppddl DEPENDS riskplan::mdp)

@@ -1,0 +1,1 @@
+#include "riskplan/ppddl/ast.hpp"
