@@ -12,3 +12,9 @@ foreach(module mdp ppddl)
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
   endif()
 endforeach()
+
+# The install works for a downstream find_package(riskplan) project.
+add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
+  -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
+  -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)

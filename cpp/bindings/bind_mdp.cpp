@@ -1,0 +1,123 @@
+// Bindings of riskplan::mdp: explicit MDPs (arrays shared with NumPy), solve options and results.
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <sstream>
+
+#include "bindings.hpp"
+#include "riskplan/mdp/build.hpp"
+#include "riskplan/mdp/drn.hpp"
+#include "riskplan/mdp/evaluate.hpp"
+#include "riskplan/mdp/explicit_mdp.hpp"
+#include "riskplan/mdp/search.hpp"
+#include "riskplan/mdp/solve.hpp"
+
+namespace py = pybind11;
+
+namespace riskplan::bindings {
+namespace {
+
+/// A read-only NumPy view of a vector owned by @p owner (no copy; keeps the owner alive).
+template <typename T>
+py::array_t<T> view(const std::vector<T>& v, py::handle owner) {
+  py::array_t<T> a({static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(T))}, v.data(), owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+}  // namespace
+
+void bind_mdp(py::module_& m) {
+  using namespace riskplan::mdp;
+  py::register_exception<StateLimitExceeded>(m, "StateLimitExceeded", PyExc_RuntimeError);
+
+  py::enum_<DeadEndMode>(m, "DeadEndMode", "How states from which the goal is unreachable are treated.")
+      .value("penalty", DeadEndMode::Penalty, "entering such a state costs the finite dead-end penalty D")
+      .value("maxprob", DeadEndMode::MaxProb, "maximise goal probability first, then the risk criterion");
+
+  py::class_<SolveOptions>(m, "SolveOptions", "Options of the risk-sensitive MDP solvers.")
+      .def(py::init<>())
+      .def_readwrite("gamma", &SolveOptions::gamma, "risk parameter in (0, 1]; 1 is expected cost")
+      .def_readwrite("dead_ends", &SolveOptions::dead_ends)
+      .def_readwrite("dead_end_penalty", &SolveOptions::dead_end_penalty, "cost D of entering a dead end")
+      .def_readwrite("epsilon", &SolveOptions::epsilon, "bound on the absolute error of reported values")
+      .def_readwrite("max_sweeps", &SolveOptions::max_sweeps)
+      .def_readwrite("find_min_gamma", &SolveOptions::find_min_gamma)
+      .def("validate", &SolveOptions::validate);
+
+  py::enum_<SearchAlgorithm>(m, "SearchAlgorithm")
+      .value("ilao", SearchAlgorithm::ILao)
+      .value("lrtdp", SearchAlgorithm::Lrtdp);
+
+  py::class_<SearchOptions>(m, "SearchOptions", "Options of heuristic search on implicit models.")
+      .def(py::init<>())
+      .def_readwrite("algorithm", &SearchOptions::algorithm)
+      .def_readwrite("state_limit", &SearchOptions::state_limit)
+      .def_readwrite("seed", &SearchOptions::seed)
+      .def_readwrite("epsilon", &SearchOptions::epsilon);
+
+  py::class_<ExplicitMdp>(m, "ExplicitMdp",
+                          "An explicit MDP in CSR form with row groups. Array properties are read-only NumPy "
+                          "views of the C++ storage (no copy).")
+      .def(py::init<>())
+      .def_property_readonly("num_states", py::overload_cast<>(&ExplicitMdp::num_states, py::const_))
+      .def_property_readonly("num_choices", py::overload_cast<>(&ExplicitMdp::num_choices, py::const_))
+      .def_property_readonly("num_transitions", &ExplicitMdp::num_transitions)
+      .def_readonly("initial", &ExplicitMdp::initial)
+      .def_property_readonly("state_begin", [](py::object self) { return view(self.cast<const ExplicitMdp&>().state_begin, self); })
+      .def_property_readonly("choice_begin", [](py::object self) { return view(self.cast<const ExplicitMdp&>().choice_begin, self); })
+      .def_property_readonly("target", [](py::object self) { return view(self.cast<const ExplicitMdp&>().target, self); })
+      .def_property_readonly("probability", [](py::object self) { return view(self.cast<const ExplicitMdp&>().probability, self); })
+      .def_property_readonly("cost", [](py::object self) { return view(self.cast<const ExplicitMdp&>().cost, self); })
+      .def_property_readonly("goal", [](py::object self) { return view(self.cast<const ExplicitMdp&>().goal, self); })
+      .def_readonly("choice_labels", &ExplicitMdp::choice_labels)
+      .def_readonly("state_labels", &ExplicitMdp::state_labels)
+      .def("validate", &ExplicitMdp::validate)
+      .def("to_drn", [](const ExplicitMdp& mdp, double dead_end_penalty) {
+             std::ostringstream os;
+             DrnOptions o;
+             o.dead_end_penalty = dead_end_penalty;
+             write_drn(mdp, os, o);
+             return os.str();
+           }, py::arg("dead_end_penalty") = 1000.0,
+           "Storm's explicit DRN text; dead ends lead to the goal at the penalty cost");
+
+  py::class_<SolveResult>(m, "MdpSolveResult")
+      .def_readonly("feasible", &SolveResult::feasible)
+      .def_readonly("message", &SolveResult::message)
+      .def_readonly("policy", &SolveResult::policy)
+      .def_readonly("value", &SolveResult::value)
+      .def_readonly("value_at_initial", &SolveResult::value_at_initial)
+      .def_readonly("lower_bound", &SolveResult::lower_bound)
+      .def_readonly("upper_bound", &SolveResult::upper_bound)
+      .def_readonly("goal_probability", &SolveResult::goal_probability)
+      .def_readonly("expected_cost", &SolveResult::expected_cost)
+      .def_readonly("cost_variance", &SolveResult::cost_variance)
+      .def_readonly("certainty_equivalent", &SolveResult::certainty_equivalent)
+      .def_readonly("min_feasible_gamma", &SolveResult::min_feasible_gamma)
+      .def_readonly("sweeps", &SolveResult::sweeps)
+      .def_readonly("transition_updates", &SolveResult::transition_updates);
+
+  m.def("solve_mdp", &solve, py::arg("mdp"), py::arg("options"), py::call_guard<py::gil_scoped_release>(),
+        "Solve an explicit MDP for the criterion in `options` (topological value iteration).");
+  m.def("max_goal_probability", &max_goal_probability, py::arg("mdp"), py::arg("epsilon") = 1e-12,
+        py::call_guard<py::gil_scoped_release>());
+
+  py::class_<PolicyEvaluation>(m, "PolicyEvaluation")
+      .def_readonly("goal_probability", &PolicyEvaluation::goal_probability)
+      .def_readonly("expected_cost", &PolicyEvaluation::expected_cost)
+      .def_readonly("cost_variance", &PolicyEvaluation::cost_variance)
+      .def_readonly("certainty_equivalent", &PolicyEvaluation::certainty_equivalent);
+  m.def("evaluate_policy", &evaluate_policy, py::arg("mdp"), py::arg("policy"), py::arg("gamma"), py::arg("options"),
+        py::call_guard<py::gil_scoped_release>());
+
+  py::class_<CostDistribution>(m, "CostDistribution")
+      .def_readonly("values", &CostDistribution::values)
+      .def_readonly("probabilities", &CostDistribution::probabilities)
+      .def_readonly("dead_end_probability", &CostDistribution::dead_end_probability)
+      .def_readonly("truncated_mass", &CostDistribution::truncated_mass);
+  m.def("cost_distribution", &cost_distribution, py::arg("mdp"), py::arg("policy"), py::arg("options"),
+        py::arg("tail_mass") = 1e-9, py::arg("max_steps") = 1'000'000, py::call_guard<py::gil_scoped_release>());
+}
+
+}  // namespace riskplan::bindings

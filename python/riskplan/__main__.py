@@ -1,0 +1,3 @@
+from riskplan.cli import main
+
+raise SystemExit(main())

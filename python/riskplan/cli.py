@@ -1,0 +1,184 @@
+"""The ``riskplan`` command (DESIGN §5). Every subcommand accepts ``--json``; bad input exits
+non-zero with one line on stderr."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from typing import List, Optional
+
+from riskplan import _core
+from riskplan.planning import DEFAULT_DEAD_END_PENALTY, load, solve, sweep
+
+
+def _add_solver_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--dead-ends", choices=["penalty", "maxprob"], default="penalty",
+                   help="dead-end treatment (default: penalty)")
+    p.add_argument("--dead-end-penalty", type=float, default=DEFAULT_DEAD_END_PENALTY, metavar="D",
+                   help=f"cost of entering a dead end in penalty mode (default: {DEFAULT_DEAD_END_PENALTY:g})")
+    p.add_argument("--method", choices=["auto", "explicit", "search"], default="auto",
+                   help="explicit value iteration, heuristic search, or automatic (default)")
+    p.add_argument("--costs", choices=["file", "unit"], default="file",
+                   help="action costs from the file (default) or 1 per action")
+    p.add_argument("--state-limit", type=int, default=2_000_000, metavar="N",
+                   help="largest reachable state space built explicitly (default: 2000000)")
+    p.add_argument("--epsilon", type=float, default=1e-9, help="bound on the error of reported values")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="riskplan", description="Risk-averse mission planning for AUVs.")
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    s = sub.add_parser("solve", help="parse, ground and solve one risk parameter gamma")
+    s.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
+    s.add_argument("--gamma", type=float, default=1.0, help="risk parameter in (0, 1] (default 1: expected cost)")
+    _add_solver_options(s)
+
+    w = sub.add_parser("sweep", help="candidate plans over many gamma")
+    w.add_argument("files", nargs="+", metavar="FILES")
+    w.add_argument("--gammas", type=float, nargs="+", metavar="G", help="explicit gamma values")
+    w.add_argument("--samples", type=int, metavar="N", help="number of gamma samples")
+    w.add_argument("--gamma-range", type=float, nargs=2, default=[0.4, 1.0], metavar=("LO", "HI"),
+                   help="sampling interval [LO, HI) (default: 0.4 1, as in the paper)")
+    w.add_argument("--seed", type=int, default=0, help="seed of the gamma samples (default 0)")
+    _add_solver_options(w)
+
+    g = sub.add_parser("ground", help="ground a problem; optionally export the MDP to Storm's DRN format")
+    g.add_argument("files", nargs="+", metavar="FILES")
+    g.add_argument("--drn", metavar="OUT", help="write the explicit MDP as a DRN file")
+    g.add_argument("--dead-end-penalty", type=float, default=DEFAULT_DEAD_END_PENALTY, metavar="D")
+    g.add_argument("--costs", choices=["file", "unit"], default="file")
+    g.add_argument("--state-limit", type=int, default=2_000_000, metavar="N")
+    g.add_argument("--no-relevance", action="store_true", help="keep atoms and actions nothing reads")
+    g.add_argument("--json", action="store_true")
+    return ap
+
+
+def _fmt(x: float) -> str:
+    if x is None:
+        return "-"
+    if math.isinf(x):
+        return "inf"
+    return f"{x:.6g}"
+
+
+def _print_json(obj) -> None:
+    json.dump(obj, sys.stdout, indent=2, allow_nan=True)
+    sys.stdout.write("\n")
+
+
+def _cmd_solve(a) -> int:
+    problem = load(a.files, costs=a.costs, state_limit=a.state_limit)
+    r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
+              method=a.method, epsilon=a.epsilon)
+    if a.json:
+        d = r.to_dict()
+        d["warnings"] = problem.warnings
+        _print_json(d)
+    else:
+        for w in problem.warnings:
+            print(w, file=sys.stderr)
+        print(f"problem {problem.problem_name} (domain {problem.domain_name}), gamma = {r.gamma:g}, "
+              f"{r.method} model: {r.states} states, {r.actions} actions, {r.transitions} transitions")
+        if not r.feasible:
+            print(f"infeasible: {r.message}")
+            if r.min_feasible_gamma is not None:
+                print(f"smallest feasible gamma found: {r.min_feasible_gamma:.6g}")
+        else:
+            print(f"goal probability      {_fmt(r.goal_probability)}")
+            print(f"expected cost         {_fmt(r.expected_cost)}   (optimum in [{_fmt(r.lower_bound)}, {_fmt(r.upper_bound)}])")
+            print(f"cost variance         {_fmt(r.cost_variance)}")
+            print(f"certainty equivalent  {_fmt(r.certainty_equivalent)}")
+            print(f"plan ({len(r.plan)} actions):")
+            for i, act in enumerate(r.plan, 1):
+                print(f"  {i:3d}. {act}")
+        t = r.timings
+        print(f"time: parse {t['parse_s'] * 1e3:.3f} ms, ground {t['ground_s'] * 1e3:.3f} ms, "
+              f"solve {t['solve_s'] * 1e3:.3f} ms")
+    return 0 if r.feasible else 3
+
+
+def _cmd_sweep(a) -> int:
+    if a.gammas is None and a.samples is None:
+        raise ValueError("sweep needs --gammas G... or --samples N")
+    problem = load(a.files, costs=a.costs, state_limit=a.state_limit)
+    r = sweep(problem, a.gammas, samples=a.samples, gamma_range=tuple(a.gamma_range), seed=a.seed,
+              dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon)
+    if a.json:
+        d = r.to_dict()
+        d["warnings"] = problem.warnings
+        _print_json(d)
+        return 0
+    for w in problem.warnings:
+        print(w, file=sys.stderr)
+    print(f"problem {problem.problem_name}: {len(r.gammas)} gamma values in "
+          f"[{min(r.gammas):.4g}, {max(r.gammas):.4g}] -> {len(r.candidates)} distinct candidate plans")
+    header = f"{'id':<4} {'gammas':>5} {'gamma range':>15} {'E[cost]':>10} {'Var[cost]':>10} {'P(goal)':>8} {'len':>4}  plan"
+    print(header)
+    print("-" * len(header))
+    for c in r.candidates:
+        rng = f"{min(c.gammas):.3f}-{max(c.gammas):.3f}"
+        print(f"{c.id:<4} {len(c.gammas):>5} {rng:>15} {_fmt(c.expected_cost):>10} {_fmt(c.cost_variance):>10} "
+              f"{_fmt(c.goal_probability):>8} {len(c.plan):>4}  {c.schema}")
+    if r.infeasible_gammas:
+        print(f"{len(r.infeasible_gammas)} gamma values had no policy of finite utility "
+              f"(largest: {max(r.infeasible_gammas):.4g})")
+    t = r.timings
+    print(f"time: parse {t['parse_s'] * 1e3:.3f} ms, ground {t['ground_s'] * 1e3:.3f} ms, "
+          f"solve (all gamma) {t['solve_s'] * 1e3:.3f} ms")
+    return 0
+
+
+def _cmd_ground(a) -> int:
+    t0 = time.perf_counter()
+    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, relevance=not a.no_relevance)
+    m = problem.mdp()
+    s = problem.stats
+    out = {
+        "explicit": m is not None,
+        "states": m.num_states if m is not None else None,
+        "actions": m.num_choices if m is not None else None,
+        "transitions": m.num_transitions if m is not None else None,
+        "atoms": s.atoms,
+        "relevant_atoms": s.relevant_atoms,
+        "ground_actions": s.ground_actions,
+        "relevant_actions": s.relevant_actions,
+        "unit_costs": s.unit_costs,
+        "warnings": problem.warnings,
+    }
+    if a.drn:
+        problem.write_drn(a.drn, a.dead_end_penalty)
+        out["drn"] = a.drn
+    out["timings"] = {"total_s": time.perf_counter() - t0}
+    if a.json:
+        _print_json(out)
+    else:
+        for w in problem.warnings:
+            print(w, file=sys.stderr)
+        if m is None:
+            print(f"reachable state space exceeds {a.state_limit} states (implicit model only)")
+        else:
+            print(f"{m.num_states} states, {m.num_choices} actions, {m.num_transitions} transitions")
+        print(f"atoms {s.relevant_atoms}/{s.atoms} relevant, ground actions {s.relevant_actions}/{s.ground_actions} relevant")
+        if a.drn:
+            print(f"wrote {a.drn}")
+    return 0
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        return {"solve": _cmd_solve, "sweep": _cmd_sweep, "ground": _cmd_ground}[args.command](args)
+    except _core.ParseError as e:
+        print(str(e), file=sys.stderr)
+    except (ValueError, _core.StateLimitExceeded, OSError, RuntimeError) as e:
+        print(f"riskplan: error: {e}", file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,311 @@
+"""Planning front end: load PPDDL, solve one risk parameter, sweep many into candidate plans."""
+
+from __future__ import annotations
+
+import os
+from dataclasses import asdict, dataclass, field
+from typing import Iterable, Optional, Sequence, Union
+
+from riskplan import _core
+
+#: The solver's default dead-end penalty D (one source of truth: the C++ default).
+DEFAULT_DEAD_END_PENALTY: float = _core.SolveOptions().dead_end_penalty
+
+_DEAD_ENDS = {"penalty": _core.DeadEndMode.penalty, "maxprob": _core.DeadEndMode.maxprob}
+_METHODS = {"auto": _core.SolveMethod.auto, "explicit": _core.SolveMethod.explicit, "search": _core.SolveMethod.search}
+_COSTS = {"file": _core.CostModel.from_file, "unit": _core.CostModel.unit}
+_HEURISTICS = {
+    "zero": _core.HeuristicKind.zero,
+    "hmax": _core.HeuristicKind.hmax,
+    "lmcut": _core.HeuristicKind.lmcut,
+    "hadd": _core.HeuristicKind.hadd,
+    "ff": _core.HeuristicKind.ff,
+}
+
+
+def _choice(name: str, value: str, table: dict):
+    try:
+        return table[value]
+    except KeyError:
+        raise ValueError(f"{name} must be one of {', '.join(sorted(table))}, got {value!r}") from None
+
+
+def _timings(t) -> dict:
+    return {"parse_s": t.parse_s, "ground_s": t.ground_s, "solve_s": t.solve_s}
+
+
+@dataclass(frozen=True)
+class Solution:
+    """The optimal policy for one ``gamma``, summarised by its nominal plan and risk figures.
+
+    ``expected_cost`` and ``cost_variance`` are of the accumulated cost, which includes the
+    dead-end penalty in ``penalty`` mode; ``certainty_equivalent`` is ln E[gamma^-C] / -ln gamma
+    (equal to ``expected_cost`` at ``gamma = 1``). ``lower_bound``/``upper_bound`` bracket the
+    optimal objective at the initial state.
+    """
+
+    gamma: float
+    feasible: bool
+    message: str
+    min_feasible_gamma: Optional[float]
+    method: str
+    states: int
+    actions: int
+    transitions: int
+    goal_probability: float
+    expected_cost: float
+    cost_variance: float
+    certainty_equivalent: float
+    lower_bound: float
+    upper_bound: float
+    plan: tuple
+    timings: dict
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["plan"] = list(self.plan)
+        return d
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A distinct policy of a sweep and the ``gammas`` that produced it."""
+
+    id: str
+    gammas: tuple
+    plan: tuple
+    expected_cost: float
+    cost_variance: float
+    goal_probability: float
+    certainty_equivalents: tuple
+    policy_states: int
+
+    @property
+    def schema(self) -> str:
+        """The nominal plan as one line, ``a -> b -> c``."""
+        return " -> ".join(self.plan)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        for k in ("gammas", "plan", "certainty_equivalents"):
+            d[k] = list(d[k])
+        return d
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """Candidate plans P1..Pn (ordered by expected cost) over the swept ``gammas``."""
+
+    candidates: tuple
+    gammas: tuple
+    infeasible_gammas: tuple
+    timings: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        return {
+            "candidates": [c.to_dict() for c in self.candidates],
+            "gammas": list(self.gammas),
+            "infeasible_gammas": list(self.infeasible_gammas),
+            "timings": dict(self.timings),
+        }
+
+
+class Problem:
+    """A PPDDL domain and problem, parsed and grounded once.
+
+    Use :func:`load` to make one. ``mdp()`` gives the explicit MDP (CSR arrays as read-only
+    NumPy views) when its reachable space fits the state limit.
+    """
+
+    def __init__(self, planner: "_core.Planner", files: Sequence[str]):
+        self._planner = planner
+        self.files = tuple(files)
+
+    @property
+    def warnings(self) -> list:
+        """Remarks about sloppy input that was read anyway, as ``file:line:column: warning: ...``."""
+        return [str(w) for w in self._planner.task.warnings]
+
+    @property
+    def domain_name(self) -> str:
+        return self._planner.task.domain_name
+
+    @property
+    def problem_name(self) -> str:
+        return self._planner.task.problem_name
+
+    @property
+    def stats(self):
+        """Grounding statistics (atoms and actions before and after relevance analysis)."""
+        return self._planner.stats
+
+    @property
+    def planner(self) -> "_core.Planner":
+        return self._planner
+
+    def mdp(self):
+        """The explicit MDP, or None when the reachable space exceeds the state limit."""
+        return self._planner.explicit_mdp()
+
+    def write_drn(self, path: Union[str, os.PathLike], dead_end_penalty: float = DEFAULT_DEAD_END_PENALTY) -> None:
+        """Write the explicit MDP in Storm's DRN format (dead ends go to the goal at the penalty)."""
+        m = self.mdp()
+        if m is None:
+            raise _core.StateLimitExceeded(
+                f"{self.files[-1]}: the reachable state space exceeds the state limit; no explicit model to export"
+            )
+        text = m.to_drn(dead_end_penalty)
+        tmp = f"{os.fspath(path)}.tmp"
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)  # never leave a half-written file behind
+
+
+def load(
+    files: Union[str, os.PathLike, Iterable[Union[str, os.PathLike]]],
+    *,
+    costs: str = "file",
+    state_limit: int = 2_000_000,
+    relevance: bool = True,
+) -> Problem:
+    """Read one domain and one problem from PPDDL files and ground them.
+
+    Parameters
+    ----------
+    files : path or list of paths
+        One or more files that hold one domain and one problem between them.
+    costs : {"file", "unit"}
+        ``"file"``: costs from ``total-cost``/``reward`` effects (every action costs 1 when the
+        file gives none); ``"unit"``: every action costs 1.
+    state_limit : int
+        Largest reachable state space built explicitly; larger models are solved by search.
+    relevance : bool
+        Drop atoms and actions that nothing reads (exact; off only for testing).
+
+    Raises
+    ------
+    riskplan.ParseError
+        With ``file``, ``line``, ``column`` and ``reason`` attributes.
+    """
+    if isinstance(files, (str, os.PathLike)):
+        files = [files]
+    paths = [os.fspath(f) for f in files]
+    if not paths:
+        raise ValueError("load: at least one PPDDL file is required")
+    options = _core.PlannerOptions()
+    g = _core.GroundOptions()
+    g.costs = _choice("costs", costs, _COSTS)
+    if int(state_limit) <= 0:
+        raise ValueError(f"state_limit must be positive, got {state_limit}")
+    g.state_limit = int(state_limit)
+    g.relevance_analysis = bool(relevance)
+    options.ground = g
+    return Problem(_core.Planner.from_files(paths, options), paths)
+
+
+def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method: str, epsilon: float) -> None:
+    o = _core.SolveOptions()
+    o.dead_ends = _choice("dead_ends", dead_ends, _DEAD_ENDS)
+    o.dead_end_penalty = float(dead_end_penalty)
+    o.epsilon = float(epsilon)
+    problem.planner.set_solve_options(o)
+    problem.planner.set_method(_choice("method", method, _METHODS))
+
+
+def _as_problem(problem) -> Problem:
+    return problem if isinstance(problem, Problem) else load(problem)
+
+
+def _solution(r) -> Solution:
+    return Solution(
+        gamma=r.gamma,
+        feasible=r.feasible,
+        message=r.message,
+        min_feasible_gamma=r.min_feasible_gamma,
+        method="explicit" if r.explicit_model else "search",
+        states=r.states,
+        actions=r.actions,
+        transitions=r.transitions,
+        goal_probability=r.goal_probability,
+        expected_cost=r.expected_cost,
+        cost_variance=r.cost_variance,
+        certainty_equivalent=r.certainty_equivalent,
+        lower_bound=r.lower_bound,
+        upper_bound=r.upper_bound,
+        plan=tuple(r.plan),
+        timings=_timings(r.timings),
+    )
+
+
+def solve(
+    problem,
+    gamma: float = 1.0,
+    *,
+    dead_ends: str = "penalty",
+    dead_end_penalty: float = DEFAULT_DEAD_END_PENALTY,
+    method: str = "auto",
+    epsilon: float = 1e-9,
+) -> Solution:
+    """Solve for one risk parameter ``gamma`` in (0, 1] (1: minimum expected cost).
+
+    ``problem`` is a :class:`Problem` or what :func:`load` accepts. ``method`` is ``"auto"``
+    (explicit value iteration when the reachable space fits, else heuristic search),
+    ``"explicit"`` or ``"search"``.
+    """
+    p = _as_problem(problem)
+    _configure(p, dead_ends, dead_end_penalty, method, epsilon)
+    return _solution(p.planner.solve(float(gamma)))
+
+
+def sweep(
+    problem,
+    gammas: Optional[Sequence[float]] = None,
+    *,
+    samples: Optional[int] = None,
+    gamma_range: tuple = (0.4, 1.0),
+    seed: int = 0,
+    dead_ends: str = "penalty",
+    dead_end_penalty: float = DEFAULT_DEAD_END_PENALTY,
+    method: str = "auto",
+    epsilon: float = 1e-9,
+) -> Sweep:
+    """Solve many ``gamma`` and group equal policies into candidate plans.
+
+    Give either an explicit list ``gammas`` or ``samples`` values drawn uniformly in
+    ``gamma_range = (lo, hi)`` from ``seed`` (the paper: 100 samples in [0.4, 1)).
+    """
+    if (gammas is None) == (samples is None):
+        raise ValueError("sweep: give either gammas or samples, not both and not neither")
+    if gammas is None:
+        lo, hi = gamma_range
+        if int(samples) <= 0:
+            raise ValueError(f"samples must be positive, got {samples}")
+        gammas = _core.sample_gammas(int(samples), float(lo), float(hi), int(seed))
+    gammas = [float(g) for g in gammas]
+    if not gammas:
+        raise ValueError("sweep: the list of gammas is empty")
+    for g in gammas:
+        if not (0.0 < g <= 1.0):
+            raise ValueError(f"every gamma must lie in (0, 1], got {g}")
+    p = _as_problem(problem)
+    _configure(p, dead_ends, dead_end_penalty, method, epsilon)
+    r = p.planner.sweep(gammas)
+    candidates = tuple(
+        Candidate(
+            id=c.id,
+            gammas=tuple(c.gammas),
+            plan=tuple(c.plan),
+            expected_cost=c.expected_cost,
+            cost_variance=c.cost_variance,
+            goal_probability=c.goal_probability,
+            certainty_equivalents=tuple(c.certainty_equivalents),
+            policy_states=c.policy_states,
+        )
+        for c in r.candidates
+    )
+    return Sweep(
+        candidates=candidates,
+        gammas=tuple(sorted(gammas)),
+        infeasible_gammas=tuple(r.infeasible_gammas),
+        timings=_timings(r.timings),
+    )

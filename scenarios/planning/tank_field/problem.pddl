@@ -1,0 +1,8 @@
+(define (problem tank-field-inspection)
+  (:domain tank-field)
+  (:objects bluerov2 - vehicle large-vertical-tank small-vertical-tank - target)
+  (:init (at bluerov2 start)
+         (inspection-point large-vertical-tank large-tank)
+         (inspection-point small-vertical-tank small-tank))
+  (:goal (and (inspected large-vertical-tank) (inspected small-vertical-tank) (at bluerov2 small-tank)))
+  (:metric minimize (total-cost)))

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs what riskplan needs on Debian 12 (run as root) and the Python package into .venv.
+# Idempotent: packages already present are not reinstalled; the C++ build is incremental.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+DEBIAN_PACKAGES=(g++ cmake ninja-build pkg-config python3 python3-venv python3-dev
+                 libeigen3-dev libgtest-dev libgmock-dev)
+if [ "${RISKPLAN_WITH_FUZZ:-0}" = 1 ]; then
+  DEBIAN_PACKAGES+=(clang-14 libfuzzer-14-dev)
+fi
+
+missing=()
+for p in "${DEBIAN_PACKAGES[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "riskplan setup: installing Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+PY=${RISKPLAN_PYTHON:-python3}
+if [ ! -x .venv/bin/python ]; then
+  "$PY" -m venv .venv
+fi
+.venv/bin/python -m pip install -q --upgrade pip >/dev/null
+# Build requirements are installed into the venv so the package builds without isolation
+# (incremental rebuilds in build/pip). pybind11 >= 2.12 from PyPI: Debian's 2.10 breaks with NumPy 2.
+.venv/bin/python -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.23" "pytest>=7" "scipy>=1.10" pyyaml
+.venv/bin/python -m pip install -q --no-build-isolation ".[test]"

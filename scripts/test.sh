@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Every test: the C++ suite (GoogleTest and the install consumer, through ctest), a short fuzz
+# run of the PPDDL reader, and the Python suite (pytest).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+RISKPLAN_WITH_FUZZ=1 bash scripts/setup.sh
+
+echo "== C++ build and ctest =="
+cmake --preset dev >/dev/null
+cmake --build --preset dev
+ctest --preset dev
+
+echo "== fuzzing the PPDDL reader =="
+bash tests/fuzz/run_fuzz.sh "${RISKPLAN_FUZZ_SECONDS:-20}"
+
+echo "== pytest =="
+.venv/bin/python -m pytest tests/py -q

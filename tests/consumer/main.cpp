@@ -1,0 +1,37 @@
+// Solves a PPDDL problem through the installed riskplan package and checks the risk-neutral
+// expected cost against a value given on the command line.
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include <riskplan/ppddl/planner.hpp>
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::cerr << "usage: consumer DOMAIN PROBLEM EXPECTED_COST\n";
+    return 2;
+  }
+  try {
+    auto planner = riskplan::ppddl::Planner::from_files({argv[1], argv[2]});
+    const auto neutral = planner.solve(1.0);
+    const auto averse = planner.solve(0.5);
+    std::cout << "gamma 1: E[C] = " << neutral.expected_cost << ", plan:";
+    for (const auto& a : neutral.plan) std::cout << ' ' << a;
+    std::cout << "\ngamma 0.5: CE = " << averse.certainty_equivalent << ", E[C] = " << averse.expected_cost << '\n';
+    const double expected = std::stod(argv[3]);
+    if (!neutral.feasible || std::abs(neutral.expected_cost - expected) > 1e-6) {
+      std::cerr << "consumer: expected cost " << neutral.expected_cost << " differs from " << expected << '\n';
+      return 1;
+    }
+    // Risk aversion can only raise the certainty equivalent above the optimal expected cost.
+    if (!averse.feasible || averse.certainty_equivalent < neutral.expected_cost - 1e-9) {
+      std::cerr << "consumer: certainty equivalent below the risk-neutral optimum\n";
+      return 1;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "consumer: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,70 @@
+"""The riskplan command: JSON contract of DESIGN §5, human output, exit codes, errors."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+
+def run(*args, check=True):
+    p = subprocess.run([sys.executable, "-m", "riskplan", *map(str, args)], capture_output=True, text=True, timeout=120)
+    if check and p.returncode != 0:
+        raise AssertionError(f"exit {p.returncode}: {p.stderr}")
+    return p
+
+
+def test_solve_json_fields(tank_field):
+    d = json.loads(run("solve", *tank_field, "--gamma", "0.8", "--json").stdout)
+    for key in ("states", "actions", "transitions", "gamma", "goal_probability", "expected_cost",
+                "cost_variance", "certainty_equivalent", "plan", "timings", "feasible"):
+        assert key in d, key
+    assert set(d["timings"]) >= {"parse_s", "ground_s", "solve_s"}
+    assert d["gamma"] == 0.8 and d["feasible"] is True
+    assert isinstance(d["plan"], list) and all(isinstance(a, str) for a in d["plan"])
+    assert d["certainty_equivalent"] >= d["expected_cost"]
+
+
+def test_sweep_json_fields(tank_field):
+    d = json.loads(run("sweep", *tank_field, "--samples", "30", "--seed", "3", "--json").stdout)
+    assert len(d["candidates"]) >= 2
+    for c in d["candidates"]:
+        assert set(c) >= {"id", "gammas", "plan", "expected_cost", "cost_variance", "goal_probability"}
+    assert "timings" in d
+    d2 = json.loads(run("sweep", *tank_field, "--gammas", "1", "0.5", "--json").stdout)
+    assert sorted(g for c in d2["candidates"] for g in c["gammas"]) == [0.5, 1.0]
+
+
+def test_sweep_human_table(tank_field):
+    out = run("sweep", *tank_field, "--samples", "100", "--seed", "1").stdout
+    assert "distinct candidate plans" in out and "P1" in out and "P3" in out
+
+
+def test_infeasible_gamma_exit_code(tank_field):
+    p = run("solve", *tank_field, "--gamma", "0.1", "--json", check=False)
+    assert p.returncode != 0
+    d = json.loads(p.stdout)
+    assert d["feasible"] is False and d["min_feasible_gamma"] == pytest.approx(10 ** (-2 / 3), abs=1e-5)
+
+
+def test_ground_exports_drn(tank_field, tmp_path):
+    out = tmp_path / "m.drn"
+    d = json.loads(run("ground", *tank_field, "--drn", out, "--json").stdout)
+    text = out.read_text()
+    assert "@type: MDP" in text and "@model" in text
+    assert f"@nr_states\n{d['states']}" in text
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (("solve", "missing.pddl"), "missing.pddl"),
+    (("sweep", "{d}", "{p}"), "--gammas"),
+    (("solve", "{d}", "{p}", "--gamma", "1.5"), "gamma"),
+    (("solve", "{d}", "{d}"), "problem"),
+])
+def test_bad_input_gives_one_line_on_stderr(tank_field, args, fragment):
+    args = [a.format(d=tank_field[0], p=tank_field[1]) for a in args]
+    p = run(*args, check=False)
+    assert p.returncode != 0
+    lines = [l for l in p.stderr.splitlines() if l.strip()]
+    assert len(lines) == 1, p.stderr
+    assert fragment in lines[0]

@@ -1,0 +1,205 @@
+"""The Python planning surface: load / solve / sweep, results, NumPy views, errors.
+
+Expected values are derived by hand from the shipped tank-field problem
+(scenarios/planning/tank_field): costs in minutes; inspections cost 1.5 and succeed w.p. 0.9
+(retried); the three routes from the large tank to the small tank are
+  A  the quad passage: two edges of 1.0 with a 0.15 chance of a 5-minute recovery each,
+  B  around the quad:  two edges of 1.8 with a 0.05 chance of a 5-minute recovery each,
+  C  tank pair -> platform -> clone: 1.2 + 1.6 + 1.6 + 1.2, no risk.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq, linprog
+
+import riskplan
+
+INSPECT = 1.5 / 0.9          # expected cost of one inspection with retries
+PREFIX = 2.0 + 2 * INSPECT   # start -> large tank, and both inspections
+
+
+def route_ce(route: str, lam: float) -> float:
+    """Certainty equivalent of a route's transit part under exponential utility with rate lam."""
+    def edge(t, p, d):
+        return t + (math.log1p(p * math.expm1(lam * d)) / lam if p else 0.0)
+
+    if route == "A":
+        return 2 * edge(1.0, 0.15, 5.0)
+    if route == "B":
+        return 2 * edge(1.8, 0.05, 5.0)
+    return 1.2 + 1.6 + 1.6 + 1.2
+
+
+def inspection_ce(lam: float) -> float:
+    # U = e^{1.5 lam} (0.9 + 0.1 U)  =>  U = 0.9 e^{1.5 lam} / (1 - 0.1 e^{1.5 lam})
+    e = math.exp(1.5 * lam)
+    return math.log(0.9 * e / (1 - 0.1 * e)) / lam
+
+
+def uses(plan, waypoint: str) -> bool:
+    return any(waypoint in a for a in plan)
+
+
+@pytest.fixture(scope="module")
+def problem(tank_field):
+    return riskplan.load(tank_field)
+
+
+def test_risk_neutral_optimum_is_the_quad_passage(problem):
+    r = riskplan.solve(problem, 1.0)
+    assert r.feasible and r.method == "explicit"
+    assert r.goal_probability == pytest.approx(1.0, abs=1e-12)
+    assert r.expected_cost == pytest.approx(PREFIX + 2 * 1.75, abs=1e-7)
+    assert r.certainty_equivalent == pytest.approx(r.expected_cost, abs=1e-7)
+    assert r.lower_bound <= r.expected_cost + 1e-9 <= r.upper_bound + 2e-9
+    assert uses(r.plan, "quad-passage") and r.plan[-1].startswith("(inspect")
+    # Var: two independent Bernoulli(0.15) delays of 5, two geometric(0.9) inspections of 1.5.
+    var = 2 * 0.15 * 0.85 * 25 + 2 * 1.5**2 * 0.1 / 0.9**2
+    assert r.cost_variance == pytest.approx(var, rel=1e-6)
+
+
+@pytest.mark.parametrize("gamma", [0.9, 0.7, 0.5, 0.3])
+def test_certainty_equivalent_matches_closed_form(problem, gamma):
+    lam = -math.log(gamma)
+    best = min("ABC", key=lambda k: route_ce(k, lam))
+    r = riskplan.solve(problem, gamma)
+    expect = 2.0 + 2 * inspection_ce(lam) + route_ce(best, lam)
+    assert r.certainty_equivalent == pytest.approx(expect, abs=1e-6)
+    assert uses(r.plan, {"A": "quad-passage", "B": "quad-around", "C": "tank-clone"}[best])
+
+
+def test_infeasible_gamma_reports_the_smallest_feasible_gamma(problem):
+    # An inspection retry loop has finite utility only if 0.1 e^{1.5 lam} < 1: gamma > 10^(-2/3).
+    r = riskplan.solve(problem, 0.1)
+    assert not r.feasible
+    assert r.message
+    assert r.min_feasible_gamma == pytest.approx(10 ** (-2 / 3), abs=1e-5)
+    assert riskplan.solve(problem, 0.22).feasible
+
+
+def test_sweep_finds_the_three_routes_with_ordered_gamma_ranges(problem):
+    s = riskplan.sweep(problem, samples=100, gamma_range=(0.4, 1.0), seed=1)
+    assert len(s.gammas) == 100 and all(0.4 <= g < 1.0 for g in s.gammas)
+    assert [c.id for c in s.candidates] == [f"P{i + 1}" for i in range(len(s.candidates))]
+    assert sum(len(c.gammas) for c in s.candidates) + len(s.infeasible_gammas) == 100
+    routes = {}
+    for c in s.candidates:
+        key = "A" if uses(c.plan, "quad-passage") else "B" if uses(c.plan, "quad-around") else "C"
+        routes[key] = c
+    assert set(routes) == {"A", "B", "C"}
+    assert routes["A"].id == "P1"  # lowest expected cost
+    costs = [c.expected_cost for c in s.candidates]
+    assert costs == sorted(costs)
+    assert routes["B"].expected_cost == pytest.approx(PREFIX + 2 * (1.8 + 0.25), abs=1e-7)
+    assert routes["C"].expected_cost == pytest.approx(PREFIX + 5.6, abs=1e-7)
+    # Policy switches where the routes' certainty equivalents cross (closed form, root-found).
+    g_ab = math.exp(-brentq(lambda l: route_ce("A", l) - route_ce("B", l), 1e-6, 5))
+    g_bc = math.exp(-brentq(lambda l: route_ce("B", l) - route_ce("C", l), 1e-6, 5))
+    assert min(routes["A"].gammas) > g_ab > max(routes["B"].gammas)
+    assert min(routes["B"].gammas) > g_bc > max(routes["C"].gammas)
+    for c in s.candidates:
+        for g, ce in zip(c.gammas, c.certainty_equivalents):
+            assert ce >= c.expected_cost - 1e-9  # risk aversion: CE >= E[C]
+
+
+def test_sweep_is_reproducible_and_seed_dependent(problem):
+    a = riskplan.sweep(problem, samples=20, seed=5)
+    b = riskplan.sweep(problem, samples=20, seed=5)
+    c = riskplan.sweep(problem, samples=20, seed=6)
+    assert a.gammas == b.gammas and a.to_dict()["candidates"] == b.to_dict()["candidates"]
+    assert a.gammas != c.gammas
+
+
+def test_sweep_argument_errors(problem):
+    with pytest.raises(ValueError, match="either gammas or samples"):
+        riskplan.sweep(problem)
+    with pytest.raises(ValueError, match=r"\(0, 1\]"):
+        riskplan.sweep(problem, [0.5, 1.5])
+    with pytest.raises(ValueError):
+        riskplan.sweep(problem, samples=10, gamma_range=(0.0, 1.0))
+    with pytest.raises(ValueError, match="dead_ends"):
+        riskplan.solve(problem, 1.0, dead_ends="ignore")
+
+
+def test_mdp_arrays_are_read_only_views(problem):
+    m = problem.mdp()
+    assert m is not None
+    n, k, t = m.num_states, m.num_choices, m.num_transitions
+    assert m.state_begin.shape == (n + 1,) and m.choice_begin.shape == (k + 1,)
+    assert m.target.shape == m.probability.shape == m.cost.shape == (t,)
+    assert m.goal.shape == (n,)
+    assert m.state_begin[-1] == k and m.choice_begin[-1] == t
+    assert not m.probability.flags.writeable
+    assert np.shares_memory(m.probability, m.probability)  # same buffer each time: no copy
+    assert m.probability.ctypes.data == m.probability.ctypes.data
+    sums = np.add.reduceat(m.probability, m.choice_begin[:-1].astype(np.int64))
+    np.testing.assert_allclose(sums, 1.0, atol=1e-12)
+    assert len(m.choice_labels) == k
+
+
+def _exp_utility_lp(m, gamma):
+    """max sum U  s.t.  U(s) <= sum_s' P e^{lam c} U(s') per choice, U(goal) = 1 (HiGHS)."""
+    lam = -math.log(gamma)
+    n = m.num_states
+    rows, rhs = [], []
+    sb, cb = m.state_begin, m.choice_begin
+    for s in range(n):
+        for k in range(sb[s], sb[s + 1]):
+            row = np.zeros(n)
+            row[s] += 1.0
+            const = 0.0
+            for j in range(cb[k], cb[k + 1]):
+                w = m.probability[j] * math.exp(lam * m.cost[j])
+                if m.goal[m.target[j]]:
+                    const += w
+                else:
+                    row[m.target[j]] -= w
+            rows.append(row)
+            rhs.append(const)
+    bounds = [(1.0, 1.0) if m.goal[s] else (0, None) for s in range(n)]
+    return linprog(-np.ones(n), A_ub=np.array(rows), b_ub=np.array(rhs), bounds=bounds, method="highs")
+
+
+def test_exponential_utility_agrees_with_an_lp_oracle(problem):
+    m = problem.mdp()
+    for gamma in (0.8, 0.5):
+        lp = _exp_utility_lp(m, gamma)
+        assert lp.status == 0
+        ce_lp = math.log(lp.x[m.initial]) / -math.log(gamma)
+        assert riskplan.solve(problem, gamma).certainty_equivalent == pytest.approx(ce_lp, abs=1e-6)
+    assert _exp_utility_lp(m, 0.1).status == 3  # unbounded exactly where the solver says infeasible
+
+
+def test_parse_error_names_file_line_and_column(tmp_path):
+    bad = tmp_path / "bad.pddl"
+    bad.write_text("(define (domain d)\n  (:predicates (p))\n  (:action a :effect (and (q))))\n")
+    with pytest.raises(riskplan.ParseError) as e:
+        riskplan.load([bad, bad])
+    assert e.value.file.endswith("bad.pddl")
+    assert e.value.line == 3
+    assert e.value.column > 0
+    assert "q" in e.value.reason
+
+
+def test_missing_file_is_a_clear_error(tmp_path):
+    with pytest.raises((riskplan.ParseError, OSError)) as e:
+        riskplan.load([tmp_path / "nope.pddl"])
+    assert "nope.pddl" in str(e.value)
+
+
+def test_state_limit_falls_back_to_search(tank_field):
+    small = riskplan.load(tank_field, state_limit=3)
+    assert small.mdp() is None
+    r = riskplan.solve(small, 1.0)
+    assert r.method == "search"
+    assert r.expected_cost == pytest.approx(PREFIX + 3.5, abs=1e-5)
+    with pytest.raises(riskplan.StateLimitExceeded):
+        riskplan.solve(small, 1.0, method="explicit")
+
+
+def test_unit_costs_count_actions(tank_field):
+    r = riskplan.solve(riskplan.load(tank_field, costs="unit"), 1.0)
+    # 3 moves + 2 inspections of 1/0.9 expected tries each
+    assert r.expected_cost == pytest.approx(3 + 2 / 0.9, abs=1e-7)
