@@ -55,7 +55,18 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--state-limit", type=int, default=2_000_000, metavar="N")
     g.add_argument("--no-relevance", action="store_true", help="keep atoms and actions nothing reads")
     g.add_argument("--json", action="store_true")
+    b = sub.add_parser("bench", help="the benchmark suite (see benchmarks/README.md)")
+    b.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
+    b.add_argument("--data", help="the shared/data folder (default: ../shared/data beside the repository)")
+    b.add_argument("--json", action="store_true")
     return ap
+
+
+def _cmd_bench(a) -> int:
+    from riskplan import bench
+
+    argv = (["--quick"] if a.quick else []) + (["--data", a.data] if a.data else []) + (["--json"] if a.json else [])
+    return bench.main(argv)
 
 
 def _fmt(x: float) -> str:
@@ -172,7 +183,7 @@ def _cmd_ground(a) -> int:
 def main(argv: Optional[List[str]] = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"solve": _cmd_solve, "sweep": _cmd_sweep, "ground": _cmd_ground}[args.command](args)
+        return {"solve": _cmd_solve, "sweep": _cmd_sweep, "ground": _cmd_ground, "bench": _cmd_bench}[args.command](args)
     except _core.ParseError as e:
         print(str(e), file=sys.stderr)
     except (ValueError, _core.StateLimitExceeded, OSError, RuntimeError) as e:

@@ -1,0 +1,248 @@
+"""The benchmark suite (``riskplan bench`` / ``benchmarks/run.py``).
+
+Figures, all measured in one invocation on this machine:
+
+* ``seed``: parse + ground + solve time of each of the paper's PPDDL problems for one gamma and
+  for a 100-sample sweep in [0.4, 1), the plan length against the paper's planner, and the
+  speed-up against that planner's fastest published time (about 0.03 s; its range is
+  0.03-0.9 s; it cannot be run here, so this baseline is the published figure).
+* ``throughput``: transition updates per second of the explicit solvers (expected cost and
+  exponential utility) on the largest ground IPPC models that load.
+* ``storm``: the same minimum-expected-cost query on the same exported DRN models in Storm
+  (stormpy, optional: ``pip install stormpy``), and the ratio of the two times.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import pathlib
+import statistics
+import sys
+import tempfile
+import time
+from typing import Optional
+
+from riskplan import _core
+from riskplan.planning import load, solve, sweep
+
+#: Plan lengths the paper's planner reported (shared/data/tank-field/README.md).
+PAPER_PLAN_LENGTH = {"3states": 5, "4states": 5, "5states": 6, "6states": 17, "10states": 13,
+                     "20states": 17, "40states": 66, "50states": 86}
+#: The paper's planner: published and re-measured solve times lie in about 0.03-0.9 s.
+PAPER_PLANNER_FASTEST_S = 0.03
+
+
+def _default_data() -> pathlib.Path:
+    env = os.environ.get("RISKPLAN_SHARED_DATA_DIR")
+    if env:
+        return pathlib.Path(env)
+    here = pathlib.Path(__file__).resolve()
+    for base in [pathlib.Path.cwd(), *here.parents]:
+        cand = base.parent / "shared" / "data"
+        if cand.is_dir():
+            return cand
+    return pathlib.Path.cwd().parent / "shared" / "data"
+
+
+def _best_of(fn, repeats: int) -> tuple:
+    best, out = math.inf, None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def _progress(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def bench_seed(data: pathlib.Path, repeats: int) -> list:
+    rows = []
+    for name in sorted(PAPER_PLAN_LENGTH, key=lambda n: int(n.replace("states", ""))):
+        files = [str(data / "seed-ppddl" / name / f) for f in ("SonarAUVDomain.pddl", "SonarAUVProblem.pddl")]
+        _progress(f"seed {name} ...")
+
+        def one():
+            p = load(files)
+            return p, solve(p, 1.0)
+
+        t_one, (problem, r) = _best_of(one, repeats)
+
+        def many():
+            p = load(files)
+            return sweep(p, samples=100, gamma_range=(0.4, 1.0), seed=0)
+
+        t_sweep, s = _best_of(many, max(1, repeats // 3))
+        rows.append({
+            "problem": name,
+            "method": r.method,
+            "states": r.states,
+            "goal_probability": r.goal_probability,
+            "plan_length": len(r.plan),
+            "paper_plan_length": PAPER_PLAN_LENGTH[name],
+            "expected_cost": r.expected_cost,
+            "one_gamma_s": t_one,
+            "one_gamma_parse_s": r.timings["parse_s"],
+            "one_gamma_ground_s": r.timings["ground_s"],
+            "one_gamma_solve_s": r.timings["solve_s"],
+            "sweep100_s": t_sweep,
+            "sweep100_candidates": len(s.candidates),
+            "speedup_vs_paper_planner_fastest": PAPER_PLANNER_FASTEST_S / t_one,
+        })
+    return rows
+
+
+def _ippc_tasks(data: pathlib.Path) -> list:
+    """(folder, files) for every IPPC problem, with the folder's domain when the file has none."""
+    tasks = []
+    for d in sorted((data / "ippc").iterdir()):
+        if not d.is_dir():
+            continue
+        dom = d / "domain.pddl"
+        for p in sorted(d.glob("p*.pddl")):
+            if p.name == "p_map":
+                continue
+            text = p.read_text(errors="replace").lower()
+            files = [str(p)] if "(domain" in text.split("(problem")[0] or not dom.exists() else [str(dom), str(p)]
+            tasks.append((d.name, p.name, files))
+    return tasks
+
+
+def find_large_models(data: pathlib.Path, count: int, state_limit: int, time_budget_s: float) -> list:
+    """The `count` IPPC problems with the most transitions whose explicit MDP fits `state_limit`."""
+    found = []
+    t_end = time.perf_counter() + time_budget_s
+    for folder, pname, files in _ippc_tasks(data):
+        if time.perf_counter() > t_end:
+            _progress("  (scan time budget used up)")
+            break
+        try:
+            p = load(files, state_limit=state_limit, costs="unit")
+            m = p.mdp()
+        except Exception:  # rejected files and over-limit models are simply not candidates
+            continue
+        if m is None:
+            continue
+        found.append((m.num_transitions, folder, pname, files, p))
+        found.sort(key=lambda x: -x[0])
+        del found[count:]
+    return found
+
+
+def bench_throughput(models: list, repeats: int) -> list:
+    rows = []
+    for transitions, folder, pname, files, p in models:
+        m = p.mdp()
+        _progress(f"throughput {folder}/{pname}: {m.num_states} states, {transitions} transitions ...")
+        for gamma in (1.0, 0.9):
+            o = _core.SolveOptions()
+            o.gamma = gamma
+            o.epsilon = 1e-6
+            o.find_min_gamma = False
+            t, r = _best_of(lambda: _core.solve_mdp(m, o), repeats)
+            rows.append({
+                "model": f"{folder}/{pname}",
+                "states": m.num_states,
+                "transitions": m.num_transitions,
+                "criterion": "expected_cost" if gamma == 1.0 else f"exp_utility(gamma={gamma})",
+                "solve_s": t,
+                "transition_updates": r.transition_updates,
+                "updates_per_s": r.transition_updates / t if t > 0 else float("nan"),
+                "value": r.value_at_initial,
+                "feasible": r.feasible,
+            })
+    return rows
+
+
+def bench_storm(models: list, repeats: int) -> Optional[list]:
+    try:
+        import stormpy  # noqa: F401
+    except ImportError:
+        return None
+    import stormpy
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for transitions, folder, pname, files, p in models:
+            m = p.mdp()
+            _progress(f"storm {folder}/{pname} ...")
+            path = os.path.join(tmp, f"{folder}-{pname}.drn")
+            p.write_drn(path)
+            model = stormpy.build_model_from_drn(path)
+            prop = stormpy.parse_properties('Rmin=? [F "goal"]')[0]
+            t_storm, res = _best_of(lambda: stormpy.model_checking(model, prop), repeats)
+            storm_value = res.at(model.initial_states[0])
+            o = _core.SolveOptions()
+            o.epsilon = 1e-6
+            t_ours, r = _best_of(lambda: _core.solve_mdp(m, o), repeats)
+            rows.append({
+                "model": f"{folder}/{pname}",
+                "states": m.num_states,
+                "transitions": m.num_transitions,
+                "storm_s": t_storm,
+                "riskplan_s": t_ours,
+                "storm_over_riskplan": t_storm / t_ours if t_ours > 0 else float("nan"),
+                "storm_value": storm_value,
+                "riskplan_value": r.value_at_initial,
+                "abs_difference": abs(storm_value - r.value_at_initial),
+            })
+    return rows
+
+
+def run(quick: bool = False, data: Optional[str] = None) -> dict:
+    d = pathlib.Path(data) if data else _default_data()
+    if not (d / "seed-ppddl").is_dir():
+        raise ValueError(f"benchmark data not found in {d} (give --data DIR, the shared/data folder)")
+    repeats = 3 if quick else 10
+    out = {"seed": bench_seed(d, repeats)}
+    models = find_large_models(d, count=2 if quick else 4, state_limit=200_000 if quick else 3_000_000,
+                               time_budget_s=60 if quick else 400)
+    out["throughput"] = bench_throughput(models, 1 if quick else 3)
+    storm = bench_storm(models, 1 if quick else 3)
+    out["storm"] = storm if storm is not None else "stormpy not installed (pip install stormpy)"
+    return out
+
+
+def _print_human(res: dict) -> None:
+    print("\n== seed problems (parse + ground + solve; best of repeats) ==")
+    print(f"{'problem':<10} {'method':<8} {'states':>8} {'P(goal)':>8} {'len':>4} {'paper':>5} "
+          f"{'1 gamma ms':>11} {'sweep100 ms':>12} {'cands':>5} {'x vs 0.03 s':>11}")
+    for r in res["seed"]:
+        print(f"{r['problem']:<10} {r['method']:<8} {r['states']:>8} {r['goal_probability']:>8.4g} "
+              f"{r['plan_length']:>4} {r['paper_plan_length']:>5} {r['one_gamma_s'] * 1e3:>11.3f} "
+              f"{r['sweep100_s'] * 1e3:>12.3f} {r['sweep100_candidates']:>5} "
+              f"{r['speedup_vs_paper_planner_fastest']:>11.0f}")
+    print("\n== solver throughput ==")
+    for r in res["throughput"]:
+        print(f"{r['model']:<50} {r['criterion']:<24} {r['transitions']:>10} tr  {r['solve_s'] * 1e3:9.2f} ms  "
+              f"{r['updates_per_s'] / 1e6:8.1f} M updates/s")
+    print("\n== Storm (Rmin=? [F goal]) on the same DRN models ==")
+    if isinstance(res["storm"], str):
+        print(res["storm"])
+    else:
+        for r in res["storm"]:
+            print(f"{r['model']:<50} storm {r['storm_s'] * 1e3:9.2f} ms  riskplan {r['riskplan_s'] * 1e3:9.2f} ms  "
+                  f"ratio {r['storm_over_riskplan']:6.2f}  |diff| {r['abs_difference']:.2e}")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="riskplan bench", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
+    ap.add_argument("--data", help="the shared/data folder (default: ../shared/data beside the repository)")
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args(argv)
+    res = run(quick=a.quick, data=a.data)
+    if a.json:
+        json.dump(res, sys.stdout, indent=2)
+        print()
+    else:
+        _print_human(res)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
