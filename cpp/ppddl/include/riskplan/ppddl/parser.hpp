@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// Reading PPDDL 1.0 text (as mdpsim accepts it) into the AST of ast.hpp, with semantic checks.
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "riskplan/ppddl/ast.hpp"
+
+namespace riskplan::ppddl {
+
+/// PPDDL text with the name used in error messages (usually its path).
+struct Source {
+  std::string name;
+  std::string text;
+};
+
+/// A checked domain and problem, with the warnings about sloppy input that was read anyway.
+struct ParsedTask {
+  Domain domain;
+  Problem problem;
+  std::vector<Diagnostic> warnings;
+};
+
+/// The deepest nesting of parentheses the parser accepts (deeper input is a ParseError, not a
+/// stack overflow).
+inline constexpr int max_nesting_depth = 1000;
+
+/// Reads and checks one domain and one problem held between the files (a file may hold both, in
+/// either order, or only one of them).
+/// @throws ParseError with file, line and column for syntax errors, semantic errors (undeclared
+///   predicate, type, object or variable, wrong arity or argument type, bad probabilities,
+///   duplicate actions), a missing or second domain or problem, a problem naming another domain,
+///   and for files that cannot be read (naming the file).
+ParsedTask parse_files(const std::vector<std::string>& paths);
+
+/// As parse_files, from text already in memory; Source::name is used in locations.
+ParsedTask parse_sources(const std::vector<Source>& sources);
+
+/// One token of PPDDL text. `text` points into the tokenized string.
+struct Token {
+  enum class Kind { LParen, RParen, Symbol, End };
+  Kind kind = Kind::End;
+  std::string_view text;
+  int line = 1;    ///< 1-based
+  int column = 1;  ///< 1-based, in bytes
+};
+
+/// Splits PPDDL text into parentheses and symbols (names, variables, keywords, numbers) in one
+/// pass, dropping whitespace and `;` comments. The last token is always Kind::End. Never throws:
+/// every byte that is not whitespace, a parenthesis or a comment belongs to a symbol.
+/// Complexity: linear in the text length.
+std::vector<Token> tokenize(std::string_view text);
+
+/// Reads a PPDDL number exactly: an integer (`1`, `-3`), a decimal (`.8`, `0.95`) or a fraction
+/// (`2/5`, `100/1000`), reduced to lowest terms. Returns false for anything else, including
+/// values that do not fit in 64 bits and zero denominators.
+bool parse_rational(std::string_view text, Rational& out);
+
+}  // namespace riskplan::ppddl
