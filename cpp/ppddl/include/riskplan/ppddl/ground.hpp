@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// Grounding of a PPDDL task into an implicit MDP (riskplan::mdp::ImplicitModel), with
+/// reachability and relevance analysis, exact rational probabilities and packed bit-vector
+/// states.
+///
+/// Semantics (those of mdpsim, the PPDDL 1.0 reference implementation):
+/// - all conditions (preconditions, `when` conditions) are evaluated in the state before the
+///   action; within one outcome deletes are applied before adds (an atom both added and deleted
+///   ends up true);
+/// - effects nest freely (`and`, `when`, `forall`, `probabilistic`); independent probabilistic
+///   effects in one conjunction multiply (a product distribution); a `probabilistic` block whose
+///   probabilities sum to p < 1 leaves the state unchanged with probability 1 − p; a sum above 1
+///   is an error;
+/// - successors of one action that are equal states *and* have equal costs are merged (their
+///   probabilities added); equal states with different costs stay separate outcomes, so that
+///   risk-sensitive solvers see the true cost distribution;
+/// - goal states are absorbing (no actions); a non-goal state without an applicable action is a
+///   dead end;
+/// - `exists`, `forall`, `imply`, `or`, `not` and `=` are allowed in preconditions, goals and
+///   `when` conditions; quantifiers range over the objects of the variable's type (domain
+///   constants and problem objects, following the type hierarchy and `either`);
+/// - probabilities are exact (128-bit rationals with gcd reduction; overflow throws
+///   std::overflow_error naming the action) and become doubles only in mdp::Outcome.
+///
+/// Costs (CostModel::FromFile): with `(:metric minimize (total-cost))` the cost of an outcome is
+/// the sum of its `(increase (total-cost) x)`; otherwise, if any action changes `reward`, the
+/// cost is minus the net reward change of the outcome (`(decrease (reward) c)` costs +c,
+/// `(increase (reward) r)` costs −r; conditional or probabilistic reward changes make the cost
+/// outcome-dependent, and costs may be negative); otherwise, if some action increases
+/// `total-cost`, that is the cost; if no action ever changes either, every action costs 1 (plan
+/// length, as in the paper) and GroundStats::unit_costs is true. CostModel::Unit makes every
+/// action cost 1 regardless of the file. `(:goal-reward r)` is recorded in
+/// GroundStats::goal_reward but NOT added to any transition cost: it is paid exactly once by
+/// every run that reaches the goal, so it does not change which policy is optimal among those
+/// that reach the goal; callers that trade goal probability against cost must account for it
+/// themselves.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "riskplan/mdp/model.hpp"
+#include "riskplan/ppddl/ast.hpp"
+#include "riskplan/ppddl/heuristics.hpp"
+
+namespace riskplan::ppddl {
+
+struct ParsedTask;  // riskplan/ppddl/parser.hpp
+
+/// How transition costs are derived.
+enum class CostModel {
+  FromFile,  ///< total-cost or reward changes from the file, unit costs when the file has none
+  Unit,      ///< every action costs 1
+};
+
+/// Options of ground().
+struct GroundOptions {
+  std::size_t state_limit = 2'000'000;  ///< for explicit builds (see explicit_state_limit users)
+  /// Drop ground atoms that no goal, precondition or effect condition reads, and ground actions
+  /// that then cannot change the state (iterated to a fixpoint). Off keeps every reachable atom
+  /// and action (for testing that both give the same optimal values).
+  bool relevance_analysis = true;
+  CostModel costs = CostModel::FromFile;
+  /// Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+/// What grounding found.
+struct GroundStats {
+  std::size_t atoms = 0;             ///< non-constant ground atoms reachable from the initial state
+  std::size_t relevant_atoms = 0;    ///< atoms kept in the state vector
+  std::size_t static_atoms = 0;      ///< reachable ground atoms whose value never changes (folded)
+  std::size_t ground_actions = 0;    ///< ground actions that pass static checks and are reachable
+  std::size_t relevant_actions = 0;  ///< ground actions kept in the model
+  bool unit_costs = false;           ///< every action costs 1 (CostModel::Unit or no cost in file)
+  bool negative_costs = false;       ///< some outcome may have a negative cost (rewards)
+  bool reward_costs = false;         ///< costs are minus reward changes
+  bool total_cost_costs = false;     ///< costs are total-cost increases
+  double goal_reward = 0;            ///< `(:goal-reward r)`, not part of any transition cost
+  double grounding_seconds = 0;      ///< wall time of ground()
+};
+
+/// A ground PPDDL task as an implicit MDP. States are interned as packed bit vectors over the
+/// relevant atoms and numbered in discovery order (the initial state is 0). Action labels look
+/// like "(waypoint-following auv initialpoint oilleakagepoint sssonar1 sssonar0)"; state labels
+/// list the true (non-constant) atoms.
+class GroundModel : public mdp::ImplicitModel {
+ public:
+  struct Impl;
+  explicit GroundModel(std::unique_ptr<Impl> impl);
+  ~GroundModel() override;
+  GroundModel(const GroundModel&) = delete;
+  GroundModel& operator=(const GroundModel&) = delete;
+
+  mdp::StateId initial_state() override;
+  bool is_goal(mdp::StateId s) override;
+  std::size_t num_actions(mdp::StateId s) override;
+  void outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outcome>& out) override;
+  std::string action_label(mdp::StateId s, std::size_t a) override;
+  std::string state_label(mdp::StateId s) override;
+  std::size_t num_states() const override;
+
+  const GroundStats& stats() const;
+  /// The options the model was grounded with.
+  const GroundOptions& options() const;
+
+  /// A heuristic on the all-outcome determinization (see heuristics.hpp). HMax and LmCut are
+  /// admissible and throw std::invalid_argument when some cost may be negative; HAdd and FF
+  /// are not admissible. Relaxed dead ends evaluate to +infinity (callers map that to their
+  /// dead-end penalty); goal states evaluate to 0. The returned function refers to this model,
+  /// which must outlive it; it is not thread-safe (one scratch buffer per heuristic object).
+  mdp::Heuristic heuristic(HeuristicKind kind);
+
+  /// The true non-constant atoms of @p s, e.g. "(at auv finalpoint)", in atom order.
+  std::vector<std::string> true_atoms(mdp::StateId s);
+  /// Atoms that are true in every state (static facts and never-deleted initial facts).
+  std::vector<std::string> constant_true_atoms() const;
+  /// Names of the atoms of the state vector, in bit order.
+  const std::vector<std::string>& atom_names() const;
+  /// Names of the ground actions kept in the model, in model order.
+  std::vector<std::string> action_names() const;
+  /// Model-wide index of the @p a-th applicable action of @p s (into action_names()).
+  std::size_t action_index(mdp::StateId s, std::size_t a);
+  /// True when atom @p atom (bit index) holds in @p s.
+  bool holds(mdp::StateId s, std::size_t atom) const;
+
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Grounds @p domain / @p problem. Throws riskplan::ppddl::ParseError (with the source location)
+/// for models that are wrong at grounding time (unbound variable, unknown object, probability
+/// sum above 1, unsupported numeric effect), naming the action; std::overflow_error when an
+/// exact probability does not fit 128 bits; std::invalid_argument for bad options.
+std::unique_ptr<GroundModel> ground(const Domain& domain, const Problem& problem,
+                                    const GroundOptions& options = {});
+/// Same, on the parser's result.
+std::unique_ptr<GroundModel> ground(const ParsedTask& task, const GroundOptions& options = {});
+
+}  // namespace riskplan::ppddl

@@ -1,0 +1,1220 @@
+// Grounding of PPDDL tasks: type hierarchy, binding enumeration with static pruning, relaxed
+// reachability, constant folding, relevance analysis, compilation into bit masks.
+
+#include <algorithm>
+#include <chrono>
+#include <iterator>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+#include "ground_internal.hpp"
+#include "riskplan/ppddl/ground.hpp"
+
+namespace riskplan::ppddl {
+
+using detail::Q;
+
+void GroundOptions::validate() const {
+  if (state_limit == 0) throw std::invalid_argument("GroundOptions.state_limit must be positive");
+  if (costs != CostModel::FromFile && costs != CostModel::Unit)
+    throw std::invalid_argument("GroundOptions.costs is not a valid CostModel");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Exact rationals
+// ---------------------------------------------------------------------------------------------
+namespace detail {
+namespace {
+__int128 gcd128(__int128 a, __int128 b) {
+  if (a < 0) a = -a;
+  if (b < 0) b = -b;
+  while (b != 0) {
+    __int128 t = a % b;
+    a = b;
+    b = t;
+  }
+  return a;
+}
+[[noreturn]] void overflow(const std::string& context) {
+  throw std::overflow_error("exact probability arithmetic overflows 128 bits in " + context);
+}
+__int128 mul_checked(__int128 a, __int128 b, const std::string& context) {
+  __int128 r;
+  if (__builtin_mul_overflow(a, b, &r)) overflow(context);
+  return r;
+}
+__int128 add_checked(__int128 a, __int128 b, const std::string& context) {
+  __int128 r;
+  if (__builtin_add_overflow(a, b, &r)) overflow(context);
+  return r;
+}
+Q normalize(__int128 n, __int128 d) {
+  if (d < 0) {
+    n = -n;
+    d = -d;
+  }
+  __int128 g = gcd128(n, d);
+  if (g > 1) {
+    n /= g;
+    d /= g;
+  }
+  if (n == 0) d = 1;
+  return Q{n, d};
+}
+}  // namespace
+
+Q q_make(std::int64_t num, std::int64_t den, const std::string& context) {
+  if (den == 0) throw std::invalid_argument("zero denominator in " + context);
+  return normalize(num, den);
+}
+Q q_add(const Q& a, const Q& b, const std::string& context) {
+  if (a.n == 0) return b;
+  if (b.n == 0) return a;
+  __int128 g = gcd128(a.d, b.d);
+  __int128 d = mul_checked(a.d / g, b.d, context);
+  __int128 n = add_checked(mul_checked(a.n, b.d / g, context), mul_checked(b.n, a.d / g, context), context);
+  return normalize(n, d);
+}
+Q q_sub(const Q& a, const Q& b, const std::string& context) { return q_add(a, Q{-b.n, b.d}, context); }
+Q q_mul(const Q& a, const Q& b, const std::string& context) {
+  if (a.n == 0 || b.n == 0) return Q{0, 1};
+  __int128 g1 = gcd128(a.n, b.d), g2 = gcd128(b.n, a.d);
+  __int128 n = mul_checked(a.n / g1, b.n / g2, context);
+  __int128 d = mul_checked(a.d / g2, b.d / g1, context);
+  return normalize(n, d);
+}
+int q_cmp(const Q& a, const Q& b, const std::string& context) {
+  Q diff = q_sub(a, b, context);
+  return diff.n < 0 ? -1 : (diff.n > 0 ? 1 : 0);
+}
+double q_to_double(const Q& a) {
+  return static_cast<double>(static_cast<long double>(a.n) / static_cast<long double>(a.d));
+}
+std::string q_str(const Q& a) {
+  auto s128 = [](__int128 v) {
+    if (v == 0) return std::string("0");
+    bool neg = v < 0;
+    unsigned __int128 u = neg ? static_cast<unsigned __int128>(-(v + 1)) + 1 : static_cast<unsigned __int128>(v);
+    std::string out;
+    while (u > 0) {
+      out.push_back(static_cast<char>('0' + static_cast<int>(u % 10)));
+      u /= 10;
+    }
+    if (neg) out.push_back('-');
+    std::reverse(out.begin(), out.end());
+    return out;
+  };
+  return a.d == 1 ? s128(a.n) : s128(a.n) + "/" + s128(a.d);
+}
+}  // namespace detail
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Grounding-phase representation (global atom ids)
+// ---------------------------------------------------------------------------------------------
+struct GF {
+  enum Kind : std::uint8_t { True, False, Atom, Not, And, Or };
+  Kind kind = True;
+  std::uint32_t atom = 0;
+  std::vector<GF> ch;
+};
+
+GF gf_const(bool v) {
+  GF f;
+  f.kind = v ? GF::True : GF::False;
+  return f;
+}
+
+GF gf_not(GF x) {
+  if (x.kind == GF::True) return gf_const(false);
+  if (x.kind == GF::False) return gf_const(true);
+  if (x.kind == GF::Not) return std::move(x.ch[0]);
+  GF f;
+  f.kind = GF::Not;
+  f.ch.push_back(std::move(x));
+  return f;
+}
+
+// Builds an And/Or from simplified children (absorbing/neutral constants removed, nested
+// same-kind nodes flattened).
+GF gf_junction(GF::Kind kind, std::vector<GF> parts) {
+  const GF::Kind absorbing = kind == GF::And ? GF::False : GF::True;
+  const GF::Kind neutral = kind == GF::And ? GF::True : GF::False;
+  GF f;
+  f.kind = kind;
+  for (auto& p : parts) {
+    if (p.kind == absorbing) return gf_const(kind != GF::And);
+    if (p.kind == neutral) continue;
+    if (p.kind == kind) {
+      for (auto& c : p.ch) f.ch.push_back(std::move(c));
+    } else {
+      f.ch.push_back(std::move(p));
+    }
+  }
+  if (f.ch.empty()) return gf_const(kind == GF::And);
+  if (f.ch.size() == 1) return std::move(f.ch[0]);
+  return f;
+}
+
+struct GE {
+  enum Kind : std::uint8_t { Leaf, And, When, Prob };
+  Kind kind = Leaf;
+  std::vector<std::uint32_t> add, del;
+  double tc = 0, rw = 0;  // total-cost and reward deltas (before the cost model is chosen)
+  double cost = 0;        // after the cost model is chosen
+  GF cond;
+  std::vector<GE> ch;
+  std::vector<Q> probs;
+};
+
+bool ge_is_empty(const GE& e) {
+  switch (e.kind) {
+    case GE::Leaf: return e.add.empty() && e.del.empty() && e.tc == 0 && e.rw == 0 && e.cost == 0;
+    case GE::And:
+    case GE::Prob:
+      for (const auto& c : e.ch)
+        if (!ge_is_empty(c)) return false;
+      return true;
+    case GE::When: return ge_is_empty(e.ch[0]);
+  }
+  return true;
+}
+
+GE ge_empty() { return GE{}; }
+
+// Normalizes an And: merges leaf children into one leaf, drops empty children.
+GE ge_and(std::vector<GE> parts) {
+  GE leaf;
+  std::vector<GE> rest;
+  for (auto& p : parts) {
+    if (p.kind == GE::And) {
+      for (auto& c : p.ch) {
+        if (c.kind == GE::Leaf) {
+          leaf.add.insert(leaf.add.end(), c.add.begin(), c.add.end());
+          leaf.del.insert(leaf.del.end(), c.del.begin(), c.del.end());
+          leaf.tc += c.tc;
+          leaf.rw += c.rw;
+          leaf.cost += c.cost;
+        } else if (!ge_is_empty(c)) {
+          rest.push_back(std::move(c));
+        }
+      }
+    } else if (p.kind == GE::Leaf) {
+      leaf.add.insert(leaf.add.end(), p.add.begin(), p.add.end());
+      leaf.del.insert(leaf.del.end(), p.del.begin(), p.del.end());
+      leaf.tc += p.tc;
+      leaf.rw += p.rw;
+      leaf.cost += p.cost;
+    } else if (!ge_is_empty(p)) {
+      rest.push_back(std::move(p));
+    }
+  }
+  auto dedupe = [](std::vector<std::uint32_t>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  };
+  dedupe(leaf.add);
+  dedupe(leaf.del);
+  if (!leaf.add.empty() && !leaf.del.empty()) {  // deletes are applied before adds
+    std::vector<std::uint32_t> del;
+    std::set_difference(leaf.del.begin(), leaf.del.end(), leaf.add.begin(), leaf.add.end(), std::back_inserter(del));
+    leaf.del = std::move(del);
+  }
+  if (rest.empty()) return leaf;
+  GE out;
+  out.kind = GE::And;
+  if (!ge_is_empty(leaf)) out.ch.push_back(std::move(leaf));
+  for (auto& r : rest) out.ch.push_back(std::move(r));
+  if (out.ch.size() == 1) return std::move(out.ch[0]);
+  return out;
+}
+
+struct SchemaAction {
+  const Action* action;
+  std::vector<std::uint32_t> args;
+  std::string label;
+  GF pre;
+  GE eff;
+  bool kept = true;
+};
+
+class Grounder {
+ public:
+  Grounder(const Domain& d, const Problem& p, const GroundOptions& o) : dom_(d), prob_(p), opt_(o) {}
+
+  std::unique_ptr<GroundModel::Impl> run();
+
+ private:
+  const Domain& dom_;
+  const Problem& prob_;
+  const GroundOptions& opt_;
+
+  // objects and types
+  std::vector<std::string> obj_names_;
+  std::vector<std::vector<std::string>> obj_types_;
+  std::unordered_map<std::string, std::uint32_t> obj_index_;
+  std::unordered_map<std::string, std::vector<std::string>> type_parents_;
+  std::unordered_map<std::string, std::vector<std::uint32_t>> type_objects_cache_;
+
+  // predicates and atoms
+  std::unordered_map<std::string, std::uint32_t> pred_index_;
+  std::vector<std::string> pred_names_;
+  std::vector<char> pred_static_;
+  std::unordered_set<std::string> static_true_;  // keys of static atoms true in init
+  std::vector<std::string> static_true_names_;
+  std::unordered_map<std::string, std::uint32_t> atom_index_;
+  std::vector<std::string> atom_names_;
+  std::vector<char> atom_init_;
+  std::unordered_map<std::string, double> fluent_values_;
+
+  // binding stack
+  std::vector<std::pair<std::string, std::uint32_t>> binding_;
+  std::string context_;  // "action (label)" for errors
+  SourceLocation context_loc_;
+
+  std::vector<SchemaAction> ground_;
+
+  [[noreturn]] void fail(const SourceLocation& loc, const std::string& msg) const {
+    SourceLocation l = loc.line > 0 ? loc : context_loc_;
+    throw ParseError(l, msg + (context_.empty() ? std::string() : " (in " + context_ + ")"));
+  }
+
+  bool is_subtype(const std::string& t, const std::string& super, int depth = 0) const {
+    if (super == "object" || t == super) return true;
+    if (depth > 64) return false;  // cyclic hierarchy: stop
+    auto it = type_parents_.find(t);
+    if (it == type_parents_.end()) return false;
+    for (const auto& p : it->second)
+      if (is_subtype(p, super, depth + 1)) return true;
+    return false;
+  }
+
+  const std::vector<std::uint32_t>& objects_of(const std::vector<std::string>& types) {
+    std::string key;
+    for (const auto& t : types) key += t + " ";
+    auto it = type_objects_cache_.find(key);
+    if (it != type_objects_cache_.end()) return it->second;
+    std::vector<std::uint32_t> out;
+    for (std::uint32_t o = 0; o < obj_names_.size(); ++o) {
+      bool ok = types.empty();
+      for (const auto& t : types) {
+        if (t == "object") ok = true;
+        for (const auto& ot : obj_types_[o])
+          if (is_subtype(ot, t)) ok = true;
+        if (obj_types_[o].empty() && t == "object") ok = true;
+      }
+      if (ok) out.push_back(o);
+    }
+    return type_objects_cache_.emplace(key, std::move(out)).first->second;
+  }
+
+  std::uint32_t pred_id(const std::string& name) {
+    auto it = pred_index_.find(name);
+    if (it != pred_index_.end()) return it->second;
+    std::uint32_t id = static_cast<std::uint32_t>(pred_names_.size());
+    pred_index_.emplace(name, id);
+    pred_names_.push_back(name);
+    pred_static_.push_back(1);
+    return id;
+  }
+
+  std::uint32_t resolve(const Term& t, const SourceLocation& loc) const {
+    if (t.is_variable()) {
+      for (auto it = binding_.rbegin(); it != binding_.rend(); ++it)
+        if (it->first == t.name) return it->second;
+      fail(loc, "unbound variable " + t.name);
+    }
+    auto it = obj_index_.find(t.name);
+    if (it == obj_index_.end()) fail(loc, "unknown object or constant '" + t.name + "'");
+    return it->second;
+  }
+
+  static std::string key_of(std::uint32_t pred, const std::vector<std::uint32_t>& args) {
+    std::string k(reinterpret_cast<const char*>(&pred), sizeof pred);
+    for (auto a : args) k.append(reinterpret_cast<const char*>(&a), sizeof a);
+    return k;
+  }
+
+  std::string atom_name(std::uint32_t pred, const std::vector<std::uint32_t>& args) const {
+    std::string s = "(" + pred_names_[pred];
+    for (auto a : args) s += " " + obj_names_[a];
+    return s + ")";
+  }
+
+  std::uint32_t atom_id(std::uint32_t pred, const std::vector<std::uint32_t>& args) {
+    std::string k = key_of(pred, args);
+    auto it = atom_index_.find(k);
+    if (it != atom_index_.end()) return it->second;
+    std::uint32_t id = static_cast<std::uint32_t>(atom_names_.size());
+    atom_index_.emplace(std::move(k), id);
+    atom_names_.push_back(atom_name(pred, args));
+    atom_init_.push_back(0);
+    return id;
+  }
+
+  void setup();
+  void mark_fluent_predicates(const Effect& e);
+  GF inst_cond(const Condition& c);
+  template <class F>
+  void for_each_binding(const std::vector<TypedName>& vars, std::size_t i, F&& f);
+  GE inst_effect(const Effect& e);
+  double eval_amount(const NumericExpr& x);
+  void ground_schema(const Action& a);
+};
+
+void Grounder::setup() {
+  for (const auto& t : dom_.types) {
+    auto& parents = type_parents_[t.name];
+    for (const auto& p : t.types)
+      if (p != t.name) parents.push_back(p);
+  }
+  auto add_obj = [&](const TypedName& o) {
+    auto it = obj_index_.find(o.name);
+    if (it != obj_index_.end()) {
+      auto& types = obj_types_[it->second];
+      for (const auto& t : o.types)
+        if (std::find(types.begin(), types.end(), t) == types.end()) types.push_back(t);
+      return;
+    }
+    obj_index_.emplace(o.name, static_cast<std::uint32_t>(obj_names_.size()));
+    obj_names_.push_back(o.name);
+    obj_types_.push_back(o.types);
+  };
+  for (const auto& c : dom_.constants) add_obj(c);
+  for (const auto& o : prob_.objects) add_obj(o);
+
+  for (const auto& p : dom_.predicates) pred_id(p.name);
+  for (const auto& a : dom_.actions) mark_fluent_predicates(a.effect);
+
+  for (const auto& fv : prob_.init_fluents) {
+    std::vector<std::uint32_t> args;
+    context_ = "the initial state";
+    for (const auto& t : fv.fluent.args) args.push_back(resolve(t, fv.fluent.location));
+    fluent_values_[key_of(pred_id("$f:" + fv.fluent.predicate), args)] = fv.value.to_double();
+  }
+  context_ = "the initial state";
+  for (const auto& a : prob_.init) {
+    std::vector<std::uint32_t> args;
+    for (const auto& t : a.args) args.push_back(resolve(t, a.location));
+    std::uint32_t p = pred_id(a.predicate);
+    if (pred_static_[p]) {
+      if (static_true_.insert(key_of(p, args)).second) static_true_names_.push_back(atom_name(p, args));
+    } else {
+      atom_init_[atom_id(p, args)] = 1;
+    }
+  }
+  context_.clear();
+}
+
+void Grounder::mark_fluent_predicates(const Effect& e) {
+  switch (e.kind) {
+    case Effect::Kind::Add:
+    case Effect::Kind::Delete: pred_static_[pred_id(e.atom.predicate)] = 0; break;
+    default:
+      for (const auto& c : e.children) mark_fluent_predicates(c);
+  }
+}
+
+template <class F>
+void Grounder::for_each_binding(const std::vector<TypedName>& vars, std::size_t i, F&& f) {
+  if (i == vars.size()) {
+    f();
+    return;
+  }
+  for (std::uint32_t o : objects_of(vars[i].types)) {
+    binding_.emplace_back(vars[i].name, o);
+    for_each_binding(vars, i + 1, f);
+    binding_.pop_back();
+  }
+}
+
+GF Grounder::inst_cond(const Condition& c) {
+  switch (c.kind) {
+    case Condition::Kind::True: return gf_const(true);
+    case Condition::Kind::False: return gf_const(false);
+    case Condition::Kind::Atom: {
+      std::vector<std::uint32_t> args;
+      args.reserve(c.atom.args.size());
+      for (const auto& t : c.atom.args) args.push_back(resolve(t, c.atom.location));
+      std::uint32_t p = pred_id(c.atom.predicate);
+      if (pred_static_[p]) return gf_const(static_true_.count(key_of(p, args)) > 0);
+      GF f;
+      f.kind = GF::Atom;
+      f.atom = atom_id(p, args);
+      return f;
+    }
+    case Condition::Kind::Equal: {
+      if (c.terms.size() != 2) fail(c.location, "equality needs exactly two terms");
+      return gf_const(resolve(c.terms[0], c.location) == resolve(c.terms[1], c.location));
+    }
+    case Condition::Kind::Not:
+      if (c.children.size() != 1) fail(c.location, "'not' needs exactly one argument");
+      return gf_not(inst_cond(c.children[0]));
+    case Condition::Kind::And:
+    case Condition::Kind::Or: {
+      const bool is_and = c.kind == Condition::Kind::And;
+      std::vector<GF> parts;
+      for (const auto& ch : c.children) {
+        GF g = inst_cond(ch);
+        if (is_and && g.kind == GF::False) return g;
+        if (!is_and && g.kind == GF::True) return g;
+        parts.push_back(std::move(g));
+      }
+      return gf_junction(is_and ? GF::And : GF::Or, std::move(parts));
+    }
+    case Condition::Kind::Imply: {
+      if (c.children.size() != 2) fail(c.location, "'imply' needs exactly two arguments");
+      std::vector<GF> parts;
+      parts.push_back(gf_not(inst_cond(c.children[0])));
+      if (parts[0].kind == GF::True) return gf_const(true);
+      parts.push_back(inst_cond(c.children[1]));
+      return gf_junction(GF::Or, std::move(parts));
+    }
+    case Condition::Kind::Exists:
+    case Condition::Kind::Forall: {
+      if (c.children.size() != 1) fail(c.location, "quantifier needs exactly one body");
+      const bool is_forall = c.kind == Condition::Kind::Forall;
+      std::vector<GF> parts;
+      bool decided = false;
+      for_each_binding(c.variables, 0, [&] {
+        if (decided) return;
+        GF g = inst_cond(c.children[0]);
+        if (is_forall && g.kind == GF::False) decided = true;
+        if (!is_forall && g.kind == GF::True) decided = true;
+        parts.push_back(std::move(g));
+      });
+      if (decided) return gf_const(!is_forall);
+      return gf_junction(is_forall ? GF::And : GF::Or, std::move(parts));
+    }
+  }
+  return gf_const(true);
+}
+
+double Grounder::eval_amount(const NumericExpr& x) {
+  switch (x.kind) {
+    case NumericExpr::Kind::Number: return x.value.to_double();
+    case NumericExpr::Kind::Fluent: {
+      std::vector<std::uint32_t> args;
+      for (const auto& t : x.fluent.args) args.push_back(resolve(t, x.fluent.location));
+      if (x.fluent.predicate == "reward" || x.fluent.predicate == "total-cost")
+        fail(x.location, "the metric fluent '" + x.fluent.predicate + "' cannot be read in an amount");
+      auto it = fluent_values_.find(key_of(pred_id("$f:" + x.fluent.predicate), args));
+      if (it == fluent_values_.end())
+        fail(x.location, "numeric fluent " + atom_name(pred_id(x.fluent.predicate), args) +
+                             " has no initial value");
+      return it->second;
+    }
+    case NumericExpr::Kind::Neg:
+      if (x.children.size() != 1) fail(x.location, "unary minus needs one operand");
+      return -eval_amount(x.children[0]);
+    case NumericExpr::Kind::Add:
+    case NumericExpr::Kind::Sub:
+    case NumericExpr::Kind::Mul:
+    case NumericExpr::Kind::Div: {
+      if (x.children.empty()) fail(x.location, "arithmetic without operands");
+      double v = eval_amount(x.children[0]);
+      if (x.children.size() == 1 && x.kind == NumericExpr::Kind::Sub) return -v;
+      for (std::size_t i = 1; i < x.children.size(); ++i) {
+        double w = eval_amount(x.children[i]);
+        switch (x.kind) {
+          case NumericExpr::Kind::Add: v += w; break;
+          case NumericExpr::Kind::Sub: v -= w; break;
+          case NumericExpr::Kind::Mul: v *= w; break;
+          default:
+            if (w == 0) fail(x.location, "division by zero");
+            v /= w;
+        }
+      }
+      return v;
+    }
+  }
+  return 0;
+}
+
+GE Grounder::inst_effect(const Effect& e) {
+  switch (e.kind) {
+    case Effect::Kind::Add:
+    case Effect::Kind::Delete: {
+      std::vector<std::uint32_t> args;
+      for (const auto& t : e.atom.args) args.push_back(resolve(t, e.atom.location));
+      GE g;
+      std::uint32_t a = atom_id(pred_id(e.atom.predicate), args);
+      (e.kind == Effect::Kind::Add ? g.add : g.del).push_back(a);
+      return g;
+    }
+    case Effect::Kind::And: {
+      std::vector<GE> parts;
+      for (const auto& c : e.children) parts.push_back(inst_effect(c));
+      return ge_and(std::move(parts));
+    }
+    case Effect::Kind::When: {
+      if (e.children.size() != 1) fail(e.location, "'when' needs exactly one effect");
+      GF c = inst_cond(e.condition);
+      if (c.kind == GF::False) return ge_empty();
+      GE body = inst_effect(e.children[0]);
+      if (c.kind == GF::True || ge_is_empty(body)) return body;
+      GE g;
+      g.kind = GE::When;
+      g.cond = std::move(c);
+      g.ch.push_back(std::move(body));
+      return g;
+    }
+    case Effect::Kind::Forall: {
+      if (e.children.size() != 1) fail(e.location, "'forall' needs exactly one effect");
+      std::vector<GE> parts;
+      for_each_binding(e.variables, 0, [&] { parts.push_back(inst_effect(e.children[0])); });
+      return ge_and(std::move(parts));
+    }
+    case Effect::Kind::Probabilistic: {
+      if (e.children.size() != e.probabilities.size())
+        fail(e.location, "probabilistic effect with mismatched probabilities and outcomes");
+      GE g;
+      g.kind = GE::Prob;
+      Q sum;
+      for (std::size_t i = 0; i < e.children.size(); ++i) {
+        Q p = detail::q_make(e.probabilities[i].num, e.probabilities[i].den, context_);
+        if (p.n < 0) fail(e.location, "negative probability " + detail::q_str(p));
+        sum = detail::q_add(sum, p, context_);
+        if (p.n == 0) continue;
+        GE body = inst_effect(e.children[i]);
+        g.probs.push_back(p);
+        g.ch.push_back(std::move(body));
+      }
+      if (detail::q_cmp(sum, Q{1, 1}, context_) > 0)
+        fail(e.location, "probabilities sum to " + detail::q_str(sum) + " > 1");
+      if (ge_is_empty(g)) return ge_empty();
+      // a single branch of probability 1 is deterministic
+      if (g.ch.size() == 1 && g.probs[0].n == g.probs[0].d) return std::move(g.ch[0]);
+      return g;
+    }
+    case Effect::Kind::Increase:
+    case Effect::Kind::Decrease:
+    case Effect::Kind::Assign: {
+      const std::string& f = e.atom.predicate;
+      if (f != "reward" && f != "total-cost")
+        fail(e.location, "numeric effect on '" + f +
+                             "' is not supported (only reward and total-cost may change)");
+      if (!e.atom.args.empty()) fail(e.location, "'" + f + "' takes no arguments");
+      if (e.kind == Effect::Kind::Assign) fail(e.location, "'assign' to '" + f + "' is not supported");
+      double v = eval_amount(e.amount);
+      if (!std::isfinite(v)) fail(e.location, "non-finite amount");
+      if (e.kind == Effect::Kind::Decrease) v = -v;
+      GE g;
+      (f == "reward" ? g.rw : g.tc) = v;
+      return g;
+    }
+  }
+  return ge_empty();
+}
+
+// Collects top-level conjuncts of a condition.
+void top_conjuncts(const Condition& c, std::vector<const Condition*>& out) {
+  if (c.kind == Condition::Kind::And) {
+    for (const auto& ch : c.children) top_conjuncts(ch, out);
+  } else {
+    out.push_back(&c);
+  }
+}
+
+void Grounder::ground_schema(const Action& a) {
+  const std::size_t k = a.parameters.size();
+  std::vector<const std::vector<std::uint32_t>*> domains(k);
+  for (std::size_t i = 0; i < k; ++i) domains[i] = &objects_of(a.parameters[i].types);
+  auto param_index = [&](const std::string& v) -> int {
+    for (std::size_t i = 0; i < k; ++i)
+      if (a.parameters[i].name == v) return static_cast<int>(i);
+    return -1;
+  };
+  // Early static checks: literals over static predicates and equalities in the top-level
+  // conjunction, checked as soon as their last parameter is bound.
+  std::vector<std::vector<const Condition*>> checks(k + 1);
+  {
+    std::vector<const Condition*> conj;
+    top_conjuncts(a.precondition, conj);
+    for (const Condition* c : conj) {
+      const Condition* lit = c;
+      if (c->kind == Condition::Kind::Not && c->children.size() == 1) lit = &c->children[0];
+      const std::vector<Term>* terms = nullptr;
+      if (lit->kind == Condition::Kind::Atom) {
+        auto it = pred_index_.find(lit->atom.predicate);
+        if (it == pred_index_.end() || !pred_static_[it->second]) continue;
+        terms = &lit->atom.args;
+      } else if (lit->kind == Condition::Kind::Equal) {
+        terms = &lit->terms;
+      } else {
+        continue;
+      }
+      int last = -1;
+      bool ok = true;
+      for (const auto& t : *terms) {
+        if (!t.is_variable()) continue;
+        int pi = param_index(t.name);
+        if (pi < 0) {
+          ok = false;
+          break;
+        }
+        last = std::max(last, pi);
+      }
+      if (ok) checks[static_cast<std::size_t>(last + 1)].push_back(c);
+    }
+  }
+  context_ = "action '" + a.name + "'";
+  context_loc_ = a.location;
+  auto passes = [&](std::size_t level) {
+    for (const Condition* c : checks[level])
+      if (inst_cond(*c).kind == GF::False) return false;
+    return true;
+  };
+  std::vector<std::uint32_t> args(k);
+  std::size_t depth = 0;
+  // iterative enumeration
+  std::vector<std::size_t> pos(k, 0);
+  if (!passes(0)) return;
+  auto emit = [&] {
+    SchemaAction g;
+    g.action = &a;
+    g.args = args;
+    g.label = "(" + a.name;
+    for (auto o : args) g.label += " " + obj_names_[o];
+    g.label += ")";
+    context_ = "action " + g.label;
+    g.pre = inst_cond(a.precondition);
+    if (g.pre.kind != GF::False) {
+      g.eff = inst_effect(a.effect);
+      ground_.push_back(std::move(g));
+    }
+    context_ = "action '" + a.name + "'";
+  };
+  if (k == 0) {
+    emit();
+    return;
+  }
+  binding_.clear();
+  while (true) {
+    if (pos[depth] < domains[depth]->size()) {
+      std::uint32_t o = (*domains[depth])[pos[depth]++];
+      args[depth] = o;
+      binding_.resize(depth);
+      binding_.emplace_back(a.parameters[depth].name, o);
+      if (!passes(depth + 1)) continue;
+      if (depth + 1 == k) {
+        emit();
+      } else {
+        ++depth;
+        pos[depth] = 0;
+      }
+    } else {
+      if (depth == 0) break;
+      --depth;
+    }
+  }
+  binding_.clear();
+  context_.clear();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Analyses on ground actions
+// ---------------------------------------------------------------------------------------------
+bool relaxed_true(const GF& f, const std::vector<char>& reached) {
+  switch (f.kind) {
+    case GF::True: return true;
+    case GF::False: return false;
+    case GF::Atom: return reached[f.atom] != 0;
+    case GF::Not: return true;
+    case GF::And:
+      for (const auto& c : f.ch)
+        if (!relaxed_true(c, reached)) return false;
+      return true;
+    case GF::Or:
+      for (const auto& c : f.ch)
+        if (relaxed_true(c, reached)) return true;
+      return false;
+  }
+  return true;
+}
+
+bool relaxed_adds(const GE& e, const std::vector<char>& reached, std::vector<char>& out) {
+  bool changed = false;
+  switch (e.kind) {
+    case GE::Leaf:
+      for (auto a : e.add)
+        if (!out[a]) out[a] = 1, changed = true;
+      break;
+    case GE::When:
+      if (relaxed_true(e.cond, reached)) changed |= relaxed_adds(e.ch[0], reached, out);
+      break;
+    default:
+      for (const auto& c : e.ch) changed |= relaxed_adds(c, reached, out);
+  }
+  return changed;
+}
+
+void collect_changes(const GE& e, std::vector<char>& added, std::vector<char>& deleted) {
+  if (e.kind == GE::Leaf) {
+    for (auto a : e.add) added[a] = 1;
+    for (auto a : e.del) deleted[a] = 1;
+    return;
+  }
+  for (const auto& c : e.ch) collect_changes(c, added, deleted);
+}
+
+// value: 0 false, 1 true, 2 variable
+GF fold(const GF& f, const std::vector<std::uint8_t>& value) {
+  switch (f.kind) {
+    case GF::True:
+    case GF::False: return f;
+    case GF::Atom:
+      if (value[f.atom] == 2) return f;
+      return gf_const(value[f.atom] == 1);
+    case GF::Not: return gf_not(fold(f.ch[0], value));
+    default: {
+      std::vector<GF> parts;
+      for (const auto& c : f.ch) parts.push_back(fold(c, value));
+      return gf_junction(f.kind, std::move(parts));
+    }
+  }
+}
+
+// Folds constant atoms in conditions and drops no-op changes; keep(a) false drops a change of
+// atom a (relevance).
+template <class Keep>
+GE fold_effect(const GE& e, const std::vector<std::uint8_t>& value, const Keep& keep) {
+  switch (e.kind) {
+    case GE::Leaf: {
+      GE g;
+      g.tc = e.tc;
+      g.rw = e.rw;
+      g.cost = e.cost;
+      for (auto a : e.add)
+        if (value[a] == 2 && keep(a)) g.add.push_back(a);
+      for (auto a : e.del)
+        if (value[a] == 2 && keep(a)) g.del.push_back(a);
+      return g;
+    }
+    case GE::And: {
+      std::vector<GE> parts;
+      for (const auto& c : e.ch) parts.push_back(fold_effect(c, value, keep));
+      return ge_and(std::move(parts));
+    }
+    case GE::When: {
+      GF c = fold(e.cond, value);
+      if (c.kind == GF::False) return ge_empty();
+      GE body = fold_effect(e.ch[0], value, keep);
+      if (c.kind == GF::True || ge_is_empty(body)) return body;
+      GE g;
+      g.kind = GE::When;
+      g.cond = std::move(c);
+      g.ch.push_back(std::move(body));
+      return g;
+    }
+    case GE::Prob: {
+      GE g;
+      g.kind = GE::Prob;
+      for (std::size_t i = 0; i < e.ch.size(); ++i) {
+        g.ch.push_back(fold_effect(e.ch[i], value, keep));
+        g.probs.push_back(e.probs[i]);
+      }
+      if (ge_is_empty(g)) return ge_empty();
+      return g;
+    }
+  }
+  return ge_empty();
+}
+
+void read_atoms(const GF& f, std::vector<char>& read) {
+  if (f.kind == GF::Atom) read[f.atom] = 1;
+  for (const auto& c : f.ch) read_atoms(c, read);
+}
+void read_atoms(const GE& e, std::vector<char>& read) {
+  if (e.kind == GE::When) read_atoms(e.cond, read);
+  for (const auto& c : e.ch) read_atoms(c, read);
+}
+
+void erase_atom_changes(GE& e, std::uint32_t atom) {
+  if (e.kind == GE::Leaf) {
+    e.add.erase(std::remove(e.add.begin(), e.add.end(), atom), e.add.end());
+    e.del.erase(std::remove(e.del.begin(), e.del.end(), atom), e.del.end());
+  }
+  for (auto& c : e.ch) erase_atom_changes(c, atom);
+}
+
+bool mentions_add(const GE& e, std::uint32_t atom) {
+  if (e.kind == GE::Leaf) return std::find(e.add.begin(), e.add.end(), atom) != e.add.end();
+  for (const auto& c : e.ch)
+    if (mentions_add(c, atom)) return true;
+  return false;
+}
+
+// Removes changes the precondition makes no-ops: an unconditional add of an atom the
+// precondition requires (true before, and true after in every outcome since adds win), and an
+// unconditional delete of an atom the precondition forbids when nothing adds it.
+void drop_noop_changes(SchemaAction& a) {
+  const GE* leaf = nullptr;
+  if (a.eff.kind == GE::Leaf) leaf = &a.eff;
+  else if (a.eff.kind == GE::And && !a.eff.ch.empty() && a.eff.ch[0].kind == GE::Leaf) leaf = &a.eff.ch[0];
+  if (!leaf) return;
+  std::vector<const GF*> lits;
+  if (a.pre.kind == GF::And) {
+    for (const auto& c : a.pre.ch) lits.push_back(&c);
+  } else {
+    lits.push_back(&a.pre);
+  }
+  std::vector<std::uint32_t> drop;
+  for (const GF* l : lits) {
+    if (l->kind == GF::Atom && std::find(leaf->add.begin(), leaf->add.end(), l->atom) != leaf->add.end())
+      drop.push_back(l->atom);
+    if (l->kind == GF::Not && l->ch[0].kind == GF::Atom) {
+      std::uint32_t p = l->ch[0].atom;
+      if (std::find(leaf->del.begin(), leaf->del.end(), p) != leaf->del.end() && !mentions_add(a.eff, p))
+        drop.push_back(p);
+    }
+  }
+  if (drop.empty()) return;
+  for (auto p : drop) erase_atom_changes(a.eff, p);
+  std::vector<GE> parts;
+  parts.push_back(std::move(a.eff));
+  a.eff = ge_and(std::move(parts));
+}
+
+bool has_atom_changes(const GE& e) {
+  if (e.kind == GE::Leaf) return !e.add.empty() || !e.del.empty();
+  for (const auto& c : e.ch)
+    if (has_atom_changes(c)) return true;
+  return false;
+}
+
+void scan_costs(const GE& e, bool& any_tc, bool& any_rw) {
+  if (e.kind == GE::Leaf) {
+    any_tc |= e.tc != 0;
+    any_rw |= e.rw != 0;
+  }
+  for (const auto& c : e.ch) scan_costs(c, any_tc, any_rw);
+}
+
+void set_costs(GE& e, int mode) {  // 0 none, 1 total-cost, 2 reward
+  if (e.kind == GE::Leaf) e.cost = mode == 1 ? e.tc : (mode == 2 ? -e.rw : 0.0);
+  for (auto& c : e.ch) set_costs(c, mode);
+}
+
+double min_cost(const GE& e) {
+  switch (e.kind) {
+    case GE::Leaf: return e.cost;
+    case GE::And: {
+      double s = 0;
+      for (const auto& c : e.ch) s += min_cost(c);
+      return s;
+    }
+    case GE::When: return std::min(0.0, min_cost(e.ch[0]));
+    case GE::Prob: {
+      Q sum;
+      double m = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < e.ch.size(); ++i) {
+        m = std::min(m, min_cost(e.ch[i]));
+        sum = detail::q_add(sum, e.probs[i], "min_cost");
+      }
+      if (sum.n != sum.d) m = std::min(m, 0.0);
+      return m;
+    }
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Compilation
+// ---------------------------------------------------------------------------------------------
+class Compiler {
+ public:
+  Compiler(GroundModel::Impl& m, const std::vector<std::int32_t>& bit) : m_(m), bit_(bit) {}
+
+  std::uint32_t cond(const GF& f) {
+    detail::Cond c;
+    c.mask_off = static_cast<std::uint32_t>(m_.masks.size());
+    m_.masks.resize(m_.masks.size() + 2 * m_.W, 0);
+    if (f.kind == GF::False) {
+      c.always_false = true;
+    } else if (f.kind != GF::True) {
+      std::vector<const GF*> rest;
+      auto literal = [&](const GF& g) {
+        if (g.kind == GF::Atom) {
+          set_bit(c.mask_off, bit_[g.atom]);
+          return true;
+        }
+        if (g.kind == GF::Not && g.ch[0].kind == GF::Atom) {
+          set_bit(c.mask_off + static_cast<std::uint32_t>(m_.W), bit_[g.ch[0].atom]);
+          return true;
+        }
+        return false;
+      };
+      if (f.kind == GF::And) {
+        for (const auto& ch : f.ch)
+          if (!literal(ch)) rest.push_back(&ch);
+      } else if (!literal(f)) {
+        rest.push_back(&f);
+      }
+      // a literal both required and forbidden
+      for (std::size_t w = 0; w < m_.W; ++w)
+        if (m_.masks[c.mask_off + w] & m_.masks[c.mask_off + m_.W + w]) c.always_false = true;
+      if (rest.size() == 1) {
+        c.formula = static_cast<std::int32_t>(formula(*rest[0]));
+      } else if (rest.size() > 1) {
+        std::vector<std::uint32_t> kids;
+        for (const GF* r : rest) kids.push_back(formula(*r));
+        c.formula = static_cast<std::int32_t>(node(detail::FNode::And, 0, kids));
+      }
+    }
+    m_.conds.push_back(c);
+    return static_cast<std::uint32_t>(m_.conds.size() - 1);
+  }
+
+  std::uint32_t effect(const GE& e) {
+    detail::ENode n;
+    switch (e.kind) {
+      case GE::Leaf: {
+        n.kind = detail::ENode::Leaf;
+        n.mask_off = static_cast<std::uint32_t>(m_.masks.size());
+        m_.masks.resize(m_.masks.size() + 2 * m_.W, 0);
+        for (auto a : e.add) set_bit(n.mask_off, bit_[a]);
+        for (auto a : e.del) set_bit(n.mask_off + static_cast<std::uint32_t>(m_.W), bit_[a]);
+        n.cost = e.cost;
+        break;
+      }
+      case GE::When: {
+        n.kind = detail::ENode::When;
+        n.cond = cond(e.cond);
+        std::uint32_t child = effect(e.ch[0]);
+        n.begin = static_cast<std::uint32_t>(m_.echildren.size());
+        n.count = 1;
+        m_.echildren.push_back(child);
+        m_.eprobs.push_back(Q{1, 1});
+        break;
+      }
+      case GE::And:
+      case GE::Prob: {
+        n.kind = e.kind == GE::And ? detail::ENode::And : detail::ENode::Prob;
+        std::vector<std::uint32_t> kids;
+        for (const auto& c : e.ch) kids.push_back(effect(c));
+        n.begin = static_cast<std::uint32_t>(m_.echildren.size());
+        n.count = static_cast<std::uint32_t>(kids.size());
+        Q sum;
+        for (std::size_t i = 0; i < kids.size(); ++i) {
+          m_.echildren.push_back(kids[i]);
+          Q p = e.kind == GE::Prob ? e.probs[i] : Q{1, 1};
+          m_.eprobs.push_back(p);
+          if (e.kind == GE::Prob) sum = detail::q_add(sum, p, "compile");
+        }
+        if (e.kind == GE::Prob) n.remainder = detail::q_sub(Q{1, 1}, sum, "compile");
+        break;
+      }
+    }
+    m_.enodes.push_back(n);
+    return static_cast<std::uint32_t>(m_.enodes.size() - 1);
+  }
+
+ private:
+  GroundModel::Impl& m_;
+  const std::vector<std::int32_t>& bit_;
+
+  void set_bit(std::uint32_t off, std::int32_t b) {
+    if (b < 0) throw std::logic_error("grounding: atom without a state bit in a compiled condition");
+    m_.masks[off + static_cast<std::uint32_t>(b) / 64] |= std::uint64_t{1} << (static_cast<std::uint32_t>(b) % 64);
+  }
+
+  std::uint32_t node(detail::FNode::Kind k, std::uint32_t atom, const std::vector<std::uint32_t>& kids) {
+    detail::FNode n;
+    n.kind = k;
+    n.atom = atom;
+    n.begin = static_cast<std::uint32_t>(m_.fchildren.size());
+    n.count = static_cast<std::uint32_t>(kids.size());
+    m_.fchildren.insert(m_.fchildren.end(), kids.begin(), kids.end());
+    m_.fnodes.push_back(n);
+    return static_cast<std::uint32_t>(m_.fnodes.size() - 1);
+  }
+
+  std::uint32_t formula(const GF& f) {
+    switch (f.kind) {
+      case GF::True: return node(detail::FNode::True, 0, {});
+      case GF::False: return node(detail::FNode::False, 0, {});
+      case GF::Atom: {
+        std::int32_t b = bit_[f.atom];
+        if (b < 0) throw std::logic_error("grounding: atom without a state bit in a compiled formula");
+        return node(detail::FNode::Atom, static_cast<std::uint32_t>(b), {});
+      }
+      default: {
+        std::vector<std::uint32_t> kids;
+        for (const auto& c : f.ch) kids.push_back(formula(c));
+        detail::FNode::Kind k = f.kind == GF::Not ? detail::FNode::Not
+                                : f.kind == GF::And ? detail::FNode::And
+                                                    : detail::FNode::Or;
+        return node(k, 0, kids);
+      }
+    }
+  }
+};
+
+std::unique_ptr<GroundModel::Impl> Grounder::run() {
+  setup();
+  for (const auto& a : dom_.actions) ground_schema(a);
+  context_ = "the goal";
+  context_loc_ = prob_.goal.location;
+  GF goal = inst_cond(prob_.goal);
+  context_.clear();
+
+  const std::size_t n_atoms = atom_names_.size();
+  // relaxed reachability
+  std::vector<char> reached(atom_init_.begin(), atom_init_.end());
+  std::vector<char> applicable(ground_.size(), 0);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < ground_.size(); ++i) {
+      if (!applicable[i]) {
+        if (!relaxed_true(ground_[i].pre, reached)) continue;
+        applicable[i] = 1;
+        changed = true;
+      }
+      changed |= relaxed_adds(ground_[i].eff, reached, reached);
+    }
+  }
+  std::vector<SchemaAction> acts;
+  for (std::size_t i = 0; i < ground_.size(); ++i)
+    if (applicable[i]) acts.push_back(std::move(ground_[i]));
+  ground_.clear();
+
+  auto impl = std::make_unique<GroundModel::Impl>();
+  impl->options = opt_;
+  GroundStats& st = impl->stats;
+  st.ground_actions = acts.size();
+  if (prob_.goal_reward) st.goal_reward = prob_.goal_reward->to_double();
+
+  // cost model
+  int mode = 0;
+  if (opt_.costs == CostModel::FromFile) {
+    bool any_tc = false, any_rw = false;
+    for (const auto& a : acts) scan_costs(a.eff, any_tc, any_rw);
+    if (prob_.metric.kind == Metric::Kind::MinimizeTotalCost && any_tc) mode = 1;
+    else if (any_rw) mode = 2;
+    else if (any_tc) mode = 1;
+  }
+  st.unit_costs = mode == 0;
+  st.total_cost_costs = mode == 1;
+  st.reward_costs = mode == 2;
+  for (auto& a : acts) set_costs(a.eff, mode);
+
+  // constants, folding and relevance to a fixpoint
+  std::vector<std::uint8_t> value(n_atoms, 2);
+  std::vector<char> relevant(n_atoms, 1);
+  bool first = true;
+  std::size_t nonconstant_first = 0;
+  for (int round = 0;; ++round) {
+    std::vector<char> added(n_atoms, 0), deleted(n_atoms, 0);
+    for (const auto& a : acts)
+      if (a.kept) collect_changes(a.eff, added, deleted);
+    bool changed = false;
+    for (std::size_t i = 0; i < n_atoms; ++i) {
+      if (value[i] != 2) continue;
+      if (atom_init_[i] && !deleted[i]) value[i] = 1, changed = true;
+      else if (!atom_init_[i] && !added[i]) value[i] = 0, changed = true;
+    }
+    if (first) {
+      for (std::size_t i = 0; i < n_atoms; ++i)
+        if (value[i] == 2 && reached[i]) ++nonconstant_first;
+      first = false;
+    }
+    goal = fold(goal, value);
+    auto keep = [&](std::uint32_t a) { return relevant[a] != 0; };
+    for (auto& a : acts) {
+      if (!a.kept) continue;
+      a.pre = fold(a.pre, value);
+      if (a.pre.kind == GF::False) {
+        a.kept = false;
+        changed = true;
+        continue;
+      }
+      a.eff = fold_effect(a.eff, value, keep);
+      drop_noop_changes(a);
+    }
+    if (opt_.relevance_analysis) {
+      std::vector<char> read(n_atoms, 0);
+      read_atoms(goal, read);
+      for (const auto& a : acts) {
+        if (!a.kept) continue;
+        read_atoms(a.pre, read);
+        read_atoms(a.eff, read);
+      }
+      for (std::size_t i = 0; i < n_atoms; ++i)
+        if (relevant[i] && !read[i]) relevant[i] = 0, changed = true;
+      for (auto& a : acts) {
+        if (!a.kept) continue;
+        a.eff = fold_effect(a.eff, value, keep);
+        // an action that cannot change the relevant state and never has a negative cost is a
+        // self-loop no optimal policy needs
+        if (!has_atom_changes(a.eff) && min_cost(a.eff) >= 0) {
+          a.kept = false;
+          changed = true;
+        }
+      }
+    }
+    if (!changed || round > 1000) break;
+  }
+  st.atoms = nonconstant_first;
+
+  // state bits
+  std::vector<std::int32_t> bit(n_atoms, -1);
+  impl->constant_true = static_true_names_;
+  for (std::size_t i = 0; i < n_atoms; ++i) {
+    if (value[i] == 1 && reached[i]) impl->constant_true.push_back(atom_names_[i]);
+    if (value[i] != 2 || !relevant[i]) continue;
+    bit[i] = static_cast<std::int32_t>(impl->atom_names.size());
+    impl->atom_names.push_back(atom_names_[i]);
+  }
+  {
+    std::size_t n_static = 0;
+    for (std::size_t i = 0; i < n_atoms; ++i)
+      if (value[i] != 2) ++n_static;
+    st.static_atoms = n_static + static_true_.size();
+  }
+  st.relevant_atoms = impl->atom_names.size();
+  impl->W = std::max<std::size_t>(1, (impl->atom_names.size() + 63) / 64);
+
+  Compiler comp(*impl, bit);
+  impl->goal = comp.cond(goal);
+  for (auto& a : acts) {
+    if (!a.kept) continue;
+    detail::CAction c;
+    c.label = std::move(a.label);
+    c.pre = comp.cond(a.pre);
+    c.effect = comp.effect(a.eff);
+    c.simple = impl->enodes[c.effect].kind == detail::ENode::Leaf;
+    c.base_cost = mode == 0 ? 1.0 : 0.0;
+    c.min_cost = c.base_cost + min_cost(a.eff);
+    if (c.min_cost < 0) st.negative_costs = true;
+    if (impl->conds[c.pre].always_false) continue;
+    impl->actions.push_back(std::move(c));
+  }
+  st.relevant_actions = impl->actions.size();
+  impl->initial_words.assign(impl->W, 0);
+  for (std::size_t i = 0; i < n_atoms; ++i)
+    if (atom_init_[i] && bit[i] >= 0)
+      impl->initial_words[static_cast<std::size_t>(bit[i]) / 64] |= std::uint64_t{1} << (bit[i] % 64);
+  return impl;
+}
+
+}  // namespace
+
+std::unique_ptr<GroundModel> ground(const Domain& domain, const Problem& problem, const GroundOptions& options) {
+  options.validate();
+  auto t0 = std::chrono::steady_clock::now();
+  Grounder g(domain, problem, options);
+  auto impl = g.run();
+  impl->stats.grounding_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return std::make_unique<GroundModel>(std::move(impl));
+}
+
+}  // namespace riskplan::ppddl

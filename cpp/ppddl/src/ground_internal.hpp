@@ -1,0 +1,132 @@
+#pragma once
+// Internal representation of a ground model, shared by ground.cpp and heuristics.cpp.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "riskplan/mdp/model.hpp"
+#include "riskplan/ppddl/ground.hpp"
+
+namespace riskplan::ppddl::detail {
+
+/// An exact rational with 128-bit numerator and denominator (den > 0, lowest terms).
+struct Q {
+  __int128 n = 0;
+  __int128 d = 1;
+};
+Q q_make(std::int64_t num, std::int64_t den, const std::string& context);
+/// a + b; throws std::overflow_error mentioning @p context when the result does not fit.
+Q q_add(const Q& a, const Q& b, const std::string& context);
+Q q_sub(const Q& a, const Q& b, const std::string& context);
+Q q_mul(const Q& a, const Q& b, const std::string& context);
+int q_cmp(const Q& a, const Q& b, const std::string& context);
+double q_to_double(const Q& a);
+inline bool q_is_zero(const Q& a) { return a.n == 0; }
+std::string q_str(const Q& a);
+
+/// A node of a compiled condition over state bits.
+struct FNode {
+  enum Kind : std::uint8_t { True, False, Atom, Not, And, Or };
+  Kind kind = True;
+  std::uint32_t atom = 0;   // Atom: bit index
+  std::uint32_t begin = 0;  // children in Compiled::fchildren
+  std::uint32_t count = 0;
+};
+
+/// A compiled condition: a conjunction of literals as masks, plus an optional formula for the
+/// rest.
+struct Cond {
+  std::uint32_t mask_off = 0;  // pos mask at mask_off, neg mask at mask_off + W
+  std::int32_t formula = -1;   // FNode root, -1 when none
+  bool always_false = false;
+};
+
+/// A node of a compiled effect.
+struct ENode {
+  enum Kind : std::uint8_t { Leaf, And, When, Prob };
+  Kind kind = Leaf;
+  std::uint32_t mask_off = 0;  // Leaf: add mask at mask_off, delete mask at mask_off + W
+  double cost = 0;             // Leaf: cost contribution
+  std::uint32_t cond = 0;      // When: index into conds
+  std::uint32_t begin = 0;     // children in echildren (Prob: probabilities in eprobs too)
+  std::uint32_t count = 0;
+  Q remainder;                 // Prob: the "no change" mass
+};
+
+struct CAction {
+  std::string label;
+  std::uint32_t pre = 0;  // index into conds
+  std::uint32_t effect = 0;  // ENode root
+  bool simple = false;       // effect is a single leaf
+  double base_cost = 0;      // added to every outcome (1 with unit costs)
+  double min_cost = 0;       // minimum outcome cost
+};
+
+}  // namespace riskplan::ppddl::detail
+
+namespace riskplan::ppddl {
+
+class RelaxedTask;  // heuristics.cpp
+
+struct GroundModel::Impl {
+  GroundOptions options;
+  GroundStats stats;
+  std::size_t W = 1;  // words per state
+  std::vector<std::string> atom_names;
+  std::vector<std::string> constant_true;
+
+  // compiled structure
+  std::vector<std::uint64_t> masks;
+  std::vector<detail::FNode> fnodes;
+  std::vector<std::uint32_t> fchildren;
+  std::vector<detail::Cond> conds;
+  std::vector<detail::ENode> enodes;
+  std::vector<std::uint32_t> echildren;
+  std::vector<detail::Q> eprobs;  // parallel to echildren for Prob nodes
+  std::vector<detail::CAction> actions;
+  std::uint32_t goal = 0;  // index into conds
+  std::vector<std::uint64_t> initial_words;
+
+  // discovered states
+  std::vector<std::uint64_t> states;  // W words per state
+  std::vector<std::uint8_t> goal_flag;
+  std::vector<std::uint32_t> table;  // open addressing, ~0u empty
+  std::vector<std::uint64_t> app_off;  // per state; ~0 when not computed
+  std::vector<std::uint32_t> app_count;
+  std::vector<std::uint32_t> app;  // arena of applicable action ids
+  bool initialized = false;
+
+  // scratch for effect evaluation
+  std::vector<detail::Q> dp;
+  std::vector<double> dc;
+  std::vector<std::uint64_t> dm;
+  std::vector<std::uint64_t> tmp_state;
+  std::vector<std::uint64_t> succ;
+  std::vector<std::uint32_t> idx;
+  struct Succ {
+    mdp::StateId target;
+    double cost;
+    detail::Q p;
+  };
+  std::vector<Succ> succs;
+  std::vector<detail::Q> mp;
+  std::vector<double> mc;
+  std::vector<std::uint64_t> mm;
+
+  std::shared_ptr<RelaxedTask> relaxed;
+
+  const std::uint64_t* state(mdp::StateId s) const { return states.data() + std::size_t(s) * W; }
+  bool eval(const detail::Cond& c, const std::uint64_t* s) const;
+  bool eval_formula(std::uint32_t node, const std::uint64_t* s) const;
+  mdp::StateId intern(const std::uint64_t* words);
+  void ensure_initialized();
+  void compute_applicable(mdp::StateId s);
+  void eval_effect(std::uint32_t node, const std::uint64_t* s, const std::string& action);
+  void merge_entries(std::size_t base, const std::string& action);
+  void push_entry(const detail::Q& p, double cost, const std::uint64_t* add, const std::uint64_t* del);
+};
+
+}  // namespace riskplan::ppddl

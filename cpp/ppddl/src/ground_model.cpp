@@ -1,0 +1,343 @@
+// GroundModel: state interning, applicable actions, exact successor distributions.
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "ground_internal.hpp"
+#include "riskplan/ppddl/ground.hpp"
+
+namespace riskplan::ppddl {
+
+using detail::Q;
+
+namespace {
+constexpr std::uint32_t kEmpty = ~std::uint32_t{0};
+constexpr std::uint64_t kNotComputed = ~std::uint64_t{0};
+
+std::uint64_t hash_words(const std::uint64_t* w, std::size_t n) {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull ^ n;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t x = w[i] + 0x9E3779B97F4A7C15ull * (i + 1);
+    x ^= x >> 30;
+    x *= 0xBF58476D1CE4E5B9ull;
+    x ^= x >> 27;
+    x *= 0x94D049BB133111EBull;
+    x ^= x >> 31;
+    h = (h ^ x) * 0x100000001B3ull;
+  }
+  h ^= h >> 29;
+  return h;
+}
+}  // namespace
+
+bool GroundModel::Impl::eval_formula(std::uint32_t node, const std::uint64_t* s) const {
+  const detail::FNode& n = fnodes[node];
+  switch (n.kind) {
+    case detail::FNode::True: return true;
+    case detail::FNode::False: return false;
+    case detail::FNode::Atom: return (s[n.atom / 64] >> (n.atom % 64)) & 1u;
+    case detail::FNode::Not: return !eval_formula(fchildren[n.begin], s);
+    case detail::FNode::And:
+      for (std::uint32_t i = 0; i < n.count; ++i)
+        if (!eval_formula(fchildren[n.begin + i], s)) return false;
+      return true;
+    case detail::FNode::Or:
+      for (std::uint32_t i = 0; i < n.count; ++i)
+        if (eval_formula(fchildren[n.begin + i], s)) return true;
+      return false;
+  }
+  return false;
+}
+
+bool GroundModel::Impl::eval(const detail::Cond& c, const std::uint64_t* s) const {
+  if (c.always_false) return false;
+  const std::uint64_t* pos = masks.data() + c.mask_off;
+  const std::uint64_t* neg = pos + W;
+  for (std::size_t w = 0; w < W; ++w)
+    if ((s[w] & pos[w]) != pos[w] || (s[w] & neg[w]) != 0) return false;
+  return c.formula < 0 || eval_formula(static_cast<std::uint32_t>(c.formula), s);
+}
+
+mdp::StateId GroundModel::Impl::intern(const std::uint64_t* words) {
+  const std::size_t n = goal_flag.size();
+  if (table.empty() || (n + 1) * 2 > table.size()) {
+    std::size_t cap = table.empty() ? 1024 : table.size() * 2;
+    table.assign(cap, kEmpty);
+    for (std::size_t id = 0; id < n; ++id) {
+      std::size_t h = hash_words(states.data() + id * W, W) & (cap - 1);
+      while (table[h] != kEmpty) h = (h + 1) & (cap - 1);
+      table[h] = static_cast<std::uint32_t>(id);
+    }
+  }
+  const std::size_t mask = table.size() - 1;
+  std::size_t h = hash_words(words, W) & mask;
+  while (table[h] != kEmpty) {
+    if (std::memcmp(states.data() + std::size_t(table[h]) * W, words, W * sizeof(std::uint64_t)) == 0)
+      return table[h];
+    h = (h + 1) & mask;
+  }
+  if (n >= kEmpty - 1) throw std::length_error("GroundModel: more than 2^32-2 states");
+  table[h] = static_cast<std::uint32_t>(n);
+  states.insert(states.end(), words, words + W);
+  goal_flag.push_back(eval(conds[goal], words) ? 1 : 0);
+  app_off.push_back(kNotComputed);
+  app_count.push_back(0);
+  return static_cast<mdp::StateId>(n);
+}
+
+void GroundModel::Impl::ensure_initialized() {
+  if (initialized) return;
+  initialized = true;
+  intern(initial_words.data());
+}
+
+void GroundModel::Impl::compute_applicable(mdp::StateId s) {
+  if (app_off[s] != kNotComputed) return;
+  app_off[s] = app.size();
+  std::uint32_t count = 0;
+  if (!goal_flag[s]) {
+    const std::uint64_t* w = state(s);
+    for (std::uint32_t a = 0; a < actions.size(); ++a) {
+      if (eval(conds[actions[a].pre], w)) {
+        app.push_back(a);
+        ++count;
+      }
+    }
+  }
+  app_count[s] = count;
+}
+
+void GroundModel::Impl::push_entry(const Q& p, double cost, const std::uint64_t* add, const std::uint64_t* del) {
+  dp.push_back(p);
+  dc.push_back(cost);
+  std::size_t off = dm.size();
+  dm.resize(off + 2 * W, 0);
+  if (add) std::memcpy(dm.data() + off, add, W * sizeof(std::uint64_t));
+  if (del) std::memcpy(dm.data() + off + W, del, W * sizeof(std::uint64_t));
+}
+
+// Merges equal (add, delete, cost) entries in [base, end).
+void GroundModel::Impl::merge_entries(std::size_t base, const std::string& action) {
+  const std::size_t end = dp.size();
+  if (end - base < 2) return;
+  const std::size_t stride = 2 * W;
+  idx.clear();
+  for (std::size_t i = base; i < end; ++i) idx.push_back(static_cast<std::uint32_t>(i));
+  auto less = [&](std::uint32_t a, std::uint32_t b) {
+    int c = std::memcmp(dm.data() + a * stride, dm.data() + b * stride, stride * sizeof(std::uint64_t));
+    if (c != 0) return c < 0;
+    return dc[a] < dc[b];
+  };
+  std::sort(idx.begin(), idx.end(), less);
+  mp.clear();
+  mc.clear();
+  mm.clear();
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    std::uint32_t i = idx[k];
+    const bool same = !mp.empty() && dc[i] == mc.back() &&
+                      std::memcmp(dm.data() + i * stride, mm.data() + mm.size() - stride,
+                                  stride * sizeof(std::uint64_t)) == 0;
+    if (same) {
+      mp.back() = detail::q_add(mp.back(), dp[i], action);
+    } else {
+      mp.push_back(dp[i]);
+      mc.push_back(dc[i]);
+      mm.insert(mm.end(), dm.begin() + static_cast<std::ptrdiff_t>(i * stride),
+                dm.begin() + static_cast<std::ptrdiff_t>((i + 1) * stride));
+    }
+  }
+  dp.resize(base);
+  dc.resize(base);
+  dm.resize(base * stride);
+  dp.insert(dp.end(), mp.begin(), mp.end());
+  dc.insert(dc.end(), mc.begin(), mc.end());
+  dm.insert(dm.end(), mm.begin(), mm.end());
+}
+
+void GroundModel::Impl::eval_effect(std::uint32_t node, const std::uint64_t* s, const std::string& action) {
+  const detail::ENode& n = enodes[node];
+  const std::size_t stride = 2 * W;
+  switch (n.kind) {
+    case detail::ENode::Leaf: {
+      const std::uint64_t* m = masks.data() + n.mask_off;
+      push_entry(Q{1, 1}, n.cost, m, m + W);
+      return;
+    }
+    case detail::ENode::When:
+      if (eval(conds[n.cond], s)) eval_effect(echildren[n.begin], s, action);
+      else push_entry(Q{1, 1}, 0.0, nullptr, nullptr);
+      return;
+    case detail::ENode::Prob: {
+      const std::size_t base = dp.size();
+      for (std::uint32_t i = 0; i < n.count; ++i) {
+        const std::size_t b0 = dp.size();
+        eval_effect(echildren[n.begin + i], s, action);
+        const Q& p = eprobs[n.begin + i];
+        for (std::size_t j = b0; j < dp.size(); ++j) dp[j] = detail::q_mul(dp[j], p, action);
+      }
+      if (!detail::q_is_zero(n.remainder)) push_entry(n.remainder, 0.0, nullptr, nullptr);
+      merge_entries(base, action);
+      return;
+    }
+    case detail::ENode::And: {
+      const std::size_t base = dp.size();
+      push_entry(Q{1, 1}, 0.0, nullptr, nullptr);
+      for (std::uint32_t c = 0; c < n.count; ++c) {
+        const std::size_t c0 = dp.size();
+        eval_effect(echildren[n.begin + c], s, action);
+        const std::size_t c1 = dp.size();
+        if (c1 - c0 == 1) {
+          // single entry: combine in place
+          for (std::size_t i = base; i < c0; ++i) {
+            dc[i] += dc[c0];
+            for (std::size_t w = 0; w < stride; ++w) dm[i * stride + w] |= dm[c0 * stride + w];
+            if (dp[c0].n != dp[c0].d) dp[i] = detail::q_mul(dp[i], dp[c0], action);
+          }
+          dp.resize(c0);
+          dc.resize(c0);
+          dm.resize(c0 * stride);
+          continue;
+        }
+        for (std::size_t i = base; i < c0; ++i) {
+          for (std::size_t j = c0; j < c1; ++j) {
+            dp.push_back(detail::q_mul(dp[i], dp[j], action));
+            dc.push_back(dc[i] + dc[j]);
+            const std::size_t off = dm.size();
+            dm.resize(off + stride);
+            for (std::size_t w = 0; w < stride; ++w) dm[off + w] = dm[i * stride + w] | dm[j * stride + w];
+          }
+        }
+        const std::size_t c2 = dp.size();
+        // move [c1, c2) to base
+        const std::size_t cnt = c2 - c1;
+        for (std::size_t k = 0; k < cnt; ++k) {
+          dp[base + k] = dp[c1 + k];
+          dc[base + k] = dc[c1 + k];
+          std::memmove(dm.data() + (base + k) * stride, dm.data() + (c1 + k) * stride,
+                       stride * sizeof(std::uint64_t));
+        }
+        dp.resize(base + cnt);
+        dc.resize(base + cnt);
+        dm.resize((base + cnt) * stride);
+        merge_entries(base, action);
+      }
+      return;
+    }
+  }
+}
+
+GroundModel::GroundModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+GroundModel::~GroundModel() = default;
+
+mdp::StateId GroundModel::initial_state() {
+  impl_->ensure_initialized();
+  return 0;
+}
+
+bool GroundModel::is_goal(mdp::StateId s) {
+  impl_->ensure_initialized();
+  if (s >= impl_->goal_flag.size()) throw std::out_of_range("GroundModel::is_goal: unknown state");
+  return impl_->goal_flag[s] != 0;
+}
+
+std::size_t GroundModel::num_actions(mdp::StateId s) {
+  impl_->ensure_initialized();
+  if (s >= impl_->goal_flag.size()) throw std::out_of_range("GroundModel::num_actions: unknown state");
+  impl_->compute_applicable(s);
+  return impl_->app_count[s];
+}
+
+std::size_t GroundModel::action_index(mdp::StateId s, std::size_t a) {
+  if (a >= num_actions(s)) throw std::out_of_range("GroundModel: action index out of range");
+  return impl_->app[impl_->app_off[s] + a];
+}
+
+void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outcome>& out) {
+  Impl& m = *impl_;
+  const detail::CAction& act = m.actions[action_index(s, a)];
+  const std::size_t W = m.W;
+  m.tmp_state.assign(m.state(s), m.state(s) + W);  // interning may move the state store
+  m.succ.resize(W);
+  out.clear();
+  if (act.simple) {
+    const detail::ENode& n = m.enodes[act.effect];
+    const std::uint64_t* add = m.masks.data() + n.mask_off;
+    const std::uint64_t* del = add + W;
+    for (std::size_t w = 0; w < W; ++w) m.succ[w] = (m.tmp_state[w] & ~del[w]) | add[w];
+    out.push_back(mdp::Outcome{m.intern(m.succ.data()), 1.0, act.base_cost + n.cost});
+    return;
+  }
+  m.dp.clear();
+  m.dc.clear();
+  m.dm.clear();
+  m.eval_effect(act.effect, m.tmp_state.data(), act.label);
+  m.succs.clear();
+  for (std::size_t j = 0; j < m.dp.size(); ++j) {
+    const std::uint64_t* add = m.dm.data() + j * 2 * W;
+    const std::uint64_t* del = add + W;
+    for (std::size_t w = 0; w < W; ++w) m.succ[w] = (m.tmp_state[w] & ~del[w]) | add[w];
+    m.succs.push_back(Impl::Succ{m.intern(m.succ.data()), act.base_cost + m.dc[j], m.dp[j]});
+  }
+  std::sort(m.succs.begin(), m.succs.end(), [](const Impl::Succ& x, const Impl::Succ& y) {
+    return x.target != y.target ? x.target < y.target : x.cost < y.cost;
+  });
+  Q total, cur;
+  for (const Impl::Succ& x : m.succs) {
+    total = detail::q_add(total, x.p, act.label);
+    if (!out.empty() && out.back().target == x.target && out.back().cost == x.cost) {
+      cur = detail::q_add(cur, x.p, act.label);
+      out.back().probability = detail::q_to_double(cur);
+    } else {
+      cur = x.p;
+      out.push_back(mdp::Outcome{x.target, detail::q_to_double(x.p), x.cost});
+    }
+  }
+  if (total.n != total.d)
+    throw std::logic_error("GroundModel: outcome probabilities of " + act.label + " sum to " +
+                           detail::q_str(total));
+}
+
+std::string GroundModel::action_label(mdp::StateId s, std::size_t a) {
+  return impl_->actions[action_index(s, a)].label;
+}
+
+std::vector<std::string> GroundModel::true_atoms(mdp::StateId s) {
+  impl_->ensure_initialized();
+  if (s >= impl_->goal_flag.size()) throw std::out_of_range("GroundModel::true_atoms: unknown state");
+  std::vector<std::string> out;
+  const std::uint64_t* w = impl_->state(s);
+  for (std::size_t i = 0; i < impl_->atom_names.size(); ++i)
+    if ((w[i / 64] >> (i % 64)) & 1u) out.push_back(impl_->atom_names[i]);
+  return out;
+}
+
+bool GroundModel::holds(mdp::StateId s, std::size_t atom) const {
+  if (s >= impl_->goal_flag.size() || atom >= impl_->atom_names.size())
+    throw std::out_of_range("GroundModel::holds: unknown state or atom");
+  return (impl_->state(s)[atom / 64] >> (atom % 64)) & 1u;
+}
+
+std::string GroundModel::state_label(mdp::StateId s) {
+  std::string out;
+  for (const auto& a : true_atoms(s)) {
+    if (!out.empty()) out += ' ';
+    out += a;
+  }
+  return out;
+}
+
+std::size_t GroundModel::num_states() const { return impl_->goal_flag.size(); }
+const GroundStats& GroundModel::stats() const { return impl_->stats; }
+const GroundOptions& GroundModel::options() const { return impl_->options; }
+std::vector<std::string> GroundModel::constant_true_atoms() const { return impl_->constant_true; }
+const std::vector<std::string>& GroundModel::atom_names() const { return impl_->atom_names; }
+std::vector<std::string> GroundModel::action_names() const {
+  std::vector<std::string> out;
+  out.reserve(impl_->actions.size());
+  for (const auto& a : impl_->actions) out.push_back(a.label);
+  return out;
+}
+
+}  // namespace riskplan::ppddl
