@@ -1,0 +1,433 @@
+// Delete-relaxation heuristics on the all-outcome determinization: h_max, LM-cut, h_add, FF.
+
+#include "riskplan/ppddl/heuristics.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ground_internal.hpp"
+#include "riskplan/ppddl/ground.hpp"
+
+namespace riskplan::ppddl {
+
+std::string to_string(HeuristicKind kind) {
+  switch (kind) {
+    case HeuristicKind::Zero: return "zero";
+    case HeuristicKind::HMax: return "hmax";
+    case HeuristicKind::LmCut: return "lmcut";
+    case HeuristicKind::HAdd: return "hadd";
+    case HeuristicKind::FF: return "ff";
+  }
+  return "unknown";
+}
+
+HeuristicKind heuristic_kind_from_string(const std::string& name) {
+  std::string s;
+  for (char c : name)
+    if (c != '_' && c != '-') s.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  if (s == "zero" || s == "none" || s == "0") return HeuristicKind::Zero;
+  if (s == "hmax" || s == "max") return HeuristicKind::HMax;
+  if (s == "lmcut") return HeuristicKind::LmCut;
+  if (s == "hadd" || s == "add") return HeuristicKind::HAdd;
+  if (s == "ff" || s == "hff") return HeuristicKind::FF;
+  throw std::invalid_argument("unknown heuristic '" + name + "' (expected zero, hmax, lmcut, hadd or ff)");
+}
+
+bool is_admissible(HeuristicKind kind) {
+  return kind == HeuristicKind::Zero || kind == HeuristicKind::HMax || kind == HeuristicKind::LmCut;
+}
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kMaxDisjuncts = 64;
+using Dnf = std::vector<std::vector<std::uint32_t>>;  // disjunction of conjunctions of facts
+
+Dnf dnf_true() { return Dnf{{}}; }
+
+Dnf dnf_and(const Dnf& a, const Dnf& b) {
+  if (a.size() * b.size() > kMaxDisjuncts) return dnf_true();  // too big: relax (drop)
+  Dnf out;
+  for (const auto& x : a)
+    for (const auto& y : b) {
+      std::vector<std::uint32_t> z(x);
+      z.insert(z.end(), y.begin(), y.end());
+      std::sort(z.begin(), z.end());
+      z.erase(std::unique(z.begin(), z.end()), z.end());
+      out.push_back(std::move(z));
+    }
+  return out;
+}
+}  // namespace
+
+/// The relaxed task: facts are the state atoms plus an always-true fact and a goal fact.
+class RelaxedTask {
+ public:
+  struct Unit {
+    std::uint32_t pre_begin, pre_count, add_begin, add_count, owner;
+  };
+  std::size_t num_facts = 0;
+  std::uint32_t true_fact = 0, goal_fact = 0;
+  std::vector<Unit> units;
+  std::vector<std::uint32_t> pre, add;
+  std::vector<double> owner_cost;  // min outcome cost per action; last owner: goal units (0)
+  std::vector<std::uint32_t> pre_of_begin, pre_of;  // fact -> units having it as precondition
+  std::vector<std::uint32_t> add_of_begin, add_of;  // fact -> units adding it
+  bool negative = false;
+
+  explicit RelaxedTask(const GroundModel::Impl& m) : m_(m) {
+    const std::size_t n = m.atom_names.size();
+    true_fact = static_cast<std::uint32_t>(n);
+    goal_fact = static_cast<std::uint32_t>(n + 1);
+    num_facts = n + 2;
+    for (std::uint32_t a = 0; a < m.actions.size(); ++a) {
+      const auto& act = m.actions[a];
+      owner_cost.push_back(act.min_cost);
+      if (act.min_cost < 0) negative = true;
+      Dnf p = cond_dnf(m.conds[act.pre]);
+      if (p.empty()) continue;
+      effects(act.effect, p, a);
+    }
+    const std::uint32_t goal_owner = static_cast<std::uint32_t>(owner_cost.size());
+    owner_cost.push_back(0.0);
+    for (const auto& d : cond_dnf(m.conds[m.goal])) add_unit(d, {goal_fact}, goal_owner);
+    index(pre_of_begin, pre_of, true);
+    index(add_of_begin, add_of, false);
+  }
+
+ private:
+  const GroundModel::Impl& m_;
+
+  void add_unit(std::vector<std::uint32_t> p, const std::vector<std::uint32_t>& adds, std::uint32_t owner) {
+    if (p.empty()) p.push_back(true_fact);
+    Unit u;
+    u.pre_begin = static_cast<std::uint32_t>(pre.size());
+    u.pre_count = static_cast<std::uint32_t>(p.size());
+    pre.insert(pre.end(), p.begin(), p.end());
+    u.add_begin = static_cast<std::uint32_t>(add.size());
+    u.add_count = static_cast<std::uint32_t>(adds.size());
+    add.insert(add.end(), adds.begin(), adds.end());
+    u.owner = owner;
+    units.push_back(u);
+  }
+
+  void index(std::vector<std::uint32_t>& begin, std::vector<std::uint32_t>& list, bool of_pre) {
+    begin.assign(num_facts + 1, 0);
+    for (const auto& u : units) {
+      const std::uint32_t b = of_pre ? u.pre_begin : u.add_begin, c = of_pre ? u.pre_count : u.add_count;
+      for (std::uint32_t i = 0; i < c; ++i) ++begin[(of_pre ? pre : add)[b + i] + 1];
+    }
+    for (std::size_t f = 0; f < num_facts; ++f) begin[f + 1] += begin[f];
+    list.assign(begin[num_facts], 0);
+    std::vector<std::uint32_t> fill(begin.begin(), begin.end() - 1);
+    for (std::uint32_t ui = 0; ui < units.size(); ++ui) {
+      const auto& u = units[ui];
+      const std::uint32_t b = of_pre ? u.pre_begin : u.add_begin, c = of_pre ? u.pre_count : u.add_count;
+      for (std::uint32_t i = 0; i < c; ++i) list[fill[(of_pre ? pre : add)[b + i]]++] = ui;
+    }
+  }
+
+  Dnf formula_dnf(std::uint32_t node) const {
+    const detail::FNode& n = m_.fnodes[node];
+    switch (n.kind) {
+      case detail::FNode::True: return dnf_true();
+      case detail::FNode::False: return Dnf{};
+      case detail::FNode::Atom: return Dnf{{n.atom}};
+      case detail::FNode::Not: return dnf_true();  // negative conditions are relaxed away
+      case detail::FNode::And: {
+        Dnf d = dnf_true();
+        for (std::uint32_t i = 0; i < n.count; ++i) {
+          d = dnf_and(d, formula_dnf(m_.fchildren[n.begin + i]));
+          if (d.empty()) return d;
+        }
+        return d;
+      }
+      case detail::FNode::Or: {
+        Dnf d;
+        for (std::uint32_t i = 0; i < n.count; ++i) {
+          Dnf c = formula_dnf(m_.fchildren[n.begin + i]);
+          for (auto& x : c) {
+            if (x.empty()) return dnf_true();
+            d.push_back(std::move(x));
+          }
+          if (d.size() > kMaxDisjuncts) return dnf_true();
+        }
+        return d;
+      }
+    }
+    return dnf_true();
+  }
+
+  Dnf cond_dnf(const detail::Cond& c) const {
+    if (c.always_false) return Dnf{};
+    std::vector<std::uint32_t> lits;
+    const std::size_t n = m_.atom_names.size();
+    for (std::size_t b = 0; b < n; ++b)
+      if ((m_.masks[c.mask_off + b / 64] >> (b % 64)) & 1u) lits.push_back(static_cast<std::uint32_t>(b));
+    Dnf d{lits};
+    if (c.formula >= 0) d = dnf_and(d, formula_dnf(static_cast<std::uint32_t>(c.formula)));
+    return d;
+  }
+
+  void effects(std::uint32_t node, const Dnf& ctx, std::uint32_t owner) {
+    const detail::ENode& e = m_.enodes[node];
+    switch (e.kind) {
+      case detail::ENode::Leaf: {
+        std::vector<std::uint32_t> adds;
+        const std::size_t n = m_.atom_names.size();
+        for (std::size_t b = 0; b < n; ++b)
+          if ((m_.masks[e.mask_off + b / 64] >> (b % 64)) & 1u) adds.push_back(static_cast<std::uint32_t>(b));
+        if (adds.empty()) return;
+        for (const auto& d : ctx) add_unit(d, adds, owner);
+        return;
+      }
+      case detail::ENode::When: {
+        Dnf c = dnf_and(ctx, cond_dnf(m_.conds[e.cond]));
+        if (c.empty()) return;
+        effects(m_.echildren[e.begin], c, owner);
+        return;
+      }
+      case detail::ENode::And:
+      case detail::ENode::Prob:
+        for (std::uint32_t i = 0; i < e.count; ++i) effects(m_.echildren[e.begin + i], ctx, owner);
+        return;
+    }
+  }
+};
+
+namespace {
+
+/// One heuristic evaluator with its scratch buffers.
+class Evaluator {
+ public:
+  Evaluator(std::shared_ptr<const RelaxedTask> task, GroundModel::Impl& model, HeuristicKind kind)
+      : t_(std::move(task)), m_(model), kind_(kind) {
+    cost_.resize(t_->num_facts);
+    unit_val_.resize(t_->units.size());
+    remaining_.resize(t_->units.size());
+    pcf_.resize(t_->units.size());
+    best_.resize(t_->num_facts);
+    rc_.resize(t_->owner_cost.size());
+    zone_.resize(t_->num_facts);
+    before_.resize(t_->num_facts);
+    owner_mark_.resize(t_->owner_cost.size());
+    base_cost_ = t_->owner_cost;
+    if (kind == HeuristicKind::HAdd || kind == HeuristicKind::FF)
+      for (auto& c : base_cost_) c = std::max(c, 0.0);
+  }
+
+  double operator()(mdp::StateId s) {
+    if (s >= m_.goal_flag.size()) throw std::out_of_range("heuristic: unknown state");
+    if (m_.goal_flag[s]) return 0.0;
+    const std::uint64_t* w = m_.state(s);
+    init_.clear();
+    init_.push_back(t_->true_fact);
+    for (std::uint32_t b = 0; b + 2 < t_->num_facts; ++b)
+      if ((w[b / 64] >> (b % 64)) & 1u) init_.push_back(b);
+    switch (kind_) {
+      case HeuristicKind::Zero: return 0.0;
+      case HeuristicKind::HMax: return propagate(base_cost_, false);
+      case HeuristicKind::HAdd: return propagate(base_cost_, true);
+      case HeuristicKind::FF: return ff();
+      case HeuristicKind::LmCut: return lmcut();
+    }
+    return 0.0;
+  }
+
+ private:
+  std::shared_ptr<const RelaxedTask> t_;
+  GroundModel::Impl& m_;
+  HeuristicKind kind_;
+  std::vector<double> base_cost_, cost_, unit_val_, rc_;
+  std::vector<std::uint32_t> remaining_, pcf_, best_, init_, stack_, cut_;
+  std::vector<char> zone_, before_, owner_mark_;
+  using Entry = std::pair<double, std::uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue_;
+
+  // h_max (additive == false) or h_add over the given action costs; fills cost_, pcf_ (the
+  // precondition that made each unit applicable last, i.e. one of maximal cost, for h_max) and
+  // best_ (cheapest achiever of each fact). Returns the cost of the goal fact.
+  double propagate(const std::vector<double>& owner_cost, bool additive) {
+    const RelaxedTask& t = *t_;
+    std::fill(cost_.begin(), cost_.end(), kInf);
+    std::fill(best_.begin(), best_.end(), ~std::uint32_t{0});
+    for (std::size_t u = 0; u < t.units.size(); ++u) {
+      remaining_[u] = t.units[u].pre_count;
+      unit_val_[u] = 0;
+    }
+    while (!queue_.empty()) queue_.pop();
+    for (auto f : init_) {
+      cost_[f] = 0;
+      queue_.push({0.0, f});
+    }
+    while (!queue_.empty()) {
+      auto [c, f] = queue_.top();
+      queue_.pop();
+      if (c > cost_[f]) continue;
+      if (f == t.goal_fact && !additive) break;
+      for (std::uint32_t k = t.pre_of_begin[f]; k < t.pre_of_begin[f + 1]; ++k) {
+        const std::uint32_t u = t.pre_of[k];
+        if (remaining_[u] == 0) continue;  // (duplicate pop protection)
+        unit_val_[u] = additive ? unit_val_[u] + c : std::max(unit_val_[u], c);
+        if (--remaining_[u] != 0) continue;
+        pcf_[u] = f;
+        const auto& unit = t.units[u];
+        const double nc = unit_val_[u] + owner_cost[unit.owner];
+        for (std::uint32_t i = 0; i < unit.add_count; ++i) {
+          const std::uint32_t q = t.add[unit.add_begin + i];
+          if (nc < cost_[q]) {
+            cost_[q] = nc;
+            best_[q] = u;
+            queue_.push({nc, q});
+          }
+        }
+      }
+    }
+    return cost_[t.goal_fact];
+  }
+
+  double ff() {
+    const RelaxedTask& t = *t_;
+    if (propagate(base_cost_, true) == kInf) return kInf;
+    std::fill(owner_mark_.begin(), owner_mark_.end(), 0);
+    std::fill(zone_.begin(), zone_.end(), 0);  // facts already handled
+    for (auto f : init_) zone_[f] = 1;
+    double h = 0;
+    stack_.assign(1, t.goal_fact);
+    while (!stack_.empty()) {
+      const std::uint32_t f = stack_.back();
+      stack_.pop_back();
+      if (zone_[f]) continue;
+      zone_[f] = 1;
+      const std::uint32_t u = best_[f];
+      const auto& unit = t.units[u];
+      if (!owner_mark_[unit.owner]) {
+        owner_mark_[unit.owner] = 1;
+        h += base_cost_[unit.owner];
+      }
+      for (std::uint32_t i = 0; i < unit.pre_count; ++i) stack_.push_back(t.pre[unit.pre_begin + i]);
+    }
+    return h;
+  }
+
+  double lmcut() {
+    const RelaxedTask& t = *t_;
+    rc_ = base_cost_;
+    double h = 0;
+    constexpr double eps = 1e-9;
+    for (std::size_t iter = 0; iter <= rc_.size() + 1; ++iter) {
+      const double hmax = propagate(rc_, false);
+      if (hmax == kInf) return kInf;
+      if (hmax <= eps) return h;
+      // full h_max (propagate stops at the goal; finish so every reachable unit has its pcf)
+      finish_hmax();
+      // goal zone: facts from which the goal is reached through zero-cost justification edges
+      std::fill(zone_.begin(), zone_.end(), 0);
+      zone_[t.goal_fact] = 1;
+      stack_.assign(1, t.goal_fact);
+      while (!stack_.empty()) {
+        const std::uint32_t q = stack_.back();
+        stack_.pop_back();
+        for (std::uint32_t k = t.add_of_begin[q]; k < t.add_of_begin[q + 1]; ++k) {
+          const std::uint32_t u = t.add_of[k];
+          if (remaining_[u] != 0 || rc_[t.units[u].owner] > eps) continue;
+          const std::uint32_t p = pcf_[u];
+          if (!zone_[p]) {
+            zone_[p] = 1;
+            stack_.push_back(p);
+          }
+        }
+      }
+      // facts reachable from the state without entering the zone; the cut is the set of units
+      // whose pcf is reached and that add a zone fact
+      std::fill(before_.begin(), before_.end(), 0);
+      stack_.clear();
+      for (auto f : init_)
+        if (!before_[f] && !zone_[f]) before_[f] = 1, stack_.push_back(f);
+      cut_.clear();
+      while (!stack_.empty()) {
+        const std::uint32_t p = stack_.back();
+        stack_.pop_back();
+        for (std::uint32_t k = t.pre_of_begin[p]; k < t.pre_of_begin[p + 1]; ++k) {
+          const std::uint32_t u = t.pre_of[k];
+          if (remaining_[u] != 0 || pcf_[u] != p) continue;
+          const auto& unit = t.units[u];
+          bool in_cut = false;
+          for (std::uint32_t i = 0; i < unit.add_count; ++i) {
+            const std::uint32_t q = t.add[unit.add_begin + i];
+            if (zone_[q]) {
+              in_cut = true;
+            } else if (!before_[q]) {
+              before_[q] = 1;
+              stack_.push_back(q);
+            }
+          }
+          if (in_cut) cut_.push_back(unit.owner);
+        }
+      }
+      if (cut_.empty()) return h;  // cannot happen with a finite h_max > 0; be safe
+      double m = kInf;
+      for (auto o : cut_) m = std::min(m, rc_[o]);
+      if (!(m > 0)) return h;
+      h += m;
+      std::sort(cut_.begin(), cut_.end());
+      cut_.erase(std::unique(cut_.begin(), cut_.end()), cut_.end());
+      for (auto o : cut_) {
+        rc_[o] -= m;
+        if (rc_[o] < eps) rc_[o] = 0;
+      }
+    }
+    return h;
+  }
+
+  // Continues the h_max propagation of the last propagate(rc_, false) call past the goal.
+  void finish_hmax() {
+    const RelaxedTask& t = *t_;
+    while (!queue_.empty()) {
+      auto [c, f] = queue_.top();
+      queue_.pop();
+      if (c > cost_[f]) continue;
+      for (std::uint32_t k = t.pre_of_begin[f]; k < t.pre_of_begin[f + 1]; ++k) {
+        const std::uint32_t u = t.pre_of[k];
+        if (remaining_[u] == 0) continue;
+        unit_val_[u] = std::max(unit_val_[u], c);
+        if (--remaining_[u] != 0) continue;
+        pcf_[u] = f;
+        const auto& unit = t.units[u];
+        const double nc = unit_val_[u] + rc_[unit.owner];
+        for (std::uint32_t i = 0; i < unit.add_count; ++i) {
+          const std::uint32_t q = t.add[unit.add_begin + i];
+          if (nc < cost_[q]) {
+            cost_[q] = nc;
+            best_[q] = u;
+            queue_.push({nc, q});
+          }
+        }
+      }
+    }
+  }
+};
+
+}  // namespace
+
+mdp::Heuristic GroundModel::heuristic(HeuristicKind kind) {
+  Impl& m = *impl_;
+  m.ensure_initialized();
+  if (kind == HeuristicKind::Zero) return [](mdp::StateId) { return 0.0; };
+  if ((kind == HeuristicKind::HMax || kind == HeuristicKind::LmCut) && m.stats.negative_costs)
+    throw std::invalid_argument("heuristic " + to_string(kind) +
+                                " is admissible only for non-negative costs, and this model has negative "
+                                "costs (rewards); use zero, hadd or ff");
+  if (!m.relaxed) m.relaxed = std::make_shared<RelaxedTask>(m);
+  auto eval = std::make_shared<Evaluator>(m.relaxed, m, kind);
+  return [eval](mdp::StateId s) { return (*eval)(s); };
+}
+
+}  // namespace riskplan::ppddl

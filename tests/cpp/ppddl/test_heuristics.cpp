@@ -1,0 +1,201 @@
+// Heuristics: admissibility against exact optima, LM-cut dominance over h_max, the paper's
+// large problems, dead ends, negative costs.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "test_ground_util.hpp"
+
+namespace riskplan::ppddl {
+namespace {
+
+using testing::explore;
+using testing::ground_files;
+using testing::ground_text;
+using testing::max_goal_probability;
+using testing::min_expected_cost;
+using testing::seed;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::vector<std::vector<std::string>> small_problems() {
+  return {
+      {"seed-ppddl/3states/SonarAUVDomain.pddl", "seed-ppddl/3states/SonarAUVProblem.pddl"},
+      {"seed-ppddl/5states/SonarAUVDomain.pddl", "seed-ppddl/5states/SonarAUVProblem.pddl"},
+      {"seed-ppddl/6states/SonarAUVDomain.pddl", "seed-ppddl/6states/SonarAUVProblem.pddl"},
+      {"seed-ppddl/10states/SonarAUVDomain.pddl", "seed-ppddl/10states/SonarAUVProblem.pddl"},
+      {"ippc/ippc2008-triangle-tireworld/p01.pddl"},
+      {"ippc/ippc2008-triangle-tireworld/p02.pddl"},
+      {"ippc/ippc2006-tireworld/domain.pddl", "ippc/ippc2006-tireworld/p01.pddl"},
+      {"ippc/ippc2006-tireworld/domain.pddl", "ippc/ippc2006-tireworld/p03.pddl"},
+      {"ippc/ippc2006-elevators/p01.pddl"},
+      {"ippc/ippc2008-blocksworld/p01.pddl"},
+  };
+}
+
+TEST(Heuristics, AdmissibleAndLmCutDominatesHMaxOnEveryState) {
+  for (const auto& files : small_problems()) {
+    SCOPED_TRACE(files.back());
+    GroundOptions o;
+    o.costs = CostModel::Unit;
+    auto m = ground_files(files, o);
+    auto ex = explore(*m);
+    auto opt = min_expected_cost(ex);
+    auto prob = max_goal_probability(ex);
+    auto hmax = m->heuristic(HeuristicKind::HMax);
+    auto lmcut = m->heuristic(HeuristicKind::LmCut);
+    auto hadd = m->heuristic(HeuristicKind::HAdd);
+    auto ff = m->heuristic(HeuristicKind::FF);
+    auto zero = m->heuristic(HeuristicKind::Zero);
+    std::size_t strictly_better = 0, finite = 0;
+    for (mdp::StateId s = 0; s < ex.size(); ++s) {
+      const double a = hmax(s), b = lmcut(s), c = hadd(s), d = ff(s);
+      EXPECT_EQ(zero(s), 0.0);
+      if (ex.goal[s]) {
+        EXPECT_EQ(a, 0.0);
+        EXPECT_EQ(b, 0.0);
+        EXPECT_EQ(d, 0.0);
+        continue;
+      }
+      EXPECT_GE(a, 1.0 - 1e-9) << "a non-goal state needs at least one action";
+      EXPECT_GE(b, a - 1e-9) << m->state_label(s);
+      EXPECT_GE(c, a - 1e-9);
+      EXPECT_LE(d, c + 1e-9);
+      if (std::isfinite(opt[s])) {
+        ++finite;
+        EXPECT_LE(a, opt[s] + 1e-7) << m->state_label(s);
+        EXPECT_LE(b, opt[s] + 1e-7) << m->state_label(s);
+        EXPECT_TRUE(std::isfinite(c));
+        EXPECT_TRUE(std::isfinite(d));
+      }
+      if (std::isinf(b)) {
+        // a relaxed dead end is a real one
+        EXPECT_TRUE(std::isinf(a));
+        EXPECT_EQ(prob[s], 0.0) << m->state_label(s);
+      }
+      if (b > a + 1e-9) ++strictly_better;
+    }
+    EXPECT_GT(finite, 0u);
+    (void)strictly_better;
+  }
+}
+
+TEST(Heuristics, LmCutBeatsHMaxOnSeedProblems) {
+  auto m = seed("6states");
+  const auto s = m->initial_state();
+  EXPECT_EQ(m->heuristic(HeuristicKind::HMax)(s), 2.0);
+  EXPECT_EQ(m->heuristic(HeuristicKind::LmCut)(s), 5.0);
+}
+
+TEST(Heuristics, LargeSeedProblemsNearKnownPlanLengths) {
+  // the original planner's plan lengths: 40 -> 66, 50 -> 86; h_max is about 2 there
+  const std::pair<const char*, double> cases[] = {{"40states", 66}, {"50states", 86}};
+  for (const auto& [size, length] : cases) {
+    SCOPED_TRACE(size);
+    auto m = seed(size);
+    const auto s = m->initial_state();
+    const double hmax = m->heuristic(HeuristicKind::HMax)(s);
+    const double lmcut = m->heuristic(HeuristicKind::LmCut)(s);
+    EXPECT_LE(hmax, 3.0);
+    EXPECT_LE(lmcut, length);
+    EXPECT_GE(lmcut, 0.95 * length);
+    EXPECT_GE(m->heuristic(HeuristicKind::FF)(s), lmcut - 1e-9);
+  }
+}
+
+const char* kDeadEndDomain = R"(
+(define (domain d)
+  (:requirements :strips :probabilistic-effects :negative-preconditions)
+  (:predicates (tool) (p) (q) (g))
+  (:action risky :parameters () :precondition (and (tool) (not (p)))
+     :effect (probabilistic 1/2 (p) 1/2 (not (tool))))
+  (:action finish :parameters () :precondition (and (p) (tool)) :effect (g))
+  (:action other :parameters () :precondition (q) :effect (g)))
+)";
+
+TEST(Heuristics, RelaxedDeadEndIsInfinity) {
+  auto m = ground_text(kDeadEndDomain, "(define (problem x) (:domain d) (:init (tool)) (:goal (g)))");
+  auto ex = explore(*m);
+  auto prob = max_goal_probability(ex);
+  EXPECT_NEAR(prob[0], 0.5, 1e-12);
+  std::size_t dead = 0;
+  for (mdp::StateId s = 0; s < ex.size(); ++s) {
+    if (ex.goal[s] || !ex.actions[s].empty()) continue;
+    ++dead;  // the tool is lost: nothing is applicable and nothing re-adds it
+    for (auto k : {HeuristicKind::HMax, HeuristicKind::LmCut, HeuristicKind::HAdd, HeuristicKind::FF})
+      EXPECT_EQ(m->heuristic(k)(s), kInf) << to_string(k) << " " << m->state_label(s);
+  }
+  EXPECT_EQ(dead, 1u);
+  EXPECT_EQ(m->heuristic(HeuristicKind::LmCut)(0), 2.0);
+  // a goal that no action can ever make true: infinite from the start
+  auto u = ground_text(kDeadEndDomain, "(define (problem x) (:domain d) (:init (tool)) (:goal (and (g) (q))))");
+  const auto s0 = u->initial_state();
+  for (auto k : {HeuristicKind::HMax, HeuristicKind::LmCut, HeuristicKind::HAdd, HeuristicKind::FF})
+    EXPECT_EQ(u->heuristic(k)(s0), kInf) << to_string(k);
+}
+
+TEST(Heuristics, NegativeCostsRefuseAdmissibleHeuristics) {
+  const char* domain = R"(
+(define (domain r)
+  (:requirements :strips :rewards)
+  (:predicates (a) (g))
+  (:action bonus :parameters () :precondition (not (a)) :effect (and (a) (increase (reward) 5)))
+  (:action go :parameters () :precondition (a) :effect (and (g) (decrease (reward) 1))))
+)";
+  auto m = ground_text(domain, "(define (problem x) (:domain r) (:init) (:goal (g)) (:metric maximize (reward)))");
+  EXPECT_TRUE(m->stats().negative_costs);
+  EXPECT_THROW(m->heuristic(HeuristicKind::HMax), std::invalid_argument);
+  EXPECT_THROW(m->heuristic(HeuristicKind::LmCut), std::invalid_argument);
+  const auto s0 = m->initial_state();
+  EXPECT_EQ(m->heuristic(HeuristicKind::HAdd)(s0), 1.0);  // max(-5, 0) + 1
+  EXPECT_EQ(m->heuristic(HeuristicKind::FF)(s0), 1.0);
+  EXPECT_EQ(m->heuristic(HeuristicKind::Zero)(s0), 0.0);
+}
+
+TEST(Heuristics, ConditionalEffectsShareTheActionCost) {
+  // one action achieves both goals through two conditional effects: LM-cut must not count it
+  // twice (which a naive split into two actions of cost 1 would)
+  const char* domain = R"(
+(define (domain c)
+  (:requirements :strips :conditional-effects)
+  (:predicates (c1) (c2) (g1) (g2))
+  (:action both :parameters () :precondition () :effect (and (when (c1) (g1)) (when (c2) (g2)))))
+)";
+  auto m = ground_text(domain, "(define (problem x) (:domain c) (:init (c1) (c2)) (:goal (and (g1) (g2))))");
+  const auto s0 = m->initial_state();
+  EXPECT_EQ(m->heuristic(HeuristicKind::LmCut)(s0), 1.0);
+  EXPECT_EQ(m->heuristic(HeuristicKind::HMax)(s0), 1.0);
+  EXPECT_EQ(m->heuristic(HeuristicKind::FF)(s0), 1.0);
+  EXPECT_EQ(m->heuristic(HeuristicKind::HAdd)(s0), 2.0);
+}
+
+TEST(Heuristics, FileCostsUseTheCheapestOutcome) {
+  const char* domain = R"(
+(define (domain t)
+  (:requirements :strips :probabilistic-effects :action-costs)
+  (:predicates (g))
+  (:functions (total-cost))
+  (:action go :parameters () :precondition ()
+     :effect (and (g) (probabilistic 1/2 (increase (total-cost) 4) 1/2 (increase (total-cost) 2)))))
+)";
+  auto m = ground_text(domain, "(define (problem x) (:domain t) (:init) (:goal (g)) (:metric minimize (total-cost)))");
+  const auto s0 = m->initial_state();
+  EXPECT_EQ(m->heuristic(HeuristicKind::HMax)(s0), 2.0);
+  EXPECT_EQ(m->heuristic(HeuristicKind::LmCut)(s0), 2.0);
+}
+
+TEST(Heuristics, NamesRoundTrip) {
+  for (auto k : {HeuristicKind::Zero, HeuristicKind::HMax, HeuristicKind::LmCut, HeuristicKind::HAdd, HeuristicKind::FF})
+    EXPECT_EQ(heuristic_kind_from_string(to_string(k)), k);
+  EXPECT_EQ(heuristic_kind_from_string("LM-Cut"), HeuristicKind::LmCut);
+  EXPECT_EQ(heuristic_kind_from_string("h_max"), HeuristicKind::HMax);
+  EXPECT_THROW(heuristic_kind_from_string("blind"), std::invalid_argument);
+  EXPECT_TRUE(is_admissible(HeuristicKind::LmCut));
+  EXPECT_FALSE(is_admissible(HeuristicKind::FF));
+  EXPECT_FALSE(is_admissible(HeuristicKind::HAdd));
+}
+
+}  // namespace
+}  // namespace riskplan::ppddl
