@@ -1111,6 +1111,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   std::vector<char> relevant(n_atoms, 1);
   bool first = true;
   std::size_t nonconstant_first = 0;
+  bool refold = true;  // conditions/effects must be folded again (new constants or irrelevant atoms)
   for (int round = 0;; ++round) {
     std::vector<char> added(n_atoms, 0), deleted(n_atoms, 0);
     for (const auto& a : acts)
@@ -1126,19 +1127,23 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
         if (value[i] == 2 && reached[i]) ++nonconstant_first;
       first = false;
     }
-    goal = fold(goal, value);
+    refold |= changed;
     auto keep = [&](std::uint32_t a) { return relevant[a] != 0; };
-    for (auto& a : acts) {
-      if (!a.kept) continue;
-      a.pre = fold(a.pre, value);
-      if (a.pre.kind == GF::False) {
-        a.kept = false;
-        changed = true;
-        continue;
+    if (refold) {
+      goal = fold(goal, value);
+      for (auto& a : acts) {
+        if (!a.kept) continue;
+        a.pre = fold(a.pre, value);
+        if (a.pre.kind == GF::False) {
+          a.kept = false;
+          changed = true;
+          continue;
+        }
+        a.eff = fold_effect(a.eff, value, keep);
+        drop_noop_changes(a);
       }
-      a.eff = fold_effect(a.eff, value, keep);
-      drop_noop_changes(a);
     }
+    refold = false;
     if (opt_.relevance_analysis) {
       std::vector<char> read(n_atoms, 0);
       read_atoms(goal, read);
@@ -1147,11 +1152,12 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
         read_atoms(a.pre, read);
         read_atoms(a.eff, read);
       }
+      bool dropped_atoms = false;
       for (std::size_t i = 0; i < n_atoms; ++i)
-        if (relevant[i] && !read[i]) relevant[i] = 0, changed = true;
+        if (relevant[i] && !read[i]) relevant[i] = 0, dropped_atoms = true;
       for (auto& a : acts) {
         if (!a.kept) continue;
-        a.eff = fold_effect(a.eff, value, keep);
+        if (dropped_atoms) a.eff = fold_effect(a.eff, value, keep);
         // an action that cannot change the relevant state and never has a negative cost is a
         // self-loop no optimal policy needs
         if (!has_atom_changes(a.eff) && min_cost(a.eff) >= 0) {
@@ -1159,6 +1165,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
           changed = true;
         }
       }
+      changed |= dropped_atoms;
     }
     if (!changed || round > 1000) break;
   }
