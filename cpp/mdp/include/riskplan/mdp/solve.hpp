@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// Optimal policies of explicit MDPs: minimum expected cost (gamma = 1) and minimum exponential
+/// utility E[gamma^(-C)] = E[e^(lambda C)], lambda = -ln gamma (gamma < 1, solved in log space),
+/// by topological (SCC-ordered) value iteration with a sound error bracket.
+///
+/// Semantics (see also DESIGN.md section 3):
+/// - Costs live on transitions and may be zero or negative. The objective is minimized over
+///   *proper* policies: policies that reach a terminal state (goal, or dead state below) with
+///   probability 1. Policies that circulate forever (e.g. on a zero-cost self-loop) are excluded,
+///   so zero-cost cycles never yield a spuriously low value (zero-cost end components are
+///   collapsed before iterating).
+/// - DeadEndMode::Penalty: every state whose maximal goal probability is 0 (including non-goal
+///   states without choices) is terminal with value D = dead_end_penalty: entering it costs D.
+///   Such a state exists under every policy, so every model is solvable at gamma = 1.
+/// - DeadEndMode::MaxProb: first the maximal goal probability P* is computed; the criterion is then
+///   optimized over the choices that keep P* (sum_s' P(s'|s,a) P*(s') >= P*(s) - 1e-9), among
+///   proper policies; states with P* = 0 are terminal with cost 0. Restricting to P*-preserving
+///   choices alone would admit P*-preserving loops that never reach the goal; properness (with
+///   end-component collapsing) excludes them, and a proper P*-preserving policy attains P*.
+/// - Negative costs: solved exactly (policy iteration on the affected SCCs) when an optimum exists.
+///   When a cycle of choices gains reward forever (negative expected cost per round, resp. a
+///   transformed spectral radius below 1 on a closed loop for gamma < 1) the optimum is unbounded
+///   and solve throws std::invalid_argument naming a state and choice on the cycle.
+/// - gamma < 1: a policy's utility is finite only if it is proper and the spectral radius of its
+///   transformed transient matrix P(s'|s) e^(lambda c) is below 1. States proven infinite (by a
+///   Collatz-Wielandt certificate on the diverging iterates) get value +infinity; if the initial
+///   state is infinite the result is `feasible = false` and, with find_min_gamma, the smallest
+///   feasible gamma is bisected to 1e-6 (gamma = 1 is always feasible).
+/// - Error bound: the lower values come from value iteration started at a lower bound (sound when
+///   the costs inside an SCC are >= 0); the upper values are the exact values of the returned
+///   policy (sparse LU per SCC). Each SCC iterates until upper - lower <= epsilon/2 (cost units).
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "riskplan/mdp/explicit_mdp.hpp"
+
+namespace riskplan::mdp {
+
+/// How states from which the goal cannot be reached are treated.
+enum class DeadEndMode { Penalty, MaxProb };
+
+/// Options of solve() and evaluate_policy().
+struct SolveOptions {
+  double gamma = 1.0;                 ///< (0,1]; 1 = expected cost
+  DeadEndMode dead_ends = DeadEndMode::Penalty;
+  double dead_end_penalty = 1000.0;   ///< D, cost of entering a state from which the goal is unreachable
+  double epsilon = 1e-9;              ///< bound on the absolute error of reported values (cost units)
+  std::size_t max_sweeps = 10'000'000;
+  bool find_min_gamma = true;         ///< when infeasible, bisect for the smallest feasible gamma
+  /// Throws std::invalid_argument naming the field (gamma, dead_end_penalty, epsilon, max_sweeps).
+  void validate() const;
+};
+
+/// Per state: local choice index (0 .. num_choices(s)-1), -1 for goal/dead end/none.
+using Policy = std::vector<std::int32_t>;
+
+/// The result of solve() / max_goal_probability().
+struct SolveResult {
+  bool feasible = true;
+  std::string message;
+  Policy policy;
+  /// Optimal objective per state (value of the returned policy, within epsilon of the optimum):
+  /// expected cost (gamma = 1) or certainty equivalent ln U / lambda (gamma < 1); +inf where
+  /// no finite-utility policy exists. For max_goal_probability: the goal probability.
+  std::vector<double> value;
+  /// A sound lower bound on the optimum per state (same units as value).
+  std::vector<double> lower_value;
+  double value_at_initial = 0, lower_bound = 0, upper_bound = 0;  ///< sound bracket at the initial state
+  /// Of the returned policy from the initial state (evaluate_policy with the solve's gamma).
+  double goal_probability = 0, expected_cost = 0, cost_variance = 0, certainty_equivalent = 0;
+  std::optional<double> min_feasible_gamma;  ///< when infeasible: smallest feasible gamma found
+  std::size_t sweeps = 0;                    ///< value-iteration sweeps over SCCs, summed
+  std::uint64_t transition_updates = 0;      ///< transitions processed by Bellman updates
+};
+
+/// Solves @p m under @p opt (see the file comment for the semantics).
+/// Time: O(sweeps * transitions of the cyclic SCCs + transitions); memory O(transitions).
+/// @throws std::invalid_argument for invalid options or model, or an unbounded optimum.
+SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt);
+
+/// Maximal goal probability per state (interval iteration with end-component collapsing, so
+/// upper - lower <= epsilon at every state) and a policy attaining it (proper w.r.t. goal and
+/// probability-0 states). `value` holds the lower bounds, expected_cost etc. are of the policy
+/// with zero penalty.
+SolveResult max_goal_probability(const ExplicitMdp& m, double epsilon = 1e-12);
+
+}  // namespace riskplan::mdp

@@ -1,0 +1,194 @@
+#include "riskplan/mdp/graph.hpp"
+
+#include <stdexcept>
+
+#include "detail.hpp"
+
+namespace riskplan::mdp {
+
+std::vector<std::uint8_t> reachable_states(const ExplicitMdp& m, StateId from) {
+  const std::size_t n = m.num_states();
+  std::vector<std::uint8_t> seen(n, 0);
+  if (from >= n) throw std::invalid_argument("reachable_states: state " + std::to_string(from) + " out of range");
+  std::vector<StateId> queue{from};
+  seen[from] = 1;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const StateId s = queue[head];
+    for (auto t = m.choice_begin[m.state_begin[s]]; t < m.choice_begin[m.state_begin[s + 1]]; ++t) {
+      const StateId u = m.target[t];
+      if (!seen[u]) {
+        seen[u] = 1;
+        queue.push_back(u);
+      }
+    }
+  }
+  return seen;
+}
+
+SccDecomposition strongly_connected_components(const ExplicitMdp& m, const std::vector<std::uint8_t>* choice_enabled,
+                                               const std::vector<std::uint8_t>* no_successors) {
+  const auto n = static_cast<std::uint32_t>(m.num_states());
+  if (choice_enabled && choice_enabled->size() != m.num_choices())
+    throw std::invalid_argument("strongly_connected_components: choice_enabled must have one flag per choice");
+  if (no_successors && no_successors->size() != n)
+    throw std::invalid_argument("strongly_connected_components: no_successors must have one flag per state");
+  // Edges of state s are its choices' transitions; with a choice mask, map transition -> choice.
+  std::vector<std::uint8_t> tmask;
+  if (choice_enabled) {
+    tmask.assign(m.num_transitions(), 0);
+    for (std::size_t k = 0; k < m.num_choices(); ++k)
+      if ((*choice_enabled)[k])
+        for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) tmask[t] = 1;
+  }
+  auto eb = [&](std::uint32_t v) -> std::uint64_t { return m.choice_begin[m.state_begin[v]]; };
+  auto ee = [&](std::uint32_t v) -> std::uint64_t {
+    if (no_successors && (*no_successors)[v]) return m.choice_begin[m.state_begin[v]];
+    return m.choice_begin[m.state_begin[v + 1]];
+  };
+  auto et = [&](std::uint64_t t) -> std::int64_t {
+    if (!tmask.empty() && !tmask[t]) return -1;
+    return m.target[t];
+  };
+  auto c = detail::tarjan(n, eb, ee, et, [](std::uint32_t) { return true; });
+  SccDecomposition out;
+  out.component = std::move(c.comp);
+  out.begin = std::move(c.begin);
+  out.states.assign(c.nodes.begin(), c.nodes.end());
+  return out;
+}
+
+namespace {
+// Reverse graph: for each state, the transitions entering it (by transition index) and the
+// owner state of each transition.
+struct Reverse {
+  std::vector<std::uint64_t> begin;
+  std::vector<std::uint64_t> trans;
+  std::vector<StateId> owner;        // per transition: source state
+  std::vector<std::uint32_t> choice; // per transition: global choice
+};
+Reverse reverse_graph(const ExplicitMdp& m) {
+  Reverse r;
+  const std::size_t n = m.num_states(), nt = m.num_transitions();
+  r.begin.assign(n + 1, 0);
+  r.owner.resize(nt);
+  r.choice.resize(nt);
+  for (std::size_t s = 0; s < n; ++s)
+    for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k)
+      for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) {
+        r.owner[t] = static_cast<StateId>(s);
+        r.choice[t] = static_cast<std::uint32_t>(k);
+        ++r.begin[m.target[t] + 1];
+      }
+  for (std::size_t s = 0; s < n; ++s) r.begin[s + 1] += r.begin[s];
+  r.trans.resize(nt);
+  std::vector<std::uint64_t> fill(r.begin.begin(), r.begin.end() - 1);
+  for (std::size_t t = 0; t < nt; ++t) r.trans[fill[m.target[t]]++] = t;
+  return r;
+}
+}  // namespace
+
+std::vector<std::uint8_t> prob0_max(const ExplicitMdp& m) {
+  const std::size_t n = m.num_states();
+  const Reverse r = reverse_graph(m);
+  std::vector<std::uint8_t> reach(n, 0);
+  std::vector<StateId> queue;
+  for (std::size_t s = 0; s < n; ++s)
+    if (m.is_goal(static_cast<StateId>(s))) {
+      reach[s] = 1;
+      queue.push_back(static_cast<StateId>(s));
+    }
+  for (std::size_t h = 0; h < queue.size(); ++h)
+    for (auto i = r.begin[queue[h]]; i < r.begin[queue[h] + 1]; ++i) {
+      const StateId p = r.owner[r.trans[i]];
+      if (!reach[p]) {
+        reach[p] = 1;
+        queue.push_back(p);
+      }
+    }
+  for (auto& x : reach) x = !x;
+  return reach;
+}
+
+std::vector<std::uint8_t> prob1_max(const ExplicitMdp& m) {
+  // Greatest fixpoint over U of: states that reach the goal with positive probability using
+  // only choices whose successors all stay in U.
+  const std::size_t n = m.num_states();
+  const Reverse r = reverse_graph(m);
+  std::vector<std::uint8_t> u(n, 1);
+  for (;;) {
+    std::vector<std::uint8_t> good(m.num_choices(), 0);
+    for (std::size_t s = 0; s < n; ++s) {
+      if (!u[s]) continue;
+      for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
+        bool stays = true;
+        for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1] && stays; ++t) stays = u[m.target[t]];
+        good[k] = stays;
+      }
+    }
+    std::vector<std::uint8_t> v(n, 0);
+    std::vector<StateId> queue;
+    for (std::size_t s = 0; s < n; ++s)
+      if (m.is_goal(static_cast<StateId>(s)) && u[s]) {
+        v[s] = 1;
+        queue.push_back(static_cast<StateId>(s));
+      }
+    for (std::size_t h = 0; h < queue.size(); ++h)
+      for (auto i = r.begin[queue[h]]; i < r.begin[queue[h] + 1]; ++i) {
+        const auto t = r.trans[i];
+        const StateId p = r.owner[t];
+        if (!v[p] && u[p] && good[r.choice[t]]) {
+          v[p] = 1;
+          queue.push_back(p);
+        }
+      }
+    if (v == u) return u;
+    u = std::move(v);
+  }
+}
+
+std::vector<std::uint8_t> prob1_min(const ExplicitMdp& m) {
+  // Complement of Prob0E-of-goal's-complement: states from which some policy avoids the goal
+  // with positive probability. A state can avoid the goal with positive probability iff it can
+  // reach (avoiding the goal) a dead end or a set closed under some choices that contains no goal.
+  // Computed as: W = greatest set of non-goal states where every state has a choice... we use
+  // the standard: Prob1A(goal) = complement of the states that can reach, avoiding goal, the
+  // set E of states having a strategy to avoid goal forever (Prob0E), by backward search.
+  const std::size_t n = m.num_states();
+  // E: greatest fixpoint of non-goal states with a choice staying in E, or no choice at all.
+  std::vector<std::uint8_t> e(n, 0);
+  for (std::size_t s = 0; s < n; ++s) e[s] = !m.is_goal(static_cast<StateId>(s));
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t s = 0; s < n; ++s) {
+      if (!e[s] || m.num_choices(static_cast<StateId>(s)) == 0) continue;
+      bool any = false;
+      for (auto k = m.state_begin[s]; k < m.state_begin[s + 1] && !any; ++k) {
+        bool stays = true;
+        for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1] && stays; ++t) stays = e[m.target[t]];
+        any = stays;
+      }
+      if (!any) {
+        e[s] = 0;
+        changed = true;
+      }
+    }
+  }
+  // States that can reach E with positive probability through non-goal states.
+  const Reverse r = reverse_graph(m);
+  std::vector<std::uint8_t> bad = e;
+  std::vector<StateId> queue;
+  for (std::size_t s = 0; s < n; ++s)
+    if (bad[s]) queue.push_back(static_cast<StateId>(s));
+  for (std::size_t h = 0; h < queue.size(); ++h)
+    for (auto i = r.begin[queue[h]]; i < r.begin[queue[h] + 1]; ++i) {
+      const StateId p = r.owner[r.trans[i]];
+      if (!bad[p] && !m.is_goal(p)) {
+        bad[p] = 1;
+        queue.push_back(p);
+      }
+    }
+  for (auto& x : bad) x = !x;
+  return bad;
+}
+
+}  // namespace riskplan::mdp

@@ -1,0 +1,959 @@
+#include "riskplan/mdp/solve.hpp"
+
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "detail.hpp"
+#include "riskplan/mdp/evaluate.hpp"
+#include "riskplan/mdp/graph.hpp"
+
+namespace riskplan::mdp {
+
+void SolveOptions::validate() const {
+  if (!(gamma > 0.0 && gamma <= 1.0))
+    throw std::invalid_argument("SolveOptions.gamma must be in (0, 1], got " + std::to_string(gamma));
+  if (!(dead_end_penalty >= 0.0) || !std::isfinite(dead_end_penalty))
+    throw std::invalid_argument("SolveOptions.dead_end_penalty must be finite and >= 0, got " +
+                                std::to_string(dead_end_penalty));
+  if (!(epsilon > 0.0) || !std::isfinite(epsilon))
+    throw std::invalid_argument("SolveOptions.epsilon must be finite and > 0, got " + std::to_string(epsilon));
+  if (max_sweeps == 0) throw std::invalid_argument("SolveOptions.max_sweeps must be > 0");
+}
+
+namespace {
+
+using detail::kInf;
+using detail::kNone;
+
+enum class Mode { Cost, Log, Prob };
+
+std::string choice_name(const ExplicitMdp& m, StateId s, std::uint64_t k) {
+  std::string out = "state " + std::to_string(s);
+  if (!m.state_labels.empty() && !m.state_labels[s].empty()) out += " (" + m.state_labels[s] + ")";
+  out += ", choice " + std::to_string(k - m.state_begin[s]);
+  if (!m.choice_labels.empty() && !m.choice_labels[k].empty()) out += " (" + m.choice_labels[k] + ")";
+  return out;
+}
+
+/// A block of states solved together (an SCC), with zero-cost end components collapsed into
+/// super states. Exits (transitions leaving the block) are folded into per-choice constants.
+struct Block {
+  std::vector<StateId> members;
+  std::vector<std::uint32_t> super_of;   // per member
+  std::vector<std::uint32_t> super_begin, super_members;  // members of each super state
+  std::vector<std::uint8_t> is_mec;      // per super state
+  std::uint32_t ns = 0;
+  std::vector<std::uint32_t> sbeg{0}, cbeg{0};
+  std::vector<std::uint64_t> gch;        // per local choice: global choice
+  std::vector<std::uint32_t> owner;      // per local choice: member index owning it
+  std::vector<double> k_lo, k_hi;        // per local choice: exit constant (lo / hi exits)
+  std::vector<std::uint8_t> has_exit;    // per local choice
+  std::vector<std::uint32_t> tg;         // internal transitions: super target
+  std::vector<double> w;                 //   weight: p (Cost, Prob) or ln p + lambda c (Log)
+  bool nonneg = true;                    // no internal transition with negative cost
+  double start = kInf;                   // lower start (Cost/Log): min over exits
+  double exit_gap = 0;                   // max over exits of hi - lo
+  std::uint64_t global_transitions = 0;
+};
+
+struct Solver {
+  const ExplicitMdp& m;
+  Mode mode;
+  double lambda = 0;
+  double eps_int = 1e-9;   // target gap, internal units
+  std::size_t max_sweeps = 10'000'000;
+  bool feasibility_only = false;
+  const std::vector<std::uint8_t>* allowed = nullptr;  // per choice
+  std::vector<std::uint8_t> fixed;
+  std::vector<double> lo, hi;
+  Policy policy;
+  std::vector<std::uint32_t> loc;
+  std::size_t sweeps = 0;
+  std::uint64_t updates = 0;
+  bool sweep_limit_hit = false;
+  bool pi_infeasible = false;
+
+  Solver(const ExplicitMdp& model, Mode md) : m(model), mode(md) {
+    const std::size_t n = m.num_states();
+    fixed.assign(n, 0);
+    lo.assign(n, 0.0);
+    hi.assign(n, 0.0);
+    policy.assign(n, -1);
+    loc.assign(n, kNone);
+  }
+
+  bool ok(std::uint64_t k) const { return !allowed || (*allowed)[k]; }
+  bool maximize() const { return mode == Mode::Prob; }
+
+  // ---------------------------------------------------------------- singleton SCCs (exact)
+  void solve_singleton(StateId s) {
+    double best_lo = maximize() ? -kInf : kInf, best_hi = best_lo;
+    std::int32_t best = -1, first = -1;
+    for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
+      if (!ok(k)) continue;
+      if (first < 0) first = static_cast<std::int32_t>(k - m.state_begin[s]);
+      const auto tb = m.choice_begin[k], te = m.choice_begin[k + 1];
+      updates += te - tb;
+      double qlo, qhi;
+      if (mode == Mode::Log) {
+        double elo = -kInf, ehi = -kInf, self = -kInf;
+        bool exits = false;
+        for (auto t = tb; t < te; ++t) {
+          const double base = std::log(m.probability[t]) + lambda * m.cost[t];
+          if (m.target[t] == s) {
+            self = detail::log_add(self, base);
+          } else {
+            exits = true;
+            elo = detail::log_add(elo, base + lo[m.target[t]]);
+            ehi = detail::log_add(ehi, base + hi[m.target[t]]);
+          }
+        }
+        if (!exits) {
+          if (self < 0) throw_unbounded(s, k);
+          continue;  // a closed loop that never terminates: not proper
+        }
+        if (self >= 0) {
+          qlo = qhi = kInf;  // p e^(lambda c) >= 1: the retry loop diverges
+        } else {
+          const double shrink = -std::log1p(-std::exp(self));
+          qlo = elo + shrink;
+          qhi = ehi + shrink;
+        }
+      } else {
+        double elo = 0, ehi = 0, exit_mass = 0, self_cost = 0;
+        for (auto t = tb; t < te; ++t) {
+          const double p = m.probability[t];
+          if (m.target[t] == s) {
+            self_cost += p * m.cost[t];
+          } else {
+            exit_mass += p;
+            if (mode == Mode::Prob) {
+              elo += p * lo[m.target[t]];
+              ehi += p * hi[m.target[t]];
+            } else {
+              elo += p * (m.cost[t] + lo[m.target[t]]);
+              ehi += p * (m.cost[t] + hi[m.target[t]]);
+            }
+          }
+        }
+        if (exit_mass <= 0) {
+          if (mode == Mode::Cost && self_cost < 0) throw_unbounded(s, k);
+          continue;
+        }
+        if (mode == Mode::Prob) {
+          qlo = elo / exit_mass;
+          qhi = ehi / exit_mass;
+        } else {
+          qlo = (elo + self_cost) / exit_mass;
+          qhi = (ehi + self_cost) / exit_mass;
+        }
+      }
+      const auto idx = static_cast<std::int32_t>(k - m.state_begin[s]);
+      if (maximize()) {
+        // The policy maximizes the lower value, which is then a sound value of the policy.
+        if (qlo > best_lo || best < 0) { best_lo = qlo; best = idx; }
+        best_hi = std::max(best_hi, qhi);
+      } else {
+        best_lo = std::min(best_lo, qlo);
+        if (qhi < best_hi || best < 0) { best_hi = qhi; best = idx; }
+      }
+    }
+    if (best < 0) {  // no proper choice
+      lo[s] = hi[s] = maximize() ? 0.0 : kInf;
+      policy[s] = first;
+      return;
+    }
+    lo[s] = std::min(best_lo, best_hi);
+    hi[s] = std::max(best_hi, lo[s]);
+    policy[s] = best;
+  }
+
+  [[noreturn]] void throw_unbounded(StateId s, std::uint64_t k) const {
+    throw std::invalid_argument(
+        "solve: the optimum is unbounded below: a reward-gaining cycle through " + choice_name(m, s, k) +
+        " can be repeated forever (negative expected cost per round" +
+        std::string(mode == Mode::Log ? ", transformed spectral radius below 1" : "") + ")");
+  }
+
+  // ---------------------------------------------------------------- block construction
+  bool collapsible(std::uint64_t k) const {
+    for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) {
+      if (loc[m.target[t]] == kNone) return false;
+      if (mode != Mode::Prob && m.cost[t] != 0.0) return false;
+    }
+    return true;
+  }
+
+  Block build_block(const std::vector<StateId>& members) {
+    Block b;
+    b.members = members;
+    const auto nm = static_cast<std::uint32_t>(members.size());
+    for (std::uint32_t i = 0; i < nm; ++i) loc[members[i]] = i;
+    // Candidate choices for end components: all targets inside, zero cost (Cost/Log).
+    std::vector<std::uint64_t> cand_begin(nm + 1, 0);
+    std::vector<std::uint64_t> cand;  // global choice ids
+    for (std::uint32_t i = 0; i < nm; ++i) {
+      const StateId s = members[i];
+      for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k)
+        if (ok(k) && collapsible(k)) cand.push_back(k);
+      cand_begin[i + 1] = cand.size();
+    }
+    std::vector<std::uint32_t> comp(nm);
+    std::vector<std::uint8_t> alive(cand.size(), 1);
+    std::vector<std::uint8_t> mec_comp;
+    std::uint32_t ncomp = 0;
+    if (!cand.empty()) {
+      for (;;) {
+        // Edge list of candidate choices still alive.
+        std::vector<std::uint64_t> eb(nm + 1, 0);
+        std::vector<std::uint32_t> adj;
+        for (std::uint32_t i = 0; i < nm; ++i) {
+          for (auto c = cand_begin[i]; c < cand_begin[i + 1]; ++c)
+            if (alive[c])
+              for (auto t = m.choice_begin[cand[c]]; t < m.choice_begin[cand[c] + 1]; ++t) adj.push_back(loc[m.target[t]]);
+          eb[i + 1] = adj.size();
+        }
+        auto comps = detail::tarjan(
+            nm, [&](std::uint32_t v) { return eb[v]; }, [&](std::uint32_t v) { return eb[v + 1]; },
+            [&](std::uint64_t e) { return static_cast<std::int64_t>(adj[e]); }, [](std::uint32_t) { return true; });
+        bool changed = false;
+        for (std::uint32_t i = 0; i < nm; ++i)
+          for (auto c = cand_begin[i]; c < cand_begin[i + 1]; ++c) {
+            if (!alive[c]) continue;
+            for (auto t = m.choice_begin[cand[c]]; t < m.choice_begin[cand[c] + 1]; ++t)
+              if (comps.comp[loc[m.target[t]]] != comps.comp[i]) {
+                alive[c] = 0;
+                changed = true;
+                break;
+              }
+          }
+        if (!changed) {
+          comp = comps.comp;
+          ncomp = static_cast<std::uint32_t>(comps.size());
+          break;
+        }
+      }
+      mec_comp.assign(ncomp, 0);
+      for (std::uint32_t i = 0; i < nm; ++i)
+        for (auto c = cand_begin[i]; c < cand_begin[i + 1]; ++c)
+          if (alive[c]) mec_comp[comp[i]] = 1;
+    }
+    // Super states: one per end component, one per other member.
+    b.super_of.assign(nm, kNone);
+    std::vector<std::uint32_t> super_of_comp(ncomp, kNone);
+    for (std::uint32_t i = 0; i < nm; ++i) {
+      if (!cand.empty() && mec_comp[comp[i]]) {
+        if (super_of_comp[comp[i]] == kNone) {
+          super_of_comp[comp[i]] = b.ns++;
+          b.is_mec.push_back(1);
+        }
+        b.super_of[i] = super_of_comp[comp[i]];
+      } else {
+        b.super_of[i] = b.ns++;
+        b.is_mec.push_back(0);
+      }
+    }
+    b.super_begin.assign(b.ns + 1, 0);
+    for (std::uint32_t i = 0; i < nm; ++i) ++b.super_begin[b.super_of[i] + 1];
+    for (std::uint32_t u = 0; u < b.ns; ++u) b.super_begin[u + 1] += b.super_begin[u];
+    b.super_members.resize(nm);
+    {
+      std::vector<std::uint32_t> fill(b.super_begin.begin(), b.super_begin.end() - 1);
+      for (std::uint32_t i = 0; i < nm; ++i) b.super_members[fill[b.super_of[i]]++] = i;
+    }
+    // Local choices.
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      for (auto j = b.super_begin[u]; j < b.super_begin[u + 1]; ++j) {
+        const std::uint32_t i = b.super_members[j];
+        const StateId s = members[i];
+        for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
+          if (!ok(k)) continue;
+          if (b.is_mec[u] && internal_to(b, k, u)) continue;
+          double klo, khi;
+          if (mode == Mode::Log) klo = khi = -kInf;
+          else klo = khi = 0.0;
+          bool exit = false;
+          for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) {
+            const StateId x = m.target[t];
+            const double p = m.probability[t], c = m.cost[t];
+            ++b.global_transitions;
+            if (loc[x] != kNone) {
+              b.tg.push_back(b.super_of[loc[x]]);
+              if (c < 0) b.nonneg = false;
+              if (mode == Mode::Log) {
+                b.w.push_back(std::log(p) + lambda * c);
+              } else {
+                b.w.push_back(p);
+                if (mode == Mode::Cost) { klo += p * c; khi += p * c; }
+              }
+            } else {
+              exit = true;
+              b.exit_gap = std::max(b.exit_gap, hi[x] - lo[x]);
+              if (mode == Mode::Log) {
+                const double base = std::log(p) + lambda * c;
+                klo = detail::log_add(klo, base + lo[x]);
+                khi = detail::log_add(khi, base + hi[x]);
+                b.start = std::min(b.start, lambda * c + lo[x]);
+              } else if (mode == Mode::Cost) {
+                klo += p * (c + lo[x]);
+                khi += p * (c + hi[x]);
+                b.start = std::min(b.start, c + lo[x]);
+              } else {
+                klo += p * lo[x];
+                khi += p * hi[x];
+              }
+            }
+          }
+          b.k_lo.push_back(klo);
+          b.k_hi.push_back(khi);
+          b.has_exit.push_back(exit ? 1 : 0);
+          b.gch.push_back(k);
+          b.owner.push_back(i);
+          b.cbeg.push_back(static_cast<std::uint32_t>(b.tg.size()));
+        }
+      }
+      b.sbeg.push_back(static_cast<std::uint32_t>(b.gch.size()));
+    }
+    if (!std::isfinite(b.exit_gap)) b.exit_gap = 0;  // infinite exits: both bounds agree (inf)
+    updates += b.global_transitions;
+    return b;
+  }
+
+  bool internal_to(const Block& b, std::uint64_t k, std::uint32_t u) const {
+    if (!collapsible(k)) return false;
+    for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t)
+      if (b.super_of[loc[m.target[t]]] != u) return false;
+    return true;
+  }
+
+  void release(const Block& b) {
+    for (StateId s : b.members) loc[s] = kNone;
+  }
+
+  // ---------------------------------------------------------------- sweeps
+  /// One Gauss-Seidel sweep over v; returns the largest change. Cost/Prob.
+  double sweep_linear(const Block& b, const std::vector<double>& kc, std::vector<double>& v) const {
+    double delta = 0;
+    const bool mx = maximize();
+    const std::uint32_t* tg = b.tg.data();
+    const double* w = b.w.data();
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      double best = mx ? -kInf : kInf;
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
+        double q = kc[k];
+        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += w[t] * v[tg[t]];
+        best = mx ? std::max(best, q) : std::min(best, q);
+      }
+      if (b.sbeg[u] == b.sbeg[u + 1]) best = mx ? 0.0 : kInf;
+      const double d = std::abs(best - v[u]);
+      if (d > delta || std::isnan(d)) delta = std::isnan(d) ? 0.0 : d;
+      v[u] = best;
+    }
+    return delta;
+  }
+
+  /// Log-space Q value of local choice k.
+  static double q_log(const Block& b, std::uint32_t k, double kc, const std::vector<double>& v) {
+    double mx = kc;
+    for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) mx = std::max(mx, b.w[t] + v[b.tg[t]]);
+    if (!(mx < kInf)) return kInf;
+    if (mx == -kInf) return -kInf;
+    double sum = kc == -kInf ? 0.0 : std::exp(kc - mx);
+    for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) sum += std::exp(b.w[t] + v[b.tg[t]] - mx);
+    return mx + std::log(sum);
+  }
+
+  double sweep_log(const Block& b, const std::vector<double>& kc, std::vector<double>& v) const {
+    double delta = 0;
+    const std::uint32_t* tg = b.tg.data();
+    const double* w = b.w.data();
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      double best = kInf;
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
+        const auto t0 = b.cbeg[k], t1 = b.cbeg[k + 1];
+        double mx = kc[k];
+        for (auto t = t0; t < t1; ++t) {
+          const double x = w[t] + v[tg[t]];
+          mx = x > mx ? x : mx;
+        }
+        double q;
+        if (!(mx < kInf)) {
+          q = kInf;
+        } else {
+          double sum = kc[k] == -kInf ? 0.0 : std::exp(kc[k] - mx);
+          for (auto t = t0; t < t1; ++t) sum += std::exp(w[t] + v[tg[t]] - mx);
+          q = mx + std::log(sum);
+        }
+        best = q < best ? q : best;
+      }
+      const double d = best - v[u];
+      if (std::isfinite(d) && std::abs(d) > delta) delta = std::abs(d);
+      v[u] = best;
+    }
+    return delta;
+  }
+
+  std::vector<std::uint32_t> greedy(const Block& b, const std::vector<double>& kc, const std::vector<double>& v) const {
+    std::vector<std::uint32_t> pol(b.ns, kNone);
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      double best = maximize() ? -kInf : kInf;
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
+        double q;
+        if (mode == Mode::Log) {
+          q = q_log(b, k, kc[k], v);
+        } else {
+          q = kc[k];
+          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * v[b.tg[t]];
+        }
+        if (pol[u] == kNone || (maximize() ? q > best : q < best)) {
+          best = q;
+          pol[u] = k;
+        }
+      }
+    }
+    return pol;
+  }
+
+  /// Super states that reach an exit with positive probability under pol (1) or not (0).
+  std::vector<std::uint8_t> reaches_exit(const Block& b, const std::vector<std::uint32_t>& pol) const {
+    std::vector<std::uint32_t> rb(b.ns + 1, 0), radj;
+    for (std::uint32_t u = 0; u < b.ns; ++u)
+      if (pol[u] != kNone)
+        for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t) ++rb[b.tg[t] + 1];
+    for (std::uint32_t u = 0; u < b.ns; ++u) rb[u + 1] += rb[u];
+    radj.resize(rb[b.ns]);
+    std::vector<std::uint32_t> fill(rb.begin(), rb.end() - 1);
+    for (std::uint32_t u = 0; u < b.ns; ++u)
+      if (pol[u] != kNone)
+        for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t) radj[fill[b.tg[t]]++] = u;
+    std::vector<std::uint8_t> good(b.ns, 0);
+    std::vector<std::uint32_t> queue;
+    for (std::uint32_t u = 0; u < b.ns; ++u)
+      if (pol[u] != kNone && b.has_exit[pol[u]]) {
+        good[u] = 1;
+        queue.push_back(u);
+      }
+    for (std::size_t h = 0; h < queue.size(); ++h)
+      for (auto i = rb[queue[h]]; i < rb[queue[h] + 1]; ++i)
+        if (!good[radj[i]]) {
+          good[radj[i]] = 1;
+          queue.push_back(radj[i]);
+        }
+    return good;
+  }
+
+  /// Exact values of the local policy pol with the hi exit constants. For Log, @p scale is a
+  /// finite estimate used to scale the system (values are exact regardless). False when the policy
+  /// is improper or (Log) its utility is infinite.
+  bool evaluate(const Block& b, const std::vector<std::uint32_t>& pol, const std::vector<double>& scale,
+                std::vector<double>& out) const {
+    for (std::uint32_t u = 0; u < b.ns; ++u)
+      if (pol[u] == kNone) return false;
+    const auto good = reaches_exit(b, pol);
+    for (auto g : good)
+      if (!g) return false;
+    using SpMat = Eigen::SparseMatrix<double>;
+    std::vector<Eigen::Triplet<double>> trip;
+    Eigen::VectorXd rhs(b.ns);
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      trip.emplace_back(u, u, 1.0);
+      const auto k = pol[u];
+      if (mode == Mode::Log) {
+        if (!std::isfinite(scale[u])) return false;
+        if (b.k_hi[k] == kInf) return false;
+        rhs[u] = b.k_hi[k] == -kInf ? 0.0 : std::exp(b.k_hi[k] - scale[u]);
+        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t)
+          trip.emplace_back(u, b.tg[t], -std::exp(b.w[t] + scale[b.tg[t]] - scale[u]));
+      } else {
+        rhs[u] = b.k_hi[k];
+        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) trip.emplace_back(u, b.tg[t], -b.w[t]);
+      }
+    }
+    SpMat a(b.ns, b.ns);
+    a.setFromTriplets(trip.begin(), trip.end());
+    Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
+    lu.compute(a);
+    if (lu.info() != Eigen::Success) return false;
+    Eigen::VectorXd x = lu.solve(rhs);
+    if (lu.info() != Eigen::Success) return false;
+    out.resize(b.ns);
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      if (!std::isfinite(x[u])) return false;
+      if (mode == Mode::Log) {
+        if (!(x[u] > 0)) return false;
+        out[u] = scale[u] + std::log(x[u]);
+      } else {
+        out[u] = x[u];
+      }
+    }
+    return true;
+  }
+
+  /// Collatz-Wielandt certificate (Log): the largest set S of super states such that every choice
+  /// of every state in S satisfies sum_{t in S} P e^(lambda c) e^v(t) >= (1+delta) e^v(s). Then no
+  /// policy has finite utility from any state of S.
+  std::vector<std::uint8_t> divergence_certificate(const Block& b, const std::vector<double>& v) const {
+    std::vector<std::uint8_t> in(b.ns, 1);
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::uint32_t u = 0; u < b.ns; ++u) {
+        if (!in[u]) continue;
+        bool keep = b.sbeg[u] < b.sbeg[u + 1] && std::isfinite(v[u]);
+        for (auto k = b.sbeg[u]; k < b.sbeg[u + 1] && keep; ++k) {
+          double acc = -kInf;
+          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t)
+            if (in[b.tg[t]]) acc = detail::log_add(acc, b.w[t] + v[b.tg[t]]);
+          keep = acc >= v[u] + 1e-9;
+        }
+        if (!keep) {
+          in[u] = 0;
+          changed = true;
+        }
+      }
+    }
+    return in;
+  }
+
+  /// Attractor policy towards the exits (every super state that can reach an exit).
+  std::vector<std::uint32_t> attractor(const Block& b) const {
+    std::vector<std::uint32_t> pol(b.ns, kNone);
+    // reverse edges: target super -> local choice
+    std::vector<std::uint32_t> rb(b.ns + 1, 0), rc;
+    for (std::uint32_t k = 0; k < b.gch.size(); ++k)
+      for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) ++rb[b.tg[t] + 1];
+    for (std::uint32_t u = 0; u < b.ns; ++u) rb[u + 1] += rb[u];
+    rc.resize(rb[b.ns]);
+    std::vector<std::uint32_t> fill(rb.begin(), rb.end() - 1), state_of(b.gch.size());
+    for (std::uint32_t u = 0; u < b.ns; ++u)
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) state_of[k] = u;
+    for (std::uint32_t k = 0; k < b.gch.size(); ++k)
+      for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) rc[fill[b.tg[t]]++] = k;
+    std::vector<std::uint32_t> queue;
+    for (std::uint32_t u = 0; u < b.ns; ++u)
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k)
+        if (b.has_exit[k] && pol[u] == kNone && (mode != Mode::Log || b.k_hi[k] < kInf)) {
+          pol[u] = k;
+          queue.push_back(u);
+        }
+    for (std::size_t h = 0; h < queue.size(); ++h)
+      for (auto i = rb[queue[h]]; i < rb[queue[h] + 1]; ++i) {
+        const auto k = rc[i];
+        const auto u = state_of[k];
+        if (pol[u] == kNone) {
+          pol[u] = k;
+          queue.push_back(u);
+        }
+      }
+    return pol;
+  }
+
+  // ---------------------------------------------------------------- block solve
+  /// Returns the super states proven infinite (Log) to be removed, or empty when solved.
+  std::vector<StateId> solve_block(const Block& b) {
+    std::vector<double> vlo(b.ns), vhi(b.ns, maximize() ? 1.0 : kInf);
+    std::vector<std::uint32_t> pol;
+    const double target = std::max(0.5 * eps_int, b.exit_gap + 0.01 * eps_int);
+    if (mode != Mode::Prob && !b.nonneg) {
+      pol = policy_iteration(b, vhi);
+      for (std::uint32_t u = 0; u < b.ns; ++u) vlo[u] = vhi[u] - b.exit_gap;
+    } else {
+      if (mode == Mode::Prob) {
+        std::fill(vlo.begin(), vlo.end(), 0.0);
+        std::fill(vhi.begin(), vhi.end(), 1.0);
+      } else {
+        const double st = std::isfinite(b.start) ? b.start : (b.start == kInf ? kInf : 0.0);
+        std::fill(vlo.begin(), vlo.end(), st);
+        if (st == kInf) {  // every exit is infinite
+          std::fill(vhi.begin(), vhi.end(), kInf);
+          pol = greedy(b, b.k_hi, vhi);
+          commit(b, pol, vlo, vhi);
+          return {};
+        }
+      }
+      std::size_t local = 0, next_check = 1;
+      bool small_used = false;
+      const double tol = 1e-3 * target;
+      std::vector<double> cand;
+      for (;;) {
+        double delta;
+        if (mode == Mode::Log) {
+          delta = sweep_log(b, b.k_lo, vlo);
+        } else {
+          delta = sweep_linear(b, b.k_lo, vlo);
+          if (mode == Mode::Prob) sweep_linear(b, b.k_hi, vhi);
+        }
+        ++local;
+        ++sweeps;
+        updates += b.tg.size() * (mode == Mode::Prob ? 2 : 1);
+        bool check = local >= next_check;
+        if (!check && delta <= tol && !small_used) {
+          check = true;
+          small_used = true;
+        }
+        if (check) {
+          if (local >= next_check) {
+            next_check = 2 * local;
+            small_used = false;
+          }
+          if (mode == Mode::Prob) {
+            double gap = 0;
+            for (std::uint32_t u = 0; u < b.ns; ++u) gap = std::max(gap, vhi[u] - vlo[u]);
+            if (gap <= target) {
+              pol = greedy(b, b.k_lo, vlo);
+              break;
+            }
+          } else {
+            auto g = greedy(b, b.k_lo, vlo);
+            if (evaluate(b, g, vlo, cand)) {
+              double gap = 0;
+              for (std::uint32_t u = 0; u < b.ns; ++u) {
+                cand[u] = std::max(cand[u], vlo[u]);
+                gap = std::max(gap, cand[u] - vlo[u]);
+              }
+              if (gap <= target || feasibility_only) {
+                pol = g;
+                vhi = cand;
+                break;
+              }
+            } else if (mode == Mode::Log) {
+              auto cert = divergence_certificate(b, vlo);
+              std::vector<StateId> gone;
+              for (std::uint32_t u = 0; u < b.ns; ++u)
+                if (cert[u] || vlo[u] == kInf)
+                  for (auto j = b.super_begin[u]; j < b.super_begin[u + 1]; ++j) gone.push_back(b.members[b.super_members[j]]);
+              if (!gone.empty()) return gone;
+            }
+          }
+        }
+        if (sweeps >= max_sweeps) {
+          sweep_limit_hit = true;
+          pol = greedy(b, b.k_lo, vlo);
+          if (mode != Mode::Prob && !evaluate(b, pol, vlo, vhi)) std::fill(vhi.begin(), vhi.end(), kInf);
+          break;
+        }
+      }
+    }
+    commit(b, pol, vlo, vhi);
+    return {};
+  }
+
+  /// Policy iteration from a proper policy (SCCs with negative internal costs).
+  std::vector<std::uint32_t> policy_iteration(const Block& b, std::vector<double>& v) {
+    auto pol = attractor(b);
+    std::vector<double> scale(b.ns, 0.0), val;
+    if (mode == Mode::Log) {
+      // A finite scale estimate: a few sweeps of the policy's own log-space operator.
+      for (std::uint32_t u = 0; u < b.ns; ++u) scale[u] = std::isfinite(b.start) ? b.start : 0.0;
+      for (int it = 0; it < 50; ++it)
+        for (std::uint32_t u = 0; u < b.ns; ++u)
+          if (pol[u] != kNone) {
+            const double q = q_log(b, pol[u], b.k_hi[pol[u]], scale);
+            if (std::isfinite(q)) scale[u] = q;
+          }
+    }
+    for (std::size_t iter = 0;; ++iter) {
+      if (!evaluate(b, pol, scale, val)) {
+        // Proper (attractor) start, but infinite utility (Log), or no proper policy at all.
+        pi_infeasible = true;
+        std::fill(v.begin(), v.end(), kInf);
+        return pol;
+      }
+      ++sweeps;
+      updates += b.tg.size();
+      bool changed = false;
+      for (std::uint32_t u = 0; u < b.ns; ++u) {
+        double cur = 0, best = kInf;
+        std::uint32_t arg = pol[u];
+        for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
+          double q;
+          if (mode == Mode::Log) {
+            q = q_log(b, k, b.k_hi[k], val);
+          } else {
+            q = b.k_hi[k];
+            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * val[b.tg[t]];
+          }
+          if (k == pol[u]) cur = q;
+          if (q < best) {
+            best = q;
+            arg = k;
+          }
+        }
+        if (arg != pol[u] && best < cur - 1e-12 * std::max(1.0, std::abs(cur))) {
+          pol[u] = arg;
+          changed = true;
+        }
+      }
+      if (!changed || iter > 100000) {
+        v = val;
+        return pol;
+      }
+      const auto good = reaches_exit(b, pol);
+      for (std::uint32_t u = 0; u < b.ns; ++u)
+        if (!good[u]) {
+          const auto k = pol[u];
+          throw_unbounded(b.members[b.owner[k]], b.gch[k]);
+        }
+      scale = val;
+    }
+  }
+
+  /// Writes block values and the global policy (attractors inside collapsed end components).
+  void commit(const Block& b, const std::vector<std::uint32_t>& pol, const std::vector<double>& vlo,
+              const std::vector<double>& vhi) {
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      for (auto j = b.super_begin[u]; j < b.super_begin[u + 1]; ++j) {
+        const StateId s = b.members[b.super_members[j]];
+        lo[s] = std::min(vlo[u], vhi[u]);
+        hi[s] = vhi[u];
+        if (maximize()) {
+          lo[s] = vlo[u];
+          hi[s] = std::max(vlo[u], vhi[u]);
+        }
+        policy[s] = -1;
+      }
+      if (pol.empty() || pol[u] == kNone) {
+        for (auto j = b.super_begin[u]; j < b.super_begin[u + 1]; ++j) {
+          const StateId s = b.members[b.super_members[j]];
+          for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k)
+            if (ok(k)) { policy[s] = static_cast<std::int32_t>(k - m.state_begin[s]); break; }
+        }
+        continue;
+      }
+      const auto k = pol[u];
+      const StateId owner = b.members[b.owner[k]];
+      policy[owner] = static_cast<std::int32_t>(b.gch[k] - m.state_begin[owner]);
+      if (!b.is_mec[u]) continue;
+      // Inside the end component: move towards the owner through internal zero-cost choices
+      // (backward layering; O(members * choices) per layer).
+      std::vector<std::uint8_t> assigned(b.members.size(), 0);
+      assigned[b.owner[k]] = 1;
+      for (bool progress = true; progress;) {
+        progress = false;
+        for (auto j = b.super_begin[u]; j < b.super_begin[u + 1]; ++j) {
+          const std::uint32_t i = b.super_members[j];
+          if (assigned[i]) continue;
+          const StateId s = b.members[i];
+          for (auto kk = m.state_begin[s]; kk < m.state_begin[s + 1]; ++kk) {
+            if (!ok(kk) || !internal_to(b, kk, u)) continue;
+            bool hits = false;
+            for (auto t = m.choice_begin[kk]; t < m.choice_begin[kk + 1] && !hits; ++t) hits = assigned[loc[m.target[t]]];
+            if (hits) {
+              policy[s] = static_cast<std::int32_t>(kk - m.state_begin[s]);
+              assigned[i] = 1;
+              progress = true;
+              break;
+            }
+          }
+        }
+      }
+    }
+  }
+
+  // ---------------------------------------------------------------- driver
+  void run() {
+    auto scc = strongly_connected_components(m, allowed, &fixed);
+    std::vector<StateId> members;
+    for (std::size_t c = 0; c < scc.num_components(); ++c) {
+      members.assign(scc.states.begin() + scc.begin[c], scc.states.begin() + scc.begin[c + 1]);
+      if (members.size() == 1) {
+        if (!fixed[members[0]]) solve_singleton(members[0]);
+        continue;
+      }
+      while (!members.empty()) {
+        Block b = build_block(members);
+        std::vector<StateId> gone;
+        try {
+          gone = solve_block(b);
+        } catch (...) {
+          release(b);
+          throw;
+        }
+        release(b);
+        if (gone.empty()) break;
+        for (StateId s : gone) {
+          lo[s] = hi[s] = kInf;
+          fixed[s] = 1;
+          for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k)
+            if (ok(k)) { policy[s] = static_cast<std::int32_t>(k - m.state_begin[s]); break; }
+        }
+        std::vector<StateId> rest;
+        for (StateId s : members)
+          if (!fixed[s]) rest.push_back(s);
+        members.swap(rest);
+      }
+    }
+  }
+};
+
+struct Internal {
+  std::vector<double> lo, hi;
+  Policy policy;
+  std::size_t sweeps = 0;
+  std::uint64_t updates = 0;
+  bool sweep_limit_hit = false, pi_infeasible = false;
+};
+
+Internal prob_max_internal(const ExplicitMdp& m, double epsilon) {
+  Solver s(m, Mode::Prob);
+  s.eps_int = epsilon;
+  const auto p0 = prob0_max(m);
+  for (std::size_t i = 0; i < m.num_states(); ++i) {
+    if (m.is_goal(static_cast<StateId>(i))) {
+      s.fixed[i] = 1;
+      s.lo[i] = s.hi[i] = 1.0;
+    } else if (p0[i]) {
+      s.fixed[i] = 1;
+      s.lo[i] = s.hi[i] = 0.0;
+    }
+  }
+  s.run();
+  Internal out;
+  out.lo = std::move(s.lo);
+  out.hi = std::move(s.hi);
+  out.policy = std::move(s.policy);
+  for (std::size_t i = 0; i < m.num_states(); ++i)
+    if (s.fixed[i]) out.policy[i] = -1;
+  out.sweeps = s.sweeps;
+  out.updates = s.updates;
+  out.sweep_limit_hit = s.sweep_limit_hit;
+  return out;
+}
+
+Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feasibility_only,
+                        std::vector<std::uint8_t>* allowed_out = nullptr) {
+  const bool log_mode = opt.gamma < 1.0;
+  Solver s(m, log_mode ? Mode::Log : Mode::Cost);
+  s.lambda = log_mode ? -std::log(opt.gamma) : 0.0;
+  s.eps_int = log_mode ? s.lambda * opt.epsilon : opt.epsilon;
+  s.max_sweeps = opt.max_sweeps;
+  s.feasibility_only = feasibility_only;
+  std::vector<std::uint8_t> allowed;
+  const auto p0 = prob0_max(m);
+  double dead_value = opt.dead_end_penalty;
+  Internal pre;
+  if (opt.dead_ends == DeadEndMode::MaxProb) {
+    dead_value = 0.0;
+    pre = prob_max_internal(m, 1e-12);
+    allowed.assign(m.num_choices(), 0);
+    for (std::size_t st = 0; st < m.num_states(); ++st)
+      for (auto k = m.state_begin[st]; k < m.state_begin[st + 1]; ++k) {
+        double q = 0;
+        for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) q += m.probability[t] * pre.lo[m.target[t]];
+        allowed[k] = q >= pre.lo[st] - 1e-9;
+      }
+    s.allowed = &allowed;
+  }
+  for (std::size_t i = 0; i < m.num_states(); ++i) {
+    if (m.is_goal(static_cast<StateId>(i))) {
+      s.fixed[i] = 1;
+    } else if (p0[i]) {
+      s.fixed[i] = 1;
+      s.lo[i] = s.hi[i] = log_mode ? s.lambda * dead_value : dead_value;
+    }
+  }
+  s.run();
+  Internal out;
+  out.lo = std::move(s.lo);
+  out.hi = std::move(s.hi);
+  out.policy = std::move(s.policy);
+  for (std::size_t i = 0; i < m.num_states(); ++i)
+    if (m.is_goal(static_cast<StateId>(i)) || p0[i]) out.policy[i] = -1;
+  if (log_mode)
+    for (std::size_t i = 0; i < m.num_states(); ++i) {
+      out.lo[i] /= s.lambda;
+      out.hi[i] /= s.lambda;
+    }
+  out.sweeps = s.sweeps + pre.sweeps;
+  out.updates = s.updates + pre.updates;
+  out.sweep_limit_hit = s.sweep_limit_hit;
+  out.pi_infeasible = s.pi_infeasible;
+  if (allowed_out) *allowed_out = std::move(allowed);
+  return out;
+}
+
+void fill_policy_figures(const ExplicitMdp& m, const SolveOptions& opt, SolveResult& r) {
+  const auto ev = evaluate_policy(m, r.policy, opt.gamma, opt);
+  r.goal_probability = ev.goal_probability;
+  r.expected_cost = ev.expected_cost;
+  r.cost_variance = ev.cost_variance;
+  r.certainty_equivalent = ev.certainty_equivalent;
+}
+
+}  // namespace
+
+SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt) {
+  opt.validate();
+  m.validate();
+  if (m.num_states() == 0) throw std::invalid_argument("solve: the MDP has no states");
+  Internal in = solve_internal(m, opt, false);
+  SolveResult r;
+  r.policy = std::move(in.policy);
+  r.value = in.hi;
+  r.lower_value = in.lo;
+  r.value_at_initial = in.hi[m.initial];
+  r.lower_bound = in.lo[m.initial];
+  r.upper_bound = in.hi[m.initial];
+  r.sweeps = in.sweeps;
+  r.transition_updates = in.updates;
+  if (!std::isfinite(r.upper_bound)) {
+    r.feasible = false;
+    r.message = "infeasible: no policy has finite exponential utility from the initial state at gamma = " +
+                std::to_string(opt.gamma) +
+                " (every policy either reaches a loop whose transformed spectral radius P*e^(lambda*c) is >= 1"
+                " or cannot terminate)";
+    if (opt.find_min_gamma && opt.gamma < 1.0) {
+      double bad = opt.gamma, good = 1.0;
+      while (good - bad > 1e-7) {
+        const double mid = 0.5 * (good + bad);
+        SolveOptions o = opt;
+        o.gamma = mid;
+        o.find_min_gamma = false;
+        o.max_sweeps = std::min<std::size_t>(opt.max_sweeps, 2'000'000);
+        const Internal probe = solve_internal(m, o, true);
+        r.sweeps += probe.sweeps;
+        r.transition_updates += probe.updates;
+        const bool feasible = std::isfinite(probe.hi[m.initial]) && !probe.sweep_limit_hit;
+        (feasible ? good : bad) = mid;
+      }
+      r.min_feasible_gamma = good;
+      r.message += "; smallest feasible gamma found: " + std::to_string(good);
+    }
+    const auto ev = evaluate_policy(m, r.policy, 1.0, opt);
+    r.goal_probability = ev.goal_probability;
+    r.expected_cost = ev.expected_cost;
+    r.cost_variance = ev.cost_variance;
+    r.certainty_equivalent = detail::kInf;
+    return r;
+  }
+  if (in.sweep_limit_hit)
+    r.message = "max_sweeps reached before the bracket closed to epsilon; the bracket [lower_bound, upper_bound] is still sound";
+  if (in.pi_infeasible) r.message += (r.message.empty() ? "" : "; ") + std::string("policy iteration found no finite-utility policy in an SCC with negative costs");
+  fill_policy_figures(m, opt, r);
+  return r;
+}
+
+SolveResult max_goal_probability(const ExplicitMdp& m, double epsilon) {
+  if (!(epsilon > 0.0)) throw std::invalid_argument("max_goal_probability: epsilon must be > 0");
+  m.validate();
+  if (m.num_states() == 0) throw std::invalid_argument("max_goal_probability: the MDP has no states");
+  Internal in = prob_max_internal(m, epsilon);
+  SolveResult r;
+  r.policy = std::move(in.policy);
+  r.value = in.lo;
+  r.lower_value = in.lo;
+  r.value_at_initial = in.lo[m.initial];
+  r.lower_bound = in.lo[m.initial];
+  r.upper_bound = in.hi[m.initial];
+  r.sweeps = in.sweeps;
+  r.transition_updates = in.updates;
+  SolveOptions o;
+  o.dead_ends = DeadEndMode::MaxProb;
+  fill_policy_figures(m, o, r);
+  return r;
+}
+
+}  // namespace riskplan::mdp
