@@ -3,10 +3,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iterator>
-#include <sstream>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
@@ -1133,12 +1131,20 @@ ParsedTask parse_files(const std::vector<std::string>& paths) {
   std::vector<Source> sources;
   sources.reserve(paths.size());
   for (const std::string& path : paths) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      throw ParseError(SourceLocation{path, 0, 0}, "cannot open file '" + path + "': " + std::strerror(errno));
+    // C stdio rather than iostreams: reading a directory must be an error, not an exception of
+    // another type.
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw ParseError(SourceLocation{path, 0, 0}, "cannot open file '" + path + "': " + std::strerror(errno));
+    std::string text;
+    char buffer[1 << 16];
+    std::size_t n = 0;
+    while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
+    const bool failed = std::ferror(f) != 0;
+    const int error = errno;
+    std::fclose(f);
+    if (failed) {
+      throw ParseError(SourceLocation{path, 0, 0}, "cannot read file '" + path + "': " + std::strerror(error));
     }
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) throw ParseError(SourceLocation{path, 0, 0}, "cannot read file '" + path + "'");
     sources.push_back(Source{path, std::move(text)});
   }
   if (sources.empty()) throw ParseError(SourceLocation{"<no input>", 0, 0}, "no PPDDL files given");
