@@ -7,8 +7,27 @@ namespace riskplan::ppddl {
 
 namespace {
 
-inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
-inline bool is_delimiter(char c) { return is_space(c) || c == '(' || c == ')' || c == ';'; }
+enum class CharClass : unsigned char { Symbol, Space, Newline, Open, Close, Comment };
+
+struct CharTable {
+  CharClass table[256];
+  constexpr CharTable() : table() {
+    for (CharClass& c : table) c = CharClass::Symbol;
+    table[static_cast<unsigned char>(' ')] = CharClass::Space;
+    table[static_cast<unsigned char>('\t')] = CharClass::Space;
+    table[static_cast<unsigned char>('\r')] = CharClass::Space;
+    table[static_cast<unsigned char>('\f')] = CharClass::Space;
+    table[static_cast<unsigned char>('\v')] = CharClass::Space;
+    table[static_cast<unsigned char>('\n')] = CharClass::Newline;
+    table[static_cast<unsigned char>('(')] = CharClass::Open;
+    table[static_cast<unsigned char>(')')] = CharClass::Close;
+    table[static_cast<unsigned char>(';')] = CharClass::Comment;
+  }
+};
+
+constexpr CharTable char_table{};
+
+inline CharClass char_class(char c) { return char_table.table[static_cast<unsigned char>(c)]; }
 inline bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 /// Parses a run of decimal digits into value, checking for overflow.
@@ -27,47 +46,48 @@ bool parse_digits(std::string_view digits, std::int64_t& value) {
 
 std::vector<Token> tokenize(std::string_view text) {
   std::vector<Token> tokens;
-  tokens.reserve(text.size() / 4 + 1);
-  const std::size_t n = text.size();
-  std::size_t i = 0;
+  tokens.reserve(text.size() / 6 + 16);
+  const char* const begin = text.data();
+  const char* const end = begin + text.size();
+  const char* p = begin;
+  const char* line_start = begin;
   int line = 1;
-  std::size_t line_start = 0;
-  while (i < n) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++i;
+  while (p < end) {
+    const CharClass k = char_class(*p);
+    if (k == CharClass::Space) {
+      ++p;
+      continue;
+    }
+    if (k == CharClass::Newline) {
+      ++p;
       ++line;
-      line_start = i;
+      line_start = p;
       continue;
     }
-    if (is_space(c)) {
-      ++i;
-      continue;
-    }
-    if (c == ';') {
-      while (i < n && text[i] != '\n') ++i;
+    if (k == CharClass::Comment) {
+      while (p < end && *p != '\n') ++p;
       continue;
     }
     Token token;
     token.line = line;
-    token.column = static_cast<int>(i - line_start) + 1;
-    if (c == '(' || c == ')') {
-      token.kind = c == '(' ? Token::Kind::LParen : Token::Kind::RParen;
-      token.text = text.substr(i, 1);
-      ++i;
+    token.column = static_cast<int>(p - line_start) + 1;
+    const char* const start = p;
+    if (k == CharClass::Open || k == CharClass::Close) {
+      token.kind = k == CharClass::Open ? Token::Kind::LParen : Token::Kind::RParen;
+      ++p;
     } else {
-      const std::size_t start = i;
-      while (i < n && !is_delimiter(text[i])) ++i;
       token.kind = Token::Kind::Symbol;
-      token.text = text.substr(start, i - start);
+      ++p;
+      while (p < end && char_class(*p) == CharClass::Symbol) ++p;
     }
+    token.text = std::string_view(start, static_cast<std::size_t>(p - start));
     tokens.push_back(token);
   }
-  Token end;
-  end.kind = Token::Kind::End;
-  end.line = line;
-  end.column = static_cast<int>(n - line_start) + 1;
-  tokens.push_back(end);
+  Token last;
+  last.kind = Token::Kind::End;
+  last.line = line;
+  last.column = static_cast<int>(end - line_start) + 1;
+  tokens.push_back(last);
   return tokens;
 }
 

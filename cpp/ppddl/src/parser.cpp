@@ -52,6 +52,12 @@ const std::vector<std::string>& known_requirements() {
   return known;
 }
 
+std::string atom_text(const Atom& a) {
+  std::string out = "(" + a.predicate;
+  for (const Term& t : a.args) out += " " + t.name;
+  return out + ")";
+}
+
 /// A problem as read, with where its `:domain` name was written (for the mismatch error).
 struct ReadProblem {
   Problem problem;
@@ -549,9 +555,28 @@ class Reader {
   }
 
   // --- problem --------------------------------------------------------------------------------
+  /// Hashes and compares atoms of p.init by index, so that duplicates are found without building
+  /// a key string per atom.
+  struct InitAtomHash {
+    const std::vector<Atom>* atoms;
+    std::size_t operator()(std::size_t i) const {
+      const Atom& a = (*atoms)[i];
+      std::size_t h = std::hash<std::string>()(a.predicate);
+      for (const Term& t : a.args) h = h * 1000003u ^ std::hash<std::string>()(t.name);
+      return h;
+    }
+  };
+  struct InitAtomEqual {
+    const std::vector<Atom>* atoms;
+    bool operator()(std::size_t i, std::size_t j) const {
+      const Atom& a = (*atoms)[i];
+      const Atom& b = (*atoms)[j];
+      return a.predicate == b.predicate && a.args == b.args;
+    }
+  };
+
   void read_init(Problem& p) {
-    std::unordered_set<std::string> seen;
-    std::string key;
+    std::unordered_set<std::size_t, InitAtomHash, InitAtomEqual> seen(64, InitAtomHash{&p.init}, InitAtomEqual{&p.init});
     while (!at_rparen()) {
       const Token& first = peek();
       if (first.kind == Token::Kind::LParen && peek_at(1).kind == Token::Kind::Symbol && peek_at(1).text == "=") {
@@ -574,17 +599,11 @@ class Reader {
       if (first.kind != Token::Kind::LParen && !(first.kind == Token::Kind::Symbol && is_name(first))) {
         expected("an atom or ')' to end :init", first);
       }
-      Atom atom = read_atom("0-ary atom");
-      key = atom.predicate;
-      for (const Term& t : atom.args) {
-        key += ' ';
-        key += t.name;
+      p.init.push_back(read_atom("0-ary atom"));
+      if (!seen.insert(p.init.size() - 1).second) {
+        warn(first, "duplicate atom '" + atom_text(p.init.back()) + "' in :init ignored");
+        p.init.pop_back();
       }
-      if (!seen.insert(key).second) {
-        warn(first, "duplicate atom '(" + key + ")' in :init ignored");
-        continue;
-      }
-      p.init.push_back(std::move(atom));
     }
     next();
   }
@@ -712,11 +731,6 @@ std::string join_types(const std::vector<std::string>& types) {
   return out + ")";
 }
 
-std::string atom_text(const Atom& a) {
-  std::string out = "(" + a.predicate;
-  for (const Term& t : a.args) out += " " + t.name;
-  return out + ")";
-}
 
 class Checker {
  public:
