@@ -496,7 +496,25 @@ struct Solver {
   /// Collatz-Wielandt certificate (Log): the largest set S of super states such that every choice
   /// of every state in S satisfies sum_{t in S} P e^(lambda c) e^v(t) >= (1+delta) e^v(s). Then no
   /// policy has finite utility from any state of S.
-  std::vector<std::uint8_t> divergence_certificate(const Block& b, const std::vector<double>& v) const {
+  std::vector<std::uint8_t> divergence_certificate(const Block& b, const std::vector<double>& v0) const {
+    // Candidate vector: x = ln sum_{j<L} e^(v_j) over L Jacobi iterates v_j = T^j v0. As T is
+    // monotone and superadditive in U = e^W (a minimum of linear maps), T e^x >= e^x + e^(v_L) - e^(v_0),
+    // so wherever the iterates keep growing, x satisfies the certificate; it is then checked directly.
+    const std::size_t len = std::min<std::size_t>(2 * static_cast<std::size_t>(b.ns) + 2, 258);
+    std::vector<double> v = v0, next(b.ns), x = v0;
+    for (std::size_t j = 1; j < len; ++j) {
+      for (std::uint32_t u = 0; u < b.ns; ++u) {
+        double best = kInf;
+        for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) best = std::min(best, q_log(b, k, b.k_lo[k], v));
+        next[u] = std::max(best, v[u]);
+      }
+      v.swap(next);
+      for (std::uint32_t u = 0; u < b.ns; ++u) x[u] = detail::log_add(x[u], v[u]);
+    }
+    return certificate_on(b, x);
+  }
+
+  std::vector<std::uint8_t> certificate_on(const Block& b, const std::vector<double>& v) const {
     std::vector<std::uint8_t> in(b.ns, 1);
     for (bool changed = true; changed;) {
       changed = false;
@@ -507,7 +525,7 @@ struct Solver {
           double acc = -kInf;
           for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t)
             if (in[b.tg[t]]) acc = detail::log_add(acc, b.w[t] + v[b.tg[t]]);
-          keep = acc >= v[u] + 1e-9;
+          keep = acc >= v[u] + 1e-12 + 1e-14 * std::abs(v[u]);
         }
         if (!keep) {
           in[u] = 0;
@@ -907,12 +925,12 @@ SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt) {
                 " or cannot terminate)";
     if (opt.find_min_gamma && opt.gamma < 1.0) {
       double bad = opt.gamma, good = 1.0;
-      while (good - bad > 1e-7) {
+      while (good - bad > 5e-7) {
         const double mid = 0.5 * (good + bad);
         SolveOptions o = opt;
         o.gamma = mid;
         o.find_min_gamma = false;
-        o.max_sweeps = std::min<std::size_t>(opt.max_sweeps, 2'000'000);
+        o.max_sweeps = std::min<std::size_t>(opt.max_sweeps, 20'000);  // undecided probes count as infeasible
         const Internal probe = solve_internal(m, o, true);
         r.sweeps += probe.sweeps;
         r.transition_updates += probe.updates;

@@ -351,11 +351,24 @@ TEST(Solve, OptionsValidation) {
 TEST(Solve, BracketContainsExactValueOnRandomModels) {
   for (std::uint64_t seed = 1; seed <= 30; ++seed) {
     const auto m = riskplan::mdp::testing::random_mdp(seed, 25);
-    for (double g : {1.0, 0.7}) {
+    for (double g : {1.0, 0.95, 0.7}) {
       SolveOptions o = with_gamma(g);
       o.dead_end_penalty = 40;
       const auto r = solve(m, o);
-      ASSERT_TRUE(r.feasible) << seed;
+      if (!r.feasible) {
+        // Infeasible: the reported smallest feasible gamma must be feasible, slightly less not.
+        ASSERT_LT(g, 1.0);
+        ASSERT_TRUE(r.min_feasible_gamma.has_value());
+        SolveOptions o2 = o;
+        o2.find_min_gamma = false;
+        o2.epsilon = 1e-3;          // near the critical gamma value iteration converges slowly;
+        o2.max_sweeps = 200'000;    // feasibility only needs a finite upper bound
+        o2.gamma = *r.min_feasible_gamma;
+        EXPECT_TRUE(solve(m, o2).feasible) << seed;
+        o2.gamma = *r.min_feasible_gamma - 1e-5;
+        EXPECT_FALSE(solve(m, o2).feasible) << seed;
+        continue;
+      }
       EXPECT_LE(r.lower_bound, r.upper_bound + 1e-12);
       EXPECT_LE(r.upper_bound - r.lower_bound, 1e-9 * 1.01) << seed << " " << g;
       // The upper bound is the exact value of the returned policy.
