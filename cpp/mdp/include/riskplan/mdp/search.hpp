@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// Heuristic search on implicit models too large to build explicitly: ILAO* (improved LAO*,
+/// deterministic) and LRTDP (labelled RTDP, seeded), for expected cost (gamma = 1) and
+/// exponential utility in log space (gamma < 1; an admissible h on the expected cost-to-go gives
+/// W = ln U >= lambda h, since the certainty equivalent is >= the expected cost).
+///
+/// Dead ends are handled in Penalty mode only: non-goal states without actions, and states whose
+/// fully expanded closure contains no goal (traps), cost D to enter. MaxProb needs the maximal
+/// goal probability of every state, hence an explicit model: search() rejects it.
+///
+/// Soundness: the algorithms grow an envelope of expanded states. When the greedy policy stops
+/// expanding, the envelope is solved exactly by solve() with every unexpanded state ("tip")
+/// replaced by a terminal of cost h (a relaxation, so its value is a lower bound on the optimum).
+/// If that policy reaches a tip, the tips it reaches are expanded and the search goes on;
+/// otherwise its value on the states it reaches is exact (the upper bound) and the envelope's
+/// value at the initial state is the lower bound.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "riskplan/mdp/explicit_mdp.hpp"
+#include "riskplan/mdp/model.hpp"
+#include "riskplan/mdp/solve.hpp"
+
+namespace riskplan::mdp {
+
+enum class SearchAlgorithm { ILao, Lrtdp };
+
+struct SearchOptions {
+  SearchAlgorithm algorithm = SearchAlgorithm::ILao;
+  std::size_t state_limit = 5'000'000;  ///< maximum number of expanded states (StateLimitExceeded beyond)
+  std::uint64_t seed = 0;               ///< LRTDP outcome sampling
+  double epsilon = 1e-6;                ///< Bellman residual (cost units) of the search phase
+};
+
+struct SearchResult {
+  bool feasible = true;
+  std::string message;
+  double value_at_initial = 0, lower_bound = 0, upper_bound = 0;  ///< objective (expected cost or CE) at s0
+  /// Of the returned policy (exact, same dead-end semantics as solve()).
+  double goal_probability = 0, expected_cost = 0, cost_variance = 0, certainty_equivalent = 0;
+  std::size_t states_expanded = 0, states_generated = 0;
+  ExplicitMdp chain;                   ///< the policy's reachable Markov chain (policy_chain)
+  std::vector<StateId> chain_states;   ///< model StateId of each chain state
+  std::vector<std::string> plan_labels_by_chain_state;  ///< action label per chain state ("" if none)
+  std::vector<std::int32_t> policy_by_chain_state;      ///< model action index per chain state (-1 if none)
+  std::uint64_t transition_updates = 0;
+};
+
+/// Searches @p model from its initial state. @p h must be a lower bound on the expected cost to
+/// go (h = 0 is always admissible when costs are >= 0); the lower bound reported is only sound
+/// if it is.
+/// @throws std::invalid_argument for MaxProb mode or invalid options, StateLimitExceeded.
+SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt, const SearchOptions& so);
+
+}  // namespace riskplan::mdp

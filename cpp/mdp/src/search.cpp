@@ -1,0 +1,392 @@
+#include "riskplan/mdp/search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "detail.hpp"
+#include "riskplan/mdp/build.hpp"
+#include "riskplan/mdp/evaluate.hpp"
+
+namespace riskplan::mdp {
+
+namespace {
+
+using detail::kInf;
+
+struct Node {
+  std::uint8_t status = 0;  // 0 unseen, 1 generated, 2 expanded
+  bool goal = false;
+  bool solved = false;
+  double v = 0;             // internal units (cost or W)
+  std::uint32_t cbeg = 0, cend = 0;
+  std::uint32_t mark = 0;
+};
+
+struct Search {
+  ImplicitModel& model;
+  const Heuristic& h;
+  SolveOptions opt;
+  SearchOptions so;
+  bool log_mode;
+  double lambda;
+  std::vector<Node> nodes;
+  std::vector<std::uint64_t> tbeg{0};  // per choice: into transitions
+  std::vector<StateId> tt;
+  std::vector<double> tp, tc;
+  std::size_t expanded = 0, generated = 0;
+  std::uint64_t updates = 0;
+  std::uint32_t pass = 0;
+  std::vector<Outcome> buf;
+
+  Search(ImplicitModel& m, const Heuristic& hh, const SolveOptions& o, const SearchOptions& s)
+      : model(m), h(hh), opt(o), so(s), log_mode(o.gamma < 1.0), lambda(o.gamma < 1.0 ? -std::log(o.gamma) : 1.0) {}
+
+  double scale() const { return log_mode ? lambda : 1.0; }
+
+  Node& node(StateId s) {
+    if (s >= nodes.size()) nodes.resize(static_cast<std::size_t>(s) + 1);
+    return nodes[s];
+  }
+
+  void generate(StateId s) {
+    Node& n = node(s);
+    if (n.status != 0) return;
+    n.status = 1;
+    ++generated;
+    n.goal = model.is_goal(s);
+    n.v = n.goal ? 0.0 : scale() * h(s);
+  }
+
+  void expand(StateId s) {
+    if (nodes[s].status == 2 || nodes[s].goal) return;
+    if (expanded >= so.state_limit)
+      throw StateLimitExceeded(so.state_limit, "raise SearchOptions.state_limit or use a more informed heuristic");
+    ++expanded;
+    const std::size_t na = model.num_actions(s);
+    const auto cb = static_cast<std::uint32_t>(tbeg.size() - 1);
+    for (std::size_t a = 0; a < na; ++a) {
+      model.outcomes(s, a, buf);
+      for (const auto& o : buf) {
+        if (!(o.probability > 0)) continue;
+        tt.push_back(o.target);
+        tp.push_back(o.probability);
+        tc.push_back(o.cost);
+      }
+      tbeg.push_back(tt.size());
+    }
+    for (auto k = cb; k < tbeg.size() - 1; ++k)
+      for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) generate(tt[t]);
+    Node& n = nodes[s];  // generate() may have reallocated
+    n.status = 2;
+    n.cbeg = cb;
+    n.cend = static_cast<std::uint32_t>(tbeg.size() - 1);
+    if (n.cbeg == n.cend) n.v = scale() * opt.dead_end_penalty;  // dead end
+  }
+
+  bool terminal(StateId s) const {
+    const Node& n = nodes[s];
+    return n.goal || (n.status == 2 && n.cbeg == n.cend);
+  }
+
+  double q(std::uint32_t k) {
+    updates += tbeg[k + 1] - tbeg[k];
+    if (!log_mode) {
+      double acc = 0;
+      for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) acc += tp[t] * (tc[t] + nodes[tt[t]].v);
+      return acc;
+    }
+    double mx = -kInf;
+    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) mx = std::max(mx, std::log(tp[t]) + lambda * tc[t] + nodes[tt[t]].v);
+    if (!(mx < kInf)) return kInf;
+    double sum = 0;
+    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) sum += std::exp(std::log(tp[t]) + lambda * tc[t] + nodes[tt[t]].v - mx);
+    return mx + std::log(sum);
+  }
+
+  /// Bellman backup; returns the residual and sets best (global choice index).
+  double backup(StateId s, std::uint32_t& best) {
+    Node& n = nodes[s];
+    best = n.cbeg;
+    if (terminal(s) || n.status != 2) return 0;
+    double bv = kInf;
+    for (auto k = n.cbeg; k < n.cend; ++k) {
+      const double x = q(k);
+      if (x < bv) {
+        bv = x;
+        best = k;
+      }
+    }
+    // Monotone lower bounds: never decrease (the envelope solve may have raised values).
+    const double nv = std::max(bv, nodes[s].v);
+    const double res = std::isfinite(nv) ? std::abs(nv - nodes[s].v) : (nodes[s].v == kInf ? 0 : kInf);
+    nodes[s].v = nv;
+    return res;
+  }
+
+  std::uint32_t greedy(StateId s) {
+    std::uint32_t best;
+    const double keep = nodes[s].v;
+    double bv = kInf;
+    best = nodes[s].cbeg;
+    for (auto k = nodes[s].cbeg; k < nodes[s].cend; ++k) {
+      const double x = q(k);
+      if (x < bv) { bv = x; best = k; }
+    }
+    (void)keep;
+    return best;
+  }
+
+  // ------------------------------------------------------------ ILAO*
+  /// One depth-first pass over the greedy graph; returns expansions; max residual in res.
+  std::size_t ilao_pass(StateId s0, double& res) {
+    ++pass;
+    std::size_t exp = 0;
+    res = 0;
+    struct Frame {
+      StateId s;
+      std::uint32_t k;
+      std::uint64_t t;
+    };
+    std::vector<Frame> stack;
+    auto enter = [&](StateId s) {
+      nodes[s].mark = pass;
+      if (nodes[s].goal) return;
+      if (nodes[s].status != 2) {
+        expand(s);
+        ++exp;
+        std::uint32_t b;
+        res = std::max(res, backup(s, b));
+        return;
+      }
+      if (terminal(s)) return;
+      std::uint32_t b;
+      res = std::max(res, backup(s, b));
+      stack.push_back({s, b, tbeg[b]});
+    };
+    enter(s0);
+    while (!stack.empty()) {
+      Frame& f = stack.back();
+      if (f.t < tbeg[f.k + 1]) {
+        const StateId x = tt[f.t++];
+        if (nodes[x].mark != pass) enter(x);
+        continue;
+      }
+      const StateId s = f.s;
+      stack.pop_back();
+      std::uint32_t b;
+      res = std::max(res, backup(s, b));
+    }
+    return exp;
+  }
+
+  // ------------------------------------------------------------ LRTDP
+  double residual(StateId s) {
+    if (terminal(s) || nodes[s].status != 2) return 0;
+    double bv = kInf;
+    for (auto k = nodes[s].cbeg; k < nodes[s].cend; ++k) bv = std::min(bv, q(k));
+    bv = std::max(bv, nodes[s].v);
+    return std::isfinite(bv) ? std::abs(bv - nodes[s].v) : 0.0;
+  }
+
+  bool check_solved(StateId s, double eps) {
+    bool rv = true;
+    std::vector<StateId> open, closed;
+    ++pass;
+    if (!nodes[s].solved) { open.push_back(s); nodes[s].mark = pass; }
+    while (!open.empty()) {
+      const StateId x = open.back();
+      open.pop_back();
+      closed.push_back(x);
+      if (nodes[x].goal || terminal(x)) continue;
+      if (nodes[x].status != 2) { expand(x); rv = false; continue; }
+      if (residual(x) > eps) { rv = false; continue; }
+      const auto k = greedy(x);
+      for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) {
+        const StateId y = tt[t];
+        if (!nodes[y].solved && nodes[y].mark != pass) {
+          nodes[y].mark = pass;
+          open.push_back(y);
+        }
+      }
+    }
+    if (rv) {
+      for (StateId x : closed) nodes[x].solved = true;
+    } else {
+      for (auto it = closed.rbegin(); it != closed.rend(); ++it) {
+        std::uint32_t b;
+        backup(*it, b);
+      }
+    }
+    return rv;
+  }
+
+  void lrtdp_trial(StateId s0, std::mt19937_64& rng, double eps) {
+    std::vector<StateId> visited;
+    StateId s = s0;
+    const std::size_t max_depth = 100000;
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    while (!nodes[s].solved && visited.size() < max_depth) {
+      visited.push_back(s);
+      if (nodes[s].goal) break;
+      if (nodes[s].status != 2) expand(s);
+      if (terminal(s)) break;
+      std::uint32_t b;
+      backup(s, b);
+      const auto k = greedy(s);
+      double r = u(rng), acc = 0;
+      StateId next = tt[tbeg[k + 1] - 1];
+      for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) {
+        acc += tp[t];
+        if (r < acc) { next = tt[t]; break; }
+      }
+      s = next;
+    }
+    while (!visited.empty()) {
+      const StateId x = visited.back();
+      visited.pop_back();
+      if (!check_solved(x, eps)) break;
+    }
+  }
+
+  // ------------------------------------------------------------ envelope verification
+  struct Envelope {
+    ExplicitMdp mdp;
+    std::vector<StateId> model_of;      // env id -> model id (last entry: pseudo goal)
+    std::vector<std::uint32_t> env_of;  // model id -> env id
+    std::vector<std::uint32_t> first_choice;  // model-level choice offset per env state
+  };
+
+  Envelope envelope() {
+    Envelope e;
+    e.env_of.assign(nodes.size(), detail::kNone);
+    for (StateId s = 0; s < nodes.size(); ++s)
+      if (nodes[s].status != 0) {
+        e.env_of[s] = static_cast<std::uint32_t>(e.model_of.size());
+        e.model_of.push_back(s);
+      }
+    const auto pseudo = static_cast<StateId>(e.model_of.size());
+    std::vector<Outcome> outs;
+    for (std::size_t i = 0; i < e.model_of.size(); ++i) {
+      const StateId s = e.model_of[i];
+      const Node& n = nodes[s];
+      e.mdp.add_state(n.goal);
+      if (n.goal) continue;
+      if (n.status == 1) {  // tip: terminal at cost h
+        e.mdp.add_choice({{pseudo, 1.0, h(s)}});
+        continue;
+      }
+      for (auto k = n.cbeg; k < n.cend; ++k) {
+        outs.clear();
+        for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) outs.push_back({e.env_of[tt[t]], tp[t], tc[t]});
+        e.mdp.add_choice(outs);
+      }
+    }
+    e.mdp.add_state(true);
+    e.model_of.push_back(pseudo);
+    e.mdp.initial = e.env_of[model.initial_state()];
+    return e;
+  }
+};
+
+}  // namespace
+
+SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt_in, const SearchOptions& so) {
+  opt_in.validate();
+  if (opt_in.dead_ends == DeadEndMode::MaxProb)
+    throw std::invalid_argument(
+        "search: SolveOptions.dead_ends = MaxProb needs the maximal goal probability of every state, which "
+        "requires an explicit model; use build_explicit() and solve(), or Penalty mode");
+  if (!(so.epsilon > 0)) throw std::invalid_argument("SearchOptions.epsilon must be > 0");
+  if (so.state_limit == 0) throw std::invalid_argument("SearchOptions.state_limit must be > 0");
+  if (!h) throw std::invalid_argument("search: heuristic is empty");
+  SolveOptions opt = opt_in;
+  opt.find_min_gamma = false;
+  Search S(model, h, opt, so);
+  const StateId s0 = model.initial_state();
+  S.generate(s0);
+  const double eps = so.epsilon * S.scale();
+  std::mt19937_64 rng(so.seed);
+  SearchResult out;
+  SolveResult sol;
+  Search::Envelope env;
+  std::size_t budget = 64;
+  for (;;) {
+    // Search phase: grow the envelope along the greedy policy.
+    if (so.algorithm == SearchAlgorithm::ILao) {
+      for (std::size_t it = 0; it < budget; ++it) {
+        double res;
+        const auto e = S.ilao_pass(s0, res);
+        if (e == 0 && res <= eps) break;
+      }
+    } else {
+      for (std::size_t it = 0; it < budget && !S.nodes[s0].solved; ++it) S.lrtdp_trial(s0, rng, eps);
+    }
+    budget = std::min<std::size_t>(budget * 2, 1u << 20);
+    // Verification: solve the envelope exactly with tips as terminals of cost h.
+    env = S.envelope();
+    sol = solve(env.mdp, opt);
+    S.updates += sol.transition_updates;
+    if (!sol.feasible) {
+      out.feasible = false;
+      out.message = "infeasible: even the relaxed envelope (unexpanded states valued by the heuristic) has no "
+                    "finite-utility policy at gamma = " + std::to_string(opt.gamma);
+      out.lower_bound = out.upper_bound = out.value_at_initial = kInf;
+      break;
+    }
+    // Tips reached by the envelope policy.
+    std::vector<StateId> tips;
+    {
+      std::vector<std::uint8_t> seen(env.mdp.num_states(), 0);
+      std::vector<StateId> q{env.mdp.initial};
+      seen[env.mdp.initial] = 1;
+      for (std::size_t i = 0; i < q.size(); ++i) {
+        const StateId x = q[i];
+        if (x + 1 == env.mdp.num_states() || sol.policy[x] < 0) continue;
+        const StateId ms = env.model_of[x];
+        if (S.nodes[ms].status == 1 && !S.nodes[ms].goal) { tips.push_back(ms); continue; }
+        const auto k = env.mdp.state_begin[x] + static_cast<std::uint64_t>(sol.policy[x]);
+        for (auto t = env.mdp.choice_begin[k]; t < env.mdp.choice_begin[k + 1]; ++t)
+          if (!seen[env.mdp.target[t]]) { seen[env.mdp.target[t]] = 1; q.push_back(env.mdp.target[t]); }
+      }
+    }
+    if (tips.empty()) break;
+    // Raise the search values to the envelope's lower bounds, then expand the reached tips.
+    for (std::size_t i = 0; i + 1 < env.model_of.size(); ++i) {
+      const StateId ms = env.model_of[i];
+      if (S.nodes[ms].status == 2) S.nodes[ms].v = std::max(S.nodes[ms].v, S.scale() * sol.lower_value[i]);
+      S.nodes[ms].solved = false;
+    }
+    for (StateId t : tips) S.expand(t);
+  }
+  out.states_expanded = S.expanded;
+  out.states_generated = S.generated;
+  out.transition_updates = S.updates;
+  if (!out.feasible) return out;
+  out.lower_bound = sol.lower_bound;
+  out.upper_bound = sol.upper_bound;
+  out.value_at_initial = sol.upper_bound;
+  out.goal_probability = sol.goal_probability;
+  out.expected_cost = sol.expected_cost;
+  out.cost_variance = sol.cost_variance;
+  out.certainty_equivalent = sol.certainty_equivalent;
+  out.message = sol.message;
+  // The policy's Markov chain in model terms.
+  auto pol = [&](StateId ms) -> int {
+    if (ms >= env.env_of.size() || env.env_of[ms] == detail::kNone) return -1;
+    return sol.policy[env.env_of[ms]];
+  };
+  out.chain = policy_chain(model, pol, so.state_limit, &out.chain_states);
+  out.plan_labels_by_chain_state.resize(out.chain.num_states());
+  out.policy_by_chain_state.resize(out.chain.num_states(), -1);
+  for (StateId i = 0; i < out.chain.num_states(); ++i) {
+    if (out.chain.num_choices(i) > 0) {
+      out.policy_by_chain_state[i] = pol(out.chain_states[i]);
+      if (!out.chain.choice_labels.empty()) out.plan_labels_by_chain_state[i] = out.chain.choice_labels[out.chain.state_begin[i]];
+    }
+  }
+  return out;
+}
+
+}  // namespace riskplan::mdp
