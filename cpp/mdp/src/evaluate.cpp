@@ -1,6 +1,7 @@
 #include "riskplan/mdp/evaluate.hpp"
 
 #include <Eigen/SparseCore>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,40 @@ namespace {
 
 using detail::kInf;
 using detail::kNone;
+
+/// Solves (I - P) systems of one chain SCC: sparse LU up to a few thousand states, BiCGSTAB
+/// (tolerance 1e-15, diagonal preconditioner) above, falling back to LU if it does not converge.
+struct LinearSolver {
+  using SpMat = Eigen::SparseMatrix<double>;
+  const SpMat& a;
+  bool ok = true;
+  bool iterative;
+  Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
+  Eigen::BiCGSTAB<SpMat> it;
+  explicit LinearSolver(const SpMat& m) : a(m), iterative(m.rows() > 3000) {
+    if (iterative) {
+      it.setTolerance(1e-15);
+      it.setMaxIterations(10000);
+      it.compute(a);
+      if (it.info() != Eigen::Success) iterative = false;
+    }
+    if (!iterative) {
+      lu.compute(a);
+      ok = lu.info() == Eigen::Success;
+    }
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) {
+    if (iterative) {
+      Eigen::VectorXd x = it.solve(b);
+      if (it.info() == Eigen::Success || it.error() < 1e-12) return x;
+      iterative = false;
+      lu.compute(a);
+      ok = lu.info() == Eigen::Success;
+    }
+    if (!ok) throw std::runtime_error("evaluate_policy: singular chain system");
+    return lu.solve(b);
+  }
+};
 
 enum Kind : std::uint8_t { kTransient = 0, kGoal = 1, kDead = 2 };
 
@@ -185,9 +220,7 @@ PolicyEvaluation evaluate_policy(const ExplicitMdp& m, const Policy& policy, dou
     }
     SpMat a(sz, sz);
     a.setFromTriplets(trip.begin(), trip.end());
-    Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
-    lu.compute(a);
-    if (lu.info() != Eigen::Success) throw std::runtime_error("evaluate_policy: singular chain system");
+    LinearSolver lu(a);
     const Eigen::VectorXd sx = lu.solve(rx), sm = lu.solve(rm);
     for (std::uint32_t i = 0; i < sz; ++i) {
       const StateId s = ch.states[comps.nodes[b + i]];
@@ -244,9 +277,8 @@ PolicyEvaluation evaluate_policy(const ExplicitMdp& m, const Policy& policy, dou
         if (!finite) break;
         SpMat ml(sz, sz);
         ml.setFromTriplets(trip.begin(), trip.end());
-        Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lul;
-        lul.compute(ml);
-        if (lul.info() != Eigen::Success) { finite = false; break; }
+        LinearSolver lul(ml);
+        if (!lul.ok) { finite = false; break; }
         const Eigen::VectorXd y = lul.solve(rb);
         double change = 0;
         for (std::uint32_t i = 0; i < sz; ++i) {

@@ -147,12 +147,9 @@ std::vector<std::uint8_t> prob1_max(const ExplicitMdp& m) {
 }
 
 std::vector<std::uint8_t> prob1_min(const ExplicitMdp& m) {
-  // Complement of Prob0E-of-goal's-complement: states from which some policy avoids the goal
-  // with positive probability. A state can avoid the goal with positive probability iff it can
-  // reach (avoiding the goal) a dead end or a set closed under some choices that contains no goal.
-  // Computed as: W = greatest set of non-goal states where every state has a choice... we use
-  // the standard: Prob1A(goal) = complement of the states that can reach, avoiding goal, the
-  // set E of states having a strategy to avoid goal forever (Prob0E), by backward search.
+  // A policy avoids the goal with positive probability from s iff s can reach, through non-goal
+  // states, the set E of states with a policy that avoids the goal forever (greatest fixpoint of
+  // non-goal states that are dead ends or have a choice staying in E). Prob1A is the complement.
   const std::size_t n = m.num_states();
   // E: greatest fixpoint of non-goal states with a choice staying in E, or no choice at all.
   std::vector<std::uint8_t> e(n, 0);

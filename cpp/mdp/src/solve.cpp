@@ -60,6 +60,9 @@ struct Block {
   std::uint64_t global_transitions = 0;
 };
 
+/// Blocks larger than this get optimistic (iterative, sound) upper bounds instead of a sparse LU.
+constexpr std::uint32_t kExactEvaluationLimit = 2000;
+
 struct Solver {
   const ExplicitMdp& m;
   Mode mode;
@@ -493,6 +496,42 @@ struct Solver {
     return true;
   }
 
+  /// Optimistic upper bound for large blocks (no sparse factorization): u = vlo + tau, then a few
+  /// Jacobi steps u <- T u; once T u <= u everywhere, the greedy policy w.r.t. u is proper (zero-cost
+  /// end components are collapsed and internal costs are >= 0) and its value is <= T u <= u, so
+  /// T u is a sound upper bound. Returns false if the check fails.
+  bool optimistic_upper(const Block& b, const std::vector<double>& vlo, double tau, std::vector<double>& out,
+                        std::vector<std::uint32_t>& pol) {
+    std::vector<double> u(b.ns), tu(b.ns);
+    for (std::uint32_t i = 0; i < b.ns; ++i) u[i] = vlo[i] + tau;
+    for (int round = 0; round < 4; ++round) {
+      bool ok_all = true;
+      for (std::uint32_t i = 0; i < b.ns; ++i) {
+        double best = kInf;
+        for (auto k = b.sbeg[i]; k < b.sbeg[i + 1]; ++k) {
+          double q;
+          if (mode == Mode::Log) {
+            q = q_log(b, k, b.k_hi[k], u);
+          } else {
+            q = b.k_hi[k];
+            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * u[b.tg[t]];
+          }
+          best = std::min(best, q);
+        }
+        tu[i] = best;
+        if (!(best <= u[i])) ok_all = false;
+      }
+      updates += b.tg.size();
+      if (ok_all) {
+        pol = greedy(b, b.k_hi, u);
+        out = tu;
+        return true;
+      }
+      u.swap(tu);
+    }
+    return false;
+  }
+
   /// Collatz-Wielandt certificate (Log): the largest set S of super states such that every choice
   /// of every state in S satisfies sum_{t in S} P e^(lambda c) e^v(t) >= (1+delta) e^v(s). Then no
   /// policy has finite utility from any state of S.
@@ -594,6 +633,7 @@ struct Solver {
       }
       std::size_t local = 0, next_check = 1;
       bool small_used = false;
+      double previous_check_delta = kInf;
       const double tol = 1e-3 * target;
       std::vector<double> cand;
       for (;;) {
@@ -617,6 +657,8 @@ struct Solver {
             next_check = 2 * local;
             small_used = false;
           }
+          const double last_check_delta = previous_check_delta;
+          previous_check_delta = delta;
           if (mode == Mode::Prob) {
             double gap = 0;
             for (std::uint32_t u = 0; u < b.ns; ++u) gap = std::max(gap, vhi[u] - vlo[u]);
@@ -625,8 +667,15 @@ struct Solver {
               break;
             }
           } else {
-            auto g = greedy(b, b.k_lo, vlo);
-            if (evaluate(b, g, vlo, cand)) {
+            std::vector<std::uint32_t> g;
+            bool have = false;
+            if (b.ns > kExactEvaluationLimit) {
+              have = optimistic_upper(b, vlo, 0.5 * target, cand, g);
+            } else {
+              g = greedy(b, b.k_lo, vlo);
+              have = evaluate(b, g, vlo, cand);
+            }
+            if (have) {
               double gap = 0;
               for (std::uint32_t u = 0; u < b.ns; ++u) {
                 cand[u] = std::max(cand[u], vlo[u]);
@@ -637,7 +686,8 @@ struct Solver {
                 vhi = cand;
                 break;
               }
-            } else if (mode == Mode::Log) {
+            } else if (mode == Mode::Log && local >= 64 && !(delta < 0.5 * last_check_delta)) {
+              // The iterates are not contracting: look for a divergence certificate.
               auto cert = divergence_certificate(b, vlo);
               std::vector<StateId> gone;
               for (std::uint32_t u = 0; u < b.ns; ++u)
