@@ -9,7 +9,7 @@ foreach(module mdp ppddl)
     target_compile_definitions(test_${module} PRIVATE
       RISKPLAN_SHARED_DATA_DIR="${RISKPLAN_SHARED_DATA_DIR}"
       RISKPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+    gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module} TIMEOUT 300)
   endif()
 endforeach()
 

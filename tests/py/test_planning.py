@@ -95,8 +95,8 @@ def test_sweep_finds_the_three_routes_with_ordered_gamma_ranges(problem):
     assert routes["B"].expected_cost == pytest.approx(PREFIX + 2 * (1.8 + 0.25), abs=1e-7)
     assert routes["C"].expected_cost == pytest.approx(PREFIX + 5.6, abs=1e-7)
     # Policy switches where the routes' certainty equivalents cross (closed form, root-found).
-    g_ab = math.exp(-brentq(lambda l: route_ce("A", l) - route_ce("B", l), 1e-6, 5))
-    g_bc = math.exp(-brentq(lambda l: route_ce("B", l) - route_ce("C", l), 1e-6, 5))
+    g_ab = math.exp(-brentq(lambda l: route_ce("A", l) - route_ce("B", l), 1e-6, 1.0))
+    g_bc = math.exp(-brentq(lambda l: route_ce("B", l) - route_ce("C", l), 1e-6, 1.0))
     assert min(routes["A"].gammas) > g_ab > max(routes["B"].gammas)
     assert min(routes["B"].gammas) > g_bc > max(routes["C"].gammas)
     for c in s.candidates:

@@ -1,0 +1,126 @@
+#pragma once
+/// @file
+/// The planning front end: a parsed PPDDL task, grounded once, solved for one risk parameter γ
+/// or swept over many γ into distinct candidate plans (Koenig–Simmons exponential utility).
+/// This is what onboard software links: `riskplan::ppddl`.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "riskplan/mdp/explicit_mdp.hpp"
+#include "riskplan/mdp/search.hpp"
+#include "riskplan/mdp/solve.hpp"
+#include "riskplan/ppddl/ground.hpp"
+#include "riskplan/ppddl/heuristics.hpp"
+#include "riskplan/ppddl/parser.hpp"
+
+namespace riskplan::ppddl {
+
+/// How a γ is solved.
+enum class SolveMethod {
+  Auto,      ///< explicit topological value iteration when the reachable space fits, else search
+  Explicit,  ///< always build the explicit MDP (fails with StateLimitExceeded when too large)
+  Search,    ///< always heuristic search on the implicit model
+};
+
+struct PlannerOptions {
+  GroundOptions ground;            ///< grounding (state limit of the explicit model, cost model)
+  mdp::SolveOptions solve;         ///< criterion options; `solve.gamma` is overridden per call
+  mdp::SearchOptions search;       ///< used when searching
+  SolveMethod method = SolveMethod::Auto;
+  HeuristicKind heuristic = HeuristicKind::LmCut;  ///< admissible heuristic for search
+  std::size_t max_plan_length = 10'000;            ///< cap on the nominal action sequence
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+/// Wall-clock seconds spent in each stage.
+struct Timings {
+  double parse_s = 0.0;
+  double ground_s = 0.0;
+  double solve_s = 0.0;
+};
+
+/// The result of solving one γ: the policy (as the Markov chain it induces from the initial
+/// state), its nominal action sequence and its risk figures.
+struct PlanResult {
+  double gamma = 1.0;
+  bool feasible = true;
+  std::string message;                     ///< why infeasible, or empty
+  std::optional<double> min_feasible_gamma;///< when infeasible and found
+  bool explicit_model = true;              ///< solved on the explicit MDP (else by search)
+  std::size_t states = 0;                  ///< explicit: reachable states; search: states generated
+  std::size_t actions = 0;                 ///< explicit: state-action pairs; search: states expanded
+  std::size_t transitions = 0;             ///< explicit: transitions; search: transition updates
+  double goal_probability = 0.0;
+  double expected_cost = 0.0;              ///< includes the dead-end penalty in penalty mode
+  double cost_variance = 0.0;
+  double certainty_equivalent = 0.0;       ///< ln E[γ^-C] / -ln γ; equals expected_cost at γ = 1
+  double lower_bound = 0.0;                ///< sound bracket of the optimal objective at the start
+  double upper_bound = 0.0;
+  std::vector<std::string> plan;           ///< nominal action sequence (most likely outcomes)
+  mdp::ExplicitMdp chain;                  ///< the policy's Markov chain (one choice per state)
+  std::vector<mdp::StateId> chain_states;  ///< model state id of each chain state
+  Timings timings;
+};
+
+/// A distinct policy found by a sweep, with the γ values that produced it.
+struct CandidatePlan {
+  std::string id;                          ///< "P1", "P2", ... in order of expected cost
+  std::vector<double> gammas;              ///< sorted ascending
+  std::vector<double> certainty_equivalents;  ///< at each of `gammas`
+  std::vector<std::string> plan;
+  double goal_probability = 0.0;
+  double expected_cost = 0.0;
+  double cost_variance = 0.0;
+  std::size_t policy_states = 0;           ///< states the policy reaches
+  std::vector<std::pair<mdp::StateId, std::string>> signature;  ///< (state, action) pairs
+};
+
+struct SweepResult {
+  std::vector<CandidatePlan> candidates;
+  std::vector<double> infeasible_gammas;   ///< γ values with no finite-utility policy
+  Timings timings;                         ///< solve_s sums all γ
+};
+
+/// `n` values uniform in [lo, hi) from `seed` (SplitMix64; the same on every platform).
+std::vector<double> sample_gammas(std::size_t n, double lo, double hi, std::uint64_t seed);
+
+/// Grounds a task once and answers solve/sweep queries on it.
+class Planner {
+ public:
+  /// Grounds @p task. Throws ParseError/std::invalid_argument for bad models.
+  Planner(ParsedTask task, PlannerOptions options = {});
+  /// Parses and grounds the given files; parse time is recorded in the timings.
+  static Planner from_files(const std::vector<std::string>& paths, PlannerOptions options = {});
+  ~Planner();
+  Planner(Planner&&) noexcept;
+  Planner& operator=(Planner&&) noexcept;
+
+  /// Replaces the solve options (the grounding is kept). Throws std::invalid_argument.
+  void set_solve_options(const mdp::SolveOptions& options);
+  /// Chooses explicit solving, heuristic search, or automatic choice.
+  void set_method(SolveMethod method);
+
+  /// Solves one γ ∈ (0, 1].
+  PlanResult solve(double gamma);
+  /// Solves every γ and groups equal policies (compared on the states each reaches).
+  SweepResult sweep(const std::vector<double>& gammas);
+
+  const ParsedTask& task() const;
+  const PlannerOptions& options() const;
+  GroundModel& model();
+  /// The explicit MDP when the reachable space fits the state limit (built on first use).
+  const mdp::ExplicitMdp* explicit_mdp();
+  /// Parse and ground time (solve_s is 0).
+  const Timings& setup_timings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace riskplan::ppddl

@@ -1,0 +1,266 @@
+#include "riskplan/ppddl/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+
+#include "riskplan/mdp/build.hpp"
+
+namespace riskplan::ppddl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// The Markov chain a policy induces on an explicit MDP, restricted to the states it reaches.
+void extract_chain(const mdp::ExplicitMdp& m, const mdp::Policy& policy, mdp::ExplicitMdp& chain,
+                   std::vector<mdp::StateId>& chain_states) {
+  chain = mdp::ExplicitMdp{};
+  chain_states.clear();
+  std::unordered_map<mdp::StateId, mdp::StateId> index;
+  std::vector<mdp::StateId> order{m.initial};
+  index.emplace(m.initial, 0);
+  // Discover in BFS order so chain ids are stable for a given policy.
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const mdp::StateId s = order[i];
+    const int c = s < policy.size() ? policy[s] : -1;
+    if (c < 0 || m.is_goal(s)) continue;
+    const auto k = m.state_begin[s] + static_cast<std::uint64_t>(c);
+    for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) {
+      if (index.emplace(m.target[t], static_cast<mdp::StateId>(order.size())).second) order.push_back(m.target[t]);
+    }
+  }
+  std::vector<mdp::Outcome> outs;
+  for (const mdp::StateId s : order) {
+    chain.add_state(m.is_goal(s));
+    chain_states.push_back(s);
+    const int c = s < policy.size() ? policy[s] : -1;
+    if (c < 0 || m.is_goal(s)) continue;
+    const auto k = m.state_begin[s] + static_cast<std::uint64_t>(c);
+    outs.clear();
+    for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t)
+      outs.push_back({index.at(m.target[t]), m.probability[t], m.cost[t]});
+    chain.add_choice(outs, m.choice_labels.empty() ? std::string("a") + std::to_string(k) : m.choice_labels[k]);
+  }
+  chain.initial = 0;
+}
+
+/// The nominal action sequence of a chain: from the start, follow the most likely outcome that
+/// leads to a state not yet visited, until the goal, a dead end or a loop.
+std::vector<std::string> nominal_plan(const mdp::ExplicitMdp& chain, std::size_t max_length) {
+  std::vector<std::string> plan;
+  if (chain.num_states() == 0) return plan;
+  std::vector<char> visited(chain.num_states(), 0);
+  mdp::StateId s = chain.initial;
+  while (plan.size() < max_length) {
+    visited[s] = 1;
+    if (chain.is_goal(s) || chain.num_choices(s) == 0) break;
+    const auto k = chain.state_begin[s];
+    plan.push_back(chain.choice_labels.empty() ? std::string() : chain.choice_labels[k]);
+    double best_p = -1.0;
+    std::int64_t best = -1;
+    for (auto t = chain.choice_begin[k]; t < chain.choice_begin[k + 1]; ++t) {
+      if (!visited[chain.target[t]] && chain.probability[t] > best_p) {
+        best_p = chain.probability[t];
+        best = chain.target[t];
+      }
+    }
+    if (best < 0) break;
+    s = static_cast<mdp::StateId>(best);
+  }
+  return plan;
+}
+
+}  // namespace
+
+void PlannerOptions::validate() const {
+  ground.validate();
+  solve.validate();
+  if (max_plan_length == 0) throw std::invalid_argument("PlannerOptions.max_plan_length must be positive");
+}
+
+std::vector<double> sample_gammas(std::size_t n, double lo, double hi, std::uint64_t seed) {
+  if (!(lo > 0.0) || !(hi <= 1.0) || !(lo < hi))
+    throw std::invalid_argument("gamma range must satisfy 0 < lo < hi <= 1, got [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + ")");
+  std::vector<double> out;
+  out.reserve(n);
+  std::uint64_t state = seed;
+  for (std::size_t i = 0; i < n; ++i) {
+    state += 0x9E3779B97F4A7C15ULL;
+    std::uint64_t z = state;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    const double u = static_cast<double>(z >> 11) * 0x1.0p-53;  // [0, 1)
+    out.push_back(lo + (hi - lo) * u);
+  }
+  return out;
+}
+
+struct Planner::Impl {
+  ParsedTask task;
+  PlannerOptions options;
+  std::unique_ptr<GroundModel> model;
+  std::optional<mdp::ExplicitMdp> mdp;
+  bool explicit_tried = false;
+  Timings setup;
+  mdp::Heuristic heuristic;
+};
+
+Planner::Planner(ParsedTask task, PlannerOptions options) : impl_(std::make_unique<Impl>()) {
+  options.validate();
+  impl_->task = std::move(task);
+  impl_->options = std::move(options);
+  const auto t0 = Clock::now();
+  impl_->model = ground(impl_->task, impl_->options.ground);
+  impl_->setup.ground_s = seconds_since(t0);
+}
+
+Planner Planner::from_files(const std::vector<std::string>& paths, PlannerOptions options) {
+  const auto t0 = Clock::now();
+  ParsedTask task = parse_files(paths);
+  const double parse_s = seconds_since(t0);
+  Planner p(std::move(task), std::move(options));
+  p.impl_->setup.parse_s = parse_s;
+  return p;
+}
+
+Planner::~Planner() = default;
+Planner::Planner(Planner&&) noexcept = default;
+Planner& Planner::operator=(Planner&&) noexcept = default;
+
+void Planner::set_solve_options(const mdp::SolveOptions& options) {
+  options.validate();
+  impl_->options.solve = options;
+}
+
+void Planner::set_method(SolveMethod method) { impl_->options.method = method; }
+
+const ParsedTask& Planner::task() const { return impl_->task; }
+const PlannerOptions& Planner::options() const { return impl_->options; }
+GroundModel& Planner::model() { return *impl_->model; }
+const Timings& Planner::setup_timings() const { return impl_->setup; }
+
+const mdp::ExplicitMdp* Planner::explicit_mdp() {
+  if (!impl_->explicit_tried) {
+    impl_->explicit_tried = true;
+    const auto t0 = Clock::now();
+    try {
+      impl_->mdp = mdp::build_explicit(*impl_->model, impl_->options.ground.state_limit, true);
+    } catch (const mdp::StateLimitExceeded&) {
+      impl_->mdp.reset();
+    }
+    impl_->setup.ground_s += seconds_since(t0);
+  }
+  return impl_->mdp ? &*impl_->mdp : nullptr;
+}
+
+PlanResult Planner::solve(double gamma) {
+  auto& opt = impl_->options;
+  mdp::SolveOptions so = opt.solve;
+  so.gamma = gamma;
+  so.validate();
+  PlanResult out;
+  out.gamma = gamma;
+  const mdp::ExplicitMdp* m = nullptr;
+  if (opt.method != SolveMethod::Search) {
+    m = explicit_mdp();
+    if (!m && opt.method == SolveMethod::Explicit)
+      throw mdp::StateLimitExceeded(opt.ground.state_limit, "raise the state limit or solve by heuristic search");
+  }
+  out.timings = impl_->setup;
+  const auto t0 = Clock::now();
+  if (m) {
+    const mdp::SolveResult r = mdp::solve(*m, so);
+    out.explicit_model = true;
+    out.states = m->num_states();
+    out.actions = m->num_choices();
+    out.transitions = m->num_transitions();
+    out.feasible = r.feasible;
+    out.message = r.message;
+    out.min_feasible_gamma = r.min_feasible_gamma;
+    out.goal_probability = r.goal_probability;
+    out.expected_cost = r.expected_cost;
+    out.cost_variance = r.cost_variance;
+    out.certainty_equivalent = r.certainty_equivalent;
+    out.lower_bound = r.lower_bound;
+    out.upper_bound = r.upper_bound;
+    if (r.feasible) extract_chain(*m, r.policy, out.chain, out.chain_states);
+  } else {
+    if (!impl_->heuristic) impl_->heuristic = impl_->model->heuristic(opt.heuristic);
+    const mdp::SearchResult r = mdp::search(*impl_->model, impl_->heuristic, so, opt.search);
+    out.explicit_model = false;
+    out.states = r.states_generated;
+    out.actions = r.states_expanded;
+    out.transitions = static_cast<std::size_t>(r.transition_updates);
+    out.feasible = r.feasible;
+    out.message = r.message;
+    out.goal_probability = r.goal_probability;
+    out.expected_cost = r.expected_cost;
+    out.cost_variance = r.cost_variance;
+    out.certainty_equivalent = r.certainty_equivalent;
+    out.lower_bound = r.lower_bound;
+    out.upper_bound = r.upper_bound;
+    out.chain = r.chain;
+    out.chain_states = r.chain_states;
+  }
+  if (out.feasible) out.plan = nominal_plan(out.chain, opt.max_plan_length);
+  out.timings.solve_s = seconds_since(t0);
+  return out;
+}
+
+SweepResult Planner::sweep(const std::vector<double>& gammas) {
+  SweepResult out;
+  out.timings = impl_->setup;
+  std::map<std::vector<std::pair<mdp::StateId, std::string>>, std::size_t> by_signature;
+  std::vector<double> sorted = gammas;
+  std::sort(sorted.begin(), sorted.end());
+  for (const double g : sorted) {
+    PlanResult r = solve(g);
+    out.timings.solve_s += r.timings.solve_s;
+    if (!r.feasible) {
+      out.infeasible_gammas.push_back(g);
+      continue;
+    }
+    std::vector<std::pair<mdp::StateId, std::string>> sig;
+    for (std::size_t i = 0; i < r.chain.num_states(); ++i) {
+      if (r.chain.num_choices(static_cast<mdp::StateId>(i)) == 0) continue;
+      const auto k = r.chain.state_begin[i];
+      sig.emplace_back(r.chain_states[i], r.chain.choice_labels.empty() ? std::string() : r.chain.choice_labels[k]);
+    }
+    std::sort(sig.begin(), sig.end());
+    auto it = by_signature.find(sig);
+    if (it == by_signature.end()) {
+      CandidatePlan c;
+      c.plan = std::move(r.plan);
+      c.goal_probability = r.goal_probability;
+      c.expected_cost = r.expected_cost;
+      c.cost_variance = r.cost_variance;
+      c.policy_states = r.chain.num_states();
+      c.signature = sig;
+      by_signature.emplace(std::move(sig), out.candidates.size());
+      out.candidates.push_back(std::move(c));
+      it = by_signature.find(out.candidates.back().signature);
+    }
+    auto& c = out.candidates[it->second];
+    c.gammas.push_back(g);
+    c.certainty_equivalents.push_back(r.certainty_equivalent);
+  }
+  std::stable_sort(out.candidates.begin(), out.candidates.end(), [](const CandidatePlan& a, const CandidatePlan& b) {
+    if (a.expected_cost != b.expected_cost) return a.expected_cost < b.expected_cost;
+    if (a.goal_probability != b.goal_probability) return a.goal_probability > b.goal_probability;
+    return a.plan.size() < b.plan.size();
+  });
+  for (std::size_t i = 0; i < out.candidates.size(); ++i) out.candidates[i].id = "P" + std::to_string(i + 1);
+  return out;
+}
+
+}  // namespace riskplan::ppddl

@@ -1,0 +1,149 @@
+// The planning front end: solve and sweep on the shipped tank-field problem and the paper's
+// problems, against values derived by hand (see tests/py/test_planning.py for the derivation).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <string>
+
+#include "riskplan/ppddl/planner.hpp"
+
+namespace {
+
+using riskplan::ppddl::Planner;
+using riskplan::ppddl::sample_gammas;
+
+const std::string kSource = RISKPLAN_SOURCE_DIR;
+const std::string kData = RISKPLAN_SHARED_DATA_DIR;
+
+std::vector<std::string> tank_field() {
+  return {kSource + "/scenarios/planning/tank_field/domain.pddl", kSource + "/scenarios/planning/tank_field/problem.pddl"};
+}
+
+std::vector<std::string> seed(const std::string& name) {
+  return {kData + "/seed-ppddl/" + name + "/SonarAUVDomain.pddl", kData + "/seed-ppddl/" + name + "/SonarAUVProblem.pddl"};
+}
+
+bool uses(const std::vector<std::string>& plan, const std::string& waypoint) {
+  return std::any_of(plan.begin(), plan.end(), [&](const std::string& a) { return a.find(waypoint) != std::string::npos; });
+}
+
+// Certainty equivalent of one edge of duration t with probability p of a recovery delay d.
+double edge_ce(double t, double p, double d, double lambda) {
+  return t + std::log1p(p * std::expm1(lambda * d)) / lambda;
+}
+
+TEST(SampleGammas, DeterministicInRangeAndUniform) {
+  const auto a = sample_gammas(10000, 0.4, 1.0, 42);
+  const auto b = sample_gammas(10000, 0.4, 1.0, 42);
+  const auto c = sample_gammas(10000, 0.4, 1.0, 43);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  for (double g : a) {
+    EXPECT_GE(g, 0.4);
+    EXPECT_LT(g, 1.0);
+  }
+  const double mean = std::accumulate(a.begin(), a.end(), 0.0) / a.size();
+  EXPECT_NEAR(mean, 0.7, 0.01);  // uniform on [0.4, 1): mean 0.7, sd of the mean ~0.0017
+  EXPECT_THROW(sample_gammas(3, 0.0, 1.0, 1), std::invalid_argument);
+  EXPECT_THROW(sample_gammas(3, 0.5, 1.2, 1), std::invalid_argument);
+}
+
+TEST(Planner, TankFieldRiskNeutralOptimum) {
+  auto p = Planner::from_files(tank_field());
+  const auto r = p.solve(1.0);
+  ASSERT_TRUE(r.feasible);
+  EXPECT_TRUE(r.explicit_model);
+  EXPECT_NEAR(r.expected_cost, 53.0 / 6.0, 1e-7);
+  EXPECT_NEAR(r.goal_probability, 1.0, 1e-12);
+  EXPECT_TRUE(uses(r.plan, "quad-passage"));
+  ASSERT_EQ(r.plan.size(), 5u);  // move, inspect, move, move, inspect along the nominal outcome
+  EXPECT_EQ(r.plan.front(), "(move-start-to-large-tank bluerov2)");
+}
+
+TEST(Planner, TankFieldSweepSwitchesRoutesWhereCertaintyEquivalentsCross) {
+  auto p = Planner::from_files(tank_field());
+  // Closed-form switch points of the transit routes (A: passage, B: around, C: long safe loop).
+  auto ce = [](char route, double l) {
+    if (route == 'A') return 2 * edge_ce(1.0, 0.15, 5.0, l);
+    if (route == 'B') return 2 * edge_ce(1.8, 0.05, 5.0, l);
+    return 5.6;
+  };
+  auto crossing = [&](char x, char y) {  // bisection on lambda
+    double lo = 1e-6, hi = 1.0;  // gamma in [0.37, 1): one crossing each
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      ((ce(x, mid) - ce(y, mid) < 0) == (ce(x, lo) - ce(y, lo) < 0) ? lo : hi) = mid;
+    }
+    return std::exp(-0.5 * (lo + hi));
+  };
+  const double g_ab = crossing('A', 'B'), g_bc = crossing('B', 'C');
+  const std::vector<double> gammas{0.99, g_ab + 1e-4, g_ab - 1e-4, 0.6, g_bc + 1e-4, g_bc - 1e-4, 0.4};
+  const auto s = p.sweep(gammas);
+  ASSERT_EQ(s.candidates.size(), 3u);
+  std::map<char, const riskplan::ppddl::CandidatePlan*> by_route;
+  for (const auto& c : s.candidates)
+    by_route[uses(c.plan, "quad-passage") ? 'A' : uses(c.plan, "quad-around") ? 'B' : 'C'] = &c;
+  ASSERT_EQ(by_route.size(), 3u);
+  EXPECT_EQ(by_route['A']->id, "P1");
+  EXPECT_EQ(by_route['B']->id, "P2");
+  EXPECT_EQ(by_route['C']->id, "P3");
+  EXPECT_EQ(by_route['A']->gammas, (std::vector<double>{g_ab + 1e-4, 0.99}));
+  EXPECT_EQ(by_route['B']->gammas, (std::vector<double>{g_bc + 1e-4, 0.6, g_ab - 1e-4}));
+  EXPECT_EQ(by_route['C']->gammas, (std::vector<double>{0.4, g_bc - 1e-4}));
+  EXPECT_NEAR(by_route['C']->expected_cost, 2.0 + 2 * 1.5 / 0.9 + 5.6, 1e-7);
+  EXPECT_NEAR(by_route['C']->cost_variance, 2 * 2.25 * 0.1 / 0.81, 1e-7);
+}
+
+TEST(Planner, InfeasibleGammaReportsSmallestFeasible) {
+  auto p = Planner::from_files(tank_field());
+  const auto r = p.solve(0.1);
+  EXPECT_FALSE(r.feasible);
+  ASSERT_TRUE(r.min_feasible_gamma.has_value());
+  EXPECT_NEAR(*r.min_feasible_gamma, std::pow(10.0, -2.0 / 3.0), 1e-5);  // 0.1 e^{1.5 lambda} = 1
+  const auto s = p.sweep({0.1, 0.15, 0.5});
+  EXPECT_EQ(s.infeasible_gammas, (std::vector<double>{0.1, 0.15}));
+}
+
+// The paper's planner's plan lengths (tank-field README); ours may not be longer.
+class SeedProblems : public ::testing::TestWithParam<std::pair<const char*, int>> {};
+
+TEST_P(SeedProblems, SolvedWithGoalProbabilityOneAndNoLongerPlan) {
+  const auto [name, paper_length] = GetParam();
+  auto p = Planner::from_files(seed(name));
+  const auto r = p.solve(1.0);
+  ASSERT_TRUE(r.feasible) << r.message;
+  EXPECT_NEAR(r.goal_probability, 1.0, 1e-9) << name;
+  EXPECT_LE(static_cast<int>(r.plan.size()), paper_length) << name;
+  EXPECT_GT(r.plan.size(), 0u);
+  EXPECT_LE(r.lower_bound, r.upper_bound + 1e-9);
+  const auto averse = p.solve(0.5);
+  ASSERT_TRUE(averse.feasible) << averse.message;
+  EXPECT_GE(averse.certainty_equivalent, r.expected_cost - 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, SeedProblems,
+                         ::testing::Values(std::make_pair("3states", 5), std::make_pair("4states", 5),
+                                           std::make_pair("5states", 6), std::make_pair("6states", 17),
+                                           std::make_pair("10states", 13), std::make_pair("20states", 17),
+                                           std::make_pair("40states", 66), std::make_pair("50states", 86)));
+
+TEST(Planner, ExplicitAndSearchAgree) {
+  for (const char* name : {"6states", "10states"}) {
+    riskplan::ppddl::PlannerOptions o;
+    auto ex = Planner::from_files(seed(name), o);
+    o.method = riskplan::ppddl::SolveMethod::Search;
+    auto se = Planner::from_files(seed(name), o);
+    for (double g : {1.0, 0.7}) {
+      const auto a = ex.solve(g), b = se.solve(g);
+      EXPECT_TRUE(a.explicit_model);
+      EXPECT_FALSE(b.explicit_model);
+      EXPECT_NEAR(a.certainty_equivalent, b.certainty_equivalent, 1e-5) << name << " gamma " << g;
+      EXPECT_EQ(a.plan.size(), b.plan.size()) << name;
+    }
+  }
+}
+
+}  // namespace
