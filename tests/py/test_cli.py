@@ -59,7 +59,7 @@ def test_ground_exports_drn(tank_field, tmp_path):
     (("solve", "missing.pddl"), "missing.pddl"),
     (("sweep", "{d}", "{p}"), "--gammas"),
     (("solve", "{d}", "{p}", "--gamma", "1.5"), "gamma"),
-    (("solve", "{d}", "{d}"), "problem"),
+    (("solve", "{d}", "{d}"), "second domain"),
 ])
 def test_bad_input_gives_one_line_on_stderr(tank_field, args, fragment):
     args = [a.format(d=tank_field[0], p=tank_field[1]) for a in args]

@@ -175,8 +175,10 @@ def test_exponential_utility_agrees_with_an_lp_oracle(problem):
 def test_parse_error_names_file_line_and_column(tmp_path):
     bad = tmp_path / "bad.pddl"
     bad.write_text("(define (domain d)\n  (:predicates (p))\n  (:action a :effect (and (q))))\n")
+    prob = tmp_path / "prob.pddl"
+    prob.write_text("(define (problem x) (:domain d) (:init) (:goal (p)))\n")
     with pytest.raises(riskplan.ParseError) as e:
-        riskplan.load([bad, bad])
+        riskplan.load([bad, prob])
     assert e.value.file.endswith("bad.pddl")
     assert e.value.line == 3
     assert e.value.column > 0
