@@ -1,1 +1,1 @@
-riskplan_add_module(ppddl DEPENDS riskplan::mdp)
+riskplan_add_module(ppddl DEPENDS riskplan::mdp Threads::Threads)

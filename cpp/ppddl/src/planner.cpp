@@ -1,6 +1,9 @@
 #include "riskplan/ppddl/planner.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -163,58 +166,122 @@ const mdp::ExplicitMdp* Planner::explicit_mdp() {
   return impl_->mdp ? &*impl_->mdp : nullptr;
 }
 
+namespace {
+
+/// Solves one gamma on an explicit MDP. Thread-safe: reads only the (const) model.
+PlanResult solve_on_explicit(const mdp::ExplicitMdp& m, const mdp::SolveOptions& so, std::size_t max_plan_length) {
+  PlanResult out;
+  out.gamma = so.gamma;
+  const auto t0 = Clock::now();
+  const mdp::SolveResult r = mdp::solve(m, so);
+  out.explicit_model = true;
+  out.states = m.num_states();
+  out.actions = m.num_choices();
+  out.transitions = m.num_transitions();
+  out.feasible = r.feasible;
+  out.message = r.message;
+  out.min_feasible_gamma = r.min_feasible_gamma;
+  out.goal_probability = r.goal_probability;
+  out.expected_cost = r.expected_cost;
+  out.cost_variance = r.cost_variance;
+  out.certainty_equivalent = r.certainty_equivalent;
+  out.lower_bound = r.lower_bound;
+  out.upper_bound = r.upper_bound;
+  if (r.feasible) {
+    extract_chain(m, r.policy, out.chain, out.chain_states);
+    out.plan = nominal_plan(out.chain, max_plan_length);
+  }
+  out.timings.solve_s = seconds_since(t0);
+  return out;
+}
+
+}  // namespace
+
+const mdp::ExplicitMdp* Planner::model_for_solving() {
+  const auto& opt = impl_->options;
+  if (opt.method == SolveMethod::Search) return nullptr;
+  const mdp::ExplicitMdp* m = explicit_mdp();
+  if (!m && opt.method == SolveMethod::Explicit)
+    throw mdp::StateLimitExceeded(opt.ground.state_limit, "raise the state limit or solve by heuristic search");
+  return m;
+}
+
 PlanResult Planner::solve(double gamma) {
   auto& opt = impl_->options;
   mdp::SolveOptions so = opt.solve;
   so.gamma = gamma;
   so.validate();
+  const mdp::ExplicitMdp* m = model_for_solving();
+  if (m) {
+    PlanResult out = solve_on_explicit(*m, so, opt.max_plan_length);
+    const double solve_s = out.timings.solve_s;
+    out.timings = impl_->setup;
+    out.timings.solve_s = solve_s;
+    return out;
+  }
   PlanResult out;
   out.gamma = gamma;
-  const mdp::ExplicitMdp* m = nullptr;
-  if (opt.method != SolveMethod::Search) {
-    m = explicit_mdp();
-    if (!m && opt.method == SolveMethod::Explicit)
-      throw mdp::StateLimitExceeded(opt.ground.state_limit, "raise the state limit or solve by heuristic search");
-  }
   out.timings = impl_->setup;
   const auto t0 = Clock::now();
-  if (m) {
-    const mdp::SolveResult r = mdp::solve(*m, so);
-    out.explicit_model = true;
-    out.states = m->num_states();
-    out.actions = m->num_choices();
-    out.transitions = m->num_transitions();
-    out.feasible = r.feasible;
-    out.message = r.message;
-    out.min_feasible_gamma = r.min_feasible_gamma;
-    out.goal_probability = r.goal_probability;
-    out.expected_cost = r.expected_cost;
-    out.cost_variance = r.cost_variance;
-    out.certainty_equivalent = r.certainty_equivalent;
-    out.lower_bound = r.lower_bound;
-    out.upper_bound = r.upper_bound;
-    if (r.feasible) extract_chain(*m, r.policy, out.chain, out.chain_states);
-  } else {
-    if (!impl_->heuristic) impl_->heuristic = impl_->model->heuristic(opt.heuristic);
-    const mdp::SearchResult r = mdp::search(*impl_->model, impl_->heuristic, so, opt.search);
-    out.explicit_model = false;
-    out.states = r.states_generated;
-    out.actions = r.states_expanded;
-    out.transitions = static_cast<std::size_t>(r.transition_updates);
-    out.feasible = r.feasible;
-    out.message = r.message;
-    out.goal_probability = r.goal_probability;
-    out.expected_cost = r.expected_cost;
-    out.cost_variance = r.cost_variance;
-    out.certainty_equivalent = r.certainty_equivalent;
-    out.lower_bound = r.lower_bound;
-    out.upper_bound = r.upper_bound;
-    out.chain = r.chain;
-    out.chain_states = r.chain_states;
-  }
+  if (!impl_->heuristic) impl_->heuristic = impl_->model->heuristic(opt.heuristic);
+  const mdp::SearchResult r = mdp::search(*impl_->model, impl_->heuristic, so, opt.search);
+  out.explicit_model = false;
+  out.states = r.states_generated;
+  out.actions = r.states_expanded;
+  out.transitions = static_cast<std::size_t>(r.transition_updates);
+  out.feasible = r.feasible;
+  out.message = r.message;
+  out.goal_probability = r.goal_probability;
+  out.expected_cost = r.expected_cost;
+  out.cost_variance = r.cost_variance;
+  out.certainty_equivalent = r.certainty_equivalent;
+  out.lower_bound = r.lower_bound;
+  out.upper_bound = r.upper_bound;
+  out.chain = r.chain;
+  out.chain_states = r.chain_states;
   if (out.feasible) out.plan = nominal_plan(out.chain, opt.max_plan_length);
   out.timings.solve_s = seconds_since(t0);
   return out;
+}
+
+std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
+  auto& opt = impl_->options;
+  for (const double g : gammas) {
+    mdp::SolveOptions so = opt.solve;
+    so.gamma = g;
+    so.validate();
+  }
+  std::vector<PlanResult> results(gammas.size());
+  const mdp::ExplicitMdp* m = model_for_solving();
+  if (!m) {  // search mutates the implicit model: one gamma after another
+    for (std::size_t i = 0; i < gammas.size(); ++i) results[i] = solve(gammas[i]);
+    return results;
+  }
+  // Explicit solves only read the model: spread them over the cores. Each gamma is solved on its
+  // own, so the results do not depend on the number of threads or on scheduling.
+  const std::size_t n = gammas.size();
+  const std::size_t threads = std::max<std::size_t>(1, std::min<std::size_t>(opt.threads == 0 ? std::thread::hardware_concurrency() : opt.threads, n));
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors(threads);
+  auto work = [&](std::size_t t) {
+    try {
+      for (std::size_t i = next++; i < n; i = next++) {
+        mdp::SolveOptions so = opt.solve;
+        so.gamma = gammas[i];
+        results[i] = solve_on_explicit(*m, so, opt.max_plan_length);
+      }
+    } catch (...) {
+      errors[t] = std::current_exception();
+      next = n;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return results;
 }
 
 SweepResult Planner::sweep(const std::vector<double>& gammas) {
@@ -223,9 +290,12 @@ SweepResult Planner::sweep(const std::vector<double>& gammas) {
   std::map<std::vector<std::pair<mdp::StateId, std::string>>, std::size_t> by_signature;
   std::vector<double> sorted = gammas;
   std::sort(sorted.begin(), sorted.end());
-  for (const double g : sorted) {
-    PlanResult r = solve(g);
-    out.timings.solve_s += r.timings.solve_s;
+  const auto t0 = Clock::now();
+  std::vector<PlanResult> results = solve_all(sorted);
+  out.timings.solve_s = seconds_since(t0);
+  for (std::size_t gi = 0; gi < sorted.size(); ++gi) {
+    PlanResult& r = results[gi];
+    const double g = sorted[gi];
     if (!r.feasible) {
       out.infeasible_gammas.push_back(g);
       continue;

@@ -147,3 +147,26 @@ TEST(Planner, ExplicitAndSearchAgree) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Planner, SweepDoesNotDependOnThreadCount) {
+  const auto gammas = sample_gammas(40, 0.4, 1.0, 11);
+  std::vector<std::vector<std::string>> plans[2];
+  std::vector<std::vector<double>> gs[2];
+  for (int k = 0; k < 2; ++k) {
+    riskplan::ppddl::PlannerOptions o;
+    o.threads = k == 0 ? 1 : 3;
+    auto p = Planner::from_files(tank_field(), o);
+    const auto s = p.sweep(gammas);
+    for (const auto& c : s.candidates) {
+      plans[k].push_back(c.plan);
+      gs[k].push_back(c.gammas);
+    }
+  }
+  EXPECT_EQ(plans[0], plans[1]);
+  EXPECT_EQ(gs[0], gs[1]);
+  EXPECT_GE(plans[0].size(), 2u);
+}
+
+}  // namespace

@@ -33,6 +33,7 @@ struct PlannerOptions {
   SolveMethod method = SolveMethod::Auto;
   HeuristicKind heuristic = HeuristicKind::LmCut;  ///< admissible heuristic for search
   std::size_t max_plan_length = 10'000;            ///< cap on the nominal action sequence
+  std::size_t threads = 0;  ///< threads for sweeps on explicit models (0: all cores); results do not depend on it
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -107,7 +108,11 @@ class Planner {
 
   /// Solves one γ ∈ (0, 1].
   PlanResult solve(double gamma);
+  /// Solves each γ of @p gammas (on all cores when the model is explicit); result i is for
+  /// gammas[i] and does not depend on the number of threads.
+  std::vector<PlanResult> solve_all(const std::vector<double>& gammas);
   /// Solves every γ and groups equal policies (compared on the states each reaches).
+  /// `timings.solve_s` is the wall time of all solves.
   SweepResult sweep(const std::vector<double>& gammas);
 
   const ParsedTask& task() const;
@@ -119,6 +124,7 @@ class Planner {
   const Timings& setup_timings() const;
 
  private:
+  const mdp::ExplicitMdp* model_for_solving();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
