@@ -89,6 +89,7 @@ void bind_ppddl(py::module_& m) {
       .def_readwrite("method", &PlannerOptions::method)
       .def_readwrite("heuristic", &PlannerOptions::heuristic)
       .def_readwrite("max_plan_length", &PlannerOptions::max_plan_length)
+      .def_readwrite("threads", &PlannerOptions::threads, "threads for sweeps on explicit models (0: all cores)")
       .def("validate", &PlannerOptions::validate);
 
   py::class_<Timings>(m, "Timings")

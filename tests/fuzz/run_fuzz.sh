@@ -22,7 +22,10 @@ cmake --build "$build" --target ppddl_fuzz -j2
 corpus="$build/corpus"
 mkdir -p "$corpus"
 if [ -d "$data" ]; then
-  find "$data" -name '*.pddl' -size -64k -exec cp -f {} "$corpus/" \; 2>/dev/null || true
+  # One seed per file, named after its folder so that equal file names do not overwrite each other.
+  while IFS= read -r f; do
+    cp -f "$f" "$corpus/$(basename "$(dirname "$f")")-$(basename "$f")"
+  done < <(find "$data" -name '*.pddl' -size -64k)
   # Domain + problem pairs joined by a NUL byte exercise the two-file path.
   i=0
   for dir in "$data"/seed-ppddl/*/; do
