@@ -4,6 +4,7 @@
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -79,6 +80,8 @@ struct Solver {
   std::uint64_t updates = 0;
   bool sweep_limit_hit = false;
   bool pi_infeasible = false;
+  /// Warm start (Cost/Log): a sound lower bound per state in internal units, or empty.
+  std::vector<double> warm;
 
   Solver(const ExplicitMdp& model, Mode md) : m(model), mode(md) {
     const std::size_t n = m.num_states();
@@ -172,6 +175,7 @@ struct Solver {
     }
     lo[s] = std::min(best_lo, best_hi);
     hi[s] = std::max(best_hi, lo[s]);
+    if (!warm.empty()) lo[s] = std::min(std::max(lo[s], warm[s]), hi[s]);
     policy[s] = best;
   }
 
@@ -561,6 +565,9 @@ struct Solver {
         if (!in[u]) continue;
         bool keep = b.sbeg[u] < b.sbeg[u + 1] && std::isfinite(v[u]);
         for (auto k = b.sbeg[u]; k < b.sbeg[u + 1] && keep; ++k) {
+          // A choice exiting to a state already proven infinite (lower exit constant +inf, e.g.
+          // removed by an earlier certificate or inherited from a warm start) has infinite utility.
+          if (b.k_lo[k] == kInf) continue;
           double acc = -kInf;
           for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t)
             if (in[b.tg[t]]) acc = detail::log_add(acc, b.w[t] + v[b.tg[t]]);
@@ -624,6 +631,12 @@ struct Solver {
       } else {
         const double st = std::isfinite(b.start) ? b.start : (b.start == kInf ? kInf : 0.0);
         std::fill(vlo.begin(), vlo.end(), st);
+        if (!warm.empty() && st < kInf) {
+          // Both are lower bounds; in a collapsed end component every member has the same value.
+          for (std::uint32_t u = 0; u < b.ns; ++u)
+            for (auto j = b.super_begin[u]; j < b.super_begin[u + 1]; ++j)
+              vlo[u] = std::max(vlo[u], warm[b.members[b.super_members[j]]]);
+        }
         if (st == kInf) {  // every exit is infinite
           std::fill(vhi.begin(), vhi.end(), kInf);
           pol = greedy(b, b.k_hi, vhi);
@@ -892,7 +905,8 @@ Internal prob_max_internal(const ExplicitMdp& m, double epsilon) {
 }
 
 Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feasibility_only,
-                        std::vector<std::uint8_t>* allowed_out = nullptr) {
+                        std::vector<std::uint8_t>* allowed_out = nullptr,
+                        const std::vector<double>* warm_lower = nullptr) {
   const bool log_mode = opt.gamma < 1.0;
   Solver s(m, log_mode ? Mode::Log : Mode::Cost);
   s.lambda = log_mode ? -std::log(opt.gamma) : 0.0;
@@ -923,6 +937,23 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
       s.lo[i] = s.hi[i] = log_mode ? s.lambda * dead_value : dead_value;
     }
   }
+  if (warm_lower) {
+    // Lower bounds in internal units (W = lambda * CE). A state infinite at a larger gamma is
+    // infinite here too: it is fixed (no successors, value +inf), as after a certificate.
+    s.warm.assign(m.num_states(), -kInf);
+    for (std::size_t i = 0; i < m.num_states(); ++i) {
+      if (s.fixed[i]) continue;
+      const double w = (*warm_lower)[i];
+      if (w == kInf) {
+        s.fixed[i] = 1;
+        s.lo[i] = s.hi[i] = kInf;
+        for (auto k = m.state_begin[i]; k < m.state_begin[i + 1]; ++k)
+          if (!s.allowed || (*s.allowed)[k]) { s.policy[i] = static_cast<std::int32_t>(k - m.state_begin[i]); break; }
+      } else if (w > -kInf) {
+        s.warm[i] = log_mode ? s.lambda * w : w;
+      }
+    }
+  }
   s.run();
   Internal out;
   out.lo = std::move(s.lo);
@@ -951,14 +982,69 @@ void fill_policy_figures(const ExplicitMdp& m, const SolveOptions& opt, SolveRes
   r.certainty_equivalent = ev.certainty_equivalent;
 }
 
+/// Sizes and up to ~4096 evenly spaced transitions, states and choices (FNV-1a over their bits).
+std::uint64_t fingerprint(const ExplicitMdp& m) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](std::uint64_t x) {
+    for (int i = 0; i < 8; ++i) {
+      h ^= (x >> (8 * i)) & 0xffu;
+      h *= 1099511628211ull;
+    }
+  };
+  auto bits = [](double d) {
+    std::uint64_t x;
+    std::memcpy(&x, &d, sizeof x);
+    return x;
+  };
+  mix(m.num_states());
+  mix(m.num_choices());
+  mix(m.num_transitions());
+  const std::size_t nt = m.num_transitions(), ns = m.num_states(), nc = m.num_choices();
+  for (std::size_t t = 0, step = std::max<std::size_t>(1, nt / 4096); t < nt; t += step) {
+    mix(m.target[t]);
+    mix(bits(m.probability[t]));
+    mix(bits(m.cost[t]));
+  }
+  for (std::size_t i = 0, step = std::max<std::size_t>(1, ns / 4096); i < ns; i += step) {
+    mix(m.state_begin[i]);
+    mix(m.goal[i]);
+  }
+  for (std::size_t k = 0, step = std::max<std::size_t>(1, nc / 4096); k < nc; k += step) mix(m.choice_begin[k]);
+  return h;
+}
+
+void check_warm(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult& w, std::uint64_t fp) {
+  if (!(w.solved_gamma > 0.0))
+    throw std::invalid_argument("solve: the warm start is not a result of solve() (solved_gamma is unset)");
+  if (w.lower_value.size() != m.num_states() || w.policy.size() != m.num_states() || w.model_fingerprint != fp)
+    throw std::invalid_argument("solve: the warm start comes from a different model (" +
+                                std::to_string(w.lower_value.size()) + " states, this model has " +
+                                std::to_string(m.num_states()) + ")");
+  if (w.solved_dead_ends != opt.dead_ends ||
+      (opt.dead_ends == DeadEndMode::Penalty && w.solved_dead_end_penalty != opt.dead_end_penalty))
+    throw std::invalid_argument("solve: the warm start was solved with different dead-end options");
+  if (w.solved_gamma < opt.gamma)
+    throw std::invalid_argument("solve: the warm start was solved at gamma = " + std::to_string(w.solved_gamma) +
+                                " < " + std::to_string(opt.gamma) +
+                                "; warm starts are only sound for a decreasing gamma (sweep downwards)");
+}
+
 }  // namespace
 
-SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt) {
+SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt) { return solve(m, opt, nullptr); }
+
+SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult* warm) {
   opt.validate();
   m.validate();
   if (m.num_states() == 0) throw std::invalid_argument("solve: the MDP has no states");
-  Internal in = solve_internal(m, opt, false);
+  const std::uint64_t fp = fingerprint(m);
+  if (warm) check_warm(m, opt, *warm, fp);
+  Internal in = solve_internal(m, opt, false, nullptr, warm ? &warm->lower_value : nullptr);
   SolveResult r;
+  r.solved_gamma = opt.gamma;
+  r.solved_dead_ends = opt.dead_ends;
+  r.solved_dead_end_penalty = opt.dead_end_penalty;
+  r.model_fingerprint = fp;
   r.policy = std::move(in.policy);
   r.value = in.hi;
   r.lower_value = in.lo;

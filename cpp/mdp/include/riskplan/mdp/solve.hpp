@@ -76,12 +76,32 @@ struct SolveResult {
   std::optional<double> min_feasible_gamma;  ///< when infeasible: smallest feasible gamma found
   std::size_t sweeps = 0;                    ///< value-iteration sweeps over SCCs, summed
   std::uint64_t transition_updates = 0;      ///< transitions processed by Bellman updates
+  /// Provenance, checked by the warm-start overload of solve(): the gamma and dead-end options
+  /// this result was solved with and a fingerprint of the model (sizes and a sample of the
+  /// transitions). solved_gamma = 0 for results not produced by solve().
+  double solved_gamma = 0;
+  DeadEndMode solved_dead_ends = DeadEndMode::Penalty;
+  double solved_dead_end_penalty = 0;
+  std::uint64_t model_fingerprint = 0;
 };
 
 /// Solves @p m under @p opt (see the file comment for the semantics).
 /// Time: O(sweeps * transitions of the cyclic SCCs + transitions); memory O(transitions).
 /// @throws std::invalid_argument for invalid options or model, or an unbounded optimum.
 SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt);
+
+/// Warm-started solve for gamma sweeps (descending gamma). Same result as solve(m, opt) (values
+/// within epsilon; the policy may differ only between choices within epsilon of each other).
+///
+/// Precondition (checked, std::invalid_argument otherwise): @p warm is the result of solve() on
+/// the same model (same states, choices, transitions; the initial state may differ) with the same
+/// dead_ends mode and, in Penalty mode, the same dead_end_penalty, at a gamma >= opt.gamma.
+/// Why it is sound: for every policy the certainty equivalent is non-decreasing as gamma
+/// decreases (Jensen), and at gamma = 1 it is the expected cost; hence warm->lower_value is a
+/// lower bound on the optimum at opt.gamma and value iteration starts from it (in log space,
+/// W = lambda * CE). States with warm->lower_value = +inf stay infinite and are not re-solved.
+/// @p warm = nullptr is a cold solve.
+SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult* warm);
 
 /// Maximal goal probability per state (interval iteration with end-component collapsing, so
 /// upper - lower <= epsilon at every state) and a policy attaining it (proper w.r.t. goal and
