@@ -20,8 +20,10 @@ struct Node {
   bool goal = false;
   bool solved = false;
   double v = 0;             // internal units (cost or W)
+  double h = 0;             // heuristic (cost units), clamped to the dead-end penalty
   std::uint32_t cbeg = 0, cend = 0;
   std::uint32_t mark = 0;
+  std::uint32_t best = ~std::uint32_t{0};  // current greedy choice (global index)
 };
 
 struct Search {
@@ -56,7 +58,10 @@ struct Search {
     n.status = 1;
     ++generated;
     n.goal = model.is_goal(s);
-    n.v = n.goal ? 0.0 : scale() * h(s);
+    // min(h, D) is a lower bound in Penalty mode (a run either reaches the goal, costing >= h,
+    // or enters a dead end, costing >= D); h = +inf (relaxed dead end) becomes exactly D.
+    n.h = n.goal ? 0.0 : std::min(h(s), opt.dead_end_penalty);
+    n.v = scale() * n.h;
   }
 
   void expand(StateId s) {
@@ -105,19 +110,42 @@ struct Search {
     return mx + std::log(sum);
   }
 
-  /// Bellman backup; returns the residual and sets best (global choice index).
-  double backup(StateId s, std::uint32_t& best) {
+  /// Greedy choice of expanded non-terminal @p s and its Q value. Ties within a relative 1e-9
+  /// keep the previous choice (then the lowest index): floating-point noise in equal Q values
+  /// must not make the greedy graph wander across equivalent branches.
+  std::uint32_t select(StateId s, double& bv) {
     Node& n = nodes[s];
-    best = n.cbeg;
-    if (terminal(s) || n.status != 2) return 0;
-    double bv = kInf;
+    bv = kInf;
+    std::uint32_t best = n.cbeg;
+    double prev = kInf;
     for (auto k = n.cbeg; k < n.cend; ++k) {
       const double x = q(k);
+      if (k == n.best) prev = x;
       if (x < bv) {
         bv = x;
         best = k;
       }
     }
+    if (std::isfinite(bv)) {
+      const double tol = 1e-9 * std::max(1.0, std::abs(bv));
+      if (n.best >= n.cbeg && n.best < n.cend && prev <= bv + tol) {
+        best = n.best;
+      } else {
+        for (auto k = n.cbeg; k < best; ++k)
+          if (q(k) <= bv + tol) { best = k; break; }
+      }
+    }
+    n.best = best;
+    return best;
+  }
+
+  /// Bellman backup; returns the residual and sets best (global choice index).
+  double backup(StateId s, std::uint32_t& best) {
+    Node& n = nodes[s];
+    best = n.cbeg;
+    if (terminal(s) || n.status != 2) return 0;
+    double bv;
+    best = select(s, bv);
     // Monotone lower bounds: never decrease (the envelope solve may have raised values).
     const double nv = std::max(bv, nodes[s].v);
     const double res = std::isfinite(nv) ? std::abs(nv - nodes[s].v) : (nodes[s].v == kInf ? 0 : kInf);
@@ -126,16 +154,8 @@ struct Search {
   }
 
   std::uint32_t greedy(StateId s) {
-    std::uint32_t best;
-    const double keep = nodes[s].v;
-    double bv = kInf;
-    best = nodes[s].cbeg;
-    for (auto k = nodes[s].cbeg; k < nodes[s].cend; ++k) {
-      const double x = q(k);
-      if (x < bv) { bv = x; best = k; }
-    }
-    (void)keep;
-    return best;
+    double bv;
+    return select(s, bv);
   }
 
   // ------------------------------------------------------------ ILAO*
@@ -274,7 +294,7 @@ struct Search {
       e.mdp.add_state(n.goal);
       if (n.goal) continue;
       if (n.status == 1) {  // tip: terminal at cost h
-        e.mdp.add_choice({{pseudo, 1.0, h(s)}});
+        e.mdp.add_choice({{pseudo, 1.0, n.h}});
         continue;
       }
       for (auto k = n.cbeg; k < n.cend; ++k) {

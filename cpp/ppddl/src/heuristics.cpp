@@ -48,6 +48,8 @@ bool is_admissible(HeuristicKind kind) {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kMaxDisjuncts = 64;
+/// Marks a DNF literal as negative ("atom is false"); only used for atoms no action deletes.
+constexpr std::uint32_t kNegBit = 0x80000000u;
 using Dnf = std::vector<std::vector<std::uint32_t>>;  // disjunction of conjunctions of facts
 
 Dnf dnf_true() { return Dnf{{}}; }
@@ -73,6 +75,9 @@ class RelaxedTask {
   struct Unit {
     std::uint32_t pre_begin, pre_count, add_begin, add_count, owner;
   };
+  /// Static probability of the outcomes of each action that change no atom in any state
+  /// (statically empty effects), and the self-loop-aware relaxed cost min_cost / (1 - q).
+  std::vector<double> noop_probability;
   std::size_t num_facts = 0;
   std::uint32_t true_fact = 0, goal_fact = 0;
   std::vector<Unit> units;
@@ -80,6 +85,10 @@ class RelaxedTask {
   std::vector<double> owner_cost;  // min outcome cost per action; last owner: goal units (0)
   std::vector<std::uint32_t> pre_of_begin, pre_of;  // fact -> units having it as precondition
   std::vector<std::uint32_t> add_of_begin, add_of;  // fact -> units adding it
+  /// fact -> units that need it FALSE; only for atoms that no action ever deletes, so a unit
+  /// listed here is inapplicable in every state reachable from a state where the fact is true.
+  std::vector<std::uint32_t> neg_of_begin, neg_of;
+  std::vector<char> never_deleted;  // per atom
   bool negative = false;
 
   explicit RelaxedTask(const GroundModel::Impl& m) : m_(m) {
@@ -87,10 +96,22 @@ class RelaxedTask {
     true_fact = static_cast<std::uint32_t>(n);
     goal_fact = static_cast<std::uint32_t>(n + 1);
     num_facts = n + 2;
+    never_deleted.assign(n, 1);
+    for (const auto& act : m.actions) mark_deletes(act.effect);
     for (std::uint32_t a = 0; a < m.actions.size(); ++a) {
       const auto& act = m.actions[a];
-      owner_cost.push_back(act.min_cost);
+      // Self-loop-aware cost: outcomes of total probability q change nothing in any state, so
+      // "repeat a until something changes" has expected cost E[c]/(1 - q) >= min_cost/(1 - q)
+      // and reaches the other outcomes with their probabilities renormalised. Replacing a by
+      // that macro action leaves every optimal expected cost unchanged, so the relaxation of the
+      // macro model (cost min_cost/(1 - q)) is still a lower bound. Only for non-negative costs.
+      const double q = std::min(1.0, std::max(0.0, noop(act.effect)));
+      noop_probability.push_back(q);
+      double c = act.min_cost;
+      if (c > 0 && q > 0) c = q >= 1.0 - 1e-12 ? kInf : c / (1.0 - q);
+      owner_cost.push_back(c);
       if (act.min_cost < 0) negative = true;
+      if (c == kInf) continue;  // never changes the state: useless
       Dnf p = cond_dnf(m.conds[act.pre]);
       if (p.empty()) continue;
       effects(act.effect, p, a);
@@ -100,12 +121,67 @@ class RelaxedTask {
     for (const auto& d : cond_dnf(m.conds[m.goal])) add_unit(d, {goal_fact}, goal_owner);
     index(pre_of_begin, pre_of, true);
     index(add_of_begin, add_of, false);
+    neg_of_begin.assign(num_facts + 1, 0);
+    for (const auto& [f, u] : neg_lits_) ++neg_of_begin[f + 1];
+    for (std::size_t f = 0; f < num_facts; ++f) neg_of_begin[f + 1] += neg_of_begin[f];
+    neg_of.assign(neg_lits_.size(), 0);
+    std::vector<std::uint32_t> fill(neg_of_begin.begin(), neg_of_begin.end() - 1);
+    for (const auto& [f, u] : neg_lits_) neg_of[fill[f]++] = u;
+    neg_lits_.clear();
   }
 
  private:
   const GroundModel::Impl& m_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> neg_lits_;  // (fact, unit) while building
+
+  bool leaf_empty(const detail::ENode& e) const {
+    for (std::size_t w = 0; w < 2 * m_.W; ++w)
+      if (m_.masks[e.mask_off + w] != 0) return false;
+    return true;
+  }
+
+  void mark_deletes(std::uint32_t node) {
+    const detail::ENode& e = m_.enodes[node];
+    if (e.kind == detail::ENode::Leaf) {
+      const std::size_t n = m_.atom_names.size();
+      for (std::size_t b = 0; b < n; ++b)
+        if ((m_.masks[e.mask_off + m_.W + b / 64] >> (b % 64)) & 1u) never_deleted[b] = 0;
+      return;
+    }
+    for (std::uint32_t i = 0; i < e.count; ++i) mark_deletes(m_.echildren[e.begin + i]);
+  }
+
+  /// Probability that the effect changes no atom whatever the state (a lower bound on the
+  /// probability of a no-op outcome; independent conjuncts multiply).
+  double noop(std::uint32_t node) const {
+    const detail::ENode& e = m_.enodes[node];
+    switch (e.kind) {
+      case detail::ENode::Leaf: return leaf_empty(e) ? 1.0 : 0.0;
+      case detail::ENode::When:
+        return m_.conds[e.cond].always_false ? 1.0 : noop(m_.echildren[e.begin]);
+      case detail::ENode::And: {
+        double p = 1.0;
+        for (std::uint32_t i = 0; i < e.count; ++i) p *= noop(m_.echildren[e.begin + i]);
+        return p;
+      }
+      case detail::ENode::Prob: {
+        double p = detail::q_to_double(e.remainder);
+        for (std::uint32_t i = 0; i < e.count; ++i)
+          p += detail::q_to_double(m_.eprobs[e.begin + i]) * noop(m_.echildren[e.begin + i]);
+        return p;
+      }
+    }
+    return 0.0;
+  }
 
   void add_unit(std::vector<std::uint32_t> p, const std::vector<std::uint32_t>& adds, std::uint32_t owner) {
+    const auto ui = static_cast<std::uint32_t>(units.size());
+    std::size_t keep = 0;
+    for (std::uint32_t f : p) {
+      if (f & kNegBit) neg_lits_.emplace_back(f & ~kNegBit, ui);
+      else p[keep++] = f;
+    }
+    p.resize(keep);
     if (p.empty()) p.push_back(true_fact);
     Unit u;
     u.pre_begin = static_cast<std::uint32_t>(pre.size());
@@ -140,7 +216,13 @@ class RelaxedTask {
       case detail::FNode::True: return dnf_true();
       case detail::FNode::False: return Dnf{};
       case detail::FNode::Atom: return Dnf{{n.atom}};
-      case detail::FNode::Not: return dnf_true();  // negative conditions are relaxed away
+      case detail::FNode::Not: {
+        // negative conditions are relaxed away, except on atoms no action deletes: those stay
+        // true forever once true, so the condition is checked against the evaluated state
+        const detail::FNode& c = m_.fnodes[m_.fchildren[n.begin]];
+        if (c.kind == detail::FNode::Atom && never_deleted[c.atom]) return Dnf{{c.atom | kNegBit}};
+        return dnf_true();
+      }
       case detail::FNode::And: {
         Dnf d = dnf_true();
         for (std::uint32_t i = 0; i < n.count; ++i) {
@@ -169,8 +251,11 @@ class RelaxedTask {
     if (c.always_false) return Dnf{};
     std::vector<std::uint32_t> lits;
     const std::size_t n = m_.atom_names.size();
-    for (std::size_t b = 0; b < n; ++b)
+    for (std::size_t b = 0; b < n; ++b) {
       if ((m_.masks[c.mask_off + b / 64] >> (b % 64)) & 1u) lits.push_back(static_cast<std::uint32_t>(b));
+      if (never_deleted[b] && ((m_.masks[c.mask_off + m_.W + b / 64] >> (b % 64)) & 1u))
+        lits.push_back(static_cast<std::uint32_t>(b) | kNegBit);
+    }
     Dnf d{lits};
     if (c.formula >= 0) d = dnf_and(d, formula_dnf(static_cast<std::uint32_t>(c.formula)));
     return d;
@@ -248,6 +333,7 @@ class Evaluator {
   std::vector<double> base_cost_, cost_, unit_val_, rc_;
   std::vector<std::uint32_t> remaining_, pcf_, best_, init_, stack_, cut_;
   std::vector<char> zone_, before_, owner_mark_;
+  static constexpr std::uint32_t kDisabled = 0x40000000u;  // never counts down to 0
   using Entry = std::pair<double, std::uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue_;
 
@@ -262,6 +348,9 @@ class Evaluator {
       remaining_[u] = t.units[u].pre_count;
       unit_val_[u] = 0;
     }
+    // units needing a never-deleted atom false, where it is true: never applicable again
+    for (auto f : init_)
+      for (std::uint32_t k = t.neg_of_begin[f]; k < t.neg_of_begin[f + 1]; ++k) remaining_[t.neg_of[k]] = kDisabled;
     while (!queue_.empty()) queue_.pop();
     for (auto f : init_) {
       cost_[f] = 0;

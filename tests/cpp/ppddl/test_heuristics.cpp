@@ -85,21 +85,86 @@ TEST(Heuristics, AdmissibleAndLmCutDominatesHMaxOnEveryState) {
 TEST(Heuristics, LmCutBeatsHMaxOnSeedProblems) {
   auto m = seed("6states");
   const auto s = m->initial_state();
-  EXPECT_EQ(m->heuristic(HeuristicKind::HMax)(s), 2.0);
-  EXPECT_EQ(m->heuristic(HeuristicKind::LmCut)(s), 5.0);
+  // h_max: one move plus one inspection, which succeeds with probability 0.9 and otherwise
+  // changes nothing (expected cost 1/0.9); LM-cut counts every landmark (5 actions without the
+  // self-loop correction) and more with it, below the exact optimum 6.16374 of the explicit
+  // solve.
+  EXPECT_NEAR(m->heuristic(HeuristicKind::HMax)(s), 1 + 1 / 0.9, 1e-12);
+  const double lmcut = m->heuristic(HeuristicKind::LmCut)(s);
+  EXPECT_GE(lmcut, 5.0 + (1 / 0.9 - 1) - 1e-9);
+  auto ex = explore(*m);
+  EXPECT_LE(lmcut, min_expected_cost(ex)[s] + 1e-9);
+}
+
+// An action that fails to a no-op with probability 1 - p is worth cost/p in expectation; the
+// relaxation charges exactly that, and it is still a lower bound (here it is exact).
+TEST(Heuristics, SelfLoopAwareCostIsExactOnRetries) {
+  const char* domain = R"(
+(define (domain retry)
+  (:requirements :strips :probabilistic-effects :conditional-effects)
+  (:predicates (a) (b) (c) (g))
+  (:action try-a :parameters () :precondition () :effect (probabilistic 1/4 (a)))
+  (:action try-b :parameters () :precondition (a) :effect (and (probabilistic 1/2 (b)) (when (c) (g))))
+  (:action sure :parameters () :precondition (b) :effect (g)))
+)";
+  auto m = ground_text(domain, "(define (problem x) (:domain retry) (:init) (:goal (g)))");
+  auto ex = explore(*m);
+  const auto opt = min_expected_cost(ex);
+  EXPECT_NEAR(opt[0], 4 + 2 + 1, 1e-9);
+  // try-b's conditional effect is not statically empty, so only try-a's 3/4 and try-b's 1/2
+  // no-op mass count: h_max = LM-cut = 4 + 2 + 1 on the initial state
+  for (auto k : {HeuristicKind::HMax, HeuristicKind::LmCut}) {
+    auto h = m->heuristic(k);
+    EXPECT_NEAR(h(0), 7.0, 1e-9) << to_string(k);
+    for (mdp::StateId s = 0; s < ex.size(); ++s) EXPECT_LE(h(s), opt[s] + 1e-9) << to_string(k) << m->state_label(s);
+  }
+}
+
+// A negative precondition on an atom that no action deletes: once the atom holds, the action is
+// gone for good, and the heuristics see it (a real dead end gets infinity, not a finite value).
+TEST(Heuristics, NeverDeletedAtomsDisableNegativePreconditions) {
+  const char* domain = R"(
+(define (domain broken)
+  (:requirements :strips :probabilistic-effects :negative-preconditions)
+  (:predicates (broken) (done) (there))
+  (:action risky-move :parameters () :precondition (not (there))
+     :effect (and (there) (probabilistic 1/2 (broken))))
+  (:action work :parameters () :precondition (and (there) (not (broken))) :effect (done)))
+)";
+  auto m = ground_text(domain, "(define (problem x) (:domain broken) (:init) (:goal (done)))");
+  auto ex = explore(*m);
+  const auto prob = max_goal_probability(ex);
+  std::size_t dead = 0;
+  for (mdp::StateId s = 0; s < ex.size(); ++s) {
+    if (ex.goal[s]) continue;
+    for (auto k : {HeuristicKind::HMax, HeuristicKind::LmCut, HeuristicKind::HAdd, HeuristicKind::FF}) {
+      const double v = m->heuristic(k)(s);
+      if (prob[s] == 0.0) EXPECT_EQ(v, kInf) << to_string(k) << " " << m->state_label(s);
+      else EXPECT_TRUE(std::isfinite(v)) << to_string(k) << " " << m->state_label(s);
+    }
+    dead += prob[s] == 0.0;
+  }
+  EXPECT_EQ(dead, 1u);  // (there) (broken): work is never applicable again
 }
 
 TEST(Heuristics, LargeSeedProblemsNearKnownPlanLengths) {
-  // the original planner's plan lengths: 40 -> 66, 50 -> 86; h_max is about 2 there
-  const std::pair<const char*, double> cases[] = {{"40states", 66}, {"50states", 86}};
-  for (const auto& [size, length] : cases) {
+  // The original planner's plan lengths: 40 -> 66, 50 -> 86; h_max is about 2 there. The
+  // nominal plan counts one attempt per inspection, while the expected cost counts 1/0.9 (an
+  // inspection fails to a no-op with probability 0.1), which the self-loop-aware LM-cut sees:
+  // it may exceed the nominal length but never the expected cost of a plan (at most one
+  // inspection per goal plus one move per goal waypoint and one to the final point).
+  const struct {
+    const char* size;
+    double length, inspections;
+  } cases[] = {{"40states", 66, 32}, {"50states", 86, 42}};
+  for (const auto& [size, length, inspections] : cases) {
     SCOPED_TRACE(size);
     auto m = seed(size);
     const auto s = m->initial_state();
     const double hmax = m->heuristic(HeuristicKind::HMax)(s);
     const double lmcut = m->heuristic(HeuristicKind::LmCut)(s);
     EXPECT_LE(hmax, 3.0);
-    EXPECT_LE(lmcut, length);
+    EXPECT_LE(lmcut, inspections / 0.9 + inspections + 1 + 1e-9);
     EXPECT_GE(lmcut, 0.95 * length);
     EXPECT_GE(m->heuristic(HeuristicKind::FF)(s), lmcut - 1e-9);
   }
