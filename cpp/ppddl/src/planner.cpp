@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <stdexcept>
 #include <unordered_map>
 #include <unordered_set>
@@ -169,11 +170,16 @@ const mdp::ExplicitMdp* Planner::explicit_mdp() {
 namespace {
 
 /// Solves one gamma on an explicit MDP. Thread-safe: reads only the (const) model.
-PlanResult solve_on_explicit(const mdp::ExplicitMdp& m, const mdp::SolveOptions& so, std::size_t max_plan_length) {
+/// @p warm: a solve of the same model at a gamma >= so.gamma (or null); @p raw receives the
+/// solver's result for warm-starting the next, smaller gamma.
+PlanResult solve_on_explicit(const mdp::ExplicitMdp& m, const mdp::SolveOptions& so, std::size_t max_plan_length,
+                             const mdp::SolveResult* warm = nullptr, mdp::SolveResult* raw = nullptr) {
   PlanResult out;
   out.gamma = so.gamma;
   const auto t0 = Clock::now();
-  const mdp::SolveResult r = mdp::solve(m, so);
+  mdp::SolveResult local;
+  mdp::SolveResult& r = raw ? *raw : local;
+  r = mdp::solve(m, so, warm);
   out.explicit_model = true;
   out.states = m.num_states();
   out.actions = m.num_choices();
@@ -257,22 +263,37 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
     for (std::size_t i = 0; i < gammas.size(); ++i) results[i] = solve(gammas[i]);
     return results;
   }
-  // Explicit solves only read the model: spread them over the cores. Each gamma is solved on its
-  // own, so the results do not depend on the number of threads or on scheduling.
+  // Explicit solves only read the model: spread them over the cores. The gammas are cut into
+  // fixed chunks of consecutive values (in descending order); within a chunk each solve is
+  // warm-started from the previous, larger gamma. The chunking depends only on the gammas, so
+  // the results do not depend on the number of threads or on scheduling.
+  constexpr std::size_t kChunk = 8;
   const std::size_t n = gammas.size();
-  const std::size_t threads = std::max<std::size_t>(1, std::min<std::size_t>(opt.threads == 0 ? std::thread::hardware_concurrency() : opt.threads, n));
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return gammas[a] > gammas[b]; });
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  const std::size_t threads = std::max<std::size_t>(
+      1, std::min<std::size_t>(opt.threads == 0 ? std::thread::hardware_concurrency() : opt.threads, chunks));
   std::atomic<std::size_t> next{0};
   std::vector<std::exception_ptr> errors(threads);
   auto work = [&](std::size_t t) {
     try {
-      for (std::size_t i = next++; i < n; i = next++) {
-        mdp::SolveOptions so = opt.solve;
-        so.gamma = gammas[i];
-        results[i] = solve_on_explicit(*m, so, opt.max_plan_length);
+      mdp::SolveResult prev, cur;
+      for (std::size_t c = next++; c < chunks; c = next++) {
+        bool have_prev = false;
+        for (std::size_t j = c * kChunk; j < std::min(n, (c + 1) * kChunk); ++j) {
+          const std::size_t i = order[j];
+          mdp::SolveOptions so = opt.solve;
+          so.gamma = gammas[i];
+          results[i] = solve_on_explicit(*m, so, opt.max_plan_length, have_prev ? &prev : nullptr, &cur);
+          std::swap(prev, cur);
+          have_prev = true;
+        }
       }
     } catch (...) {
       errors[t] = std::current_exception();
-      next = n;
+      next = chunks;
     }
   };
   std::vector<std::thread> pool;
