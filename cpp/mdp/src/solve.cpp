@@ -2,6 +2,7 @@
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -63,6 +64,8 @@ struct Block {
 
 /// Blocks larger than this get optimistic (iterative, sound) upper bounds instead of a sparse LU.
 constexpr std::uint32_t kExactEvaluationLimit = 2000;
+/// Blocks up to this size are evaluated by a dense LU.
+constexpr std::uint32_t kDenseLimit = 96;
 
 struct Solver {
   const ExplicitMdp& m;
@@ -457,44 +460,108 @@ struct Solver {
   /// finite estimate used to scale the system (values are exact regardless). False when the policy
   /// is improper or (Log) its utility is infinite.
   bool evaluate(const Block& b, const std::vector<std::uint32_t>& pol, const std::vector<double>& scale,
-                std::vector<double>& out) const {
+                std::vector<double>& out, std::vector<double>* steps = nullptr) const {
     for (std::uint32_t u = 0; u < b.ns; ++u)
       if (pol[u] == kNone) return false;
     const auto good = reaches_exit(b, pol);
     for (auto g : good)
       if (!g) return false;
-    using SpMat = Eigen::SparseMatrix<double>;
-    std::vector<Eigen::Triplet<double>> trip;
-    Eigen::VectorXd rhs(b.ns);
-    for (std::uint32_t u = 0; u < b.ns; ++u) {
-      trip.emplace_back(u, u, 1.0);
+    const std::uint32_t n = b.ns;
+    // System (I - M) x = rhs; for Log, M_ut = P e^(lambda c + scale_t - scale_u) and W = scale + ln x.
+    // @p steps (optional): a positive d with d - M d > 0 (the solution of (I - M) y = 1, mapped back
+    // to unscaled units), used for the lower-bound certificate.
+    Eigen::VectorXd rhs(n), x, y;
+    for (std::uint32_t u = 0; u < n; ++u) {
       const auto k = pol[u];
       if (mode == Mode::Log) {
-        if (!std::isfinite(scale[u])) return false;
-        if (b.k_hi[k] == kInf) return false;
+        if (!std::isfinite(scale[u]) || b.k_hi[k] == kInf) return false;
         rhs[u] = b.k_hi[k] == -kInf ? 0.0 : std::exp(b.k_hi[k] - scale[u]);
-        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t)
-          trip.emplace_back(u, b.tg[t], -std::exp(b.w[t] + scale[b.tg[t]] - scale[u]));
       } else {
         rhs[u] = b.k_hi[k];
-        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) trip.emplace_back(u, b.tg[t], -b.w[t]);
       }
     }
-    SpMat a(b.ns, b.ns);
-    a.setFromTriplets(trip.begin(), trip.end());
-    Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
-    lu.compute(a);
-    if (lu.info() != Eigen::Success) return false;
-    Eigen::VectorXd x = lu.solve(rhs);
-    if (lu.info() != Eigen::Success) return false;
-    out.resize(b.ns);
-    for (std::uint32_t u = 0; u < b.ns; ++u) {
+    auto coef = [&](std::uint32_t u, std::uint32_t t) {
+      return mode == Mode::Log ? std::exp(b.w[t] + scale[b.tg[t]] - scale[u]) : b.w[t];
+    };
+    if (n <= kDenseLimit) {
+      // Dense LU with partial pivoting: far cheaper than a sparse factorization for small blocks.
+      Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n);
+      for (std::uint32_t u = 0; u < n; ++u)
+        for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t) a(u, b.tg[t]) -= coef(u, t);
+      Eigen::PartialPivLU<Eigen::MatrixXd> lu(a);
+      x = lu.solve(rhs);
+      if (steps) y = lu.solve(Eigen::VectorXd::Ones(n));
+    } else {
+      using SpMat = Eigen::SparseMatrix<double>;
+      std::vector<Eigen::Triplet<double>> trip;
+      for (std::uint32_t u = 0; u < n; ++u) {
+        trip.emplace_back(u, u, 1.0);
+        for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t) trip.emplace_back(u, b.tg[t], -coef(u, t));
+      }
+      SpMat a(n, n);
+      a.setFromTriplets(trip.begin(), trip.end());
+      Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
+      lu.compute(a);
+      if (lu.info() != Eigen::Success) return false;
+      x = lu.solve(rhs);
+      if (lu.info() != Eigen::Success) return false;
+      if (steps) y = lu.solve(Eigen::VectorXd::Ones(n));
+    }
+    out.resize(n);
+    for (std::uint32_t u = 0; u < n; ++u) {
       if (!std::isfinite(x[u])) return false;
       if (mode == Mode::Log) {
         if (!(x[u] > 0)) return false;
         out[u] = scale[u] + std::log(x[u]);
       } else {
         out[u] = x[u];
+      }
+    }
+    if (steps) {
+      steps->assign(n, 0.0);
+      for (std::uint32_t u = 0; u < n; ++u) {
+        // Log: with S = diag(e^(scale - W)), M' = S^-1 M S, so d = S y has d - M d = S 1 > 0.
+        const double d = mode == Mode::Log ? y[u] * std::exp(scale[u] - out[u]) : y[u];
+        if (!(d > 0) || !std::isfinite(d)) {
+          steps->clear();
+          break;
+        }
+        (*steps)[u] = d;
+      }
+    }
+    return true;
+  }
+
+  /// Lower-bound certificate: l = value - exit_gap - tau d (d from evaluate) is a sound lower bound
+  /// if T l >= l at every super state (T with the lower exit constants), checked with a margin
+  /// covering the rounding of the check itself. Why: for an optimal proper policy pi* (finite
+  /// utility) l <= T l <= T_pi* l implies l <= T_pi*^n l -> v*_lo <= v* (T_pi* is an affine map
+  /// with spectral radius < 1 in U = e^W resp. in expected cost); if the optimum is infinite the
+  /// claim is trivial. Requires internal costs >= 0 and collapsed zero-cost end components.
+  bool lower_certificate(const Block& b, const std::vector<double>& value, const std::vector<double>& d,
+                         double tau, std::vector<double>& l) const {
+    const std::uint32_t n = b.ns;
+    l.resize(n);
+    for (std::uint32_t u = 0; u < n; ++u) l[u] = value[u] - b.exit_gap - tau * d[u];
+    constexpr double ulp = 1.2e-16;
+    for (std::uint32_t u = 0; u < n; ++u) {
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
+        const auto t0 = b.cbeg[k], t1 = b.cbeg[k + 1];
+        const double nterms = static_cast<double>(t1 - t0 + 2);
+        double q, err;
+        if (mode == Mode::Log) {
+          q = q_log(b, k, b.k_lo[k], l);
+          err = 16.0 * nterms * ulp * (std::abs(q) + 1.0);
+        } else {
+          q = b.k_lo[k];
+          double mag = std::abs(q);
+          for (auto t = t0; t < t1; ++t) {
+            q += b.w[t] * l[b.tg[t]];
+            mag += std::abs(b.w[t] * l[b.tg[t]]);
+          }
+          err = 4.0 * nterms * ulp * (mag + 1.0);
+        }
+        if (!(q >= l[u] + err + 4.0 * ulp * std::abs(l[u]))) return false;
       }
     }
     return true;
@@ -648,7 +715,7 @@ struct Solver {
       bool small_used = false;
       double previous_check_delta = kInf;
       const double tol = 1e-3 * target;
-      std::vector<double> cand;
+      std::vector<double> cand, steps, lcert;
       for (;;) {
         double delta;
         if (mode == Mode::Log) {
@@ -686,13 +753,26 @@ struct Solver {
               have = optimistic_upper(b, vlo, 0.5 * target, cand, g);
             } else {
               g = greedy(b, b.k_lo, vlo);
-              have = evaluate(b, g, vlo, cand);
+              have = evaluate(b, g, vlo, cand, &steps);
             }
             if (have) {
               double gap = 0;
               for (std::uint32_t u = 0; u < b.ns; ++u) {
                 cand[u] = std::max(cand[u], vlo[u]);
                 gap = std::max(gap, cand[u] - vlo[u]);
+              }
+              if (gap > target && !feasibility_only && !steps.empty() && target > b.exit_gap) {
+                // Try to close the bracket from the policy's exact value (policy-iteration style).
+                double dmax = 0;
+                for (double d : steps) dmax = std::max(dmax, d);
+                const double tau = 0.9 * (target - b.exit_gap) / dmax;
+                if (tau > 0 && lower_certificate(b, cand, steps, tau, lcert)) {
+                  gap = 0;
+                  for (std::uint32_t u = 0; u < b.ns; ++u) {
+                    vlo[u] = std::max(vlo[u], std::min(lcert[u], cand[u]));
+                    gap = std::max(gap, cand[u] - vlo[u]);
+                  }
+                }
               }
               if (gap <= target || feasibility_only) {
                 pol = g;

@@ -139,3 +139,50 @@ TEST(WarmStart, RejectsInvalidWarmStarts) {
   m2.initial = 5;
   EXPECT_NO_THROW(solve(m2, at(0.5), &r));
 }
+
+TEST(WarmStart, BracketContainsEnumeratedOptimumOnTinyModels) {
+  // Tiny models (6 states, positive costs): the optimum per state is the minimum over every
+  // deterministic policy of its exact value (looping policies count as dead ends at cost D = 1000,
+  // far above any proper policy here). The lower values of cold and warm solves (whose lower
+  // bounds may come from the policy certificate) must not exceed it, the upper values must not
+  // fall below it.
+  for (std::uint64_t seed = 100; seed < 160; ++seed) {
+    const auto m = riskplan::mdp::testing::random_mdp(seed, 6, 1, 4, 0.0);
+    std::vector<std::size_t> nc(m.num_states());
+    std::size_t total = 1;
+    for (StateId s = 0; s < m.num_states(); ++s) {
+      nc[s] = std::max<std::size_t>(1, m.num_choices(s));
+      total *= nc[s];
+    }
+    SolveResult prev;
+    bool have = false;
+    for (double g : {1.0, 0.9, 0.75, 0.6}) {
+      SolveOptions o = at(g, 1000);
+      o.find_min_gamma = false;
+      std::vector<double> best(m.num_states(), std::numeric_limits<double>::infinity());
+      for (std::size_t code = 0; code < total; ++code) {
+        Policy pol(m.num_states(), -1);
+        std::size_t c = code;
+        for (StateId s = 0; s < m.num_states(); ++s) {
+          if (m.num_choices(s) > 0) pol[s] = static_cast<std::int32_t>(c % nc[s]);
+          c /= nc[s];
+        }
+        for (StateId s = 0; s < m.num_states(); ++s) {
+          ExplicitMdp ms = m;
+          ms.initial = s;
+          best[s] = std::min(best[s], evaluate_policy(ms, pol, g, o).certainty_equivalent);
+        }
+      }
+      const SolveResult cold = solve(m, o);
+      const SolveResult warm = have ? solve(m, o, &prev) : cold;
+      for (const SolveResult* r : {&cold, &warm})
+        for (StateId s = 0; s < m.num_states(); ++s) {
+          if (!std::isfinite(best[s])) continue;
+          EXPECT_LE(r->lower_value[s], best[s] + 1e-11 * (1 + best[s])) << seed << " g" << g << " s" << s;
+          EXPECT_GE(r->value[s], best[s] - 1e-11 * (1 + best[s])) << seed << " g" << g << " s" << s;
+        }
+      prev = warm;
+      have = true;
+    }
+  }
+}
