@@ -7,7 +7,13 @@
 #include <limits>
 #include <vector>
 
+#include "riskplan/mdp/evaluate.hpp"
+
 namespace riskplan::mdp::detail {
+
+/// evaluate_policy() with a precomputed prob0_max(m) (nullptr: computed here).
+PolicyEvaluation evaluate_policy_p0(const ExplicitMdp& m, const Policy& policy, double gamma,
+                                    const SolveOptions& opt, const std::vector<std::uint8_t>* p0);
 
 constexpr std::uint32_t kNone = 0xffffffffu;
 constexpr double kInf = std::numeric_limits<double>::infinity();

@@ -71,12 +71,14 @@ void check_policy(const ExplicitMdp& m, const Policy& policy, const char* who) {
                                   std::to_string(policy[s]) + " is not a choice of that state");
 }
 
-Chain make_chain(const ExplicitMdp& m, const Policy& policy) {
+Chain make_chain(const ExplicitMdp& m, const Policy& policy, const std::vector<std::uint8_t>* p0_in = nullptr) {
   const std::size_t n = m.num_states();
   Chain ch;
   ch.kind.assign(n, kTransient);
   ch.choice.assign(n, 0);
-  const auto p0 = prob0_max(m);
+  std::vector<std::uint8_t> p0_own;
+  if (!p0_in) p0_own = prob0_max(m);
+  const std::vector<std::uint8_t>& p0 = p0_in ? *p0_in : p0_own;
   std::vector<std::uint8_t> seen(n, 0);
   ch.states.push_back(m.initial);
   seen[m.initial] = 1;
@@ -126,6 +128,11 @@ Chain make_chain(const ExplicitMdp& m, const Policy& policy) {
 }  // namespace
 
 PolicyEvaluation evaluate_policy(const ExplicitMdp& m, const Policy& policy, double gamma, const SolveOptions& opt) {
+  return detail::evaluate_policy_p0(m, policy, gamma, opt, nullptr);
+}
+
+PolicyEvaluation detail::evaluate_policy_p0(const ExplicitMdp& m, const Policy& policy, double gamma,
+                                            const SolveOptions& opt, const std::vector<std::uint8_t>* p0) {
   opt.validate();
   if (!(gamma > 0.0 && gamma <= 1.0))
     throw std::invalid_argument("evaluate_policy: gamma must be in (0, 1], got " + std::to_string(gamma));
@@ -135,7 +142,7 @@ PolicyEvaluation evaluate_policy(const ExplicitMdp& m, const Policy& policy, dou
   const double lambda = log_mode ? -std::log(gamma) : 0.0;
   const double dval = opt.dead_ends == DeadEndMode::Penalty ? opt.dead_end_penalty : 0.0;
   const std::size_t n = m.num_states();
-  const Chain ch = make_chain(m, policy);
+  const Chain ch = make_chain(m, policy, p0);
 
   std::vector<double> x(n, 0.0), m1(n, 0.0), var(n, 0.0), w(n, 0.0);
   for (StateId s : ch.states) {

@@ -956,6 +956,7 @@ struct Internal {
   std::size_t sweeps = 0;
   std::uint64_t updates = 0;
   bool sweep_limit_hit = false, pi_infeasible = false;
+  std::vector<std::uint8_t> p0;  // prob0_max of the model (solve_internal only)
 };
 
 Internal prob_max_internal(const ExplicitMdp& m, double epsilon) {
@@ -994,7 +995,7 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
   s.max_sweeps = opt.max_sweeps;
   s.feasibility_only = feasibility_only;
   std::vector<std::uint8_t> allowed;
-  const auto p0 = prob0_max(m);
+  auto p0 = prob0_max(m);
   double dead_value = opt.dead_end_penalty;
   Internal pre;
   if (opt.dead_ends == DeadEndMode::MaxProb) {
@@ -1050,12 +1051,14 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
   out.updates = s.updates + pre.updates;
   out.sweep_limit_hit = s.sweep_limit_hit;
   out.pi_infeasible = s.pi_infeasible;
+  out.p0 = std::move(p0);
   if (allowed_out) *allowed_out = std::move(allowed);
   return out;
 }
 
-void fill_policy_figures(const ExplicitMdp& m, const SolveOptions& opt, SolveResult& r) {
-  const auto ev = evaluate_policy(m, r.policy, opt.gamma, opt);
+void fill_policy_figures(const ExplicitMdp& m, const SolveOptions& opt, SolveResult& r,
+                         const std::vector<std::uint8_t>* p0 = nullptr) {
+  const auto ev = detail::evaluate_policy_p0(m, r.policy, opt.gamma, opt, p0);
   r.goal_probability = ev.goal_probability;
   r.expected_cost = ev.expected_cost;
   r.cost_variance = ev.cost_variance;
@@ -1166,7 +1169,7 @@ SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt, const SolveResu
   if (in.sweep_limit_hit)
     r.message = "max_sweeps reached before the bracket closed to epsilon; the bracket [lower_bound, upper_bound] is still sound";
   if (in.pi_infeasible) r.message += (r.message.empty() ? "" : "; ") + std::string("policy iteration found no finite-utility policy in an SCC with negative costs");
-  fill_policy_figures(m, opt, r);
+  fill_policy_figures(m, opt, r, &in.p0);
   return r;
 }
 
