@@ -98,7 +98,7 @@ void bind_mdp(py::module_& m) {
       .def_readonly("sweeps", &SolveResult::sweeps)
       .def_readonly("transition_updates", &SolveResult::transition_updates);
 
-  m.def("solve_mdp", &solve, py::arg("mdp"), py::arg("options"), py::call_guard<py::gil_scoped_release>(),
+  m.def("solve_mdp", static_cast<SolveResult (*)(const ExplicitMdp&, const SolveOptions&)>(&solve), py::arg("mdp"), py::arg("options"), py::call_guard<py::gil_scoped_release>(),
         "Solve an explicit MDP for the criterion in `options` (topological value iteration).");
   m.def("max_goal_probability", &max_goal_probability, py::arg("mdp"), py::arg("epsilon") = 1e-12,
         py::call_guard<py::gil_scoped_release>());

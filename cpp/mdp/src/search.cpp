@@ -19,6 +19,7 @@ struct Node {
   std::uint8_t status = 0;  // 0 unseen, 1 generated, 2 expanded
   bool goal = false;
   bool solved = false;
+  bool evaluated = false;   // h is the heuristic's value (else a placeholder lower bound)
   double v = 0;             // internal units (cost or W)
   double h = 0;             // heuristic (cost units), clamped to the dead-end penalty
   std::uint32_t cbeg = 0, cend = 0;
@@ -36,14 +37,18 @@ struct Search {
   std::vector<Node> nodes;
   std::vector<std::uint64_t> tbeg{0};  // per choice: into transitions
   std::vector<StateId> tt;
-  std::vector<double> tp, tc;
+  std::vector<double> tp, tlp, tc;  // probability, its log, cost
   std::size_t expanded = 0, generated = 0;
   std::uint64_t updates = 0;
   std::uint32_t pass = 0;
   std::vector<Outcome> buf;
+  SuccessorBoundHeuristic* bounded = nullptr;  // when h wraps one (BoundedHeuristic)
+  std::vector<double> sbound;
 
   Search(ImplicitModel& m, const Heuristic& hh, const SolveOptions& o, const SearchOptions& s)
-      : model(m), h(hh), opt(o), so(s), log_mode(o.gamma < 1.0), lambda(o.gamma < 1.0 ? -std::log(o.gamma) : 1.0) {}
+      : model(m), h(hh), opt(o), so(s), log_mode(o.gamma < 1.0), lambda(o.gamma < 1.0 ? -std::log(o.gamma) : 1.0) {
+    if (const auto* b = hh.target<BoundedHeuristic>()) bounded = b->impl.get();
+  }
 
   double scale() const { return log_mode ? lambda : 1.0; }
 
@@ -52,15 +57,37 @@ struct Search {
     return nodes[s];
   }
 
-  void generate(StateId s) {
+  /// Heuristic value of @p s clamped to the dead-end penalty: min(h, D) is a lower bound in
+  /// Penalty mode (a run either reaches the goal, costing >= h, or enters a dead end, costing
+  /// >= D); h = +inf (relaxed dead end) becomes exactly D.
+  double heuristic(StateId s) { return std::min(h(s), opt.dead_end_penalty); }
+
+  /// Sets the true heuristic of a state generated with a placeholder bound.
+  void evaluate(StateId s) {
+    Node& n = nodes[s];
+    if (n.evaluated) return;
+    n.evaluated = true;
+    n.h = std::max(n.h, heuristic(s));
+    n.v = std::max(n.v, scale() * n.h);
+  }
+
+  /// Generates @p s. With @p lazy, the heuristic is not computed: the state gets the lower bound
+  /// @p bound (cost units) until it is about to be expanded.
+  void generate(StateId s, bool lazy = false, double bound = 0) {
     Node& n = node(s);
-    if (n.status != 0) return;
+    if (n.status != 0) {
+      if (n.status == 1 && !n.evaluated && lazy && bound > n.h) {  // a tighter placeholder
+        n.h = std::min(bound, opt.dead_end_penalty);
+        n.v = std::max(n.v, scale() * n.h);
+      }
+      if (n.status == 1 && !n.evaluated && !lazy) evaluate(s);
+      return;
+    }
     n.status = 1;
     ++generated;
     n.goal = model.is_goal(s);
-    // min(h, D) is a lower bound in Penalty mode (a run either reaches the goal, costing >= h,
-    // or enters a dead end, costing >= D); h = +inf (relaxed dead end) becomes exactly D.
-    n.h = n.goal ? 0.0 : std::min(h(s), opt.dead_end_penalty);
+    n.evaluated = n.goal || !lazy;
+    n.h = n.goal ? 0.0 : lazy ? std::min(bound, opt.dead_end_penalty) : heuristic(s);
     n.v = scale() * n.h;
   }
 
@@ -68,6 +95,7 @@ struct Search {
     if (nodes[s].status == 2 || nodes[s].goal) return;
     if (expanded >= so.state_limit)
       throw StateLimitExceeded(so.state_limit, "raise SearchOptions.state_limit or use a more informed heuristic");
+    evaluate(s);
     ++expanded;
     const std::size_t na = model.num_actions(s);
     const auto cb = static_cast<std::uint32_t>(tbeg.size() - 1);
@@ -77,12 +105,54 @@ struct Search {
         if (!(o.probability > 0)) continue;
         tt.push_back(o.target);
         tp.push_back(o.probability);
+        tlp.push_back(std::log(o.probability));
         tc.push_back(o.cost);
       }
       tbeg.push_back(tt.size());
     }
-    for (auto k = cb; k < tbeg.size() - 1; ++k)
-      for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) generate(tt[t]);
+    // Successors through a choice whose only outcome other than s itself is t get the
+    // placeholder h(s) - E[c]/(1 - q) (q: probability of staying in s): V(s) <= Q(s, a) =
+    // E[c] + q V(s) + (1 - q) V(t) gives V(t) >= V(s) - E[c]/(1 - q) >= h(s) - E[c]/(1 - q), and
+    // W >= lambda E[C] for gamma < 1. Their heuristic is computed only when they are about to be
+    // expanded. Other successors get their heuristic now.
+    const double hs = nodes[s].h;
+    if (bounded) bounded->successor_bounds(s, sbound);
+    for (auto k = cb; k < tbeg.size() - 1; ++k) {
+      if (bounded) {  // every successor lazily, with the larger of both bounds
+        const double lb = sbound[k - cb];
+        for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) {
+          if (tt[t] == s) continue;
+          double b = lb;
+          if (tbeg[k + 1] - tbeg[k] == 1) b = std::max(b, hs - tc[t]);
+          generate(tt[t], true, b);
+        }
+        continue;
+      }
+      StateId other = s;
+      bool single = true;
+      double stay = 0, ec = 0, a_stay = 0, b_other = 0;
+      for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) {
+        ec += tp[t] * tc[t];
+        const double w = log_mode ? tp[t] * std::exp(lambda * tc[t]) : 0.0;
+        if (tt[t] == s) {
+          stay += tp[t];
+          a_stay += w;
+        } else {
+          b_other += w;
+          if (other == s) other = tt[t];
+          else if (tt[t] != other) single = false;
+        }
+      }
+      if (other == s) continue;  // a pure self-loop
+      // gamma < 1: W(s) <= log(A e^W(s) + B e^W(t)) with A, B the e^{lambda c}-weighted masses
+      // of staying and of reaching t, so W(t) >= W(s) + log((1 - A) / B) (when A < 1).
+      if (single && stay < 1 && (!log_mode || a_stay < 1)) {
+        generate(other, true, log_mode ? hs + std::log((1 - a_stay) / b_other) / lambda : hs - ec / (1 - stay));
+      } else {
+        for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t)
+          if (tt[t] != s) generate(tt[t]);
+      }
+    }
     Node& n = nodes[s];  // generate() may have reallocated
     n.status = 2;
     n.cbeg = cb;
@@ -103,10 +173,10 @@ struct Search {
       return acc;
     }
     double mx = -kInf;
-    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) mx = std::max(mx, std::log(tp[t]) + lambda * tc[t] + nodes[tt[t]].v);
+    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) mx = std::max(mx, tlp[t] + lambda * tc[t] + nodes[tt[t]].v);
     if (!(mx < kInf)) return kInf;
     double sum = 0;
-    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) sum += std::exp(std::log(tp[t]) + lambda * tc[t] + nodes[tt[t]].v - mx);
+    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) sum += std::exp(tlp[t] + lambda * tc[t] + nodes[tt[t]].v - mx);
     return mx + std::log(sum);
   }
 
@@ -174,8 +244,15 @@ struct Search {
       nodes[s].mark = pass;
       if (nodes[s].goal) return;
       if (nodes[s].status != 2) {
-        expand(s);
         ++exp;
+        if (!nodes[s].evaluated) {
+          // A placeholder tip: compute its heuristic; expand it only if that does not raise its
+          // value (otherwise the greedy graph may well move away from it).
+          const double before = nodes[s].v;
+          evaluate(s);
+          if (nodes[s].v > before + 1e-9 * std::max(1.0, std::abs(before))) return;
+        }
+        expand(s);
         std::uint32_t b;
         res = std::max(res, backup(s, b));
         return;
@@ -338,7 +415,9 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
       for (std::size_t it = 0; it < budget; ++it) {
         double res;
         const auto e = S.ilao_pass(s0, res);
-        if (e == 0 && res <= eps) break;
+        // No tip left on the greedy graph: the verification below solves the envelope exactly
+        // (also when its values diverge, i.e. at an infeasible gamma).
+        if (e == 0) break;
       }
     } else {
       for (std::size_t it = 0; it < budget && !S.nodes[s0].solved; ++it) S.lrtdp_trial(s0, rng, eps);
@@ -378,7 +457,14 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
       if (S.nodes[ms].status == 2) S.nodes[ms].v = std::max(S.nodes[ms].v, S.scale() * sol.lower_value[i]);
       S.nodes[ms].solved = false;
     }
-    for (StateId t : tips) S.expand(t);
+    for (StateId t : tips) {
+      if (!S.nodes[t].evaluated) {
+        const double before = S.nodes[t].v;
+        S.evaluate(t);
+        if (S.nodes[t].v > before + 1e-9 * std::max(1.0, std::abs(before))) continue;
+      }
+      S.expand(t);
+    }
   }
   out.states_expanded = S.expanded;
   out.states_generated = S.generated;

@@ -3,6 +3,7 @@
 #include "riskplan/ppddl/heuristics.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <cstdint>
 #include <limits>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "ground_internal.hpp"
+#include "riskplan/mdp/search.hpp"
 #include "riskplan/ppddl/ground.hpp"
 
 namespace riskplan::ppddl {
@@ -78,6 +80,7 @@ class RelaxedTask {
   /// Static probability of the outcomes of each action that change no atom in any state
   /// (statically empty effects), and the self-loop-aware relaxed cost min_cost / (1 - q).
   std::vector<double> noop_probability;
+  std::vector<double> min_cost;  // per action: the cheapest outcome's cost
   std::size_t num_facts = 0;
   std::uint32_t true_fact = 0, goal_fact = 0;
   std::vector<Unit> units;
@@ -90,6 +93,29 @@ class RelaxedTask {
   std::vector<std::uint32_t> neg_of_begin, neg_of;
   std::vector<char> never_deleted;  // per atom
   bool negative = false;
+
+  /// Relaxed action costs for the exponential-utility criterion with risk parameter @p gamma
+  /// (owner_cost itself for gamma = 1), in cost units: W(s) / lambda >= relaxed cost to go.
+  /// For an action of cheapest outcome cost c whose outcomes of mass q change nothing, every
+  /// log-utility value satisfies e^W(s) >= q e^{lambda c} e^W(s) + (1 - q) e^{lambda c + W(t)}
+  /// for the best other outcome t, so W(s) >= W(t) + lambda c + log((1 - q) / (1 - q
+  /// e^{lambda c})): the macro action costs c + log((1 - q) / (1 - q e^{lambda c})) / lambda
+  /// (>= c / (1 - q), its expected-cost counterpart), and is unusable when q e^{lambda c} >= 1.
+  /// Costs are capped at kCostCap so that the cost partitionings stay finite.
+  std::vector<double> costs_for(double gamma) const {
+    std::vector<double> c = owner_cost;
+    if (!(gamma < 1.0)) return c;
+    const double lambda = -std::log(gamma);
+    for (std::size_t a = 0; a < noop_probability.size(); ++a) {
+      const double q = noop_probability[a], mc = min_cost[a];
+      if (!(mc > 0) || !(q > 0) || c[a] == kInf) continue;
+      const double stay = q * std::exp(lambda * mc);
+      c[a] = stay >= 1.0 ? kCostCap : std::min(kCostCap, mc + std::log((1.0 - q) / (1.0 - stay)) / lambda);
+      c[a] = std::max(c[a], owner_cost[a]);  // rounding must not weaken the gamma = 1 bound
+    }
+    return c;
+  }
+  static constexpr double kCostCap = 1e12;
 
   explicit RelaxedTask(const GroundModel::Impl& m) : m_(m) {
     const std::size_t n = m.atom_names.size();
@@ -107,6 +133,7 @@ class RelaxedTask {
       // macro model (cost min_cost/(1 - q)) is still a lower bound. Only for non-negative costs.
       const double q = std::min(1.0, std::max(0.0, noop(act.effect)));
       noop_probability.push_back(q);
+      min_cost.push_back(act.min_cost);
       double c = act.min_cost;
       if (c > 0 && q > 0) c = q >= 1.0 - 1e-12 ? kInf : c / (1.0 - q);
       owner_cost.push_back(c);
@@ -292,7 +319,7 @@ namespace {
 /// One heuristic evaluator with its scratch buffers.
 class Evaluator {
  public:
-  Evaluator(std::shared_ptr<const RelaxedTask> task, GroundModel::Impl& model, HeuristicKind kind)
+  Evaluator(std::shared_ptr<const RelaxedTask> task, GroundModel::Impl& model, HeuristicKind kind, double gamma)
       : t_(std::move(task)), m_(model), kind_(kind) {
     cost_.resize(t_->num_facts);
     unit_val_.resize(t_->units.size());
@@ -303,10 +330,15 @@ class Evaluator {
     zone_.resize(t_->num_facts);
     before_.resize(t_->num_facts);
     owner_mark_.resize(t_->owner_cost.size());
-    base_cost_ = t_->owner_cost;
+    lm_sum_.assign(t_->owner_cost.size(), 0.0);
+    base_cost_ = t_->costs_for(gamma);
     if (kind == HeuristicKind::HAdd || kind == HeuristicKind::FF)
       for (auto& c : base_cost_) c = std::max(c, 0.0);
   }
+
+  /// Of the last LM-cut evaluation: total cost of its landmarks that contain action @p owner.
+  double landmark_cost_of(std::uint32_t owner) const { return lm_sum_[owner]; }
+  HeuristicKind kind() const { return kind_; }
 
   double operator()(mdp::StateId s) {
     if (s >= m_.goal_flag.size()) throw std::out_of_range("heuristic: unknown state");
@@ -333,6 +365,8 @@ class Evaluator {
   std::vector<double> base_cost_, cost_, unit_val_, rc_;
   std::vector<std::uint32_t> remaining_, pcf_, best_, init_, stack_, cut_;
   std::vector<char> zone_, before_, owner_mark_;
+  std::vector<double> lm_sum_;  // LM-cut: total cost of the landmarks containing each action
+  std::vector<std::uint32_t> lm_touched_;
   static constexpr std::uint32_t kDisabled = 0x40000000u;  // never counts down to 0
   using Entry = std::pair<double, std::uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue_;
@@ -408,6 +442,8 @@ class Evaluator {
 
   double lmcut() {
     const RelaxedTask& t = *t_;
+    for (auto o : lm_touched_) lm_sum_[o] = 0;
+    lm_touched_.clear();
     rc_ = base_cost_;
     double h = 0;
     constexpr double eps = 1e-9;
@@ -469,6 +505,8 @@ class Evaluator {
       std::sort(cut_.begin(), cut_.end());
       cut_.erase(std::unique(cut_.begin(), cut_.end()), cut_.end());
       for (auto o : cut_) {
+        if (lm_sum_[o] == 0) lm_touched_.push_back(o);
+        lm_sum_[o] += m;
         rc_[o] -= m;
         if (rc_[o] < eps) rc_[o] = 0;
       }
@@ -506,7 +544,79 @@ class Evaluator {
 
 }  // namespace
 
-mdp::Heuristic GroundModel::heuristic(HeuristicKind kind) {
+namespace {
+
+/// Per-state cache around an Evaluator (states are interned, so ids are stable: solving the same
+/// model again, e.g. at another gamma, never recomputes a value). For LM-cut it also provides
+/// successor bounds by landmark inheritance (see mdp::SuccessorBoundHeuristic): every plan from
+/// a successor t of s through a, prefixed with a, is a plan from s (of the macro model whose
+/// actions repeat until something changes), so each landmark of s without a is hit by every
+/// plan from t and, by the cost partitioning of LM-cut, h(s) - (cost of the landmarks of s
+/// containing a) is a lower bound at t.
+class CachedHeuristic final : public mdp::SuccessorBoundHeuristic {
+ public:
+  CachedHeuristic(std::shared_ptr<Evaluator> eval, GroundModel::Impl& model) : eval_(std::move(eval)), m_(model) {}
+
+  double value(mdp::StateId s) override {
+    if (s < cache_.size() && cache_[s].known) return cache_[s].h;
+    return compute(s);
+  }
+
+  void successor_bounds(mdp::StateId s, std::vector<double>& bound) override {
+    m_.compute_applicable(s);
+    const std::size_t na = m_.app_count[s];
+    bound.assign(na, 0.0);
+    if (eval_->kind() != HeuristicKind::LmCut) return;
+    if (!(s < cache_.size() && cache_[s].has_bounds)) {
+      if (!(s < cache_.size() && cache_[s].known) || last_ != s) compute(s);
+      fill_bounds(s, cache_[s]);
+    }
+    const Entry& e = cache_[s];
+    bound.assign(bounds_.begin() + static_cast<std::ptrdiff_t>(e.bounds_off),
+                 bounds_.begin() + static_cast<std::ptrdiff_t>(e.bounds_off + na));
+  }
+
+ private:
+  struct Entry {
+    double h = 0;
+    bool known = false, has_bounds = false;
+    std::size_t bounds_off = 0;
+  };
+  std::shared_ptr<Evaluator> eval_;
+  GroundModel::Impl& m_;
+  std::vector<Entry> cache_;
+  std::vector<double> bounds_;
+  mdp::StateId last_ = ~mdp::StateId{0};  // the state whose landmarks the evaluator holds
+
+  double compute(mdp::StateId s) {
+    const double h = (*eval_)(s);
+    last_ = s;
+    if (s >= cache_.size()) cache_.resize(static_cast<std::size_t>(s) + 1);
+    Entry& e = cache_[s];
+    e.h = h;
+    e.known = true;
+    return h;
+  }
+
+  void fill_bounds(mdp::StateId s, Entry& e) {
+    m_.compute_applicable(s);
+    const std::size_t na = m_.app_count[s];
+    e.bounds_off = bounds_.size();
+    e.has_bounds = true;
+    for (std::size_t a = 0; a < na; ++a) {
+      const double x = m_.goal_flag[s] ? 0.0 : e.h - eval_->landmark_cost_of(m_.app[m_.app_off[s] + a]);
+      bounds_.push_back(std::max(0.0, x));
+    }
+  }
+};
+
+}  // namespace
+
+mdp::Heuristic GroundModel::heuristic(HeuristicKind kind) { return heuristic(kind, 1.0); }
+
+mdp::Heuristic GroundModel::heuristic(HeuristicKind kind, double gamma) {
+  if (!(gamma > 0 && gamma <= 1))
+    throw std::invalid_argument("heuristic: gamma must lie in (0, 1], got " + std::to_string(gamma));
   Impl& m = *impl_;
   m.ensure_initialized();
   if (kind == HeuristicKind::Zero) return [](mdp::StateId) { return 0.0; };
@@ -515,8 +625,10 @@ mdp::Heuristic GroundModel::heuristic(HeuristicKind kind) {
                                 " is admissible only for non-negative costs, and this model has negative "
                                 "costs (rewards); use zero, hadd or ff");
   if (!m.relaxed) m.relaxed = std::make_shared<RelaxedTask>(m);
-  auto eval = std::make_shared<Evaluator>(m.relaxed, m, kind);
-  return [eval](mdp::StateId s) { return (*eval)(s); };
+  auto eval = std::make_shared<Evaluator>(m.relaxed, m, kind, gamma);
+  auto cached = std::make_shared<CachedHeuristic>(std::move(eval), m);
+  if (kind == HeuristicKind::LmCut) return mdp::BoundedHeuristic{cached};
+  return [cached](mdp::StateId s) { return cached->value(s); };
 }
 
 }  // namespace riskplan::ppddl

@@ -114,9 +114,9 @@ struct Planner::Impl {
   PlannerOptions options;
   std::unique_ptr<GroundModel> model;
   std::optional<mdp::ExplicitMdp> mdp;
-  bool explicit_tried = false;
+  std::size_t explicit_failed_at = 0;  // the largest limit the reachable space exceeded
   Timings setup;
-  mdp::Heuristic heuristic;
+  std::map<double, mdp::Heuristic> heuristics;  // per gamma (their caches persist across solves)
 };
 
 Planner::Planner(ParsedTask task, PlannerOptions options) : impl_(std::make_unique<Impl>()) {
@@ -153,14 +153,17 @@ const PlannerOptions& Planner::options() const { return impl_->options; }
 GroundModel& Planner::model() { return *impl_->model; }
 const Timings& Planner::setup_timings() const { return impl_->setup; }
 
-const mdp::ExplicitMdp* Planner::explicit_mdp() {
-  if (!impl_->explicit_tried) {
-    impl_->explicit_tried = true;
+const mdp::ExplicitMdp* Planner::explicit_mdp() { return explicit_within(impl_->options.ground.state_limit); }
+
+const mdp::ExplicitMdp* Planner::explicit_within(std::size_t limit) {
+  limit = std::min(limit, impl_->options.ground.state_limit);
+  if (!impl_->mdp && limit > impl_->explicit_failed_at) {
     const auto t0 = Clock::now();
     try {
-      impl_->mdp = mdp::build_explicit(*impl_->model, impl_->options.ground.state_limit, true);
+      impl_->mdp = mdp::build_explicit(*impl_->model, limit, true);
     } catch (const mdp::StateLimitExceeded&) {
       impl_->mdp.reset();
+      impl_->explicit_failed_at = limit;  // more than `limit` reachable states
     }
     impl_->setup.ground_s += seconds_since(t0);
   }
@@ -203,13 +206,25 @@ PlanResult solve_on_explicit(const mdp::ExplicitMdp& m, const mdp::SolveOptions&
 
 }  // namespace
 
-const mdp::ExplicitMdp* Planner::model_for_solving() {
+const mdp::ExplicitMdp* Planner::model_for_solving(bool several_gammas) {
   const auto& opt = impl_->options;
   if (opt.method == SolveMethod::Search) return nullptr;
-  const mdp::ExplicitMdp* m = explicit_mdp();
-  if (!m && opt.method == SolveMethod::Explicit)
-    throw mdp::StateLimitExceeded(opt.ground.state_limit, "raise the state limit or solve by heuristic search");
-  return m;
+  if (opt.method == SolveMethod::Explicit) {
+    const mdp::ExplicitMdp* m = explicit_mdp();
+    if (!m) throw mdp::StateLimitExceeded(opt.ground.state_limit, "raise the state limit or solve by heuristic search");
+    return m;
+  }
+  // Auto. Search needs penalty-mode dead ends and an admissible heuristic.
+  if (impl_->mdp) return &*impl_->mdp;
+  if (!search_applicable()) return explicit_mdp();
+  return several_gammas ? explicit_within(opt.auto_explicit_limit) : nullptr;
+}
+
+bool Planner::search_applicable() const {
+  const auto& opt = impl_->options;
+  if (opt.solve.dead_ends != mdp::DeadEndMode::Penalty) return false;
+  const bool admissible_needed = opt.heuristic == HeuristicKind::HMax || opt.heuristic == HeuristicKind::LmCut;
+  return !(admissible_needed && impl_->model->stats().negative_costs);
 }
 
 PlanResult Planner::solve(double gamma) {
@@ -217,20 +232,40 @@ PlanResult Planner::solve(double gamma) {
   mdp::SolveOptions so = opt.solve;
   so.gamma = gamma;
   so.validate();
-  const mdp::ExplicitMdp* m = model_for_solving();
-  if (m) {
-    PlanResult out = solve_on_explicit(*m, so, opt.max_plan_length);
+  auto on_explicit = [&](const mdp::ExplicitMdp& m) {
+    PlanResult out = solve_on_explicit(m, so, opt.max_plan_length);
     const double solve_s = out.timings.solve_s;
     out.timings = impl_->setup;
     out.timings.solve_s = solve_s;
     return out;
-  }
+  };
+  if (const mdp::ExplicitMdp* m = model_for_solving(false)) return on_explicit(*m);
+  const bool automatic = opt.method == SolveMethod::Auto;
   PlanResult out;
-  out.gamma = gamma;
+  try {
+    out = solve_by_search(so);
+  } catch (const mdp::StateLimitExceeded&) {
+    if (!automatic) throw;
+    const mdp::ExplicitMdp* m = explicit_mdp();  // search exhausted: the full explicit limit
+    if (!m) throw;
+    return on_explicit(*m);
+  }
+  // Search cannot tell the smallest feasible gamma; the explicit solver can, where it fits.
+  if (automatic && !out.feasible)
+    if (const mdp::ExplicitMdp* m = explicit_within(opt.auto_explicit_limit)) return on_explicit(*m);
+  return out;
+}
+
+PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
+  auto& opt = impl_->options;
+  PlanResult out;
+  out.gamma = so.gamma;
   out.timings = impl_->setup;
   const auto t0 = Clock::now();
-  if (!impl_->heuristic) impl_->heuristic = impl_->model->heuristic(opt.heuristic);
-  const mdp::SearchResult r = mdp::search(*impl_->model, impl_->heuristic, so, opt.search);
+  auto hit = impl_->heuristics.find(so.gamma);
+  if (hit == impl_->heuristics.end())
+    hit = impl_->heuristics.emplace(so.gamma, impl_->model->heuristic(opt.heuristic, so.gamma)).first;
+  const mdp::SearchResult r = mdp::search(*impl_->model, hit->second, so, opt.search);
   out.explicit_model = false;
   out.states = r.states_generated;
   out.actions = r.states_expanded;
@@ -258,7 +293,7 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
     so.validate();
   }
   std::vector<PlanResult> results(gammas.size());
-  const mdp::ExplicitMdp* m = model_for_solving();
+  const mdp::ExplicitMdp* m = model_for_solving(true);
   if (!m) {  // search mutates the implicit model: one gamma after another
     for (std::size_t i = 0; i < gammas.size(); ++i) results[i] = solve(gammas[i]);
     return results;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "riskplan/mdp/build.hpp"
+#include "riskplan/mdp/solve.hpp"
 #include "test_ground_util.hpp"
 
 namespace riskplan::ppddl {
@@ -117,6 +119,73 @@ TEST(Heuristics, SelfLoopAwareCostIsExactOnRetries) {
     auto h = m->heuristic(k);
     EXPECT_NEAR(h(0), 7.0, 1e-9) << to_string(k);
     for (mdp::StateId s = 0; s < ex.size(); ++s) EXPECT_LE(h(s), opt[s] + 1e-9) << to_string(k) << m->state_label(s);
+  }
+}
+
+// For gamma < 1 the macro action "repeat until something changes" costs c + ln((1 - q) / (1 -
+// q e^{lambda c})) / lambda in certainty-equivalent units. On the retry chain above, whose runs
+// are independent geometric repetitions, the certainty equivalent is the sum of these, so the
+// risk-averse LM-cut is exact at the initial state, and it is a lower bound on every state.
+TEST(Heuristics, RiskAverseRelaxedCostIsExactOnRetries) {
+  const char* domain = R"(
+(define (domain retry)
+  (:requirements :strips :probabilistic-effects :conditional-effects)
+  (:predicates (a) (b) (c) (g))
+  (:action try-a :parameters () :precondition () :effect (probabilistic 1/4 (a)))
+  (:action try-b :parameters () :precondition (a) :effect (and (probabilistic 1/2 (b)) (when (c) (g))))
+  (:action sure :parameters () :precondition (b) :effect (g)))
+)";
+  auto m = ground_text(domain, "(define (problem x) (:domain retry) (:init) (:goal (g)))");
+  std::vector<mdp::StateId> ids;
+  const auto ex = mdp::build_explicit(*m, 1000, false, &ids);
+  for (double gamma : {0.95, 0.85, 0.8}) {
+    const double lambda = -std::log(gamma);
+    auto macro = [&](double q) { return 1 + std::log((1 - q) / (1 - q * std::exp(lambda))) / lambda; };
+    const double closed = macro(0.75) + macro(0.5) + 1;
+    mdp::SolveOptions so;
+    so.gamma = gamma;
+    so.epsilon = 1e-10;
+    const auto sol = mdp::solve(ex, so);
+    ASSERT_TRUE(sol.feasible);
+    EXPECT_NEAR(sol.certainty_equivalent, closed, 1e-7) << gamma;
+    for (auto k : {HeuristicKind::HMax, HeuristicKind::LmCut}) {
+      auto h = m->heuristic(k, gamma);
+      EXPECT_NEAR(h(ids[0]), closed, 1e-9) << to_string(k) << " gamma " << gamma;
+      EXPECT_GT(h(ids[0]), m->heuristic(k)(ids[0]) + 0.1);  // strictly tighter than the gamma = 1 bound
+      for (mdp::StateId s = 0; s < ex.num_states(); ++s) EXPECT_LE(h(ids[s]), sol.value[s] + 1e-9);
+    }
+  }
+  // q e^{lambda} = 3 / (4 gamma) >= 1 for try-a at gamma <= 3/4: no finite certainty equivalent; the bound is huge.
+  EXPECT_GE(m->heuristic(HeuristicKind::LmCut, 0.7)(ids[0]), 1e11);
+  EXPECT_GE(m->heuristic(HeuristicKind::LmCut, 0.74)(ids[0]), 1e11);
+  EXPECT_LT(m->heuristic(HeuristicKind::LmCut, 0.76)(ids[0]), 1e3);
+  EXPECT_THROW(m->heuristic(HeuristicKind::LmCut, 0.0), std::invalid_argument);
+  EXPECT_THROW(m->heuristic(HeuristicKind::LmCut, 1.5), std::invalid_argument);
+}
+
+// The risk-averse heuristics are lower bounds on the optimal certainty equivalent of every
+// state of the explicit-size problems, at several gamma.
+TEST(Heuristics, RiskAverseBoundsAreAdmissible) {
+  for (const auto& files : small_problems()) {
+    SCOPED_TRACE(files.back());
+    GroundOptions o;
+    o.costs = CostModel::Unit;
+    auto m = ground_files(files, o);
+    std::vector<mdp::StateId> ids;
+    const auto ex = mdp::build_explicit(*m, 200000, false, &ids);
+    for (double gamma : {0.9, 0.6}) {
+      mdp::SolveOptions so;
+      so.gamma = gamma;
+      const auto sol = mdp::solve(ex, so);
+      auto h = m->heuristic(HeuristicKind::LmCut, gamma);
+      auto hmax = m->heuristic(HeuristicKind::HMax, gamma);
+      for (mdp::StateId s = 0; s < ex.num_states(); ++s) {
+        if (!std::isfinite(sol.lower_value[s])) continue;
+        // clamped at the dead-end penalty as search() does
+        EXPECT_LE(std::min(h(ids[s]), so.dead_end_penalty), sol.value[s] + 1e-6) << gamma << " " << s;
+        EXPECT_LE(std::min(hmax(ids[s]), so.dead_end_penalty), sol.value[s] + 1e-6) << gamma << " " << s;
+      }
+    }
   }
 }
 

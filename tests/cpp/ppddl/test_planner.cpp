@@ -55,7 +55,9 @@ TEST(Planner, TankFieldRiskNeutralOptimum) {
   auto p = Planner::from_files(tank_field());
   const auto r = p.solve(1.0);
   ASSERT_TRUE(r.feasible);
-  EXPECT_TRUE(r.explicit_model);
+  EXPECT_FALSE(r.explicit_model);  // Auto: one gamma is searched
+  EXPECT_LE(r.lower_bound, 53.0 / 6.0 + 1e-9);
+  EXPECT_GE(r.upper_bound, 53.0 / 6.0 - 1e-9);
   EXPECT_NEAR(r.expected_cost, 53.0 / 6.0, 1e-7);
   EXPECT_NEAR(r.goal_probability, 1.0, 1e-12);
   EXPECT_TRUE(uses(r.plan, "quad-passage"));
@@ -133,6 +135,7 @@ INSTANTIATE_TEST_SUITE_P(Paper, SeedProblems,
 TEST(Planner, ExplicitAndSearchAgree) {
   for (const char* name : {"6states", "10states"}) {
     riskplan::ppddl::PlannerOptions o;
+    o.method = riskplan::ppddl::SolveMethod::Explicit;
     auto ex = Planner::from_files(seed(name), o);
     o.method = riskplan::ppddl::SolveMethod::Search;
     auto se = Planner::from_files(seed(name), o);

@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -50,9 +51,35 @@ struct SearchResult {
   std::uint64_t transition_updates = 0;
 };
 
-/// Searches @p model from its initial state. @p h must be a lower bound on the expected cost to
-/// go (h = 0 is always admissible when costs are >= 0); the lower bound reported is only sound
-/// if it is.
+/// A heuristic that also bounds the successors of a state through each of its actions without
+/// evaluating them, e.g. by landmark inheritance: a disjunctive action landmark of s that does
+/// not contain action a is a landmark of every successor of s through a, so the landmarks of a
+/// cost partitioning at s that do not contain a still sum to a lower bound there.
+class SuccessorBoundHeuristic {
+ public:
+  virtual ~SuccessorBoundHeuristic() = default;
+  /// A lower bound on the cost to go of @p s (+infinity: no goal is reachable), in the sense of
+  /// search()'s heuristic.
+  virtual double value(StateId s) = 0;
+  /// Fills @p bound with one lower bound per applicable action of @p s (in the model's action
+  /// order): every successor of s through action a (other than s itself) has a cost to go of at
+  /// least bound[a].
+  virtual void successor_bounds(StateId s, std::vector<double>& bound) = 0;
+};
+
+/// Wraps a SuccessorBoundHeuristic as a Heuristic; search() recognises it (through
+/// std::function::target) and then evaluates the heuristic lazily, only on states it is about to
+/// expand, using the successor bounds of their parents until then.
+struct BoundedHeuristic {
+  std::shared_ptr<SuccessorBoundHeuristic> impl;
+  double operator()(StateId s) const { return impl->value(s); }
+};
+
+/// Searches @p model from its initial state. @p h must be a lower bound on the cost to go of the
+/// criterion, in cost units: the expected cost for gamma = 1, the certainty-equivalent cost
+/// W / lambda for gamma < 1 (any lower bound on the expected cost is one, by Jensen's inequality;
+/// h = 0 is always admissible when costs are >= 0); the lower bound reported is only sound if it
+/// is.
 /// @throws std::invalid_argument for MaxProb mode or invalid options, StateLimitExceeded.
 SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt, const SearchOptions& so);
 

@@ -113,6 +113,10 @@ class GroundModel : public mdp::ImplicitModel {
   /// dead-end penalty); goal states evaluate to 0. The returned function refers to this model,
   /// which must outlive it; it is not thread-safe (one scratch buffer per heuristic object).
   mdp::Heuristic heuristic(HeuristicKind kind);
+  /// The same for the exponential-utility criterion with risk parameter @p gamma in (0, 1]: a
+  /// lower bound on W(s) / lambda (lambda = -ln gamma), the certainty-equivalent cost to go,
+  /// which is tighter than the expected-cost bound where actions repeat (e.g. retries).
+  mdp::Heuristic heuristic(HeuristicKind kind, double gamma);
 
   /// The true non-constant atoms of @p s, e.g. "(at auv finalpoint)", in atom order.
   std::vector<std::string> true_atoms(mdp::StateId s);

@@ -21,7 +21,11 @@ namespace riskplan::ppddl {
 
 /// How a γ is solved.
 enum class SolveMethod {
-  Auto,      ///< explicit topological value iteration when the reachable space fits, else search
+  /// One gamma (solve): heuristic search, or the explicit MDP where search cannot be used (dead
+  /// ends in MaxProb mode, negative costs), is exhausted (its state limit) or the explicit MDP is
+  /// already built. Several gammas (solve_all, sweep): the explicit MDP when the reachable space
+  /// has at most `auto_explicit_limit` states (warm-started solves then cost little), else search.
+  Auto,
   Explicit,  ///< always build the explicit MDP (fails with StateLimitExceeded when too large)
   Search,    ///< always heuristic search on the implicit model
 };
@@ -34,6 +38,9 @@ struct PlannerOptions {
   HeuristicKind heuristic = HeuristicKind::LmCut;  ///< admissible heuristic for search
   std::size_t max_plan_length = 10'000;            ///< cap on the nominal action sequence
   std::size_t threads = 0;  ///< threads for sweeps on explicit models (0: all cores); results do not depend on it
+  /// Auto method: largest reachable space explored explicitly for a sweep before switching to
+  /// search (a failed attempt costs about 8 microseconds per state).
+  std::size_t auto_explicit_limit = 20'000;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -124,7 +131,10 @@ class Planner {
   const Timings& setup_timings() const;
 
  private:
-  const mdp::ExplicitMdp* model_for_solving();
+  const mdp::ExplicitMdp* model_for_solving(bool several_gammas);
+  const mdp::ExplicitMdp* explicit_within(std::size_t limit);
+  bool search_applicable() const;
+  PlanResult solve_by_search(const mdp::SolveOptions& so);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
