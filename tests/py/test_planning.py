@@ -49,7 +49,7 @@ def problem(tank_field):
 
 def test_risk_neutral_optimum_is_the_quad_passage(problem):
     r = riskplan.solve(problem, 1.0)
-    assert r.feasible and r.method == "explicit"
+    assert r.feasible and r.method == "search"  # auto: one gamma is searched
     assert r.goal_probability == pytest.approx(1.0, abs=1e-12)
     assert r.expected_cost == pytest.approx(PREFIX + 2 * 1.75, abs=1e-7)
     assert r.certainty_equivalent == pytest.approx(r.expected_cost, abs=1e-7)

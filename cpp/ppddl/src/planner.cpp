@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "riskplan/mdp/build.hpp"
+#include "riskplan/mdp/evaluate.hpp"
 
 namespace riskplan::ppddl {
 namespace {
@@ -344,6 +345,17 @@ SweepResult Planner::sweep(const std::vector<double>& gammas) {
   SweepResult out;
   out.timings = impl_->setup;
   std::map<std::vector<std::pair<mdp::StateId, std::string>>, std::size_t> by_signature;
+  std::vector<mdp::ExplicitMdp> chains;  // per candidate (creation order): its policy's Markov chain
+  const mdp::SolveOptions base = impl_->options.solve;
+  auto opt_tolerance = [&](double v) { return base.epsilon * std::max(1.0, std::abs(v)); };
+  auto chain_certainty_equivalent = [&](const mdp::ExplicitMdp& chain, double g) {
+    mdp::Policy pol(chain.num_states(), -1);
+    for (mdp::StateId i = 0; i < chain.num_states(); ++i)
+      if (chain.num_choices(i) > 0) pol[i] = 0;
+    mdp::SolveOptions so = base;
+    so.gamma = g;
+    return mdp::evaluate_policy(chain, pol, g, so).certainty_equivalent;
+  };
   std::vector<double> sorted = gammas;
   std::sort(sorted.begin(), sorted.end());
   const auto t0 = Clock::now();
@@ -365,6 +377,24 @@ SweepResult Planner::sweep(const std::vector<double>& gammas) {
     std::sort(sig.begin(), sig.end());
     auto it = by_signature.find(sig);
     if (it == by_signature.end()) {
+      // Not seen before. If an existing candidate is optimal at g as well (its certainty
+      // equivalent, evaluated exactly, lies within the solver's tolerance of the optimum), g
+      // belongs to it: the new policy only broke a tie differently (e.g. visiting equivalent
+      // waypoints in another order), which is not a distinct plan.
+      const double tol = opt_tolerance(r.upper_bound);
+      std::size_t match = out.candidates.size();
+      for (std::size_t ci = 0; ci < out.candidates.size() && match == out.candidates.size(); ++ci) {
+        const double ce = chain_certainty_equivalent(chains[ci], g);
+        if (ce <= r.upper_bound + tol) {
+          match = ci;
+          r.certainty_equivalent = ce;
+        }
+      }
+      if (match < out.candidates.size()) {
+        out.candidates[match].gammas.push_back(g);
+        out.candidates[match].certainty_equivalents.push_back(r.certainty_equivalent);
+        continue;
+      }
       CandidatePlan c;
       c.plan = std::move(r.plan);
       c.goal_probability = r.goal_probability;
@@ -372,6 +402,7 @@ SweepResult Planner::sweep(const std::vector<double>& gammas) {
       c.cost_variance = r.cost_variance;
       c.policy_states = r.chain.num_states();
       c.signature = sig;
+      chains.push_back(std::move(r.chain));
       by_signature.emplace(std::move(sig), out.candidates.size());
       out.candidates.push_back(std::move(c));
       it = by_signature.find(out.candidates.back().signature);

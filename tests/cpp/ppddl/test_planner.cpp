@@ -173,3 +173,25 @@ TEST(Planner, SweepDoesNotDependOnThreadCount) {
 }
 
 }  // namespace
+
+namespace {
+
+// The 20-waypoint problem has many optimal policies that differ only in the order of equivalent
+// visits. A sweep must not report them as distinct plans: every gamma goes to the first
+// candidate that is optimal there, and each candidate's recorded certainty equivalent is its own
+// exact value, within tolerance of the optimum at that gamma.
+TEST(Planner, TieBrokenPoliciesAreOneCandidate) {
+  auto p = Planner::from_files(seed("20states"));
+  const auto gammas = sample_gammas(12, 0.4, 1.0, 3);
+  const auto s = p.sweep(gammas);
+  ASSERT_EQ(s.candidates.size(), 1u);
+  const auto& c = s.candidates[0];
+  ASSERT_EQ(c.gammas.size(), gammas.size());
+  for (std::size_t i = 0; i < c.gammas.size(); ++i) {
+    const auto r = p.solve(c.gammas[i]);
+    EXPECT_LE(c.certainty_equivalents[i], r.upper_bound + 1e-8 * std::max(1.0, r.upper_bound));
+    EXPECT_GE(c.certainty_equivalents[i], r.lower_bound - 1e-8 * std::max(1.0, r.upper_bound));
+  }
+}
+
+}  // namespace
