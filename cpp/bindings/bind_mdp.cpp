@@ -30,6 +30,7 @@ py::array_t<T> view(const std::vector<T>& v, py::handle owner) {
 void bind_mdp(py::module_& m) {
   using namespace riskplan::mdp;
   py::register_exception<StateLimitExceeded>(m, "StateLimitExceeded", PyExc_RuntimeError);
+  py::register_exception<SearchBudgetExceeded>(m, "SearchBudgetExceeded", PyExc_RuntimeError);
 
   py::enum_<DeadEndMode>(m, "DeadEndMode", "How states from which the goal is unreachable are treated.")
       .value("penalty", DeadEndMode::Penalty, "entering such a state costs the finite dead-end penalty D")
@@ -54,7 +55,8 @@ void bind_mdp(py::module_& m) {
       .def_readwrite("algorithm", &SearchOptions::algorithm)
       .def_readwrite("state_limit", &SearchOptions::state_limit)
       .def_readwrite("seed", &SearchOptions::seed)
-      .def_readwrite("epsilon", &SearchOptions::epsilon);
+      .def_readwrite("epsilon", &SearchOptions::epsilon)
+      .def_readwrite("time_limit_s", &SearchOptions::time_limit_s, "wall-clock budget in seconds (0: none)");
 
   py::class_<ExplicitMdp>(m, "ExplicitMdp",
                           "An explicit MDP in CSR form with row groups. Array properties are read-only NumPy "

@@ -144,6 +144,7 @@ void bind_ppddl(py::module_& m) {
       .def("sweep", &Planner::sweep, py::arg("gammas"), py::call_guard<py::gil_scoped_release>())
       .def("set_solve_options", &Planner::set_solve_options, py::arg("options"))
       .def("set_method", &Planner::set_method, py::arg("method"))
+      .def("set_search_options", &Planner::set_search_options, py::arg("options"))
       .def_property_readonly("task", &Planner::task, py::return_value_policy::reference_internal)
       .def_property_readonly("options", &Planner::options)
       .def_property_readonly("stats", [](Planner& p) { return p.model().stats(); })

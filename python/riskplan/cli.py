@@ -26,6 +26,8 @@ def _add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--state-limit", type=int, default=2_000_000, metavar="N",
                    help="largest reachable state space built explicitly (default: 2000000)")
     p.add_argument("--epsilon", type=float, default=1e-9, help="bound on the error of reported values")
+    p.add_argument("--time-limit", type=float, default=0.0, metavar="S",
+                   help="wall-clock budget of each heuristic search in seconds (default 0: none)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
 
 
@@ -85,7 +87,7 @@ def _print_json(obj) -> None:
 def _cmd_solve(a) -> int:
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit)
     r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
-              method=a.method, epsilon=a.epsilon)
+              method=a.method, epsilon=a.epsilon, time_limit=a.time_limit)
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings
@@ -118,7 +120,7 @@ def _cmd_sweep(a) -> int:
         raise ValueError("sweep needs --gammas G... or --samples N")
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit)
     r = sweep(problem, a.gammas, samples=a.samples, gamma_range=tuple(a.gamma_range), seed=a.seed,
-              dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon)
+              dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon, time_limit=a.time_limit)
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings

@@ -203,7 +203,13 @@ def load(
     return Problem(_core.Planner.from_files(paths, options), paths)
 
 
-def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method: str, epsilon: float) -> None:
+def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method: str, epsilon: float,
+               time_limit: float = 0.0) -> None:
+    if not (float(time_limit) >= 0.0):
+        raise ValueError(f"time_limit must be >= 0 seconds (0: none), got {time_limit}")
+    so = _core.SearchOptions()
+    so.time_limit_s = float(time_limit)
+    problem.planner.set_search_options(so)
     o = _core.SolveOptions()
     o.dead_ends = _choice("dead_ends", dead_ends, _DEAD_ENDS)
     o.dead_end_penalty = float(dead_end_penalty)
@@ -245,15 +251,17 @@ def solve(
     dead_end_penalty: float = DEFAULT_DEAD_END_PENALTY,
     method: str = "auto",
     epsilon: float = 1e-9,
+    time_limit: float = 0.0,
 ) -> Solution:
     """Solve for one risk parameter ``gamma`` in (0, 1] (1: minimum expected cost).
 
     ``problem`` is a :class:`Problem` or what :func:`load` accepts. ``method`` is ``"auto"``
-    (explicit value iteration when the reachable space fits, else heuristic search),
-    ``"explicit"`` or ``"search"``.
+    (heuristic search for one gamma; the explicit MDP where search cannot be used or is
+    exhausted), ``"explicit"`` or ``"search"``. ``time_limit`` (seconds, 0: none) bounds a
+    search; beyond it :class:`riskplan.SearchBudgetExceeded` is raised with the lower bound found.
     """
     p = _as_problem(problem)
-    _configure(p, dead_ends, dead_end_penalty, method, epsilon)
+    _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit)
     return _solution(p.planner.solve(float(gamma)))
 
 
@@ -268,6 +276,7 @@ def sweep(
     dead_end_penalty: float = DEFAULT_DEAD_END_PENALTY,
     method: str = "auto",
     epsilon: float = 1e-9,
+    time_limit: float = 0.0,
 ) -> Sweep:
     """Solve many ``gamma`` and group equal policies into candidate plans.
 
@@ -288,7 +297,7 @@ def sweep(
         if not (0.0 < g <= 1.0):
             raise ValueError(f"every gamma must lie in (0, 1], got {g}")
     p = _as_problem(problem)
-    _configure(p, dead_ends, dead_end_penalty, method, epsilon)
+    _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit)
     r = p.planner.sweep(gammas)
     candidates = tuple(
         Candidate(

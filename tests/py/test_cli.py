@@ -68,3 +68,11 @@ def test_bad_input_gives_one_line_on_stderr(tank_field, args, fragment):
     lines = [l for l in p.stderr.splitlines() if l.strip()]
     assert len(lines) == 1, p.stderr
     assert fragment in lines[0]
+
+
+def test_time_limit_stops_a_hopeless_search_with_its_lower_bound(shared_data):
+    bw = shared_data / "ippc" / "ippc2006-blocksworld"
+    p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.3", check=False)
+    assert p.returncode == 2
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "time limit of 0.3 s" in lines[0] and "at least" in lines[0]

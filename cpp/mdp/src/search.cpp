@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 #include "detail.hpp"
@@ -42,6 +44,7 @@ struct Search {
   std::uint64_t updates = 0;
   std::uint32_t pass = 0;
   std::vector<Outcome> buf;
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   SuccessorBoundHeuristic* bounded = nullptr;  // when h wraps one (BoundedHeuristic)
   std::vector<double> sbound;
 
@@ -95,6 +98,11 @@ struct Search {
     if (nodes[s].status == 2 || nodes[s].goal) return;
     if (expanded >= so.state_limit)
       throw StateLimitExceeded(so.state_limit, "raise SearchOptions.state_limit or use a more informed heuristic");
+    if (so.time_limit_s > 0 && (expanded & 63u) == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > so.time_limit_s) {
+      const StateId s0 = model.initial_state();
+      throw SearchBudgetExceeded(so.time_limit_s, expanded, s0 < nodes.size() ? nodes[s0].v / scale() : 0.0);
+    }
     evaluate(s);
     ++expanded;
     const std::size_t na = model.num_actions(s);
@@ -389,6 +397,19 @@ struct Search {
 
 }  // namespace
 
+namespace {
+std::string budget_message(double limit_s, std::size_t expanded, double lower_bound) {
+  std::ostringstream os;
+  os << "search stopped at its time limit of " << limit_s << " s after expanding " << expanded
+     << " states without a certified policy; the optimum at the initial state is at least " << lower_bound
+     << "; raise the time limit or use a more informed heuristic";
+  return os.str();
+}
+}  // namespace
+
+SearchBudgetExceeded::SearchBudgetExceeded(double limit, std::size_t expanded, double lb)
+    : std::runtime_error(budget_message(limit, expanded, lb)), limit_s(limit), states_expanded(expanded), lower_bound(lb) {}
+
 SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt_in, const SearchOptions& so) {
   opt_in.validate();
   if (opt_in.dead_ends == DeadEndMode::MaxProb)
@@ -397,6 +418,7 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
         "requires an explicit model; use build_explicit() and solve(), or Penalty mode");
   if (!(so.epsilon > 0)) throw std::invalid_argument("SearchOptions.epsilon must be > 0");
   if (so.state_limit == 0) throw std::invalid_argument("SearchOptions.state_limit must be > 0");
+  if (!(so.time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.time_limit_s must be >= 0");
   if (!h) throw std::invalid_argument("search: heuristic is empty");
   SolveOptions opt = opt_in;
   opt.find_min_gamma = false;

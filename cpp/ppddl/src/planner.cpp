@@ -149,6 +149,12 @@ void Planner::set_solve_options(const mdp::SolveOptions& options) {
 
 void Planner::set_method(SolveMethod method) { impl_->options.method = method; }
 
+void Planner::set_search_options(const mdp::SearchOptions& options) {
+  if (options.state_limit == 0) throw std::invalid_argument("SearchOptions.state_limit must be > 0");
+  if (!(options.time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.time_limit_s must be >= 0");
+  impl_->options.search = options;
+}
+
 const ParsedTask& Planner::task() const { return impl_->task; }
 const PlannerOptions& Planner::options() const { return impl_->options; }
 GroundModel& Planner::model() { return *impl_->model; }

@@ -195,3 +195,29 @@ TEST(Planner, TieBrokenPoliciesAreOneCandidate) {
 }
 
 }  // namespace
+
+namespace {
+
+// A search with a wall-clock budget stops with SearchBudgetExceeded, carrying a sound lower
+// bound, instead of running on (ippc2006 blocksworld p07 does not finish in seconds).
+TEST(Planner, SearchBudgetStopsWithALowerBound) {
+  riskplan::ppddl::PlannerOptions o;
+  o.method = riskplan::ppddl::SolveMethod::Search;
+  o.search.time_limit_s = 0.2;
+  auto p = Planner::from_files({kData + "/ippc/ippc2006-blocksworld/domain.pddl", kData + "/ippc/ippc2006-blocksworld/p07.pddl"}, o);
+  try {
+    (void)p.solve(1.0);
+    FAIL() << "expected SearchBudgetExceeded";
+  } catch (const riskplan::mdp::SearchBudgetExceeded& e) {
+    EXPECT_EQ(e.limit_s, 0.2);
+    EXPECT_GT(e.states_expanded, 0u);
+    EXPECT_GT(e.lower_bound, 0.0);
+    EXPECT_NE(std::string(e.what()).find("time limit"), std::string::npos);
+  }
+  // Unlimited again: a small problem solves on the same planner type.
+  o.search.time_limit_s = 0;
+  auto q = Planner::from_files({kData + "/ippc/ippc2006-blocksworld/domain.pddl", kData + "/ippc/ippc2006-blocksworld/p01.pddl"}, o);
+  EXPECT_TRUE(q.solve(1.0).feasible);
+}
+
+}  // namespace

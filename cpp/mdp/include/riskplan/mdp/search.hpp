@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,18 @@ struct SearchOptions {
   std::size_t state_limit = 5'000'000;  ///< maximum number of expanded states (StateLimitExceeded beyond)
   std::uint64_t seed = 0;               ///< LRTDP outcome sampling
   double epsilon = 1e-6;                ///< Bellman residual (cost units) of the search phase
+  /// Wall-clock budget in seconds (0: none); SearchBudgetExceeded beyond. A budget makes the
+  /// outcome machine-dependent (solved or stopped), never the values of a completed search.
+  double time_limit_s = 0.0;
+};
+
+/// Thrown when a search exceeds SearchOptions::time_limit_s. Carries what was established.
+class SearchBudgetExceeded : public std::runtime_error {
+ public:
+  SearchBudgetExceeded(double limit_s, std::size_t expanded, double lower_bound);
+  double limit_s;
+  std::size_t states_expanded;
+  double lower_bound;  ///< a lower bound on the optimum at the initial state (criterion units)
 };
 
 struct SearchResult {
@@ -80,7 +93,8 @@ struct BoundedHeuristic {
 /// W / lambda for gamma < 1 (any lower bound on the expected cost is one, by Jensen's inequality;
 /// h = 0 is always admissible when costs are >= 0); the lower bound reported is only sound if it
 /// is.
-/// @throws std::invalid_argument for MaxProb mode or invalid options, StateLimitExceeded.
+/// @throws std::invalid_argument for MaxProb mode or invalid options, StateLimitExceeded,
+/// SearchBudgetExceeded.
 SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt, const SearchOptions& so);
 
 }  // namespace riskplan::mdp

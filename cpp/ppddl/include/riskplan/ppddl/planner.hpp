@@ -112,6 +112,8 @@ class Planner {
   void set_solve_options(const mdp::SolveOptions& options);
   /// Chooses explicit solving, heuristic search, or automatic choice.
   void set_method(SolveMethod method);
+  /// Replaces the heuristic-search options (algorithm, limits, time budget).
+  void set_search_options(const mdp::SearchOptions& options);
 
   /// Solves one γ ∈ (0, 1].
   PlanResult solve(double gamma);
