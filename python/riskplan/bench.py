@@ -4,8 +4,11 @@ Figures, all measured in one invocation on this machine:
 
 * ``seed``: parse + ground + solve time of each of the paper's PPDDL problems for one gamma and
   for a 100-sample sweep in [0.4, 1), the plan length against the paper's planner, and the
-  speed-up against that planner's fastest published time (about 0.03 s; its range is
-  0.03-0.9 s; it cannot be run here, so this baseline is the published figure).
+  speed-up against that planner's published planning time for the same problem (the paper's
+  Table II) and against its fastest published time (about 0.03 s; its range is 0.03-0.9 s). It
+  cannot be run here (no network), so the baseline is the published figure.
+* ``corpus``: every IPPC problem in shared/data/ippc solved (gamma = 1, automatic method) or
+  rejected with its error, with a per-problem search budget.
 * ``throughput``: transition updates per second of the explicit solvers (expected cost and
   exponential utility) on the largest ground IPPC models that load.
 * ``storm``: the same minimum-expected-cost query on the same exported DRN models in Storm
@@ -33,6 +36,10 @@ PAPER_PLAN_LENGTH = {"3states": 5, "4states": 5, "5states": 6, "6states": 17, "1
                      "20states": 17, "40states": 66, "50states": 86}
 #: The paper's planner: published and re-measured solve times lie in about 0.03-0.9 s.
 PAPER_PLANNER_FASTEST_S = 0.03
+#: Its planning time per problem, the paper's Table II (s).
+PAPER_PLANNING_TIME_S = {"3states": 0.05, "4states": 0.06, "5states": 0.11, "6states": 0.10,
+                         "10states": 0.11, "15states": 0.14, "20states": 0.08, "40states": 0.16,
+                         "50states": 0.21}
 
 
 def _default_data() -> pathlib.Path:
@@ -91,6 +98,8 @@ def bench_seed(data: pathlib.Path, repeats: int) -> list:
             "one_gamma_solve_s": r.timings["solve_s"],
             "sweep100_s": t_sweep,
             "sweep100_candidates": len(s.candidates),
+            "paper_planning_time_s": PAPER_PLANNING_TIME_S[name],
+            "speedup_vs_paper_planner": PAPER_PLANNING_TIME_S[name] / t_one,
             "speedup_vs_paper_planner_fastest": PAPER_PLANNER_FASTEST_S / t_one,
         })
     return rows
@@ -110,6 +119,33 @@ def _ippc_tasks(data: pathlib.Path) -> list:
             files = [str(p)] if "(domain" in text.split("(problem")[0] or not dom.exists() else [str(dom), str(p)]
             tasks.append((d.name, p.name, files))
     return tasks
+
+
+def bench_corpus(data: pathlib.Path, time_limit_s: float) -> list:
+    """Every IPPC problem: solved at gamma = 1 (automatic method) or rejected, with the reason."""
+    rows = []
+    tasks = _ippc_tasks(data)
+    for i, (folder, pname, files) in enumerate(tasks):
+        _progress(f"corpus [{i + 1}/{len(tasks)}] {folder}/{pname} ...")
+        t0 = time.perf_counter()
+        row = {"problem": f"{folder}/{pname}"}
+        try:
+            p = load(files)
+            r = solve(p, 1.0, time_limit=time_limit_s)
+            row.update(status="solved" if r.feasible else "no finite-cost policy", method=r.method,
+                       states=r.states, goal_probability=r.goal_probability, expected_cost=r.expected_cost,
+                       lower_bound=r.lower_bound, upper_bound=r.upper_bound)
+        except _core.ParseError as e:
+            row.update(status="rejected (invalid file)", reason=str(e))
+        except _core.SearchBudgetExceeded as e:
+            row.update(status="over budget", reason=str(e))
+        except _core.StateLimitExceeded as e:
+            row.update(status="over state limit", reason=str(e))
+        except (ValueError, RuntimeError) as e:
+            row.update(status="rejected", reason=str(e))
+        row["time_s"] = time.perf_counter() - t0
+        rows.append(row)
+    return rows
 
 
 def find_large_models(data: pathlib.Path, count: int, state_limit: int, time_budget_s: float) -> list:
@@ -193,7 +229,7 @@ def bench_storm(models: list, repeats: int) -> Optional[list]:
     return rows
 
 
-def run(quick: bool = False, data: Optional[str] = None) -> dict:
+def run(quick: bool = False, data: Optional[str] = None, corpus: bool = True) -> dict:
     d = pathlib.Path(data) if data else _default_data()
     if not (d / "seed-ppddl").is_dir():
         raise ValueError(f"benchmark data not found in {d} (give --data DIR, the shared/data folder)")
@@ -204,18 +240,21 @@ def run(quick: bool = False, data: Optional[str] = None) -> dict:
     out["throughput"] = bench_throughput(models, 1 if quick else 3)
     storm = bench_storm(models, 1 if quick else 3)
     out["storm"] = storm if storm is not None else "stormpy not installed (pip install stormpy)"
+    if corpus:
+        out["corpus"] = bench_corpus(d, time_limit_s=2.0 if quick else 10.0)
     return out
 
 
 def _print_human(res: dict) -> None:
     print("\n== seed problems (parse + ground + solve; best of repeats) ==")
     print(f"{'problem':<10} {'method':<8} {'states':>8} {'P(goal)':>8} {'len':>4} {'paper':>5} "
-          f"{'1 gamma ms':>11} {'sweep100 ms':>12} {'cands':>5} {'x vs 0.03 s':>11}")
+          f"{'1 gamma ms':>11} {'paper ms':>9} {'x paper':>8} {'x 0.03 s':>9} {'sweep100 ms':>12} {'cands':>5}")
     for r in res["seed"]:
         print(f"{r['problem']:<10} {r['method']:<8} {r['states']:>8} {r['goal_probability']:>8.4g} "
               f"{r['plan_length']:>4} {r['paper_plan_length']:>5} {r['one_gamma_s'] * 1e3:>11.3f} "
-              f"{r['sweep100_s'] * 1e3:>12.3f} {r['sweep100_candidates']:>5} "
-              f"{r['speedup_vs_paper_planner_fastest']:>11.0f}")
+              f"{r['paper_planning_time_s'] * 1e3:>9.0f} {r['speedup_vs_paper_planner']:>8.0f} "
+              f"{r['speedup_vs_paper_planner_fastest']:>9.0f} {r['sweep100_s'] * 1e3:>12.3f} "
+              f"{r['sweep100_candidates']:>5}")
     print("\n== solver throughput ==")
     for r in res["throughput"]:
         print(f"{r['model']:<50} {r['criterion']:<24} {r['transitions']:>10} tr  {r['solve_s'] * 1e3:9.2f} ms  "
@@ -227,6 +266,19 @@ def _print_human(res: dict) -> None:
         for r in res["storm"]:
             print(f"{r['model']:<50} storm {r['storm_s'] * 1e3:9.2f} ms  riskplan {r['riskplan_s'] * 1e3:9.2f} ms  "
                   f"ratio {r['storm_over_riskplan']:6.2f}  |diff| {r['abs_difference']:.2e}")
+    if "corpus" in res:
+        _print_corpus(res["corpus"])
+
+
+def _print_corpus(rows: list) -> None:
+    print("\n== IPPC corpus (gamma = 1, automatic method) ==")
+    counts: dict = {}
+    for r in rows:
+        counts[r["status"]] = counts.get(r["status"], 0) + 1
+        extra = (f"{r['method']:<8} {r['states']:>9} P(goal) {r['goal_probability']:.6g} "
+                 f"E[cost] {r['expected_cost']:.6g}" if "method" in r else r.get("reason", "")[:110])
+        print(f"{r['problem']:<58} {r['status']:<24} {r['time_s']:7.2f} s  {extra}")
+    print("  " + ", ".join(f"{k}: {v}" for k, v in sorted(counts.items())))
 
 
 def main(argv=None) -> int:
@@ -234,8 +286,9 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
     ap.add_argument("--data", help="the shared/data folder (default: ../shared/data beside the repository)")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--no-corpus", action="store_true", help="skip the IPPC corpus pass")
     a = ap.parse_args(argv)
-    res = run(quick=a.quick, data=a.data)
+    res = run(quick=a.quick, data=a.data, corpus=not a.no_corpus)
     if a.json:
         json.dump(res, sys.stdout, indent=2)
         print()

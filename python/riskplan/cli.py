@@ -61,13 +61,15 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
     b.add_argument("--data", help="the shared/data folder (default: ../shared/data beside the repository)")
     b.add_argument("--json", action="store_true")
+    b.add_argument("--no-corpus", action="store_true", help="skip the IPPC corpus pass")
     return ap
 
 
 def _cmd_bench(a) -> int:
     from riskplan import bench
 
-    argv = (["--quick"] if a.quick else []) + (["--data", a.data] if a.data else []) + (["--json"] if a.json else [])
+    argv = ((["--quick"] if a.quick else []) + (["--data", a.data] if a.data else []) + (["--json"] if a.json else [])
+            + (["--no-corpus"] if a.no_corpus else []))
     return bench.main(argv)
 
 
