@@ -1,0 +1,259 @@
+# The paper's gas-infrastructure tank field (Kashani et al., "Risk-Averse Planning and Plan
+# Assessment for Marine Robots"), the default scenario of riskplan.
+#
+# Object poses are the Gazebo world's (../shared/data/tank-field/gas_infrastructure.world and its
+# README table): [x, y, z, yaw] in metres and radians, world frame, z up, seafloor at z = -20.
+# The tank meshes are not public, so every structure is built from primitives; the sizes are
+# chosen here, consistent with the paper's inspection helices, and stated in each object's note.
+# Keys, units and defaults: scenarios/README.md. Lengths in metres, angles in radians unless a
+# key's suffix says otherwise.
+schema_version: 1
+name: tank_field
+description: >-
+  Gas-infrastructure field of the paper: large vertical tank, platform, horizontal tank pair,
+  quad tank with a 2.5 m passage between its tanks, large tank clone, small vertical tank and
+  clutter. BlueROV2 Heavy starts at (20, 0, -13), inspects the large tank and the small tank
+  with helices (required) and may visit four optional inspection stations on the way.
+
+scene:
+  seafloor_z: -20.0
+  objects:
+    - name: large_vertical_tank
+      kind: composite
+      pose: [20.0, 7.0, -19.0, 3.14]
+      inspectable: true
+      note: >-
+        Body r 2.5 m, h 12 m (z -20 to -8) on a plinth r 2.8 m, h 1 m; inlet pipe r 0.3 m,
+        2 m long on the east side at z -18. The helix (r 4 m) clears the body by 1.5 m.
+      parts:
+        - {name: plinth, kind: cylinder, pose: [0.0, 0.0, -0.5, 0.0], dimensions: {radius: 2.8, height: 1.0}}
+        - {name: body, kind: cylinder, pose: [0.0, 0.0, 5.0, 0.0], dimensions: {radius: 2.5, height: 12.0}}
+        - {name: inlet, kind: cylinder, pose: [-3.5, 0.0, 1.0, 0.0], dimensions: {radius: 0.3, height: 2.0, axis: x}}
+
+    - name: platform
+      kind: composite
+      pose: [0.0, -20.0, -19.0, 0.0]
+      inspectable: true
+      note: >-
+        Four legs r 0.4 m, 8 m tall at (+-4, +-4) (z -20 to -12) under a 10 x 10 x 1 m deck
+        (z -12 to -11) with a 4 x 3 x 2.5 m module on top; 7.2 m clear between the legs and
+        8 m under the deck, so a vehicle can inspect it from inside.
+      parts:
+        - {name: leg_ne, kind: cylinder, pose: [4.0, 4.0, 3.0, 0.0], dimensions: {radius: 0.4, height: 8.0}}
+        - {name: leg_nw, kind: cylinder, pose: [-4.0, 4.0, 3.0, 0.0], dimensions: {radius: 0.4, height: 8.0}}
+        - {name: leg_sw, kind: cylinder, pose: [-4.0, -4.0, 3.0, 0.0], dimensions: {radius: 0.4, height: 8.0}}
+        - {name: leg_se, kind: cylinder, pose: [4.0, -4.0, 3.0, 0.0], dimensions: {radius: 0.4, height: 8.0}}
+        - {name: deck, kind: box, pose: [0.0, 0.0, 7.5, 0.0], dimensions: {size: [10.0, 10.0, 1.0]}}
+        - {name: module, kind: box, pose: [1.0, 1.0, 9.25, 0.0], dimensions: {size: [4.0, 3.0, 2.5]}}
+
+    - name: horizontal_tank_pair
+      kind: composite
+      pose: [0.0, 20.0, -20.0, -1.57]
+      inspectable: true
+      note: >-
+        Two horizontal tanks (capsules r 1.5 m, 10 m long overall) side by side 1 m apart,
+        axes 2 m above the seafloor, on two 0.6 x 7 x 0.5 m saddles. With the yaw they run
+        north-south at x = +-2, from y = 15 to y = 25.
+      parts:
+        - {name: tank_a, kind: capsule, pose: [0.0, 2.0, 2.0, 0.0], dimensions: {radius: 1.5, length: 7.0, axis: x}}
+        - {name: tank_b, kind: capsule, pose: [0.0, -2.0, 2.0, 0.0], dimensions: {radius: 1.5, length: 7.0, axis: x}}
+        - {name: saddle_1, kind: box, pose: [3.0, 0.0, 0.25, 0.0], dimensions: {size: [0.6, 7.0, 0.5]}}
+        - {name: saddle_2, kind: box, pose: [-3.0, 0.0, 0.25, 0.0], dimensions: {size: [0.6, 7.0, 0.5]}}
+
+    - name: vertical_tank_quad
+      kind: composite
+      pose: [-20.0, 0.0, -20.0, 1.57]
+      inspectable: true
+      note: >-
+        Four vertical tanks r 1.5 m, 8 m tall (z -20 to -12), centres 5.5 m apart, under an
+        8.5 x 8.5 x 0.5 m top deck (z -12 to -11.5). The passages between them (along x and y
+        through the centre) are 2.5 m wide and 8 m high: for the 0.575 m wide BlueROV2 Heavy
+        that leaves about 0.96 m each side, the paper's risky shortcut.
+      parts:
+        - {name: tank_ne, kind: cylinder, pose: [2.75, 2.75, 4.0, 0.0], dimensions: {radius: 1.5, height: 8.0}}
+        - {name: tank_nw, kind: cylinder, pose: [-2.75, 2.75, 4.0, 0.0], dimensions: {radius: 1.5, height: 8.0}}
+        - {name: tank_sw, kind: cylinder, pose: [-2.75, -2.75, 4.0, 0.0], dimensions: {radius: 1.5, height: 8.0}}
+        - {name: tank_se, kind: cylinder, pose: [2.75, -2.75, 4.0, 0.0], dimensions: {radius: 1.5, height: 8.0}}
+        - {name: top_deck, kind: box, pose: [0.0, 0.0, 8.25, 0.0], dimensions: {size: [8.5, 8.5, 0.5]}}
+
+    - name: large_vertical_tank_clone
+      kind: composite
+      pose: [-30.0, -10.5, -19.0, 3.14]
+      inspectable: true
+      note: Same model as large_vertical_tank.
+      parts:
+        - {name: plinth, kind: cylinder, pose: [0.0, 0.0, -0.5, 0.0], dimensions: {radius: 2.8, height: 1.0}}
+        - {name: body, kind: cylinder, pose: [0.0, 0.0, 5.0, 0.0], dimensions: {radius: 2.5, height: 12.0}}
+        - {name: inlet, kind: cylinder, pose: [-3.5, 0.0, 1.0, 0.0], dimensions: {radius: 0.3, height: 2.0, axis: x}}
+
+    - name: small_vertical_tank
+      kind: composite
+      pose: [-30.0, 0.0, -20.0, 0.0]
+      inspectable: true
+      note: >-
+        Body r 1.0 m, h 7 m (z -20 to -13) on a base r 1.2 m, h 0.5 m. The helix (r 2 m,
+        z -17 to -14) clears it by 1 m; this is the object displaced per run.
+      parts:
+        - {name: base, kind: cylinder, pose: [0.0, 0.0, 0.25, 0.0], dimensions: {radius: 1.2, height: 0.5}}
+        - {name: body, kind: cylinder, pose: [0.0, 0.0, 3.5, 0.0], dimensions: {radius: 1.0, height: 7.0}}
+
+    # Clutter from the world file. Poses are yaw-only: the world file's roll and pitch of the
+    # container and the drum population are not modelled; each rests on the seafloor.
+    - name: shipping_container
+      kind: composite
+      pose: [-15.55, 9.77, -19.9, -0.7]
+      note: A 20 ft container, 6.06 x 2.44 x 2.59 m, lying on the seafloor (z -20 to -17.41).
+      parts:
+        - {name: hull, kind: box, pose: [0.0, 0.0, 1.195, 0.0], dimensions: {size: [6.06, 2.44, 2.59]}}
+
+    - name: rust_pipe
+      kind: composite
+      pose: [15.55, 9.77, -18.0, 3.14]
+      note: A pipe r 0.3 m, 6 m long running north-south at z -18 on two 0.4 x 0.4 x 1.7 m posts.
+      parts:
+        - {name: pipe, kind: cylinder, pose: [0.0, 0.0, 0.0, 0.0], dimensions: {radius: 0.3, height: 6.0, axis: y}}
+        - {name: post_1, kind: box, pose: [0.0, 2.5, -1.15, 0.0], dimensions: {size: [0.4, 0.4, 1.7]}}
+        - {name: post_2, kind: box, pose: [0.0, -2.5, -1.15, 0.0], dimensions: {size: [0.4, 0.4, 1.7]}}
+
+    - name: industrial_pipes
+      kind: composite
+      pose: [14.55, 9.77, -18.0, 3.14]
+      note: Two pipes r 0.2 m, 6 m long, 0.7 m apart at z -18, on two 1.2 x 0.3 x 1.8 m supports.
+      parts:
+        - {name: pipe_1, kind: cylinder, pose: [0.35, 0.0, 0.0, 0.0], dimensions: {radius: 0.2, height: 6.0, axis: y}}
+        - {name: pipe_2, kind: cylinder, pose: [-0.35, 0.0, 0.0, 0.0], dimensions: {radius: 0.2, height: 6.0, axis: y}}
+        - {name: support_1, kind: box, pose: [0.0, 2.5, -1.1, 0.0], dimensions: {size: [1.2, 0.3, 1.8]}}
+        - {name: support_2, kind: box, pose: [0.0, -2.5, -1.1, 0.0], dimensions: {size: [1.2, 0.3, 1.8]}}
+
+    - name: oil_drum
+      kind: composite
+      pose: [-10.55, 9.77, -19.9, 0.0]
+      note: One 55-gallon drum (the population's single model), r 0.29 m, h 0.88 m, standing.
+      parts:
+        - {name: drum, kind: cylinder, pose: [0.0, 0.0, 0.34, 0.0], dimensions: {radius: 0.29, height: 0.88}}
+
+mission:
+  # Facing the large tank.
+  start: [20.0, 0.0, -13.0, 1.5708]
+  # In front of (east of) the small vertical tank, at the height where its helix ends.
+  goal: [-26.0, 0.0, -14.0]
+  # The paper's six inspection points. The two helices are the paper's (the large tank's speed
+  # lowered from 0.9 m/s to 0.6 m/s, within what the BlueROV2 Heavy can hold, ~0.73 m/s) and are
+  # the mission's goal, as in the paper's plans (every plan inspects both). The four stations
+  # are optional inspections that the paper's routes P2-P5 visit.
+  targets:
+    - name: lg_tank
+      object: large_vertical_tank
+      pattern: {kind: helix, center: [20.0, 7.0, -13.0], radius: 4.0, turns: 4.0, dz: -3.0, points: 50,
+                speed_mps: 0.6, start_angle: -1.5708}
+    - name: platform
+      object: platform
+      required: false
+      # Inside the platform: under the deck, between the legs.
+      pattern: {kind: station, position: [0.0, -20.0, -16.0], dwell_s: 10.0, speed_mps: 0.3}
+    - name: tank_pairs
+      object: horizontal_tank_pair
+      required: false
+      # In front of the tank pair (its south end).
+      pattern: {kind: station, position: [0.0, 12.0, -17.0], dwell_s: 10.0, speed_mps: 0.3}
+    - name: quad_tank
+      object: vertical_tank_quad
+      required: false
+      # In front of the quad tank (east side), where the paper's safe and risky routes part.
+      pattern: {kind: station, position: [-11.0, 0.0, -17.0], dwell_s: 10.0, speed_mps: 0.3}
+    - name: lg_tank_clone
+      object: large_vertical_tank_clone
+      required: false
+      # Next to the clone, on its east side.
+      pattern: {kind: station, position: [-24.0, -10.5, -15.0], dwell_s: 10.0, speed_mps: 0.3}
+    - name: sm_tank
+      object: small_vertical_tank
+      pattern: {kind: helix, center: [-30.0, 0.0, -17.0], radius: 2.0, turns: 3.0, dz: 3.0, points: 50,
+                speed_mps: 0.5, start_angle: 0.0}
+
+sonar:
+  model: p900-90
+  hfov_deg: 90.0
+  vfov_deg: 20.0
+  beams: 512
+  elevation_rays: 8
+  min_range: 2.0
+  max_range: 60.0
+  range_noise_sigma: 0.027
+  dropout: {p_normal: 0.02, p_grazing: 0.9, exponent: 4.0}
+  ping_rate_hz: 1.0
+  mount: {offset: [0.2, 0.0, 0.0], pitch_deg: 25.0}
+  # Above every structure (the tallest reach z = -8), sonar tilted 25 deg down: 6 legs of
+  # 80 m, 550 m at 0.6 m/s, about 920 pings (the paper's map used about 1000).
+  survey: {kind: lawnmower, bounds: [-45.0, -35.0, 35.0, 35.0], spacing: 14.0, depths: [-6.0], speed_mps: 0.6}
+  seed: 1
+
+map:
+  resolution: 0.5
+  unknown_space: risk
+  unknown_probability: 0.5
+  bounds: [-45.0, -35.0, -20.5, 35.0, 35.0, 0.0]
+  prob_hit: 0.7
+  prob_miss: 0.4
+  clamp_min: 0.1192
+  clamp_max: 0.971
+  occupancy_threshold: 0.5
+
+roadmap:
+  critical_clearance: 3.0
+  # The paper's four critical waypoints. Left and right are as seen by the vehicle heading west
+  # towards the small tank; "the largest tank" is read as the large tank clone, the large tank
+  # next to the quad.
+  critical_waypoints:
+    - {name: sm_tank_right, position: [-30.0, 3.0, -17.0]}   # right of the small tank
+    - {name: quad_passage, position: [-15.0, 0.0, -17.0]}    # in front of the quad's narrow passage
+    - {name: quad_clone_gap, position: [-25.0, -6.0, -17.0]} # between the quad and the large tank clone
+    - {name: sm_tank_left, position: [-30.0, -3.0, -17.0]}   # left of the small tank
+  vehicle_radius: 0.4
+  nav_sigma: 0.25
+  max_edge_length: 40.0
+  inspection_success_probability: 0.95
+  collision: {outcome: recovery, recovery_cost_s: 60.0}
+
+vehicle:
+  name: bluerov2_heavy
+  mass_kg: 13.5
+  displaced_volume_m3: 0.0134
+  cob_offset: [0.0, 0.0, 0.01]
+  inertia_kgm2: [0.26, 0.23, 0.37]
+  added_mass: [6.36, 7.12, 18.68, 0.189, 0.135, 0.222]
+  linear_damping: [13.7, 0.0, 33.0, 0.0, 0.8, 0.0]
+  quadratic_damping: [141.0, 217.0, 190.0, 1.19, 0.47, 1.5]
+  size: [0.457, 0.575, 0.254]
+  thrusters: {horizontal: 4, vertical: 4, horizontal_angle_deg: 45.0, max_thrust_n: 30.4, time_constant_s: 0.05}
+  # Thrust-limited steady surge is 0.734 m/s: plans stay at or below 0.7 m/s.
+  max_speed_mps: 0.7
+  cruise_speed_mps: 0.6
+  slow_speed_mps: 0.2
+  max_accel_mps2: 0.3
+
+environment:
+  water_density_kgm3: 1025.0
+  gravity_mps2: 9.81
+  # The paper's runs had no current.
+  current: {mean_mps: [0.0, 0.0, 0.0], sigma_mps: 0.0, correlation_time_s: 60.0}
+  # The paper's perturbation: the small tank displaced per run within a cylinder r 0.5 m, h 1 m.
+  perturbations:
+    - {object: small_vertical_tank, shape: cylinder, radius: 0.5, height: 1.0, radial: uniform_radius}
+  navigation: {sigma: 0.25, vertical_sigma: 0.05, correlation_time_s: 30.0}
+
+sweep:
+  gamma_range: [0.4, 1.0]
+  samples: 100
+  seed: 1
+  dead_ends: penalty
+  dead_end_penalty: 1000.0
+
+assessment:
+  runs_per_plan: 10
+  seed: 1
+  metrics: [mean, variance, entropy, cvar, collision_rate]
+  entropy_bin_s: 1.0
+  cvar_alpha: 0.9
+  time_limit_s: 1200.0
+  selection: {strategy: lexicographic, order: [collision_rate, mean, variance], tolerance: 0.05}
