@@ -22,6 +22,7 @@ include(RiskplanModule)
 
 add_subdirectory(cpp/mdp)
 add_subdirectory(cpp/ppddl)
+add_subdirectory(cpp/mapping)
 
 if(RISKPLAN_BUILD_PYTHON)
   add_subdirectory(cpp/bindings)

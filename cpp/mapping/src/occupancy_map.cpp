@@ -1,0 +1,434 @@
+// OccupancyMap over octomap::OcTree, its file I/O, clearance via dynamicEDT3D, voxel export,
+// map quality against the scene and the raw-OctoMap insertion baseline.
+#include "riskplan/mapping/occupancy_map.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_set>
+
+#include <dynamicEDT3D/dynamicEDTOctomap.h>
+#include <octomap/OcTree.h>
+
+#include "riskplan/mapping/errors.hpp"
+#include "riskplan/mapping/scene.hpp"
+#include "riskplan/mapping/sonar.hpp"
+
+namespace riskplan::mapping {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+std::string map_extension(const std::string& path, const char* what) {
+  const std::string ext = extension(path);
+  if (ext != ".bt" && ext != ".ot")
+    throw std::invalid_argument(std::string(what) + " " + path + ": expected the extension .bt (binary free/occupied) or .ot (full log-odds)");
+  return ext;
+}
+
+/// Relative slack on max range so that a hit at exactly max range (in float arithmetic inside
+/// OctoMap) stays a hit, and the distance no-return beams are pushed beyond it.
+double insert_max_range(double max_range) { return max_range * (1.0 + 1e-5); }
+
+/// The point clouds insert_scan() gives OctoMap, one per ping.
+std::vector<octomap::Pointcloud> scan_clouds(const SonarScan& scan, double resolution, bool dropouts_as_free) {
+  if (scan.origins.rows() != static_cast<Eigen::Index>(scan.pings) ||
+      scan.endpoints.rows() != static_cast<Eigen::Index>(scan.pings * scan.beams) || scan.status.size() != scan.pings * scan.beams)
+    throw std::invalid_argument("insert_scan: inconsistent SonarScan arrays");
+  if (!(scan.max_range_m > 0.0)) throw std::invalid_argument("insert_scan: the scan's max range must be > 0");
+  const double beyond = insert_max_range(scan.max_range_m) + resolution;
+  std::vector<octomap::Pointcloud> clouds(scan.pings);
+  for (std::size_t p = 0; p < scan.pings; ++p) {
+    const Eigen::Vector3d o = scan.origins.row(static_cast<Eigen::Index>(p)).transpose();
+    auto& cloud = clouds[p];
+    cloud.reserve(scan.beams);
+    for (std::size_t b = 0; b < scan.beams; ++b) {
+      const std::size_t i = p * scan.beams + b;
+      const Eigen::Vector3d e = scan.endpoints.row(static_cast<Eigen::Index>(i)).transpose();
+      const auto st = static_cast<BeamStatus>(scan.status[i]);
+      if (st == BeamStatus::Hit) {
+        cloud.push_back(static_cast<float>(e.x()), static_cast<float>(e.y()), static_cast<float>(e.z()));
+        continue;
+      }
+      if (st != BeamStatus::NoReturn && !dropouts_as_free) continue;
+      const Eigen::Vector3d d = e - o;
+      const double len = d.norm();
+      if (!(len > 0.0)) continue;
+      const Eigen::Vector3d far = o + d * (beyond / len);
+      cloud.push_back(static_cast<float>(far.x()), static_cast<float>(far.y()), static_cast<float>(far.z()));
+    }
+  }
+  return clouds;
+}
+
+octomap::point3d to_point(const Eigen::Vector3d& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+
+/// The header of an OctoMap file: what AbstractOcTree::readHeader reads, checked here so that
+/// errors can say what was expected.
+struct Header {
+  std::string id;
+  std::size_t size = 0;
+  double res = 0.0;
+};
+
+Header read_header(const std::string& data, const std::string& path, bool binary) {
+  const std::string expected_first = binary ? "# Octomap OcTree binary file" : "# Octomap OcTree file";
+  std::istringstream in(data);
+  std::string line;
+  std::getline(in, line);
+  if (line.compare(0, expected_first.size(), expected_first) != 0)
+    throw MapFileError(path, std::string("not an OctoMap ") + (binary ? ".bt" : ".ot") + " file: expected the first line '" +
+                                 expected_first + "'");
+  Header h;
+  bool have_size = false, have_res = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "id") ls >> h.id;
+    else if (key == "size") have_size = static_cast<bool>(ls >> h.size);
+    else if (key == "res") have_res = static_cast<bool>(ls >> h.res);
+    else if (key == "data") {
+      if (h.id.empty() || !have_size || !have_res || !(h.res > 0.0))
+        throw MapFileError(path, "bad OctoMap header: expected 'id', 'size' and a positive 'res' before 'data'");
+      return h;
+    } else if (!key.empty()) {
+      throw MapFileError(path, "bad OctoMap header: unknown line '" + line.substr(0, 40) + "'");
+    }
+  }
+  throw MapFileError(path, "bad OctoMap header: no 'data' line (truncated file?)");
+}
+
+std::atomic<unsigned> temp_counter{0};
+
+}  // namespace
+
+struct OccupancyMap::Impl {
+  std::shared_ptr<octomap::OcTree> tree;
+  std::uint64_t revision = 0;
+
+  mutable std::mutex edt_mutex;
+  mutable std::unique_ptr<DynamicEDTOctomap> edt;
+  mutable std::uint64_t edt_revision = ~std::uint64_t{0};
+  mutable double edt_max = 0.0;
+  mutable Aabb edt_bounds;
+  mutable bool edt_unknown = false;
+
+  explicit Impl(std::shared_ptr<octomap::OcTree> t) : tree(std::move(t)) {}
+  void changed() { ++revision; }
+};
+
+OccupancyMap::OccupancyMap(double resolution_m) {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m))
+    throw std::invalid_argument("OccupancyMap: resolution must be finite and > 0, got " + std::to_string(resolution_m));
+  impl_ = std::make_unique<Impl>(std::make_shared<octomap::OcTree>(resolution_m));
+}
+OccupancyMap::~OccupancyMap() = default;
+OccupancyMap::OccupancyMap(const OccupancyMap& other)
+    : impl_(std::make_unique<Impl>(std::make_shared<octomap::OcTree>(*other.impl_->tree))) {}
+OccupancyMap& OccupancyMap::operator=(const OccupancyMap& other) {
+  if (this != &other) impl_ = std::make_unique<Impl>(std::make_shared<octomap::OcTree>(*other.impl_->tree));
+  return *this;
+}
+OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
+OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
+
+double OccupancyMap::resolution() const { return impl_->tree->getResolution(); }
+std::shared_ptr<const octomap::OcTree> OccupancyMap::octree() const { return impl_->tree; }
+
+void OccupancyMap::insert_ping(const Eigen::Vector3d& origin, const PointsRef& points, double max_range_m) {
+  if (!origin.allFinite()) throw std::invalid_argument("insert_ping: origin must be finite");
+  if (!points.allFinite()) throw std::invalid_argument("insert_ping: points must be finite");
+  if (!(max_range_m > 0.0) || !std::isfinite(max_range_m)) throw std::invalid_argument("insert_ping: max_range must be finite and > 0");
+  octomap::Pointcloud cloud;
+  cloud.reserve(static_cast<std::size_t>(points.rows()));
+  for (Eigen::Index i = 0; i < points.rows(); ++i)
+    cloud.push_back(static_cast<float>(points(i, 0)), static_cast<float>(points(i, 1)), static_cast<float>(points(i, 2)));
+  impl_->tree->insertPointCloud(cloud, to_point(origin), max_range_m);
+  impl_->changed();
+}
+
+void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free) {
+  const auto clouds = scan_clouds(scan, resolution(), dropouts_as_free);
+  const double max_range = insert_max_range(scan.max_range_m);
+  for (std::size_t p = 0; p < scan.pings; ++p)
+    impl_->tree->insertPointCloud(clouds[p], to_point(scan.origins.row(static_cast<Eigen::Index>(p)).transpose()), max_range);
+  impl_->changed();
+}
+
+void OccupancyMap::save(const std::string& path) const {
+  const std::string ext = map_extension(path, "save");
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) throw MapFileError(path, "cannot save: is a directory");
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec)) throw MapFileError(path, "cannot save: the directory " + dir.string() + " does not exist");
+  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                              std::to_string(temp_counter.fetch_add(1)));
+  bool ok = false;
+  std::string reason;
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      throw MapFileError(path, std::string("cannot write a file in ") + dir.string() + ": " + std::strerror(errno));
+    }
+    if (ext == ".bt") {
+      // writeBinary() thresholds and prunes in place: do it on a copy, never on the live tree.
+      octomap::OcTree copy(*impl_->tree);
+      ok = copy.writeBinary(out);
+    } else {
+      ok = impl_->tree->write(out);
+    }
+    out.flush();
+    ok = ok && out.good();
+    if (!ok) reason = std::string("write failed: ") + std::strerror(errno);
+  }
+  if (ok && std::rename(tmp.c_str(), target.c_str()) != 0) {
+    ok = false;
+    reason = std::string("cannot replace the file: ") + std::strerror(errno);
+  }
+  if (!ok) {
+    fs::remove(tmp, ec);
+    throw MapFileError(path, reason);
+  }
+}
+
+OccupancyMap OccupancyMap::load(const std::string& path) {
+  const std::string ext = map_extension(path, "load");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw MapFileError(path, "cannot open: is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MapFileError(path, std::string("cannot open: ") + std::strerror(errno));
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw MapFileError(path, std::string("cannot read: ") + std::strerror(errno));
+  const bool binary = ext == ".bt";
+  const Header h = read_header(data, path, binary);
+  if (h.id != "OcTree") throw MapFileError(path, "holds an octree of type '" + h.id + "', expected 'OcTree'");
+  // OctoMap's readers recurse on child bits read from the stream and do not stop at its end;
+  // zero padding (no children) makes a truncated file end the recursion, then the node count
+  // below catches it.
+  data.append(4096, '\0');
+  std::istringstream s(data);
+  std::shared_ptr<octomap::OcTree> tree;
+  if (binary) {
+    tree = std::make_shared<octomap::OcTree>(h.res);
+    if (!tree->readBinary(s)) throw MapFileError(path, "not a readable OctoMap binary tree (truncated or corrupt data)");
+  } else {
+    std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(s));
+    auto* t = dynamic_cast<octomap::OcTree*>(abstract.get());
+    if (!t) throw MapFileError(path, "not a readable OctoMap OcTree (.ot) file");
+    abstract.release();
+    tree.reset(t);
+  }
+  if (tree->size() != h.size)
+    throw MapFileError(path, "truncated or corrupt: the header announces " + std::to_string(h.size) + " nodes, read " +
+                                 std::to_string(tree->size()));
+  OccupancyMap map(h.res);
+  map.impl_ = std::make_unique<Impl>(std::move(tree));
+  return map;
+}
+
+std::vector<double> OccupancyMap::probability(const PointsRef& points) const {
+  std::vector<double> out(static_cast<std::size_t>(points.rows()), kNaN);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    if (!points.row(i).allFinite()) continue;
+    const octomap::OcTreeNode* n = impl_->tree->search(points(i, 0), points(i, 1), points(i, 2));
+    if (n) out[static_cast<std::size_t>(i)] = n->getOccupancy();
+  }
+  return out;
+}
+
+std::vector<VoxelState> OccupancyMap::state(const PointsRef& points) const {
+  std::vector<VoxelState> out(static_cast<std::size_t>(points.rows()), VoxelState::Unknown);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    if (!points.row(i).allFinite()) continue;
+    const octomap::OcTreeNode* n = impl_->tree->search(points(i, 0), points(i, 1), points(i, 2));
+    if (n) out[static_cast<std::size_t>(i)] = impl_->tree->isNodeOccupied(n) ? VoxelState::Occupied : VoxelState::Free;
+  }
+  return out;
+}
+
+std::vector<double> OccupancyMap::clearance(const PointsRef& points, const ClearanceOptions& options) const {
+  if (!(options.max_distance_m > 0.0) || !std::isfinite(options.max_distance_m))
+    throw std::invalid_argument("clearance: max_distance must be finite and > 0");
+  Aabb bounds = options.bounds;
+  if (bounds.empty()) bounds = known_bounds();
+  std::vector<double> out(static_cast<std::size_t>(points.rows()), kNaN);
+  if (bounds.empty()) return out;
+  if (!bounds.min.allFinite() || !bounds.max.allFinite()) throw std::invalid_argument("clearance: bounds must be finite");
+  const double res = resolution();
+  const Eigen::Vector3d cells = ((bounds.max - bounds.min) / res).array() + 1.0;
+  const double volume = cells.prod();
+  if (volume > 4e8)
+    throw std::invalid_argument("clearance: the bounds span " + std::to_string(static_cast<long long>(volume)) +
+                                " voxels (limit 4e8); give smaller bounds");
+  std::lock_guard<std::mutex> lock(impl_->edt_mutex);
+  if (!impl_->edt || impl_->edt_revision != impl_->revision || impl_->edt_max != options.max_distance_m ||
+      impl_->edt_unknown != options.unknown_as_occupied || impl_->edt_bounds.min != bounds.min ||
+      impl_->edt_bounds.max != bounds.max) {
+    impl_->edt.reset();
+    impl_->edt = std::make_unique<DynamicEDTOctomap>(static_cast<float>(options.max_distance_m), impl_->tree.get(),
+                                                     to_point(bounds.min), to_point(bounds.max), options.unknown_as_occupied);
+    impl_->edt->update();
+    // The transform is rebuilt from scratch after any change, so the tree need not track them.
+    impl_->tree->enableChangeDetection(false);
+    impl_->tree->resetChangeDetection();
+    impl_->edt_revision = impl_->revision;
+    impl_->edt_max = options.max_distance_m;
+    impl_->edt_bounds = bounds;
+    impl_->edt_unknown = options.unknown_as_occupied;
+  }
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const Eigen::Vector3d p = points.row(i).transpose();
+    if (!p.allFinite() || (p.array() < bounds.min.array()).any() || (p.array() > bounds.max.array()).any()) continue;
+    const float d = impl_->edt->getDistance(to_point(p));
+    if (d == DynamicEDTOctomap::distanceValue_Error) continue;
+    out[static_cast<std::size_t>(i)] = std::min(static_cast<double>(d), options.max_distance_m);
+  }
+  return out;
+}
+
+namespace {
+VoxelSet export_voxels(const octomap::OcTree& tree, bool occupied) {
+  VoxelSet v;
+  std::size_t n = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+    if (tree.isNodeOccupied(*it) == occupied) ++n;
+  v.centers.resize(static_cast<Eigen::Index>(n), 3);
+  v.probabilities.reserve(n);
+  v.sizes.reserve(n);
+  Eigen::Index i = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (tree.isNodeOccupied(*it) != occupied) continue;
+    const octomap::point3d c = it.getCoordinate();
+    v.centers.row(i++) << c.x(), c.y(), c.z();
+    v.probabilities.push_back(it->getOccupancy());
+    v.sizes.push_back(it.getSize());
+  }
+  return v;
+}
+
+std::size_t count_leaves(const octomap::OcTree& tree, bool occupied) {
+  std::size_t n = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+    if (tree.isNodeOccupied(*it) == occupied) ++n;
+  return n;
+}
+}  // namespace
+
+VoxelSet OccupancyMap::occupied_voxels() const { return export_voxels(*impl_->tree, true); }
+VoxelSet OccupancyMap::free_voxels() const { return export_voxels(*impl_->tree, false); }
+std::size_t OccupancyMap::num_occupied() const { return count_leaves(*impl_->tree, true); }
+std::size_t OccupancyMap::num_free() const { return count_leaves(*impl_->tree, false); }
+
+Aabb OccupancyMap::known_bounds() const {
+  Aabb b;
+  const auto& tree = *impl_->tree;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const octomap::point3d c = it.getCoordinate();
+    const double h = 0.5 * it.getSize();
+    b.extend(Eigen::Vector3d(c.x() - h, c.y() - h, c.z() - h));
+    b.extend(Eigen::Vector3d(c.x() + h, c.y() + h, c.z() + h));
+  }
+  return b;
+}
+
+MapQuality map_quality(const OccupancyMap& map, const Scene& scene, const SonarScan& scan, std::size_t threads) {
+  const octomap::OcTree& tree = *map.octree();
+  const double res = tree.getResolution();
+  const unsigned depth = tree.getTreeDepth();
+  MapQuality q;
+
+  // Precision over full-resolution occupied voxels (pruned leaves expanded).
+  std::vector<Eigen::Vector3d> centres;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    const Eigen::Vector3d cc(c.x(), c.y(), c.z());
+    if (it.getDepth() == depth) {
+      centres.push_back(cc);
+      continue;
+    }
+    const int n = 1 << (depth - it.getDepth());
+    const Eigen::Vector3d first = cc.array() - 0.5 * it.getSize() + 0.5 * res;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k) centres.push_back(first + res * Eigen::Vector3d(i, j, k));
+  }
+  q.occupied_voxels = centres.size();
+  if (centres.empty()) {
+    q.precision = kNaN;
+  } else {
+    Points pts(static_cast<Eigen::Index>(centres.size()), 3);
+    for (std::size_t i = 0; i < centres.size(); ++i) pts.row(static_cast<Eigen::Index>(i)) = centres[i].transpose();
+    const auto dist = scene.distance(pts, threads);
+    const auto near = std::count_if(dist.begin(), dist.end(), [&](double d) { return d <= res * (1.0 + 1e-9); });
+    q.precision = static_cast<double>(near) / static_cast<double>(centres.size());
+  }
+
+  // Recall over the voxels holding the survey's noise-free returns.
+  octomap::KeySet visible;
+  for (Eigen::Index i = 0; i < scan.true_points.rows(); ++i) {
+    if (!scan.true_points.row(i).allFinite()) continue;
+    octomap::OcTreeKey key;
+    if (tree.coordToKeyChecked(scan.true_points(i, 0), scan.true_points(i, 1), scan.true_points(i, 2), key)) visible.insert(key);
+  }
+  q.visible_voxels = visible.size();
+  if (visible.empty()) {
+    q.recall = kNaN;
+    return q;
+  }
+  std::size_t covered = 0;
+  for (const auto& key : visible) {
+    bool found = false;
+    for (int dx = -1; dx <= 1 && !found; ++dx)
+      for (int dy = -1; dy <= 1 && !found; ++dy)
+        for (int dz = -1; dz <= 1 && !found; ++dz) {
+          const int x = key[0] + dx, y = key[1] + dy, z = key[2] + dz;
+          if (x < 0 || y < 0 || z < 0 || x > 0xFFFF || y > 0xFFFF || z > 0xFFFF) continue;
+          const octomap::OcTreeNode* n = tree.search(octomap::OcTreeKey(static_cast<octomap::key_type>(x),
+                                                                        static_cast<octomap::key_type>(y),
+                                                                        static_cast<octomap::key_type>(z)));
+          found = n && tree.isNodeOccupied(n);
+        }
+    if (found) ++covered;
+  }
+  q.recall = static_cast<double>(covered) / static_cast<double>(visible.size());
+  return q;
+}
+
+double octomap_insert_baseline_s(const SonarScan& scan, double resolution_m, bool dropouts_as_free) {
+  if (!(resolution_m > 0.0)) throw std::invalid_argument("octomap_insert_baseline_s: resolution must be > 0");
+  const auto clouds = scan_clouds(scan, resolution_m, dropouts_as_free);
+  std::vector<octomap::point3d> origins(scan.pings);
+  for (std::size_t p = 0; p < scan.pings; ++p) origins[p] = to_point(scan.origins.row(static_cast<Eigen::Index>(p)).transpose());
+  const double max_range = insert_max_range(scan.max_range_m);
+  octomap::OcTree tree(resolution_m);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::size_t p = 0; p < scan.pings; ++p) tree.insertPointCloud(clouds[p], origins[p], max_range);
+  const auto t1 = std::chrono::steady_clock::now();
+  return std::chrono::duration<double>(t1 - t0).count();
+}
+
+}  // namespace riskplan::mapping
