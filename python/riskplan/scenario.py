@@ -903,7 +903,7 @@ class Collision:
 
     outcome: str = F(_Str(("recovery", "dead_end")), "recovery",
                      "'recovery' (the vehicle backs off and pays recovery_cost_s) or 'dead_end' (the mission is lost)")
-    recovery_cost_s: Optional[float] = F(_Optional(_NONNEG), None, "cost of a recovery (s); default 60 for 'recovery'")
+    recovery_cost_s: Optional[float] = F(_Optional(_NONNEG), None, "cost of a recovery (s); null means 60 with 'recovery'; not allowed with 'dead_end'")
 
     def __post_init__(self):
         # The documented default cost applies only to 'recovery' ('dead_end' has no cost).
@@ -1009,7 +1009,7 @@ class VehicleConfig:
 class Current:
     """Water current: each component an Ornstein-Uhlenbeck process around ``mean_mps``."""
 
-    mean_mps: Vec3 = F(_POINT, (0.0, 0.0, 0.0), "mean current [vx, vy, vz] (m/s)")
+    mean_mps: Vec3 = F(_Vec(3, what="[vx, vy, vz] (m/s)"), (0.0, 0.0, 0.0), "mean current [vx, vy, vz] (m/s)")
     sigma_mps: float = F(_NONNEG, 0.0, "stationary standard deviation per component (m/s)")
     correlation_time_s: float = F(_POSITIVE, 60.0, "correlation time 1/mu of the process (s)")
 
@@ -1648,6 +1648,8 @@ def _default_text(f) -> str:
     if _required(f):
         return "required"
     v = f.default_factory() if f.default_factory is not MISSING else f.default
+    if isinstance(v, Pose):
+        return f"`{v._plain()}`"
     if dataclasses.is_dataclass(v):
         return "see below"
     if v is None:
@@ -1663,7 +1665,11 @@ def schema_reference() -> str:
     rows: List[Tuple[str, str, str, str]] = []
 
     def walk(cls: type, prefix: str):
-        for f in _schema_fields(cls):
+        fields = _schema_fields(cls)
+        order = getattr(cls, "_key_order", None)
+        if order:
+            fields.sort(key=lambda f: order.index(f.name) if f.name in order else len(order))
+        for f in fields:
             key = f"{prefix}.{f.name}" if prefix else f.name
             spec = f.metadata["spec"]
             if f.name in ("dimensions",) and not isinstance(spec, _Spec):

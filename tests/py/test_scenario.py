@@ -1,0 +1,490 @@
+"""Scenario files: the default tank field, round trips, every kind of error, composite
+transforms, and the scaled-scenario generator."""
+
+import itertools
+import json
+import math
+import os
+import re
+import textwrap
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from riskplan import scenario as S
+from riskplan import scenario_gen as G
+
+
+@pytest.fixture(scope="module")
+def tank_field_yaml(repo):
+    return repo / "scenarios" / "tank_field.yaml"
+
+
+@pytest.fixture(scope="module")
+def tf(tank_field_yaml):
+    return S.load(tank_field_yaml)
+
+
+# A small valid scenario whose line numbers the error tests rely on (line 1 is "name: mini").
+MINI = textwrap.dedent("""\
+    name: mini
+    scene:
+      seafloor_z: -20.0
+      objects:
+        - name: tank
+          kind: cylinder
+          pose: [0.0, 0.0, -16.0, 0.0]
+          inspectable: true
+          dimensions: {radius: 1.0, height: 8.0}
+    mission:
+      start: [10.0, 0.0, -15.0, 0.0]
+      goal: [-10.0, 0.0, -15.0]
+      targets:
+        - name: look
+          object: tank
+          pattern: {kind: station, position: [4.0, 0.0, -15.0]}
+    map:
+      resolution: 0.5
+      unknown_space: risk
+    """)
+
+
+def _error(text, source="mini.yaml"):
+    with pytest.raises(S.ScenarioError) as ei:
+        S.loads(text, source=source)
+    return ei.value
+
+
+def _assert_names(e, key, value_text, expected_text, line):
+    msg = str(e)
+    assert e.key == key
+    assert e.line == line
+    assert isinstance(e, ValueError)
+    assert msg.startswith(f"mini.yaml:{line}:"), msg
+    assert key in msg, msg
+    assert value_text in msg, msg
+    assert expected_text in msg, msg
+    assert e.path == "mini.yaml"
+
+
+# --- the default scenario ------------------------------------------------------------------------
+
+
+def test_tank_field_objects_and_poses(tf):
+    names = [o.name for o in tf.scene.objects]
+    assert names == ["large_vertical_tank", "platform", "horizontal_tank_pair", "vertical_tank_quad",
+                     "large_vertical_tank_clone", "small_vertical_tank", "shipping_container",
+                     "rust_pipe", "industrial_pipes", "oil_drum"]
+    assert tf.scene.seafloor_z == -20.0
+    pose = {o.name: o.pose for o in tf.scene.objects}
+    assert pose["large_vertical_tank"] == S.Pose(20.0, 7.0, -19.0, 3.14)
+    assert pose["platform"] == S.Pose(0.0, -20.0, -19.0, 0.0)
+    assert pose["horizontal_tank_pair"] == S.Pose(0.0, 20.0, -20.0, -1.57)
+    assert pose["vertical_tank_quad"] == S.Pose(-20.0, 0.0, -20.0, 1.57)
+    assert pose["large_vertical_tank_clone"] == S.Pose(-30.0, -10.5, -19.0, 3.14)
+    assert pose["small_vertical_tank"] == S.Pose(-30.0, 0.0, -20.0, 0.0)
+    inspectable = {o.name for o in tf.scene.objects if o.inspectable}
+    assert inspectable == set(names[:6])
+    assert tf.mission.start == S.Pose(20.0, 0.0, -13.0, 1.5708)
+    assert tf.vehicle.name == "bluerov2_heavy" and tf.vehicle.mass_kg == 13.5
+
+
+def test_tank_field_poses_match_world_file(tf, shared_data):
+    world = ET.parse(shared_data / "tank-field" / "gas_infrastructure.world").getroot()
+    poses = {}
+    for inc in world.iter("include"):
+        n = inc.find("name")
+        if n is not None and inc.find("pose") is not None:
+            poses[n.text.strip()] = [float(x) for x in inc.find("pose").text.split()]
+    checked = 0
+    for o in tf.scene.objects:
+        if o.name in poses:
+            x, y, z, _roll, _pitch, yaw = poses[o.name]
+            assert (o.pose.x, o.pose.y, o.pose.z, o.pose.yaw) == (x, y, z, yaw), o.name
+            checked += 1
+    assert checked == 7  # the six structures and the container have names in the world file
+
+
+def test_tank_field_targets(tf):
+    t = {x.name: x for x in tf.mission.targets}
+    assert list(t) == ["lg_tank", "platform", "tank_pairs", "quad_tank", "lg_tank_clone", "sm_tank"]
+    lg, sm = t["lg_tank"].pattern, t["sm_tank"].pattern
+    assert isinstance(lg, S.HelixPattern) and isinstance(sm, S.HelixPattern)
+    assert (lg.center, lg.radius, lg.turns, lg.dz, lg.points) == ((20.0, 7.0, -13.0), 4.0, 4.0, -3.0, 50)
+    assert (sm.center, sm.radius, sm.turns, sm.dz, sm.points) == ((-30.0, 0.0, -17.0), 2.0, 3.0, 3.0, 50)
+    assert sm.speed_mps == 0.5 and lg.speed_mps <= tf.vehicle.max_speed_mps
+    assert [x.name for x in tf.mission.targets if x.required] == ["lg_tank", "sm_tank"]
+    assert t["quad_tank"].object == "vertical_tank_quad"
+    pts = lg.waypoints()
+    assert len(pts) == 50 and pts[0] == pytest.approx((20.0, 3.0, -13.0), abs=1e-3)
+    assert pts[-1][2] == pytest.approx(-16.0)
+    assert lg.length() == pytest.approx(4 * math.sqrt((3 / 4) ** 2 + (2 * math.pi * 4) ** 2))
+    assert tf.mission.goal == (-26.0, 0.0, -14.0)
+    assert [w.name for w in tf.roadmap.critical_waypoints] == \
+        ["sm_tank_right", "quad_passage", "quad_clone_gap", "sm_tank_left"]
+    assert len(tf.waypoint_names()) == 12
+    # The helices clear their tanks (1.5 m and 1 m), the critical waypoints are critical.
+    assert min(S.clearance(tf, p, seafloor=False)[0] for p in lg.waypoints()) == pytest.approx(1.5)
+    assert min(S.clearance(tf, p, seafloor=False)[0] for p in sm.waypoints()) == pytest.approx(1.0)
+    for w in tf.roadmap.critical_waypoints:
+        d, _ = S.clearance(tf, w.position)
+        assert tf.roadmap.vehicle_radius < d < tf.roadmap.critical_clearance, w.name
+
+
+def test_tank_field_quad_passage_is_narrow(tf):
+    tanks = [p for p in S.scene_spec(tf) if p.object == "vertical_tank_quad" and p.kind == "cylinder"]
+    assert len(tanks) == 4
+    gaps = sorted(math.hypot(a.center[0] - b.center[0], a.center[1] - b.center[1]) - a.radius - b.radius
+                  for a, b in itertools.combinations(tanks, 2))
+    assert gaps[:4] == pytest.approx([2.5] * 4)  # neighbours; the diagonals are wider
+    assert 2.0 <= gaps[0] <= 3.0
+    # The passage along y = 0 is open: a point in its middle has 1.25 m to both tanks.
+    d, who = S.clearance(tf, (-20.0, 0.0, -17.0), seafloor=False)
+    assert who == "vertical_tank_quad" and d == pytest.approx(math.hypot(2.75, 2.75) - 1.5, abs=0.01)
+
+
+def test_tank_field_other_sections(tf):
+    assert tf.sonar.hfov_deg == 90 and tf.sonar.vfov_deg == 20 and tf.sonar.beams == 512
+    assert tf.sonar.range_noise_sigma == 0.027
+    assert isinstance(tf.sonar.survey, S.LawnmowerSurvey)
+    assert tf.map.resolution == 0.5 and tf.map.unknown_space == "risk"
+    assert tf.roadmap.collision == S.Collision("recovery", 60.0)
+    (p,) = tf.environment.perturbations
+    assert (p.object, p.radius, p.height, p.radial) == ("small_vertical_tank", 0.5, 1.0, "uniform_radius")
+    assert tf.sweep.gamma_range == (0.4, 1.0)
+    assert tf.assessment.runs_per_plan == 10
+    surge, heave = tf.vehicle.steady_speeds()
+    assert surge == pytest.approx(0.734, abs=1e-3) and heave == pytest.approx(0.718, abs=1e-3)
+    assert tf.vehicle.max_speed_mps <= surge
+
+
+def test_minimal_file_takes_documented_defaults():
+    s = S.loads(MINI)
+    assert s.schema_version == 1 and s.description == ""
+    assert s.sonar == S.SonarConfig()
+    assert (s.sonar.hfov_deg, s.sonar.vfov_deg, s.sonar.beams, s.sonar.min_range, s.sonar.max_range) == \
+        (90.0, 20.0, 512, 2.0, 60.0)
+    assert isinstance(s.sonar.survey, S.ApproachSurvey)
+    assert s.survey_points() == [(10.0, 0.0, -15.0), (4.0, 0.0, -15.0), (-10.0, 0.0, -15.0)]
+    assert s.map.resolution == 0.5 and s.map.bounds is None
+    assert s.roadmap.collision.outcome == "recovery" and s.roadmap.collision.recovery_cost_s == 60.0
+    assert s.sweep.gamma_range == (0.4, 1.0) and s.sweep.samples == 100
+    assert s.assessment.selection == S.LexicographicSelection("lexicographic")
+    assert s.vehicle == S.VehicleConfig()
+    t = s.mission.targets[0]
+    assert t.required and t.pattern == S.StationPattern("station", (4.0, 0.0, -15.0), 10.0, 0.3)
+
+
+# --- round trip -------------------------------------------------------------------------------
+
+
+def test_round_trip(tf, tmp_path):
+    out = tmp_path / "copy.yaml"
+    S.dump(tf, out)
+    back = S.load(out)
+    assert back == tf
+    assert back.to_dict() == tf.to_dict()
+    assert S.from_dict(tf.to_dict()) == tf
+    S.dump(back, out)
+    assert out.read_text() == S.dumps(tf)
+    assert sorted(os.listdir(tmp_path)) == ["copy.yaml"]  # no temporary file left behind
+    d = tf.to_dict()
+    assert list(d)[:3] == ["schema_version", "name", "description"]
+    assert d["scene"]["objects"][0]["pose"] == [20.0, 7.0, -19.0, 3.14]
+
+
+def test_dump_replaces_atomically(tf, tmp_path):
+    out = tmp_path / "s.yaml"
+    out.write_text("old")
+    S.dump(tf, out)
+    assert S.load(out) == tf
+
+
+def test_round_trip_other_variants(tmp_path):
+    text = MINI.replace("map:\n  resolution: 0.5\n", textwrap.dedent("""\
+        sonar:
+          survey: {kind: polyline, points: [[10, 0, -15], [0, 8, -15]], speed_mps: 0.4}
+        roadmap:
+          collision: {outcome: dead_end}
+        assessment:
+          metrics: [mean, std, min_clearance]
+          selection: {strategy: weighted, weights: {mean: 1.0, min_clearance: 2.0}}
+        map:
+          resolution: 0.5
+        """))
+    s = S.loads(text)
+    assert s.roadmap.collision == S.Collision("dead_end", None)
+    assert s.assessment.selection.weights == (("mean", 1.0), ("min_clearance", 2.0))
+    S.dump(s, tmp_path / "v.yaml")
+    assert S.load(tmp_path / "v.yaml") == s
+
+
+# --- errors -----------------------------------------------------------------------------------
+
+
+def test_error_unknown_top_level_key():
+    e = _error(MINI + "colour: blue\n")
+    _assert_names(e, "colour", "'colour'", "expected one of the keys name, scene, mission", 20)
+
+
+def test_error_unknown_nested_key():
+    e = _error(MINI.replace("      inspectable: true\n", "      inspectable: true\n      colour: red\n"))
+    _assert_names(e, "scene.objects[0].colour", "'colour'", "expected one of the keys name, kind, pose", 9)
+    e = _error(MINI.replace("{radius: 1.0, height: 8.0}", "{radius: 1.0, height: 8.0, radus: 2}"))
+    _assert_names(e, "scene.objects[0].dimensions.radus", "'radus'", "did you mean 'radius'", 9)
+
+
+def test_error_wrong_type():
+    e = _error(MINI.replace("resolution: 0.5", "resolution: fine"))
+    _assert_names(e, "map.resolution", "'fine'", "expected a number > 0", 18)
+    e = _error(MINI.replace("inspectable: true", "inspectable: 1"))
+    _assert_names(e, "scene.objects[0].inspectable", "got 1", "expected true or false", 8)
+    e = _error(MINI.replace("goal: [-10.0, 0.0, -15.0]", "goal: [-10.0, 0.0]"))
+    _assert_names(e, "mission.goal", "[-10.0, 0.0]", "a list of 3 numbers", 12)
+
+
+def test_error_out_of_range():
+    e = _error(MINI.replace("{radius: 1.0, height: 8.0}", "{radius: -1, height: 8.0}"))
+    _assert_names(e, "scene.objects[0].dimensions.radius", "got -1", "expected a number > 0", 9)
+    e = _error(MINI + "sweep: {gamma_range: [0.9, 0.5]}\n")
+    _assert_names(e, "sweep.gamma_range", "[0.9, 0.5]", "0 < lo < hi <= 1", 20)
+    e = _error(MINI + "vehicle: {max_speed_mps: 1.5}\n")
+    _assert_names(e, "vehicle.max_speed_mps", "1.5", "thrust-limited surge speed 0.734", 20)
+
+
+def test_error_missing_required_key():
+    e = _error(MINI.replace("  seafloor_z: -20.0\n", ""))
+    assert e.value is None
+    _assert_names(e, "scene.seafloor_z", "missing required key", "expected a number", 2)
+    e = _error(MINI.replace("      dimensions: {radius: 1.0, height: 8.0}\n", ""))
+    _assert_names(e, "scene.objects[0].dimensions", "missing required key", "radius, height, axis", 5)
+
+
+def test_error_bad_enum():
+    e = _error(MINI.replace("unknown_space: risk", "unknown_space: maybe"))
+    _assert_names(e, "map.unknown_space", "'maybe'", "one of 'risk', 'free', 'occupied'", 19)
+    e = _error(MINI.replace("kind: cylinder", "kind: cone"))
+    _assert_names(e, "scene.objects[0].kind", "'cone'", "'cylinder', 'box', 'sphere', 'capsule', 'mesh', 'composite'", 6)
+    e = _error(MINI.replace("{kind: station,", "{kind: orbit,"))
+    _assert_names(e, "mission.targets[0].pattern.kind", "'orbit'", "'helix', 'station'", 16)
+
+
+def test_error_yaml_syntax_with_line():
+    e = _error(MINI.replace("goal: [-10.0, 0.0, -15.0]", "goal: [-10.0, 0.0, -15.0"))
+    assert e.line == 13 and e.key == ""
+    assert str(e).startswith("mini.yaml:13:") and "YAML syntax error" in str(e)
+    e = _error(MINI.replace("  resolution: 0.5\n", "  resolution: 0.5\n  resolution: 1.0\n"))
+    _assert_names(e, "map.resolution", "duplicate key", "line 18", 19)
+
+
+def test_error_references_and_geometry():
+    e = _error(MINI.replace("object: tank", "object: tnak"))
+    _assert_names(e, "mission.targets[0].object", "'tnak'", "the name of a scene object (tank)", 15)
+    e = _error(MINI.replace("inspectable: true", "inspectable: false"))
+    _assert_names(e, "mission.targets[0].object", "'tank'", "an inspectable object", 15)
+    e = _error(MINI.replace("position: [4.0, 0.0, -15.0]", "position: [0.5, 0.0, -15.0]"))
+    _assert_names(e, "mission.targets[0].pattern.position", "[0.5, 0.0, -15.0]", "inside 'tank'", 16)
+    e = _error(MINI.replace("goal: [-10.0, 0.0, -15.0]", "goal: [-10.0, 0.0, -25.0]"))
+    _assert_names(e, "mission.goal", "[-10.0, 0.0, -25.0]", "between the seafloor (z = -20)", 12)
+    e = _error(MINI.replace("name: look", "name: start"))
+    _assert_names(e, "mission.targets[0].name", "'start'", "other than 'start' and 'goal'", 14)
+    e = _error(MINI + "assessment: {metrics: [mean], selection: {strategy: min, metric: cvar}}\n")
+    _assert_names(e, "assessment.selection.metric", "'cvar'", "listed in assessment.metrics", 20)
+
+
+def test_error_without_file_positions():
+    d = S.loads(MINI).to_dict()
+    d["sonar"]["beams"] = 0
+    with pytest.raises(S.ScenarioError) as ei:
+        S.from_dict(d)
+    assert ei.value.key == "sonar.beams" and ei.value.line is None
+    assert str(ei.value) == "<dict>: sonar.beams: expected an integer >= 1, got 0"
+
+
+def test_load_names_the_file(tmp_path):
+    p = tmp_path / "bad.yaml"
+    p.write_text(MINI.replace("resolution: 0.5", "resolution: 0"))
+    with pytest.raises(S.ScenarioError) as ei:
+        S.load(p)
+    assert ei.value.path == str(p) and str(ei.value).startswith(f"{p}:18:")
+
+
+# --- composite transforms -----------------------------------------------------------------------
+
+
+COMPOSITE = textwrap.dedent("""\
+    name: comp
+    scene:
+      seafloor_z: -30.0
+      objects:
+        - name: rig
+          kind: composite
+          pose: [10.0, 5.0, -20.0, 1.5707963267948966]
+          parts:
+            - {name: pipe, kind: cylinder, pose: [2.0, 0.0, 1.0, 0.0], dimensions: {radius: 0.5, height: 4.0, axis: x}}
+            - name: arm
+              kind: composite
+              pose: [0.0, 3.0, 0.0, 1.5707963267948966]
+              parts:
+                - {name: block, kind: box, pose: [1.0, 0.0, 0.5, 0.1], dimensions: {size: [2.0, 1.0, 0.5]}}
+                - {name: rod, kind: capsule, pose: [0.0, 1.0, 0.0, 0.0], dimensions: {radius: 0.2, length: 2.0, axis: y}}
+            - {name: ball, kind: sphere, pose: [0.0, 0.0, 3.0, 0.0], dimensions: {radius: 1.0}}
+        - name: post
+          kind: box
+          pose: [-5.0, 0.0, -25.0, 0.5]
+          inspectable: true
+          dimensions: {size: [1.0, 2.0, 3.0]}
+    mission:
+      start: [30.0, 0.0, -10.0, 0.0]
+      goal: [-20.0, 0.0, -10.0]
+      targets:
+        - {name: look, object: post, pattern: {kind: station, position: [-5.0, 5.0, -25.0]}}
+    """)
+
+
+def test_composite_transforms():
+    s = S.loads(COMPOSITE)
+    prims = {p.part or p.object: p for p in S.scene_spec(s)}
+    assert set(prims) == {"pipe", "arm/block", "arm/rod", "ball", "post"}
+    pipe = prims["pipe"]
+    # Parent yaw 90 deg: local +x becomes world +y.
+    assert pipe.kind == "cylinder" and pipe.object == "rig"
+    assert pipe.center == pytest.approx((10.0, 7.0, -19.0))
+    assert pipe.axis == pytest.approx((0.0, 1.0, 0.0))
+    assert (pipe.radius, pipe.height) == (0.5, 4.0)
+    # The arm sits at (10 - 3, 5, -20) with yaw 180 deg; its block at local x = 1 lands at x = 6.
+    block = prims["arm/block"]
+    assert block.center == pytest.approx((6.0, 5.0, -19.5))
+    assert block.yaw == pytest.approx(math.pi + 0.1)
+    assert block.half_extents == (1.0, 0.5, 0.25)
+    rod = prims["arm/rod"]
+    assert rod.center == pytest.approx((7.0, 4.0, -20.0))
+    assert sorted([rod.p0, rod.p1]) == [pytest.approx((7.0, 3.0, -20.0)), pytest.approx((7.0, 5.0, -20.0))]
+    assert prims["ball"].center == pytest.approx((10.0, 5.0, -17.0))
+    post = prims["post"]
+    assert post.part == "" and post.center == (-5.0, 0.0, -25.0) and post.yaw == 0.5
+    # Signed distances against the hand-computed geometry.
+    assert block.signed_distance((6.0, 5.0, -19.5)) == pytest.approx(-0.25)
+    assert pipe.signed_distance((10.0, 7.0, -17.5)) == pytest.approx(1.0)
+    assert rod.signed_distance((7.0, 6.0, -20.0)) == pytest.approx(0.8)
+    assert prims["ball"].aabb() == ((9.0, 4.0, -18.0), (11.0, 6.0, -16.0))
+
+
+def test_tank_field_composite_positions(tf):
+    prims = {(p.object, p.part): p for p in S.scene_spec(tf)}
+    c, s_ = math.cos(1.57), math.sin(1.57)
+    ne = prims[("vertical_tank_quad", "tank_ne")]
+    assert ne.center == pytest.approx((-20.0 + 2.75 * c - 2.75 * s_, 2.75 * s_ + 2.75 * c, -16.0))
+    body = prims[("large_vertical_tank", "body")]
+    assert body.center == pytest.approx((20.0, 7.0, -14.0)) and body.axis == (0.0, 0.0, 1.0)
+    tank_a = prims[("horizontal_tank_pair", "tank_a")]
+    c2, s2 = math.cos(-1.57), math.sin(-1.57)
+    assert tank_a.center == pytest.approx((-2.0 * s2, 20.0 + 2.0 * c2, -18.0))
+    assert tank_a.kind == "capsule" and tank_a.axis == pytest.approx((c2, s2, 0.0))
+    assert len(S.scene_spec(tf)) == sum(len(o.parts) for o in tf.scene.objects)
+
+
+def test_mesh_object(tmp_path):
+    (tmp_path / "block.obj").write_text("v 0 0 0\nv 2 0 0\nv 2 1 0\nv 0 1 3\nf 1 2 3\nf 1 3 4\n")
+    mesh = ("    - name: wreck\n"
+            "      kind: mesh\n"
+            "      pose: [20.0, -10.0, -28.0, 0.0]\n"
+            "      dimensions: {path: block.obj, scale: [1.0, 2.0, 1.0]}\n")
+    text = COMPOSITE.replace("\nmission:", "\n" + mesh + "mission:")
+    p = tmp_path / "m.yaml"
+    p.write_text(text)
+    s = S.load(p)
+    mesh = [q for q in S.scene_spec(s) if q.kind == "mesh"][0]
+    assert mesh.path == str(tmp_path / "block.obj")
+    assert mesh.aabb() == ((20.0, -10.0, -28.0), (22.0, -8.0, -25.0))
+    sub = tmp_path / "sub"
+    sub.mkdir()
+    S.dump(s, sub / "m.yaml")  # relative mesh paths follow the file
+    assert S.load(sub / "m.yaml").scene.objects[-1].dimensions.path == os.path.join("..", "block.obj")
+    p.write_text(text.replace("block.obj", "nothere.obj"))
+    with pytest.raises(S.ScenarioError) as ei:
+        S.load(p)
+    assert ei.value.key == "scene.objects[2].dimensions.path" and "an existing mesh file" in str(ei.value)
+
+
+def test_readme_documents_every_key(repo):
+    readme = (repo / "scenarios" / "README.md").read_text()
+    assert S.schema_reference() in readme, "regenerate the key reference in scenarios/README.md"
+
+
+# --- generator --------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("waypoints,critical", [(3, 0), (6, 3), (20, 6), (50, 15), (100, 35)])
+def test_generator_counts(waypoints, critical):
+    s = G.generate_for_counts(waypoints, critical, seed=7)
+    assert len(s.waypoint_names()) == waypoints
+    assert len(s.roadmap.critical_waypoints) == critical
+    assert len(s.mission.targets) == waypoints - 2 - critical
+    assert all(t.required for t in s.mission.targets)
+
+
+def test_generator_explicit_counts_and_passages():
+    s = G.generate(n_structures=5, n_targets=17, n_narrow_passages=9, seed=3)
+    assert len(s.scene.objects) == 5
+    assert len(s.mission.targets) == 17 and len(s.roadmap.critical_waypoints) == 9
+    assert len(s.waypoint_names()) == 2 + 17 + 9
+    rows = [o for o in s.scene.objects if o.name.startswith("row_")]
+    assert sum(len(o.parts) - 1 for o in rows) == 9  # one passage per gap between neighbours
+    prims = S.scene_spec(s)
+    for w in s.roadmap.critical_waypoints:
+        d, who = S.clearance(s, w.position, seafloor=False)
+        assert who.startswith("row_")
+        assert s.roadmap.vehicle_radius < d < s.roadmap.critical_clearance  # narrow but passable
+        assert G.GAP_RANGE[0] / 2 - 1e-3 <= d <= G.GAP_RANGE[1] / 2 + 1e-3
+    for t in s.mission.targets:
+        d = min(S.clearance(s, p, seafloor=False)[0] for p in t.pattern.waypoints())
+        assert d >= G.STANDOFF - 1e-3, t.name
+    for p in (s.mission.start.position, s.mission.goal):
+        assert min(q.signed_distance(p) for q in prims) >= G.STANDOFF
+
+
+def test_generator_deterministic():
+    a = G.generate(6, 20, 8, seed=11)
+    b = G.generate(6, 20, 8, seed=11)
+    c = G.generate(6, 20, 8, seed=12)
+    assert a == b and S.dumps(a) == S.dumps(b)
+    assert a != c
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_generator_no_overlaps(seed):
+    s = G.generate(12, 40, 20, seed=seed)
+    circles = S.object_bounding_circles(s)
+    assert len(circles) == 12
+    for (na, a), (nb, b) in itertools.combinations(circles.items(), 2):
+        assert math.hypot(a[0] - b[0], a[1] - b[1]) > a[2] + b[2], (na, nb)
+
+
+def test_generator_round_trips(tmp_path):
+    s = G.generate(4, 9, 5, seed=2)
+    S.dump(s, tmp_path / "g.yaml")
+    assert S.load(tmp_path / "g.yaml") == s
+
+
+def test_generator_rejects_impossible_counts():
+    with pytest.raises(ValueError, match="narrow passages need at least 3 structures"):
+        G.generate(2, 3, 9, seed=0)
+    with pytest.raises(ValueError, match="targets need at least"):
+        G.generate(1, 13, 0, seed=0)
+    with pytest.raises(ValueError, match="at least 3 \\+ critical"):
+        G.counts_for(5, 3)
+    with pytest.raises(ValueError, match="n_targets must be an integer >= 1"):
+        G.generate(2, 0, 0)
+
+
+def test_generator_command(tmp_path, capsys):
+    out = tmp_path / "g.yaml"
+    assert G.main(["--out", str(out), "--waypoints", "30", "--critical", "10", "--seed", "4", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["waypoints"] == 30 and info["critical_waypoints"] == 10 and info["targets"] == 18
+    s = S.load(out)
+    assert len(s.waypoint_names()) == 30
+    assert G.main(["--out", str(out), "--waypoints", "4", "--critical", "3"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "at least 3 + critical" in err
