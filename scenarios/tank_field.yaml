@@ -173,15 +173,19 @@ mission:
 
 sonar:
   model: p900-90
-  hfov_deg: 90.0
-  vfov_deg: 20.0
+  horizontal_fov_deg: 90.0
+  vertical_fov_deg: 20.0
   beams: 512
   elevation_rays: 8
-  min_range: 2.0
-  max_range: 60.0
-  range_noise_sigma: 0.027
-  dropout: {p_normal: 0.02, p_grazing: 0.9, exponent: 4.0}
+  min_range_m: 1.0
+  max_range_m: 60.0
+  range_noise_sigma_m: 0.027
+  dropout_normal: 0.02
+  dropout_grazing: 0.95
+  dropout_exponent: 4.0
+  # 1 Hz along the survey is enough for a 0.5 m map (the sonar itself pings up to ~15 Hz).
   ping_rate_hz: 1.0
+  elevation_ambiguity: false
   mount: {offset: [0.2, 0.0, 0.0], pitch_deg: 25.0}
   # Above every structure (the tallest reach z = -8), sonar tilted 25 deg down: 6 legs of
   # 80 m, 550 m at 0.6 m/s, about 920 pings (the paper's map used about 1000).

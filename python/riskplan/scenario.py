@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
+import functools
 import math
 import os
 import re
@@ -55,7 +56,6 @@ __all__ = [
     "StationPattern",
     "Waypoint",
     "SonarConfig",
-    "Dropout",
     "SonarMount",
     "LawnmowerSurvey",
     "PolylineSurvey",
@@ -595,10 +595,10 @@ class Capsule:
 @dataclass(frozen=True)
 class Mesh:
     """A triangle mesh from an OBJ or STL file (path relative to the scenario file's folder),
-    scaled per axis, then placed at its pose."""
+    scaled uniformly, then placed at its pose (as ``Scene::add_mesh`` does)."""
 
     path: str = F(_Str(nonempty=True), doc="OBJ or STL file, relative to the scenario file's folder")
-    scale: Vec3 = F(_Vec(3, _POSITIVE, "[sx, sy, sz]"), (1.0, 1.0, 1.0), "scale per local axis")
+    scale: float = F(_POSITIVE, 1.0, "uniform scale of the file's coordinates")
 
     def _check(self, raw, path, ctx):
         if not self.path.lower().endswith((".obj", ".stl")):
@@ -606,6 +606,10 @@ class Mesh:
         full = self.path if os.path.isabs(self.path) else os.path.join(ctx.base_dir, self.path)
         if not os.path.isfile(full):
             ctx.fail(path + ("path",), self.path, f"an existing mesh file (looked for {full})")
+        try:
+            _mesh_vertices(full)
+        except (OSError, ValueError, struct.error) as e:
+            ctx.fail(path + ("path",), self.path, f"a readable OBJ or STL mesh ({e})")
 
 
 _DIMS: Dict[str, type] = {"cylinder": Cylinder, "box": Box, "sphere": Sphere, "capsule": Capsule, "mesh": Mesh}
@@ -769,16 +773,6 @@ class Mission:
 
 
 @dataclass(frozen=True)
-class Dropout:
-    """Probability that a beam returns nothing, growing with the incidence angle theta between
-    the beam and the surface normal: p(theta) = p_normal + (p_grazing - p_normal) (theta / 90 deg)^exponent."""
-
-    p_normal: float = F(_PROB, 0.02, "dropout probability at normal incidence")
-    p_grazing: float = F(_PROB, 0.9, "dropout probability at grazing incidence (90 deg)")
-    exponent: float = F(_POSITIVE, 4.0, "shape of the growth with the incidence angle")
-
-
-@dataclass(frozen=True)
 class SonarMount:
     """Where the sonar sits on the vehicle (body frame: x forward, z up)."""
 
@@ -843,25 +837,32 @@ _SURVEY = _Tagged("kind", {"lawnmower": LawnmowerSurvey, "polyline": PolylineSur
 
 @dataclass(frozen=True)
 class SonarConfig:
-    """A forward-looking multibeam (defaults: Teledyne BlueView P900-90, REFERENCES "Mapping")."""
+    """A forward-looking multibeam (defaults: Teledyne BlueView P900-90, REFERENCES "Mapping").
+
+    The fields and defaults are those of ``riskplan::mapping::SonarModel``. A beam's return is
+    lost with probability p(theta) = dropout_normal + (dropout_grazing - dropout_normal)
+    (theta / 90 deg)^dropout_exponent, theta the incidence angle to the surface normal."""
 
     model: str = F(_Str(nonempty=True), "p900-90", "label of the sonar model")
-    hfov_deg: float = F(_Number(0.0, 180.0, lo_open=True), 90.0, "horizontal field of view (deg)")
-    vfov_deg: float = F(_Number(0.0, 90.0, lo_open=True), 20.0, "vertical field of view (deg)")
-    beams: int = F(_Number(1, integer=True), 512, "beams across the horizontal field of view")
-    elevation_rays: int = F(_Number(1, integer=True), 8, "rays per beam across the vertical field (nearest return wins)")
-    min_range: float = F(_NONNEG, 2.0, "minimum range (m)")
-    max_range: float = F(_POSITIVE, 60.0, "maximum range (m); no return beyond it (free space up to it)")
-    range_noise_sigma: float = F(_NONNEG, 0.027, "standard deviation of the Gaussian range noise (m)")
-    dropout: Dropout = F(_Nested(Dropout), factory=Dropout, doc="incidence-dependent dropout law")
-    ping_rate_hz: float = F(_POSITIVE, 1.0, "pings per second along the survey path (Hz)")
+    horizontal_fov_deg: float = F(_Number(0.0, 360.0, lo_open=True, hi_open=True), 90.0, "horizontal aperture (deg)")
+    vertical_fov_deg: float = F(_Number(0.0, 180.0, hi_open=True), 20.0, "vertical aperture of each beam's fan (deg)")
+    beams: int = F(_Number(1, integer=True), 512, "beams across the horizontal aperture")
+    elevation_rays: int = F(_Number(1, integer=True), 8, "rays per beam across the vertical fan (nearest return wins)")
+    min_range_m: float = F(_NONNEG, 1.0, "blind zone (m): nothing closer returns")
+    max_range_m: float = F(_POSITIVE, 60.0, "maximum range (m); no return beyond it (free space up to it)")
+    range_noise_sigma_m: float = F(_NONNEG, 0.027, "standard deviation of the Gaussian range noise (m)")
+    dropout_normal: float = F(_PROB, 0.02, "dropout probability at normal incidence")
+    dropout_grazing: float = F(_PROB, 0.95, "dropout probability at grazing incidence (90 deg)")
+    dropout_exponent: float = F(_POSITIVE, 4.0, "shape of the growth of dropouts with the incidence angle")
+    ping_rate_hz: float = F(_POSITIVE, 10.0, "pings per second along the survey path (Hz)")
+    elevation_ambiguity: bool = F(_Bool(), False, "true: a return is placed on the beam's centre axis (a 2-D imaging sonar)")
     mount: SonarMount = F(_Nested(SonarMount), factory=SonarMount, doc="mounting on the vehicle")
     survey: Survey = F(_SURVEY, factory=lambda: ApproachSurvey("approach"), doc="the survey path")
     seed: int = F(_Number(0, integer=True), 1, "seed of the sonar noise and dropouts")
 
     def _check(self, raw, path, ctx):
-        if self.min_range >= self.max_range:
-            ctx.fail(path + ("min_range",), self.min_range, f"a number < max_range ({self.max_range:g})")
+        if self.min_range_m >= self.max_range_m:
+            ctx.fail(path + ("min_range_m",), self.min_range_m, f"a number < max_range_m ({self.max_range_m:g})")
 
 
 @dataclass(frozen=True)
@@ -1444,7 +1445,7 @@ class Primitive:
     p0: Optional[Vec3] = None
     p1: Optional[Vec3] = None
     path: Optional[str] = None
-    scale: Optional[Vec3] = None
+    scale: Optional[float] = None
 
     @property
     def pose(self) -> Pose:
@@ -1472,7 +1473,8 @@ class Primitive:
             return lo, hi
         verts = _mesh_vertices(self.path)
         pose = self.pose
-        pts = [pose.apply((v[0] * self.scale[0], v[1] * self.scale[1], v[2] * self.scale[2])) for v in verts]
+        k = self.scale
+        pts = [pose.apply((v[0] * k, v[1] * k, v[2] * k)) for v in verts]
         return (tuple(min(p[i] for p in pts) for i in range(3)), tuple(max(p[i] for p in pts) for i in range(3)))
 
     def signed_distance(self, p: Sequence[float]) -> float:
@@ -1613,7 +1615,13 @@ def object_bounding_circles(scenario: Scenario) -> Dict[str, Tuple[float, float,
     return out
 
 
-def _mesh_vertices(path: str) -> List[Vec3]:
+def _mesh_vertices(path: str) -> Tuple[Vec3, ...]:
+    st = os.stat(path)
+    return _read_mesh_vertices(path, st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=64)
+def _read_mesh_vertices(path: str, _mtime_ns: int, _size: int) -> Tuple[Vec3, ...]:
     with open(path, "rb") as f:
         data = f.read()
     verts: List[Vec3] = []
@@ -1636,7 +1644,7 @@ def _mesh_vertices(path: str) -> List[Vec3]:
                     verts.append((float(xs[1]), float(xs[2]), float(xs[3])))
     if not verts:
         raise ValueError(f"{path}: no vertices found (expected an OBJ or STL mesh)")
-    return verts
+    return tuple(verts)
 
 
 # ---------------------------------------------------------------------------------------------

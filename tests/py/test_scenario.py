@@ -144,8 +144,8 @@ def test_tank_field_quad_passage_is_narrow(tf):
 
 
 def test_tank_field_other_sections(tf):
-    assert tf.sonar.hfov_deg == 90 and tf.sonar.vfov_deg == 20 and tf.sonar.beams == 512
-    assert tf.sonar.range_noise_sigma == 0.027
+    assert tf.sonar.horizontal_fov_deg == 90 and tf.sonar.vertical_fov_deg == 20 and tf.sonar.beams == 512
+    assert tf.sonar.range_noise_sigma_m == 0.027
     assert isinstance(tf.sonar.survey, S.LawnmowerSurvey)
     assert tf.map.resolution == 0.5 and tf.map.unknown_space == "risk"
     assert tf.roadmap.collision == S.Collision("recovery", 60.0)
@@ -162,8 +162,8 @@ def test_minimal_file_takes_documented_defaults():
     s = S.loads(MINI)
     assert s.schema_version == 1 and s.description == ""
     assert s.sonar == S.SonarConfig()
-    assert (s.sonar.hfov_deg, s.sonar.vfov_deg, s.sonar.beams, s.sonar.min_range, s.sonar.max_range) == \
-        (90.0, 20.0, 512, 2.0, 60.0)
+    assert (s.sonar.horizontal_fov_deg, s.sonar.vertical_fov_deg, s.sonar.beams, s.sonar.min_range_m,
+            s.sonar.max_range_m, s.sonar.dropout_grazing) == (90.0, 20.0, 512, 1.0, 60.0, 0.95)
     assert isinstance(s.sonar.survey, S.ApproachSurvey)
     assert s.survey_points() == [(10.0, 0.0, -15.0), (4.0, 0.0, -15.0), (-10.0, 0.0, -15.0)]
     assert s.map.resolution == 0.5 and s.map.bounds is None
@@ -389,14 +389,14 @@ def test_mesh_object(tmp_path):
     mesh = ("    - name: wreck\n"
             "      kind: mesh\n"
             "      pose: [20.0, -10.0, -28.0, 0.0]\n"
-            "      dimensions: {path: block.obj, scale: [1.0, 2.0, 1.0]}\n")
+            "      dimensions: {path: block.obj, scale: 2.0}\n")
     text = COMPOSITE.replace("\nmission:", "\n" + mesh + "mission:")
     p = tmp_path / "m.yaml"
     p.write_text(text)
     s = S.load(p)
     mesh = [q for q in S.scene_spec(s) if q.kind == "mesh"][0]
     assert mesh.path == str(tmp_path / "block.obj")
-    assert mesh.aabb() == ((20.0, -10.0, -28.0), (22.0, -8.0, -25.0))
+    assert mesh.aabb() == ((20.0, -10.0, -28.0), (24.0, -8.0, -22.0))
     sub = tmp_path / "sub"
     sub.mkdir()
     S.dump(s, sub / "m.yaml")  # relative mesh paths follow the file
@@ -488,3 +488,14 @@ def test_generator_command(tmp_path, capsys):
     assert G.main(["--out", str(out), "--waypoints", "4", "--critical", "3"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "at least 3 + critical" in err
+
+
+def test_unreadable_mesh_is_a_scenario_error(tmp_path):
+    (tmp_path / "empty.stl").write_bytes(b"")
+    text = COMPOSITE.replace("\nmission:", "\n    - {name: junk, kind: mesh, pose: [20.0, -10.0, -28.0, 0.0],"
+                             " dimensions: {path: empty.stl}}\nmission:")
+    p = tmp_path / "m.yaml"
+    p.write_text(text)
+    with pytest.raises(S.ScenarioError) as ei:
+        S.load(p)
+    assert ei.value.key == "scene.objects[2].dimensions.path" and "a readable OBJ or STL mesh" in str(ei.value)
