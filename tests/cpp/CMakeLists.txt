@@ -18,3 +18,15 @@ add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
   -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
   -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)
+
+# riskplan::mapping; the save/load tests also run OctoMap's own tools (Debian octomap-tools).
+file(GLOB _mapping_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mapping/*.cpp)
+find_program(RISKPLAN_OCTOMAP_CONVERT convert_octree)
+find_program(RISKPLAN_OCTOMAP_BT2VRML bt2vrml)
+add_executable(test_mapping ${_mapping_tests})
+target_link_libraries(test_mapping PRIVATE riskplan::mapping octomap GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_mapping PRIVATE
+  RISKPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RISKPLAN_OCTOMAP_CONVERT="$<$<BOOL:${RISKPLAN_OCTOMAP_CONVERT}>:${RISKPLAN_OCTOMAP_CONVERT}>"
+  RISKPLAN_OCTOMAP_BT2VRML="$<$<BOOL:${RISKPLAN_OCTOMAP_BT2VRML}>:${RISKPLAN_OCTOMAP_BT2VRML}>")
+gtest_discover_tests(test_mapping DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mapping TIMEOUT 300)

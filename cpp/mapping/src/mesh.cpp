@@ -243,6 +243,16 @@ bool starts_with_solid(const std::string& data) {
   return data.compare(i, 5, "solid") == 0 && (i + 5 == data.size() || std::isspace(static_cast<unsigned char>(data[i + 5])));
 }
 
+/// Binary STL headers may start with "solid" too; text files have no control bytes.
+bool has_binary_bytes(const std::string& data) {
+  const std::size_t n = std::min<std::size_t>(data.size(), 4096);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<unsigned char>(data[i]);
+    if (c == 0 || (c < 32 && !std::isspace(c))) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 TriangleMesh load_obj(const std::string& path) { return parse_obj(read_file(path), path); }
@@ -259,7 +269,7 @@ TriangleMesh load_stl(const std::string& path) {
       return parse_binary_stl(data, path, count);
     }
     // An ASCII file may start like a binary header; only then is a size mismatch no error.
-    if (!starts_with_solid(data))
+    if (!starts_with_solid(data) || has_binary_bytes(data))
       throw MeshError(path, 0, "binary STL: the header says " + std::to_string(count) + " triangles (" +
                                    std::to_string(needed) + " bytes) but the file has " + std::to_string(data.size()) +
                                    " bytes (truncated or not an STL file)");

@@ -382,7 +382,7 @@ MapQuality map_quality(const OccupancyMap& map, const Scene& scene, const SonarS
   } else {
     Points pts(static_cast<Eigen::Index>(centres.size()), 3);
     for (std::size_t i = 0; i < centres.size(); ++i) pts.row(static_cast<Eigen::Index>(i)) = centres[i].transpose();
-    const auto dist = scene.distance(pts, threads);
+    const auto dist = scene.distance_batch(pts, threads);
     const auto near = std::count_if(dist.begin(), dist.end(), [&](double d) { return d <= res * (1.0 + 1e-9); });
     q.precision = static_cast<double>(near) / static_cast<double>(centres.size());
   }

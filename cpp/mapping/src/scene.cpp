@@ -496,7 +496,7 @@ RayHit Scene::raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dire
   return impl_->raycast(origin, direction / len, max_range);
 }
 
-RaycastResult Scene::raycast(const PointsRef& origins, const PointsRef& directions, double max_range, std::size_t threads) const {
+RaycastResult Scene::raycast_batch(const PointsRef& origins, const PointsRef& directions, double max_range, std::size_t threads) const {
   if (origins.rows() != directions.rows())
     throw std::invalid_argument("raycast: origins and directions must have the same number of rows (" +
                                 std::to_string(origins.rows()) + " vs " + std::to_string(directions.rows()) + ")");
@@ -537,7 +537,7 @@ double Scene::distance(const Eigen::Vector3d& point) const {
   return impl_->distance(point);
 }
 
-std::vector<double> Scene::distance(const PointsRef& points, std::size_t threads) const {
+std::vector<double> Scene::distance_batch(const PointsRef& points, std::size_t threads) const {
   if (!points.allFinite()) throw std::invalid_argument("distance: points must be finite");
   impl_->ensure_built();
   const auto n = static_cast<std::size_t>(points.rows());

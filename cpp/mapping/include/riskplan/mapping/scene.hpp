@@ -118,14 +118,15 @@ class Scene {
   /// The nearest hit of the ray origin + t·direction, 0 <= t <= max_range (direction is
   /// normalised here and must be non-zero). O(log n) expected with the BVH.
   RayHit raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range) const;
-  /// Batch version over rows on `threads` threads (0: all cores). Results do not depend on it.
-  RaycastResult raycast(const PointsRef& origins, const PointsRef& directions, double max_range,
+  /// Batch version over rows on `threads` threads (0: all cores); results do not depend on it.
+  /// (Python: Scene.raycast.)
+  RaycastResult raycast_batch(const PointsRef& origins, const PointsRef& directions, double max_range,
                         std::size_t threads = 0) const;
   /// Unsigned distance (m) from `point` to the nearest surface (primitive boundary, triangle or
   /// seafloor); inf for an empty scene.
   double distance(const Eigen::Vector3d& point) const;
-  /// Batch version.
-  std::vector<double> distance(const PointsRef& points, std::size_t threads = 0) const;
+  /// Batch version (Python: Scene.distance).
+  std::vector<double> distance_batch(const PointsRef& points, std::size_t threads = 0) const;
 
   /// Builds the BVH now (queries do it on demand).
   void build() const;
