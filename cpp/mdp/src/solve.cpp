@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -55,17 +56,52 @@ struct Block {
   std::vector<double> k_lo, k_hi;        // per local choice: exit constant (lo / hi exits)
   std::vector<std::uint8_t> has_exit;    // per local choice
   std::vector<std::uint32_t> tg;         // internal transitions: super target
-  std::vector<double> w;                 //   weight: p (Cost, Prob) or ln p + lambda c (Log)
+  std::vector<std::uint64_t> tidx;       //   their global transition
+  std::vector<std::uint32_t> ebeg{0};    // per local choice: its exit transitions in etr
+  std::vector<std::uint64_t> etr;        //   (global transitions leaving the block)
   bool nonneg = true;                    // no internal transition with negative cost
+  std::uint64_t global_transitions = 0;
+  // Numeric part (refilled per solve from the structure above and the exit values):
+  std::vector<double> w;                 //   weight: p (Cost, Prob) or ln p + lambda c (Log)
   double start = kInf;                   // lower start (Cost/Log): min over exits
   double exit_gap = 0;                   // max over exits of hi - lo
-  std::uint64_t global_transitions = 0;
+
+  /// Copies the structure of @p o (reusing this block's storage).
+  void assign_structure(const Block& o) {
+    members.assign(o.members.begin(), o.members.end());
+    super_of.assign(o.super_of.begin(), o.super_of.end());
+    super_begin.assign(o.super_begin.begin(), o.super_begin.end());
+    super_members.assign(o.super_members.begin(), o.super_members.end());
+    is_mec.assign(o.is_mec.begin(), o.is_mec.end());
+    ns = o.ns;
+    sbeg.assign(o.sbeg.begin(), o.sbeg.end());
+    cbeg.assign(o.cbeg.begin(), o.cbeg.end());
+    gch.assign(o.gch.begin(), o.gch.end());
+    owner.assign(o.owner.begin(), o.owner.end());
+    has_exit.assign(o.has_exit.begin(), o.has_exit.end());
+    tg.assign(o.tg.begin(), o.tg.end());
+    tidx.assign(o.tidx.begin(), o.tidx.end());
+    ebeg.assign(o.ebeg.begin(), o.ebeg.end());
+    etr.assign(o.etr.begin(), o.etr.end());
+    nonneg = o.nonneg;
+    global_transitions = o.global_transitions;
+  }
 };
 
 /// Blocks larger than this get optimistic (iterative, sound) upper bounds instead of a sparse LU.
 constexpr std::uint32_t kExactEvaluationLimit = 2000;
 /// Blocks up to this size are evaluated by a dense LU.
 constexpr std::uint32_t kDenseLimit = 96;
+
+/// Gamma-independent analyses of one dead-end mode of a prepared model.
+struct PreparedMode {
+  std::once_flag once;
+  std::vector<std::uint8_t> allowed;      // MaxProb: the P*-preserving choices
+  std::vector<std::uint8_t> fixed;        // goal and prob0 states
+  SccDecomposition scc;                   // with fixed states without successors
+  std::vector<std::uint32_t> block_of;    // per component: its cached block (non-singletons)
+  std::vector<Block> blocks;              // structure only (Cost/Log)
+};
 
 struct Solver {
   const ExplicitMdp& m;
@@ -85,6 +121,10 @@ struct Solver {
   bool pi_infeasible = false;
   /// Warm start (Cost/Log): a sound lower bound per state in internal units, or empty.
   std::vector<double> warm;
+  const double* lnp = nullptr;  // ln probability per transition (prepared models), or null
+  Block scratch;                // the block being solved (storage reused across blocks)
+
+  double log_p(std::uint64_t t) const { return lnp ? lnp[t] : std::log(m.probability[t]); }
 
   Solver(const ExplicitMdp& model, Mode md) : m(model), mode(md) {
     const std::size_t n = m.num_states();
@@ -109,18 +149,36 @@ struct Solver {
       updates += te - tb;
       double qlo, qhi;
       if (mode == Mode::Log) {
-        double elo = -kInf, ehi = -kInf, self = -kInf;
-        bool exits = false;
+        // Max-shifted sums: one exp per term (two where the lower and upper exit values differ).
+        double mlo = -kInf, mhi = -kInf, mself = -kInf;
+        bool exits = false, same = true;
         for (auto t = tb; t < te; ++t) {
-          const double base = std::log(m.probability[t]) + lambda * m.cost[t];
-          if (m.target[t] == s) {
-            self = detail::log_add(self, base);
+          const StateId x = m.target[t];
+          const double base = log_p(t) + lambda * m.cost[t];
+          if (x == s) {
+            mself = std::max(mself, base);
           } else {
             exits = true;
-            elo = detail::log_add(elo, base + lo[m.target[t]]);
-            ehi = detail::log_add(ehi, base + hi[m.target[t]]);
+            mlo = std::max(mlo, base + lo[x]);
+            mhi = std::max(mhi, base + hi[x]);
+            same = same && lo[x] == hi[x];
           }
         }
+        double slo = 0, shi = 0, sself = 0;
+        const bool flo = mlo < kInf, fhi = mhi < kInf && !same;
+        for (auto t = tb; t < te; ++t) {
+          const StateId x = m.target[t];
+          const double base = log_p(t) + lambda * m.cost[t];
+          if (x == s) {
+            sself += std::exp(base - mself);
+          } else {
+            if (flo) slo += std::exp(base + lo[x] - mlo);
+            if (fhi) shi += std::exp(base + hi[x] - mhi);
+          }
+        }
+        const double self = mself == -kInf ? -kInf : mself + std::log(sself);
+        const double elo = !flo || mlo == -kInf ? mlo : mlo + std::log(slo);
+        const double ehi = same ? elo : (!(mhi < kInf) || mhi == -kInf ? mhi : mhi + std::log(shi));
         if (!exits) {
           if (self < 0) throw_unbounded(s, k);
           continue;  // a closed loop that never terminates: not proper
@@ -198,6 +256,7 @@ struct Solver {
     return true;
   }
 
+  /// The structure of the block of @p members (sets loc for them; release() clears it).
   Block build_block(const std::vector<StateId>& members) {
     Block b;
     b.members = members;
@@ -283,54 +342,103 @@ struct Solver {
         for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
           if (!ok(k)) continue;
           if (b.is_mec[u] && internal_to(b, k, u)) continue;
-          double klo, khi;
-          if (mode == Mode::Log) klo = khi = -kInf;
-          else klo = khi = 0.0;
           bool exit = false;
           for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) {
             const StateId x = m.target[t];
-            const double p = m.probability[t], c = m.cost[t];
             ++b.global_transitions;
             if (loc[x] != kNone) {
               b.tg.push_back(b.super_of[loc[x]]);
-              if (c < 0) b.nonneg = false;
-              if (mode == Mode::Log) {
-                b.w.push_back(std::log(p) + lambda * c);
-              } else {
-                b.w.push_back(p);
-                if (mode == Mode::Cost) { klo += p * c; khi += p * c; }
-              }
+              b.tidx.push_back(t);
+              if (m.cost[t] < 0) b.nonneg = false;
             } else {
               exit = true;
-              b.exit_gap = std::max(b.exit_gap, hi[x] - lo[x]);
-              if (mode == Mode::Log) {
-                const double base = std::log(p) + lambda * c;
-                klo = detail::log_add(klo, base + lo[x]);
-                khi = detail::log_add(khi, base + hi[x]);
-                b.start = std::min(b.start, lambda * c + lo[x]);
-              } else if (mode == Mode::Cost) {
-                klo += p * (c + lo[x]);
-                khi += p * (c + hi[x]);
-                b.start = std::min(b.start, c + lo[x]);
-              } else {
-                klo += p * lo[x];
-                khi += p * hi[x];
-              }
+              b.etr.push_back(t);
             }
           }
-          b.k_lo.push_back(klo);
-          b.k_hi.push_back(khi);
           b.has_exit.push_back(exit ? 1 : 0);
           b.gch.push_back(k);
           b.owner.push_back(i);
           b.cbeg.push_back(static_cast<std::uint32_t>(b.tg.size()));
+          b.ebeg.push_back(static_cast<std::uint32_t>(b.etr.size()));
         }
       }
       b.sbeg.push_back(static_cast<std::uint32_t>(b.gch.size()));
     }
+    return b;
+  }
+
+  /// Fills the numeric part of @p b (weights, exit constants) from the current exit values.
+  void fill_block(Block& b) {
+    const std::size_t nt = b.tg.size(), nk = b.gch.size();
+    b.w.resize(nt);
+    b.k_lo.resize(nk);
+    b.k_hi.resize(nk);
+    b.start = kInf;
+    b.exit_gap = 0;
+    const double* prob = m.probability.data();
+    const double* cost = m.cost.data();
+    const bool lg = mode == Mode::Log;
+    for (std::size_t i = 0; i < nt; ++i) {
+      const auto t = b.tidx[i];
+      b.w[i] = lg ? log_p(t) + lambda * cost[t] : prob[t];
+    }
+    for (std::size_t k = 0; k < nk; ++k) {
+      double klo, khi;
+      if (lg) {
+        // ln sum over exits of p e^(lambda c + W(x)), one exp per term.
+        double mlo = -kInf, mhi = -kInf;
+        for (auto e = b.ebeg[k]; e < b.ebeg[k + 1]; ++e) {
+          const auto t = b.etr[e];
+          const StateId x = m.target[t];
+          const double base = log_p(t) + lambda * cost[t];
+          mlo = std::max(mlo, base + lo[x]);
+          mhi = std::max(mhi, base + hi[x]);
+          b.exit_gap = std::max(b.exit_gap, hi[x] - lo[x]);
+          b.start = std::min(b.start, lambda * cost[t] + lo[x]);
+        }
+        klo = log_sum_exits(b, k, mlo, true);
+        khi = log_sum_exits(b, k, mhi, false);
+      } else {
+        klo = khi = 0.0;
+        for (auto i = b.cbeg[k]; i < b.cbeg[k + 1]; ++i) {
+          const auto t = b.tidx[i];
+          if (mode == Mode::Cost) {
+            klo += prob[t] * cost[t];
+            khi += prob[t] * cost[t];
+          }
+        }
+        for (auto e = b.ebeg[k]; e < b.ebeg[k + 1]; ++e) {
+          const auto t = b.etr[e];
+          const StateId x = m.target[t];
+          const double p = prob[t], c = cost[t];
+          b.exit_gap = std::max(b.exit_gap, hi[x] - lo[x]);
+          if (mode == Mode::Cost) {
+            klo += p * (c + lo[x]);
+            khi += p * (c + hi[x]);
+            b.start = std::min(b.start, c + lo[x]);
+          } else {
+            klo += p * lo[x];
+            khi += p * hi[x];
+          }
+        }
+      }
+      b.k_lo[k] = klo;
+      b.k_hi[k] = khi;
+    }
     if (!std::isfinite(b.exit_gap)) b.exit_gap = 0;  // infinite exits: both bounds agree (inf)
     updates += b.global_transitions;
-    return b;
+  }
+
+  double log_sum_exits(const Block& b, std::size_t k, double mx, bool low) const {
+    if (mx == -kInf) return -kInf;
+    if (mx == kInf) return kInf;
+    double sum = 0;
+    for (auto e = b.ebeg[k]; e < b.ebeg[k + 1]; ++e) {
+      const auto t = b.etr[e];
+      const StateId x = m.target[t];
+      sum += std::exp(log_p(t) + lambda * m.cost[t] + (low ? lo[x] : hi[x]) - mx);
+    }
+    return mx + std::log(sum);
   }
 
   bool internal_to(const Block& b, std::uint64_t k, std::uint32_t u) const {
@@ -915,37 +1023,64 @@ struct Solver {
   }
 
   // ---------------------------------------------------------------- driver
-  void run() {
-    auto scc = strongly_connected_components(m, allowed, &fixed);
+  /// Solves one block of @p members (non-fixed, successors outside already solved), removing
+  /// states proven infinite and re-solving the rest. @p tmpl: the cached structure of exactly
+  /// these members, or null.
+  void solve_members(std::vector<StateId>& members, const Block* tmpl) {
+    while (!members.empty()) {
+      if (members.size() == 1 && !tmpl) {
+        solve_singleton(members[0]);
+        return;
+      }
+      if (tmpl) {
+        scratch.assign_structure(*tmpl);
+        for (std::uint32_t i = 0; i < scratch.members.size(); ++i) loc[scratch.members[i]] = i;
+      } else {
+        scratch = build_block(members);
+      }
+      tmpl = nullptr;
+      Block& b = scratch;
+      std::vector<StateId> gone;
+      try {
+        fill_block(b);
+        gone = solve_block(b);
+      } catch (...) {
+        release(b);
+        throw;
+      }
+      release(b);
+      if (gone.empty()) return;
+      for (StateId s : gone) {
+        lo[s] = hi[s] = kInf;
+        fixed[s] = 1;
+        for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k)
+          if (ok(k)) { policy[s] = static_cast<std::int32_t>(k - m.state_begin[s]); break; }
+      }
+      std::vector<StateId> rest;
+      for (StateId s : members)
+        if (!fixed[s]) rest.push_back(s);
+      members.swap(rest);
+    }
+  }
+
+  void run(const PreparedMode* pm = nullptr) {
+    SccDecomposition own;
+    if (!pm) own = strongly_connected_components(m, allowed, &fixed);
+    const SccDecomposition& scc = pm ? pm->scc : own;
     std::vector<StateId> members;
     for (std::size_t c = 0; c < scc.num_components(); ++c) {
-      members.assign(scc.states.begin() + scc.begin[c], scc.states.begin() + scc.begin[c + 1]);
-      if (members.size() == 1) {
-        if (!fixed[members[0]]) solve_singleton(members[0]);
+      const auto b0 = scc.begin[c], b1 = scc.begin[c + 1];
+      if (b1 - b0 == 1) {
+        if (!fixed[scc.states[b0]]) solve_singleton(scc.states[b0]);
         continue;
       }
-      while (!members.empty()) {
-        Block b = build_block(members);
-        std::vector<StateId> gone;
-        try {
-          gone = solve_block(b);
-        } catch (...) {
-          release(b);
-          throw;
-        }
-        release(b);
-        if (gone.empty()) break;
-        for (StateId s : gone) {
-          lo[s] = hi[s] = kInf;
-          fixed[s] = 1;
-          for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k)
-            if (ok(k)) { policy[s] = static_cast<std::int32_t>(k - m.state_begin[s]); break; }
-        }
-        std::vector<StateId> rest;
-        for (StateId s : members)
-          if (!fixed[s]) rest.push_back(s);
-        members.swap(rest);
-      }
+      members.clear();
+      for (auto i = b0; i < b1; ++i)
+        if (!fixed[scc.states[i]]) members.push_back(scc.states[i]);
+      if (members.empty()) continue;
+      // The cached structure applies when no member is fixed (e.g. inherited infinite by a warm start).
+      const Block* tmpl = pm && members.size() == b1 - b0 ? &pm->blocks[pm->block_of[c]] : nullptr;
+      solve_members(members, tmpl);
     }
   }
 };
@@ -985,30 +1120,63 @@ Internal prob_max_internal(const ExplicitMdp& m, double epsilon) {
   return out;
 }
 
+}  // namespace
+
+struct PreparedMdp::Impl {
+  const ExplicitMdp* m = nullptr;
+  std::uint64_t fp = 0;
+  std::vector<std::uint8_t> p0;
+  std::vector<double> lnp;
+  mutable PreparedMode penalty, maxprob;  // built on first use
+
+  const PreparedMode& mode(DeadEndMode d) const {
+    PreparedMode& pm = d == DeadEndMode::MaxProb ? maxprob : penalty;
+    std::call_once(pm.once, [&] { build(pm, d); });
+    return pm;
+  }
+  void build(PreparedMode& pm, DeadEndMode d) const;
+};
+
+namespace {
+
+/// The P*-preserving choices (MaxProb mode): sum_s' P(s'|s,a) P*(s') >= P*(s) - 1e-9.
+std::vector<std::uint8_t> preserving_choices(const ExplicitMdp& m, const std::vector<double>& pstar) {
+  std::vector<std::uint8_t> allowed(m.num_choices(), 0);
+  for (std::size_t st = 0; st < m.num_states(); ++st)
+    for (auto k = m.state_begin[st]; k < m.state_begin[st + 1]; ++k) {
+      double q = 0;
+      for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) q += m.probability[t] * pstar[m.target[t]];
+      allowed[k] = q >= pstar[st] - 1e-9;
+    }
+  return allowed;
+}
+
 Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feasibility_only,
                         std::vector<std::uint8_t>* allowed_out = nullptr,
-                        const std::vector<double>* warm_lower = nullptr) {
+                        const std::vector<double>* warm_lower = nullptr,
+                        const PreparedMdp::Impl* prep = nullptr) {
   const bool log_mode = opt.gamma < 1.0;
   Solver s(m, log_mode ? Mode::Log : Mode::Cost);
   s.lambda = log_mode ? -std::log(opt.gamma) : 0.0;
   s.eps_int = log_mode ? s.lambda * opt.epsilon : opt.epsilon;
   s.max_sweeps = opt.max_sweeps;
   s.feasibility_only = feasibility_only;
-  std::vector<std::uint8_t> allowed;
-  auto p0 = prob0_max(m);
+  const PreparedMode* pmode = prep ? &prep->mode(opt.dead_ends) : nullptr;
+  std::vector<std::uint8_t> allowed, p0_own;
+  if (!prep) p0_own = prob0_max(m);
+  const std::vector<std::uint8_t>& p0 = prep ? prep->p0 : p0_own;
+  if (prep) s.lnp = prep->lnp.data();
   double dead_value = opt.dead_end_penalty;
   Internal pre;
   if (opt.dead_ends == DeadEndMode::MaxProb) {
     dead_value = 0.0;
-    pre = prob_max_internal(m, 1e-12);
-    allowed.assign(m.num_choices(), 0);
-    for (std::size_t st = 0; st < m.num_states(); ++st)
-      for (auto k = m.state_begin[st]; k < m.state_begin[st + 1]; ++k) {
-        double q = 0;
-        for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) q += m.probability[t] * pre.lo[m.target[t]];
-        allowed[k] = q >= pre.lo[st] - 1e-9;
-      }
-    s.allowed = &allowed;
+    if (pmode) {
+      s.allowed = &pmode->allowed;
+    } else {
+      pre = prob_max_internal(m, 1e-12);
+      allowed = preserving_choices(m, pre.lo);
+      s.allowed = &allowed;
+    }
   }
   for (std::size_t i = 0; i < m.num_states(); ++i) {
     if (m.is_goal(static_cast<StateId>(i))) {
@@ -1035,7 +1203,7 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
       }
     }
   }
-  s.run();
+  s.run(pmode);
   Internal out;
   out.lo = std::move(s.lo);
   out.hi = std::move(s.hi);
@@ -1051,8 +1219,8 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
   out.updates = s.updates + pre.updates;
   out.sweep_limit_hit = s.sweep_limit_hit;
   out.pi_infeasible = s.pi_infeasible;
-  out.p0 = std::move(p0);
-  if (allowed_out) *allowed_out = std::move(allowed);
+  out.p0 = std::move(p0_own);
+  if (allowed_out) *allowed_out = pmode ? pmode->allowed : std::move(allowed);
   return out;
 }
 
@@ -1114,15 +1282,56 @@ void check_warm(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult
 
 }  // namespace
 
-SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt) { return solve(m, opt, nullptr); }
+void PreparedMdp::Impl::build(PreparedMode& pm, DeadEndMode d) const {
+  const ExplicitMdp& mm = *m;
+  const std::size_t n = mm.num_states();
+  if (d == DeadEndMode::MaxProb) pm.allowed = preserving_choices(mm, prob_max_internal(mm, 1e-12).lo);
+  pm.fixed.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) pm.fixed[i] = mm.is_goal(static_cast<StateId>(i)) || p0[i];
+  pm.scc = strongly_connected_components(mm, pm.allowed.empty() ? nullptr : &pm.allowed, &pm.fixed);
+  pm.block_of.assign(pm.scc.num_components(), kNone);
+  Solver tmp(mm, Mode::Cost);  // block structure is the same for Cost and Log
+  if (!pm.allowed.empty()) tmp.allowed = &pm.allowed;
+  std::vector<StateId> members;
+  for (std::size_t c = 0; c < pm.scc.num_components(); ++c) {
+    if (pm.scc.begin[c + 1] - pm.scc.begin[c] < 2) continue;
+    members.assign(pm.scc.states.begin() + pm.scc.begin[c], pm.scc.states.begin() + pm.scc.begin[c + 1]);
+    pm.block_of[c] = static_cast<std::uint32_t>(pm.blocks.size());
+    pm.blocks.push_back(tmp.build_block(members));
+    tmp.release(pm.blocks.back());
+  }
+}
 
-SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult* warm) {
-  opt.validate();
+static std::uint64_t fingerprint_of(const ExplicitMdp& m) { return fingerprint(m); }
+
+PreparedMdp::PreparedMdp(const ExplicitMdp& m) : impl_(std::make_unique<Impl>()) {
   m.validate();
-  if (m.num_states() == 0) throw std::invalid_argument("solve: the MDP has no states");
-  const std::uint64_t fp = fingerprint(m);
+  if (m.num_states() == 0) throw std::invalid_argument("PreparedMdp: the MDP has no states");
+  impl_->m = &m;
+  impl_->fp = ::riskplan::mdp::fingerprint_of(m);
+  impl_->p0 = prob0_max(m);
+  impl_->lnp.resize(m.num_transitions());
+  for (std::size_t t = 0; t < m.num_transitions(); ++t) impl_->lnp[t] = std::log(m.probability[t]);
+}
+PreparedMdp::~PreparedMdp() = default;
+PreparedMdp::PreparedMdp(PreparedMdp&&) noexcept = default;
+PreparedMdp& PreparedMdp::operator=(PreparedMdp&&) noexcept = default;
+const ExplicitMdp& PreparedMdp::model() const { return *impl_->m; }
+std::uint64_t PreparedMdp::fingerprint() const { return impl_->fp; }
+
+namespace {
+
+SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult* warm,
+                       const PreparedMdp::Impl* prep) {
+  opt.validate();
+  if (!prep) {
+    m.validate();
+    if (m.num_states() == 0) throw std::invalid_argument("solve: the MDP has no states");
+  }
+  const std::uint64_t fp = prep ? prep->fp : fingerprint(m);
   if (warm) check_warm(m, opt, *warm, fp);
-  Internal in = solve_internal(m, opt, false, nullptr, warm ? &warm->lower_value : nullptr);
+  Internal in = solve_internal(m, opt, false, nullptr, warm ? &warm->lower_value : nullptr, prep);
+  const std::vector<std::uint8_t>* p0 = prep ? &prep->p0 : &in.p0;
   SolveResult r;
   r.solved_gamma = opt.gamma;
   r.solved_dead_ends = opt.dead_ends;
@@ -1150,7 +1359,7 @@ SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt, const SolveResu
         o.gamma = mid;
         o.find_min_gamma = false;
         o.max_sweeps = std::min<std::size_t>(opt.max_sweeps, 20'000);  // undecided probes count as infeasible
-        const Internal probe = solve_internal(m, o, true);
+        const Internal probe = solve_internal(m, o, true, nullptr, nullptr, prep);
         r.sweeps += probe.sweeps;
         r.transition_updates += probe.updates;
         const bool feasible = std::isfinite(probe.hi[m.initial]) && !probe.sweep_limit_hit;
@@ -1159,7 +1368,7 @@ SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt, const SolveResu
       r.min_feasible_gamma = good;
       r.message += "; smallest feasible gamma found: " + std::to_string(good);
     }
-    const auto ev = evaluate_policy(m, r.policy, 1.0, opt);
+    const auto ev = detail::evaluate_policy_p0(m, r.policy, 1.0, opt, p0);
     r.goal_probability = ev.goal_probability;
     r.expected_cost = ev.expected_cost;
     r.cost_variance = ev.cost_variance;
@@ -1169,8 +1378,20 @@ SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt, const SolveResu
   if (in.sweep_limit_hit)
     r.message = "max_sweeps reached before the bracket closed to epsilon; the bracket [lower_bound, upper_bound] is still sound";
   if (in.pi_infeasible) r.message += (r.message.empty() ? "" : "; ") + std::string("policy iteration found no finite-utility policy in an SCC with negative costs");
-  fill_policy_figures(m, opt, r, &in.p0);
+  fill_policy_figures(m, opt, r, p0);
   return r;
+}
+
+}  // namespace
+
+SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt) { return solve_impl(m, opt, nullptr, nullptr); }
+
+SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult* warm) {
+  return solve_impl(m, opt, warm, nullptr);
+}
+
+SolveResult solve(const PreparedMdp& pm, const SolveOptions& opt, const SolveResult* warm) {
+  return solve_impl(pm.model(), opt, warm, &pm.impl());
 }
 
 SolveResult max_goal_probability(const ExplicitMdp& m, double epsilon) {

@@ -33,6 +33,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -102,6 +103,36 @@ SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt);
 /// W = lambda * CE). States with warm->lower_value = +inf stay infinite and are not re-solved.
 /// @p warm = nullptr is a cold solve.
 SolveResult solve(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult* warm);
+
+/// A model prepared for many solves (gamma sweeps): the gamma-independent work of solve() done
+/// once: validation, fingerprint, dead-end analysis, SCC decomposition, end-component collapsing
+/// and block structure, logarithms of the probabilities; in MaxProb mode also the maximal goal
+/// probabilities and the P*-preserving choices. The per-mode parts are built on first use.
+///
+/// Keeps a reference to @p m, which must outlive it and must not change. Thread-safe: several
+/// threads may solve on one PreparedMdp at once. solve(prepared, opt, warm) gives the same
+/// result as solve(m, opt, warm) (identical values; transition_updates and sweeps count only
+/// the per-solve work).
+class PreparedMdp {
+ public:
+  /// @throws std::invalid_argument if the model is invalid or has no states.
+  explicit PreparedMdp(const ExplicitMdp& m);
+  ~PreparedMdp();
+  PreparedMdp(PreparedMdp&&) noexcept;
+  PreparedMdp& operator=(PreparedMdp&&) noexcept;
+  const ExplicitMdp& model() const;
+  /// The fingerprint stored in SolveResult::model_fingerprint.
+  std::uint64_t fingerprint() const;
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }  ///< internal
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// solve() on a prepared model (see PreparedMdp); @p warm as for solve(m, opt, warm).
+SolveResult solve(const PreparedMdp& pm, const SolveOptions& opt, const SolveResult* warm = nullptr);
 
 /// Maximal goal probability per state (interval iteration with end-component collapsing, so
 /// upper - lower <= epsilon at every state) and a policy attaining it (proper w.r.t. goal and

@@ -1,0 +1,4 @@
+# C++ benchmark drivers (built with -DRISKPLAN_BUILD_BENCHMARKS=ON).
+add_executable(solver_bench solver_bench.cpp)
+target_link_libraries(solver_bench PRIVATE riskplan::ppddl riskplan::mdp)
+target_compile_definitions(solver_bench PRIVATE RISKPLAN_SHARED_DATA_DIR="${RISKPLAN_SHARED_DATA_DIR}")
