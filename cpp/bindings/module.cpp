@@ -4,4 +4,5 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "riskplan C++ core: PPDDL reading and grounding, risk-sensitive MDP solvers";
   riskplan::bindings::bind_mdp(m);
   riskplan::bindings::bind_ppddl(m);
+  riskplan::bindings::bind_mapping(m);
 }

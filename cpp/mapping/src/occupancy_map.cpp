@@ -47,35 +47,34 @@ std::string map_extension(const std::string& path, const char* what) {
 /// OctoMap) stays a hit, and the distance no-return beams are pushed beyond it.
 double insert_max_range(double max_range) { return max_range * (1.0 + 1e-5); }
 
-/// The point clouds insert_scan() gives OctoMap, one per ping.
-std::vector<octomap::Pointcloud> scan_clouds(const SonarScan& scan, double resolution, bool dropouts_as_free) {
+void check_scan(const SonarScan& scan) {
   if (scan.origins.rows() != static_cast<Eigen::Index>(scan.pings) ||
       scan.endpoints.rows() != static_cast<Eigen::Index>(scan.pings * scan.beams) || scan.status.size() != scan.pings * scan.beams)
     throw std::invalid_argument("insert_scan: inconsistent SonarScan arrays");
   if (!(scan.max_range_m > 0.0)) throw std::invalid_argument("insert_scan: the scan's max range must be > 0");
+}
+
+/// The point cloud insert_scan() gives OctoMap for ping p (into `cloud`, reusing its storage).
+void ping_cloud(const SonarScan& scan, std::size_t p, double resolution, bool dropouts_as_free, octomap::Pointcloud& cloud) {
   const double beyond = insert_max_range(scan.max_range_m) + resolution;
-  std::vector<octomap::Pointcloud> clouds(scan.pings);
-  for (std::size_t p = 0; p < scan.pings; ++p) {
-    const Eigen::Vector3d o = scan.origins.row(static_cast<Eigen::Index>(p)).transpose();
-    auto& cloud = clouds[p];
-    cloud.reserve(scan.beams);
-    for (std::size_t b = 0; b < scan.beams; ++b) {
-      const std::size_t i = p * scan.beams + b;
-      const Eigen::Vector3d e = scan.endpoints.row(static_cast<Eigen::Index>(i)).transpose();
-      const auto st = static_cast<BeamStatus>(scan.status[i]);
-      if (st == BeamStatus::Hit) {
-        cloud.push_back(static_cast<float>(e.x()), static_cast<float>(e.y()), static_cast<float>(e.z()));
-        continue;
-      }
-      if (st != BeamStatus::NoReturn && !dropouts_as_free) continue;
-      const Eigen::Vector3d d = e - o;
-      const double len = d.norm();
-      if (!(len > 0.0)) continue;
-      const Eigen::Vector3d far = o + d * (beyond / len);
-      cloud.push_back(static_cast<float>(far.x()), static_cast<float>(far.y()), static_cast<float>(far.z()));
+  const Eigen::Vector3d o = scan.origins.row(static_cast<Eigen::Index>(p)).transpose();
+  cloud.clear();
+  cloud.reserve(scan.beams);
+  for (std::size_t b = 0; b < scan.beams; ++b) {
+    const std::size_t i = p * scan.beams + b;
+    const Eigen::Vector3d e = scan.endpoints.row(static_cast<Eigen::Index>(i)).transpose();
+    const auto st = static_cast<BeamStatus>(scan.status[i]);
+    if (st == BeamStatus::Hit) {
+      cloud.push_back(static_cast<float>(e.x()), static_cast<float>(e.y()), static_cast<float>(e.z()));
+      continue;
     }
+    if (st != BeamStatus::NoReturn && !dropouts_as_free) continue;
+    const Eigen::Vector3d d = e - o;
+    const double len = d.norm();
+    if (!(len > 0.0)) continue;
+    const Eigen::Vector3d far = o + d * (beyond / len);
+    cloud.push_back(static_cast<float>(far.x()), static_cast<float>(far.y()), static_cast<float>(far.z()));
   }
-  return clouds;
 }
 
 octomap::point3d to_point(const Eigen::Vector3d& v) {
@@ -169,10 +168,13 @@ void OccupancyMap::insert_ping(const Eigen::Vector3d& origin, const PointsRef& p
 }
 
 void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free) {
-  const auto clouds = scan_clouds(scan, resolution(), dropouts_as_free);
+  check_scan(scan);
   const double max_range = insert_max_range(scan.max_range_m);
-  for (std::size_t p = 0; p < scan.pings; ++p)
-    impl_->tree->insertPointCloud(clouds[p], to_point(scan.origins.row(static_cast<Eigen::Index>(p)).transpose()), max_range);
+  octomap::Pointcloud cloud;
+  for (std::size_t p = 0; p < scan.pings; ++p) {
+    ping_cloud(scan, p, resolution(), dropouts_as_free, cloud);
+    impl_->tree->insertPointCloud(cloud, to_point(scan.origins.row(static_cast<Eigen::Index>(p)).transpose()), max_range);
+  }
   impl_->changed();
 }
 
@@ -420,7 +422,9 @@ MapQuality map_quality(const OccupancyMap& map, const Scene& scene, const SonarS
 
 double octomap_insert_baseline_s(const SonarScan& scan, double resolution_m, bool dropouts_as_free) {
   if (!(resolution_m > 0.0)) throw std::invalid_argument("octomap_insert_baseline_s: resolution must be > 0");
-  const auto clouds = scan_clouds(scan, resolution_m, dropouts_as_free);
+  check_scan(scan);
+  std::vector<octomap::Pointcloud> clouds(scan.pings);
+  for (std::size_t p = 0; p < scan.pings; ++p) ping_cloud(scan, p, resolution_m, dropouts_as_free, clouds[p]);
   std::vector<octomap::point3d> origins(scan.pings);
   for (std::size_t p = 0; p < scan.pings; ++p) origins[p] = to_point(scan.origins.row(static_cast<Eigen::Index>(p)).transpose());
   const double max_range = insert_max_range(scan.max_range_m);
