@@ -196,5 +196,49 @@ TEST(MeshErrors, StlNamesLineOrByteOffset) {
   expect_mesh_error(dir.file("nofacet.stl"), 2, "expected at least one 'facet'");
 }
 
+TEST(MeshBvh, TessellatedSphereMatchesTheAnalyticSphere) {
+  // A UV sphere of radius 3 with 2 * 160 * 80 triangles; its facets lie within r (1 - cos(pi/80))
+  // of the true sphere, so ray ranges agree to about 2 mm.
+  TriangleMesh m;
+  const int nu = 160, nv = 80;
+  const double r = 3.0;
+  for (int j = 0; j <= nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const double th = kPi * j / nv, ph = 2 * kPi * i / nu;
+      m.vertices.emplace_back(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), r * std::cos(th));
+    }
+  auto at = [&](int i, int j) { return static_cast<std::uint32_t>(j * nu + (i % nu)); };
+  for (int j = 0; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      m.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+    }
+  Scene mesh, ball;
+  mesh.add_mesh(std::move(m), MeshPose{5, -2, 1, 0.3});
+  ball.add_sphere({5, -2, 1}, r);
+  const double tol = r * (1 - std::cos(kPi / nv)) * 2 + 1e-9;
+  std::size_t hits = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const double a = 0.0137 * k, b = 0.0071 * k;
+    const Vector3d o = Vector3d(5, -2, 1) + 10 * Vector3d(std::cos(a) * std::cos(b), std::sin(a) * std::cos(b), std::sin(b));
+    const Vector3d d = (Vector3d(5 + std::sin(3.1 * k), -2 + std::cos(1.7 * k), 1 + std::sin(0.9 * k)) - o).normalized();
+    const RayHit hm = mesh.raycast(o, d, 100), hb = ball.raycast(o, d, 100);
+    if (hb.hit() && hm.hit()) {
+      ++hits;
+      EXPECT_NEAR(hm.distance, hb.distance, std::max(tol, 0.1 * (1 - std::abs(hb.normal.dot(d))))) << k;
+    } else if (hb.hit() != hm.hit()) {
+      // Only rays grazing the silhouette may disagree.
+      const RayHit& h = hb.hit() ? hb : hm;
+      EXPECT_LT(std::abs(h.normal.dot(d)), 0.2) << k;
+    }
+    // Inside the mesh, the ray leaves through it.
+    const RayHit in = mesh.raycast(Vector3d(5, -2, 1), d, 100);
+    ASSERT_TRUE(in.hit());
+    EXPECT_NEAR(in.distance, r, tol);
+  }
+  EXPECT_GT(hits, 2000u);
+  EXPECT_NEAR(mesh.distance(Vector3d(5, -2, 1 + 2 * r)), r, tol);
+}
+
 }  // namespace
 }  // namespace riskplan::mapping
