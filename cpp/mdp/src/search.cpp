@@ -60,6 +60,14 @@ struct Search {
     return nodes[s];
   }
 
+  /// Throws SearchBudgetExceeded once the wall-clock budget is used up.
+  void check_time() const {
+    if (!(so.time_limit_s > 0)) return;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() <= so.time_limit_s) return;
+    const StateId s0 = model.initial_state();
+    throw SearchBudgetExceeded(so.time_limit_s, expanded, s0 < nodes.size() ? nodes[s0].v / scale() : 0.0);
+  }
+
   /// Heuristic value of @p s clamped to the dead-end penalty: min(h, D) is a lower bound in
   /// Penalty mode (a run either reaches the goal, costing >= h, or enters a dead end, costing
   /// >= D); h = +inf (relaxed dead end) becomes exactly D.
@@ -98,11 +106,7 @@ struct Search {
     if (nodes[s].status == 2 || nodes[s].goal) return;
     if (expanded >= so.state_limit)
       throw StateLimitExceeded(so.state_limit, "raise SearchOptions.state_limit or use a more informed heuristic");
-    if (so.time_limit_s > 0 && (expanded & 63u) == 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > so.time_limit_s) {
-      const StateId s0 = model.initial_state();
-      throw SearchBudgetExceeded(so.time_limit_s, expanded, s0 < nodes.size() ? nodes[s0].v / scale() : 0.0);
-    }
+    if ((expanded & 63u) == 0) check_time();
     evaluate(s);
     ++expanded;
     const std::size_t na = model.num_actions(s);
@@ -431,6 +435,7 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
   SolveResult sol;
   Search::Envelope env;
   std::size_t budget = 64;
+  std::size_t verify_sweeps = 20'000;
   for (;;) {
     // Search phase: grow the envelope along the greedy policy.
     if (so.algorithm == SearchAlgorithm::ILao) {
@@ -447,8 +452,19 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
     budget = std::min<std::size_t>(budget * 2, 1u << 20);
     // Verification: solve the envelope exactly with tips as terminals of cost h.
     env = S.envelope();
-    sol = solve(env.mdp, opt);
+    // With a time budget, the verification is capped in sweeps (raised 4x each time it is hit) so
+    // that the budget is checked between attempts; a capped solve that did not finish is not
+    // trusted for feasibility or convergence, only for its sound lower bounds.
+    SolveOptions vo = opt;
+    if (so.time_limit_s > 0) vo.max_sweeps = std::min(opt.max_sweeps, verify_sweeps);
+    sol = solve(env.mdp, vo);
     S.updates += sol.transition_updates;
+    const bool unfinished = vo.max_sweeps < opt.max_sweeps && sol.message.find("max_sweeps reached") != std::string::npos;
+    if (unfinished) {
+      S.check_time();
+      verify_sweeps *= 4;
+      if (!sol.feasible) continue;
+    }
     if (!sol.feasible) {
       out.feasible = false;
       out.message = "infeasible: even the relaxed envelope (unexpanded states valued by the heuristic) has no "
@@ -472,7 +488,10 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
           if (!seen[env.mdp.target[t]]) { seen[env.mdp.target[t]] = 1; q.push_back(env.mdp.target[t]); }
       }
     }
-    if (tips.empty()) break;
+    if (tips.empty()) {
+      if (unfinished) continue;  // verify again with more sweeps
+      break;
+    }
     // Raise the search values to the envelope's lower bounds, then expand the reached tips.
     for (std::size_t i = 0; i + 1 < env.model_of.size(); ++i) {
       const StateId ms = env.model_of[i];
