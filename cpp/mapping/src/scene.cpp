@@ -253,12 +253,19 @@ struct Scene::Impl {
     }
     if (!nodes.empty()) {
       const Vec3 inv(1.0 / d.x(), 1.0 / d.y(), 1.0 / d.z());
-      int stack[64];
+      // Nodes with their entry distance: a node entered beyond the best hit so far is skipped.
+      struct Entry {
+        int node;
+        double t;
+      };
+      Entry stack[64];
       int top = 0;
-      double t_enter;
-      if (slab(nodes[0].lo, nodes[0].hi, o, inv, best, t_enter)) stack[top++] = 0;
+      double t_root;
+      if (slab(nodes[0].lo, nodes[0].hi, o, inv, best, t_root)) stack[top++] = {0, t_root};
       while (top > 0) {
-        const Node& nd = nodes[static_cast<std::size_t>(stack[--top])];
+        const Entry e = stack[--top];
+        if (e.t > best) continue;
+        const Node& nd = nodes[static_cast<std::size_t>(e.node)];
         if (nd.count > 0) {
           for (int i = nd.first; i < nd.first + nd.count; ++i) {
             double t;
@@ -279,16 +286,16 @@ struct Scene::Impl {
         // Push the farther child first so the nearer one is visited first.
         if (hl && hr) {
           if (tl < tr) {
-            stack[top++] = r;
-            stack[top++] = l;
+            stack[top++] = {r, tr};
+            stack[top++] = {l, tl};
           } else {
-            stack[top++] = l;
-            stack[top++] = r;
+            stack[top++] = {l, tl};
+            stack[top++] = {r, tr};
           }
         } else if (hl) {
-          stack[top++] = l;
+          stack[top++] = {l, tl};
         } else if (hr) {
-          stack[top++] = r;
+          stack[top++] = {r, tr};
         }
       }
     }
@@ -486,6 +493,13 @@ Aabb Scene::bounds() const {
 }
 
 void Scene::build() const { impl_->ensure_built(); }
+
+namespace detail {
+RayHit raycast_unchecked(const Scene& scene, const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_direction,
+                         double max_range) {
+  return scene.impl_->raycast(origin, unit_direction, max_range);
+}
+}  // namespace detail
 
 RayHit Scene::raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range) const {
   const double len = direction.norm();

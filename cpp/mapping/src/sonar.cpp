@@ -140,7 +140,7 @@ SonarScan sonar_survey(const Scene& scene, const SonarModel& sonar,
         bool blocked = false;
         for (std::size_t e = 0; e < elev; ++e) {
           const Eigen::Vector3d d = rot * ray_dirs[b * elev + e];
-          const RayHit h = scene.raycast(o, d, sonar.max_range_m);
+          const RayHit h = detail::raycast_unchecked(scene, o, d, sonar.max_range_m);
           if (!h.hit()) continue;
           if (h.distance < sonar.min_range_m) {
             blocked = true;

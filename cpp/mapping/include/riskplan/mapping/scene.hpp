@@ -68,6 +68,14 @@ struct RaycastResult {
   std::vector<int> primitive;    ///< -1 for a miss, Scene::kSeafloor for the seafloor
 };
 
+class Scene;
+namespace detail {
+/// Scene::raycast without argument checks or normalisation, for the sonar's inner loop: the
+/// direction must be unit length, the inputs finite, and Scene::build() must have run.
+RayHit raycast_unchecked(const Scene& scene, const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_direction,
+                         double max_range);
+}  // namespace detail
+
 /// A set of named objects made of primitives, meshes and an optional seafloor plane.
 ///
 /// Building is incremental (`add_*`); the BVH is rebuilt lazily by the first query after a
@@ -133,6 +141,7 @@ class Scene {
 
  private:
   int object_index(const std::string& name, const char* kind);
+  friend RayHit detail::raycast_unchecked(const Scene&, const Eigen::Vector3d&, const Eigen::Vector3d&, double);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
