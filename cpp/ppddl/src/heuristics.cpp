@@ -87,6 +87,7 @@ class RelaxedTask {
   std::vector<std::uint32_t> pre, add;
   std::vector<double> owner_cost;  // min outcome cost per action; last owner: goal units (0)
   std::vector<std::uint32_t> pre_of_begin, pre_of;  // fact -> units having it as precondition
+  std::vector<std::uint32_t> units_of_begin, units_of;  // owner -> its units
   std::vector<std::uint32_t> add_of_begin, add_of;  // fact -> units adding it
   /// fact -> units that need it FALSE; only for atoms that no action ever deletes, so a unit
   /// listed here is inapplicable in every state reachable from a state where the fact is true.
@@ -147,6 +148,14 @@ class RelaxedTask {
     owner_cost.push_back(0.0);
     for (const auto& d : cond_dnf(m.conds[m.goal])) add_unit(d, {goal_fact}, goal_owner);
     index(pre_of_begin, pre_of, true);
+    units_of_begin.assign(owner_cost.size() + 1, 0);
+    for (const auto& u : units) ++units_of_begin[u.owner + 1];
+    for (std::size_t o = 0; o < owner_cost.size(); ++o) units_of_begin[o + 1] += units_of_begin[o];
+    units_of.assign(units.size(), 0);
+    {
+      std::vector<std::uint32_t> fill(units_of_begin.begin(), units_of_begin.end() - 1);
+      for (std::uint32_t u = 0; u < units.size(); ++u) units_of[fill[units[u].owner]++] = u;
+    }
     index(add_of_begin, add_of, false);
     neg_of_begin.assign(num_facts + 1, 0);
     for (const auto& [f, u] : neg_lits_) ++neg_of_begin[f + 1];
@@ -447,12 +456,14 @@ class Evaluator {
     rc_ = base_cost_;
     double h = 0;
     constexpr double eps = 1e-9;
+    // Full h_max once (propagate stops at the goal; finish so every reachable unit has its
+    // pcf); after each cut only the decreases it causes are propagated (costs only go down).
+    if (propagate(rc_, false) == kInf) return kInf;
+    finish_hmax();
     for (std::size_t iter = 0; iter <= rc_.size() + 1; ++iter) {
-      const double hmax = propagate(rc_, false);
-      if (hmax == kInf) return kInf;
+      if (iter > 0) decrease_hmax();
+      const double hmax = cost_[t.goal_fact];
       if (hmax <= eps) return h;
-      // full h_max (propagate stops at the goal; finish so every reachable unit has its pcf)
-      finish_hmax();
       // goal zone: facts from which the goal is reached through zero-cost justification edges
       std::fill(zone_.begin(), zone_.end(), 0);
       zone_[t.goal_fact] = 1;
@@ -512,6 +523,60 @@ class Evaluator {
       }
     }
     return h;
+  }
+
+  // After the costs of the owners in cut_ went down: lowers the h_max values that depend on
+  // them (a Dijkstra pass over decreases only). Reachability does not change; a unit's value
+  // is the max over its preconditions, so only units whose pcf fact went down are recomputed.
+  void decrease_hmax() {
+    const RelaxedTask& t = *t_;
+    while (!queue_.empty()) queue_.pop();
+    auto relax = [&](std::uint32_t u) {
+      const auto& unit = t.units[u];
+      const double nc = unit_val_[u] + rc_[unit.owner];
+      for (std::uint32_t i = 0; i < unit.add_count; ++i) {
+        const std::uint32_t q = t.add[unit.add_begin + i];
+        if (nc < cost_[q]) {
+          cost_[q] = nc;
+          best_[q] = u;
+          queue_.push({nc, q});
+        }
+      }
+    };
+    for (auto o : cut_)
+      for (std::uint32_t k = t.units_of_begin[o]; k < t.units_of_begin[o + 1]; ++k) {
+        const std::uint32_t u = t.units_of[k];
+        if (remaining_[u] == 0) relax(u);
+      }
+    while (!queue_.empty()) {
+      auto [c, f] = queue_.top();
+      queue_.pop();
+      if (c > cost_[f]) continue;
+      for (std::uint32_t k = t.pre_of_begin[f]; k < t.pre_of_begin[f + 1]; ++k) {
+        const std::uint32_t u = t.pre_of[k];
+        if (remaining_[u] != 0 || pcf_[u] != f) continue;
+        const auto& unit = t.units[u];
+        double v = -kInf;
+        std::uint32_t arg = 0;
+        for (std::uint32_t i = 0; i < unit.pre_count; ++i) {
+          const std::uint32_t p = t.pre[unit.pre_begin + i];
+          // ties go to the larger fact index, as in the full pass (whose queue pops equal
+          // costs in increasing fact order, the last one becoming the pcf)
+          if (cost_[p] > v || (cost_[p] == v && p > arg)) {
+            v = cost_[p];
+            arg = p;
+          }
+        }
+        if (unit.pre_count == 0) v = 0;
+        if (v < unit_val_[u]) {
+          unit_val_[u] = v;
+          pcf_[u] = arg;
+          relax(u);
+        } else {
+          pcf_[u] = arg;
+        }
+      }
+    }
   }
 
   // Continues the h_max propagation of the last propagate(rc_, false) call past the goal.
