@@ -115,6 +115,7 @@ struct Planner::Impl {
   PlannerOptions options;
   std::unique_ptr<GroundModel> model;
   std::optional<mdp::ExplicitMdp> mdp;
+  std::unique_ptr<mdp::PreparedMdp> prepared;  // gamma-independent analyses of mdp, for sweeps
   std::size_t explicit_failed_at = 0;  // the largest limit the reachable space exceeded
   Timings setup;
   std::map<double, mdp::Heuristic> heuristics;  // per gamma (their caches persist across solves)
@@ -182,14 +183,15 @@ namespace {
 /// Solves one gamma on an explicit MDP. Thread-safe: reads only the (const) model.
 /// @p warm: a solve of the same model at a gamma >= so.gamma (or null); @p raw receives the
 /// solver's result for warm-starting the next, smaller gamma.
-PlanResult solve_on_explicit(const mdp::ExplicitMdp& m, const mdp::SolveOptions& so, std::size_t max_plan_length,
+PlanResult solve_on_explicit(const mdp::PreparedMdp& pm, const mdp::SolveOptions& so, std::size_t max_plan_length,
                              const mdp::SolveResult* warm = nullptr, mdp::SolveResult* raw = nullptr) {
+  const mdp::ExplicitMdp& m = pm.model();
   PlanResult out;
   out.gamma = so.gamma;
   const auto t0 = Clock::now();
   mdp::SolveResult local;
   mdp::SolveResult& r = raw ? *raw : local;
-  r = mdp::solve(m, so, warm);
+  r = mdp::solve(pm, so, warm);
   out.explicit_model = true;
   out.states = m.num_states();
   out.actions = m.num_choices();
@@ -234,13 +236,22 @@ bool Planner::search_applicable() const {
   return !(admissible_needed && impl_->model->stats().negative_costs);
 }
 
+namespace {
+/// The prepared form of the planner's explicit MDP @p m, made on first use (not thread-safe:
+/// callers make it before spreading solves over threads).
+const mdp::PreparedMdp& prepared_of(Planner::Impl& impl, const mdp::ExplicitMdp& m) {
+  if (!impl.prepared || &impl.prepared->model() != &m) impl.prepared = std::make_unique<mdp::PreparedMdp>(m);
+  return *impl.prepared;
+}
+}  // namespace
+
 PlanResult Planner::solve(double gamma) {
   auto& opt = impl_->options;
   mdp::SolveOptions so = opt.solve;
   so.gamma = gamma;
   so.validate();
   auto on_explicit = [&](const mdp::ExplicitMdp& m) {
-    PlanResult out = solve_on_explicit(m, so, opt.max_plan_length);
+    PlanResult out = solve_on_explicit(prepared_of(*impl_, m), so, opt.max_plan_length);
     const double solve_s = out.timings.solve_s;
     out.timings = impl_->setup;
     out.timings.solve_s = solve_s;
@@ -319,6 +330,7 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
       1, std::min<std::size_t>(opt.threads == 0 ? std::thread::hardware_concurrency() : opt.threads, chunks));
   std::atomic<std::size_t> next{0};
   std::vector<std::exception_ptr> errors(threads);
+  const mdp::PreparedMdp& pm = prepared_of(*impl_, *m);  // before the threads start
   auto work = [&](std::size_t t) {
     try {
       mdp::SolveResult prev, cur;
@@ -328,7 +340,7 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
           const std::size_t i = order[j];
           mdp::SolveOptions so = opt.solve;
           so.gamma = gammas[i];
-          results[i] = solve_on_explicit(*m, so, opt.max_plan_length, have_prev ? &prev : nullptr, &cur);
+          results[i] = solve_on_explicit(pm, so, opt.max_plan_length, have_prev ? &prev : nullptr, &cur);
           std::swap(prev, cur);
           have_prev = true;
         }

@@ -132,12 +132,13 @@ class Planner {
   /// Parse and ground time (solve_s is 0).
   const Timings& setup_timings() const;
 
+  struct Impl;  ///< opaque (declared public only so the implementation's helpers can name it)
+
  private:
   const mdp::ExplicitMdp* model_for_solving(bool several_gammas);
   const mdp::ExplicitMdp* explicit_within(std::size_t limit);
   bool search_applicable() const;
   PlanResult solve_by_search(const mdp::SolveOptions& so);
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
