@@ -57,6 +57,20 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--state-limit", type=int, default=2_000_000, metavar="N")
     g.add_argument("--no-relevance", action="store_true", help="keep atoms and actions nothing reads")
     g.add_argument("--json", action="store_true")
+    mp = sub.add_parser("map", help="sonar survey of a scenario's scene into an occupancy map (.bt/.ot)")
+    mp.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
+    mp.add_argument("--out", required=True, metavar="MAP", help="map file to write: .bt (free/occupied) or .ot (log-odds)")
+    mp.add_argument("--seed", type=int, help="seed of the sonar noise (default: the scenario's sonar.seed)")
+    mp.add_argument("--no-quality", action="store_true", help="skip precision/recall against the true scene")
+    mp.add_argument("--json", action="store_true")
+
+    md = sub.add_parser("model", help="roadmap and PPDDL model of a scenario (from a map, or surveying first)")
+    md.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
+    md.add_argument("--map", metavar="MAP", help="occupancy map (.bt/.ot) from 'riskplan map' (default: survey now)")
+    md.add_argument("--out-dir", required=True, metavar="DIR", help="folder for domain.pddl, problem.pddl, roadmap.json")
+    md.add_argument("--seed", type=int, help="seed of the sonar noise when surveying")
+    md.add_argument("--json", action="store_true")
+
     b = sub.add_parser("bench", help="the benchmark suite (see benchmarks/README.md)")
     b.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
     b.add_argument("--data", help="the shared/data folder (default: ../shared/data beside the repository)")
@@ -184,10 +198,52 @@ def _cmd_ground(a) -> int:
     return 0
 
 
+def _cmd_map(a) -> int:
+    from riskplan import model
+
+    t0 = time.perf_counter()
+    occupancy, stats = model.build_map(a.scenario, a.seed, progress=model.stderr_progress, quality=not a.no_quality)
+    t1 = time.perf_counter()
+    occupancy.save(a.out)
+    stats["timings"]["save_s"] = time.perf_counter() - t1
+    stats["timings"]["total_s"] = time.perf_counter() - t0
+    stats["out"] = a.out
+    if a.json:
+        _print_json(stats)
+        return 0
+    t = stats["timings"]
+    print(f"map {a.out}: resolution {stats['resolution']:g} m, {stats['pings']} pings, {stats['rays']} rays")
+    print(f"voxels: {stats['occupied_voxels']} occupied, {stats['free_voxels']} free (leaves)")
+    if stats["precision"] is not None:
+        print(f"quality: precision {_fmt(stats['precision'])}, recall {_fmt(stats['recall'])}")
+    print(f"time: survey {t['survey_s']:.3f} s, insert {t['insert_s']:.3f} s, quality {t['quality_s']:.3f} s, "
+          f"total {t['total_s']:.3f} s")
+    return 0
+
+
+def _cmd_model(a) -> int:
+    from riskplan import model
+
+    out = model.build_model(a.scenario, a.map, a.out_dir, seed=a.seed, progress=model.stderr_progress)
+    for w in out["warnings"]:
+        print(f"riskplan: warning: {w}", file=sys.stderr)
+    if a.json:
+        _print_json(out)
+        return 0
+    t = out["timings"]
+    print(f"roadmap {out['roadmap']}: {out['waypoints']} waypoints ({out['critical_waypoints']} critical, "
+          f"{out['automatic_critical_waypoints']} of them found in the map), {out['edges']} edges")
+    print(f"model {out['domain']} + {out['problem']}: {out['actions']} actions")
+    print(f"time: map {t['map_s']:.3f} s, roadmap {t['roadmap_s']:.3f} s, model {t['model_s']:.3f} s, "
+          f"total {t['total_s']:.3f} s")
+    return 0
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"solve": _cmd_solve, "sweep": _cmd_sweep, "ground": _cmd_ground, "bench": _cmd_bench}[args.command](args)
+        return {"solve": _cmd_solve, "sweep": _cmd_sweep, "ground": _cmd_ground, "bench": _cmd_bench,
+                "map": _cmd_map, "model": _cmd_model}[args.command](args)
     except _core.ParseError as e:
         print(str(e), file=sys.stderr)
     except (ValueError, _core.StateLimitExceeded, OSError, RuntimeError) as e:

@@ -83,6 +83,7 @@ __all__ = [
     "dump",
     "dumps",
     "scene_spec",
+    "build_scene",
     "clearance",
     "object_bounding_circles",
     "schema_reference",
@@ -1573,6 +1574,33 @@ def scene_spec(scenario: Scenario) -> List[Primitive]:
     world pose is its parent's pose composed with its own: p = p_parent + Rz(yaw_parent) p_child,
     yaw = yaw_parent + yaw_child). The seafloor is ``scenario.scene.seafloor_z``."""
     return _scene_primitives(scenario.scene, scenario.base_dir)
+
+
+def build_scene(scenario: Scenario):
+    """The true scene as a ``riskplan._core.Scene``: every primitive of :func:`scene_spec` under
+    its top-level object's name, plus the seafloor plane ``scene.seafloor_z``.
+
+    Meshes are read by the C++ loader (a bad file raises ``riskplan._core.MeshError`` naming the
+    file and line).
+    """
+    from riskplan import _core  # the extension is only needed here, not to read scenarios
+
+    scene = _core.Scene()
+    for q in scene_spec(scenario):
+        if q.kind == "box":
+            scene.add_box(q.center, q.half_extents, q.yaw, q.object)
+        elif q.kind == "cylinder":
+            scene.add_cylinder(q.center, q.radius, q.height, q.axis, q.object)
+        elif q.kind == "sphere":
+            scene.add_sphere(q.center, q.radius, q.object)
+        elif q.kind == "capsule":
+            scene.add_capsule(q.p0, q.p1, q.radius, q.object)
+        elif q.kind == "mesh":
+            scene.add_mesh(q.path, (q.center[0], q.center[1], q.center[2], q.yaw), q.scale, q.object)
+        else:  # pragma: no cover - scene_spec only makes the kinds above
+            raise ValueError(f"build_scene: unknown primitive kind {q.kind!r}")
+    scene.add_seafloor(scenario.scene.seafloor_z)
+    return scene
 
 
 def _clearance(p: Sequence[float], prims: Sequence[Primitive]) -> Tuple[float, str]:

@@ -499,3 +499,18 @@ def test_unreadable_mesh_is_a_scenario_error(tmp_path):
     with pytest.raises(S.ScenarioError) as ei:
         S.load(p)
     assert ei.value.key == "scene.objects[2].dimensions.path" and "a readable OBJ or STL mesh" in str(ei.value)
+
+
+def test_build_scene_matches_scene_spec(tf):
+    """build_scene gives the C++ Scene of scene_spec: every primitive, named by its object, and
+    the seafloor; its distances agree with the primitives' own signed distances outside them."""
+    scene = S.build_scene(tf)
+    prims = S.scene_spec(tf)
+    assert scene.num_primitives == len(prims)
+    assert set(scene.object_names) == {o.name for o in tf.scene.objects} | {"seafloor"}
+    assert scene.seafloor_z == tf.scene.seafloor_z
+    # The start (20, 0, -13) is 4.5 m from the large tank's body (r 2.5 around (20, 7)).
+    assert scene.distance([[20.0, 0.0, -13.0]])[0] == pytest.approx(4.5, abs=1e-9)
+    for p in ([-20.0, 0.0, -17.0], [-15.0, 0.0, -17.0], [0.0, 12.0, -17.0], [-26.0, 0.0, -14.0]):
+        d, _ = S.clearance(tf, p)
+        assert scene.distance([p])[0] == pytest.approx(d, abs=1e-9)

@@ -372,7 +372,10 @@ Value parse(const std::string& text) { return Reader(text).document(); }
 // ----------------------------------------------------------------------------------------------
 class Field {
  public:
-  Field(const OccupancyMap& map, const Aabb& region, double max_distance, bool unknown_as_occupied) : max_d_(max_distance) {
+  /// `unknown_as_occupied`: the distance transform counts unknown voxels as obstacles.
+  /// `cautious`: also keep a second transform that does (for the speed law under Risk).
+  Field(const OccupancyMap& map, const Aabb& region, double max_distance, bool unknown_as_occupied, bool cautious)
+      : max_d_(max_distance) {
     res_ = map.resolution();
     for (int a = 0; a < 3; ++a) {
       lo_[a] = static_cast<long>(std::floor(region.min[a] / res_));
@@ -408,6 +411,19 @@ class Field {
         prob_[base + q] = static_cast<float>(p[q]);
       }
     }
+    if (cautious && !unknown_as_occupied) {
+      // The second transform after the first is complete (the map caches one at a time).
+      dist_cautious_.assign(total, std::numeric_limits<float>::quiet_NaN());
+      co.unknown_as_occupied = true;
+      for (long k = 0; k < n_[2]; ++k) {
+        Eigen::Index r = 0;
+        for (long j = 0; j < n_[1]; ++j)
+          for (long i = 0; i < n_[0]; ++i, ++r) pts.row(r) = center(i, j, k).transpose();
+        const std::vector<double> d = map.clearance(pts, co);
+        const std::size_t base = static_cast<std::size_t>(k) * slab;
+        for (std::size_t q = 0; q < slab; ++q) dist_cautious_[base + q] = static_cast<float>(d[q]);
+      }
+    }
     const auto tree = map.octree();
     p_min_ = tree->getClampingThresMin();
     p_threshold_ = tree->getOccupancyThres();
@@ -436,7 +452,13 @@ class Field {
   }
 
   /// Distance between voxel centres, trilinearly interpolated; NaN outside the grid.
-  double distance(const Eigen::Vector3d& p) const {
+  double distance(const Eigen::Vector3d& p) const { return interpolate(dist_, p); }
+  /// Clearance to the nearest occupied or unknown voxel (the plain clearance without a cautious grid).
+  double cautious_clearance(const Eigen::Vector3d& p) const {
+    return (dist_cautious_.empty() ? distance(p) : interpolate(dist_cautious_, p)) - 0.5 * res_;
+  }
+
+  double interpolate(const std::vector<float>& grid, const Eigen::Vector3d& p) const {
     std::array<long, 3> i0;
     std::array<double, 3> f;
     for (int a = 0; a < 3; ++a) {
@@ -451,7 +473,7 @@ class Field {
       const long i = i0[0] + (c & 1), j = i0[1] + ((c >> 1) & 1), k = i0[2] + ((c >> 2) & 1);
       const double w = ((c & 1) ? f[0] : 1.0 - f[0]) * (((c >> 1) & 1) ? f[1] : 1.0 - f[1]) * (((c >> 2) & 1) ? f[2] : 1.0 - f[2]);
       if (w == 0.0) continue;
-      const float d = dist_[index(i, j, k)];
+      const float d = grid[index(i, j, k)];
       if (std::isnan(d)) return kNaN;
       acc += w * static_cast<double>(d);
     }
@@ -461,6 +483,14 @@ class Field {
   double clearance(const Eigen::Vector3d& p) const { return distance(p) - 0.5 * res_; }
   /// The largest clearance the field can report.
   double clearance_cap() const { return max_d_ - 0.5 * res_; }
+
+  /// Whether p's voxel was observed and is free.
+  bool observed_free(const Eigen::Vector3d& p) const {
+    std::array<long, 3> ijk;
+    if (!cell(p, ijk)) return false;
+    const float pr = prob_[index(ijk[0], ijk[1], ijk[2])];
+    return !std::isnan(pr) && pr < p_threshold_;
+  }
 
   /// Occupancy probability of cell (i, j, k): NaN for unknown.
   float probability(std::size_t idx) const { return prob_[idx]; }
@@ -504,7 +534,7 @@ class Field {
   double res_ = 0.5;
   double max_d_ = 0.0;
   std::array<long, 3> lo_{}, n_{};
-  std::vector<float> dist_, prob_;
+  std::vector<float> dist_, prob_, dist_cautious_;
   double p_min_ = 0.1192, p_threshold_ = 0.5;
 };
 
@@ -622,7 +652,7 @@ bool evaluate_edge(const Field& field, const Eigen::Vector3d& a, const Eigen::Ve
   const Eigen::Vector3d dir = len > 0.0 ? Eigen::Vector3d(d / len) : Eigen::Vector3d::UnitX();
   const double need = o.vehicle_radius_m + o.margin_m;
   const double u = unknown_risk(o);
-  std::vector<double> c(intervals + 1), p_nav(intervals + 1), q(intervals + 1);
+  std::vector<double> c(intervals + 1), p_nav(intervals + 1), q(intervals + 1), c_slow(intervals + 1);
   std::vector<std::size_t> unknown;
   double min_c = kInf;
   for (std::size_t i = 0; i <= intervals; ++i) {
@@ -634,6 +664,7 @@ bool evaluate_edge(const Field& field, const Eigen::Vector3d& a, const Eigen::Ve
       return false;
     }
     min_c = std::min(min_c, c[i]);
+    c_slow[i] = std::min(c[i], std::max(0.0, field.cautious_clearance(p)));
     double worst = 0.0;
     field.for_ball_voxels(p, o.vehicle_radius_m, [&](std::size_t idx) {
       const float pr = field.probability(idx);
@@ -645,7 +676,7 @@ bool evaluate_edge(const Field& field, const Eigen::Vector3d& a, const Eigen::Ve
   for (std::size_t i = 0; i <= intervals; ++i)
     p_nav[i] = sample_nav_probability(field, a + (static_cast<double>(i) * spacing) * dir, dir, c[i], o);
   double time = 0.0;
-  for (std::size_t i = 0; i < intervals; ++i) time += spacing / speed(0.5 * (c[i] + c[i + 1]), o);
+  for (std::size_t i = 0; i < intervals; ++i) time += spacing / speed(0.5 * (c_slow[i] + c_slow[i + 1]), o);
   std::sort(unknown.begin(), unknown.end());
   unknown.erase(std::unique(unknown.begin(), unknown.end()), unknown.end());
   e.min_clearance_m = min_c;
@@ -700,6 +731,9 @@ std::vector<Candidate> passage_points(const Field& field, const Aabb& box, const
         ++tested;
         const double c = field.clearance(p);
         if (!(c > need && c < cc)) continue;
+        // Only where the map has seen free water (unless unknown space is declared free): a point
+        // in unknown space may lie inside a structure whose walls the survey did not see.
+        if (o.unknown_space != UnknownSpace::Free && !field.observed_free(p)) continue;
         bool passage = false;
         for (const Eigen::Vector3d& ax : axes) {
           const double cp = field.clearance(p + h * ax), cm = field.clearance(p - h * ax);
@@ -884,7 +918,7 @@ Roadmap build_roadmap(const OccupancyMap& map, const MissionSpec& mission, const
   region.max += Eigen::Vector3d(grow_h, grow_h, grow_v);
 
   auto t0 = Clock::now();
-  const Field field(map, region, max_d, o.unknown_space == UnknownSpace::Occupied);
+  const Field field(map, region, max_d, o.unknown_space == UnknownSpace::Occupied, o.unknown_space == UnknownSpace::Risk);
   rm.stats.clearance_s = seconds_since(t0);
 
   for (RoadmapWaypoint& w : rm.waypoints) {

@@ -40,10 +40,14 @@
 /// obstacles are far larger than a voxel, and the voxels of one shadow are not independent.)
 /// The two terms are independent: p = 1 - (1 - p_nav)(1 - p_map).
 ///
-/// Travel time (the speed law). The vehicle slows near structures: at clearance c its nominal
-/// speed is v(c) = slow + (cruise - slow) * clamp((c - r - margin) / (critical - r - margin), 0, 1),
-/// slow_speed_mps at the free-space limit, cruise_speed_mps from critical_clearance_m on; the
-/// travel time is the sum over the sample intervals of their length over v at their midpoint.
+/// Travel time (the speed law). The vehicle slows near structures and in water the map does not
+/// know: at clearance c' its nominal speed is
+///   v(c') = slow + (cruise - slow) * clamp((c' - r - margin) / (critical - r - margin), 0, 1),
+/// slow_speed_mps at the free-space limit, cruise_speed_mps from critical_clearance_m on, where c'
+/// is the clearance to the nearest occupied voxel, or under UnknownSpace::Risk to the nearest
+/// occupied or unknown voxel (so the vehicle proceeds at slow speed through unsurveyed water and
+/// its shadows, where the walls it cannot see may be); the travel time is the sum over the sample
+/// intervals of their length over v at their midpoint.
 
 #include <cstddef>
 #include <cstdint>
@@ -213,7 +217,9 @@ class Roadmap {
 /// waypoints, and — with options.find_critical — critical waypoints in narrow passages: grid
 /// points (spacing critical_grid_m) in the mission's depth band (the z range of the fixed
 /// waypoints) over their horizontal bounding box grown by critical_clearance_m, whose clearance c
-/// satisfies radius + margin < c < critical_clearance_m and which lie between two obstacles: c is
+/// satisfies radius + margin < c < critical_clearance_m, whose voxel the map has observed free
+/// (unless UnknownSpace::Free: a point in unknown space may lie inside a structure whose walls the
+/// survey missed), and which lie between two obstacles: c is
 /// a local maximum along one of the horizontal lines through the point (x, y or a diagonal; it
 /// falls on both sides, so obstacles bound the point from both sides — the medial axis of the
 /// free space). Of these, the widest (largest c) are kept greedily, each suppressing the others

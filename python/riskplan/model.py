@@ -1,0 +1,312 @@
+"""The mapping and model stages of the pipeline (DESIGN §1): scenario -> sonar survey ->
+occupancy map -> roadmap -> PPDDL domain and problem.
+
+>>> from riskplan import model, scenario
+>>> s = scenario.load("scenarios/tank_field.yaml")                       # doctest: +SKIP
+>>> occupancy, stats = model.build_map(s)                                # the sonar survey
+>>> out = model.build_model(s, occupancy, out_dir="out")                 # roadmap + PPDDL
+>>> out["domain"], out["problem"], out["roadmap"]                        # file paths
+
+The roadmap and its collision model are C++ (``riskplan::mapping``, see ``roadmap.hpp``): this
+module maps the scenario's keys onto the C++ option structs and orchestrates the stages.
+
+How the scenario maps onto the roadmap:
+
+- waypoints: ``start``, ``goal``, one per target at the point where its pattern starts (a
+  helix's first point, a station's position), the named ``roadmap.critical_waypoints`` and the
+  critical waypoints the roadmap finds in narrow passages;
+- an inspection's duration: a helix's length over its speed plus the straight way back from its
+  last point to its first at the same speed (the vehicle ends where it started, at its waypoint);
+  a station's ``dwell_s``;
+- the collision model: ``roadmap.vehicle_radius`` and ``roadmap.nav_sigma``, the vertical error
+  ``environment.navigation.vertical_sigma``, the error's correlation length
+  ``environment.navigation.correlation_time_s`` x ``vehicle.slow_speed_mps`` (the speed near
+  structures, where the error matters), ``map.unknown_space`` and ``map.unknown_probability``;
+- the speed law: ``vehicle.slow_speed_mps`` at the free-space limit rising linearly to
+  ``vehicle.cruise_speed_mps`` at ``roadmap.critical_clearance``;
+- the model: costs in minutes, ``roadmap.collision`` (recovery with its cost, or a dead end) and
+  ``roadmap.inspection_success_probability``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from typing import Callable, Optional, Tuple, Union
+
+import numpy as np
+
+from riskplan import _core
+from riskplan import scenario as _scenario
+
+__all__ = [
+    "build_map",
+    "build_model",
+    "load_map",
+    "mission_spec",
+    "roadmap_options",
+    "model_options",
+    "sonar_model",
+    "survey_poses",
+    "inspection_duration_s",
+    "COST_UNIT_S",
+]
+
+#: Seconds per unit of the generated models' total-cost: costs are minutes, so that the gamma
+#: range of the sweep (0.4 to 1 per unit) spans risk-neutral to strongly risk-averse plans of a
+#: mission that lasts minutes (with seconds, gamma = 0.9 would already weigh a 60 s delay e^6).
+COST_UNIT_S = 60.0
+
+#: OctoMap's sensor model, the only one riskplan._core.OccupancyMap builds maps with.
+_OCTOMAP_DEFAULTS = {"prob_hit": 0.7, "prob_miss": 0.4, "clamp_min": 0.1192, "clamp_max": 0.971,
+                     "occupancy_threshold": 0.5}
+
+Progress = Optional[Callable[[str], None]]
+ScenarioLike = Union[str, os.PathLike, "_scenario.Scenario"]
+
+
+def _as_scenario(s: ScenarioLike) -> "_scenario.Scenario":
+    return s if isinstance(s, _scenario.Scenario) else _scenario.load(s)
+
+
+def _say(progress: Progress, message: str) -> None:
+    if progress is not None:
+        progress(message)
+
+
+def stderr_progress(message: str) -> None:
+    """A progress callback that prints to stderr."""
+    print(f"riskplan: {message}", file=sys.stderr, flush=True)
+
+
+def sonar_model(s: "_scenario.Scenario") -> "_core.SonarModel":
+    """The scenario's sonar as a ``riskplan._core.SonarModel``."""
+    c = s.sonar
+    m = _core.SonarModel()
+    for key in ("horizontal_fov_deg", "vertical_fov_deg", "beams", "elevation_rays", "min_range_m", "max_range_m",
+                "range_noise_sigma_m", "dropout_normal", "dropout_grazing", "dropout_exponent", "ping_rate_hz",
+                "elevation_ambiguity"):
+        setattr(m, key, getattr(c, key))
+    m.validate()
+    return m
+
+
+def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
+    """Sonar poses (pings, 5) [x, y, z, yaw, pitch] along the scenario's survey path: the vehicle
+    pings every ``speed / ping_rate_hz`` metres; the sonar sits at ``sonar.mount.offset`` in the
+    body frame (x forward along the heading) and looks ``mount.pitch_deg`` down."""
+    path = np.asarray(s.survey_points(), dtype=float)
+    pitch = math.radians(s.sonar.mount.pitch_deg)
+    poses = np.array(_core.survey_poses(path, s.sonar.survey.speed_mps, s.sonar.ping_rate_hz, pitch), dtype=float)
+    off = s.sonar.mount.offset
+    cy, sy = np.cos(poses[:, 3]), np.sin(poses[:, 3])
+    poses[:, 0] += cy * off[0] - sy * off[1]
+    poses[:, 1] += sy * off[0] + cy * off[1]
+    poses[:, 2] += off[2]
+    return np.ascontiguousarray(poses)
+
+
+def _check_sensor_model(s: "_scenario.Scenario") -> None:
+    for key, default in _OCTOMAP_DEFAULTS.items():
+        value = getattr(s.map, key)
+        if abs(value - default) > 1e-12:
+            raise ValueError(f"{s.source or s.name}: map.{key}: riskplan's occupancy map uses OctoMap's sensor model "
+                             f"({key} = {default:g}); other values are not supported yet, got {value:g}")
+
+
+def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: Progress = None,
+              quality: bool = True, threads: int = 0) -> Tuple["_core.OccupancyMap", dict]:
+    """Survey the scenario's true scene with its sonar and insert every ping into an octree.
+
+    Parameters
+    ----------
+    scenario : Scenario or path
+    seed : int, optional
+        Seed of the sonar noise and dropouts (default ``sonar.seed``).
+    progress : callable, optional
+        Called with a short message before each long step.
+    quality : bool
+        Also compute precision and recall against the true scene.
+    threads : int
+        Ray-casting threads (0: all cores; the result does not depend on it).
+
+    Returns
+    -------
+    (OccupancyMap, dict)
+        The map and its figures: ``resolution``, ``pings``, ``rays``, ``occupied_voxels``,
+        ``free_voxels``, ``precision``, ``recall`` (None without ``quality``) and ``timings``
+        (``scene_s``, ``survey_s``, ``insert_s``, ``quality_s``, ``total_s``).
+    """
+    t_start = time.perf_counter()
+    s = _as_scenario(scenario)
+    _check_sensor_model(s)
+    seed = s.sonar.seed if seed is None else int(seed)
+    t0 = time.perf_counter()
+    scene = _scenario.build_scene(s)
+    scene_s = time.perf_counter() - t0
+    poses = survey_poses(s)
+    _say(progress, f"sonar survey: {len(poses)} pings x {s.sonar.beams} beams x {s.sonar.elevation_rays} rays")
+    t0 = time.perf_counter()
+    scan = _core.sonar_survey(scene, sonar_model(s), poses, seed, threads)
+    survey_s = time.perf_counter() - t0
+    _say(progress, f"inserting {scan.num_pings} pings into the octree (resolution {s.map.resolution:g} m)")
+    t0 = time.perf_counter()
+    occupancy = _core.OccupancyMap(s.map.resolution)
+    occupancy.insert_scan(scan)
+    insert_s = time.perf_counter() - t0
+    precision = recall = None
+    quality_s = 0.0
+    if quality:
+        _say(progress, "map quality against the true scene")
+        t0 = time.perf_counter()
+        q = _core.map_quality(occupancy, scene, scan, threads)
+        quality_s = time.perf_counter() - t0
+        precision, recall = q.precision, q.recall
+    stats = {
+        "resolution": occupancy.resolution,
+        "pings": int(scan.num_pings),
+        "rays": int(scan.rays),
+        "occupied_voxels": int(occupancy.num_occupied),
+        "free_voxels": int(occupancy.num_free),
+        "precision": precision,
+        "recall": recall,
+        "seed": seed,
+        "timings": {"scene_s": scene_s, "survey_s": survey_s, "insert_s": insert_s, "quality_s": quality_s,
+                    "total_s": time.perf_counter() - t_start},
+    }
+    return occupancy, stats
+
+
+def load_map(path: Union[str, os.PathLike]) -> "_core.OccupancyMap":
+    """Read a ``.bt`` or ``.ot`` map (``.bt`` keeps only free/occupied: every observed voxel is at
+    a clamping bound, so the roadmap's map risk comes from unknown voxels alone; ``.ot`` keeps the
+    occupancy probabilities)."""
+    return _core.OccupancyMap.load(os.fspath(path))
+
+
+def inspection_duration_s(target: "_scenario.Target") -> float:
+    """Time of one inspection (s): a helix's length over its speed plus the way back from its end
+    to its entry point; a station's dwell time."""
+    p = target.pattern
+    if isinstance(p, _scenario.HelixPattern):
+        pts = p.waypoints()
+        back = math.dist(pts[0], pts[-1])
+        return (p.length() + back) / p.speed_mps
+    return float(p.dwell_s)
+
+
+def mission_spec(s: "_scenario.Scenario") -> "_core.MissionSpec":
+    """The scenario's fixed waypoints as a ``riskplan._core.MissionSpec``."""
+    targets = [_core.InspectionSpec(t.name, tuple(t.pattern.waypoints()[0]), t.required, inspection_duration_s(t))
+               for t in s.mission.targets]
+    critical = [_core.NamedWaypoint(w.name, tuple(w.position)) for w in s.roadmap.critical_waypoints]
+    return _core.MissionSpec(tuple(s.mission.start.position), tuple(s.mission.goal), targets, critical)
+
+
+def roadmap_options(s: "_scenario.Scenario", threads: int = 0) -> "_core.RoadmapOptions":
+    """The scenario's roadmap settings as ``riskplan._core.RoadmapOptions`` (see the module doc)."""
+    o = _core.RoadmapOptions()
+    r = s.roadmap
+    o.vehicle_radius_m = r.vehicle_radius
+    o.critical_clearance_m = r.critical_clearance
+    o.max_edge_length_m = r.max_edge_length
+    o.nav_sigma_m = r.nav_sigma
+    o.nav_vertical_sigma_m = s.environment.navigation.vertical_sigma
+    o.nav_correlation_length_m = max(1e-3, s.environment.navigation.correlation_time_s * s.vehicle.slow_speed_mps)
+    o.unknown_space = {"risk": _core.UnknownSpace.risk, "free": _core.UnknownSpace.free,
+                       "occupied": _core.UnknownSpace.occupied}[s.map.unknown_space]
+    o.unknown_probability = s.map.unknown_probability
+    o.cruise_speed_mps = s.vehicle.cruise_speed_mps
+    o.slow_speed_mps = min(s.vehicle.slow_speed_mps, s.vehicle.cruise_speed_mps)
+    o.threads = int(threads)
+    o.validate()
+    return o
+
+
+def model_options(s: "_scenario.Scenario") -> "_core.ModelOptions":
+    """The scenario's model settings as ``riskplan._core.ModelOptions`` (costs in minutes)."""
+    o = _core.ModelOptions()
+    o.domain_name = s.name
+    o.problem_name = f"{s.name}-mission"
+    c = s.roadmap.collision
+    if c.outcome == "dead_end":
+        o.collision = _core.CollisionOutcome.dead_end
+        o.recovery_cost_s = 0.0
+    else:
+        o.collision = _core.CollisionOutcome.recovery
+        o.recovery_cost_s = float(c.recovery_cost_s)
+    o.inspection_success_probability = s.roadmap.inspection_success_probability
+    o.cost_unit_s = COST_UNIT_S
+    o.validate()
+    return o
+
+
+def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap", str, os.PathLike]] = None,
+                out_dir: Union[str, os.PathLike] = ".", *, seed: Optional[int] = None, progress: Progress = None,
+                threads: int = 0) -> dict:
+    """Roadmap and PPDDL model of a scenario, written to ``out_dir``.
+
+    Parameters
+    ----------
+    scenario : Scenario or path
+    map : OccupancyMap, path of a .bt/.ot file, or None
+        The occupancy map; None surveys the scene first (:func:`build_map`).
+    out_dir : path
+        Created if missing; receives ``domain.pddl``, ``problem.pddl`` and ``roadmap.json``.
+
+    Returns
+    -------
+    dict
+        ``domain``, ``problem``, ``roadmap`` (paths), ``waypoints``, ``critical_waypoints`` (named
+        and found), ``automatic_critical_waypoints``, ``edges``, ``actions``, ``warnings``, ``map``
+        (the figures of :func:`build_map` when it ran, else None) and ``timings`` (``map_s``,
+        ``roadmap_s``, ``model_s``, ``total_s``).
+
+    Raises
+    ------
+    riskplan._core.RoadmapError
+        (a ValueError) naming a target or waypoint that is blocked or cannot be reached.
+    """
+    t_start = time.perf_counter()
+    s = _as_scenario(scenario)
+    out = os.fspath(out_dir)
+    os.makedirs(out, exist_ok=True)
+    map_stats = None
+    t0 = time.perf_counter()
+    if map is None:
+        occupancy, map_stats = build_map(s, seed, progress=progress, quality=False, threads=threads)
+    elif isinstance(map, (str, os.PathLike)):
+        _say(progress, f"loading map {os.fspath(map)}")
+        occupancy = load_map(map)
+    else:
+        occupancy = map
+    map_s = time.perf_counter() - t0
+    if abs(occupancy.resolution - s.map.resolution) > 1e-9 and map is not None:
+        _say(progress, f"note: the map's resolution {occupancy.resolution:g} m differs from the scenario's "
+                       f"{s.map.resolution:g} m")
+    _say(progress, "roadmap: clearance, critical passages, edges")
+    t0 = time.perf_counter()
+    roadmap = _core.build_roadmap(occupancy, mission_spec(s), roadmap_options(s, threads))
+    roadmap_s = time.perf_counter() - t0
+    _say(progress, f"PPDDL model: {len(roadmap.waypoints)} waypoints, {len(roadmap.edges)} edges")
+    t0 = time.perf_counter()
+    generated = _core.generate_model(roadmap, model_options(s))
+    paths = {k: os.path.join(out, f) for k, f in
+             (("domain", "domain.pddl"), ("problem", "problem.pddl"), ("roadmap", "roadmap.json"))}
+    generated.write(paths["domain"], paths["problem"])
+    roadmap.save(paths["roadmap"])
+    model_s = time.perf_counter() - t0
+    return {
+        **paths,
+        "waypoints": len(roadmap.waypoints),
+        "critical_waypoints": int(roadmap.num_critical),
+        "automatic_critical_waypoints": int(roadmap.num_automatic),
+        "edges": len(roadmap.edges),
+        "actions": int(generated.num_actions),
+        "warnings": list(roadmap.stats.warnings),
+        "map": map_stats,
+        "timings": {"map_s": map_s, "roadmap_s": roadmap_s, "model_s": model_s,
+                    "total_s": time.perf_counter() - t_start},
+    }

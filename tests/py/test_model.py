@@ -1,0 +1,149 @@
+"""The mapping and model stages from Python: ``riskplan map`` / ``riskplan model`` and their JSON,
+the roadmap file, the generated PPDDL, and the default scenario's gamma sweep (a short risky plan
+through the quad tank's passage and a longer one around it)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+import riskplan
+from riskplan import _core, model, scenario
+
+
+@pytest.fixture(scope="module")
+def default_scenario(repo):
+    return scenario.load(repo / "scenarios" / "tank_field.yaml")
+
+
+@pytest.fixture(scope="module")
+def coarse_scenario_file(default_scenario, tmp_path_factory):
+    """The default scenario with a coarse sonar (128 beams x 2 rays, 0.5 Hz): a fast survey."""
+    d = default_scenario.to_dict()
+    d["sonar"].update({"beams": 128, "elevation_rays": 2, "ping_rate_hz": 0.5})
+    path = tmp_path_factory.mktemp("coarse") / "tank_field_coarse.yaml"
+    scenario.dump(scenario.from_dict(d, source=str(path), base_dir=str(path.parent)), path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def default_map(default_scenario, tmp_path_factory):
+    """The default scenario's own survey, mapped once (about 5 s) and saved with log-odds."""
+    occupancy, stats = model.build_map(default_scenario, quality=False)
+    path = tmp_path_factory.mktemp("map") / "tank_field.ot"
+    occupancy.save(str(path))
+    return path, stats
+
+
+@pytest.fixture(scope="module")
+def default_model(repo, default_map, tmp_path_factory):
+    out = tmp_path_factory.mktemp("model")
+    r = subprocess.run([sys.executable, "-m", "riskplan", "model", str(repo / "scenarios" / "tank_field.yaml"),
+                        "--map", str(default_map[0]), "--out-dir", str(out), "--json"],
+                       capture_output=True, text=True, check=True)
+    return json.loads(r.stdout), r.stderr
+
+
+def test_map_cli_json(coarse_scenario_file, tmp_path):
+    out = tmp_path / "m.bt"
+    r = subprocess.run([sys.executable, "-m", "riskplan", "map", str(coarse_scenario_file), "--out", str(out), "--json"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    for key in ("resolution", "rays", "occupied_voxels", "free_voxels", "timings", "precision", "recall", "pings"):
+        assert key in d
+    assert d["resolution"] == 0.5
+    assert d["rays"] == d["pings"] * 128 * 2
+    assert d["occupied_voxels"] > 1000 and d["free_voxels"] > d["occupied_voxels"]
+    assert 0.5 < d["precision"] <= 1.0 and 0.5 < d["recall"] <= 1.0
+    assert {"survey_s", "insert_s", "total_s"} <= set(d["timings"])
+    assert "sonar survey" in r.stderr  # progress on stderr
+    assert _core.OccupancyMap.load(str(out)).num_occupied > 0
+
+
+def test_model_cli_json_and_files(default_model, default_scenario):
+    d, stderr = default_model
+    for key in ("domain", "problem", "roadmap", "waypoints", "critical_waypoints", "edges"):
+        assert key in d
+    fixed = len(default_scenario.waypoint_names())
+    assert d["waypoints"] >= fixed
+    assert d["critical_waypoints"] >= len(default_scenario.roadmap.critical_waypoints)
+    assert d["critical_waypoints"] == len(default_scenario.roadmap.critical_waypoints) + d["automatic_critical_waypoints"]
+    assert d["edges"] > d["waypoints"]
+    assert "roadmap" in stderr
+    # The roadmap file: every fixed waypoint by name and kind, edges with all their fields.
+    rm = json.load(open(d["roadmap"]))
+    assert rm["format"] == "riskplan-roadmap"
+    kinds = {w["name"]: w["kind"] for w in rm["waypoints"]}
+    assert kinds["start"] == "start" and kinds["goal"] == "goal"
+    for t in default_scenario.mission.targets:
+        assert kinds[t.name] == "inspection"
+    for w in default_scenario.roadmap.critical_waypoints:
+        assert kinds[w.name] == "critical"
+    assert len(rm["edges"]) == d["edges"]
+    e = rm["edges"][0]
+    assert {"a", "b", "length_m", "min_clearance_m", "travel_time_s", "collision_probability"} <= set(e)
+    assert all(0.0 <= e["collision_probability"] < 1.0 for e in rm["edges"])
+    assert all(e["length_m"] <= default_scenario.roadmap.max_edge_length + 1e-9 for e in rm["edges"])
+    loaded = _core.Roadmap.load(d["roadmap"])
+    assert len(loaded.waypoints) == d["waypoints"] and len(loaded.edges) == d["edges"]
+    # The PPDDL reads back and solves.
+    problem = riskplan.load([d["domain"], d["problem"]])
+    sol = riskplan.solve(problem, 1.0)
+    assert sol.feasible and sol.goal_probability == pytest.approx(1.0)
+    assert "(inspect-lg_tank)" in sol.plan and "(inspect-sm_tank)" in sol.plan
+    assert sol.plan[-1].startswith("(move-") and sol.plan[-1].endswith("-goal)")
+
+
+def test_default_sweep_has_passage_and_detour_plans(default_model, default_scenario):
+    d, _ = default_model
+    sw = default_scenario.sweep
+    r = riskplan.sweep(riskplan.load([d["domain"], d["problem"]]), samples=sw.samples,
+                       gamma_range=tuple(sw.gamma_range), seed=sw.seed)
+    assert len(r.candidates) >= 2
+    through = [c for c in r.candidates if any("quad_passage" in a for a in c.plan)]
+    around = [c for c in r.candidates if not any("quad_passage" in a for a in c.plan)]
+    assert through and around
+    # The passage plan is the risk-neutral choice (the largest gamma); the one around it is chosen
+    # by more risk-averse gammas.
+    assert max(max(c.gammas) for c in through) > max(max(c.gammas) for c in around)
+
+
+def test_build_model_in_python_matches_options(default_scenario, default_map, tmp_path):
+    occupancy = model.load_map(default_map[0])
+    out = model.build_model(default_scenario, occupancy, tmp_path)
+    assert out["map"] is None and out["timings"]["total_s"] < 10
+    o = model.roadmap_options(default_scenario)
+    assert o.vehicle_radius_m == default_scenario.roadmap.vehicle_radius
+    assert o.nav_correlation_length_m == pytest.approx(30.0 * 0.2)
+    assert o.unknown_space == _core.UnknownSpace.risk
+    mo = model.model_options(default_scenario)
+    assert mo.collision == _core.CollisionOutcome.recovery and mo.recovery_cost_s == 60.0
+    helix = default_scenario.mission.targets[0]
+    assert model.inspection_duration_s(helix) == pytest.approx((helix.pattern.length() + 3.0) / 0.6)
+
+
+def test_errors_are_one_line_and_non_zero(repo, tmp_path):
+    r = subprocess.run([sys.executable, "-m", "riskplan", "model", str(repo / "scenarios" / "tank_field.yaml"),
+                        "--map", str(tmp_path / "missing.bt"), "--out-dir", str(tmp_path)], capture_output=True, text=True)
+    assert r.returncode != 0
+    lines = [line for line in r.stderr.splitlines() if line.startswith("riskplan: error")]
+    assert len(lines) == 1 and "missing.bt" in lines[0]
+    r = subprocess.run([sys.executable, "-m", "riskplan", "map", str(tmp_path / "nope.yaml"), "--out", str(tmp_path / "m.bt")],
+                       capture_output=True, text=True)
+    assert r.returncode != 0 and "nope.yaml" in r.stderr
+
+
+def test_blocked_target_is_named(default_scenario, default_map):
+    """A target whose waypoint the vehicle cannot reach: RoadmapError names it."""
+    occupancy = model.load_map(default_map[0])
+    spec = model.mission_spec(default_scenario)
+    # Put the large tank's inspection point just inside the tank's mapped wall.
+    targets = list(spec.targets)
+    targets[0] = _core.InspectionSpec("lg_tank", (20.0, 4.6, -13.0), True, 10.0)
+    spec.targets = targets
+    with pytest.raises(_core.RoadmapError) as e:
+        _core.build_roadmap(occupancy, spec, model.roadmap_options(default_scenario))
+    assert e.value.waypoint == "lg_tank"
+    assert "lg_tank" in str(e.value)
