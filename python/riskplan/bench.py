@@ -235,7 +235,7 @@ def run(quick: bool = False, data: Optional[str] = None, corpus: bool = True) ->
         raise ValueError(f"benchmark data not found in {d} (give --data DIR, the shared/data folder)")
     repeats = 3 if quick else 10
     out = {"seed": bench_seed(d, repeats)}
-    models = find_large_models(d, count=2 if quick else 4, state_limit=200_000 if quick else 3_000_000,
+    models = find_large_models(d, count=2 if quick else 4, state_limit=60_000 if quick else 3_000_000,
                                time_budget_s=60 if quick else 400)
     out["throughput"] = bench_throughput(models, 1 if quick else 3)
     storm = bench_storm(models, 1 if quick else 3)
