@@ -211,7 +211,8 @@ def bench_storm(models: list, repeats: int) -> Optional[list]:
             model = stormpy.build_model_from_drn(path)
             prop = stormpy.parse_properties('Rmin=? [F "goal"]')[0]
             t_storm, res = _best_of(lambda: stormpy.model_checking(model, prop), repeats)
-            storm_value = res.at(model.initial_states[0])
+            s0 = model.initial_states[0]
+            storm_value = res.at(s0) if hasattr(res, "at") else res.get_value(s0)  # stormpy < 2 / >= 2
             o = _core.SolveOptions()
             o.epsilon = 1e-6
             t_ours, r = _best_of(lambda: _core.solve_mdp(m, o), repeats)
