@@ -517,15 +517,16 @@ struct Solver {
         double q;
         if (!(mx < kInf)) {
           q = kInf;
+        } else if (mx == -kInf) {
+          q = -kInf;
         } else {
-          double sum = kc[k] == -kInf || mx == -kInf ? 0.0 : std::exp(kc[k] - mx), self = 0;
+          double sum = kc[k] == -kInf ? 0.0 : std::exp(kc[k] - mx), self = 0;
           for (auto t = t0; t < t1; ++t) {
             if (tg[t] == u) self += std::exp(w[t]);
             else sum += std::exp(w[t] + v[tg[t]] - mx);
           }
-          if (has_self && !(self < 1.0 - 1e-15)) q = kInf;  // the retry loop alone diverges
-          else if (mx == -kInf) q = -kInf;  // only self-loops with mass < 1 (rewards): unbounded
-          else q = mx + std::log(sum) - (has_self ? std::log1p(-self) : 0.0);
+          q = mx + std::log(sum);
+          if (has_self) q = self < 1.0 - 1e-15 ? q - std::log1p(-self) : kInf;
         }
         best = q < best ? q : best;
       }
