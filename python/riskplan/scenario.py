@@ -25,6 +25,7 @@ z = 0 and the seafloor is ``scene.seafloor_z``.
 
 from __future__ import annotations
 
+import abc
 import dataclasses
 import difflib
 import functools
@@ -218,12 +219,14 @@ class _Ctx:
 # ---------------------------------------------------------------------------------------------
 
 
-class _Spec:
+class _Spec(abc.ABC):
+    @abc.abstractmethod
     def expected(self) -> str:
-        raise NotImplementedError
+        """What the value must be, for error messages."""
 
+    @abc.abstractmethod
     def parse(self, v: Any, path: tuple, ctx: _Ctx) -> Any:
-        raise NotImplementedError
+        """The checked value; raises ScenarioError naming the key path otherwise."""
 
 
 class _Number(_Spec):

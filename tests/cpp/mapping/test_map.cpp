@@ -197,7 +197,7 @@ TEST(MapFiles, BtRoundTripKeepsTheOccupiedSetAndLeavesTheLiveTree) {
 
 TEST(MapFiles, OctoMapToolsReadOurFiles) {
   const std::string convert = RISKPLAN_OCTOMAP_CONVERT, bt2vrml = RISKPLAN_OCTOMAP_BT2VRML;
-  if (convert.empty() || bt2vrml.empty()) GTEST_SKIP() << "octomap-tools (convert_octree, bt2vrml) not installed";
+  ASSERT_FALSE(convert.empty() || bt2vrml.empty()) << "octomap-tools (convert_octree, bt2vrml) not found; scripts/setup.sh installs them";
   TempDir dir;
   const OccupancyMap& m = surveyed_map();
   m.save(dir.file("ours.bt"));
