@@ -216,6 +216,8 @@ roadmap:
   vehicle_radius: 0.4
   nav_sigma: 0.25
   max_edge_length: 40.0
+  # Mean distance between hidden obstacles in water the map knows nothing about.
+  unknown_hazard_length: 100.0
   inspection_success_probability: 0.95
   collision: {outcome: recovery, recovery_cost_s: 60.0}
 

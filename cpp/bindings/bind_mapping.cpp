@@ -277,10 +277,42 @@ void bind_mapping(py::module_& m) {
       .def_readonly("occupied_voxels", &MapQuality::occupied_voxels)
       .def_readonly("visible_voxels", &MapQuality::visible_voxels);
 
+  py::class_<SensorModel>(m, "SensorModel", "OctoMap's sensor model (defaults are OctoMap's).")
+      .def(py::init([](double hit, double miss, double lo, double hi, double thr) {
+             SensorModel s{hit, miss, lo, hi, thr};
+             s.validate();
+             return s;
+           }), "prob_hit"_a = 0.7, "prob_miss"_a = 0.4, "clamp_min"_a = 0.1192, "clamp_max"_a = 0.971,
+           "occupancy_threshold"_a = 0.5)
+      .def_readwrite("prob_hit", &SensorModel::prob_hit)
+      .def_readwrite("prob_miss", &SensorModel::prob_miss)
+      .def_readwrite("clamp_min", &SensorModel::clamp_min)
+      .def_readwrite("clamp_max", &SensorModel::clamp_max)
+      .def_readwrite("occupancy_threshold", &SensorModel::occupancy_threshold)
+      .def("validate", &SensorModel::validate);
+
   py::class_<OccupancyMap>(m, "OccupancyMap",
                            "OctoMap occupancy octree filled from sonar pings; .bt/.ot files readable by OctoMap's tools.")
       .def(py::init<double>(), "resolution"_a = 0.5)
+      .def(py::init<double, const SensorModel&>(), "resolution"_a, "sensor"_a)
       .def_property_readonly("resolution", &OccupancyMap::resolution)
+      .def_property("sensor_model", &OccupancyMap::sensor_model, &OccupancyMap::set_sensor_model,
+                    "Sensor model of later insertions and of occupancy queries (files do not store it).")
+      .def_property("bounds", [](const OccupancyMap& map) -> py::object {
+             const Aabb b = map.bounds();
+             if (b.empty()) return py::none();
+             return bounds_tuple(b);
+           }, [](OccupancyMap& map, py::object bounds) {
+             Aabb b;
+             if (!bounds.is_none()) {
+               const auto v = bounds.cast<std::pair<Vec3, Vec3>>();
+               b.min = vec(v.first);
+               b.max = vec(v.second);
+               if (b.empty()) throw py::value_error("OccupancyMap.bounds: expected (min, max) with min <= max, or None");
+             }
+             py::gil_scoped_release release;
+             map.set_bounds(b);
+           }, "Mapped volume (min, max) or None: voxels whose centre lies outside are dropped after each insertion.")
       .def("insert_scan", &OccupancyMap::insert_scan, "scan"_a, "dropouts_as_free"_a = false, py::call_guard<py::gil_scoped_release>(),
            "Insert every ping (insertPointCloud each): hits occupied, clear-water beams free up to max range; dropped "
            "beams are skipped unless dropouts_as_free.")

@@ -21,7 +21,7 @@ How the scenario maps onto the roadmap:
 - the collision model: ``roadmap.vehicle_radius`` and ``roadmap.nav_sigma``, the vertical error
   ``environment.navigation.vertical_sigma``, the error's correlation length
   ``environment.navigation.correlation_time_s`` x ``vehicle.slow_speed_mps`` (the speed near
-  structures, where the error matters), ``map.unknown_space`` and ``map.unknown_probability``;
+  structures, where the error matters), ``map.unknown_space``, ``map.unknown_probability`` and ``roadmap.unknown_hazard_length``;
 - the speed law: ``vehicle.slow_speed_mps`` at the free-space limit rising linearly to
   ``vehicle.cruise_speed_mps`` at ``roadmap.critical_clearance``;
 - the model: costs in minutes, ``roadmap.collision`` (recovery with its cost, or a dead end) and
@@ -49,6 +49,8 @@ __all__ = [
     "roadmap_options",
     "model_options",
     "sonar_model",
+    "sensor_model",
+    "map_bounds",
     "survey_poses",
     "inspection_duration_s",
     "COST_UNIT_S",
@@ -59,9 +61,8 @@ __all__ = [
 #: mission that lasts minutes (with seconds, gamma = 0.9 would already weigh a 60 s delay e^6).
 COST_UNIT_S = 60.0
 
-#: OctoMap's sensor model, the only one riskplan._core.OccupancyMap builds maps with.
-_OCTOMAP_DEFAULTS = {"prob_hit": 0.7, "prob_miss": 0.4, "clamp_min": 0.1192, "clamp_max": 0.971,
-                     "occupancy_threshold": 0.5}
+#: Margin (m) around the scene's objects of the default mapped volume (``map.bounds: null``).
+MAP_BOUNDS_MARGIN_M = 5.0
 
 Progress = Optional[Callable[[str], None]]
 ScenarioLike = Union[str, os.PathLike, "_scenario.Scenario"]
@@ -108,12 +109,35 @@ def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
     return np.ascontiguousarray(poses)
 
 
-def _check_sensor_model(s: "_scenario.Scenario") -> None:
-    for key, default in _OCTOMAP_DEFAULTS.items():
-        value = getattr(s.map, key)
-        if abs(value - default) > 1e-12:
-            raise ValueError(f"{s.source or s.name}: map.{key}: riskplan's occupancy map uses OctoMap's sensor model "
-                             f"({key} = {default:g}); other values are not supported yet, got {value:g}")
+def sensor_model(s: "_scenario.Scenario") -> "_core.SensorModel":
+    """The scenario's OctoMap sensor model (``map.prob_hit``, ``prob_miss``, ``clamp_min``,
+    ``clamp_max``, ``occupancy_threshold``)."""
+    m = s.map
+    return _core.SensorModel(m.prob_hit, m.prob_miss, m.clamp_min, m.clamp_max, m.occupancy_threshold)
+
+
+def map_bounds(s: "_scenario.Scenario", scene: Optional["_core.Scene"] = None) -> Tuple[Tuple[float, ...], Tuple[float, ...]]:
+    """The mapped volume (min, max): ``map.bounds``, or when it is null the bounding box of the
+    scene's objects and the mission's points grown by ``MAP_BOUNDS_MARGIN_M`` horizontally, from
+    1 m below the seafloor (the seafloor's voxels and its noisy returns) to the surface."""
+    if s.map.bounds is not None:
+        b = s.map.bounds
+        return (b[0], b[1], b[2]), (b[3], b[4], b[5])
+    scene = _scenario.build_scene(s) if scene is None else scene
+    lo, hi = (np.asarray(v, dtype=float) for v in scene.bounds)
+    pts = [s.mission.start.position, s.mission.goal] + [w.position for w in s.roadmap.critical_waypoints]
+    pts += [p for t in s.mission.targets for p in t.pattern.waypoints()]
+    pts = np.asarray(pts, dtype=float)
+    lo = np.where(np.isfinite(lo), np.minimum(lo, pts.min(axis=0)), pts.min(axis=0))
+    hi = np.where(np.isfinite(hi), np.maximum(hi, pts.max(axis=0)), pts.max(axis=0))
+    m = MAP_BOUNDS_MARGIN_M
+    return ((float(lo[0]) - m, float(lo[1]) - m, float(s.scene.seafloor_z) - 1.0),
+            (float(hi[0]) + m, float(hi[1]) + m, 0.0))
+
+
+def _configure(occupancy: "_core.OccupancyMap", s: "_scenario.Scenario", scene=None) -> None:
+    occupancy.sensor_model = sensor_model(s)
+    occupancy.bounds = map_bounds(s, scene)
 
 
 def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: Progress = None,
@@ -141,7 +165,6 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     """
     t_start = time.perf_counter()
     s = _as_scenario(scenario)
-    _check_sensor_model(s)
     seed = s.sonar.seed if seed is None else int(seed)
     t0 = time.perf_counter()
     scene = _scenario.build_scene(s)
@@ -154,6 +177,7 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     _say(progress, f"inserting {scan.num_pings} pings into the octree (resolution {s.map.resolution:g} m)")
     t0 = time.perf_counter()
     occupancy = _core.OccupancyMap(s.map.resolution)
+    _configure(occupancy, s, scene)
     occupancy.insert_scan(scan)
     insert_s = time.perf_counter() - t0
     precision = recall = None
@@ -218,6 +242,7 @@ def roadmap_options(s: "_scenario.Scenario", threads: int = 0) -> "_core.Roadmap
     o.unknown_space = {"risk": _core.UnknownSpace.risk, "free": _core.UnknownSpace.free,
                        "occupied": _core.UnknownSpace.occupied}[s.map.unknown_space]
     o.unknown_probability = s.map.unknown_probability
+    o.unknown_hazard_length_m = r.unknown_hazard_length
     o.cruise_speed_mps = s.vehicle.cruise_speed_mps
     o.slow_speed_mps = min(s.vehicle.slow_speed_mps, s.vehicle.cruise_speed_mps)
     o.threads = int(threads)
@@ -280,6 +305,7 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap"
     elif isinstance(map, (str, os.PathLike)):
         _say(progress, f"loading map {os.fspath(map)}")
         occupancy = load_map(map)
+        _configure(occupancy, s)  # files keep neither the sensor model nor the volume
     else:
         occupancy = map
     map_s = time.perf_counter() - t0

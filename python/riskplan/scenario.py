@@ -878,7 +878,7 @@ class MapConfig:
                            "how unobserved voxels count: 'risk' (occupied with unknown_probability), 'free' or 'occupied'")
     unknown_probability: float = F(_PROB, 0.5, "occupancy probability of unknown voxels under 'risk'")
     bounds: Optional[Tuple[float, ...]] = F(_Optional(_Vec(6, what="[xmin, ymin, zmin, xmax, ymax, zmax] (m)")), None,
-                                            "mapped volume; null: the scene's bounding box grown by 5 m horizontally, from the seafloor to the surface")
+                                            "mapped volume (voxels centred outside are dropped); null: the box of the scene's objects and the mission's points grown by 5 m horizontally, from 1 m below the seafloor to the surface")
     prob_hit: float = F(_Number(0.5, 1.0, lo_open=True, hi_open=True), 0.7, "OctoMap hit probability")
     prob_miss: float = F(_Number(0.0, 0.5, lo_open=True, hi_open=True), 0.4, "OctoMap miss probability")
     clamp_min: float = F(_Number(0.0, 1.0, lo_open=True, hi_open=True), 0.1192, "OctoMap lower clamping probability")
@@ -930,6 +930,9 @@ class RoadmapConfig:
     vehicle_radius: float = F(_POSITIVE, 0.4, "radius of the sphere that bounds the vehicle in collision checks (m)")
     nav_sigma: float = F(_NONNEG, 0.25, "horizontal navigation error the planner assumes, per axis (m)")
     max_edge_length: float = F(_POSITIVE, 40.0, "longest edge considered between two waypoints (m)")
+    unknown_hazard_length: float = F(_POSITIVE, 100.0,
+                                     "mean distance between hidden obstacles in fully doubtful water (m): an edge through "
+                                     "voxels of doubt q collides with probability 1 - exp(-integral of q ds / this)")
     inspection_success_probability: float = F(_Number(0.0, 1.0, lo_open=True), 0.95, "chance that one inspection action succeeds")
     collision: Collision = F(_Nested(Collision), factory=lambda: Collision("recovery", 60.0),
                              doc="collision outcome in the model")

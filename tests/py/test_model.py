@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import riskplan
@@ -147,3 +148,58 @@ def test_blocked_target_is_named(default_scenario, default_map):
         _core.build_roadmap(occupancy, spec, model.roadmap_options(default_scenario))
     assert e.value.waypoint == "lg_tank"
     assert "lg_tank" in str(e.value)
+
+
+def test_map_settings_reach_the_octree(default_scenario, default_map):
+    """The scenario's sensor model and mapped volume are the map's: the survey leaves nothing
+    outside ``map.bounds``, every stored probability lies within the scenario's clamping bounds,
+    and a loaded map gets the scenario's settings back."""
+    lo, hi = model.map_bounds(default_scenario)
+    assert (lo, hi) == (tuple(default_scenario.map.bounds[:3]), tuple(default_scenario.map.bounds[3:]))
+    occupancy = model.load_map(default_map[0])
+    assert occupancy.bounds is None  # files store no volume ...
+    model._configure(occupancy, default_scenario)
+    assert occupancy.bounds is not None and occupancy.sensor_model.prob_hit == default_scenario.map.prob_hit
+    for centres, probs, sizes in (occupancy.occupied_voxels(), occupancy.free_voxels()):
+        inner_lo = centres - sizes[:, None] / 2 + occupancy.resolution / 2
+        inner_hi = centres + sizes[:, None] / 2 - occupancy.resolution / 2
+        assert (inner_lo >= np.array(lo) - 1e-6).all() and (inner_hi <= np.array(hi) + 1e-6).all()
+        assert (probs >= 0.1192 - 1e-4).all() and (probs <= 0.971 + 1e-4).all()
+
+    # Another sensor model changes the map: lower clamping keeps free space less certain.
+    d = default_scenario.to_dict()
+    d["sonar"].update({"beams": 64, "elevation_rays": 1, "ping_rate_hz": 0.2})
+    d["map"].update({"clamp_min": 0.3, "bounds": None})
+    s = scenario.from_dict(d)
+    occ, _ = model.build_map(s, quality=False)
+    free_probs = occ.free_voxels()[1]
+    assert free_probs.min() == pytest.approx(0.3, abs=1e-4)
+    # Null bounds: the scene and mission box grown by 5 m, 1 m below the seafloor to the surface.
+    (x0, y0, z0), (x1, y1, z1) = model.map_bounds(s)
+    assert z0 == pytest.approx(-21.0) and z1 == 0.0
+    # Extremes: the clone's plinth (x = -30 - 2.8), the large tank's inlet (x = 20 + 4.5), the tank
+    # pair's north end (y = 25), the platform deck's south edge (y = -25).
+    assert (x0, x1) == (pytest.approx(-37.8, abs=0.05), pytest.approx(29.5, abs=0.05))
+    assert (y0, y1) == (pytest.approx(-30.0, abs=0.05), pytest.approx(30.0, abs=0.05))
+    c = occ.occupied_voxels()[0]
+    assert c[:, 0].min() >= x0 - 1e-6 and c[:, 2].max() <= z1
+
+
+def test_unknown_hazard_length_scales_the_map_term(default_scenario, default_map):
+    """A shorter hazard length makes doubtful water riskier: every edge's map term grows as
+    1 - exp(-I / H) predicts from the same integral I."""
+    occupancy = model.load_map(default_map[0])
+    model._configure(occupancy, default_scenario)
+    spec = model.mission_spec(default_scenario)
+    o1 = model.roadmap_options(default_scenario)
+    assert o1.unknown_hazard_length_m == default_scenario.roadmap.unknown_hazard_length == 100.0
+    o2 = model.roadmap_options(default_scenario)
+    o2.unknown_hazard_length_m = 25.0
+    r1, r2 = (_core.build_roadmap(occupancy, spec, o) for o in (o1, o2))
+    e1 = {(e.a, e.b): e.map_probability for e in r1.edges}
+    e2 = {(e.a, e.b): e.map_probability for e in r2.edges}
+    common = [k for k in e1 if k in e2 and 1e-6 < e1[k] < 0.5]
+    assert len(common) > 3
+    for k in common:
+        integral = -np.log1p(-e1[k]) * 100.0
+        assert e2[k] == pytest.approx(-np.expm1(-integral / 25.0), rel=1e-6)

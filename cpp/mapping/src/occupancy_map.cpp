@@ -120,11 +120,101 @@ Header read_header(const std::string& data, const std::string& path, bool binary
 
 std::atomic<unsigned> temp_counter{0};
 
+void apply_sensor_model(octomap::OcTree& tree, const SensorModel& m) {
+  tree.setProbHit(m.prob_hit);
+  tree.setProbMiss(m.prob_miss);
+  tree.setClampingThresMin(m.clamp_min);
+  tree.setClampingThresMax(m.clamp_max);
+  tree.setOccupancyThres(m.occupancy_threshold);
+}
+
+/// Where the full-resolution voxel centres of a node (centre c, edge `size`) lie relative to b.
+enum class Side { Inside, Outside, Straddles };
+Side classify(const octomap::point3d& c, double size, double res, const Aabb& b) {
+  bool all_in = true;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = c(a) - 0.5 * size + 0.5 * res, hi = c(a) + 0.5 * size - 0.5 * res;
+    if (hi < b.min[a] || lo > b.max[a]) return Side::Outside;
+    if (lo < b.min[a] || hi > b.max[a]) all_in = false;
+  }
+  return all_in ? Side::Inside : Side::Straddles;
+}
+
+/// Turns an inner node into a leaf (so that deleting it frees everything): OctoMap's deleteNode
+/// leaves the child array of an inner node allocated, and its node destructor then asserts.
+/// `has_child_array`: the node is known to hold a child array even if every entry is empty (what
+/// crop_node leaves), which nodeHasChildren() cannot tell.
+void collapse(octomap::OcTree& tree, octomap::OcTreeNode* node, bool has_child_array = false) {
+  if (!has_child_array && !tree.nodeHasChildren(node)) return;
+  for (unsigned i = 0; i < 8; ++i) {
+    octomap::OcTreeNode* child = tree.nodeChildExists(node, i) ? tree.getNodeChild(node, i) : tree.createNodeChild(node, i);
+    collapse(tree, child);
+    child->setLogOdds(0.0f);
+  }
+  tree.pruneNode(node);
+}
+
+/// Keeps the part of a node (centre c, edge `size`) that straddles b's boundary whose voxel
+/// centres lie inside b: leaves are split, children wholly outside removed. Returns true when
+/// nothing is left (every child it had lay outside); the caller then removes the node.
+bool crop_node(octomap::OcTree& tree, octomap::OcTreeNode* node, const octomap::point3d& c, double size, double res,
+               const Aabb& b) {
+  if (!tree.nodeHasChildren(node)) tree.expandNode(node);
+  const double q = 0.25 * size;
+  for (unsigned i = 0; i < 8; ++i) {
+    if (!tree.nodeChildExists(node, i)) continue;
+    const octomap::point3d cc(static_cast<float>(c.x() + ((i & 1) ? q : -q)), static_cast<float>(c.y() + ((i & 2) ? q : -q)),
+                              static_cast<float>(c.z() + ((i & 4) ? q : -q)));
+    octomap::OcTreeNode* child = tree.getNodeChild(node, i);
+    const Side side = classify(cc, 0.5 * size, res, b);
+    const bool emptied = side == Side::Straddles && crop_node(tree, child, cc, 0.5 * size, res, b);
+    if (side == Side::Outside || emptied) {
+      collapse(tree, child, emptied);
+      tree.deleteNodeChild(node, i);
+    }
+  }
+  return !tree.nodeHasChildren(node);
+}
+
+/// Removes every voxel whose full-resolution centre lies outside b (pruned leaves that straddle
+/// the boundary are split first).
+void crop(octomap::OcTree& tree, const Aabb& b) {
+  if (b.empty() || tree.size() == 0) return;
+  const double res = tree.getResolution();
+  const double root_size = res * static_cast<double>(1u << tree.getTreeDepth());
+  const octomap::point3d centre(0.0f, 0.0f, 0.0f);
+  const Side side = classify(centre, root_size, res, b);
+  if (side == Side::Outside) {
+    tree.clear();
+    return;
+  }
+  if (side == Side::Straddles && crop_node(tree, tree.getRoot(), centre, root_size, res, b)) {
+    tree.clear();
+    return;
+  }
+  tree.updateInnerOccupancy();
+}
+
 }  // namespace
+
+void SensorModel::validate() const {
+  auto in = [](double v, double lo, double hi, const char* name, const char* range) {
+    if (!(v > lo && v < hi))
+      throw std::invalid_argument(std::string("SensorModel.") + name + ": expected a number in " + range + ", got " +
+                                  std::to_string(v));
+  };
+  in(prob_hit, 0.5, 1.0, "prob_hit", "(0.5, 1)");
+  in(prob_miss, 0.0, 0.5, "prob_miss", "(0, 0.5)");
+  in(clamp_min, 0.0, 1.0, "clamp_min", "(0, 1)");
+  in(clamp_max, 0.0, 1.0, "clamp_max", "(0, 1)");
+  in(occupancy_threshold, clamp_min, clamp_max, "occupancy_threshold", "(clamp_min, clamp_max)");
+}
 
 struct OccupancyMap::Impl {
   std::shared_ptr<octomap::OcTree> tree;
   std::uint64_t revision = 0;
+  SensorModel sensor;
+  Aabb bounds;
 
   mutable std::mutex edt_mutex;
   mutable std::unique_ptr<DynamicEDTOctomap> edt;
@@ -134,19 +224,31 @@ struct OccupancyMap::Impl {
   mutable bool edt_unknown = false;
 
   explicit Impl(std::shared_ptr<octomap::OcTree> t) : tree(std::move(t)) {}
+  Impl(const Impl& other)
+      : tree(std::make_shared<octomap::OcTree>(*other.tree)), sensor(other.sensor), bounds(other.bounds) {
+    apply_sensor_model(*tree, sensor);
+  }
   void changed() { ++revision; }
+  /// After an insertion: drop what lies outside the mapped volume.
+  void inserted() {
+    if (!bounds.empty()) crop(*tree, bounds);
+    changed();
+  }
 };
 
 OccupancyMap::OccupancyMap(double resolution_m) {
   if (!(resolution_m > 0.0) || !std::isfinite(resolution_m))
     throw std::invalid_argument("OccupancyMap: resolution must be finite and > 0, got " + std::to_string(resolution_m));
   impl_ = std::make_unique<Impl>(std::make_shared<octomap::OcTree>(resolution_m));
+  apply_sensor_model(*impl_->tree, impl_->sensor);
+}
+OccupancyMap::OccupancyMap(double resolution_m, const SensorModel& sensor) : OccupancyMap(resolution_m) {
+  set_sensor_model(sensor);
 }
 OccupancyMap::~OccupancyMap() = default;
-OccupancyMap::OccupancyMap(const OccupancyMap& other)
-    : impl_(std::make_unique<Impl>(std::make_shared<octomap::OcTree>(*other.impl_->tree))) {}
+OccupancyMap::OccupancyMap(const OccupancyMap& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
 OccupancyMap& OccupancyMap::operator=(const OccupancyMap& other) {
-  if (this != &other) impl_ = std::make_unique<Impl>(std::make_shared<octomap::OcTree>(*other.impl_->tree));
+  if (this != &other) impl_ = std::make_unique<Impl>(*other.impl_);
   return *this;
 }
 OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
@@ -154,6 +256,22 @@ OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
 double OccupancyMap::resolution() const { return impl_->tree->getResolution(); }
 std::shared_ptr<const octomap::OcTree> OccupancyMap::octree() const { return impl_->tree; }
+
+void OccupancyMap::set_sensor_model(const SensorModel& sensor) {
+  sensor.validate();
+  impl_->sensor = sensor;
+  apply_sensor_model(*impl_->tree, sensor);
+  impl_->changed();  // the occupancy threshold changes what counts as an obstacle
+}
+SensorModel OccupancyMap::sensor_model() const { return impl_->sensor; }
+
+void OccupancyMap::set_bounds(const Aabb& bounds) {
+  if (!bounds.empty() && !(bounds.min.allFinite() && bounds.max.allFinite()))
+    throw std::invalid_argument("OccupancyMap::set_bounds: expected finite bounds (or empty ones for no limit)");
+  impl_->bounds = bounds;
+  impl_->inserted();
+}
+Aabb OccupancyMap::bounds() const { return impl_->bounds; }
 
 void OccupancyMap::insert_ping(const Eigen::Vector3d& origin, const PointsRef& points, double max_range_m) {
   if (!origin.allFinite()) throw std::invalid_argument("insert_ping: origin must be finite");
@@ -164,7 +282,7 @@ void OccupancyMap::insert_ping(const Eigen::Vector3d& origin, const PointsRef& p
   for (Eigen::Index i = 0; i < points.rows(); ++i)
     cloud.push_back(static_cast<float>(points(i, 0)), static_cast<float>(points(i, 1)), static_cast<float>(points(i, 2)));
   impl_->tree->insertPointCloud(cloud, to_point(origin), max_range_m);
-  impl_->changed();
+  impl_->inserted();
 }
 
 void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free) {
@@ -175,7 +293,7 @@ void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free) {
     ping_cloud(scan, p, resolution(), dropouts_as_free, cloud);
     impl_->tree->insertPointCloud(cloud, to_point(scan.origins.row(static_cast<Eigen::Index>(p)).transpose()), max_range);
   }
-  impl_->changed();
+  impl_->inserted();
 }
 
 void OccupancyMap::save(const std::string& path) const {

@@ -412,5 +412,96 @@ TEST(MapBaseline, InsertScanMatchesRawOctoMap) {
   EXPECT_EQ(leaves(*m.octree()), leaves(*surveyed_map().octree()));
 }
 
+TEST(MapSensorModel, HitMissClampingAndThresholdAreTheConfiguredOnes) {
+  SensorModel sm;
+  sm.prob_hit = 0.9;
+  sm.prob_miss = 0.3;
+  sm.clamp_min = 0.2;
+  sm.clamp_max = 0.95;
+  sm.occupancy_threshold = 0.6;
+  OccupancyMap m(0.5, sm);
+  const Vector3d o(0.25, 0.25, 0.25), hit(10.25, 0.25, 0.25), mid(5.25, 0.25, 0.25);
+  m.insert_ping(o, rows({hit}), 20.0);
+  EXPECT_NEAR(prob(m, hit), 0.9, 1e-6);
+  EXPECT_NEAR(prob(m, mid), 0.3, 1e-6);
+  // A second hit: log-odds add, 2 logit(0.9) -> 0.9878, clamped at 0.95; a second miss:
+  // 2 logit(0.3) -> 0.155, clamped at 0.2.
+  m.insert_ping(o, rows({hit}), 20.0);
+  EXPECT_NEAR(prob(m, hit), 0.95, 1e-6);
+  EXPECT_NEAR(prob(m, mid), 0.2, 1e-6);
+  EXPECT_EQ(m.sensor_model().prob_hit, 0.9);
+  // The threshold decides what a query calls occupied.
+  OccupancyMap w(0.5, SensorModel{0.7, 0.4, 0.1192, 0.971, 0.75});
+  w.insert_ping(o, rows({hit}), 20.0);
+  EXPECT_NEAR(prob(w, hit), 0.7, 1e-6);
+  EXPECT_EQ(state(w, hit), VoxelState::Free);
+  w.set_sensor_model(SensorModel{});
+  EXPECT_EQ(state(w, hit), VoxelState::Occupied);
+  // Copies keep the model.
+  const OccupancyMap copy(m);
+  EXPECT_EQ(copy.sensor_model().clamp_max, 0.95);
+  for (const SensorModel& bad : {SensorModel{0.5, 0.4, 0.1, 0.9, 0.5}, SensorModel{0.7, 0.5, 0.1, 0.9, 0.5},
+                                 SensorModel{0.7, 0.4, 0.6, 0.9, 0.5}, SensorModel{0.7, 0.4, 0.1, 0.4, 0.5}})
+    EXPECT_THROW(OccupancyMap(0.5, bad), std::invalid_argument);
+}
+
+/// Log-odds of every full-resolution voxel, by packed key.
+std::map<std::uint64_t, float> full_resolution(const octomap::OcTree& t) {
+  std::map<std::uint64_t, float> out;
+  const unsigned depth = t.getTreeDepth();
+  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+    const int n = 1 << (depth - it.getDepth());
+    const octomap::OcTreeKey k = it.getIndexKey();
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int l = 0; l < n; ++l)
+          out[(std::uint64_t(k[0] + i) << 32) | (std::uint64_t(k[1] + j) << 16) | std::uint64_t(k[2] + l)] = it->getLogOdds();
+  }
+  return out;
+}
+
+TEST(MapBounds, CropKeepsExactlyTheVoxelsCentredInside) {
+  const OccupancyMap& full = surveyed_map();
+  Aabb b;
+  b.min = Vector3d(12.1, -3.3, -7.9);  // not on voxel edges, cuts through pruned free space
+  b.max = Vector3d(26.2, 4.6, -3.1);
+  OccupancyMap cropped(0.5);
+  cropped.set_bounds(b);
+  cropped.insert_scan(sonar_survey(box_on_seafloor(), small_sonar(), survey(40), 3));
+  const octomap::OcTree& t = *full.octree();
+  std::map<std::uint64_t, float> expected;
+  for (const auto& [k, v] : full_resolution(t)) {
+    const octomap::OcTreeKey key(static_cast<octomap::key_type>(k >> 32), static_cast<octomap::key_type>((k >> 16) & 0xFFFF),
+                                 static_cast<octomap::key_type>(k & 0xFFFF));
+    const octomap::point3d c = t.keyToCoord(key);
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) inside = inside && c(a) >= b.min[a] && c(a) <= b.max[a];
+    if (inside) expected[k] = v;
+  }
+  ASSERT_GT(expected.size(), 500u);
+  const auto got = full_resolution(*cropped.octree());
+  std::size_t missing = 0, extra = 0, differ = 0;
+  for (const auto& [k, v] : expected) {
+    const auto it = got.find(k);
+    if (it == got.end()) ++missing;
+    else if (it->second != v) ++differ;
+  }
+  for (const auto& [k, v] : got) extra += expected.count(k) == 0;
+  EXPECT_EQ(missing, 0u);
+  EXPECT_EQ(extra, 0u);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(cropped.num_occupied(), 0u);
+  // Cropping a full map afterwards gives the same voxels; empty bounds lift the limit.
+  OccupancyMap later(full);
+  later.set_bounds(b);
+  EXPECT_EQ(full_resolution(*later.octree()), expected);
+  later.set_bounds(Aabb{});
+  EXPECT_TRUE(later.bounds().empty());
+  Aabb bad;
+  bad.min = Vector3d(0, 0, 0);
+  bad.max = Vector3d(1, std::numeric_limits<double>::infinity(), 1);
+  EXPECT_THROW(later.set_bounds(bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace riskplan::mapping

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The occupancy map: an `octomap::OcTree` (OctoMap 1.9.7 sensor model: hit 0.7, miss 0.4,
-/// clamping 0.1192/0.971, occupied above 0.5) filled from sonar pings, saved as `.bt`
+/// The occupancy map: an `octomap::OcTree` (sensor model settable, OctoMap 1.9.7's by default: hit
+/// 0.7, miss 0.4, clamping 0.1192/0.971, occupied above 0.5) filled from sonar pings, optionally
+/// limited to a mapped volume, saved as `.bt`
 /// (free/occupied only) or `.ot` (full log-odds), both readable by OctoMap's own tools, with
 /// occupancy, clearance (dynamicEDT3D) and export queries, and map quality against the true scene.
 
@@ -51,10 +52,25 @@ struct MapQuality {
   std::size_t visible_voxels = 0;    ///< full-resolution voxels holding visible surface samples
 };
 
+/// OctoMap's sensor model: the occupancy probability a hit and a miss (a ray passing through)
+/// update a voxel with, the clamping bounds of the stored probability, and the threshold above
+/// which a voxel counts as occupied. Defaults are OctoMap's.
+struct SensorModel {
+  double prob_hit = 0.7;             ///< in (0.5, 1)
+  double prob_miss = 0.4;            ///< in (0, 0.5)
+  double clamp_min = 0.1192;         ///< in (0, 1), < occupancy_threshold
+  double clamp_max = 0.971;          ///< in (0, 1), > occupancy_threshold
+  double occupancy_threshold = 0.5;  ///< in (0, 1)
+  /// Throws std::invalid_argument naming the field and the range it must lie in.
+  void validate() const;
+};
+
 class OccupancyMap {
  public:
   /// An empty map with voxels of `resolution_m` (> 0) metres.
   explicit OccupancyMap(double resolution_m = 0.5);
+  /// An empty map with the given sensor model (validated).
+  OccupancyMap(double resolution_m, const SensorModel& sensor);
   ~OccupancyMap();
   OccupancyMap(const OccupancyMap& other);  ///< deep copy
   OccupancyMap& operator=(const OccupancyMap& other);
@@ -62,6 +78,18 @@ class OccupancyMap {
   OccupancyMap& operator=(OccupancyMap&&) noexcept;
 
   double resolution() const;
+
+  /// The sensor model of later insertions and of occupancy queries. Files do not store it: a
+  /// loaded map has OctoMap's defaults until this is called.
+  void set_sensor_model(const SensorModel& sensor);
+  SensorModel sensor_model() const;
+
+  /// The mapped volume: after every insertion, voxels whose centre lies outside `bounds` are
+  /// removed (they stay unknown), so rays that start or end outside the volume still update the
+  /// part inside it exactly as OctoMap would. Empty bounds (the default) map everything; setting
+  /// bounds also crops what the map already holds.
+  void set_bounds(const Aabb& bounds);
+  Aabb bounds() const;
 
   /// One scan with OctoMap's insertPointCloud(points, origin, max_range): voxels along each ray
   /// are updated free, endpoints occupied (occupied wins within the scan, each voxel updated
