@@ -5,3 +5,7 @@ find_package(Threads REQUIRED)
 # liboctomap-dev libdynamicedt3d-dev; both export plain imported targets from their config files.
 find_package(octomap 1.9 REQUIRED CONFIG)
 find_package(dynamicEDT3D 1.9 REQUIRED CONFIG)
+# riskplan::motion: FCL 0.7 (target fcl, built with OctoMap support) and OMPL 1.5 (Debian's config
+# gives variables only; RiskplanOMPL.cmake wraps them in the imported target riskplan_deps::ompl).
+find_package(fcl 0.7 REQUIRED CONFIG)
+include(${CMAKE_CURRENT_LIST_DIR}/RiskplanOMPL.cmake)

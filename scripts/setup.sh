@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 DEBIAN_PACKAGES=(g++ cmake ninja-build pkg-config python3 python3-venv python3-dev
-                 libeigen3-dev libgtest-dev libgmock-dev liboctomap-dev libdynamicedt3d-dev octomap-tools)
+                 libeigen3-dev libgtest-dev libgmock-dev liboctomap-dev libdynamicedt3d-dev octomap-tools
+                 libompl-dev libfcl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev)
 if [ "${RISKPLAN_WITH_FUZZ:-0}" = 1 ]; then
   DEBIAN_PACKAGES+=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
 fi

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <string>
 
+#include <riskplan/motion/timing.hpp>
 #include <riskplan/ppddl/planner.hpp>
 
 int main(int argc, char** argv) {
@@ -19,6 +20,13 @@ int main(int argc, char** argv) {
     std::cout << "gamma 1: E[C] = " << neutral.expected_cost << ", plan:";
     for (const auto& a : neutral.plan) std::cout << ' ' << a;
     std::cout << "\ngamma 0.5: CE = " << averse.certainty_equivalent << ", E[C] = " << averse.expected_cost << '\n';
+    // riskplan::motion links (FCL and OMPL through the package config): a timed straight line.
+    const riskplan::motion::PathRun run{{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(6, 0, 0)}, {0}, {0.5}, {}, 0.0, -1};
+    const auto tr = riskplan::motion::time_parameterize({run}, riskplan::motion::TimingOptions{}, {});
+    if (std::abs(tr.length_m - 6.0) > 1e-9) {
+      std::cerr << "consumer: trajectory length " << tr.length_m << " differs from 6\n";
+      return 1;
+    }
     const double expected = std::stod(argv[3]);
     if (!neutral.feasible || std::abs(neutral.expected_cost - expected) > 1e-6) {
       std::cerr << "consumer: expected cost " << neutral.expected_cost << " differs from " << expected << '\n';

@@ -30,3 +30,9 @@ target_compile_definitions(test_mapping PRIVATE
   RISKPLAN_OCTOMAP_CONVERT="$<$<BOOL:${RISKPLAN_OCTOMAP_CONVERT}>:${RISKPLAN_OCTOMAP_CONVERT}>"
   RISKPLAN_OCTOMAP_BT2VRML="$<$<BOOL:${RISKPLAN_OCTOMAP_BT2VRML}>:${RISKPLAN_OCTOMAP_BT2VRML}>")
 gtest_discover_tests(test_mapping DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mapping TIMEOUT 300)
+
+# riskplan::motion; the independent collision checks use OctoMap directly.
+file(GLOB _motion_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/motion/*.cpp)
+add_executable(test_motion ${_motion_tests})
+target_link_libraries(test_motion PRIVATE riskplan::motion octomap GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_motion DISCOVERY_TIMEOUT 60 PROPERTIES LABELS motion TIMEOUT 300)
