@@ -5,9 +5,12 @@ against OctoMap's own insertPointCloud on the same point clouds in the same run,
     .venv/bin/python benchmarks/mapping_bench.py [--quick] [--json]
 
 Scene: the default scenario (scenarios/tank_field.yaml through riskplan.scenario.build_scene)
-when it loads, else a built-in field of primitives. Survey: a lawnmower over the scene's bounds
-10 m above the seafloor, sonar pitched 20 degrees down, P900-90 defaults (512 beams x 8
-elevation rays), seed 1. Every figure is the best of several repeats.
+when it loads, else a built-in field of primitives. Ray casting: a lawnmower over the scene's
+bounds 10 m above the seafloor, sonar pitched 20 degrees down, P900-90 defaults (512 beams x 8
+elevation rays), seed 1. Insertion and map quality: the default scenario's own survey, sonar,
+sensor model and mapped volume (what `riskplan map` does), against raw insertPointCloud calls
+on the same clouds; riskplan's insertion is timed on one thread and on all cores. Every figure
+is the best of several repeats.
 """
 
 import argparse
@@ -26,12 +29,13 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 
 
 def default_scene():
-    """(scene, name): the tank field scenario, or a stand-in field when it cannot be loaded."""
+    """(scene, name, scenario): the tank field scenario, or a stand-in field (scenario None)
+    when it cannot be loaded."""
     try:
         from riskplan import scenario as sc
 
         s = sc.load(REPO / "scenarios" / "tank_field.yaml")
-        return sc.build_scene(s), "scenarios/tank_field.yaml"
+        return sc.build_scene(s), "scenarios/tank_field.yaml", s
     except Exception as e:  # the scenario layer is developed separately; the bench must still run
         print(f"mapping_bench: default scenario unavailable ({type(e).__name__}: {e}); using a built-in field",
               file=sys.stderr)
@@ -44,7 +48,7 @@ def default_scene():
     s.add_cylinder((-10, 10, -18), 1.5, 10.0, axis=(1, 0, 0), object="horizontal_tank")
     s.add_sphere((35, -10, -19), 1.0, object="clutter")
     s.add_seafloor(-20)
-    return s, "built-in field"
+    return s, "built-in field", None
 
 
 def lawnmower(scene, spacing=10.0):
@@ -75,7 +79,7 @@ def main(argv=None):
     ap.add_argument("--resolution", type=float, default=0.5, help="map resolution (m)")
     args = ap.parse_args(argv)
     repeats = 2 if args.quick else 5
-    scene, scene_name = default_scene()
+    scene, scene_name, scen = default_scene()
     sonar = core.SonarModel()
     path = lawnmower(scene)
     poses = core.survey_poses(path, speed=1.0, ping_rate=sonar.ping_rate_hz, pitch=math.radians(20))
@@ -103,21 +107,47 @@ def main(argv=None):
     rn = best(lambda: scene.raycast(o, d, sonar.max_range_m, threads=0), repeats)
     out["raycast"] = {"rays": n, "rays_per_s_1_thread": n / r1, "rays_per_s_all_cores": n / rn}
 
-    # Insertion: OccupancyMap.insert_scan (builds each ping's cloud, then insertPointCloud) against
-    # raw insertPointCloud calls on the same clouds, prepared before timing, in this run.
-    def ours():
-        m = core.OccupancyMap(args.resolution)
-        m.insert_scan(scan)
+    # Insertion: OccupancyMap.insert_scan (builds each ping's cloud, traces rays, applies the
+    # updates, crops to the mapped volume) against raw insertPointCloud calls on the same clouds,
+    # prepared before timing, in this run.
+    resolution = args.resolution
+    configure = None
+    map_scan = scan
+    if scen is not None:
+        from riskplan import model
+
+        map_poses = model.survey_poses(scen)
+        if args.quick:
+            map_poses = map_poses[: min(len(map_poses), 300)]
+        map_scan = core.sonar_survey(scene, model.sonar_model(scen), map_poses, seed=scen.sonar.seed)
+        resolution = scen.map.resolution
+
+        def configure(m):
+            m.sensor_model = model.sensor_model(scen)
+            m.bounds = model.map_bounds(scen, scene)
+
+    def ours(threads):
+        m = core.OccupancyMap(resolution)
+        if configure:
+            configure(m)
+        m.insert_scan(map_scan, threads=threads)
         return m
 
-    ours_s = best(ours, repeats)
-    raw_s = min(core.octomap_insert_baseline_s(scan, args.resolution) for _ in range(repeats))
-    m = ours()
-    out["insert"] = {"resolution": args.resolution, "riskplan_s": ours_s, "octomap_s": raw_s,
-                     "ratio_octomap_over_riskplan": raw_s / ours_s, "ms_per_ping": 1e3 * ours_s / len(poses),
+    # Interleaved rounds, best of each: a load spike hits all three alike.
+    t_1, t_n, t_raw = [], [], []
+    for _ in range(repeats):
+        t_1.append(best(lambda: ours(1), 1))
+        t_n.append(best(lambda: ours(0), 1))
+        t_raw.append(core.octomap_insert_baseline_s(map_scan, resolution))
+    ours_1, ours_n, raw_s = min(t_1), min(t_n), min(t_raw)
+    m = ours(0)
+    out["insert"] = {"survey": "scenario" if scen is not None else "lawnmower", "pings": int(map_scan.num_pings),
+                     "resolution": resolution, "riskplan_s": ours_n, "riskplan_1_thread_s": ours_1, "octomap_s": raw_s,
+                     "ratio_octomap_over_riskplan": raw_s / ours_n, "ratio_1_thread": raw_s / ours_1,
+                     "ms_per_ping": 1e3 * ours_n / map_scan.num_pings,
                      "occupied_voxels": m.num_occupied, "free_voxels": m.num_free}
 
-    q = core.map_quality(m, scene, scan)
+    q = core.map_quality(m, scene, map_scan)
     out["quality"] = {"precision": q.precision, "recall": q.recall, "occupied_voxels_full_res": q.occupied_voxels,
                       "visible_voxels": q.visible_voxels}
 
@@ -131,9 +161,11 @@ def main(argv=None):
           f"{s['rays_per_s_all_cores'] / 1e6:7.2f} M rays/s on all cores (x{s['speedup']:.2f})")
     print(f"Scene.raycast    : {r['rays_per_s_1_thread'] / 1e6:7.2f} M rays/s on 1 thread, "
           f"{r['rays_per_s_all_cores'] / 1e6:7.2f} M rays/s on all cores (random rays in the bounds)")
-    print(f"map insertion    : {i['riskplan_s']:.3f} s ({i['ms_per_ping']:.2f} ms/ping) vs raw OctoMap "
-          f"insertPointCloud {i['octomap_s']:.3f} s: ratio {i['ratio_octomap_over_riskplan']:.3f} (target >= 0.9)")
-    print(f"map              : {i['occupied_voxels']} occupied, {i['free_voxels']} free leaves at {args.resolution} m")
+    print(f"map insertion    : {i['pings']} pings of the {i['survey']} survey: {i['riskplan_s']:.3f} s on all cores "
+          f"({i['ms_per_ping']:.2f} ms/ping), {i['riskplan_1_thread_s']:.3f} s on 1 thread, vs raw OctoMap "
+          f"insertPointCloud {i['octomap_s']:.3f} s: ratio {i['ratio_octomap_over_riskplan']:.3f} all cores, "
+          f"{i['ratio_1_thread']:.3f} 1 thread (target >= 0.9)")
+    print(f"map              : {i['occupied_voxels']} occupied, {i['free_voxels']} free leaves at {i['resolution']} m")
     print(f"map quality      : precision {q.precision:.3f}, recall {q.recall:.3f} "
           f"({q.occupied_voxels} occupied voxels, {q.visible_voxels} visible-surface voxels)")
     return 0

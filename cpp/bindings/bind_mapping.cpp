@@ -313,9 +313,11 @@ void bind_mapping(py::module_& m) {
              py::gil_scoped_release release;
              map.set_bounds(b);
            }, "Mapped volume (min, max) or None: voxels whose centre lies outside are dropped after each insertion.")
-      .def("insert_scan", &OccupancyMap::insert_scan, "scan"_a, "dropouts_as_free"_a = false, py::call_guard<py::gil_scoped_release>(),
-           "Insert every ping (insertPointCloud each): hits occupied, clear-water beams free up to max range; dropped "
-           "beams are skipped unless dropouts_as_free.")
+      .def("insert_scan", &OccupancyMap::insert_scan, "scan"_a, "dropouts_as_free"_a = false, "threads"_a = 0,
+           py::call_guard<py::gil_scoped_release>(),
+           "Insert every ping (each as one insertPointCloud): hits occupied, clear-water beams free up to max range; "
+           "dropped beams are skipped unless dropouts_as_free. threads > 1 (0: all cores) traces the next pings' rays "
+           "while updates are applied in ping order: the same map for any thread count.")
       .def("insert_ping", [](OccupancyMap& map, Vec3 origin, const InArray& points, double max_range) {
              const auto p = matrix<3>(points, "points");
              py::gil_scoped_release release;
@@ -386,8 +388,9 @@ void bind_mapping(py::module_& m) {
 
   m.def("map_quality", &map_quality, "map"_a, "scene"_a, "scan"_a, "threads"_a = 0, py::call_guard<py::gil_scoped_release>(),
         "MapQuality with precision, recall and the voxel counts behind them.");
-  m.def("octomap_insert_baseline_s", &octomap_insert_baseline_s, "scan"_a, "resolution"_a, "dropouts_as_free"_a = false,
-        py::call_guard<py::gil_scoped_release>(),
+  m.def("octomap_insert_baseline_s", [](const SonarScan& scan, double resolution, bool dropouts_as_free) {
+          return octomap_insert_baseline_s(scan, resolution, dropouts_as_free);
+        }, "scan"_a, "resolution"_a, "dropouts_as_free"_a = false, py::call_guard<py::gil_scoped_release>(),
         "Benchmark baseline: seconds of raw OcTree::insertPointCloud calls on the clouds insert_scan builds.");
 }
 

@@ -16,6 +16,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <unordered_set>
 
 #include <dynamicEDT3D/dynamicEDTOctomap.h>
@@ -24,6 +25,7 @@
 #include "riskplan/mapping/errors.hpp"
 #include "riskplan/mapping/scene.hpp"
 #include "riskplan/mapping/sonar.hpp"
+#include "parallel.hpp"
 
 namespace riskplan::mapping {
 namespace {
@@ -79,6 +81,41 @@ void ping_cloud(const SonarScan& scan, std::size_t p, double resolution, bool dr
 
 octomap::point3d to_point(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+
+/// The voxels one insertPointCloud(cloud, origin, max_range) call updates, computed exactly as
+/// OctoMap's computeUpdate does without a bounding box (same order of insertion, so the same
+/// sets): the voxels along each ray (up to max_range) free, endpoints within max_range occupied,
+/// occupied winning.
+struct PingKeys {
+  octomap::KeySet free, occupied;
+};
+
+void ping_keys(const octomap::OcTree& tree, const octomap::Pointcloud& cloud, const octomap::point3d& origin, double max_range,
+               octomap::KeyRay& ray, PingKeys& out) {
+  out.free.clear();
+  out.occupied.clear();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const octomap::point3d& p = cloud[i];
+    if ((p - origin).norm() <= max_range) {
+      if (tree.computeRayKeys(origin, p, ray)) out.free.insert(ray.begin(), ray.end());
+      octomap::OcTreeKey key;
+      if (tree.coordToKeyChecked(p, key)) out.occupied.insert(key);
+    } else {
+      const octomap::point3d end = origin + (p - origin).normalized() * static_cast<float>(max_range);
+      if (tree.computeRayKeys(origin, end, ray)) out.free.insert(ray.begin(), ray.end());
+    }
+  }
+  for (auto it = out.free.begin(); it != out.free.end();) {
+    if (out.occupied.count(*it)) it = out.free.erase(it);
+    else ++it;
+  }
+}
+
+/// What insertPointCloud does with the sets: free voxels first, then occupied ones.
+void apply_keys(octomap::OcTree& tree, const PingKeys& keys) {
+  for (const auto& k : keys.free) tree.updateNode(k, false);
+  for (const auto& k : keys.occupied) tree.updateNode(k, true);
 }
 
 /// The header of an OctoMap file: what AbstractOcTree::readHeader reads, checked here so that
@@ -285,13 +322,54 @@ void OccupancyMap::insert_ping(const Eigen::Vector3d& origin, const PointsRef& p
   impl_->inserted();
 }
 
-void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free) {
+void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free, std::size_t threads) {
   check_scan(scan);
   const double max_range = insert_max_range(scan.max_range_m);
-  octomap::Pointcloud cloud;
-  for (std::size_t p = 0; p < scan.pings; ++p) {
-    ping_cloud(scan, p, resolution(), dropouts_as_free, cloud);
-    impl_->tree->insertPointCloud(cloud, to_point(scan.origins.row(static_cast<Eigen::Index>(p)).transpose()), max_range);
+  octomap::OcTree& tree = *impl_->tree;
+  auto origin = [&](std::size_t p) { return to_point(scan.origins.row(static_cast<Eigen::Index>(p)).transpose()); };
+  threads = detail::resolve_threads(threads);
+  if (threads <= 1 || scan.pings < 2) {
+    octomap::Pointcloud cloud;
+    for (std::size_t p = 0; p < scan.pings; ++p) {
+      ping_cloud(scan, p, resolution(), dropouts_as_free, cloud);
+      tree.insertPointCloud(cloud, origin(p), max_range);
+    }
+    impl_->inserted();
+    return;
+  }
+  // A two-stage pipeline: while this thread applies batch k's updates in ping order, the other
+  // threads compute batch k + 1's key sets (ray tracing only reads the tree's geometry).
+  constexpr std::size_t kBatch = 8;
+  std::vector<PingKeys> current(kBatch), next(kBatch);
+  auto compute = [&](std::size_t first, std::vector<PingKeys>& out) {
+    const std::size_t n = std::min(kBatch, scan.pings - first);
+    detail::parallel_for(n, threads - 1, 1, [&](std::size_t b, std::size_t e) {
+      octomap::Pointcloud cloud;
+      octomap::KeyRay ray;
+      for (std::size_t i = b; i < e; ++i) {
+        ping_cloud(scan, first + i, resolution(), dropouts_as_free, cloud);
+        ping_keys(tree, cloud, origin(first + i), max_range, ray, out[i]);
+      }
+    });
+  };
+  compute(0, current);
+  for (std::size_t first = 0; first < scan.pings; first += kBatch) {
+    std::exception_ptr error;
+    std::thread worker;
+    if (first + kBatch < scan.pings) {
+      worker = std::thread([&] {
+        try {
+          compute(first + kBatch, next);
+        } catch (...) {
+          error = std::current_exception();
+        }
+      });
+    }
+    const std::size_t n = std::min(kBatch, scan.pings - first);
+    for (std::size_t i = 0; i < n; ++i) apply_keys(tree, current[i]);
+    if (worker.joinable()) worker.join();
+    if (error) std::rethrow_exception(error);
+    std::swap(current, next);
   }
   impl_->inserted();
 }
@@ -538,7 +616,7 @@ MapQuality map_quality(const OccupancyMap& map, const Scene& scene, const SonarS
   return q;
 }
 
-double octomap_insert_baseline_s(const SonarScan& scan, double resolution_m, bool dropouts_as_free) {
+double octomap_insert_baseline_s(const SonarScan& scan, double resolution_m, bool dropouts_as_free, OccupancyMap* result) {
   if (!(resolution_m > 0.0)) throw std::invalid_argument("octomap_insert_baseline_s: resolution must be > 0");
   check_scan(scan);
   std::vector<octomap::Pointcloud> clouds(scan.pings);
@@ -550,6 +628,11 @@ double octomap_insert_baseline_s(const SonarScan& scan, double resolution_m, boo
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t p = 0; p < scan.pings; ++p) tree.insertPointCloud(clouds[p], origins[p], max_range);
   const auto t1 = std::chrono::steady_clock::now();
+  if (result) {
+    OccupancyMap out(resolution_m);
+    out.impl_->tree = std::make_shared<octomap::OcTree>(tree);
+    *result = std::move(out);
+  }
   return std::chrono::duration<double>(t1 - t0).count();
 }
 

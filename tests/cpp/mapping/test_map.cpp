@@ -402,14 +402,24 @@ TEST(MapQualityTest, HighOnABoxOnTheSeafloorAndDropsWhenCorrupted) {
   EXPECT_EQ(empty.recall, 0.0);
 }
 
-TEST(MapBaseline, InsertScanMatchesRawOctoMap) {
+TEST(MapBaseline, InsertScanMatchesRawOctoMapForAnyThreadCount) {
   const SonarScan scan = sonar_survey(box_on_seafloor(), small_sonar(), survey(40), 3);
-  const double raw = octomap_insert_baseline_s(scan, 0.5);
+  OccupancyMap raw_map;
+  const double raw = octomap_insert_baseline_s(scan, 0.5, false, &raw_map);
   EXPECT_GT(raw, 0.0);
-  // Same clouds, same tree.
-  OccupancyMap m(0.5);
-  m.insert_scan(scan);
-  EXPECT_EQ(leaves(*m.octree()), leaves(*surveyed_map().octree()));
+  const auto expected = leaves(*raw_map.octree());
+  ASSERT_GT(expected.size(), 1000u);
+  // Same clouds, same tree: serial (insertPointCloud itself) and pipelined key tracing.
+  for (std::size_t threads : {1u, 2u, 3u, 5u}) {
+    OccupancyMap m(0.5);
+    m.insert_scan(scan, false, threads);
+    EXPECT_EQ(leaves(*m.octree()), expected) << threads << " threads";
+  }
+  EXPECT_EQ(leaves(*surveyed_map().octree()), expected);
+  OccupancyMap raw_free, ours_free(0.5);
+  octomap_insert_baseline_s(scan, 0.5, true, &raw_free);
+  ours_free.insert_scan(scan, true, 2);
+  EXPECT_EQ(leaves(*ours_free.octree()), leaves(*raw_free.octree()));
 }
 
 TEST(MapSensorModel, HitMissClampingAndThresholdAreTheConfiguredOnes) {

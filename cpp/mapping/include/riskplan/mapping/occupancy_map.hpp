@@ -96,11 +96,13 @@ class OccupancyMap {
   /// once); a point farther than max_range_m (> 0) from the origin inserts free space up to
   /// max_range_m only.
   void insert_ping(const Eigen::Vector3d& origin, const PointsRef& points, double max_range_m);
-  /// Every ping of a survey, one insertPointCloud each. Hit beams insert their endpoint; NoReturn
-  /// beams (clear water) insert free space up to the scan's max range. Dropout, TooClose and
-  /// Beyond beams insert nothing unless `dropouts_as_free`, when they too count as clear water
-  /// (what a sonar that cannot tell a lost echo from open water would do).
-  void insert_scan(const SonarScan& scan, bool dropouts_as_free = false);
+  /// Every ping of a survey, each exactly as one insertPointCloud call. Hit beams insert their
+  /// endpoint; NoReturn beams (clear water) insert free space up to the scan's max range.
+  /// Dropout, TooClose and Beyond beams insert nothing unless `dropouts_as_free`, when they too
+  /// count as clear water (what a sonar that cannot tell a lost echo from open water would do).
+  /// With `threads` > 1 (0: all cores) the other threads trace the rays of the next pings while
+  /// this one applies the updates in ping order: the map is identical for any thread count.
+  void insert_scan(const SonarScan& scan, bool dropouts_as_free = false, std::size_t threads = 0);
 
   /// Writes `.bt` (maximum-likelihood free/occupied, pruned copy; the live tree is untouched) or
   /// `.ot` (full log-odds) by the extension. The file is written next to its destination and
@@ -133,6 +135,7 @@ class OccupancyMap {
   std::shared_ptr<const octomap::OcTree> octree() const;
 
  private:
+  friend double octomap_insert_baseline_s(const SonarScan&, double, bool, OccupancyMap*);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
@@ -153,6 +156,8 @@ MapQuality map_quality(const OccupancyMap& map, const Scene& scene, const SonarS
 /// Benchmark baseline: inserts the survey into a fresh octomap::OcTree of `resolution_m` by
 /// calling insertPointCloud directly on the same point clouds insert_scan() builds (prepared
 /// before timing); returns the seconds spent in those calls.
-double octomap_insert_baseline_s(const SonarScan& scan, double resolution_m, bool dropouts_as_free = false);
+/// With `result`, the tree built is returned in it (for tests).
+double octomap_insert_baseline_s(const SonarScan& scan, double resolution_m, bool dropouts_as_free = false,
+                                 OccupancyMap* result = nullptr);
 
 }  // namespace riskplan::mapping
