@@ -3,6 +3,7 @@
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 #include <Eigen/LU>
+#include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -454,16 +455,24 @@ struct Solver {
 
   // ---------------------------------------------------------------- sweeps
   /// One Gauss-Seidel sweep over v; returns the largest change. Cost/Prob.
+  /// Cost: transitions back to the updated super state itself (self-loops, mass s) are solved
+  /// exactly, v(u) = (k + sum_{t != u} p v(t)) / (1 - s): the fixpoint of the state's own update,
+  /// which keeps the iterates below the optimum (T is monotone and the optimum is a fixpoint).
   double sweep_linear(const Block& b, const std::vector<double>& kc, std::vector<double>& v) const {
     double delta = 0;
     const bool mx = maximize();
+    const bool self_exact = mode == Mode::Cost;
     const std::uint32_t* tg = b.tg.data();
     const double* w = b.w.data();
     for (std::uint32_t u = 0; u < b.ns; ++u) {
       double best = mx ? -kInf : kInf;
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
-        double q = kc[k];
-        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += w[t] * v[tg[t]];
+        double q = kc[k], self = 0;
+        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) {
+          if (self_exact && tg[t] == u) self += w[t];
+          else q += w[t] * v[tg[t]];
+        }
+        if (self > 0) q = self < 1.0 - 1e-15 ? q / (1.0 - self) : kInf;
         best = mx ? std::max(best, q) : std::min(best, q);
       }
       if (b.sbeg[u] == b.sbeg[u + 1]) best = mx ? 0.0 : kInf;
@@ -485,6 +494,8 @@ struct Solver {
     return mx + std::log(sum);
   }
 
+  /// Log-space Gauss-Seidel sweep; self-loops solved exactly as in sweep_linear: with self mass
+  /// S = sum_self p e^(lambda c), W(u) = ln(K + sum_{t != u} e^(w + W(t))) - ln(1 - S), +inf if S >= 1.
   double sweep_log(const Block& b, const std::vector<double>& kc, std::vector<double>& v) const {
     double delta = 0;
     const std::uint32_t* tg = b.tg.data();
@@ -494,7 +505,12 @@ struct Solver {
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
         const auto t0 = b.cbeg[k], t1 = b.cbeg[k + 1];
         double mx = kc[k];
+        bool has_self = false;
         for (auto t = t0; t < t1; ++t) {
+          if (tg[t] == u) {
+            has_self = true;
+            continue;
+          }
           const double x = w[t] + v[tg[t]];
           mx = x > mx ? x : mx;
         }
@@ -502,9 +518,14 @@ struct Solver {
         if (!(mx < kInf)) {
           q = kInf;
         } else {
-          double sum = kc[k] == -kInf ? 0.0 : std::exp(kc[k] - mx);
-          for (auto t = t0; t < t1; ++t) sum += std::exp(w[t] + v[tg[t]] - mx);
-          q = mx + std::log(sum);
+          double sum = kc[k] == -kInf || mx == -kInf ? 0.0 : std::exp(kc[k] - mx), self = 0;
+          for (auto t = t0; t < t1; ++t) {
+            if (tg[t] == u) self += std::exp(w[t]);
+            else sum += std::exp(w[t] + v[tg[t]] - mx);
+          }
+          if (has_self && !(self < 1.0 - 1e-15)) q = kInf;  // the retry loop alone diverges
+          else if (mx == -kInf) q = -kInf;  // only self-loops with mass < 1 (rewards): unbounded
+          else q = mx + std::log(sum) - (has_self ? std::log1p(-self) : 0.0);
         }
         best = q < best ? q : best;
       }
@@ -515,26 +536,44 @@ struct Solver {
     return delta;
   }
 
-  std::vector<std::uint32_t> greedy(const Block& b, const std::vector<double>& kc, const std::vector<double>& v) const {
+  /// Greedy local policy w.r.t. @p v. With @p tie_tol > 0 (only where the policy is then evaluated
+  /// exactly, so its values stay sound), a choice within tie_tol of the best Q is replaced by the
+  /// lowest-indexed such choice: equal Q values then give the same policy whatever rounding noise
+  /// or convergence order (e.g. exact self-loop updates) separates them. Why it matters: the
+  /// heuristic search verifies its envelope with this solver and expands the tips the returned
+  /// policy reaches; on problems with many tied optimal plans (the paper's 40states), breaking
+  /// ties by noise made it wander across equivalent branches (97 -> 3946 expansions).
+  std::vector<std::uint32_t> greedy(const Block& b, const std::vector<double>& kc, const std::vector<double>& v,
+                                    double tie_tol = 0.0) const {
     std::vector<std::uint32_t> pol(b.ns, kNone);
+    auto qv = [&](std::uint32_t k) {
+      if (mode == Mode::Log) return q_log(b, k, kc[k], v);
+      double q = kc[k];
+      for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * v[b.tg[t]];
+      return q;
+    };
     for (std::uint32_t u = 0; u < b.ns; ++u) {
       double best = maximize() ? -kInf : kInf;
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
-        double q;
-        if (mode == Mode::Log) {
-          q = q_log(b, k, kc[k], v);
-        } else {
-          q = kc[k];
-          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * v[b.tg[t]];
-        }
+        const double q = qv(k);
         if (pol[u] == kNone || (maximize() ? q > best : q < best)) {
           best = q;
           pol[u] = k;
         }
       }
+      if (tie_tol > 0 && !maximize() && std::isfinite(best))
+        for (auto k = b.sbeg[u]; k < pol[u]; ++k)
+          if (qv(k) <= best + tie_tol) {
+            pol[u] = k;
+            break;
+          }
     }
     return pol;
   }
+
+  /// Ties for greedy(): far below the bracket's target (a tied choice costs at most this much more,
+  /// so the bracket can still close) and far above the rounding of a Q value.
+  static double tie_tolerance(double target) { return 1e-3 * target; }
 
   /// Super states that reach an exit with positive probability under pol (1) or not (0).
   std::vector<std::uint8_t> reaches_exit(const Block& b, const std::vector<std::uint32_t>& pol) const {
@@ -567,8 +606,42 @@ struct Solver {
   /// Exact values of the local policy pol with the hi exit constants. For Log, @p scale is a
   /// finite estimate used to scale the system (values are exact regardless). False when the policy
   /// is improper or (Log) its utility is infinite.
+  /// BiCGSTAB with iterative refinement (residual recomputed, correction solved) until the
+  /// residual is at the rounding level of the system. False if the solver makes no progress.
+  template <class SpMat, class It>
+  static bool refined_solve(const SpMat& a, It& it, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
+                            Eigen::VectorXd& x) {
+    // Restarted in chunks of iterations while the residual keeps falling (a policy with
+    // infinite utility gives an indefinite system on which BiCGSTAB does not converge).
+    x = guess;
+    double prev = kInf;
+    bool converged = false;
+    for (int chunk = 0; chunk < 40 && !converged; ++chunk) {
+      Eigen::VectorXd next = it.solveWithGuess(rhs, x);
+      if (!next.allFinite()) return false;
+      const double err = it.error();
+      if (!(err < prev)) return false;
+      x = std::move(next);
+      converged = it.info() == Eigen::Success;
+      if (!converged && chunk >= 2 && !(err < 0.7 * prev)) return false;
+      prev = err;
+    }
+    if (!converged) return false;
+    for (int round = 0; round < 6; ++round) {
+      const Eigen::VectorXd r = rhs - a * x;
+      const double scale = rhs.lpNorm<Eigen::Infinity>() + x.lpNorm<Eigen::Infinity>();
+      if (r.lpNorm<Eigen::Infinity>() <= 1e-15 * scale) break;
+      const Eigen::VectorXd dx = it.solve(r);
+      if (!dx.allFinite() || (it.info() != Eigen::Success && !(it.error() < 1e-3))) break;
+      x += dx;
+    }
+    return true;
+  }
+
+  /// @p iterative: BiCGSTAB instead of a sparse LU (large blocks); the values are then approximate
+  /// and only used through certificates that check them (large_block_pi).
   bool evaluate(const Block& b, const std::vector<std::uint32_t>& pol, const std::vector<double>& scale,
-                std::vector<double>& out, std::vector<double>* steps = nullptr) const {
+                std::vector<double>& out, std::vector<double>* steps = nullptr, bool iterative = false) const {
     for (std::uint32_t u = 0; u < b.ns; ++u)
       if (pol[u] == kNone) return false;
     const auto good = reaches_exit(b, pol);
@@ -608,12 +681,24 @@ struct Solver {
       }
       SpMat a(n, n);
       a.setFromTriplets(trip.begin(), trip.end());
-      Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
-      lu.compute(a);
-      if (lu.info() != Eigen::Success) return false;
-      x = lu.solve(rhs);
-      if (lu.info() != Eigen::Success) return false;
-      if (steps) y = lu.solve(Eigen::VectorXd::Ones(n));
+      if (iterative) {
+        Eigen::BiCGSTAB<SpMat> it;
+        it.setTolerance(1e-10);
+        it.setMaxIterations(100);
+        it.compute(a);
+        if (it.info() != Eigen::Success) return false;
+        Eigen::VectorXd guess(n);
+        for (std::uint32_t u = 0; u < n; ++u) guess[u] = mode == Mode::Log ? 1.0 : (std::isfinite(scale[u]) ? scale[u] : 0.0);
+        if (!refined_solve(a, it, rhs, guess, x)) return false;
+        if (steps && !refined_solve(a, it, Eigen::VectorXd::Ones(n), Eigen::VectorXd::Ones(n), y)) return false;
+            } else {
+        Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
+        lu.compute(a);
+        if (lu.info() != Eigen::Success) return false;
+        x = lu.solve(rhs);
+        if (lu.info() != Eigen::Success) return false;
+        if (steps) y = lu.solve(Eigen::VectorXd::Ones(n));
+      }
     }
     out.resize(n);
     for (std::uint32_t u = 0; u < n; ++u) {
@@ -673,6 +758,129 @@ struct Solver {
       }
     }
     return true;
+  }
+
+  /// Upper certificate for policy @p pol (proper): u = value + tau d with T_pol u <= u at every
+  /// super state (hi exit constants), checked with a rounding margin. Why: T_pol is monotone and
+  /// affine (in U = e^W for Log) with T_pol u <= u; properness (every state reaches an exit with
+  /// positive probability) makes T_pol^n u - u strictly decreasing along every path, so the
+  /// spectral radius of its linear part is < 1 and v_pol = lim T_pol^n u <= u.
+  bool upper_certificate(const Block& b, const std::vector<std::uint32_t>& pol, const std::vector<double>& value,
+                         const std::vector<double>& d, double tau, std::vector<double>& u) const {
+    const std::uint32_t n = b.ns;
+    u.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) u[i] = value[i] + tau * d[i];
+    constexpr double ulp = 1.2e-16;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const auto k = pol[i];
+      const auto t0 = b.cbeg[k], t1 = b.cbeg[k + 1];
+      const double nterms = static_cast<double>(t1 - t0 + 2);
+      double q, err;
+      if (mode == Mode::Log) {
+        q = q_log(b, k, b.k_hi[k], u);
+        err = 16.0 * nterms * ulp * (std::abs(q) + 1.0);
+      } else {
+        q = b.k_hi[k];
+        double mag = std::abs(q);
+        for (auto t = t0; t < t1; ++t) {
+          q += b.w[t] * u[b.tg[t]];
+          mag += std::abs(b.w[t] * u[b.tg[t]]);
+        }
+        err = 4.0 * nterms * ulp * (mag + 1.0);
+      }
+      if (!(q + err <= u[i] - 4.0 * ulp * std::abs(u[i]))) return false;
+    }
+    return true;
+  }
+
+  /// Large blocks (no sparse LU): policy iteration from the greedy policy of @p vlo, each policy
+  /// evaluated by BiCGSTAB; at every policy both certificates are tried (upper: u = v + tau_u d
+  /// with T_pol u <= u; lower: l = v - exit_gap - tau_l d with T l >= l). On success @p vlo is
+  /// raised to l, @p vhi is u and @p pol the policy (upper - lower <= target). False when the
+  /// policies stop improving before both certificates hold (the caller keeps iterating values).
+  bool large_block_pi(const Block& b, std::vector<double>& vlo, double target, std::vector<double>& vhi,
+                      std::vector<std::uint32_t>& pol) {
+    if (target <= b.exit_gap) return false;
+    auto g = greedy(b, b.k_lo, vlo, tie_tolerance(target));
+    {
+      // Make it proper: states that do not reach an exit under g take the attractor's choice
+      // (which moves closer to an exit or to a state that reaches one).
+      const auto good = reaches_exit(b, g);
+      std::vector<std::uint32_t> att;
+      for (std::uint32_t i = 0; i < b.ns; ++i)
+        if (!good[i]) {
+          if (att.empty()) att = attractor(b);
+          g[i] = att[i];
+        }
+    }
+    std::vector<double> val, d, u, l, scale = vlo;
+    for (int iter = 0; iter < 60; ++iter) {
+      if (!evaluate(b, g, scale, val, &d, true) || d.empty()) {
+        if (iter > 0) return false;
+        g = attractor(b);
+        if (!evaluate(b, g, scale, val, &d, true) || d.empty()) return false;
+      }
+      ++sweeps;
+      updates += b.tg.size();
+      // Residual of the approximate solution, in units of d: T_g v - v <= r d.
+      double r = 0, dmax = 0;
+      for (std::uint32_t i = 0; i < b.ns; ++i) {
+        const auto k = g[i];
+        double q;
+        if (mode == Mode::Log) {
+          q = q_log(b, k, b.k_hi[k], val);
+        } else {
+          q = b.k_hi[k];
+          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * val[b.tg[t]];
+        }
+        r = std::max(r, std::abs(q - val[i]) / d[i]);  // |T_g v - v| <= r d
+        dmax = std::max(dmax, d[i]);
+      }
+      updates += b.tg.size();
+      // Both certificates get 0.45 of the room (upper - lower = (tau_u + tau_l) d + exit_gap <=
+      // target); they hold when the residual |T_g v - v| is below tau d minus the rounding margin.
+      const double room = (target - b.exit_gap) / dmax;
+      const double tau = 0.45 * room;
+      if (r * dmax < tau && upper_certificate(b, g, val, d, tau, u)) {
+        updates += b.tg.size();
+        if (lower_certificate(b, val, d, tau, l)) {
+          updates += b.tg.size();
+          for (std::uint32_t i = 0; i < b.ns; ++i) vlo[i] = std::max(vlo[i], std::min(l[i], u[i]));
+          vhi = u;
+          pol = g;
+          return true;
+        }
+        updates += b.tg.size();
+      }
+      // Policy improvement on the hi constants (switch only on a clear improvement).
+      bool changed = false;
+      for (std::uint32_t i = 0; i < b.ns; ++i) {
+        double cur = 0, best = kInf;
+        std::uint32_t arg = g[i];
+        for (auto k = b.sbeg[i]; k < b.sbeg[i + 1]; ++k) {
+          double q;
+          if (mode == Mode::Log) {
+            q = q_log(b, k, b.k_hi[k], val);
+          } else {
+            q = b.k_hi[k];
+            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * val[b.tg[t]];
+          }
+          if (k == g[i]) cur = q;
+          if (q < best) {
+            best = q;
+            arg = k;
+          }
+        }
+        if (arg != g[i] && best < cur - 1e-13 * std::max(1.0, std::abs(cur))) {
+          g[i] = arg;
+          changed = true;
+        }
+      }
+      updates += b.tg.size();
+      if (!changed) return false;
+      scale = val;
+    }
+    return false;
   }
 
   /// Optimistic upper bound for large blocks (no sparse factorization): u = vlo + tau, then a few
@@ -859,8 +1067,13 @@ struct Solver {
             bool have = false;
             if (b.ns > kExactEvaluationLimit) {
               have = optimistic_upper(b, vlo, 0.5 * target, cand, g);
+              if (!have && local >= 8 && large_block_pi(b, vlo, target, cand, g)) {
+                pol = g;
+                vhi = cand;
+                break;
+              }
             } else {
-              g = greedy(b, b.k_lo, vlo);
+              g = greedy(b, b.k_lo, vlo, tie_tolerance(target));
               have = evaluate(b, g, vlo, cand, &steps);
             }
             if (have) {
@@ -887,7 +1100,7 @@ struct Solver {
                 vhi = cand;
                 break;
               }
-            } else if (mode == Mode::Log && local >= 64 && !(delta < 0.5 * last_check_delta)) {
+            } else if (mode == Mode::Log && local >= 64 && !(delta < 0.25 * last_check_delta)) {
               // The iterates are not contracting: look for a divergence certificate.
               auto cert = divergence_certificate(b, vlo);
               std::vector<StateId> gone;

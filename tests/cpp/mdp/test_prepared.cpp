@@ -161,3 +161,21 @@ TEST(Prepared, ThreadsShareOnePreparedModel) {
     expect_identical(a[i], solve(m, at(gammas[i], DeadEndMode::MaxProb)), "plain");
   }
 }
+
+TEST(Prepared, PureSelfLoopChoiceInsideACycle) {
+  // s0: "go" to s1 (cost 1) or a pure self-loop (cost 1, never proper); s1: back to s0 or the
+  // goal, 1/2 each (cost 1). Optimum: always go; E[C] = 4, U = e^(2 lambda)/2 / (1 - e^(2 lambda)/2).
+  const auto m = make({S{false, {{{1, 1.0, 1.0}}, {{0, 1.0, 1.0}}}}, S{false, {{{0, 0.5, 1.0}, {2, 0.5, 1.0}}}}, S{true, {}}});
+  const PreparedMdp pm(m);
+  for (double g : {1.0, 0.9, 0.8}) {
+    const double l = -std::log(g), e = std::exp(2 * l) / 2;
+    const double exact = g == 1.0 ? 4.0 : std::log(e / (1 - e)) / l;
+    for (const auto& r : {solve(m, at(g)), solve(pm, at(g))}) {
+      ASSERT_TRUE(r.feasible) << g;
+      EXPECT_LE(r.lower_bound, exact + 1e-12) << g;
+      EXPECT_GE(r.upper_bound, exact - 1e-12) << g;
+      EXPECT_LE(r.upper_bound - r.lower_bound, 1.01e-9) << g;
+      EXPECT_EQ(r.policy[0], 0) << g;
+    }
+  }
+}
