@@ -255,6 +255,21 @@ sweep:
   dead_ends: penalty
   dead_end_penalty: 1000.0
 
+# Refinement of the candidate plans (riskplan refine): OMPL only where a straight move is blocked.
+motion:
+  planner: rrt_connect
+  time_limit_s: 1.0
+  max_iterations: 2000
+  margin: 0.1
+  unknown_space: map
+  corner_radius: 10.0
+  sample_rate_hz: 10.0
+  max_clearance: 5.0
+  # The small tank's helix (r 2 m, 1 m from the tank) is not free in the 0.5 m map for the 0.4 m
+  # sphere + margin: voxels make the tank look up to ~0.7 m fatter; it is flown at r 2.25 m.
+  helix_max_expansion: 1.0
+  seed: 1
+
 assessment:
   runs_per_plan: 10
   seed: 1

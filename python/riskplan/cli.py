@@ -71,6 +71,13 @@ def _parser() -> argparse.ArgumentParser:
     md.add_argument("--seed", type=int, help="seed of the sonar noise when surveying")
     md.add_argument("--json", action="store_true")
 
+    rf = sub.add_parser("refine", help="refine the candidate plans into trajectories (OMPL + FCL paths, LIPB timing)")
+    rf.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
+    rf.add_argument("--model-dir", metavar="DIR", help="folder from 'riskplan model' (default: run map, model and sweep now)")
+    rf.add_argument("--map", metavar="MAP", help="occupancy map (default: DIR/map.ot or .bt, else a new survey)")
+    rf.add_argument("--out-dir", required=True, metavar="DIR", help="folder for trajectories/<id>.json and refine.json")
+    rf.add_argument("--json", action="store_true")
+
     b = sub.add_parser("bench", help="the benchmark suite (see benchmarks/README.md)")
     b.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
     b.add_argument("--data", help="the shared/data folder (default: ../shared/data beside the repository)")
@@ -239,11 +246,33 @@ def _cmd_model(a) -> int:
     return 0
 
 
+def _cmd_refine(a) -> int:
+    from riskplan import model, refine
+
+    out = refine.refine(a.scenario, a.model_dir, a.out_dir, map=a.map, progress=model.stderr_progress)
+    if a.json:
+        _print_json(out)
+        return 0
+    header = f"{'id':<4} {'ok':<3} {'length m':>9} {'duration s':>10} {'min clr m':>9} {'refine ms':>9}  trajectory / reason"
+    print(header)
+    print("-" * len(header))
+    for p in out["plans"]:
+        if p["ok"]:
+            print(f"{p['id']:<4} {'yes':<3} {p['low_level_length']:>9.2f} {p['duration']:>10.1f} {_fmt(p['min_clearance']):>9} "
+                  f"{p['refine_s'] * 1e3:>9.1f}  {p['trajectory']}")
+        else:
+            print(f"{p['id']:<4} {'no':<3} {'-':>9} {'-':>10} {'-':>9} {p['refine_s'] * 1e3:>9.1f}  {p['reason']}")
+    t = out["timings"]
+    print(f"time: map {t['map_s']:.3f} s, model {t['model_s']:.3f} s, sweep {t['sweep_s']:.3f} s, "
+          f"refiner setup {t['setup_s']:.3f} s, refine (all plans) {t['refine_s']:.3f} s, total {t['total_s']:.3f} s")
+    return 0
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return {"solve": _cmd_solve, "sweep": _cmd_sweep, "ground": _cmd_ground, "bench": _cmd_bench,
-                "map": _cmd_map, "model": _cmd_model}[args.command](args)
+                "map": _cmd_map, "model": _cmd_model, "refine": _cmd_refine}[args.command](args)
     except _core.ParseError as e:
         print(str(e), file=sys.stderr)
     except (ValueError, _core.StateLimitExceeded, OSError, RuntimeError) as e:

@@ -1061,6 +1061,25 @@ class EnvironmentConfig:
 
 
 @dataclass(frozen=True)
+class MotionConfig:
+    """Refinement of the candidate plans into trajectories (``riskplan refine``; riskplan::motion)."""
+
+    planner: str = F(_Str(("rrt_connect", "rrt_star", "informed_rrt_star", "bit_star")), "rrt_connect",
+                     "OMPL planner of moves whose straight segment is blocked")
+    time_limit_s: float = F(_POSITIVE, 1.0, "wall-clock budget of one move query (s)")
+    max_iterations: int = F(_Number(1, integer=True), 2000, "iterations after which an optimizing planner stops")
+    margin: float = F(_NONNEG, 0.1, "safety margin added to roadmap.vehicle_radius in the collision checks (m)")
+    unknown_space: str = F(_Str(("map", "obstacle", "free")), "map",
+                           "never-observed voxels: 'obstacle', 'free', or 'map': as map.unknown_space says "
+                           "(occupied: obstacle; risk, free: free, as in the roadmap's collision check)")
+    corner_radius: float = F(_NONNEG, 10.0, "LIPB corner blend radius r (m); blends use min(r, half of each segment)")
+    sample_rate_hz: float = F(_POSITIVE, 10.0, "trajectory sample rate (Hz)")
+    max_clearance: float = F(_POSITIVE, 5.0, "clearance queries are capped here (m)")
+    helix_max_expansion: float = F(_NONNEG, 1.0, "a helix that is not free in the map is flown up to this much wider (m; 0: report it)")
+    seed: int = F(_Number(0, integer=True), 1, "seed of the planning queries")
+
+
+@dataclass(frozen=True)
 class SweepConfig:
     """The gamma sweep that produces the candidate plans."""
 
@@ -1173,6 +1192,7 @@ class Scenario:
     vehicle: VehicleConfig = F(_Nested(VehicleConfig), factory=VehicleConfig, doc="vehicle")
     environment: EnvironmentConfig = F(_Nested(EnvironmentConfig), factory=EnvironmentConfig, doc="simulated conditions")
     sweep: SweepConfig = F(_Nested(SweepConfig), factory=SweepConfig, doc="gamma sweep")
+    motion: MotionConfig = F(_Nested(MotionConfig), factory=MotionConfig, doc="plan refinement into trajectories")
     assessment: AssessmentConfig = F(_Nested(AssessmentConfig), factory=AssessmentConfig, doc="plan assessment")
     # schema_version first: it says how to read the rest.
     _key_order = ("schema_version", "name", "description")

@@ -117,6 +117,8 @@ void RefineOptions::validate() const {
   if (!(margin_m >= 0.0) || !std::isfinite(margin_m))
     throw std::invalid_argument("RefineOptions.margin_m: expected a finite value >= 0, got " + fmt(margin_m));
   if (max_iterations < 1) throw std::invalid_argument("RefineOptions.max_iterations: expected at least 1");
+  if (!(helix_max_expansion_m >= 0.0) || !std::isfinite(helix_max_expansion_m))
+    throw std::invalid_argument("RefineOptions.helix_max_expansion_m: expected a finite value >= 0, got " + fmt(helix_max_expansion_m));
   TimingOptions t = timing;
   t.free_clearance_m = collision_radius_m();
   try {
@@ -545,18 +547,43 @@ PlanResult Refiner::refine_plan(const std::string& plan_id, const std::vector<Ac
       if (!path.empty()) append(path, static_cast<std::int32_t>(i), a.speed_mps > 0.0 ? std::min(a.speed_mps, vmax) : vmax);
     } else if (a.kind == ActionSpec::Kind::Helix) {
       rep.method = "helix";
-      const Points hv = a.helix.vertices();
+      rep.straight_length_m = a.helix.length_m();
+      // The nominal helix, else (when it is not free) the same helix pushed outwards in steps of
+      // half a voxel up to helix_max_expansion_m, entered radially from the inspection waypoint.
+      const double step = 0.5 * m.octree->getResolution();
+      const int max_k = static_cast<int>(std::floor(m.o.helix_max_expansion_m / step + 1e-9));
       std::vector<Eigen::Vector3d> h;
-      for (Eigen::Index k = 0; k < hv.rows(); ++k) h.push_back(hv.row(k).transpose());
-      rep.straight_length_m = a.helix.length_m() + (h.back() - h.front()).norm();
-      for (std::size_t k = 0; k < h.size() && rep.reason.empty(); ++k) {
-        const std::string w = m.why(h[k]);
-        if (!w.empty()) rep.reason = "helix vertex " + std::to_string(k) + " " + fmt_point(h[k]) + " is not free: " + w;
-        else if (k + 1 < h.size() && !m.capsule_free(h[k], h[k + 1], m.R))
-          rep.reason = "the helix between vertices " + std::to_string(k) + " and " + std::to_string(k + 1) + " " + fmt_point(h[k]) + " - " +
-                       fmt_point(h[k + 1]) + " is not free";
+      std::string first_reason;
+      for (int k = 0; k <= max_k; ++k) {
+        HelixSpec hs = a.helix;
+        hs.radius_m += k * step;
+        const Points hv = hs.vertices();
+        std::vector<Eigen::Vector3d> cand;
+        if (k > 0) cand.push_back(a.helix.point(0.0));
+        for (Eigen::Index j = 0; j < hv.rows(); ++j) cand.push_back(hv.row(j).transpose());
+        std::string why_not;
+        for (std::size_t j = 0; j < cand.size() && why_not.empty(); ++j) {
+          const std::string w = m.why(cand[j]);
+          if (!w.empty()) why_not = "helix vertex " + std::to_string(j) + " " + fmt_point(cand[j]) + " is not free: " + w;
+          else if (j + 1 < cand.size() && !m.capsule_free(cand[j], cand[j + 1], m.R))
+            why_not = "the helix between vertices " + std::to_string(j) + " and " + std::to_string(j + 1) + " " + fmt_point(cand[j]) +
+                      " - " + fmt_point(cand[j + 1]) + " is not free";
+        }
+        if (why_not.empty()) {
+          h = cand;
+          if (k > 0) {
+            rep.method = "helix r=" + fmt(hs.radius_m);
+            rep.helix_radius_m = hs.radius_m;
+          } else {
+            rep.helix_radius_m = hs.radius_m;
+          }
+          break;
+        }
+        if (k == 0) first_reason = why_not;
       }
-      if (rep.reason.empty()) {
+      if (h.empty()) {
+        rep.reason = first_reason + (max_k > 0 ? " (nor with the radius enlarged by up to " + fmt(max_k * step) + " m)" : "");
+      } else {
         // Back from the helix's end to its entry point (the inspection waypoint).
         ActionReport back;
         back.method = "helix";
@@ -565,11 +592,12 @@ PlanResult Refiner::refine_plan(const std::string& plan_id, const std::vector<Ac
         if (ret.empty()) {
           rep.reason = back.reason;
         } else {
-          if (back.method != "helix" && back.method != "straight") rep.method = "helix+" + back.method;
+          if (back.method != "helix" && back.method != "straight") rep.method += "+" + back.method;
           path = h;
           path.insert(path.end(), ret.begin() + 1, ret.end());
           const double v = std::min(a.helix.speed_mps, vmax);
           append(path, static_cast<std::int32_t>(i), v);
+          rep.straight_length_m += (h.back() - h.front()).norm();
         }
       }
     } else {  // Station

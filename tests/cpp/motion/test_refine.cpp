@@ -244,10 +244,23 @@ TEST(Helix, InspectionAroundAColumn) {
   EXPECT_NEAR(turned / (2 * M_PI), 4.0, 0.1);
   EXPECT_NEAR(res.actions[1].straight_length_m, h.length_m() + 3.0, 1e-9);
   // A helix too tight for the column is reported.
-  h.radius_m = 1.8;
-  const auto bad = r.refine_plan("H2", {ActionSpec::inspect_helix("tight", h)});
+  // A helix too tight for the column: reported without enlargement, pushed outwards with it.
+  h.radius_m = 2.1;  // its entry point (on the y axis) is free, its diagonals are not
+  auto o = options();
+  o.helix_max_expansion_m = 0.0;
+  Refiner strict(map, o);
+  const std::vector<ActionSpec> tight{ActionSpec::move("to", {10, 2, 8}, h.point(0)), ActionSpec::inspect_helix("tight", h)};
+  const auto bad = strict.refine_plan("H2", tight);
   EXPECT_FALSE(bad.ok);
   EXPECT_NE(bad.reason.find("not free"), std::string::npos) << bad.reason;
+  const auto wide = r.refine_plan("H2", tight);
+  ASSERT_TRUE(wide.ok) << "reason: " << wide.reason;
+  EXPECT_GT(wide.actions[1].helix_radius_m, 2.1);
+  EXPECT_LE(wide.actions[1].helix_radius_m, 3.1 + 1e-9);
+  EXPECT_NE(wide.actions[1].method.find("helix r="), std::string::npos);
+  EXPECT_EQ(test::first_collision(*map.octree(), wide.trajectory, 0.5, true), "");
+  h.radius_m = 0.5;  // inside the column: nothing within a metre is free
+  EXPECT_FALSE(r.refine_plan("H3", {ActionSpec::inspect_helix("inside", h)}).ok);
 }
 
 }  // namespace

@@ -74,6 +74,9 @@ struct RefineOptions {
   bool try_straight_line = true;   ///< take the straight segment when it is free (no OMPL query)
   bool simplify = true;            ///< OMPL shortcutting and vertex reduction of planned paths
   std::uint64_t seed = 1;          ///< seed of the planning queries
+  /// A helix that is not free is pushed outwards in steps of half a voxel up to this much (m), >= 0
+  /// (0: report it). The map's voxels make a structure look up to about a voxel diagonal fatter.
+  double helix_max_expansion_m = 1.0;
   double max_clearance_m = 5.0;    ///< clearance is capped here (m), > 0
   /// Planning region; empty (the default) means the map's known box.
   mapping::Aabb bounds;
@@ -121,7 +124,8 @@ struct ActionSpec {
 };
 const char* to_string(ActionSpec::Kind kind);
 
-/// What refining one action gave.
+/// What refining one action gave. For a helix, straight_length_m is the exact helix's length plus
+/// the straight way back, and an enlarged helix is named in `method` ("helix r=2.5").
 struct ActionReport {
   std::size_t index = 0;
   std::string name;
@@ -134,6 +138,7 @@ struct ActionReport {
   double straight_length_m = 0.0;  ///< the straight-line lower bound (start to end; a helix's exact length)
   std::size_t vertices = 0;        ///< path vertices
   bool hit_time_limit = false;     ///< the OMPL query stopped at time_limit_s (not reproducible)
+  double helix_radius_m = 0.0;     ///< Helix: the radius flown (the nominal one unless enlarged)
   std::vector<Eigen::Vector3d> path;  ///< the polyline (before blending)
 };
 

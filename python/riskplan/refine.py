@@ -1,0 +1,223 @@
+"""The refinement stage of the pipeline (DESIGN §1): candidate plans -> one trajectory each.
+
+>>> from riskplan import refine
+>>> out = refine.refine("scenarios/tank_field.yaml", out_dir="out")          # doctest: +SKIP
+>>> [(p["id"], p["low_level_length"], p["duration"]) for p in out["plans"]]  # doctest: +SKIP
+
+Each candidate's nominal action sequence is mapped onto the roadmap: ``move-<from>-<to>`` is a
+move between the two waypoints (``roadmap.json``), ``inspect-<target>`` the target's pattern (a
+helix from and back to its entry point, or a hold at a station for ``dwell_s``). The C++
+``riskplan::motion`` refiner (``refiner.hpp``) plans and times them: straight moves where the
+vehicle's sphere (``roadmap.vehicle_radius`` + ``motion.margin``) stays free, OMPL elsewhere,
+LIPB-style corner blends and a speed profile with the roadmap's clearance law (slow at the
+free-space limit, cruise from ``roadmap.critical_clearance`` on), each helix's speed and
+``vehicle.max_accel_mps2``. A plan whose action cannot be refined is reported with the action and
+the reason; the other plans go on.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from typing import Dict, List, Optional, Union
+
+import numpy as np
+
+from riskplan import _core
+from riskplan import model as _model
+from riskplan import planning as _planning
+from riskplan import scenario as _scenario
+
+__all__ = ["refine", "refine_options", "plan_actions", "load_trajectory"]
+
+PathLike = Union[str, os.PathLike]
+
+
+def refine_options(s: "_scenario.Scenario") -> "_core.RefineOptions":
+    """The scenario's ``motion``, ``roadmap`` and ``vehicle`` settings as ``_core.RefineOptions``."""
+    m = s.motion
+    o = _core.RefineOptions()
+    o.vehicle_radius_m = s.roadmap.vehicle_radius
+    o.margin_m = m.margin
+    if m.unknown_space == "map":
+        o.unknown_space = "obstacle" if s.map.unknown_space == "occupied" else "free"
+    else:
+        o.unknown_space = m.unknown_space
+    o.planner = m.planner
+    o.time_limit_s = m.time_limit_s
+    o.max_iterations = int(m.max_iterations)
+    o.seed = int(m.seed)
+    o.max_clearance_m = m.max_clearance
+    o.helix_max_expansion_m = m.helix_max_expansion
+    t = o.timing
+    t.max_speed_mps = s.vehicle.max_speed_mps
+    t.cruise_speed_mps = s.vehicle.cruise_speed_mps
+    t.slow_speed_mps = min(s.vehicle.slow_speed_mps, s.vehicle.cruise_speed_mps)
+    t.critical_clearance_m = s.roadmap.critical_clearance
+    t.max_accel_mps2 = s.vehicle.max_accel_mps2
+    t.corner_radius_m = m.corner_radius
+    t.sample_rate_hz = m.sample_rate_hz
+    o.timing = t
+    o.validate()
+    return o
+
+
+def _helix_spec(p: "_scenario.HelixPattern") -> "_core.HelixSpec":
+    return _core.HelixSpec(center=tuple(p.center), radius_m=p.radius, turns=p.turns, dz_m=p.dz, points=int(p.points),
+                           start_angle_rad=p.start_angle, speed_mps=p.speed_mps)
+
+
+def plan_actions(s: "_scenario.Scenario", roadmap: dict, plan: List[str]) -> List["_core.ActionSpec"]:
+    """The ``_core.ActionSpec`` list of a nominal plan (action strings such as ``(move-a-b)``).
+
+    Raises ValueError naming an action that is neither a roadmap move nor a scenario inspection.
+    """
+    positions = {w["name"].lower(): tuple(w["position"]) for w in roadmap["waypoints"]}
+    moves = {}
+    for e in roadmap["edges"]:
+        a, b = e["a"].lower(), e["b"].lower()
+        moves[f"move-{a}-{b}"] = (a, b)
+        moves[f"move-{b}-{a}"] = (b, a)
+    targets = {t.name.lower(): t for t in s.mission.targets}
+    out = []
+    for raw in plan:
+        name = raw.strip().strip("()").strip().split()[0].lower()
+        if name in moves:
+            a, b = moves[name]
+            out.append(_core.ActionSpec.move(name, positions[a], positions[b]))
+        elif name.startswith("inspect-") and name[len("inspect-"):] in targets:
+            t = targets[name[len("inspect-"):]]
+            if isinstance(t.pattern, _scenario.HelixPattern):
+                out.append(_core.ActionSpec.inspect_helix(name, _helix_spec(t.pattern)))
+            else:
+                out.append(_core.ActionSpec.inspect_station(name, tuple(t.pattern.position), float(t.pattern.dwell_s)))
+        else:
+            raise ValueError(f"plan action {raw!r} is neither a move along a roadmap edge nor an inspection of the scenario")
+    return out
+
+
+def load_trajectory(path: PathLike) -> "_core.Trajectory":
+    """Read a trajectory JSON file (DESIGN §4)."""
+    return _core.Trajectory.load(os.fspath(path))
+
+
+def _find_map(model_dir: str) -> Optional[str]:
+    for name in ("map.ot", "map.bt"):
+        p = os.path.join(model_dir, name)
+        if os.path.exists(p):
+            return p
+    return None
+
+
+def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[PathLike] = None,
+           out_dir: PathLike = ".", *, map: Optional[PathLike] = None, progress=None) -> dict:
+    """Refine every candidate plan of the scenario's gamma sweep into a trajectory.
+
+    Parameters
+    ----------
+    scenario : Scenario or path
+    model_dir : path, optional
+        A folder from ``riskplan model`` (``domain.pddl``, ``problem.pddl``, ``roadmap.json``). None
+        runs the map, model and sweep stages first, into ``out_dir/model`` (map ``out_dir/map.ot``).
+    out_dir : path
+        Receives ``trajectories/<plan id>.json`` and ``refine.json`` (the returned summary).
+    map : path, optional
+        The occupancy map; default ``model_dir/map.ot`` or ``.bt`` if present, else a new survey.
+
+    Returns
+    -------
+    dict
+        ``plans``: per candidate ``id``, ``gammas``, ``actions`` (the nominal plan), ``ok``,
+        ``low_level_length`` (m), ``duration`` (s), ``min_clearance`` (m), ``trajectory`` (its JSON
+        path), ``failed_action`` / ``reason`` (when not ok), ``refine_s`` and per-action reports
+        (``action_reports``: name, method, ok, reason, path and straight-line lengths, time);
+        ``timings`` (``map_s``, ``model_s``, ``sweep_s``, ``setup_s``, ``refine_s``, ``total_s``).
+    """
+    t_start = time.perf_counter()
+    s = scenario if isinstance(scenario, _scenario.Scenario) else _scenario.load(scenario)
+    out = os.fspath(out_dir)
+    os.makedirs(os.path.join(out, "trajectories"), exist_ok=True)
+    timings: Dict[str, float] = {"map_s": 0.0, "model_s": 0.0}
+    occupancy = None
+    if model_dir is None:
+        t0 = time.perf_counter()
+        occupancy, _ = _model.build_map(s, progress=progress, quality=False)
+        map_path = os.path.join(out, "map.ot")
+        occupancy.save(map_path)
+        timings["map_s"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        model_dir = os.path.join(out, "model")
+        _model.build_model(s, occupancy, model_dir, progress=progress)
+        timings["model_s"] = time.perf_counter() - t0
+    else:
+        model_dir = os.fspath(model_dir)
+        map_path = os.fspath(map) if map is not None else _find_map(model_dir)
+        t0 = time.perf_counter()
+        if map_path is not None:
+            occupancy = _model.load_map(map_path)
+        else:
+            if progress:
+                progress(f"no map given or in {model_dir}: surveying the scene again")
+            occupancy, _ = _model.build_map(s, progress=progress, quality=False)
+        timings["map_s"] = time.perf_counter() - t0
+    paths = {k: os.path.join(model_dir, f) for k, f in
+             (("domain", "domain.pddl"), ("problem", "problem.pddl"), ("roadmap", "roadmap.json"))}
+    for k, p in paths.items():
+        if not os.path.exists(p):
+            raise ValueError(f"{model_dir}: no {os.path.basename(p)} (a folder written by 'riskplan model' is expected)")
+    with open(paths["roadmap"]) as f:
+        roadmap = json.load(f)
+    t0 = time.perf_counter()
+    problem = _planning.load([paths["domain"], paths["problem"]])
+    sw = s.sweep
+    result = _planning.sweep(problem, samples=sw.samples, gamma_range=tuple(sw.gamma_range), seed=sw.seed,
+                             dead_ends=sw.dead_ends, dead_end_penalty=sw.dead_end_penalty)
+    timings["sweep_s"] = time.perf_counter() - t0
+    if progress:
+        progress(f"refining {len(result.candidates)} candidate plans")
+    refiner = _core.Refiner(occupancy, refine_options(s))
+    timings["setup_s"] = refiner.setup_s
+    plans = []
+    t_refine = time.perf_counter()
+    for c in result.candidates:
+        actions = plan_actions(s, roadmap, list(c.plan))
+        r = refiner.refine_plan(c.id, actions)
+        entry = {
+            "id": c.id,
+            "gammas": [min(c.gammas), max(c.gammas)],
+            "actions": list(c.plan),
+            "ok": bool(r.ok),
+            "low_level_length": None,
+            "duration": None,
+            "min_clearance": None,
+            "trajectory": None,
+            "failed_action": None if r.ok else int(r.failed_action),
+            "reason": None if r.ok else r.reason,
+            "refine_s": r.refine_s,
+            "blends_reduced": int(r.blends_reduced),
+            "action_reports": [{"name": a.name, "kind": a.kind, "method": a.method, "ok": a.ok, "reason": a.reason or None,
+                                "path_length": a.path_length_m, "straight_length": a.straight_length_m,
+                                "vertices": int(a.vertices), "planning_s": a.planning_s,
+                                "hit_time_limit": bool(a.hit_time_limit)} for a in r.actions],
+        }
+        if r.ok:
+            tr = r.trajectory
+            path = os.path.join(out, "trajectories", f"{c.id}.json")
+            tr.save(path)
+            entry.update(low_level_length=tr.length_m, duration=tr.duration_s,
+                         min_clearance=None if np.isnan(tr.min_clearance_m) else tr.min_clearance_m, trajectory=path)
+        plans.append(entry)
+    timings["refine_s"] = time.perf_counter() - t_refine
+    timings["total_s"] = time.perf_counter() - t_start
+    summary = {"scenario": s.name, "model_dir": model_dir, "map": map_path, "options": _options_dict(refiner.options),
+               "plans": plans, "timings": timings}
+    with open(os.path.join(out, "refine.json"), "w") as f:
+        json.dump(summary, f, indent=2)
+    return summary
+
+
+def _options_dict(o: "_core.RefineOptions") -> dict:
+    return {"planner": o.planner, "vehicle_radius_m": o.vehicle_radius_m, "margin_m": o.margin_m,
+            "unknown_space": o.unknown_space, "time_limit_s": o.time_limit_s, "max_iterations": int(o.max_iterations),
+            "seed": int(o.seed), "corner_radius_m": o.timing.corner_radius_m, "sample_rate_hz": o.timing.sample_rate_hz}

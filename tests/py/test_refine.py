@@ -1,0 +1,120 @@
+"""``riskplan refine`` from Python: the DESIGN §5 fields, the trajectory files (DESIGN §4) and their
+JSON round trip, the same trajectories from a saved model, and failures reported per plan."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from riskplan import _core, refine, scenario
+
+
+def _run(*args, check=True):
+    r = subprocess.run([sys.executable, "-m", "riskplan", *map(str, args)], capture_output=True, text=True)
+    if check and r.returncode != 0:
+        raise AssertionError(f"riskplan {' '.join(map(str, args))} failed ({r.returncode}): {r.stderr}")
+    return r
+
+
+@pytest.fixture(scope="module")
+def full_run(repo, tmp_path_factory):
+    """The whole pipeline (survey, model, sweep, refine) on the default scenario, once."""
+    out = tmp_path_factory.mktemp("refine")
+    r = _run("refine", repo / "scenarios" / "tank_field.yaml", "--out-dir", out, "--json")
+    return json.loads(r.stdout), out
+
+
+def test_refine_cli_fields(full_run):
+    d, out = full_run
+    assert {"plans", "timings"} <= d.keys()
+    assert {"map_s", "model_s", "sweep_s", "setup_s", "refine_s", "total_s"} <= d["timings"].keys()
+    assert len(d["plans"]) >= 2
+    for p in d["plans"]:
+        assert {"id", "actions", "low_level_length", "duration", "min_clearance", "trajectory"} <= p.keys()
+        assert p["ok"], p["reason"]
+        assert p["actions"] and all(a.startswith("(move-") or a.startswith("(inspect-") for a in p["actions"])
+        straight = sum(a["straight_length"] for a in p["action_reports"] if a["kind"] == "move")
+        assert p["low_level_length"] > straight
+        # Never faster than the vehicle's top speed, and at least the moves' lengths at that speed.
+        assert p["duration"] > p["low_level_length"] / 0.7
+        assert p["min_clearance"] >= 0.4 + 0.1 - 0.26  # radius + margin, less half a voxel of the clearance estimate
+        assert (out / "trajectories" / f"{p['id']}.json").exists()
+        assert p["trajectory"] == str(out / "trajectories" / f"{p['id']}.json")
+    assert json.loads((out / "refine.json").read_text())["plans"][0]["id"] == d["plans"][0]["id"]
+
+
+def test_trajectory_file_and_round_trip(full_run):
+    d, _ = full_run
+    p = d["plans"][0]
+    raw = json.loads(open(p["trajectory"]).read())
+    n = len(raw["t"])
+    assert raw["plan_id"] == p["id"]
+    for key in ("position", "velocity", "heading", "action"):
+        assert len(raw[key]) == n, key
+    tr = refine.load_trajectory(p["trajectory"])
+    assert len(tr) == n
+    assert tr.position.shape == (n, 3) and tr.velocity.shape == (n, 3)
+    assert tr.t.dtype == np.float64 and tr.action.dtype == np.int32
+    assert not tr.position.flags.writeable
+    np.testing.assert_array_equal(tr.position, np.array(raw["position"]))
+    np.testing.assert_array_equal(tr.t, np.array(raw["t"]))
+    assert tr.length_m == pytest.approx(p["low_level_length"], rel=0, abs=0)
+    assert list(tr.action_names) == [a.strip("()") for a in p["actions"]]
+    # Every action of the plan has samples, in order.
+    assert list(np.unique(tr.action)) == list(range(len(p["actions"])))
+    assert np.all(np.diff(tr.action) >= 0)
+    back = _core.Trajectory.from_json(tr.to_json())
+    np.testing.assert_array_equal(back.velocity, tr.velocity)
+    np.testing.assert_array_equal(back.heading, tr.heading)
+    assert back.to_json() == tr.to_json()
+    # Sampled at the scenario's rate; speed within the vehicle's limit.
+    assert np.allclose(np.diff(tr.t)[:-1], 0.1)
+    assert np.linalg.norm(tr.velocity, axis=1).max() <= 0.7 + 1e-9
+
+
+def test_refine_from_a_model_dir_gives_the_same_trajectories(repo, full_run, tmp_path):
+    d, out = full_run
+    r = _run("refine", repo / "scenarios" / "tank_field.yaml", "--model-dir", out / "model", "--map", out / "map.ot",
+             "--out-dir", tmp_path, "--json")
+    e = json.loads(r.stdout)
+    assert [p["id"] for p in e["plans"]] == [p["id"] for p in d["plans"]]
+    assert e["timings"]["model_s"] == 0.0
+    for p, q in zip(d["plans"], e["plans"]):
+        assert p["actions"] == q["actions"]
+        a, b = refine.load_trajectory(p["trajectory"]), refine.load_trajectory(q["trajectory"])
+        np.testing.assert_array_equal(a.position, b.position)
+
+
+def test_unrefinable_actions_are_reported_per_plan(repo, full_run, tmp_path):
+    d, out = full_run
+    # A margin that leaves the large tank's inspection waypoint (1 m from the tank) blocked.
+    s = scenario.load(repo / "scenarios" / "tank_field.yaml").to_dict()
+    s["motion"]["margin"] = 0.7
+    path = tmp_path / "wide.yaml"
+    scenario.dump(scenario.from_dict(s, source=str(path), base_dir=str(repo / "scenarios")), path)
+    r = _run("refine", path, "--model-dir", out / "model", "--map", out / "map.ot", "--out-dir", tmp_path / "o", "--json")
+    e = json.loads(r.stdout)
+    assert len(e["plans"]) == len(d["plans"])  # every plan reported
+    for p in e["plans"]:
+        assert not p["ok"] and p["trajectory"] is None and p["duration"] is None
+        assert p["actions"][p["failed_action"]] == "(move-start-lg_tank)"
+        assert "move-start-lg_tank" in p["reason"] and "not free" in p["reason"]
+        assert p["action_reports"][-1]["reason"]
+    human = _run("refine", path, "--model-dir", out / "model", "--map", out / "map.ot", "--out-dir", tmp_path / "o")
+    assert "move-start-lg_tank" in human.stdout
+
+
+def test_bad_input_is_one_line_error(repo, tmp_path):
+    r = _run("refine", repo / "scenarios" / "tank_field.yaml", "--model-dir", tmp_path / "missing", "--map",
+             tmp_path / "none.ot", "--out-dir", tmp_path, check=False)
+    assert r.returncode == 2
+    assert r.stderr.startswith("riskplan: error:") and len(r.stderr.strip().splitlines()) == 1
+    s = scenario.load(repo / "scenarios" / "tank_field.yaml")
+    with pytest.raises(ValueError, match="move-nowhere"):
+        refine.plan_actions(s, {"waypoints": [], "edges": []}, ["(move-nowhere-else)"])
+    with pytest.raises(ValueError, match="planner"):
+        _core.RefineOptions(planner="dijkstra")
+    with pytest.raises(TypeError, match="radius"):
+        _core.RefineOptions(radius=1.0)
