@@ -27,6 +27,11 @@ struct Node {
   std::uint32_t cbeg = 0, cend = 0;
   std::uint32_t mark = 0;
   std::uint32_t best = ~std::uint32_t{0};  // current greedy choice (global index)
+  // With a SuccessorBoundHeuristic: the parent (and its action index) whose successor bound is
+  // the placeholder, for value_from; kNoParent when none.
+  StateId parent = kNoParent;
+  std::uint32_t parent_action = 0;
+  static constexpr StateId kNoParent = ~StateId{0};
 };
 
 struct Search {
@@ -39,7 +44,8 @@ struct Search {
   std::vector<Node> nodes;
   std::vector<std::uint64_t> tbeg{0};  // per choice: into transitions
   std::vector<StateId> tt;
-  std::vector<double> tp, tlp, tc;  // probability, its log, cost
+  std::vector<double> tp, tw, tc;  // probability, ln p + lambda c (log mode), cost
+  std::vector<double> qbuf;         // select(): Q of each choice
   std::size_t expanded = 0, generated = 0;
   std::uint64_t updates = 0;
   std::uint32_t pass = 0;
@@ -78,18 +84,25 @@ struct Search {
     Node& n = nodes[s];
     if (n.evaluated) return;
     n.evaluated = true;
-    n.h = std::max(n.h, heuristic(s));
+    const double hv = bounded && n.parent != Node::kNoParent
+                          ? std::min(bounded->value_from(s, n.parent, n.parent_action), opt.dead_end_penalty)
+                          : heuristic(s);
+    n.h = std::max(n.h, hv);
     n.v = std::max(n.v, scale() * n.h);
   }
 
   /// Generates @p s. With @p lazy, the heuristic is not computed: the state gets the lower bound
-  /// @p bound (cost units) until it is about to be expanded.
-  void generate(StateId s, bool lazy = false, double bound = 0) {
+  /// @p bound (cost units) until it is about to be expanded; @p parent / @p action say where
+  /// the bound comes from (for value_from).
+  void generate(StateId s, bool lazy = false, double bound = 0, StateId parent = Node::kNoParent,
+                std::uint32_t action = 0) {
     Node& n = node(s);
     if (n.status != 0) {
       if (n.status == 1 && !n.evaluated && lazy && bound > n.h) {  // a tighter placeholder
         n.h = std::min(bound, opt.dead_end_penalty);
         n.v = std::max(n.v, scale() * n.h);
+        n.parent = parent;
+        n.parent_action = action;
       }
       if (n.status == 1 && !n.evaluated && !lazy) evaluate(s);
       return;
@@ -98,6 +111,8 @@ struct Search {
     ++generated;
     n.goal = model.is_goal(s);
     n.evaluated = n.goal || !lazy;
+    n.parent = parent;
+    n.parent_action = action;
     n.h = n.goal ? 0.0 : lazy ? std::min(bound, opt.dead_end_penalty) : heuristic(s);
     n.v = scale() * n.h;
   }
@@ -117,7 +132,7 @@ struct Search {
         if (!(o.probability > 0)) continue;
         tt.push_back(o.target);
         tp.push_back(o.probability);
-        tlp.push_back(std::log(o.probability));
+        tw.push_back(log_mode ? std::log(o.probability) + lambda * o.cost : 0.0);
         tc.push_back(o.cost);
       }
       tbeg.push_back(tt.size());
@@ -136,7 +151,7 @@ struct Search {
           if (tt[t] == s) continue;
           double b = lb;
           if (tbeg[k + 1] - tbeg[k] == 1) b = std::max(b, hs - tc[t]);
-          generate(tt[t], true, b);
+          generate(tt[t], true, b, s, k - cb);
         }
         continue;
       }
@@ -178,17 +193,20 @@ struct Search {
   }
 
   double q(std::uint32_t k) {
-    updates += tbeg[k + 1] - tbeg[k];
+    const auto b = tbeg[k], e = tbeg[k + 1];
+    updates += e - b;
     if (!log_mode) {
       double acc = 0;
-      for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) acc += tp[t] * (tc[t] + nodes[tt[t]].v);
+      for (auto t = b; t < e; ++t) acc += tp[t] * (tc[t] + nodes[tt[t]].v);
       return acc;
     }
+    // tw = ln p + lambda c, precomputed per transition
+    if (e - b == 1) return tw[b] + nodes[tt[b]].v;  // ln(e^x) = x: no exp/log round trip
     double mx = -kInf;
-    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) mx = std::max(mx, tlp[t] + lambda * tc[t] + nodes[tt[t]].v);
+    for (auto t = b; t < e; ++t) mx = std::max(mx, tw[t] + nodes[tt[t]].v);
     if (!(mx < kInf)) return kInf;
     double sum = 0;
-    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) sum += std::exp(tlp[t] + lambda * tc[t] + nodes[tt[t]].v - mx);
+    for (auto t = b; t < e; ++t) sum += std::exp(tw[t] + nodes[tt[t]].v - mx);
     return mx + std::log(sum);
   }
 
@@ -200,8 +218,10 @@ struct Search {
     bv = kInf;
     std::uint32_t best = n.cbeg;
     double prev = kInf;
+    qbuf.resize(n.cend - n.cbeg);
     for (auto k = n.cbeg; k < n.cend; ++k) {
       const double x = q(k);
+      qbuf[k - n.cbeg] = x;
       if (k == n.best) prev = x;
       if (x < bv) {
         bv = x;
@@ -214,7 +234,7 @@ struct Search {
         best = n.best;
       } else {
         for (auto k = n.cbeg; k < best; ++k)
-          if (q(k) <= bv + tol) { best = k; break; }
+          if (qbuf[k - n.cbeg] <= bv + tol) { best = k; break; }
       }
     }
     n.best = best;

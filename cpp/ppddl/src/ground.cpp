@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
-#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -236,6 +235,74 @@ GE ge_and(std::vector<GE> parts) {
   return out;
 }
 
+/// Open-addressing map from a ground atom (predicate id, argument object ids) to a number:
+/// grounding looks atoms up once per literal of every ground action, so without allocating.
+class AtomTable {
+ public:
+  static constexpr std::uint32_t kMissing = ~std::uint32_t{0};
+  std::uint32_t find(std::uint32_t pred, const std::uint32_t* args, std::size_t n) const {
+    if (slots_.empty()) return kMissing;
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t h = hash(pred, args, n) & mask;; h = (h + 1) & mask) {
+      const std::uint32_t e = slots_[h];
+      if (e == kMissing) return kMissing;
+      if (equal(e, pred, args, n)) return values_[e];
+    }
+  }
+  /// Inserts (key -> value) unless the key is present; returns the value stored for the key.
+  std::uint32_t insert(std::uint32_t pred, const std::uint32_t* args, std::size_t n, std::uint32_t value) {
+    if ((values_.size() + 1) * 2 > slots_.size()) grow();
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t h = hash(pred, args, n) & mask;
+    for (;; h = (h + 1) & mask) {
+      const std::uint32_t e = slots_[h];
+      if (e == kMissing) break;
+      if (equal(e, pred, args, n)) return values_[e];
+    }
+    slots_[h] = static_cast<std::uint32_t>(values_.size());
+    offsets_.push_back(static_cast<std::uint32_t>(keys_.size()));
+    keys_.push_back(pred);
+    keys_.push_back(static_cast<std::uint32_t>(n));
+    keys_.insert(keys_.end(), args, args + n);
+    values_.push_back(value);
+    return value;
+  }
+  std::size_t size() const { return values_.size(); }
+
+ private:
+  std::vector<std::uint32_t> slots_;    // entry index or kMissing; size a power of two
+  std::vector<std::uint32_t> offsets_;  // entry -> its key in keys_: pred, n, args...
+  std::vector<std::uint32_t> keys_;
+  std::vector<std::uint32_t> values_;
+
+  static std::size_t hash(std::uint32_t pred, const std::uint32_t* args, std::size_t n) {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull * (pred + 1) ^ n;
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= args[i] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h *= 0xBF58476D1CE4E5B9ull;
+    }
+    h ^= h >> 31;
+    return static_cast<std::size_t>(h);
+  }
+  bool equal(std::uint32_t e, std::uint32_t pred, const std::uint32_t* args, std::size_t n) const {
+    const std::uint32_t* k = keys_.data() + offsets_[e];
+    if (k[0] != pred || k[1] != n) return false;
+    for (std::size_t i = 0; i < n; ++i)
+      if (k[2 + i] != args[i]) return false;
+    return true;
+  }
+  void grow() {
+    slots_.assign(slots_.empty() ? 64 : slots_.size() * 2, kMissing);
+    const std::size_t mask = slots_.size() - 1;
+    for (std::uint32_t e = 0; e < values_.size(); ++e) {
+      const std::uint32_t* k = keys_.data() + offsets_[e];
+      std::size_t h = hash(k[0], k + 2, k[1]) & mask;
+      while (slots_[h] != kMissing) h = (h + 1) & mask;
+      slots_[h] = e;
+    }
+  }
+};
+
 struct SchemaAction {
   const Action* action;
   std::vector<std::uint32_t> args;
@@ -267,9 +334,12 @@ class Grounder {
   std::unordered_map<std::string, std::uint32_t> pred_index_;
   std::vector<std::string> pred_names_;
   std::vector<char> pred_static_;
-  std::unordered_set<std::string> static_true_;  // keys of static atoms true in init
+  AtomTable static_true_;  // static atoms true in init
   std::vector<std::string> static_true_names_;
-  std::unordered_map<std::string, std::uint32_t> atom_index_;
+  AtomTable atom_index_;
+  std::unordered_map<const std::string*, std::uint32_t> pred_of_name_;  // pred_id by AST string
+  std::vector<std::uint32_t> args_;  // scratch: the arguments of the atom being resolved
+  std::unordered_map<const Effect*, std::vector<Q>> prob_cache_;  // checked branch probabilities
   std::vector<std::string> atom_names_;
   std::vector<char> atom_init_;
   std::unordered_map<std::string, double> fluent_values_;
@@ -349,14 +419,27 @@ class Grounder {
   }
 
   std::uint32_t atom_id(std::uint32_t pred, const std::vector<std::uint32_t>& args) {
-    std::string k = key_of(pred, args);
-    auto it = atom_index_.find(k);
-    if (it != atom_index_.end()) return it->second;
-    std::uint32_t id = static_cast<std::uint32_t>(atom_names_.size());
-    atom_index_.emplace(std::move(k), id);
+    const std::uint32_t id = static_cast<std::uint32_t>(atom_names_.size());
+    const std::uint32_t got = atom_index_.insert(pred, args.data(), args.size(), id);
+    if (got != id) return got;
     atom_names_.push_back(atom_name(pred, args));
     atom_init_.push_back(0);
     return id;
+  }
+
+  /// pred_id of a predicate name held by the AST (cached by address: the AST outlives grounding).
+  std::uint32_t pred_of(const std::string& name) {
+    auto it = pred_of_name_.find(&name);
+    if (it != pred_of_name_.end()) return it->second;
+    const std::uint32_t p = pred_id(name);
+    pred_of_name_.emplace(&name, p);
+    return p;
+  }
+
+  /// Resolves the arguments of @p atom into args_.
+  void resolve_args(const Atom& atom) {
+    args_.clear();
+    for (const auto& t : atom.args) args_.push_back(resolve(t, atom.location));
   }
 
   void setup();
@@ -405,7 +488,10 @@ void Grounder::setup() {
     for (const auto& t : a.args) args.push_back(resolve(t, a.location));
     std::uint32_t p = pred_id(a.predicate);
     if (pred_static_[p]) {
-      if (static_true_.insert(key_of(p, args)).second) static_true_names_.push_back(atom_name(p, args));
+      if (static_true_.find(p, args.data(), args.size()) == AtomTable::kMissing) {
+        static_true_.insert(p, args.data(), args.size(), 1);
+        static_true_names_.push_back(atom_name(p, args));
+      }
     } else {
       atom_init_[atom_id(p, args)] = 1;
     }
@@ -440,14 +526,12 @@ GF Grounder::inst_cond(const Condition& c) {
     case Condition::Kind::True: return gf_const(true);
     case Condition::Kind::False: return gf_const(false);
     case Condition::Kind::Atom: {
-      std::vector<std::uint32_t> args;
-      args.reserve(c.atom.args.size());
-      for (const auto& t : c.atom.args) args.push_back(resolve(t, c.atom.location));
-      std::uint32_t p = pred_id(c.atom.predicate);
-      if (pred_static_[p]) return gf_const(static_true_.count(key_of(p, args)) > 0);
+      resolve_args(c.atom);
+      std::uint32_t p = pred_of(c.atom.predicate);
+      if (pred_static_[p]) return gf_const(static_true_.find(p, args_.data(), args_.size()) != AtomTable::kMissing);
       GF f;
       f.kind = GF::Atom;
-      f.atom = atom_id(p, args);
+      f.atom = atom_id(p, args_);
       return f;
     }
     case Condition::Kind::Equal: {
@@ -542,10 +626,9 @@ GE Grounder::inst_effect(const Effect& e) {
   switch (e.kind) {
     case Effect::Kind::Add:
     case Effect::Kind::Delete: {
-      std::vector<std::uint32_t> args;
-      for (const auto& t : e.atom.args) args.push_back(resolve(t, e.atom.location));
+      resolve_args(e.atom);
       GE g;
-      std::uint32_t a = atom_id(pred_id(e.atom.predicate), args);
+      std::uint32_t a = atom_id(pred_of(e.atom.predicate), args_);
       (e.kind == Effect::Kind::Add ? g.add : g.del).push_back(a);
       return g;
     }
@@ -573,23 +656,34 @@ GE Grounder::inst_effect(const Effect& e) {
       return ge_and(std::move(parts));
     }
     case Effect::Kind::Probabilistic: {
-      if (e.children.size() != e.probabilities.size())
-        fail(e.location, "probabilistic effect with mismatched probabilities and outcomes");
+      // The exact probabilities are the schema's: checked and reduced once per effect node.
+      auto it = prob_cache_.find(&e);
+      if (it == prob_cache_.end()) {
+        if (e.children.size() != e.probabilities.size())
+          fail(e.location, "probabilistic effect with mismatched probabilities and outcomes");
+        std::vector<Q> ps;
+        Q sum;
+        for (std::size_t i = 0; i < e.children.size(); ++i) {
+          Q p = detail::q_make(e.probabilities[i].num, e.probabilities[i].den, context_);
+          if (p.n < 0) fail(e.location, "negative probability " + detail::q_str(p));
+          sum = detail::q_add(sum, p, context_);
+          ps.push_back(p);
+        }
+        if (detail::q_cmp(sum, Q{1, 1}, context_) > 0)
+          fail(e.location, "probabilities sum to " + detail::q_str(sum) + " > 1");
+        it = prob_cache_.emplace(&e, std::move(ps)).first;
+      }
+      const std::vector<Q>& ps = it->second;
       GE g;
       g.kind = GE::Prob;
-      Q sum;
       for (std::size_t i = 0; i < e.children.size(); ++i) {
-        Q p = detail::q_make(e.probabilities[i].num, e.probabilities[i].den, context_);
-        if (p.n < 0) fail(e.location, "negative probability " + detail::q_str(p));
-        sum = detail::q_add(sum, p, context_);
-        if (p.n == 0) continue;
+        if (ps[i].n == 0) continue;
         GE body = inst_effect(e.children[i]);
-        g.probs.push_back(p);
+        if (ge_is_empty(body)) continue;  // an empty branch is part of the "no change" mass
+        g.probs.push_back(ps[i]);
         g.ch.push_back(std::move(body));
       }
-      if (detail::q_cmp(sum, Q{1, 1}, context_) > 0)
-        fail(e.location, "probabilities sum to " + detail::q_str(sum) + " > 1");
-      if (ge_is_empty(g)) return ge_empty();
+      if (g.ch.empty()) return ge_empty();
       // a single branch of probability 1 is deterministic
       if (g.ch.size() == 1 && g.probs[0].n == g.probs[0].d) return std::move(g.ch[0]);
       return g;
@@ -677,20 +771,35 @@ void Grounder::ground_schema(const Action& a) {
   // iterative enumeration
   std::vector<std::size_t> pos(k, 0);
   if (!passes(0)) return;
+  {
+    // room for every binding the static checks may let through (bounded: a hint only)
+    std::size_t n = 1;
+    for (const auto* d : domains) n = std::min<std::size_t>(n * std::max<std::size_t>(d->size(), 1), 1u << 16);
+    ground_.reserve(ground_.size() + n);
+  }
+  const std::string schema_context = context_;
   auto emit = [&] {
     SchemaAction g;
     g.action = &a;
     g.args = args;
-    g.label = "(" + a.name;
-    for (auto o : args) g.label += " " + obj_names_[o];
-    g.label += ")";
-    context_ = "action " + g.label;
+    std::size_t len = a.name.size() + 2;
+    for (auto o : args) len += obj_names_[o].size() + 1;
+    g.label.reserve(len);
+    g.label += '(';
+    g.label += a.name;
+    for (auto o : args) {
+      g.label += ' ';
+      g.label += obj_names_[o];
+    }
+    g.label += ')';
+    context_.assign("action ");  // reuses the buffer
+    context_ += g.label;
     g.pre = inst_cond(a.precondition);
     if (g.pre.kind != GF::False) {
       g.eff = inst_effect(a.effect);
       ground_.push_back(std::move(g));
     }
-    context_ = "action '" + a.name + "'";
+    context_.assign(schema_context);
   };
   if (k == 0) {
     emit();

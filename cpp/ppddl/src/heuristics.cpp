@@ -179,9 +179,9 @@ class RelaxedTask {
   void mark_deletes(std::uint32_t node) {
     const detail::ENode& e = m_.enodes[node];
     if (e.kind == detail::ENode::Leaf) {
-      const std::size_t n = m_.atom_names.size();
-      for (std::size_t b = 0; b < n; ++b)
-        if ((m_.masks[e.mask_off + m_.W + b / 64] >> (b % 64)) & 1u) never_deleted[b] = 0;
+      for (std::size_t w = 0; w < m_.W; ++w)
+        for (std::uint64_t x = m_.masks[e.mask_off + m_.W + w]; x != 0; x &= x - 1)
+          never_deleted[64 * w + static_cast<std::size_t>(__builtin_ctzll(x))] = 0;
       return;
     }
     for (std::uint32_t i = 0; i < e.count; ++i) mark_deletes(m_.echildren[e.begin + i]);
@@ -286,12 +286,17 @@ class RelaxedTask {
   Dnf cond_dnf(const detail::Cond& c) const {
     if (c.always_false) return Dnf{};
     std::vector<std::uint32_t> lits;
-    const std::size_t n = m_.atom_names.size();
-    for (std::size_t b = 0; b < n; ++b) {
-      if ((m_.masks[c.mask_off + b / 64] >> (b % 64)) & 1u) lits.push_back(static_cast<std::uint32_t>(b));
-      if (never_deleted[b] && ((m_.masks[c.mask_off + m_.W + b / 64] >> (b % 64)) & 1u))
-        lits.push_back(static_cast<std::uint32_t>(b) | kNegBit);
+    for (std::size_t w = 0; w < m_.W; ++w) {  // set bits only, in increasing order
+      for (std::uint64_t x = m_.masks[c.mask_off + w]; x != 0; x &= x - 1)
+        lits.push_back(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(__builtin_ctzll(x))));
+      for (std::uint64_t x = m_.masks[c.mask_off + m_.W + w]; x != 0; x &= x - 1) {
+        const auto b = static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(__builtin_ctzll(x)));
+        if (never_deleted[b]) lits.push_back(b | kNegBit);
+      }
     }
+    std::sort(lits.begin(), lits.end(), [](std::uint32_t a, std::uint32_t b) {
+      return (a & ~kNegBit) != (b & ~kNegBit) ? (a & ~kNegBit) < (b & ~kNegBit) : a < b;
+    });
     Dnf d{lits};
     if (c.formula >= 0) d = dnf_and(d, formula_dnf(static_cast<std::uint32_t>(c.formula)));
     return d;
@@ -302,9 +307,9 @@ class RelaxedTask {
     switch (e.kind) {
       case detail::ENode::Leaf: {
         std::vector<std::uint32_t> adds;
-        const std::size_t n = m_.atom_names.size();
-        for (std::size_t b = 0; b < n; ++b)
-          if ((m_.masks[e.mask_off + b / 64] >> (b % 64)) & 1u) adds.push_back(static_cast<std::uint32_t>(b));
+        for (std::size_t w = 0; w < m_.W; ++w)
+          for (std::uint64_t x = m_.masks[e.mask_off + w]; x != 0; x &= x - 1)
+            adds.push_back(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(__builtin_ctzll(x))));
         if (adds.empty()) return;
         for (const auto& d : ctx) add_unit(d, adds, owner);
         return;
@@ -324,6 +329,24 @@ class RelaxedTask {
 };
 
 namespace {
+
+/// Disjunctive action landmarks found by LM-cut, each with the cost LM-cut's cost partitioning
+/// gave it; shared by the states whose landmark sets contain them (immutable once added).
+struct LandmarkPool {
+  std::vector<double> cost;
+  std::vector<std::uint32_t> begin{0};  // owners of landmark i: owners[begin[i], begin[i + 1])
+  std::vector<std::uint32_t> owners;    // sorted within each landmark
+  std::uint32_t add(double m, const std::vector<std::uint32_t>& sorted_owners) {
+    cost.push_back(m);
+    owners.insert(owners.end(), sorted_owners.begin(), sorted_owners.end());
+    begin.push_back(static_cast<std::uint32_t>(owners.size()));
+    return static_cast<std::uint32_t>(cost.size() - 1);
+  }
+  bool contains(std::uint32_t id, std::uint32_t owner) const {
+    return std::binary_search(owners.begin() + begin[id], owners.begin() + begin[id + 1], owner);
+  }
+  std::size_t entries() const { return owners.size() + 2 * cost.size(); }
+};
 
 /// One heuristic evaluator with its scratch buffers.
 class Evaluator {
@@ -352,19 +375,30 @@ class Evaluator {
   double operator()(mdp::StateId s) {
     if (s >= m_.goal_flag.size()) throw std::out_of_range("heuristic: unknown state");
     if (m_.goal_flag[s]) return 0.0;
-    const std::uint64_t* w = m_.state(s);
-    init_.clear();
-    init_.push_back(t_->true_fact);
-    for (std::uint32_t b = 0; b + 2 < t_->num_facts; ++b)
-      if ((w[b / 64] >> (b % 64)) & 1u) init_.push_back(b);
+    load(s);
     switch (kind_) {
       case HeuristicKind::Zero: return 0.0;
       case HeuristicKind::HMax: return propagate(base_cost_, false);
       case HeuristicKind::HAdd: return propagate(base_cost_, true);
       case HeuristicKind::FF: return ff();
-      case HeuristicKind::LmCut: return lmcut();
+      case HeuristicKind::LmCut: return lmcut(nullptr, 0, nullptr, nullptr);
     }
     return 0.0;
+  }
+
+  /// LM-cut on @p s starting from the landmarks @p seed[0, n) of @p pool, which must be
+  /// landmarks of s whose costs form a cost partitioning (e.g. those of a predecessor that do
+  /// not contain the action leading to s): the residual costs go to a fresh LM-cut, whose
+  /// landmarks are added to the pool. The ids of all landmarks used (seeds first) are appended
+  /// to @p ids when given. A sum of a cost partitioning, so admissible; a goal state gets 0.
+  double lmcut_from(mdp::StateId s, const std::uint32_t* seed, std::size_t n, LandmarkPool& pool,
+                    std::vector<std::uint32_t>* ids) {
+    if (s >= m_.goal_flag.size()) throw std::out_of_range("heuristic: unknown state");
+    for (auto o : lm_touched_) lm_sum_[o] = 0;
+    lm_touched_.clear();
+    if (m_.goal_flag[s]) return 0.0;
+    load(s);
+    return lmcut(seed, n, &pool, ids);
   }
 
  private:
@@ -449,13 +483,38 @@ class Evaluator {
     return h;
   }
 
-  double lmcut() {
+  void load(mdp::StateId s) {
+    const std::uint64_t* w = m_.state(s);
+    init_.clear();
+    init_.push_back(t_->true_fact);
+    for (std::uint32_t b = 0; b + 2 < t_->num_facts; ++b)
+      if ((w[b / 64] >> (b % 64)) & 1u) init_.push_back(b);
+  }
+
+  void charge(std::uint32_t o, double m) {
+    if (lm_sum_[o] == 0) lm_touched_.push_back(o);
+    lm_sum_[o] += m;
+  }
+
+  double lmcut(const std::uint32_t* seed, std::size_t n_seed, LandmarkPool* pool, std::vector<std::uint32_t>* ids) {
     const RelaxedTask& t = *t_;
     for (auto o : lm_touched_) lm_sum_[o] = 0;
     lm_touched_.clear();
     rc_ = base_cost_;
     double h = 0;
     constexpr double eps = 1e-9;
+    for (std::size_t i = 0; i < n_seed; ++i) {
+      const std::uint32_t id = seed[i];
+      const double m = pool->cost[id];
+      h += m;
+      for (auto k = pool->begin[id]; k < pool->begin[id + 1]; ++k) {
+        const std::uint32_t o = pool->owners[k];
+        charge(o, m);
+        rc_[o] -= m;
+        if (rc_[o] < eps) rc_[o] = 0;
+      }
+      if (ids) ids->push_back(id);
+    }
     // Full h_max once (propagate stops at the goal; finish so every reachable unit has its
     // pcf); after each cut only the decreases it causes are propagated (costs only go down).
     if (propagate(rc_, false) == kInf) return kInf;
@@ -516,11 +575,11 @@ class Evaluator {
       std::sort(cut_.begin(), cut_.end());
       cut_.erase(std::unique(cut_.begin(), cut_.end()), cut_.end());
       for (auto o : cut_) {
-        if (lm_sum_[o] == 0) lm_touched_.push_back(o);
-        lm_sum_[o] += m;
+        charge(o, m);
         rc_[o] -= m;
         if (rc_[o] < eps) rc_[o] = 0;
       }
+      if (pool && ids) ids->push_back(pool->add(m, cut_));
     }
     return h;
   }
@@ -612,66 +671,101 @@ class Evaluator {
 namespace {
 
 /// Per-state cache around an Evaluator (states are interned, so ids are stable: solving the same
-/// model again, e.g. at another gamma, never recomputes a value). For LM-cut it also provides
-/// successor bounds by landmark inheritance (see mdp::SuccessorBoundHeuristic): every plan from
-/// a successor t of s through a, prefixed with a, is a plan from s (of the macro model whose
-/// actions repeat until something changes), so each landmark of s without a is hit by every
-/// plan from t and, by the cost partitioning of LM-cut, h(s) - (cost of the landmarks of s
-/// containing a) is a lower bound at t.
+/// model again, e.g. at another gamma, never recomputes a value). For LM-cut it also keeps the
+/// landmarks of each evaluated state (as ids into a shared pool, up to a memory cap) for landmark
+/// inheritance (see mdp::SuccessorBoundHeuristic): every plan from a successor t of s through a,
+/// prefixed with a, is a plan from s (of the macro model whose actions repeat until something
+/// changes), so each landmark of s without a is hit by every plan from t. With the costs of
+/// LM-cut's cost partitioning at s,
+/// - h(s) - (cost of the landmarks of s containing a) is a lower bound at t (successor_bounds);
+/// - those landmarks, plus an LM-cut of t on the costs they leave over, are a cost partitioning
+///   at t, whose sum is the value of t (value_from): usually only a few cuts are left to find.
 class CachedHeuristic final : public mdp::SuccessorBoundHeuristic {
  public:
   CachedHeuristic(std::shared_ptr<Evaluator> eval, GroundModel::Impl& model) : eval_(std::move(eval)), m_(model) {}
 
   double value(mdp::StateId s) override {
     if (s < cache_.size() && cache_[s].known) return cache_[s].h;
-    return compute(s);
+    return compute(s, nullptr, 0);
+  }
+
+  double value_from(mdp::StateId s, mdp::StateId parent, std::size_t action) override {
+    if (s < cache_.size() && cache_[s].known) return cache_[s].h;
+    if (eval_->kind() != HeuristicKind::LmCut || !(parent < cache_.size() && cache_[parent].has_landmarks) ||
+        parent == s)
+      return value(s);
+    m_.compute_applicable(parent);
+    if (action >= m_.app_count[parent]) throw std::out_of_range("heuristic: action index out of range");
+    const std::uint32_t owner = m_.app[m_.app_off[parent] + action];
+    const Entry& pe = cache_[parent];
+    seed_.clear();
+    for (std::size_t i = pe.lm_off; i < pe.lm_off + pe.lm_count; ++i)
+      if (!pool_.contains(state_lms_[i], owner)) seed_.push_back(state_lms_[i]);
+    return compute(s, seed_.data(), seed_.size());
   }
 
   void successor_bounds(mdp::StateId s, std::vector<double>& bound) override {
     m_.compute_applicable(s);
     const std::size_t na = m_.app_count[s];
     bound.assign(na, 0.0);
-    if (eval_->kind() != HeuristicKind::LmCut) return;
-    if (!(s < cache_.size() && cache_[s].has_bounds)) {
-      if (!(s < cache_.size() && cache_[s].known) || last_ != s) compute(s);
-      fill_bounds(s, cache_[s]);
-    }
+    if (eval_->kind() != HeuristicKind::LmCut || m_.goal_flag[s]) return;
+    if (!(s < cache_.size() && cache_[s].known) || (!cache_[s].has_landmarks && last_ != s)) compute(s, nullptr, 0);
     const Entry& e = cache_[s];
-    bound.assign(bounds_.begin() + static_cast<std::ptrdiff_t>(e.bounds_off),
-                 bounds_.begin() + static_cast<std::ptrdiff_t>(e.bounds_off + na));
+    const std::uint32_t* app = m_.app.data() + m_.app_off[s];
+    if (last_ == s) {  // the evaluator still holds the landmark costs of s
+      for (std::size_t a = 0; a < na; ++a) bound[a] = std::max(0.0, e.h - eval_->landmark_cost_of(app[a]));
+      return;
+    }
+    sum_.resize(m_.actions.size() + 1, 0.0);
+    for (std::size_t i = e.lm_off; i < e.lm_off + e.lm_count; ++i) {
+      const std::uint32_t id = state_lms_[i];
+      for (auto k = pool_.begin[id]; k < pool_.begin[id + 1]; ++k) sum_[pool_.owners[k]] += pool_.cost[id];
+    }
+    for (std::size_t a = 0; a < na; ++a) bound[a] = std::max(0.0, e.h - sum_[app[a]]);
+    for (std::size_t i = e.lm_off; i < e.lm_off + e.lm_count; ++i) {
+      const std::uint32_t id = state_lms_[i];
+      for (auto k = pool_.begin[id]; k < pool_.begin[id + 1]; ++k) sum_[pool_.owners[k]] = 0;
+    }
   }
 
  private:
   struct Entry {
     double h = 0;
-    bool known = false, has_bounds = false;
-    std::size_t bounds_off = 0;
+    bool known = false, has_landmarks = false;
+    std::size_t lm_off = 0, lm_count = 0;  // into state_lms_
   };
+  /// Landmark storage cap (pool entries plus per-state ids); beyond it, new states keep no
+  /// landmarks and their successors get a full LM-cut.
+  static constexpr std::size_t kMaxLandmarkEntries = std::size_t{1} << 24;
   std::shared_ptr<Evaluator> eval_;
   GroundModel::Impl& m_;
   std::vector<Entry> cache_;
-  std::vector<double> bounds_;
-  mdp::StateId last_ = ~mdp::StateId{0};  // the state whose landmarks the evaluator holds
+  LandmarkPool pool_;
+  std::vector<std::uint32_t> state_lms_, seed_;
+  std::vector<double> sum_;
+  mdp::StateId last_ = ~mdp::StateId{0};  // the state whose landmark costs the evaluator holds
 
-  double compute(mdp::StateId s) {
-    const double h = (*eval_)(s);
-    last_ = s;
+  double compute(mdp::StateId s, const std::uint32_t* seed, std::size_t n) {
     if (s >= cache_.size()) cache_.resize(static_cast<std::size_t>(s) + 1);
+    double h;
+    bool stored = false;
+    const std::size_t off = state_lms_.size();
+    if (eval_->kind() == HeuristicKind::LmCut) {
+      const bool store = pool_.entries() + state_lms_.size() < kMaxLandmarkEntries;
+      h = eval_->lmcut_from(s, seed, n, pool_, store ? &state_lms_ : nullptr);
+      stored = store && std::isfinite(h);
+      if (store && !stored) state_lms_.resize(off);
+    } else {
+      h = (*eval_)(s);
+    }
+    last_ = s;
     Entry& e = cache_[s];
     e.h = h;
     e.known = true;
+    e.has_landmarks = stored;
+    e.lm_off = off;
+    e.lm_count = stored ? state_lms_.size() - off : 0;
     return h;
-  }
-
-  void fill_bounds(mdp::StateId s, Entry& e) {
-    m_.compute_applicable(s);
-    const std::size_t na = m_.app_count[s];
-    e.bounds_off = bounds_.size();
-    e.has_bounds = true;
-    for (std::size_t a = 0; a < na; ++a) {
-      const double x = m_.goal_flag[s] ? 0.0 : e.h - eval_->landmark_cost_of(m_.app[m_.app_off[s] + a]);
-      bounds_.push_back(std::max(0.0, x));
-    }
   }
 };
 

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "riskplan/mdp/build.hpp"
+#include "riskplan/mdp/search.hpp"
 #include "riskplan/mdp/solve.hpp"
 #include "test_ground_util.hpp"
 
@@ -185,6 +186,80 @@ TEST(Heuristics, RiskAverseBoundsAreAdmissible) {
         EXPECT_LE(std::min(h(ids[s]), so.dead_end_penalty), sol.value[s] + 1e-6) << gamma << " " << s;
         EXPECT_LE(std::min(hmax(ids[s]), so.dead_end_penalty), sol.value[s] + 1e-6) << gamma << " " << s;
       }
+    }
+  }
+}
+
+// Landmark inheritance (LM-cut as a SuccessorBoundHeuristic): the successor bounds of a state
+// and the values of its successors computed from its landmarks (value_from: the inherited
+// landmarks plus an LM-cut on the costs they leave) are lower bounds on the optimum of every
+// successor, at gamma = 1 and gamma < 1, also along walks where each value is inherited from
+// the previous one; value_from is never below the successor bound it refines.
+TEST(Heuristics, InheritedLandmarksAreAdmissible) {
+  for (const auto& files : small_problems()) {
+    SCOPED_TRACE(files.back());
+    GroundOptions o;
+    o.costs = CostModel::Unit;
+    auto m = ground_files(files, o);
+    std::vector<mdp::StateId> ids;
+    const auto ex = mdp::build_explicit(*m, 200000, false, &ids);
+    std::vector<std::uint32_t> index_of(m->num_states(), ~0u);
+    for (std::uint32_t i = 0; i < ids.size(); ++i) index_of[ids[i]] = i;
+    for (double gamma : {1.0, 0.9}) {
+      SCOPED_TRACE(gamma);
+      mdp::SolveOptions so;
+      so.gamma = gamma;
+      const auto sol = mdp::solve(ex, so);
+      auto optimum = [&](mdp::StateId t) { return sol.value[index_of.at(t)]; };
+      auto admissible = [&](double h, mdp::StateId t) {
+        return std::min(h, so.dead_end_penalty) <= optimum(t) + 1e-6 * std::max(1.0, std::abs(optimum(t)));
+      };
+      std::vector<double> bound;
+      std::vector<mdp::Outcome> out;
+      std::size_t checked = 0, refined = 0;
+      // one state after another, each with a fresh heuristic (no cached successor values)
+      const std::size_t stride = std::max<std::size_t>(1, ids.size() / 150);
+      for (std::size_t i = 0; i < ids.size(); i += stride) {
+        const mdp::StateId s = ids[i];
+        if (m->is_goal(s)) continue;
+        auto h = m->heuristic(HeuristicKind::LmCut, gamma);
+        auto* impl = h.target<mdp::BoundedHeuristic>()->impl.get();
+        if (!std::isfinite(impl->value(s))) continue;
+        impl->successor_bounds(s, bound);
+        ASSERT_EQ(bound.size(), m->num_actions(s));
+        for (std::size_t a = 0; a < bound.size(); ++a) {
+          m->outcomes(s, a, out);
+          for (const auto& x : out) {
+            if (x.target == s) continue;
+            EXPECT_TRUE(admissible(bound[a], x.target)) << m->state_label(x.target);
+            const double v = impl->value_from(x.target, s, a);
+            EXPECT_TRUE(admissible(v, x.target)) << v << " > " << optimum(x.target) << " at " << m->state_label(x.target);
+            EXPECT_GE(v, bound[a] - 1e-9);
+            ++checked;
+            refined += v > bound[a] + 1e-9;
+          }
+        }
+      }
+      EXPECT_GT(checked, 0u);
+      // walks: every state evaluated from the landmarks of the one before (inheritance chains)
+      std::uint64_t rng = 12345;
+      for (int walk = 0; walk < 20; ++walk) {
+        auto h = m->heuristic(HeuristicKind::LmCut, gamma);
+        auto* impl = h.target<mdp::BoundedHeuristic>()->impl.get();
+        mdp::StateId s = m->initial_state();
+        impl->value(s);
+        for (int step = 0; step < 40 && !m->is_goal(s) && m->num_actions(s) > 0; ++step) {
+          rng = rng * 6364136223846793005ULL + 1442695040888963407ULL;
+          const std::size_t a = (rng >> 33) % m->num_actions(s);
+          m->outcomes(s, a, out);
+          const mdp::Outcome& x = out[(rng >> 13) % out.size()];
+          if (x.target == s) continue;
+          const double v = impl->value_from(x.target, s, a);
+          EXPECT_TRUE(admissible(v, x.target)) << "walk " << walk << " step " << step;
+          s = x.target;
+        }
+      }
+      (void)refined;
     }
   }
 }

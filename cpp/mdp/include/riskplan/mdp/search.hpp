@@ -78,11 +78,21 @@ class SuccessorBoundHeuristic {
   /// order): every successor of s through action a (other than s itself) has a cost to go of at
   /// least bound[a].
   virtual void successor_bounds(StateId s, std::vector<double>& bound) = 0;
+  /// A lower bound on the cost to go of @p s, a successor of @p parent (already evaluated)
+  /// through its @p action-th applicable action; it may reuse what the evaluation of @p parent
+  /// found (e.g. its landmarks), so it may differ from value(s), but it must be as sound.
+  /// The default is value(s).
+  virtual double value_from(StateId s, StateId parent, std::size_t action) {
+    (void)parent;
+    (void)action;
+    return value(s);
+  }
 };
 
 /// Wraps a SuccessorBoundHeuristic as a Heuristic; search() recognises it (through
 /// std::function::target) and then evaluates the heuristic lazily, only on states it is about to
-/// expand, using the successor bounds of their parents until then.
+/// expand, using the successor bounds of their parents until then, and evaluates a state through
+/// value_from with the parent that gave its tightest successor bound.
 struct BoundedHeuristic {
   std::shared_ptr<SuccessorBoundHeuristic> impl;
   double operator()(StateId s) const { return impl->value(s); }

@@ -1,0 +1,254 @@
+// Search benchmark: parse + ground + solve of the paper's seed problems (shared/data/seed-ppddl)
+// by heuristic search, against the paper planner's published planning time (Table II).
+//
+//   search_bench [options]
+//     --data DIR         seed problems folder (default: the build's shared data/seed-ppddl)
+//     --problems A,B     only these problems (e.g. 40states,50states; default all)
+//     --gammas G,...     gammas (default 1,0.9); each is solved by a fresh planner
+//     --repeats R        each measurement is repeated R times, the minimum is reported (default 10)
+//     --heuristic H      lmcut (default), hmax, zero, ...
+//     --algorithm A      ilao (default) or lrtdp
+//     --method M         search (default) or auto
+//     --json             one JSON document instead of the table
+//
+// Times are CPU time of this process (getrusage RUSAGE_SELF, user + system), so that other
+// load on the machine does not count. Per stage the minimum over the repetitions is reported;
+// "total" is the minimum over repetitions of parse + ground + solve of one repetition. Each
+// repetition parses and grounds afresh (no cache survives between repetitions), and the heuristic
+// set-up (relaxed task) is part of the solve stage. A problem whose files do not parse or ground
+// (15states names an undeclared object) is listed as rejected; any other error fails the run.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "riskplan/ppddl/planner.hpp"
+
+namespace mdp = riskplan::mdp;
+namespace ppddl = riskplan::ppddl;
+
+namespace {
+
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string part; std::getline(ss, part, sep);)
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+/// The paper's Table II: planning time (s) and plan length per problem (15states: no length).
+struct PaperRow {
+  double time_s;
+  int plan_length;  // -1: not published
+};
+const std::map<std::string, PaperRow>& paper() {
+  static const std::map<std::string, PaperRow> rows{
+      {"3states", {0.05, 5}},   {"4states", {0.06, 5}},   {"5states", {0.11, 6}},
+      {"6states", {0.10, 17}},  {"10states", {0.11, 13}}, {"15states", {0.14, -1}},
+      {"20states", {0.08, 17}}, {"40states", {0.16, 66}}, {"50states", {0.21, 86}}};
+  return rows;
+}
+
+struct Options {
+  std::string data = std::string(RISKPLAN_SHARED_DATA_DIR) + "/seed-ppddl";
+  std::vector<std::string> problems;
+  std::vector<double> gammas{1.0, 0.9};
+  int repeats = 10;
+  ppddl::HeuristicKind heuristic = ppddl::HeuristicKind::LmCut;
+  mdp::SearchAlgorithm algorithm = mdp::SearchAlgorithm::ILao;
+  ppddl::SolveMethod method = ppddl::SolveMethod::Search;
+  bool json = false;
+};
+
+[[noreturn]] void usage(const std::string& why) {
+  std::fprintf(stderr, "search_bench: %s\nsee the comment at the top of benchmarks/cpp/search_bench.cpp\n",
+               why.c_str());
+  std::exit(2);
+}
+
+Options parse_args(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage("missing value after " + a);
+      return argv[++i];
+    };
+    try {
+      if (a == "--data") o.data = value();
+      else if (a == "--problems") o.problems = split(value(), ',');
+      else if (a == "--gammas") {
+        o.gammas.clear();
+        for (const auto& g : split(value(), ',')) o.gammas.push_back(std::stod(g));
+      } else if (a == "--repeats") o.repeats = std::max(1, std::stoi(value()));
+      else if (a == "--heuristic") o.heuristic = ppddl::heuristic_kind_from_string(value());
+      else if (a == "--algorithm") {
+        const std::string v = value();
+        if (v == "ilao") o.algorithm = mdp::SearchAlgorithm::ILao;
+        else if (v == "lrtdp") o.algorithm = mdp::SearchAlgorithm::Lrtdp;
+        else usage("unknown algorithm " + v);
+      } else if (a == "--method") {
+        const std::string v = value();
+        if (v == "search") o.method = ppddl::SolveMethod::Search;
+        else if (v == "auto") o.method = ppddl::SolveMethod::Auto;
+        else usage("unknown method " + v);
+      } else if (a == "--json") o.json = true;
+      else usage("unknown option " + a);
+    } catch (const std::invalid_argument& e) {
+      usage(e.what());
+    }
+  }
+  if (o.problems.empty())
+    for (const auto& [name, row] : paper()) o.problems.push_back(name);
+  std::sort(o.problems.begin(), o.problems.end(), [](const std::string& a, const std::string& b) {
+    return std::atoi(a.c_str()) < std::atoi(b.c_str());
+  });
+  return o;
+}
+
+struct Row {
+  std::string problem;
+  double gamma = 1;
+  double parse_s = std::numeric_limits<double>::infinity(), ground_s = parse_s, solve_s = parse_s, total_s = parse_s;
+  std::size_t expanded = 0, generated = 0, plan_length = 0;
+  double goal_probability = 0, expected_cost = 0, certainty_equivalent = 0;
+  bool feasible = false;
+  bool rejected = false;  // the input does not parse or ground (15states: an undeclared object)
+  std::string error;
+};
+
+Row measure(const Options& o, const std::string& problem, double gamma) {
+  namespace fs = std::filesystem;
+  Row row;
+  row.problem = problem;
+  row.gamma = gamma;
+  const fs::path dir = fs::path(o.data) / problem;
+  const std::vector<std::string> files{(dir / "SonarAUVDomain.pddl").string(), (dir / "SonarAUVProblem.pddl").string()};
+  ppddl::PlannerOptions po;
+  po.method = o.method;
+  po.heuristic = o.heuristic;
+  po.search.algorithm = o.algorithm;
+  bool first = true;
+  for (int r = 0; r < o.repeats; ++r) {
+    try {
+      const double t0 = cpu_seconds();
+      ppddl::ParsedTask task = ppddl::parse_files(files);
+      const double t1 = cpu_seconds();
+      ppddl::Planner planner(std::move(task), po);
+      const double t2 = cpu_seconds();
+      const ppddl::PlanResult res = planner.solve(gamma);
+      const double t3 = cpu_seconds();
+      row.parse_s = std::min(row.parse_s, t1 - t0);
+      row.ground_s = std::min(row.ground_s, t2 - t1);
+      row.solve_s = std::min(row.solve_s, t3 - t2);
+      row.total_s = std::min(row.total_s, t3 - t0);
+      if (first) {
+        row.feasible = res.feasible;
+        row.expanded = res.actions;
+        row.generated = res.states;
+        row.plan_length = res.plan.size();
+        row.goal_probability = res.goal_probability;
+        row.expected_cost = res.expected_cost;
+        row.certainty_equivalent = res.certainty_equivalent;
+        first = false;
+      } else if (res.actions != row.expanded || res.plan.size() != row.plan_length) {
+        row.error = "results differ between repetitions";
+      }
+    } catch (const ppddl::ParseError& e) {
+      row.rejected = true;
+      row.error = e.what();
+      break;
+    } catch (const std::exception& e) {
+      row.error = e.what();
+      break;
+    }
+  }
+  return row;
+}
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) out += ' ';
+    else out += c;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse_args(argc, argv);
+  std::vector<Row> rows;
+  for (const auto& p : o.problems)
+    for (double g : o.gammas) rows.push_back(measure(o, p, g));
+  bool ok = true;
+  if (o.json) {
+    std::printf("{\n  \"clock\": \"getrusage RUSAGE_SELF user+sys, min of %d\",\n  \"heuristic\": \"%s\",\n  \"rows\": [\n",
+                o.repeats, ppddl::to_string(o.heuristic).c_str());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const Row& r = rows[i];
+      const auto it = paper().find(r.problem);
+      const double pt = it != paper().end() ? it->second.time_s : 0.0;
+      const int pl = it != paper().end() ? it->second.plan_length : -1;
+      auto num = [](double v, const char* fmt) {
+        if (!std::isfinite(v)) return std::string("null");
+        char buf[64];
+        std::snprintf(buf, sizeof buf, fmt, v);
+        return std::string(buf);
+      };
+      std::printf(
+          "    {\"problem\": \"%s\", \"gamma\": %.6g, \"parse_s\": %s, \"ground_s\": %s, \"solve_s\": %s, "
+          "\"total_s\": %s, \"states_expanded\": %zu, \"states_generated\": %zu, \"plan_length\": %zu, "
+          "\"paper_plan_length\": %d, \"goal_probability\": %.12g, \"expected_cost\": %.12g, "
+          "\"certainty_equivalent\": %.12g, \"feasible\": %s, \"paper_time_s\": %.3f, \"speedup_vs_paper\": %s, "
+          "\"rejected\": %s, \"error\": \"%s\"}%s\n",
+          r.problem.c_str(), r.gamma, num(r.parse_s, "%.6f").c_str(), num(r.ground_s, "%.6f").c_str(),
+          num(r.solve_s, "%.6f").c_str(), num(r.total_s, "%.6f").c_str(), r.expanded, r.generated, r.plan_length, pl,
+          r.goal_probability, r.expected_cost, r.certainty_equivalent, r.feasible ? "true" : "false", pt,
+          pt > 0 && r.error.empty() ? num(pt / r.total_s, "%.3f").c_str() : "null", r.rejected ? "true" : "false",
+          json_escape(r.error).c_str(), i + 1 < rows.size() ? "," : "");
+      ok = ok && (r.error.empty() || r.rejected);
+    }
+    std::printf("  ]\n}\n");
+  } else {
+    std::printf("CPU time (getrusage user+sys), min of %d repetitions; heuristic %s\n", o.repeats,
+                ppddl::to_string(o.heuristic).c_str());
+    std::printf("%-9s %5s %8s %8s %8s %8s %8s %7s %5s %6s %8s %9s\n", "problem", "gamma", "parse_ms", "ground_ms",
+                "solve_ms", "total_ms", "expanded", "plan", "paper", "P(goal)", "paper_ms", "speedup");
+    for (const Row& r : rows) {
+      const auto it = paper().find(r.problem);
+      const double pt = it != paper().end() ? it->second.time_s : 0.0;
+      const int pl = it != paper().end() ? it->second.plan_length : -1;
+      if (!r.error.empty()) {
+        std::printf("%-9s %5.3g %s: %s\n", r.problem.c_str(), r.gamma, r.rejected ? "input rejected" : "error",
+                    r.error.c_str());
+        ok = ok && r.rejected;
+        continue;
+      }
+      std::printf("%-9s %5.3g %8.2f %8.2f %8.2f %8.2f %8zu %7zu %5s %6.4f %8.0f %8.1fx\n", r.problem.c_str(), r.gamma,
+                  1e3 * r.parse_s, 1e3 * r.ground_s, 1e3 * r.solve_s, 1e3 * r.total_s, r.expanded, r.plan_length,
+                  pl < 0 ? "-" : std::to_string(pl).c_str(), r.goal_probability, 1e3 * pt,
+                  pt > 0 ? pt / r.total_s : 0.0);
+    }
+  }
+  return ok ? 0 : 1;
+}
