@@ -15,8 +15,22 @@
 //     --planner        also time Planner::solve_all on the sweep gammas with threads = 1
 //     --no-cold-sweep  skip the sweep of cold solves
 //     --stats          print the SCC structure of the model
+//     --prepared-only  time only solves on a PreparedMdp (the form sweeps and the Planner use)
+//     --planner-sweep  also time parse + ground + Planner::sweep of the sweep gammas (threads 2)
+//     --json           print one JSON document (every figure below) instead of the human lines
 //
-// Every figure is wall time on one core (the sweeps run on the calling thread).
+// With no MODEL, the throughput models: ippc2006 tireworld p05 (the largest ground IPPC model
+// with small SCCs) and blocksworld p01 (one 103k-state SCC), unit costs, epsilon 1e-6.
+//
+// Times are CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID), so that other load on the
+// machine does not count; the best of --repeats is reported, wall time alongside. Updates/s =
+// SolveResult::transition_updates / CPU seconds: the transitions processed by Bellman-type
+// operators (value-iteration sweeps, the exit constants of a block, singleton backups, policy
+// improvement and certificate checks); factorizations and the final policy figures are timed
+// but count no updates. --planner-sweep reports process CPU (all threads) and wall.
+#include <sys/resource.h>
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -41,6 +55,41 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double thread_cpu() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+double process_cpu() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
+}
+/// CPU and wall seconds of one timed region.
+struct Timed {
+  double cpu = 1e300, wall = 1e300;
+  void keep_best(double c, double w) {
+    cpu = std::min(cpu, c);
+    wall = std::min(wall, w);
+  }
+};
+
+/// Collected figures, printed as JSON with --json.
+std::vector<std::string> json_entries;
+std::string jstr(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+std::string jnum(double x) {
+  if (!std::isfinite(x)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -69,7 +118,8 @@ struct Options {
   std::size_t sweep = 100;
   double sweep_lo = 0.4, sweep_hi = 1.0;
   double epsilon = 1e-9;
-  bool unit_costs = false, maxprob = false, planner = false, cold_sweep = true, stats = false;
+  bool unit_costs = false, maxprob = false, planner = false, cold_sweep = true, stats = false, prepared_only = false;
+  bool planner_sweep = false, json = false, defaults = false;
   std::size_t state_limit = 3'000'000;
 };
 
@@ -80,6 +130,7 @@ struct Options {
 
 Options parse(int argc, char** argv) {
   Options o;
+  bool eps_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -100,12 +151,19 @@ Options parse(int argc, char** argv) {
       o.sweep_hi = std::stod(r[1]);
     } else if (a == "--epsilon") {
       o.epsilon = std::stod(next());
+      eps_given = true;
     } else if (a == "--unit-costs") {
       o.unit_costs = true;
     } else if (a == "--maxprob") {
       o.maxprob = true;
     } else if (a == "--planner") {
       o.planner = true;
+    } else if (a == "--prepared-only") {
+      o.prepared_only = true;
+    } else if (a == "--planner-sweep") {
+      o.planner_sweep = true;
+    } else if (a == "--json") {
+      o.json = true;
     } else if (a == "--stats") {
       o.stats = true;
     } else if (a == "--no-cold-sweep") {
@@ -118,7 +176,14 @@ Options parse(int argc, char** argv) {
       o.models.push_back(a);
     }
   }
-  if (o.models.empty()) usage("no model given");
+  if (o.models.empty()) {
+    const std::string d = std::string(RISKPLAN_SHARED_DATA_DIR) + "/ippc/";
+    o.models = {d + "ippc2006-tireworld/domain.pddl," + d + "ippc2006-tireworld/p05.pddl",
+                d + "ippc2006-blocksworld/domain.pddl," + d + "ippc2006-blocksworld/p01.pddl"};
+    o.unit_costs = true;
+    o.defaults = true;
+    if (!eps_given) o.epsilon = 1e-6;
+  }
   return o;
 }
 
@@ -144,7 +209,7 @@ mdp::SolveOptions solve_options(const Options& o, double gamma) {
 /// Time of a sweep over @p gammas (sorted descending), warm-starting each solve from the previous
 /// one within fixed chunks of @p chunk gammas (0: every solve cold); the Planner uses chunks of 8.
 struct SweepFigures {
-  double seconds = 0;
+  Timed time;
   std::uint64_t updates = 0;
   std::size_t infeasible = 0;
   double max_gap = 0;
@@ -155,6 +220,7 @@ SweepFigures sweep_chunked(SolveFn solve_fn, const Options& o, const std::vector
   SweepFigures f;
   mdp::SolveResult prev, cur;
   const auto t0 = Clock::now();
+  const double c0 = thread_cpu();
   for (std::size_t i = 0; i < gammas.size(); ++i) {
     const bool warm = chunk > 0 && i % chunk != 0;
     cur = solve_fn(solve_options(o, gammas[i]), warm ? &prev : nullptr);
@@ -163,13 +229,20 @@ SweepFigures sweep_chunked(SolveFn solve_fn, const Options& o, const std::vector
     else f.max_gap = std::max(f.max_gap, cur.upper_bound - cur.lower_bound);
     std::swap(prev, cur);
   }
-  f.seconds = since(t0);
+  f.time.keep_best(thread_cpu() - c0, since(t0));
   return f;
 }
 
-void print_sweep(const char* what, const SweepFigures& f, std::size_t n) {
-  std::printf("  sweep %-28s %zu gammas: %9.2f ms (%7.3f ms/gamma), %12llu updates, %zu infeasible, max gap %.3g\n",
-              what, n, 1e3 * f.seconds, 1e3 * f.seconds / std::max<std::size_t>(1, n),
+void report_sweep(const Options& o, const std::string& model, const char* what, const SweepFigures& f, std::size_t n) {
+  if (o.json) {
+    json_entries.push_back("{\"kind\": \"solver_sweep\", \"model\": " + jstr(model) + ", \"variant\": " + jstr(what) +
+                           ", \"gammas\": " + std::to_string(n) + ", \"cpu_s\": " + jnum(f.time.cpu) +
+                           ", \"wall_s\": " + jnum(f.time.wall) + ", \"transition_updates\": " + std::to_string(f.updates) +
+                           ", \"infeasible\": " + std::to_string(f.infeasible) + ", \"max_gap\": " + jnum(f.max_gap) + "}");
+    return;
+  }
+  std::printf("  sweep %-24s %zu gammas: %9.2f ms CPU (%7.3f ms/gamma, wall %9.2f ms), %12llu updates, %zu infeasible, max gap %.3g\n",
+              what, n, 1e3 * f.time.cpu, 1e3 * f.time.cpu / std::max<std::size_t>(1, n), 1e3 * f.time.wall,
               static_cast<unsigned long long>(f.updates), f.infeasible, f.max_gap);
 }
 
@@ -201,97 +274,178 @@ void print_stats(const mdp::ExplicitMdp& m) {
               "(largest %zu states)\n", singles, self_loops, blocks, block_states, block_transitions, largest);
 }
 
-void print_solve(const char* what, double g, double best, const mdp::SolveResult& r) {
-  std::printf("  %ssolve gamma %-6g %10.3f ms  %12llu updates  %8.2f M updates/s  %6zu sweeps  [%.12g, %.12g]%s%s\n", what,
-              g, 1e3 * best, static_cast<unsigned long long>(r.transition_updates), r.transition_updates / best / 1e6,
+void report_solve(const Options& o, const std::string& model, const mdp::ExplicitMdp& m, const char* variant, double g,
+                  const Timed& t, const mdp::SolveResult& r) {
+  const double rate = r.transition_updates / t.cpu;
+  if (o.json) {
+    json_entries.push_back(
+        "{\"kind\": \"solve\", \"model\": " + jstr(model) + ", \"variant\": " + jstr(variant) + ", \"gamma\": " + jnum(g) +
+        ", \"criterion\": " + jstr(g == 1.0 ? "expected_cost" : "exp_utility") + ", \"states\": " +
+        std::to_string(m.num_states()) + ", \"transitions\": " + std::to_string(m.num_transitions()) +
+        ", \"cpu_s\": " + jnum(t.cpu) + ", \"wall_s\": " + jnum(t.wall) +
+        ", \"transition_updates\": " + std::to_string(r.transition_updates) + ", \"updates_per_cpu_s\": " + jnum(rate) +
+        ", \"sweeps\": " + std::to_string(r.sweeps) + ", \"lower_bound\": " + jnum(r.lower_bound) +
+        ", \"upper_bound\": " + jnum(r.upper_bound) + ", \"feasible\": " + (r.feasible ? "true" : "false") + "}");
+    return;
+  }
+  std::printf("  %-9s gamma %-5g %9.3f ms CPU (wall %9.3f)  %11llu updates  %7.2f M updates/s  %6zu sweeps  [%.12g, %.12g]%s%s\n",
+              variant, g, 1e3 * t.cpu, 1e3 * t.wall, static_cast<unsigned long long>(r.transition_updates), rate / 1e6,
               r.sweeps, r.lower_bound, r.upper_bound, r.feasible ? "" : " infeasible",
               r.message.empty() ? "" : (" (" + r.message.substr(0, 60) + ")").c_str());
+  std::printf("  THROUGHPUT %s %s gamma %g: %.1f M transition updates per CPU second (%s)\n", model.c_str(), variant, g,
+              rate / 1e6, g == 1.0 ? "expected cost, target 100" : "exponential utility, target 20");
 }
 
-void sweeps_of(const Options& o, const mdp::ExplicitMdp& m, ppddl::Planner& planner);
+void sweeps_of(const Options& o, const std::string& model, const mdp::ExplicitMdp& m, ppddl::Planner& planner);
+
+std::string short_name(const std::string& arg) {
+  const auto files = model_files(arg);
+  std::string out;
+  for (const auto& f : files) {
+    const std::filesystem::path p(f);
+    if (p.filename() == "domain.pddl" || p.filename() == "SonarAUVDomain.pddl") continue;
+    if (!out.empty()) out += ",";
+    out += p.parent_path().filename().string() + "/" + p.filename().string();
+  }
+  return out.empty() ? arg : out;
+}
 
 void bench_model(const Options& o, const std::string& arg) {
   const auto files = model_files(arg);
-  std::printf("== %s\n", arg.c_str());
+  const std::string name = short_name(arg);
+  if (!o.json) std::printf("== %s\n", name.c_str());
   const auto t0 = Clock::now();
   ppddl::Planner planner = ppddl::Planner::from_files(files, planner_options(o));
   const mdp::ExplicitMdp* mp = planner.explicit_mdp();
   if (!mp) {
-    std::printf("  over the state limit (%zu)\n", o.state_limit);
+    if (!o.json) std::printf("  over the state limit (%zu)\n", o.state_limit);
     return;
   }
   const mdp::ExplicitMdp& m = *mp;
-  std::printf("  %zu states, %zu choices, %zu transitions (parse + ground + build %.3f s)\n", m.num_states(),
-              m.num_choices(), m.num_transitions(), since(t0));
-  if (o.stats) print_stats(m);
+  if (!o.json)
+    std::printf("  %zu states, %zu choices, %zu transitions (parse + ground + build %.3f s wall)\n", m.num_states(),
+                m.num_choices(), m.num_transitions(), since(t0));
+  if (o.stats && !o.json) print_stats(m);
   for (const double g : o.gammas) {
-    double best = 1e300;
     mdp::SolveResult r;
-    for (int rep = 0; rep < o.repeats; ++rep) {
-      const auto t1 = Clock::now();
-      r = mdp::solve(m, solve_options(o, g));
-      best = std::min(best, since(t1));
+    if (!o.prepared_only) {
+      Timed t;
+      for (int rep = 0; rep < o.repeats; ++rep) {
+        const auto w0 = Clock::now();
+        const double c0 = thread_cpu();
+        r = mdp::solve(m, solve_options(o, g));
+        t.keep_best(thread_cpu() - c0, since(w0));
+      }
+      report_solve(o, name, m, "plain", g, t, r);
     }
-    print_solve("", g, best, r);
-#ifndef RISKPLAN_BENCH_NO_PREPARED
+    Timed prep;
+    const auto w0 = Clock::now();
+    const double c0 = thread_cpu();
     const mdp::PreparedMdp pm(m);
-    best = 1e300;
+    prep.keep_best(thread_cpu() - c0, since(w0));
+    Timed t;
     for (int rep = 0; rep < o.repeats; ++rep) {
-      const auto t1 = Clock::now();
+      const auto w1 = Clock::now();
+      const double c1 = thread_cpu();
       r = mdp::solve(pm, solve_options(o, g));
-      best = std::min(best, since(t1));
+      t.keep_best(thread_cpu() - c1, since(w1));
     }
-    print_solve("prepared ", g, best, r);
-#endif
+    report_solve(o, name, m, "prepared", g, t, r);
+    if (!o.json) std::printf("  (PreparedMdp construction, once per model: %.3f ms CPU)\n", 1e3 * prep.cpu);
   }
-  sweeps_of(o, m, planner);
+  sweeps_of(o, name, m, planner);
 }
 
-void sweeps_of(const Options& o, const mdp::ExplicitMdp& m, ppddl::Planner& planner) {
+void sweeps_of(const Options& o, const std::string& model, const mdp::ExplicitMdp& m, ppddl::Planner& planner) {
   if (o.sweep == 0) return;
   auto gammas = ppddl::sample_gammas(o.sweep, o.sweep_lo, o.sweep_hi, 1);
   std::sort(gammas.begin(), gammas.end(), std::greater<double>());
   auto plain = [&](const mdp::SolveOptions& so, const mdp::SolveResult* w) { return mdp::solve(m, so, w); };
-  if (o.cold_sweep) print_sweep("cold", sweep_chunked(plain, o, gammas, 0), gammas.size());
-  print_sweep("warm, chunks of 8", sweep_chunked(plain, o, gammas, 8), gammas.size());
-  print_sweep("warm, one chain", sweep_chunked(plain, o, gammas, gammas.size()), gammas.size());
-#ifndef RISKPLAN_BENCH_NO_PREPARED
+  if (!o.prepared_only) {
+    if (o.cold_sweep) report_sweep(o, model, "cold", sweep_chunked(plain, o, gammas, 0), gammas.size());
+    report_sweep(o, model, "warm, chunks of 8", sweep_chunked(plain, o, gammas, 8), gammas.size());
+  }
   {
     // The prepared model is built inside the timed region (it is part of the sweep's cost).
-    const auto t1 = Clock::now();
+    const auto w0 = Clock::now();
+    const double c0 = thread_cpu();
     const mdp::PreparedMdp pm(m);
+    const double c_prep = thread_cpu() - c0, w_prep = since(w0);
     auto prepared = [&](const mdp::SolveOptions& so, const mdp::SolveResult* w) { return mdp::solve(pm, so, w); };
     auto f = sweep_chunked(prepared, o, gammas, 8);
-    f.seconds = since(t1);
-    print_sweep("prepared, chunks of 8", f, gammas.size());
-    const auto t2 = Clock::now();
-    const mdp::PreparedMdp pm2(m);
-    auto prepared2 = [&](const mdp::SolveOptions& so, const mdp::SolveResult* w) { return mdp::solve(pm2, so, w); };
-    f = sweep_chunked(prepared2, o, gammas, gammas.size());
-    f.seconds = since(t2);
-    print_sweep("prepared, one chain", f, gammas.size());
+    f.time.cpu += c_prep;
+    f.time.wall += w_prep;
+    report_sweep(o, model, "prepared, chunks of 8", f, gammas.size());
   }
-#endif
   if (o.planner) {
     const auto t1 = Clock::now();
+    const double c1 = thread_cpu();
     const auto res = planner.solve_all(gammas);
-    std::printf("  Planner::solve_all (threads = 1) %zu gammas: %9.2f ms\n", res.size(), 1e3 * since(t1));
+    if (!o.json)
+      std::printf("  Planner::solve_all (threads = 1) %zu gammas: %9.2f ms CPU (wall %9.2f)\n", res.size(),
+                  1e3 * (thread_cpu() - c1), 1e3 * since(t1));
   }
+}
+
+/// parse + ground + Planner::sweep (the Planner's defaults, threads 2) over o.sweep gammas in
+/// [sweep_lo, sweep_hi) from seed 0, as the Python bench's seed section does. Best of repeats.
+void planner_sweep(const Options& o, const std::string& arg) {
+  const auto files = model_files(arg);
+  const std::string name = short_name(arg);
+  const auto gammas = ppddl::sample_gammas(o.sweep, o.sweep_lo, o.sweep_hi, 0);
+  Timed total, sweep_only;
+  std::size_t candidates = 0, infeasible = 0;
+  for (int rep = 0; rep < o.repeats; ++rep) {
+    const auto w0 = Clock::now();
+    const double c0 = process_cpu();
+    ppddl::PlannerOptions po;
+    po.threads = 2;
+    po.solve.epsilon = o.epsilon;
+    ppddl::Planner p = ppddl::Planner::from_files(files, po);
+    const auto w1 = Clock::now();
+    const double c1 = process_cpu();
+    const auto s = p.sweep(gammas);
+    total.keep_best(process_cpu() - c0, since(w0));
+    sweep_only.keep_best(process_cpu() - c1, since(w1));
+    candidates = s.candidates.size();
+    infeasible = s.infeasible_gammas.size();
+  }
+  if (o.json) {
+    json_entries.push_back("{\"kind\": \"planner_sweep\", \"model\": " + jstr(name) + ", \"gammas\": " +
+                           std::to_string(gammas.size()) + ", \"threads\": 2, \"cpu_s\": " + jnum(total.cpu) +
+                           ", \"wall_s\": " + jnum(total.wall) + ", \"sweep_cpu_s\": " + jnum(sweep_only.cpu) +
+                           ", \"sweep_wall_s\": " + jnum(sweep_only.wall) + ", \"candidates\": " +
+                           std::to_string(candidates) + ", \"infeasible\": " + std::to_string(infeasible) + "}");
+    return;
+  }
+  std::printf("  PLANNER SWEEP %s: %zu gammas, threads 2: parse + ground + sweep %.1f ms CPU (all threads), %.1f ms wall; "
+              "Planner::sweep alone %.1f ms CPU, %.1f ms wall; %zu candidates, %zu infeasible (target < 100 ms)\n",
+              name.c_str(), gammas.size(), 1e3 * total.cpu, 1e3 * total.wall, 1e3 * sweep_only.cpu, 1e3 * sweep_only.wall,
+              candidates, infeasible);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Options o = parse(argc, argv);
+  Options o = parse(argc, argv);
+  if (o.defaults && !o.planner_sweep) o.sweep = 0;
   int status = 0;
   for (const auto& model : o.models) {
     try {
-      bench_model(o, model);
+      if (o.planner_sweep) planner_sweep(o, model);
+      else bench_model(o, model);
     } catch (const std::exception& e) {
-      std::printf("  error: %s\n", e.what());
+      if (o.json) json_entries.push_back("{\"kind\": \"error\", \"model\": " + jstr(model) + ", \"error\": " + jstr(e.what()) + "}");
+      else std::printf("  error: %s\n", e.what());
       status = 1;
     }
     std::fflush(stdout);
+  }
+  if (o.json) {
+    std::printf("{\"benchmark\": \"solver_bench\", \"time\": \"thread CPU\", \"entries\": [\n");
+    for (std::size_t i = 0; i < json_entries.size(); ++i)
+      std::printf("  %s%s\n", json_entries[i].c_str(), i + 1 < json_entries.size() ? "," : "");
+    std::printf("]}\n");
   }
   return status;
 }

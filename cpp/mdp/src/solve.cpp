@@ -124,6 +124,8 @@ struct Solver {
   std::vector<double> warm;
   const double* lnp = nullptr;  // ln probability per transition (prepared models), or null
   Block scratch;                // the block being solved (storage reused across blocks)
+  mutable std::vector<double> qbuf;   // per local choice: Q values (greedy)
+  mutable std::vector<double> dense;  // evaluate(): the dense system of a small block
 
   double log_p(std::uint64_t t) const { return lnp ? lnp[t] : std::log(m.probability[t]); }
 
@@ -149,7 +151,12 @@ struct Solver {
       const auto tb = m.choice_begin[k], te = m.choice_begin[k + 1];
       updates += te - tb;
       double qlo, qhi;
-      if (mode == Mode::Log) {
+      if (mode == Mode::Log && te == tb + 1 && m.target[tb] != s) {
+        // One outcome (a deterministic action): no exp/log; bitwise the general formula's value.
+        const double base = log_p(tb) + lambda * m.cost[tb];
+        qlo = base + lo[m.target[tb]];
+        qhi = base + hi[m.target[tb]];
+      } else if (mode == Mode::Log) {
         // Max-shifted sums: one exp per term (two where the lower and upper exit values differ).
         double mlo = -kInf, mhi = -kInf, mself = -kInf;
         bool exits = false, same = true;
@@ -397,8 +404,13 @@ struct Solver {
           b.exit_gap = std::max(b.exit_gap, hi[x] - lo[x]);
           b.start = std::min(b.start, lambda * cost[t] + lo[x]);
         }
-        klo = log_sum_exits(b, k, mlo, true);
-        khi = log_sum_exits(b, k, mhi, false);
+        if (b.ebeg[k + 1] - b.ebeg[k] <= 1) {  // one exit (or none): the sum is its term
+          klo = mlo;
+          khi = mhi;
+        } else {
+          klo = log_sum_exits(b, k, mlo, true);
+          khi = log_sum_exits(b, k, mhi, false);
+        }
       } else {
         klo = khi = 0.0;
         for (auto i = b.cbeg[k]; i < b.cbeg[k + 1]; ++i) {
@@ -484,7 +496,12 @@ struct Solver {
   }
 
   /// Log-space Q value of local choice k.
+  /// Choices with at most one term (common: deterministic actions) take no exp/log; the result is
+  /// bitwise the general formula's (mx + ln(e^0) = mx).
   static double q_log(const Block& b, std::uint32_t k, double kc, const std::vector<double>& v) {
+    const auto t0 = b.cbeg[k], t1 = b.cbeg[k + 1];
+    if (t0 == t1) return kc;
+    if (t1 == t0 + 1 && kc == -kInf) return b.w[t0] + v[b.tg[t0]];
     double mx = kc;
     for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) mx = std::max(mx, b.w[t] + v[b.tg[t]]);
     if (!(mx < kInf)) return kInf;
@@ -504,6 +521,11 @@ struct Solver {
       double best = kInf;
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
         const auto t0 = b.cbeg[k], t1 = b.cbeg[k + 1];
+        if (t0 == t1 || (t1 == t0 + 1 && kc[k] == -kInf && tg[t0] != u)) {  // one term: no exp/log
+          const double q = t0 == t1 ? kc[k] : w[t0] + v[tg[t0]];
+          best = q < best ? q : best;
+          continue;
+        }
         double mx = kc[k];
         bool has_self = false;
         for (auto t = t0; t < t1; ++t) {
@@ -546,16 +568,18 @@ struct Solver {
   std::vector<std::uint32_t> greedy(const Block& b, const std::vector<double>& kc, const std::vector<double>& v,
                                     double tie_tol = 0.0) const {
     std::vector<std::uint32_t> pol(b.ns, kNone);
-    auto qv = [&](std::uint32_t k) {
-      if (mode == Mode::Log) return q_log(b, k, kc[k], v);
-      double q = kc[k];
-      for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * v[b.tg[t]];
-      return q;
-    };
+    qbuf.resize(b.gch.size());
     for (std::uint32_t u = 0; u < b.ns; ++u) {
       double best = maximize() ? -kInf : kInf;
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
-        const double q = qv(k);
+        double q;
+        if (mode == Mode::Log) {
+          q = q_log(b, k, kc[k], v);
+        } else {
+          q = kc[k];
+          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * v[b.tg[t]];
+        }
+        qbuf[k] = q;
         if (pol[u] == kNone || (maximize() ? q > best : q < best)) {
           best = q;
           pol[u] = k;
@@ -563,7 +587,7 @@ struct Solver {
       }
       if (tie_tol > 0 && !maximize() && std::isfinite(best))
         for (auto k = b.sbeg[u]; k < pol[u]; ++k)
-          if (qv(k) <= best + tie_tol) {
+          if (qbuf[k] <= best + tie_tol) {
             pol[u] = k;
             break;
           }
@@ -601,6 +625,52 @@ struct Solver {
           queue.push_back(radj[i]);
         }
     return good;
+  }
+
+  /// Solves dense * x = x (and dense * y = y) in place: Gaussian elimination with partial pivoting
+  /// on the n x n row-major matrix in `dense` (overwritten). False on a zero pivot.
+  bool dense_solve(std::uint32_t n, Eigen::VectorXd& x, Eigen::VectorXd* y) const {
+    double* a = dense.data();
+    for (std::uint32_t c = 0; c < n; ++c) {
+      std::uint32_t piv = c;
+      double best = std::abs(a[static_cast<std::size_t>(c) * n + c]);
+      for (std::uint32_t r = c + 1; r < n; ++r) {
+        const double v = std::abs(a[static_cast<std::size_t>(r) * n + c]);
+        if (v > best) {
+          best = v;
+          piv = r;
+        }
+      }
+      if (!(best > 0)) return false;
+      if (piv != c) {
+        std::swap_ranges(a + static_cast<std::size_t>(c) * n, a + static_cast<std::size_t>(c + 1) * n,
+                         a + static_cast<std::size_t>(piv) * n);
+        std::swap(x[c], x[piv]);
+        if (y) std::swap((*y)[c], (*y)[piv]);
+      }
+      const double* rc = a + static_cast<std::size_t>(c) * n;
+      const double inv = 1.0 / rc[c];
+      for (std::uint32_t r = c + 1; r < n; ++r) {
+        double* rr = a + static_cast<std::size_t>(r) * n;
+        if (rr[c] == 0.0) continue;
+        const double f = rr[c] * inv;
+        rr[c] = 0.0;
+        for (std::uint32_t j = c + 1; j < n; ++j) rr[j] -= f * rc[j];
+        x[r] -= f * x[c];
+        if (y) (*y)[r] -= f * (*y)[c];
+      }
+    }
+    for (std::uint32_t c = n; c-- > 0;) {
+      const double* rc = a + static_cast<std::size_t>(c) * n;
+      double sx = x[c], sy = y ? (*y)[c] : 0.0;
+      for (std::uint32_t j = c + 1; j < n; ++j) {
+        sx -= rc[j] * x[j];
+        if (y) sy -= rc[j] * (*y)[j];
+      }
+      x[c] = sx / rc[c];
+      if (y) (*y)[c] = sy / rc[c];
+    }
+    return true;
   }
 
   /// Exact values of the local policy pol with the hi exit constants. For Log, @p scale is a
@@ -665,13 +735,18 @@ struct Solver {
       return mode == Mode::Log ? std::exp(b.w[t] + scale[b.tg[t]] - scale[u]) : b.w[t];
     };
     if (n <= kDenseLimit) {
-      // Dense LU with partial pivoting: far cheaper than a sparse factorization for small blocks.
-      Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n);
-      for (std::uint32_t u = 0; u < n; ++u)
-        for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t) a(u, b.tg[t]) -= coef(u, t);
-      Eigen::PartialPivLU<Eigen::MatrixXd> lu(a);
-      x = lu.solve(rhs);
-      if (steps) y = lu.solve(Eigen::VectorXd::Ones(n));
+      // Dense Gaussian elimination with partial pivoting in a reused row-major buffer: far cheaper
+      // than a sparse factorization (or a heap-allocating dense one) for the many small blocks.
+      const std::size_t nn = static_cast<std::size_t>(n) * n;
+      dense.assign(nn, 0.0);
+      for (std::uint32_t u = 0; u < n; ++u) {
+        double* row = dense.data() + static_cast<std::size_t>(u) * n;
+        row[u] = 1.0;
+        for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t) row[b.tg[t]] -= coef(u, t);
+      }
+      x = rhs;
+      if (steps) y = Eigen::VectorXd::Ones(n);
+      if (!dense_solve(n, x, steps ? &y : nullptr)) return false;
     } else {
       using SpMat = Eigen::SparseMatrix<double>;
       std::vector<Eigen::Triplet<double>> trip;
