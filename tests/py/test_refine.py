@@ -74,6 +74,31 @@ def test_trajectory_file_and_round_trip(full_run):
     assert np.linalg.norm(tr.velocity, axis=1).max() <= 0.7 + 1e-9
 
 
+def test_trajectories_are_collision_free_in_the_map(full_run):
+    """Independent of the refiner (FCL and its grid): every voxel whose cube comes within the
+    vehicle radius + margin of a sample, or of points between samples a quarter voxel apart, is
+    looked up in the OctoMap and must not be occupied."""
+    d, out = full_run
+    occupancy = _core.OccupancyMap.load(str(out / "map.ot"))
+    res = occupancy.resolution
+    radius = d["options"]["vehicle_radius_m"] + d["options"]["margin_m"]
+    k = np.arange(-2, 3)
+    offsets = np.stack(np.meshgrid(k, k, k, indexing="ij"), -1).reshape(-1, 3)
+    for p in d["plans"]:
+        pos = refine.load_trajectory(p["trajectory"]).position
+        steps = np.maximum(1, np.ceil(np.linalg.norm(np.diff(pos, axis=0), axis=1) / (res / 4))).astype(int)
+        pts = np.concatenate([pos[i] + np.outer(np.arange(n) / n, pos[i + 1] - pos[i]) for i, n in enumerate(steps)]
+                             + [pos[-1:]])
+        cells = np.floor(pts / res)[:, None, :] + offsets[None, :, :]  # voxel indices around each point
+        lo = cells * res
+        nearest = np.clip(pts[:, None, :], lo, lo + res)
+        near = np.linalg.norm(nearest - pts[:, None, :], axis=2) < radius
+        centres = np.ascontiguousarray((cells[near] + 0.5) * res)
+        states = np.asarray(occupancy.state(centres))
+        assert not np.any(states == int(_core.VoxelState.occupied)), p["id"]
+        assert len(centres) > len(pts)
+
+
 def test_refine_from_a_model_dir_gives_the_same_trajectories(repo, full_run, tmp_path):
     d, out = full_run
     r = _run("refine", repo / "scenarios" / "tank_field.yaml", "--model-dir", out / "model", "--map", out / "map.ot",
