@@ -54,39 +54,15 @@ struct Block {
   std::vector<std::uint32_t> sbeg{0}, cbeg{0};
   std::vector<std::uint64_t> gch;        // per local choice: global choice
   std::vector<std::uint32_t> owner;      // per local choice: member index owning it
-  std::vector<double> k_lo, k_hi;        // per local choice: exit constant (lo / hi exits)
   std::vector<std::uint8_t> has_exit;    // per local choice
   std::vector<std::uint32_t> tg;         // internal transitions: super target
-  std::vector<std::uint64_t> tidx;       //   their global transition
-  std::vector<std::uint32_t> ebeg{0};    // per local choice: its exit transitions in etr
-  std::vector<std::uint64_t> etr;        //   (global transitions leaving the block)
+  std::vector<double> tp, tc, tlnp;      //   their probability, cost, ln probability
+  std::vector<double> kint;              // per local choice: sum of p c over its internal transitions
+  std::vector<std::uint32_t> ebeg{0};    // per local choice: its exits (transitions leaving the block)
+  std::vector<StateId> ex;               //   exit target
+  std::vector<double> ep, ec, elnp;      //   exit probability, cost, ln probability
   bool nonneg = true;                    // no internal transition with negative cost
   std::uint64_t global_transitions = 0;
-  // Numeric part (refilled per solve from the structure above and the exit values):
-  std::vector<double> w;                 //   weight: p (Cost, Prob) or ln p + lambda c (Log)
-  double start = kInf;                   // lower start (Cost/Log): min over exits
-  double exit_gap = 0;                   // max over exits of hi - lo
-
-  /// Copies the structure of @p o (reusing this block's storage).
-  void assign_structure(const Block& o) {
-    members.assign(o.members.begin(), o.members.end());
-    super_of.assign(o.super_of.begin(), o.super_of.end());
-    super_begin.assign(o.super_begin.begin(), o.super_begin.end());
-    super_members.assign(o.super_members.begin(), o.super_members.end());
-    is_mec.assign(o.is_mec.begin(), o.is_mec.end());
-    ns = o.ns;
-    sbeg.assign(o.sbeg.begin(), o.sbeg.end());
-    cbeg.assign(o.cbeg.begin(), o.cbeg.end());
-    gch.assign(o.gch.begin(), o.gch.end());
-    owner.assign(o.owner.begin(), o.owner.end());
-    has_exit.assign(o.has_exit.begin(), o.has_exit.end());
-    tg.assign(o.tg.begin(), o.tg.end());
-    tidx.assign(o.tidx.begin(), o.tidx.end());
-    ebeg.assign(o.ebeg.begin(), o.ebeg.end());
-    etr.assign(o.etr.begin(), o.etr.end());
-    nonneg = o.nonneg;
-    global_transitions = o.global_transitions;
-  }
 };
 
 /// Blocks larger than this get optimistic (iterative, sound) upper bounds instead of a sparse LU.
@@ -123,7 +99,15 @@ struct Solver {
   /// Warm start (Cost/Log): a sound lower bound per state in internal units, or empty.
   std::vector<double> warm;
   const double* lnp = nullptr;  // ln probability per transition (prepared models), or null
-  Block scratch;                // the block being solved (storage reused across blocks)
+  Block scratch;                // the structure of an uncached block (storage reused)
+  /// Numeric part of the block being solved (refilled per block from the exit values):
+  struct Numbers {
+    std::vector<double> w;       // Log: ln p + lambda c per internal transition
+    std::vector<double> k_lo, k_hi;  // per local choice: exit constant (lo / hi exits)
+    double start = kInf;         // lower start (Cost/Log): min over exits
+    double exit_gap = 0;         // max over exits of hi - lo
+  } num;
+  const double* W = nullptr;     // weight per internal transition: p (Cost, Prob) or num.w (Log)
   mutable std::vector<double> qbuf;   // per local choice: Q values (greedy)
   mutable std::vector<double> dense;  // evaluate(): the dense system of a small block
 
@@ -356,18 +340,26 @@ struct Solver {
             ++b.global_transitions;
             if (loc[x] != kNone) {
               b.tg.push_back(b.super_of[loc[x]]);
-              b.tidx.push_back(t);
+              b.tp.push_back(m.probability[t]);
+              b.tc.push_back(m.cost[t]);
+              b.tlnp.push_back(log_p(t));
               if (m.cost[t] < 0) b.nonneg = false;
             } else {
               exit = true;
-              b.etr.push_back(t);
+              b.ex.push_back(x);
+              b.ep.push_back(m.probability[t]);
+              b.ec.push_back(m.cost[t]);
+              b.elnp.push_back(log_p(t));
             }
           }
           b.has_exit.push_back(exit ? 1 : 0);
           b.gch.push_back(k);
           b.owner.push_back(i);
           b.cbeg.push_back(static_cast<std::uint32_t>(b.tg.size()));
-          b.ebeg.push_back(static_cast<std::uint32_t>(b.etr.size()));
+          b.ebeg.push_back(static_cast<std::uint32_t>(b.ex.size()));
+          double kint = 0;
+          for (auto i = b.cbeg[b.cbeg.size() - 2]; i < b.cbeg.back(); ++i) kint += b.tp[i] * b.tc[i];
+          b.kint.push_back(kint);
         }
       }
       b.sbeg.push_back(static_cast<std::uint32_t>(b.gch.size()));
@@ -375,36 +367,39 @@ struct Solver {
     return b;
   }
 
-  /// Fills the numeric part of @p b (weights, exit constants) from the current exit values.
-  void fill_block(Block& b) {
+  /// Fills the numeric part (num, W) of @p b from the current exit values. Reads only the
+  /// block's contiguous arrays (no gathers from the model).
+  void fill_block(const Block& b) {
     const std::size_t nt = b.tg.size(), nk = b.gch.size();
-    b.w.resize(nt);
-    b.k_lo.resize(nk);
-    b.k_hi.resize(nk);
-    b.start = kInf;
-    b.exit_gap = 0;
-    const double* prob = m.probability.data();
-    const double* cost = m.cost.data();
+    num.k_lo.resize(nk);
+    num.k_hi.resize(nk);
+    num.start = kInf;
+    num.exit_gap = 0;
     const bool lg = mode == Mode::Log;
-    for (std::size_t i = 0; i < nt; ++i) {
-      const auto t = b.tidx[i];
-      b.w[i] = lg ? log_p(t) + lambda * cost[t] : prob[t];
+    if (lg) {
+      num.w.resize(nt);
+      for (std::size_t i = 0; i < nt; ++i) num.w[i] = b.tlnp[i] + lambda * b.tc[i];
+      W = num.w.data();
+    } else {
+      W = b.tp.data();  // Cost, Prob: the weight is the probability
     }
+    const StateId* ex = b.ex.data();
+    const double *ep = b.ep.data(), *ec = b.ec.data(), *elnp = b.elnp.data();
     for (std::size_t k = 0; k < nk; ++k) {
       double klo, khi;
+      const auto e0 = b.ebeg[k], e1 = b.ebeg[k + 1];
       if (lg) {
         // ln sum over exits of p e^(lambda c + W(x)), one exp per term.
         double mlo = -kInf, mhi = -kInf;
-        for (auto e = b.ebeg[k]; e < b.ebeg[k + 1]; ++e) {
-          const auto t = b.etr[e];
-          const StateId x = m.target[t];
-          const double base = log_p(t) + lambda * cost[t];
+        for (auto e = e0; e < e1; ++e) {
+          const StateId x = ex[e];
+          const double base = elnp[e] + lambda * ec[e];
           mlo = std::max(mlo, base + lo[x]);
           mhi = std::max(mhi, base + hi[x]);
-          b.exit_gap = std::max(b.exit_gap, hi[x] - lo[x]);
-          b.start = std::min(b.start, lambda * cost[t] + lo[x]);
+          num.exit_gap = std::max(num.exit_gap, hi[x] - lo[x]);
+          num.start = std::min(num.start, lambda * ec[e] + lo[x]);
         }
-        if (b.ebeg[k + 1] - b.ebeg[k] <= 1) {  // one exit (or none): the sum is its term
+        if (e1 - e0 <= 1) {  // one exit (or none): the sum is its term
           klo = mlo;
           khi = mhi;
         } else {
@@ -412,33 +407,25 @@ struct Solver {
           khi = log_sum_exits(b, k, mhi, false);
         }
       } else {
-        klo = khi = 0.0;
-        for (auto i = b.cbeg[k]; i < b.cbeg[k + 1]; ++i) {
-          const auto t = b.tidx[i];
-          if (mode == Mode::Cost) {
-            klo += prob[t] * cost[t];
-            khi += prob[t] * cost[t];
-          }
-        }
-        for (auto e = b.ebeg[k]; e < b.ebeg[k + 1]; ++e) {
-          const auto t = b.etr[e];
-          const StateId x = m.target[t];
-          const double p = prob[t], c = cost[t];
-          b.exit_gap = std::max(b.exit_gap, hi[x] - lo[x]);
+        klo = khi = mode == Mode::Cost ? b.kint[k] : 0.0;
+        for (auto e = e0; e < e1; ++e) {
+          const StateId x = ex[e];
+          const double p = ep[e], c = ec[e];
+          num.exit_gap = std::max(num.exit_gap, hi[x] - lo[x]);
           if (mode == Mode::Cost) {
             klo += p * (c + lo[x]);
             khi += p * (c + hi[x]);
-            b.start = std::min(b.start, c + lo[x]);
+            num.start = std::min(num.start, c + lo[x]);
           } else {
             klo += p * lo[x];
             khi += p * hi[x];
           }
         }
       }
-      b.k_lo[k] = klo;
-      b.k_hi[k] = khi;
+      num.k_lo[k] = klo;
+      num.k_hi[k] = khi;
     }
-    if (!std::isfinite(b.exit_gap)) b.exit_gap = 0;  // infinite exits: both bounds agree (inf)
+    if (!std::isfinite(num.exit_gap)) num.exit_gap = 0;  // infinite exits: both bounds agree (inf)
     updates += b.global_transitions;
   }
 
@@ -447,9 +434,8 @@ struct Solver {
     if (mx == kInf) return kInf;
     double sum = 0;
     for (auto e = b.ebeg[k]; e < b.ebeg[k + 1]; ++e) {
-      const auto t = b.etr[e];
-      const StateId x = m.target[t];
-      sum += std::exp(log_p(t) + lambda * m.cost[t] + (low ? lo[x] : hi[x]) - mx);
+      const StateId x = b.ex[e];
+      sum += std::exp(b.elnp[e] + lambda * b.ec[e] + (low ? lo[x] : hi[x]) - mx);
     }
     return mx + std::log(sum);
   }
@@ -475,7 +461,7 @@ struct Solver {
     const bool mx = maximize();
     const bool self_exact = mode == Mode::Cost;
     const std::uint32_t* tg = b.tg.data();
-    const double* w = b.w.data();
+    const double* w = W;
     for (std::uint32_t u = 0; u < b.ns; ++u) {
       double best = mx ? -kInf : kInf;
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
@@ -498,16 +484,16 @@ struct Solver {
   /// Log-space Q value of local choice k.
   /// Choices with at most one term (common: deterministic actions) take no exp/log; the result is
   /// bitwise the general formula's (mx + ln(e^0) = mx).
-  static double q_log(const Block& b, std::uint32_t k, double kc, const std::vector<double>& v) {
+  double q_log(const Block& b, std::uint32_t k, double kc, const std::vector<double>& v) const {
     const auto t0 = b.cbeg[k], t1 = b.cbeg[k + 1];
     if (t0 == t1) return kc;
-    if (t1 == t0 + 1 && kc == -kInf) return b.w[t0] + v[b.tg[t0]];
+    if (t1 == t0 + 1 && kc == -kInf) return W[t0] + v[b.tg[t0]];
     double mx = kc;
-    for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) mx = std::max(mx, b.w[t] + v[b.tg[t]]);
+    for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) mx = std::max(mx, W[t] + v[b.tg[t]]);
     if (!(mx < kInf)) return kInf;
     if (mx == -kInf) return -kInf;
     double sum = kc == -kInf ? 0.0 : std::exp(kc - mx);
-    for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) sum += std::exp(b.w[t] + v[b.tg[t]] - mx);
+    for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) sum += std::exp(W[t] + v[b.tg[t]] - mx);
     return mx + std::log(sum);
   }
 
@@ -516,7 +502,7 @@ struct Solver {
   double sweep_log(const Block& b, const std::vector<double>& kc, std::vector<double>& v) const {
     double delta = 0;
     const std::uint32_t* tg = b.tg.data();
-    const double* w = b.w.data();
+    const double* w = W;
     for (std::uint32_t u = 0; u < b.ns; ++u) {
       double best = kInf;
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
@@ -577,7 +563,7 @@ struct Solver {
           q = q_log(b, k, kc[k], v);
         } else {
           q = kc[k];
-          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * v[b.tg[t]];
+          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += W[t] * v[b.tg[t]];
         }
         qbuf[k] = q;
         if (pol[u] == kNone || (maximize() ? q > best : q < best)) {
@@ -725,14 +711,14 @@ struct Solver {
     for (std::uint32_t u = 0; u < n; ++u) {
       const auto k = pol[u];
       if (mode == Mode::Log) {
-        if (!std::isfinite(scale[u]) || b.k_hi[k] == kInf) return false;
-        rhs[u] = b.k_hi[k] == -kInf ? 0.0 : std::exp(b.k_hi[k] - scale[u]);
+        if (!std::isfinite(scale[u]) || num.k_hi[k] == kInf) return false;
+        rhs[u] = num.k_hi[k] == -kInf ? 0.0 : std::exp(num.k_hi[k] - scale[u]);
       } else {
-        rhs[u] = b.k_hi[k];
+        rhs[u] = num.k_hi[k];
       }
     }
     auto coef = [&](std::uint32_t u, std::uint32_t t) {
-      return mode == Mode::Log ? std::exp(b.w[t] + scale[b.tg[t]] - scale[u]) : b.w[t];
+      return mode == Mode::Log ? std::exp(W[t] + scale[b.tg[t]] - scale[u]) : W[t];
     };
     if (n <= kDenseLimit) {
       // Dense Gaussian elimination with partial pivoting in a reused row-major buffer: far cheaper
@@ -810,7 +796,7 @@ struct Solver {
                          double tau, std::vector<double>& l) const {
     const std::uint32_t n = b.ns;
     l.resize(n);
-    for (std::uint32_t u = 0; u < n; ++u) l[u] = value[u] - b.exit_gap - tau * d[u];
+    for (std::uint32_t u = 0; u < n; ++u) l[u] = value[u] - num.exit_gap - tau * d[u];
     constexpr double ulp = 1.2e-16;
     for (std::uint32_t u = 0; u < n; ++u) {
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
@@ -818,14 +804,14 @@ struct Solver {
         const double nterms = static_cast<double>(t1 - t0 + 2);
         double q, err;
         if (mode == Mode::Log) {
-          q = q_log(b, k, b.k_lo[k], l);
+          q = q_log(b, k, num.k_lo[k], l);
           err = 16.0 * nterms * ulp * (std::abs(q) + 1.0);
         } else {
-          q = b.k_lo[k];
+          q = num.k_lo[k];
           double mag = std::abs(q);
           for (auto t = t0; t < t1; ++t) {
-            q += b.w[t] * l[b.tg[t]];
-            mag += std::abs(b.w[t] * l[b.tg[t]]);
+            q += W[t] * l[b.tg[t]];
+            mag += std::abs(W[t] * l[b.tg[t]]);
           }
           err = 4.0 * nterms * ulp * (mag + 1.0);
         }
@@ -852,14 +838,14 @@ struct Solver {
       const double nterms = static_cast<double>(t1 - t0 + 2);
       double q, err;
       if (mode == Mode::Log) {
-        q = q_log(b, k, b.k_hi[k], u);
+        q = q_log(b, k, num.k_hi[k], u);
         err = 16.0 * nterms * ulp * (std::abs(q) + 1.0);
       } else {
-        q = b.k_hi[k];
+        q = num.k_hi[k];
         double mag = std::abs(q);
         for (auto t = t0; t < t1; ++t) {
-          q += b.w[t] * u[b.tg[t]];
-          mag += std::abs(b.w[t] * u[b.tg[t]]);
+          q += W[t] * u[b.tg[t]];
+          mag += std::abs(W[t] * u[b.tg[t]]);
         }
         err = 4.0 * nterms * ulp * (mag + 1.0);
       }
@@ -875,8 +861,8 @@ struct Solver {
   /// policies stop improving before both certificates hold (the caller keeps iterating values).
   bool large_block_pi(const Block& b, std::vector<double>& vlo, double target, std::vector<double>& vhi,
                       std::vector<std::uint32_t>& pol) {
-    if (target <= b.exit_gap) return false;
-    auto g = greedy(b, b.k_lo, vlo, tie_tolerance(target));
+    if (target <= num.exit_gap) return false;
+    auto g = greedy(b, num.k_lo, vlo, tie_tolerance(target));
     {
       // Make it proper: states that do not reach an exit under g take the attractor's choice
       // (which moves closer to an exit or to a state that reaches one).
@@ -903,10 +889,10 @@ struct Solver {
         const auto k = g[i];
         double q;
         if (mode == Mode::Log) {
-          q = q_log(b, k, b.k_hi[k], val);
+          q = q_log(b, k, num.k_hi[k], val);
         } else {
-          q = b.k_hi[k];
-          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * val[b.tg[t]];
+          q = num.k_hi[k];
+          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += W[t] * val[b.tg[t]];
         }
         r = std::max(r, std::abs(q - val[i]) / d[i]);  // |T_g v - v| <= r d
         dmax = std::max(dmax, d[i]);
@@ -914,7 +900,7 @@ struct Solver {
       updates += b.tg.size();
       // Both certificates get 0.45 of the room (upper - lower = (tau_u + tau_l) d + exit_gap <=
       // target); they hold when the residual |T_g v - v| is below tau d minus the rounding margin.
-      const double room = (target - b.exit_gap) / dmax;
+      const double room = (target - num.exit_gap) / dmax;
       const double tau = 0.45 * room;
       if (r * dmax < tau && upper_certificate(b, g, val, d, tau, u)) {
         updates += b.tg.size();
@@ -935,10 +921,10 @@ struct Solver {
         for (auto k = b.sbeg[i]; k < b.sbeg[i + 1]; ++k) {
           double q;
           if (mode == Mode::Log) {
-            q = q_log(b, k, b.k_hi[k], val);
+            q = q_log(b, k, num.k_hi[k], val);
           } else {
-            q = b.k_hi[k];
-            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * val[b.tg[t]];
+            q = num.k_hi[k];
+            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += W[t] * val[b.tg[t]];
           }
           if (k == g[i]) cur = q;
           if (q < best) {
@@ -973,10 +959,10 @@ struct Solver {
         for (auto k = b.sbeg[i]; k < b.sbeg[i + 1]; ++k) {
           double q;
           if (mode == Mode::Log) {
-            q = q_log(b, k, b.k_hi[k], u);
+            q = q_log(b, k, num.k_hi[k], u);
           } else {
-            q = b.k_hi[k];
-            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * u[b.tg[t]];
+            q = num.k_hi[k];
+            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += W[t] * u[b.tg[t]];
           }
           best = std::min(best, q);
         }
@@ -985,7 +971,7 @@ struct Solver {
       }
       updates += b.tg.size();
       if (ok_all) {
-        pol = greedy(b, b.k_hi, u);
+        pol = greedy(b, num.k_hi, u);
         out = tu;
         return true;
       }
@@ -1006,7 +992,7 @@ struct Solver {
     for (std::size_t j = 1; j < len; ++j) {
       for (std::uint32_t u = 0; u < b.ns; ++u) {
         double best = kInf;
-        for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) best = std::min(best, q_log(b, k, b.k_lo[k], v));
+        for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) best = std::min(best, q_log(b, k, num.k_lo[k], v));
         next[u] = std::max(best, v[u]);
       }
       v.swap(next);
@@ -1025,10 +1011,10 @@ struct Solver {
         for (auto k = b.sbeg[u]; k < b.sbeg[u + 1] && keep; ++k) {
           // A choice exiting to a state already proven infinite (lower exit constant +inf, e.g.
           // removed by an earlier certificate or inherited from a warm start) has infinite utility.
-          if (b.k_lo[k] == kInf) continue;
+          if (num.k_lo[k] == kInf) continue;
           double acc = -kInf;
           for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t)
-            if (in[b.tg[t]]) acc = detail::log_add(acc, b.w[t] + v[b.tg[t]]);
+            if (in[b.tg[t]]) acc = detail::log_add(acc, W[t] + v[b.tg[t]]);
           keep = acc >= v[u] + 1e-12 + 1e-14 * std::abs(v[u]);
         }
         if (!keep) {
@@ -1057,7 +1043,7 @@ struct Solver {
     std::vector<std::uint32_t> queue;
     for (std::uint32_t u = 0; u < b.ns; ++u)
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k)
-        if (b.has_exit[k] && pol[u] == kNone && (mode != Mode::Log || b.k_hi[k] < kInf)) {
+        if (b.has_exit[k] && pol[u] == kNone && (mode != Mode::Log || num.k_hi[k] < kInf)) {
           pol[u] = k;
           queue.push_back(u);
         }
@@ -1078,16 +1064,16 @@ struct Solver {
   std::vector<StateId> solve_block(const Block& b) {
     std::vector<double> vlo(b.ns), vhi(b.ns, maximize() ? 1.0 : kInf);
     std::vector<std::uint32_t> pol;
-    const double target = std::max(0.5 * eps_int, b.exit_gap + 0.01 * eps_int);
+    const double target = std::max(0.5 * eps_int, num.exit_gap + 0.01 * eps_int);
     if (mode != Mode::Prob && !b.nonneg) {
       pol = policy_iteration(b, vhi);
-      for (std::uint32_t u = 0; u < b.ns; ++u) vlo[u] = vhi[u] - b.exit_gap;
+      for (std::uint32_t u = 0; u < b.ns; ++u) vlo[u] = vhi[u] - num.exit_gap;
     } else {
       if (mode == Mode::Prob) {
         std::fill(vlo.begin(), vlo.end(), 0.0);
         std::fill(vhi.begin(), vhi.end(), 1.0);
       } else {
-        const double st = std::isfinite(b.start) ? b.start : (b.start == kInf ? kInf : 0.0);
+        const double st = std::isfinite(num.start) ? num.start : (num.start == kInf ? kInf : 0.0);
         std::fill(vlo.begin(), vlo.end(), st);
         if (!warm.empty() && st < kInf) {
           // Both are lower bounds; in a collapsed end component every member has the same value.
@@ -1097,7 +1083,7 @@ struct Solver {
         }
         if (st == kInf) {  // every exit is infinite
           std::fill(vhi.begin(), vhi.end(), kInf);
-          pol = greedy(b, b.k_hi, vhi);
+          pol = greedy(b, num.k_hi, vhi);
           commit(b, pol, vlo, vhi);
           return {};
         }
@@ -1110,10 +1096,10 @@ struct Solver {
       for (;;) {
         double delta;
         if (mode == Mode::Log) {
-          delta = sweep_log(b, b.k_lo, vlo);
+          delta = sweep_log(b, num.k_lo, vlo);
         } else {
-          delta = sweep_linear(b, b.k_lo, vlo);
-          if (mode == Mode::Prob) sweep_linear(b, b.k_hi, vhi);
+          delta = sweep_linear(b, num.k_lo, vlo);
+          if (mode == Mode::Prob) sweep_linear(b, num.k_hi, vhi);
         }
         ++local;
         ++sweeps;
@@ -1134,7 +1120,7 @@ struct Solver {
             double gap = 0;
             for (std::uint32_t u = 0; u < b.ns; ++u) gap = std::max(gap, vhi[u] - vlo[u]);
             if (gap <= target) {
-              pol = greedy(b, b.k_lo, vlo);
+              pol = greedy(b, num.k_lo, vlo);
               break;
             }
           } else {
@@ -1148,7 +1134,7 @@ struct Solver {
                 break;
               }
             } else {
-              g = greedy(b, b.k_lo, vlo, tie_tolerance(target));
+              g = greedy(b, num.k_lo, vlo, tie_tolerance(target));
               have = evaluate(b, g, vlo, cand, &steps);
             }
             if (have) {
@@ -1157,11 +1143,11 @@ struct Solver {
                 cand[u] = std::max(cand[u], vlo[u]);
                 gap = std::max(gap, cand[u] - vlo[u]);
               }
-              if (gap > target && !feasibility_only && !steps.empty() && target > b.exit_gap) {
+              if (gap > target && !feasibility_only && !steps.empty() && target > num.exit_gap) {
                 // Try to close the bracket from the policy's exact value (policy-iteration style).
                 double dmax = 0;
                 for (double d : steps) dmax = std::max(dmax, d);
-                const double tau = 0.9 * (target - b.exit_gap) / dmax;
+                const double tau = 0.9 * (target - num.exit_gap) / dmax;
                 if (tau > 0 && lower_certificate(b, cand, steps, tau, lcert)) {
                   gap = 0;
                   for (std::uint32_t u = 0; u < b.ns; ++u) {
@@ -1188,7 +1174,7 @@ struct Solver {
         }
         if (sweeps >= max_sweeps) {
           sweep_limit_hit = true;
-          pol = greedy(b, b.k_lo, vlo);
+          pol = greedy(b, num.k_lo, vlo);
           if (mode != Mode::Prob && !evaluate(b, pol, vlo, vhi)) std::fill(vhi.begin(), vhi.end(), kInf);
           break;
         }
@@ -1204,11 +1190,11 @@ struct Solver {
     std::vector<double> scale(b.ns, 0.0), val;
     if (mode == Mode::Log) {
       // A finite scale estimate: a few sweeps of the policy's own log-space operator.
-      for (std::uint32_t u = 0; u < b.ns; ++u) scale[u] = std::isfinite(b.start) ? b.start : 0.0;
+      for (std::uint32_t u = 0; u < b.ns; ++u) scale[u] = std::isfinite(num.start) ? num.start : 0.0;
       for (int it = 0; it < 50; ++it)
         for (std::uint32_t u = 0; u < b.ns; ++u)
           if (pol[u] != kNone) {
-            const double q = q_log(b, pol[u], b.k_hi[pol[u]], scale);
+            const double q = q_log(b, pol[u], num.k_hi[pol[u]], scale);
             if (std::isfinite(q)) scale[u] = q;
           }
     }
@@ -1228,10 +1214,10 @@ struct Solver {
         for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
           double q;
           if (mode == Mode::Log) {
-            q = q_log(b, k, b.k_hi[k], val);
+            q = q_log(b, k, num.k_hi[k], val);
           } else {
-            q = b.k_hi[k];
-            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += b.w[t] * val[b.tg[t]];
+            q = num.k_hi[k];
+            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += W[t] * val[b.tg[t]];
           }
           if (k == pol[u]) cur = q;
           if (q < best) {
@@ -1320,14 +1306,14 @@ struct Solver {
         solve_singleton(members[0]);
         return;
       }
+      // The cached structure is used in place (read-only; the numbers live in num).
       if (tmpl) {
-        scratch.assign_structure(*tmpl);
-        for (std::uint32_t i = 0; i < scratch.members.size(); ++i) loc[scratch.members[i]] = i;
+        for (std::uint32_t i = 0; i < tmpl->members.size(); ++i) loc[tmpl->members[i]] = i;
       } else {
         scratch = build_block(members);
       }
+      const Block& b = tmpl ? *tmpl : scratch;
       tmpl = nullptr;
-      Block& b = scratch;
       std::vector<StateId> gone;
       try {
         fill_block(b);
