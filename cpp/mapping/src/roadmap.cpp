@@ -387,46 +387,104 @@ class Field {
       throw std::invalid_argument("build_roadmap: the mission region spans " + fmt(cells) +
                                   " voxels (limit 2e8); use a coarser map or fewer, closer waypoints");
     const std::size_t total = static_cast<std::size_t>(cells);
-    dist_.assign(total, std::numeric_limits<float>::quiet_NaN());
     prob_.assign(total, std::numeric_limits<float>::quiet_NaN());
-    ClearanceOptions co;
-    co.max_distance_m = max_distance;
-    co.unknown_as_occupied = unknown_as_occupied;
-    for (int a = 0; a < 3; ++a) {
-      co.bounds.min[a] = (static_cast<double>(lo_[a]) + 0.25) * res_;
-      co.bounds.max[a] = (static_cast<double>(lo_[a] + n_[a]) - 0.25) * res_;
-    }
-    // Query slab by slab (z), so the temporary point lists stay small.
-    const std::size_t slab = static_cast<std::size_t>(n_[0] * n_[1]);
-    Points pts(static_cast<Eigen::Index>(slab), 3);
-    for (long k = 0; k < n_[2]; ++k) {
-      Eigen::Index r = 0;
-      for (long j = 0; j < n_[1]; ++j)
-        for (long i = 0; i < n_[0]; ++i, ++r) pts.row(r) = center(i, j, k).transpose();
-      const std::vector<double> d = map.clearance(pts, co);
-      const std::vector<double> p = map.probability(pts);
-      const std::size_t base = static_cast<std::size_t>(k) * slab;
-      for (std::size_t q = 0; q < slab; ++q) {
-        dist_[base + q] = static_cast<float>(d[q]);
-        prob_[base + q] = static_cast<float>(p[q]);
-      }
-    }
-    if (cautious && !unknown_as_occupied) {
-      // The second transform after the first is complete (the map caches one at a time).
-      dist_cautious_.assign(total, std::numeric_limits<float>::quiet_NaN());
-      co.unknown_as_occupied = true;
-      for (long k = 0; k < n_[2]; ++k) {
-        Eigen::Index r = 0;
-        for (long j = 0; j < n_[1]; ++j)
-          for (long i = 0; i < n_[0]; ++i, ++r) pts.row(r) = center(i, j, k).transpose();
-        const std::vector<double> d = map.clearance(pts, co);
-        const std::size_t base = static_cast<std::size_t>(k) * slab;
-        for (std::size_t q = 0; q < slab; ++q) dist_cautious_[base + q] = static_cast<float>(d[q]);
-      }
-    }
+    // Occupancy of every cell from one pass over the octree's leaves in the grid's box (a pruned
+    // leaf fills the cells it covers): what OccupancyMap::probability() would return per cell.
     const auto tree = map.octree();
+    std::vector<std::uint8_t> occupied(total, 0), known(total, 0);
+    const octomap::point3d bmin(static_cast<float>((static_cast<double>(lo_[0]) + 0.5) * res_),
+                                static_cast<float>((static_cast<double>(lo_[1]) + 0.5) * res_),
+                                static_cast<float>((static_cast<double>(lo_[2]) + 0.5) * res_));
+    const octomap::point3d bmax(static_cast<float>((static_cast<double>(lo_[0] + n_[0]) - 0.5) * res_),
+                                static_cast<float>((static_cast<double>(lo_[1] + n_[1]) - 0.5) * res_),
+                                static_cast<float>((static_cast<double>(lo_[2] + n_[2]) - 0.5) * res_));
+    for (auto it = tree->begin_leafs_bbx(bmin, bmax), end = tree->end_leafs_bbx(); it != end; ++it) {
+      const octomap::point3d c = it.getCoordinate();
+      const double half = 0.5 * it.getSize();
+      std::array<long, 3> a0, a1;
+      for (int a = 0; a < 3; ++a) {
+        a0[a] = std::max(0L, std::lround((c(a) - half) / res_) - lo_[a]);
+        a1[a] = std::min(n_[a], std::lround((c(a) + half) / res_) - lo_[a]);
+      }
+      const float pr = static_cast<float>(it->getOccupancy());
+      const std::uint8_t occ = tree->isNodeOccupied(*it) ? 1 : 0;
+      for (long k = a0[2]; k < a1[2]; ++k)
+        for (long j = a0[1]; j < a1[1]; ++j)
+          for (long i = a0[0]; i < a1[0]; ++i) {
+            const std::size_t q = index(i, j, k);
+            prob_[q] = pr;
+            occupied[q] = occ;
+            known[q] = 1;
+          }
+    }
+    // Distances between voxel centres to the nearest obstacle cell of the grid, clamped at
+    // max_distance: an exact Euclidean distance transform (what dynamicEDT3D computes over the
+    // same box in OccupancyMap::clearance(), at a fraction of its cost).
+    std::vector<std::uint8_t> obstacle(total);
+    for (std::size_t q = 0; q < total; ++q) obstacle[q] = occupied[q] | (unknown_as_occupied && !known[q]);
+    dist_ = distance_transform(obstacle);
+    if (cautious && !unknown_as_occupied) {
+      for (std::size_t q = 0; q < total; ++q) obstacle[q] = occupied[q] | !known[q];
+      dist_cautious_ = distance_transform(obstacle);
+    }
     p_min_ = tree->getClampingThresMin();
     p_threshold_ = tree->getOccupancyThres();
+  }
+
+  /// Exact Euclidean distance transform of the obstacle cells (Felzenszwalb and Huttenlocher's
+  /// lower envelope of parabolas, one pass per axis), in metres, clamped at max_d_.
+  std::vector<float> distance_transform(const std::vector<std::uint8_t>& obstacle) const {
+    const std::size_t total = obstacle.size();
+    constexpr double kFar = 1e20;
+    std::vector<double> d(total);
+    for (std::size_t q = 0; q < total; ++q) d[q] = obstacle[q] ? 0.0 : kFar;
+    const long nmax = std::max({n_[0], n_[1], n_[2]});
+    std::vector<double> f(static_cast<std::size_t>(nmax)), out(static_cast<std::size_t>(nmax)), z(static_cast<std::size_t>(nmax) + 1);
+    std::vector<long> v(static_cast<std::size_t>(nmax));
+    auto pass = [&](long n, std::size_t first, std::size_t stride) {
+      for (long i = 0; i < n; ++i) f[static_cast<std::size_t>(i)] = d[first + static_cast<std::size_t>(i) * stride];
+      long k = 0;
+      v[0] = 0;
+      z[0] = -kFar;
+      z[1] = kFar;
+      for (long q = 1; q < n; ++q) {
+        const double fq = f[static_cast<std::size_t>(q)] + static_cast<double>(q) * static_cast<double>(q);
+        double sq;
+        for (;;) {
+          const long p = v[static_cast<std::size_t>(k)];
+          sq = (fq - (f[static_cast<std::size_t>(p)] + static_cast<double>(p) * static_cast<double>(p))) / (2.0 * static_cast<double>(q - p));
+          if (sq <= z[static_cast<std::size_t>(k)] && k > 0) --k;
+          else break;
+        }
+        if (sq <= z[static_cast<std::size_t>(k)]) {  // k == 0: replace the first parabola
+          v[0] = q;
+          z[1] = kFar;
+          continue;
+        }
+        ++k;
+        v[static_cast<std::size_t>(k)] = q;
+        z[static_cast<std::size_t>(k)] = sq;
+        z[static_cast<std::size_t>(k) + 1] = kFar;
+      }
+      k = 0;
+      for (long q = 0; q < n; ++q) {
+        while (z[static_cast<std::size_t>(k) + 1] < static_cast<double>(q)) ++k;
+        const long p = v[static_cast<std::size_t>(k)];
+        const double dq = static_cast<double>(q - p);
+        out[static_cast<std::size_t>(q)] = std::min(kFar, f[static_cast<std::size_t>(p)] + dq * dq);
+      }
+      for (long i = 0; i < n; ++i) d[first + static_cast<std::size_t>(i) * stride] = out[static_cast<std::size_t>(i)];
+    };
+    const std::size_t sx = 1, sy = static_cast<std::size_t>(n_[0]), sz = static_cast<std::size_t>(n_[0] * n_[1]);
+    for (long k = 0; k < n_[2]; ++k)
+      for (long j = 0; j < n_[1]; ++j) pass(n_[0], static_cast<std::size_t>(k) * sz + static_cast<std::size_t>(j) * sy, sx);
+    for (long k = 0; k < n_[2]; ++k)
+      for (long i = 0; i < n_[0]; ++i) pass(n_[1], static_cast<std::size_t>(k) * sz + static_cast<std::size_t>(i), sy);
+    for (long j = 0; j < n_[1]; ++j)
+      for (long i = 0; i < n_[0]; ++i) pass(n_[2], static_cast<std::size_t>(j) * sy + static_cast<std::size_t>(i), sz);
+    std::vector<float> dist(total);
+    for (std::size_t q = 0; q < total; ++q) dist[q] = static_cast<float>(std::min(std::sqrt(d[q]) * res_, max_d_));
+    return dist;
   }
 
   double resolution() const { return res_; }

@@ -443,3 +443,42 @@ TEST_F(GapMap, JsonRoundTrip) {
 }
 
 }  // namespace
+
+namespace riskplan::mapping {
+namespace {
+
+TEST_F(GapMap, ClearancesAgreeWithDynamicEdt3d) {
+  // The roadmap's dense distance field (its own exact transform) against OccupancyMap::clearance
+  // (dynamicEDT3D), trilinearly interpolated between voxel centres the same way.
+  const Roadmap rm = build_roadmap(*map_, gap_mission(), gap_options());
+  ClearanceOptions co;
+  co.max_distance_m = 10.0;
+  const double res = map_->resolution();
+  std::size_t compared = 0;
+  for (const RoadmapWaypoint& w : rm.waypoints) {
+    if (!(w.clearance_m < 1.9)) continue;  // below any cap of the roadmap's field
+    Points corners(8, 3);
+    std::array<double, 3> f;
+    std::array<double, 3> base;
+    for (int a = 0; a < 3; ++a) {
+      const double g = w.position[a] / res - 0.5;
+      base[a] = std::floor(g);
+      f[a] = g - base[a];
+    }
+    for (int c = 0; c < 8; ++c)
+      for (int a = 0; a < 3; ++a) corners(c, a) = (base[a] + ((c >> a) & 1) + 0.5) * res;
+    const std::vector<double> d = map_->clearance(corners, co);
+    double acc = 0.0;
+    for (int c = 0; c < 8; ++c) {
+      double wgt = 1.0;
+      for (int a = 0; a < 3; ++a) wgt *= ((c >> a) & 1) ? f[a] : 1.0 - f[a];
+      acc += wgt * d[static_cast<std::size_t>(c)];
+    }
+    EXPECT_NEAR(w.clearance_m, acc - 0.5 * res, 1e-4) << w.name;
+    ++compared;
+  }
+  EXPECT_GE(compared, 2u);
+}
+
+}  // namespace
+}  // namespace riskplan::mapping
