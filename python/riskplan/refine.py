@@ -119,7 +119,8 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
     scenario : Scenario or path
     model_dir : path, optional
         A folder from ``riskplan model`` (``domain.pddl``, ``problem.pddl``, ``roadmap.json``). None
-        runs the map, model and sweep stages first, into ``out_dir/model`` (map ``out_dir/map.ot``).
+        runs the model (and without ``map`` the survey, saved as ``out_dir/map.ot``) first, into
+        ``out_dir/model``; the sweep always runs, with the scenario's ``sweep`` settings.
     out_dir : path
         Receives ``trajectories/<plan id>.json`` and ``refine.json`` (the returned summary).
     map : path, optional
@@ -128,7 +129,7 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
     Returns
     -------
     dict
-        ``plans``: per candidate ``id``, ``gammas``, ``actions`` (the nominal plan), ``ok``,
+        ``plans``: per candidate ``id``, ``gamma_range`` (of the gammas that gave it), ``actions`` (the nominal plan), ``ok``,
         ``low_level_length`` (m), ``duration`` (s), ``min_clearance`` (m), ``trajectory`` (its JSON
         path), ``failed_action`` / ``reason`` (when not ok), ``refine_s`` and per-action reports
         (``action_reports``: name, method, ok, reason, path and straight-line lengths, time);
@@ -142,9 +143,13 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
     occupancy = None
     if model_dir is None:
         t0 = time.perf_counter()
-        occupancy, _ = _model.build_map(s, progress=progress, quality=False)
-        map_path = os.path.join(out, "map.ot")
-        occupancy.save(map_path)
+        if map is not None:
+            map_path = os.fspath(map)
+            occupancy = _model.load_map(map_path)
+        else:
+            occupancy, _ = _model.build_map(s, progress=progress, quality=False)
+            map_path = os.path.join(out, "map.ot")
+            occupancy.save(map_path)
         timings["map_s"] = time.perf_counter() - t0
         t0 = time.perf_counter()
         model_dir = os.path.join(out, "model")
@@ -185,7 +190,7 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
         r = refiner.refine_plan(c.id, actions)
         entry = {
             "id": c.id,
-            "gammas": [min(c.gammas), max(c.gammas)],
+            "gamma_range": [min(c.gammas), max(c.gammas)],
             "actions": list(c.plan),
             "ok": bool(r.ok),
             "low_level_length": None,

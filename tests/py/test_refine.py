@@ -112,6 +112,17 @@ def test_refine_from_a_model_dir_gives_the_same_trajectories(repo, full_run, tmp
         np.testing.assert_array_equal(a.position, b.position)
 
 
+def test_refine_with_a_map_builds_the_model(repo, full_run, tmp_path):
+    d, out = full_run
+    r = _run("refine", repo / "scenarios" / "tank_field.yaml", "--map", out / "map.ot", "--out-dir", tmp_path, "--json")
+    e = json.loads(r.stdout)
+    assert (tmp_path / "model" / "roadmap.json").exists() and not (tmp_path / "map.ot").exists()
+    assert e["map"] == str(out / "map.ot")
+    for p, q in zip(d["plans"], e["plans"]):
+        np.testing.assert_array_equal(refine.load_trajectory(p["trajectory"]).velocity,
+                                      refine.load_trajectory(q["trajectory"]).velocity)
+
+
 def test_unrefinable_actions_are_reported_per_plan(repo, full_run, tmp_path):
     d, out = full_run
     # A margin that leaves the large tank's inspection waypoint (1 m from the tank) blocked.
