@@ -77,12 +77,16 @@ struct Search {
   /// Heuristic value of @p s clamped to the dead-end penalty: min(h, D) is a lower bound in
   /// Penalty mode (a run either reaches the goal, costing >= h, or enters a dead end, costing
   /// >= D); h = +inf (relaxed dead end) becomes exactly D.
-  double heuristic(StateId s) { return std::min(h(s), opt.dead_end_penalty); }
+  double heuristic(StateId s) {
+    check_time();
+    return std::min(h(s), opt.dead_end_penalty);
+  }
 
   /// Sets the true heuristic of a state generated with a placeholder bound.
   void evaluate(StateId s) {
     Node& n = nodes[s];
     if (n.evaluated) return;
+    check_time();
     n.evaluated = true;
     const double hv = bounded && n.parent != Node::kNoParent
                           ? std::min(bounded->value_from(s, n.parent, n.parent_action), opt.dead_end_penalty)
@@ -121,7 +125,9 @@ struct Search {
     if (nodes[s].status == 2 || nodes[s].goal) return;
     if (expanded >= so.state_limit)
       throw StateLimitExceeded(so.state_limit, "raise SearchOptions.state_limit or use a more informed heuristic");
-    if ((expanded & 63u) == 0) check_time();
+    // Every expansion: on large tasks one expansion (its successors' heuristic) can take a
+    // good fraction of a second, so a sparser check would overrun the budget by far.
+    check_time();
     evaluate(s);
     ++expanded;
     const std::size_t na = model.num_actions(s);

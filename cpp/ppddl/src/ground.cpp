@@ -19,8 +19,17 @@ namespace riskplan::ppddl {
 
 using detail::Q;
 
+GroundingBudgetExceeded::GroundingBudgetExceeded(double limit, std::size_t actions)
+    : std::runtime_error("grounding stopped at its time limit of " + std::to_string(limit) + " s after instantiating " +
+                         std::to_string(actions) +
+                         " ground actions; raise the time limit (GroundOptions.time_limit_s, or the search time "
+                         "limit that the planner passes on) or simplify the problem"),
+      limit_s(limit),
+      ground_actions(actions) {}
+
 void GroundOptions::validate() const {
   if (state_limit == 0) throw std::invalid_argument("GroundOptions.state_limit must be positive");
+  if (!(time_limit_s >= 0)) throw std::invalid_argument("GroundOptions.time_limit_s must be >= 0");
   if (costs != CostModel::FromFile && costs != CostModel::Unit)
     throw std::invalid_argument("GroundOptions.costs is not a valid CostModel");
 }
@@ -319,6 +328,17 @@ class Grounder {
   std::unique_ptr<GroundModel::Impl> run();
 
  private:
+  std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::size_t ticks_ = 0;
+  std::size_t instantiated_ = 0;  // ground actions instantiated (once instantiation is over)
+  /// Throws GroundingBudgetExceeded past the time limit; @p every: check the clock only every
+  /// so many calls (cheap steps).
+  void check_time(std::size_t every = 1) {
+    if (!(opt_.time_limit_s > 0) || ++ticks_ % every != 0) return;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() > opt_.time_limit_s)
+      throw GroundingBudgetExceeded(opt_.time_limit_s, std::max(ground_.size(), instantiated_));
+  }
+
   const Domain& dom_;
   const Problem& prob_;
   const GroundOptions& opt_;
@@ -545,6 +565,7 @@ GF Grounder::inst_cond(const Condition& c) {
     case Condition::Kind::Or: {
       const bool is_and = c.kind == Condition::Kind::And;
       std::vector<GF> parts;
+      parts.reserve(c.children.size());
       for (const auto& ch : c.children) {
         GF g = inst_cond(ch);
         if (is_and && g.kind == GF::False) return g;
@@ -634,6 +655,7 @@ GE Grounder::inst_effect(const Effect& e) {
     }
     case Effect::Kind::And: {
       std::vector<GE> parts;
+      parts.reserve(e.children.size());
       for (const auto& c : e.children) parts.push_back(inst_effect(c));
       return ge_and(std::move(parts));
     }
@@ -792,6 +814,7 @@ void Grounder::ground_schema(const Action& a) {
       g.label += obj_names_[o];
     }
     g.label += ')';
+    check_time(256);
     context_.assign("action ");  // reuses the buffer
     context_ += g.label;
     g.pre = inst_cond(a.precondition);
@@ -885,6 +908,7 @@ GF fold(const GF& f, const std::vector<std::uint8_t>& value) {
     case GF::Not: return gf_not(fold(f.ch[0], value));
     default: {
       std::vector<GF> parts;
+      parts.reserve(f.ch.size());
       for (const auto& c : f.ch) parts.push_back(fold(c, value));
       return gf_junction(f.kind, std::move(parts));
     }
@@ -909,6 +933,7 @@ GE fold_effect(const GE& e, const std::vector<std::uint8_t>& value, const Keep& 
     }
     case GE::And: {
       std::vector<GE> parts;
+      parts.reserve(e.ch.size());
       for (const auto& c : e.ch) parts.push_back(fold_effect(c, value, keep));
       return ge_and(std::move(parts));
     }
@@ -944,6 +969,27 @@ void read_atoms(const GF& f, std::vector<char>& read) {
 void read_atoms(const GE& e, std::vector<char>& read) {
   if (e.kind == GE::When) read_atoms(e.cond, read);
   for (const auto& c : e.ch) read_atoms(c, read);
+}
+
+bool mentions_any(const GF& f, const std::vector<char>& mark) {
+  if (f.kind == GF::Atom) return mark[f.atom] != 0;
+  for (const auto& c : f.ch)
+    if (mentions_any(c, mark)) return true;
+  return false;
+}
+/// Whether @p e changes a marked atom, or (with @p conditions) reads one in a `when` condition.
+bool mentions_any(const GE& e, const std::vector<char>& mark, bool conditions) {
+  if (e.kind == GE::Leaf) {
+    for (auto a : e.add)
+      if (mark[a]) return true;
+    for (auto a : e.del)
+      if (mark[a]) return true;
+    return false;
+  }
+  if (conditions && e.kind == GE::When && mentions_any(e.cond, mark)) return true;
+  for (const auto& c : e.ch)
+    if (mentions_any(c, mark, conditions)) return true;
+  return false;
 }
 
 void erase_atom_changes(GE& e, std::uint32_t atom) {
@@ -1180,6 +1226,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   std::vector<char> reached(atom_init_.begin(), atom_init_.end());
   std::vector<char> applicable(ground_.size(), 0);
   for (bool changed = true; changed;) {
+    check_time();
     changed = false;
     for (std::size_t i = 0; i < ground_.size(); ++i) {
       if (!applicable[i]) {
@@ -1190,6 +1237,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
       changed |= relaxed_adds(ground_[i].eff, reached, reached);
     }
   }
+  instantiated_ = ground_.size();
   std::vector<SchemaAction> acts;
   for (std::size_t i = 0; i < ground_.size(); ++i)
     if (applicable[i]) acts.push_back(std::move(ground_[i]));
@@ -1221,7 +1269,10 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   bool first = true;
   std::size_t nonconstant_first = 0;
   bool refold = true;  // conditions/effects must be folded again (new constants or irrelevant atoms)
+  std::vector<std::uint8_t> value_before;
   for (int round = 0;; ++round) {
+    check_time();
+    value_before = value;
     std::vector<char> added(n_atoms, 0), deleted(n_atoms, 0);
     for (const auto& a : acts)
       if (a.kept) collect_changes(a.eff, added, deleted);
@@ -1239,9 +1290,14 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
     refold |= changed;
     auto keep = [&](std::uint32_t a) { return relevant[a] != 0; };
     if (refold) {
+      // After the first round only the actions that mention an atom made constant in this round
+      // are folded again: folding is the identity on the others (already folded and normalised).
+      std::vector<char> fresh(n_atoms, 0);
+      for (std::size_t i = 0; i < n_atoms; ++i) fresh[i] = value[i] != 2 && value_before[i] == 2;
       goal = fold(goal, value);
       for (auto& a : acts) {
         if (!a.kept) continue;
+        if (round > 0 && !mentions_any(a.pre, fresh) && !mentions_any(a.eff, fresh, true)) continue;
         a.pre = fold(a.pre, value);
         if (a.pre.kind == GF::False) {
           a.kept = false;
@@ -1262,11 +1318,12 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
         read_atoms(a.eff, read);
       }
       bool dropped_atoms = false;
+      std::vector<char> dropped(n_atoms, 0);
       for (std::size_t i = 0; i < n_atoms; ++i)
-        if (relevant[i] && !read[i]) relevant[i] = 0, dropped_atoms = true;
+        if (relevant[i] && !read[i]) relevant[i] = 0, dropped[i] = 1, dropped_atoms = true;
       for (auto& a : acts) {
         if (!a.kept) continue;
-        if (dropped_atoms) a.eff = fold_effect(a.eff, value, keep);
+        if (dropped_atoms && mentions_any(a.eff, dropped, false)) a.eff = fold_effect(a.eff, value, keep);
         // an action that cannot change the relevant state and never has a negative cost is a
         // self-loop no optimal policy needs
         if (!has_atom_changes(a.eff) && min_cost(a.eff) >= 0) {

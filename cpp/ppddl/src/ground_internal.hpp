@@ -98,6 +98,13 @@ struct GroundModel::Impl {
   std::vector<std::uint32_t> app_count;
   std::vector<std::uint32_t> app;  // arena of applicable action ids
   bool initialized = false;
+  // Applicability index (built on first use): each action is listed under one atom its
+  // precondition requires (the one fewest preconditions require), or among the always-checked
+  // actions when it requires none; a state only checks the actions listed under its true atoms.
+  bool app_index_built = false;
+  std::vector<std::uint32_t> key_begin, key_actions;  // atom -> actions keyed on it
+  std::vector<std::uint32_t> unkeyed_actions;
+  std::vector<std::uint32_t> app_scratch;
 
   // scratch for effect evaluation
   std::vector<detail::Q> dp;
@@ -124,6 +131,7 @@ struct GroundModel::Impl {
   mdp::StateId intern(const std::uint64_t* words);
   void ensure_initialized();
   void compute_applicable(mdp::StateId s);
+  void build_app_index();
   void eval_effect(std::uint32_t node, const std::uint64_t* s, const std::string& action);
   void merge_entries(std::size_t base, const std::string& action);
   void push_entry(const detail::Q& p, double cost, const std::uint64_t* add, const std::uint64_t* del);

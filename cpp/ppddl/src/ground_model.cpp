@@ -93,18 +93,55 @@ void GroundModel::Impl::ensure_initialized() {
   intern(initial_words.data());
 }
 
+void GroundModel::Impl::build_app_index() {
+  app_index_built = true;
+  const std::size_t n = atom_names.size();
+  std::vector<std::uint32_t> uses(n, 0);
+  auto for_each_required = [&](const detail::Cond& c, auto&& f) {
+    for (std::size_t w = 0; w < W; ++w)
+      for (std::uint64_t x = masks[c.mask_off + w]; x != 0; x &= x - 1)
+        f(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(__builtin_ctzll(x))));
+  };
+  for (const auto& act : actions) for_each_required(conds[act.pre], [&](std::uint32_t b) { ++uses[b]; });
+  std::vector<std::uint32_t> key(actions.size(), ~std::uint32_t{0});
+  key_begin.assign(n + 1, 0);
+  for (std::uint32_t a = 0; a < actions.size(); ++a) {
+    for_each_required(conds[actions[a].pre], [&](std::uint32_t b) {
+      if (key[a] == ~std::uint32_t{0} || uses[b] < uses[key[a]]) key[a] = b;
+    });
+    if (key[a] == ~std::uint32_t{0}) unkeyed_actions.push_back(a);
+    else ++key_begin[key[a] + 1];
+  }
+  for (std::size_t b = 0; b < n; ++b) key_begin[b + 1] += key_begin[b];
+  key_actions.assign(key_begin[n], 0);
+  std::vector<std::uint32_t> fill(key_begin.begin(), key_begin.end() - 1);
+  for (std::uint32_t a = 0; a < actions.size(); ++a)
+    if (key[a] != ~std::uint32_t{0}) key_actions[fill[key[a]]++] = a;
+}
+
 void GroundModel::Impl::compute_applicable(mdp::StateId s) {
   if (app_off[s] != kNotComputed) return;
+  if (!app_index_built) build_app_index();
   app_off[s] = app.size();
   std::uint32_t count = 0;
   if (!goal_flag[s]) {
     const std::uint64_t* w = state(s);
-    for (std::uint32_t a = 0; a < actions.size(); ++a) {
-      if (eval(conds[actions[a].pre], w)) {
-        app.push_back(a);
-        ++count;
+    // candidates: the unkeyed actions and those keyed on a true atom; applicable ones are
+    // listed in increasing action order (the order of the model's actions)
+    app_scratch.clear();
+    for (std::uint32_t a : unkeyed_actions)
+      if (eval(conds[actions[a].pre], w)) app_scratch.push_back(a);
+    for (std::size_t wi = 0; wi < W; ++wi)
+      for (std::uint64_t x = w[wi]; x != 0; x &= x - 1) {
+        const std::size_t b = 64 * wi + static_cast<std::size_t>(__builtin_ctzll(x));
+        for (std::uint32_t k = key_begin[b]; k < key_begin[b + 1]; ++k) {
+          const std::uint32_t a = key_actions[k];
+          if (eval(conds[actions[a].pre], w)) app_scratch.push_back(a);
+        }
       }
-    }
+    std::sort(app_scratch.begin(), app_scratch.end());
+    app.insert(app.end(), app_scratch.begin(), app_scratch.end());
+    count = static_cast<std::uint32_t>(app_scratch.size());
   }
   app_count[s] = count;
 }

@@ -80,6 +80,23 @@ TEST(GroundSeed, GroundingIsFast) {
   EXPECT_LT(best, 0.005);  // generous for a loaded CI machine; typically well below 1 ms
 }
 
+TEST(GroundSeed, TimeLimitStopsGrounding) {
+  GroundOptions o;
+  o.time_limit_s = 1e-9;  // over before the first check
+  try {
+    seed("50states", o);
+    FAIL() << "expected GroundingBudgetExceeded";
+  } catch (const GroundingBudgetExceeded& e) {
+    EXPECT_EQ(e.limit_s, 1e-9);
+    EXPECT_NE(std::string(e.what()).find("time limit"), std::string::npos) << e.what();
+  }
+  o.time_limit_s = 600;  // a budget that is not used up changes nothing
+  auto m = seed("20states", o);
+  EXPECT_EQ(count_states(*m), count_states(*seed("20states")));
+  o.time_limit_s = -1;
+  EXPECT_THROW(seed("6states", o), std::invalid_argument);
+}
+
 TEST(GroundSeed, FifteenWaypointProblemIsRejected) {
   // objects used but never declared: must be rejected with a message naming the object
   try {

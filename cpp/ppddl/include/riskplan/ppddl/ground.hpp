@@ -39,6 +39,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -64,8 +65,20 @@ struct GroundOptions {
   /// and action (for testing that both give the same optimal values).
   bool relevance_analysis = true;
   CostModel costs = CostModel::FromFile;
+  /// Wall-clock budget of ground() in seconds (0: none); GroundingBudgetExceeded beyond. The
+  /// Planner gives grounding its search budget (SearchOptions::time_limit_s) when this is 0 and
+  /// it may search, so that a time limit covers the whole of a solve.
+  double time_limit_s = 0.0;
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
+};
+
+/// Thrown when ground() exceeds GroundOptions::time_limit_s.
+class GroundingBudgetExceeded : public std::runtime_error {
+ public:
+  GroundingBudgetExceeded(double limit_s, std::size_t ground_actions);
+  double limit_s;
+  std::size_t ground_actions;  ///< ground actions instantiated when it stopped
 };
 
 /// What grounding found.
@@ -140,7 +153,8 @@ class GroundModel : public mdp::ImplicitModel {
 /// Grounds @p domain / @p problem. Throws riskplan::ppddl::ParseError (with the source location)
 /// for models that are wrong at grounding time (unbound variable, unknown object, probability
 /// sum above 1, unsupported numeric effect), naming the action; std::overflow_error when an
-/// exact probability does not fit 128 bits; std::invalid_argument for bad options.
+/// exact probability does not fit 128 bits; std::invalid_argument for bad options;
+/// GroundingBudgetExceeded beyond GroundOptions::time_limit_s.
 std::unique_ptr<GroundModel> ground(const Domain& domain, const Problem& problem,
                                     const GroundOptions& options = {});
 /// Same, on the parser's result.
