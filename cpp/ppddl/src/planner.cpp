@@ -182,7 +182,9 @@ namespace {
 
 /// Solves one gamma on an explicit MDP. Thread-safe: reads only the (const) model.
 /// @p warm: a solve of the same model at a gamma >= so.gamma (or null); @p raw receives the
-/// solver's result for warm-starting the next, smaller gamma.
+/// solver's result for warm-starting the next, smaller gamma. With a warm start, the warm policy
+/// is first checked for optimality at so.gamma on the states it reaches (mdp::certify_policy, a
+/// sound bracket within epsilon there); only if that fails is the gamma solved.
 PlanResult solve_on_explicit(const mdp::PreparedMdp& pm, const mdp::SolveOptions& so, std::size_t max_plan_length,
                              const mdp::SolveResult* warm = nullptr, mdp::SolveResult* raw = nullptr) {
   const mdp::ExplicitMdp& m = pm.model();
@@ -191,7 +193,7 @@ PlanResult solve_on_explicit(const mdp::PreparedMdp& pm, const mdp::SolveOptions
   const auto t0 = Clock::now();
   mdp::SolveResult local;
   mdp::SolveResult& r = raw ? *raw : local;
-  r = mdp::solve(pm, so, warm);
+  if (!warm || !mdp::certify_policy(pm, so, *warm, r)) r = mdp::solve(pm, so, warm);
   out.explicit_model = true;
   out.states = m.num_states();
   out.actions = m.num_choices();
@@ -320,7 +322,10 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
   // fixed chunks of consecutive values (in descending order); within a chunk each solve is
   // warm-started from the previous, larger gamma. The chunking depends only on the gammas, so
   // the results do not depend on the number of threads or on scheduling.
-  constexpr std::size_t kChunk = 8;
+  // Chunks of at least 8 and at most 4 chunks: warm chains are long (most gammas are then only
+  // certified, see solve_on_explicit, instead of solved) and up to 4 threads still share the work.
+  const std::size_t n_all = gammas.size();
+  const std::size_t kChunk = std::max<std::size_t>(8, (n_all + 3) / 4);
   const std::size_t n = gammas.size();
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});

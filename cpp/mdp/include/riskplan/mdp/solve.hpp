@@ -134,6 +134,20 @@ class PreparedMdp {
 /// solve() on a prepared model (see PreparedMdp); @p warm as for solve(m, opt, warm).
 SolveResult solve(const PreparedMdp& pm, const SolveOptions& opt, const SolveResult* warm = nullptr);
 
+/// Sweep shortcut: checks, without solving, whether the policy of @p warm (a solve or certified
+/// result on the same prepared model at a gamma >= opt.gamma, as for the warm-start solve) is still
+/// optimal within opt.epsilon at opt.gamma on the states it reaches from the initial state.
+/// It evaluates the policy exactly on those states R (upper bound) and checks a lower certificate
+/// there: l = V - tau d with T l >= l at every state of R (all choices, rounding margin), where
+/// outside R the warm lower bounds hold (they stay sound as gamma decreases).
+/// On success returns true and sets @p out: the warm policy, value/lower_value within epsilon on R
+/// (the bracket at the initial state is as sound as solve()'s), lower_value = the warm lower
+/// bounds and value = +inf (no upper bound computed) on the other non-terminal states, the policy
+/// figures, sweeps = 0. Returns false (out untouched) when the check fails or does not apply
+/// (MaxProb mode, infeasible warm start, a cycle of more than 96 states in the policy's chain).
+/// Cost O(transitions of R's states' choices). @throws std::invalid_argument as the warm solve.
+bool certify_policy(const PreparedMdp& pm, const SolveOptions& opt, const SolveResult& warm, SolveResult& out);
+
 /// Maximal goal probability per state (interval iteration with end-component collapsing, so
 /// upper - lower <= epsilon at every state) and a policy attaining it (proper w.r.t. goal and
 /// probability-0 states). `value` holds the lower bounds, expected_cost etc. are of the policy
