@@ -71,13 +71,20 @@ constexpr std::uint32_t kExactEvaluationLimit = 2000;
 constexpr std::uint32_t kDenseLimit = 96;
 
 /// Gamma-independent analyses of one dead-end mode of a prepared model.
+/// Solves run on a copy of the model renumbered in solve order (the SCCs' reverse topological
+/// order): the states of a component are contiguous and successors were solved just before, so
+/// the values the Bellman updates read are mostly in cache. Results are mapped back.
 struct PreparedMode {
   std::once_flag once;
-  std::vector<std::uint8_t> allowed;      // MaxProb: the P*-preserving choices
-  std::vector<std::uint8_t> fixed;        // goal and prob0 states
-  SccDecomposition scc;                   // with fixed states without successors
+  std::vector<std::uint8_t> allowed;      // MaxProb: the P*-preserving choices (renumbered model)
+  std::vector<std::uint8_t> fixed;        // goal and prob0 states (original numbering)
+  SccDecomposition scc;                   // of the renumbered model (component c = ids begin[c]..)
   std::vector<std::uint32_t> block_of;    // per component: its cached block (non-singletons)
-  std::vector<Block> blocks;              // structure only (Cost/Log)
+  std::vector<Block> blocks;              // structure only (Cost/Log), renumbered ids
+  ExplicitMdp rm;                         // the renumbered model (no labels)
+  std::vector<StateId> old_of, new_of;    // renumbered id -> original id and back
+  std::vector<double> rlnp;               // ln p per transition of rm
+  std::vector<std::uint8_t> rp0;          // prob0 per renumbered state
 };
 
 struct Solver {
@@ -100,6 +107,8 @@ struct Solver {
   std::vector<double> warm;
   const double* lnp = nullptr;  // ln probability per transition (prepared models), or null
   Block scratch;                // the structure of an uncached block (storage reused)
+  const ExplicitMdp* names = nullptr;  // renumbered solves: the original model (for messages)
+  const StateId* old_of = nullptr;     //   and the original id of each state
   /// Numeric part of the block being solved (refilled per block from the exit values):
   struct Numbers {
     std::vector<double> w;       // Log: ln p + lambda c per internal transition
@@ -233,8 +242,13 @@ struct Solver {
   }
 
   [[noreturn]] void throw_unbounded(StateId s, std::uint64_t k) const {
+    if (names) {  // renumbered model: name the original state and choice
+      const StateId o = old_of[s];
+      k = names->state_begin[o] + (k - m.state_begin[s]);
+      s = o;
+    }
     throw std::invalid_argument(
-        "solve: the optimum is unbounded below: a reward-gaining cycle through " + choice_name(m, s, k) +
+        "solve: the optimum is unbounded below: a reward-gaining cycle through " + choice_name(names ? *names : m, s, k) +
         " can be repeated forever (negative expected cost per round" +
         std::string(mode == Mode::Log ? ", transformed spectral radius below 1" : "") + ")");
   }
@@ -1425,17 +1439,113 @@ std::vector<std::uint8_t> preserving_choices(const ExplicitMdp& m, const std::ve
   return allowed;
 }
 
+/// solve_internal on the renumbered model of @p pm (ids of pm.rm; @p warm_lower renumbered).
+/// Error messages name the original states and choices of @p m.
+Internal solve_renumbered(const ExplicitMdp& m, const PreparedMode& pm, const SolveOptions& opt, bool feasibility_only,
+                          const std::vector<double>* warm_lower) {
+  const ExplicitMdp& rm = pm.rm;
+  const bool log_mode = opt.gamma < 1.0;
+  Solver s(rm, log_mode ? Mode::Log : Mode::Cost);
+  s.names = &m;
+  s.old_of = pm.old_of.data();
+  s.lambda = log_mode ? -std::log(opt.gamma) : 0.0;
+  s.eps_int = log_mode ? s.lambda * opt.epsilon : opt.epsilon;
+  s.max_sweeps = opt.max_sweeps;
+  s.feasibility_only = feasibility_only;
+  s.lnp = pm.rlnp.data();
+  double dead_value = opt.dead_end_penalty;
+  if (opt.dead_ends == DeadEndMode::MaxProb) {
+    dead_value = 0.0;
+    s.allowed = &pm.allowed;
+  }
+  const std::size_t n = rm.num_states();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (rm.is_goal(static_cast<StateId>(i))) {
+      s.fixed[i] = 1;
+    } else if (pm.rp0[i]) {
+      s.fixed[i] = 1;
+      s.lo[i] = s.hi[i] = log_mode ? s.lambda * dead_value : dead_value;
+    }
+  }
+  if (warm_lower) {
+    s.warm.assign(n, -kInf);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (s.fixed[i]) continue;
+      const double w = (*warm_lower)[i];
+      if (w == kInf) {
+        s.fixed[i] = 1;
+        s.lo[i] = s.hi[i] = kInf;
+        for (auto k = rm.state_begin[i]; k < rm.state_begin[i + 1]; ++k)
+          if (!s.allowed || (*s.allowed)[k]) { s.policy[i] = static_cast<std::int32_t>(k - rm.state_begin[i]); break; }
+      } else if (w > -kInf) {
+        s.warm[i] = log_mode ? s.lambda * w : w;
+      }
+    }
+  }
+  s.run(&pm);
+  Internal out;
+  out.lo = std::move(s.lo);
+  out.hi = std::move(s.hi);
+  out.policy = std::move(s.policy);
+  for (std::size_t i = 0; i < n; ++i)
+    if (rm.is_goal(static_cast<StateId>(i)) || pm.rp0[i]) out.policy[i] = -1;
+  if (log_mode)
+    for (std::size_t i = 0; i < n; ++i) {
+      out.lo[i] /= s.lambda;
+      out.hi[i] /= s.lambda;
+    }
+  out.sweeps = s.sweeps;
+  out.updates = s.updates;
+  out.sweep_limit_hit = s.sweep_limit_hit;
+  out.pi_infeasible = s.pi_infeasible;
+  return out;
+}
+
 Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feasibility_only,
                         std::vector<std::uint8_t>* allowed_out = nullptr,
                         const std::vector<double>* warm_lower = nullptr,
                         const PreparedMdp::Impl* prep = nullptr) {
   const bool log_mode = opt.gamma < 1.0;
+  const PreparedMode* pmode = prep ? &prep->mode(opt.dead_ends) : nullptr;
+  if (pmode) {
+    // Solve on the renumbered model, then map the results back to the original ids.
+    std::vector<double> rwarm;
+    if (warm_lower) {
+      rwarm.resize(m.num_states());
+      for (std::size_t i = 0; i < m.num_states(); ++i) rwarm[i] = (*warm_lower)[pmode->old_of[i]];
+    }
+    Internal r = solve_renumbered(m, *pmode, opt, feasibility_only, warm_lower ? &rwarm : nullptr);
+    Internal out;
+    const std::size_t n = m.num_states();
+    out.lo.resize(n);
+    out.hi.resize(n);
+    out.policy.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const StateId o = pmode->old_of[i];
+      out.lo[o] = r.lo[i];
+      out.hi[o] = r.hi[i];
+      out.policy[o] = r.policy[i];
+    }
+    out.sweeps = r.sweeps;
+    out.updates = r.updates;
+    out.sweep_limit_hit = r.sweep_limit_hit;
+    out.pi_infeasible = r.pi_infeasible;
+    if (allowed_out) {  // original numbering
+      allowed_out->assign(m.num_choices(), 1);
+      if (!pmode->allowed.empty())
+        for (std::size_t i = 0; i < n; ++i) {
+          const StateId o = pmode->old_of[i];
+          for (std::uint64_t j = 0; j < m.num_choices(o); ++j)
+            (*allowed_out)[m.state_begin[o] + j] = pmode->allowed[pmode->rm.state_begin[i] + j];
+        }
+    }
+    return out;
+  }
   Solver s(m, log_mode ? Mode::Log : Mode::Cost);
   s.lambda = log_mode ? -std::log(opt.gamma) : 0.0;
   s.eps_int = log_mode ? s.lambda * opt.epsilon : opt.epsilon;
   s.max_sweeps = opt.max_sweeps;
   s.feasibility_only = feasibility_only;
-  const PreparedMode* pmode = prep ? &prep->mode(opt.dead_ends) : nullptr;
   std::vector<std::uint8_t> allowed, p0_own;
   if (!prep) p0_own = prob0_max(m);
   const std::vector<std::uint8_t>& p0 = prep ? prep->p0 : p0_own;
@@ -1562,9 +1672,50 @@ void PreparedMdp::Impl::build(PreparedMode& pm, DeadEndMode d) const {
   if (d == DeadEndMode::MaxProb) pm.allowed = preserving_choices(mm, prob_max_internal(mm, 1e-12).lo);
   pm.fixed.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) pm.fixed[i] = mm.is_goal(static_cast<StateId>(i)) || p0[i];
-  pm.scc = strongly_connected_components(mm, pm.allowed.empty() ? nullptr : &pm.allowed, &pm.fixed);
+  const SccDecomposition orig = strongly_connected_components(mm, pm.allowed.empty() ? nullptr : &pm.allowed, &pm.fixed);
+  if (orig.states.size() != n) throw std::logic_error("PreparedMdp: the SCC decomposition misses states");
+  // The renumbered model: new id i is orig.states[i]; choices keep their order within a state.
+  pm.old_of = orig.states;
+  pm.new_of.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) pm.new_of[pm.old_of[i]] = static_cast<StateId>(i);
+  ExplicitMdp& rm = pm.rm;
+  rm.state_begin.assign(1, 0);
+  rm.choice_begin.assign(1, 0);
+  rm.goal.resize(n);
+  rm.target.reserve(mm.num_transitions());
+  rm.probability.reserve(mm.num_transitions());
+  rm.cost.reserve(mm.num_transitions());
+  pm.rlnp.reserve(mm.num_transitions());
+  pm.rp0.resize(n);
+  std::vector<std::uint8_t> rallowed;
+  for (std::size_t i = 0; i < n; ++i) {
+    const StateId o = pm.old_of[i];
+    rm.goal[i] = mm.goal[o];
+    pm.rp0[i] = p0[o];
+    for (auto k = mm.state_begin[o]; k < mm.state_begin[o + 1]; ++k) {
+      for (auto t = mm.choice_begin[k]; t < mm.choice_begin[k + 1]; ++t) {
+        rm.target.push_back(pm.new_of[mm.target[t]]);
+        rm.probability.push_back(mm.probability[t]);
+        rm.cost.push_back(mm.cost[t]);
+        pm.rlnp.push_back(lnp[t]);
+      }
+      rm.choice_begin.push_back(rm.target.size());
+      if (!pm.allowed.empty()) rallowed.push_back(pm.allowed[k]);
+    }
+    rm.state_begin.push_back(rm.choice_begin.size() - 1);
+  }
+  rm.initial = pm.new_of[mm.initial];
+  if (!pm.allowed.empty()) pm.allowed.swap(rallowed);
+  pm.scc.begin = orig.begin;
+  pm.scc.states.resize(n);
+  pm.scc.component.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pm.scc.states[i] = static_cast<StateId>(i);
+    pm.scc.component[i] = orig.component[pm.old_of[i]];
+  }
   pm.block_of.assign(pm.scc.num_components(), kNone);
-  Solver tmp(mm, Mode::Cost);  // block structure is the same for Cost and Log
+  Solver tmp(rm, Mode::Cost);  // block structure is the same for Cost and Log
+  tmp.lnp = pm.rlnp.data();
   if (!pm.allowed.empty()) tmp.allowed = &pm.allowed;
   std::vector<StateId> members;
   for (std::size_t c = 0; c < pm.scc.num_components(); ++c) {
