@@ -38,9 +38,11 @@ def timed(fn, repeats):
     best_wall, best_cpu, out = float("inf"), float("inf"), None
     for _ in range(repeats):
         w0, c0 = time.perf_counter(), time.process_time()
-        out = fn()
-        best_wall = min(best_wall, time.perf_counter() - w0)
-        best_cpu = min(best_cpu, time.process_time() - c0)
+        res = fn()
+        wall, cpu = time.perf_counter() - w0, time.process_time() - c0
+        if wall < best_wall:
+            best_wall, out = wall, res  # the figures of the fastest repeat
+        best_cpu = min(best_cpu, cpu)
     return best_wall, best_cpu, out
 
 
