@@ -12,7 +12,9 @@ Figures, all measured in one invocation on this machine:
 * ``throughput``: transition updates per second of the explicit solvers (expected cost and
   exponential utility) on the largest ground IPPC models that load.
 * ``storm``: the same minimum-expected-cost query on the same exported DRN models in Storm
-  (stormpy, optional: ``pip install stormpy``), and the ratio of the two times.
+  (stormpy, optional: ``pip install stormpy``), with its default (unsound) value iteration and
+  with its sound methods (``stormpy.environments.sound()``; riskplan's values carry an error
+  bound too), and the ratios of the times.
 """
 
 from __future__ import annotations
@@ -213,6 +215,13 @@ def bench_storm(models: list, repeats: int) -> Optional[list]:
             t_storm, res = _best_of(lambda: stormpy.model_checking(model, prop), repeats)
             s0 = model.initial_states[0]
             storm_value = res.at(s0) if hasattr(res, "at") else res.get_value(s0)  # stormpy < 2 / >= 2
+            # Storm with sound methods (interval iteration / sound value iteration): like ours,
+            # the value it reports comes with an error bound.
+            t_sound = sound_value = None
+            if hasattr(stormpy, "environments") and hasattr(stormpy.environments, "sound"):
+                env = stormpy.environments.sound()
+                t_sound, res_s = _best_of(lambda: stormpy.model_checking(model, prop, environment=env), repeats)
+                sound_value = res_s.at(s0) if hasattr(res_s, "at") else res_s.get_value(s0)
             o = _core.SolveOptions()
             o.epsilon = 1e-6
             t_ours, r = _best_of(lambda: _core.solve_mdp(m, o), repeats)
@@ -223,6 +232,9 @@ def bench_storm(models: list, repeats: int) -> Optional[list]:
                 "storm_s": t_storm,
                 "riskplan_s": t_ours,
                 "storm_over_riskplan": t_storm / t_ours if t_ours > 0 else float("nan"),
+                "storm_sound_s": t_sound,
+                "storm_sound_over_riskplan": (t_sound / t_ours) if (t_sound is not None and t_ours > 0) else None,
+                "storm_sound_value": sound_value,
                 "storm_value": storm_value,
                 "riskplan_value": r.value_at_initial,
                 "abs_difference": abs(storm_value - r.value_at_initial),
@@ -265,8 +277,10 @@ def _print_human(res: dict) -> None:
         print(res["storm"])
     else:
         for r in res["storm"]:
+            sound = (f"  storm sound {r['storm_sound_s'] * 1e3:9.2f} ms ratio {r['storm_sound_over_riskplan']:6.2f}"
+                     if r.get("storm_sound_s") is not None else "")
             print(f"{r['model']:<50} storm {r['storm_s'] * 1e3:9.2f} ms  riskplan {r['riskplan_s'] * 1e3:9.2f} ms  "
-                  f"ratio {r['storm_over_riskplan']:6.2f}  |diff| {r['abs_difference']:.2e}")
+                  f"ratio {r['storm_over_riskplan']:6.2f}  |diff| {r['abs_difference']:.2e}{sound}")
     if "corpus" in res:
         _print_corpus(res["corpus"])
 
