@@ -405,11 +405,13 @@ struct Solver {
       if (lg) {
         // ln sum over exits of p e^(lambda c + W(x)), one exp per term.
         double mlo = -kInf, mhi = -kInf;
+        bool same = true;  // exits known exactly (lo = hi): one sum serves both constants
         for (auto e = e0; e < e1; ++e) {
           const StateId x = ex[e];
           const double base = elnp[e] + lambda * ec[e];
           mlo = std::max(mlo, base + lo[x]);
           mhi = std::max(mhi, base + hi[x]);
+          same = same && lo[x] == hi[x];
           num.exit_gap = std::max(num.exit_gap, hi[x] - lo[x]);
           num.start = std::min(num.start, lambda * ec[e] + lo[x]);
         }
@@ -418,7 +420,7 @@ struct Solver {
           khi = mhi;
         } else {
           klo = log_sum_exits(b, k, mlo, true);
-          khi = log_sum_exits(b, k, mhi, false);
+          khi = same ? klo : log_sum_exits(b, k, mhi, false);
         }
       } else {
         klo = khi = mode == Mode::Cost ? b.kint[k] : 0.0;
