@@ -95,12 +95,16 @@ def sonar_model(s: "_scenario.Scenario") -> "_core.SonarModel":
 
 
 def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
-    """Sonar poses (pings, 5) [x, y, z, yaw, pitch] along the scenario's survey path: the vehicle
-    pings every ``speed / ping_rate_hz`` metres; the sonar sits at ``sonar.mount.offset`` in the
-    body frame (x forward along the heading) and looks ``mount.pitch_deg`` down."""
-    path = np.asarray(s.survey_points(), dtype=float)
-    pitch = math.radians(s.sonar.mount.pitch_deg)
-    poses = np.array(_core.survey_poses(path, s.sonar.survey.speed_mps, s.sonar.ping_rate_hz, pitch), dtype=float)
+    """Sonar poses (pings, 5) [x, y, z, yaw, pitch] along the scenario's survey paths, in order:
+    the vehicle pings every ``speed / ping_rate_hz`` metres; the sonar sits at
+    ``sonar.mount.offset`` in the body frame (x forward along the heading) and looks the path's
+    ``pitch_deg`` (default ``mount.pitch_deg``) down."""
+    parts = []
+    for i, sv in enumerate(s.survey_parts()):
+        path = np.asarray(s.survey_points(i), dtype=float)
+        pitch = math.radians(s.sonar.mount.pitch_deg if sv.pitch_deg is None else sv.pitch_deg)
+        parts.append(np.array(_core.survey_poses(path, sv.speed_mps, s.sonar.ping_rate_hz, pitch), dtype=float).reshape(-1, 5))
+    poses = np.concatenate(parts, axis=0)
     off = s.sonar.mount.offset
     cy, sy = np.cos(poses[:, 3]), np.sin(poses[:, 3])
     poses[:, 0] += cy * off[0] - sy * off[1]

@@ -409,6 +409,23 @@ class _Tagged(_Spec):
         return _parse_section(self.variants[t], v, path, ctx)
 
 
+class _OneOrList(_Spec):
+    """One value of ``inner``, or a non-empty list of them (kept as a tuple)."""
+
+    def __init__(self, inner: _Spec):
+        self.inner = inner
+
+    def expected(self):
+        return f"{self.inner.expected()}, or a non-empty list of such mappings"
+
+    def parse(self, v, path, ctx):
+        if isinstance(v, list):
+            if not v:
+                ctx.fail(path, v, self.expected())
+            return tuple(self.inner.parse(x, path + (i,), ctx) for i, x in enumerate(v))
+        return self.inner.parse(v, path, ctx)
+
+
 class _Exact(_Spec):
     def __init__(self, value: int, why: str):
         self.value, self.why = value, why
@@ -794,6 +811,8 @@ class LawnmowerSurvey:
     spacing: float = F(_POSITIVE, 10.0, "distance between legs (m)")
     depths: Tuple[float, ...] = F(_List(_POS, min_len=1), (-15.0,), "z of each pass (m), one full pattern each")
     speed_mps: float = F(_POSITIVE, 0.5, "survey speed (m/s)")
+    pitch_deg: Optional[float] = F(_Optional(_Number(-90.0, 90.0)), None,
+                                   "downward tilt of the sonar on this survey (deg); null: sonar.mount.pitch_deg")
 
     def _check(self, raw, path, ctx):
         b = self.bounds
@@ -821,6 +840,8 @@ class PolylineSurvey:
     kind: str = F(_Str(("polyline",)), doc="'polyline'")
     points: Tuple[Vec3, ...] = F(_List(_POINT, min_len=2), doc="waypoints [[x, y, z], ...] (m)")
     speed_mps: float = F(_POSITIVE, 0.5, "survey speed (m/s)")
+    pitch_deg: Optional[float] = F(_Optional(_Number(-90.0, 90.0)), None,
+                                   "downward tilt of the sonar on this survey (deg); null: sonar.mount.pitch_deg")
 
     def path_points(self) -> List[Vec3]:
         return list(self.points)
@@ -833,6 +854,8 @@ class ApproachSurvey:
 
     kind: str = F(_Str(("approach",)), doc="'approach'")
     speed_mps: float = F(_POSITIVE, 0.5, "survey speed (m/s)")
+    pitch_deg: Optional[float] = F(_Optional(_Number(-90.0, 90.0)), None,
+                                   "downward tilt of the sonar on this survey (deg); null: sonar.mount.pitch_deg")
 
 
 Survey = Union[LawnmowerSurvey, PolylineSurvey, ApproachSurvey]
@@ -861,7 +884,8 @@ class SonarConfig:
     ping_rate_hz: float = F(_POSITIVE, 10.0, "pings per second along the survey path (Hz)")
     elevation_ambiguity: bool = F(_Bool(), False, "true: a return is placed on the beam's centre axis (a 2-D imaging sonar)")
     mount: SonarMount = F(_Nested(SonarMount), factory=SonarMount, doc="mounting on the vehicle")
-    survey: Survey = F(_SURVEY, factory=lambda: ApproachSurvey("approach"), doc="the survey path")
+    survey: Union[Survey, Tuple[Survey, ...]] = F(_OneOrList(_SURVEY), factory=lambda: ApproachSurvey("approach"),
+                                                  doc="the survey path, or a list of survey paths flown in order (no pings between them)")
     seed: int = F(_Number(0, integer=True), 1, "seed of the sonar noise and dropouts")
 
     def _check(self, raw, path, ctx):
@@ -1211,9 +1235,14 @@ class Scenario:
         return (["start", "goal"] + [t.name for t in self.mission.targets]
                 + [w.name for w in self.roadmap.critical_waypoints])
 
-    def survey_points(self) -> List[Vec3]:
-        """The survey path as a polyline (m)."""
+    def survey_parts(self) -> List["Survey"]:
+        """The survey paths in the order they are flown (``sonar.survey`` as a list)."""
         sv = self.sonar.survey
+        return list(sv) if isinstance(sv, tuple) else [sv]
+
+    def survey_points(self, part: int = 0) -> List[Vec3]:
+        """One survey path as a polyline (m)."""
+        sv = self.survey_parts()[part]
         if isinstance(sv, ApproachSurvey):
             pts = [self.mission.start.position]
             pts += [t.pattern.waypoints()[0] for t in self.mission.targets]
@@ -1274,21 +1303,23 @@ def _check_scenario(s: Scenario, ctx: _Ctx) -> None:
 
     # Nominal speeds must be ones the vehicle can hold.
     vmax = s.vehicle.max_speed_mps
-    speeds = [(("sonar", "survey", "speed_mps"), s.sonar.survey.speed_mps)]
+    parts = s.survey_parts()
+    survey_key = (lambda i: ("sonar", "survey", i)) if isinstance(s.sonar.survey, tuple) else (lambda i: ("sonar", "survey"))
+    speeds = [(survey_key(i) + ("speed_mps",), sv.speed_mps) for i, sv in enumerate(parts)]
     speeds += [(("mission", "targets", i, "pattern", "speed_mps"), t.pattern.speed_mps)
                for i, t in enumerate(s.mission.targets)]
     for key, v in speeds:
         if v > vmax:
             ctx.fail(key, v, f"a speed <= vehicle.max_speed_mps ({vmax:g} m/s, what the vehicle can hold)")
 
-    sv = s.sonar.survey
-    if isinstance(sv, LawnmowerSurvey):
-        for i, z in enumerate(sv.depths):
-            if not (floor < z <= 0.0):
-                ctx.fail(("sonar", "survey", "depths", i), z, f"a z between the seafloor ({floor:g}) and the surface (0)")
-    elif isinstance(sv, PolylineSurvey):
-        for i, p in enumerate(sv.points):
-            depth(p, ("sonar", "survey", "points", i))
+    for j, sv in enumerate(parts):
+        if isinstance(sv, LawnmowerSurvey):
+            for i, z in enumerate(sv.depths):
+                if not (floor < z <= 0.0):
+                    ctx.fail(survey_key(j) + ("depths", i), z, f"a z between the seafloor ({floor:g}) and the surface (0)")
+        elif isinstance(sv, PolylineSurvey):
+            for i, p in enumerate(sv.points):
+                depth(p, survey_key(j) + ("points", i))
 
     # No fixed waypoint may lie inside a structure.
     prims = _scene_primitives(s.scene, ctx.base_dir)
@@ -1750,9 +1781,10 @@ def schema_reference() -> str:
             elif isinstance(inner, _List) and isinstance(inner.elem, _Nested):
                 rows.append((key + "[]", inner.expected().split(" (each")[0], _default_text(f), f.metadata["doc"]))
                 walk(inner.elem.cls, key + "[]")
-            elif isinstance(inner, _Tagged):
+            elif isinstance(inner, _Tagged) or (isinstance(inner, _OneOrList) and isinstance(inner.inner, _Tagged)):
                 rows.append((key, inner.expected(), _default_text(f), f.metadata["doc"]))
-                for tag, dc in inner.variants.items():
+                tagged = inner if isinstance(inner, _Tagged) else inner.inner
+                for tag, dc in tagged.variants.items():
                     walk(dc, f"{key}({tag})")
             else:
                 rows.append((key, spec.expected(), _default_text(f), f.metadata["doc"]))

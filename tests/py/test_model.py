@@ -203,3 +203,24 @@ def test_unknown_hazard_length_scales_the_map_term(default_scenario, default_map
     for k in common:
         integral = -np.log1p(-e1[k]) * 100.0
         assert e2[k] == pytest.approx(-np.expm1(-integral / 25.0), rel=1e-6)
+
+
+def test_survey_parts_are_flown_in_order_with_their_pitch(default_scenario):
+    d = default_scenario.to_dict()
+    first = d["sonar"]["survey"]
+    second = {"kind": "polyline", "points": [[30.0, 12.0, -16.0], [-40.0, 12.0, -16.0]], "speed_mps": 0.5,
+              "pitch_deg": 5.0}
+    d["sonar"]["survey"] = [first, second]
+    two = scenario.from_dict(d)
+    d["sonar"]["survey"] = first
+    one = scenario.from_dict(d)
+    d["sonar"]["survey"] = second
+    only_second = scenario.from_dict(d)
+    p_two, p_one, p_second = (model.survey_poses(x) for x in (two, one, only_second))
+    assert len(p_two) == len(p_one) + len(p_second)
+    np.testing.assert_array_equal(p_two[: len(p_one)], p_one)
+    np.testing.assert_array_equal(p_two[len(p_one):], p_second)
+    assert np.allclose(p_one[:, 4], np.radians(default_scenario.sonar.mount.pitch_deg))
+    assert np.allclose(p_second[:, 4], np.radians(5.0))
+    # 70 m at 0.5 m/s and 1 Hz: a ping every 0.5 m.
+    assert len(p_second) == pytest.approx(70.0 / 0.5 + 1, abs=1)

@@ -514,3 +514,31 @@ def test_build_scene_matches_scene_spec(tf):
     for p in ([-20.0, 0.0, -17.0], [-15.0, 0.0, -17.0], [0.0, 12.0, -17.0], [-26.0, 0.0, -14.0]):
         d, _ = S.clearance(tf, p)
         assert scene.distance([p])[0] == pytest.approx(d, abs=1e-9)
+
+
+def test_survey_list_round_trips_and_names_its_parts(tmp_path):
+    """``sonar.survey`` may list several paths flown in order, each with its own sonar pitch."""
+    two = textwrap.dedent("""\
+        sonar:
+          survey:
+            - {kind: lawnmower, bounds: [-10, -10, 10, 10], spacing: 5.0, depths: [-5.0]}
+            - {kind: polyline, points: [[10, 0, -15], [0, 8, -15]], speed_mps: 0.4, pitch_deg: 5.0}
+        map:
+          resolution: 0.5
+        """)
+    s = S.loads(MINI.replace("map:\n  resolution: 0.5\n", two))
+    parts = s.survey_parts()
+    assert [type(p) for p in parts] == [S.LawnmowerSurvey, S.PolylineSurvey]
+    assert parts[0].pitch_deg is None and parts[1].pitch_deg == 5.0
+    assert s.survey_points(1) == [(10, 0, -15), (0, 8, -15)]
+    S.dump(s, tmp_path / "two.yaml")
+    assert S.load(tmp_path / "two.yaml") == s
+    # Errors name the part: its index in the list.
+    bad = two.replace("speed_mps: 0.4", "speed_mps: 0.9")
+    e = _error(MINI.replace("map:\n  resolution: 0.5\n", bad))
+    assert "sonar.survey[1].speed_mps" in str(e)
+    bad = two.replace("[0, 8, -15]", "[0, 8, -25]")
+    e = _error(MINI.replace("map:\n  resolution: 0.5\n", bad))
+    assert "sonar.survey[1].points[1]" in str(e)
+    e = _error(MINI.replace("map:\n  resolution: 0.5\n", "sonar:\n  survey: []\nmap:\n  resolution: 0.5\n"))
+    assert "sonar.survey" in str(e) and "non-empty list" in str(e)
