@@ -261,6 +261,9 @@ motion:
   time_limit_s: 1.0
   max_iterations: 2000
   margin: 0.1
+  # The survey leaves gaps between its rays, and the low water around the quad tank unseen: as
+  # obstacles (the default) they would block most waypoints. 'map' follows map.unknown_space
+  # ('risk'): passable, as in the roadmap, whose collision model already charges for it.
   unknown_space: map
   corner_radius: 10.0
   sample_rate_hz: 10.0

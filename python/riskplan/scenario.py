@@ -1093,7 +1093,7 @@ class MotionConfig:
     time_limit_s: float = F(_POSITIVE, 1.0, "wall-clock budget of one move query (s)")
     max_iterations: int = F(_Number(1, integer=True), 2000, "iterations after which an optimizing planner stops")
     margin: float = F(_NONNEG, 0.1, "safety margin added to roadmap.vehicle_radius in the collision checks (m)")
-    unknown_space: str = F(_Str(("map", "obstacle", "free")), "map",
+    unknown_space: str = F(_Str(("map", "obstacle", "free")), "obstacle",
                            "never-observed voxels: 'obstacle', 'free', or 'map': as map.unknown_space says "
                            "(occupied: obstacle; risk, free: free, as in the roadmap's collision check)")
     corner_radius: float = F(_NONNEG, 10.0, "LIPB corner blend radius r (m); blends use min(r, half of each segment)")
