@@ -126,7 +126,10 @@ Planner::Planner(ParsedTask task, PlannerOptions options) : impl_(std::make_uniq
   impl_->task = std::move(task);
   impl_->options = std::move(options);
   const auto t0 = Clock::now();
-  impl_->model = ground(impl_->task, impl_->options.ground);
+  GroundOptions go = impl_->options.ground;  // a search budget also bounds grounding
+  if (go.time_limit_s == 0 && impl_->options.method != SolveMethod::Explicit)
+    go.time_limit_s = impl_->options.search.time_limit_s;
+  impl_->model = ground(impl_->task, go);
   impl_->setup.ground_s = seconds_since(t0);
 }
 

@@ -214,6 +214,14 @@ TEST(Planner, SearchBudgetStopsWithALowerBound) {
     EXPECT_GT(e.lower_bound, 0.0);
     EXPECT_NE(std::string(e.what()).find("time limit"), std::string::npos);
   }
+  // The search budget bounds grounding too (where the planner may search), not explicit solving.
+  o.search.time_limit_s = 1e-9;
+  const std::vector<std::string> p50{kData + "/seed-ppddl/50states/SonarAUVDomain.pddl",
+                                     kData + "/seed-ppddl/50states/SonarAUVProblem.pddl"};
+  EXPECT_THROW(Planner::from_files(p50, o), riskplan::ppddl::GroundingBudgetExceeded);
+  o.method = riskplan::ppddl::SolveMethod::Explicit;
+  EXPECT_NO_THROW(Planner::from_files(p50, o));
+  o.method = riskplan::ppddl::SolveMethod::Search;
   // Unlimited again: a small problem solves on the same planner type.
   o.search.time_limit_s = 0;
   auto q = Planner::from_files({kData + "/ippc/ippc2006-blocksworld/domain.pddl", kData + "/ippc/ippc2006-blocksworld/p01.pddl"}, o);
