@@ -19,8 +19,9 @@
 //     --planner-sweep  also time parse + ground + Planner::sweep of the sweep gammas (threads 2)
 //     --json           print one JSON document (every figure below) instead of the human lines
 //
-// With no MODEL, the throughput models: ippc2006 tireworld p05 (the largest ground IPPC model
-// with small SCCs) and blocksworld p01 (one 103k-state SCC), unit costs, epsilon 1e-6.
+// With no MODEL, the throughput models, unit costs, epsilon 1e-6: ippc2006 tireworld p05 (the
+// largest ground IPPC model with small SCCs) at the --gammas, and blocksworld p01 (one 103k-state
+// SCC, the large-block policy iteration) at gamma 1 only (its risk-averse solves take minutes).
 //
 // Times are CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID), so that other load on the
 // machine does not count; the best of --repeats is reported, wall time alongside. Updates/s =
@@ -120,6 +121,7 @@ struct Options {
   double epsilon = 1e-9;
   bool unit_costs = false, maxprob = false, planner = false, cold_sweep = true, stats = false, prepared_only = false;
   bool planner_sweep = false, json = false, defaults = false;
+  std::vector<std::vector<double>> model_gammas;  // per model, overriding gammas (defaults)
   std::size_t state_limit = 3'000'000;
 };
 
@@ -180,6 +182,7 @@ Options parse(int argc, char** argv) {
     const std::string d = std::string(RISKPLAN_SHARED_DATA_DIR) + "/ippc/";
     o.models = {d + "ippc2006-tireworld/domain.pddl," + d + "ippc2006-tireworld/p05.pddl",
                 d + "ippc2006-blocksworld/domain.pddl," + d + "ippc2006-blocksworld/p01.pddl"};
+    o.model_gammas = {o.gammas, {1.0}};
     o.unit_costs = true;
     o.defaults = true;
     if (!eps_given) o.epsilon = 1e-6;
@@ -430,10 +433,13 @@ int main(int argc, char** argv) {
   Options o = parse(argc, argv);
   if (o.defaults && !o.planner_sweep) o.sweep = 0;
   int status = 0;
-  for (const auto& model : o.models) {
+  for (std::size_t mi = 0; mi < o.models.size(); ++mi) {
+    const auto& model = o.models[mi];
     try {
-      if (o.planner_sweep) planner_sweep(o, model);
-      else bench_model(o, model);
+      Options om = o;
+      if (mi < o.model_gammas.size()) om.gammas = o.model_gammas[mi];
+      if (o.planner_sweep) planner_sweep(om, model);
+      else bench_model(om, model);
     } catch (const std::exception& e) {
       if (o.json) json_entries.push_back("{\"kind\": \"error\", \"model\": " + jstr(model) + ", \"error\": " + jstr(e.what()) + "}");
       else std::printf("  error: %s\n", e.what());
