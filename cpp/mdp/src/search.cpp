@@ -478,11 +478,13 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
     budget = std::min<std::size_t>(budget * 2, 1u << 20);
     // Verification: solve the envelope exactly with tips as terminals of cost h.
     env = S.envelope();
-    // With a time budget, the verification is capped in sweeps (raised 4x each time it is hit) so
-    // that the budget is checked between attempts; a capped solve that did not finish is not
+    // The verification is capped in sweeps (raised 4x each time it is hit): a time budget is
+    // checked between attempts, and an envelope that converges slowly (e.g. a long cycle at
+    // gamma < 1, blocksworld p02 at 0.9) gets its policy's tips expanded first, which usually
+    // leads to an envelope that converges fast. A capped solve that did not finish is not
     // trusted for feasibility or convergence, only for its sound lower bounds.
     SolveOptions vo = opt;
-    if (so.time_limit_s > 0) vo.max_sweeps = std::min(opt.max_sweeps, verify_sweeps);
+    vo.max_sweeps = std::min(opt.max_sweeps, verify_sweeps);
     sol = solve(env.mdp, vo);
     S.updates += sol.transition_updates;
     const bool unfinished = vo.max_sweeps < opt.max_sweeps && sol.message.find("max_sweeps reached") != std::string::npos;

@@ -2,6 +2,8 @@
 // problems, against values derived by hand (see tests/py/test_planning.py for the derivation).
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -197,6 +199,22 @@ TEST(Planner, TieBrokenPoliciesAreOneCandidate) {
 }  // namespace
 
 namespace {
+
+// Without a time budget the envelope verification is still capped in sweeps (raised as needed):
+// on ippc2006 blocksworld p02 at gamma = 0.9 an uncapped first verification converged for
+// minutes; capped, the policy's tips get expanded and the search certifies the optimum at once.
+TEST(Planner, SearchCertifiesSlowlyConvergingEnvelopes) {
+  riskplan::ppddl::PlannerOptions o;
+  o.method = riskplan::ppddl::SolveMethod::Search;
+  auto p = Planner::from_files({kData + "/ippc/ippc2006-blocksworld/domain.pddl", kData + "/ippc/ippc2006-blocksworld/p02.pddl"}, o);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = p.solve(0.9);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 20.0);
+  ASSERT_TRUE(r.feasible);
+  EXPECT_EQ(r.goal_probability, 1.0);
+  EXPECT_NEAR(r.certainty_equivalent, 16.7006704135, 1e-6);  // the same as before landmark inheritance
+  EXPECT_NEAR(r.lower_bound, r.upper_bound, 1e-6 * r.upper_bound);
+}
 
 // A search with a wall-clock budget stops with SearchBudgetExceeded, carrying a sound lower
 // bound, instead of running on (ippc2006 blocksworld p07 does not finish in seconds).
