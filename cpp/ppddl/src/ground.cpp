@@ -157,6 +157,7 @@ GF gf_junction(GF::Kind kind, std::vector<GF> parts) {
   const GF::Kind neutral = kind == GF::And ? GF::True : GF::False;
   GF f;
   f.kind = kind;
+  f.ch.reserve(parts.size());
   for (auto& p : parts) {
     if (p.kind == absorbing) return gf_const(kind != GF::And);
     if (p.kind == neutral) continue;
@@ -201,6 +202,7 @@ GE ge_empty() { return GE{}; }
 GE ge_and(std::vector<GE> parts) {
   GE leaf;
   std::vector<GE> rest;
+  rest.reserve(parts.size());
   for (auto& p : parts) {
     if (p.kind == GE::And) {
       for (auto& c : p.ch) {
@@ -238,6 +240,7 @@ GE ge_and(std::vector<GE> parts) {
   if (rest.empty()) return leaf;
   GE out;
   out.kind = GE::And;
+  out.ch.reserve(rest.size() + 1);
   if (!ge_is_empty(leaf)) out.ch.push_back(std::move(leaf));
   for (auto& r : rest) out.ch.push_back(std::move(r));
   if (out.ch.size() == 1) return std::move(out.ch[0]);
@@ -314,7 +317,6 @@ class AtomTable {
 
 struct SchemaAction {
   const Action* action;
-  std::vector<std::uint32_t> args;
   std::string label;
   GF pre;
   GE eff;
@@ -803,7 +805,6 @@ void Grounder::ground_schema(const Action& a) {
   auto emit = [&] {
     SchemaAction g;
     g.action = &a;
-    g.args = args;
     std::size_t len = a.name.size() + 2;
     for (auto o : args) len += obj_names_[o].size() + 1;
     g.label.reserve(len);
