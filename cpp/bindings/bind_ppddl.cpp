@@ -33,6 +33,9 @@ void bind_ppddl(py::module_& m) {
     }
   });
 
+  // Grounding that exceeds GroundOptions.time_limit_s (a RuntimeError, like SearchBudgetExceeded).
+  py::register_exception<GroundingBudgetExceeded>(m, "GroundingBudgetExceeded", PyExc_RuntimeError);
+
   py::class_<Diagnostic>(m, "Diagnostic")
       .def_property_readonly("file", [](const Diagnostic& d) { return d.location.file; })
       .def_property_readonly("line", [](const Diagnostic& d) { return d.location.line; })

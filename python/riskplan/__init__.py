@@ -11,7 +11,7 @@ Koenig–Simmons exponential utility with risk parameter ``gamma`` in (0, 1]; a 
 ...     print(c.id, c.expected_cost, " -> ".join(c.plan))
 """
 
-from riskplan._core import ParseError, SearchBudgetExceeded, StateLimitExceeded
+from riskplan._core import GroundingBudgetExceeded, ParseError, SearchBudgetExceeded, StateLimitExceeded
 from riskplan.planning import (
     Candidate,
     Problem,
@@ -28,6 +28,7 @@ __all__ = [
     "Problem",
     "Solution",
     "SearchBudgetExceeded",
+    "GroundingBudgetExceeded",
     "StateLimitExceeded",
     "Sweep",
     "load",
