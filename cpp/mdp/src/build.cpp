@@ -1,5 +1,6 @@
 #include "riskplan/mdp/build.hpp"
 
+#include <chrono>
 #include <string>
 
 namespace riskplan::mdp {
@@ -13,10 +14,28 @@ namespace {
 
 constexpr StateId kUnseen = 0xffffffffu;
 
+/// Bytes of a string's heap storage and its object (short strings live in the object).
+std::size_t string_bytes(const std::string& s) { return sizeof(std::string) + (s.size() > 15 ? s.capacity() + 1 : 0); }
+
 template <class Choose>
 ExplicitMdp explore(ImplicitModel& model, std::size_t state_limit, bool with_labels, std::vector<StateId>* model_ids,
-                    Choose choose, const char* raise_hint) {
+                    Choose choose, const char* raise_hint, const BuildLimits& limits = {}) {
   ExplicitMdp out;
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t bytes = 0;
+  // Checked once per state: the model's size so far against the budgets.
+  auto check_limits = [&](std::size_t states) {
+    if (limits.memory_bytes > 0 && bytes > limits.memory_bytes)
+      throw ModelTooLarge("the explicit model outgrows its memory budget (" + std::to_string(limits.memory_bytes >> 20) +
+                              " MiB) after " + std::to_string(states) + " states and " +
+                              std::to_string(out.num_transitions()) + " transitions; " + raise_hint,
+                          states);
+    if (limits.time_limit_s > 0 && (states & 63) == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > limits.time_limit_s)
+      throw ModelTooLarge("building the explicit model exceeded its time budget (" + std::to_string(limits.time_limit_s) +
+                              " s) after " + std::to_string(states) + " states; " + raise_hint,
+                          states);
+  };
   std::vector<StateId> to_explicit;  // model id -> explicit id
   std::vector<StateId> order;        // explicit id -> model id
   auto id_of = [&](StateId s) {
@@ -33,10 +52,15 @@ ExplicitMdp explore(ImplicitModel& model, std::size_t state_limit, bool with_lab
   bool any_choice_label = false;
   std::vector<std::string> choice_labels;
   for (std::size_t head = 0; head < order.size(); ++head) {
+    check_limits(head);
     const StateId s = order[head];
     const bool goal = model.is_goal(s);
     out.add_state(goal);
-    if (with_labels) out.state_labels.push_back(model.state_label(s));
+    bytes += 2 * sizeof(StateId) + sizeof(std::uint64_t) + 1;  // the id maps, state_begin, goal
+    if (with_labels) {
+      out.state_labels.push_back(model.state_label(s));
+      bytes += string_bytes(out.state_labels.back());
+    }
     if (goal) continue;
     const std::size_t na = model.num_actions(s);
     choose(s, na, [&](std::size_t a) {
@@ -45,9 +69,11 @@ ExplicitMdp explore(ImplicitModel& model, std::size_t state_limit, bool with_lab
       for (const auto& o : outs)
         if (o.probability > 0) mapped.push_back({id_of(o.target), o.probability, o.cost});
       out.add_choice(mapped);
+      bytes += sizeof(std::uint64_t) + mapped.size() * (sizeof(StateId) + 2 * sizeof(double));
       if (with_labels) {
         choice_labels.push_back(model.action_label(s, a));
         any_choice_label = any_choice_label || !choice_labels.back().empty();
+        bytes += string_bytes(choice_labels.back());
       }
     });
   }
@@ -60,13 +86,14 @@ ExplicitMdp explore(ImplicitModel& model, std::size_t state_limit, bool with_lab
 }  // namespace
 
 ExplicitMdp build_explicit(ImplicitModel& model, std::size_t state_limit, bool with_labels,
-                           std::vector<StateId>* model_ids) {
+                           std::vector<StateId>* model_ids, const BuildLimits& limits) {
   return explore(
       model, state_limit, with_labels, model_ids,
       [](StateId, std::size_t na, const auto& add) {
         for (std::size_t a = 0; a < na; ++a) add(a);
       },
-      "raise state_limit, or use heuristic search (search()) which expands only the states a good policy reaches");
+      "raise state_limit, or use heuristic search (search()) which expands only the states a good policy reaches",
+      limits);
 }
 
 ExplicitMdp policy_chain(ImplicitModel& model, const std::function<int(StateId)>& policy, std::size_t state_limit,

@@ -117,6 +117,7 @@ struct Planner::Impl {
   std::optional<mdp::ExplicitMdp> mdp;
   std::unique_ptr<mdp::PreparedMdp> prepared;  // gamma-independent analyses of mdp, for sweeps
   std::size_t explicit_failed_at = 0;  // the largest limit the reachable space exceeded
+  std::string explicit_failure;        // why the last explicit build failed
   Timings setup;
   std::map<double, mdp::Heuristic> heuristics;  // per gamma (their caches persist across solves)
 };
@@ -170,11 +171,19 @@ const mdp::ExplicitMdp* Planner::explicit_within(std::size_t limit) {
   limit = std::min(limit, impl_->options.ground.state_limit);
   if (!impl_->mdp && limit > impl_->explicit_failed_at) {
     const auto t0 = Clock::now();
+    mdp::BuildLimits bl;
+    bl.memory_bytes = impl_->options.explicit_memory_bytes;
+    bl.time_limit_s = impl_->options.search.time_limit_s;
     try {
-      impl_->mdp = mdp::build_explicit(*impl_->model, limit, true);
-    } catch (const mdp::StateLimitExceeded&) {
+      impl_->mdp = mdp::build_explicit(*impl_->model, limit, true, nullptr, bl);
+    } catch (const mdp::ModelTooLarge& e) {
+      impl_->mdp.reset();
+      impl_->explicit_failed_at = std::min(limit, e.limit());  // any larger limit fails the same way
+      impl_->explicit_failure = e.what();
+    } catch (const mdp::StateLimitExceeded& e) {
       impl_->mdp.reset();
       impl_->explicit_failed_at = limit;  // more than `limit` reachable states
+      impl_->explicit_failure = e.what();
     }
     impl_->setup.ground_s += seconds_since(t0);
   }
@@ -225,12 +234,19 @@ const mdp::ExplicitMdp* Planner::model_for_solving(bool several_gammas) {
   if (opt.method == SolveMethod::Search) return nullptr;
   if (opt.method == SolveMethod::Explicit) {
     const mdp::ExplicitMdp* m = explicit_mdp();
-    if (!m) throw mdp::StateLimitExceeded(opt.ground.state_limit, "raise the state limit or solve by heuristic search");
+    if (!m) throw mdp::ModelTooLarge(impl_->explicit_failure, impl_->explicit_failed_at);
     return m;
   }
   // Auto. Search needs penalty-mode dead ends and an admissible heuristic.
   if (impl_->mdp) return &*impl_->mdp;
-  if (!search_applicable()) return explicit_mdp();
+  if (!search_applicable()) {
+    // Neither search (it needs penalty dead ends and non-negative costs) nor the explicit MDP.
+    if (const mdp::ExplicitMdp* m = explicit_mdp()) return m;
+    throw mdp::ModelTooLarge(impl_->explicit_failure + " (heuristic search does not apply: " +
+                                 (opt.solve.dead_ends != mdp::DeadEndMode::Penalty ? "max-probability dead ends"
+                                                                                  : "negative costs") + ")",
+                             impl_->explicit_failed_at);
+  }
   return several_gammas ? explicit_within(opt.auto_explicit_limit) : nullptr;
 }
 

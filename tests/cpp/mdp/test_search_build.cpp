@@ -253,3 +253,46 @@ TEST(Drn, Structure) {
   write_drn(m, os3, d);
   EXPECT_NE(os3.str().find("state 2 [0] deadend\n\taction 0 [0]\n\t\t2 : 1\n"), std::string::npos) << os3.str();
 }
+
+TEST(Build, MemoryBudgetStopsBeforeTheStateLimit) {
+  // Every state of the walk costs well over 100 bytes (ids, one choice of two transitions, two
+  // labels): a 4 KiB budget stops it after a few dozen states, far below its state limit.
+  Walk w;
+  BuildLimits limits;
+  limits.memory_bytes = 4096;
+  try {
+    build_explicit(w, 100000, true, nullptr, limits);
+    FAIL() << "expected ModelTooLarge";
+  } catch (const ModelTooLarge& e) {
+    EXPECT_NE(std::string(e.what()).find("memory budget"), std::string::npos) << e.what();
+    EXPECT_GT(e.limit(), 5u);
+    EXPECT_LT(e.limit(), 60u);
+  }
+  // Caught as a StateLimitExceeded too (callers fall back on it), and without labels the same
+  // budget holds more states.
+  Walk w2;
+  std::size_t with_labels_states = 0;
+  try {
+    build_explicit(w2, 100000, true, nullptr, limits);
+  } catch (const StateLimitExceeded& e) {
+    with_labels_states = e.limit();
+  }
+  Walk w3;
+  try {
+    build_explicit(w3, 100000, false, nullptr, limits);
+    FAIL();
+  } catch (const ModelTooLarge& e) {
+    EXPECT_GT(e.limit(), with_labels_states);
+  }
+  // With no memory budget the state limit decides, with its own error.
+  Walk w4;
+  limits.memory_bytes = 0;
+  try {
+    build_explicit(w4, 50, true, nullptr, limits);
+    FAIL();
+  } catch (const ModelTooLarge&) {
+    FAIL() << "the state limit, not a budget, should stop it";
+  } catch (const StateLimitExceeded& e) {
+    EXPECT_EQ(e.limit(), 50u);
+  }
+}

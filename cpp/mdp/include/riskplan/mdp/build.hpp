@@ -13,14 +13,34 @@
 
 namespace riskplan::mdp {
 
-/// Thrown when more states are reachable than the caller allowed.
+/// Thrown when more states are reachable than the caller allowed (or, as ModelTooLarge, when the
+/// explicit model would outgrow its memory or time budget first).
 class StateLimitExceeded : public std::runtime_error {
  public:
   StateLimitExceeded(std::size_t limit, const std::string& what_to_raise);
   std::size_t limit() const { return limit_; }
 
+ protected:
+  StateLimitExceeded(const std::string& message, std::size_t limit) : std::runtime_error(message), limit_(limit) {}
+
  private:
   std::size_t limit_;
+};
+
+/// The explicit model of a build_explicit() call would exceed BuildLimits::memory_bytes or
+/// BuildLimits::time_limit_s; limit() is the number of states built when it stopped.
+class ModelTooLarge : public StateLimitExceeded {
+ public:
+  ModelTooLarge(const std::string& message, std::size_t states) : StateLimitExceeded(message, states) {}
+};
+
+/// Budgets of build_explicit() besides its state limit.
+struct BuildLimits {
+  /// Approximate bytes of the explicit model (transitions, choices, states and labels); 0: none.
+  /// The default keeps a model with many actions per state from exhausting memory long before
+  /// the state limit.
+  std::size_t memory_bytes = std::size_t{4} << 30;
+  double time_limit_s = 0.0;  ///< wall-clock budget (s); 0: none
 };
 
 /// Breadth-first exploration from the initial state. Explicit state i is the i-th state
@@ -28,8 +48,9 @@ class StateLimitExceeded : public std::runtime_error {
 /// @param model_ids optional output: the model's StateId of each explicit state
 /// @throws StateLimitExceeded when more than @p state_limit states are reachable
 /// Time O(reachable states + transitions), plus the model's cost per call.
+/// @throws ModelTooLarge (a StateLimitExceeded) when @p limits are exceeded first
 ExplicitMdp build_explicit(ImplicitModel& model, std::size_t state_limit, bool with_labels = true,
-                           std::vector<StateId>* model_ids = nullptr);
+                           std::vector<StateId>* model_ids = nullptr, const BuildLimits& limits = {});
 
 /// The Markov chain reachable from the initial state under @p policy (model state -> action
 /// index, or -1 for none): one choice per non-goal state (or none for dead ends / -1), with the

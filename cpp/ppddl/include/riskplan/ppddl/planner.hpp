@@ -41,6 +41,10 @@ struct PlannerOptions {
   /// Auto method: largest reachable space explored explicitly for a sweep before switching to
   /// search (a failed attempt costs about 8 microseconds per state).
   std::size_t auto_explicit_limit = 20'000;
+  /// Memory budget of the explicit MDP (approximate bytes; 0: none): a model with many actions per
+  /// state outgrows memory long before the state limit. The explicit build also stops at
+  /// `search.time_limit_s` when that is set.
+  std::size_t explicit_memory_bytes = std::size_t{4} << 30;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
