@@ -560,6 +560,39 @@ struct Solver {
     return delta;
   }
 
+  /// Q value of choice k: constant kc plus its transitions against @p v (log-sum-exp in Log mode).
+  double q_value(const Block& b, std::uint32_t k, double kc, const std::vector<double>& v) const {
+    if (mode == Mode::Log) return q_log(b, k, kc, v);
+    double q = kc;
+    for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += W[t] * v[b.tg[t]];
+    return q;
+  }
+
+  /// Policy improvement (minimization) against @p v: pol[u] switches to its best choice only on a
+  /// clear improvement, more than rel_tol relative to the current choice's Q. Returns whether any
+  /// state switched.
+  bool improve_policy(const Block& b, const std::vector<double>& kc, const std::vector<double>& v,
+                      std::vector<std::uint32_t>& pol, double rel_tol) const {
+    bool changed = false;
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      double cur = 0, best = kInf;
+      std::uint32_t arg = pol[u];
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
+        const double q = q_value(b, k, kc[k], v);
+        if (k == pol[u]) cur = q;
+        if (q < best) {
+          best = q;
+          arg = k;
+        }
+      }
+      if (arg != pol[u] && best < cur - rel_tol * std::max(1.0, std::abs(cur))) {
+        pol[u] = arg;
+        changed = true;
+      }
+    }
+    return changed;
+  }
+
   /// Greedy local policy w.r.t. @p v. With @p tie_tol > 0 (only where the policy is then evaluated
   /// exactly, so its values stay sound), a choice within tie_tol of the best Q is replaced by the
   /// lowest-indexed such choice: equal Q values then give the same policy whatever rounding noise
@@ -574,13 +607,7 @@ struct Solver {
     for (std::uint32_t u = 0; u < b.ns; ++u) {
       double best = maximize() ? -kInf : kInf;
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
-        double q;
-        if (mode == Mode::Log) {
-          q = q_log(b, k, kc[k], v);
-        } else {
-          q = kc[k];
-          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += W[t] * v[b.tg[t]];
-        }
+        const double q = q_value(b, k, kc[k], v);
         qbuf[k] = q;
         if (pol[u] == kNone || (maximize() ? q > best : q < best)) {
           best = q;
@@ -930,29 +957,7 @@ struct Solver {
         updates += b.tg.size();
       }
       // Policy improvement on the hi constants (switch only on a clear improvement).
-      bool changed = false;
-      for (std::uint32_t i = 0; i < b.ns; ++i) {
-        double cur = 0, best = kInf;
-        std::uint32_t arg = g[i];
-        for (auto k = b.sbeg[i]; k < b.sbeg[i + 1]; ++k) {
-          double q;
-          if (mode == Mode::Log) {
-            q = q_log(b, k, num.k_hi[k], val);
-          } else {
-            q = num.k_hi[k];
-            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += W[t] * val[b.tg[t]];
-          }
-          if (k == g[i]) cur = q;
-          if (q < best) {
-            best = q;
-            arg = k;
-          }
-        }
-        if (arg != g[i] && best < cur - 1e-13 * std::max(1.0, std::abs(cur))) {
-          g[i] = arg;
-          changed = true;
-        }
-      }
+      const bool changed = improve_policy(b, num.k_hi, val, g, 1e-13);
       updates += b.tg.size();
       if (!changed) return false;
       scale = val;
@@ -1223,29 +1228,7 @@ struct Solver {
       }
       ++sweeps;
       updates += b.tg.size();
-      bool changed = false;
-      for (std::uint32_t u = 0; u < b.ns; ++u) {
-        double cur = 0, best = kInf;
-        std::uint32_t arg = pol[u];
-        for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
-          double q;
-          if (mode == Mode::Log) {
-            q = q_log(b, k, num.k_hi[k], val);
-          } else {
-            q = num.k_hi[k];
-            for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += W[t] * val[b.tg[t]];
-          }
-          if (k == pol[u]) cur = q;
-          if (q < best) {
-            best = q;
-            arg = k;
-          }
-        }
-        if (arg != pol[u] && best < cur - 1e-12 * std::max(1.0, std::abs(cur))) {
-          pol[u] = arg;
-          changed = true;
-        }
-      }
+      const bool changed = improve_policy(b, num.k_hi, val, pol, 1e-12);
       if (!changed || iter > 100000) {
         v = val;
         return pol;
