@@ -137,12 +137,18 @@ def bench_corpus(data: pathlib.Path, time_limit_s: float) -> list:
             row.update(status="solved" if r.feasible else "no finite-cost policy", method=r.method,
                        states=r.states, goal_probability=r.goal_probability, expected_cost=r.expected_cost,
                        lower_bound=r.lower_bound, upper_bound=r.upper_bound)
+            if not r.feasible:
+                row["reason"] = r.message
         except _core.ParseError as e:
             row.update(status="rejected (invalid file)", reason=str(e))
-        except _core.SearchBudgetExceeded as e:
+        except (_core.SearchBudgetExceeded, _core.GroundingBudgetExceeded) as e:
             row.update(status="over budget", reason=str(e))
         except _core.StateLimitExceeded as e:
-            row.update(status="over state limit", reason=str(e))
+            # ModelTooLarge (a StateLimitExceeded) names the budget the explicit build ran out of.
+            msg = str(e)
+            status = ("over budget" if "time budget" in msg else
+                      "over memory budget" if "memory budget" in msg else "over state limit")
+            row.update(status=status, reason=msg)
         except (ValueError, RuntimeError) as e:
             row.update(status="rejected", reason=str(e))
         row["time_s"] = time.perf_counter() - t0
