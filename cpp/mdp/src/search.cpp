@@ -28,7 +28,7 @@ struct Node {
   std::uint32_t mark = 0;
   std::uint32_t best = ~std::uint32_t{0};  // current greedy choice (global index)
   // With a SuccessorBoundHeuristic: the parent (and its action index) whose successor bound is
-  // the placeholder, for value_from; kNoParent when none.
+  // the lazy lower bound, for value_from; kNoParent when none.
   StateId parent = kNoParent;
   std::uint32_t parent_action = 0;
   static constexpr StateId kNoParent = ~StateId{0};

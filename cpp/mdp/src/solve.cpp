@@ -560,6 +560,25 @@ struct Solver {
     return delta;
   }
 
+  /// q_value() with a bound @p err on its rounding error, for the certificates' checks.
+  double q_with_error(const Block& b, std::uint32_t k, double kc, const std::vector<double>& v, double& err) const {
+    constexpr double ulp = 1.2e-16;
+    const auto t0 = b.cbeg[k], t1 = b.cbeg[k + 1];
+    const double nterms = static_cast<double>(t1 - t0 + 2);
+    if (mode == Mode::Log) {
+      const double q = q_log(b, k, kc, v);
+      err = 16.0 * nterms * ulp * (std::abs(q) + 1.0);
+      return q;
+    }
+    double q = kc, mag = std::abs(q);
+    for (auto t = t0; t < t1; ++t) {
+      q += W[t] * v[b.tg[t]];
+      mag += std::abs(W[t] * v[b.tg[t]]);
+    }
+    err = 4.0 * nterms * ulp * (mag + 1.0);
+    return q;
+  }
+
   /// Q value of choice k: constant kc plus its transitions against @p v (log-sum-exp in Log mode).
   double q_value(const Block& b, std::uint32_t k, double kc, const std::vector<double>& v) const {
     if (mode == Mode::Log) return q_log(b, k, kc, v);
@@ -843,21 +862,8 @@ struct Solver {
     constexpr double ulp = 1.2e-16;
     for (std::uint32_t u = 0; u < n; ++u) {
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
-        const auto t0 = b.cbeg[k], t1 = b.cbeg[k + 1];
-        const double nterms = static_cast<double>(t1 - t0 + 2);
-        double q, err;
-        if (mode == Mode::Log) {
-          q = q_log(b, k, num.k_lo[k], l);
-          err = 16.0 * nterms * ulp * (std::abs(q) + 1.0);
-        } else {
-          q = num.k_lo[k];
-          double mag = std::abs(q);
-          for (auto t = t0; t < t1; ++t) {
-            q += W[t] * l[b.tg[t]];
-            mag += std::abs(W[t] * l[b.tg[t]]);
-          }
-          err = 4.0 * nterms * ulp * (mag + 1.0);
-        }
+        double err;
+        const double q = q_with_error(b, k, num.k_lo[k], l, err);
         if (!(q >= l[u] + err + 4.0 * ulp * std::abs(l[u]))) return false;
       }
     }
@@ -877,21 +883,8 @@ struct Solver {
     constexpr double ulp = 1.2e-16;
     for (std::uint32_t i = 0; i < n; ++i) {
       const auto k = pol[i];
-      const auto t0 = b.cbeg[k], t1 = b.cbeg[k + 1];
-      const double nterms = static_cast<double>(t1 - t0 + 2);
-      double q, err;
-      if (mode == Mode::Log) {
-        q = q_log(b, k, num.k_hi[k], u);
-        err = 16.0 * nterms * ulp * (std::abs(q) + 1.0);
-      } else {
-        q = num.k_hi[k];
-        double mag = std::abs(q);
-        for (auto t = t0; t < t1; ++t) {
-          q += W[t] * u[b.tg[t]];
-          mag += std::abs(W[t] * u[b.tg[t]]);
-        }
-        err = 4.0 * nterms * ulp * (mag + 1.0);
-      }
+      double err;
+      const double q = q_with_error(b, k, num.k_hi[k], u, err);
       if (!(q + err <= u[i] - 4.0 * ulp * std::abs(u[i]))) return false;
     }
     return true;
