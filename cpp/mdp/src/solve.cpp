@@ -263,9 +263,25 @@ struct Solver {
   }
 
   /// The structure of the block of @p members (sets loc for them; release() clears it).
-  Block build_block(const std::vector<StateId>& members) {
-    Block b;
+  /// @p b is overwritten (its storage is reused: the unprepared solve builds one block after
+  /// another into the same scratch block).
+  void build_block(const std::vector<StateId>& members, Block& b) {
     b.members = members;
+    b.super_members.clear();
+    b.is_mec.clear();
+    b.ns = 0;
+    b.sbeg.assign(1, 0);
+    b.cbeg.assign(1, 0);
+    b.ebeg.assign(1, 0);
+    b.gch.clear();
+    b.owner.clear();
+    b.tg.clear();
+    b.has_exit.clear();
+    for (auto* v : {&b.tp, &b.tc, &b.tlnp, &b.kint, &b.ep, &b.ec, &b.elnp}) v->clear();
+    b.ex.clear();
+    b.nonneg = true;
+    b.global_transitions = 0;
+    const bool need_ln = lnp != nullptr || mode == Mode::Log;  // ln p only where Log solves read it
     const auto nm = static_cast<std::uint32_t>(members.size());
     for (std::uint32_t i = 0; i < nm; ++i) loc[members[i]] = i;
     // Candidate choices for end components: all targets inside, zero cost (Cost/Log).
@@ -317,10 +333,57 @@ struct Solver {
         for (auto c = cand_begin[i]; c < cand_begin[i + 1]; ++c)
           if (alive[c]) mec_comp[comp[i]] = 1;
     }
-    // Super states: one per end component, one per other member.
+    // Super states: one per end component, one per other member, numbered in breadth-first
+    // order backwards from the members with an exit (then the rest in member order). The sweeps
+    // run in this order, so a Gauss-Seidel sweep carries the exit values along whole chains of
+    // the block at once instead of one step per sweep.
+    std::vector<std::uint32_t> order;
+    order.reserve(nm);
+    {
+      std::vector<std::uint32_t> rb(nm + 1, 0), radj;
+      std::vector<std::uint8_t> seen(nm, 0);
+      for (std::uint32_t i = 0; i < nm; ++i) {
+        const StateId s = members[i];
+        for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
+          if (!ok(k)) continue;
+          for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) {
+            const std::uint32_t j = loc[m.target[t]];
+            if (j == kNone) {
+              if (!seen[i]) {
+                seen[i] = 1;
+                order.push_back(i);
+              }
+            } else {
+              ++rb[j + 1];
+            }
+          }
+        }
+      }
+      for (std::uint32_t i = 0; i < nm; ++i) rb[i + 1] += rb[i];
+      radj.resize(rb[nm]);
+      std::vector<std::uint32_t> fill(rb.begin(), rb.end() - 1);
+      for (std::uint32_t i = 0; i < nm; ++i) {
+        const StateId s = members[i];
+        for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
+          if (!ok(k)) continue;
+          for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) {
+            const std::uint32_t j = loc[m.target[t]];
+            if (j != kNone) radj[fill[j]++] = i;
+          }
+        }
+      }
+      for (std::size_t h = 0; h < order.size(); ++h)
+        for (auto e = rb[order[h]]; e < rb[order[h] + 1]; ++e)
+          if (!seen[radj[e]]) {
+            seen[radj[e]] = 1;
+            order.push_back(radj[e]);
+          }
+      for (std::uint32_t i = 0; i < nm; ++i)
+        if (!seen[i]) order.push_back(i);
+    }
     b.super_of.assign(nm, kNone);
     std::vector<std::uint32_t> super_of_comp(ncomp, kNone);
-    for (std::uint32_t i = 0; i < nm; ++i) {
+    for (const std::uint32_t i : order) {
       if (!cand.empty() && mec_comp[comp[i]]) {
         if (super_of_comp[comp[i]] == kNone) {
           super_of_comp[comp[i]] = b.ns++;
@@ -356,14 +419,14 @@ struct Solver {
               b.tg.push_back(b.super_of[loc[x]]);
               b.tp.push_back(m.probability[t]);
               b.tc.push_back(m.cost[t]);
-              b.tlnp.push_back(log_p(t));
+              if (need_ln) b.tlnp.push_back(log_p(t));
               if (m.cost[t] < 0) b.nonneg = false;
             } else {
               exit = true;
               b.ex.push_back(x);
               b.ep.push_back(m.probability[t]);
               b.ec.push_back(m.cost[t]);
-              b.elnp.push_back(log_p(t));
+              if (need_ln) b.elnp.push_back(log_p(t));
             }
           }
           b.has_exit.push_back(exit ? 1 : 0);
@@ -378,7 +441,6 @@ struct Solver {
       }
       b.sbeg.push_back(static_cast<std::uint32_t>(b.gch.size()));
     }
-    return b;
   }
 
   /// Fills the numeric part (num, W) of @p b from the current exit values. Reads only the
@@ -756,15 +818,175 @@ struct Solver {
     return true;
   }
 
+  /// The SCCs of a local policy's graph, successors first (as detail::tarjan), in buffers reused
+  /// across calls: the policy checks run several times per block, and allocating the generic
+  /// Tarjan's work arrays each time cost more than the traversal on small blocks.
+  struct PolicyComponents {
+    std::vector<std::uint32_t> comp, begin, nodes;
+    std::vector<std::uint32_t> index, low, stack, call_v, call_t;
+    std::size_t size() const { return begin.size() - 1; }
+  };
+  mutable PolicyComponents pc;
+
+  const PolicyComponents& policy_components(const Block& b, const std::vector<std::uint32_t>& pol) const {
+    const std::uint32_t n = b.ns;
+    PolicyComponents& c = pc;
+    c.comp.assign(n, kNone);
+    c.index.assign(n, kNone);
+    c.low.resize(n);
+    c.begin.assign(1, 0);
+    c.nodes.clear();
+    c.stack.clear();
+    std::uint32_t counter = 0;
+    const std::uint32_t* tg = b.tg.data();
+    for (std::uint32_t root = 0; root < n; ++root) {
+      if (c.index[root] != kNone) continue;
+      c.index[root] = c.low[root] = counter++;
+      c.stack.push_back(root);
+      c.call_v.assign(1, root);
+      c.call_t.assign(1, b.cbeg[pol[root]]);
+      while (!c.call_v.empty()) {
+        const std::uint32_t v = c.call_v.back();
+        const std::uint32_t end = b.cbeg[pol[v] + 1];
+        bool descended = false;
+        while (c.call_t.back() < end) {
+          const std::uint32_t w = tg[c.call_t.back()++];
+          if (c.index[w] == kNone) {
+            c.index[w] = c.low[w] = counter++;
+            c.stack.push_back(w);
+            c.call_v.push_back(w);
+            c.call_t.push_back(b.cbeg[pol[w]]);
+            descended = true;
+            break;
+          }
+          if (c.comp[w] == kNone) c.low[v] = std::min(c.low[v], c.index[w]);  // on the stack
+        }
+        if (descended) continue;
+        if (c.low[v] == c.index[v]) {
+          const auto id = static_cast<std::uint32_t>(c.begin.size() - 1);
+          std::uint32_t u;
+          do {
+            u = c.stack.back();
+            c.stack.pop_back();
+            c.comp[u] = id;
+            c.nodes.push_back(u);
+          } while (u != v);
+          c.begin.push_back(static_cast<std::uint32_t>(c.nodes.size()));
+        }
+        c.call_v.pop_back();
+        c.call_t.pop_back();
+        if (!c.call_v.empty()) {
+          const std::uint32_t p = c.call_v.back();
+          c.low[p] = std::min(c.low[p], c.low[v]);
+        }
+      }
+    }
+    return c;
+  }
+
+  /// Solves (I - M) x = rhs (and (I - M) y = 1) for the policy's matrix M component by component:
+  /// the SCCs of the policy graph in reverse topological order, each with the values of the
+  /// components it leads to already known. Singletons take the exact self-loop formula, small
+  /// components a dense LU, larger ones a sparse LU. Why: under a fixed policy most blocks fall
+  /// apart into far smaller components (often chains of singletons), so this is linear time where
+  /// a factorization of the whole block (what it replaced) dominated the solve on IPPC models.
+  /// False when the policy is improper (a component without an exit, directly or through the
+  /// components after it) or its Log-mode retry loop diverges (self mass >= 1).
+  template <class Coef>
+  bool solve_by_components(const Block& b, const std::vector<std::uint32_t>& pol, const Eigen::VectorXd& rhs,
+                           const Coef& coef, Eigen::VectorXd& x, Eigen::VectorXd* y) const {
+    const std::uint32_t n = b.ns;
+    const PolicyComponents& comps = policy_components(b, pol);
+    std::vector<std::uint32_t> local;  // per super state of the current component: its local index
+    for (std::size_t c = 0; c < comps.size(); ++c) {
+      const std::uint32_t c0 = comps.begin[c], c1 = comps.begin[c + 1], sz = c1 - c0;
+      bool proper = false;
+      for (auto i = c0; i < c1 && !proper; ++i) {
+        const std::uint32_t u = comps.nodes[i];
+        if (b.has_exit[pol[u]]) proper = true;
+        for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1] && !proper; ++t) proper = comps.comp[b.tg[t]] != c;
+      }
+      if (!proper) return false;
+      if (sz == 1) {
+        const std::uint32_t u = comps.nodes[c0];
+        double self = 0, ax = rhs[u], ay = 1.0;
+        for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t) {
+          const double a = coef(u, t);
+          if (b.tg[t] == u) {
+            self += a;
+          } else {
+            ax += a * x[b.tg[t]];
+            if (y) ay += a * (*y)[b.tg[t]];
+          }
+        }
+        if (!(self < 1.0)) return false;
+        x[u] = ax / (1.0 - self);
+        if (y) (*y)[u] = ay / (1.0 - self);
+        continue;
+      }
+      if (local.empty()) local.assign(n, kNone);
+      for (auto i = c0; i < c1; ++i) local[comps.nodes[i]] = i - c0;
+      Eigen::VectorXd cx(sz), cy;
+      if (y) cy.resize(sz);
+      for (auto i = c0; i < c1; ++i) {
+        const std::uint32_t u = comps.nodes[i];
+        double ax = rhs[u], ay = 1.0;
+        for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t)
+          if (comps.comp[b.tg[t]] != c) {
+            const double a = coef(u, t);
+            ax += a * x[b.tg[t]];
+            if (y) ay += a * (*y)[b.tg[t]];
+          }
+        cx[i - c0] = ax;
+        if (y) cy[i - c0] = ay;
+      }
+      if (sz <= kDenseLimit) {
+        dense.assign(static_cast<std::size_t>(sz) * sz, 0.0);
+        for (auto i = c0; i < c1; ++i) {
+          const std::uint32_t u = comps.nodes[i];
+          double* row = dense.data() + static_cast<std::size_t>(i - c0) * sz;
+          row[i - c0] += 1.0;
+          for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t)
+            if (comps.comp[b.tg[t]] == c) row[local[b.tg[t]]] -= coef(u, t);
+        }
+        if (!dense_solve(sz, cx, y ? &cy : nullptr)) return false;
+      } else {
+        using SpMat = Eigen::SparseMatrix<double>;
+        std::vector<Eigen::Triplet<double>> trip;
+        for (auto i = c0; i < c1; ++i) {
+          const std::uint32_t u = comps.nodes[i];
+          trip.emplace_back(i - c0, i - c0, 1.0);
+          for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t)
+            if (comps.comp[b.tg[t]] == c) trip.emplace_back(i - c0, local[b.tg[t]], -coef(u, t));
+        }
+        SpMat a(sz, sz);
+        a.setFromTriplets(trip.begin(), trip.end());
+        Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
+        lu.compute(a);
+        if (lu.info() != Eigen::Success) return false;
+        cx = lu.solve(Eigen::VectorXd(cx));
+        if (lu.info() != Eigen::Success) return false;
+        if (y) cy = lu.solve(Eigen::VectorXd(cy));
+      }
+      for (auto i = c0; i < c1; ++i) {
+        x[comps.nodes[i]] = cx[i - c0];
+        if (y) (*y)[comps.nodes[i]] = cy[i - c0];
+      }
+    }
+    return true;
+  }
+
   /// @p iterative: BiCGSTAB instead of a sparse LU (large blocks); the values are then approximate
   /// and only used through certificates that check them (large_block_pi).
   bool evaluate(const Block& b, const std::vector<std::uint32_t>& pol, const std::vector<double>& scale,
                 std::vector<double>& out, std::vector<double>* steps = nullptr, bool iterative = false) const {
     for (std::uint32_t u = 0; u < b.ns; ++u)
       if (pol[u] == kNone) return false;
-    const auto good = reaches_exit(b, pol);
-    for (auto g : good)
-      if (!g) return false;
+    if (iterative) {
+      const auto good = reaches_exit(b, pol);
+      for (auto g : good)
+        if (!g) return false;
+    }
     const std::uint32_t n = b.ns;
     // System (I - M) x = rhs; for Log, M_ut = P e^(lambda c + scale_t - scale_u) and W = scale + ln x.
     // @p steps (optional): a positive d with d - M d > 0 (the solution of (I - M) y = 1, mapped back
@@ -782,7 +1004,11 @@ struct Solver {
     auto coef = [&](std::uint32_t u, std::uint32_t t) {
       return mode == Mode::Log ? std::exp(W[t] + scale[b.tg[t]] - scale[u]) : W[t];
     };
-    if (n <= kDenseLimit) {
+    if (!iterative) {
+      x.resize(n);
+      if (steps) y.resize(n);
+      if (!solve_by_components(b, pol, rhs, coef, x, steps ? &y : nullptr)) return false;
+    } else if (n <= kDenseLimit) {
       // Dense Gaussian elimination with partial pivoting in a reused row-major buffer: far cheaper
       // than a sparse factorization (or a heap-allocating dense one) for the many small blocks.
       const std::size_t nn = static_cast<std::size_t>(n) * n;
@@ -1103,6 +1329,7 @@ struct Solver {
         }
       }
       std::size_t local = 0, next_check = 1;
+
       bool small_used = false;
       double previous_check_delta = kInf;
       const double tol = 1e-3 * target;
@@ -1302,7 +1529,7 @@ struct Solver {
       if (tmpl) {
         for (std::uint32_t i = 0; i < tmpl->members.size(); ++i) loc[tmpl->members[i]] = i;
       } else {
-        scratch = build_block(members);
+        build_block(members, scratch);
       }
       const Block& b = tmpl ? *tmpl : scratch;
       tmpl = nullptr;
@@ -1700,7 +1927,8 @@ void PreparedMdp::Impl::build(PreparedMode& pm, DeadEndMode d) const {
     if (pm.scc.begin[c + 1] - pm.scc.begin[c] < 2) continue;
     members.assign(pm.scc.states.begin() + pm.scc.begin[c], pm.scc.states.begin() + pm.scc.begin[c + 1]);
     pm.block_of[c] = static_cast<std::uint32_t>(pm.blocks.size());
-    pm.blocks.push_back(tmp.build_block(members));
+    pm.blocks.emplace_back();
+    tmp.build_block(members, pm.blocks.back());
     tmp.release(pm.blocks.back());
   }
 }
