@@ -16,6 +16,7 @@
 //     --no-cold-sweep  skip the sweep of cold solves
 //     --stats          print the SCC structure of the model
 //     --prepared-only  time only solves on a PreparedMdp (the form sweeps and the Planner use)
+//     --plain-only     time only solves on the ExplicitMdp (the form solve_mdp and Storm's comparison use)
 //     --planner-sweep  also time parse + ground + Planner::sweep of the sweep gammas (threads 2)
 //     --json           print one JSON document (every figure below) instead of the human lines
 //
@@ -119,7 +120,8 @@ struct Options {
   std::size_t sweep = 100;
   double sweep_lo = 0.4, sweep_hi = 1.0;
   double epsilon = 1e-9;
-  bool unit_costs = false, maxprob = false, planner = false, cold_sweep = true, stats = false, prepared_only = false;
+  bool unit_costs = false, maxprob = false, planner = false, cold_sweep = true, stats = false, prepared_only = false,
+       plain_only = false;
   bool planner_sweep = false, json = false, defaults = false;
   std::vector<std::vector<double>> model_gammas;  // per model, overriding gammas (defaults)
   std::size_t state_limit = 3'000'000;
@@ -162,6 +164,8 @@ Options parse(int argc, char** argv) {
       o.planner = true;
     } else if (a == "--prepared-only") {
       o.prepared_only = true;
+    } else if (a == "--plain-only") {
+      o.plain_only = true;
     } else if (a == "--planner-sweep") {
       o.planner_sweep = true;
     } else if (a == "--json") {
@@ -341,6 +345,7 @@ void bench_model(const Options& o, const std::string& arg) {
       }
       report_solve(o, name, m, "plain", g, t, r);
     }
+    if (o.plain_only) continue;
     Timed prep;
     const auto w0 = Clock::now();
     const double c0 = thread_cpu();

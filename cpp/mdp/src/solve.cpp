@@ -896,7 +896,7 @@ struct Solver {
   bool solve_by_components(const Block& b, const std::vector<std::uint32_t>& pol, const Eigen::VectorXd& rhs,
                            const Coef& coef, Eigen::VectorXd& x, Eigen::VectorXd* y) const {
     const std::uint32_t n = b.ns;
-    const PolicyComponents& comps = policy_components(b, pol);
+    const PolicyComponents& comps = pc;  // policy_components(b, pol), computed by the caller
     std::vector<std::uint32_t> local;  // per super state of the current component: its local index
     for (std::size_t c = 0; c < comps.size(); ++c) {
       const std::uint32_t c0 = comps.begin[c], c1 = comps.begin[c + 1], sz = c1 - c0;
@@ -1004,7 +1004,19 @@ struct Solver {
     auto coef = [&](std::uint32_t u, std::uint32_t t) {
       return mode == Mode::Log ? std::exp(W[t] + scale[b.tg[t]] - scale[u]) : W[t];
     };
-    if (!iterative) {
+    bool by_components = !iterative;
+    if (iterative) {
+      // Large blocks: exact by components too when the policy's graph falls apart into
+      // components small enough for a sparse LU (ippc2006 blocksworld p01: one 103k-state block,
+      // whose BiCGSTAB evaluations took half the solve).
+      policy_components(b, pol);
+      std::uint32_t largest = 0;
+      for (std::size_t c = 0; c < pc.size(); ++c) largest = std::max(largest, pc.begin[c + 1] - pc.begin[c]);
+      by_components = largest <= kExactEvaluationLimit;
+    } else {
+      policy_components(b, pol);
+    }
+    if (by_components) {
       x.resize(n);
       if (steps) y.resize(n);
       if (!solve_by_components(b, pol, rhs, coef, x, steps ? &y : nullptr)) return false;
