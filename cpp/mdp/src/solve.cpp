@@ -67,6 +67,8 @@ struct Block {
 
 /// Blocks larger than this get optimistic (iterative, sound) upper bounds instead of a sparse LU.
 constexpr std::uint32_t kExactEvaluationLimit = 2000;
+/// Blocks from this size start their value iteration from the determinization bound.
+constexpr std::uint32_t kDeterministicStartMin = 8;
 /// Blocks up to this size are evaluated by a dense LU.
 constexpr std::uint32_t kDenseLimit = 96;
 
@@ -132,6 +134,14 @@ struct Solver {
   }
 
   bool ok(std::uint64_t k) const { return !allowed || (*allowed)[k]; }
+
+  /// Whether any transition of the model costs 0 (only then can a Cost/Log block hold a zero-cost
+  /// end component to collapse; without one, block construction skips that search).
+  mutable std::int8_t zero_cost = -1;
+  bool has_zero_cost() const {
+    if (zero_cost < 0) zero_cost = std::find(m.cost.begin(), m.cost.end(), 0.0) != m.cost.end();
+    return zero_cost != 0;
+  }
   bool maximize() const { return mode == Mode::Prob; }
 
   // ---------------------------------------------------------------- singleton SCCs (exact)
@@ -287,7 +297,7 @@ struct Solver {
     // Candidate choices for end components: all targets inside, zero cost (Cost/Log).
     std::vector<std::uint64_t> cand_begin(nm + 1, 0);
     std::vector<std::uint64_t> cand;  // global choice ids
-    for (std::uint32_t i = 0; i < nm; ++i) {
+    for (std::uint32_t i = 0; i < nm && (mode == Mode::Prob || has_zero_cost()); ++i) {
       const StateId s = members[i];
       for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k)
         if (ok(k) && collapsible(k)) cand.push_back(k);
@@ -1311,6 +1321,68 @@ struct Solver {
     return pol;
   }
 
+  /// Raises @p vlo to the bound of the all-outcome determinization: d(u) = the least, over u's
+  /// choices and their outcomes, of the outcome's cost (internal units) plus d of the outcome
+  /// (exits at their lower values), by Dijkstra backwards from the exits. Why it is a lower bound
+  /// on the optimum: a choice's Q value is an expectation (Log: a log-mean-exp, which is at least
+  /// the mean) of its outcomes' cost-plus-value, so at least their minimum; a self-loop of cost
+  /// >= 0 only raises it. Why: value iteration from the flat start needs one sweep per step of
+  /// the longest chain before its greedy policy is even proper (ippc2006 elevators: 3 failed
+  /// policy checks per block); from this start the first check usually closes the bracket.
+  /// Requires internal costs >= 0 (the caller's branch).
+  void deterministic_lower(const Block& b, std::vector<double>& vlo) {
+    const double unit = mode == Mode::Log ? lambda : 1.0;
+    const std::uint32_t ns = b.ns;
+    const std::size_t nk = b.gch.size(), nt = b.tg.size();
+    dl_owner.resize(nk);
+    for (std::uint32_t u = 0; u < ns; ++u)
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) dl_owner[k] = u;
+    dl_rb.assign(ns + 1, 0);
+    for (std::size_t t = 0; t < nt; ++t) ++dl_rb[b.tg[t] + 1];
+    for (std::uint32_t u = 0; u < ns; ++u) dl_rb[u + 1] += dl_rb[u];
+    dl_rt.resize(nt);
+    dl_rk.resize(nt);
+    dl_fill.assign(dl_rb.begin(), dl_rb.end() - 1);
+    for (std::uint32_t k = 0; k < nk; ++k)
+      for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) {
+        const auto at = dl_fill[b.tg[t]]++;
+        dl_rt[at] = t;
+        dl_rk[at] = k;
+      }
+    dl_d.assign(ns, kInf);
+    for (std::uint32_t k = 0; k < nk; ++k)
+      for (auto e = b.ebeg[k]; e < b.ebeg[k + 1]; ++e) {
+        const double v = unit * b.ec[e] + lo[b.ex[e]];
+        if (v < dl_d[dl_owner[k]]) dl_d[dl_owner[k]] = v;
+      }
+    using Item = std::pair<double, std::uint32_t>;
+    dl_heap.clear();
+    for (std::uint32_t u = 0; u < ns; ++u)
+      if (dl_d[u] < kInf) dl_heap.emplace_back(dl_d[u], u);
+    const auto cmp = [](const Item& a, const Item& c) { return a.first > c.first; };
+    std::make_heap(dl_heap.begin(), dl_heap.end(), cmp);
+    while (!dl_heap.empty()) {
+      std::pop_heap(dl_heap.begin(), dl_heap.end(), cmp);
+      const auto [du, u] = dl_heap.back();
+      dl_heap.pop_back();
+      if (du > dl_d[u]) continue;  // stale entry
+      for (auto i = dl_rb[u]; i < dl_rb[u + 1]; ++i) {
+        const std::uint32_t w = dl_owner[dl_rk[i]];
+        const double c = du + unit * b.tc[dl_rt[i]];
+        if (w != u && c < dl_d[w]) {
+          dl_d[w] = c;
+          dl_heap.emplace_back(c, w);
+          std::push_heap(dl_heap.begin(), dl_heap.end(), cmp);
+        }
+      }
+    }
+    for (std::uint32_t u = 0; u < ns; ++u)
+      if (dl_d[u] < kInf && dl_d[u] > vlo[u]) vlo[u] = dl_d[u];
+  }
+  std::vector<std::uint32_t> dl_owner, dl_rb, dl_rt, dl_rk, dl_fill;
+  std::vector<double> dl_d;
+  std::vector<std::pair<double, std::uint32_t>> dl_heap;
+
   // ---------------------------------------------------------------- block solve
   /// Returns the super states proven infinite (Log) to be removed, or empty when solved.
   std::vector<StateId> solve_block(const Block& b) {
@@ -1333,6 +1405,7 @@ struct Solver {
             for (auto j = b.super_begin[u]; j < b.super_begin[u + 1]; ++j)
               vlo[u] = std::max(vlo[u], warm[b.members[b.super_members[j]]]);
         }
+        if (st < kInf && b.ns >= kDeterministicStartMin) deterministic_lower(b, vlo);
         if (st == kInf) {  // every exit is infinite
           std::fill(vhi.begin(), vhi.end(), kInf);
           pol = greedy(b, num.k_hi, vhi);
