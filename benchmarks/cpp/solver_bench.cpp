@@ -284,6 +284,7 @@ void print_stats(const mdp::ExplicitMdp& m) {
 void report_solve(const Options& o, const std::string& model, const mdp::ExplicitMdp& m, const char* variant, double g,
                   const Timed& t, const mdp::SolveResult& r) {
   const double rate = r.transition_updates / t.cpu;
+  const double kernel = r.sweep_seconds > 0 ? r.sweep_updates / r.sweep_seconds : 0.0;
   if (o.json) {
     json_entries.push_back(
         "{\"kind\": \"solve\", \"model\": " + jstr(model) + ", \"variant\": " + jstr(variant) + ", \"gamma\": " + jnum(g) +
@@ -291,6 +292,8 @@ void report_solve(const Options& o, const std::string& model, const mdp::Explici
         std::to_string(m.num_states()) + ", \"transitions\": " + std::to_string(m.num_transitions()) +
         ", \"cpu_s\": " + jnum(t.cpu) + ", \"wall_s\": " + jnum(t.wall) +
         ", \"transition_updates\": " + std::to_string(r.transition_updates) + ", \"updates_per_cpu_s\": " + jnum(rate) +
+        ", \"sweep_updates\": " + std::to_string(r.sweep_updates) + ", \"sweep_seconds\": " + jnum(r.sweep_seconds) +
+        ", \"sweep_updates_per_s\": " + jnum(kernel) +
         ", \"sweeps\": " + std::to_string(r.sweeps) + ", \"lower_bound\": " + jnum(r.lower_bound) +
         ", \"upper_bound\": " + jnum(r.upper_bound) + ", \"feasible\": " + (r.feasible ? "true" : "false") + "}");
     return;
@@ -299,8 +302,9 @@ void report_solve(const Options& o, const std::string& model, const mdp::Explici
               variant, g, 1e3 * t.cpu, 1e3 * t.wall, static_cast<unsigned long long>(r.transition_updates), rate / 1e6,
               r.sweeps, r.lower_bound, r.upper_bound, r.feasible ? "" : " infeasible",
               r.message.empty() ? "" : (" (" + r.message.substr(0, 60) + ")").c_str());
-  std::printf("  THROUGHPUT %s %s gamma %g: %.1f M transition updates per CPU second (%s)\n", model.c_str(), variant, g,
-              rate / 1e6, g == 1.0 ? "expected cost, target 100" : "exponential utility, target 20");
+  std::printf("  THROUGHPUT %s %s gamma %g: %.1f M transition updates per CPU second (%s); sweep kernel %.1f M/s (%llu updates in %.3f ms)\n",
+              model.c_str(), variant, g, rate / 1e6, g == 1.0 ? "expected cost, target 100" : "exponential utility, target 20",
+              kernel / 1e6, static_cast<unsigned long long>(r.sweep_updates), 1e3 * r.sweep_seconds);
 }
 
 void sweeps_of(const Options& o, const std::string& model, const mdp::ExplicitMdp& m, ppddl::Planner& planner);

@@ -98,7 +98,9 @@ void bind_mdp(py::module_& m) {
       .def_readonly("certainty_equivalent", &SolveResult::certainty_equivalent)
       .def_readonly("min_feasible_gamma", &SolveResult::min_feasible_gamma)
       .def_readonly("sweeps", &SolveResult::sweeps)
-      .def_readonly("transition_updates", &SolveResult::transition_updates);
+      .def_readonly("transition_updates", &SolveResult::transition_updates)
+      .def_readonly("sweep_updates", &SolveResult::sweep_updates)
+      .def_readonly("sweep_seconds", &SolveResult::sweep_seconds);
 
   m.def("solve_mdp", static_cast<SolveResult (*)(const ExplicitMdp&, const SolveOptions&)>(&solve), py::arg("mdp"), py::arg("options"), py::call_guard<py::gil_scoped_release>(),
         "Solve an explicit MDP for the criterion in `options` (topological value iteration).");

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <mutex>
@@ -68,7 +69,7 @@ struct Block {
 /// Blocks larger than this get optimistic (iterative, sound) upper bounds instead of a sparse LU.
 constexpr std::uint32_t kExactEvaluationLimit = 2000;
 /// Blocks from this size start their value iteration from the determinization bound.
-constexpr std::uint32_t kDeterministicStartMin = 8;
+constexpr std::uint32_t kDeterministicStartMin = 64;
 /// Blocks up to this size are evaluated by a dense LU.
 constexpr std::uint32_t kDenseLimit = 96;
 
@@ -103,6 +104,8 @@ struct Solver {
   std::vector<std::uint32_t> loc;
   std::size_t sweeps = 0;
   std::uint64_t updates = 0;
+  std::uint64_t sweep_updates = 0;  // of updates: those of value-iteration sweeps
+  double sweep_seconds = 0;         // time in those sweeps
   bool sweep_limit_hit = false;
   bool pi_infeasible = false;
   /// Warm start (Cost/Log): a sound lower bound per state in internal units, or empty.
@@ -119,6 +122,13 @@ struct Solver {
     double exit_gap = 0;         // max over exits of hi - lo
   } num;
   const double* W = nullptr;     // weight per internal transition: p (Cost, Prob) or num.w (Log)
+  /// Log mode, linear-space sweeps (sweep_log): weights p e^(lambda c) per internal transition,
+  /// the reference R, e^(K_lo - R) per local choice, the largest finite K_lo, and U = e^(W - R).
+  struct Linear {
+    std::vector<double> e, k, u;
+    double ref = 0, kmax = 0;
+  };
+  mutable Linear lin;
   mutable std::vector<double> qbuf;   // per local choice: Q values (greedy)
   mutable std::vector<double> dense;  // evaluate(): the dense system of a small block
 
@@ -514,6 +524,23 @@ struct Solver {
       num.k_hi[k] = khi;
     }
     if (!std::isfinite(num.exit_gap)) num.exit_gap = 0;  // infinite exits: both bounds agree (inf)
+    if (lg) {
+      // The weights of the linear-space sweep (sweep_log): p e^(lambda c), one exp per distinct
+      // cost in a row (unit costs: one per block).
+      lin.e.resize(nt);
+      double last_c = std::numeric_limits<double>::quiet_NaN(), last_e = 0;
+      for (std::size_t i = 0; i < nt; ++i) {
+        if (!(b.tc[i] == last_c)) {
+          last_c = b.tc[i];
+          last_e = std::exp(lambda * last_c);
+        }
+        lin.e[i] = b.tp[i] * last_e;
+      }
+      lin.ref = std::numeric_limits<double>::quiet_NaN();
+      lin.kmax = -kInf;
+      for (std::size_t k = 0; k < nk; ++k)
+        if (std::isfinite(num.k_lo[k])) lin.kmax = std::max(lin.kmax, num.k_lo[k]);
+    }
     updates += b.global_transitions;
   }
 
@@ -587,7 +614,66 @@ struct Solver {
 
   /// Log-space Gauss-Seidel sweep; self-loops solved exactly as in sweep_linear: with self mass
   /// S = sum_self p e^(lambda c), W(u) = ln(K + sum_{t != u} e^(w + W(t))) - ln(1 - S), +inf if S >= 1.
+  /// Log-space Gauss-Seidel sweep, run in linear space where the block's values allow: with a
+  /// reference R, U = e^(W - R) satisfies the linear equations of sweep_linear with weights
+  /// p e^(lambda c) (computed once per block) and constants e^(K - R) (once per reference), so
+  /// a sweep costs one exp and one log per state instead of one exp per transition and a log per
+  /// choice. Why it is exact: e^x is monotone, so the minimum over choices and the self-loop
+  /// formula are the same in both spaces; only the rounding differs (relative 1e-16 in U, the
+  /// same order as the log-space sums). The reference moves when the values drift more than
+  /// 300 nats from it; blocks whose values or constants span more than 600 nats (where U would
+  /// under- or overflow) keep the log-space sweep.
   double sweep_log(const Block& b, const std::vector<double>& kc, std::vector<double>& v) const {
+    const bool low = &kc == &num.k_lo;  // the constants cached below are the lower ones
+    if (low && lin.e.size() == b.tg.size()) {
+      double vmax = -kInf, vmin = kInf;
+      for (std::uint32_t u = 0; u < b.ns; ++u)
+        if (std::isfinite(v[u])) {
+          vmax = std::max(vmax, v[u]);
+          vmin = std::min(vmin, v[u]);
+        }
+      if (vmax > -kInf) {
+        if (!(std::abs(vmax - lin.ref) <= 300.0 && lin.ref - vmin <= 300.0)) {
+          lin.ref = vmax;
+          lin.k.resize(b.gch.size());
+          for (std::size_t k = 0; k < lin.k.size(); ++k) lin.k[k] = std::exp(kc[k] - lin.ref);
+        }
+        if (lin.ref - vmin <= 600.0 && lin.kmax - lin.ref <= 600.0) return sweep_log_linear(b, v);
+      }
+    }
+    return sweep_log_direct(b, kc, v);
+  }
+
+  double sweep_log_linear(const Block& b, std::vector<double>& v) const {
+    const double ref = lin.ref;
+    lin.u.resize(b.ns);
+    for (std::uint32_t u = 0; u < b.ns; ++u) lin.u[u] = std::exp(v[u] - ref);
+    double delta = 0;
+    const std::uint32_t* tg = b.tg.data();
+    const double* e = lin.e.data();
+    double* x = lin.u.data();
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      double best = kInf;
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
+        double q = lin.k[k], self = 0;
+        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) {
+          if (tg[t] == u) self += e[t];
+          else q += e[t] * x[tg[t]];
+        }
+        if (self > 0) q = self < 1.0 - 1e-15 ? q / (1.0 - self) : kInf;
+        best = q < best ? q : best;
+      }
+      x[u] = best;
+      const double w = best == kInf ? kInf : ref + std::log(best);
+      const double d = w - v[u];
+      if (std::isfinite(d) && std::abs(d) > delta) delta = std::abs(d);
+      v[u] = w;
+    }
+    return delta;
+  }
+
+  /// The log-space sweep itself (max-shifted sums).
+  double sweep_log_direct(const Block& b, const std::vector<double>& kc, std::vector<double>& v) const {
     double delta = 0;
     const std::uint32_t* tg = b.tg.data();
     const double* w = W;
@@ -1421,15 +1507,18 @@ struct Solver {
       std::vector<double> cand, steps, lcert;
       for (;;) {
         double delta;
+        const auto sweep_start = std::chrono::steady_clock::now();
         if (mode == Mode::Log) {
           delta = sweep_log(b, num.k_lo, vlo);
         } else {
           delta = sweep_linear(b, num.k_lo, vlo);
           if (mode == Mode::Prob) sweep_linear(b, num.k_hi, vhi);
         }
+        sweep_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count();
         ++local;
         ++sweeps;
         updates += b.tg.size() * (mode == Mode::Prob ? 2 : 1);
+        sweep_updates += b.tg.size() * (mode == Mode::Prob ? 2 : 1);
         bool check = local >= next_check;
         if (!check && delta <= tol && !small_used) {
           check = true;
@@ -1667,7 +1756,8 @@ struct Internal {
   std::vector<double> lo, hi;
   Policy policy;
   std::size_t sweeps = 0;
-  std::uint64_t updates = 0;
+  std::uint64_t updates = 0, sweep_updates = 0;
+  double sweep_seconds = 0;
   bool sweep_limit_hit = false, pi_infeasible = false;
   std::vector<std::uint8_t> p0;  // prob0_max of the model (solve_internal only)
 };
@@ -1694,6 +1784,8 @@ Internal prob_max_internal(const ExplicitMdp& m, double epsilon) {
     if (s.fixed[i]) out.policy[i] = -1;
   out.sweeps = s.sweeps;
   out.updates = s.updates;
+  out.sweep_updates = s.sweep_updates;
+  out.sweep_seconds = s.sweep_seconds;
   out.sweep_limit_hit = s.sweep_limit_hit;
   return out;
 }
@@ -1786,6 +1878,8 @@ Internal solve_renumbered(const ExplicitMdp& m, const PreparedMode& pm, const So
     }
   out.sweeps = s.sweeps;
   out.updates = s.updates;
+  out.sweep_updates = s.sweep_updates;
+  out.sweep_seconds = s.sweep_seconds;
   out.sweep_limit_hit = s.sweep_limit_hit;
   out.pi_infeasible = s.pi_infeasible;
   return out;
@@ -1818,6 +1912,8 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
     }
     out.sweeps = r.sweeps;
     out.updates = r.updates;
+    out.sweep_updates = r.sweep_updates;
+    out.sweep_seconds = r.sweep_seconds;
     out.sweep_limit_hit = r.sweep_limit_hit;
     out.pi_infeasible = r.pi_infeasible;
     if (allowed_out) {  // original numbering
@@ -1891,6 +1987,8 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
     }
   out.sweeps = s.sweeps + pre.sweeps;
   out.updates = s.updates + pre.updates;
+  out.sweep_updates = s.sweep_updates + pre.sweep_updates;
+  out.sweep_seconds = s.sweep_seconds + pre.sweep_seconds;
   out.sweep_limit_hit = s.sweep_limit_hit;
   out.pi_infeasible = s.pi_infeasible;
   out.p0 = std::move(p0_own);
@@ -2061,6 +2159,8 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
   r.upper_bound = in.hi[m.initial];
   r.sweeps = in.sweeps;
   r.transition_updates = in.updates;
+  r.sweep_updates = in.sweep_updates;
+  r.sweep_seconds = in.sweep_seconds;
   if (!std::isfinite(r.upper_bound)) {
     r.feasible = false;
     r.message = "infeasible: no policy has finite exponential utility from the initial state at gamma = " +
@@ -2078,6 +2178,8 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
         const Internal probe = solve_internal(m, o, true, nullptr, nullptr, prep);
         r.sweeps += probe.sweeps;
         r.transition_updates += probe.updates;
+        r.sweep_updates += probe.sweep_updates;
+        r.sweep_seconds += probe.sweep_seconds;
         const bool feasible = std::isfinite(probe.hi[m.initial]) && !probe.sweep_limit_hit;
         (feasible ? good : bad) = mid;
       }
@@ -2124,6 +2226,8 @@ SolveResult max_goal_probability(const ExplicitMdp& m, double epsilon) {
   r.upper_bound = in.hi[m.initial];
   r.sweeps = in.sweeps;
   r.transition_updates = in.updates;
+  r.sweep_updates = in.sweep_updates;
+  r.sweep_seconds = in.sweep_seconds;
   SolveOptions o;
   o.dead_ends = DeadEndMode::MaxProb;
   fill_policy_figures(m, o, r);

@@ -389,3 +389,36 @@ TEST(Solve, BracketContainsExactValueOnRandomModels) {
     }
   }
 }
+
+// A two-state cycle whose values are 650 nats apart in log space (beyond the range of the
+// linear-space sweep, U = e^(W - R)) and a transition probability of 1e-300: the solve must
+// still be exact. s0 -a (cost 1)-> goal w.p. 1 - q, s1 w.p. q; s1 -b (cost C)-> goal or s0, 1/2 each.
+// With U = E[e^(lambda cost)]: U0 = e^l (1 - q) + e^l q U1 and U1 = e^(lC) (1 + U0) / 2, so
+// U0 = e^l (1 - q + q e^(lC) / 2) / (1 - e^l q e^(lC) / 2) and U1 follows.
+TEST(Solve, LogSweepAcrossAWideValueSpan) {
+  const double g = 0.5, l = -std::log(g), q = 1e-300, C = 650.0 / l;
+  const auto m = make({S{false, {{{2, 1 - q, 1.0}, {1, q, 1.0}}}}, S{false, {{{2, 0.5, C}, {0, 0.5, C}}}}, S{true, {}}});
+  const double a = std::exp(l) * q * std::exp(l * C) / 2;
+  const double u0 = std::exp(l) * (1 - q + q * std::exp(l * C) / 2) / (1 - a);
+  const double u1 = std::exp(l * C) * (1 + u0) / 2;
+  ASSERT_GT(std::log(u1) - std::log(u0), 600.0);
+  const auto r = solve(m, with_gamma(g));
+  ASSERT_TRUE(r.feasible);
+  EXPECT_NEAR(r.value[0], std::log(u0) / l, 1e-9 * std::log(u0) / l);
+  EXPECT_NEAR(r.value[1], std::log(u1) / l, 1e-9 * std::log(u1) / l);
+  EXPECT_LE(r.lower_value[1], std::log(u1) / l * (1 + 1e-12));
+  EXPECT_GE(r.value[1], std::log(u1) / l * (1 - 1e-12));
+}
+
+// The sweep-kernel counters are a part of the total: the split retry chain is one cyclic block
+// solved by value-iteration sweeps over its 2 internal transitions (s0 -> s1, s1 -> s0; the
+// transition to the goal leaves the block and is folded into a constant).
+TEST(Solve, SweepCountersArePartOfTheUpdates) {
+  for (double g : {1.0, 0.9}) {
+    const auto r = solve(retry(0.6, 2.0, true), with_gamma(g));
+    EXPECT_GT(r.sweeps, 0u);
+    EXPECT_EQ(r.sweep_updates, 2u * r.sweeps);
+    EXPECT_LT(r.sweep_updates, r.transition_updates);
+    EXPECT_GE(r.sweep_seconds, 0.0);
+  }
+}

@@ -77,6 +77,11 @@ struct SolveResult {
   std::optional<double> min_feasible_gamma;  ///< when infeasible: smallest feasible gamma found
   std::size_t sweeps = 0;                    ///< value-iteration sweeps over SCCs, summed
   std::uint64_t transition_updates = 0;      ///< transitions processed by Bellman updates
+  /// Of transition_updates: those of the value-iteration sweeps, and the (steady-clock) time
+  /// spent in them: sweep_updates / sweep_seconds is the throughput of the Bellman-sweep kernel,
+  /// apart from block construction, policy checks and certificates.
+  std::uint64_t sweep_updates = 0;
+  double sweep_seconds = 0;
   /// Provenance, checked by the warm-start overload of solve(): the gamma and dead-end options
   /// this result was solved with and a fingerprint of the model (sizes and a sample of the
   /// transitions). solved_gamma = 0 for results not produced by solve().
