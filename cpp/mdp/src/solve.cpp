@@ -1336,6 +1336,50 @@ struct Solver {
     // monotone and superadditive in U = e^W (a minimum of linear maps), T e^x >= e^x + e^(v_L) - e^(v_0),
     // so wherever the iterates keep growing, x satisfies the certificate; it is then checked directly.
     const std::size_t len = std::min<std::size_t>(2 * static_cast<std::size_t>(b.ns) + 2, 258);
+    {
+      // The same iterates in linear space (U = e^(v - R), as sweep_log), where the span allows:
+      // a Jacobi step is then a sparse product instead of an exp per transition (ippc2006
+      // blocksworld p01 at gamma 0.9: these iterates were most of a many-second solve).
+      double vmax = -kInf, vmin = kInf;
+      for (std::uint32_t u = 0; u < b.ns; ++u)
+        if (std::isfinite(v0[u])) {
+          vmax = std::max(vmax, v0[u]);
+          vmin = std::min(vmin, v0[u]);
+        }
+      if (lin.e.size() == b.tg.size() && vmax > -kInf && vmax - vmin <= 600.0 && lin.kmax - vmax <= 600.0) {
+        double ref = vmax;
+        std::vector<double> kk(b.gch.size()), u(b.ns), next(b.ns), acc(b.ns);
+        for (std::size_t k = 0; k < kk.size(); ++k) kk[k] = std::exp(num.k_lo[k] - ref);
+        for (std::uint32_t i = 0; i < b.ns; ++i) acc[i] = u[i] = std::exp(v0[i] - ref);
+        for (std::size_t j = 1; j < len; ++j) {
+          double top = 0;
+          for (std::uint32_t i = 0; i < b.ns; ++i) {
+            double best = kInf;
+            for (auto k = b.sbeg[i]; k < b.sbeg[i + 1]; ++k) {
+              double q = kk[k];
+              for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += lin.e[t] * u[b.tg[t]];
+              best = q < best ? q : best;
+            }
+            next[i] = std::max(best, u[i]);
+            if (std::isfinite(next[i])) top = std::max(top, next[i]);
+          }
+          u.swap(next);
+          for (std::uint32_t i = 0; i < b.ns; ++i) acc[i] += u[i];
+          if (top > 1e250) {  // rescale: R grows by ln 1e250
+            constexpr double f = 1e-250;
+            for (auto& z : kk) z *= f;
+            for (std::uint32_t i = 0; i < b.ns; ++i) {
+              u[i] *= f;
+              acc[i] *= f;
+            }
+            ref -= std::log(f);
+          }
+        }
+        std::vector<double> x(b.ns);
+        for (std::uint32_t i = 0; i < b.ns; ++i) x[i] = acc[i] == kInf ? kInf : ref + std::log(acc[i]);
+        return certificate_on(b, x);
+      }
+    }
     std::vector<double> v = v0, next(b.ns), x = v0;
     for (std::size_t j = 1; j < len; ++j) {
       for (std::uint32_t u = 0; u < b.ns; ++u) {
