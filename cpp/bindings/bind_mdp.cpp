@@ -43,6 +43,7 @@ void bind_mdp(py::module_& m) {
       .def_readwrite("dead_end_penalty", &SolveOptions::dead_end_penalty, "cost D of entering a dead end")
       .def_readwrite("epsilon", &SolveOptions::epsilon, "bound on the absolute error of reported values")
       .def_readwrite("max_sweeps", &SolveOptions::max_sweeps)
+      .def_readwrite("time_limit_s", &SolveOptions::time_limit_s)
       .def_readwrite("find_min_gamma", &SolveOptions::find_min_gamma)
       .def("validate", &SolveOptions::validate);
 

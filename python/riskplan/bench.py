@@ -9,12 +9,14 @@ Figures, all measured in one invocation on this machine:
   cannot be run here (no network), so the baseline is the published figure.
 * ``corpus``: every IPPC problem in shared/data/ippc solved (gamma = 1, automatic method) or
   rejected with its error, with a per-problem search budget.
-* ``throughput``: transition updates per second of the explicit solvers (expected cost and
-  exponential utility) on the largest ground IPPC models that load.
+* ``throughput``: transition updates per CPU second of the explicit solvers (expected cost and
+  exponential utility) on large ground IPPC models: of the whole solve (every transition the
+  solver touched, over all its time) and of its Bellman-sweep kernel alone
+  (``SolveResult.sweep_updates / sweep_seconds``).
 * ``storm``: the same minimum-expected-cost query on the same exported DRN models in Storm
   (stormpy, optional: ``pip install stormpy``), with its default (unsound) value iteration and
   with its sound methods (``stormpy.environments.sound()``; riskplan's values carry an error
-  bound too), and the ratios of the times.
+  bound too), and the ratios of the CPU times.
 """
 
 from __future__ import annotations
@@ -85,7 +87,7 @@ def bench_seed(data: pathlib.Path, repeats: int) -> list:
             p = load(files)
             return sweep(p, samples=100, gamma_range=(0.4, 1.0), seed=0)
 
-        t_sweep, s = _best_of(many, max(1, repeats // 3))
+        t_sweep, s = _best_of(many, max(3, repeats // 3))
         rows.append({
             "problem": name,
             "method": r.method,
@@ -177,6 +179,44 @@ def find_large_models(data: pathlib.Path, count: int, state_limit: int, time_bud
     return found
 
 
+#: The throughput and Storm models of every run: the largest ground IPPC model with small SCCs
+#: (tireworld p05, 0.8 M transitions), one with a single 103k-state SCC (blocksworld p01, 1.3 M
+#: transitions) and two with mid-sized SCCs (elevators p06, p10). The full run adds the largest
+#: models its scan finds.
+THROUGHPUT_MODELS = [("ippc2006-tireworld", "p05.pddl"), ("ippc2006-blocksworld", "p01.pddl"),
+                     ("ippc2006-elevators", "p06.pddl"), ("ippc2006-elevators", "p10.pddl")]
+#: Time limit of the exponential-utility throughput solves (SolveOptions.time_limit_s):
+#: blocksworld p01 at gamma 0.9 has a region of its 103k-state SCC where value iteration grows by
+#: about 0.25 nats per sweep without the divergence certificate succeeding (minutes); the limited
+#: solve reports "undecided" with its sound lower bound.
+THROUGHPUT_TIME_LIMIT_S = 10.0
+
+
+def _cpu_best_of(fn, repeats: int) -> tuple:
+    """Best process CPU time of `repeats` calls (other load on the machine does not count)."""
+    best, out = math.inf, None
+    for _ in range(repeats):
+        t0 = time.process_time()
+        out = fn()
+        best = min(best, time.process_time() - t0)
+    return best, out
+
+
+def fixed_models(data: pathlib.Path) -> list:
+    """THROUGHPUT_MODELS loaded with unit costs, in the form find_large_models returns."""
+    out = []
+    tasks = {(f, pn): files for f, pn, files in _ippc_tasks(data)}
+    for folder, pname in THROUGHPUT_MODELS:
+        files = tasks.get((folder, pname))
+        if files is None:
+            continue
+        p = load(files, state_limit=3_000_000, costs="unit")
+        m = p.mdp()
+        if m is not None:
+            out.append((m.num_transitions, folder, pname, files, p))
+    return out
+
+
 def bench_throughput(models: list, repeats: int) -> list:
     rows = []
     for transitions, folder, pname, files, p in models:
@@ -187,17 +227,24 @@ def bench_throughput(models: list, repeats: int) -> list:
             o.gamma = gamma
             o.epsilon = 1e-6
             o.find_min_gamma = False
-            t, r = _best_of(lambda: _core.solve_mdp(m, o), repeats)
+            if gamma < 1.0:
+                o.time_limit_s = THROUGHPUT_TIME_LIMIT_S
+            t, r = _cpu_best_of(lambda: _core.solve_mdp(m, o), repeats)
             rows.append({
                 "model": f"{folder}/{pname}",
                 "states": m.num_states,
                 "transitions": m.num_transitions,
                 "criterion": "expected_cost" if gamma == 1.0 else f"exp_utility(gamma={gamma})",
-                "solve_s": t,
+                "solve_cpu_s": t,
                 "transition_updates": r.transition_updates,
                 "updates_per_s": r.transition_updates / t if t > 0 else float("nan"),
+                "sweep_updates": r.sweep_updates,
+                "sweep_s": r.sweep_seconds,
+                "sweep_updates_per_s": r.sweep_updates / r.sweep_seconds if r.sweep_seconds > 0 else float("nan"),
                 "value": r.value_at_initial,
+                "bracket": [r.lower_bound, r.upper_bound],
                 "feasible": r.feasible,
+                "message": r.message,
             })
     return rows
 
@@ -218,7 +265,7 @@ def bench_storm(models: list, repeats: int) -> Optional[list]:
             p.write_drn(path)
             model = stormpy.build_model_from_drn(path)
             prop = stormpy.parse_properties('Rmin=? [F "goal"]')[0]
-            t_storm, res = _best_of(lambda: stormpy.model_checking(model, prop), repeats)
+            t_storm, res = _cpu_best_of(lambda: stormpy.model_checking(model, prop), repeats)
             s0 = model.initial_states[0]
             storm_value = res.at(s0) if hasattr(res, "at") else res.get_value(s0)  # stormpy < 2 / >= 2
             # Storm with sound methods (interval iteration / sound value iteration): like ours,
@@ -226,11 +273,11 @@ def bench_storm(models: list, repeats: int) -> Optional[list]:
             t_sound = sound_value = None
             if hasattr(stormpy, "environments") and hasattr(stormpy.environments, "sound"):
                 env = stormpy.environments.sound()
-                t_sound, res_s = _best_of(lambda: stormpy.model_checking(model, prop, environment=env), repeats)
+                t_sound, res_s = _cpu_best_of(lambda: stormpy.model_checking(model, prop, environment=env), repeats)
                 sound_value = res_s.at(s0) if hasattr(res_s, "at") else res_s.get_value(s0)
             o = _core.SolveOptions()
             o.epsilon = 1e-6
-            t_ours, r = _best_of(lambda: _core.solve_mdp(m, o), repeats)
+            t_ours, r = _cpu_best_of(lambda: _core.solve_mdp(m, o), repeats)
             rows.append({
                 "model": f"{folder}/{pname}",
                 "states": m.num_states,
@@ -254,8 +301,11 @@ def run(quick: bool = False, data: Optional[str] = None, corpus: bool = True) ->
         raise ValueError(f"benchmark data not found in {d} (give --data DIR, the shared/data folder)")
     repeats = 3 if quick else 10
     out = {"seed": bench_seed(d, repeats)}
-    models = find_large_models(d, count=2 if quick else 4, state_limit=60_000 if quick else 3_000_000,
-                               time_budget_s=60 if quick else 400)
+    models = fixed_models(d)
+    if not quick:
+        have = {(f, pn) for _, f, pn, _, _ in models}
+        models += [x for x in find_large_models(d, count=4, state_limit=3_000_000, time_budget_s=400)
+                   if (x[1], x[2]) not in have]
     out["throughput"] = bench_throughput(models, 1 if quick else 3)
     storm = bench_storm(models, 1 if quick else 3)
     out["storm"] = storm if storm is not None else "stormpy not installed (pip install stormpy)"
@@ -275,9 +325,11 @@ def _print_human(res: dict) -> None:
               f"{r['speedup_vs_paper_planner_fastest']:>9.0f} {r['sweep100_s'] * 1e3:>12.3f} "
               f"{r['sweep100_candidates']:>5}")
     print("\n== solver throughput ==")
+    print(f"{'model':<36} {'criterion':<24} {'transitions':>11} {'CPU ms':>9} {'M upd/s':>8} "
+          f"{'sweep M upd/s':>13}  note")
     for r in res["throughput"]:
-        print(f"{r['model']:<50} {r['criterion']:<24} {r['transitions']:>10} tr  {r['solve_s'] * 1e3:9.2f} ms  "
-              f"{r['updates_per_s'] / 1e6:8.1f} M updates/s")
+        print(f"{r['model']:<36} {r['criterion']:<24} {r['transitions']:>11} {r['solve_cpu_s'] * 1e3:9.2f} "
+              f"{r['updates_per_s'] / 1e6:8.1f} {r['sweep_updates_per_s'] / 1e6:13.1f}  {r['message'][:60]}")
     print("\n== Storm (Rmin=? [F goal]) on the same DRN models ==")
     if isinstance(res["storm"], str):
         print(res["storm"])

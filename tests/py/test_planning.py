@@ -172,6 +172,19 @@ def test_exponential_utility_agrees_with_an_lp_oracle(problem):
     assert _exp_utility_lp(m, 0.1).status == 3  # unbounded exactly where the solver says infeasible
 
 
+def test_solve_mdp_options_and_kernel_counters(problem):
+    m = problem.mdp()
+    o = riskplan._core.SolveOptions()
+    o.gamma = 0.8
+    r = riskplan._core.solve_mdp(m, o)
+    assert r.feasible and 0 < r.sweep_updates < r.transition_updates and r.sweep_seconds >= 0
+    o.time_limit_s = -1.0
+    with pytest.raises(ValueError, match="time_limit_s"):
+        riskplan._core.solve_mdp(m, o)
+    o.time_limit_s = 60.0  # generous: the same result
+    assert riskplan._core.solve_mdp(m, o).value_at_initial == r.value_at_initial
+
+
 def test_parse_error_names_file_line_and_column(tmp_path):
     bad = tmp_path / "bad.pddl"
     bad.write_text("(define (domain d)\n  (:predicates (p))\n  (:action a :effect (and (q))))\n")

@@ -27,6 +27,9 @@ void SolveOptions::validate() const {
   if (!(epsilon > 0.0) || !std::isfinite(epsilon))
     throw std::invalid_argument("SolveOptions.epsilon must be finite and > 0, got " + std::to_string(epsilon));
   if (max_sweeps == 0) throw std::invalid_argument("SolveOptions.max_sweeps must be > 0");
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s))
+    throw std::invalid_argument("SolveOptions.time_limit_s must be finite and >= 0 (0: no limit), got " +
+                                std::to_string(time_limit_s));
 }
 
 namespace {
@@ -96,6 +99,11 @@ struct Solver {
   double lambda = 0;
   double eps_int = 1e-9;   // target gap, internal units
   std::size_t max_sweeps = 10'000'000;
+  /// SolveOptions.time_limit_s as a deadline (none when has_deadline is false); checked every
+  /// 8th sweep of a block.
+  bool has_deadline = false;
+  std::chrono::steady_clock::time_point deadline;
+  bool time_limit_hit = false;
   bool feasibility_only = false;
   const std::vector<std::uint8_t>* allowed = nullptr;  // per choice
   std::vector<std::uint8_t> fixed;
@@ -144,6 +152,13 @@ struct Solver {
   }
 
   bool ok(std::uint64_t k) const { return !allowed || (*allowed)[k]; }
+
+  void set_time_limit(double seconds) {
+    has_deadline = seconds > 0;
+    if (has_deadline)
+      deadline = std::chrono::steady_clock::now() +
+                 std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+  }
 
   /// Whether any transition of the model costs 0 (only then can a Cost/Log block hold a zero-cost
   /// end component to collapse; without one, block construction skips that search).
@@ -1631,8 +1646,9 @@ struct Solver {
             }
           }
         }
-        if (sweeps >= max_sweeps) {
-          sweep_limit_hit = true;
+        const bool out_of_time = has_deadline && (local & 7) == 0 && std::chrono::steady_clock::now() > deadline;
+        if (sweeps >= max_sweeps || out_of_time) {
+          (out_of_time ? time_limit_hit : sweep_limit_hit) = true;
           pol = greedy(b, num.k_lo, vlo);
           if (mode != Mode::Prob && !evaluate(b, pol, vlo, vhi)) std::fill(vhi.begin(), vhi.end(), kInf);
           break;
@@ -1802,7 +1818,7 @@ struct Internal {
   std::size_t sweeps = 0;
   std::uint64_t updates = 0, sweep_updates = 0;
   double sweep_seconds = 0;
-  bool sweep_limit_hit = false, pi_infeasible = false;
+  bool sweep_limit_hit = false, pi_infeasible = false, time_limit_hit = false;
   std::vector<std::uint8_t> p0;  // prob0_max of the model (solve_internal only)
 };
 
@@ -1831,6 +1847,7 @@ Internal prob_max_internal(const ExplicitMdp& m, double epsilon) {
   out.sweep_updates = s.sweep_updates;
   out.sweep_seconds = s.sweep_seconds;
   out.sweep_limit_hit = s.sweep_limit_hit;
+  out.time_limit_hit = s.time_limit_hit;
   return out;
 }
 
@@ -1877,6 +1894,7 @@ Internal solve_renumbered(const ExplicitMdp& m, const PreparedMode& pm, const So
   s.lambda = log_mode ? -std::log(opt.gamma) : 0.0;
   s.eps_int = log_mode ? s.lambda * opt.epsilon : opt.epsilon;
   s.max_sweeps = opt.max_sweeps;
+  s.set_time_limit(opt.time_limit_s);
   s.feasibility_only = feasibility_only;
   s.lnp = pm.rlnp.data();
   double dead_value = opt.dead_end_penalty;
@@ -1925,6 +1943,7 @@ Internal solve_renumbered(const ExplicitMdp& m, const PreparedMode& pm, const So
   out.sweep_updates = s.sweep_updates;
   out.sweep_seconds = s.sweep_seconds;
   out.sweep_limit_hit = s.sweep_limit_hit;
+  out.time_limit_hit = s.time_limit_hit;
   out.pi_infeasible = s.pi_infeasible;
   return out;
 }
@@ -1959,6 +1978,7 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
     out.sweep_updates = r.sweep_updates;
     out.sweep_seconds = r.sweep_seconds;
     out.sweep_limit_hit = r.sweep_limit_hit;
+    out.time_limit_hit = r.time_limit_hit;
     out.pi_infeasible = r.pi_infeasible;
     if (allowed_out) {  // original numbering
       allowed_out->assign(m.num_choices(), 1);
@@ -1975,6 +1995,7 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
   s.lambda = log_mode ? -std::log(opt.gamma) : 0.0;
   s.eps_int = log_mode ? s.lambda * opt.epsilon : opt.epsilon;
   s.max_sweeps = opt.max_sweeps;
+  s.set_time_limit(opt.time_limit_s);
   s.feasibility_only = feasibility_only;
   std::vector<std::uint8_t> allowed, p0_own;
   if (!prep) p0_own = prob0_max(m);
@@ -2034,6 +2055,7 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
   out.sweep_updates = s.sweep_updates + pre.sweep_updates;
   out.sweep_seconds = s.sweep_seconds + pre.sweep_seconds;
   out.sweep_limit_hit = s.sweep_limit_hit;
+  out.time_limit_hit = s.time_limit_hit;
   out.pi_infeasible = s.pi_infeasible;
   out.p0 = std::move(p0_own);
   if (allowed_out) *allowed_out = pmode ? pmode->allowed : std::move(allowed);
@@ -2182,6 +2204,7 @@ namespace {
 SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult* warm,
                        const PreparedMdp::Impl* prep) {
   opt.validate();
+  const auto started = std::chrono::steady_clock::now();
   if (!prep) {
     m.validate();
     if (m.num_states() == 0) throw std::invalid_argument("solve: the MDP has no states");
@@ -2205,6 +2228,19 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
   r.transition_updates = in.updates;
   r.sweep_updates = in.sweep_updates;
   r.sweep_seconds = in.sweep_seconds;
+  if (!std::isfinite(r.upper_bound) && (in.sweep_limit_hit || in.time_limit_hit)) {
+    // Stopped before any finite-utility policy was found: undecided, not proven infeasible.
+    r.feasible = false;
+    r.message = std::string(in.time_limit_hit ? "time_limit_s" : "max_sweeps") +
+                " reached before a finite-utility policy was found from the initial state at gamma = " +
+                std::to_string(opt.gamma) + ": undecided (the lower bound is still sound)";
+    const auto ev = detail::evaluate_policy_p0(m, r.policy, 1.0, opt, p0);
+    r.goal_probability = ev.goal_probability;
+    r.expected_cost = ev.expected_cost;
+    r.cost_variance = ev.cost_variance;
+    r.certainty_equivalent = detail::kInf;
+    return r;
+  }
   if (!std::isfinite(r.upper_bound)) {
     r.feasible = false;
     r.message = "infeasible: no policy has finite exponential utility from the initial state at gamma = " +
@@ -2219,12 +2255,16 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
         o.gamma = mid;
         o.find_min_gamma = false;
         o.max_sweeps = std::min<std::size_t>(opt.max_sweeps, 20'000);  // undecided probes count as infeasible
+        if (opt.time_limit_s > 0) {  // the probes share what is left of the solve's time limit
+          o.time_limit_s = opt.time_limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+          if (o.time_limit_s <= 0) break;
+        }
         const Internal probe = solve_internal(m, o, true, nullptr, nullptr, prep);
         r.sweeps += probe.sweeps;
         r.transition_updates += probe.updates;
         r.sweep_updates += probe.sweep_updates;
         r.sweep_seconds += probe.sweep_seconds;
-        const bool feasible = std::isfinite(probe.hi[m.initial]) && !probe.sweep_limit_hit;
+        const bool feasible = std::isfinite(probe.hi[m.initial]) && !probe.sweep_limit_hit && !probe.time_limit_hit;
         (feasible ? good : bad) = mid;
       }
       r.min_feasible_gamma = good;
@@ -2239,6 +2279,8 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
   }
   if (in.sweep_limit_hit)
     r.message = "max_sweeps reached before the bracket closed to epsilon; the bracket [lower_bound, upper_bound] is still sound";
+  else if (in.time_limit_hit)
+    r.message = "time_limit_s reached before the bracket closed to epsilon; the bracket [lower_bound, upper_bound] is still sound";
   if (in.pi_infeasible) r.message += (r.message.empty() ? "" : "; ") + std::string("policy iteration found no finite-utility policy in an SCC with negative costs");
   fill_policy_figures(m, opt, r, p0);
   return r;

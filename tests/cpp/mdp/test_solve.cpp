@@ -422,3 +422,30 @@ TEST(Solve, SweepCountersArePartOfTheUpdates) {
     EXPECT_GE(r.sweep_seconds, 0.0);
   }
 }
+
+// A solve stopped (max_sweeps or time_limit_s) before any finite-utility policy was found says
+// "undecided", not "infeasible": the split retry loop at gamma = 0.3 < p^(1/c) = 0.5 is
+// infeasible, which the uncapped solve proves (divergence certificate after 64 sweeps), but 10
+// sweeps, or a time limit already over at the first check (every 8th sweep), prove nothing.
+TEST(Solve, StoppedBeforeAFinitePolicyIsUndecided) {
+  const auto m = retry(0.5, 1.0, true);
+  const auto proven = solve(m, with_gamma(0.3));
+  EXPECT_FALSE(proven.feasible);
+  EXPECT_NE(proven.message.find("infeasible"), std::string::npos) << proven.message;
+  auto capped = with_gamma(0.3);
+  capped.max_sweeps = 10;
+  auto timed = with_gamma(0.3);
+  timed.time_limit_s = 1e-9;
+  for (const auto& [o, field] : {std::pair{capped, "max_sweeps"}, std::pair{timed, "time_limit_s"}}) {
+    const auto r = solve(m, o);
+    EXPECT_FALSE(r.feasible);
+    EXPECT_NE(r.message.find("undecided"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find(field), std::string::npos) << r.message;
+    EXPECT_EQ(r.message.find("infeasible"), std::string::npos) << r.message;
+    EXPECT_FALSE(r.min_feasible_gamma.has_value());
+    EXPECT_LE(r.lower_bound, 1e300);
+  }
+  auto bad = with_gamma(0.9);
+  bad.time_limit_s = -1;
+  EXPECT_THROW(solve(m, bad), std::invalid_argument);
+}

@@ -52,8 +52,13 @@ struct SolveOptions {
   double dead_end_penalty = 1000.0;   ///< D, cost of entering a state from which the goal is unreachable
   double epsilon = 1e-9;              ///< bound on the absolute error of reported values (cost units)
   std::size_t max_sweeps = 10'000'000;
+  /// > 0: value iteration stops after about this many seconds (wall) like at max_sweeps, with
+  /// the sound bracket reached so far (or "undecided" when no finite-utility policy was found
+  /// yet); 0: no limit. Checked every 8th sweep of a block.
+  double time_limit_s = 0;
   bool find_min_gamma = true;         ///< when infeasible, bisect for the smallest feasible gamma
-  /// Throws std::invalid_argument naming the field (gamma, dead_end_penalty, epsilon, max_sweeps).
+  /// Throws std::invalid_argument naming the field (gamma, dead_end_penalty, epsilon, max_sweeps,
+  /// time_limit_s).
   void validate() const;
 };
 
