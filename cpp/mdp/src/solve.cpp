@@ -372,41 +372,55 @@ struct Solver {
     // order backwards from the members with an exit (then the rest in member order). The sweeps
     // run in this order, so a Gauss-Seidel sweep carries the exit values along whole chains of
     // the block at once instead of one step per sweep.
-    std::vector<std::uint32_t> order;
-    order.reserve(nm);
+    // One gather over the model: each member's allowed choices and their transitions (target's
+    // member index or kNone), so the ordering and the local arrays below read contiguous copies.
+    Gathered& g = gathered;
+    g.tb.assign(1, 0);
+    g.k.clear();
+    g.tl.clear();
+    g.tx.clear();
+    g.mb.resize(nm + 1);
+    g.mb[0] = 0;
+    for (std::uint32_t i = 0; i < nm; ++i) {
+      const StateId s = members[i];
+      for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
+        if (!ok(k)) continue;
+        g.k.push_back(k);
+        const auto t0 = m.choice_begin[k], t1 = m.choice_begin[k + 1];
+        for (auto t = t0; t < t1; ++t) {
+          g.tx.push_back(t);
+          g.tl.push_back(loc[m.target[t]]);
+        }
+        g.tb.push_back(static_cast<std::uint32_t>(g.tl.size()));
+      }
+      g.mb[i + 1] = static_cast<std::uint32_t>(g.k.size());
+    }
+    std::vector<std::uint32_t>& order = g.order;
+    order.clear();
     {
-      std::vector<std::uint32_t> rb(nm + 1, 0), radj;
-      std::vector<std::uint8_t> seen(nm, 0);
-      for (std::uint32_t i = 0; i < nm; ++i) {
-        const StateId s = members[i];
-        for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
-          if (!ok(k)) continue;
-          for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) {
-            const std::uint32_t j = loc[m.target[t]];
-            if (j == kNone) {
-              if (!seen[i]) {
-                seen[i] = 1;
-                order.push_back(i);
-              }
-            } else {
-              ++rb[j + 1];
+      std::vector<std::uint32_t>& rb = g.rb;
+      std::vector<std::uint32_t>& radj = g.radj;
+      std::vector<std::uint8_t>& seen = g.seen;
+      rb.assign(nm + 1, 0);
+      seen.assign(nm, 0);
+      for (std::uint32_t i = 0; i < nm; ++i)
+        for (auto t = g.tb[g.mb[i]]; t < g.tb[g.mb[i + 1]]; ++t) {
+          const std::uint32_t j = g.tl[t];
+          if (j == kNone) {
+            if (!seen[i]) {
+              seen[i] = 1;
+              order.push_back(i);
             }
+          } else {
+            ++rb[j + 1];
           }
         }
-      }
       for (std::uint32_t i = 0; i < nm; ++i) rb[i + 1] += rb[i];
       radj.resize(rb[nm]);
-      std::vector<std::uint32_t> fill(rb.begin(), rb.end() - 1);
-      for (std::uint32_t i = 0; i < nm; ++i) {
-        const StateId s = members[i];
-        for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
-          if (!ok(k)) continue;
-          for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) {
-            const std::uint32_t j = loc[m.target[t]];
-            if (j != kNone) radj[fill[j]++] = i;
-          }
-        }
-      }
+      g.fill.assign(rb.begin(), rb.end() - 1);
+      for (std::uint32_t i = 0; i < nm; ++i)
+        for (auto t = g.tb[g.mb[i]]; t < g.tb[g.mb[i + 1]]; ++t)
+          if (g.tl[t] != kNone) radj[g.fill[g.tl[t]]++] = i;
       for (std::size_t h = 0; h < order.size(); ++h)
         for (auto e = rb[order[h]]; e < rb[order[h] + 1]; ++e)
           if (!seen[radj[e]]) {
@@ -438,45 +452,95 @@ struct Solver {
       std::vector<std::uint32_t> fill(b.super_begin.begin(), b.super_begin.end() - 1);
       for (std::uint32_t i = 0; i < nm; ++i) b.super_members[fill[b.super_of[i]]++] = i;
     }
-    // Local choices.
+    // Local choices, written by index into arrays sized once (upper bounds, then trimmed).
+    const std::size_t nk_max = g.k.size(), nt_max = g.tl.size();
+    b.gch.resize(nk_max);
+    b.owner.resize(nk_max);
+    b.has_exit.resize(nk_max);
+    b.kint.resize(nk_max);
+    b.cbeg.resize(nk_max + 1);
+    b.ebeg.resize(nk_max + 1);
+    b.sbeg.resize(b.ns + 1);
+    b.tg.resize(nt_max);
+    b.tp.resize(nt_max);
+    b.tc.resize(nt_max);
+    b.ex.resize(nt_max);
+    b.ep.resize(nt_max);
+    b.ec.resize(nt_max);
+    if (need_ln) {
+      b.tlnp.resize(nt_max);
+      b.elnp.resize(nt_max);
+    }
+    std::size_t nk = 0, ni = 0, ne = 0;
+    b.cbeg[0] = b.ebeg[0] = b.sbeg[0] = 0;
+    const double* prob = m.probability.data();
+    const double* cost = m.cost.data();
     for (std::uint32_t u = 0; u < b.ns; ++u) {
       for (auto j = b.super_begin[u]; j < b.super_begin[u + 1]; ++j) {
         const std::uint32_t i = b.super_members[j];
-        const StateId s = members[i];
-        for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
-          if (!ok(k)) continue;
+        for (auto c = g.mb[i]; c < g.mb[i + 1]; ++c) {
+          const std::uint64_t k = g.k[c];
           if (b.is_mec[u] && internal_to(b, k, u)) continue;
           bool exit = false;
-          for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) {
-            const StateId x = m.target[t];
-            ++b.global_transitions;
-            if (loc[x] != kNone) {
-              b.tg.push_back(b.super_of[loc[x]]);
-              b.tp.push_back(m.probability[t]);
-              b.tc.push_back(m.cost[t]);
-              if (need_ln) b.tlnp.push_back(log_p(t));
-              if (m.cost[t] < 0) b.nonneg = false;
+          double kint = 0;
+          for (auto e = g.tb[c]; e < g.tb[c + 1]; ++e) {
+            const std::uint64_t t = g.tx[e];
+            const std::uint32_t x = g.tl[e];
+            if (x != kNone) {
+              b.tg[ni] = b.super_of[x];
+              b.tp[ni] = prob[t];
+              b.tc[ni] = cost[t];
+              if (need_ln) b.tlnp[ni] = log_p(t);
+              if (cost[t] < 0) b.nonneg = false;
+              kint += prob[t] * cost[t];
+              ++ni;
             } else {
               exit = true;
-              b.ex.push_back(x);
-              b.ep.push_back(m.probability[t]);
-              b.ec.push_back(m.cost[t]);
-              if (need_ln) b.elnp.push_back(log_p(t));
+              b.ex[ne] = m.target[t];
+              b.ep[ne] = prob[t];
+              b.ec[ne] = cost[t];
+              if (need_ln) b.elnp[ne] = log_p(t);
+              ++ne;
             }
           }
-          b.has_exit.push_back(exit ? 1 : 0);
-          b.gch.push_back(k);
-          b.owner.push_back(i);
-          b.cbeg.push_back(static_cast<std::uint32_t>(b.tg.size()));
-          b.ebeg.push_back(static_cast<std::uint32_t>(b.ex.size()));
-          double kint = 0;
-          for (auto i = b.cbeg[b.cbeg.size() - 2]; i < b.cbeg.back(); ++i) kint += b.tp[i] * b.tc[i];
-          b.kint.push_back(kint);
+          b.global_transitions += g.tb[c + 1] - g.tb[c];
+          b.has_exit[nk] = exit ? 1 : 0;
+          b.gch[nk] = k;
+          b.owner[nk] = i;
+          b.kint[nk] = kint;
+          ++nk;
+          b.cbeg[nk] = static_cast<std::uint32_t>(ni);
+          b.ebeg[nk] = static_cast<std::uint32_t>(ne);
         }
       }
-      b.sbeg.push_back(static_cast<std::uint32_t>(b.gch.size()));
+      b.sbeg[u + 1] = static_cast<std::uint32_t>(nk);
+    }
+    b.gch.resize(nk);
+    b.owner.resize(nk);
+    b.has_exit.resize(nk);
+    b.kint.resize(nk);
+    b.cbeg.resize(nk + 1);
+    b.ebeg.resize(nk + 1);
+    b.tg.resize(ni);
+    b.tp.resize(ni);
+    b.tc.resize(ni);
+    b.ex.resize(ne);
+    b.ep.resize(ne);
+    b.ec.resize(ne);
+    if (need_ln) {
+      b.tlnp.resize(ni);
+      b.elnp.resize(ne);
     }
   }
+
+  /// build_block()'s gathered copy of a block's choices and transitions, and its work arrays
+  /// (reused from block to block).
+  struct Gathered {
+    std::vector<std::uint32_t> mb, tb, tl, order, rb, radj, fill;
+    std::vector<std::uint64_t> k, tx;
+    std::vector<std::uint8_t> seen;
+  };
+  Gathered gathered;
 
   /// Fills the numeric part (num, W) of @p b from the current exit values. Reads only the
   /// block's contiguous arrays (no gathers from the model).
@@ -1558,7 +1622,11 @@ struct Solver {
           return {};
         }
       }
-      std::size_t local = 0, next_check = 1;
+      // The first policy check after 1 sweep, or after 4 in blocks started from the
+      // determinization bound (their greedy policy after 1-2 sweeps was usually still improper
+      // among tied choices: ippc2006 elevators p06, 74 wasted checks in 63 blocks; 14% fewer
+      // instructions per solve).
+      std::size_t local = 0, next_check = b.ns >= kDeterministicStartMin ? 4 : 1;
 
       bool small_used = false;
       double previous_check_delta = kInf;
