@@ -136,10 +136,12 @@ def bench_corpus(data: pathlib.Path, time_limit_s: float) -> list:
         try:
             p = load(files)
             r = solve(p, 1.0, time_limit=time_limit_s)
-            row.update(status="solved" if r.feasible else "no finite-cost policy", method=r.method,
+            stopped = "time_limit_s reached" in r.message
+            row.update(status="over budget" if stopped else "solved" if r.feasible else "no finite-cost policy",
+                       method=r.method,
                        states=r.states, goal_probability=r.goal_probability, expected_cost=r.expected_cost,
                        lower_bound=r.lower_bound, upper_bound=r.upper_bound)
-            if not r.feasible:
+            if not r.feasible or stopped:
                 row["reason"] = r.message
         except _core.ParseError as e:
             row.update(status="rejected (invalid file)", reason=str(e))

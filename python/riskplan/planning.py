@@ -214,6 +214,7 @@ def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method
     o.dead_ends = _choice("dead_ends", dead_ends, _DEAD_ENDS)
     o.dead_end_penalty = float(dead_end_penalty)
     o.epsilon = float(epsilon)
+    o.time_limit_s = float(time_limit)  # explicit solves: stop with the sound bracket so far
     problem.planner.set_solve_options(o)
     problem.planner.set_method(_choice("method", method, _METHODS))
 
@@ -259,6 +260,8 @@ def solve(
     (heuristic search for one gamma; the explicit MDP where search cannot be used or is
     exhausted), ``"explicit"`` or ``"search"``. ``time_limit`` (seconds, 0: none) bounds a
     search; beyond it :class:`riskplan.SearchBudgetExceeded` is raised with the lower bound found.
+    It also bounds an explicit solve's value iteration: the solution then says so in ``message``
+    ("time_limit_s reached ...") and its [lower_bound, upper_bound] is the sound bracket reached.
     """
     p = _as_problem(problem)
     _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit)

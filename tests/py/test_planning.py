@@ -185,6 +185,38 @@ def test_solve_mdp_options_and_kernel_counters(problem):
     assert riskplan._core.solve_mdp(m, o).value_at_initial == r.value_at_initial
 
 
+RETRY_DOMAIN = """(define (domain retry)
+  (:requirements :probabilistic-effects :negative-preconditions)
+  (:predicates (at-a) (at-b) (done))
+  (:action go :precondition (at-a) :effect (and (not (at-a)) (at-b)))
+  (:action try :precondition (at-b)
+    :effect (probabilistic 1/2 (and (not (at-b)) (done)) 1/2 (and (not (at-b)) (at-a)))))
+"""
+RETRY_PROBLEM = """(define (problem retry-1) (:domain retry) (:init (at-a)) (:goal (done)))
+"""
+
+
+def test_time_limit_reaches_the_explicit_solver(tmp_path):
+    # A two-state retry cycle (unit costs; back to the start w.p. 1/2 every two steps):
+    # U = e^{2 lam} / 2 / (1 - e^{2 lam} / 2), finite iff gamma > 2^(-1/2). At gamma = 0.3 the
+    # uncapped solve proves infeasibility; with a time limit already over at the first check
+    # (every 8th sweep) the explicit solve is "undecided" instead.
+    d, pr = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    d.write_text(RETRY_DOMAIN)
+    pr.write_text(RETRY_PROBLEM)
+    lam = -math.log(0.9)
+    e = math.exp(2 * lam) / 2
+    p = riskplan.load([d, pr])  # the explicit model is built once, by the first solve
+    assert riskplan.solve(p, 0.9, method="explicit").certainty_equivalent == pytest.approx(
+        math.log(e / (1 - e)) / lam, rel=1e-9)
+    proven = riskplan.solve(p, 0.3, method="explicit")
+    assert not proven.feasible and "infeasible" in proven.message
+    assert proven.min_feasible_gamma == pytest.approx(2 ** -0.5, abs=1e-5)
+    stopped = riskplan.solve(p, 0.3, method="explicit", time_limit=1e-9)
+    assert not stopped.feasible
+    assert "time_limit_s" in stopped.message and "undecided" in stopped.message
+
+
 def test_parse_error_names_file_line_and_column(tmp_path):
     bad = tmp_path / "bad.pddl"
     bad.write_text("(define (domain d)\n  (:predicates (p))\n  (:action a :effect (and (q))))\n")
