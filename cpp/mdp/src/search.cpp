@@ -293,6 +293,9 @@ struct Search {
         expand(s);
         std::uint32_t b;
         res = std::max(res, backup(s, b));
+        // Go on into the new state's greedy successors in this pass (they are tips): on a long
+        // plan the greedy graph grows by a whole path per pass instead of by one state.
+        if (!terminal(s)) stack.push_back({s, b, tbeg[b]});
         return;
       }
       if (terminal(s)) return;

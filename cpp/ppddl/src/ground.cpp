@@ -247,6 +247,49 @@ GE ge_and(std::vector<GE> parts) {
   return out;
 }
 
+void ge_merge_leaf(GE& leaf, const GE& c) {
+  leaf.add.insert(leaf.add.end(), c.add.begin(), c.add.end());
+  leaf.del.insert(leaf.del.end(), c.del.begin(), c.del.end());
+  leaf.tc += c.tc;
+  leaf.rw += c.rw;
+  leaf.cost += c.cost;
+}
+
+// What ge_and() returns for a conjunction whose leaf parts are merged into @p leaf and whose
+// other (non-empty, non-leaf, non-conjunction) parts are @p rest, in order.
+GE ge_finish(GE leaf, std::vector<GE> rest) {
+  auto dedupe = [](std::vector<std::uint32_t>& v) {
+    if (v.size() < 2) return;
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  };
+  dedupe(leaf.add);
+  dedupe(leaf.del);
+  if (!leaf.add.empty() && !leaf.del.empty()) {  // deletes are applied before adds
+    // leaf.del minus leaf.add, both sorted, in place
+    auto out = leaf.del.begin();
+    auto a = leaf.add.begin();
+    for (auto d = leaf.del.begin(); d != leaf.del.end(); ++d) {
+      while (a != leaf.add.end() && *a < *d) ++a;
+      if (a != leaf.add.end() && *a == *d) continue;
+      *out++ = *d;
+    }
+    leaf.del.erase(out, leaf.del.end());
+  }
+  if (rest.empty()) return leaf;
+  GE out;
+  out.kind = GE::And;
+  if (ge_is_empty(leaf)) {
+    out.ch = std::move(rest);
+  } else {
+    out.ch.reserve(rest.size() + 1);
+    out.ch.push_back(std::move(leaf));
+    for (auto& r : rest) out.ch.push_back(std::move(r));
+  }
+  if (out.ch.size() == 1) return std::move(out.ch[0]);
+  return out;
+}
+
 /// Open-addressing map from a ground atom (predicate id, argument object ids) to a number:
 /// grounding looks atoms up once per literal of every ground action, so without allocating.
 class AtomTable {
@@ -464,12 +507,67 @@ class Grounder {
     for (const auto& t : atom.args) args_.push_back(resolve(t, atom.location));
   }
 
+  // Pre-resolved atoms. An atom of the AST is always instantiated under the same shape of binding
+  // stack (parameters in order, then the enclosing quantifiers' variables, innermost last), so
+  // each variable term resolves to a fixed position of binding_ and each constant to a fixed
+  // object: looked up by name once per atom, not once per ground action.
+  struct AtomPlan {
+    std::uint32_t pred = 0;
+    std::uint32_t begin = 0, count = 0;  // into plan_codes_
+    bool ok = true;                      // false: some term does not resolve (resolve() throws)
+  };
+  std::unordered_map<const Atom*, std::uint32_t> atom_plan_of_;
+  std::vector<AtomPlan> atom_plans_;
+  std::vector<std::int64_t> plan_codes_;  // >= 0: position in binding_; < 0: -(object + 1)
+
+  const AtomPlan& atom_plan(const Atom& atom) {
+    auto it = atom_plan_of_.find(&atom);
+    if (it != atom_plan_of_.end()) return atom_plans_[it->second];
+    AtomPlan p;
+    p.pred = pred_of(atom.predicate);
+    p.begin = static_cast<std::uint32_t>(plan_codes_.size());
+    p.count = static_cast<std::uint32_t>(atom.args.size());
+    for (const auto& t : atom.args) {
+      std::int64_t code = 0;
+      if (t.is_variable()) {
+        std::size_t i = binding_.size();
+        while (i > 0 && binding_[i - 1].first != t.name) --i;
+        if (i == 0) p.ok = false;
+        else code = static_cast<std::int64_t>(i - 1);
+      } else {
+        auto o = obj_index_.find(t.name);
+        if (o == obj_index_.end()) p.ok = false;
+        else code = -static_cast<std::int64_t>(o->second) - 1;
+      }
+      plan_codes_.push_back(code);
+    }
+    atom_plan_of_.emplace(&atom, static_cast<std::uint32_t>(atom_plans_.size()));
+    atom_plans_.push_back(p);
+    return atom_plans_.back();
+  }
+
+  /// Resolves @p atom into args_ and returns its predicate id (throws like resolve()).
+  std::uint32_t resolve_atom(const Atom& atom) {
+    const AtomPlan& p = atom_plan(atom);
+    if (!p.ok) {
+      resolve_args(atom);  // throws the error that names the term
+      return p.pred;
+    }
+    args_.clear();
+    for (std::uint32_t i = 0; i < p.count; ++i) {
+      const std::int64_t c = plan_codes_[p.begin + i];
+      args_.push_back(c >= 0 ? binding_[static_cast<std::size_t>(c)].second : static_cast<std::uint32_t>(-(c + 1)));
+    }
+    return p.pred;
+  }
+
   void setup();
   void mark_fluent_predicates(const Effect& e);
   GF inst_cond(const Condition& c);
   template <class F>
   void for_each_binding(const std::vector<TypedName>& vars, std::size_t i, F&& f);
   GE inst_effect(const Effect& e);
+  void inst_effect_into(const Effect& e, GE& leaf, std::vector<GE>& rest);
   double eval_amount(const NumericExpr& x);
   void ground_schema(const Action& a);
 };
@@ -548,8 +646,7 @@ GF Grounder::inst_cond(const Condition& c) {
     case Condition::Kind::True: return gf_const(true);
     case Condition::Kind::False: return gf_const(false);
     case Condition::Kind::Atom: {
-      resolve_args(c.atom);
-      std::uint32_t p = pred_of(c.atom.predicate);
+      const std::uint32_t p = resolve_atom(c.atom);
       if (pred_static_[p]) return gf_const(static_true_.find(p, args_.data(), args_.size()) != AtomTable::kMissing);
       GF f;
       f.kind = GF::Atom;
@@ -565,16 +662,26 @@ GF Grounder::inst_cond(const Condition& c) {
       return gf_not(inst_cond(c.children[0]));
     case Condition::Kind::And:
     case Condition::Kind::Or: {
+      // gf_junction built in place: constants dropped or absorbing, same-kind children flattened
       const bool is_and = c.kind == Condition::Kind::And;
-      std::vector<GF> parts;
-      parts.reserve(c.children.size());
+      const GF::Kind kind = is_and ? GF::And : GF::Or;
+      GF f;
+      f.kind = kind;
+      f.ch.reserve(c.children.size());
       for (const auto& ch : c.children) {
         GF g = inst_cond(ch);
         if (is_and && g.kind == GF::False) return g;
         if (!is_and && g.kind == GF::True) return g;
-        parts.push_back(std::move(g));
+        if (g.kind == (is_and ? GF::True : GF::False)) continue;
+        if (g.kind == kind) {
+          for (auto& x : g.ch) f.ch.push_back(std::move(x));
+        } else {
+          f.ch.push_back(std::move(g));
+        }
       }
-      return gf_junction(is_and ? GF::And : GF::Or, std::move(parts));
+      if (f.ch.empty()) return gf_const(is_and);
+      if (f.ch.size() == 1) return std::move(f.ch[0]);
+      return f;
     }
     case Condition::Kind::Imply: {
       if (c.children.size() != 2) fail(c.location, "'imply' needs exactly two arguments");
@@ -646,38 +753,62 @@ double Grounder::eval_amount(const NumericExpr& x) {
 }
 
 GE Grounder::inst_effect(const Effect& e) {
+  GE leaf;
+  std::vector<GE> rest;
+  inst_effect_into(e, leaf, rest);
+  return ge_finish(std::move(leaf), std::move(rest));
+}
+
+// Instantiates @p e as part of a conjunction: atom changes and cost deltas go into @p leaf,
+// non-empty conditional and probabilistic parts are appended to @p rest. Equivalent to
+// ge_and() over the parts, without building them first: ge_finish(leaf, rest) is what
+// ge_and(parts) returns, including the order in which cost deltas are summed (each nested
+// conjunction sums its own deltas from zero, then adds the sum to its parent's).
+void Grounder::inst_effect_into(const Effect& e, GE& leaf, std::vector<GE>& rest) {
   switch (e.kind) {
     case Effect::Kind::Add:
     case Effect::Kind::Delete: {
-      resolve_args(e.atom);
-      GE g;
-      std::uint32_t a = atom_id(pred_of(e.atom.predicate), args_);
-      (e.kind == Effect::Kind::Add ? g.add : g.del).push_back(a);
-      return g;
+      const std::uint32_t a = atom_id(resolve_atom(e.atom), args_);
+      (e.kind == Effect::Kind::Add ? leaf.add : leaf.del).push_back(a);
+      return;
     }
-    case Effect::Kind::And: {
-      std::vector<GE> parts;
-      parts.reserve(e.children.size());
-      for (const auto& c : e.children) parts.push_back(inst_effect(c));
-      return ge_and(std::move(parts));
+    case Effect::Kind::And:
+    case Effect::Kind::Forall: {
+      if (e.kind == Effect::Kind::Forall && e.children.size() != 1) fail(e.location, "'forall' needs exactly one effect");
+      const double tc0 = leaf.tc, rw0 = leaf.rw, cost0 = leaf.cost;
+      leaf.tc = leaf.rw = leaf.cost = 0;
+      if (e.kind == Effect::Kind::And) {
+        for (const auto& c : e.children) inst_effect_into(c, leaf, rest);
+      } else {
+        for_each_binding(e.variables, 0, [&] { inst_effect_into(e.children[0], leaf, rest); });
+      }
+      leaf.tc = tc0 + leaf.tc;
+      leaf.rw = rw0 + leaf.rw;
+      leaf.cost = cost0 + leaf.cost;
+      return;
     }
     case Effect::Kind::When: {
       if (e.children.size() != 1) fail(e.location, "'when' needs exactly one effect");
       GF c = inst_cond(e.condition);
-      if (c.kind == GF::False) return ge_empty();
+      if (c.kind == GF::False) return;
+      if (c.kind == GF::True) {
+        // the body stands for the when: as a part of the conjunction, nested like a child
+        const double tc0 = leaf.tc, rw0 = leaf.rw, cost0 = leaf.cost;
+        leaf.tc = leaf.rw = leaf.cost = 0;
+        inst_effect_into(e.children[0], leaf, rest);
+        leaf.tc = tc0 + leaf.tc;
+        leaf.rw = rw0 + leaf.rw;
+        leaf.cost = cost0 + leaf.cost;
+        return;
+      }
       GE body = inst_effect(e.children[0]);
-      if (c.kind == GF::True || ge_is_empty(body)) return body;
+      if (ge_is_empty(body)) return;
       GE g;
       g.kind = GE::When;
       g.cond = std::move(c);
       g.ch.push_back(std::move(body));
-      return g;
-    }
-    case Effect::Kind::Forall: {
-      if (e.children.size() != 1) fail(e.location, "'forall' needs exactly one effect");
-      std::vector<GE> parts;
-      for_each_binding(e.variables, 0, [&] { parts.push_back(inst_effect(e.children[0])); });
-      return ge_and(std::move(parts));
+      rest.push_back(std::move(g));
+      return;
     }
     case Effect::Kind::Probabilistic: {
       // The exact probabilities are the schema's: checked and reduced once per effect node.
@@ -707,10 +838,24 @@ GE Grounder::inst_effect(const Effect& e) {
         g.probs.push_back(ps[i]);
         g.ch.push_back(std::move(body));
       }
-      if (g.ch.empty()) return ge_empty();
-      // a single branch of probability 1 is deterministic
-      if (g.ch.size() == 1 && g.probs[0].n == g.probs[0].d) return std::move(g.ch[0]);
-      return g;
+      if (g.ch.empty()) return;
+      if (g.ch.size() == 1 && g.probs[0].n == g.probs[0].d) {
+        // a single branch of probability 1 is deterministic: merge it like a conjunct
+        GE& b = g.ch[0];
+        if (b.kind == GE::Leaf) {
+          ge_merge_leaf(leaf, b);
+        } else if (b.kind == GE::And) {
+          for (auto& c : b.ch) {
+            if (c.kind == GE::Leaf) ge_merge_leaf(leaf, c);
+            else rest.push_back(std::move(c));
+          }
+        } else {
+          rest.push_back(std::move(b));
+        }
+        return;
+      }
+      rest.push_back(std::move(g));
+      return;
     }
     case Effect::Kind::Increase:
     case Effect::Kind::Decrease:
@@ -724,12 +869,10 @@ GE Grounder::inst_effect(const Effect& e) {
       double v = eval_amount(e.amount);
       if (!std::isfinite(v)) fail(e.location, "non-finite amount");
       if (e.kind == Effect::Kind::Decrease) v = -v;
-      GE g;
-      (f == "reward" ? g.rw : g.tc) = v;
-      return g;
+      (f == "reward" ? leaf.rw : leaf.tc) += v;
+      return;
     }
   }
-  return ge_empty();
 }
 
 // Collects top-level conjuncts of a condition.

@@ -517,7 +517,11 @@ class Evaluator {
     }
     // Full h_max once (propagate stops at the goal; finish so every reachable unit has its
     // pcf); after each cut only the decreases it causes are propagated (costs only go down).
-    if (propagate(rc_, false) == kInf) return kInf;
+    const double hmax0 = propagate(rc_, false);
+    if (hmax0 == kInf) return kInf;
+    // The seeds may already cover the goal (residual h_max 0, common for landmark inheritance):
+    // then no cut is needed, nor the rest of the h_max pass.
+    if (hmax0 <= eps) return h;
     finish_hmax();
     for (std::size_t iter = 0; iter <= rc_.size() + 1; ++iter) {
       if (iter > 0) decrease_hmax();
