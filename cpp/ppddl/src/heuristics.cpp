@@ -517,10 +517,11 @@ class Evaluator {
     }
     // Full h_max once (propagate stops at the goal; finish so every reachable unit has its
     // pcf); after each cut only the decreases it causes are propagated (costs only go down).
+    // The seeds may already cover the goal (residual h_max 0, common for landmark inheritance):
+    // then no cut is needed, nor an h_max pass; a search over zero-cost units tells.
+    if (n_seed > 0 && zero_cost_reaches_goal()) return h;
     const double hmax0 = propagate(rc_, false);
     if (hmax0 == kInf) return kInf;
-    // The seeds may already cover the goal (residual h_max 0, common for landmark inheritance):
-    // then no cut is needed, nor the rest of the h_max pass.
     if (hmax0 <= eps) return h;
     finish_hmax();
     for (std::size_t iter = 0; iter <= rc_.size() + 1; ++iter) {
@@ -586,6 +587,34 @@ class Evaluator {
       if (pool && ids) ids->push_back(pool->add(m, cut_));
     }
     return h;
+  }
+
+  // Whether the goal fact is reachable from the loaded state through units whose owner's residual
+  // cost rc_ is exactly 0, i.e. whether h_max under rc_ is 0 (then propagate(rc_) returns 0).
+  bool zero_cost_reaches_goal() {
+    const RelaxedTask& t = *t_;
+    for (std::size_t u = 0; u < t.units.size(); ++u) remaining_[u] = t.units[u].pre_count;
+    for (auto f : init_)
+      for (std::uint32_t k = t.neg_of_begin[f]; k < t.neg_of_begin[f + 1]; ++k) remaining_[t.neg_of[k]] = kDisabled;
+    std::fill(before_.begin(), before_.end(), 0);
+    stack_.clear();
+    for (auto f : init_)
+      if (!before_[f]) before_[f] = 1, stack_.push_back(f);
+    while (!stack_.empty()) {
+      const std::uint32_t f = stack_.back();
+      stack_.pop_back();
+      if (f == t.goal_fact) return true;
+      for (std::uint32_t k = t.pre_of_begin[f]; k < t.pre_of_begin[f + 1]; ++k) {
+        const std::uint32_t u = t.pre_of[k];
+        const auto& unit = t.units[u];
+        if (rc_[unit.owner] != 0 || remaining_[u] == 0 || --remaining_[u] != 0) continue;
+        for (std::uint32_t i = 0; i < unit.add_count; ++i) {
+          const std::uint32_t q = t.add[unit.add_begin + i];
+          if (!before_[q]) before_[q] = 1, stack_.push_back(q);
+        }
+      }
+    }
+    return false;
   }
 
   // After the costs of the owners in cut_ went down: lowers the h_max values that depend on
