@@ -1508,6 +1508,13 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
     c.pre = comp.cond(a.pre);
     c.effect = comp.effect(a.eff);
     c.simple = impl->enodes[c.effect].kind == detail::ENode::Leaf;
+    c.deterministic = !impl->has_prob(c.effect);
+    if (!c.deterministic) {
+      const detail::ENode& root = impl->enodes[c.effect];
+      if (!impl->has_when(c.effect)) c.independent = static_cast<std::int32_t>(c.effect);
+      else if (root.kind == detail::ENode::When && !impl->has_when(impl->echildren[root.begin]))
+        c.independent = static_cast<std::int32_t>(impl->echildren[root.begin]);
+    }
     c.base_cost = mode == 0 ? 1.0 : 0.0;
     c.min_cost = c.base_cost + min_cost(a.eff);
     if (c.min_cost < 0) st.negative_costs = true;

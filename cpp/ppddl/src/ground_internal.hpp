@@ -61,6 +61,11 @@ struct CAction {
   std::uint32_t pre = 0;  // index into conds
   std::uint32_t effect = 0;  // ENode root
   bool simple = false;       // effect is a single leaf
+  bool deterministic = false;  // effect has no probabilistic node (one outcome in every state)
+  /// An effect node whose outcome distribution does not depend on the state (no `when` below
+  /// it): the whole effect, or the body of a root `when`; -1 when none. Its entries are
+  /// computed once per action (GroundModel::Impl::ecache_*).
+  std::int32_t independent = -1;
   double base_cost = 0;      // added to every outcome (1 with unit costs)
   double min_cost = 0;       // minimum outcome cost
 };
@@ -112,11 +117,13 @@ struct GroundModel::Impl {
   std::vector<std::uint64_t> dm;
   std::vector<std::uint64_t> tmp_state;
   std::vector<std::uint64_t> succ;
+  std::vector<std::uint64_t> det_masks;  // add, delete masks of eval_deterministic (2 W words)
   std::vector<std::uint32_t> idx;
   struct Succ {
     mdp::StateId target;
     double cost;
     detail::Q p;
+    double pd = 0;  // p as a double (cached entries)
   };
   std::vector<Succ> succs;
   std::vector<detail::Q> mp;
@@ -133,6 +140,18 @@ struct GroundModel::Impl {
   void compute_applicable(mdp::StateId s);
   void build_app_index();
   void eval_effect(std::uint32_t node, const std::uint64_t* s, const std::string& action);
+  /// A deterministic effect (no Prob node): ORs its add and delete masks into @p add / @p del
+  /// and returns its cost, summed in the order eval_effect() sums it.
+  double eval_deterministic(std::uint32_t node, const std::uint64_t* s, std::uint64_t* add, std::uint64_t* del) const;
+  bool has_prob(std::uint32_t node) const;
+  bool has_when(std::uint32_t node) const;
+  // Per action: the entries (exact probability, its double, cost, add and delete masks) of its
+  // `independent` node, filled on first use; ecache_off[a] is kNoCache until then.
+  static constexpr std::uint32_t kNoCache = ~std::uint32_t{0};
+  std::vector<std::uint32_t> ecache_off, ecache_count;
+  std::vector<detail::Q> ecache_p;
+  std::vector<double> ecache_pd, ecache_c;
+  std::vector<std::uint64_t> ecache_m;
   void merge_entries(std::size_t base, const std::string& action);
   void push_entry(const detail::Q& p, double cost, const std::uint64_t* add, const std::uint64_t* del);
 };

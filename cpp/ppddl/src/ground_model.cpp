@@ -139,7 +139,7 @@ void GroundModel::Impl::compute_applicable(mdp::StateId s) {
           if (eval(conds[actions[a].pre], w)) app_scratch.push_back(a);
         }
       }
-    std::sort(app_scratch.begin(), app_scratch.end());
+    if (!std::is_sorted(app_scratch.begin(), app_scratch.end())) std::sort(app_scratch.begin(), app_scratch.end());
     app.insert(app.end(), app_scratch.begin(), app_scratch.end());
     count = static_cast<std::uint32_t>(app_scratch.size());
   }
@@ -265,6 +265,48 @@ void GroundModel::Impl::eval_effect(std::uint32_t node, const std::uint64_t* s, 
   }
 }
 
+bool GroundModel::Impl::has_prob(std::uint32_t node) const {
+  const detail::ENode& n = enodes[node];
+  if (n.kind == detail::ENode::Prob) return true;
+  if (n.kind == detail::ENode::Leaf) return false;
+  for (std::uint32_t i = 0; i < n.count; ++i)
+    if (has_prob(echildren[n.begin + i])) return true;
+  return false;
+}
+
+bool GroundModel::Impl::has_when(std::uint32_t node) const {
+  const detail::ENode& n = enodes[node];
+  if (n.kind == detail::ENode::When) return true;
+  if (n.kind == detail::ENode::Leaf) return false;
+  for (std::uint32_t i = 0; i < n.count; ++i)
+    if (has_when(echildren[n.begin + i])) return true;
+  return false;
+}
+
+double GroundModel::Impl::eval_deterministic(std::uint32_t node, const std::uint64_t* s, std::uint64_t* add,
+                                             std::uint64_t* del) const {
+  const detail::ENode& n = enodes[node];
+  switch (n.kind) {
+    case detail::ENode::Leaf: {
+      const std::uint64_t* m = masks.data() + n.mask_off;
+      for (std::size_t w = 0; w < W; ++w) {
+        add[w] |= m[w];
+        del[w] |= m[W + w];
+      }
+      return n.cost;
+    }
+    case detail::ENode::When:
+      return eval(conds[n.cond], s) ? eval_deterministic(echildren[n.begin], s, add, del) : 0.0;
+    case detail::ENode::And: {
+      double c = 0.0;  // eval_effect: an entry of cost 0, plus each child's in turn
+      for (std::uint32_t i = 0; i < n.count; ++i) c += eval_deterministic(echildren[n.begin + i], s, add, del);
+      return c;
+    }
+    case detail::ENode::Prob: break;
+  }
+  throw std::logic_error("GroundModel: eval_deterministic on a probabilistic effect");
+}
+
 GroundModel::GroundModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 GroundModel::~GroundModel() = default;
 
@@ -287,6 +329,8 @@ std::size_t GroundModel::num_actions(mdp::StateId s) {
 }
 
 std::size_t GroundModel::action_index(mdp::StateId s, std::size_t a) {
+  if (s < impl_->app_off.size() && impl_->app_off[s] != kNotComputed && a < impl_->app_count[s])
+    return impl_->app[impl_->app_off[s] + a];  // the common case: applicable actions known
   if (a >= num_actions(s)) throw std::out_of_range("GroundModel: action index out of range");
   return impl_->app[impl_->app_off[s] + a];
 }
@@ -306,20 +350,86 @@ void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outco
     out.push_back(mdp::Outcome{m.intern(m.succ.data()), 1.0, act.base_cost + n.cost});
     return;
   }
+  if (act.deterministic) {
+    // One outcome of probability 1: masks and cost straight from the effect tree (no rationals).
+    m.det_masks.assign(2 * W, 0);
+    const double c = m.eval_deterministic(act.effect, m.tmp_state.data(), m.det_masks.data(), m.det_masks.data() + W);
+    for (std::size_t w = 0; w < W; ++w) m.succ[w] = (m.tmp_state[w] & ~m.det_masks[W + w]) | m.det_masks[w];
+    out.push_back(mdp::Outcome{m.intern(m.succ.data()), 1.0, act.base_cost + c});
+    return;
+  }
+  if (const detail::ENode& root = m.enodes[act.effect]; root.kind == detail::ENode::When && !m.eval(m.conds[root.cond], m.tmp_state.data())) {
+    // a conditional effect whose condition is false: the state stays, at the base cost
+    out.push_back(mdp::Outcome{m.intern(m.tmp_state.data()), 1.0, act.base_cost + 0.0});
+    return;
+  }
+  auto sort_succs = [&] {
+    std::sort(m.succs.begin(), m.succs.end(), [](const Impl::Succ& x, const Impl::Succ& y) {
+      return x.target != y.target ? x.target < y.target : x.cost < y.cost;
+    });
+  };
+  auto check_total = [&](const Q& total) {
+    if (total.n != total.d)
+      throw std::logic_error("GroundModel: outcome probabilities of " + act.label + " sum to " +
+                             detail::q_str(total));
+  };
+  m.succs.clear();
+  if (act.independent >= 0) {
+    // The distribution of the effect (of its root `when`'s body) is the same in every state:
+    // its entries are computed once, checked to sum to 1, and applied to each state.
+    const std::size_t ai = m.app[m.app_off[s] + a];
+    if (m.ecache_off.empty()) {
+      m.ecache_off.assign(m.actions.size(), Impl::kNoCache);
+      m.ecache_count.assign(m.actions.size(), 0);
+    }
+    if (m.ecache_off[ai] == Impl::kNoCache) {
+      m.dp.clear();
+      m.dc.clear();
+      m.dm.clear();
+      m.eval_effect(static_cast<std::uint32_t>(act.independent), m.tmp_state.data(), act.label);
+      Q total;
+      for (const Q& p : m.dp) total = detail::q_add(total, p, act.label);
+      check_total(total);
+      m.ecache_off[ai] = static_cast<std::uint32_t>(m.ecache_c.size());
+      m.ecache_count[ai] = static_cast<std::uint32_t>(m.dp.size());
+      for (std::size_t j = 0; j < m.dp.size(); ++j) {
+        m.ecache_p.push_back(m.dp[j]);
+        m.ecache_pd.push_back(detail::q_to_double(m.dp[j]));
+        m.ecache_c.push_back(m.dc[j]);
+      }
+      m.ecache_m.insert(m.ecache_m.end(), m.dm.begin(), m.dm.end());
+    }
+    const std::size_t off = m.ecache_off[ai], cnt = m.ecache_count[ai];
+    for (std::size_t j = off; j < off + cnt; ++j) {
+      const std::uint64_t* add = m.ecache_m.data() + j * 2 * W;
+      const std::uint64_t* del = add + W;
+      for (std::size_t w = 0; w < W; ++w) m.succ[w] = (m.tmp_state[w] & ~del[w]) | add[w];
+      m.succs.push_back(Impl::Succ{m.intern(m.succ.data()), act.base_cost + m.ecache_c[j], m.ecache_p[j], m.ecache_pd[j]});
+    }
+    sort_succs();
+    Q cur;
+    for (const Impl::Succ& x : m.succs) {
+      if (!out.empty() && out.back().target == x.target && out.back().cost == x.cost) {
+        cur = detail::q_add(cur, x.p, act.label);
+        out.back().probability = detail::q_to_double(cur);
+      } else {
+        cur = x.p;
+        out.push_back(mdp::Outcome{x.target, x.pd, x.cost});
+      }
+    }
+    return;
+  }
   m.dp.clear();
   m.dc.clear();
   m.dm.clear();
   m.eval_effect(act.effect, m.tmp_state.data(), act.label);
-  m.succs.clear();
   for (std::size_t j = 0; j < m.dp.size(); ++j) {
     const std::uint64_t* add = m.dm.data() + j * 2 * W;
     const std::uint64_t* del = add + W;
     for (std::size_t w = 0; w < W; ++w) m.succ[w] = (m.tmp_state[w] & ~del[w]) | add[w];
     m.succs.push_back(Impl::Succ{m.intern(m.succ.data()), act.base_cost + m.dc[j], m.dp[j]});
   }
-  std::sort(m.succs.begin(), m.succs.end(), [](const Impl::Succ& x, const Impl::Succ& y) {
-    return x.target != y.target ? x.target < y.target : x.cost < y.cost;
-  });
+  sort_succs();
   Q total, cur;
   for (const Impl::Succ& x : m.succs) {
     total = detail::q_add(total, x.p, act.label);
@@ -331,9 +441,7 @@ void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outco
       out.push_back(mdp::Outcome{x.target, detail::q_to_double(x.p), x.cost});
     }
   }
-  if (total.n != total.d)
-    throw std::logic_error("GroundModel: outcome probabilities of " + act.label + " sum to " +
-                           detail::q_str(total));
+  check_total(total);
 }
 
 std::string GroundModel::action_label(mdp::StateId s, std::size_t a) {
@@ -357,11 +465,16 @@ bool GroundModel::holds(mdp::StateId s, std::size_t atom) const {
 }
 
 std::string GroundModel::state_label(mdp::StateId s) {
+  impl_->ensure_initialized();
+  if (s >= impl_->goal_flag.size()) throw std::out_of_range("GroundModel::true_atoms: unknown state");
   std::string out;
-  for (const auto& a : true_atoms(s)) {
-    if (!out.empty()) out += ' ';
-    out += a;
-  }
+  const std::uint64_t* w = impl_->state(s);
+  for (std::size_t wi = 0; wi < impl_->W; ++wi)
+    for (std::uint64_t x = w[wi]; x != 0; x &= x - 1) {
+      const std::size_t i = 64 * wi + static_cast<std::size_t>(__builtin_ctzll(x));
+      if (!out.empty()) out += ' ';
+      out += impl_->atom_names[i];
+    }
   return out;
 }
 
