@@ -74,8 +74,10 @@ mdp::StateId GroundModel::Impl::intern(const std::uint64_t* words) {
   const std::size_t mask = table.size() - 1;
   std::size_t h = hash_words(words, W) & mask;
   while (table[h] != kEmpty) {
-    if (std::memcmp(states.data() + std::size_t(table[h]) * W, words, W * sizeof(std::uint64_t)) == 0)
-      return table[h];
+    const std::uint64_t* x = states.data() + std::size_t(table[h]) * W;
+    std::size_t w = 0;
+    while (w < W && x[w] == words[w]) ++w;
+    if (w == W) return table[h];
     h = (h + 1) & mask;
   }
   if (n >= kEmpty - 1) throw std::length_error("GroundModel: more than 2^32-2 states");
@@ -339,8 +341,12 @@ void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outco
   Impl& m = *impl_;
   const detail::CAction& act = m.actions[action_index(s, a)];
   const std::size_t W = m.W;
-  m.tmp_state.assign(m.state(s), m.state(s) + W);  // interning may move the state store
-  m.succ.resize(W);
+  if (m.tmp_state.size() != W) {
+    m.tmp_state.resize(W);
+    m.succ.resize(W);
+    m.det_masks.resize(2 * W);
+  }
+  std::memcpy(m.tmp_state.data(), m.state(s), W * sizeof(std::uint64_t));  // interning may move the state store
   out.clear();
   if (act.simple) {
     const detail::ENode& n = m.enodes[act.effect];
@@ -352,7 +358,7 @@ void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outco
   }
   if (act.deterministic) {
     // One outcome of probability 1: masks and cost straight from the effect tree (no rationals).
-    m.det_masks.assign(2 * W, 0);
+    std::fill(m.det_masks.begin(), m.det_masks.end(), 0);
     const double c = m.eval_deterministic(act.effect, m.tmp_state.data(), m.det_masks.data(), m.det_masks.data() + W);
     for (std::size_t w = 0; w < W; ++w) m.succ[w] = (m.tmp_state[w] & ~m.det_masks[W + w]) | m.det_masks[w];
     out.push_back(mdp::Outcome{m.intern(m.succ.data()), 1.0, act.base_cost + c});
