@@ -516,13 +516,34 @@ class Grounder {
     std::uint32_t begin = 0, count = 0;  // into plan_codes_
     bool ok = true;                      // false: some term does not resolve (resolve() throws)
   };
-  std::unordered_map<const Atom*, std::uint32_t> atom_plan_of_;
+  // open addressing on the AST address: (key, plan index), size a power of two
+  std::vector<std::pair<const Atom*, std::uint32_t>> atom_plan_of_;
   std::vector<AtomPlan> atom_plans_;
   std::vector<std::int64_t> plan_codes_;  // >= 0: position in binding_; < 0: -(object + 1)
 
+  static std::size_t ptr_hash(const Atom* a) {
+    return static_cast<std::size_t>((reinterpret_cast<std::uintptr_t>(a) >> 3) * 0x9E3779B97F4A7C15ull >> 20);
+  }
+  void plan_insert(const Atom* a, std::uint32_t index) {
+    if ((atom_plans_.size() + 1) * 2 > atom_plan_of_.size()) {
+      std::vector<std::pair<const Atom*, std::uint32_t>> old(std::max<std::size_t>(64, 2 * atom_plan_of_.size()),
+                                                             {nullptr, 0});
+      old.swap(atom_plan_of_);
+      for (const auto& e : old)
+        if (e.first) plan_insert(e.first, e.second);
+    }
+    const std::size_t mask = atom_plan_of_.size() - 1;
+    std::size_t h = ptr_hash(a) & mask;
+    while (atom_plan_of_[h].first) h = (h + 1) & mask;
+    atom_plan_of_[h] = {a, index};
+  }
+
   const AtomPlan& atom_plan(const Atom& atom) {
-    auto it = atom_plan_of_.find(&atom);
-    if (it != atom_plan_of_.end()) return atom_plans_[it->second];
+    if (!atom_plan_of_.empty()) {
+      const std::size_t mask = atom_plan_of_.size() - 1;
+      for (std::size_t h = ptr_hash(&atom) & mask; atom_plan_of_[h].first; h = (h + 1) & mask)
+        if (atom_plan_of_[h].first == &atom) return atom_plans_[atom_plan_of_[h].second];
+    }
     AtomPlan p;
     p.pred = pred_of(atom.predicate);
     p.begin = static_cast<std::uint32_t>(plan_codes_.size());
@@ -541,7 +562,7 @@ class Grounder {
       }
       plan_codes_.push_back(code);
     }
-    atom_plan_of_.emplace(&atom, static_cast<std::uint32_t>(atom_plans_.size()));
+    plan_insert(&atom, static_cast<std::uint32_t>(atom_plans_.size()));
     atom_plans_.push_back(p);
     return atom_plans_.back();
   }
@@ -568,6 +589,7 @@ class Grounder {
   void for_each_binding(const std::vector<TypedName>& vars, std::size_t i, F&& f);
   GE inst_effect(const Effect& e);
   void inst_effect_into(const Effect& e, GE& leaf, std::vector<GE>& rest);
+  void inst_when_into(const Effect& e, GF c, GE& leaf, std::vector<GE>& rest);
   double eval_amount(const NumericExpr& x);
   void ground_schema(const Action& a);
 };
@@ -789,25 +811,7 @@ void Grounder::inst_effect_into(const Effect& e, GE& leaf, std::vector<GE>& rest
     }
     case Effect::Kind::When: {
       if (e.children.size() != 1) fail(e.location, "'when' needs exactly one effect");
-      GF c = inst_cond(e.condition);
-      if (c.kind == GF::False) return;
-      if (c.kind == GF::True) {
-        // the body stands for the when: as a part of the conjunction, nested like a child
-        const double tc0 = leaf.tc, rw0 = leaf.rw, cost0 = leaf.cost;
-        leaf.tc = leaf.rw = leaf.cost = 0;
-        inst_effect_into(e.children[0], leaf, rest);
-        leaf.tc = tc0 + leaf.tc;
-        leaf.rw = rw0 + leaf.rw;
-        leaf.cost = cost0 + leaf.cost;
-        return;
-      }
-      GE body = inst_effect(e.children[0]);
-      if (ge_is_empty(body)) return;
-      GE g;
-      g.kind = GE::When;
-      g.cond = std::move(c);
-      g.ch.push_back(std::move(body));
-      rest.push_back(std::move(g));
+      inst_when_into(e, inst_cond(e.condition), leaf, rest);
       return;
     }
     case Effect::Kind::Probabilistic: {
@@ -833,10 +837,20 @@ void Grounder::inst_effect_into(const Effect& e, GE& leaf, std::vector<GE>& rest
       g.kind = GE::Prob;
       for (std::size_t i = 0; i < e.children.size(); ++i) {
         if (ps[i].n == 0) continue;
-        GE body = inst_effect(e.children[i]);
-        if (ge_is_empty(body)) continue;  // an empty branch is part of the "no change" mass
+        const Effect& ch = e.children[i];
+        GE bl;
+        std::vector<GE> br;
+        if (ch.kind == Effect::Kind::When) {  // (the common case of a false condition builds nothing)
+          if (ch.children.size() != 1) fail(ch.location, "'when' needs exactly one effect");
+          GF c = inst_cond(ch.condition);
+          if (c.kind == GF::False) continue;
+          inst_when_into(ch, std::move(c), bl, br);
+        } else {
+          inst_effect_into(ch, bl, br);
+        }
+        if (br.empty() && ge_is_empty(bl)) continue;  // an empty branch is part of the "no change" mass
         g.probs.push_back(ps[i]);
-        g.ch.push_back(std::move(body));
+        g.ch.push_back(ge_finish(std::move(bl), std::move(br)));
       }
       if (g.ch.empty()) return;
       if (g.ch.size() == 1 && g.probs[0].n == g.probs[0].d) {
@@ -873,6 +887,28 @@ void Grounder::inst_effect_into(const Effect& e, GE& leaf, std::vector<GE>& rest
       return;
     }
   }
+}
+
+// The part of inst_effect_into() for a `when` whose condition instantiated to @p c.
+void Grounder::inst_when_into(const Effect& e, GF c, GE& leaf, std::vector<GE>& rest) {
+  if (c.kind == GF::False) return;
+  if (c.kind == GF::True) {
+    // the body stands for the when: as a part of the conjunction, nested like a child
+    const double tc0 = leaf.tc, rw0 = leaf.rw, cost0 = leaf.cost;
+    leaf.tc = leaf.rw = leaf.cost = 0;
+    inst_effect_into(e.children[0], leaf, rest);
+    leaf.tc = tc0 + leaf.tc;
+    leaf.rw = rw0 + leaf.rw;
+    leaf.cost = cost0 + leaf.cost;
+    return;
+  }
+  GE body = inst_effect(e.children[0]);
+  if (ge_is_empty(body)) return;
+  GE g;
+  g.kind = GE::When;
+  g.cond = std::move(c);
+  g.ch.push_back(std::move(body));
+  rest.push_back(std::move(g));
 }
 
 // Collects top-level conjuncts of a condition.

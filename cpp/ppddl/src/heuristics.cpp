@@ -169,6 +169,7 @@ class RelaxedTask {
  private:
   const GroundModel::Impl& m_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> neg_lits_;  // (fact, unit) while building
+  std::vector<std::uint32_t> adds_scratch_;
 
   bool leaf_empty(const detail::ENode& e) const {
     for (std::size_t w = 0; w < 2 * m_.W; ++w)
@@ -210,19 +211,16 @@ class RelaxedTask {
     return 0.0;
   }
 
-  void add_unit(std::vector<std::uint32_t> p, const std::vector<std::uint32_t>& adds, std::uint32_t owner) {
+  void add_unit(const std::vector<std::uint32_t>& p, const std::vector<std::uint32_t>& adds, std::uint32_t owner) {
     const auto ui = static_cast<std::uint32_t>(units.size());
-    std::size_t keep = 0;
-    for (std::uint32_t f : p) {
-      if (f & kNegBit) neg_lits_.emplace_back(f & ~kNegBit, ui);
-      else p[keep++] = f;
-    }
-    p.resize(keep);
-    if (p.empty()) p.push_back(true_fact);
     Unit u;
     u.pre_begin = static_cast<std::uint32_t>(pre.size());
-    u.pre_count = static_cast<std::uint32_t>(p.size());
-    pre.insert(pre.end(), p.begin(), p.end());
+    for (std::uint32_t f : p) {
+      if (f & kNegBit) neg_lits_.emplace_back(f & ~kNegBit, ui);
+      else pre.push_back(f);
+    }
+    if (pre.size() == u.pre_begin) pre.push_back(true_fact);
+    u.pre_count = static_cast<std::uint32_t>(pre.size() - u.pre_begin);
     u.add_begin = static_cast<std::uint32_t>(add.size());
     u.add_count = static_cast<std::uint32_t>(adds.size());
     add.insert(add.end(), adds.begin(), adds.end());
@@ -297,7 +295,8 @@ class RelaxedTask {
     std::sort(lits.begin(), lits.end(), [](std::uint32_t a, std::uint32_t b) {
       return (a & ~kNegBit) != (b & ~kNegBit) ? (a & ~kNegBit) < (b & ~kNegBit) : a < b;
     });
-    Dnf d{lits};
+    Dnf d;
+    d.push_back(std::move(lits));
     if (c.formula >= 0) d = dnf_and(d, formula_dnf(static_cast<std::uint32_t>(c.formula)));
     return d;
   }
@@ -306,7 +305,8 @@ class RelaxedTask {
     const detail::ENode& e = m_.enodes[node];
     switch (e.kind) {
       case detail::ENode::Leaf: {
-        std::vector<std::uint32_t> adds;
+        std::vector<std::uint32_t>& adds = adds_scratch_;
+        adds.clear();
         for (std::size_t w = 0; w < m_.W; ++w)
           for (std::uint64_t x = m_.masks[e.mask_off + w]; x != 0; x &= x - 1)
             adds.push_back(static_cast<std::uint32_t>(64 * w + static_cast<std::size_t>(__builtin_ctzll(x))));
@@ -410,6 +410,8 @@ class Evaluator {
   std::vector<char> zone_, before_, owner_mark_;
   std::vector<double> lm_sum_;  // LM-cut: total cost of the landmarks containing each action
   std::vector<std::uint32_t> lm_touched_;
+  std::vector<std::uint32_t> zc_stamp_, zc_remaining_;  // zero_cost_reaches_goal()
+  std::uint32_t zc_epoch_ = 0;
   static constexpr std::uint32_t kDisabled = 0x40000000u;  // never counts down to 0
   using Entry = std::pair<double, std::uint32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue_;
@@ -593,9 +595,21 @@ class Evaluator {
   // cost rc_ is exactly 0, i.e. whether h_max under rc_ is 0 (then propagate(rc_) returns 0).
   bool zero_cost_reaches_goal() {
     const RelaxedTask& t = *t_;
-    for (std::size_t u = 0; u < t.units.size(); ++u) remaining_[u] = t.units[u].pre_count;
+    // remaining preconditions per unit, (re)initialised on first touch in this call (epoch)
+    if (zc_stamp_.size() != t.units.size() || ++zc_epoch_ == 0) {
+      zc_stamp_.assign(t.units.size(), 0);
+      zc_remaining_.assign(t.units.size(), 0);
+      zc_epoch_ = 1;
+    }
+    auto remaining = [&](std::uint32_t u) -> std::uint32_t& {
+      if (zc_stamp_[u] != zc_epoch_) {
+        zc_stamp_[u] = zc_epoch_;
+        zc_remaining_[u] = t.units[u].pre_count;
+      }
+      return zc_remaining_[u];
+    };
     for (auto f : init_)
-      for (std::uint32_t k = t.neg_of_begin[f]; k < t.neg_of_begin[f + 1]; ++k) remaining_[t.neg_of[k]] = kDisabled;
+      for (std::uint32_t k = t.neg_of_begin[f]; k < t.neg_of_begin[f + 1]; ++k) remaining(t.neg_of[k]) = kDisabled;
     std::fill(before_.begin(), before_.end(), 0);
     stack_.clear();
     for (auto f : init_)
@@ -607,7 +621,9 @@ class Evaluator {
       for (std::uint32_t k = t.pre_of_begin[f]; k < t.pre_of_begin[f + 1]; ++k) {
         const std::uint32_t u = t.pre_of[k];
         const auto& unit = t.units[u];
-        if (rc_[unit.owner] != 0 || remaining_[u] == 0 || --remaining_[u] != 0) continue;
+        if (rc_[unit.owner] != 0) continue;
+        std::uint32_t& r = remaining(u);
+        if (r == 0 || --r != 0) continue;
         for (std::uint32_t i = 0; i < unit.add_count; ++i) {
           const std::uint32_t q = t.add[unit.add_begin + i];
           if (!before_[q]) before_[q] = 1, stack_.push_back(q);
