@@ -1419,6 +1419,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   }
   instantiated_ = ground_.size();
   std::vector<SchemaAction> acts;
+  acts.reserve(ground_.size());
   for (std::size_t i = 0; i < ground_.size(); ++i)
     if (applicable[i]) acts.push_back(std::move(ground_[i]));
   ground_.clear();
@@ -1470,14 +1471,19 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
     refold |= changed;
     auto keep = [&](std::uint32_t a) { return relevant[a] != 0; };
     if (refold) {
-      // After the first round only the actions that mention an atom made constant in this round
-      // are folded again: folding is the identity on the others (already folded and normalised).
+      // Only the actions that mention an atom made constant in this round are folded (again):
+      // folding is the identity on the others, which are already normalised (instantiation
+      // builds the same normal form as folding) and, from the second round on, folded. The
+      // no-op changes are dropped from every action in the first round.
       std::vector<char> fresh(n_atoms, 0);
       for (std::size_t i = 0; i < n_atoms; ++i) fresh[i] = value[i] != 2 && value_before[i] == 2;
       goal = fold(goal, value);
       for (auto& a : acts) {
         if (!a.kept) continue;
-        if (round > 0 && !mentions_any(a.pre, fresh) && !mentions_any(a.eff, fresh, true)) continue;
+        if (!mentions_any(a.pre, fresh) && !mentions_any(a.eff, fresh, true)) {
+          if (round == 0) drop_noop_changes(a);
+          continue;
+        }
         a.pre = fold(a.pre, value);
         if (a.pre.kind == GF::False) {
           a.kept = false;

@@ -361,6 +361,7 @@ class Evaluator {
     rc_.resize(t_->owner_cost.size());
     zone_.resize(t_->num_facts);
     before_.resize(t_->num_facts);
+    reach_.resize(t_->num_facts);
     owner_mark_.resize(t_->owner_cost.size());
     lm_sum_.assign(t_->owner_cost.size(), 0.0);
     base_cost_ = t_->costs_for(gamma);
@@ -411,6 +412,8 @@ class Evaluator {
   std::vector<double> lm_sum_;  // LM-cut: total cost of the landmarks containing each action
   std::vector<std::uint32_t> lm_touched_;
   std::vector<std::uint32_t> zc_stamp_, zc_remaining_;  // zero_cost_reaches_goal()
+  std::vector<std::uint32_t> zone_list_, chain_;         // LM-cut: zone facts, a best-achiever chain
+  std::vector<char> reach_;                              // LM-cut: shown reachable avoiding the zone
   std::uint32_t zc_epoch_ = 0;
   static constexpr std::uint32_t kDisabled = 0x40000000u;  // never counts down to 0
   using Entry = std::pair<double, std::uint32_t>;
@@ -534,6 +537,7 @@ class Evaluator {
       std::fill(zone_.begin(), zone_.end(), 0);
       zone_[t.goal_fact] = 1;
       stack_.assign(1, t.goal_fact);
+      zone_list_.assign(1, t.goal_fact);
       while (!stack_.empty()) {
         const std::uint32_t q = stack_.back();
         stack_.pop_back();
@@ -544,8 +548,30 @@ class Evaluator {
           if (!zone_[p]) {
             zone_[p] = 1;
             stack_.push_back(p);
+            zone_list_.push_back(p);
           }
         }
+      }
+      // The cut: the units that add a zone fact and whose pcf is reachable from the state in
+      // the justification graph (edges pcf(u) -> adds of u, over units that fired) without
+      // entering the zone. Usually each candidate's pcf is shown reachable by following best
+      // achievers back to a fact of the state; only when such a chain meets the zone is the
+      // whole reachable set computed.
+      if (cut_by_chains()) {
+        if (cut_.empty()) return h;
+        double m = kInf;
+        for (auto o : cut_) m = std::min(m, rc_[o]);
+        if (!(m > 0)) return h;
+        h += m;
+        std::sort(cut_.begin(), cut_.end());
+        cut_.erase(std::unique(cut_.begin(), cut_.end()), cut_.end());
+        for (auto o : cut_) {
+          charge(o, m);
+          rc_[o] -= m;
+          if (rc_[o] < eps) rc_[o] = 0;
+        }
+        if (pool && ids) ids->push_back(pool->add(m, cut_));
+        continue;
       }
       // facts reachable from the state without entering the zone; the cut is the set of units
       // whose pcf is reached and that add a zone fact
@@ -589,6 +615,38 @@ class Evaluator {
       if (pool && ids) ids->push_back(pool->add(m, cut_));
     }
     return h;
+  }
+
+  // Fills cut_ with the owners of the LM-cut cut (units adding a zone fact whose pcf is reachable
+  // from the state avoiding the zone), deciding reachability by best-achiever chains; returns
+  // false (cut_ unspecified) when some chain meets the zone, so that the caller must search.
+  bool cut_by_chains() {
+    const RelaxedTask& t = *t_;
+    std::fill(reach_.begin(), reach_.end(), 0);
+    for (auto f : init_)
+      if (!zone_[f]) reach_[f] = 1;
+    cut_.clear();
+    for (const std::uint32_t q : zone_list_)
+      for (std::uint32_t k = t.add_of_begin[q]; k < t.add_of_begin[q + 1]; ++k) {
+        const std::uint32_t u = t.add_of[k];
+        if (remaining_[u] != 0) continue;
+        const std::uint32_t p = pcf_[u];
+        if (zone_[p]) continue;  // not reachable avoiding the zone
+        // p <- pcf(best(p)) <- ... until a fact known reachable
+        chain_.clear();
+        std::uint32_t x = p;
+        while (!reach_[x]) {
+          if (zone_[x]) return false;
+          chain_.push_back(x);
+          const std::uint32_t b = best_[x];
+          if (b == ~std::uint32_t{0}) return false;  // (a fact of the state is marked already)
+          x = pcf_[b];
+          if (chain_.size() > t.num_facts) return false;  // (cannot happen: costs decrease)
+        }
+        for (auto y : chain_) reach_[y] = 1;
+        cut_.push_back(t.units[u].owner);
+      }
+    return true;
   }
 
   // Whether the goal fact is reachable from the loaded state through units whose owner's residual
