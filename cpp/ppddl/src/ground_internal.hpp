@@ -109,6 +109,7 @@ struct GroundModel::Impl {
   bool app_index_built = false;
   std::vector<std::uint32_t> key_begin, key_actions;  // atom -> actions keyed on it
   std::vector<std::uint32_t> unkeyed_actions;
+  std::vector<std::uint8_t> unkeyed_trivial;  // per unkeyed action: its precondition is empty
   std::vector<std::uint32_t> app_scratch;
 
   // scratch for effect evaluation

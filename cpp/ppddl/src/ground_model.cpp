@@ -111,7 +111,14 @@ void GroundModel::Impl::build_app_index() {
     for_each_required(conds[actions[a].pre], [&](std::uint32_t b) {
       if (key[a] == ~std::uint32_t{0} || uses[b] < uses[key[a]]) key[a] = b;
     });
-    if (key[a] == ~std::uint32_t{0}) unkeyed_actions.push_back(a);
+    if (key[a] == ~std::uint32_t{0}) {
+      unkeyed_actions.push_back(a);
+      // no literal and no formula: applicable in every non-goal state (no evaluation needed)
+      const detail::Cond& c = conds[actions[a].pre];
+      bool trivial = !c.always_false && c.formula < 0;
+      for (std::size_t w = 0; trivial && w < 2 * W; ++w) trivial = masks[c.mask_off + w] == 0;
+      unkeyed_trivial.push_back(trivial ? 1 : 0);
+    }
     else ++key_begin[key[a] + 1];
   }
   for (std::size_t b = 0; b < n; ++b) key_begin[b + 1] += key_begin[b];
@@ -131,8 +138,10 @@ void GroundModel::Impl::compute_applicable(mdp::StateId s) {
     // candidates: the unkeyed actions and those keyed on a true atom; applicable ones are
     // listed in increasing action order (the order of the model's actions)
     app_scratch.clear();
-    for (std::uint32_t a : unkeyed_actions)
-      if (eval(conds[actions[a].pre], w)) app_scratch.push_back(a);
+    for (std::size_t i = 0; i < unkeyed_actions.size(); ++i) {
+      const std::uint32_t a = unkeyed_actions[i];
+      if (unkeyed_trivial[i] || eval(conds[actions[a].pre], w)) app_scratch.push_back(a);
+    }
     for (std::size_t wi = 0; wi < W; ++wi)
       for (std::uint64_t x = w[wi]; x != 0; x &= x - 1) {
         const std::size_t b = 64 * wi + static_cast<std::size_t>(__builtin_ctzll(x));
