@@ -8,6 +8,7 @@
 //     --repeats R        each measurement is repeated R times, the minimum is reported (default 10)
 //     --heuristic H      lmcut (default), hmax, zero, ...
 //     --algorithm A      ilao (default) or lrtdp
+//     --deep-passes      ILAO* passes go on into newly expanded states (SearchOptions::deep_passes)
 //     --method M         search (default) or auto
 //     --json             one JSON document instead of the table
 //
@@ -74,6 +75,7 @@ struct Options {
   ppddl::HeuristicKind heuristic = ppddl::HeuristicKind::LmCut;
   mdp::SearchAlgorithm algorithm = mdp::SearchAlgorithm::ILao;
   ppddl::SolveMethod method = ppddl::SolveMethod::Search;
+  bool deep_passes = false;
   bool json = false;
 };
 
@@ -110,6 +112,7 @@ Options parse_args(int argc, char** argv) {
         else if (v == "auto") o.method = ppddl::SolveMethod::Auto;
         else usage("unknown method " + v);
       } else if (a == "--json") o.json = true;
+      else if (a == "--deep-passes") o.deep_passes = true;
       else usage("unknown option " + a);
     } catch (const std::invalid_argument& e) {
       usage(e.what());
@@ -145,6 +148,7 @@ Row measure(const Options& o, const std::string& problem, double gamma) {
   po.method = o.method;
   po.heuristic = o.heuristic;
   po.search.algorithm = o.algorithm;
+  po.search.deep_passes = o.deep_passes;
   bool first = true;
   for (int r = 0; r < o.repeats; ++r) {
     try {

@@ -294,13 +294,9 @@ struct Search {
         expand(s);
         std::uint32_t b;
         res = std::max(res, backup(s, b));
-        // While the heuristic holds up (the backup did not raise the new state's value), go on
-        // into its greedy successors in this pass: on a long plan with an informed heuristic
-        // the greedy graph then grows by a whole path per pass instead of by one state. Where
-        // the value rises, the ancestors may prefer another branch: the pass stops there, as
-        // ILAO* does (plunging on regardless made some searches far larger, e.g. ippc2006
-        // schedule p04: 3.6k -> 60k expansions).
-        if (!terminal(s) && nodes[s].v <= v_before + 1e-9 * std::max(1.0, std::abs(v_before)))
+        // SearchOptions::deep_passes: while the backup does not raise the new state's value,
+        // go on into its greedy successors in this pass.
+        if (so.deep_passes && !terminal(s) && nodes[s].v <= v_before + 1e-9 * std::max(1.0, std::abs(v_before)))
           stack.push_back({s, b, tbeg[b]});
         return;
       }

@@ -39,6 +39,13 @@ struct SearchOptions {
   /// Wall-clock budget in seconds (0: none); SearchBudgetExceeded beyond. A budget makes the
   /// outcome machine-dependent (solved or stopped), never the values of a completed search.
   double time_limit_s = 0.0;
+  /// ILAO*: a pass goes on into the greedy successors of a state it has just expanded while the
+  /// backup did not raise that state's value (a long plan with an informed heuristic then grows
+  /// by a whole path per pass: the paper's 50states problem needs 4 passes instead of 127 and
+  /// one envelope verification instead of two, about 1.5 ms of 8). Off by default: on some
+  /// IPPC problems the envelopes it grows take the verification far longer (ippc2006
+  /// elevators p09: 0.05 s -> 3 s, ex-blocksworld p10: 0.7 s -> over 3 s).
+  bool deep_passes = false;
 };
 
 /// Thrown when a search exceeds SearchOptions::time_limit_s. Carries what was established.
