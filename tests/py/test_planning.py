@@ -217,6 +217,22 @@ def test_time_limit_reaches_the_explicit_solver(tmp_path):
     assert "time_limit_s" in stopped.message and "undecided" in stopped.message
 
 
+def test_search_sees_dead_ends_the_heuristic_cannot(shared_data):
+    # Exploding blocksworld p04: states from which the goal is unreachable although the delete
+    # relaxation still reaches it. The penalty semantics value them at D (the explicit solver
+    # fixes every such state at D); the search used to expand them and value them at D plus the
+    # cost of the steps they can still take, a lower bound of 410.8 above the optimum 408.
+    d = shared_data / "ippc" / "ippc2006-ex-blocksworld"
+    files = [d / "domain.pddl", d / "p04.pddl"] if (d / "domain.pddl").exists() else [d / "p04.pddl"]
+    ex = riskplan.solve(riskplan.load(files), 1.0, method="explicit")
+    se = riskplan.solve(riskplan.load(files), 1.0, method="search")
+    assert ex.expected_cost == pytest.approx(408.0, abs=1e-6)
+    assert se.lower_bound <= ex.upper_bound + 1e-6
+    assert se.upper_bound >= ex.lower_bound - 1e-6
+    assert se.expected_cost == pytest.approx(ex.expected_cost, abs=1e-6)
+    assert se.goal_probability == pytest.approx(ex.goal_probability, abs=1e-9)
+
+
 def test_parse_error_names_file_line_and_column(tmp_path):
     bad = tmp_path / "bad.pddl"
     bad.write_text("(define (domain d)\n  (:predicates (p))\n  (:action a :effect (and (q))))\n")

@@ -61,6 +61,74 @@ struct Search {
 
   double scale() const { return log_mode ? lambda : 1.0; }
 
+  // ------------------------------------------------------------ dead ends with actions
+  // The explicit solver's penalty semantics: every state from which the goal is unreachable is
+  // terminal with value D. The heuristic sees such a state only when even the relaxation cannot
+  // reach the goal; otherwise the search expands it and its value becomes D plus the cost of
+  // the steps it can still take (ippc2006 ex-blocksworld p04: lower bound 410.8 above the
+  // optimum 408). So states whose envelope lower bound exceeds D are checked by a breadth-first
+  // search of the model from them: when no goal is reachable, the whole region explored is dead.
+  std::vector<std::uint8_t> reach;  // per model state: 0 unknown, 1 reaches the goal, 2 dead, 3 undecided
+  std::vector<Outcome> rbuf;
+  bool inconclusive = false;        // a check ran out of its budget
+
+  std::uint8_t& reach_of(StateId s) {
+    if (s >= reach.size()) reach.resize(static_cast<std::size_t>(s) + 1, 0);
+    return reach[s];
+  }
+
+  /// Terminal with value D (drops an expanded state's choices).
+  void make_dead_end(StateId s) {
+    Node& n = node(s);
+    if (n.status == 0) {
+      n.status = 1;
+      ++generated;
+    }
+    n.evaluated = true;
+    n.status = 2;
+    n.cbeg = n.cend = static_cast<std::uint32_t>(tbeg.size() - 1);
+    n.h = opt.dead_end_penalty;
+    n.v = scale() * opt.dead_end_penalty;
+  }
+
+  /// Whether no goal is reachable from @p s (then every state explored is marked dead).
+  bool dead_region(StateId s) {
+    std::uint8_t& r0 = reach_of(s);
+    if (r0 == 1 || r0 == 3) return false;
+    if (r0 == 2) return true;
+    std::vector<StateId> queue{s};
+    std::vector<std::uint8_t> seen;
+    auto mark = [&](StateId x) {
+      if (x >= seen.size()) seen.resize(static_cast<std::size_t>(x) + 1, 0);
+      if (seen[x]) return false;
+      seen[x] = 1;
+      return true;
+    };
+    mark(s);
+    for (std::size_t i = 0; i < queue.size(); ++i) {
+      const StateId x = queue[i];
+      if (model.is_goal(x) || reach_of(x) == 1) {
+        reach_of(s) = 1;
+        return false;
+      }
+      if (reach_of(x) == 2) continue;
+      if (queue.size() > so.state_limit) {
+        inconclusive = true;
+        reach_of(s) = 3;
+        return false;
+      }
+      if ((i & 1023) == 0) check_time();
+      const std::size_t na = model.num_actions(x);
+      for (std::size_t a = 0; a < na; ++a) {
+        model.outcomes(x, a, rbuf);
+        for (const auto& o : rbuf)
+          if (o.probability > 0 && mark(o.target)) queue.push_back(o.target);
+      }
+    }
+    for (const StateId x : queue) reach_of(x) = 2;
+    return true;
+  }
+
   Node& node(StateId s) {
     if (s >= nodes.size()) nodes.resize(static_cast<std::size_t>(s) + 1);
     return nodes[s];
@@ -119,6 +187,7 @@ struct Search {
     n.parent_action = action;
     n.h = n.goal ? 0.0 : lazy ? std::min(bound, opt.dead_end_penalty) : heuristic(s);
     n.v = scale() * n.h;
+    if (!n.goal && s < reach.size() && reach[s] == 2) make_dead_end(s);
   }
 
   void expand(StateId s) {
@@ -505,6 +574,31 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
       out.lower_bound = out.upper_bound = out.value_at_initial = kInf;
       break;
     }
+    // Expanded states whose lower bound exceeds D may be dead ends the heuristic cannot see
+    // (see dead_region): check them; when some are dead, the values built on them are reset to
+    // the heuristic's (sound) bounds and the envelope is verified again.
+    {
+      bool found = false;
+      const double dlim = opt.dead_end_penalty * (1 + 1e-12);
+      for (std::size_t i = 0; i + 1 < env.model_of.size(); ++i) {
+        const StateId ms = env.model_of[i];
+        if (S.nodes[ms].status != 2 || S.terminal(ms) || !(sol.lower_value[i] > dlim)) continue;
+        if (S.dead_region(ms)) found = true;
+      }
+      if (found) {
+        for (StateId x = 0; x < S.nodes.size(); ++x) {
+          Node& n = S.nodes[x];
+          if (n.status == 0 || n.goal) continue;
+          if (x < S.reach.size() && S.reach[x] == 2) {
+            if (!S.terminal(x)) S.make_dead_end(x);
+            continue;
+          }
+          if (!S.terminal(x)) n.v = S.scale() * n.h;
+          n.solved = false;
+        }
+        continue;
+      }
+    }
     // Tips reached by the envelope policy.
     std::vector<StateId> tips;
     {
@@ -552,6 +646,10 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
   out.cost_variance = sol.cost_variance;
   out.certainty_equivalent = sol.certainty_equivalent;
   out.message = sol.message;
+  if (S.inconclusive)
+    out.message += std::string(out.message.empty() ? "" : "; ") +
+                   "a dead-end check ran out of its state limit: states valued above the dead-end penalty were "
+                   "not all proven to reach the goal, so the lower bound assumes they do";
   // The policy's Markov chain in model terms.
   auto pol = [&](StateId ms) -> int {
     if (ms >= env.env_of.size() || env.env_of[ms] == detail::kNone) return -1;
