@@ -69,6 +69,10 @@ struct Search {
   // optimum 408). So states whose envelope lower bound exceeds D are checked by a breadth-first
   // search of the model from them: when no goal is reachable, the whole region explored is dead.
   std::vector<std::uint8_t> reach;  // per model state: 0 unknown, 1 reaches the goal, 2 dead, 3 undecided
+  /// States one dead-end check may explore before it gives up (undecided: flagged in the result's
+  /// message). A task whose goal is unreachable from a huge region would otherwise spend the
+  /// whole search budget in one check (ippc2006 ex-blocksworld p10).
+  static constexpr std::size_t kDeadRegionLimit = 50'000;
   std::vector<Outcome> rbuf;
   bool inconclusive = false;        // a check ran out of its budget
 
@@ -112,7 +116,7 @@ struct Search {
         return false;
       }
       if (reach_of(x) == 2) continue;
-      if (queue.size() > so.state_limit) {
+      if (queue.size() > std::min<std::size_t>(so.state_limit, kDeadRegionLimit)) {
         inconclusive = true;
         reach_of(s) = 3;
         return false;
@@ -559,8 +563,18 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
     // trusted for feasibility or convergence, only for its sound lower bounds.
     SolveOptions vo = opt;
     vo.max_sweeps = std::min(opt.max_sweeps, verify_sweeps);
+    if (so.time_limit_s > 0) {
+      // The verification gets what is left of the search's time (it used to run on past it:
+      // ippc2008 boxworld p06 sat minutes in it after a 2 s budget); stopped, the search ends
+      // with SearchBudgetExceeded below.
+      const double left = so.time_limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - S.started).count();
+      vo.time_limit_s = std::max(left, 1e-3);
+    }
     sol = solve(env.mdp, vo);
     S.updates += sol.transition_updates;
+    if (sol.message.find("time_limit_s reached") != std::string::npos) {
+      S.check_time();  // throws once the search's budget is spent
+    }
     const bool unfinished = vo.max_sweeps < opt.max_sweeps && sol.message.find("max_sweeps reached") != std::string::npos;
     if (unfinished) {
       S.check_time();
