@@ -58,12 +58,13 @@ def _default_data() -> pathlib.Path:
     return pathlib.Path.cwd().parent / "shared" / "data"
 
 
-def _best_of(fn, repeats: int) -> tuple:
+def _best_of(fn, repeats: int, clock=time.perf_counter) -> tuple:
+    """Best time of `repeats` calls by `clock` (wall by default)."""
     best, out = math.inf, None
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
         out = fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, clock() - t0)
     return best, out
 
 
@@ -196,12 +197,7 @@ THROUGHPUT_TIME_LIMIT_S = 10.0
 
 def _cpu_best_of(fn, repeats: int) -> tuple:
     """Best process CPU time of `repeats` calls (other load on the machine does not count)."""
-    best, out = math.inf, None
-    for _ in range(repeats):
-        t0 = time.process_time()
-        out = fn()
-        best = min(best, time.process_time() - t0)
-    return best, out
+    return _best_of(fn, repeats, clock=time.process_time)
 
 
 def fixed_models(data: pathlib.Path) -> list:

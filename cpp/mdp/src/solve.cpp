@@ -66,6 +66,25 @@ struct Block {
   std::vector<StateId> ex;               //   exit target
   std::vector<double> ep, ec, elnp;      //   exit probability, cost, ln probability
   bool nonneg = true;                    // no internal transition with negative cost
+
+  /// Sizes the per-choice arrays for @p nk local choices, the internal-transition arrays for @p ni
+  /// and the exit arrays for @p ne (the ln p arrays too when @p ln).
+  void resize_local(std::size_t nk, std::size_t ni, std::size_t ne, bool ln) {
+    gch.resize(nk);
+    owner.resize(nk);
+    has_exit.resize(nk);
+    kint.resize(nk);
+    cbeg.resize(nk + 1);
+    ebeg.resize(nk + 1);
+    for (auto* v : {&tp, &tc}) v->resize(ni);
+    tg.resize(ni);
+    ex.resize(ne);
+    for (auto* v : {&ep, &ec}) v->resize(ne);
+    if (ln) {
+      tlnp.resize(ni);
+      elnp.resize(ne);
+    }
+  }
   std::uint64_t global_transitions = 0;
 };
 
@@ -453,24 +472,8 @@ struct Solver {
       for (std::uint32_t i = 0; i < nm; ++i) b.super_members[fill[b.super_of[i]]++] = i;
     }
     // Local choices, written by index into arrays sized once (upper bounds, then trimmed).
-    const std::size_t nk_max = g.k.size(), nt_max = g.tl.size();
-    b.gch.resize(nk_max);
-    b.owner.resize(nk_max);
-    b.has_exit.resize(nk_max);
-    b.kint.resize(nk_max);
-    b.cbeg.resize(nk_max + 1);
-    b.ebeg.resize(nk_max + 1);
+    b.resize_local(g.k.size(), g.tl.size(), g.tl.size(), need_ln);
     b.sbeg.resize(b.ns + 1);
-    b.tg.resize(nt_max);
-    b.tp.resize(nt_max);
-    b.tc.resize(nt_max);
-    b.ex.resize(nt_max);
-    b.ep.resize(nt_max);
-    b.ec.resize(nt_max);
-    if (need_ln) {
-      b.tlnp.resize(nt_max);
-      b.elnp.resize(nt_max);
-    }
     std::size_t nk = 0, ni = 0, ne = 0;
     b.cbeg[0] = b.ebeg[0] = b.sbeg[0] = 0;
     const double* prob = m.probability.data();
@@ -515,22 +518,7 @@ struct Solver {
       }
       b.sbeg[u + 1] = static_cast<std::uint32_t>(nk);
     }
-    b.gch.resize(nk);
-    b.owner.resize(nk);
-    b.has_exit.resize(nk);
-    b.kint.resize(nk);
-    b.cbeg.resize(nk + 1);
-    b.ebeg.resize(nk + 1);
-    b.tg.resize(ni);
-    b.tp.resize(ni);
-    b.tc.resize(ni);
-    b.ex.resize(ne);
-    b.ep.resize(ne);
-    b.ec.resize(ne);
-    if (need_ln) {
-      b.tlnp.resize(ni);
-      b.elnp.resize(ne);
-    }
+    b.resize_local(nk, ni, ne, need_ln);
   }
 
   /// build_block()'s gathered copy of a block's choices and transitions, and its work arrays
