@@ -172,6 +172,37 @@ struct Solver {
 
   bool ok(std::uint64_t k) const { return !allowed || (*allowed)[k]; }
 
+  /// Goal states fixed at 0, states with goal probability 0 (@p p0) at @p dead_value (cost
+  /// units), and, with a warm start, its lower bounds (cost units) as starting lower bounds in
+  /// internal units (W = lambda * CE): a state infinite at a larger gamma is infinite here too,
+  /// fixed (no successors, value +inf) as after a certificate.
+  void fix_terminals(const std::vector<std::uint8_t>& p0, double dead_value, const std::vector<double>* warm_lower) {
+    const std::size_t n = m.num_states();
+    const double unit = mode == Mode::Log ? lambda : 1.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (m.is_goal(static_cast<StateId>(i))) {
+        fixed[i] = 1;
+      } else if (p0[i]) {
+        fixed[i] = 1;
+        lo[i] = hi[i] = unit * dead_value;
+      }
+    }
+    if (!warm_lower) return;
+    warm.assign(n, -kInf);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (fixed[i]) continue;
+      const double w = (*warm_lower)[i];
+      if (w == kInf) {
+        fixed[i] = 1;
+        lo[i] = hi[i] = kInf;
+        for (auto k = m.state_begin[i]; k < m.state_begin[i + 1]; ++k)
+          if (ok(k)) { policy[i] = static_cast<std::int32_t>(k - m.state_begin[i]); break; }
+      } else if (w > -kInf) {
+        warm[i] = unit * w;
+      }
+    }
+  }
+
   void set_time_limit(double seconds) {
     has_deadline = seconds > 0;
     if (has_deadline)
@@ -1959,29 +1990,7 @@ Internal solve_renumbered(const ExplicitMdp& m, const PreparedMode& pm, const So
     s.allowed = &pm.allowed;
   }
   const std::size_t n = rm.num_states();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (rm.is_goal(static_cast<StateId>(i))) {
-      s.fixed[i] = 1;
-    } else if (pm.rp0[i]) {
-      s.fixed[i] = 1;
-      s.lo[i] = s.hi[i] = log_mode ? s.lambda * dead_value : dead_value;
-    }
-  }
-  if (warm_lower) {
-    s.warm.assign(n, -kInf);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (s.fixed[i]) continue;
-      const double w = (*warm_lower)[i];
-      if (w == kInf) {
-        s.fixed[i] = 1;
-        s.lo[i] = s.hi[i] = kInf;
-        for (auto k = rm.state_begin[i]; k < rm.state_begin[i + 1]; ++k)
-          if (!s.allowed || (*s.allowed)[k]) { s.policy[i] = static_cast<std::int32_t>(k - rm.state_begin[i]); break; }
-      } else if (w > -kInf) {
-        s.warm[i] = log_mode ? s.lambda * w : w;
-      }
-    }
-  }
+  s.fix_terminals(pm.rp0, dead_value, warm_lower);
   s.run(&pm);
   Internal out;
   out.lo = std::move(s.lo);
@@ -2069,31 +2078,7 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
       s.allowed = &allowed;
     }
   }
-  for (std::size_t i = 0; i < m.num_states(); ++i) {
-    if (m.is_goal(static_cast<StateId>(i))) {
-      s.fixed[i] = 1;
-    } else if (p0[i]) {
-      s.fixed[i] = 1;
-      s.lo[i] = s.hi[i] = log_mode ? s.lambda * dead_value : dead_value;
-    }
-  }
-  if (warm_lower) {
-    // Lower bounds in internal units (W = lambda * CE). A state infinite at a larger gamma is
-    // infinite here too: it is fixed (no successors, value +inf), as after a certificate.
-    s.warm.assign(m.num_states(), -kInf);
-    for (std::size_t i = 0; i < m.num_states(); ++i) {
-      if (s.fixed[i]) continue;
-      const double w = (*warm_lower)[i];
-      if (w == kInf) {
-        s.fixed[i] = 1;
-        s.lo[i] = s.hi[i] = kInf;
-        for (auto k = m.state_begin[i]; k < m.state_begin[i + 1]; ++k)
-          if (!s.allowed || (*s.allowed)[k]) { s.policy[i] = static_cast<std::int32_t>(k - m.state_begin[i]); break; }
-      } else if (w > -kInf) {
-        s.warm[i] = log_mode ? s.lambda * w : w;
-      }
-    }
-  }
+  s.fix_terminals(p0, dead_value, warm_lower);
   s.run(pmode);
   Internal out;
   out.lo = std::move(s.lo);

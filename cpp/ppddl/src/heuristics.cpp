@@ -529,6 +529,24 @@ class Evaluator {
     if (hmax0 == kInf) return kInf;
     if (hmax0 <= eps) return h;
     finish_hmax();
+    // Adds the cut in cut_ to h at its least residual cost m and charges m to its units; false
+    // (h is final) when the cut is empty or costs nothing.
+    auto apply_cut = [&]() {
+      if (cut_.empty()) return false;
+      double m = kInf;
+      for (auto o : cut_) m = std::min(m, rc_[o]);
+      if (!(m > 0)) return false;
+      h += m;
+      std::sort(cut_.begin(), cut_.end());
+      cut_.erase(std::unique(cut_.begin(), cut_.end()), cut_.end());
+      for (auto o : cut_) {
+        charge(o, m);
+        rc_[o] -= m;
+        if (rc_[o] < eps) rc_[o] = 0;
+      }
+      if (pool && ids) ids->push_back(pool->add(m, cut_));
+      return true;
+    };
     for (std::size_t iter = 0; iter <= rc_.size() + 1; ++iter) {
       if (iter > 0) decrease_hmax();
       const double hmax = cost_[t.goal_fact];
@@ -558,19 +576,7 @@ class Evaluator {
       // achievers back to a fact of the state; only when such a chain meets the zone is the
       // whole reachable set computed.
       if (cut_by_chains()) {
-        if (cut_.empty()) return h;
-        double m = kInf;
-        for (auto o : cut_) m = std::min(m, rc_[o]);
-        if (!(m > 0)) return h;
-        h += m;
-        std::sort(cut_.begin(), cut_.end());
-        cut_.erase(std::unique(cut_.begin(), cut_.end()), cut_.end());
-        for (auto o : cut_) {
-          charge(o, m);
-          rc_[o] -= m;
-          if (rc_[o] < eps) rc_[o] = 0;
-        }
-        if (pool && ids) ids->push_back(pool->add(m, cut_));
+        if (!apply_cut()) return h;
         continue;
       }
       // facts reachable from the state without entering the zone; the cut is the set of units
@@ -600,19 +606,7 @@ class Evaluator {
           if (in_cut) cut_.push_back(unit.owner);
         }
       }
-      if (cut_.empty()) return h;  // cannot happen with a finite h_max > 0; be safe
-      double m = kInf;
-      for (auto o : cut_) m = std::min(m, rc_[o]);
-      if (!(m > 0)) return h;
-      h += m;
-      std::sort(cut_.begin(), cut_.end());
-      cut_.erase(std::unique(cut_.begin(), cut_.end()), cut_.end());
-      for (auto o : cut_) {
-        charge(o, m);
-        rc_[o] -= m;
-        if (rc_[o] < eps) rc_[o] = 0;
-      }
-      if (pool && ids) ids->push_back(pool->add(m, cut_));
+      if (!apply_cut()) return h;  // (an empty cut cannot happen with a finite h_max > 0)
     }
     return h;
   }
