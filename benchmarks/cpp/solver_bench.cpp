@@ -9,6 +9,7 @@
 //     --sweep N        sweep of N gammas uniform in [0.4, 1) from seed 1 (default 100, 0 = none)
 //     --sweep-range LO,HI   range of the sweep gammas (default 0.4,1)
 //     --epsilon E      SolveOptions.epsilon (default 1e-9, the Planner's default)
+//     --time-limit S   SolveOptions.time_limit_s of the single solves (default 0: none)
 //     --unit-costs     count actions (CostModel::Unit)
 //     --state-limit N  explicit state limit (default 3000000)
 //     --maxprob        dead ends in MaxProb mode (default Penalty)
@@ -22,7 +23,8 @@
 //
 // With no MODEL, the throughput models, unit costs, epsilon 1e-6: ippc2006 tireworld p05 (the
 // largest ground IPPC model with small SCCs) at the --gammas, and blocksworld p01 (one 103k-state
-// SCC, the large-block policy iteration) at gamma 1 only (its risk-averse solves take minutes).
+// SCC, the large-block policy iteration; at gamma = 0.9 half of it is proven infinite by the
+// divergence certificate), both at the --gammas.
 //
 // Times are CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID), so that other load on the
 // machine does not count; the best of --repeats is reported, wall time alongside. Updates/s =
@@ -120,6 +122,7 @@ struct Options {
   std::size_t sweep = 100;
   double sweep_lo = 0.4, sweep_hi = 1.0;
   double epsilon = 1e-9;
+  double time_limit_s = 0;
   bool unit_costs = false, maxprob = false, planner = false, cold_sweep = true, stats = false, prepared_only = false,
        plain_only = false;
   bool planner_sweep = false, json = false, defaults = false;
@@ -153,6 +156,8 @@ Options parse(int argc, char** argv) {
       if (r.size() != 2) usage("--sweep-range needs LO,HI");
       o.sweep_lo = std::stod(r[0]);
       o.sweep_hi = std::stod(r[1]);
+    } else if (a == "--time-limit") {
+      o.time_limit_s = std::stod(next());
     } else if (a == "--epsilon") {
       o.epsilon = std::stod(next());
       eps_given = true;
@@ -186,7 +191,7 @@ Options parse(int argc, char** argv) {
     const std::string d = std::string(RISKPLAN_SHARED_DATA_DIR) + "/ippc/";
     o.models = {d + "ippc2006-tireworld/domain.pddl," + d + "ippc2006-tireworld/p05.pddl",
                 d + "ippc2006-blocksworld/domain.pddl," + d + "ippc2006-blocksworld/p01.pddl"};
-    o.model_gammas = {o.gammas, {1.0}};
+    o.model_gammas = {o.gammas, o.gammas};
     o.unit_costs = true;
     o.defaults = true;
     if (!eps_given) o.epsilon = 1e-6;
@@ -209,6 +214,7 @@ mdp::SolveOptions solve_options(const Options& o, double gamma) {
   mdp::SolveOptions so;
   so.gamma = gamma;
   so.epsilon = o.epsilon;
+  so.time_limit_s = o.time_limit_s;
   if (o.maxprob) so.dead_ends = mdp::DeadEndMode::MaxProb;
   return so;
 }

@@ -188,10 +188,11 @@ def find_large_models(data: pathlib.Path, count: int, state_limit: int, time_bud
 #: models its scan finds.
 THROUGHPUT_MODELS = [("ippc2006-tireworld", "p05.pddl"), ("ippc2006-blocksworld", "p01.pddl"),
                      ("ippc2006-elevators", "p06.pddl"), ("ippc2006-elevators", "p10.pddl")]
-#: Time limit of the exponential-utility throughput solves (SolveOptions.time_limit_s):
-#: blocksworld p01 at gamma 0.9 has a region of its 103k-state SCC where value iteration grows by
-#: about 0.25 nats per sweep without the divergence certificate succeeding (minutes); the limited
-#: solve reports "undecided" with its sound lower bound.
+#: Time limit of the exponential-utility throughput solves (SolveOptions.time_limit_s), a guard:
+#: blocksworld p01 at gamma 0.9 has a 50k-state region of radius exactly 1 (pick-tower retries,
+#: 9/10 e^lambda = 1) that the divergence certificate proves infinite in about 2.5 s (before it
+#: accepted ties within rounding it ran for minutes); a limited solve reports "undecided" with
+#: its sound lower bound.
 THROUGHPUT_TIME_LIMIT_S = 10.0
 
 

@@ -94,6 +94,10 @@ constexpr std::uint32_t kExactEvaluationLimit = 2000;
 constexpr std::uint32_t kDeterministicStartMin = 64;
 /// Blocks up to this size are evaluated by a dense LU.
 constexpr std::uint32_t kDenseLimit = 96;
+/// Relative rounding allowance of the divergence certificate's check (log space, nats): a
+/// spectral radius within rounding of 1 counts as divergent, as a retry loop of mass
+/// >= 1 - 1e-15 does in the sweeps.
+constexpr double kSpectralTolerance = 1e-14;
 
 /// Gamma-independent analyses of one dead-end mode of a prepared model.
 /// Solves run on a copy of the model renumbered in solve order (the SCCs' reverse topological
@@ -1427,8 +1431,13 @@ struct Solver {
   }
 
   /// Collatz-Wielandt certificate (Log): the largest set S of super states such that every choice
-  /// of every state in S satisfies sum_{t in S} P e^(lambda c) e^v(t) >= (1+delta) e^v(s). Then no
-  /// policy has finite utility from any state of S.
+  /// of every state in S satisfies sum_{t in S} P e^(lambda c) e^v(t) >= e^v(s), up to rounding
+  /// (kSpectralTolerance). Then every policy's transformed matrix on S has spectral radius >= 1,
+  /// so no policy has finite utility from any state of S. Ties are the rule, not the exception:
+  /// at the boundary gamma of a retry probability (ippc2006 blocksworld at gamma = 0.9,
+  /// pick-tower retries with 9/10 e^lambda = 1) the optimal policy's radius is exactly 1, the
+  /// iterates grow only linearly in U, and a strict margin (1e-12, the rule before) certified
+  /// nothing: value iteration ran for minutes.
   std::vector<std::uint8_t> divergence_certificate(const Block& b, const std::vector<double>& v0) const {
     // Candidate vector: x = ln sum_{j<L} e^(v_j) over L Jacobi iterates v_j = T^j v0. As T is
     // monotone and superadditive in U = e^W (a minimum of linear maps), T e^x >= e^x + e^(v_L) - e^(v_0),
@@ -1475,7 +1484,7 @@ struct Solver {
         }
         std::vector<double> x(b.ns);
         for (std::uint32_t i = 0; i < b.ns; ++i) x[i] = acc[i] == kInf ? kInf : ref + std::log(acc[i]);
-        return certificate_on(b, x);
+        return or_perron(b, certificate_on(b, x, v0), v0);
       }
     }
     std::vector<double> v = v0, next(b.ns), x = v0;
@@ -1488,31 +1497,127 @@ struct Solver {
       v.swap(next);
       for (std::uint32_t u = 0; u < b.ns; ++u) x[u] = detail::log_add(x[u], v[u]);
     }
-    return certificate_on(b, x);
+    return or_perron(b, certificate_on(b, x, v0), v0);
   }
 
-  std::vector<std::uint8_t> certificate_on(const Block& b, const std::vector<double>& v) const {
-    std::vector<std::uint8_t> in(b.ns, 1);
-    for (bool changed = true; changed;) {
-      changed = false;
+  /// When @p cert proves no state infinite beyond those already known (v0 = +inf), retries with
+  /// the Perron candidate. The candidate above sums affine iterates (exit constants included): it
+  /// satisfies the certificate only where the iterates grow by more than their exit constants,
+  /// which fails where the radius is exactly 1 and U grows linearly by exactly those constants
+  /// (a two-state cycle of weight 9/10 e^lambda = 1 at gamma = 0.9 ran to max_sweeps).
+  std::vector<std::uint8_t> or_perron(const Block& b, std::vector<std::uint8_t> cert,
+                                      const std::vector<double>& v0) const {
+    bool proved = false;
+    for (std::uint32_t u = 0; u < b.ns && !proved; ++u) proved = cert[u] && v0[u] != kInf;
+    if (proved) return cert;
+    const auto more = certificate_on(b, perron_candidate(b, v0), v0);
+    for (std::uint32_t u = 0; u < b.ns; ++u) cert[u] |= more[u];
+    return cert;
+  }
+
+  /// Candidate of the homogeneous operator (M y)(s) = min over choices of sum_{t in block}
+  /// P e^(lambda c) y(t), exits left out: lazy power iterates y <- (y + M y) / 2, normalized to
+  /// max 1, from y = e^(v0 - max v0). They approach M's nonlinear Perron vector (the lazy form
+  /// converges on periodic cycles too), on which every sustaining choice holds with equality.
+  /// Choices entering proven-infinite states, or with a proven-infinite exit, count as +inf.
+  std::vector<double> perron_candidate(const Block& b, const std::vector<double>& v0) const {
+    double vmax = -kInf;
+    for (std::uint32_t u = 0; u < b.ns; ++u)
+      if (std::isfinite(v0[u])) vmax = std::max(vmax, v0[u]);
+    std::vector<double> y(b.ns), next(b.ns), e(b.tg.size());
+    for (std::size_t t = 0; t < e.size(); ++t) e[t] = std::exp(W[t]);
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      // Far below the top the start is 0 (underflow); the iterates fill such states in.
+      y[u] = v0[u] == kInf ? kInf : std::isfinite(vmax) ? std::exp(std::max(v0[u] - vmax, -700.0)) : 1.0;
+    }
+    const std::size_t len = std::min<std::size_t>(4 * static_cast<std::size_t>(b.ns) + 4, 512);
+    for (std::size_t j = 0; j < len; ++j) {
+      double top = 0, change = 0;
       for (std::uint32_t u = 0; u < b.ns; ++u) {
-        if (!in[u]) continue;
-        bool keep = b.sbeg[u] < b.sbeg[u + 1] && std::isfinite(v[u]);
-        for (auto k = b.sbeg[u]; k < b.sbeg[u + 1] && keep; ++k) {
-          // A choice exiting to a state already proven infinite (lower exit constant +inf, e.g.
-          // removed by an earlier certificate or inherited from a warm start) has infinite utility.
+        if (y[u] == kInf) {
+          next[u] = kInf;
+          continue;
+        }
+        double best = kInf;
+        for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
           if (num.k_lo[k] == kInf) continue;
-          double acc = -kInf;
-          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t)
-            if (in[b.tg[t]]) acc = detail::log_add(acc, W[t] + v[b.tg[t]]);
-          keep = acc >= v[u] + 1e-12 + 1e-14 * std::abs(v[u]);
+          double q = 0;
+          for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += e[t] * y[b.tg[t]];
+          best = q < best ? q : best;
         }
-        if (!keep) {
-          in[u] = 0;
-          changed = true;
+        next[u] = best == kInf ? y[u] : 0.5 * (y[u] + best);
+        if (next[u] < kInf) top = std::max(top, next[u]);
+      }
+      if (!(top > 0)) break;
+      for (std::uint32_t u = 0; u < b.ns; ++u)
+        if (next[u] < kInf) {
+          next[u] /= top;
+          change = std::max(change, std::abs(next[u] - y[u]));
         }
+      y.swap(next);
+      if (change <= 1e-16) break;
+    }
+    std::vector<double> x(b.ns);
+    for (std::uint32_t u = 0; u < b.ns; ++u) x[u] = y[u] > 0 ? std::log(y[u]) : -kInf;
+    return x;
+  }
+
+  /// The largest set S of the certificate for candidate @p v (log space). States with v0 = +inf
+  /// (proven infinite) belong to S and sustain every choice entering them. A worklist: a state
+  /// leaves S when one of its choices' internal mass falls short, and only the choices entering
+  /// it are checked again (a pass over every state per removal round cost seconds on ippc2006
+  /// blocksworld p01, whose removals cascade through about 50k states).
+  std::vector<std::uint8_t> certificate_on(const Block& b, const std::vector<double>& v,
+                                           const std::vector<double>& v0) const {
+    const std::uint32_t nc = static_cast<std::uint32_t>(b.gch.size());
+    std::vector<std::uint8_t> in(b.ns, 1);
+    std::vector<std::uint32_t> state_of(nc);
+    for (std::uint32_t u = 0; u < b.ns; ++u)
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) state_of[k] = u;
+    // Does choice k of state u keep its mass inside S? Linear space relative to e^v(u): the mass
+    // sum_{t in S} e^(W + v(t) - v(u)) against e^(-tolerance), one exp per transition.
+    auto sustains = [&](std::uint32_t u, std::uint32_t k) {
+      // A choice exiting to a state already proven infinite (lower exit constant +inf, e.g.
+      // removed by an earlier certificate or inherited from a warm start) has infinite utility.
+      if (num.k_lo[k] == kInf) return true;
+      double mass = 0;
+      for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) {
+        const auto g = b.tg[t];
+        if (!in[g]) continue;
+        if (v[g] == kInf) return true;
+        mass += std::exp(W[t] + v[g] - v[u]);
+      }
+      return mass >= std::exp(-kSpectralTolerance * (1.0 + std::abs(v[u])));
+    };
+    std::vector<std::uint32_t> queue;
+    for (std::uint32_t u = 0; u < b.ns; ++u) {
+      if (v0[u] == kInf) continue;  // proven infinite: stays
+      bool keep = b.sbeg[u] < b.sbeg[u + 1] && std::isfinite(v[u]);
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1] && keep; ++k) keep = sustains(u, k);
+      if (!keep) {
+        in[u] = 0;
+        queue.push_back(u);
       }
     }
+    if (queue.empty()) return in;
+    // Reverse edges: target super state -> the local choices with a transition into it.
+    std::vector<std::uint32_t> rb(b.ns + 1, 0), rc(b.tg.size());
+    for (auto g : b.tg) ++rb[g + 1];
+    for (std::uint32_t u = 0; u < b.ns; ++u) rb[u + 1] += rb[u];
+    {
+      std::vector<std::uint32_t> fill(rb.begin(), rb.end() - 1);
+      for (std::uint32_t k = 0; k < nc; ++k)
+        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) rc[fill[b.tg[t]]++] = k;
+    }
+    for (std::size_t h = 0; h < queue.size(); ++h)
+      for (auto i = rb[queue[h]]; i < rb[queue[h] + 1]; ++i) {
+        const auto k = rc[i];
+        const auto u = state_of[k];
+        if (in[u] && v0[u] != kInf && !sustains(u, k)) {
+          in[u] = 0;
+          queue.push_back(u);
+        }
+      }
     return in;
   }
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "helpers.hpp"
 #include "riskplan/mdp/evaluate.hpp"
@@ -448,4 +449,30 @@ TEST(Solve, StoppedBeforeAFinitePolicyIsUndecided) {
   auto bad = with_gamma(0.9);
   bad.time_limit_s = -1;
   EXPECT_THROW(solve(m, bad), std::invalid_argument);
+}
+
+// A cycle whose transformed spectral radius is exactly 1: A (cost 1) reaches the goal with 1/10
+// and B with 9/10; B returns to A at cost 0. At gamma = 9/10, e^lambda = 10/9, so one round
+// A -> B -> A has weight 9/10 * 10/9 = 1 and U(A) = sum over rounds of 1/10 * 10/9 = infinity
+// (value iteration grows only linearly in U: a strict-margin certificate never succeeds). The
+// start's sure route of cost 10 is then optimal. Just above the boundary (gamma = 0.95) the
+// loop is finite: U(A) = (1/10 e^lambda) / (1 - 9/10 e^lambda), CE = ln U / lambda.
+TEST(Solve, DivergenceAtTheExactBoundaryRadiusIsProven) {
+  // 0: start (sure route, or into the loop at cost 0); 1: A; 2: B; 3: goal.
+  const auto m = make({S{false, {{{3, 1.0, 10.0}}, {{1, 1.0, 0.0}}}}, S{false, {{{3, 0.1, 1.0}, {2, 0.9, 1.0}}}},
+                       S{false, {{{1, 1.0, 0.0}}}}, S{true, {}}});
+  auto o = with_gamma(0.9);
+  o.time_limit_s = 30;  // a guard only: the proof takes microseconds
+  const auto r = solve(m, o);
+  ASSERT_TRUE(r.feasible) << r.message;
+  EXPECT_EQ(r.message.find("time_limit_s"), std::string::npos) << r.message;
+  EXPECT_EQ(r.policy[0], 0);
+  EXPECT_NEAR(r.value_at_initial, 10.0, 1e-9);
+  EXPECT_EQ(r.lower_value[1], std::numeric_limits<double>::infinity());
+  EXPECT_EQ(r.lower_value[2], std::numeric_limits<double>::infinity());
+  // Just above the boundary both loop states are finite, with the closed form.
+  const double g = 0.95, lambda = -std::log(g), z = std::exp(lambda);
+  const auto above = solve(m, with_gamma(g));
+  ASSERT_TRUE(above.feasible) << above.message;
+  EXPECT_NEAR(above.value[1], std::log(0.1 * z / (1.0 - 0.9 * z)) / lambda, 1e-6);
 }

@@ -24,7 +24,9 @@
 ///   and solve throws std::invalid_argument naming a state and choice on the cycle.
 /// - gamma < 1: a policy's utility is finite only if it is proper and the spectral radius of its
 ///   transformed transient matrix P(s'|s) e^(lambda c) is below 1. States proven infinite (by a
-///   Collatz-Wielandt certificate on the diverging iterates) get value +infinity; if the initial
+///   Collatz-Wielandt certificate: a set where every policy's radius is >= 1, within a relative
+///   rounding allowance of 1e-14, as at the boundary gamma of a retry probability, e.g. 9/10
+///   retries at gamma = 0.9) get value +infinity; if the initial
 ///   state is infinite the result is `feasible = false` and, with find_min_gamma, the smallest
 ///   feasible gamma is bisected to 1e-6 (gamma = 1 is always feasible).
 /// - Error bound: the lower values come from value iteration started at a lower bound (sound when
