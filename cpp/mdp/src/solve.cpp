@@ -2050,6 +2050,36 @@ struct PreparedMdp::Impl {
   std::uint64_t fp = 0;
   std::vector<std::uint8_t> p0;
   std::vector<double> lnp;
+  /// certify_policy's checks, per state: its one-outcome choices (their transition) and its
+  /// other choices, both without the self-loop-only choices no proper policy uses. Built on
+  /// first use: a tight loop over these instead of every choice's CSR range (about 5x fewer
+  /// instructions per checked choice; the 20states sweep checks about 50k choices per gamma).
+  struct CheckLists {
+    std::once_flag once;
+    std::vector<std::uint64_t> single_begin, single_t, multi_begin, multi_k;
+  };
+  mutable CheckLists checks;
+  const CheckLists& check_lists() const {
+    std::call_once(checks.once, [&] {
+      const std::size_t n = m->num_states();
+      auto& c = checks;
+      c.single_begin.assign(n + 1, 0);
+      c.multi_begin.assign(n + 1, 0);
+      for (std::size_t st = 0; st < n; ++st) {
+        for (auto k = m->state_begin[st]; k < m->state_begin[st + 1]; ++k) {
+          const auto t0 = m->choice_begin[k], t1 = m->choice_begin[k + 1];
+          bool self_only = true;
+          for (auto t = t0; t < t1 && self_only; ++t) self_only = m->target[t] == st;
+          if (self_only) continue;  // never used by a proper policy
+          if (t1 == t0 + 1) c.single_t.push_back(t0);
+          else c.multi_k.push_back(k);
+        }
+        c.single_begin[st + 1] = c.single_t.size();
+        c.multi_begin[st + 1] = c.multi_k.size();
+      }
+    });
+    return checks;
+  }
   mutable PreparedMode penalty, maxprob;  // built on first use
 
   const PreparedMode& mode(DeadEndMode d) const {
@@ -2559,7 +2589,7 @@ bool certify_policy(const PreparedMdp& pm, const SolveOptions& opt, const SolveR
   // bounds, stale by the change of gamma, are known; tied alternative branches need R's values).
   constexpr int kMaxRounds = 12;
   std::uint64_t updates = 0;
-  std::vector<double> val, d, l;
+  std::vector<double> val, d, l, low;
   std::uint32_t nr = 0;
   for (int round = 0;; ++round) {
   if (!close() || reach.size() > kMaxReach) return false;
@@ -2667,52 +2697,70 @@ bool certify_policy(const PreparedMdp& pm, const SolveOptions& opt, const SolveR
   const double tau = 0.45 * eps_int / dmax;
   l.resize(nr);
   for (std::uint32_t i = 0; i < nr; ++i) l[i] = val[i] - tau * d[i];
-  auto lower_of = [&](StateId t) {
-    if (local[t] < nr) return l[local[t]];  // (states added during this check are not yet in R)
-    if (is_fixed(t)) return fixed_value(t);
-    const double w = warm.lower_value[t];
-    return lg ? lambda * w : w;
-  };
+  // Lower bounds of every state, dense (one pass over the states costs less than a branchy
+  // lookup per checked transition: the 20states sweep checks about 49k choices per call).
+  // States added to R during this check keep their warm lower bounds until the next round.
+  low.resize(n);
+  {
+    const double sc = lg ? lambda : 1.0;
+    const double* wl = warm.lower_value.data();
+    for (std::size_t st = 0; st < n; ++st) low[st] = sc * wl[st];
+    for (std::size_t st = 0; st < n; ++st)
+      if (is_fixed(static_cast<StateId>(st))) low[st] = fixed_value(static_cast<StateId>(st));
+    for (std::uint32_t i = 0; i < nr; ++i) low[reach[i]] = l[i];
+  }
+  const double* lw = low.data();
+  const double* cost = m.cost.data();
+  const StateId* target = m.target.data();
+  const auto& lists = prep.check_lists();
+  const double* prob = m.probability.data();
   constexpr double ulp = 1.2e-16;
   bool failed = false;
   const std::size_t before = reach.size();
   for (std::uint32_t i = 0; i < nr; ++i) {
     const StateId s = reach[i];
-    for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
+    const double li = l[i], base = li + 4.0 * ulp * std::abs(li);
+    // One-outcome choices (3 terms in the rounding bound): no exp/log.
+    const double e1 = (lg ? 16.0 : 4.0) * 3.0 * ulp;
+    const auto j0 = lists.single_begin[s], j1 = lists.single_begin[s + 1];
+    updates += j1 - j0;
+    for (auto j = j0; j < j1; ++j) {
+      const auto t = lists.single_t[j];
+      const double q = lg ? lnp[t] + lambda * cost[t] + lw[target[t]] : prob[t] * (cost[t] + lw[target[t]]);
+      if (!(q >= base + e1 * (std::abs(q) + 1.0))) {  // (q = +inf holds)
+        failed = true;
+        if (!visit(target[t])) return false;
+      }
+    }
+    for (auto j = lists.multi_begin[s]; j < lists.multi_begin[s + 1]; ++j) {
+      const auto k = lists.multi_k[j];
       const auto t0 = m.choice_begin[k], t1 = m.choice_begin[k + 1];
-      bool self_only = true;
-      for (auto t = t0; t < t1 && self_only; ++t) self_only = m.target[t] == s;
-      if (self_only) continue;  // never used by a proper policy
       updates += t1 - t0;
       const double nterms = static_cast<double>(t1 - t0 + 2);
       double q, err;
-      if (lg && t1 == t0 + 1) {  // one outcome: no exp/log
-        q = weight(t0) + lower_of(m.target[t0]);
-        if (!(q < kInf)) continue;
-        err = 16.0 * nterms * ulp * (std::abs(q) + 1.0);
-      } else if (lg) {
+      if (lg) {
         double mx = -kInf;
-        for (auto t = t0; t < t1; ++t) mx = std::max(mx, weight(t) + lower_of(m.target[t]));
+        for (auto t = t0; t < t1; ++t) mx = std::max(mx, lnp[t] + lambda * cost[t] + lw[target[t]]);
         if (!(mx < kInf)) continue;  // an infinite lower bound: the check holds
         if (mx == -kInf) return false;
         double sum = 0;
-        for (auto t = t0; t < t1; ++t) sum += std::exp(weight(t) + lower_of(m.target[t]) - mx);
+        for (auto t = t0; t < t1; ++t) sum += std::exp(lnp[t] + lambda * cost[t] + lw[target[t]] - mx);
         q = mx + std::log(sum);
         err = 16.0 * nterms * ulp * (std::abs(q) + 1.0);
       } else {
         q = 0;
         double mag = 0;
         for (auto t = t0; t < t1; ++t) {
-          const double x = m.probability[t] * (m.cost[t] + lower_of(m.target[t]));
+          const double x = prob[t] * (cost[t] + lw[target[t]]);
           q += x;
           mag += std::abs(x);
         }
         err = 4.0 * nterms * ulp * (mag + 1.0);
       }
-      if (!(q >= l[i] + err + 4.0 * ulp * std::abs(l[i]))) {
+      if (!(q >= base + err)) {
         failed = true;
         for (auto t = t0; t < t1; ++t)
-          if (!visit(m.target[t])) return false;
+          if (!visit(target[t])) return false;
       }
     }
   }
