@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <unistd.h>
 #include <string>
 
 #include <Eigen/Core>
@@ -31,7 +32,11 @@ inline mapping::OccupancyMap make_map(const Eigen::Vector3d& lo, const Eigen::Ve
         n->setLogOdds(c == Cell::Occupied ? tree.getClampingThresMaxLog() : tree.getClampingThresMinLog());
       }
   tree.updateInnerOccupancy();
-  const std::string path = (std::filesystem::temp_directory_path() / ("riskplan_motion_" + name + ".bt")).string();
+  // Per process: ctest runs each test in its own process, two at a time, and several checkouts
+  // may run their suites at once; a shared file name let one process read another's partial
+  // write or find the file already removed (Refiner tests failed now and then under load).
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("riskplan_motion_" + name + "_" + std::to_string(::getpid()) + ".bt")).string();
   tree.writeBinary(path);
   auto map = mapping::OccupancyMap::load(path);
   std::remove(path.c_str());

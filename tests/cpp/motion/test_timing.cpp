@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -163,7 +164,8 @@ TEST(TrajectoryJson, RoundTripIsExact) {
   const auto o = opts();
   Trajectory tr = time_parameterize({run({{0, 0.1, -3}, {4, 1.7, -3.3}, {6, -2, -1}})}, o, {}, "P7");
   tr.action_names = {"move-a-b", "move-b-\"c\""};
-  const std::string path = (std::filesystem::temp_directory_path() / "riskplan_traj_test.json").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("riskplan_traj_test_" + std::to_string(::getpid()) + ".json")).string();
   tr.save(path);
   const Trajectory back = Trajectory::load(path);
   std::remove(path.c_str());
