@@ -233,6 +233,28 @@ def test_search_sees_dead_ends_the_heuristic_cannot(shared_data):
     assert se.goal_probability == pytest.approx(ex.goal_probability, abs=1e-9)
 
 
+def test_radius_one_region_is_proven_infinite_and_avoided(shared_data, tmp_path):
+    # ippc2006 blocksworld p01 at gamma = 0.9: pick-tower fails (no change) w.p. 9/10 and
+    # put-tower-on-block drops the tower w.p. 9/10, so e^lambda = 10/9 makes about half of the
+    # 103k-state SCC a region of spectral radius exactly 1 (infinite utility; value iteration
+    # grows only linearly there). The solver proves it infinite and avoids it. Independent
+    # check: without the three tower actions (5,551 states, nothing near the boundary) the
+    # optimum can only be higher, and here it is the same value: the brackets overlap.
+    d = shared_data / "ippc" / "ippc2006-blocksworld"
+    text = (d / "domain.pddl").read_text()
+    no_tower = tmp_path / "domain_no_tower.pddl"
+    no_tower.write_text(text[:text.index("(:action pick-tower")] + ")\n")
+    full = riskplan.solve(riskplan.load([d / "domain.pddl", d / "p01.pddl"]), 0.9, method="explicit",
+                          epsilon=1e-6, time_limit=120)
+    less = riskplan.solve(riskplan.load([no_tower, d / "p01.pddl"]), 0.9, method="explicit", epsilon=1e-6)
+    assert full.feasible and less.feasible, (full.message, less.message)
+    assert "time_limit_s" not in full.message
+    assert (full.states, less.states) == (103120, 5551)
+    assert full.upper_bound - full.lower_bound <= 1e-6 and less.upper_bound - less.lower_bound <= 1e-6
+    assert full.lower_bound <= less.upper_bound + 1e-12  # fewer actions: no lower optimum
+    assert full.upper_bound >= less.lower_bound - 1e-12  # the same optimum
+
+
 def test_parse_error_names_file_line_and_column(tmp_path):
     bad = tmp_path / "bad.pddl"
     bad.write_text("(define (domain d)\n  (:predicates (p))\n  (:action a :effect (and (q))))\n")
