@@ -463,6 +463,13 @@ std::string GroundModel::action_label(mdp::StateId s, std::size_t a) {
   return impl_->actions[action_index(s, a)].label;
 }
 
+const std::string& GroundModel::known_action_label(mdp::StateId s, std::size_t a) const {
+  if (!(s < impl_->app_off.size() && impl_->app_off[s] != kNotComputed && a < impl_->app_count[s]))
+    throw std::logic_error("GroundModel::known_action_label: the applicable actions of state " + std::to_string(s) +
+                           " are not known (or it has no action " + std::to_string(a) + ")");
+  return impl_->actions[impl_->app[impl_->app_off[s] + a]].label;
+}
+
 std::vector<std::string> GroundModel::true_atoms(mdp::StateId s) {
   impl_->ensure_initialized();
   if (s >= impl_->goal_flag.size()) throw std::out_of_range("GroundModel::true_atoms: unknown state");

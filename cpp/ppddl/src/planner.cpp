@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <functional>
 #include <thread>
 #include <chrono>
 #include <cmath>
@@ -24,9 +25,13 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+/// Action labels of an explicit MDP built without them: (explicit state, action index) -> label.
+using ChoiceLabeler = std::function<const std::string&(mdp::StateId, std::size_t)>;
+
 /// The Markov chain a policy induces on an explicit MDP, restricted to the states it reaches.
+/// Choice labels: the model's, else @p labeler's, else "a<choice index>".
 void extract_chain(const mdp::ExplicitMdp& m, const mdp::Policy& policy, mdp::ExplicitMdp& chain,
-                   std::vector<mdp::StateId>& chain_states) {
+                   std::vector<mdp::StateId>& chain_states, const ChoiceLabeler* labeler) {
   chain = mdp::ExplicitMdp{};
   chain_states.clear();
   std::unordered_map<mdp::StateId, mdp::StateId> index;
@@ -52,7 +57,9 @@ void extract_chain(const mdp::ExplicitMdp& m, const mdp::Policy& policy, mdp::Ex
     outs.clear();
     for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t)
       outs.push_back({index.at(m.target[t]), m.probability[t], m.cost[t]});
-    chain.add_choice(outs, m.choice_labels.empty() ? std::string("a") + std::to_string(k) : m.choice_labels[k]);
+    chain.add_choice(outs, !m.choice_labels.empty() ? m.choice_labels[k]
+                           : labeler                ? (*labeler)(s, static_cast<std::size_t>(c))
+                                                    : std::string("a") + std::to_string(k));
   }
   chain.initial = 0;
 }
@@ -114,7 +121,32 @@ struct Planner::Impl {
   ParsedTask task;
   PlannerOptions options;
   std::unique_ptr<GroundModel> model;
+  /// Built without labels (they were a third of the build's work on the paper's 20states
+  /// problem: a heap string per choice); explicit_mdp() adds them when a caller asks for the
+  /// model, plans read them from the ground model (labeler).
   std::optional<mdp::ExplicitMdp> mdp;
+  std::vector<mdp::StateId> mdp_ids;  // ground-model state of each explicit state
+  bool mdp_labelled = false;
+  ChoiceLabeler labeler = [this](mdp::StateId s, std::size_t a) -> const std::string& {
+    return model->known_action_label(mdp_ids[s], a);
+  };
+  /// Adds the state and choice labels to mdp (once; not thread-safe).
+  void label_mdp() {
+    if (!mdp || mdp_labelled) return;
+    mdp::ExplicitMdp& m = *mdp;
+    std::vector<std::string> states(m.num_states()), choices(m.num_choices());
+    bool any = false;
+    for (mdp::StateId s = 0; s < m.num_states(); ++s) {
+      states[s] = model->state_label(mdp_ids[s]);
+      for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
+        choices[k] = model->known_action_label(mdp_ids[s], static_cast<std::size_t>(k - m.state_begin[s]));
+        any = any || !choices[k].empty();
+      }
+    }
+    m.state_labels = std::move(states);
+    if (any) m.choice_labels = std::move(choices);
+    mdp_labelled = true;
+  }
   std::unique_ptr<mdp::PreparedMdp> prepared;  // gamma-independent analyses of mdp, for sweeps
   std::size_t explicit_failed_at = 0;  // the largest limit the reachable space exceeded
   std::string explicit_failure;        // why the last explicit build failed
@@ -165,7 +197,11 @@ const PlannerOptions& Planner::options() const { return impl_->options; }
 GroundModel& Planner::model() { return *impl_->model; }
 const Timings& Planner::setup_timings() const { return impl_->setup; }
 
-const mdp::ExplicitMdp* Planner::explicit_mdp() { return explicit_within(impl_->options.ground.state_limit); }
+const mdp::ExplicitMdp* Planner::explicit_mdp() {
+  const mdp::ExplicitMdp* m = explicit_within(impl_->options.ground.state_limit);
+  impl_->label_mdp();
+  return m;
+}
 
 const mdp::ExplicitMdp* Planner::explicit_within(std::size_t limit) {
   limit = std::min(limit, impl_->options.ground.state_limit);
@@ -175,7 +211,8 @@ const mdp::ExplicitMdp* Planner::explicit_within(std::size_t limit) {
     bl.memory_bytes = impl_->options.explicit_memory_bytes;
     bl.time_limit_s = impl_->options.search.time_limit_s;
     try {
-      impl_->mdp = mdp::build_explicit(*impl_->model, limit, true, nullptr, bl);
+      impl_->mdp = mdp::build_explicit(*impl_->model, limit, false, &impl_->mdp_ids, bl);
+      impl_->mdp_labelled = false;
     } catch (const mdp::ModelTooLarge& e) {
       impl_->mdp.reset();
       impl_->explicit_failed_at = std::min(limit, e.limit());  // any larger limit fails the same way
@@ -198,7 +235,8 @@ namespace {
 /// is first checked for optimality at so.gamma on the states it reaches (mdp::certify_policy, a
 /// sound bracket within epsilon there); only if that fails is the gamma solved.
 PlanResult solve_on_explicit(const mdp::PreparedMdp& pm, const mdp::SolveOptions& so, std::size_t max_plan_length,
-                             const mdp::SolveResult* warm = nullptr, mdp::SolveResult* raw = nullptr) {
+                             const ChoiceLabeler* labeler, const mdp::SolveResult* warm = nullptr,
+                             mdp::SolveResult* raw = nullptr) {
   const mdp::ExplicitMdp& m = pm.model();
   PlanResult out;
   out.gamma = so.gamma;
@@ -220,7 +258,7 @@ PlanResult solve_on_explicit(const mdp::PreparedMdp& pm, const mdp::SolveOptions
   out.lower_bound = r.lower_bound;
   out.upper_bound = r.upper_bound;
   if (r.feasible) {
-    extract_chain(m, r.policy, out.chain, out.chain_states);
+    extract_chain(m, r.policy, out.chain, out.chain_states, labeler);
     out.plan = nominal_plan(out.chain, max_plan_length);
   }
   out.timings.solve_s = seconds_since(t0);
@@ -233,7 +271,7 @@ const mdp::ExplicitMdp* Planner::model_for_solving(bool several_gammas) {
   const auto& opt = impl_->options;
   if (opt.method == SolveMethod::Search) return nullptr;
   if (opt.method == SolveMethod::Explicit) {
-    const mdp::ExplicitMdp* m = explicit_mdp();
+    const mdp::ExplicitMdp* m = explicit_within(opt.ground.state_limit);
     if (!m) throw mdp::ModelTooLarge(impl_->explicit_failure, impl_->explicit_failed_at);
     return m;
   }
@@ -241,7 +279,7 @@ const mdp::ExplicitMdp* Planner::model_for_solving(bool several_gammas) {
   if (impl_->mdp) return &*impl_->mdp;
   if (!search_applicable()) {
     // Neither search (it needs penalty dead ends and non-negative costs) nor the explicit MDP.
-    if (const mdp::ExplicitMdp* m = explicit_mdp()) return m;
+    if (const mdp::ExplicitMdp* m = explicit_within(opt.ground.state_limit)) return m;
     throw mdp::ModelTooLarge(impl_->explicit_failure + " (heuristic search does not apply: " +
                                  (opt.solve.dead_ends != mdp::DeadEndMode::Penalty ? "max-probability dead ends"
                                                                                   : "negative costs") + ")",
@@ -272,7 +310,15 @@ PlanResult Planner::solve(double gamma) {
   so.gamma = gamma;
   so.validate();
   auto on_explicit = [&](const mdp::ExplicitMdp& m) {
-    PlanResult out = solve_on_explicit(prepared_of(*impl_, m), so, opt.max_plan_length);
+    PlanResult out;
+    try {
+      out = solve_on_explicit(prepared_of(*impl_, m), so, opt.max_plan_length, &impl_->labeler);
+    } catch (const std::invalid_argument&) {
+      // The solver's errors name states and choices by their labels: add them, solve again.
+      if (impl_->mdp_labelled) throw;
+      impl_->label_mdp();
+      out = solve_on_explicit(prepared_of(*impl_, m), so, opt.max_plan_length, &impl_->labeler);
+    }
     const double solve_s = out.timings.solve_s;
     out.timings = impl_->setup;
     out.timings.solve_s = solve_s;
@@ -285,7 +331,7 @@ PlanResult Planner::solve(double gamma) {
     out = solve_by_search(so);
   } catch (const mdp::StateLimitExceeded&) {
     if (!automatic) throw;
-    const mdp::ExplicitMdp* m = explicit_mdp();  // search exhausted: the full explicit limit
+    const mdp::ExplicitMdp* m = explicit_within(opt.ground.state_limit);  // search exhausted: the full limit
     if (!m) throw;
     return on_explicit(*m);
   }
@@ -364,7 +410,7 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
           const std::size_t i = order[j];
           mdp::SolveOptions so = opt.solve;
           so.gamma = gammas[i];
-          results[i] = solve_on_explicit(pm, so, opt.max_plan_length, have_prev ? &prev : nullptr, &cur);
+          results[i] = solve_on_explicit(pm, so, opt.max_plan_length, &impl_->labeler, have_prev ? &prev : nullptr, &cur);
           std::swap(prev, cur);
           have_prev = true;
         }
@@ -378,8 +424,17 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
   for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
   work(0);
   for (auto& th : pool) th.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  for (auto& e : errors) {
+    if (!e) continue;
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::invalid_argument&) {
+      // The solver's errors name states and choices by their labels: add them, solve again.
+      if (impl_->mdp_labelled) throw;
+      impl_->label_mdp();
+      return solve_all(gammas);
+    }
+  }
   return results;
 }
 

@@ -247,3 +247,32 @@ TEST(Planner, SearchBudgetStopsWithALowerBound) {
 }
 
 }  // namespace
+
+// The planner builds its explicit model without labels (a heap string per choice) and adds them
+// only when the model is asked for: explicit plans still carry the ground model's action names,
+// and the labelled model agrees with them choice by choice.
+TEST(Planner, ExplicitPlansAreLabelledWithoutALabelledModel) {
+  riskplan::ppddl::PlannerOptions o;
+  o.method = riskplan::ppddl::SolveMethod::Explicit;
+  auto p = Planner::from_files(tank_field(), o);
+  const auto r = p.solve(1.0);
+  ASSERT_TRUE(r.feasible);
+  ASSERT_TRUE(r.explicit_model);
+  ASSERT_EQ(r.plan.size(), 5u);
+  EXPECT_EQ(r.plan.front(), "(move-start-to-large-tank bluerov2)");
+  const auto* m = p.explicit_mdp();
+  ASSERT_NE(m, nullptr);
+  ASSERT_EQ(m->choice_labels.size(), m->num_choices());
+  ASSERT_EQ(m->state_labels.size(), m->num_states());
+  for (riskplan::mdp::StateId i = 0; i < r.chain.num_states(); ++i) {
+    if (r.chain.num_choices(i) == 0) continue;
+    const auto s = r.chain_states[i];
+    const std::string& label = r.chain.choice_labels[r.chain.state_begin[i]];
+    bool found = false;  // the chain's choice is one of the state's labelled choices
+    for (auto k = m->state_begin[s]; k < m->state_begin[s + 1]; ++k) found |= m->choice_labels[k] == label;
+    EXPECT_TRUE(found) << label;
+    EXPECT_FALSE(label.empty());
+  }
+  // Solving again on the now labelled model gives the same plan.
+  EXPECT_EQ(p.solve(1.0).plan, r.plan);
+}

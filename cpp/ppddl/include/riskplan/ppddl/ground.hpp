@@ -115,6 +115,10 @@ class GroundModel : public mdp::ImplicitModel {
   std::string action_label(mdp::StateId s, std::size_t a) override;
   std::string state_label(mdp::StateId s) override;
   std::size_t num_states() const override;
+  /// The label of action @p a of @p s where the applicable actions of s are already known (every
+  /// state an explicit build or a search expanded): a read only, safe to call from several
+  /// threads while nothing else uses the model. @throws std::logic_error where they are not.
+  const std::string& known_action_label(mdp::StateId s, std::size_t a) const;
 
   const GroundStats& stats() const;
   /// The options the model was grounded with.
