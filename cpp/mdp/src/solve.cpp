@@ -2565,14 +2565,21 @@ bool certify_policy(const PreparedMdp& pm, const SolveOptions& opt, const SolveR
     return true;
   };
   if (!visit(s0) || reach.empty()) return false;
-  // Seeds: where a certified warm start knew the values (its R, finite there and +inf elsewhere),
-  // so that a chain of certified gammas does not grow R afresh each time.
+  // R starts as the policy's closure from the initial state and grows where a check fails, in
+  // rounds. Seeds: when the warm start was itself a certificate (finite values on its R, +inf
+  // elsewhere), its R, so that a chain of certified gammas does not grow R afresh each time
+  // (the 20states sweep: 5 rounds, R 15 -> 825 states, for every gamma without them). Not after
+  // a full solve, whose values are finite everywhere: R would be every non-fixed state (2,578
+  // there instead of 825; 8-34% more instructions per sweep on the seed problems).
   constexpr std::size_t kMaxReach = 4096;
-  {
-    std::size_t known = warm.value.size() == n ? 0 : kMaxReach + 1;
-    for (std::size_t st = 0; st < n && known <= kMaxReach; ++st)
-      known += !is_fixed(static_cast<StateId>(st)) && std::isfinite(warm.value[st]);
-    if (known <= kMaxReach)
+  if (warm.value.size() == n) {
+    std::size_t known = 0, free = 0;
+    for (std::size_t st = 0; st < n; ++st)
+      if (!is_fixed(static_cast<StateId>(st))) {
+        ++free;
+        known += std::isfinite(warm.value[st]);
+      }
+    if (known < free && known <= kMaxReach)
       for (std::size_t st = 0; st < n; ++st)
         if (std::isfinite(warm.value[st]) && !visit(static_cast<StateId>(st))) return false;
   }
