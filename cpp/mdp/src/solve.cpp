@@ -726,24 +726,43 @@ struct Solver {
   /// 300 nats from it; blocks whose values or constants span more than 600 nats (where U would
   /// under- or overflow) keep the log-space sweep.
   double sweep_log(const Block& b, const std::vector<double>& kc, std::vector<double>& v) const {
-    const bool low = &kc == &num.k_lo;  // the constants cached below are the lower ones
-    if (low && lin.e.size() == b.tg.size()) {
-      double vmax = -kInf, vmin = kInf;
-      for (std::uint32_t u = 0; u < b.ns; ++u)
-        if (std::isfinite(v[u])) {
-          vmax = std::max(vmax, v[u]);
-          vmin = std::min(vmin, v[u]);
-        }
-      if (vmax > -kInf) {
-        if (!(std::abs(vmax - lin.ref) <= 300.0 && lin.ref - vmin <= 300.0)) {
-          lin.ref = vmax;
-          lin.k.resize(b.gch.size());
-          for (std::size_t k = 0; k < lin.k.size(); ++k) lin.k[k] = std::exp(kc[k] - lin.ref);
-        }
-        if (lin.ref - vmin <= 600.0 && lin.kmax - lin.ref <= 600.0) return sweep_log_linear(b, v);
-      }
-    }
+    if (linear_ready(b, kc, v)) return sweep_log_linear(b, v);
     return sweep_log_direct(b, kc, v);
+  }
+
+  /// Whether the Log-mode operators can run in linear space, U = e^(W - ref) (lin.e, lin.k): the
+  /// lower exit constants @p kc and values @p v within 600 nats of a reference (moved, and lin.k
+  /// recomputed, when the values drift 300 nats from it).
+  bool linear_ready(const Block& b, const std::vector<double>& kc, const std::vector<double>& v) const {
+    const bool low = &kc == &num.k_lo;  // the constants cached in lin.k are the lower ones
+    if (!low || lin.e.size() != b.tg.size()) return false;
+    double vmax = -kInf, vmin = kInf;
+    for (std::uint32_t u = 0; u < b.ns; ++u)
+      if (std::isfinite(v[u])) {
+        vmax = std::max(vmax, v[u]);
+        vmin = std::min(vmin, v[u]);
+      }
+    if (!(vmax > -kInf)) return false;
+    if (!(std::abs(vmax - lin.ref) <= 300.0 && lin.ref - vmin <= 300.0)) {
+      lin.ref = vmax;
+      lin.k.resize(b.gch.size());
+      for (std::size_t k = 0; k < lin.k.size(); ++k) lin.k[k] = std::exp(kc[k] - lin.ref);
+    }
+    return lin.ref - vmin <= 600.0 && lin.kmax - lin.ref <= 600.0;
+  }
+
+  /// Q of choice k in linear space (see sweep_log_linear), from lin.u = e^(v - ref).
+  double q_linear(const Block& b, std::uint32_t u, std::uint32_t k) const {
+    const std::uint32_t* tg = b.tg.data();
+    const double* e = lin.e.data();
+    const double* x = lin.u.data();
+    double q = lin.k[k], self = 0;
+    for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) {
+      if (tg[t] == u) self += e[t];
+      else q += e[t] * x[tg[t]];
+    }
+    if (self > 0) q = self < 1.0 - 1e-15 ? q / (1.0 - self) : kInf;
+    return q;
   }
 
   double sweep_log_linear(const Block& b, std::vector<double>& v) const {
@@ -883,6 +902,32 @@ struct Solver {
                                     double tie_tol = 0.0) const {
     std::vector<std::uint32_t> pol(b.ns, kNone);
     qbuf.resize(b.gch.size());
+    if (mode == Mode::Log && linear_ready(b, kc, v)) {
+      // In linear space (U = e^(W - ref), as the sweeps): no exp per transition nor log per
+      // choice (ippc2006 tireworld p05 at gamma 0.9: greedy was 14% of the solve's instructions).
+      // ln is monotone, so the argmin is the same; a tie within tie_tol nats is a ratio e^tie_tol.
+      lin.u.resize(b.ns);
+      for (std::uint32_t u = 0; u < b.ns; ++u) lin.u[u] = std::exp(v[u] - lin.ref);
+      const double tie_ratio = std::exp(tie_tol);
+      for (std::uint32_t u = 0; u < b.ns; ++u) {
+        double best = kInf;
+        for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
+          const double q = q_linear(b, u, k);
+          qbuf[k] = q;
+          if (pol[u] == kNone || q < best) {
+            best = q;
+            pol[u] = k;
+          }
+        }
+        if (tie_tol > 0 && best < kInf)
+          for (auto k = b.sbeg[u]; k < pol[u]; ++k)
+            if (qbuf[k] <= best * tie_ratio) {
+              pol[u] = k;
+              break;
+            }
+      }
+      return pol;
+    }
     for (std::uint32_t u = 0; u < b.ns; ++u) {
       double best = maximize() ? -kInf : kInf;
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
