@@ -2469,9 +2469,28 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
                 " (every policy either reaches a loop whose transformed spectral radius P*e^(lambda*c) is >= 1"
                 " or cannot terminate)";
     if (opt.find_min_gamma && opt.gamma < 1.0) {
+      // Bisection on gamma between the infeasible opt.gamma and the feasible 1, with a shortcut:
+      // once a probe finds a finite-utility policy, that policy's own threshold (bisected on its
+      // chain by exact evaluation, no solve) is where the next probe goes, just below it. A probe
+      // there is either infeasible (done) or finds a policy with a lower threshold. ippc2006
+      // elevators p10 at gamma 0.9: 3 probes instead of 18 (each a feasibility solve of about
+      // 1,100-2,500 sweeps).
+      constexpr double kPrecision = 5e-7;
       double bad = opt.gamma, good = 1.0;
-      while (good - bad > 5e-7) {
-        const double mid = 0.5 * (good + bad);
+      Policy found;  // finite at `good` (empty: none yet)
+      while (good - bad > kPrecision) {
+        if (!found.empty()) {
+          double lo = bad, hi = good;
+          while (hi - lo > kPrecision) {
+            const double g = 0.5 * (lo + hi);
+            const bool finite = std::isfinite(detail::evaluate_policy_p0(m, found, g, opt, p0).certainty_equivalent);
+            (finite ? hi : lo) = g;
+          }
+          good = hi;
+          found.clear();
+          if (good - bad <= kPrecision) break;
+        }
+        const double mid = std::max(0.5 * (good + bad), good - kPrecision);
         SolveOptions o = opt;
         o.gamma = mid;
         o.find_min_gamma = false;
@@ -2487,6 +2506,7 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
         r.sweep_seconds += probe.sweep_seconds;
         const bool feasible = std::isfinite(probe.hi[m.initial]) && !probe.sweep_limit_hit && !probe.time_limit_hit;
         (feasible ? good : bad) = mid;
+        if (feasible) found = probe.policy;
       }
       r.min_feasible_gamma = good;
       r.message += "; smallest feasible gamma found: " + std::to_string(good);
