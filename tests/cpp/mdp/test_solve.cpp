@@ -135,6 +135,24 @@ TEST(Solve, RetryLoopMinFeasibleGamma) {
   }
 }
 
+// Two retry loops from s0: A (cost 1, fails w.p. 1/2: finite iff 1/2 e^lambda < 1, gamma > 1/2)
+// and B (cost 3, fails w.p. 1/10: gamma > 10^(-1/3) ~ 0.4642). At gamma = 0.6 A is optimal
+// (CE ln 5 / lambda ~ 3.15 against ~ 4.01 for B), so the first feasible policy's own threshold
+// (1/2) is not the answer: the search must find B below it. The smallest feasible gamma is B's.
+TEST(Solve, MinFeasibleGammaLooksBelowTheFirstPolicysThreshold) {
+  const auto m = make({S{false, {{{0, 0.5, 1.0}, {1, 0.5, 1.0}}, {{0, 0.1, 3.0}, {1, 0.9, 3.0}}}}, S{true, {}}});
+  const double lambda = -std::log(0.6), z = std::exp(lambda);
+  const auto at = solve(m, with_gamma(0.6));
+  ASSERT_TRUE(at.feasible);
+  EXPECT_EQ(at.policy[0], 0);
+  EXPECT_NEAR(at.value_at_initial, std::log(0.5 * z / (1 - 0.5 * z)) / lambda, 1e-6);
+  const auto r = solve(m, with_gamma(0.3));
+  EXPECT_FALSE(r.feasible);
+  ASSERT_TRUE(r.min_feasible_gamma.has_value());
+  EXPECT_NEAR(*r.min_feasible_gamma, std::pow(10.0, -1.0 / 3.0), 1e-6);
+  EXPECT_GE(*r.min_feasible_gamma, std::pow(10.0, -1.0 / 3.0) - 1e-12);
+}
+
 TEST(Solve, InfeasibleLoopAvoidedWhenAlternativeExists) {
   // s0: retry loop (p = 0.5, c = 1, diverges for gamma < 0.5) or a sure route of cost 10.
   const auto m = make({S{false, {{{0, 0.5, 1.0}, {1, 0.5, 1.0}}, {{1, 1.0, 10.0}}}}, S{true, {}}});
