@@ -163,7 +163,22 @@ struct Solver {
   mutable std::vector<double> qbuf;   // per local choice: Q values (greedy)
   mutable std::vector<double> dense;  // evaluate(): the dense system of a small block
 
-  double log_p(std::uint64_t t) const { return lnp ? lnp[t] : std::log(m.probability[t]); }
+  /// ln p of transition t: the prepared model's, else a small cache keyed by the value (models
+  /// repeat a few probabilities: ippc2006 tireworld p05 has 1.5 M logs of a handful of values).
+  double log_p(std::uint64_t t) const {
+    if (lnp) return lnp[t];
+    const double p = m.probability[t];
+    std::uint64_t bits;
+    std::memcpy(&bits, &p, sizeof bits);
+    const std::size_t slot = static_cast<std::size_t>((bits ^ (bits >> 31)) & (kLogCache - 1));
+    if (log_key[slot] != p) {
+      log_key[slot] = p;
+      log_val[slot] = std::log(p);
+    }
+    return log_val[slot];
+  }
+  static constexpr std::size_t kLogCache = 64;
+  mutable double log_key[kLogCache] = {}, log_val[kLogCache] = {};  // key 0: empty (p > 0)
 
   Solver(const ExplicitMdp& model, Mode md) : m(model), mode(md) {
     const std::size_t n = m.num_states();
@@ -2412,7 +2427,14 @@ PreparedMdp::PreparedMdp(const ExplicitMdp& m) : impl_(std::make_unique<Impl>())
   impl_->fp = ::riskplan::mdp::fingerprint_of(m);
   impl_->p0 = prob0_max(m);
   impl_->lnp.resize(m.num_transitions());
-  for (std::size_t t = 0; t < m.num_transitions(); ++t) impl_->lnp[t] = std::log(m.probability[t]);
+  double last_p = 0, last_lnp = 0;  // runs of equal probabilities are common
+  for (std::size_t t = 0; t < m.num_transitions(); ++t) {
+    if (m.probability[t] != last_p) {
+      last_p = m.probability[t];
+      last_lnp = std::log(last_p);
+    }
+    impl_->lnp[t] = last_lnp;
+  }
 }
 PreparedMdp::~PreparedMdp() = default;
 PreparedMdp::PreparedMdp(PreparedMdp&&) noexcept = default;
