@@ -132,6 +132,8 @@ struct Row {
   double parse_s = std::numeric_limits<double>::infinity(), ground_s = parse_s, solve_s = parse_s, total_s = parse_s;
   std::size_t expanded = 0, generated = 0, plan_length = 0;
   double goal_probability = 0, expected_cost = 0, certainty_equivalent = 0;
+  double lower_bound = 0, upper_bound = 0;  // the search's sound bracket at the initial state
+  std::size_t transition_updates = 0;
   bool feasible = false;
   bool rejected = false;  // the input does not parse or ground (15states: an undeclared object)
   std::string error;
@@ -171,6 +173,9 @@ Row measure(const Options& o, const std::string& problem, double gamma) {
         row.goal_probability = res.goal_probability;
         row.expected_cost = res.expected_cost;
         row.certainty_equivalent = res.certainty_equivalent;
+        row.lower_bound = res.lower_bound;
+        row.upper_bound = res.upper_bound;
+        row.transition_updates = res.transitions;
         first = false;
       } else if (res.actions != row.expanded || res.plan.size() != row.plan_length) {
         row.error = "results differ between repetitions";
@@ -223,11 +228,13 @@ int main(int argc, char** argv) {
           "    {\"problem\": \"%s\", \"gamma\": %.6g, \"parse_s\": %s, \"ground_s\": %s, \"solve_s\": %s, "
           "\"total_s\": %s, \"states_expanded\": %zu, \"states_generated\": %zu, \"plan_length\": %zu, "
           "\"paper_plan_length\": %d, \"goal_probability\": %.12g, \"expected_cost\": %.12g, "
-          "\"certainty_equivalent\": %.12g, \"feasible\": %s, \"paper_time_s\": %.3f, \"speedup_vs_paper\": %s, "
+          "\"certainty_equivalent\": %.12g, \"lower_bound\": %.17g, \"upper_bound\": %.17g, "
+          "\"transition_updates\": %zu, \"feasible\": %s, \"paper_time_s\": %.3f, \"speedup_vs_paper\": %s, "
           "\"rejected\": %s, \"error\": \"%s\"}%s\n",
           r.problem.c_str(), r.gamma, num(r.parse_s, "%.6f").c_str(), num(r.ground_s, "%.6f").c_str(),
           num(r.solve_s, "%.6f").c_str(), num(r.total_s, "%.6f").c_str(), r.expanded, r.generated, r.plan_length, pl,
-          r.goal_probability, r.expected_cost, r.certainty_equivalent, r.feasible ? "true" : "false", pt,
+          r.goal_probability, r.expected_cost, r.certainty_equivalent, r.lower_bound, r.upper_bound,
+          r.transition_updates, r.feasible ? "true" : "false", pt,
           pt > 0 && r.error.empty() ? num(pt / r.total_s, "%.3f").c_str() : "null", r.rejected ? "true" : "false",
           json_escape(r.error).c_str(), i + 1 < rows.size() ? "," : "");
       ok = ok && (r.error.empty() || r.rejected);
