@@ -57,7 +57,49 @@ void bind_mdp(py::module_& m) {
       .def_readwrite("state_limit", &SearchOptions::state_limit)
       .def_readwrite("seed", &SearchOptions::seed)
       .def_readwrite("epsilon", &SearchOptions::epsilon)
-      .def_readwrite("time_limit_s", &SearchOptions::time_limit_s, "wall-clock budget in seconds (0: none)");
+      .def_readwrite("time_limit_s", &SearchOptions::time_limit_s, "wall-clock budget in seconds (0: none)")
+      .def_readwrite("deep_passes", &SearchOptions::deep_passes)
+      .def_readwrite("expansion_limit", &SearchOptions::expansion_limit,
+                     "deterministic budget: stop before expanding more states than this (0: none)")
+      .def_readwrite("anytime", &SearchOptions::anytime,
+                     "at a budget, return the incumbent (True) instead of raising SearchBudgetExceeded")
+      .def_readwrite("rollouts", &SearchOptions::rollouts, "Monte Carlo runs of the incumbent at an anytime stop (0: none)")
+      .def_readwrite("rollout_horizon", &SearchOptions::rollout_horizon, "steps per run (a longer run is truncated)")
+      .def_readwrite("completion_limit", &SearchOptions::completion_limit,
+                     "states the lookahead may decide to complete the incumbent's closure (0: none)")
+      .def_readwrite("incumbent_time_limit_s", &SearchOptions::incumbent_time_limit_s,
+                     "wall-clock budget in seconds of closure completion and rollouts after a stop (0: none)")
+      .def("validate", &SearchOptions::validate);
+
+  py::enum_<SearchStatus>(m, "SearchStatus", "How far a result is established.")
+      .value("solved", SearchStatus::Solved, "certified within epsilon")
+      .value("bounded", SearchStatus::Bounded, "sound bracket with a gap; the policy's figures exact")
+      .value("estimated", SearchStatus::Estimated, "upper bound unknown; Monte Carlo estimates of the policy")
+      .value("unevaluated", SearchStatus::Unevaluated, "upper bound unknown, no estimate: only the lower bound");
+
+  auto ci = [](const ConfidenceInterval& c) { return py::make_tuple(c.low, c.high); };
+  py::class_<RolloutEstimate>(m, "RolloutEstimate",
+                              "Monte Carlo figures of an anytime incumbent; intervals are (low, high) at `confidence`.")
+      .def_readonly("runs", &RolloutEstimate::runs)
+      .def_readonly("requested", &RolloutEstimate::requested)
+      .def_readonly("horizon", &RolloutEstimate::horizon)
+      .def_readonly("seed", &RolloutEstimate::seed)
+      .def_readonly("confidence", &RolloutEstimate::confidence)
+      .def_readonly("goal_runs", &RolloutEstimate::goal_runs)
+      .def_readonly("dead_end_runs", &RolloutEstimate::dead_end_runs)
+      .def_readonly("truncated_runs", &RolloutEstimate::truncated_runs)
+      .def_readonly("runs_leaving_envelope", &RolloutEstimate::runs_leaving_envelope)
+      .def_readonly("online_expansions", &RolloutEstimate::online_expansions)
+      .def_readonly("time_limited", &RolloutEstimate::time_limited)
+      .def_readonly("state_limited", &RolloutEstimate::state_limited)
+      .def_readonly("goal_probability", &RolloutEstimate::goal_probability)
+      .def_property_readonly("goal_probability_ci", [ci](const RolloutEstimate& e) { return ci(e.goal_probability_ci); })
+      .def_readonly("expected_cost", &RolloutEstimate::expected_cost)
+      .def_property_readonly("expected_cost_ci", [ci](const RolloutEstimate& e) { return ci(e.expected_cost_ci); })
+      .def_readonly("cost_std", &RolloutEstimate::cost_std)
+      .def_readonly("certainty_equivalent", &RolloutEstimate::certainty_equivalent)
+      .def_property_readonly("certainty_equivalent_ci",
+                             [ci](const RolloutEstimate& e) { return ci(e.certainty_equivalent_ci); });
 
   py::class_<ExplicitMdp>(m, "ExplicitMdp",
                           "An explicit MDP in CSR form with row groups. Array properties are read-only NumPy "

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <chrono>
+#include <functional>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "detail.hpp"
 #include "riskplan/mdp/build.hpp"
@@ -16,6 +19,15 @@ namespace riskplan::mdp {
 namespace {
 
 using detail::kInf;
+
+/// Why a search stopped at a budget (thrown inside the search, caught by search()).
+struct Stopped {
+  const char* by;
+};
+constexpr const char* kByTime = "time limit";
+constexpr const char* kByExpansions = "expansion limit";
+/// The incumbent's action at a state not decided yet (outside the envelope at the stop).
+constexpr std::int32_t kUndetermined = -2;
 
 struct Node {
   std::uint8_t status = 0;  // 0 unseen, 1 generated, 2 expanded
@@ -53,6 +65,11 @@ struct Search {
   std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   SuccessorBoundHeuristic* bounded = nullptr;  // when h wraps one (BoundedHeuristic)
   std::vector<double> sbound;
+  /// The budgets (time_limit_s, expansion_limit) apply; off once the search stopped (rollouts).
+  bool stop_checks = true;
+  /// Per model state: the heuristic was +infinity (even the relaxation cannot reach the goal, so
+  /// the state is dead), recorded for the anytime rollouts.
+  std::vector<std::uint8_t> relaxed_dead;
 
   Search(ImplicitModel& m, const Heuristic& hh, const SolveOptions& o, const SearchOptions& s)
       : model(m), h(hh), opt(o), so(s), log_mode(o.gamma < 1.0), lambda(o.gamma < 1.0 ? -std::log(o.gamma) : 1.0) {
@@ -138,20 +155,33 @@ struct Search {
     return nodes[s];
   }
 
-  /// Throws SearchBudgetExceeded once the wall-clock budget is used up.
+  /// Throws Stopped once the wall-clock budget is used up (search() turns it into
+  /// SearchBudgetExceeded or the anytime result).
   void check_time() const {
-    if (!(so.time_limit_s > 0)) return;
+    if (!stop_checks || !(so.time_limit_s > 0)) return;
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() <= so.time_limit_s) return;
-    const StateId s0 = model.initial_state();
-    throw SearchBudgetExceeded(so.time_limit_s, expanded, s0 < nodes.size() ? nodes[s0].v / scale() : 0.0);
+    throw Stopped{kByTime};
+  }
+
+  void note_heuristic(StateId s, double raw) {
+    if (raw != kInf) return;
+    if (s >= relaxed_dead.size()) relaxed_dead.resize(static_cast<std::size_t>(s) + 1, 0);
+    relaxed_dead[s] = 1;
   }
 
   /// Heuristic value of @p s clamped to the dead-end penalty: min(h, D) is a lower bound in
   /// Penalty mode (a run either reaches the goal, costing >= h, or enters a dead end, costing
   /// >= D); h = +inf (relaxed dead end) becomes exactly D.
   double heuristic(StateId s) {
-    check_time();
-    return std::min(h(s), opt.dead_end_penalty);
+    try {
+      check_time();
+    } catch (const Stopped&) {
+      nodes[s].evaluated = false;  // its h was not computed: the anytime lookahead computes it
+      throw;
+    }
+    const double raw = h(s);
+    note_heuristic(s, raw);
+    return std::min(raw, opt.dead_end_penalty);
   }
 
   /// Sets the true heuristic of a state generated with a placeholder bound.
@@ -160,9 +190,14 @@ struct Search {
     if (n.evaluated) return;
     check_time();
     n.evaluated = true;
-    const double hv = bounded && n.parent != Node::kNoParent
-                          ? std::min(bounded->value_from(s, n.parent, n.parent_action), opt.dead_end_penalty)
-                          : heuristic(s);
+    double hv;
+    if (bounded && n.parent != Node::kNoParent) {
+      const double raw = bounded->value_from(s, n.parent, n.parent_action);
+      note_heuristic(s, raw);
+      hv = std::min(raw, opt.dead_end_penalty);
+    } else {
+      hv = heuristic(s);
+    }
     n.h = std::max(n.h, hv);
     n.v = std::max(n.v, scale() * n.h);
   }
@@ -198,6 +233,7 @@ struct Search {
     if (nodes[s].status == 2 || nodes[s].goal) return;
     if (expanded >= so.state_limit)
       throw StateLimitExceeded(so.state_limit, "raise SearchOptions.state_limit or use a more informed heuristic");
+    if (stop_checks && so.expansion_limit > 0 && expanded >= so.expansion_limit) throw Stopped{kByExpansions};
     // Every expansion: on large tasks one expansion (its successors' heuristic) can take a
     // good fraction of a second, so a sparser check would overrun the budget by far.
     check_time();
@@ -463,6 +499,159 @@ struct Search {
     }
   }
 
+  // ------------------------------------------------------------ anytime: the incumbent
+  // After a stop the search's values are frozen, and the incumbent is one stationary policy that
+  // does not depend on the order in which states are visited afterwards: on the states expanded
+  // at the stop, the greedy choice on the values then; elsewhere, decided on the first visit by
+  // a one-step lookahead (expand, then the greedy choice on Q with each successor valued by
+  // max(its value at the stop, h)), memoized. Both value sources are per-state facts (the lazy
+  // placeholders of states generated later would depend on which parent came first, so they are
+  // not used).
+  std::vector<std::int32_t> chosen;  // per model state: action index, -1 none, kUndetermined
+  std::vector<std::uint8_t> frozen;  // expanded (or a goal) when the search stopped
+  std::vector<double> vstop;         // value (internal units) at the stop, of the states then generated
+  std::vector<double> hpure;         // h(s) clamped to D (cost units), NaN until computed
+  std::size_t online_expansions = 0;
+
+  std::int32_t chosen_of(StateId s) const { return s < chosen.size() ? chosen[s] : kUndetermined; }
+  bool was_frozen(StateId s) const { return s < frozen.size() && frozen[s]; }
+
+  void freeze() {
+    chosen.assign(nodes.size(), kUndetermined);
+    frozen.assign(nodes.size(), 0);
+    vstop.resize(nodes.size());
+    for (StateId s = 0; s < nodes.size(); ++s) {
+      vstop[s] = nodes[s].status != 0 ? nodes[s].v : 0.0;
+      if (nodes[s].goal) {
+        chosen[s] = -1;
+        frozen[s] = 1;
+      } else if (nodes[s].status == 2) {
+        frozen[s] = 1;
+        chosen[s] = terminal(s) ? -1 : static_cast<std::int32_t>(greedy(s) - nodes[s].cbeg);
+      }
+    }
+  }
+
+  /// h(s) clamped to D, computed once per state (marks relaxed dead ends).
+  double pure_h(StateId s) {
+    if (s >= hpure.size()) hpure.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
+    if (std::isnan(hpure[s])) {
+      const double raw = node(s).goal ? 0.0 : h(s);
+      note_heuristic(s, raw);
+      hpure[s] = std::min(raw, opt.dead_end_penalty);
+    }
+    return hpure[s];
+  }
+
+  /// The lookahead's value of successor @p t (internal units).
+  double look_value(StateId t) {
+    if (nodes[t].goal) return 0.0;
+    if (was_frozen(t)) return vstop[t];  // expanded at the stop: its value then is >= h
+    const double hv = scale() * pure_h(t);
+    return t < vstop.size() && nodes[t].status != 0 ? std::max(vstop[t], hv) : hv;
+  }
+
+  /// A state a run ends in at cost D: no actions, proven dead, or +infinite heuristic.
+  bool known_dead(StateId s) const {
+    if (s < reach.size() && reach[s] == 2) return true;
+    if (s < relaxed_dead.size() && relaxed_dead[s]) return true;
+    return s < nodes.size() && !nodes[s].goal && nodes[s].status == 2 && nodes[s].cbeg == nodes[s].cend;
+  }
+
+  /// Whether a run entering @p s ends there at cost D (computes h of states decided online
+  /// first, so that a relaxed dead end is recognised on the first visit as on later ones).
+  bool ends_dead(StateId s) {
+    if (!was_frozen(s) && !nodes[s].goal) pure_h(s);
+    return known_dead(s);
+  }
+
+  /// The incumbent's action at @p s (a generated state), deciding it by lookahead if needed.
+  /// @throws StateLimitExceeded when the lookahead would pass SearchOptions::state_limit.
+  std::int32_t policy_at(StateId s) {
+    const std::int32_t c = chosen_of(s);
+    if (c != kUndetermined) return c;
+    std::int32_t a = -1;
+    if (!nodes[s].goal) {
+      if (nodes[s].status != 2) {
+        expand(s);
+        ++online_expansions;
+      }
+      if (!terminal(s)) {
+        // Greedy on Q with look_value; ties (relative 1e-9) go to the lowest action index.
+        const auto cb = nodes[s].cbeg, ce = nodes[s].cend;
+        std::vector<double> qs;
+        double best = kInf;
+        for (auto k = cb; k < ce; ++k) {
+          double x;
+          if (!log_mode) {
+            x = 0;
+            for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) x += tp[t] * (tc[t] + look_value(tt[t]));
+          } else {
+            double mx = -kInf;
+            for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) mx = std::max(mx, tw[t] + look_value(tt[t]));
+            double sum = 0;
+            if (mx < kInf)
+              for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) sum += std::exp(tw[t] + look_value(tt[t]) - mx);
+            x = mx < kInf ? mx + std::log(sum) : kInf;
+          }
+          qs.push_back(x);
+          best = std::min(best, x);
+        }
+        a = 0;
+        if (std::isfinite(best)) {
+          const double tol = 1e-9 * std::max(1.0, std::abs(best));
+          while (!(qs[static_cast<std::size_t>(a)] <= best + tol)) ++a;
+        }
+      }
+    }
+    if (s >= chosen.size()) chosen.resize(static_cast<std::size_t>(s) + 1, kUndetermined);
+    chosen[s] = a;
+    return a;
+  }
+
+  /// Breadth-first over the incumbent's reachable states from @p s0. With @p decide, undecided
+  /// states are decided by lookahead (at most @p limit of them, and not past @p deadline when it
+  /// is set); returns whether every reached state is decided (or ends the run).
+  bool closure_decided(StateId s0, bool decide, std::size_t limit,
+                       std::chrono::steady_clock::time_point deadline, bool use_deadline) {
+    std::vector<std::uint8_t> seen(nodes.size(), 0);
+    std::vector<StateId> q{s0};
+    seen[s0] = 1;
+    std::size_t decided = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      const StateId x = q[i];
+      if (nodes[x].goal || known_dead(x)) continue;
+      if (chosen_of(x) == kUndetermined) {
+        if (!decide || decided >= limit || (use_deadline && std::chrono::steady_clock::now() > deadline)) return false;
+        if (ends_dead(x)) continue;
+        policy_at(x);
+        ++decided;
+      }
+      const std::int32_t c = chosen_of(x);
+      if (c < 0) continue;
+      const auto k = nodes[x].cbeg + static_cast<std::uint32_t>(c);
+      for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) {
+        const StateId y = tt[t];
+        if (y >= seen.size()) seen.resize(static_cast<std::size_t>(y) + 1, 0);
+        if (!seen[y]) {
+          seen[y] = 1;
+          q.push_back(y);
+        }
+      }
+    }
+    return true;
+  }
+
+  /// Samples the outcome of choice @p k with the uniform draw @p u in [0, 1).
+  std::uint64_t sample(std::uint32_t k, double u) const {
+    double acc = 0;
+    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) {
+      acc += tp[t];
+      if (u < acc) return t;
+    }
+    return tbeg[k + 1] - 1;
+  }
+
   // ------------------------------------------------------------ envelope verification
   struct Envelope {
     ExplicitMdp mdp;
@@ -506,17 +695,369 @@ struct Search {
 }  // namespace
 
 namespace {
-std::string budget_message(double limit_s, std::size_t expanded, double lower_bound) {
+std::string budget_message(double limit_s, std::size_t expansion_limit, std::size_t expanded, double lower_bound) {
   std::ostringstream os;
-  os << "search stopped at its time limit of " << limit_s << " s after expanding " << expanded
-     << " states without a certified policy; the optimum at the initial state is at least " << lower_bound
-     << "; raise the time limit or use a more informed heuristic";
+  os << "search stopped at its ";
+  if (expansion_limit > 0) os << "expansion limit of " << expansion_limit << " states";
+  else os << "time limit of " << limit_s << " s after expanding " << expanded << " states";
+  os << " without a certified policy; the optimum at the initial state is at least " << lower_bound
+     << "; raise the " << (expansion_limit > 0 ? "expansion" : "time") << " limit or use a more informed heuristic";
   return os.str();
+}
+
+/// SplitMix64 (Steele, Lea, Flood 2014): small, portable, the same numbers on every platform.
+struct SplitMix64 {
+  std::uint64_t x;
+  std::uint64_t next() {
+    std::uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+};
+
+/// The stream of rollout @p run: derived from (seed, run) only, apart from LRTDP's mt19937_64(seed).
+SplitMix64 run_stream(std::uint64_t seed, std::uint64_t run) {
+  SplitMix64 base{seed ^ 0x616e7974696d6521ULL};  // "anytime!"
+  SplitMix64 mixed{base.next() ^ (run * 0xD1B54A32D192ED03ULL)};
+  return SplitMix64{mixed.next()};
+}
+
+constexpr double kZ95 = 1.959963984540054;  // two-sided 95% normal quantile
+
+std::string fmt(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
+std::string fmt(const ConfidenceInterval& ci) { return "[" + fmt(ci.low) + ", " + fmt(ci.high) + "]"; }
+
+/// Fills the policy fields of @p out from the Markov chain of @p pol (model action per state).
+void fill_chain(ImplicitModel& model, const std::function<int(StateId)>& pol, std::size_t state_limit,
+                SearchResult& out) {
+  out.chain = policy_chain(model, pol, state_limit, &out.chain_states);
+  out.plan_labels_by_chain_state.assign(out.chain.num_states(), std::string());
+  out.policy_by_chain_state.assign(out.chain.num_states(), -1);
+  for (StateId i = 0; i < out.chain.num_states(); ++i) {
+    if (out.chain.num_choices(i) > 0) {
+      out.policy_by_chain_state[i] = pol(out.chain_states[i]);
+      if (!out.chain.choice_labels.empty()) out.plan_labels_by_chain_state[i] = out.chain.choice_labels[out.chain.state_begin[i]];
+    }
+  }
+}
+
+/// Seeded runs of the incumbent from @p s0 (see RolloutEstimate).
+void run_rollouts(Search& S, StateId s0, std::chrono::steady_clock::time_point t0, RolloutEstimate& est) {
+  const SearchOptions& so = S.so;
+  const double D = S.opt.dead_end_penalty;
+  est.requested = so.rollouts;
+  est.horizon = so.rollout_horizon;
+  est.seed = so.seed;
+  est.confidence = 0.95;
+  auto out_of_time = [&] {
+    return so.incumbent_time_limit_s > 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > so.incumbent_time_limit_s;
+  };
+  std::vector<double> costs;
+  costs.reserve(so.rollouts);
+  for (std::size_t run = 0; run < so.rollouts; ++run) {
+    SplitMix64 rng = run_stream(so.seed, run);
+    StateId s = s0;
+    double cost = 0;
+    bool left = false, aborted = false;
+    int end = 0;  // 1 goal, 2 dead end, 3 truncated
+    try {
+      for (std::size_t step = 0;; ++step) {
+        if (S.nodes[s].goal) { end = 1; break; }
+        if (S.ends_dead(s)) { end = 2; break; }
+        if (step == so.rollout_horizon) { end = 3; break; }
+        if (out_of_time()) { aborted = true; est.time_limited = true; break; }
+        if (!S.was_frozen(s)) left = true;
+        const std::int32_t a = S.policy_at(s);
+        if (a < 0) { end = 2; break; }  // no action: a dead end
+        const auto t = S.sample(S.nodes[s].cbeg + static_cast<std::uint32_t>(a), rng.uniform());
+        cost += S.tc[t];
+        s = S.tt[t];
+      }
+    } catch (const StateLimitExceeded&) {
+      aborted = true;
+      est.state_limited = true;
+    }
+    if (aborted) break;  // the runs so far stay a prefix of the fixed-seed runs
+    if (end != 1) cost += D;
+    est.goal_runs += end == 1;
+    est.dead_end_runs += end == 2;
+    est.truncated_runs += end == 3;
+    est.runs_leaving_envelope += left;
+    costs.push_back(cost);
+  }
+  est.online_expansions = S.online_expansions;
+  const std::size_t n = costs.size();
+  est.runs = n;
+  if (n == 0) return;
+  const double nd = static_cast<double>(n), z = kZ95;
+  // Goal probability: Wilson score interval (sound near 0 and 1, unlike the normal one).
+  const double ph = static_cast<double>(est.goal_runs) / nd;
+  const double den = 1 + z * z / nd;
+  const double centre = (ph + z * z / (2 * nd)) / den;
+  const double half = z / den * std::sqrt(ph * (1 - ph) / nd + z * z / (4 * nd * nd));
+  est.goal_probability = ph;
+  est.goal_probability_ci = {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  double mean = 0, m2 = 0;  // Welford
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = costs[i] - mean;
+    mean += d / static_cast<double>(i + 1);
+    m2 += d * (costs[i] - mean);
+  }
+  est.expected_cost = mean;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (n >= 2) {
+    est.cost_std = std::sqrt(m2 / (nd - 1));
+    const double hw = z * est.cost_std / std::sqrt(nd);
+    est.expected_cost_ci = {mean - hw, mean + hw};
+  } else {
+    est.cost_std = std::numeric_limits<double>::quiet_NaN();
+    est.expected_cost_ci = {-inf, inf};
+  }
+  if (!S.log_mode) {
+    est.certainty_equivalent = est.expected_cost;
+    est.certainty_equivalent_ci = est.expected_cost_ci;
+    return;
+  }
+  // gamma < 1: Y = e^(lambda (C - max C)) keeps the exponentials in range.
+  const double lam = S.lambda;
+  const double cmax = *std::max_element(costs.begin(), costs.end());
+  double ym = 0, y2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double y = std::exp(lam * (costs[i] - cmax));
+    const double d = y - ym;
+    ym += d / static_cast<double>(i + 1);
+    y2 += d * (y - ym);
+  }
+  est.certainty_equivalent = cmax + std::log(ym) / lam;
+  if (n >= 2) {
+    const double hw = z * std::sqrt(y2 / (nd - 1)) / std::sqrt(nd);
+    est.certainty_equivalent_ci = {ym - hw > 0 ? cmax + std::log(ym - hw) / lam : -inf, cmax + std::log(ym + hw) / lam};
+  } else {
+    est.certainty_equivalent_ci = {-inf, inf};
+  }
+}
+
+/// The result of a search stopped by @p by with SearchOptions::anytime (see search.hpp).
+SearchResult anytime_result(Search& S, StateId s0, const char* by) {
+  const SearchOptions& so = S.so;
+  const SolveOptions& opt = S.opt;
+  using Clock = std::chrono::steady_clock;
+  const auto t_stop = Clock::now();
+  const bool timed = so.incumbent_time_limit_s > 0;
+  auto since_stop = [&] { return std::chrono::duration<double>(Clock::now() - t_stop).count(); };
+  SearchResult out;
+  out.stopped_by = by;
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const double lb = S.nodes[s0].v / S.scale();  // as SearchBudgetExceeded::lower_bound
+  out.lower_bound = lb;
+  out.states_expanded = S.expanded;
+  S.stop_checks = false;
+  S.freeze();
+  // Expanded states valued above D not proven to reach the goal: the verification would check
+  // them for dead ends (dead_region); here the lower bound assumes they reach the goal.
+  std::size_t above_penalty = 0;
+  for (StateId x = 0; x < S.nodes.size(); ++x) {
+    const Node& n = S.nodes[x];
+    if (n.status == 2 && !S.terminal(x) && n.v > S.scale() * opt.dead_end_penalty * (1 + 1e-12) &&
+        !(x < S.reach.size() && S.reach[x] == 1))
+      ++above_penalty;
+  }
+  auto pol = [&](StateId ms) -> int {
+    const std::int32_t c = S.chosen_of(ms);
+    return c >= 0 ? c : -1;
+  };
+  // A sound upper bound needs the incumbent's whole closure decided: inside the envelope at the
+  // stop, or completed by the lookahead (within completion_limit states and half the incumbent
+  // time budget). Then it is evaluated exactly if it is proper in solve()'s sense (every state
+  // from which it cannot reach the goal is proven dead) and its value is finite.
+  const bool in_envelope = S.closure_decided(s0, false, 0, t_stop, false);
+  bool decided = in_envelope;
+  std::string why_unbounded;
+  bool state_limited = false;
+  if (!decided && so.completion_limit > 0) {
+    try {
+      const auto deadline = t_stop + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>(0.5 * so.incumbent_time_limit_s));
+      decided = S.closure_decided(s0, true, so.completion_limit, deadline, timed);
+    } catch (const StateLimitExceeded&) {
+      state_limited = true;
+    }
+  }
+  const std::size_t completion_expansions = S.online_expansions;
+  bool bounded = false;
+  if (!decided) {
+    why_unbounded = "the incumbent reaches states outside the envelope";
+    if (so.completion_limit > 0)
+      why_unbounded += " and its closure was not completed by the lookahead (" + std::to_string(completion_expansions) +
+                       " states decided; completion_limit " + std::to_string(so.completion_limit) +
+                       (state_limited ? ", state_limit reached" : "") + ")";
+  } else {
+    fill_chain(S.model, pol, so.state_limit, out);
+    const ExplicitMdp& ch = out.chain;
+    std::vector<std::uint8_t> live(ch.num_states(), 0);
+    std::vector<std::vector<StateId>> pred(ch.num_states());
+    std::vector<StateId> q;
+    for (StateId i = 0; i < ch.num_states(); ++i) {
+      if (ch.is_goal(i)) {
+        live[i] = 1;
+        q.push_back(i);
+      }
+      for (auto k = ch.state_begin[i]; k < ch.state_begin[i + 1]; ++k)
+        for (auto t = ch.choice_begin[k]; t < ch.choice_begin[k + 1]; ++t) pred[ch.target[t]].push_back(i);
+    }
+    for (std::size_t i = 0; i < q.size(); ++i)
+      for (const StateId p : pred[q[i]])
+        if (!live[p]) {
+          live[p] = 1;
+          q.push_back(p);
+        }
+    bool proper = true;
+    for (StateId i = 0; i < ch.num_states() && proper; ++i) {
+      if (live[i] || ch.num_choices(i) == 0) continue;
+      const StateId ms = out.chain_states[i];
+      proper = S.known_dead(ms) || S.dead_region(ms);
+    }
+    if (!proper) {
+      why_unbounded = "the incumbent loops without reaching the goal from a state not proven to be a dead end";
+    } else {
+      Policy p0(ch.num_states(), -1);
+      for (StateId i = 0; i < ch.num_states(); ++i)
+        if (ch.num_choices(i) > 0) p0[i] = 0;
+      const PolicyEvaluation ev = evaluate_policy(ch, p0, opt.gamma, opt);
+      const double value = S.log_mode ? ev.certainty_equivalent : ev.expected_cost;
+      if (!std::isfinite(value)) {
+        why_unbounded = "the incumbent's exact certainty equivalent is infinite";
+      } else {
+        bounded = true;
+        out.upper_bound = out.value_at_initial = value;
+        out.goal_probability = ev.goal_probability;
+        out.expected_cost = ev.expected_cost;
+        out.cost_variance = ev.cost_variance;
+        out.certainty_equivalent = ev.certainty_equivalent;
+      }
+    }
+  }
+  if (bounded) {
+    const bool closed = out.upper_bound - lb <= opt.epsilon && above_penalty == 0;
+    out.status = closed ? SearchStatus::Solved : SearchStatus::Bounded;
+  } else {
+    out.status = so.rollouts > 0 ? SearchStatus::Estimated : SearchStatus::Unevaluated;
+    out.upper_bound = out.value_at_initial = inf;
+    out.goal_probability = out.expected_cost = out.cost_variance = out.certainty_equivalent = nan;
+  }
+  if (so.rollouts > 0) run_rollouts(S, s0, t_stop, out.estimate);
+  out.estimate.state_limited = out.estimate.state_limited || state_limited;
+  if (!bounded) {
+    // The nominal path (most likely outcomes) decided by the lookahead as well, so that the plan
+    // read from the chain goes on past the envelope.
+    try {
+      std::vector<std::uint8_t> on_path;
+      StateId s = s0;
+      for (std::size_t step = 0; step < std::max<std::size_t>(so.rollout_horizon, 1); ++step) {
+        if (timed && since_stop() > so.incumbent_time_limit_s) break;
+        if (s >= on_path.size()) on_path.resize(static_cast<std::size_t>(s) + 1, 0);
+        if (on_path[s] || S.nodes[s].goal || S.ends_dead(s)) break;
+        on_path[s] = 1;
+        const std::int32_t a = S.policy_at(s);
+        if (a < 0) break;
+        const auto k = S.nodes[s].cbeg + static_cast<std::uint32_t>(a);
+        auto best = S.tbeg[k];
+        for (auto t = S.tbeg[k]; t < S.tbeg[k + 1]; ++t)
+          if (S.tp[t] > S.tp[best]) best = t;
+        s = S.tt[best];
+      }
+    } catch (const StateLimitExceeded&) {
+      out.estimate.state_limited = true;
+    }
+    fill_chain(S.model, pol, so.state_limit, out);
+    for (StateId i = 0; i < out.chain.num_states(); ++i)
+      if (!out.chain.is_goal(i) && out.chain.num_choices(i) == 0 && S.chosen_of(out.chain_states[i]) == kUndetermined &&
+          !S.known_dead(out.chain_states[i]))
+        ++out.undetermined_chain_states;
+  }
+  out.estimate.online_expansions = S.online_expansions;
+  out.states_generated = S.generated;
+  out.transition_updates = S.updates;
+  // What holds, in words.
+  std::ostringstream m;
+  m << "search stopped at its " << by;
+  if (std::string(by) == kByTime) m << " of " << so.time_limit_s << " s";
+  else m << " of " << so.expansion_limit << " expansions";
+  m << " after expanding " << out.states_expanded
+    << " states; the incumbent (greedy on the envelope's values, one-step lookahead on the heuristic outside it) is "
+       "returned. Certified: the optimum at the initial state is at least "
+    << fmt(lb);
+  const char* where = in_envelope ? "the incumbent stays inside the envelope"
+                                  : "the incumbent's closure, completed by the lookahead, is finite";
+  if (out.status == SearchStatus::Solved)
+    m << "; certified at the stop: " << where << " and its exact value " << fmt(out.upper_bound)
+      << " is within epsilon of the lower bound";
+  else if (bounded)
+    m << "; bounded with gap " << fmt(out.upper_bound - lb) << ": " << where << " and was evaluated exactly, value "
+      << fmt(out.upper_bound) << ", so the optimum lies in [" << fmt(lb) << ", " << fmt(out.upper_bound) << "]";
+  else
+    m << "; not bounded: " << why_unbounded << " (upper bound unknown, the policy figures are not certified)";
+  const RolloutEstimate& e = out.estimate;
+  if (e.runs > 0) {
+    m << "; estimated by " << e.runs << " rollouts (horizon " << e.horizon << ", seed " << e.seed
+      << ", 95% intervals): P(goal) " << fmt(e.goal_probability) << " " << fmt(e.goal_probability_ci) << ", E[cost] "
+      << fmt(e.expected_cost) << " " << fmt(e.expected_cost_ci);
+    if (S.log_mode) m << ", CE " << fmt(e.certainty_equivalent) << " " << fmt(e.certainty_equivalent_ci);
+    m << "; " << e.truncated_runs << " runs truncated at the horizon (counted as dead ends), " << e.runs_leaving_envelope
+      << " left the envelope";
+  } else if (so.rollouts == 0) {
+    m << "; no rollouts asked for (SearchOptions.rollouts = 0)";
+  }
+  if (e.online_expansions > 0) m << "; the lookahead expanded " << e.online_expansions << " states";
+  if (e.time_limited) m << "; the incumbent time limit stopped the rollouts after " << e.runs << " of " << e.requested;
+  if (e.state_limited) m << "; the state limit stopped the lookahead";
+  if (above_penalty > 0)
+    m << "; " << above_penalty << " expanded states are valued above the dead-end penalty and were not checked for dead "
+      << "ends, so the lower bound assumes they reach the goal";
+  if (S.inconclusive)
+    m << "; a dead-end check ran out of its state limit: the lower bound assumes the states it left undecided reach the goal";
+  out.message = m.str();
+  return out;
 }
 }  // namespace
 
 SearchBudgetExceeded::SearchBudgetExceeded(double limit, std::size_t expanded, double lb)
-    : std::runtime_error(budget_message(limit, expanded, lb)), limit_s(limit), states_expanded(expanded), lower_bound(lb) {}
+    : std::runtime_error(budget_message(limit, 0, expanded, lb)), limit_s(limit), states_expanded(expanded), lower_bound(lb) {}
+
+SearchBudgetExceeded::SearchBudgetExceeded(double limit, std::size_t expansion_lim, std::size_t expanded, double lb)
+    : std::runtime_error(budget_message(limit, expansion_lim, expanded, lb)),
+      limit_s(limit),
+      expansion_limit(expansion_lim),
+      states_expanded(expanded),
+      lower_bound(lb) {}
+
+std::string to_string(SearchStatus status) {
+  switch (status) {
+    case SearchStatus::Solved: return "solved";
+    case SearchStatus::Bounded: return "bounded";
+    case SearchStatus::Estimated: return "estimated";
+    case SearchStatus::Unevaluated: return "unevaluated";
+  }
+  return "unknown";
+}
+
+void SearchOptions::validate() const {
+  if (!(epsilon > 0)) throw std::invalid_argument("SearchOptions.epsilon must be > 0");
+  if (state_limit == 0) throw std::invalid_argument("SearchOptions.state_limit must be > 0");
+  if (!(time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.time_limit_s must be >= 0");
+  if (rollouts > 0 && rollout_horizon == 0)
+    throw std::invalid_argument("SearchOptions.rollout_horizon must be > 0 when SearchOptions.rollouts > 0");
+  if (!(incumbent_time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.incumbent_time_limit_s must be >= 0");
+}
 
 SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt_in, const SearchOptions& so) {
   opt_in.validate();
@@ -524,9 +1065,7 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
     throw std::invalid_argument(
         "search: SolveOptions.dead_ends = MaxProb needs the maximal goal probability of every state, which "
         "requires an explicit model; use build_explicit() and solve(), or Penalty mode");
-  if (!(so.epsilon > 0)) throw std::invalid_argument("SearchOptions.epsilon must be > 0");
-  if (so.state_limit == 0) throw std::invalid_argument("SearchOptions.state_limit must be > 0");
-  if (!(so.time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.time_limit_s must be >= 0");
+  so.validate();
   if (!h) throw std::invalid_argument("search: heuristic is empty");
   SolveOptions opt = opt_in;
   opt.find_min_gamma = false;
@@ -540,113 +1079,120 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
   Search::Envelope env;
   std::size_t budget = 64;
   std::size_t verify_sweeps = 20'000;
-  for (;;) {
-    // Search phase: grow the envelope along the greedy policy.
-    if (so.algorithm == SearchAlgorithm::ILao) {
-      for (std::size_t it = 0; it < budget; ++it) {
-        double res;
-        const auto e = S.ilao_pass(s0, res);
-        // No tip left on the greedy graph: the verification below solves the envelope exactly
-        // (also when its values diverge, i.e. at an infeasible gamma).
-        if (e == 0) break;
+  try {
+    for (;;) {
+      // Search phase: grow the envelope along the greedy policy.
+      if (so.algorithm == SearchAlgorithm::ILao) {
+        for (std::size_t it = 0; it < budget; ++it) {
+          double res;
+          const auto e = S.ilao_pass(s0, res);
+          // No tip left on the greedy graph: the verification below solves the envelope exactly
+          // (also when its values diverge, i.e. at an infeasible gamma).
+          if (e == 0) break;
+        }
+      } else {
+        for (std::size_t it = 0; it < budget && !S.nodes[s0].solved; ++it) S.lrtdp_trial(s0, rng, eps);
       }
-    } else {
-      for (std::size_t it = 0; it < budget && !S.nodes[s0].solved; ++it) S.lrtdp_trial(s0, rng, eps);
-    }
-    budget = std::min<std::size_t>(budget * 2, 1u << 20);
-    // Verification: solve the envelope exactly with tips as terminals of cost h.
-    env = S.envelope();
-    // The verification is capped in sweeps (raised 4x each time it is hit): a time budget is
-    // checked between attempts, and an envelope that converges slowly (e.g. a long cycle at
-    // gamma < 1, blocksworld p02 at 0.9) gets its policy's tips expanded first, which usually
-    // leads to an envelope that converges fast. A capped solve that did not finish is not
-    // trusted for feasibility or convergence, only for its sound lower bounds.
-    SolveOptions vo = opt;
-    vo.max_sweeps = std::min(opt.max_sweeps, verify_sweeps);
-    if (so.time_limit_s > 0) {
-      // The verification gets what is left of the search's time (it used to run on past it:
-      // ippc2008 boxworld p06 sat minutes in it after a 2 s budget); stopped, the search ends
-      // with SearchBudgetExceeded below.
-      const double left = so.time_limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - S.started).count();
-      vo.time_limit_s = std::max(left, 1e-3);
-    }
-    sol = solve(env.mdp, vo);
-    S.updates += sol.transition_updates;
-    if (sol.message.find("time_limit_s reached") != std::string::npos) {
-      S.check_time();  // throws once the search's budget is spent
-    }
-    const bool unfinished = vo.max_sweeps < opt.max_sweeps && sol.message.find("max_sweeps reached") != std::string::npos;
-    if (unfinished) {
-      S.check_time();
-      verify_sweeps *= 4;
-      if (!sol.feasible) continue;
-    }
-    if (!sol.feasible) {
-      out.feasible = false;
-      out.message = "infeasible: even the relaxed envelope (unexpanded states valued by the heuristic) has no "
-                    "finite-utility policy at gamma = " + std::to_string(opt.gamma);
-      out.lower_bound = out.upper_bound = out.value_at_initial = kInf;
-      break;
-    }
-    // Expanded states whose lower bound exceeds D may be dead ends the heuristic cannot see
-    // (see dead_region): check them; when some are dead, the values built on them are reset to
-    // the heuristic's (sound) bounds and the envelope is verified again.
-    {
-      bool found = false;
-      const double dlim = opt.dead_end_penalty * (1 + 1e-12);
+      budget = std::min<std::size_t>(budget * 2, 1u << 20);
+      // Verification: solve the envelope exactly with tips as terminals of cost h.
+      env = S.envelope();
+      // The verification is capped in sweeps (raised 4x each time it is hit): a time budget is
+      // checked between attempts, and an envelope that converges slowly (e.g. a long cycle at
+      // gamma < 1, blocksworld p02 at 0.9) gets its policy's tips expanded first, which usually
+      // leads to an envelope that converges fast. A capped solve that did not finish is not
+      // trusted for feasibility or convergence, only for its sound lower bounds.
+      SolveOptions vo = opt;
+      vo.max_sweeps = std::min(opt.max_sweeps, verify_sweeps);
+      if (so.time_limit_s > 0) {
+        // The verification gets what is left of the search's time (it used to run on past it:
+        // ippc2008 boxworld p06 sat minutes in it after a 2 s budget); stopped, the search ends
+        // with SearchBudgetExceeded below.
+        const double left = so.time_limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - S.started).count();
+        vo.time_limit_s = std::max(left, 1e-3);
+      }
+      sol = solve(env.mdp, vo);
+      S.updates += sol.transition_updates;
+      if (sol.message.find("time_limit_s reached") != std::string::npos) {
+        S.check_time();  // throws once the search's budget is spent
+      }
+      const bool unfinished = vo.max_sweeps < opt.max_sweeps && sol.message.find("max_sweeps reached") != std::string::npos;
+      if (unfinished) {
+        S.check_time();
+        verify_sweeps *= 4;
+        if (!sol.feasible) continue;
+      }
+      if (!sol.feasible) {
+        out.feasible = false;
+        out.message = "infeasible: even the relaxed envelope (unexpanded states valued by the heuristic) has no "
+                      "finite-utility policy at gamma = " + std::to_string(opt.gamma);
+        out.lower_bound = out.upper_bound = out.value_at_initial = kInf;
+        break;
+      }
+      // Expanded states whose lower bound exceeds D may be dead ends the heuristic cannot see
+      // (see dead_region): check them; when some are dead, the values built on them are reset to
+      // the heuristic's (sound) bounds and the envelope is verified again.
+      {
+        bool found = false;
+        const double dlim = opt.dead_end_penalty * (1 + 1e-12);
+        for (std::size_t i = 0; i + 1 < env.model_of.size(); ++i) {
+          const StateId ms = env.model_of[i];
+          if (S.nodes[ms].status != 2 || S.terminal(ms) || !(sol.lower_value[i] > dlim)) continue;
+          if (S.dead_region(ms)) found = true;
+        }
+        if (found) {
+          for (StateId x = 0; x < S.nodes.size(); ++x) {
+            Node& n = S.nodes[x];
+            if (n.status == 0 || n.goal) continue;
+            if (x < S.reach.size() && S.reach[x] == 2) {
+              if (!S.terminal(x)) S.make_dead_end(x);
+              continue;
+            }
+            if (!S.terminal(x)) n.v = S.scale() * n.h;
+            n.solved = false;
+          }
+          continue;
+        }
+      }
+      // Tips reached by the envelope policy.
+      std::vector<StateId> tips;
+      {
+        std::vector<std::uint8_t> seen(env.mdp.num_states(), 0);
+        std::vector<StateId> q{env.mdp.initial};
+        seen[env.mdp.initial] = 1;
+        for (std::size_t i = 0; i < q.size(); ++i) {
+          const StateId x = q[i];
+          if (x + 1 == env.mdp.num_states() || sol.policy[x] < 0) continue;
+          const StateId ms = env.model_of[x];
+          if (S.nodes[ms].status == 1 && !S.nodes[ms].goal) { tips.push_back(ms); continue; }
+          const auto k = env.mdp.state_begin[x] + static_cast<std::uint64_t>(sol.policy[x]);
+          for (auto t = env.mdp.choice_begin[k]; t < env.mdp.choice_begin[k + 1]; ++t)
+            if (!seen[env.mdp.target[t]]) { seen[env.mdp.target[t]] = 1; q.push_back(env.mdp.target[t]); }
+        }
+      }
+      if (tips.empty()) {
+        if (unfinished) continue;  // verify again with more sweeps
+        break;
+      }
+      // Raise the search values to the envelope's lower bounds, then expand the reached tips.
       for (std::size_t i = 0; i + 1 < env.model_of.size(); ++i) {
         const StateId ms = env.model_of[i];
-        if (S.nodes[ms].status != 2 || S.terminal(ms) || !(sol.lower_value[i] > dlim)) continue;
-        if (S.dead_region(ms)) found = true;
+        if (S.nodes[ms].status == 2) S.nodes[ms].v = std::max(S.nodes[ms].v, S.scale() * sol.lower_value[i]);
+        S.nodes[ms].solved = false;
       }
-      if (found) {
-        for (StateId x = 0; x < S.nodes.size(); ++x) {
-          Node& n = S.nodes[x];
-          if (n.status == 0 || n.goal) continue;
-          if (x < S.reach.size() && S.reach[x] == 2) {
-            if (!S.terminal(x)) S.make_dead_end(x);
-            continue;
-          }
-          if (!S.terminal(x)) n.v = S.scale() * n.h;
-          n.solved = false;
+      for (StateId t : tips) {
+        if (!S.nodes[t].evaluated) {
+          const double before = S.nodes[t].v;
+          S.evaluate(t);
+          if (S.nodes[t].v > before + 1e-9 * std::max(1.0, std::abs(before))) continue;
         }
-        continue;
+        S.expand(t);
       }
     }
-    // Tips reached by the envelope policy.
-    std::vector<StateId> tips;
-    {
-      std::vector<std::uint8_t> seen(env.mdp.num_states(), 0);
-      std::vector<StateId> q{env.mdp.initial};
-      seen[env.mdp.initial] = 1;
-      for (std::size_t i = 0; i < q.size(); ++i) {
-        const StateId x = q[i];
-        if (x + 1 == env.mdp.num_states() || sol.policy[x] < 0) continue;
-        const StateId ms = env.model_of[x];
-        if (S.nodes[ms].status == 1 && !S.nodes[ms].goal) { tips.push_back(ms); continue; }
-        const auto k = env.mdp.state_begin[x] + static_cast<std::uint64_t>(sol.policy[x]);
-        for (auto t = env.mdp.choice_begin[k]; t < env.mdp.choice_begin[k + 1]; ++t)
-          if (!seen[env.mdp.target[t]]) { seen[env.mdp.target[t]] = 1; q.push_back(env.mdp.target[t]); }
-      }
-    }
-    if (tips.empty()) {
-      if (unfinished) continue;  // verify again with more sweeps
-      break;
-    }
-    // Raise the search values to the envelope's lower bounds, then expand the reached tips.
-    for (std::size_t i = 0; i + 1 < env.model_of.size(); ++i) {
-      const StateId ms = env.model_of[i];
-      if (S.nodes[ms].status == 2) S.nodes[ms].v = std::max(S.nodes[ms].v, S.scale() * sol.lower_value[i]);
-      S.nodes[ms].solved = false;
-    }
-    for (StateId t : tips) {
-      if (!S.nodes[t].evaluated) {
-        const double before = S.nodes[t].v;
-        S.evaluate(t);
-        if (S.nodes[t].v > before + 1e-9 * std::max(1.0, std::abs(before))) continue;
-      }
-      S.expand(t);
-    }
+  } catch (const Stopped& stop) {
+    if (so.anytime) return anytime_result(S, s0, stop.by);
+    const double lb = S.nodes[s0].v / S.scale();
+    if (std::string(stop.by) == kByExpansions) throw SearchBudgetExceeded(0.0, so.expansion_limit, S.expanded, lb);
+    throw SearchBudgetExceeded(so.time_limit_s, S.expanded, lb);
   }
   out.states_expanded = S.expanded;
   out.states_generated = S.generated;
@@ -669,15 +1215,7 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
     if (ms >= env.env_of.size() || env.env_of[ms] == detail::kNone) return -1;
     return sol.policy[env.env_of[ms]];
   };
-  out.chain = policy_chain(model, pol, so.state_limit, &out.chain_states);
-  out.plan_labels_by_chain_state.resize(out.chain.num_states());
-  out.policy_by_chain_state.resize(out.chain.num_states(), -1);
-  for (StateId i = 0; i < out.chain.num_states(); ++i) {
-    if (out.chain.num_choices(i) > 0) {
-      out.policy_by_chain_state[i] = pol(out.chain_states[i]);
-      if (!out.chain.choice_labels.empty()) out.plan_labels_by_chain_state[i] = out.chain.choice_labels[out.chain.state_begin[i]];
-    }
-  }
+  fill_chain(model, pol, so.state_limit, out);
   return out;
 }
 

@@ -187,8 +187,7 @@ void Planner::set_solve_options(const mdp::SolveOptions& options) {
 void Planner::set_method(SolveMethod method) { impl_->options.method = method; }
 
 void Planner::set_search_options(const mdp::SearchOptions& options) {
-  if (options.state_limit == 0) throw std::invalid_argument("SearchOptions.state_limit must be > 0");
-  if (!(options.time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.time_limit_s must be >= 0");
+  options.validate();
   impl_->options.search = options;
 }
 
@@ -257,6 +256,11 @@ PlanResult solve_on_explicit(const mdp::PreparedMdp& pm, const mdp::SolveOptions
   out.certainty_equivalent = r.certainty_equivalent;
   out.lower_bound = r.lower_bound;
   out.upper_bound = r.upper_bound;
+  // Stopped by its sweep or time limit with a finite bracket: the policy's figures are exact,
+  // the optimum is only bracketed (an undecided stop is infeasible, see solve()).
+  if (r.feasible && (r.message.find("time_limit_s reached") != std::string::npos ||
+                     r.message.find("max_sweeps reached") != std::string::npos))
+    out.status = mdp::SearchStatus::Bounded;
   if (r.feasible) {
     extract_chain(m, r.policy, out.chain, out.chain_states, labeler);
     out.plan = nominal_plan(out.chain, max_plan_length);
@@ -352,6 +356,10 @@ PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
     hit = impl_->heuristics.emplace(so.gamma, impl_->model->heuristic(opt.heuristic, so.gamma)).first;
   const mdp::SearchResult r = mdp::search(*impl_->model, hit->second, so, opt.search);
   out.explicit_model = false;
+  out.status = r.status;
+  out.stopped_by = r.stopped_by;
+  out.estimate = r.estimate;
+  out.undetermined_chain_states = r.undetermined_chain_states;
   out.states = r.states_generated;
   out.actions = r.states_expanded;
   out.transitions = static_cast<std::size_t>(r.transition_updates);
@@ -456,6 +464,13 @@ SweepResult Planner::sweep(const std::vector<double>& gammas) {
   std::vector<double> sorted = gammas;
   std::sort(sorted.begin(), sorted.end());
   const auto t0 = Clock::now();
+  // Anytime incumbents are not candidates (see the header): solve with anytime off.
+  struct AnytimeOff {
+    mdp::SearchOptions& so;
+    bool was;
+    ~AnytimeOff() { so.anytime = was; }
+  } anytime_off{impl_->options.search, impl_->options.search.anytime};
+  impl_->options.search.anytime = false;
   std::vector<PlanResult> results = solve_all(sorted);
   out.timings.solve_s = seconds_since(t0);
   for (std::size_t gi = 0; gi < sorted.size(); ++gi) {

@@ -15,9 +15,29 @@
 /// If that policy reaches a tip, the tips it reaches are expanded and the search goes on;
 /// otherwise its value on the states it reaches is exact (the upper bound) and the envelope's
 /// value at the initial state is the lower bound.
+///
+/// Anytime results (SearchOptions::anytime): a search stopped by time_limit_s or expansion_limit
+/// returns its incumbent, the greedy policy on the envelope's current (lower-bound) values, with
+/// what is known about it, kept apart in the result (SearchResult::status):
+/// - the lower bound at the initial state (sound, as for SearchBudgetExceeded);
+/// - the incumbent outside the envelope acts greedily on a one-step lookahead (the state is
+///   expanded on the fly and each successor valued by the larger of its value at the stop and its
+///   heuristic; the choice is memoized, as an online planner would), so it is one fixed
+///   stationary policy whatever order its states are visited in;
+/// - Bounded: when the incumbent's reachable closure is decided (inside the envelope at the stop,
+///   or completed by the lookahead within SearchOptions::completion_limit states), every state of
+///   it from which the incumbent cannot reach the goal is proven dead (so it is proper in
+///   solve()'s sense) and its value is finite, the incumbent is evaluated exactly (policy_chain +
+///   evaluate_policy): a sound upper bound and exact figures. An upper bound within
+///   SolveOptions::epsilon of the lower bound makes the result Solved (certified at the stop);
+/// - Estimated: otherwise (its closure is too large or infinite, or it loops without reaching
+///   the goal) the upper bound is unknown (+inf) and the figures are NaN;
+/// - SearchResult::estimate (when SearchOptions::rollouts > 0, for every anytime stop, Bounded
+///   ones too): seeded Monte Carlo runs of the incumbent with confidence intervals.
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -34,7 +54,10 @@ enum class SearchAlgorithm { ILao, Lrtdp };
 struct SearchOptions {
   SearchAlgorithm algorithm = SearchAlgorithm::ILao;
   std::size_t state_limit = 5'000'000;  ///< maximum number of expanded states (StateLimitExceeded beyond)
-  std::uint64_t seed = 0;               ///< LRTDP outcome sampling
+  /// LRTDP outcome sampling, and the anytime rollouts (run i draws from its own SplitMix64 stream
+  /// derived from (seed, i): the same seed gives the same estimate on every platform, and the
+  /// first n runs of a larger rollout count are the same n runs).
+  std::uint64_t seed = 0;
   double epsilon = 1e-6;                ///< Bellman residual (cost units) of the search phase
   /// Wall-clock budget in seconds (0: none); SearchBudgetExceeded beyond. A budget makes the
   /// outcome machine-dependent (solved or stopped), never the values of a completed search.
@@ -46,25 +69,127 @@ struct SearchOptions {
   /// IPPC problems the envelopes it grows take the verification far longer (ippc2006
   /// elevators p09: 0.05 s -> 3 s, ex-blocksworld p10: 0.7 s -> over 3 s).
   bool deep_passes = false;
+  /// A deterministic budget: the search stops when it is about to expand one state more than
+  /// this (0: none), exactly as at time_limit_s (SearchBudgetExceeded, or the incumbent with
+  /// anytime). Unlike state_limit (StateLimitExceeded: the search is exhausted, the planner may
+  /// fall back to the explicit model) it is a planning budget.
+  std::size_t expansion_limit = 0;
+  /// At time_limit_s or expansion_limit: false throws SearchBudgetExceeded (the lower bound only);
+  /// true returns the incumbent (SearchResult::status Bounded, Estimated or Unevaluated; see the
+  /// file comment).
+  bool anytime = false;
+  /// Anytime stops: Monte Carlo runs of the incumbent from the initial state (0: none).
+  std::size_t rollouts = 1000;
+  /// Steps of one run; a run that has not ended by then is truncated (it counts as not reaching
+  /// the goal, and as entering a dead end there: cost so far + D). Must be > 0 when rollouts > 0.
+  std::size_t rollout_horizon = 1000;
+  /// Anytime stops: at most this many states the lookahead may decide to complete the
+  /// incumbent's closure for an exact evaluation (0: only a closure inside the envelope is
+  /// evaluated exactly).
+  std::size_t completion_limit = 100'000;
+  /// Wall-clock budget (s) of what follows a stop (0: none): the closure completion (at most half
+  /// of it), the rollouts and the nominal-path lookahead. When it is hit, the closure counts as
+  /// not completed and the estimate uses the runs completed (a prefix of the fixed-seed runs; the
+  /// estimate and the message say how many), so the result becomes machine-dependent.
+  double incumbent_time_limit_s = 0.0;
+  /// Throws std::invalid_argument naming the field (epsilon, state_limit, time_limit_s,
+  /// rollout_horizon, incumbent_time_limit_s).
+  void validate() const;
+};
+
+/// How far a SearchResult is established.
+enum class SearchStatus {
+  /// The search completed: the policy is optimal within the reported bracket (certified).
+  Solved,
+  /// Stopped at a budget; the incumbent's closure is decided (in the envelope, or completed by
+  /// the lookahead) and was evaluated exactly: upper_bound is sound and finite, the policy
+  /// figures are exact (gap = upper - lower).
+  Bounded,
+  /// Stopped at a budget; the incumbent's closure is not decided (or it loops without reaching
+  /// the goal, or its exact value is infinite): upper_bound = +inf (unknown), the policy figures
+  /// are NaN, and SearchResult::estimate holds Monte Carlo estimates of them.
+  Estimated,
+  /// Stopped at a budget, not Bounded, and no rollouts were asked for: only the lower bound.
+  Unevaluated,
+};
+
+/// "solved", "bounded", "estimated", "unevaluated".
+std::string to_string(SearchStatus status);
+
+/// A two-sided confidence interval; NaN when undefined (no runs), infinite ends when unbounded.
+struct ConfidenceInterval {
+  double low = std::numeric_limits<double>::quiet_NaN();
+  double high = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Monte Carlo estimate of the incumbent policy of an anytime stop (SearchOptions::rollouts runs
+/// of the model from the initial state, same dead-end semantics as evaluate_policy: entering a
+/// dead end, i.e. a state without actions, one the search proved dead, or one whose heuristic is
+/// +infinity, costs D and ends the run). Intervals are at `confidence`: Wilson score interval for
+/// the goal probability, normal interval (sample standard deviation) for the expected cost, and
+/// for gamma < 1 the normal interval of the mean of e^(lambda C) mapped through ln(.)/lambda.
+struct RolloutEstimate {
+  std::size_t runs = 0;            ///< completed runs (0: no estimate)
+  std::size_t requested = 0;       ///< SearchOptions::rollouts
+  std::size_t horizon = 0;         ///< SearchOptions::rollout_horizon
+  std::uint64_t seed = 0;          ///< SearchOptions::seed
+  double confidence = 0.95;
+  std::size_t goal_runs = 0, dead_end_runs = 0, truncated_runs = 0;
+  std::size_t runs_leaving_envelope = 0;  ///< runs that visited a state not expanded when the search stopped
+  std::size_t online_expansions = 0;      ///< states the lookahead expanded (rollouts and nominal path)
+  bool time_limited = false;       ///< incumbent_time_limit_s stopped the runs early
+  bool state_limited = false;      ///< state_limit stopped the on-the-fly expansion (runs so far kept)
+  double goal_probability = std::numeric_limits<double>::quiet_NaN();
+  ConfidenceInterval goal_probability_ci;
+  double expected_cost = std::numeric_limits<double>::quiet_NaN();  ///< includes D for dead-end and truncated runs
+  ConfidenceInterval expected_cost_ci;
+  double cost_std = std::numeric_limits<double>::quiet_NaN();        ///< sample standard deviation of the run cost
+  /// ln mean(e^(lambda C)) / lambda (the expected cost at gamma = 1).
+  double certainty_equivalent = std::numeric_limits<double>::quiet_NaN();
+  ConfidenceInterval certainty_equivalent_ci;
 };
 
 /// Thrown when a search exceeds SearchOptions::time_limit_s. Carries what was established.
 class SearchBudgetExceeded : public std::runtime_error {
  public:
   SearchBudgetExceeded(double limit_s, std::size_t expanded, double lower_bound);
+  /// Stopped by SearchOptions::expansion_limit (@p limit_s = 0) or, with expansion_limit = 0, by
+  /// the time limit.
+  SearchBudgetExceeded(double limit_s, std::size_t expansion_limit, std::size_t expanded, double lower_bound);
   double limit_s;
+  std::size_t expansion_limit = 0;  ///< when stopped by SearchOptions::expansion_limit, else 0
   std::size_t states_expanded;
   double lower_bound;  ///< a lower bound on the optimum at the initial state (criterion units)
 };
 
 struct SearchResult {
   bool feasible = true;
+  /// Solved for a completed search; see SearchStatus for the anytime stops.
+  SearchStatus status = SearchStatus::Solved;
+  /// "" (completed), "time limit" or "expansion limit".
+  std::string stopped_by;
+  /// What holds: the solver's remarks for a completed search; for an anytime stop which budget
+  /// stopped it and "certified at the stop", "bounded with gap g" or "not bounded", and
+  /// "estimated by N rollouts ..." with the estimates.
   std::string message;
-  double value_at_initial = 0, lower_bound = 0, upper_bound = 0;  ///< objective (expected cost or CE) at s0
-  /// Of the returned policy (exact, same dead-end semantics as solve()).
+  /// Objective (expected cost or CE) at s0: lower_bound is a sound lower bound on the optimum;
+  /// upper_bound the exact value of the returned policy (Solved, Bounded), +inf when unknown;
+  /// value_at_initial = upper_bound.
+  double value_at_initial = 0, lower_bound = 0, upper_bound = 0;
+  /// Of the returned policy (exact, same dead-end semantics as solve()); NaN when not known
+  /// exactly (Estimated, Unevaluated: see estimate).
   double goal_probability = 0, expected_cost = 0, cost_variance = 0, certainty_equivalent = 0;
+  /// Anytime stops with SearchOptions::rollouts > 0: Monte Carlo figures of the returned policy
+  /// (estimate.runs = 0: none).
+  RolloutEstimate estimate;
+  /// Chain states (non-goal, without a choice) where the incumbent's action was never determined
+  /// (Estimated: states past the explored frontier); 0 when the chain is complete.
+  std::size_t undetermined_chain_states = 0;
   std::size_t states_expanded = 0, states_generated = 0;
-  ExplicitMdp chain;                   ///< the policy's reachable Markov chain (policy_chain)
+  /// The policy's reachable Markov chain (policy_chain). Estimated / Unevaluated: over the states
+  /// where the incumbent's action is known (the envelope and what the lookahead expanded); the
+  /// others appear without a choice (undetermined_chain_states).
+  ExplicitMdp chain;
   std::vector<StateId> chain_states;   ///< model StateId of each chain state
   std::vector<std::string> plan_labels_by_chain_state;  ///< action label per chain state ("" if none)
   std::vector<std::int32_t> policy_by_chain_state;      ///< model action index per chain state (-1 if none)
@@ -111,7 +236,7 @@ struct BoundedHeuristic {
 /// h = 0 is always admissible when costs are >= 0); the lower bound reported is only sound if it
 /// is.
 /// @throws std::invalid_argument for MaxProb mode or invalid options, StateLimitExceeded,
-/// SearchBudgetExceeded.
+/// SearchBudgetExceeded (at time_limit_s or expansion_limit, unless SearchOptions::anytime).
 SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt, const SearchOptions& so);
 
 }  // namespace riskplan::mdp

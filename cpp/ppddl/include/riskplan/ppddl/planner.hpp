@@ -61,7 +61,14 @@ struct Timings {
 struct PlanResult {
   double gamma = 1.0;
   bool feasible = true;
-  std::string message;                     ///< why infeasible, or empty
+  /// Solved: certified (a completed search, or an explicit solve whose bracket closed to epsilon).
+  /// Bounded: a sound bracket with a gap, the policy figures exact (a search stopped with
+  /// SearchOptions::anytime whose incumbent stays in its envelope, or an explicit solve stopped by
+  /// SolveOptions::time_limit_s / max_sweeps). Estimated / Unevaluated: an anytime search whose
+  /// incumbent is not bounded: upper_bound = +inf, the policy figures NaN, see `estimate`.
+  mdp::SearchStatus status = mdp::SearchStatus::Solved;
+  std::string stopped_by;                  ///< search stopped by "time limit" / "expansion limit", or ""
+  std::string message;                     ///< why infeasible, what holds for a stopped solve, or empty
   std::optional<double> min_feasible_gamma;///< when infeasible and found
   bool explicit_model = true;              ///< solved on the explicit MDP (else by search)
   std::size_t states = 0;                  ///< explicit: reachable states; search: states generated
@@ -73,6 +80,8 @@ struct PlanResult {
   double certainty_equivalent = 0.0;       ///< ln E[γ^-C] / -ln γ; equals expected_cost at γ = 1
   double lower_bound = 0.0;                ///< sound bracket of the optimal objective at the start
   double upper_bound = 0.0;
+  mdp::RolloutEstimate estimate;           ///< anytime search stops: Monte Carlo figures (runs = 0: none)
+  std::size_t undetermined_chain_states = 0;  ///< see mdp::SearchResult
   std::vector<std::string> plan;           ///< nominal action sequence (most likely outcomes)
   mdp::ExplicitMdp chain;                  ///< the policy's Markov chain (one choice per state)
   std::vector<mdp::StateId> chain_states;  ///< model state id of each chain state
@@ -125,7 +134,9 @@ class Planner {
   /// gammas[i] and does not depend on the number of threads.
   std::vector<PlanResult> solve_all(const std::vector<double>& gammas);
   /// Solves every γ and groups equal policies (compared on the states each reaches).
-  /// `timings.solve_s` is the wall time of all solves.
+  /// `timings.solve_s` is the wall time of all solves. Candidates need complete policies, so
+  /// SearchOptions::anytime does not apply here: a search stopped by its budget throws
+  /// mdp::SearchBudgetExceeded.
   SweepResult sweep(const std::vector<double>& gammas);
 
   const ParsedTask& task() const;
