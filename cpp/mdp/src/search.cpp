@@ -805,7 +805,9 @@ void run_rollouts(Search& S, StateId s0, std::chrono::steady_clock::time_point t
   const double centre = (ph + z * z / (2 * nd)) / den;
   const double half = z / den * std::sqrt(ph * (1 - ph) / nd + z * z / (4 * nd * nd));
   est.goal_probability = ph;
-  est.goal_probability_ci = {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At 0 and n goal runs the interval ends exactly at 0 resp. 1 (rounding would leave 1 - 1e-16).
+  est.goal_probability_ci = {est.goal_runs == 0 ? 0.0 : std::max(0.0, centre - half),
+                             est.goal_runs == n ? 1.0 : std::min(1.0, centre + half)};
   double mean = 0, m2 = 0;  // Welford
   for (std::size_t i = 0; i < n; ++i) {
     const double d = costs[i] - mean;

@@ -1,0 +1,93 @@
+// Anytime search through the planner on IPPC problems: a stop by SearchOptions::expansion_limit
+// (deterministic) returns the incumbent with its bracket and estimates, and the figures agree
+// with the exact values the competition README gives.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "riskplan/ppddl/planner.hpp"
+
+namespace {
+
+using riskplan::mdp::SearchStatus;
+using riskplan::ppddl::Planner;
+
+const std::string kData = RISKPLAN_SHARED_DATA_DIR;
+
+riskplan::ppddl::PlannerOptions anytime_options(std::size_t expansion_limit, std::size_t rollouts) {
+  riskplan::ppddl::PlannerOptions o;
+  o.method = riskplan::ppddl::SolveMethod::Search;
+  o.search.anytime = true;
+  o.search.expansion_limit = expansion_limit;
+  o.search.rollouts = rollouts;
+  o.search.rollout_horizon = 500;
+  o.search.seed = 3;
+  o.search.time_limit_s = 60;  // a regression fails instead of hanging; the stop comes far earlier
+  return o;
+}
+
+// ippc2008 triangle-tireworld p01: the optimum is 25/4 expected actions with goal probability 1
+// (the README's table, from an exact model checker). Stopped after a few expansions, the
+// incumbent is bracketed around it, evaluated exactly, and its estimate covers its exact value.
+TEST(PlannerAnytime, TriangleTireworldBracketAndEstimate) {
+  const std::vector<std::string> files{kData + "/ippc/ippc2008-triangle-tireworld/p01.pddl"};  // embeds its domain
+  const double optimum = 25.0 / 4.0;
+  int bounded = 0;
+  for (const std::size_t limit : {1, 2, 4, 8}) {
+    auto p = Planner::from_files(files, anytime_options(limit, 400));
+    const auto r = p.solve(1.0);
+    ASSERT_TRUE(r.feasible) << r.message;
+    EXPECT_FALSE(r.explicit_model);
+    EXPECT_LE(r.lower_bound, optimum + 1e-9) << limit;
+    if (r.stopped_by.empty()) {  // finished within the limit
+      EXPECT_EQ(r.status, SearchStatus::Solved);
+      EXPECT_NEAR(r.expected_cost, optimum, 1e-6);
+      continue;
+    }
+    EXPECT_EQ(r.stopped_by, "expansion limit");
+    EXPECT_EQ(r.actions, limit);  // expanded by the search
+    ASSERT_EQ(r.estimate.runs, 400u);
+    EXPECT_LE(r.lower_bound, r.estimate.expected_cost_ci.high);
+    EXPECT_FALSE(r.plan.empty());
+    if (r.status == SearchStatus::Bounded) {
+      ++bounded;
+      EXPECT_GE(r.upper_bound, optimum - 1e-9) << limit;
+      EXPECT_LE(r.estimate.expected_cost_ci.low, r.expected_cost) << limit;
+      EXPECT_GE(r.estimate.expected_cost_ci.high, r.expected_cost) << limit;
+      EXPECT_LE(r.estimate.goal_probability_ci.low, r.goal_probability) << limit;
+      EXPECT_GE(r.estimate.goal_probability_ci.high, r.goal_probability) << limit;
+    } else {
+      EXPECT_TRUE(std::isinf(r.upper_bound));
+      EXPECT_TRUE(std::isnan(r.expected_cost));
+    }
+  }
+  EXPECT_GT(bounded, 0);
+}
+
+// ippc2006 blocksworld p07 does not finish in seconds; stopped after 30 expansions the planner
+// returns a policy, the same one (and the same estimate) for the same seed.
+TEST(PlannerAnytime, HopelessSearchReturnsTheSameIncumbentTwice) {
+  const std::vector<std::string> files{kData + "/ippc/ippc2006-blocksworld/domain.pddl",
+                                       kData + "/ippc/ippc2006-blocksworld/p07.pddl"};
+  auto o = anytime_options(30, 20);
+  auto a = Planner::from_files(files, o).solve(1.0);
+  auto b = Planner::from_files(files, o).solve(1.0);
+  EXPECT_EQ(a.stopped_by, "expansion limit");
+  EXPECT_NE(a.status, SearchStatus::Solved);
+  EXPECT_GT(a.lower_bound, 0.0);
+  EXPECT_EQ(a.message, b.message);
+  EXPECT_EQ(a.plan, b.plan);
+  EXPECT_EQ(a.estimate.expected_cost, b.estimate.expected_cost);
+  EXPECT_EQ(a.estimate.goal_probability, b.estimate.goal_probability);
+  EXPECT_FALSE(a.plan.empty());
+  EXPECT_EQ(a.estimate.runs, 20u);
+  if (a.status == SearchStatus::Bounded) EXPECT_GE(a.upper_bound, a.lower_bound);
+  // A sweep needs complete policies: anytime does not apply there.
+  auto sweeper = Planner::from_files(files, o);
+  EXPECT_THROW(sweeper.sweep({1.0}), riskplan::mdp::SearchBudgetExceeded);
+  EXPECT_TRUE(sweeper.options().search.anytime);  // restored after the sweep
+}
+
+}  // namespace
