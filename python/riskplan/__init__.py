@@ -14,6 +14,7 @@ Koenig–Simmons exponential utility with risk parameter ``gamma`` in (0, 1]; a 
 from riskplan._core import GroundingBudgetExceeded, ParseError, SearchBudgetExceeded, StateLimitExceeded
 from riskplan.planning import (
     Candidate,
+    Estimate,
     Problem,
     Solution,
     Sweep,
@@ -24,6 +25,7 @@ from riskplan.planning import (
 
 __all__ = [
     "Candidate",
+    "Estimate",
     "ParseError",
     "Problem",
     "Solution",

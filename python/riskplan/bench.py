@@ -7,8 +7,10 @@ Figures, all measured in one invocation on this machine:
   speed-up against that planner's published planning time for the same problem (the paper's
   Table II) and against its fastest published time (about 0.03 s; its range is 0.03-0.9 s). It
   cannot be run here (no network), so the baseline is the published figure.
-* ``corpus``: every IPPC problem in shared/data/ippc solved (gamma = 1, automatic method) or
-  rejected with its error, with a per-problem search budget.
+* ``corpus``: every IPPC problem in shared/data/ippc at gamma = 1 (automatic method) with a
+  per-problem budget, each classified (``CORPUS_CLASSES``): solved (certified), bounded (a
+  sound gap), estimated (a policy with P(goal) and cost estimated by rollouts), over budget
+  (nothing returned), rejected (invalid file or unsupported model).
 * ``throughput``: transition updates per CPU second of the explicit solvers (expected cost and
   exponential utility) on large ground IPPC models: of the whole solve (every transition the
   solver touched, over all its time) and of its Bellman-sweep kernel alone
@@ -126,8 +128,31 @@ def _ippc_tasks(data: pathlib.Path) -> list:
     return tasks
 
 
-def bench_corpus(data: pathlib.Path, time_limit_s: float) -> list:
-    """Every IPPC problem: solved at gamma = 1 (automatic method) or rejected, with the reason."""
+#: How bench_corpus classifies a problem (row["class"]), in report order.
+CORPUS_CLASSES = ("solved", "bounded", "estimated", "over budget", "rejected", "infeasible")
+#: Share of a problem's budget given to what follows a search's stop (completing the incumbent's
+#: closure, rollouts), on top of the budget itself.
+CORPUS_INCUMBENT_SHARE = 0.5
+
+
+def _corpus_class(status: str) -> str:
+    if status.startswith("rejected"):
+        return "rejected"
+    if status.startswith("over") or status == "unevaluated":
+        return "over budget"
+    if status == "no finite-cost policy":
+        return "infeasible"
+    return status  # solved, bounded, estimated
+
+
+def bench_corpus(data: pathlib.Path, time_limit_s: float, rollouts: int = 1000, seed: int = 0) -> list:
+    """Every IPPC problem at gamma = 1 (automatic method), classified (CORPUS_CLASSES).
+
+    A search stopped by ``time_limit_s`` returns its incumbent (riskplan.solve's anytime
+    result) with another ``CORPUS_INCUMBENT_SHARE * time_limit_s`` for completing and
+    estimating it (``rollouts`` runs from ``seed``); a stopped explicit solve returns its sound
+    bracket.
+    """
     rows = []
     tasks = _ippc_tasks(data)
     for i, (folder, pname, files) in enumerate(tasks):
@@ -136,13 +161,21 @@ def bench_corpus(data: pathlib.Path, time_limit_s: float) -> list:
         row = {"problem": f"{folder}/{pname}"}
         try:
             p = load(files)
-            r = solve(p, 1.0, time_limit=time_limit_s)
-            stopped = "time_limit_s reached" in r.message
-            row.update(status="over budget" if stopped else "solved" if r.feasible else "no finite-cost policy",
-                       method=r.method,
+            r = solve(p, 1.0, time_limit=time_limit_s, rollouts=rollouts, seed=seed,
+                      incumbent_time_limit=CORPUS_INCUMBENT_SHARE * time_limit_s)
+            undecided = not r.feasible and "undecided" in r.message  # an explicit solve out of time
+            status = "over budget" if undecided else r.status if r.feasible else "no finite-cost policy"
+            row.update(status=status, method=r.method, certified=r.certified, stopped_by=r.stopped_by,
                        states=r.states, goal_probability=r.goal_probability, expected_cost=r.expected_cost,
-                       lower_bound=r.lower_bound, upper_bound=r.upper_bound)
-            if not r.feasible or stopped:
+                       lower_bound=r.lower_bound, upper_bound=r.upper_bound, gap=r.gap,
+                       plan_length=len(r.plan))
+            if r.estimate is not None:
+                e = r.estimate
+                row["estimate"] = {"runs": e.runs, "goal_probability": e.goal_probability,
+                                   "goal_probability_ci": list(e.goal_probability_ci),
+                                   "expected_cost": e.expected_cost, "expected_cost_ci": list(e.expected_cost_ci),
+                                   "truncated_runs": e.truncated_runs, "time_limited": e.time_limited}
+            if not r.feasible or not r.certified:
                 row["reason"] = r.message
         except _core.ParseError as e:
             row.update(status="rejected (invalid file)", reason=str(e))
@@ -156,9 +189,18 @@ def bench_corpus(data: pathlib.Path, time_limit_s: float) -> list:
             row.update(status=status, reason=msg)
         except (ValueError, RuntimeError) as e:
             row.update(status="rejected", reason=str(e))
+        row["class"] = _corpus_class(row["status"])
         row["time_s"] = time.perf_counter() - t0
         rows.append(row)
     return rows
+
+
+def corpus_counts(rows: list) -> dict:
+    """Problems per class (CORPUS_CLASSES order, every class listed)."""
+    counts = {c: 0 for c in CORPUS_CLASSES}
+    for r in rows:
+        counts[r["class"]] += 1
+    return counts
 
 
 def find_large_models(data: pathlib.Path, count: int, state_limit: int, time_budget_s: float) -> list:
@@ -342,15 +384,36 @@ def _print_human(res: dict) -> None:
         _print_corpus(res["corpus"])
 
 
+def _corpus_figures(r: dict) -> str:
+    if "method" not in r:
+        return r.get("reason", "")[:110]
+    head = f"{r['method']:<8} {r['states']:>9} "
+    if r["status"] in ("solved", "bounded"):
+        gap = f" gap {r['gap']:.3g}" if r["status"] == "bounded" and r.get("gap") is not None else ""
+        return head + f"P(goal) {r['goal_probability']:.6g} E[cost] {r['expected_cost']:.6g}{gap}"
+    e = r.get("estimate")
+    if e is None:
+        return head + f"E[cost] >= {r['lower_bound']:.6g}"
+    g, c = e["goal_probability_ci"], e["expected_cost_ci"]
+    return head + (f"~P(goal) {e['goal_probability']:.3g} [{g[0]:.3g}, {g[1]:.3g}] ~E[cost] {e['expected_cost']:.4g} "
+                   f"[{c[0]:.4g}, {c[1]:.4g}] ({e['runs']} runs) >= {r['lower_bound']:.4g}")
+
+
+#: Report labels of CORPUS_CLASSES.
+_CLASS_LABELS = {"solved": "solved (certified)", "bounded": "bounded (sound gap)",
+                 "estimated": "estimated (policy, P(goal) and cost by rollouts)", "over budget": "over budget (nothing)",
+                 "rejected": "rejected", "infeasible": "no finite-cost policy"}
+
+
 def _print_corpus(rows: list) -> None:
     print("\n== IPPC corpus (gamma = 1, automatic method) ==")
-    counts: dict = {}
+    detail: dict = {}
     for r in rows:
-        counts[r["status"]] = counts.get(r["status"], 0) + 1
-        extra = (f"{r['method']:<8} {r['states']:>9} P(goal) {r['goal_probability']:.6g} "
-                 f"E[cost] {r['expected_cost']:.6g}" if "method" in r else r.get("reason", "")[:110])
-        print(f"{r['problem']:<58} {r['status']:<24} {r['time_s']:7.2f} s  {extra}")
-    print("  " + ", ".join(f"{k}: {v}" for k, v in sorted(counts.items())))
+        detail[r["status"]] = detail.get(r["status"], 0) + 1
+        print(f"{r['problem']:<58} {r['status']:<24} {r['time_s']:7.2f} s  {_corpus_figures(r)}")
+    counts = corpus_counts(rows)
+    print(f"  {len(rows)} problems: " + ", ".join(f"{_CLASS_LABELS[k]}: {v}" for k, v in counts.items()))
+    print("  by status: " + ", ".join(f"{k}: {v}" for k, v in sorted(detail.items())))
 
 
 def main(argv=None) -> int:

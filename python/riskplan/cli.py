@@ -39,6 +39,17 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
     s.add_argument("--gamma", type=float, default=1.0, help="risk parameter in (0, 1] (default 1: expected cost)")
     _add_solver_options(s)
+    s.add_argument("--no-anytime", action="store_true",
+                   help="a search stopped by its budget fails (exit 2, its lower bound on stderr) instead of "
+                        "returning its incumbent with bounds and estimates")
+    s.add_argument("--expansion-limit", type=int, default=0, metavar="N",
+                   help="deterministic search budget: stop after expanding N states (default 0: none)")
+    s.add_argument("--rollouts", type=int, default=1000, metavar="N",
+                   help="Monte Carlo runs of a stopped search's incumbent (default 1000; 0: none)")
+    s.add_argument("--horizon", type=int, default=1000, metavar="N", help="steps per run (default 1000)")
+    s.add_argument("--seed", type=int, default=0, help="seed of the runs (default 0)")
+    s.add_argument("--incumbent-time-limit", type=float, default=None, metavar="S",
+                   help="budget of what follows a stop (completing the incumbent, the runs); default: --time-limit")
 
     w = sub.add_parser("sweep", help="candidate plans over many gamma")
     w.add_argument("files", nargs="+", metavar="FILES")
@@ -110,7 +121,9 @@ def _print_json(obj) -> None:
 def _cmd_solve(a) -> int:
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit)
     r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
-              method=a.method, epsilon=a.epsilon, time_limit=a.time_limit)
+              method=a.method, epsilon=a.epsilon, time_limit=a.time_limit, anytime=not a.no_anytime,
+              expansion_limit=a.expansion_limit, rollouts=a.rollouts, horizon=a.horizon, seed=a.seed,
+              incumbent_time_limit=a.incumbent_time_limit)
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings
@@ -125,10 +138,24 @@ def _cmd_solve(a) -> int:
             if r.min_feasible_gamma is not None:
                 print(f"smallest feasible gamma found: {r.min_feasible_gamma:.6g}")
         else:
-            print(f"goal probability      {_fmt(r.goal_probability)}")
-            print(f"expected cost         {_fmt(r.expected_cost)}   (optimum in [{_fmt(r.lower_bound)}, {_fmt(r.upper_bound)}])")
-            print(f"cost variance         {_fmt(r.cost_variance)}")
-            print(f"certainty equivalent  {_fmt(r.certainty_equivalent)}")
+            print(f"status                {_status_line(r)}")
+            exact = "" if r.certified else "   (exact, of the returned policy)"
+            if r.expected_cost is not None:
+                print(f"goal probability      {_fmt(r.goal_probability)}{exact}")
+                print(f"expected cost         {_fmt(r.expected_cost)}   (optimum in [{_fmt(r.lower_bound)}, {_fmt(r.upper_bound)}])")
+                print(f"cost variance         {_fmt(r.cost_variance)}")
+                print(f"certainty equivalent  {_fmt(r.certainty_equivalent)}")
+            else:
+                print(f"optimum               >= {_fmt(r.lower_bound)} (certified); the policy's figures are not certified")
+            e = r.estimate
+            if e is not None:
+                ci = lambda t: f"[{_fmt(t[0])}, {_fmt(t[1])}]"  # noqa: E731
+                print(f"estimated by {e.runs} runs (horizon {e.horizon}, seed {e.seed}, "
+                      f"{e.confidence:.0%} intervals; {e.truncated_runs} truncated):")
+                print(f"  goal probability      {_fmt(e.goal_probability)} {ci(e.goal_probability_ci)}")
+                print(f"  expected cost         {_fmt(e.expected_cost)} {ci(e.expected_cost_ci)}")
+                if r.gamma < 1.0:
+                    print(f"  certainty equivalent  {_fmt(e.certainty_equivalent)} {ci(e.certainty_equivalent_ci)}")
             print(f"plan ({len(r.plan)} actions):")
             for i, act in enumerate(r.plan, 1):
                 print(f"  {i:3d}. {act}")
@@ -136,6 +163,17 @@ def _cmd_solve(a) -> int:
         print(f"time: parse {t['parse_s'] * 1e3:.3f} ms, ground {t['ground_s'] * 1e3:.3f} ms, "
               f"solve {t['solve_s'] * 1e3:.3f} ms")
     return 0 if r.feasible else 3
+
+
+def _status_line(r) -> str:
+    if r.status == "solved":
+        return "solved (certified)"
+    by = f"stopped by its {r.stopped_by}" if r.stopped_by else "stopped by its budget"
+    if r.status == "bounded":
+        return f"bounded with gap {_fmt(r.gap)} ({by})"
+    if r.status == "estimated":
+        return f"estimated ({by}; no upper bound known)"
+    return f"unevaluated ({by}; only the lower bound is known)"
 
 
 def _cmd_sweep(a) -> int:

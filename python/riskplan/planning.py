@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import asdict, dataclass, field
 from typing import Iterable, Optional, Sequence, Union
@@ -35,35 +36,97 @@ def _timings(t) -> dict:
 
 
 @dataclass(frozen=True)
-class Solution:
-    """The optimal policy for one ``gamma``, summarised by its nominal plan and risk figures.
+class Estimate:
+    """Monte Carlo figures of the policy a stopped search returned: estimated, not certified.
 
-    ``expected_cost`` and ``cost_variance`` are of the accumulated cost, which includes the
-    dead-end penalty in ``penalty`` mode; ``certainty_equivalent`` is ln E[gamma^-C] / -ln gamma
-    (equal to ``expected_cost`` at ``gamma = 1``). ``lower_bound``/``upper_bound`` bracket the
-    optimal objective at the initial state.
+    ``runs`` seeded runs (``seed``; the same seed gives the same numbers) of at most ``horizon``
+    steps from the initial state; outside the search's envelope the policy acts greedily on a
+    one-step lookahead on the heuristic. Intervals are ``(low, high)`` at ``confidence``: Wilson
+    for ``goal_probability``, normal for ``expected_cost``, and for gamma < 1 the normal interval
+    of the mean of gamma^-C mapped to the certainty equivalent. Runs truncated at the horizon count
+    as not reaching the goal and as entering a dead end there (cost so far + D).
+    """
+
+    runs: int
+    requested: int
+    horizon: int
+    seed: int
+    confidence: float
+    goal_probability: float
+    goal_probability_ci: tuple
+    expected_cost: float
+    expected_cost_ci: tuple
+    cost_std: float
+    certainty_equivalent: float
+    certainty_equivalent_ci: tuple
+    goal_runs: int
+    dead_end_runs: int
+    truncated_runs: int
+    runs_leaving_envelope: int
+    online_expansions: int
+    time_limited: bool
+    state_limited: bool
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        for k in ("goal_probability_ci", "expected_cost_ci", "certainty_equivalent_ci"):
+            d[k] = list(d[k])
+        return d
+
+
+#: Solution.status values.
+STATUSES = ("solved", "bounded", "estimated", "unevaluated")
+
+
+@dataclass(frozen=True)
+class Solution:
+    """The policy for one ``gamma``, summarised by its nominal plan and risk figures.
+
+    ``status`` says how far it is established:
+
+    * ``"solved"`` (``certified`` is True): optimal within ``epsilon``; ``[lower_bound,
+      upper_bound]`` brackets the optimum.
+    * ``"bounded"``: a solve stopped by its budget (``stopped_by``); the policy was evaluated
+      exactly, so ``upper_bound`` is its value and the optimum lies in ``[lower_bound,
+      upper_bound]`` (``gap`` apart).
+    * ``"estimated"``: a search stopped by its budget whose policy reaches states it never
+      expanded; ``upper_bound`` is ``inf``, the exact figures are None, and ``estimate`` holds
+      Monte Carlo figures with confidence intervals.
+    * ``"unevaluated"``: as ``"estimated"`` without rollouts (``rollouts=0``): only the lower bound.
+
+    ``lower_bound`` is sound in every case. ``expected_cost`` and ``cost_variance`` are of the
+    accumulated cost, which includes the dead-end penalty in ``penalty`` mode;
+    ``certainty_equivalent`` is ln E[gamma^-C] / -ln gamma (equal to ``expected_cost`` at
+    ``gamma = 1``); these and ``goal_probability`` are exact, or None when only estimated.
+    ``message`` says in words what holds.
     """
 
     gamma: float
     feasible: bool
+    status: str
+    certified: bool
+    stopped_by: Optional[str]
     message: str
     min_feasible_gamma: Optional[float]
     method: str
     states: int
     actions: int
     transitions: int
-    goal_probability: float
-    expected_cost: float
-    cost_variance: float
-    certainty_equivalent: float
+    goal_probability: Optional[float]
+    expected_cost: Optional[float]
+    cost_variance: Optional[float]
+    certainty_equivalent: Optional[float]
     lower_bound: float
     upper_bound: float
+    gap: Optional[float]
+    estimate: Optional[Estimate]
     plan: tuple
     timings: dict
 
     def to_dict(self) -> dict:
         d = asdict(self)
         d["plan"] = list(self.plan)
+        d["estimate"] = self.estimate.to_dict() if self.estimate is not None else None
         return d
 
 
@@ -203,12 +266,29 @@ def load(
     return Problem(_core.Planner.from_files(paths, options), paths)
 
 
+def _count(name: str, value, positive: bool = False) -> int:
+    if isinstance(value, bool) or int(value) != value or int(value) < (1 if positive else 0):
+        raise ValueError(f"{name} must be an integer >= {1 if positive else 0}, got {value!r}")
+    return int(value)
+
+
 def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method: str, epsilon: float,
-               time_limit: float = 0.0) -> None:
+               time_limit: float = 0.0, anytime: Optional[dict] = None) -> None:
     if not (float(time_limit) >= 0.0):
         raise ValueError(f"time_limit must be >= 0 seconds (0: none), got {time_limit}")
     so = _core.SearchOptions()
     so.time_limit_s = float(time_limit)
+    if anytime is not None:  # solve(): see its docstring
+        so.anytime = bool(anytime["anytime"])
+        so.expansion_limit = _count("expansion_limit", anytime["expansion_limit"])
+        so.rollouts = _count("rollouts", anytime["rollouts"])
+        so.rollout_horizon = _count("horizon", anytime["horizon"], positive=True)
+        so.seed = _count("seed", anytime["seed"])
+        limit = anytime["incumbent_time_limit"]
+        limit = float(time_limit) if limit is None else float(limit)
+        if not (limit >= 0.0):
+            raise ValueError(f"incumbent_time_limit must be >= 0 seconds (0: none), got {anytime['incumbent_time_limit']}")
+        so.incumbent_time_limit_s = limit
     problem.planner.set_search_options(so)
     o = _core.SolveOptions()
     o.dead_ends = _choice("dead_ends", dead_ends, _DEAD_ENDS)
@@ -223,22 +303,47 @@ def _as_problem(problem) -> Problem:
     return problem if isinstance(problem, Problem) else load(problem)
 
 
+def _exact(x: float) -> Optional[float]:
+    return None if math.isnan(x) else x
+
+
+def _estimate(e) -> Optional[Estimate]:
+    if e.runs == 0:
+        return None
+    return Estimate(
+        runs=e.runs, requested=e.requested, horizon=e.horizon, seed=e.seed, confidence=e.confidence,
+        goal_probability=e.goal_probability, goal_probability_ci=tuple(e.goal_probability_ci),
+        expected_cost=e.expected_cost, expected_cost_ci=tuple(e.expected_cost_ci), cost_std=e.cost_std,
+        certainty_equivalent=e.certainty_equivalent, certainty_equivalent_ci=tuple(e.certainty_equivalent_ci),
+        goal_runs=e.goal_runs, dead_end_runs=e.dead_end_runs, truncated_runs=e.truncated_runs,
+        runs_leaving_envelope=e.runs_leaving_envelope, online_expansions=e.online_expansions,
+        time_limited=e.time_limited, state_limited=e.state_limited,
+    )
+
+
 def _solution(r) -> Solution:
+    status = r.status.name
+    gap = r.upper_bound - r.lower_bound if r.feasible and math.isfinite(r.upper_bound) and math.isfinite(r.lower_bound) else None
     return Solution(
         gamma=r.gamma,
         feasible=r.feasible,
+        status=status,
+        certified=status == "solved",
+        stopped_by=r.stopped_by or None,
         message=r.message,
         min_feasible_gamma=r.min_feasible_gamma,
         method="explicit" if r.explicit_model else "search",
         states=r.states,
         actions=r.actions,
         transitions=r.transitions,
-        goal_probability=r.goal_probability,
-        expected_cost=r.expected_cost,
-        cost_variance=r.cost_variance,
-        certainty_equivalent=r.certainty_equivalent,
+        goal_probability=_exact(r.goal_probability),
+        expected_cost=_exact(r.expected_cost),
+        cost_variance=_exact(r.cost_variance),
+        certainty_equivalent=_exact(r.certainty_equivalent),
         lower_bound=r.lower_bound,
         upper_bound=r.upper_bound,
+        gap=gap,
+        estimate=_estimate(r.estimate),
         plan=tuple(r.plan),
         timings=_timings(r.timings),
     )
@@ -253,18 +358,37 @@ def solve(
     method: str = "auto",
     epsilon: float = 1e-9,
     time_limit: float = 0.0,
+    anytime: bool = True,
+    expansion_limit: int = 0,
+    rollouts: int = 1000,
+    horizon: int = 1000,
+    seed: int = 0,
+    incumbent_time_limit: Optional[float] = None,
 ) -> Solution:
     """Solve for one risk parameter ``gamma`` in (0, 1] (1: minimum expected cost).
 
     ``problem`` is a :class:`Problem` or what :func:`load` accepts. ``method`` is ``"auto"``
     (heuristic search for one gamma; the explicit MDP where search cannot be used or is
-    exhausted), ``"explicit"`` or ``"search"``. ``time_limit`` (seconds, 0: none) bounds a
-    search; beyond it :class:`riskplan.SearchBudgetExceeded` is raised with the lower bound found.
-    It also bounds an explicit solve's value iteration: the solution then says so in ``message``
-    ("time_limit_s reached ...") and its [lower_bound, upper_bound] is the sound bracket reached.
+    exhausted), ``"explicit"`` or ``"search"``.
+
+    Budgets: ``time_limit`` (seconds, 0: none) bounds grounding, a search and an explicit solve's
+    value iteration; ``expansion_limit`` (states, 0: none) bounds a search deterministically.
+    A solve stopped by its budget returns the best policy found so far, with what is known about
+    it (see :class:`Solution`): an explicit solve its sound bracket (``status="bounded"``); a
+    search its incumbent, the greedy policy on its current values, with the sound lower bound,
+    an exact upper bound when the policy's reachable states are all expanded or can be completed
+    by a one-step lookahead (``"bounded"``), and otherwise only estimates (``"estimated"``):
+    ``rollouts`` seeded runs (``seed``) of at most ``horizon`` steps, in ``estimate``. What
+    follows a search's stop (completing the policy, the rollouts) takes at most
+    ``incumbent_time_limit`` seconds (None: the same as ``time_limit``; 0: no limit, and then
+    the same seed gives the same numbers on any machine). With ``anytime=False`` a stopped search
+    raises :class:`riskplan.SearchBudgetExceeded` (with its lower bound) instead. A budget that
+    runs out during grounding raises :class:`riskplan.GroundingBudgetExceeded`: there is no policy.
     """
     p = _as_problem(problem)
-    _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit)
+    _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit,
+               anytime={"anytime": anytime, "expansion_limit": expansion_limit, "rollouts": rollouts,
+                        "horizon": horizon, "seed": seed, "incumbent_time_limit": incumbent_time_limit})
     return _solution(p.planner.solve(float(gamma)))
 
 
@@ -284,7 +408,9 @@ def sweep(
     """Solve many ``gamma`` and group equal policies into candidate plans.
 
     Give either an explicit list ``gammas`` or ``samples`` values drawn uniformly in
-    ``gamma_range = (lo, hi)`` from ``seed`` (the paper: 100 samples in [0.4, 1)).
+    ``gamma_range = (lo, hi)`` from ``seed`` (the paper: 100 samples in [0.4, 1)). Candidates
+    need complete policies, so a search stopped by ``time_limit`` raises
+    :class:`riskplan.SearchBudgetExceeded` here (no anytime incumbents).
     """
     if (gammas is None) == (samples is None):
         raise ValueError("sweep: give either gammas or samples, not both and not neither")

@@ -70,9 +70,29 @@ def test_bad_input_gives_one_line_on_stderr(tank_field, args, fragment):
     assert fragment in lines[0]
 
 
-def test_time_limit_stops_a_hopeless_search_with_its_lower_bound(shared_data):
+def test_time_limit_stops_a_hopeless_search_with_its_incumbent(shared_data):
+    # Since anytime solves: the incumbent with its certified lower bound and its estimates.
     bw = shared_data / "ippc" / "ippc2006-blocksworld"
-    p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.3", check=False)
+    p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.3", "--rollouts", "20", "--json")
+    d = json.loads(p.stdout)
+    assert d["status"] in ("bounded", "estimated") and d["certified"] is False
+    assert d["stopped_by"] == "time limit" and "time limit of 0.3 s" in d["message"]
+    assert d["lower_bound"] > 0 and d["plan"]
+    if d["status"] == "estimated":
+        assert d["estimate"]["runs"] >= 1 and d["expected_cost"] is None
+    human = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--expansion-limit", "20", "--rollouts", "20").stdout
+    assert "stopped by its expansion limit" in human and "estimated by 20 runs" in human
+
+
+def test_no_anytime_stops_a_hopeless_search_with_its_lower_bound(shared_data):
+    bw = shared_data / "ippc" / "ippc2006-blocksworld"
+    p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.3", "--no-anytime", check=False)
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and "time limit of 0.3 s" in lines[0] and "at least" in lines[0]
+
+
+def test_solve_json_of_a_certified_solve_has_the_status_fields(tank_field):
+    d = json.loads(run("solve", *tank_field, "--json").stdout)
+    assert d["status"] == "solved" and d["certified"] is True and d["stopped_by"] is None
+    assert d["estimate"] is None

@@ -1,0 +1,88 @@
+"""The Python surface of anytime solves: a search stopped by its budget returns its incumbent as a
+Solution whose status says what is certified and what is estimated (the C++ tests check the
+numbers; these check how they reach Python and JSON)."""
+
+import json
+import math
+
+import pytest
+
+import riskplan
+
+
+@pytest.fixture(scope="module")
+def blocksworld_p07(shared_data):
+    """ippc2006 blocksworld p07: a search does not finish in seconds."""
+    bw = shared_data / "ippc" / "ippc2006-blocksworld"
+    return [str(bw / "domain.pddl"), str(bw / "p07.pddl")]
+
+
+def stopped(files, **kw):
+    args = dict(method="search", expansion_limit=30, rollouts=40, horizon=300, seed=5)
+    args.update(kw)
+    return riskplan.solve(riskplan.load(files), 1.0, **args)
+
+
+def test_a_stopped_search_returns_its_incumbent(blocksworld_p07):
+    r = stopped(blocksworld_p07)
+    assert r.feasible and not r.certified
+    assert r.status in ("bounded", "estimated")
+    assert r.stopped_by == "expansion limit"
+    assert r.actions == 30  # states expanded by the search
+    assert r.lower_bound > 0 and r.plan
+    e = r.estimate
+    assert isinstance(e, riskplan.Estimate)
+    assert e.runs == 40 and e.requested == 40 and e.horizon == 300 and e.seed == 5
+    assert e.goal_probability_ci[0] <= e.goal_probability <= e.goal_probability_ci[1]
+    assert e.expected_cost_ci[0] <= e.expected_cost <= e.expected_cost_ci[1]
+    assert e.goal_runs + e.dead_end_runs + e.truncated_runs == e.runs
+    if r.status == "estimated":
+        assert math.isinf(r.upper_bound) and r.gap is None
+        assert r.goal_probability is None and r.expected_cost is None and r.certainty_equivalent is None
+        assert "not bounded" in r.message and "estimated by 40 rollouts" in r.message
+    else:
+        assert r.gap == pytest.approx(r.upper_bound - r.lower_bound) and r.gap >= 0
+        assert r.expected_cost is not None and "bounded with gap" in r.message
+    # JSON: the new fields are there and plain values.
+    d = json.loads(json.dumps(r.to_dict()))
+    assert d["status"] == r.status and d["certified"] is False and d["stopped_by"] == "expansion limit"
+    assert d["estimate"]["runs"] == 40 and len(d["estimate"]["expected_cost_ci"]) == 2
+
+
+def test_same_seed_same_numbers(blocksworld_p07):
+    a, b, c = stopped(blocksworld_p07), stopped(blocksworld_p07), stopped(blocksworld_p07, seed=6)
+    assert a.estimate == b.estimate and a.message == b.message and a.plan == b.plan
+    assert c.lower_bound == a.lower_bound  # the search does not depend on the rollout seed
+    assert c.estimate.seed == 6
+
+
+def test_without_anytime_the_stop_raises(blocksworld_p07):
+    with pytest.raises(riskplan.SearchBudgetExceeded, match="expansion limit of 30"):
+        stopped(blocksworld_p07, anytime=False)
+
+
+def test_no_rollouts_leaves_only_the_lower_bound_or_a_bound(blocksworld_p07):
+    r = stopped(blocksworld_p07, rollouts=0)
+    assert r.estimate is None
+    assert r.status in ("bounded", "unevaluated")
+    if r.status == "unevaluated":
+        assert "no rollouts" in r.message and math.isinf(r.upper_bound)
+
+
+def test_a_completed_solve_is_certified(tank_field):
+    r = riskplan.solve(tank_field, 0.9, method="search", expansion_limit=100_000)
+    assert r.status == "solved" and r.certified and r.stopped_by is None and r.estimate is None
+    assert r.gap == pytest.approx(0.0, abs=1e-6)
+    assert r.lower_bound <= r.certainty_equivalent <= r.upper_bound + 1e-9
+
+
+@pytest.mark.parametrize("kw, field", [
+    ({"rollouts": -1}, "rollouts"),
+    ({"horizon": 0}, "horizon"),
+    ({"expansion_limit": 2.5}, "expansion_limit"),
+    ({"seed": -3}, "seed"),
+    ({"incumbent_time_limit": -1.0}, "incumbent_time_limit"),
+])
+def test_bad_anytime_options_are_rejected(tank_field, kw, field):
+    with pytest.raises(ValueError, match=field):
+        riskplan.solve(tank_field, 1.0, **kw)
