@@ -181,6 +181,7 @@ struct Search {
     }
     const double raw = h(s);
     note_heuristic(s, raw);
+    if (!stop_checks) keep_pure_h(s, std::min(raw, opt.dead_end_penalty));  // for the lookahead (pure_h)
     return std::min(raw, opt.dead_end_penalty);
   }
 
@@ -530,6 +531,11 @@ struct Search {
         chosen[s] = terminal(s) ? -1 : static_cast<std::int32_t>(greedy(s) - nodes[s].cbeg);
       }
     }
+  }
+
+  void keep_pure_h(StateId s, double v) {
+    if (s >= hpure.size()) hpure.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
+    hpure[s] = v;
   }
 
   /// h(s) clamped to D, computed once per state (marks relaxed dead ends).
