@@ -92,7 +92,8 @@ class Solution:
     * ``"estimated"``: a search stopped by its budget whose policy reaches states it never
       expanded; ``upper_bound`` is ``inf``, the exact figures are None, and ``estimate`` holds
       Monte Carlo figures with confidence intervals.
-    * ``"unevaluated"``: as ``"estimated"`` without rollouts (``rollouts=0``): only the lower bound.
+    * ``"unevaluated"``: as ``"estimated"`` without rollouts (``rollouts=0``, or none finished
+      within ``incumbent_time_limit``): only the lower bound.
 
     ``lower_bound`` is sound in every case. ``expected_cost`` and ``cost_variance`` are of the
     accumulated cost, which includes the dead-end penalty in ``penalty`` mode;

@@ -75,7 +75,8 @@ def test_time_limit_stops_a_hopeless_search_with_its_incumbent(shared_data):
     bw = shared_data / "ippc" / "ippc2006-blocksworld"
     p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.3", "--rollouts", "20", "--json")
     d = json.loads(p.stdout)
-    assert d["status"] in ("bounded", "estimated") and d["certified"] is False
+    # Which of these depends on the machine's speed (how many runs fit in the incumbent budget).
+    assert d["status"] in ("bounded", "estimated", "unevaluated") and d["certified"] is False
     assert d["stopped_by"] == "time limit" and "time limit of 0.3 s" in d["message"]
     assert d["lower_bound"] > 0 and d["plan"]
     if d["status"] == "estimated":

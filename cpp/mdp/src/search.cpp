@@ -964,6 +964,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   }
   if (so.rollouts > 0) run_rollouts(S, s0, t_stop, out.estimate);
   out.estimate.state_limited = out.estimate.state_limited || state_limited;
+  if (!bounded && out.estimate.runs == 0) out.status = SearchStatus::Unevaluated;  // no run finished in time
   if (!bounded) {
     // The nominal path (most likely outcomes) decided by the lookahead as well, so that the plan
     // read from the chain goes on past the envelope.
@@ -1024,9 +1025,11 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
       << " left the envelope";
   } else if (so.rollouts == 0) {
     m << "; no rollouts asked for (SearchOptions.rollouts = 0)";
+  } else {
+    m << "; no rollout finished";
   }
   if (e.online_expansions > 0) m << "; the lookahead expanded " << e.online_expansions << " states";
-  if (e.time_limited) m << "; the incumbent time limit stopped the rollouts after " << e.runs << " of " << e.requested;
+  if (e.time_limited) m << "; the incumbent time limit stopped the rollouts after " << e.runs << " of " << e.requested << " runs";
   if (e.state_limited) m << "; the state limit stopped the lookahead";
   if (above_penalty > 0)
     m << "; " << above_penalty << " expanded states are valued above the dead-end penalty and were not checked for dead "

@@ -109,7 +109,8 @@ enum class SearchStatus {
   /// the goal, or its exact value is infinite): upper_bound = +inf (unknown), the policy figures
   /// are NaN, and SearchResult::estimate holds Monte Carlo estimates of them.
   Estimated,
-  /// Stopped at a budget, not Bounded, and no rollouts were asked for: only the lower bound.
+  /// Stopped at a budget, not Bounded, and no rollouts were asked for (or none finished within
+  /// incumbent_time_limit_s): only the lower bound.
   Unevaluated,
 };
 
