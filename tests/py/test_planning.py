@@ -212,9 +212,11 @@ def test_time_limit_reaches_the_explicit_solver(tmp_path):
     proven = riskplan.solve(p, 0.3, method="explicit")
     assert not proven.feasible and "infeasible" in proven.message
     assert proven.min_feasible_gamma == pytest.approx(2 ** -0.5, abs=1e-5)
+    assert proven.status == "solved" and proven.certified  # infeasibility is proven
     stopped = riskplan.solve(p, 0.3, method="explicit", time_limit=1e-9)
     assert not stopped.feasible
     assert "time_limit_s" in stopped.message and "undecided" in stopped.message
+    assert stopped.status == "unevaluated" and not stopped.certified
 
 
 def test_search_sees_dead_ends_the_heuristic_cannot(shared_data):

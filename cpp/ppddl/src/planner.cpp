@@ -258,9 +258,9 @@ PlanResult solve_on_explicit(const mdp::PreparedMdp& pm, const mdp::SolveOptions
   out.upper_bound = r.upper_bound;
   // Stopped by its sweep or time limit with a finite bracket: the policy's figures are exact,
   // the optimum is only bracketed (an undecided stop is infeasible, see solve()).
-  if (r.feasible && (r.message.find("time_limit_s reached") != std::string::npos ||
-                     r.message.find("max_sweeps reached") != std::string::npos))
-    out.status = mdp::SearchStatus::Bounded;
+  const bool stopped = r.message.find("time_limit_s reached") != std::string::npos ||
+                       r.message.find("max_sweeps reached") != std::string::npos;
+  if (stopped) out.status = r.feasible ? mdp::SearchStatus::Bounded : mdp::SearchStatus::Unevaluated;  // else undecided
   if (r.feasible) {
     extract_chain(m, r.policy, out.chain, out.chain_states, labeler);
     out.plan = nominal_plan(out.chain, max_plan_length);

@@ -65,7 +65,9 @@ struct PlanResult {
   /// Bounded: a sound bracket with a gap, the policy figures exact (a search stopped with
   /// SearchOptions::anytime whose incumbent stays in its envelope, or an explicit solve stopped by
   /// SolveOptions::time_limit_s / max_sweeps). Estimated / Unevaluated: an anytime search whose
-  /// incumbent is not bounded: upper_bound = +inf, the policy figures NaN, see `estimate`.
+  /// incumbent is not bounded: upper_bound = +inf, the policy figures NaN, see `estimate`; an
+  /// explicit solve stopped before it found a finite-utility policy ("undecided", feasible =
+  /// false) is Unevaluated too.
   mdp::SearchStatus status = mdp::SearchStatus::Solved;
   std::string stopped_by;                  ///< search stopped by "time limit" / "expansion limit", or ""
   std::string message;                     ///< why infeasible, what holds for a stopped solve, or empty
