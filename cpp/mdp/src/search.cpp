@@ -24,6 +24,8 @@ using detail::kInf;
 struct Stopped {
   const char* by;
 };
+/// SearchOptions::incumbent_time_limit_s ran out (thrown after a stop, caught in anytime_result).
+struct IncumbentTimeUp {};
 constexpr const char* kByTime = "time limit";
 constexpr const char* kByExpansions = "expansion limit";
 /// The incumbent's action at a state not decided yet (outside the envelope at the stop).
@@ -67,6 +69,9 @@ struct Search {
   std::vector<double> sbound;
   /// The budgets (time_limit_s, expansion_limit) apply; off once the search stopped (rollouts).
   bool stop_checks = true;
+  /// After a stop: the end of SearchOptions::incumbent_time_limit_s, when it is set.
+  bool incumbent_timed = false;
+  std::chrono::steady_clock::time_point incumbent_deadline{};
   /// Per model state: the heuristic was +infinity (even the relaxation cannot reach the goal, so
   /// the state is dead), recorded for the anytime rollouts.
   std::vector<std::uint8_t> relaxed_dead;
@@ -158,9 +163,20 @@ struct Search {
   /// Throws Stopped once the wall-clock budget is used up (search() turns it into
   /// SearchBudgetExceeded or the anytime result).
   void check_time() const {
-    if (!stop_checks || !(so.time_limit_s > 0)) return;
+    if (!stop_checks) {
+      check_incumbent_time();
+      return;
+    }
+    if (!(so.time_limit_s > 0)) return;
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() <= so.time_limit_s) return;
     throw Stopped{kByTime};
+  }
+
+  /// After a stop: throws IncumbentTimeUp once incumbent_time_limit_s is used up. Checked before
+  /// every heuristic evaluation and expansion, since one lookahead step can take seconds on a
+  /// large task (ippc2008 rectangle-tireworld p15: seconds per LM-cut evaluation).
+  void check_incumbent_time() const {
+    if (incumbent_timed && std::chrono::steady_clock::now() > incumbent_deadline) throw IncumbentTimeUp{};
   }
 
   void note_heuristic(StateId s, double raw) {
@@ -175,7 +191,7 @@ struct Search {
   double heuristic(StateId s) {
     try {
       check_time();
-    } catch (const Stopped&) {
+    } catch (...) {  // Stopped or IncumbentTimeUp
       nodes[s].evaluated = false;  // its h was not computed: the anytime lookahead computes it
       throw;
     }
@@ -542,6 +558,7 @@ struct Search {
   double pure_h(StateId s) {
     if (s >= hpure.size()) hpure.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
     if (std::isnan(hpure[s])) {
+      check_incumbent_time();
       const double raw = node(s).goal ? 0.0 : h(s);
       note_heuristic(s, raw);
       hpure[s] = std::min(raw, opt.dead_end_penalty);
@@ -791,6 +808,9 @@ void run_rollouts(Search& S, StateId s0, std::chrono::steady_clock::time_point t
     } catch (const StateLimitExceeded&) {
       aborted = true;
       est.state_limited = true;
+    } catch (const IncumbentTimeUp&) {
+      aborted = true;
+      est.time_limited = true;
     }
     if (aborted) break;  // the runs so far stay a prefix of the fixed-seed runs
     if (end != 1) cost += D;
@@ -869,6 +889,9 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   out.lower_bound = lb;
   out.states_expanded = S.expanded;
   S.stop_checks = false;
+  S.incumbent_timed = timed;
+  S.incumbent_deadline = t_stop + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(so.incumbent_time_limit_s));
   S.freeze();
   // Expanded states valued above D not proven to reach the goal: the verification would check
   // them for dead ends (dead_region); here the lower bound assumes they reach the goal.
@@ -890,14 +913,17 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   const bool in_envelope = S.closure_decided(s0, false, 0, t_stop, false);
   bool decided = in_envelope;
   std::string why_unbounded;
-  bool state_limited = false;
+  bool state_limited = false, completion_timed_out = false;
   if (!decided && so.completion_limit > 0) {
+    const auto deadline = t_stop + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(0.5 * so.incumbent_time_limit_s));
     try {
-      const auto deadline = t_stop + std::chrono::duration_cast<Clock::duration>(
-                                         std::chrono::duration<double>(0.5 * so.incumbent_time_limit_s));
       decided = S.closure_decided(s0, true, so.completion_limit, deadline, timed);
+      completion_timed_out = !decided && timed && Clock::now() > deadline;
     } catch (const StateLimitExceeded&) {
       state_limited = true;
+    } catch (const IncumbentTimeUp&) {
+      completion_timed_out = true;
     }
   }
   const std::size_t completion_expansions = S.online_expansions;
@@ -905,9 +931,12 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   if (!decided) {
     why_unbounded = "the incumbent reaches states outside the envelope";
     if (so.completion_limit > 0)
-      why_unbounded += " and its closure was not completed by the lookahead (" + std::to_string(completion_expansions) +
-                       " states decided; completion_limit " + std::to_string(so.completion_limit) +
-                       (state_limited ? ", state_limit reached" : "") + ")";
+      why_unbounded += " and the lookahead did not complete its closure (it expanded " +
+                       std::to_string(completion_expansions) + " states; " +
+                       (state_limited ? "state_limit reached"
+                        : completion_timed_out ? "half of incumbent_time_limit_s used up"
+                                               : "completion_limit " + std::to_string(so.completion_limit) + " reached") +
+                       ")";
   } else {
     fill_chain(S.model, pol, so.state_limit, out);
     const ExplicitMdp& ch = out.chain;
@@ -928,13 +957,21 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
           live[p] = 1;
           q.push_back(p);
         }
-    bool proper = true;
-    for (StateId i = 0; i < ch.num_states() && proper; ++i) {
-      if (live[i] || ch.num_choices(i) == 0) continue;
-      const StateId ms = out.chain_states[i];
-      proper = S.known_dead(ms) || S.dead_region(ms);
+    bool proper = true, checks_timed_out = false;
+    try {
+      for (StateId i = 0; i < ch.num_states() && proper; ++i) {
+        if (live[i] || ch.num_choices(i) == 0) continue;
+        const StateId ms = out.chain_states[i];
+        proper = S.known_dead(ms) || S.dead_region(ms);
+      }
+    } catch (const IncumbentTimeUp&) {
+      proper = false;
+      checks_timed_out = true;
     }
-    if (!proper) {
+    if (checks_timed_out) {
+      why_unbounded = "the dead-end checks of the states from which the incumbent cannot reach the goal ran out of "
+                      "incumbent_time_limit_s";
+    } else if (!proper) {
       why_unbounded = "the incumbent loops without reaching the goal from a state not proven to be a dead end";
     } else {
       Policy p0(ch.num_states(), -1);
@@ -986,6 +1023,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
       }
     } catch (const StateLimitExceeded&) {
       out.estimate.state_limited = true;
+    } catch (const IncumbentTimeUp&) {  // the nominal path ends where the lookahead stopped
     }
     fill_chain(S.model, pol, so.state_limit, out);
     for (StateId i = 0; i < out.chain.num_states(); ++i)

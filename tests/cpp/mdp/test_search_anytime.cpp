@@ -310,3 +310,20 @@ TEST(AnytimeSearch, InvalidRolloutOptionsAreRejected) {
   so.rollout_horizon = 0;  // irrelevant without rollouts
   EXPECT_NO_THROW(search(c, [&](StateId s) { return c.h(s); }, SolveOptions{}, so));
 }
+
+// An incumbent budget already spent at the stop: nothing after it runs (no completion, no run),
+// the result says so and keeps its sound lower bound.
+TEST(AnytimeSearch, SpentIncumbentBudgetLeavesTheLowerBound) {
+  Corridor c(40, 0.5);
+  SearchOptions so = anytime_options(5, 100);
+  so.incumbent_time_limit_s = 1e-9;
+  const auto r = search(c, [&](StateId s) { return c.h(s); }, SolveOptions{}, so);
+  EXPECT_EQ(r.status, SearchStatus::Unevaluated) << r.message;
+  EXPECT_EQ(r.estimate.runs, 0u);
+  EXPECT_TRUE(r.estimate.time_limited);
+  EXPECT_TRUE(std::isinf(r.upper_bound));
+  EXPECT_GE(r.lower_bound, 40.0);
+  EXPECT_LE(r.lower_bound, 80.0);
+  EXPECT_NE(r.message.find("half of incumbent_time_limit_s used up"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("no rollout finished"), std::string::npos) << r.message;
+}

@@ -86,10 +86,11 @@ struct SearchOptions {
   /// Anytime stops: at most this many states the lookahead may decide to complete the
   /// incumbent's closure for an exact evaluation (0: only a closure inside the envelope is
   /// evaluated exactly).
-  std::size_t completion_limit = 100'000;
+  std::size_t completion_limit = 20'000;
   /// Wall-clock budget (s) of what follows a stop (0: none): the closure completion (at most half
-  /// of it), the rollouts and the nominal-path lookahead. When it is hit, the closure counts as
-  /// not completed and the estimate uses the runs completed (a prefix of the fixed-seed runs; the
+  /// of it), its dead-end checks, the rollouts and the nominal-path lookahead, checked before
+  /// every heuristic evaluation and expansion. When it is hit, the closure counts as not
+  /// completed and the estimate uses the runs completed (a prefix of the fixed-seed runs; the
   /// estimate and the message say how many), so the result becomes machine-dependent.
   double incumbent_time_limit_s = 0.0;
   /// Throws std::invalid_argument naming the field (epsilon, state_limit, time_limit_s,
