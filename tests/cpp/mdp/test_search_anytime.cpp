@@ -327,3 +327,30 @@ TEST(AnytimeSearch, SpentIncumbentBudgetLeavesTheLowerBound) {
   EXPECT_NE(r.message.find("half of incumbent_time_limit_s used up"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("no rollout finished"), std::string::npos) << r.message;
 }
+
+// A stop whose incumbent stays inside the envelope. s0: A = 1 to a1 or a2 (1/2 each), each of
+// which reaches the goal at 10 (A: 11 in all); B = 5 straight to the goal. With h = 0 the second
+// pass expands a1 (its value becomes 10) and stops before a2: greedy on the values then, s0
+// takes B (Q = 5 < 1 + 10/2), whose closure {s0, goal} is expanded, so the incumbent is
+// evaluated exactly without any lookahead: the explicit solver's optimum 5.
+TEST(AnytimeSearch, ClosureInsideTheEnvelopeIsBoundedByTheExplicitOptimum) {
+  using riskplan::mdp::testing::make;
+  using riskplan::mdp::testing::S;
+  const auto m = make({S{false, {{{1, 0.5, 1.0}, {2, 0.5, 1.0}}, {{3, 1.0, 5.0}}}}, S{false, {{{3, 1.0, 10.0}}}},
+                       S{false, {{{3, 1.0, 10.0}}}}, S{true, {}}});
+  const auto exact = solve(m, SolveOptions{});
+  Discovered v(m);
+  const auto r = search(v, [](StateId) { return 0.0; }, SolveOptions{}, anytime_options(2, 50, 1, 0));
+  EXPECT_EQ(r.status, SearchStatus::Bounded) << r.message;
+  EXPECT_EQ(r.states_expanded, 2u);
+  EXPECT_NE(r.message.find("stays inside the envelope"), std::string::npos) << r.message;
+  EXPECT_DOUBLE_EQ(exact.value_at_initial, 5.0);
+  EXPECT_DOUBLE_EQ(r.upper_bound, exact.value_at_initial);
+  EXPECT_LE(r.lower_bound, r.upper_bound);
+  EXPECT_GE(r.lower_bound, 1.0);  // the backed-up value of s0 before the stop
+  EXPECT_EQ(r.plan_labels_by_chain_state[0], "a1");  // B
+  EXPECT_EQ(r.estimate.runs_leaving_envelope, 0u);
+  EXPECT_EQ(r.estimate.online_expansions, 0u);
+  EXPECT_EQ(r.estimate.expected_cost, 5.0);
+  EXPECT_EQ(r.estimate.goal_runs, 50u);
+}
