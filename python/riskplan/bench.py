@@ -352,6 +352,7 @@ def run(quick: bool = False, data: Optional[str] = None, corpus: bool = True) ->
     out["storm"] = storm if storm is not None else "stormpy not installed (pip install stormpy)"
     if corpus:
         out["corpus"] = bench_corpus(d, time_limit_s=2.0 if quick else 10.0)
+        out["corpus_counts"] = corpus_counts(out["corpus"])
     return out
 
 

@@ -86,3 +86,14 @@ def test_a_completed_solve_is_certified(tank_field):
 def test_bad_anytime_options_are_rejected(tank_field, kw, field):
     with pytest.raises(ValueError, match=field):
         riskplan.solve(tank_field, 1.0, **kw)
+
+
+def test_corpus_classes_cover_every_row_status():
+    from riskplan import bench
+
+    statuses = ["solved", "bounded", "estimated", "unevaluated", "over budget", "over memory budget",
+                "over state limit", "rejected", "rejected (invalid file)", "no finite-cost policy"]
+    rows = [{"class": bench._corpus_class(s)} for s in statuses]
+    counts = bench.corpus_counts(rows)
+    assert list(counts) == list(bench.CORPUS_CLASSES)
+    assert counts == {"solved": 1, "bounded": 1, "estimated": 1, "over budget": 4, "rejected": 2, "infeasible": 1}
