@@ -73,11 +73,12 @@ def test_bad_input_gives_one_line_on_stderr(tank_field, args, fragment):
 def test_time_limit_stops_a_hopeless_search_with_its_incumbent(shared_data):
     # Since anytime solves: the incumbent with its certified lower bound and its estimates.
     bw = shared_data / "ippc" / "ippc2006-blocksworld"
-    p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.3", "--rollouts", "20", "--json")
+    p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.2", "--incumbent-time-limit", "0.1",
+            "--rollouts", "20", "--json")
     d = json.loads(p.stdout)
     # Which of these depends on the machine's speed (how many runs fit in the incumbent budget).
     assert d["status"] in ("bounded", "estimated", "unevaluated") and d["certified"] is False
-    assert d["stopped_by"] == "time limit" and "time limit of 0.3 s" in d["message"]
+    assert d["stopped_by"] == "time limit" and "time limit of 0.2 s" in d["message"]
     assert d["lower_bound"] > 0 and d["plan"]
     if d["status"] == "estimated":
         assert d["estimate"]["runs"] >= 1 and d["expected_cost"] is None
