@@ -2471,17 +2471,22 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
   r.transition_updates = in.updates;
   r.sweep_updates = in.sweep_updates;
   r.sweep_seconds = in.sweep_seconds;
+  // No finite-utility policy (found): the returned policy's goal probability, expected cost and
+  // variance (gamma = 1 figures), and an infinite certainty equivalent.
+  auto infinite_utility_figures = [&]() {
+    const auto ev = detail::evaluate_policy_p0(m, r.policy, 1.0, opt, p0);
+    r.goal_probability = ev.goal_probability;
+    r.expected_cost = ev.expected_cost;
+    r.cost_variance = ev.cost_variance;
+    r.certainty_equivalent = detail::kInf;
+  };
   if (!std::isfinite(r.upper_bound) && (in.sweep_limit_hit || in.time_limit_hit)) {
     // Stopped before any finite-utility policy was found: undecided, not proven infeasible.
     r.feasible = false;
     r.message = std::string(in.time_limit_hit ? "time_limit_s" : "max_sweeps") +
                 " reached before a finite-utility policy was found from the initial state at gamma = " +
                 std::to_string(opt.gamma) + ": undecided (the lower bound is still sound)";
-    const auto ev = detail::evaluate_policy_p0(m, r.policy, 1.0, opt, p0);
-    r.goal_probability = ev.goal_probability;
-    r.expected_cost = ev.expected_cost;
-    r.cost_variance = ev.cost_variance;
-    r.certainty_equivalent = detail::kInf;
+    infinite_utility_figures();
     return r;
   }
   if (!std::isfinite(r.upper_bound)) {
@@ -2533,11 +2538,7 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
       r.min_feasible_gamma = good;
       r.message += "; smallest feasible gamma found: " + std::to_string(good);
     }
-    const auto ev = detail::evaluate_policy_p0(m, r.policy, 1.0, opt, p0);
-    r.goal_probability = ev.goal_probability;
-    r.expected_cost = ev.expected_cost;
-    r.cost_variance = ev.cost_variance;
-    r.certainty_equivalent = detail::kInf;
+    infinite_utility_figures();
     return r;
   }
   if (in.sweep_limit_hit)

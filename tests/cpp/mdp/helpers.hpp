@@ -3,9 +3,11 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "riskplan/mdp/explicit_mdp.hpp"
+#include "riskplan/mdp/model.hpp"
 
 namespace riskplan::mdp::testing {
 
@@ -61,5 +63,37 @@ inline ExplicitMdp random_mdp(std::uint64_t seed, std::size_t n, int cmin = 0, i
   m.validate();
   return m;
 }
+
+/// An ImplicitModel view of an ExplicitMdp that numbers states in discovery order (as a grounder
+/// would), so model ids differ from the explicit ids; original() maps them back.
+class DiscoveryView : public ImplicitModel {
+ public:
+  explicit DiscoveryView(const ExplicitMdp& m) : m_(m), id_(m.num_states(), kUnseen) {}
+  StateId initial_state() override { return id(m_.initial); }
+  bool is_goal(StateId s) override { return m_.is_goal(orig_[s]); }
+  std::size_t num_actions(StateId s) override { return m_.num_choices(orig_[s]); }
+  void outcomes(StateId s, std::size_t a, std::vector<Outcome>& out) override {
+    out.clear();
+    const auto k = m_.state_begin[orig_[s]] + a;
+    for (auto t = m_.choice_begin[k]; t < m_.choice_begin[k + 1]; ++t)
+      out.push_back({id(m_.target[t]), m_.probability[t], m_.cost[t]});
+  }
+  std::string action_label(StateId s, std::size_t a) override { return "a" + std::to_string(a) + "@" + std::to_string(orig_[s]); }
+  std::string state_label(StateId s) override { return "s" + std::to_string(orig_[s]); }
+  std::size_t num_states() const override { return orig_.size(); }
+  StateId original(StateId s) const { return orig_[s]; }
+  StateId id(StateId o) {
+    if (id_[o] == kUnseen) {
+      id_[o] = static_cast<StateId>(orig_.size());
+      orig_.push_back(o);
+    }
+    return id_[o];
+  }
+
+ private:
+  static constexpr StateId kUnseen = 0xffffffffu;
+  const ExplicitMdp& m_;
+  std::vector<StateId> id_, orig_;
+};
 
 }  // namespace riskplan::mdp::testing

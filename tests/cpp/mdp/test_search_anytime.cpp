@@ -18,37 +18,7 @@ using riskplan::mdp::testing::random_mdp;
 
 namespace {
 
-/// An ImplicitModel over an ExplicitMdp that numbers states in discovery order (model ids differ
-/// from the explicit ids, as with a grounder).
-class Discovered : public ImplicitModel {
- public:
-  explicit Discovered(const ExplicitMdp& m) : m_(m), id_(m.num_states(), kUnseen) {}
-  StateId initial_state() override { return id(m_.initial); }
-  bool is_goal(StateId s) override { return m_.is_goal(orig_[s]); }
-  std::size_t num_actions(StateId s) override { return m_.num_choices(orig_[s]); }
-  void outcomes(StateId s, std::size_t a, std::vector<Outcome>& out) override {
-    out.clear();
-    const auto k = m_.state_begin[orig_[s]] + a;
-    for (auto t = m_.choice_begin[k]; t < m_.choice_begin[k + 1]; ++t)
-      out.push_back({id(m_.target[t]), m_.probability[t], m_.cost[t]});
-  }
-  std::string action_label(StateId, std::size_t a) override { return "a" + std::to_string(a); }
-  std::string state_label(StateId s) override { return "s" + std::to_string(orig_[s]); }
-  std::size_t num_states() const override { return orig_.size(); }
-  StateId original(StateId s) const { return orig_[s]; }
-
- private:
-  StateId id(StateId o) {
-    if (id_[o] == kUnseen) {
-      id_[o] = static_cast<StateId>(orig_.size());
-      orig_.push_back(o);
-    }
-    return id_[o];
-  }
-  static constexpr StateId kUnseen = 0xffffffffu;
-  const ExplicitMdp& m_;
-  std::vector<StateId> id_, orig_;
-};
+using Discovered = riskplan::mdp::testing::DiscoveryView;
 
 /// A corridor 0 -> 1 -> ... -> n (goal), generated on demand. In each state: "safe" moves on with
 /// probability p (else stays) at cost 1; "risky" moves on at cost 1 but falls into a dead end
@@ -348,7 +318,7 @@ TEST(AnytimeSearch, ClosureInsideTheEnvelopeIsBoundedByTheExplicitOptimum) {
   EXPECT_DOUBLE_EQ(r.upper_bound, exact.value_at_initial);
   EXPECT_LE(r.lower_bound, r.upper_bound);
   EXPECT_GE(r.lower_bound, 1.0);  // the backed-up value of s0 before the stop
-  EXPECT_EQ(r.plan_labels_by_chain_state[0], "a1");  // B
+  EXPECT_EQ(r.plan_labels_by_chain_state[0], "a1@0");  // B, from the start (explicit state 0)
   EXPECT_EQ(r.estimate.runs_leaving_envelope, 0u);
   EXPECT_EQ(r.estimate.online_expansions, 0u);
   EXPECT_EQ(r.estimate.expected_cost, 5.0);

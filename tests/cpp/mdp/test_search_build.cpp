@@ -18,37 +18,7 @@ using riskplan::mdp::testing::S;
 
 namespace {
 
-/// An ImplicitModel view of an ExplicitMdp that numbers states in discovery order (like a
-/// grounder would), so model ids differ from the explicit ids.
-class View : public ImplicitModel {
- public:
-  explicit View(const ExplicitMdp& m) : m_(m), id_(m.num_states(), kUnseen) {}
-  StateId initial_state() override { return id(m_.initial); }
-  bool is_goal(StateId s) override { return m_.is_goal(orig_[s]); }
-  std::size_t num_actions(StateId s) override { return m_.num_choices(orig_[s]); }
-  void outcomes(StateId s, std::size_t a, std::vector<Outcome>& out) override {
-    out.clear();
-    const auto k = m_.state_begin[orig_[s]] + a;
-    for (auto t = m_.choice_begin[k]; t < m_.choice_begin[k + 1]; ++t)
-      out.push_back({id(m_.target[t]), m_.probability[t], m_.cost[t]});
-  }
-  std::string action_label(StateId s, std::size_t a) override { return "a" + std::to_string(a) + "@" + std::to_string(orig_[s]); }
-  std::string state_label(StateId s) override { return "s" + std::to_string(orig_[s]); }
-  std::size_t num_states() const override { return orig_.size(); }
-  StateId original(StateId s) const { return orig_[s]; }
-  StateId id(StateId o) {
-    if (id_[o] == kUnseen) {
-      id_[o] = static_cast<StateId>(orig_.size());
-      orig_.push_back(o);
-    }
-    return id_[o];
-  }
-
- private:
-  static constexpr StateId kUnseen = 0xffffffffu;
-  const ExplicitMdp& m_;
-  std::vector<StateId> id_, orig_;
-};
+using View = riskplan::mdp::testing::DiscoveryView;
 
 /// An unbounded random walk on the integers (state i <-> i +- 1), goal at +5: infinitely many states.
 class Walk : public ImplicitModel {
