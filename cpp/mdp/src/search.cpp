@@ -238,10 +238,13 @@ struct Search {
     n.status = 1;
     ++generated;
     n.goal = model.is_goal(s);
-    n.evaluated = n.goal || !lazy;
     n.parent = parent;
     n.parent_action = action;
+    const double fl = n.goal || !so.lower_floor || s >= so.lower_floor->size() ? std::numeric_limits<double>::quiet_NaN()
+                                                                               : (*so.lower_floor)[s];
+    n.evaluated = n.goal || !lazy;
     n.h = n.goal ? 0.0 : lazy ? std::min(bound, opt.dead_end_penalty) : heuristic(s);
+    if (!std::isnan(fl)) n.h = std::max(n.h, std::min(fl, opt.dead_end_penalty));
     n.v = scale() * n.h;
     if (!n.goal && s < reach.size() && reach[s] == 2) make_dead_end(s);
   }
@@ -1259,6 +1262,9 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
     out.message += std::string(out.message.empty() ? "" : "; ") +
                    "a dead-end check ran out of its state limit: states valued above the dead-end penalty were "
                    "not all proven to reach the goal, so the lower bound assumes they do";
+  else
+    for (std::size_t i = 0; i + 1 < env.model_of.size(); ++i)
+      if (std::isfinite(sol.lower_value[i])) out.lower_values.emplace_back(env.model_of[i], sol.lower_value[i]);
   // The policy's Markov chain in model terms.
   auto pol = [&](StateId ms) -> int {
     if (ms >= env.env_of.size() || env.env_of[ms] == detail::kNone) return -1;

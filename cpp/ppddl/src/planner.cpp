@@ -7,6 +7,7 @@
 #include <thread>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <stdexcept>
@@ -152,6 +153,7 @@ struct Planner::Impl {
   std::string explicit_failure;        // why the last explicit build failed
   Timings setup;
   std::map<double, mdp::Heuristic> heuristics;  // per gamma (their caches persist across solves)
+  std::vector<std::pair<mdp::StateId, double>> last_search_lower;  // of the last completed search
 };
 
 Planner::Planner(ParsedTask task, PlannerOptions options) : impl_(std::make_unique<Impl>()) {
@@ -355,6 +357,7 @@ PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
   if (hit == impl_->heuristics.end())
     hit = impl_->heuristics.emplace(so.gamma, impl_->model->heuristic(opt.heuristic, so.gamma)).first;
   const mdp::SearchResult r = mdp::search(*impl_->model, hit->second, so, opt.search);
+  impl_->last_search_lower = r.lower_values;
   out.explicit_model = false;
   out.status = r.status;
   out.stopped_by = r.stopped_by;
@@ -387,8 +390,30 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
   }
   std::vector<PlanResult> results(gammas.size());
   const mdp::ExplicitMdp* m = model_for_solving(true);
-  if (!m) {  // search mutates the implicit model: one gamma after another
-    for (std::size_t i = 0; i < gammas.size(); ++i) results[i] = solve(gammas[i]);
+  if (!m) {
+    // Search mutates the implicit model: one gamma after another, largest first, each search
+    // starting from the lower bounds of those before it (SearchOptions::lower_floor: a lower
+    // bound at gamma' >= gamma is one at gamma), so that a sweep does not evaluate the
+    // heuristic again on the states earlier searches have already bounded.
+    std::vector<std::size_t> order(gammas.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return gammas[a] > gammas[b]; });
+    std::vector<double> floor;
+    struct Restore {
+      mdp::SearchOptions& so;
+      ~Restore() { so.lower_floor = nullptr; }
+    } restore{impl_->options.search};
+    for (const std::size_t i : order) {
+      impl_->last_search_lower.clear();
+      impl_->options.search.lower_floor = floor.empty() ? nullptr : &floor;
+      results[i] = solve(gammas[i]);
+      impl_->options.search.lower_floor = nullptr;
+      if (results[i].explicit_model) continue;
+      for (const auto& [s, v] : impl_->last_search_lower) {
+        if (s >= floor.size()) floor.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
+        if (!(floor[s] >= v)) floor[s] = v;
+      }
+    }
     return results;
   }
   // Explicit solves only read the model: spread them over the cores. The gammas are cut into

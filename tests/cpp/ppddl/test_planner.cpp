@@ -276,3 +276,26 @@ TEST(Planner, ExplicitPlansAreLabelledWithoutALabelledModel) {
   // Solving again on the now labelled model gives the same plan.
   EXPECT_EQ(p.solve(1.0).plan, r.plan);
 }
+
+// A sweep by search starts each gamma from the lower bounds of the searches at larger gammas
+// (SearchOptions::lower_floor). Every gamma's bracket must still hold the optimum a fresh search
+// finds alone (a bound taken from a smaller gamma would not be sound: the brackets would miss),
+// and its policy's certainty equivalent must be that optimum, on the 40-waypoint problem
+// (search only: 2^32 states).
+TEST(Planner, SearchSweepFromEarlierBoundsMatchesFreshSearches) {
+  const auto gammas = sample_gammas(8, 0.4, 1.0, 5);
+  riskplan::ppddl::PlannerOptions o;
+  o.method = riskplan::ppddl::SolveMethod::Search;
+  auto p = Planner::from_files(seed("40states"), o);
+  const auto all = p.solve_all(gammas);
+  ASSERT_EQ(all.size(), gammas.size());
+  for (std::size_t i = 0; i < gammas.size(); ++i) {
+    auto fresh = Planner::from_files(seed("40states"), o);
+    const auto r = fresh.solve(gammas[i]);
+    ASSERT_TRUE(r.feasible && all[i].feasible);
+    const double tol = 1e-6 * std::max(1.0, std::abs(r.upper_bound));
+    EXPECT_LE(all[i].lower_bound, r.upper_bound + tol) << gammas[i];
+    EXPECT_GE(all[i].upper_bound, r.lower_bound - tol) << gammas[i];
+    EXPECT_NEAR(all[i].certainty_equivalent, r.certainty_equivalent, tol) << gammas[i];
+  }
+}

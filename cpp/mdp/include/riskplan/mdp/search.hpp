@@ -41,6 +41,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "riskplan/mdp/explicit_mdp.hpp"
@@ -93,6 +94,14 @@ struct SearchOptions {
   /// completed and the estimate uses the runs completed (a prefix of the fixed-seed runs; the
   /// estimate and the message say how many), so the result becomes machine-dependent.
   double incumbent_time_limit_s = 0.0;
+  /// Optional, indexed by model StateId: a sound lower bound on the criterion (cost units, as the
+  /// heuristic) at this gamma, NaN where none (states past the end have none). A generated state
+  /// starts from the larger of it and the heuristic (the heuristic is still evaluated: skipping
+  /// it made the paper's 50states sweep slower, as the gamma-specific heuristic is often the
+  /// tighter bound at the smaller gamma). Sweeps pass the SearchResult::lower_values of the
+  /// searches at larger gammas: the certainty equivalent does not decrease as gamma does, so a
+  /// lower bound at gamma' >= gamma is one at gamma. Not owned.
+  const std::vector<double>* lower_floor = nullptr;
   /// Throws std::invalid_argument naming the field (epsilon, state_limit, time_limit_s,
   /// rollout_horizon, incumbent_time_limit_s).
   void validate() const;
@@ -198,6 +207,10 @@ struct SearchResult {
   std::vector<std::string> plan_labels_by_chain_state;  ///< action label per chain state ("" if none)
   std::vector<std::int32_t> policy_by_chain_state;      ///< model action index per chain state (-1 if none)
   std::uint64_t transition_updates = 0;
+  /// A completed search's sound lower bounds on the optimum (cost units) at the envelope's
+  /// states: (model StateId, bound). Empty after an anytime stop, or when a dead-end check ran
+  /// out of its limit (the bounds then assume such states reach the goal).
+  std::vector<std::pair<StateId, double>> lower_values;
 };
 
 /// A heuristic that also bounds the successors of a state through each of its actions without
