@@ -1,6 +1,8 @@
 // build_explicit, policy_chain, heuristic search (vs explicit solve) and DRN export.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <sstream>
 
@@ -266,3 +268,43 @@ TEST(Build, MemoryBudgetStopsBeforeTheStateLimit) {
     EXPECT_EQ(e.limit(), 50u);
   }
 }
+
+namespace {
+
+// SearchOptions::lower_floor: the same corridor and side region as above, searched with h = 0
+// (which expands the side region too), then with the floor of a first search's lower_values.
+// The floor is sound, so the bracket is the same; it is informative, so the second search
+// expands fewer states (the side region's bounds keep it unexplored). (The final bracket is
+// computed from the model on the expanded states, so a floor enters it only at unexpanded tips.)
+TEST(Search, LowerFloorFromAnEarlierSearch) {
+  std::vector<S> st;
+  for (int i = 0; i < 50; ++i) {
+    S s;
+    s.choices.push_back({{static_cast<StateId>(i + 1), 1.0, 1.0}});
+    if (i == 0) s.choices.push_back({{51, 1.0, 10.0}});
+    st.push_back(s);
+  }
+  st.push_back(S{true, {}});
+  for (int j = 0; j < 200; ++j) st.push_back(S{false, {{{static_cast<StateId>(j + 1 < 200 ? 52 + j : 50), 1.0, 10.0}}}});
+  const auto m = make(st);
+  View v(m);
+  const Heuristic zero = [](StateId) { return 0.0; };
+  const auto first = search(v, zero, SolveOptions{}, SearchOptions{});
+  ASSERT_NEAR(first.lower_bound, 50.0, 1e-9);
+  ASSERT_FALSE(first.lower_values.empty());
+  std::vector<double> floor(v.num_states(), std::numeric_limits<double>::quiet_NaN());
+  for (const auto& [s, lb] : first.lower_values) {
+    ASSERT_LT(s, floor.size());
+    EXPECT_LE(lb, (v.original(s) <= 50 ? 50.0 - v.original(s) : 10.0 * (200 - (v.original(s) - 51))) + 1e-9);
+    floor[s] = lb;
+  }
+  View w(m);  // a fresh model: the same discovery order, so the same model ids
+  SearchOptions so;
+  so.lower_floor = &floor;
+  const auto second = search(w, zero, SolveOptions{}, so);
+  EXPECT_NEAR(second.lower_bound, first.lower_bound, 1e-9);
+  EXPECT_NEAR(second.upper_bound, first.upper_bound, 1e-9);
+  EXPECT_LT(second.states_expanded, first.states_expanded);
+}
+
+}  // namespace
