@@ -138,9 +138,10 @@ TEST(Search, MatchesExplicitSolveOnRandomModels) {
   EXPECT_GT(compared, 100);
 }
 
-TEST(Search, InformedHeuristicExpandsOnlyThePolicyRegion) {
-  // A long corridor 0 -> 1 -> ... -> 50 (goal) at cost 1, and from 0 a side branch into a
-  // 200-state region of cost-10 steps. With the exact cost-to-go as h, the branch is never expanded.
+namespace {
+/// A corridor 0 -> 1 -> ... -> 50 (goal) at cost 1, and from 0 a side branch into a 200-state
+/// region of cost-10 steps (states 51..250, back to the goal at its end).
+ExplicitMdp corridor_with_side_region() {
   std::vector<S> st;
   for (int i = 0; i < 50; ++i) {
     S s;
@@ -150,7 +151,14 @@ TEST(Search, InformedHeuristicExpandsOnlyThePolicyRegion) {
   }
   st.push_back(S{true, {}});
   for (int j = 0; j < 200; ++j) st.push_back(S{false, {{{static_cast<StateId>(j + 1 < 200 ? 52 + j : 50), 1.0, 10.0}}}});
-  const auto m = make(st);
+  return make(st);
+}
+}  // namespace
+
+TEST(Search, InformedHeuristicExpandsOnlyThePolicyRegion) {
+  // A long corridor 0 -> 1 -> ... -> 50 (goal) at cost 1, and from 0 a side branch into a
+  // 200-state region of cost-10 steps. With the exact cost-to-go as h, the branch is never expanded.
+  const auto m = corridor_with_side_region();
   View v(m);
   Heuristic h = [&](StateId s) {
     const auto o = v.original(s);
@@ -277,16 +285,7 @@ namespace {
 // expands fewer states (the side region's bounds keep it unexplored). (The final bracket is
 // computed from the model on the expanded states, so a floor enters it only at unexpanded tips.)
 TEST(Search, LowerFloorFromAnEarlierSearch) {
-  std::vector<S> st;
-  for (int i = 0; i < 50; ++i) {
-    S s;
-    s.choices.push_back({{static_cast<StateId>(i + 1), 1.0, 1.0}});
-    if (i == 0) s.choices.push_back({{51, 1.0, 10.0}});
-    st.push_back(s);
-  }
-  st.push_back(S{true, {}});
-  for (int j = 0; j < 200; ++j) st.push_back(S{false, {{{static_cast<StateId>(j + 1 < 200 ? 52 + j : 50), 1.0, 10.0}}}});
-  const auto m = make(st);
+  const auto m = corridor_with_side_region();
   View v(m);
   const Heuristic zero = [](StateId) { return 0.0; };
   const auto first = search(v, zero, SolveOptions{}, SearchOptions{});
