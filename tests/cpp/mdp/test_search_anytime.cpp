@@ -95,6 +95,16 @@ double corridor_value(int n, double p, double gamma) {
   return gamma == 1.0 ? n / p : n * std::log(p * std::exp(lam) / (1 - (1 - p) * std::exp(lam))) / lam;
 }
 
+namespace {
+/// A fresh Corridor(n, p) searched at @p gamma with its exact heuristic and options @p so.
+SearchResult search_corridor(int n, double p, double gamma, const SearchOptions& so) {
+  Corridor c(n, p);
+  SolveOptions o;
+  o.gamma = gamma;
+  return search(c, [&](StateId s) { return c.h(s); }, o, so);
+}
+}  // namespace
+
 // The incumbent leaves the envelope and its closure is not completed (completion_limit = 0): no
 // upper bound, the figures are NaN, and the rollouts (one-step lookahead outside the envelope)
 // estimate the analytic values.
@@ -102,10 +112,7 @@ TEST(AnytimeSearch, EstimateOutsideTheEnvelopeMatchesTheAnalyticValues) {
   const int n = 40;
   const double p = 0.5;
   for (const double gamma : {1.0, 0.9}) {
-    Corridor c(n, p);
-    SolveOptions o;
-    o.gamma = gamma;
-    const auto r = search(c, [&](StateId s) { return c.h(s); }, o, anytime_options(5, 400, 1, 0));
+    const auto r = search_corridor(n, p, gamma, anytime_options(5, 400, 1, 0));
     const double exact = corridor_value(n, p, gamma);
     EXPECT_EQ(r.status, SearchStatus::Estimated) << r.message;
     EXPECT_EQ(r.stopped_by, "expansion limit");
@@ -146,10 +153,7 @@ TEST(AnytimeSearch, CompletedClosureIsEvaluatedExactly) {
   const int n = 40;
   const double p = 0.5;
   for (const double gamma : {1.0, 0.9}) {
-    Corridor c(n, p);
-    SolveOptions o;
-    o.gamma = gamma;
-    const auto r = search(c, [&](StateId s) { return c.h(s); }, o, anytime_options(5, 200));
+    const auto r = search_corridor(n, p, gamma, anytime_options(5, 200));
     const double exact = corridor_value(n, p, gamma);
     EXPECT_EQ(r.status, SearchStatus::Bounded) << r.message;
     EXPECT_NEAR(r.upper_bound, exact, 1e-9 * exact);
@@ -163,8 +167,7 @@ TEST(AnytimeSearch, CompletedClosureIsEvaluatedExactly) {
     EXPECT_LE(r.estimate.certainty_equivalent_ci.low, exact);
     EXPECT_GE(r.estimate.certainty_equivalent_ci.high, exact);
     // Without rollouts the bound is the same: the evaluation does not depend on them.
-    Corridor c2(n, p);
-    const auto b = search(c2, [&](StateId s) { return c2.h(s); }, o, anytime_options(5, 0));
+    const auto b = search_corridor(n, p, gamma, anytime_options(5, 0));
     EXPECT_EQ(b.status, SearchStatus::Bounded);
     EXPECT_EQ(b.upper_bound, r.upper_bound);
     EXPECT_EQ(b.estimate.runs, 0u);
