@@ -27,66 +27,68 @@ struct Components {
 };
 
 /// Iterative Tarjan. eb(v)/ee(v): edge index range of v; et(e): target (negative = skip edge);
-/// active(v): whether v takes part.
+/// active(v): whether v takes part. The work stacks are arrays sized once (each node is on each
+/// at most once), and each frame keeps its edge range, so the edge loop reads no bounds again.
 template <class EB, class EE, class ET, class Active>
 Components tarjan(std::uint32_t n, EB eb, EE ee, ET et, Active active) {
   Components out;
   out.comp.assign(n, kNone);
-  std::vector<std::uint32_t> index(n, kNone), low(n, 0);
-  std::vector<std::uint32_t> stack;
-  std::vector<std::uint8_t> on_stack(n, 0);
+  out.nodes.resize(n);
+  std::size_t nn = 0;
+  std::vector<std::uint32_t> index(n, kNone), low(n, 0), stack(n);
+  std::size_t sp = 0;
   struct Frame {
+    std::uint64_t e, end;
     std::uint32_t v;
-    std::uint64_t e;
   };
-  std::vector<Frame> call;
+  std::vector<Frame> call(n);
+  std::size_t cp = 0;
+  std::uint32_t* comp = out.comp.data();
   std::uint32_t counter = 0;
+  auto open = [&](std::uint32_t v) {
+    index[v] = low[v] = counter++;
+    stack[sp++] = v;
+    call[cp++] = Frame{eb(v), ee(v), v};
+  };
   for (std::uint32_t root = 0; root < n; ++root) {
     if (index[root] != kNone || !active(root)) continue;
-    index[root] = low[root] = counter++;
-    stack.push_back(root);
-    on_stack[root] = 1;
-    call.push_back({root, eb(root)});
-    while (!call.empty()) {
-      const std::uint32_t v = call.back().v;
-      const std::uint64_t end = ee(v);
+    open(root);
+    while (cp > 0) {
+      Frame& f = call[cp - 1];
+      const std::uint32_t v = f.v;
       bool descended = false;
-      while (call.back().e < end) {
-        const std::int64_t w = et(call.back().e);
-        ++call.back().e;
+      while (f.e < f.end) {
+        const std::int64_t w = et(f.e);
+        ++f.e;
         if (w < 0) continue;
         const auto u = static_cast<std::uint32_t>(w);
         if (index[u] == kNone) {
           if (!active(u)) continue;
-          index[u] = low[u] = counter++;
-          stack.push_back(u);
-          on_stack[u] = 1;
-          call.push_back({u, eb(u)});
+          open(u);
           descended = true;
           break;
         }
-        if (on_stack[u]) low[v] = std::min(low[v], index[u]);
+        if (comp[u] == kNone) low[v] = std::min(low[v], index[u]);  // still on the stack
       }
       if (descended) continue;
       if (low[v] == index[v]) {
         const auto id = static_cast<std::uint32_t>(out.size());
         std::uint32_t u;
         do {
-          u = stack.back();
-          stack.pop_back();
-          on_stack[u] = 0;
-          out.comp[u] = id;
-          out.nodes.push_back(u);
+          u = stack[--sp];
+          comp[u] = id;
+          out.nodes[nn++] = u;
         } while (u != v);
-        out.begin.push_back(static_cast<std::uint32_t>(out.nodes.size()));
+        out.begin.push_back(static_cast<std::uint32_t>(nn));
       }
-      call.pop_back();
-      if (!call.empty()) {
-        const std::uint32_t p = call.back().v;
+      --cp;
+      if (cp > 0) {
+        const std::uint32_t p = call[cp - 1].v;
         low[p] = std::min(low[p], low[v]);
       }
     }
   }
+  out.nodes.resize(nn);
   return out;
 }
 

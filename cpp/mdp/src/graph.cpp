@@ -109,6 +109,39 @@ std::vector<std::uint8_t> prob0_max(const ExplicitMdp& m) {
   return reach;
 }
 
+std::vector<std::uint8_t> prob0_max(const ExplicitMdp& m, const SccDecomposition& scc) {
+  const std::size_t n = m.num_states();
+  if (scc.component.size() != n || scc.states.size() != n)
+    throw std::invalid_argument("prob0_max: the SCC decomposition must cover all " + std::to_string(n) +
+                                " states of the model (got " + std::to_string(scc.states.size()) + ")");
+  // Components come successors first, and the members of one reach each other: a component
+  // reaches the goal iff it holds a goal state or a transition into an earlier component that does.
+  const std::size_t nc = scc.num_components();
+  std::vector<std::uint8_t> reach(nc, 0);
+  for (std::size_t c = 0; c < nc; ++c) {
+    std::uint8_t r = 0;
+    for (auto i = scc.begin[c]; i < scc.begin[c + 1] && !r; ++i) {
+      const StateId s = scc.states[i];
+      if (m.is_goal(s)) {
+        r = 1;
+        break;
+      }
+      const auto t1 = m.choice_begin[m.state_begin[s + 1]];
+      for (auto t = m.choice_begin[m.state_begin[s]]; t < t1; ++t) {
+        const std::uint32_t cx = scc.component[m.target[t]];
+        if (cx < c && reach[cx]) {
+          r = 1;
+          break;
+        }
+      }
+    }
+    reach[c] = r;
+  }
+  std::vector<std::uint8_t> p0(n);
+  for (std::size_t s = 0; s < n; ++s) p0[s] = !reach[scc.component[s]];
+  return p0;
+}
+
 std::vector<std::uint8_t> prob1_max(const ExplicitMdp& m) {
   // Greatest fixpoint over U of: states that reach the goal with positive probability using
   // only choices whose successors all stay in U.

@@ -66,6 +66,7 @@ struct Block {
   std::vector<StateId> ex;               //   exit target
   std::vector<double> ep, ec, elnp;      //   exit probability, cost, ln probability
   bool nonneg = true;                    // no internal transition with negative cost
+  bool self_loops = true;                // some internal transition leads back to its super state
 
   /// Sizes the per-choice arrays for @p nk local choices, the internal-transition arrays for @p ni
   /// and the exit arrays for @p ne (the ln p arrays too when @p ln).
@@ -375,34 +376,37 @@ struct Solver {
     b.is_mec.clear();
     b.ns = 0;
     b.sbeg.assign(1, 0);
-    b.cbeg.assign(1, 0);
-    b.ebeg.assign(1, 0);
-    b.gch.clear();
-    b.owner.clear();
-    b.tg.clear();
-    b.has_exit.clear();
-    for (auto* v : {&b.tp, &b.tc, &b.tlnp, &b.kint, &b.ep, &b.ec, &b.elnp}) v->clear();
-    b.ex.clear();
     b.nonneg = true;
+    b.self_loops = false;
     b.global_transitions = 0;
+    // The per-choice and per-transition arrays are not cleared: resize_local() below sizes them
+    // (storage reused, no zero fill of what is kept) and every element is written.
     const bool need_ln = lnp != nullptr || mode == Mode::Log;  // ln p only where Log solves read it
+    if (!need_ln) {
+      b.tlnp.clear();
+      b.elnp.clear();
+    }
     const auto nm = static_cast<std::uint32_t>(members.size());
     for (std::uint32_t i = 0; i < nm; ++i) loc[members[i]] = i;
-    // Candidate choices for end components: all targets inside, zero cost (Cost/Log).
-    std::vector<std::uint64_t> cand_begin(nm + 1, 0);
-    std::vector<std::uint64_t> cand;  // global choice ids
-    for (std::uint32_t i = 0; i < nm && (mode == Mode::Prob || has_zero_cost()); ++i) {
-      const StateId s = members[i];
-      for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k)
-        if (ok(k) && collapsible(k)) cand.push_back(k);
-      cand_begin[i + 1] = cand.size();
-    }
-    std::vector<std::uint32_t> comp(nm);
-    std::vector<std::uint8_t> alive(cand.size(), 1);
-    std::vector<std::uint8_t> mec_comp;
+    // Candidate choices for end components: all targets inside, zero cost (Cost/Log). Only
+    // searched where such a choice can exist (Prob mode, or a model with a zero-cost transition).
+    Gathered& g = gathered;
+    std::vector<std::uint64_t>& cand = g.cand;  // global choice ids
+    std::vector<std::uint32_t>& comp = g.comp;
+    std::vector<std::uint8_t>& mec_comp = g.mec_comp;
+    cand.clear();
     std::uint32_t ncomp = 0;
-    if (!cand.empty()) {
-      for (;;) {
+    if (mode == Mode::Prob || has_zero_cost()) {
+      std::vector<std::uint64_t> cand_begin(nm + 1, 0);
+      for (std::uint32_t i = 0; i < nm; ++i) {
+        const StateId s = members[i];
+        for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k)
+          if (ok(k) && collapsible(k)) cand.push_back(k);
+        cand_begin[i + 1] = cand.size();
+      }
+      std::vector<std::uint8_t> alive(cand.size(), 1);
+      comp.assign(nm, 0);
+      while (!cand.empty()) {
         // Edge list of candidate choices still alive.
         std::vector<std::uint64_t> eb(nm + 1, 0);
         std::vector<std::uint32_t> adj;
@@ -433,7 +437,7 @@ struct Solver {
         }
       }
       mec_comp.assign(ncomp, 0);
-      for (std::uint32_t i = 0; i < nm; ++i)
+      for (std::uint32_t i = 0; i < nm && !cand.empty(); ++i)
         for (auto c = cand_begin[i]; c < cand_begin[i + 1]; ++c)
           if (alive[c]) mec_comp[comp[i]] = 1;
     }
@@ -443,26 +447,46 @@ struct Solver {
     // the block at once instead of one step per sweep.
     // One gather over the model: each member's allowed choices and their transitions (target's
     // member index or kNone), so the ordering and the local arrays below read contiguous copies.
-    Gathered& g = gathered;
-    g.tb.assign(1, 0);
-    g.k.clear();
-    g.tl.clear();
-    g.tx.clear();
-    g.mb.resize(nm + 1);
-    g.mb[0] = 0;
+    // Written by index into arrays that only grow (scratch reused from block to block).
+    std::size_t gk_max = 0, gt_max = 0;
     for (std::uint32_t i = 0; i < nm; ++i) {
       const StateId s = members[i];
-      for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
-        if (!ok(k)) continue;
-        g.k.push_back(k);
-        const auto t0 = m.choice_begin[k], t1 = m.choice_begin[k + 1];
-        for (auto t = t0; t < t1; ++t) {
-          g.tx.push_back(t);
-          g.tl.push_back(loc[m.target[t]]);
+      gk_max += m.state_begin[s + 1] - m.state_begin[s];
+      gt_max += m.choice_begin[m.state_begin[s + 1]] - m.choice_begin[m.state_begin[s]];
+    }
+    auto grow = [](auto& v, std::size_t n) {
+      if (v.size() < n) v.resize(n);
+    };
+    grow(g.k, gk_max);
+    grow(g.tb, gk_max + 1);
+    grow(g.tx, gt_max);
+    grow(g.tl, gt_max);
+    g.mb.resize(nm + 1);
+    g.mb[0] = 0;
+    g.tb[0] = 0;
+    std::uint32_t gk = 0, gt = 0, ninternal = 0;
+    {
+      std::uint64_t* gkp = g.k.data();
+      std::uint64_t* gtx = g.tx.data();
+      std::uint32_t* gtl = g.tl.data();
+      std::uint32_t* gtb = g.tb.data();
+      const StateId* target = m.target.data();
+      for (std::uint32_t i = 0; i < nm; ++i) {
+        const StateId s = members[i];
+        for (auto k = m.state_begin[s]; k < m.state_begin[s + 1]; ++k) {
+          if (!ok(k)) continue;
+          gkp[gk++] = k;
+          const auto t0 = m.choice_begin[k], t1 = m.choice_begin[k + 1];
+          for (auto t = t0; t < t1; ++t) {
+            const std::uint32_t x = loc[target[t]];
+            gtx[gt] = t;
+            gtl[gt++] = x;
+            ninternal += x != kNone;
+          }
+          gtb[gk] = gt;
         }
-        g.tb.push_back(static_cast<std::uint32_t>(g.tl.size()));
+        g.mb[i + 1] = gk;
       }
-      g.mb[i + 1] = static_cast<std::uint32_t>(g.k.size());
     }
     std::vector<std::uint32_t>& order = g.order;
     order.clear();
@@ -521,8 +545,9 @@ struct Solver {
       std::vector<std::uint32_t> fill(b.super_begin.begin(), b.super_begin.end() - 1);
       for (std::uint32_t i = 0; i < nm; ++i) b.super_members[fill[b.super_of[i]]++] = i;
     }
-    // Local choices, written by index into arrays sized once (upper bounds, then trimmed).
-    b.resize_local(g.k.size(), g.tl.size(), g.tl.size(), need_ln);
+    // Local choices, written by index into arrays sized once: exact sizes, or upper bounds where
+    // choices inside a collapsed end component are dropped (then trimmed).
+    b.resize_local(gk, ninternal, gt - ninternal, need_ln);
     b.sbeg.resize(b.ns + 1);
     std::size_t nk = 0, ni = 0, ne = 0;
     b.cbeg[0] = b.ebeg[0] = b.sbeg[0] = 0;
@@ -541,6 +566,7 @@ struct Solver {
             const std::uint32_t x = g.tl[e];
             if (x != kNone) {
               b.tg[ni] = b.super_of[x];
+              if (b.tg[ni] == u) b.self_loops = true;
               b.tp[ni] = prob[t];
               b.tc[ni] = cost[t];
               if (need_ln) b.tlnp[ni] = log_p(t);
@@ -568,15 +594,15 @@ struct Solver {
       }
       b.sbeg[u + 1] = static_cast<std::uint32_t>(nk);
     }
-    b.resize_local(nk, ni, ne, need_ln);
+    if (nk != gk || ni != ninternal || ne != gt - ninternal) b.resize_local(nk, ni, ne, need_ln);
   }
 
   /// build_block()'s gathered copy of a block's choices and transitions, and its work arrays
   /// (reused from block to block).
   struct Gathered {
-    std::vector<std::uint32_t> mb, tb, tl, order, rb, radj, fill;
-    std::vector<std::uint64_t> k, tx;
-    std::vector<std::uint8_t> seen;
+    std::vector<std::uint32_t> mb, tb, tl, order, rb, radj, fill, comp;
+    std::vector<std::uint64_t> k, tx, cand;
+    std::vector<std::uint8_t> seen, mec_comp;
   };
   Gathered gathered;
 
@@ -689,26 +715,39 @@ struct Solver {
   /// exactly, v(u) = (k + sum_{t != u} p v(t)) / (1 - s): the fixpoint of the state's own update,
   /// which keeps the iterates below the optimum (T is monotone and the optimum is a fixpoint).
   double sweep_linear(const Block& b, const std::vector<double>& kc, std::vector<double>& v) const {
+    // Instantiated per direction and per whether the block has self-loops at all (most blocks of
+    // IPPC models have none): the inner loop then has no branch but the loop's own.
+    if (maximize()) return b.self_loops ? sweep_linear_t<true, true>(b, kc, v) : sweep_linear_t<true, false>(b, kc, v);
+    return b.self_loops ? sweep_linear_t<false, true>(b, kc, v) : sweep_linear_t<false, false>(b, kc, v);
+  }
+  template <bool Max, bool Self>
+  double sweep_linear_t(const Block& b, const std::vector<double>& kc, std::vector<double>& v) const {
     double delta = 0;
-    const bool mx = maximize();
-    const bool self_exact = mode == Mode::Cost;
+    const bool self_exact = Self && mode == Mode::Cost;
     const std::uint32_t* tg = b.tg.data();
+    const std::uint32_t* sbeg = b.sbeg.data();
+    const std::uint32_t* cbeg = b.cbeg.data();
     const double* w = W;
+    const double* kp = kc.data();
+    double* vp = v.data();
     for (std::uint32_t u = 0; u < b.ns; ++u) {
-      double best = mx ? -kInf : kInf;
-      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
-        double q = kc[k], self = 0;
-        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) {
+      double best = Max ? -kInf : kInf;
+      const std::uint32_t k0 = sbeg[u], k1 = sbeg[u + 1];
+      std::uint32_t t = cbeg[k0];
+      for (auto k = k0; k < k1; ++k) {
+        double q = kp[k], self = 0;
+        const std::uint32_t t1 = cbeg[k + 1];
+        for (; t < t1; ++t) {
           if (self_exact && tg[t] == u) self += w[t];
-          else q += w[t] * v[tg[t]];
+          else q += w[t] * vp[tg[t]];
         }
-        if (self > 0) q = self < 1.0 - 1e-15 ? q / (1.0 - self) : kInf;
-        best = mx ? std::max(best, q) : std::min(best, q);
+        if (self_exact && self > 0) q = self < 1.0 - 1e-15 ? q / (1.0 - self) : kInf;
+        best = Max ? std::max(best, q) : std::min(best, q);
       }
-      if (b.sbeg[u] == b.sbeg[u + 1]) best = mx ? 0.0 : kInf;
-      const double d = std::abs(best - v[u]);
+      if (k0 == k1) best = Max ? 0.0 : kInf;
+      const double d = std::abs(best - vp[u]);
       if (d > delta || std::isnan(d)) delta = std::isnan(d) ? 0.0 : d;
-      v[u] = best;
+      vp[u] = best;
     }
     return delta;
   }
@@ -1087,58 +1126,71 @@ struct Solver {
   mutable PolicyComponents pc;
 
   const PolicyComponents& policy_components(const Block& b, const std::vector<std::uint32_t>& pol) const {
+    // Iterative Tarjan on the policy's graph (one choice per node) in arrays sized once per call
+    // (each node is at most once on each stack): no push_back in the loop.
     const std::uint32_t n = b.ns;
     PolicyComponents& c = pc;
     c.comp.assign(n, kNone);
     c.index.assign(n, kNone);
     c.low.resize(n);
-    c.begin.assign(1, 0);
-    c.nodes.clear();
-    c.stack.clear();
-    std::uint32_t counter = 0;
+    c.begin.resize(n + 1);
+    c.nodes.resize(n);
+    c.stack.resize(n);
+    c.call_v.resize(n);
+    c.call_t.resize(n);
+    std::uint32_t* comp = c.comp.data();
+    std::uint32_t* index = c.index.data();
+    std::uint32_t* low = c.low.data();
+    std::uint32_t* stack = c.stack.data();
+    std::uint32_t* call_v = c.call_v.data();
+    std::uint32_t* call_t = c.call_t.data();
+    std::uint32_t sp = 0, cp = 0, nn = 0, nc = 0, counter = 0;
+    c.begin[0] = 0;
     const std::uint32_t* tg = b.tg.data();
+    const std::uint32_t* cbeg = b.cbeg.data();
+    const std::uint32_t* pl = pol.data();
     for (std::uint32_t root = 0; root < n; ++root) {
-      if (c.index[root] != kNone) continue;
-      c.index[root] = c.low[root] = counter++;
-      c.stack.push_back(root);
-      c.call_v.assign(1, root);
-      c.call_t.assign(1, b.cbeg[pol[root]]);
-      while (!c.call_v.empty()) {
-        const std::uint32_t v = c.call_v.back();
-        const std::uint32_t end = b.cbeg[pol[v] + 1];
+      if (index[root] != kNone) continue;
+      index[root] = low[root] = counter++;
+      stack[sp++] = root;
+      call_v[cp] = root;
+      call_t[cp++] = cbeg[pl[root]];
+      while (cp > 0) {
+        const std::uint32_t v = call_v[cp - 1];
+        const std::uint32_t end = cbeg[pl[v] + 1];
+        std::uint32_t t = call_t[cp - 1];
         bool descended = false;
-        while (c.call_t.back() < end) {
-          const std::uint32_t w = tg[c.call_t.back()++];
-          if (c.index[w] == kNone) {
-            c.index[w] = c.low[w] = counter++;
-            c.stack.push_back(w);
-            c.call_v.push_back(w);
-            c.call_t.push_back(b.cbeg[pol[w]]);
+        while (t < end) {
+          const std::uint32_t w = tg[t++];
+          if (index[w] == kNone) {
+            call_t[cp - 1] = t;
+            index[w] = low[w] = counter++;
+            stack[sp++] = w;
+            call_v[cp] = w;
+            call_t[cp++] = cbeg[pl[w]];
             descended = true;
             break;
           }
-          if (c.comp[w] == kNone) c.low[v] = std::min(c.low[v], c.index[w]);  // on the stack
+          if (comp[w] == kNone) low[v] = std::min(low[v], index[w]);  // on the stack
         }
         if (descended) continue;
-        if (c.low[v] == c.index[v]) {
-          const auto id = static_cast<std::uint32_t>(c.begin.size() - 1);
+        if (low[v] == index[v]) {
           std::uint32_t u;
           do {
-            u = c.stack.back();
-            c.stack.pop_back();
-            c.comp[u] = id;
-            c.nodes.push_back(u);
+            u = stack[--sp];
+            comp[u] = nc;
+            c.nodes[nn++] = u;
           } while (u != v);
-          c.begin.push_back(static_cast<std::uint32_t>(c.nodes.size()));
+          c.begin[++nc] = nn;
         }
-        c.call_v.pop_back();
-        c.call_t.pop_back();
-        if (!c.call_v.empty()) {
-          const std::uint32_t p = c.call_v.back();
-          c.low[p] = std::min(c.low[p], c.low[v]);
+        --cp;
+        if (cp > 0) {
+          const std::uint32_t p = call_v[cp - 1];
+          low[p] = std::min(low[p], low[v]);
         }
       }
     }
+    c.begin.resize(nc + 1);
     return c;
   }
 
@@ -1350,12 +1402,51 @@ struct Solver {
   /// utility) l <= T l <= T_pi* l implies l <= T_pi*^n l -> v*_lo <= v* (T_pi* is an affine map
   /// with spectral radius < 1 in U = e^W resp. in expected cost); if the optimum is infinite the
   /// claim is trivial. Requires internal costs >= 0 and collapsed zero-cost end components.
+  /// lower_certificate()'s check T l >= l in linear space (Log mode, linear_ready): with
+  /// U = e^(l - ref), T_k U = e^(K_lo - ref) + sum p e^(lambda c) U(t) over all internal transitions
+  /// (self-loops included: the plain operator), one exp per state instead of one per transition
+  /// and a log per choice (ippc2006 tireworld p05 at gamma 0.9: the log-space check was 17% of the
+  /// solve). Rounding: every factor (U, the weights lin.e, the constants lin.k) comes from an exp
+  /// whose argument was rounded by at most ulp * A nats (A bounds |ref|, |l|, |K_lo| and lambda |c|),
+  /// so has relative error <= E = 8 ulp (A + 2); a sum of n + 1 positive products then has relative
+  /// error <= (n + 3) E, and the check accepts only Q >= U(u) (1 + (n + 4) 2E), which implies the exact
+  /// inequality.
+  bool lower_certificate_linear(const Block& b, const std::vector<double>& l) const {
+    constexpr double ulp = 1.2e-16;
+    const std::uint32_t n = b.ns;
+    double a = std::abs(lin.ref);
+    for (std::uint32_t u = 0; u < n; ++u) {
+      if (!std::isfinite(l[u])) return false;
+      a = std::max(a, std::abs(l[u]));
+    }
+    for (const double kc : num.k_lo)
+      if (std::isfinite(kc)) a = std::max(a, std::abs(kc));
+    for (const double c : b.tc) a = std::max(a, lambda * std::abs(c));
+    const double e_rel = 8.0 * ulp * (a + 2.0);
+    lin.u.resize(n);
+    for (std::uint32_t u = 0; u < n; ++u) lin.u[u] = std::exp(l[u] - lin.ref);
+    const std::uint32_t* tg = b.tg.data();
+    const double* e = lin.e.data();
+    const double* x = lin.u.data();
+    for (std::uint32_t u = 0; u < n; ++u) {
+      for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
+        if (num.k_lo[k] == kInf) continue;  // T_k l = +inf >= l(u)
+        double q = lin.k[k];
+        for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) q += e[t] * x[tg[t]];
+        const double nterms = static_cast<double>(b.cbeg[k + 1] - b.cbeg[k] + 4);
+        if (!(q >= x[u] * (1.0 + 2.0 * nterms * e_rel))) return false;
+      }
+    }
+    return true;
+  }
+
   bool lower_certificate(const Block& b, const std::vector<double>& value, const std::vector<double>& d,
                          double tau, std::vector<double>& l) const {
     const std::uint32_t n = b.ns;
     l.resize(n);
     for (std::uint32_t u = 0; u < n; ++u) l[u] = value[u] - num.exit_gap - tau * d[u];
     constexpr double ulp = 1.2e-16;
+    if (mode == Mode::Log && linear_ready(b, num.k_lo, l)) return lower_certificate_linear(b, l);
     for (std::uint32_t u = 0; u < n; ++u) {
       for (auto k = b.sbeg[u]; k < b.sbeg[u + 1]; ++k) {
         double err;
@@ -2042,10 +2133,12 @@ struct Solver {
     }
   }
 
-  void run(const PreparedMode* pm = nullptr) {
+  /// @p given: SCCs of the model to solve by instead of those of the graph without the fixed
+  /// states' edges (valid when every fixed state is a goal or reaches only fixed states: prob0).
+  void run(const PreparedMode* pm = nullptr, const SccDecomposition* given = nullptr) {
     SccDecomposition own;
-    if (!pm) own = strongly_connected_components(m, allowed, &fixed);
-    const SccDecomposition& scc = pm ? pm->scc : own;
+    if (!pm && !given) own = strongly_connected_components(m, allowed, &fixed);
+    const SccDecomposition& scc = pm ? pm->scc : given ? *given : own;
     std::vector<StateId> members;
     for (std::size_t c = 0; c < scc.num_components(); ++c) {
       const auto b0 = scc.begin[c], b1 = scc.begin[c + 1];
@@ -2258,7 +2351,17 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
   s.set_time_limit(opt.time_limit_s);
   s.feasibility_only = feasibility_only;
   std::vector<std::uint8_t> allowed, p0_own;
-  if (!prep) p0_own = prob0_max(m);
+  // Penalty mode, no warm start: one SCC decomposition of the whole model serves prob0 and the
+  // solve order (the prob0 states reach only prob0 states, so cutting their edges, as run()
+  // otherwise does, changes no other component).
+  SccDecomposition whole;
+  const bool share_scc = !prep && opt.dead_ends != DeadEndMode::MaxProb && !warm_lower;
+  if (share_scc) {
+    whole = strongly_connected_components(m);
+    p0_own = prob0_max(m, whole);
+  } else if (!prep) {
+    p0_own = prob0_max(m);
+  }
   const std::vector<std::uint8_t>& p0 = prep ? prep->p0 : p0_own;
   if (prep) s.lnp = prep->lnp.data();
   double dead_value = opt.dead_end_penalty;
@@ -2274,7 +2377,7 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
     }
   }
   s.fix_terminals(p0, dead_value, warm_lower);
-  s.run(pmode);
+  s.run(pmode, share_scc ? &whole : nullptr);
   Internal out;
   out.lo = std::move(s.lo);
   out.hi = std::move(s.hi);

@@ -1,9 +1,12 @@
 // Graph analyses, policy evaluation and the cost distribution.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
+#include <string>
 
 #include "helpers.hpp"
 #include "riskplan/mdp/evaluate.hpp"
@@ -53,6 +56,25 @@ TEST(Graph, QualitativeAnalyses) {
   EXPECT_EQ(prob0_max(m), (std::vector<std::uint8_t>{0, 0, 0, 0, 1, 1, 0}));
   EXPECT_EQ(prob1_max(m), (std::vector<std::uint8_t>{1, 1, 1, 1, 0, 0, 0}));
   EXPECT_EQ(prob1_min(m), (std::vector<std::uint8_t>{0, 1, 1, 1, 0, 0, 0}));
+}
+
+TEST(Graph, Prob0FromComponentsMatchesTheBackwardSearch) {
+  // The component pass (one forward Tarjan) against the reverse-graph search, on random models
+  // with dead ends and cycles, and the hand-checked model above; a partial decomposition is refused.
+  int with_prob0 = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    const auto m = random_mdp(seed, 5 + seed % 40, 0, 3, 0.2);
+    const auto p0 = prob0_max(m);
+    EXPECT_EQ(prob0_max(m, strongly_connected_components(m)), p0) << seed;
+    with_prob0 += std::count(p0.begin(), p0.end(), 1) > 0;
+  }
+  EXPECT_GT(with_prob0, 10);  // the comparison covered models with prob0 states
+  const auto m = make({S{false, {{{3, 0.5, 1}, {4, 0.5, 1}}, {{1, 1.0, 1}}}}, S{false, {{{2, 1.0, 1}}}}, S{false, {{{3, 1.0, 1}}}},
+                       S{true, {}}, S{false, {}}, S{false, {{{5, 1.0, 0}}}}, S{false, {{{0, 0.5, 0}, {5, 0.5, 0}}}}});
+  EXPECT_EQ(prob0_max(m, strongly_connected_components(m)), (std::vector<std::uint8_t>{0, 0, 0, 0, 1, 1, 0}));
+  auto partial = strongly_connected_components(m);
+  partial.states.pop_back();
+  EXPECT_THROW(prob0_max(m, partial), std::invalid_argument);
 }
 
 namespace {
@@ -160,4 +182,37 @@ TEST(Evaluate, PolicyLoopingForeverIsADeadEnd) {
   EXPECT_NEAR(ev2.expected_cost, 1.5, 1e-12);
   EXPECT_THROW(evaluate_policy(m, Policy{0, 2, -1}, 1.0, o), std::invalid_argument);
   EXPECT_THROW(evaluate_policy(m, Policy{0, 1}, 1.0, o), std::invalid_argument);
+}
+
+TEST(ExplicitMdp, ValidateNamesEachViolation) {
+  // 0: a -> {1: 0.5, 2: 0.5}; 1: -> 2; 2: goal.
+  const auto good = make({S{false, {{{1, 0.5, 1}, {2, 0.5, 1}}}}, S{false, {{{2, 1.0, 1}}}}, S{true, {}}});
+  EXPECT_NO_THROW(good.validate());
+  auto message = [](const ExplicitMdp& m) -> std::string {
+    try {
+      m.validate();
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  auto with = [&](auto change) {
+    ExplicitMdp m = good;
+    change(m);
+    return message(m);
+  };
+  EXPECT_NE(with([](ExplicitMdp& m) { m.target[1] = 7; }).find("transition 1 targets a state out of range"), std::string::npos);
+  EXPECT_NE(with([](ExplicitMdp& m) { m.probability[0] = 0.0; }).find("transition 0 has probability outside (0, 1]"),
+            std::string::npos);
+  EXPECT_NE(with([](ExplicitMdp& m) { m.probability[2] = 1.5; }).find("transition 2 has probability outside (0, 1]"),
+            std::string::npos);
+  EXPECT_NE(with([](ExplicitMdp& m) { m.cost[2] = std::numeric_limits<double>::infinity(); }).find("transition 2 has a non-finite cost"), std::string::npos);
+  EXPECT_NE(with([](ExplicitMdp& m) { m.cost[0] = std::nan(""); }).find("transition 0 has a non-finite cost"),
+            std::string::npos);
+  EXPECT_NE(with([](ExplicitMdp& m) { m.probability[1] = 0.4; }).find("choice 0 has probabilities summing to 0.9"),
+            std::string::npos);
+  EXPECT_NE(with([](ExplicitMdp& m) { m.choice_begin[1] = 0; }).find("choice 0 has no transitions"), std::string::npos);
+  EXPECT_NE(with([](ExplicitMdp& m) { m.choice_begin[1] = 5; }).find("choice 0 lies beyond the 3 transitions"),
+            std::string::npos);
+  EXPECT_EQ(with([](ExplicitMdp&) {}), "");
 }

@@ -37,6 +37,12 @@ SccDecomposition strongly_connected_components(const ExplicitMdp& m,
 /// probability 0). Goal states are 0; non-goal states without choices are 1.
 std::vector<std::uint8_t> prob0_max(const ExplicitMdp& m);
 
+/// prob0_max from the model's SCCs, @p scc = strongly_connected_components(m) (no choice mask,
+/// no state cut off: goal states have no choices anyway): one pass over the transitions in
+/// component order, without the reverse graph, for callers that need the SCCs as well.
+/// Throws std::invalid_argument when @p scc does not cover the states of @p m.
+std::vector<std::uint8_t> prob0_max(const ExplicitMdp& m, const SccDecomposition& scc);
+
 /// 1 for every state from which some policy reaches the goal with probability 1 (Prob1E, the
 /// nested fixpoint of de Alfaro). O(states * (states + transitions)) in the worst case.
 std::vector<std::uint8_t> prob1_max(const ExplicitMdp& m);
