@@ -1900,8 +1900,11 @@ struct Solver {
       // The first policy check after 1 sweep, or after 4 in blocks started from the
       // determinization bound (their greedy policy after 1-2 sweeps was usually still improper
       // among tied choices: ippc2006 elevators p06, 74 wasted checks in 63 blocks; 14% fewer
-      // instructions per solve).
-      std::size_t local = 0, next_check = b.ns >= kDeterministicStartMin ? 4 : 1;
+      // instructions per solve); after 6 in those evaluated exactly (elevators p06: 7% fewer
+      // instructions at gamma 1 and at 0.9, p10 the same; in blocksworld p01's 103k-state block,
+      // checked by optimistic upper bounds, 6 cost 12% more than 4).
+      std::size_t local = 0,
+                  next_check = b.ns < kDeterministicStartMin ? 1 : b.ns <= kExactEvaluationLimit ? 6 : 4;
 
       bool small_used = false;
       double previous_check_delta = kInf;
