@@ -1893,6 +1893,7 @@ struct Solver {
         if (st == kInf) {  // every exit is infinite
           std::fill(vhi.begin(), vhi.end(), kInf);
           pol = greedy(b, num.k_hi, vhi);
+          updates += b.tg.size();
           commit(b, pol, vlo, vhi);
           return {};
         }
@@ -1900,11 +1901,10 @@ struct Solver {
       // The first policy check after 1 sweep, or after 4 in blocks started from the
       // determinization bound (their greedy policy after 1-2 sweeps was usually still improper
       // among tied choices: ippc2006 elevators p06, 74 wasted checks in 63 blocks; 14% fewer
-      // instructions per solve); after 6 in those evaluated exactly (elevators p06: 7% fewer
-      // instructions at gamma 1 and at 0.9, p10 the same; in blocksworld p01's 103k-state block,
-      // checked by optimistic upper bounds, 6 cost 12% more than 4).
-      std::size_t local = 0,
-                  next_check = b.ns < kDeterministicStartMin ? 1 : b.ns <= kExactEvaluationLimit ? 6 : 4;
+      // instructions per solve). (Measured and reverted: after 6 in blocks up to 2000 states gave
+      // 7% fewer instructions on elevators p06 but 15% more time on p10 at gamma 0.9, whose
+      // divergence certificates, tried at a check from the 64th sweep, then came at 96 and 192.)
+      std::size_t local = 0, next_check = b.ns >= kDeterministicStartMin ? 4 : 1;
 
       bool small_used = false;
       double previous_check_delta = kInf;
@@ -1941,6 +1941,7 @@ struct Solver {
             for (std::uint32_t u = 0; u < b.ns; ++u) gap = std::max(gap, vhi[u] - vlo[u]);
             if (gap <= target) {
               pol = greedy(b, num.k_lo, vlo);
+              updates += b.tg.size();
               break;
             }
           } else {
@@ -1955,6 +1956,7 @@ struct Solver {
               }
             } else {
               g = greedy(b, num.k_lo, vlo, tie_tolerance(target));
+              updates += b.tg.size();  // policy improvement: one backup of every internal transition
               have = evaluate(b, g, vlo, cand, &steps);
             }
             if (have) {
@@ -1969,6 +1971,7 @@ struct Solver {
                 for (double d : steps) dmax = std::max(dmax, d);
                 const double tau = 0.9 * (target - num.exit_gap) / dmax;
                 if (tau > 0 && lower_certificate(b, cand, steps, tau, lcert)) {
+                  updates += b.tg.size();  // the check backed up every internal transition
                   gap = 0;
                   for (std::uint32_t u = 0; u < b.ns; ++u) {
                     vlo[u] = std::max(vlo[u], std::min(lcert[u], cand[u]));
@@ -1996,6 +1999,7 @@ struct Solver {
         if (sweeps >= max_sweeps || out_of_time) {
           (out_of_time ? time_limit_hit : sweep_limit_hit) = true;
           pol = greedy(b, num.k_lo, vlo);
+          updates += b.tg.size();
           if (mode != Mode::Prob && !evaluate(b, pol, vlo, vhi)) std::fill(vhi.begin(), vhi.end(), kInf);
           break;
         }
