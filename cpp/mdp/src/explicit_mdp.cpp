@@ -43,30 +43,6 @@ void ExplicitMdp::validate() const {
     if (state_begin[s] > state_begin[s + 1]) fail("state_begin not monotone at state " + std::to_string(s));
     if (goal[s] && state_begin[s + 1] != state_begin[s]) fail("goal state " + std::to_string(s) + " has choices");
   }
-  // A branch-free pass over the transitions and choices first (the common case: nothing wrong);
-  // only when it finds something does the pass below run, to name the first violation.
-  bool bad = false;
-  {
-    const std::size_t nt = target.size();
-    const StateId* tg = target.data();
-    const double* pr = probability.data();
-    const double* co = cost.data();
-    for (std::size_t t = 0; t < nt; ++t) {
-      const double p = pr[t], c = co[t];
-      bad |= (tg[t] >= n) | !(p > 0.0) | !(p <= 1.0) | !(c - c == 0.0);  // c - c: NaN for inf/NaN
-    }
-    for (std::size_t k = 0; k < num_choices(); ++k) {
-      const auto t0 = choice_begin[k], t1 = choice_begin[k + 1];
-      if (t0 >= t1 || t1 > nt) {
-        bad = true;
-        continue;
-      }
-      double sum = 0.0;
-      for (auto t = t0; t < t1; ++t) sum += pr[t];
-      bad |= !(std::abs(sum - 1.0) <= 1e-9);
-    }
-  }
-  if (!bad) return;
   for (std::size_t k = 0; k < num_choices(); ++k) {
     if (choice_begin[k] >= choice_begin[k + 1]) fail("choice " + std::to_string(k) + " has no transitions");
     if (choice_begin[k + 1] > target.size())

@@ -2147,8 +2147,40 @@ struct Solver {
     if (!pm && !given) own = strongly_connected_components(m, allowed, &fixed);
     const SccDecomposition& scc = pm ? pm->scc : given ? *given : own;
     std::vector<StateId> members;
+    // Software prefetch along the solve order (unprepared models, whose ids are not in that
+    // order): the model's rows of the states a few components ahead, in stages, since each load
+    // depends on the one before (state_begin -> choice_begin -> target, probability, cost -> the
+    // successors' values). Why: ippc2006 tireworld p05 spends most of its solve waiting for these
+    // scattered rows, not computing.
+    const StateId* order = scc.states.data();
+    const std::size_t npos = scc.states.size();
+    std::size_t prefetched = 0;  // positions whose four stages have all been issued
+    auto prefetch_ahead = [&](std::size_t pos) {
+      if (pm) return;  // the renumbered model is in solve order already
+      constexpr std::size_t kA = 48, kB = 32, kC = 16, kD = 8;
+      for (std::size_t q = std::max(prefetched, pos > 64 ? pos - 64 : 0); q < pos; ++q) {
+        if (q + kA < npos) __builtin_prefetch(&m.state_begin[order[q + kA]]);
+        if (q + kB < npos) __builtin_prefetch(&m.choice_begin[m.state_begin[order[q + kB]]]);
+        if (q + kC < npos) {
+          const auto t0 = m.choice_begin[m.state_begin[order[q + kC]]];
+          __builtin_prefetch(&m.target[t0]);
+          __builtin_prefetch(&m.probability[t0]);
+          __builtin_prefetch(&m.cost[t0]);
+        }
+        if (q + kD < npos) {
+          const StateId x = order[q + kD];
+          const auto t1 = m.choice_begin[m.state_begin[x + 1]];
+          for (auto t = m.choice_begin[m.state_begin[x]]; t < t1; ++t) {
+            __builtin_prefetch(&lo[m.target[t]]);
+            __builtin_prefetch(&hi[m.target[t]]);
+          }
+        }
+      }
+      prefetched = std::max(prefetched, pos);
+    };
     for (std::size_t c = 0; c < scc.num_components(); ++c) {
       const auto b0 = scc.begin[c], b1 = scc.begin[c + 1];
+      prefetch_ahead(b1);
       if (b1 - b0 == 1) {
         if (!fixed[scc.states[b0]]) solve_singleton(scc.states[b0]);
         continue;
