@@ -69,6 +69,12 @@ void bind_mdp(py::module_& m) {
                      "states the lookahead may decide to complete the incumbent's closure (0: none)")
       .def_readwrite("incumbent_time_limit_s", &SearchOptions::incumbent_time_limit_s,
                      "wall-clock budget in seconds of closure completion and rollouts after a stop (0: none)")
+      .def_readwrite("replan", &SearchOptions::replan,
+                     "at an estimated stop, also try determinization replanning as the base policy (pilot runs decide)")
+      .def_readwrite("replan_expansion_limit", &SearchOptions::replan_expansion_limit,
+                     "states one replanning search may expand before the run takes the greedy action")
+      .def_readwrite("replan_pilot_runs", &SearchOptions::replan_pilot_runs,
+                     "pilot runs of each base policy that decide which one is estimated (0: the greedy one)")
       .def("validate", &SearchOptions::validate);
 
   py::enum_<SearchStatus>(m, "SearchStatus", "How far a result is established.")
@@ -92,6 +98,13 @@ void bind_mdp(py::module_& m) {
       .def_readonly("online_expansions", &RolloutEstimate::online_expansions)
       .def_readonly("time_limited", &RolloutEstimate::time_limited)
       .def_readonly("state_limited", &RolloutEstimate::state_limited)
+      .def_readonly("policy", &RolloutEstimate::policy, "'greedy' (the incumbent) or 'replan' (determinization replanning)")
+      .def_readonly("pilot_runs_greedy", &RolloutEstimate::pilot_runs_greedy)
+      .def_readonly("pilot_goal_runs_greedy", &RolloutEstimate::pilot_goal_runs_greedy)
+      .def_readonly("pilot_runs_replan", &RolloutEstimate::pilot_runs_replan)
+      .def_readonly("pilot_goal_runs_replan", &RolloutEstimate::pilot_goal_runs_replan)
+      .def_readonly("replans", &RolloutEstimate::replans)
+      .def_readonly("replans_failed", &RolloutEstimate::replans_failed)
       .def_readonly("goal_probability", &RolloutEstimate::goal_probability)
       .def_property_readonly("goal_probability_ci", [ci](const RolloutEstimate& e) { return ci(e.goal_probability_ci); })
       .def_readonly("expected_cost", &RolloutEstimate::expected_cost)

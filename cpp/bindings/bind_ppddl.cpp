@@ -74,7 +74,9 @@ void bind_ppddl(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("state_limit", &GroundOptions::state_limit)
       .def_readwrite("relevance_analysis", &GroundOptions::relevance_analysis)
-      .def_readwrite("costs", &GroundOptions::costs);
+      .def_readwrite("costs", &GroundOptions::costs)
+      .def_readwrite("time_limit_s", &GroundOptions::time_limit_s,
+                     "wall-clock budget of grounding in seconds (0: none); GroundingBudgetExceeded beyond");
 
   py::class_<GroundStats>(m, "GroundStats")
       .def_readonly("atoms", &GroundStats::atoms)

@@ -148,10 +148,12 @@ def _corpus_class(status: str) -> str:
 def bench_corpus(data: pathlib.Path, time_limit_s: float, rollouts: int = 1000, seed: int = 0) -> list:
     """Every IPPC problem at gamma = 1 (automatic method), classified (CORPUS_CLASSES).
 
-    A search stopped by ``time_limit_s`` returns its incumbent (riskplan.solve's anytime
-    result) with another ``CORPUS_INCUMBENT_SHARE * time_limit_s`` for completing and
-    estimating it (``rollouts`` runs from ``seed``); a stopped explicit solve returns its sound
-    bracket.
+    ``time_limit_s`` covers parsing, grounding (``load(time_limit=...)``: a grounding that
+    runs out raises GroundingBudgetExceeded, naming the problem, and the row is over budget) and
+    the solve, which gets what grounding left of it. A search stopped by its budget returns its
+    incumbent (riskplan.solve's anytime result) with another ``CORPUS_INCUMBENT_SHARE *
+    time_limit_s`` for completing and estimating it (``rollouts`` runs from ``seed``); a stopped
+    explicit solve returns its sound bracket.
     """
     rows = []
     tasks = _ippc_tasks(data)
@@ -160,8 +162,11 @@ def bench_corpus(data: pathlib.Path, time_limit_s: float, rollouts: int = 1000, 
         t0 = time.perf_counter()
         row = {"problem": f"{folder}/{pname}"}
         try:
-            p = load(files)
-            r = solve(p, 1.0, time_limit=time_limit_s, rollouts=rollouts, seed=seed,
+            p = load(files, time_limit=time_limit_s)
+            # What grounding left of the budget (at least a hundredth of it, so that a solve is
+            # always attempted: solve() takes 0 as no limit).
+            left = max(time_limit_s - (time.perf_counter() - t0), 0.01 * time_limit_s)
+            r = solve(p, 1.0, time_limit=left, rollouts=rollouts, seed=seed,
                       incumbent_time_limit=CORPUS_INCUMBENT_SHARE * time_limit_s)
             undecided = not r.feasible and "undecided" in r.message  # an explicit solve out of time
             status = "over budget" if undecided else r.status if r.feasible else "no finite-cost policy"
@@ -174,7 +179,8 @@ def bench_corpus(data: pathlib.Path, time_limit_s: float, rollouts: int = 1000, 
                 row["estimate"] = {"runs": e.runs, "goal_probability": e.goal_probability,
                                    "goal_probability_ci": list(e.goal_probability_ci),
                                    "expected_cost": e.expected_cost, "expected_cost_ci": list(e.expected_cost_ci),
-                                   "truncated_runs": e.truncated_runs, "time_limited": e.time_limited}
+                                   "truncated_runs": e.truncated_runs, "time_limited": e.time_limited,
+                                   "policy": e.policy}
             if not r.feasible or not r.certified:
                 row["reason"] = r.message
         except _core.ParseError as e:
@@ -397,7 +403,7 @@ def _corpus_figures(r: dict) -> str:
         return head + f"E[cost] >= {r['lower_bound']:.6g}"
     g, c = e["goal_probability_ci"], e["expected_cost_ci"]
     return head + (f"~P(goal) {e['goal_probability']:.3g} [{g[0]:.3g}, {g[1]:.3g}] ~E[cost] {e['expected_cost']:.4g} "
-                   f"[{c[0]:.4g}, {c[1]:.4g}] ({e['runs']} runs) >= {r['lower_bound']:.4g}")
+                   f"[{c[0]:.4g}, {c[1]:.4g}] ({e['runs']} runs, {e.get('policy', 'greedy')}) >= {r['lower_bound']:.4g}")
 
 
 #: Report labels of CORPUS_CLASSES.

@@ -66,6 +66,9 @@ class Estimate:
     online_expansions: int
     time_limited: bool
     state_limited: bool
+    #: The policy the runs follow: "greedy" (the search's incumbent) or "replan" (determinization
+    #: replanning, chosen on separate pilot runs where the greedy incumbent misses the goal).
+    policy: str = "greedy"
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -231,6 +234,7 @@ def load(
     costs: str = "file",
     state_limit: int = 2_000_000,
     relevance: bool = True,
+    time_limit: float = 0.0,
 ) -> Problem:
     """Read one domain and one problem from PPDDL files and ground them.
 
@@ -245,11 +249,15 @@ def load(
         Largest reachable state space built explicitly; larger models are solved by search.
     relevance : bool
         Drop atoms and actions that nothing reads (exact; off only for testing).
+    time_limit : float
+        Wall-clock budget of grounding in seconds (0: none).
 
     Raises
     ------
     riskplan.ParseError
         With ``file``, ``line``, ``column`` and ``reason`` attributes.
+    riskplan.GroundingBudgetExceeded
+        When grounding takes longer than ``time_limit`` (the message names the problem).
     """
     if isinstance(files, (str, os.PathLike)):
         files = [files]
@@ -263,6 +271,9 @@ def load(
         raise ValueError(f"state_limit must be positive, got {state_limit}")
     g.state_limit = int(state_limit)
     g.relevance_analysis = bool(relevance)
+    if not (float(time_limit) >= 0.0):
+        raise ValueError(f"time_limit must be >= 0 seconds (0: none), got {time_limit}")
+    g.time_limit_s = float(time_limit)
     options.ground = g
     return Problem(_core.Planner.from_files(paths, options), paths)
 
@@ -318,7 +329,7 @@ def _estimate(e) -> Optional[Estimate]:
         certainty_equivalent=e.certainty_equivalent, certainty_equivalent_ci=tuple(e.certainty_equivalent_ci),
         goal_runs=e.goal_runs, dead_end_runs=e.dead_end_runs, truncated_runs=e.truncated_runs,
         runs_leaving_envelope=e.runs_leaving_envelope, online_expansions=e.online_expansions,
-        time_limited=e.time_limited, state_limited=e.state_limited,
+        time_limited=e.time_limited, state_limited=e.state_limited, policy=e.policy,
     )
 
 

@@ -5,10 +5,13 @@
 #include <chrono>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <queue>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "detail.hpp"
 #include "riskplan/mdp/build.hpp"
@@ -775,55 +778,286 @@ void fill_chain(ImplicitModel& model, const std::function<int(StateId)>& pol, st
   }
 }
 
-/// Seeded runs of the incumbent from @p s0 (see RolloutEstimate).
-void run_rollouts(Search& S, StateId s0, std::chrono::steady_clock::time_point t0, RolloutEstimate& est) {
+/// The stream of pilot run @p run (SearchOptions::replan_pilot_runs): separate from the
+/// estimate's streams, the same for both policies (common random numbers for the comparison).
+SplitMix64 pilot_stream(std::uint64_t seed, std::uint64_t run) {
+  SplitMix64 base{seed ^ 0x70696c6f74212121ULL};  // "pilot!!!"
+  SplitMix64 mixed{base.next() ^ (run * 0xD1B54A32D192ED03ULL)};
+  return SplitMix64{mixed.next()};
+}
+
+/// Index of the outcome of @p outs drawn by the uniform draw @p u in [0, 1) (outcomes with
+/// probability 0 are never drawn).
+std::size_t sample_outcome(const std::vector<Outcome>& outs, double u) {
+  double acc = 0;
+  std::size_t last = 0;
+  for (std::size_t i = 0; i < outs.size(); ++i) {
+    if (!(outs[i].probability > 0)) continue;
+    last = i;
+    acc += outs[i].probability;
+    if (u < acc) return i;
+  }
+  return last;
+}
+
+/// What a batch of runs found.
+struct RunTally {
+  std::vector<double> costs;  ///< per completed run (D added for runs that did not reach the goal)
+  std::size_t goal = 0, dead = 0, truncated = 0, left = 0;
+  bool time_limited = false, state_limited = false;
+  /// Stopped by the batch's own deadline (a pilot's share of the incumbent budget).
+  bool deadline = false;
+  std::size_t runs() const { return costs.size(); }
+};
+
+/// The greedy incumbent as a walker for simulate(): greedy on the values at the stop, one-step
+/// lookahead outside the envelope (Search::policy_at).
+struct GreedyWalker {
+  Search& S;
+  void begin() {}
+  /// 1: the goal, 2: a dead end (cost D), 0: go on.
+  int end_at(StateId s) {
+    if (S.nodes[s].goal) return 1;
+    return S.ends_dead(s) ? 2 : 0;
+  }
+  /// One step from @p s with the draw @p u: false when there is no action (a dead end).
+  bool step(StateId s, double u, double& cost, StateId& next) {
+    const std::int32_t a = S.policy_at(s);
+    if (a < 0) return false;
+    const auto t = S.sample(S.nodes[s].cbeg + static_cast<std::uint32_t>(a), u);
+    cost = S.tc[t];
+    next = S.tt[t];
+    return true;
+  }
+};
+
+/// Determinization replanning (SearchOptions::replan): a greedy best-first search on the
+/// all-outcome determinization from the current state finds a plan, the run follows it and
+/// plans again where an outcome is not the planned one. The plan from a state is a function of
+/// that state alone (ties in the open list go to the earlier generated node, successors are
+/// generated in the model's action and outcome order), cached per state, so the runs are
+/// independent draws of one fixed (plan-following, history-dependent) policy whatever order
+/// they run in. Where a search gives up (replan_expansion_limit) the run takes the greedy
+/// incumbent's action; where it proves that no outcome sequence reaches the goal, the run
+/// ends there as in a dead end.
+struct Replanner {
+  Search& S;
+  ImplicitModel& model;
+  const Heuristic& hr;
+  std::size_t limit;
+  static constexpr std::int32_t kUnknown = -1, kNoPlan = -2, kGaveUp = -3;
+  struct Step {
+    StateId s;
+    std::uint32_t action;
+    StateId next;  ///< the planned outcome
+  };
+  std::vector<std::vector<Step>> plans;
+  std::vector<std::int32_t> plan_of;  // per model state: index into plans, or kUnknown / kNoPlan / kGaveUp
+  std::vector<double> hval;           // per model state: hr, NaN until computed
+  std::size_t searches = 0, failed = 0, expansions = 0;
+  // The current run: following plans[cur] at step idx (cur < 0: none).
+  std::int32_t cur = -1;
+  std::size_t idx = 0;
+  std::vector<Outcome> buf;
+  // Search scratch.
+  std::vector<std::uint32_t> stamp;
+  std::uint32_t epoch = 0;
+
+  Replanner(Search& s, const Heuristic& h, std::size_t lim) : S(s), model(s.model), hr(h), limit(lim) {}
+
+  double hv(StateId s) {
+    if (s >= hval.size()) hval.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
+    if (std::isnan(hval[s])) {
+      S.check_incumbent_time();
+      const double v = model.is_goal(s) ? 0.0 : hr(s);
+      hval[s] = std::isnan(v) ? kInf : v;
+    }
+    return hval[s];
+  }
+
+  bool dead(StateId s) { return S.known_dead(s) || model.num_actions(s) == 0 || hv(s) == kInf; }
+
+  void begin() { cur = -1; }
+
+  int end_at(StateId s) {
+    if (model.is_goal(s)) return 1;
+    return dead(s) ? 2 : 0;
+  }
+
+  bool seen(StateId s) {
+    if (s >= stamp.size()) stamp.resize(static_cast<std::size_t>(s) + 1, 0);
+    if (stamp[s] == epoch) return true;
+    stamp[s] = epoch;
+    return false;
+  }
+
+  /// The plan from @p s (index into plans), kNoPlan or kGaveUp; searched on the first call.
+  std::int32_t plan_from(StateId s) {
+    if (s < plan_of.size() && plan_of[s] != kUnknown) return plan_of[s];
+    ++searches;
+    if (++epoch == 0) {  // wrapped: clear the stamps
+      std::fill(stamp.begin(), stamp.end(), 0);
+      epoch = 1;
+    }
+    struct GNode {
+      StateId s;
+      std::uint32_t parent;
+      std::uint32_t action;
+    };
+    std::vector<GNode> g{{s, ~std::uint32_t{0}, 0}};
+    using Entry = std::pair<double, std::uint32_t>;  // (h, generation index): FIFO among equal h
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    seen(s);
+    open.push({hv(s), 0});
+    std::int32_t result = kNoPlan;
+    std::uint32_t goal_node = ~std::uint32_t{0};
+    std::size_t exp = 0;
+    while (!open.empty() && goal_node == ~std::uint32_t{0}) {
+      const std::uint32_t i = open.top().second;
+      open.pop();
+      if (exp >= limit) {
+        result = kGaveUp;
+        break;
+      }
+      ++exp;
+      S.check_incumbent_time();
+      const StateId x = g[i].s;
+      const std::size_t na = model.num_actions(x);
+      for (std::size_t a = 0; a < na && goal_node == ~std::uint32_t{0}; ++a) {
+        model.outcomes(x, a, buf);
+        for (const auto& o : buf) {
+          if (!(o.probability > 0) || seen(o.target)) continue;
+          g.push_back({o.target, i, static_cast<std::uint32_t>(a)});
+          const auto j = static_cast<std::uint32_t>(g.size() - 1);
+          if (model.is_goal(o.target)) {
+            goal_node = j;
+            break;
+          }
+          const double hvt = hv(o.target);
+          if (hvt == kInf || S.known_dead(o.target)) continue;  // no goal from there
+          open.push({hvt, j});
+        }
+      }
+    }
+    expansions += exp;
+    if (goal_node != ~std::uint32_t{0}) {
+      std::vector<Step> plan;
+      for (std::uint32_t j = goal_node; g[j].parent != ~std::uint32_t{0}; j = g[j].parent)
+        plan.push_back({g[g[j].parent].s, g[j].action, g[j].s});
+      std::reverse(plan.begin(), plan.end());
+      result = static_cast<std::int32_t>(plans.size());
+      plans.push_back(std::move(plan));
+    } else if (result == kGaveUp) {
+      ++failed;
+    }
+    if (s >= plan_of.size()) plan_of.resize(static_cast<std::size_t>(s) + 1, kUnknown);
+    plan_of[s] = result;
+    return result;
+  }
+
+  bool step(StateId s, double u, double& cost, StateId& next) {
+    std::int32_t a = -1;
+    StateId planned = 0;
+    bool on_plan = false;
+    if (cur >= 0 && idx < plans[static_cast<std::size_t>(cur)].size() && plans[static_cast<std::size_t>(cur)][idx].s == s) {
+      on_plan = true;
+    } else {
+      const std::int32_t p = plan_from(s);
+      if (p == kNoPlan) return false;  // no outcome sequence reaches the goal: dead
+      if (p >= 0) {
+        cur = p;
+        idx = 0;
+        on_plan = true;
+      } else {  // the search gave up: the greedy incumbent's action
+        cur = -1;
+        if (S.node(s).status == 0) S.generate(s);
+        a = S.policy_at(s);
+        if (a < 0) return false;
+      }
+    }
+    if (on_plan) {
+      const Step& st = plans[static_cast<std::size_t>(cur)][idx];
+      a = static_cast<std::int32_t>(st.action);
+      planned = st.next;
+    }
+    model.outcomes(s, static_cast<std::size_t>(a), buf);
+    if (buf.empty()) return false;
+    const Outcome& o = buf[sample_outcome(buf, u)];
+    cost = o.cost;
+    next = o.target;
+    if (on_plan && next == planned) ++idx;
+    else cur = -1;  // plan again from where the outcome led
+    return true;
+  }
+};
+
+/// Runs of @p walker from @p s0: run i draws from stream(i) (SearchOptions::rollout_horizon steps
+/// at most), until @p runs are done, the incumbent budget is spent (IncumbentTimeUp, or the
+/// deadline @p until when @p timed) or the state limit stops the lookahead; the runs done are a
+/// prefix of the fixed-seed runs.
+template <class Walker, class Stream>
+RunTally simulate(Search& S, Walker& walker, StateId s0, std::size_t runs, Stream stream, bool timed,
+                  std::chrono::steady_clock::time_point until, bool until_is_pilot) {
   const SearchOptions& so = S.so;
   const double D = S.opt.dead_end_penalty;
-  est.requested = so.rollouts;
-  est.horizon = so.rollout_horizon;
-  est.seed = so.seed;
-  est.confidence = 0.95;
-  auto out_of_time = [&] {
-    return so.incumbent_time_limit_s > 0 &&
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > so.incumbent_time_limit_s;
-  };
-  std::vector<double> costs;
-  costs.reserve(so.rollouts);
-  for (std::size_t run = 0; run < so.rollouts; ++run) {
-    SplitMix64 rng = run_stream(so.seed, run);
+  RunTally tally;
+  tally.costs.reserve(runs);
+  for (std::size_t run = 0; run < runs; ++run) {
+    SplitMix64 rng = stream(run);
+    walker.begin();
     StateId s = s0;
     double cost = 0;
     bool left = false, aborted = false;
     int end = 0;  // 1 goal, 2 dead end, 3 truncated
     try {
       for (std::size_t step = 0;; ++step) {
-        if (S.nodes[s].goal) { end = 1; break; }
-        if (S.ends_dead(s)) { end = 2; break; }
+        if ((end = walker.end_at(s)) != 0) break;
         if (step == so.rollout_horizon) { end = 3; break; }
-        if (out_of_time()) { aborted = true; est.time_limited = true; break; }
+        if (timed && std::chrono::steady_clock::now() > until) {
+          aborted = true;
+          (until_is_pilot ? tally.deadline : tally.time_limited) = true;
+          break;
+        }
         if (!S.was_frozen(s)) left = true;
-        const std::int32_t a = S.policy_at(s);
-        if (a < 0) { end = 2; break; }  // no action: a dead end
-        const auto t = S.sample(S.nodes[s].cbeg + static_cast<std::uint32_t>(a), rng.uniform());
-        cost += S.tc[t];
-        s = S.tt[t];
+        double c = 0;
+        StateId next = s;
+        if (!walker.step(s, rng.uniform(), c, next)) { end = 2; break; }  // no action: a dead end
+        cost += c;
+        s = next;
       }
     } catch (const StateLimitExceeded&) {
       aborted = true;
-      est.state_limited = true;
+      tally.state_limited = true;
     } catch (const IncumbentTimeUp&) {
       aborted = true;
-      est.time_limited = true;
+      tally.time_limited = true;
     }
     if (aborted) break;  // the runs so far stay a prefix of the fixed-seed runs
     if (end != 1) cost += D;
-    est.goal_runs += end == 1;
-    est.dead_end_runs += end == 2;
-    est.truncated_runs += end == 3;
-    est.runs_leaving_envelope += left;
-    costs.push_back(cost);
+    tally.goal += end == 1;
+    tally.dead += end == 2;
+    tally.truncated += end == 3;
+    tally.left += left;
+    tally.costs.push_back(cost);
   }
-  est.online_expansions = S.online_expansions;
+  return tally;
+}
+
+double mean_of(const std::vector<double>& x) {
+  double m = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) m += (x[i] - m) / static_cast<double>(i + 1);
+  return m;
+}
+
+/// Fills @p est from the runs of @p tally (intervals: see RolloutEstimate).
+void summarize(const Search& S, const RunTally& tally, RolloutEstimate& est) {
+  const std::vector<double>& costs = tally.costs;
+  est.goal_runs = tally.goal;
+  est.dead_end_runs = tally.dead;
+  est.truncated_runs = tally.truncated;
+  est.runs_leaving_envelope = tally.left;
+  est.time_limited = est.time_limited || tally.time_limited;
+  est.state_limited = est.state_limited || tally.state_limited;
   const std::size_t n = costs.size();
   est.runs = n;
   if (n == 0) return;
@@ -875,6 +1109,41 @@ void run_rollouts(Search& S, StateId s0, std::chrono::steady_clock::time_point t
   } else {
     est.certainty_equivalent_ci = {-inf, inf};
   }
+}
+
+/// The replanner's nominal execution as the result's chain: its plan from @p s0 along the
+/// planned outcomes (planning again where a plan ends off the goal), a policy on those states
+/// only (the other states of the chain appear without a choice: undetermined_chain_states).
+void replan_nominal_chain(Search& S, Replanner& R, StateId s0, bool timed, std::chrono::steady_clock::time_point until,
+                          SearchResult& out) {
+  const SearchOptions& so = S.so;
+  std::unordered_map<StateId, int> nominal;
+  try {
+    StateId s = s0;
+    for (std::size_t step = 0; step < std::max<std::size_t>(so.rollout_horizon, 1); ++step) {
+      if (timed && std::chrono::steady_clock::now() > until) break;
+      if (nominal.count(s) || R.end_at(s) != 0) break;
+      const std::int32_t p = R.plan_from(s);
+      if (p < 0) break;
+      for (const auto& st : R.plans[static_cast<std::size_t>(p)]) {
+        if (nominal.count(st.s)) break;
+        nominal.emplace(st.s, static_cast<int>(st.action));
+        s = st.next;
+      }
+    }
+  } catch (const StateLimitExceeded&) {
+    out.estimate.state_limited = true;
+  } catch (const IncumbentTimeUp&) {  // the nominal path ends where the replanner stopped
+  }
+  auto rpol = [&](StateId ms) -> int {
+    const auto it = nominal.find(ms);
+    return it == nominal.end() ? -1 : it->second;
+  };
+  fill_chain(S.model, rpol, so.state_limit, out);
+  out.undetermined_chain_states = 0;
+  for (StateId i = 0; i < out.chain.num_states(); ++i)
+    if (!out.chain.is_goal(i) && out.chain.num_choices(i) == 0 && !S.known_dead(out.chain_states[i]))
+      ++out.undetermined_chain_states;
 }
 
 /// The result of a search stopped by @p by with SearchOptions::anytime (see search.hpp).
@@ -1002,10 +1271,59 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
     out.upper_bound = out.value_at_initial = inf;
     out.goal_probability = out.expected_cost = out.cost_variance = out.certainty_equivalent = nan;
   }
-  if (so.rollouts > 0) run_rollouts(S, s0, t_stop, out.estimate);
+  RolloutEstimate& est = out.estimate;
+  std::unique_ptr<Replanner> replanner;
+  bool use_replan = false;
+  if (so.rollouts > 0) {
+    est.requested = so.rollouts;
+    est.horizon = so.rollout_horizon;
+    est.seed = so.seed;
+    est.confidence = 0.95;
+    const auto deadline = S.incumbent_deadline;
+    auto main_stream = [&](std::size_t run) { return run_stream(so.seed, run); };
+    auto pilot = [&](std::size_t run) { return pilot_stream(so.seed, run); };
+    GreedyWalker greedy{S};
+    // Not bounded: pilot runs of the greedy incumbent, and of the replanner where the greedy one
+    // does not always reach the goal, decide which policy the estimate's runs follow. Each pilot
+    // gets at most a quarter of the incumbent budget left.
+    if (!bounded && so.replan && so.replan_pilot_runs > 0) {
+      auto pilot_until = [&] {
+        const auto now = Clock::now();
+        return timed ? std::min(deadline, now + (deadline - now) / 4) : now;
+      };
+      const RunTally pg = simulate(S, greedy, s0, so.replan_pilot_runs, pilot, timed, pilot_until(), true);
+      est.pilot_runs_greedy = pg.runs();
+      est.pilot_goal_runs_greedy = pg.goal;
+      if ((pg.runs() == 0 || pg.goal < pg.runs()) && !pg.time_limited && !pg.state_limited) {
+        replanner = std::make_unique<Replanner>(S, so.replan_heuristic ? *so.replan_heuristic : S.h,
+                                                so.replan_expansion_limit);
+        const RunTally pr = simulate(S, *replanner, s0, so.replan_pilot_runs, pilot, timed, pilot_until(), true);
+        est.pilot_runs_replan = pr.runs();
+        est.pilot_goal_runs_replan = pr.goal;
+        // Goal rates compared as pg.goal / pg.runs() < pr.goal / pr.runs(), without division.
+        const double lhs = static_cast<double>(pg.goal) * static_cast<double>(pr.runs());
+        const double rhs = static_cast<double>(pr.goal) * static_cast<double>(pg.runs());
+        use_replan = pr.runs() > 0 && (pg.runs() == 0 || lhs < rhs ||
+                                       (lhs == rhs && mean_of(pr.costs) < mean_of(pg.costs)));
+      }
+    }
+    if (use_replan) {
+      est.policy = "replan";
+      summarize(S, simulate(S, *replanner, s0, so.rollouts, main_stream, timed, deadline, false), est);
+    } else {
+      summarize(S, simulate(S, greedy, s0, so.rollouts, main_stream, timed, deadline, false), est);
+    }
+    if (replanner) {
+      est.replans = replanner->searches;
+      est.replans_failed = replanner->failed;
+      est.replan_expansions = replanner->expansions;
+    }
+  }
   out.estimate.state_limited = out.estimate.state_limited || state_limited;
   if (!bounded && out.estimate.runs == 0) out.status = SearchStatus::Unevaluated;  // no run finished in time
-  if (!bounded) {
+  if (!bounded && use_replan) {
+    replan_nominal_chain(S, *replanner, s0, timed, S.incumbent_deadline, out);
+  } else if (!bounded) {
     // The nominal path (most likely outcomes) decided by the lookahead as well, so that the plan
     // read from the chain goes on past the envelope.
     try {
@@ -1069,6 +1387,16 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   } else {
     m << "; no rollout finished";
   }
+  if (e.pilot_runs_greedy > 0) {
+    m << "; the runs follow " << (e.policy == "replan" ? "the determinization replanner" : "the greedy incumbent")
+      << " (pilot runs reaching the goal: greedy " << e.pilot_goal_runs_greedy << " of " << e.pilot_runs_greedy;
+    if (e.pilot_runs_replan > 0 || e.replans > 0)
+      m << ", replanner " << e.pilot_goal_runs_replan << " of " << e.pilot_runs_replan;
+    m << ")";
+  }
+  if (e.replans > 0)
+    m << "; " << e.replans << " replanning searches (" << e.replans_failed << " gave up), " << e.replan_expansions
+      << " expansions";
   if (e.online_expansions > 0) m << "; the lookahead expanded " << e.online_expansions << " states";
   if (e.time_limited) m << "; the incumbent time limit stopped the rollouts after " << e.runs << " of " << e.requested << " runs";
   if (e.state_limited) m << "; the state limit stopped the lookahead";
@@ -1109,6 +1437,8 @@ void SearchOptions::validate() const {
   if (rollouts > 0 && rollout_horizon == 0)
     throw std::invalid_argument("SearchOptions.rollout_horizon must be > 0 when SearchOptions.rollouts > 0");
   if (!(incumbent_time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.incumbent_time_limit_s must be >= 0");
+  if (replan && replan_expansion_limit == 0)
+    throw std::invalid_argument("SearchOptions.replan_expansion_limit must be > 0 when SearchOptions.replan is set");
 }
 
 SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt_in, const SearchOptions& so) {
@@ -1271,6 +1601,71 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
     return sol.policy[env.env_of[ms]];
   };
   fill_chain(model, pol, so.state_limit, out);
+  return out;
+}
+
+SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt_in,
+                                    const SearchOptions& so) {
+  opt_in.validate();
+  if (opt_in.dead_ends == DeadEndMode::MaxProb)
+    throw std::invalid_argument("estimate_by_replanning: SolveOptions.dead_ends = MaxProb is not supported (the runs use "
+                                "Penalty semantics)");
+  so.validate();
+  if (!h) throw std::invalid_argument("estimate_by_replanning: heuristic is empty");
+  if (so.rollouts == 0) throw std::invalid_argument("estimate_by_replanning: SearchOptions.rollouts must be > 0");
+  if (so.replan_expansion_limit == 0)
+    throw std::invalid_argument("estimate_by_replanning: SearchOptions.replan_expansion_limit must be > 0");
+  SolveOptions opt = opt_in;
+  opt.find_min_gamma = false;
+  using Clock = std::chrono::steady_clock;
+  Search S(model, h, opt, so);
+  const StateId s0 = model.initial_state();
+  const auto t0 = Clock::now();
+  S.stop_checks = false;  // no search: only the runs' own budget applies
+  S.incumbent_timed = so.incumbent_time_limit_s > 0;
+  S.incumbent_deadline =
+      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(so.incumbent_time_limit_s));
+  S.freeze();
+  SearchResult out;
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  out.lower_bound = -inf;
+  out.upper_bound = out.value_at_initial = inf;
+  out.goal_probability = out.expected_cost = out.cost_variance = out.certainty_equivalent = nan;
+  RolloutEstimate& est = out.estimate;
+  est.requested = so.rollouts;
+  est.horizon = so.rollout_horizon;
+  est.seed = so.seed;
+  est.confidence = 0.95;
+  est.policy = "replan";
+  Replanner R(S, h, so.replan_expansion_limit);
+  summarize(S, simulate(S, R, s0, so.rollouts, [&](std::size_t run) { return run_stream(so.seed, run); },
+                        S.incumbent_timed, S.incumbent_deadline, false),
+            est);
+  est.replans = R.searches;
+  est.replans_failed = R.failed;
+  est.replan_expansions = R.expansions;
+  est.online_expansions = S.online_expansions;
+  out.status = est.runs > 0 ? SearchStatus::Estimated : SearchStatus::Unevaluated;
+  replan_nominal_chain(S, R, s0, S.incumbent_timed, S.incumbent_deadline, out);
+  out.states_expanded = 0;
+  out.states_generated = model.num_states();
+  std::ostringstream m;
+  m << "no search (no admissible heuristic or explicit model): the policy is determinization replanning, not bounded "
+       "(no bound on the optimum is known)";
+  if (est.runs > 0) {
+    m << "; estimated by " << est.runs << " rollouts (horizon " << est.horizon << ", seed " << est.seed
+      << ", 95% intervals): P(goal) " << fmt(est.goal_probability) << " " << fmt(est.goal_probability_ci) << ", E[cost] "
+      << fmt(est.expected_cost) << " " << fmt(est.expected_cost_ci);
+    if (S.log_mode) m << ", CE " << fmt(est.certainty_equivalent) << " " << fmt(est.certainty_equivalent_ci);
+    m << "; " << est.truncated_runs << " runs truncated at the horizon (counted as dead ends)";
+  } else {
+    m << "; no rollout finished";
+  }
+  m << "; " << est.replans << " replanning searches (" << est.replans_failed << " gave up), " << est.replan_expansions
+    << " expansions";
+  if (est.time_limited) m << "; the time limit stopped the rollouts after " << est.runs << " of " << est.requested << " runs";
+  if (est.state_limited) m << "; the state limit stopped the lookahead";
+  out.message = m.str();
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -19,13 +20,27 @@ namespace riskplan::ppddl {
 
 using detail::Q;
 
+namespace {
+std::string grounding_budget_message(double limit, std::size_t actions, const std::string& problem,
+                                     const std::string& stage) {
+  std::ostringstream os;
+  os << "grounding" << (problem.empty() ? "" : " problem " + problem) << " stopped at its time limit of " << limit
+     << " s" << (stage.empty() ? "" : " while " + stage) << " after instantiating " << actions
+     << " ground actions; raise the time limit (GroundOptions.time_limit_s, or the search time limit that the planner "
+        "passes on) or simplify the problem";
+  return os.str();
+}
+}  // namespace
+
 GroundingBudgetExceeded::GroundingBudgetExceeded(double limit, std::size_t actions)
-    : std::runtime_error("grounding stopped at its time limit of " + std::to_string(limit) + " s after instantiating " +
-                         std::to_string(actions) +
-                         " ground actions; raise the time limit (GroundOptions.time_limit_s, or the search time "
-                         "limit that the planner passes on) or simplify the problem"),
+    : GroundingBudgetExceeded(limit, actions, "", "") {}
+
+GroundingBudgetExceeded::GroundingBudgetExceeded(double limit, std::size_t actions, const std::string& prob,
+                                                 const std::string& stage)
+    : std::runtime_error(grounding_budget_message(limit, actions, prob, stage)),
       limit_s(limit),
-      ground_actions(actions) {}
+      ground_actions(actions),
+      problem(prob) {}
 
 void GroundOptions::validate() const {
   if (state_limit == 0) throw std::invalid_argument("GroundOptions.state_limit must be positive");
@@ -376,12 +391,17 @@ class Grounder {
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
   std::size_t ticks_ = 0;
   std::size_t instantiated_ = 0;  // ground actions instantiated (once instantiation is over)
+  std::string stage_ = "instantiating the actions";  // for GroundingBudgetExceeded
+  std::string problem_label() const {
+    return "'" + prob_.name + "'" + (prob_.location.file.empty() ? "" : " (" + prob_.location.file + ")");
+  }
   /// Throws GroundingBudgetExceeded past the time limit; @p every: check the clock only every
   /// so many calls (cheap steps).
   void check_time(std::size_t every = 1) {
     if (!(opt_.time_limit_s > 0) || ++ticks_ % every != 0) return;
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() > opt_.time_limit_s)
-      throw GroundingBudgetExceeded(opt_.time_limit_s, std::max(ground_.size(), instantiated_));
+      throw GroundingBudgetExceeded(opt_.time_limit_s, std::max(ground_.size(), instantiated_), problem_label(),
+                                    stage_);
   }
 
   const Domain& dom_;
@@ -1400,6 +1420,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   context_loc_ = prob_.goal.location;
   GF goal = inst_cond(prob_.goal);
   context_.clear();
+  stage_ = "computing relaxed reachability";
 
   const std::size_t n_atoms = atom_names_.size();
   // relaxed reachability
@@ -1445,6 +1466,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   for (auto& a : acts) set_costs(a.eff, mode);
 
   // constants, folding and relevance to a fixpoint
+  stage_ = "folding constants and analysing relevance";
   std::vector<std::uint8_t> value(n_atoms, 2);
   std::vector<char> relevant(n_atoms, 1);
   bool first = true;

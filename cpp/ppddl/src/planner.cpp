@@ -153,6 +153,7 @@ struct Planner::Impl {
   std::string explicit_failure;        // why the last explicit build failed
   Timings setup;
   std::map<double, mdp::Heuristic> heuristics;  // per gamma (their caches persist across solves)
+  mdp::Heuristic replan_heuristic;  // FF, for the replanning base policy of anytime stops (on first use)
   std::vector<std::pair<mdp::StateId, double>> last_search_lower;  // of the last completed search
 };
 
@@ -330,8 +331,20 @@ PlanResult Planner::solve(double gamma) {
     out.timings.solve_s = solve_s;
     return out;
   };
-  if (const mdp::ExplicitMdp* m = model_for_solving(false)) return on_explicit(*m);
   const bool automatic = opt.method == SolveMethod::Auto;
+  const mdp::ExplicitMdp* explicit_model = nullptr;
+  try {
+    explicit_model = model_for_solving(false);
+  } catch (const mdp::StateLimitExceeded& e) {
+    // Auto, negative costs (no admissible heuristic, so no search) and no explicit model: with
+    // anytime rollouts, an estimated replanning policy rather than nothing.
+    const auto& so_ = opt.search;
+    if (!(automatic && opt.solve.dead_ends == mdp::DeadEndMode::Penalty && impl_->model->stats().negative_costs &&
+          so_.anytime && so_.rollouts > 0 && so_.replan))
+      throw;
+    return solve_by_replanning(so, e.what());
+  }
+  if (explicit_model) return on_explicit(*explicit_model);
   PlanResult out;
   try {
     out = solve_by_search(so);
@@ -356,7 +369,14 @@ PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
   auto hit = impl_->heuristics.find(so.gamma);
   if (hit == impl_->heuristics.end())
     hit = impl_->heuristics.emplace(so.gamma, impl_->model->heuristic(opt.heuristic, so.gamma)).first;
-  const mdp::SearchResult r = mdp::search(*impl_->model, hit->second, so, opt.search);
+  mdp::SearchOptions search_options = opt.search;
+  if (search_options.anytime && search_options.replan && !search_options.replan_heuristic) {
+    // The replanning base policy of anytime stops is guided by FF (informative, not admissible,
+    // which a greedy best-first search does not need).
+    if (!impl_->replan_heuristic) impl_->replan_heuristic = impl_->model->heuristic(HeuristicKind::FF);
+    search_options.replan_heuristic = &impl_->replan_heuristic;
+  }
+  const mdp::SearchResult r = mdp::search(*impl_->model, hit->second, so, search_options);
   impl_->last_search_lower = r.lower_values;
   out.explicit_model = false;
   out.status = r.status;
@@ -377,6 +397,35 @@ PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
   out.chain = r.chain;
   out.chain_states = r.chain_states;
   if (out.feasible) out.plan = nominal_plan(out.chain, opt.max_plan_length);
+  out.timings.solve_s = seconds_since(t0);
+  return out;
+}
+
+PlanResult Planner::solve_by_replanning(const mdp::SolveOptions& so, const std::string& why) {
+  auto& opt = impl_->options;
+  PlanResult out;
+  out.gamma = so.gamma;
+  out.timings = impl_->setup;
+  const auto t0 = Clock::now();
+  if (!impl_->replan_heuristic) impl_->replan_heuristic = impl_->model->heuristic(HeuristicKind::FF);
+  const mdp::SearchResult r = mdp::estimate_by_replanning(*impl_->model, impl_->replan_heuristic, so, opt.search);
+  out.explicit_model = false;
+  out.status = r.status;
+  out.estimate = r.estimate;
+  out.undetermined_chain_states = r.undetermined_chain_states;
+  out.states = r.states_generated;
+  out.actions = 0;
+  out.feasible = true;
+  out.message = "not solved: " + why + "; " + r.message;
+  out.goal_probability = r.goal_probability;
+  out.expected_cost = r.expected_cost;
+  out.cost_variance = r.cost_variance;
+  out.certainty_equivalent = r.certainty_equivalent;
+  out.lower_bound = r.lower_bound;
+  out.upper_bound = r.upper_bound;
+  out.chain = r.chain;
+  out.chain_states = r.chain_states;
+  out.plan = nominal_plan(out.chain, opt.max_plan_length);
   out.timings.solve_s = seconds_since(t0);
   return out;
 }

@@ -33,7 +33,12 @@
 /// - Estimated: otherwise (its closure is too large or infinite, or it loops without reaching
 ///   the goal) the upper bound is unknown (+inf) and the figures are NaN;
 /// - SearchResult::estimate (when SearchOptions::rollouts > 0, for every anytime stop, Bounded
-///   ones too): seeded Monte Carlo runs of the incumbent with confidence intervals.
+///   ones too): seeded Monte Carlo runs of the incumbent with confidence intervals;
+/// - Estimated stops may instead estimate a determinization-replanning policy (SearchOptions::
+///   replan), when pilot runs on separate streams show it reaching the goal more often than the
+///   greedy incumbent, which on lower-bound values often loops on plateaus. The status stays
+///   Estimated; the chain then holds the replanner's nominal execution (its plan from the
+///   initial state along the planned outcomes), the states off it without a choice.
 
 #include <cstddef>
 #include <cstdint>
@@ -102,8 +107,26 @@ struct SearchOptions {
   /// searches at larger gammas: the certainty equivalent does not decrease as gamma does, so a
   /// lower bound at gamma' >= gamma is one at gamma. Not owned.
   const std::vector<double>* lower_floor = nullptr;
+  /// Anytime stops whose incumbent is not bounded, with rollouts > 0: a second base policy is
+  /// tried, determinization replanning (FF-Replan style): from the current state, a greedy
+  /// best-first search on the all-outcome determinization (every outcome of every action is a
+  /// deterministic action; guided by replan_heuristic) finds a plan; the run follows it and plans
+  /// again from the state an outcome leads to when it is not the planned one. Which of the two
+  /// policies is estimated is decided on replan_pilot_runs pilot runs of each, drawn from streams
+  /// of their own (the estimate's runs are not reused for the choice, so it stays unbiased).
+  bool replan = true;
+  /// Heuristic (cost units, need not be admissible; +infinity: no goal reachable, the run ends
+  /// there as in a dead end) that guides the replanner; null: the search's heuristic. Not owned.
+  const Heuristic* replan_heuristic = nullptr;
+  /// States one replanning search may expand before it gives up (the run then takes the greedy
+  /// incumbent's action there). Must be > 0 when replan is set.
+  std::size_t replan_expansion_limit = 5'000;
+  /// Pilot runs of each base policy that decide which one is estimated: the greedy incumbent is
+  /// kept when all its pilot runs reach the goal, else the replanner is taken when its pilot
+  /// goal rate is higher, or equal with a lower mean cost (0: no pilot, the greedy incumbent).
+  std::size_t replan_pilot_runs = 50;
   /// Throws std::invalid_argument naming the field (epsilon, state_limit, time_limit_s,
-  /// rollout_horizon, incumbent_time_limit_s).
+  /// rollout_horizon, incumbent_time_limit_s, replan_expansion_limit).
   void validate() const;
 };
 
@@ -148,6 +171,17 @@ struct RolloutEstimate {
   std::size_t goal_runs = 0, dead_end_runs = 0, truncated_runs = 0;
   std::size_t runs_leaving_envelope = 0;  ///< runs that visited a state not expanded when the search stopped
   std::size_t online_expansions = 0;      ///< states the lookahead expanded (rollouts and nominal path)
+  /// The policy the runs follow: "greedy" (the incumbent: greedy on the envelope's values,
+  /// one-step lookahead outside it) or "replan" (determinization replanning, see
+  /// SearchOptions::replan; it takes the greedy action where a replanning search gives up).
+  std::string policy = "greedy";
+  /// Pilot runs (SearchOptions::replan_pilot_runs) of the greedy incumbent and of the replanner
+  /// that reached the goal, out of pilot_runs_greedy / pilot_runs_replan completed (0: not run).
+  std::size_t pilot_runs_greedy = 0, pilot_goal_runs_greedy = 0;
+  std::size_t pilot_runs_replan = 0, pilot_goal_runs_replan = 0;
+  /// Replanning searches run (each from a distinct state; plans are cached per state), those
+  /// that found no plan within SearchOptions::replan_expansion_limit, and their expansions.
+  std::size_t replans = 0, replans_failed = 0, replan_expansions = 0;
   bool time_limited = false;       ///< incumbent_time_limit_s stopped the runs early
   bool state_limited = false;      ///< state_limit stopped the on-the-fly expansion (runs so far kept)
   double goal_probability = std::numeric_limits<double>::quiet_NaN();
@@ -255,5 +289,20 @@ struct BoundedHeuristic {
 /// @throws std::invalid_argument for MaxProb mode or invalid options, StateLimitExceeded,
 /// SearchBudgetExceeded (at time_limit_s or expansion_limit, unless SearchOptions::anytime).
 SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt, const SearchOptions& so);
+
+/// Seeded Monte Carlo runs of the determinization-replanning policy (SearchOptions::replan) from
+/// the initial state, without a search: for models the search cannot take (negative costs leave
+/// no admissible heuristic) and whose explicit MDP is too large, so that they get an estimated
+/// policy rather than nothing. @p h guides the replanner (SearchOptions::replan_heuristic is not
+/// used; it need not be admissible, +infinity marks states from which no goal is reachable) and
+/// is the one-step lookahead where a replanning search gives up. Uses SearchOptions::rollouts
+/// (> 0), rollout_horizon, seed, replan_expansion_limit, state_limit and incumbent_time_limit_s
+/// (the budget of the runs; 0: none). The result is Estimated (Unevaluated when no run
+/// finished): no bound is known (lower_bound = -infinity, upper_bound = +infinity), the policy
+/// figures are NaN and `estimate` holds the runs' figures (policy "replan"); the chain is the
+/// replanner's nominal execution.
+/// @throws std::invalid_argument for MaxProb mode, invalid options or rollouts = 0.
+SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt,
+                                    const SearchOptions& so);
 
 }  // namespace riskplan::mdp

@@ -77,8 +77,12 @@ struct GroundOptions {
 class GroundingBudgetExceeded : public std::runtime_error {
  public:
   GroundingBudgetExceeded(double limit_s, std::size_t ground_actions);
+  /// The same, naming the problem (its name and file) and the grounding stage that was running.
+  GroundingBudgetExceeded(double limit_s, std::size_t ground_actions, const std::string& problem,
+                          const std::string& stage);
   double limit_s;
   std::size_t ground_actions;  ///< ground actions instantiated when it stopped
+  std::string problem;         ///< "name (file)" of the problem, or empty
 };
 
 /// What grounding found.

@@ -130,7 +130,10 @@ class Planner {
   /// Replaces the heuristic-search options (algorithm, limits, time budget).
   void set_search_options(const mdp::SearchOptions& options);
 
-  /// Solves one γ ∈ (0, 1].
+  /// Solves one γ ∈ (0, 1]. Auto method with negative costs (search does not apply) whose explicit
+  /// MDP is too large (state limit, time or memory budget): with SearchOptions::anytime,
+  /// rollouts > 0 and replan, the result is an estimated determinization-replanning policy
+  /// (mdp::estimate_by_replanning: status Estimated, no bounds) instead of the exception.
   PlanResult solve(double gamma);
   /// Solves each γ of @p gammas (on all cores when the model is explicit); result i is for
   /// gammas[i] and does not depend on the number of threads.
@@ -156,6 +159,8 @@ class Planner {
   const mdp::ExplicitMdp* explicit_within(std::size_t limit);
   bool search_applicable() const;
   PlanResult solve_by_search(const mdp::SolveOptions& so);
+  /// Auto method, negative costs, no explicit model (@p why): an estimated replanning policy.
+  PlanResult solve_by_replanning(const mdp::SolveOptions& so, const std::string& why);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,0 +1,185 @@
+// The replanning base policy of anytime stops (SearchOptions::replan): where the greedy incumbent
+// on lower-bound values loops on a plateau, determinization replanning reaches the goal, and its
+// estimate stays honest (seeded, independent of the pilot runs that chose it, intervals covering
+// the exact value). Stops come from SearchOptions::expansion_limit (deterministic).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "riskplan/mdp/search.hpp"
+#include "riskplan/mdp/solve.hpp"
+
+using namespace riskplan::mdp;
+
+namespace {
+
+/// Two lanes 0..n: state 2 i + l is position i on lane l, the goal is position n (either lane).
+/// Action 0 "switch" changes lane (cost 1); action 1 "forward" moves on with probability 0.8 and
+/// stays with 0.2 (cost 1). The optimum is forward everywhere, E[C] = (n - i) / 0.8. With h = 0
+/// every successor outside the envelope is valued 0, so the greedy lookahead ties switch and
+/// forward (Q = 1 + 0.2 * 0) and takes the first: it switches lanes forever.
+class Lanes : public ImplicitModel {
+ public:
+  explicit Lanes(int n) : n_(static_cast<StateId>(n)) {}
+  StateId initial_state() override { return 0; }
+  bool is_goal(StateId s) override { return s / 2 == n_; }
+  std::size_t num_actions(StateId s) override { return is_goal(s) ? 0 : 2; }
+  void outcomes(StateId s, std::size_t a, std::vector<Outcome>& out) override {
+    if (a == 0) out = {{s ^ 1u, 1.0, 1.0}};
+    else out = {{s + 2, 0.8, 1.0}, {s, 0.2, 1.0}};
+  }
+  std::string action_label(StateId, std::size_t a) override { return a == 0 ? "switch" : "forward"; }
+  std::string state_label(StateId s) override { return std::to_string(s / 2) + "/" + std::to_string(s % 2); }
+  std::size_t num_states() const override { return 2 * (static_cast<std::size_t>(n_) + 1); }
+
+ private:
+  StateId n_;
+};
+
+SearchOptions stop_after(std::size_t expansions, std::size_t rollouts, std::uint64_t seed = 3) {
+  SearchOptions so;
+  so.anytime = true;
+  so.expansion_limit = expansions;
+  so.completion_limit = 0;  // no closure completion: the stop is estimated
+  so.rollouts = rollouts;
+  so.rollout_horizon = 500;
+  so.seed = seed;
+  return so;
+}
+
+SearchResult search_lanes(int n, const SearchOptions& so) {
+  Lanes m(n);
+  const Heuristic zero = [](StateId) { return 0.0; };
+  return search(m, zero, SolveOptions{}, so);
+}
+
+}  // namespace
+
+TEST(ReplanBasePolicy, GreedyIncumbentLoopsOnThePlateau) {
+  SearchOptions so = stop_after(4, 200);
+  so.replan = false;
+  const auto r = search_lanes(20, so);
+  ASSERT_EQ(r.status, SearchStatus::Estimated) << r.message;
+  EXPECT_EQ(r.estimate.policy, "greedy");
+  EXPECT_EQ(r.estimate.runs, 200u);
+  EXPECT_EQ(r.estimate.goal_runs, 0u);
+  EXPECT_EQ(r.estimate.truncated_runs, 200u);  // switching lanes until the horizon
+  EXPECT_EQ(r.estimate.pilot_runs_greedy, 0u);
+}
+
+TEST(ReplanBasePolicy, ReplanningReachesTheGoalWhereTheGreedyIncumbentLoops) {
+  const int n = 20;
+  const auto r = search_lanes(n, stop_after(4, 400));
+  ASSERT_EQ(r.status, SearchStatus::Estimated) << r.message;  // never certified by rollouts
+  EXPECT_TRUE(std::isinf(r.upper_bound));
+  EXPECT_TRUE(std::isnan(r.expected_cost));
+  const RolloutEstimate& e = r.estimate;
+  EXPECT_EQ(e.policy, "replan");
+  EXPECT_EQ(e.pilot_runs_greedy, 50u);
+  EXPECT_EQ(e.pilot_goal_runs_greedy, 0u);
+  EXPECT_EQ(e.pilot_runs_replan, 50u);
+  EXPECT_EQ(e.pilot_goal_runs_replan, 50u);
+  ASSERT_EQ(e.runs, 400u);
+  EXPECT_EQ(e.goal_runs, 400u);
+  EXPECT_EQ(e.goal_probability, 1.0);
+  EXPECT_EQ(e.truncated_runs, 0u);
+  // Forward everywhere (breadth-first on h = 0 finds the shortest plan): E[C] = n / 0.8 = 25,
+  // standard deviation sqrt(n 0.2) / 0.8 = 2.5.
+  EXPECT_LE(e.expected_cost_ci.low, n / 0.8);
+  EXPECT_GE(e.expected_cost_ci.high, n / 0.8);
+  EXPECT_NEAR(e.cost_std, std::sqrt(n * 0.2) / 0.8, 0.5);
+  EXPECT_GE(e.expected_cost_ci.high, r.lower_bound);
+  // A plan per distinct start state: the initial state, then each state a "stay" outcome left
+  // the plan at (at most the n positions of lane 0).
+  EXPECT_GE(e.replans, 1u);
+  EXPECT_LE(e.replans, static_cast<std::size_t>(n));
+  EXPECT_EQ(e.replans_failed, 0u);
+  EXPECT_NE(r.message.find("determinization replanner"), std::string::npos) << r.message;
+  // The chain is the nominal execution: forward from the start to the goal.
+  ASSERT_GE(r.chain.num_states(), static_cast<std::size_t>(n + 1));
+  EXPECT_EQ(r.plan_labels_by_chain_state[0], "forward");
+}
+
+// The estimate's runs are drawn from their own streams: the number of pilot runs (which only
+// decides the policy) does not change them, and the same seed gives the same estimate.
+TEST(ReplanBasePolicy, EstimateDoesNotDependOnThePilotRuns) {
+  SearchOptions a = stop_after(4, 300, 11), b = a;
+  b.replan_pilot_runs = 7;
+  const auto ra = search_lanes(15, a), rb = search_lanes(15, b), ra2 = search_lanes(15, a);
+  ASSERT_EQ(ra.estimate.policy, "replan");
+  ASSERT_EQ(rb.estimate.policy, "replan");
+  EXPECT_EQ(rb.estimate.pilot_runs_replan, 7u);
+  EXPECT_EQ(ra.estimate.expected_cost, rb.estimate.expected_cost);
+  EXPECT_EQ(ra.estimate.cost_std, rb.estimate.cost_std);
+  EXPECT_EQ(ra.estimate.expected_cost, ra2.estimate.expected_cost);
+  EXPECT_EQ(ra.message, ra2.message);
+  SearchOptions c = a;
+  c.seed = 12;
+  EXPECT_NE(search_lanes(15, c).estimate.expected_cost, ra.estimate.expected_cost);
+}
+
+// A replanning heuristic of its own guides the searches (an exact one: each plan search expands
+// only the states of its plan), and +infinity marks states the runs end in as dead ends.
+TEST(ReplanBasePolicy, ReplanHeuristicGuidesTheSearchAndMarksDeadStates) {
+  const int n = 12;
+  Lanes m(n);
+  const Heuristic zero = [](StateId) { return 0.0; };
+  // Lane 1 is hopeless for this heuristic; distance to the goal on lane 0.
+  const Heuristic dist = [&](StateId s) { return s % 2 == 1 ? INFINITY : static_cast<double>(n - s / 2); };
+  SearchOptions so = stop_after(4, 200);
+  so.replan_heuristic = &dist;
+  const auto r = search(m, zero, SolveOptions{}, so);
+  ASSERT_EQ(r.estimate.policy, "replan") << r.message;
+  EXPECT_EQ(r.estimate.goal_runs, 200u);
+  EXPECT_LE(r.estimate.replan_expansions, r.estimate.replans * static_cast<std::size_t>(n));
+  // Every state dead for the replanner: each of its runs ends at once as a dead end, at cost D;
+  // the greedy incumbent's runs (none reaching the goal either) loop until the horizon and cost
+  // 500 + D, so on equal goal rates the cheaper replanner is estimated.
+  const Heuristic none = [](StateId) { return INFINITY; };
+  so.replan_heuristic = &none;
+  SolveOptions o;
+  const auto d = search(m, zero, o, so);
+  EXPECT_EQ(d.estimate.pilot_goal_runs_greedy, 0u);
+  EXPECT_EQ(d.estimate.pilot_goal_runs_replan, 0u);
+  EXPECT_EQ(d.estimate.policy, "replan");
+  EXPECT_EQ(d.estimate.dead_end_runs, 200u);
+  EXPECT_EQ(d.estimate.expected_cost, o.dead_end_penalty);
+}
+
+TEST(ReplanBasePolicy, SearchGivingUpFallsBackToTheGreedyAction) {
+  SearchOptions so = stop_after(4, 100);
+  so.replan_expansion_limit = 1;  // too small to find any plan of 20 steps
+  const auto r = search_lanes(20, so);
+  EXPECT_EQ(r.estimate.pilot_goal_runs_replan, 0u);  // the greedy action: switching lanes
+  EXPECT_GT(r.estimate.replans_failed, 0u);
+  EXPECT_EQ(r.estimate.policy, "greedy");
+  EXPECT_EQ(r.estimate.goal_runs, 0u);
+}
+
+TEST(ReplanBasePolicy, InvalidReplanOptionsAreRejected) {
+  SearchOptions so = stop_after(4, 10);
+  so.replan_expansion_limit = 0;
+  try {
+    search_lanes(5, so);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("replan_expansion_limit"), std::string::npos) << e.what();
+  }
+  so.replan = false;  // irrelevant when replanning is off
+  EXPECT_NO_THROW(search_lanes(5, so));
+}
+
+// A completed search is untouched by the replanning options.
+TEST(ReplanBasePolicy, CompletedSearchIsUnchanged) {
+  SearchOptions on;
+  on.anytime = true;
+  SearchOptions off = on;
+  off.replan = false;
+  const auto a = search_lanes(10, on), b = search_lanes(10, off);
+  ASSERT_EQ(a.status, SearchStatus::Solved);
+  EXPECT_EQ(a.states_expanded, b.states_expanded);
+  EXPECT_EQ(a.upper_bound, b.upper_bound);
+  EXPECT_NEAR(a.upper_bound, 10 / 0.8, 1e-6);
+  EXPECT_EQ(a.estimate.runs, 0u);
+}

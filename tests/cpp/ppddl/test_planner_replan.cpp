@@ -1,0 +1,98 @@
+// The corpus pass's budget and base-policy paths through the planner: a grounding budget names
+// the problem; a model with rewards (negative costs: no search) whose explicit MDP is too large
+// gets an estimated replanning policy instead of nothing; on an IPPC problem whose greedy
+// incumbent misses the goal, the replanner is chosen and reaches it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "riskplan/mdp/build.hpp"
+#include "riskplan/ppddl/planner.hpp"
+
+namespace {
+
+using riskplan::mdp::SearchStatus;
+using riskplan::ppddl::Planner;
+using riskplan::ppddl::PlannerOptions;
+
+const std::string kData = RISKPLAN_SHARED_DATA_DIR;
+
+// A line p0 .. p6: move goes on with probability 0.8 (else stays) and costs 1 (reward -1);
+// collect (once) gains reward 3, a negative cost, so no admissible heuristic applies. The
+// replanner walks the line: E[C] = 6 / 0.8 = 7.5, P(goal) = 1.
+const char* kLineDomain = R"((define (domain line)
+  (:requirements :typing :negative-preconditions :probabilistic-effects :rewards)
+  (:types pos)
+  (:predicates (at ?p - pos) (next ?a ?b - pos) (bonus))
+  (:action move :parameters (?a ?b - pos)
+    :precondition (and (at ?a) (next ?a ?b))
+    :effect (and (probabilistic 0.8 (and (not (at ?a)) (at ?b))) (decrease (reward) 1)))
+  (:action collect :parameters ()
+    :precondition (not (bonus))
+    :effect (and (bonus) (increase (reward) 3)))))";
+const char* kLineProblem = R"((define (problem line7) (:domain line)
+  (:objects p0 p1 p2 p3 p4 p5 p6 - pos)
+  (:init (at p0) (next p0 p1) (next p1 p2) (next p2 p3) (next p3 p4) (next p4 p5) (next p5 p6))
+  (:goal (at p6))))";
+
+PlannerOptions line_options() {
+  PlannerOptions o;
+  o.ground.state_limit = 4;  // the explicit MDP (14 states) does not fit
+  o.search.anytime = true;
+  o.search.rollouts = 400;
+  o.search.rollout_horizon = 200;
+  o.search.seed = 5;
+  return o;
+}
+
+}  // namespace
+
+TEST(PlannerReplan, GroundingBudgetNamesTheProblem) {
+  PlannerOptions o;
+  o.ground.time_limit_s = 1e-9;  // over before the first check
+  const std::vector<std::string> files{kData + "/seed-ppddl/50states/SonarAUVDomain.pddl",
+                                       kData + "/seed-ppddl/50states/SonarAUVProblem.pddl"};
+  try {
+    Planner::from_files(files, o);
+    FAIL() << "expected GroundingBudgetExceeded";
+  } catch (const riskplan::ppddl::GroundingBudgetExceeded& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("SonarAUVProblem.pddl"), std::string::npos) << what;
+    EXPECT_NE(what.find("time limit of 1e-09 s"), std::string::npos) << what;
+    EXPECT_NE(what.find(" while "), std::string::npos) << what;  // the stage
+    EXPECT_NE(e.problem.find("SonarAUVProblem.pddl"), std::string::npos) << e.problem;
+  }
+}
+
+TEST(PlannerReplan, NegativeCostsWithoutExplicitModelGiveAnEstimatedReplanningPolicy) {
+  auto p = Planner(riskplan::ppddl::parse_sources({{"line-domain", kLineDomain}, {"line-problem", kLineProblem}}),
+                   line_options());
+  ASSERT_TRUE(p.model().stats().negative_costs);
+  const auto r = p.solve(1.0);
+  ASSERT_TRUE(r.feasible) << r.message;
+  EXPECT_EQ(r.status, SearchStatus::Estimated) << r.message;
+  EXPECT_FALSE(r.explicit_model);
+  EXPECT_TRUE(std::isinf(r.lower_bound) && r.lower_bound < 0);  // no bound is known
+  EXPECT_TRUE(std::isinf(r.upper_bound));
+  EXPECT_TRUE(std::isnan(r.expected_cost));
+  EXPECT_NE(r.message.find("negative costs"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("determinization replanning"), std::string::npos) << r.message;
+  const auto& e = r.estimate;
+  EXPECT_EQ(e.policy, "replan");
+  ASSERT_EQ(e.runs, 400u);
+  EXPECT_EQ(e.goal_runs, 400u);
+  EXPECT_LE(e.expected_cost_ci.low, 7.5);
+  EXPECT_GE(e.expected_cost_ci.high, 7.5);
+  // The nominal plan: six moves along the line.
+  ASSERT_EQ(r.plan.size(), 6u);
+  EXPECT_EQ(r.plan.front(), "(move p0 p1)");
+  EXPECT_EQ(r.plan.back(), "(move p5 p6)");
+  // Without anytime the planner still refuses, as before.
+  PlannerOptions strict = line_options();
+  strict.search.anytime = false;
+  auto q = Planner(riskplan::ppddl::parse_sources({{"line-domain", kLineDomain}, {"line-problem", kLineProblem}}),
+                   strict);
+  EXPECT_THROW(q.solve(1.0), riskplan::mdp::StateLimitExceeded);
+}
