@@ -70,11 +70,9 @@ void bind_mdp(py::module_& m) {
       .def_readwrite("incumbent_time_limit_s", &SearchOptions::incumbent_time_limit_s,
                      "wall-clock budget in seconds of closure completion and rollouts after a stop (0: none)")
       .def_readwrite("replan", &SearchOptions::replan,
-                     "at an estimated stop, also try determinization replanning as the base policy (pilot runs decide)")
+                     "at an estimated stop, estimate determinization replanning where the greedy incumbent's nominal path misses the goal")
       .def_readwrite("replan_expansion_limit", &SearchOptions::replan_expansion_limit,
                      "states one replanning search may expand before the run takes the greedy action")
-      .def_readwrite("replan_pilot_runs", &SearchOptions::replan_pilot_runs,
-                     "pilot runs of each base policy that decide which one is estimated (0: the greedy one)")
       .def("validate", &SearchOptions::validate);
 
   py::enum_<SearchStatus>(m, "SearchStatus", "How far a result is established.")
@@ -99,10 +97,7 @@ void bind_mdp(py::module_& m) {
       .def_readonly("time_limited", &RolloutEstimate::time_limited)
       .def_readonly("state_limited", &RolloutEstimate::state_limited)
       .def_readonly("policy", &RolloutEstimate::policy, "'greedy' (the incumbent) or 'replan' (determinization replanning)")
-      .def_readonly("pilot_runs_greedy", &RolloutEstimate::pilot_runs_greedy)
-      .def_readonly("pilot_goal_runs_greedy", &RolloutEstimate::pilot_goal_runs_greedy)
-      .def_readonly("pilot_runs_replan", &RolloutEstimate::pilot_runs_replan)
-      .def_readonly("pilot_goal_runs_replan", &RolloutEstimate::pilot_goal_runs_replan)
+      .def_readonly("greedy_nominal_reaches_goal", &RolloutEstimate::greedy_nominal_reaches_goal)
       .def_readonly("replans", &RolloutEstimate::replans)
       .def_readonly("replans_failed", &RolloutEstimate::replans_failed)
       .def_readonly("goal_probability", &RolloutEstimate::goal_probability)

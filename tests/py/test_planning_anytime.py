@@ -97,3 +97,23 @@ def test_corpus_classes_cover_every_row_status():
     counts = bench.corpus_counts(rows)
     assert list(counts) == list(bench.CORPUS_CLASSES)
     assert counts == {"solved": 1, "bounded": 1, "estimated": 1, "over budget": 4, "rejected": 2, "infeasible": 1}
+
+
+def test_a_grounding_budget_raises_naming_the_problem(shared_data):
+    files = [str(shared_data / "seed-ppddl" / "50states" / f) for f in ("SonarAUVDomain.pddl", "SonarAUVProblem.pddl")]
+    with pytest.raises(riskplan.GroundingBudgetExceeded, match="SonarAUVProblem.pddl"):
+        riskplan.load(files, time_limit=1e-9)
+    with pytest.raises(ValueError, match="time_limit"):
+        riskplan.load(files, time_limit=-1)
+    assert riskplan.load(files, time_limit=600).stats.relevant_actions > 0  # a budget not used up
+
+
+def test_the_estimate_names_the_policy_its_runs_follow(blocksworld_p07):
+    # Stopped after 30 expansions, the greedy incumbent's nominal path does not reach the goal
+    # (it loops on the lower bounds' plateau); the determinization replanner reaches it always.
+    r = stopped(blocksworld_p07)
+    assert r.status == "estimated" and not r.certified
+    assert r.estimate.policy == "replan"
+    assert r.estimate.to_dict()["policy"] == "replan"
+    assert r.estimate.goal_probability == 1.0
+    assert "the runs follow the determinization replanner" in r.message

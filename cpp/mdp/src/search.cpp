@@ -778,14 +778,6 @@ void fill_chain(ImplicitModel& model, const std::function<int(StateId)>& pol, st
   }
 }
 
-/// The stream of pilot run @p run (SearchOptions::replan_pilot_runs): separate from the
-/// estimate's streams, the same for both policies (common random numbers for the comparison).
-SplitMix64 pilot_stream(std::uint64_t seed, std::uint64_t run) {
-  SplitMix64 base{seed ^ 0x70696c6f74212121ULL};  // "pilot!!!"
-  SplitMix64 mixed{base.next() ^ (run * 0xD1B54A32D192ED03ULL)};
-  return SplitMix64{mixed.next()};
-}
-
 /// Index of the outcome of @p outs drawn by the uniform draw @p u in [0, 1) (outcomes with
 /// probability 0 are never drawn).
 std::size_t sample_outcome(const std::vector<Outcome>& outs, double u) {
@@ -805,8 +797,6 @@ struct RunTally {
   std::vector<double> costs;  ///< per completed run (D added for runs that did not reach the goal)
   std::size_t goal = 0, dead = 0, truncated = 0, left = 0;
   bool time_limited = false, state_limited = false;
-  /// Stopped by the batch's own deadline (a pilot's share of the incumbent budget).
-  bool deadline = false;
   std::size_t runs() const { return costs.size(); }
 };
 
@@ -845,7 +835,7 @@ struct Replanner {
   ImplicitModel& model;
   const Heuristic& hr;
   std::size_t limit;
-  static constexpr std::int32_t kUnknown = -1, kNoPlan = -2, kGaveUp = -3;
+  static constexpr std::int32_t kUnknown = -1, kNoPlan = -2, kGaveUp = -3, kTimedOut = -4;
   struct Step {
     StateId s;
     std::uint32_t action;
@@ -891,8 +881,9 @@ struct Replanner {
     return false;
   }
 
-  /// The plan from @p s (index into plans), kNoPlan or kGaveUp; searched on the first call.
-  std::int32_t plan_from(StateId s) {
+  /// The plan from @p s (index into plans), kNoPlan or kGaveUp; searched on the first call. With
+  /// @p use_deadline, a search still running at @p until returns kTimedOut and is not cached.
+  std::int32_t plan_from(StateId s, bool use_deadline = false, std::chrono::steady_clock::time_point until = {}) {
     if (s < plan_of.size() && plan_of[s] != kUnknown) return plan_of[s];
     ++searches;
     if (++epoch == 0) {  // wrapped: clear the stamps
@@ -918,6 +909,10 @@ struct Replanner {
       if (exp >= limit) {
         result = kGaveUp;
         break;
+      }
+      if (use_deadline && (exp & 15) == 0 && std::chrono::steady_clock::now() > until) {
+        expansions += exp;
+        return kTimedOut;
       }
       ++exp;
       S.check_incumbent_time();
@@ -997,7 +992,7 @@ struct Replanner {
 /// prefix of the fixed-seed runs.
 template <class Walker, class Stream>
 RunTally simulate(Search& S, Walker& walker, StateId s0, std::size_t runs, Stream stream, bool timed,
-                  std::chrono::steady_clock::time_point until, bool until_is_pilot) {
+                  std::chrono::steady_clock::time_point until) {
   const SearchOptions& so = S.so;
   const double D = S.opt.dead_end_penalty;
   RunTally tally;
@@ -1015,7 +1010,7 @@ RunTally simulate(Search& S, Walker& walker, StateId s0, std::size_t runs, Strea
         if (step == so.rollout_horizon) { end = 3; break; }
         if (timed && std::chrono::steady_clock::now() > until) {
           aborted = true;
-          (until_is_pilot ? tally.deadline : tally.time_limited) = true;
+          tally.time_limited = true;
           break;
         }
         if (!S.was_frozen(s)) left = true;
@@ -1041,12 +1036,6 @@ RunTally simulate(Search& S, Walker& walker, StateId s0, std::size_t runs, Strea
     tally.costs.push_back(cost);
   }
   return tally;
-}
-
-double mean_of(const std::vector<double>& x) {
-  double m = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) m += (x[i] - m) / static_cast<double>(i + 1);
-  return m;
 }
 
 /// Fills @p est from the runs of @p tally (intervals: see RolloutEstimate).
@@ -1109,6 +1098,27 @@ void summarize(const Search& S, const RunTally& tally, RolloutEstimate& est) {
   } else {
     est.certainty_equivalent_ci = {-inf, inf};
   }
+}
+
+/// Whether the greedy incumbent's nominal path (the most likely outcome at each step, as in the
+/// plan shown) reaches the goal within the horizon without coming back to a state it visited.
+bool greedy_nominal_reaches_goal(Search& S, StateId s0) {
+  std::vector<std::uint8_t> on_path;
+  StateId s = s0;
+  for (std::size_t step = 0; step <= S.so.rollout_horizon; ++step) {
+    if (S.nodes[s].goal) return true;
+    if (s >= on_path.size()) on_path.resize(static_cast<std::size_t>(s) + 1, 0);
+    if (on_path[s] || S.ends_dead(s)) return false;
+    on_path[s] = 1;
+    const std::int32_t a = S.policy_at(s);
+    if (a < 0) return false;
+    const auto k = S.nodes[s].cbeg + static_cast<std::uint32_t>(a);
+    auto best = S.tbeg[k];
+    for (auto t = S.tbeg[k]; t < S.tbeg[k + 1]; ++t)
+      if (S.tp[t] > S.tp[best]) best = t;
+    s = S.tt[best];
+  }
+  return false;
 }
 
 /// The replanner's nominal execution as the result's chain: its plan from @p s0 along the
@@ -1281,37 +1291,30 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
     est.confidence = 0.95;
     const auto deadline = S.incumbent_deadline;
     auto main_stream = [&](std::size_t run) { return run_stream(so.seed, run); };
-    auto pilot = [&](std::size_t run) { return pilot_stream(so.seed, run); };
     GreedyWalker greedy{S};
-    // Not bounded: pilot runs of the greedy incumbent, and of the replanner where the greedy one
-    // does not always reach the goal, decide which policy the estimate's runs follow. Each pilot
-    // gets at most a quarter of the incumbent budget left.
-    if (!bounded && so.replan && so.replan_pilot_runs > 0) {
-      auto pilot_until = [&] {
-        const auto now = Clock::now();
-        return timed ? std::min(deadline, now + (deadline - now) / 4) : now;
-      };
-      const RunTally pg = simulate(S, greedy, s0, so.replan_pilot_runs, pilot, timed, pilot_until(), true);
-      est.pilot_runs_greedy = pg.runs();
-      est.pilot_goal_runs_greedy = pg.goal;
-      if ((pg.runs() == 0 || pg.goal < pg.runs()) && !pg.time_limited && !pg.state_limited) {
-        replanner = std::make_unique<Replanner>(S, so.replan_heuristic ? *so.replan_heuristic : S.h,
-                                                so.replan_expansion_limit);
-        const RunTally pr = simulate(S, *replanner, s0, so.replan_pilot_runs, pilot, timed, pilot_until(), true);
-        est.pilot_runs_replan = pr.runs();
-        est.pilot_goal_runs_replan = pr.goal;
-        // Goal rates compared as pg.goal / pg.runs() < pr.goal / pr.runs(), without division.
-        const double lhs = static_cast<double>(pg.goal) * static_cast<double>(pr.runs());
-        const double rhs = static_cast<double>(pr.goal) * static_cast<double>(pg.runs());
-        use_replan = pr.runs() > 0 && (pg.runs() == 0 || lhs < rhs ||
-                                       (lhs == rhs && mean_of(pr.costs) < mean_of(pg.costs)));
+    // Not bounded: which policy the runs follow is decided without random draws, so the
+    // estimate's runs play no part in the choice: the greedy incumbent when its nominal path
+    // (most likely outcomes) reaches the goal, else the replanner when it finds a plan from the
+    // initial state (within a quarter of the incumbent budget left).
+    if (!bounded && so.replan) {
+      try {
+        est.greedy_nominal_reaches_goal = greedy_nominal_reaches_goal(S, s0);
+        if (!est.greedy_nominal_reaches_goal) {
+          replanner = std::make_unique<Replanner>(S, so.replan_heuristic ? *so.replan_heuristic : S.h,
+                                                  so.replan_expansion_limit);
+          const auto now = Clock::now();
+          use_replan = replanner->plan_from(s0, timed, timed ? now + (deadline - now) / 4 : now) >= 0;
+        }
+      } catch (const StateLimitExceeded&) {
+        est.state_limited = true;
+      } catch (const IncumbentTimeUp&) {  // no time left: the runs below stop at once
       }
     }
     if (use_replan) {
       est.policy = "replan";
-      summarize(S, simulate(S, *replanner, s0, so.rollouts, main_stream, timed, deadline, false), est);
+      summarize(S, simulate(S, *replanner, s0, so.rollouts, main_stream, timed, deadline), est);
     } else {
-      summarize(S, simulate(S, greedy, s0, so.rollouts, main_stream, timed, deadline, false), est);
+      summarize(S, simulate(S, greedy, s0, so.rollouts, main_stream, timed, deadline), est);
     }
     if (replanner) {
       est.replans = replanner->searches;
@@ -1387,13 +1390,11 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   } else {
     m << "; no rollout finished";
   }
-  if (e.pilot_runs_greedy > 0) {
-    m << "; the runs follow " << (e.policy == "replan" ? "the determinization replanner" : "the greedy incumbent")
-      << " (pilot runs reaching the goal: greedy " << e.pilot_goal_runs_greedy << " of " << e.pilot_runs_greedy;
-    if (e.pilot_runs_replan > 0 || e.replans > 0)
-      m << ", replanner " << e.pilot_goal_runs_replan << " of " << e.pilot_runs_replan;
-    m << ")";
-  }
+  if (e.policy == "replan")
+    m << "; the runs follow the determinization replanner (the greedy incumbent's nominal path does not reach the goal)";
+  else if (replanner)
+    m << "; the greedy incumbent's nominal path does not reach the goal and the replanner found no plan from the "
+         "initial state in time, so the runs follow the greedy incumbent";
   if (e.replans > 0)
     m << "; " << e.replans << " replanning searches (" << e.replans_failed << " gave up), " << e.replan_expansions
       << " expansions";
@@ -1639,7 +1640,7 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   est.policy = "replan";
   Replanner R(S, h, so.replan_expansion_limit);
   summarize(S, simulate(S, R, s0, so.rollouts, [&](std::size_t run) { return run_stream(so.seed, run); },
-                        S.incumbent_timed, S.incumbent_deadline, false),
+                        S.incumbent_timed, S.incumbent_deadline),
             est);
   est.replans = R.searches;
   est.replans_failed = R.failed;

@@ -249,6 +249,9 @@ TEST(AnytimeSearch, BoundsAreSoundAndEstimatesCoverTheExactValues) {
           const RolloutEstimate& e = r.estimate;
           ASSERT_EQ(e.runs, 300u);
           if (!complete || e.truncated_runs > 0) continue;  // exact value unknown, or loops
+          // The replanner's runs follow a plan-following policy; its chain is only the nominal
+          // execution, whose exact value is not the estimate's (test_search_replan.cpp).
+          if (e.policy != "greedy") continue;
           const auto ev = evaluate_policy(m, pol, g, o);
           ++checked_ci;
           covered_cost += e.expected_cost_ci.low <= ev.expected_cost && ev.expected_cost <= e.expected_cost_ci.high;

@@ -1,7 +1,7 @@
 // The replanning base policy of anytime stops (SearchOptions::replan): where the greedy incumbent
 // on lower-bound values loops on a plateau, determinization replanning reaches the goal, and its
-// estimate stays honest (seeded, independent of the pilot runs that chose it, intervals covering
-// the exact value). Stops come from SearchOptions::expansion_limit (deterministic).
+// estimate stays honest (seeded, chosen without random draws, intervals covering the exact
+// value). Stops come from SearchOptions::expansion_limit (deterministic).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -65,7 +65,7 @@ TEST(ReplanBasePolicy, GreedyIncumbentLoopsOnThePlateau) {
   EXPECT_EQ(r.estimate.runs, 200u);
   EXPECT_EQ(r.estimate.goal_runs, 0u);
   EXPECT_EQ(r.estimate.truncated_runs, 200u);  // switching lanes until the horizon
-  EXPECT_EQ(r.estimate.pilot_runs_greedy, 0u);
+  EXPECT_EQ(r.estimate.replans, 0u);
 }
 
 TEST(ReplanBasePolicy, ReplanningReachesTheGoalWhereTheGreedyIncumbentLoops) {
@@ -76,10 +76,7 @@ TEST(ReplanBasePolicy, ReplanningReachesTheGoalWhereTheGreedyIncumbentLoops) {
   EXPECT_TRUE(std::isnan(r.expected_cost));
   const RolloutEstimate& e = r.estimate;
   EXPECT_EQ(e.policy, "replan");
-  EXPECT_EQ(e.pilot_runs_greedy, 50u);
-  EXPECT_EQ(e.pilot_goal_runs_greedy, 0u);
-  EXPECT_EQ(e.pilot_runs_replan, 50u);
-  EXPECT_EQ(e.pilot_goal_runs_replan, 50u);
+  EXPECT_FALSE(e.greedy_nominal_reaches_goal);  // it switches lanes back and forth
   ASSERT_EQ(e.runs, 400u);
   EXPECT_EQ(e.goal_runs, 400u);
   EXPECT_EQ(e.goal_probability, 1.0);
@@ -101,22 +98,23 @@ TEST(ReplanBasePolicy, ReplanningReachesTheGoalWhereTheGreedyIncumbentLoops) {
   EXPECT_EQ(r.plan_labels_by_chain_state[0], "forward");
 }
 
-// The estimate's runs are drawn from their own streams: the number of pilot runs (which only
-// decides the policy) does not change them, and the same seed gives the same estimate.
-TEST(ReplanBasePolicy, EstimateDoesNotDependOnThePilotRuns) {
-  SearchOptions a = stop_after(4, 300, 11), b = a;
-  b.replan_pilot_runs = 7;
-  const auto ra = search_lanes(15, a), rb = search_lanes(15, b), ra2 = search_lanes(15, a);
+// The choice of policy uses no random draws: every seed gets the replanner, the same seed the
+// same estimate, another seed other runs.
+TEST(ReplanBasePolicy, ChoiceDoesNotDependOnTheSeedAndTheEstimateDoes) {
+  const SearchOptions a = stop_after(4, 300, 11);
+  const auto ra = search_lanes(15, a), ra2 = search_lanes(15, a);
   ASSERT_EQ(ra.estimate.policy, "replan");
-  ASSERT_EQ(rb.estimate.policy, "replan");
-  EXPECT_EQ(rb.estimate.pilot_runs_replan, 7u);
-  EXPECT_EQ(ra.estimate.expected_cost, rb.estimate.expected_cost);
-  EXPECT_EQ(ra.estimate.cost_std, rb.estimate.cost_std);
   EXPECT_EQ(ra.estimate.expected_cost, ra2.estimate.expected_cost);
+  EXPECT_EQ(ra.estimate.cost_std, ra2.estimate.cost_std);
   EXPECT_EQ(ra.message, ra2.message);
-  SearchOptions c = a;
-  c.seed = 12;
-  EXPECT_NE(search_lanes(15, c).estimate.expected_cost, ra.estimate.expected_cost);
+  for (const std::uint64_t seed : {12, 13, 14}) {
+    SearchOptions c = a;
+    c.seed = seed;
+    const auto rc = search_lanes(15, c);
+    EXPECT_EQ(rc.estimate.policy, "replan") << seed;
+    EXPECT_EQ(rc.lower_bound, ra.lower_bound) << seed;
+    EXPECT_NE(rc.estimate.expected_cost, ra.estimate.expected_cost) << seed;
+  }
 }
 
 // A replanning heuristic of its own guides the searches (an exact one: each plan search expands
@@ -133,26 +131,23 @@ TEST(ReplanBasePolicy, ReplanHeuristicGuidesTheSearchAndMarksDeadStates) {
   ASSERT_EQ(r.estimate.policy, "replan") << r.message;
   EXPECT_EQ(r.estimate.goal_runs, 200u);
   EXPECT_LE(r.estimate.replan_expansions, r.estimate.replans * static_cast<std::size_t>(n));
-  // Every state dead for the replanner: each of its runs ends at once as a dead end, at cost D;
-  // the greedy incumbent's runs (none reaching the goal either) loop until the horizon and cost
-  // 500 + D, so on equal goal rates the cheaper replanner is estimated.
+  // Every state dead for the replanner: no plan from the initial state, so the greedy incumbent
+  // is estimated (and the message says why).
   const Heuristic none = [](StateId) { return INFINITY; };
   so.replan_heuristic = &none;
-  SolveOptions o;
-  const auto d = search(m, zero, o, so);
-  EXPECT_EQ(d.estimate.pilot_goal_runs_greedy, 0u);
-  EXPECT_EQ(d.estimate.pilot_goal_runs_replan, 0u);
-  EXPECT_EQ(d.estimate.policy, "replan");
-  EXPECT_EQ(d.estimate.dead_end_runs, 200u);
-  EXPECT_EQ(d.estimate.expected_cost, o.dead_end_penalty);
+  const auto d = search(m, zero, SolveOptions{}, so);
+  EXPECT_EQ(d.estimate.policy, "greedy");
+  EXPECT_EQ(d.estimate.replans, 1u);
+  EXPECT_EQ(d.estimate.goal_runs, 0u);
+  EXPECT_NE(d.message.find("found no plan"), std::string::npos) << d.message;
 }
 
 TEST(ReplanBasePolicy, SearchGivingUpFallsBackToTheGreedyAction) {
   SearchOptions so = stop_after(4, 100);
   so.replan_expansion_limit = 1;  // too small to find any plan of 20 steps
   const auto r = search_lanes(20, so);
-  EXPECT_EQ(r.estimate.pilot_goal_runs_replan, 0u);  // the greedy action: switching lanes
-  EXPECT_GT(r.estimate.replans_failed, 0u);
+  EXPECT_EQ(r.estimate.replans, 1u);
+  EXPECT_EQ(r.estimate.replans_failed, 1u);
   EXPECT_EQ(r.estimate.policy, "greedy");
   EXPECT_EQ(r.estimate.goal_runs, 0u);
 }

@@ -96,3 +96,33 @@ TEST(PlannerReplan, NegativeCostsWithoutExplicitModelGiveAnEstimatedReplanningPo
                    strict);
   EXPECT_THROW(q.solve(1.0), riskplan::mdp::StateLimitExceeded);
 }
+
+// ippc2006 blocksworld p07 stopped after 30 expansions: the greedy incumbent on the lower bounds
+// never reaches the goal (it loops on their plateau until the horizon); determinization
+// replanning, chosen as the greedy nominal path does not reach the goal, reaches it in every run. The status stays estimated and
+// the lower bound is the search's, whichever policy is estimated.
+TEST(PlannerReplan, ReplanningReachesTheGoalWhereTheGreedyIncumbentDoesNot) {
+  const std::string bw = kData + "/ippc/ippc2006-blocksworld/";
+  PlannerOptions o;
+  o.method = riskplan::ppddl::SolveMethod::Search;
+  o.search.anytime = true;
+  o.search.expansion_limit = 30;
+  o.search.rollouts = 40;
+  o.search.rollout_horizon = 300;
+  o.search.seed = 5;
+  o.search.time_limit_s = 60;  // a regression fails instead of hanging
+  PlannerOptions greedy_only = o;
+  greedy_only.search.replan = false;
+  auto g = Planner::from_files({bw + "domain.pddl", bw + "p07.pddl"}, greedy_only).solve(1.0);
+  auto r = Planner::from_files({bw + "domain.pddl", bw + "p07.pddl"}, o).solve(1.0);
+  ASSERT_EQ(g.status, SearchStatus::Estimated) << g.message;
+  ASSERT_EQ(r.status, SearchStatus::Estimated) << r.message;
+  EXPECT_EQ(g.estimate.policy, "greedy");
+  EXPECT_EQ(g.estimate.goal_runs, 0u);
+  EXPECT_EQ(r.estimate.policy, "replan");
+  EXPECT_FALSE(r.estimate.greedy_nominal_reaches_goal);
+  EXPECT_EQ(r.estimate.goal_runs, 40u);
+  EXPECT_EQ(r.lower_bound, g.lower_bound);
+  EXPECT_LE(r.lower_bound, r.estimate.expected_cost_ci.high);
+  EXPECT_FALSE(r.plan.empty());
+}

@@ -35,8 +35,8 @@
 /// - SearchResult::estimate (when SearchOptions::rollouts > 0, for every anytime stop, Bounded
 ///   ones too): seeded Monte Carlo runs of the incumbent with confidence intervals;
 /// - Estimated stops may instead estimate a determinization-replanning policy (SearchOptions::
-///   replan), when pilot runs on separate streams show it reaching the goal more often than the
-///   greedy incumbent, which on lower-bound values often loops on plateaus. The status stays
+///   replan) where the greedy incumbent's nominal path does not reach the goal (on lower-bound
+///   values it often loops on plateaus). The status stays
 ///   Estimated; the chain then holds the replanner's nominal execution (its plan from the
 ///   initial state along the planned outcomes), the states off it without a choice.
 
@@ -107,13 +107,14 @@ struct SearchOptions {
   /// searches at larger gammas: the certainty equivalent does not decrease as gamma does, so a
   /// lower bound at gamma' >= gamma is one at gamma. Not owned.
   const std::vector<double>* lower_floor = nullptr;
-  /// Anytime stops whose incumbent is not bounded, with rollouts > 0: a second base policy is
-  /// tried, determinization replanning (FF-Replan style): from the current state, a greedy
-  /// best-first search on the all-outcome determinization (every outcome of every action is a
-  /// deterministic action; guided by replan_heuristic) finds a plan; the run follows it and plans
-  /// again from the state an outcome leads to when it is not the planned one. Which of the two
-  /// policies is estimated is decided on replan_pilot_runs pilot runs of each, drawn from streams
-  /// of their own (the estimate's runs are not reused for the choice, so it stays unbiased).
+  /// Anytime stops whose incumbent is not bounded, with rollouts > 0: a second base policy may be
+  /// estimated instead, determinization replanning (FF-Replan style): from the current state, a
+  /// greedy best-first search on the all-outcome determinization (every outcome of every action
+  /// is a deterministic action; guided by replan_heuristic) finds a plan; the run follows it and
+  /// plans again from the state an outcome leads to when it is not the planned one. The choice
+  /// uses no random draws (so the estimate's runs play no part in it): the replanner is taken
+  /// when the greedy incumbent's nominal path (most likely outcomes) does not reach the goal and
+  /// the replanner finds a plan from the initial state (within a quarter of the incumbent budget).
   bool replan = true;
   /// Heuristic (cost units, need not be admissible; +infinity: no goal reachable, the run ends
   /// there as in a dead end) that guides the replanner; null: the search's heuristic. Not owned.
@@ -121,10 +122,6 @@ struct SearchOptions {
   /// States one replanning search may expand before it gives up (the run then takes the greedy
   /// incumbent's action there). Must be > 0 when replan is set.
   std::size_t replan_expansion_limit = 5'000;
-  /// Pilot runs of each base policy that decide which one is estimated: the greedy incumbent is
-  /// kept when all its pilot runs reach the goal, else the replanner is taken when its pilot
-  /// goal rate is higher, or equal with a lower mean cost (0: no pilot, the greedy incumbent).
-  std::size_t replan_pilot_runs = 50;
   /// Throws std::invalid_argument naming the field (epsilon, state_limit, time_limit_s,
   /// rollout_horizon, incumbent_time_limit_s, replan_expansion_limit).
   void validate() const;
@@ -175,10 +172,9 @@ struct RolloutEstimate {
   /// one-step lookahead outside it) or "replan" (determinization replanning, see
   /// SearchOptions::replan; it takes the greedy action where a replanning search gives up).
   std::string policy = "greedy";
-  /// Pilot runs (SearchOptions::replan_pilot_runs) of the greedy incumbent and of the replanner
-  /// that reached the goal, out of pilot_runs_greedy / pilot_runs_replan completed (0: not run).
-  std::size_t pilot_runs_greedy = 0, pilot_goal_runs_greedy = 0;
-  std::size_t pilot_runs_replan = 0, pilot_goal_runs_replan = 0;
+  /// Whether the greedy incumbent's nominal path reaches the goal (checked at Estimated stops
+  /// with SearchOptions::replan; when it does not, the replanner is tried).
+  bool greedy_nominal_reaches_goal = false;
   /// Replanning searches run (each from a distinct state; plans are cached per state), those
   /// that found no plan within SearchOptions::replan_expansion_limit, and their expansions.
   std::size_t replans = 0, replans_failed = 0, replan_expansions = 0;
