@@ -896,13 +896,21 @@ struct Replanner {
       std::uint32_t action;
     };
     std::vector<GNode> g{{s, ~std::uint32_t{0}, 0}};
-    using Entry = std::pair<double, std::uint32_t>;  // (h, generation index): FIFO among equal h
+    // Deferred evaluation (as in Fast Downward's lazy search): a node enters the open list with
+    // its parent's heuristic and gets its own when it is taken out, so each expansion costs one
+    // heuristic evaluation rather than one per successor.
+    using Entry = std::pair<double, std::uint32_t>;  // (parent's h, generation index): FIFO among equal h
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
     seen(s);
-    open.push({hv(s), 0});
+    open.push({0.0, 0});
     std::int32_t result = kNoPlan;
     std::uint32_t goal_node = ~std::uint32_t{0};
     std::size_t exp = 0;
+    struct Count {  // the expansions count also when the incumbent budget ends the search
+      std::size_t& total;
+      std::size_t& n;
+      ~Count() { total += n; }
+    } count{expansions, exp};
     while (!open.empty() && goal_node == ~std::uint32_t{0}) {
       const std::uint32_t i = open.top().second;
       open.pop();
@@ -910,13 +918,12 @@ struct Replanner {
         result = kGaveUp;
         break;
       }
-      if (use_deadline && (exp & 15) == 0 && std::chrono::steady_clock::now() > until) {
-        expansions += exp;
-        return kTimedOut;
-      }
+      if (use_deadline && (exp & 15) == 0 && std::chrono::steady_clock::now() > until) return kTimedOut;
       ++exp;
       S.check_incumbent_time();
       const StateId x = g[i].s;
+      const double hx = hv(x);
+      if (hx == kInf || S.known_dead(x)) continue;  // no goal from there
       const std::size_t na = model.num_actions(x);
       for (std::size_t a = 0; a < na && goal_node == ~std::uint32_t{0}; ++a) {
         model.outcomes(x, a, buf);
@@ -928,13 +935,10 @@ struct Replanner {
             goal_node = j;
             break;
           }
-          const double hvt = hv(o.target);
-          if (hvt == kInf || S.known_dead(o.target)) continue;  // no goal from there
-          open.push({hvt, j});
+          open.push({hx, j});
         }
       }
     }
-    expansions += exp;
     if (goal_node != ~std::uint32_t{0}) {
       std::vector<Step> plan;
       for (std::uint32_t j = goal_node; g[j].parent != ~std::uint32_t{0}; j = g[j].parent)
@@ -1102,11 +1106,13 @@ void summarize(const Search& S, const RunTally& tally, RolloutEstimate& est) {
 
 /// Whether the greedy incumbent's nominal path (the most likely outcome at each step, as in the
 /// plan shown) reaches the goal within the horizon without coming back to a state it visited.
-bool greedy_nominal_reaches_goal(Search& S, StateId s0) {
+/// With @p timed, a walk still going at @p until counts as not reaching it.
+bool greedy_nominal_reaches_goal(Search& S, StateId s0, bool timed, std::chrono::steady_clock::time_point until) {
   std::vector<std::uint8_t> on_path;
   StateId s = s0;
   for (std::size_t step = 0; step <= S.so.rollout_horizon; ++step) {
     if (S.nodes[s].goal) return true;
+    if (timed && std::chrono::steady_clock::now() > until) return false;
     if (s >= on_path.size()) on_path.resize(static_cast<std::size_t>(s) + 1, 0);
     if (on_path[s] || S.ends_dead(s)) return false;
     on_path[s] = 1;
@@ -1294,16 +1300,20 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
     GreedyWalker greedy{S};
     // Not bounded: which policy the runs follow is decided without random draws, so the
     // estimate's runs play no part in the choice: the greedy incumbent when its nominal path
-    // (most likely outcomes) reaches the goal, else the replanner when it finds a plan from the
-    // initial state (within a quarter of the incumbent budget left).
+    // (most likely outcomes) reaches the goal (within a quarter of the incumbent budget left),
+    // else the replanner when it finds a plan from the initial state (within half of what is
+    // left then).
     if (!bounded && so.replan) {
       try {
-        est.greedy_nominal_reaches_goal = greedy_nominal_reaches_goal(S, s0);
+        auto share = [&](int divisor) {
+          const auto now = Clock::now();
+          return timed ? now + (deadline - now) / divisor : now;
+        };
+        est.greedy_nominal_reaches_goal = greedy_nominal_reaches_goal(S, s0, timed, share(4));
         if (!est.greedy_nominal_reaches_goal) {
           replanner = std::make_unique<Replanner>(S, so.replan_heuristic ? *so.replan_heuristic : S.h,
                                                   so.replan_expansion_limit);
-          const auto now = Clock::now();
-          use_replan = replanner->plan_from(s0, timed, timed ? now + (deadline - now) / 4 : now) >= 0;
+          use_replan = replanner->plan_from(s0, timed, share(2)) >= 0;
         }
       } catch (const StateLimitExceeded&) {
         est.state_limited = true;

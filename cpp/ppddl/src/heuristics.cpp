@@ -351,7 +351,9 @@ struct LandmarkPool {
 /// One heuristic evaluator with its scratch buffers.
 class Evaluator {
  public:
-  Evaluator(std::shared_ptr<const RelaxedTask> task, GroundModel::Impl& model, HeuristicKind kind, double gamma)
+  /// @p cost_offset (HAdd and FF only) is added to every action's cost (after max(c, 0)).
+  Evaluator(std::shared_ptr<const RelaxedTask> task, GroundModel::Impl& model, HeuristicKind kind, double gamma,
+            double cost_offset = 0.0)
       : t_(std::move(task)), m_(model), kind_(kind) {
     cost_.resize(t_->num_facts);
     unit_val_.resize(t_->units.size());
@@ -366,7 +368,7 @@ class Evaluator {
     lm_sum_.assign(t_->owner_cost.size(), 0.0);
     base_cost_ = t_->costs_for(gamma);
     if (kind == HeuristicKind::HAdd || kind == HeuristicKind::FF)
-      for (auto& c : base_cost_) c = std::max(c, 0.0);
+      for (auto& c : base_cost_) c = std::max(c, 0.0) + cost_offset;
   }
 
   /// Of the last LM-cut evaluation: total cost of its landmarks that contain action @p owner.
@@ -888,6 +890,15 @@ mdp::Heuristic GroundModel::heuristic(HeuristicKind kind, double gamma) {
   auto eval = std::make_shared<Evaluator>(m.relaxed, m, kind, gamma);
   auto cached = std::make_shared<CachedHeuristic>(std::move(eval), m);
   if (kind == HeuristicKind::LmCut) return mdp::BoundedHeuristic{cached};
+  return [cached](mdp::StateId s) { return cached->value(s); };
+}
+
+mdp::Heuristic GroundModel::replan_heuristic() {
+  Impl& m = *impl_;
+  m.ensure_initialized();
+  if (!m.relaxed) m.relaxed = std::make_shared<RelaxedTask>(m);
+  auto eval = std::make_shared<Evaluator>(m.relaxed, m, HeuristicKind::FF, 1.0, 1.0);
+  auto cached = std::make_shared<CachedHeuristic>(std::move(eval), m);
   return [cached](mdp::StateId s) { return cached->value(s); };
 }
 

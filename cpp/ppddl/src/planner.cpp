@@ -153,7 +153,7 @@ struct Planner::Impl {
   std::string explicit_failure;        // why the last explicit build failed
   Timings setup;
   std::map<double, mdp::Heuristic> heuristics;  // per gamma (their caches persist across solves)
-  mdp::Heuristic replan_heuristic;  // FF, for the replanning base policy of anytime stops (on first use)
+  mdp::Heuristic replan_heuristic;  // GroundModel::replan_heuristic(), for the replanning base policy (on first use)
   std::vector<std::pair<mdp::StateId, double>> last_search_lower;  // of the last completed search
 };
 
@@ -371,9 +371,9 @@ PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
     hit = impl_->heuristics.emplace(so.gamma, impl_->model->heuristic(opt.heuristic, so.gamma)).first;
   mdp::SearchOptions search_options = opt.search;
   if (search_options.anytime && search_options.replan && !search_options.replan_heuristic) {
-    // The replanning base policy of anytime stops is guided by FF (informative, not admissible,
-    // which a greedy best-first search does not need).
-    if (!impl_->replan_heuristic) impl_->replan_heuristic = impl_->model->heuristic(HeuristicKind::FF);
+    // The replanning base policy of anytime stops is guided by FF with every action costing at
+    // least 1 (informative, not admissible, which a greedy best-first search does not need).
+    if (!impl_->replan_heuristic) impl_->replan_heuristic = impl_->model->replan_heuristic();
     search_options.replan_heuristic = &impl_->replan_heuristic;
   }
   const mdp::SearchResult r = mdp::search(*impl_->model, hit->second, so, search_options);
@@ -407,7 +407,7 @@ PlanResult Planner::solve_by_replanning(const mdp::SolveOptions& so, const std::
   out.gamma = so.gamma;
   out.timings = impl_->setup;
   const auto t0 = Clock::now();
-  if (!impl_->replan_heuristic) impl_->replan_heuristic = impl_->model->heuristic(HeuristicKind::FF);
+  if (!impl_->replan_heuristic) impl_->replan_heuristic = impl_->model->replan_heuristic();
   const mdp::SearchResult r = mdp::estimate_by_replanning(*impl_->model, impl_->replan_heuristic, so, opt.search);
   out.explicit_model = false;
   out.status = r.status;

@@ -117,9 +117,9 @@ TEST(ReplanBasePolicy, ChoiceDoesNotDependOnTheSeedAndTheEstimateDoes) {
   }
 }
 
-// A replanning heuristic of its own guides the searches (an exact one: each plan search expands
-// only the states of its plan), and +infinity marks states the runs end in as dead ends.
-TEST(ReplanBasePolicy, ReplanHeuristicGuidesTheSearchAndMarksDeadStates) {
+// A replanning heuristic of its own is the one the plan searches use, and +infinity marks states
+// from which no plan is searched (dead for the runs).
+TEST(ReplanBasePolicy, ReplanHeuristicIsUsedAndMarksDeadStates) {
   const int n = 12;
   Lanes m(n);
   const Heuristic zero = [](StateId) { return 0.0; };
@@ -130,7 +130,9 @@ TEST(ReplanBasePolicy, ReplanHeuristicGuidesTheSearchAndMarksDeadStates) {
   const auto r = search(m, zero, SolveOptions{}, so);
   ASSERT_EQ(r.estimate.policy, "replan") << r.message;
   EXPECT_EQ(r.estimate.goal_runs, 200u);
-  EXPECT_LE(r.estimate.replan_expansions, r.estimate.replans * static_cast<std::size_t>(n));
+  // A plan search from position i takes at most 2 (n - i) states from its open list: each
+  // position on lane 0 and its lane-1 neighbour, which the heuristic finds dead.
+  EXPECT_LE(r.estimate.replan_expansions, 2 * static_cast<std::size_t>(n) * r.estimate.replans);
   // Every state dead for the replanner: no plan from the initial state, so the greedy incumbent
   // is estimated (and the message says why).
   const Heuristic none = [](StateId) { return INFINITY; };

@@ -114,12 +114,14 @@ struct SearchOptions {
   /// plans again from the state an outcome leads to when it is not the planned one. The choice
   /// uses no random draws (so the estimate's runs play no part in it): the replanner is taken
   /// when the greedy incumbent's nominal path (most likely outcomes) does not reach the goal and
-  /// the replanner finds a plan from the initial state (within a quarter of the incumbent budget).
+  /// the replanner finds a plan from the initial state (with SearchOptions::incumbent_time_limit_s:
+  /// the nominal path gets a quarter of what is left of it, the plan search half of the rest).
   bool replan = true;
   /// Heuristic (cost units, need not be admissible; +infinity: no goal reachable, the run ends
   /// there as in a dead end) that guides the replanner; null: the search's heuristic. Not owned.
   const Heuristic* replan_heuristic = nullptr;
-  /// States one replanning search may expand before it gives up (the run then takes the greedy
+  /// States one replanning search may take from its open list (each is evaluated, and expanded
+  /// unless the heuristic finds it dead) before it gives up (the run then takes the greedy
   /// incumbent's action there). Must be > 0 when replan is set.
   std::size_t replan_expansion_limit = 5'000;
   /// Throws std::invalid_argument naming the field (epsilon, state_limit, time_limit_s,

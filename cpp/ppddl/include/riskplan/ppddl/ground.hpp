@@ -138,6 +138,12 @@ class GroundModel : public mdp::ImplicitModel {
   /// lower bound on W(s) / lambda (lambda = -ln gamma), the certainty-equivalent cost to go,
   /// which is tighter than the expected-cost bound where actions repeat (e.g. retries).
   mdp::Heuristic heuristic(HeuristicKind kind, double gamma);
+  /// The guide of the replanning base policy (mdp::SearchOptions::replan_heuristic): FF on the
+  /// all-outcome determinization with every action's cost raised to max(c, 0) + 1, so that
+  /// zero-cost actions (reward models that pay only at the goal) do not leave it blind on
+  /// plateaus. Not admissible, not a bound on anything; +infinity for relaxed dead ends. Same
+  /// lifetime and threading rules as heuristic().
+  mdp::Heuristic replan_heuristic();
 
   /// The true non-constant atoms of @p s, e.g. "(at auv finalpoint)", in atom order.
   std::vector<std::string> true_atoms(mdp::StateId s);
