@@ -845,6 +845,10 @@ struct Replanner {
   std::vector<std::int32_t> plan_of;  // per model state: index into plans, or kUnknown / kNoPlan / kGaveUp
   std::vector<double> hval;           // per model state: hr, NaN until computed
   std::size_t searches = 0, failed = 0, expansions = 0;
+  // A plan search during the runs still going at walk_until (when walk_timed) ends the run
+  // (IncumbentTimeUp), uncached.
+  bool walk_timed = false;
+  std::chrono::steady_clock::time_point walk_until{};
   // The current run: following plans[cur] at step idx (cur < 0: none).
   std::int32_t cur = -1;
   std::size_t idx = 0;
@@ -961,7 +965,8 @@ struct Replanner {
     if (cur >= 0 && idx < plans[static_cast<std::size_t>(cur)].size() && plans[static_cast<std::size_t>(cur)][idx].s == s) {
       on_plan = true;
     } else {
-      const std::int32_t p = plan_from(s);
+      const std::int32_t p = plan_from(s, walk_timed, walk_until);
+      if (p == kTimedOut) throw IncumbentTimeUp{};
       if (p == kNoPlan) return false;  // no outcome sequence reaches the goal: dead
       if (p >= 0) {
         cur = p;
@@ -1289,7 +1294,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   }
   RolloutEstimate& est = out.estimate;
   std::unique_ptr<Replanner> replanner;
-  bool use_replan = false;
+  bool use_replan = false, replan_too_slow = false;
   if (so.rollouts > 0) {
     est.requested = so.rollouts;
     est.horizon = so.rollout_horizon;
@@ -1321,8 +1326,35 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
       }
     }
     if (use_replan) {
-      est.policy = "replan";
-      summarize(S, simulate(S, *replanner, s0, so.rollouts, main_stream, timed, deadline), est);
+      // The replanner's runs get half of the budget left; when none of them finishes in it (a
+      // plan search per deviation can be slow), the greedy incumbent's runs get the rest.
+      const auto now = Clock::now();
+      replanner->walk_timed = timed;
+      replanner->walk_until = timed ? now + (deadline - now) / 2 : now;
+      RunTally tally = simulate(S, *replanner, s0, so.rollouts, main_stream, timed, replanner->walk_until);
+      if (tally.runs() > 0 && tally.runs() < so.rollouts && tally.time_limited && !tally.state_limited) {
+        // Runs finish: the rest of the budget for the rest of them (the run cut at the half is
+        // run again from its start, the same draws and, plans being cached, the same steps).
+        replanner->walk_until = deadline;
+        const std::size_t k = tally.runs();
+        const RunTally more = simulate(S, *replanner, s0, so.rollouts - k,
+                                       [&](std::size_t run) { return run_stream(so.seed, run + k); }, timed, deadline);
+        tally.costs.insert(tally.costs.end(), more.costs.begin(), more.costs.end());
+        tally.goal += more.goal;
+        tally.dead += more.dead;
+        tally.truncated += more.truncated;
+        tally.left += more.left;
+        tally.time_limited = more.time_limited;
+        tally.state_limited = more.state_limited;
+      }
+      if (tally.runs() == 0 && timed) {
+        replan_too_slow = true;
+        use_replan = false;
+        tally = simulate(S, greedy, s0, so.rollouts, main_stream, timed, deadline);
+      } else {
+        est.policy = "replan";
+      }
+      summarize(S, tally, est);
     } else {
       summarize(S, simulate(S, greedy, s0, so.rollouts, main_stream, timed, deadline), est);
     }
@@ -1402,6 +1434,9 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   }
   if (e.policy == "replan")
     m << "; the runs follow the determinization replanner (the greedy incumbent's nominal path does not reach the goal)";
+  else if (replan_too_slow)
+    m << "; the greedy incumbent's nominal path does not reach the goal, but no run of the determinization replanner "
+         "finished in half of the incumbent budget left, so the runs follow the greedy incumbent";
   else if (replanner)
     m << "; the greedy incumbent's nominal path does not reach the goal and the replanner found no plan from the "
          "initial state in time, so the runs follow the greedy incumbent";

@@ -115,7 +115,9 @@ struct SearchOptions {
   /// uses no random draws (so the estimate's runs play no part in it): the replanner is taken
   /// when the greedy incumbent's nominal path (most likely outcomes) does not reach the goal and
   /// the replanner finds a plan from the initial state (with SearchOptions::incumbent_time_limit_s:
-  /// the nominal path gets a quarter of what is left of it, the plan search half of the rest).
+  /// the nominal path gets a quarter of what is left of it, the plan search half of the rest, the
+  /// replanner's runs half of what is left then; when none of them finishes in it, the greedy
+  /// incumbent's runs get the rest).
   bool replan = true;
   /// Heuristic (cost units, need not be admissible; +infinity: no goal reachable, the run ends
   /// there as in a dead end) that guides the replanner; null: the search's heuristic. Not owned.
