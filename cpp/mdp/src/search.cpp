@@ -1142,9 +1142,8 @@ void replan_nominal_chain(Search& S, Replanner& R, StateId s0, bool timed, std::
   try {
     StateId s = s0;
     for (std::size_t step = 0; step < std::max<std::size_t>(so.rollout_horizon, 1); ++step) {
-      if (timed && std::chrono::steady_clock::now() > until) break;
       if (nominal.count(s) || R.end_at(s) != 0) break;
-      const std::int32_t p = R.plan_from(s);
+      const std::int32_t p = R.plan_from(s, timed, until);  // cached plans need no time
       if (p < 0) break;
       for (const auto& st : R.plans[static_cast<std::size_t>(p)]) {
         if (nominal.count(st.s)) break;
