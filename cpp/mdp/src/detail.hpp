@@ -8,8 +8,13 @@
 #include <vector>
 
 #include "riskplan/mdp/evaluate.hpp"
+#include "riskplan/mdp/graph.hpp"
 
 namespace riskplan::mdp::detail {
+
+/// strongly_connected_components(m) and prob0_max(m) (into @p p0) in one pass: each component's
+/// goal reachability is decided as Tarjan completes it, while its rows are still in cache.
+SccDecomposition scc_and_prob0(const ExplicitMdp& m, std::vector<std::uint8_t>& p0);
 
 /// evaluate_policy() with a precomputed prob0_max(m) (nullptr: computed here).
 PolicyEvaluation evaluate_policy_p0(const ExplicitMdp& m, const Policy& policy, double gamma,
@@ -29,8 +34,14 @@ struct Components {
 /// Iterative Tarjan. eb(v)/ee(v): edge index range of v; et(e): target (negative = skip edge);
 /// active(v): whether v takes part. The work stacks are arrays sized once (each node is on each
 /// at most once), and each frame keeps its edge range, so the edge loop reads no bounds again.
-template <class EB, class EE, class ET, class Active>
-Components tarjan(std::uint32_t n, EB eb, EE ee, ET et, Active active) {
+/// @p on_component(id, first, last, comp), optional: called as each component is completed, with
+/// its nodes [first, last) and the component array so far (their entries set, and those of every
+/// component they lead to, all completed before).
+struct NoComponentHook {
+  void operator()(std::uint32_t, const std::uint32_t*, const std::uint32_t*, const std::uint32_t*) const {}
+};
+template <class EB, class EE, class ET, class Active, class OnComponent = NoComponentHook>
+Components tarjan(std::uint32_t n, EB eb, EE ee, ET et, Active active, OnComponent on_component = OnComponent{}) {
   Components out;
   out.comp.assign(n, kNone);
   out.nodes.resize(n);
@@ -74,12 +85,14 @@ Components tarjan(std::uint32_t n, EB eb, EE ee, ET et, Active active) {
       if (low[v] == index[v]) {
         const auto id = static_cast<std::uint32_t>(out.size());
         std::uint32_t u;
+        const std::size_t first = nn;
         do {
           u = stack[--sp];
           comp[u] = id;
           out.nodes[nn++] = u;
         } while (u != v);
         out.begin.push_back(static_cast<std::uint32_t>(nn));
+        on_component(id, out.nodes.data() + first, out.nodes.data() + nn, comp);
       }
       --cp;
       if (cp > 0) {

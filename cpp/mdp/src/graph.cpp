@@ -57,6 +57,49 @@ SccDecomposition strongly_connected_components(const ExplicitMdp& m, const std::
   return out;
 }
 
+namespace detail {
+SccDecomposition scc_and_prob0(const ExplicitMdp& m, std::vector<std::uint8_t>& p0) {
+  const auto n = static_cast<std::uint32_t>(m.num_states());
+  std::vector<std::uint8_t> reach;  // per component: reaches the goal
+  reach.reserve(n);
+  const auto* sb = m.state_begin.data();
+  const auto* cb = m.choice_begin.data();
+  const StateId* target = m.target.data();
+  auto eb = [&](std::uint32_t v) -> std::uint64_t { return cb[sb[v]]; };
+  auto ee = [&](std::uint32_t v) -> std::uint64_t { return cb[sb[v + 1]]; };
+  auto et = [&](std::uint64_t t) -> std::int64_t { return target[t]; };
+  // As in prob0_max(m, scc): a component reaches the goal iff it holds a goal state or a
+  // transition into an earlier component that does.
+  auto on_component = [&](std::uint32_t id, const std::uint32_t* first, const std::uint32_t* last,
+                          const std::uint32_t* comp) {
+    std::uint8_t r = 0;
+    for (const std::uint32_t* it = first; it != last && !r; ++it) {
+      const StateId s = *it;
+      if (m.is_goal(s)) {
+        r = 1;
+        break;
+      }
+      for (auto t = cb[sb[s]], t1 = cb[sb[s + 1]]; t < t1; ++t) {
+        const std::uint32_t cx = comp[target[t]];
+        if (cx < id && reach[cx]) {
+          r = 1;
+          break;
+        }
+      }
+    }
+    reach.push_back(r);
+  };
+  auto c = tarjan(n, eb, ee, et, [](std::uint32_t) { return true; }, on_component);
+  p0.resize(n);
+  for (std::uint32_t s = 0; s < n; ++s) p0[s] = !reach[c.comp[s]];
+  SccDecomposition out;
+  out.component = std::move(c.comp);
+  out.begin = std::move(c.begin);
+  out.states.assign(c.nodes.begin(), c.nodes.end());
+  return out;
+}
+}  // namespace detail
+
 namespace {
 // Reverse graph: for each state, the transitions entering it (by transition index) and the
 // owner state of each transition.

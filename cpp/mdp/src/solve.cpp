@@ -2396,8 +2396,7 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
   SccDecomposition whole;
   const bool share_scc = !prep && opt.dead_ends != DeadEndMode::MaxProb && !warm_lower;
   if (share_scc) {
-    whole = strongly_connected_components(m);
-    p0_own = prob0_max(m, whole);
+    whole = detail::scc_and_prob0(m, p0_own);
   } else if (!prep) {
     p0_own = prob0_max(m);
   }
