@@ -57,6 +57,26 @@ SccDecomposition strongly_connected_components(const ExplicitMdp& m, const std::
   return out;
 }
 
+namespace {
+/// Whether the component @p id with members [first, last) reaches the goal: it holds a goal state
+/// or a transition into an earlier component that does (components come successors first, and
+/// the members of one reach each other). @p comp: component per state; @p reach: per earlier component.
+template <class It>
+std::uint8_t component_reaches_goal(const ExplicitMdp& m, std::uint32_t id, It first, It last,
+                                    const std::uint32_t* comp, const std::vector<std::uint8_t>& reach) {
+  for (It it = first; it != last; ++it) {
+    const StateId s = *it;
+    if (m.is_goal(s)) return 1;
+    const auto t1 = m.choice_begin[m.state_begin[s + 1]];
+    for (auto t = m.choice_begin[m.state_begin[s]]; t < t1; ++t) {
+      const std::uint32_t cx = comp[m.target[t]];
+      if (cx < id && reach[cx]) return 1;
+    }
+  }
+  return 0;
+}
+}  // namespace
+
 namespace detail {
 SccDecomposition scc_and_prob0(const ExplicitMdp& m, std::vector<std::uint8_t>& p0) {
   const auto n = static_cast<std::uint32_t>(m.num_states());
@@ -68,27 +88,8 @@ SccDecomposition scc_and_prob0(const ExplicitMdp& m, std::vector<std::uint8_t>& 
   auto eb = [&](std::uint32_t v) -> std::uint64_t { return cb[sb[v]]; };
   auto ee = [&](std::uint32_t v) -> std::uint64_t { return cb[sb[v + 1]]; };
   auto et = [&](std::uint64_t t) -> std::int64_t { return target[t]; };
-  // As in prob0_max(m, scc): a component reaches the goal iff it holds a goal state or a
-  // transition into an earlier component that does.
   auto on_component = [&](std::uint32_t id, const std::uint32_t* first, const std::uint32_t* last,
-                          const std::uint32_t* comp) {
-    std::uint8_t r = 0;
-    for (const std::uint32_t* it = first; it != last && !r; ++it) {
-      const StateId s = *it;
-      if (m.is_goal(s)) {
-        r = 1;
-        break;
-      }
-      for (auto t = cb[sb[s]], t1 = cb[sb[s + 1]]; t < t1; ++t) {
-        const std::uint32_t cx = comp[target[t]];
-        if (cx < id && reach[cx]) {
-          r = 1;
-          break;
-        }
-      }
-    }
-    reach.push_back(r);
-  };
+                          const std::uint32_t* comp) { reach.push_back(component_reaches_goal(m, id, first, last, comp, reach)); };
   auto c = tarjan(n, eb, ee, et, [](std::uint32_t) { return true; }, on_component);
   p0.resize(n);
   for (std::uint32_t s = 0; s < n; ++s) p0[s] = !reach[c.comp[s]];
@@ -157,29 +158,12 @@ std::vector<std::uint8_t> prob0_max(const ExplicitMdp& m, const SccDecomposition
   if (scc.component.size() != n || scc.states.size() != n)
     throw std::invalid_argument("prob0_max: the SCC decomposition must cover all " + std::to_string(n) +
                                 " states of the model (got " + std::to_string(scc.states.size()) + ")");
-  // Components come successors first, and the members of one reach each other: a component
-  // reaches the goal iff it holds a goal state or a transition into an earlier component that does.
   const std::size_t nc = scc.num_components();
-  std::vector<std::uint8_t> reach(nc, 0);
-  for (std::size_t c = 0; c < nc; ++c) {
-    std::uint8_t r = 0;
-    for (auto i = scc.begin[c]; i < scc.begin[c + 1] && !r; ++i) {
-      const StateId s = scc.states[i];
-      if (m.is_goal(s)) {
-        r = 1;
-        break;
-      }
-      const auto t1 = m.choice_begin[m.state_begin[s + 1]];
-      for (auto t = m.choice_begin[m.state_begin[s]]; t < t1; ++t) {
-        const std::uint32_t cx = scc.component[m.target[t]];
-        if (cx < c && reach[cx]) {
-          r = 1;
-          break;
-        }
-      }
-    }
-    reach[c] = r;
-  }
+  std::vector<std::uint8_t> reach;
+  reach.reserve(nc);
+  for (std::size_t c = 0; c < nc; ++c)
+    reach.push_back(component_reaches_goal(m, static_cast<std::uint32_t>(c), scc.states.begin() + scc.begin[c],
+                                           scc.states.begin() + scc.begin[c + 1], scc.component.data(), reach));
   std::vector<std::uint8_t> p0(n);
   for (std::size_t s = 0; s < n; ++s) p0[s] = !reach[scc.component[s]];
   return p0;
