@@ -20,6 +20,17 @@
 
 namespace riskplan::ppddl {
 namespace {
+/// The value figures an explicit (mdp::SolveResult) or search (mdp::SearchResult) result reports.
+template <class Result>
+void copy_value_figures(const Result& r, PlanResult& out) {
+  out.goal_probability = r.goal_probability;
+  out.expected_cost = r.expected_cost;
+  out.cost_variance = r.cost_variance;
+  out.certainty_equivalent = r.certainty_equivalent;
+  out.lower_bound = r.lower_bound;
+  out.upper_bound = r.upper_bound;
+}
+
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
@@ -253,12 +264,7 @@ PlanResult solve_on_explicit(const mdp::PreparedMdp& pm, const mdp::SolveOptions
   out.feasible = r.feasible;
   out.message = r.message;
   out.min_feasible_gamma = r.min_feasible_gamma;
-  out.goal_probability = r.goal_probability;
-  out.expected_cost = r.expected_cost;
-  out.cost_variance = r.cost_variance;
-  out.certainty_equivalent = r.certainty_equivalent;
-  out.lower_bound = r.lower_bound;
-  out.upper_bound = r.upper_bound;
+  copy_value_figures(r, out);
   // Stopped by its sweep or time limit with a finite bracket: the policy's figures are exact,
   // the optimum is only bracketed (an undecided stop is infeasible, see solve()).
   const bool stopped = r.message.find("time_limit_s reached") != std::string::npos ||
@@ -360,6 +366,20 @@ PlanResult Planner::solve(double gamma) {
   return out;
 }
 
+namespace {
+/// The figures a search result and a plan result share (a search's plan: no explicit model).
+void copy_search_figures(const mdp::SearchResult& r, PlanResult& out) {
+  out.explicit_model = false;
+  out.status = r.status;
+  out.estimate = r.estimate;
+  out.undetermined_chain_states = r.undetermined_chain_states;
+  out.states = r.states_generated;
+  copy_value_figures(r, out);
+  out.chain = r.chain;
+  out.chain_states = r.chain_states;
+}
+}  // namespace
+
 PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
   auto& opt = impl_->options;
   PlanResult out;
@@ -378,24 +398,12 @@ PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
   }
   const mdp::SearchResult r = mdp::search(*impl_->model, hit->second, so, search_options);
   impl_->last_search_lower = r.lower_values;
-  out.explicit_model = false;
-  out.status = r.status;
+  copy_search_figures(r, out);
   out.stopped_by = r.stopped_by;
-  out.estimate = r.estimate;
-  out.undetermined_chain_states = r.undetermined_chain_states;
-  out.states = r.states_generated;
   out.actions = r.states_expanded;
   out.transitions = static_cast<std::size_t>(r.transition_updates);
   out.feasible = r.feasible;
   out.message = r.message;
-  out.goal_probability = r.goal_probability;
-  out.expected_cost = r.expected_cost;
-  out.cost_variance = r.cost_variance;
-  out.certainty_equivalent = r.certainty_equivalent;
-  out.lower_bound = r.lower_bound;
-  out.upper_bound = r.upper_bound;
-  out.chain = r.chain;
-  out.chain_states = r.chain_states;
   if (out.feasible) out.plan = nominal_plan(out.chain, opt.max_plan_length);
   out.timings.solve_s = seconds_since(t0);
   return out;
@@ -409,22 +417,10 @@ PlanResult Planner::solve_by_replanning(const mdp::SolveOptions& so, const std::
   const auto t0 = Clock::now();
   if (!impl_->replan_heuristic) impl_->replan_heuristic = impl_->model->replan_heuristic();
   const mdp::SearchResult r = mdp::estimate_by_replanning(*impl_->model, impl_->replan_heuristic, so, opt.search);
-  out.explicit_model = false;
-  out.status = r.status;
-  out.estimate = r.estimate;
-  out.undetermined_chain_states = r.undetermined_chain_states;
-  out.states = r.states_generated;
+  copy_search_figures(r, out);
   out.actions = 0;
   out.feasible = true;
   out.message = "not solved: " + why + "; " + r.message;
-  out.goal_probability = r.goal_probability;
-  out.expected_cost = r.expected_cost;
-  out.cost_variance = r.cost_variance;
-  out.certainty_equivalent = r.certainty_equivalent;
-  out.lower_bound = r.lower_bound;
-  out.upper_bound = r.upper_bound;
-  out.chain = r.chain;
-  out.chain_states = r.chain_states;
   out.plan = nominal_plan(out.chain, opt.max_plan_length);
   out.timings.solve_s = seconds_since(t0);
   return out;
