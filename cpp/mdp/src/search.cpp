@@ -39,7 +39,6 @@ struct Node {
   bool goal = false;
   bool solved = false;
   bool evaluated = false;   // h is the heuristic's value (else a placeholder lower bound)
-  double v = 0;             // internal units (cost or W)
   double h = 0;             // heuristic (cost units), clamped to the dead-end penalty
   std::uint32_t cbeg = 0, cend = 0;
   std::uint32_t mark = 0;
@@ -59,6 +58,9 @@ struct Search {
   bool log_mode;
   double lambda;
   std::vector<Node> nodes;
+  /// Per model state (as nodes): the value, internal units (cost or W). Apart from nodes so that
+  /// backups, which read it once per transition, stream through a dense array.
+  std::vector<double> val;
   std::vector<std::uint64_t> tbeg{0};  // per choice: into transitions
   std::vector<StateId> tt;
   std::vector<double> tp, tw, tc;  // probability, ln p + lambda c (log mode), cost
@@ -117,7 +119,7 @@ struct Search {
     n.status = 2;
     n.cbeg = n.cend = static_cast<std::uint32_t>(tbeg.size() - 1);
     n.h = opt.dead_end_penalty;
-    n.v = scale() * opt.dead_end_penalty;
+    val[s] = scale() * opt.dead_end_penalty;
   }
 
   /// Whether no goal is reachable from @p s (then every state explored is marked dead).
@@ -159,7 +161,10 @@ struct Search {
   }
 
   Node& node(StateId s) {
-    if (s >= nodes.size()) nodes.resize(static_cast<std::size_t>(s) + 1);
+    if (s >= nodes.size()) {
+      nodes.resize(static_cast<std::size_t>(s) + 1);
+      val.resize(nodes.size(), 0.0);
+    }
     return nodes[s];
   }
 
@@ -219,7 +224,7 @@ struct Search {
       hv = heuristic(s);
     }
     n.h = std::max(n.h, hv);
-    n.v = std::max(n.v, scale() * n.h);
+    val[s] = std::max(val[s], scale() * n.h);
   }
 
   /// Generates @p s. With @p lazy, the heuristic is not computed: the state gets the lower bound
@@ -231,7 +236,7 @@ struct Search {
     if (n.status != 0) {
       if (n.status == 1 && !n.evaluated && lazy && bound > n.h) {  // a tighter placeholder
         n.h = std::min(bound, opt.dead_end_penalty);
-        n.v = std::max(n.v, scale() * n.h);
+        val[s] = std::max(val[s], scale() * n.h);
         n.parent = parent;
         n.parent_action = action;
       }
@@ -248,7 +253,7 @@ struct Search {
     n.evaluated = n.goal || !lazy;
     n.h = n.goal ? 0.0 : lazy ? std::min(bound, opt.dead_end_penalty) : heuristic(s);
     if (!std::isnan(fl)) n.h = std::max(n.h, std::min(fl, opt.dead_end_penalty));
-    n.v = scale() * n.h;
+    val[s] = scale() * n.h;
     if (!n.goal && s < reach.size() && reach[s] == 2) make_dead_end(s);
   }
 
@@ -322,7 +327,7 @@ struct Search {
     n.status = 2;
     n.cbeg = cb;
     n.cend = static_cast<std::uint32_t>(tbeg.size() - 1);
-    if (n.cbeg == n.cend) n.v = scale() * opt.dead_end_penalty;  // dead end
+    if (n.cbeg == n.cend) val[s] = scale() * opt.dead_end_penalty;  // dead end
   }
 
   bool terminal(StateId s) const {
@@ -335,16 +340,16 @@ struct Search {
     updates += e - b;
     if (!log_mode) {
       double acc = 0;
-      for (auto t = b; t < e; ++t) acc += tp[t] * (tc[t] + nodes[tt[t]].v);
+      for (auto t = b; t < e; ++t) acc += tp[t] * (tc[t] + val[tt[t]]);
       return acc;
     }
     // tw = ln p + lambda c, precomputed per transition
-    if (e - b == 1) return tw[b] + nodes[tt[b]].v;  // ln(e^x) = x: no exp/log round trip
+    if (e - b == 1) return tw[b] + val[tt[b]];  // ln(e^x) = x: no exp/log round trip
     double mx = -kInf;
-    for (auto t = b; t < e; ++t) mx = std::max(mx, tw[t] + nodes[tt[t]].v);
+    for (auto t = b; t < e; ++t) mx = std::max(mx, tw[t] + val[tt[t]]);
     if (!(mx < kInf)) return kInf;
     double sum = 0;
-    for (auto t = b; t < e; ++t) sum += std::exp(tw[t] + nodes[tt[t]].v - mx);
+    for (auto t = b; t < e; ++t) sum += std::exp(tw[t] + val[tt[t]] - mx);
     return mx + std::log(sum);
   }
 
@@ -356,16 +361,39 @@ struct Search {
     bv = kInf;
     std::uint32_t best = n.cbeg;
     double prev = kInf;
-    qbuf.resize(n.cend - n.cbeg);
-    for (auto k = n.cbeg; k < n.cend; ++k) {
-      const double x = q(k);
-      qbuf[k - n.cbeg] = x;
-      if (k == n.best) prev = x;
+    const std::uint32_t cb = n.cbeg, ce = n.cend, nb = n.best;
+    qbuf.resize(ce - cb);
+    // q() inlined for the common cases (same arithmetic, so the same values): a choice with one
+    // transition in log mode, and every choice in cost mode; q() does the log-sum-exp ones.
+    const std::uint64_t* tb = tbeg.data();
+    const StateId* tgt = tt.data();
+    const double* vp = val.data();
+    const double* wp = tw.data();
+    const double* pp = tp.data();
+    const double* cp = tc.data();
+    double* qs = qbuf.data();
+    std::uint64_t upd = 0;
+    for (auto k = cb; k < ce; ++k) {
+      const auto b = tb[k], e = tb[k + 1];
+      double x;
+      if (!log_mode) {
+        upd += e - b;
+        x = 0;
+        for (auto t = b; t < e; ++t) x += pp[t] * (cp[t] + vp[tgt[t]]);
+      } else if (e - b == 1) {
+        upd += 1;
+        x = wp[b] + vp[tgt[b]];
+      } else {
+        x = q(k);
+      }
+      qs[k - cb] = x;
+      if (k == nb) prev = x;
       if (x < bv) {
         bv = x;
         best = k;
       }
     }
+    updates += upd;
     if (std::isfinite(bv)) {
       const double tol = 1e-9 * std::max(1.0, std::abs(bv));
       if (n.best >= n.cbeg && n.best < n.cend && prev <= bv + tol) {
@@ -387,9 +415,9 @@ struct Search {
     double bv;
     best = select(s, bv);
     // Monotone lower bounds: never decrease (the envelope solve may have raised values).
-    const double nv = std::max(bv, nodes[s].v);
-    const double res = std::isfinite(nv) ? std::abs(nv - nodes[s].v) : (nodes[s].v == kInf ? 0 : kInf);
-    nodes[s].v = nv;
+    const double nv = std::max(bv, val[s]);
+    const double res = std::isfinite(nv) ? std::abs(nv - val[s]) : (val[s] == kInf ? 0 : kInf);
+    val[s] = nv;
     return res;
   }
 
@@ -418,17 +446,17 @@ struct Search {
         if (!nodes[s].evaluated) {
           // A placeholder tip: compute its heuristic; expand it only if that does not raise its
           // value (otherwise the greedy graph may well move away from it).
-          const double before = nodes[s].v;
+          const double before = val[s];
           evaluate(s);
-          if (nodes[s].v > before + 1e-9 * std::max(1.0, std::abs(before))) return;
+          if (val[s] > before + 1e-9 * std::max(1.0, std::abs(before))) return;
         }
-        const double v_before = nodes[s].v;
+        const double v_before = val[s];
         expand(s);
         std::uint32_t b;
         res = std::max(res, backup(s, b));
         // SearchOptions::deep_passes: while the backup does not raise the new state's value,
         // go on into its greedy successors in this pass.
-        if (so.deep_passes && !terminal(s) && nodes[s].v <= v_before + 1e-9 * std::max(1.0, std::abs(v_before)))
+        if (so.deep_passes && !terminal(s) && val[s] <= v_before + 1e-9 * std::max(1.0, std::abs(v_before)))
           stack.push_back({s, b, tbeg[b]});
         return;
       }
@@ -458,8 +486,8 @@ struct Search {
     if (terminal(s) || nodes[s].status != 2) return 0;
     double bv = kInf;
     for (auto k = nodes[s].cbeg; k < nodes[s].cend; ++k) bv = std::min(bv, q(k));
-    bv = std::max(bv, nodes[s].v);
-    return std::isfinite(bv) ? std::abs(bv - nodes[s].v) : 0.0;
+    bv = std::max(bv, val[s]);
+    return std::isfinite(bv) ? std::abs(bv - val[s]) : 0.0;
   }
 
   bool check_solved(StateId s, double eps) {
@@ -544,7 +572,7 @@ struct Search {
     frozen.assign(nodes.size(), 0);
     vstop.resize(nodes.size());
     for (StateId s = 0; s < nodes.size(); ++s) {
-      vstop[s] = nodes[s].status != 0 ? nodes[s].v : 0.0;
+      vstop[s] = nodes[s].status != 0 ? val[s] : 0.0;
       if (nodes[s].goal) {
         chosen[s] = -1;
         frozen[s] = 1;
@@ -1177,7 +1205,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   SearchResult out;
   out.stopped_by = by;
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const double lb = S.nodes[s0].v / S.scale();  // as SearchBudgetExceeded::lower_bound
+  const double lb = S.val[s0] / S.scale();  // as SearchBudgetExceeded::lower_bound
   out.lower_bound = lb;
   out.states_expanded = S.expanded;
   S.stop_checks = false;
@@ -1190,7 +1218,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   std::size_t above_penalty = 0;
   for (StateId x = 0; x < S.nodes.size(); ++x) {
     const Node& n = S.nodes[x];
-    if (n.status == 2 && !S.terminal(x) && n.v > S.scale() * opt.dead_end_penalty * (1 + 1e-12) &&
+    if (n.status == 2 && !S.terminal(x) && S.val[x] > S.scale() * opt.dead_end_penalty * (1 + 1e-12) &&
         !(x < S.reach.size() && S.reach[x] == 1))
       ++above_penalty;
   }
@@ -1574,7 +1602,7 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
               if (!S.terminal(x)) S.make_dead_end(x);
               continue;
             }
-            if (!S.terminal(x)) n.v = S.scale() * n.h;
+            if (!S.terminal(x)) S.val[x] = S.scale() * n.h;
             n.solved = false;
           }
           continue;
@@ -1603,21 +1631,21 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
       // Raise the search values to the envelope's lower bounds, then expand the reached tips.
       for (std::size_t i = 0; i + 1 < env.model_of.size(); ++i) {
         const StateId ms = env.model_of[i];
-        if (S.nodes[ms].status == 2) S.nodes[ms].v = std::max(S.nodes[ms].v, S.scale() * sol.lower_value[i]);
+        if (S.nodes[ms].status == 2) S.val[ms] = std::max(S.val[ms], S.scale() * sol.lower_value[i]);
         S.nodes[ms].solved = false;
       }
       for (StateId t : tips) {
         if (!S.nodes[t].evaluated) {
-          const double before = S.nodes[t].v;
+          const double before = S.val[t];
           S.evaluate(t);
-          if (S.nodes[t].v > before + 1e-9 * std::max(1.0, std::abs(before))) continue;
+          if (S.val[t] > before + 1e-9 * std::max(1.0, std::abs(before))) continue;
         }
         S.expand(t);
       }
     }
   } catch (const Stopped& stop) {
     if (so.anytime) return anytime_result(S, s0, stop.by);
-    const double lb = S.nodes[s0].v / S.scale();
+    const double lb = S.val[s0] / S.scale();
     if (std::string(stop.by) == kByExpansions) throw SearchBudgetExceeded(0.0, so.expansion_limit, S.expanded, lb);
     throw SearchBudgetExceeded(so.time_limit_s, S.expanded, lb);
   }
