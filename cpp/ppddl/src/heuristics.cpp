@@ -360,7 +360,6 @@ class Evaluator {
     remaining_.resize(t_->units.size());
     pcf_.resize(t_->units.size());
     best_.resize(t_->num_facts);
-    rc_.resize(t_->owner_cost.size());
     zone_.resize(t_->num_facts);
     before_.resize(t_->num_facts);
     reach_.resize(t_->num_facts);
@@ -369,6 +368,7 @@ class Evaluator {
     base_cost_ = t_->costs_for(gamma);
     if (kind == HeuristicKind::HAdd || kind == HeuristicKind::FF)
       for (auto& c : base_cost_) c = std::max(c, 0.0) + cost_offset;
+    rc_ = base_cost_;  // LM-cut's residual costs (see reset_charges)
   }
 
   /// Of the last LM-cut evaluation: total cost of its landmarks that contain action @p owner.
@@ -397,8 +397,7 @@ class Evaluator {
   double lmcut_from(mdp::StateId s, const std::uint32_t* seed, std::size_t n, LandmarkPool& pool,
                     std::vector<std::uint32_t>* ids) {
     if (s >= m_.goal_flag.size()) throw std::out_of_range("heuristic: unknown state");
-    for (auto o : lm_touched_) lm_sum_[o] = 0;
-    lm_touched_.clear();
+    reset_charges();
     if (m_.goal_flag[s]) return 0.0;
     load(s);
     return lmcut(seed, n, &pool, ids);
@@ -498,6 +497,17 @@ class Evaluator {
       if ((w[b / 64] >> (b % 64)) & 1u) init_.push_back(b);
   }
 
+  // Between LM-cut calls rc_ equals base_cost_ except at the owners charged (lm_touched_: every
+  // owner whose rc_ a call lowers is charged, so it is listed there): restoring those is the
+  // same as copying base_cost_ (thousands of owners) and much cheaper.
+  void reset_charges() {
+    for (auto o : lm_touched_) {
+      lm_sum_[o] = 0;
+      rc_[o] = base_cost_[o];
+    }
+    lm_touched_.clear();
+  }
+
   void charge(std::uint32_t o, double m) {
     if (lm_sum_[o] == 0) lm_touched_.push_back(o);
     lm_sum_[o] += m;
@@ -505,9 +515,7 @@ class Evaluator {
 
   double lmcut(const std::uint32_t* seed, std::size_t n_seed, LandmarkPool* pool, std::vector<std::uint32_t>* ids) {
     const RelaxedTask& t = *t_;
-    for (auto o : lm_touched_) lm_sum_[o] = 0;
-    lm_touched_.clear();
-    rc_ = base_cost_;
+    reset_charges();
     double h = 0;
     constexpr double eps = 1e-9;
     for (std::size_t i = 0; i < n_seed; ++i) {
