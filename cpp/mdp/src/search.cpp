@@ -720,29 +720,56 @@ struct Search {
   Envelope envelope() {
     Envelope e;
     e.env_of.assign(nodes.size(), detail::kNone);
-    for (StateId s = 0; s < nodes.size(); ++s)
-      if (nodes[s].status != 0) {
-        e.env_of[s] = static_cast<std::uint32_t>(e.model_of.size());
-        e.model_of.push_back(s);
+    std::size_t n_choices = 0, n_transitions = 0;
+    for (StateId s = 0; s < nodes.size(); ++s) {
+      const Node& n = nodes[s];
+      if (n.status == 0) continue;
+      e.env_of[s] = static_cast<std::uint32_t>(e.model_of.size());
+      e.model_of.push_back(s);
+      if (n.goal) continue;
+      if (n.status == 1) {
+        ++n_choices;
+        ++n_transitions;
+      } else {
+        n_choices += n.cend - n.cbeg;
+        n_transitions += tbeg[n.cend] - tbeg[n.cbeg];
       }
+    }
     const auto pseudo = static_cast<StateId>(e.model_of.size());
-    std::vector<Outcome> outs;
+    // The arrays add_state / add_choice would build (tips: one choice to the pseudo goal at cost
+    // h), written directly at their final sizes: the envelope is rebuilt at every verification.
+    ExplicitMdp& m = e.mdp;
+    m.goal.reserve(e.model_of.size() + 1);
+    m.state_begin.reserve(e.model_of.size() + 2);
+    m.choice_begin.reserve(n_choices + 1);
+    m.target.reserve(n_transitions);
+    m.probability.reserve(n_transitions);
+    m.cost.reserve(n_transitions);
     for (std::size_t i = 0; i < e.model_of.size(); ++i) {
       const StateId s = e.model_of[i];
       const Node& n = nodes[s];
-      e.mdp.add_state(n.goal);
-      if (n.goal) continue;
-      if (n.status == 1) {  // tip: terminal at cost h
-        e.mdp.add_choice({{pseudo, 1.0, n.h}});
-        continue;
+      m.goal.push_back(n.goal ? 1 : 0);
+      if (n.goal) {
+        // absorbing, no choices
+      } else if (n.status == 1) {  // tip: terminal at cost h
+        m.target.push_back(pseudo);
+        m.probability.push_back(1.0);
+        m.cost.push_back(n.h);
+        m.choice_begin.push_back(m.target.size());
+      } else {
+        for (auto k = n.cbeg; k < n.cend; ++k) {
+          for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) {
+            m.target.push_back(e.env_of[tt[t]]);
+            m.probability.push_back(tp[t]);
+            m.cost.push_back(tc[t]);
+          }
+          m.choice_begin.push_back(m.target.size());
+        }
       }
-      for (auto k = n.cbeg; k < n.cend; ++k) {
-        outs.clear();
-        for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) outs.push_back({e.env_of[tt[t]], tp[t], tc[t]});
-        e.mdp.add_choice(outs);
-      }
+      m.state_begin.push_back(m.choice_begin.size() - 1);
     }
-    e.mdp.add_state(true);
+    m.goal.push_back(1);  // the pseudo goal
+    m.state_begin.push_back(m.choice_begin.size() - 1);
     e.model_of.push_back(pseudo);
     e.mdp.initial = e.env_of[model.initial_state()];
     return e;
