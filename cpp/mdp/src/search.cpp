@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <chrono>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -43,6 +44,7 @@ struct Node {
   std::uint32_t cbeg = 0, cend = 0;
   std::uint32_t mark = 0;
   std::uint32_t best = ~std::uint32_t{0};  // current greedy choice (global index)
+  std::uint64_t backed_at = ~std::uint64_t{0};  // Search::changes after the last backup of this state
   // With a SuccessorBoundHeuristic: the parent (and its action index) whose successor bound is
   // the lazy lower bound, for value_from; kNoParent when none.
   StateId parent = kNoParent;
@@ -61,6 +63,13 @@ struct Search {
   /// Per model state (as nodes): the value, internal units (cost or W). Apart from nodes so that
   /// backups, which read it once per transition, stream through a dense array.
   std::vector<double> val;
+  /// Counts the changes to the inputs of backups (a value, or a state's choices); a backup of
+  /// a state whose Node::backed_at equals it would find what the last one did (see backup()).
+  std::uint64_t changes = 0;
+  void set_val(StateId s, double x) {
+    val[s] = x;
+    ++changes;
+  }
   std::vector<std::uint64_t> tbeg{0};  // per choice: into transitions
   std::vector<StateId> tt;
   std::vector<double> tp, tw, tc;  // probability, ln p + lambda c (log mode), cost
@@ -119,7 +128,7 @@ struct Search {
     n.status = 2;
     n.cbeg = n.cend = static_cast<std::uint32_t>(tbeg.size() - 1);
     n.h = opt.dead_end_penalty;
-    val[s] = scale() * opt.dead_end_penalty;
+    set_val(s, scale() * opt.dead_end_penalty);
   }
 
   /// Whether no goal is reachable from @p s (then every state explored is marked dead).
@@ -224,7 +233,7 @@ struct Search {
       hv = heuristic(s);
     }
     n.h = std::max(n.h, hv);
-    val[s] = std::max(val[s], scale() * n.h);
+    set_val(s, std::max(val[s], scale() * n.h));
   }
 
   /// Generates @p s. With @p lazy, the heuristic is not computed: the state gets the lower bound
@@ -236,7 +245,7 @@ struct Search {
     if (n.status != 0) {
       if (n.status == 1 && !n.evaluated && lazy && bound > n.h) {  // a tighter placeholder
         n.h = std::min(bound, opt.dead_end_penalty);
-        val[s] = std::max(val[s], scale() * n.h);
+        set_val(s, std::max(val[s], scale() * n.h));
         n.parent = parent;
         n.parent_action = action;
       }
@@ -253,7 +262,7 @@ struct Search {
     n.evaluated = n.goal || !lazy;
     n.h = n.goal ? 0.0 : lazy ? std::min(bound, opt.dead_end_penalty) : heuristic(s);
     if (!std::isnan(fl)) n.h = std::max(n.h, std::min(fl, opt.dead_end_penalty));
-    val[s] = scale() * n.h;
+    set_val(s, scale() * n.h);
     if (!n.goal && s < reach.size() && reach[s] == 2) make_dead_end(s);
   }
 
@@ -328,6 +337,7 @@ struct Search {
     n.cbeg = cb;
     n.cend = static_cast<std::uint32_t>(tbeg.size() - 1);
     if (n.cbeg == n.cend) val[s] = scale() * opt.dead_end_penalty;  // dead end
+    ++changes;  // new choices (and maybe value) of s
   }
 
   bool terminal(StateId s) const {
@@ -412,12 +422,22 @@ struct Search {
     Node& n = nodes[s];
     best = n.cbeg;
     if (terminal(s) || n.status != 2) return 0;
+    // Nothing a backup reads (the values, the state's choices, its greedy choice) changed since
+    // the last backup of s: that backup left s at its fixed point (select() keeps its own
+    // choice on the same Q values, max(bv, v) = v), so this one would change nothing, with
+    // residual 0. ILAO* passes back up every state of the greedy graph on the way down and
+    // again on the way up, most of them with nothing changed in between.
+    if (n.backed_at == changes) {
+      best = n.best;
+      return 0;
+    }
     double bv;
     best = select(s, bv);
     // Monotone lower bounds: never decrease (the envelope solve may have raised values).
     const double nv = std::max(bv, val[s]);
     const double res = std::isfinite(nv) ? std::abs(nv - val[s]) : (val[s] == kInf ? 0 : kInf);
-    val[s] = nv;
+    if (std::memcmp(&nv, &val[s], sizeof nv) != 0) set_val(s, nv);
+    if (!std::isnan(nv)) nodes[s].backed_at = changes;
     return res;
   }
 
@@ -1629,7 +1649,7 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
               if (!S.terminal(x)) S.make_dead_end(x);
               continue;
             }
-            if (!S.terminal(x)) S.val[x] = S.scale() * n.h;
+            if (!S.terminal(x)) S.set_val(x, S.scale() * n.h);
             n.solved = false;
           }
           continue;
@@ -1658,7 +1678,7 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
       // Raise the search values to the envelope's lower bounds, then expand the reached tips.
       for (std::size_t i = 0; i + 1 < env.model_of.size(); ++i) {
         const StateId ms = env.model_of[i];
-        if (S.nodes[ms].status == 2) S.val[ms] = std::max(S.val[ms], S.scale() * sol.lower_value[i]);
+        if (S.nodes[ms].status == 2) S.set_val(ms, std::max(S.val[ms], S.scale() * sol.lower_value[i]));
         S.nodes[ms].solved = false;
       }
       for (StateId t : tips) {
