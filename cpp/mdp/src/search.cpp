@@ -44,7 +44,6 @@ struct Node {
   std::uint32_t cbeg = 0, cend = 0;
   std::uint32_t mark = 0;
   std::uint32_t best = ~std::uint32_t{0};  // current greedy choice (global index)
-  std::uint64_t backed_at = ~std::uint64_t{0};  // Search::changes after the last backup of this state
   // With a SuccessorBoundHeuristic: the parent (and its action index) whose successor bound is
   // the lazy lower bound, for value_from; kNoParent when none.
   StateId parent = kNoParent;
@@ -63,12 +62,24 @@ struct Search {
   /// Per model state (as nodes): the value, internal units (cost or W). Apart from nodes so that
   /// backups, which read it once per transition, stream through a dense array.
   std::vector<double> val;
-  /// Counts the changes to the inputs of backups (a value, or a state's choices); a backup of
-  /// a state whose Node::backed_at equals it would find what the last one did (see backup()).
-  std::uint64_t changes = 0;
+  /// Per state: something a backup of it reads (its value, its choices, a successor's value)
+  /// changed since its last backup; a backup of a clean state would change nothing (backup()).
+  std::vector<std::uint8_t> dirty;
+  /// Reverse transitions, to mark the predecessors of a state whose value changed: per state the
+  /// last transition into it (kNoEdge: none), per transition its source and the previous
+  /// transition into the same target.
+  static constexpr std::uint64_t kNoEdge = ~std::uint64_t{0};
+  std::vector<std::uint64_t> in_head, in_next;
+  std::vector<StateId> tsrc;
+
+  void mark_predecessors(StateId x) {
+    if (x >= in_head.size()) return;
+    for (auto e = in_head[x]; e != kNoEdge; e = in_next[e]) dirty[tsrc[e]] = 1;
+  }
   void set_val(StateId s, double x) {
     val[s] = x;
-    ++changes;
+    dirty[s] = 1;
+    mark_predecessors(s);
   }
   std::vector<std::uint64_t> tbeg{0};  // per choice: into transitions
   std::vector<StateId> tt;
@@ -173,6 +184,7 @@ struct Search {
     if (s >= nodes.size()) {
       nodes.resize(static_cast<std::size_t>(s) + 1);
       val.resize(nodes.size(), 0.0);
+      dirty.resize(nodes.size(), 1);
     }
     return nodes[s];
   }
@@ -286,6 +298,10 @@ struct Search {
         tp.push_back(o.probability);
         tw.push_back(log_mode ? std::log(o.probability) + lambda * o.cost : 0.0);
         tc.push_back(o.cost);
+        tsrc.push_back(s);
+        if (o.target >= in_head.size()) in_head.resize(static_cast<std::size_t>(o.target) + 1, kNoEdge);
+        in_next.push_back(in_head[o.target]);
+        in_head[o.target] = tt.size() - 1;
       }
       tbeg.push_back(tt.size());
     }
@@ -337,7 +353,7 @@ struct Search {
     n.cbeg = cb;
     n.cend = static_cast<std::uint32_t>(tbeg.size() - 1);
     if (n.cbeg == n.cend) val[s] = scale() * opt.dead_end_penalty;  // dead end
-    ++changes;  // new choices (and maybe value) of s
+    dirty[s] = 1;  // new choices (and maybe value)
   }
 
   bool terminal(StateId s) const {
@@ -422,12 +438,12 @@ struct Search {
     Node& n = nodes[s];
     best = n.cbeg;
     if (terminal(s) || n.status != 2) return 0;
-    // Nothing a backup reads (the values, the state's choices, its greedy choice) changed since
-    // the last backup of s: that backup left s at its fixed point (select() keeps its own
-    // choice on the same Q values, max(bv, v) = v), so this one would change nothing, with
-    // residual 0. ILAO* passes back up every state of the greedy graph on the way down and
-    // again on the way up, most of them with nothing changed in between.
-    if (n.backed_at == changes) {
+    // Nothing a backup of s reads (its value and choices, its successors' values) changed since
+    // its last backup: that backup left s at its fixed point (select() keeps its own choice on
+    // the same Q values, max(bv, v) = v), so this one would change nothing, with residual 0.
+    // ILAO* passes back up every state of the greedy graph on the way down and again on the
+    // way up, most of them with nothing changed in between.
+    if (!dirty[s]) {
       best = n.best;
       return 0;
     }
@@ -436,8 +452,10 @@ struct Search {
     // Monotone lower bounds: never decrease (the envelope solve may have raised values).
     const double nv = std::max(bv, val[s]);
     const double res = std::isfinite(nv) ? std::abs(nv - val[s]) : (val[s] == kInf ? 0 : kInf);
-    if (std::memcmp(&nv, &val[s], sizeof nv) != 0) set_val(s, nv);
-    if (!std::isnan(nv)) nodes[s].backed_at = changes;
+    const bool changed = std::memcmp(&nv, &val[s], sizeof nv) != 0;
+    if (changed) val[s] = nv;
+    if (!std::isnan(nv)) dirty[s] = 0;
+    if (changed) mark_predecessors(s);  // after the reset: a self-loop makes s dirty again
     return res;
   }
 
