@@ -352,8 +352,8 @@ struct Search {
     n.status = 2;
     n.cbeg = cb;
     n.cend = static_cast<std::uint32_t>(tbeg.size() - 1);
-    if (n.cbeg == n.cend) val[s] = scale() * opt.dead_end_penalty;  // dead end
-    dirty[s] = 1;  // new choices (and maybe value)
+    if (n.cbeg == n.cend) set_val(s, scale() * opt.dead_end_penalty);  // dead end (its predecessors see it)
+    dirty[s] = 1;  // new choices
   }
 
   bool terminal(StateId s) const {

@@ -138,6 +138,60 @@ TEST(Search, MatchesExplicitSolveOnRandomModels) {
   EXPECT_GT(compared, 100);
 }
 
+TEST(Search, BackupBookkeepingKeepsTheCourseOfTheSearch) {
+  // ILAO* skips the backups of states where nothing a backup reads changed since their last one
+  // (a value, the state's choices, a successor's value, a self-loop's own value): those backups
+  // would change nothing, so the search must expand exactly the states a search backing up every
+  // state does. These counts were measured before the skipping existed (random models with dead
+  // ends and self-loops; a missed change, e.g. a self-loop's value, changes some of them).
+  // Per seed: plain passes, then deep passes; each gamma 1, 0.85; each h = 0, informed.
+  const std::size_t expected[20][8] = {
+    {59, 55, 58, 56, 59, 55, 59, 56},
+    {55, 53, 53, 53, 55, 53, 52, 53},
+    {58, 56, 58, 57, 58, 58, 57, 57},
+    {59, 59, 59, 59, 59, 59, 59, 58},
+    {57, 56, 54, 56, 58, 56, 56, 56},
+    {57, 56, 57, 57, 57, 56, 57, 57},
+    {53, 52, 52, 50, 53, 52, 52, 50},
+    {58, 57, 57, 58, 58, 57, 58, 58},
+    {56, 53, 58, 56, 56, 52, 58, 57},
+    {58, 56, 56, 59, 58, 56, 59, 58},
+    {57, 56, 57, 57, 57, 56, 57, 57},
+    {59, 59, 58, 58, 59, 59, 57, 59},
+    {58, 57, 57, 58, 58, 57, 57, 57},
+    {57, 57, 57, 57, 57, 57, 58, 57},
+    {57, 57, 56, 56, 57, 56, 56, 56},
+    {58, 57, 57, 57, 58, 57, 57, 57},
+    {57, 57, 57, 57, 57, 57, 57, 57},
+    {56, 55, 55, 55, 56, 55, 55, 55},
+    {52, 50, 53, 52, 52, 51, 52, 54},
+    {58, 58, 58, 57, 58, 58, 58, 58},
+  };
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto m = random_mdp(seed, 60, 0, 4);
+    SolveOptions o1;
+    o1.dead_end_penalty = 30;
+    o1.find_min_gamma = false;
+    const auto neutral = solve(m, o1);
+    int i = 0;
+    for (bool deep : {false, true})
+      for (double g : {1.0, 0.85})
+        for (bool informed : {false, true}) {
+          SolveOptions o = o1;
+          o.gamma = g;
+          View v(m);
+          Heuristic h = [&](StateId s) { return informed ? 0.5 * neutral.value[v.original(s)] : 0.0; };
+          SearchOptions so;
+          so.seed = seed;
+          so.deep_passes = deep;
+          const auto r = search(v, h, o, so);
+          EXPECT_EQ(r.states_expanded, expected[seed - 1][i])
+              << "seed " << seed << " deep " << deep << " gamma " << g << " informed " << informed;
+          ++i;
+        }
+  }
+}
+
 namespace {
 /// A corridor 0 -> 1 -> ... -> 50 (goal) at cost 1, and from 0 a side branch into a 200-state
 /// region of cost-10 steps (states 51..250, back to the goal at its end).
