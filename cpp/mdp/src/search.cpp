@@ -104,6 +104,15 @@ struct Search {
   Search(ImplicitModel& m, const Heuristic& hh, const SolveOptions& o, const SearchOptions& s)
       : model(m), h(hh), opt(o), so(s), log_mode(o.gamma < 1.0), lambda(o.gamma < 1.0 ? -std::log(o.gamma) : 1.0) {
     if (const auto* b = hh.target<BoundedHeuristic>()) bounded = b->impl.get();
+    // The per-state arrays are indexed by model StateId, and a model searched before (a sweep's
+    // earlier gammas) numbers its states far beyond what one search generates: without a
+    // reservation they regrow (and copy) a dozen times per search. Capped: reserving does not
+    // touch the memory, but a huge model must not reserve gigabytes.
+    const std::size_t known = std::min<std::size_t>(m.num_states(), std::size_t{1} << 20);
+    nodes.reserve(known);
+    val.reserve(known);
+    dirty.reserve(known);
+    in_head.reserve(known);
   }
 
   double scale() const { return log_mode ? lambda : 1.0; }
