@@ -155,6 +155,18 @@ void bind_mdp(py::module_& m) {
 
   m.def("solve_mdp", static_cast<SolveResult (*)(const ExplicitMdp&, const SolveOptions&)>(&solve), py::arg("mdp"), py::arg("options"), py::call_guard<py::gil_scoped_release>(),
         "Solve an explicit MDP for the criterion in `options` (topological value iteration).");
+  py::class_<PreparedMdp>(m, "PreparedMdp",
+                          "An explicit MDP analysed once for many solves (a gamma sweep, several epsilons): "
+                          "validation, dead ends, SCCs, block structure and the model renumbered in solve order. "
+                          "solve_mdp(prepared, options) gives the same values and policy as solve_mdp(mdp, options); "
+                          "its transition_updates count only the per-solve work. Keeps the MDP alive; the MDP must "
+                          "not change while it is in use.")
+      .def(py::init<const ExplicitMdp&>(), py::arg("mdp"), py::keep_alive<1, 2>(), py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "solve_mdp", [](const PreparedMdp& pm, const SolveOptions& o) { return solve(pm, o); }, py::arg("mdp"),
+      py::arg("options"), py::call_guard<py::gil_scoped_release>(),
+      "Solve a prepared MDP (PreparedMdp): the per-model analyses are reused; the first solve of a dead-end mode "
+      "builds that mode's structure.");
   m.def("max_goal_probability", &max_goal_probability, py::arg("mdp"), py::arg("epsilon") = 1e-12,
         py::call_guard<py::gil_scoped_release>());
 

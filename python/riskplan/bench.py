@@ -269,6 +269,16 @@ def bench_throughput(models: list, repeats: int) -> list:
     for transitions, folder, pname, files, p in models:
         m = p.mdp()
         _progress(f"throughput {folder}/{pname}: {m.num_states} states, {transitions} transitions ...")
+        # The form the gamma sweeps use: the model prepared once (PreparedMdp), each gamma's solve
+        # on it. Its one-off cost (the constructor, and the first solve's building of the penalty
+        # mode beyond a steady solve) is reported beside it.
+        c0 = time.process_time()
+        pm = _core.PreparedMdp(m)
+        o1 = _core.SolveOptions()
+        o1.epsilon = 1e-6
+        o1.find_min_gamma = False
+        _core.solve_mdp(pm, o1)
+        first_s = time.process_time() - c0
         for gamma in (1.0, 0.9):
             o = _core.SolveOptions()
             o.gamma = gamma
@@ -277,6 +287,10 @@ def bench_throughput(models: list, repeats: int) -> list:
             if gamma < 1.0:
                 o.time_limit_s = THROUGHPUT_TIME_LIMIT_S
             t, r = _cpu_best_of(lambda: _core.solve_mdp(m, o), repeats)
+            tp, rp = _cpu_best_of(lambda: _core.solve_mdp(pm, o), repeats)
+            timed_out = "undecided" in r.message or "undecided" in rp.message  # stopped by the time limit
+            if not timed_out and (rp.value_at_initial != r.value_at_initial or list(rp.policy) != list(r.policy)):
+                raise RuntimeError(f"{folder}/{pname}: the prepared solve differs from the plain one at gamma {gamma}")
             rows.append({
                 "model": f"{folder}/{pname}",
                 "states": m.num_states,
@@ -288,6 +302,10 @@ def bench_throughput(models: list, repeats: int) -> list:
                 "sweep_updates": r.sweep_updates,
                 "sweep_s": r.sweep_seconds,
                 "sweep_updates_per_s": r.sweep_updates / r.sweep_seconds if r.sweep_seconds > 0 else float("nan"),
+                "prepared_solve_cpu_s": tp,
+                "prepared_transition_updates": rp.transition_updates,
+                "prepared_updates_per_s": rp.transition_updates / tp if tp > 0 else float("nan"),
+                "prepare_once_cpu_s": max(first_s - tp, 0.0) if gamma == 1.0 else None,
                 "value": r.value_at_initial,
                 "bracket": [r.lower_bound, r.upper_bound],
                 "feasible": r.feasible,
@@ -373,11 +391,16 @@ def _print_human(res: dict) -> None:
               f"{r['speedup_vs_paper_planner_fastest']:>9.0f} {r['sweep100_s'] * 1e3:>12.3f} "
               f"{r['sweep100_candidates']:>5}")
     print("\n== solver throughput ==")
+    print("(whole solve of the plain model; the Bellman-sweep kernel alone; the solve on the model prepared once, "
+          "as the gamma sweeps run, with the preparation's one-off CPU time)")
     print(f"{'model':<36} {'criterion':<24} {'transitions':>11} {'CPU ms':>9} {'M upd/s':>8} "
-          f"{'sweep M upd/s':>13}  note")
+          f"{'sweep M upd/s':>13} {'prep. CPU ms':>12} {'prep. M upd/s':>13} {'prep. once ms':>13}  note")
     for r in res["throughput"]:
+        once = f"{r['prepare_once_cpu_s'] * 1e3:13.1f}" if r.get("prepare_once_cpu_s") is not None else f"{'':>13}"
         print(f"{r['model']:<36} {r['criterion']:<24} {r['transitions']:>11} {r['solve_cpu_s'] * 1e3:9.2f} "
-              f"{r['updates_per_s'] / 1e6:8.1f} {r['sweep_updates_per_s'] / 1e6:13.1f}  {r['message'][:60]}")
+              f"{r['updates_per_s'] / 1e6:8.1f} {r['sweep_updates_per_s'] / 1e6:13.1f} "
+              f"{r['prepared_solve_cpu_s'] * 1e3:12.2f} {r['prepared_updates_per_s'] / 1e6:13.1f} {once}  "
+              f"{r['message'][:60]}")
     print("\n== Storm (Rmin=? [F goal]) on the same DRN models ==")
     if isinstance(res["storm"], str):
         print(res["storm"])

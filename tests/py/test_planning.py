@@ -185,6 +185,41 @@ def test_solve_mdp_options_and_kernel_counters(problem):
     assert riskplan._core.solve_mdp(m, o).value_at_initial == r.value_at_initial
 
 
+def test_prepared_mdp_solves_like_the_plain_model(problem):
+    # The prepared form (renumbered model, cached blocks) must give the same values and policy as
+    # the plain solve at every gamma and in both dead-end modes, counting only per-solve work.
+    m = problem.mdp()
+    pm = riskplan._core.PreparedMdp(m)
+    for mode in (riskplan._core.DeadEndMode.penalty, riskplan._core.DeadEndMode.maxprob):
+        for gamma in (1.0, 0.9, 0.6):
+            o = riskplan._core.SolveOptions()
+            o.gamma = gamma
+            o.dead_ends = mode
+            a, b = riskplan._core.solve_mdp(m, o), riskplan._core.solve_mdp(pm, o)
+            assert b.feasible == a.feasible
+            assert list(b.policy) == list(a.policy)
+            assert np.array_equal(np.asarray(b.value), np.asarray(a.value))
+            assert (b.lower_bound, b.upper_bound) == (a.lower_bound, a.upper_bound)
+            assert b.certainty_equivalent == a.certainty_equivalent
+            assert 0 < b.transition_updates <= a.transition_updates
+
+
+def test_prepared_mdp_keeps_its_model_alive(tmp_path):
+    # The prepared model references the MDP: dropping every Python name of the MDP (and of the
+    # problem that owns it) must not free it while the prepared model is in use.
+    d, p = tmp_path / "d.pddl", tmp_path / "p.pddl"
+    d.write_text(RETRY_DOMAIN)
+    p.write_text(RETRY_PROBLEM)
+    prob = riskplan.load([d, p])
+    o = riskplan._core.SolveOptions()
+    expected = riskplan._core.solve_mdp(prob.mdp(), o).value_at_initial
+    pm = riskplan._core.PreparedMdp(prob.mdp())
+    del prob
+    import gc
+    gc.collect()
+    assert riskplan._core.solve_mdp(pm, o).value_at_initial == expected == pytest.approx(4.0)
+
+
 RETRY_DOMAIN = """(define (domain retry)
   (:requirements :probabilistic-effects :negative-preconditions)
   (:predicates (at-a) (at-b) (done))
