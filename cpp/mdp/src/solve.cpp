@@ -1824,15 +1824,20 @@ struct Solver {
     dl_rb.assign(ns + 1, 0);
     for (std::size_t t = 0; t < nt; ++t) ++dl_rb[b.tg[t] + 1];
     for (std::uint32_t u = 0; u < ns; ++u) dl_rb[u + 1] += dl_rb[u];
-    dl_rt.resize(nt);
-    dl_rk.resize(nt);
+    // The reverse lists hold each edge's source and cost themselves, so that the search below
+    // reads them in order (by index into the choices and transitions, each edge cost two
+    // scattered loads: blocksworld p01's 1.3 M-transition block spent most of its search there).
+    dl_rw.resize(nt);
+    dl_rc.resize(nt);
     dl_fill.assign(dl_rb.begin(), dl_rb.end() - 1);
-    for (std::uint32_t k = 0; k < nk; ++k)
+    for (std::uint32_t k = 0; k < nk; ++k) {
+      const std::uint32_t w = dl_owner[k];
       for (auto t = b.cbeg[k]; t < b.cbeg[k + 1]; ++t) {
         const auto at = dl_fill[b.tg[t]]++;
-        dl_rt[at] = t;
-        dl_rk[at] = k;
+        dl_rw[at] = w;
+        dl_rc[at] = unit * b.tc[t];
       }
+    }
     dl_d.assign(ns, kInf);
     for (std::uint32_t k = 0; k < nk; ++k)
       for (auto e = b.ebeg[k]; e < b.ebeg[k + 1]; ++e) {
@@ -1851,8 +1856,8 @@ struct Solver {
       dl_heap.pop_back();
       if (du > dl_d[u]) continue;  // stale entry
       for (auto i = dl_rb[u]; i < dl_rb[u + 1]; ++i) {
-        const std::uint32_t w = dl_owner[dl_rk[i]];
-        const double c = du + unit * b.tc[dl_rt[i]];
+        const std::uint32_t w = dl_rw[i];
+        const double c = du + dl_rc[i];
         if (w != u && c < dl_d[w]) {
           dl_d[w] = c;
           dl_heap.emplace_back(c, w);
@@ -1863,8 +1868,8 @@ struct Solver {
     for (std::uint32_t u = 0; u < ns; ++u)
       if (dl_d[u] < kInf && dl_d[u] > vlo[u]) vlo[u] = dl_d[u];
   }
-  std::vector<std::uint32_t> dl_owner, dl_rb, dl_rt, dl_rk, dl_fill;
-  std::vector<double> dl_d;
+  std::vector<std::uint32_t> dl_owner, dl_rb, dl_rw, dl_fill;
+  std::vector<double> dl_d, dl_rc;
   std::vector<std::pair<double, std::uint32_t>> dl_heap;
 
   // ---------------------------------------------------------------- block solve
