@@ -1,4 +1,5 @@
 // Bindings of riskplan::mdp: explicit MDPs (arrays shared with NumPy), solve options and results.
+#include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -51,8 +52,19 @@ void bind_mdp(py::module_& m) {
       .value("ilao", SearchAlgorithm::ILao)
       .value("lrtdp", SearchAlgorithm::Lrtdp);
 
+  py::class_<SearchProgress>(m, "SearchProgress", "Figures of a running search (SearchOptions.progress).")
+      .def_readonly("elapsed_s", &SearchProgress::elapsed_s)
+      .def_readonly("states_expanded", &SearchProgress::states_expanded)
+      .def_readonly("states_generated", &SearchProgress::states_generated)
+      .def_readonly("lower_bound", &SearchProgress::lower_bound,
+                    "sound lower bound on the optimum at the initial state so far");
+
   py::class_<SearchOptions>(m, "SearchOptions", "Options of heuristic search on implicit models.")
       .def(py::init<>())
+      .def_readwrite("progress", &SearchOptions::progress,
+                     "callable(SearchProgress), called about every progress_interval_s seconds of a running "
+                     "search (None: never); an exception it raises aborts the search")
+      .def_readwrite("progress_interval_s", &SearchOptions::progress_interval_s)
       .def_readwrite("algorithm", &SearchOptions::algorithm)
       .def_readwrite("state_limit", &SearchOptions::state_limit)
       .def_readwrite("seed", &SearchOptions::seed)

@@ -118,12 +118,16 @@ def _print_json(obj) -> None:
     sys.stdout.write("\n")
 
 
+def _stderr_progress(message: str) -> None:
+    print(f"riskplan: {message}", file=sys.stderr, flush=True)
+
+
 def _cmd_solve(a) -> int:
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit)
     r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
               method=a.method, epsilon=a.epsilon, time_limit=a.time_limit, anytime=not a.no_anytime,
               expansion_limit=a.expansion_limit, rollouts=a.rollouts, horizon=a.horizon, seed=a.seed,
-              incumbent_time_limit=a.incumbent_time_limit)
+              incumbent_time_limit=a.incumbent_time_limit, progress=_stderr_progress)
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings
@@ -181,7 +185,8 @@ def _cmd_sweep(a) -> int:
         raise ValueError("sweep needs --gammas G... or --samples N")
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit)
     r = sweep(problem, a.gammas, samples=a.samples, gamma_range=tuple(a.gamma_range), seed=a.seed,
-              dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon, time_limit=a.time_limit)
+              dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon, time_limit=a.time_limit,
+              progress=_stderr_progress)
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings
@@ -315,6 +320,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(str(e), file=sys.stderr)
     except (ValueError, _core.StateLimitExceeded, OSError, RuntimeError) as e:
         print(f"riskplan: error: {e}", file=sys.stderr)
+    except KeyboardInterrupt:  # Ctrl-C; a running search stops at its next progress report
+        print("riskplan: interrupted", file=sys.stderr)
+        return 130
     return 2
 
 

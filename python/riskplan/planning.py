@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import asdict, dataclass, field
-from typing import Iterable, Optional, Sequence, Union
+from typing import Callable, Iterable, Optional, Sequence, Union
 
 from riskplan import _core
 
@@ -284,12 +284,23 @@ def _count(name: str, value, positive: bool = False) -> int:
     return int(value)
 
 
+def _search_progress(progress: Callable[[str], None]):
+    """A SearchOptions.progress callback that passes one line per report to ``progress``."""
+    def report(p) -> None:
+        progress(f"search: {p.states_expanded} states expanded ({p.states_generated} generated), "
+                 f"lower bound {p.lower_bound:.6g} after {p.elapsed_s:.1f} s")
+    return report
+
+
 def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method: str, epsilon: float,
-               time_limit: float = 0.0, anytime: Optional[dict] = None) -> None:
+               time_limit: float = 0.0, anytime: Optional[dict] = None,
+               progress: Optional[Callable[[str], None]] = None) -> None:
     if not (float(time_limit) >= 0.0):
         raise ValueError(f"time_limit must be >= 0 seconds (0: none), got {time_limit}")
     so = _core.SearchOptions()
     so.time_limit_s = float(time_limit)
+    if progress is not None:
+        so.progress = _search_progress(progress)
     if anytime is not None:  # solve(): see its docstring
         so.anytime = bool(anytime["anytime"])
         so.expansion_limit = _count("expansion_limit", anytime["expansion_limit"])
@@ -376,6 +387,7 @@ def solve(
     horizon: int = 1000,
     seed: int = 0,
     incumbent_time_limit: Optional[float] = None,
+    progress: Optional[Callable[[str], None]] = None,
 ) -> Solution:
     """Solve for one risk parameter ``gamma`` in (0, 1] (1: minimum expected cost).
 
@@ -396,11 +408,16 @@ def solve(
     the same seed gives the same numbers on any machine). With ``anytime=False`` a stopped search
     raises :class:`riskplan.SearchBudgetExceeded` (with its lower bound) instead. A budget that
     runs out during grounding raises :class:`riskplan.GroundingBudgetExceeded`: there is no policy.
+
+    ``progress``: called with one line of text about once a second while a search runs (states
+    expanded, the sound lower bound so far); an exception it raises, such as the
+    KeyboardInterrupt of Ctrl-C, stops the search and propagates.
     """
     p = _as_problem(problem)
     _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit,
                anytime={"anytime": anytime, "expansion_limit": expansion_limit, "rollouts": rollouts,
-                        "horizon": horizon, "seed": seed, "incumbent_time_limit": incumbent_time_limit})
+                        "horizon": horizon, "seed": seed, "incumbent_time_limit": incumbent_time_limit},
+               progress=progress)
     return _solution(p.planner.solve(float(gamma)))
 
 
@@ -416,13 +433,15 @@ def sweep(
     method: str = "auto",
     epsilon: float = 1e-9,
     time_limit: float = 0.0,
+    progress: Optional[Callable[[str], None]] = None,
 ) -> Sweep:
     """Solve many ``gamma`` and group equal policies into candidate plans.
 
     Give either an explicit list ``gammas`` or ``samples`` values drawn uniformly in
     ``gamma_range = (lo, hi)`` from ``seed`` (the paper: 100 samples in [0.4, 1)). Candidates
     need complete policies, so a search stopped by ``time_limit`` raises
-    :class:`riskplan.SearchBudgetExceeded` here (no anytime incumbents).
+    :class:`riskplan.SearchBudgetExceeded` here (no anytime incumbents). ``progress``: as for
+    :func:`solve`, for each gamma's search.
     """
     if (gammas is None) == (samples is None):
         raise ValueError("sweep: give either gammas or samples, not both and not neither")
@@ -438,7 +457,7 @@ def sweep(
         if not (0.0 < g <= 1.0):
             raise ValueError(f"every gamma must lie in (0, 1], got {g}")
     p = _as_problem(problem)
-    _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit)
+    _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit, progress=progress)
     r = p.planner.sweep(gammas)
     candidates = tuple(
         Candidate(

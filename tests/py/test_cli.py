@@ -98,3 +98,23 @@ def test_solve_json_of_a_certified_solve_has_the_status_fields(tank_field):
     d = json.loads(run("solve", *tank_field, "--json").stdout)
     assert d["status"] == "solved" and d["certified"] is True and d["stopped_by"] is None
     assert d["estimate"] is None
+
+
+def test_ctrl_c_stops_a_long_search_cleanly(shared_data):
+    # zenotravel p06 searches for minutes; SIGINT after the first progress line (about 1 s in)
+    # must end the command at the next report with exit 130 and one line, no traceback.
+    import signal
+
+    d = shared_data / "ippc" / "ippc2006-zenotravel"
+    p = subprocess.Popen([sys.executable, "-m", "riskplan", "solve", str(d / "domain.pddl"), str(d / "p06.pddl")],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        first = p.stderr.readline()
+        assert first.startswith("riskplan: search: ") and "states expanded" in first, first
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 130, err
+    assert "Traceback" not in err and err.strip().splitlines()[-1] == "riskplan: interrupted", err

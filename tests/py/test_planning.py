@@ -325,3 +325,46 @@ def test_unit_costs_count_actions(tank_field):
     r = riskplan.solve(riskplan.load(tank_field, costs="unit"), 1.0)
     # 3 moves + 2 inspections of 1/0.9 expected tries each
     assert r.expected_cost == pytest.approx(3 + 2 / 0.9, abs=1e-7)
+
+
+def _seed_problem(shared_data, name):
+    d = shared_data / "seed-ppddl" / name
+    return riskplan.load([d / "SonarAUVDomain.pddl", d / "SonarAUVProblem.pddl"])
+
+
+def test_search_progress_reaches_python_and_changes_nothing(shared_data):
+    # Reports from the C++ search (GIL taken for the callback) with their figures; the search is
+    # the same as without them. The interval is far below one heuristic evaluation: every check reports.
+    quiet = _seed_problem(shared_data, "40states")
+    expected = riskplan.solve(quiet, 1.0, method="search")
+    p = _seed_problem(shared_data, "40states")
+    riskplan.solve(p, 1.0, method="search")  # configures the planner
+    reports, lines = [], []
+    so = riskplan._core.SearchOptions()
+    fmt = riskplan.planning._search_progress(lines.append)
+    so.progress = lambda r: (reports.append((r.states_expanded, r.states_generated, r.lower_bound)), fmt(r))
+    so.progress_interval_s = 1e-12
+    p.planner.set_search_options(so)
+    got = p.planner.solve(1.0)
+    assert got.expected_cost == expected.expected_cost and list(got.plan) == list(expected.plan)
+    assert len(reports) > 10 and len(lines) == len(reports)
+    assert all(0 <= lb <= expected.expected_cost * (1 + 1e-12) and g >= e for e, g, lb in reports)
+    assert [e for e, _, _ in reports] == sorted(e for e, _, _ in reports)
+    assert lines[-1].startswith(f"search: {reports[-1][0]} states expanded ({reports[-1][1]} generated), lower bound ")
+
+
+def test_an_exception_in_the_progress_callback_stops_the_search(shared_data):
+    class Stop(Exception):
+        pass
+
+    def stop(_):
+        raise Stop("enough")
+
+    p = _seed_problem(shared_data, "40states")
+    riskplan.solve(p, 1.0, method="search")
+    so = riskplan._core.SearchOptions()
+    so.progress = stop
+    so.progress_interval_s = 1e-12
+    p.planner.set_search_options(so)
+    with pytest.raises(Stop, match="enough"):
+        p.planner.solve(1.0)

@@ -205,10 +205,28 @@ struct Search {
       check_incumbent_time();
       return;
     }
+    if (so.progress) report_progress();
     if (!(so.time_limit_s > 0)) return;
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() <= so.time_limit_s) return;
     throw Stopped{kByTime};
   }
+
+  /// SearchOptions::progress, once progress_interval_s has passed since the last report.
+  void report_progress() const {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_progress) return;
+    next_progress = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(so.progress_interval_s));
+    SearchProgress p;
+    p.elapsed_s = std::chrono::duration<double>(now - started).count();
+    p.states_expanded = expanded;
+    p.states_generated = generated;
+    p.lower_bound = root < val.size() ? val[root] / scale() : 0.0;
+    so.progress(p);
+  }
+  /// The state the search started from (SearchProgress::lower_bound), and the time of the next report.
+  StateId root = 0;
+  mutable std::chrono::steady_clock::time_point next_progress{};
 
   /// After a stop: throws IncumbentTimeUp once incumbent_time_limit_s is used up. Checked before
   /// every heuristic evaluation and expansion, since one lookahead step can take seconds on a
@@ -1586,6 +1604,8 @@ void SearchOptions::validate() const {
   if (!(incumbent_time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.incumbent_time_limit_s must be >= 0");
   if (replan && replan_expansion_limit == 0)
     throw std::invalid_argument("SearchOptions.replan_expansion_limit must be > 0 when SearchOptions.replan is set");
+  if (progress && !(progress_interval_s > 0))
+    throw std::invalid_argument("SearchOptions.progress_interval_s must be > 0 when SearchOptions.progress is set");
 }
 
 SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt_in, const SearchOptions& so) {
@@ -1600,6 +1620,9 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
   opt.find_min_gamma = false;
   Search S(model, h, opt, so);
   const StateId s0 = model.initial_state();
+  S.root = s0;
+  S.next_progress = S.started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(so.progress_interval_s));
   S.generate(s0);
   const double eps = so.epsilon * S.scale();
   std::mt19937_64 rng(so.seed);

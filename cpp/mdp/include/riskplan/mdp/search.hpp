@@ -42,6 +42,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -56,6 +57,15 @@
 namespace riskplan::mdp {
 
 enum class SearchAlgorithm { ILao, Lrtdp };
+
+/// Figures of a running search, passed to SearchOptions::progress.
+struct SearchProgress {
+  double elapsed_s = 0;  ///< wall-clock seconds since the search started
+  std::size_t states_expanded = 0, states_generated = 0;
+  /// The search's current value at the initial state: a sound lower bound on the optimum
+  /// (objective units, as SearchResult::lower_bound); it rises as the search goes on.
+  double lower_bound = 0;
+};
 
 struct SearchOptions {
   SearchAlgorithm algorithm = SearchAlgorithm::ILao;
@@ -126,8 +136,15 @@ struct SearchOptions {
   /// unless the heuristic finds it dead) before it gives up (the run then takes the greedy
   /// incumbent's action there). Must be > 0 when replan is set.
   std::size_t replan_expansion_limit = 5'000;
+  /// Called from the searching thread about every progress_interval_s of wall-clock time while
+  /// the search grows and verifies its envelope (never for a search that ends sooner); null:
+  /// never. It changes nothing in the search. An exception it throws aborts the search and
+  /// propagates out of search() (from Python: a KeyboardInterrupt raised in the callback stops a
+  /// long search).
+  std::function<void(const SearchProgress&)> progress;
+  double progress_interval_s = 1.0;  ///< must be > 0 when progress is set
   /// Throws std::invalid_argument naming the field (epsilon, state_limit, time_limit_s,
-  /// rollout_horizon, incumbent_time_limit_s, replan_expansion_limit).
+  /// rollout_horizon, incumbent_time_limit_s, replan_expansion_limit, progress_interval_s).
   void validate() const;
 };
 
