@@ -223,9 +223,14 @@ class Problem:
             )
         text = m.to_drn(dead_end_penalty)
         tmp = f"{os.fspath(path)}.tmp"
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)  # never leave a half-written file behind
+        try:
+            with open(tmp, "w", encoding="utf-8") as fh:
+                fh.write(text)
+            os.replace(tmp, path)  # never leave a half-written file behind
+        except BaseException:
+            if os.path.exists(tmp):
+                os.remove(tmp)  # a failed write (disk full, interrupt) leaves the old file as it was
+            raise
 
 
 def load(

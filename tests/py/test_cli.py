@@ -118,3 +118,25 @@ def test_ctrl_c_stops_a_long_search_cleanly(shared_data):
             p.kill()
     assert p.returncode == 130, err
     assert "Traceback" not in err and err.strip().splitlines()[-1] == "riskplan: interrupted", err
+
+
+def test_a_failed_drn_export_keeps_the_old_file(tank_field, tmp_path, monkeypatch):
+    import os
+
+    import riskplan
+
+    out = tmp_path / "m.drn"
+    out.write_text("the user's earlier export\n")
+    problem = riskplan.load(tank_field)
+
+    def fail(src, dst):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(os, "replace", fail)
+    with pytest.raises(OSError, match="disk full"):
+        problem.write_drn(out)
+    assert out.read_text() == "the user's earlier export\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.drn"]  # no temporary left behind
+    monkeypatch.undo()
+    problem.write_drn(out)
+    assert out.read_text().startswith("// riskplan explicit MDP")
