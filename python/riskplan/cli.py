@@ -122,12 +122,25 @@ def _stderr_progress(message: str) -> None:
     print(f"riskplan: {message}", file=sys.stderr, flush=True)
 
 
+def _search_progress_printer(time_limit: float):
+    """Progress lines on stderr; the first one of a search without a budget says how to bound it."""
+    first = [time_limit <= 0]
+
+    def report(message: str) -> None:
+        _stderr_progress(message)
+        if first[0]:
+            first[0] = False
+            _stderr_progress("(no time limit: --time-limit S returns the best policy found within S seconds; "
+                             "Ctrl-C aborts)")
+    return report
+
+
 def _cmd_solve(a) -> int:
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit)
     r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
               method=a.method, epsilon=a.epsilon, time_limit=a.time_limit, anytime=not a.no_anytime,
               expansion_limit=a.expansion_limit, rollouts=a.rollouts, horizon=a.horizon, seed=a.seed,
-              incumbent_time_limit=a.incumbent_time_limit, progress=_stderr_progress)
+              incumbent_time_limit=a.incumbent_time_limit, progress=_search_progress_printer(a.time_limit))
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings

@@ -111,6 +111,8 @@ def test_ctrl_c_stops_a_long_search_cleanly(shared_data):
     try:
         first = p.stderr.readline()
         assert first.startswith("riskplan: search: ") and "states expanded" in first, first
+        hint = p.stderr.readline()  # without --time-limit the first report says how to bound the search
+        assert "--time-limit" in hint and "Ctrl-C" in hint, hint
         p.send_signal(signal.SIGINT)
         out, err = p.communicate(timeout=60)
     finally:
