@@ -58,6 +58,8 @@ def _parser() -> argparse.ArgumentParser:
     w.add_argument("--gamma-range", type=float, nargs=2, default=[0.4, 1.0], metavar=("LO", "HI"),
                    help="sampling interval [LO, HI) (default: 0.4 1, as in the paper)")
     w.add_argument("--seed", type=int, default=0, help="seed of the gamma samples (default 0)")
+    w.add_argument("--plot", metavar="FIG", help="also draw the candidates (certainty equivalent over gamma, "
+                   "expected cost and goal probability) into FIG (.png, .svg or .pdf; needs matplotlib)")
     _add_solver_options(w)
 
     g = sub.add_parser("ground", help="ground a problem; optionally export the MDP to Storm's DRN format")
@@ -200,9 +202,16 @@ def _cmd_sweep(a) -> int:
     r = sweep(problem, a.gammas, samples=a.samples, gamma_range=tuple(a.gamma_range), seed=a.seed,
               dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon, time_limit=a.time_limit,
               progress=_stderr_progress)
+    if a.plot:
+        from riskplan.plots import plot_sweep
+
+        plot_sweep(r, a.plot, title=f"{problem.problem_name}: {len(r.candidates)} candidate plans over "
+                                    f"{len(r.gammas)} gammas")
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings
+        if a.plot:
+            d["plot"] = a.plot
         _print_json(d)
         return 0
     for w in problem.warnings:
@@ -222,6 +231,8 @@ def _cmd_sweep(a) -> int:
     t = r.timings
     print(f"time: parse {t['parse_s'] * 1e3:.3f} ms, ground {t['ground_s'] * 1e3:.3f} ms, "
           f"solve (all gamma) {t['solve_s'] * 1e3:.3f} ms")
+    if a.plot:
+        print(f"figure: {a.plot}")
     return 0
 
 
