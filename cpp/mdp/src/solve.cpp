@@ -2278,6 +2278,9 @@ struct PreparedMdp::Impl {
     return checks;
   }
   mutable PreparedMode penalty, maxprob;  // built on first use
+  /// The SCCs of the whole model, from the constructor's prob0 pass (detail::scc_and_prob0);
+  /// the penalty mode's solve order (moved there when it is built).
+  mutable SccDecomposition whole;
 
   const PreparedMode& mode(DeadEndMode d) const {
     PreparedMode& pm = d == DeadEndMode::MaxProb ? maxprob : penalty;
@@ -2509,7 +2512,12 @@ void PreparedMdp::Impl::build(PreparedMode& pm, DeadEndMode d) const {
   if (d == DeadEndMode::MaxProb) pm.allowed = preserving_choices(mm, prob_max_internal(mm, 1e-12).lo);
   pm.fixed.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) pm.fixed[i] = mm.is_goal(static_cast<StateId>(i)) || p0[i];
-  const SccDecomposition orig = strongly_connected_components(mm, pm.allowed.empty() ? nullptr : &pm.allowed, &pm.fixed);
+  // Penalty mode: the whole model's SCCs (the prob0 states reach only prob0 states, so cutting
+  // the fixed states' edges would change no other component; the plain solve does the same).
+  // MaxProb: the SCCs of the P*-preserving choices.
+  const SccDecomposition orig = d == DeadEndMode::Penalty
+                                    ? std::move(whole)
+                                    : strongly_connected_components(mm, &pm.allowed, &pm.fixed);
   if (orig.states.size() != n) throw std::logic_error("PreparedMdp: the SCC decomposition misses states");
   // The renumbered model: new id i is orig.states[i]; choices keep their order within a state.
   pm.old_of = orig.states;
@@ -2556,7 +2564,8 @@ void PreparedMdp::Impl::build(PreparedMode& pm, DeadEndMode d) const {
   if (!pm.allowed.empty()) tmp.allowed = &pm.allowed;
   std::vector<StateId> members;
   for (std::size_t c = 0; c < pm.scc.num_components(); ++c) {
-    if (pm.scc.begin[c + 1] - pm.scc.begin[c] < 2) continue;
+    // Singletons, and components of fixed states (a prob0 component is prob0 throughout), need no block.
+    if (pm.scc.begin[c + 1] - pm.scc.begin[c] < 2 || pm.fixed[pm.old_of[pm.scc.begin[c]]]) continue;
     members.assign(pm.scc.states.begin() + pm.scc.begin[c], pm.scc.states.begin() + pm.scc.begin[c + 1]);
     pm.block_of[c] = static_cast<std::uint32_t>(pm.blocks.size());
     pm.blocks.emplace_back();
@@ -2572,7 +2581,7 @@ PreparedMdp::PreparedMdp(const ExplicitMdp& m) : impl_(std::make_unique<Impl>())
   if (m.num_states() == 0) throw std::invalid_argument("PreparedMdp: the MDP has no states");
   impl_->m = &m;
   impl_->fp = ::riskplan::mdp::fingerprint_of(m);
-  impl_->p0 = prob0_max(m);
+  impl_->whole = detail::scc_and_prob0(m, impl_->p0);
   impl_->lnp.resize(m.num_transitions());
   double last_p = 0, last_lnp = 0;  // runs of equal probabilities are common
   for (std::size_t t = 0; t < m.num_transitions(); ++t) {
