@@ -2618,11 +2618,11 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
   r.solved_dead_end_penalty = opt.dead_end_penalty;
   r.model_fingerprint = fp;
   r.policy = std::move(in.policy);
-  r.value = in.hi;
-  r.lower_value = in.lo;
   r.value_at_initial = in.hi[m.initial];
   r.lower_bound = in.lo[m.initial];
   r.upper_bound = in.hi[m.initial];
+  r.value = std::move(in.hi);
+  r.lower_value = std::move(in.lo);
   r.sweeps = in.sweeps;
   r.transition_updates = in.updates;
   r.sweep_updates = in.sweep_updates;
