@@ -929,9 +929,10 @@ struct GreedyWalker {
 /// that state alone (ties in the open list go to the earlier generated node, successors are
 /// generated in the model's action and outcome order), cached per state, so the runs are
 /// independent draws of one fixed (plan-following, history-dependent) policy whatever order
-/// they run in. Where a search gives up (replan_expansion_limit) the run takes the greedy
-/// incumbent's action; where it proves that no outcome sequence reaches the goal, the run
-/// ends there as in a dead end.
+/// they run in (a PreferredHeuristic's preferred actions, which fill a second open list, are a
+/// function of the state too). Where a search gives up (replan_expansion_limit) the run takes
+/// the greedy incumbent's action; where it proves that no outcome sequence reaches the goal,
+/// the run ends there as in a dead end.
 struct Replanner {
   Search& S;
   ImplicitModel& model;
@@ -959,7 +960,24 @@ struct Replanner {
   std::vector<std::uint32_t> stamp;
   std::uint32_t epoch = 0;
 
-  Replanner(Search& s, const Heuristic& h, std::size_t lim) : S(s), model(s.model), hr(h), limit(lim) {}
+  // The heuristic's preferred actions, when it names them (PreferredHeuristic); prefbuf holds
+  // those of the state hv_preferred() was last called on.
+  PreferredActionsHeuristic* pref = nullptr;
+  std::vector<std::uint32_t> prefbuf;
+
+  Replanner(Search& s, const Heuristic& h, std::size_t lim) : S(s), model(s.model), hr(h), limit(lim) {
+    if (const auto* p = h.target<PreferredHeuristic>()) pref = p->impl.get();
+  }
+
+  /// hv(s), and the preferred actions of s in prefbuf.
+  double hv_preferred(StateId s) {
+    S.check_incumbent_time();
+    prefbuf.clear();
+    const double v = model.is_goal(s) ? 0.0 : pref->value(s, prefbuf);
+    if (s >= hval.size()) hval.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
+    hval[s] = std::isnan(v) ? kInf : v;
+    return hval[s];
+  }
 
   double hv(StateId s) {
     if (s >= hval.size()) hval.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
@@ -1006,9 +1024,19 @@ struct Replanner {
     // its parent's heuristic and gets its own when it is taken out, so each expansion costs one
     // heuristic evaluation rather than one per successor.
     using Entry = std::pair<double, std::uint32_t>;  // (parent's h, generation index): FIFO among equal h
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    using Open = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
+    // With preferred actions (PreferredActionsHeuristic), Fast Downward's alternation: open[1]
+    // holds only the successors through preferred actions (they are in open[0] too); each
+    // expansion takes from the non-empty list of least priority (ties: open[0]), whose priority
+    // then rises by one, and a node better than every one expanded before (a lower h) lowers
+    // open[1]'s priority by kBoost. A node taken from both lists is expanded once.
+    Open open[2];
+    long long priority[2] = {0, 0};
+    constexpr long long kBoost = 1000;
+    std::vector<std::uint8_t> expanded_node;  // per node, with preferred actions only
+    double best_h = kInf;
     seen(s);
-    open.push({0.0, 0});
+    open[0].push({0.0, 0});
     std::int32_t result = kNoPlan;
     std::uint32_t goal_node = ~std::uint32_t{0};
     std::size_t exp = 0;
@@ -1017,9 +1045,19 @@ struct Replanner {
       std::size_t& n;
       ~Count() { total += n; }
     } count{expansions, exp};
-    while (!open.empty() && goal_node == ~std::uint32_t{0}) {
-      const std::uint32_t i = open.top().second;
-      open.pop();
+    for (;;) {
+      if (goal_node != ~std::uint32_t{0}) break;
+      int l = open[0].empty() ? 1 : 0;
+      if (pref && !open[0].empty() && !open[1].empty() && priority[1] < priority[0]) l = 1;
+      if (open[l].empty()) break;
+      const std::uint32_t i = open[l].top().second;
+      open[l].pop();
+      if (pref) {
+        if (i >= expanded_node.size()) expanded_node.resize(g.size(), 0);
+        if (expanded_node[i]) continue;  // taken from the other list already
+        expanded_node[i] = 1;
+      }
+      ++priority[l];
       if (exp >= limit) {
         result = kGaveUp;
         break;
@@ -1028,10 +1066,20 @@ struct Replanner {
       ++exp;
       S.check_incumbent_time();
       const StateId x = g[i].s;
-      const double hx = hv(x);
+      const double hx = pref ? hv_preferred(x) : hv(x);
       if (hx == kInf || S.known_dead(x)) continue;  // no goal from there
+      if (pref && hx < best_h) {
+        if (best_h < kInf) priority[1] -= kBoost;  // progress (not the first node): favour preferred
+        best_h = hx;
+      }
       const std::size_t na = model.num_actions(x);
+      std::size_t next_pref = 0;
       for (std::size_t a = 0; a < na && goal_node == ~std::uint32_t{0}; ++a) {
+        bool preferred = false;
+        if (pref) {
+          while (next_pref < prefbuf.size() && prefbuf[next_pref] < a) ++next_pref;
+          preferred = next_pref < prefbuf.size() && prefbuf[next_pref] == a;
+        }
         model.outcomes(x, a, buf);
         for (const auto& o : buf) {
           if (!(o.probability > 0) || seen(o.target)) continue;
@@ -1041,7 +1089,8 @@ struct Replanner {
             goal_node = j;
             break;
           }
-          open.push({hx, j});
+          open[0].push({hx, j});
+          if (preferred) open[1].push({hx, j});
         }
       }
     }

@@ -389,6 +389,22 @@ class Evaluator {
     return 0.0;
   }
 
+  /// FF on @p s (kind FF), and in @p preferred the indices (ascending) of the applicable actions
+  /// of s that its relaxed plan uses (helpful actions); empty for goals and relaxed dead ends.
+  double ff_with_preferred(mdp::StateId s, std::vector<std::uint32_t>& preferred) {
+    preferred.clear();
+    if (s >= m_.goal_flag.size()) throw std::out_of_range("heuristic: unknown state");
+    if (m_.goal_flag[s]) return 0.0;
+    load(s);
+    const double h = ff();
+    if (h == kInf) return h;
+    m_.compute_applicable(s);
+    const std::uint32_t* app = m_.app.data() + m_.app_off[s];
+    for (std::uint32_t a = 0; a < m_.app_count[s]; ++a)
+      if (owner_mark_[app[a]]) preferred.push_back(a);
+    return h;
+  }
+
   /// LM-cut on @p s starting from the landmarks @p seed[0, n) of @p pool, which must be
   /// landmarks of s whose costs form a cost partitioning (e.g. those of a predecessor that do
   /// not contain the action leading to s): the residual costs go to a fresh LM-cut, whose
@@ -880,6 +896,45 @@ class CachedHeuristic final : public mdp::SuccessorBoundHeuristic {
   }
 };
 
+/// Per-state cache around an FF Evaluator that keeps each state's helpful actions too (the
+/// replanner's preferred actions, mdp::PreferredActionsHeuristic).
+class CachedPreferredHeuristic final : public mdp::PreferredActionsHeuristic {
+ public:
+  explicit CachedPreferredHeuristic(std::shared_ptr<Evaluator> eval) : eval_(std::move(eval)) {}
+
+  double value(mdp::StateId s) override { return entry(s).h; }
+
+  double value(mdp::StateId s, std::vector<std::uint32_t>& preferred) override {
+    const Entry& e = entry(s);
+    preferred.assign(preferred_.begin() + static_cast<std::ptrdiff_t>(e.off),
+                     preferred_.begin() + static_cast<std::ptrdiff_t>(e.off + e.count));
+    return e.h;
+  }
+
+ private:
+  struct Entry {
+    double h = 0;
+    bool known = false;
+    std::size_t off = 0, count = 0;  // into preferred_
+  };
+  std::shared_ptr<Evaluator> eval_;
+  std::vector<Entry> cache_;
+  std::vector<std::uint32_t> preferred_, scratch_;
+
+  const Entry& entry(mdp::StateId s) {
+    if (s < cache_.size() && cache_[s].known) return cache_[s];
+    const double h = eval_->ff_with_preferred(s, scratch_);  // throws for unknown states
+    if (s >= cache_.size()) cache_.resize(static_cast<std::size_t>(s) + 1);
+    Entry& e = cache_[s];
+    e.h = h;
+    e.known = true;
+    e.off = preferred_.size();
+    e.count = scratch_.size();
+    preferred_.insert(preferred_.end(), scratch_.begin(), scratch_.end());
+    return e;
+  }
+};
+
 }  // namespace
 
 mdp::Heuristic GroundModel::heuristic(HeuristicKind kind) { return heuristic(kind, 1.0); }
@@ -906,8 +961,7 @@ mdp::Heuristic GroundModel::replan_heuristic() {
   m.ensure_initialized();
   if (!m.relaxed) m.relaxed = std::make_shared<RelaxedTask>(m);
   auto eval = std::make_shared<Evaluator>(m.relaxed, m, HeuristicKind::FF, 1.0, 1.0);
-  auto cached = std::make_shared<CachedHeuristic>(std::move(eval), m);
-  return [cached](mdp::StateId s) { return cached->value(s); };
+  return mdp::PreferredHeuristic{std::make_shared<CachedPreferredHeuristic>(std::move(eval))};
 }
 
 }  // namespace riskplan::ppddl

@@ -180,3 +180,98 @@ TEST(ReplanBasePolicy, CompletedSearchIsUnchanged) {
   EXPECT_NEAR(a.upper_bound, 10 / 0.8, 1e-6);
   EXPECT_EQ(a.estimate.runs, 0u);
 }
+
+namespace {
+
+/// A line 0 .. n (goal n) with distractors: in line state i, actions 0 .. k - 1 lead into a side
+/// chain of length L that ends in a dead end, action k moves on to i + 1 (all deterministic, cost
+/// 1). Side chain states are numbered n + 1 + ((i k + a) L + d).
+class Distractors : public ImplicitModel {
+ public:
+  Distractors(StateId n, StateId k, StateId len) : n_(n), k_(k), len_(len) {}
+  StateId initial_state() override { return 0; }
+  bool is_goal(StateId s) override { return s == n_; }
+  bool on_line(StateId s) const { return s <= n_; }
+  std::size_t num_actions(StateId s) override {
+    if (on_line(s)) return s == n_ ? 0 : k_ + 1;
+    return depth(s) + 1 < len_ ? 1 : 0;
+  }
+  void outcomes(StateId s, std::size_t a, std::vector<Outcome>& out) override {
+    if (!on_line(s)) out = {{s + 1, 1.0, 1.0}};
+    else if (a == k_) out = {{s + 1, 1.0, 1.0}};
+    else out = {{n_ + 1 + (s * k_ + static_cast<StateId>(a)) * len_, 1.0, 1.0}};
+  }
+  std::string action_label(StateId, std::size_t a) override { return a == k_ ? "forward" : "detour"; }
+  std::string state_label(StateId s) override { return std::to_string(s); }
+  std::size_t num_states() const override { return n_ + 1 + static_cast<std::size_t>(n_) * k_ * len_; }
+
+ private:
+  StateId depth(StateId s) const { return (s - n_ - 1) % len_; }
+  StateId n_, k_, len_;
+};
+
+/// h = 1 off the goal (no guidance at all); the preferred action is action @p preferred on the
+/// line, none on the side chains.
+class FlatPreferring : public PreferredActionsHeuristic {
+ public:
+  FlatPreferring(Distractors& m, std::uint32_t preferred) : m_(m), preferred_(preferred) {}
+  double value(StateId s) override { return m_.is_goal(s) ? 0.0 : 1.0; }
+  double value(StateId s, std::vector<std::uint32_t>& preferred) override {
+    preferred.clear();
+    if (m_.on_line(s) && !m_.is_goal(s)) preferred.push_back(preferred_);
+    ++calls;
+    return value(s);
+  }
+  std::size_t calls = 0;
+
+ private:
+  Distractors& m_;
+  std::uint32_t preferred_;
+};
+
+SearchResult replan_distractors(Distractors& m, const Heuristic& h) {
+  SearchOptions so;
+  so.rollouts = 5;
+  so.rollout_horizon = 100;
+  so.replan_expansion_limit = 100'000;
+  return estimate_by_replanning(m, h, SolveOptions{}, so);
+}
+
+}  // namespace
+
+// Preferred actions (PreferredHeuristic) guide the plan search where the heuristic is flat: the
+// second open list holds the successors through preferred actions and takes every other turn,
+// so the plan along the line takes about two expansions per step, where the single open list
+// (breadth-first among equal values) wades through every side chain.
+TEST(ReplanBasePolicy, PreferredActionsGuideThePlanSearchOnAPlateau) {
+  const StateId n = 12, k = 3, len = 30;
+  Distractors m(n, k, len);
+  auto flat = std::make_shared<FlatPreferring>(m, k);
+  const Heuristic plain = [&](StateId s) { return flat->value(s); };
+  const Heuristic guided = PreferredHeuristic{flat};
+  const auto a = replan_distractors(m, plain);
+  const auto b = replan_distractors(m, guided);
+  for (const auto* r : {&a, &b}) {
+    ASSERT_EQ(r->status, SearchStatus::Estimated) << r->message;
+    EXPECT_EQ(r->estimate.runs, 5u);
+    EXPECT_EQ(r->estimate.goal_runs, 5u);
+    EXPECT_EQ(r->estimate.expected_cost, static_cast<double>(n));  // the plan is the line
+    EXPECT_EQ(r->estimate.replans, 1u);                           // deterministic: one plan
+  }
+  EXPECT_LE(b.estimate.replan_expansions, 2 * static_cast<std::size_t>(n));
+  EXPECT_GT(a.estimate.replan_expansions, 4 * static_cast<std::size_t>(n));
+  EXPECT_GT(flat->calls, 0u);  // the preferred actions were asked for
+}
+
+// Preferred actions that point the wrong way (into the side chains) cost expansions but do not
+// lose the plan: every successor is in the first open list too.
+TEST(ReplanBasePolicy, MisleadingPreferredActionsStillFindThePlan) {
+  const StateId n = 8, k = 2, len = 5;
+  Distractors m(n, k, len);
+  const Heuristic misled = PreferredHeuristic{std::make_shared<FlatPreferring>(m, 0)};
+  const auto r = replan_distractors(m, misled);
+  ASSERT_EQ(r.status, SearchStatus::Estimated) << r.message;
+  EXPECT_EQ(r.estimate.goal_runs, 5u);
+  EXPECT_EQ(r.estimate.expected_cost, static_cast<double>(n));
+  EXPECT_EQ(r.estimate.replans_failed, 0u);
+}

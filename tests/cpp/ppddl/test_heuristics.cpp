@@ -395,6 +395,55 @@ TEST(Heuristics, FileCostsUseTheCheapestOutcome) {
   EXPECT_EQ(m->heuristic(HeuristicKind::LmCut)(s0), 2.0);
 }
 
+// The replanner's guide names FF's helpful actions: the applicable actions its relaxed plan
+// uses. Two keys open two doors; the goal needs door a only, so from the start the relaxed plan
+// is (take ka, open a): take ka is preferred, take kb (useless) and nothing else is.
+TEST(Heuristics, ReplanHeuristicPrefersTheRelaxedPlansApplicableActions) {
+  const char* domain = R"(
+(define (domain doors)
+  (:requirements :strips)
+  (:predicates (key-a) (key-b) (open-a) (open-b) (out))
+  (:action take-ka :parameters () :precondition () :effect (key-a))
+  (:action take-kb :parameters () :precondition () :effect (key-b))
+  (:action open-a :parameters () :precondition (key-a) :effect (open-a))
+  (:action open-b :parameters () :precondition (key-b) :effect (open-b))
+  (:action leave :parameters () :precondition (open-a) :effect (out)))
+)";
+  auto m = ground_text(domain, "(define (problem x) (:domain doors) (:init) (:goal (out)))");
+  const mdp::Heuristic h = m->replan_heuristic();
+  const auto* ph = h.target<mdp::PreferredHeuristic>();
+  ASSERT_NE(ph, nullptr) << "replan_heuristic() must name its preferred actions";
+  auto labels_of = [&](mdp::StateId s, const std::vector<std::uint32_t>& idx) {
+    std::vector<std::string> out;
+    for (auto a : idx) out.push_back(m->action_label(s, a));
+    return out;
+  };
+  const auto s0 = m->initial_state();
+  std::vector<std::uint32_t> pref;
+  EXPECT_EQ(ph->impl->value(s0, pref), 7.0);  // take-ka, open-a, leave at 1 + 1 each, the goal unit 1
+  EXPECT_EQ(h(s0), 7.0);
+  EXPECT_EQ(labels_of(s0, pref), std::vector<std::string>{"(take-ka)"});
+  // After take-ka: open-a is the only helpful action (take-kb stays applicable, not preferred).
+  std::vector<mdp::Outcome> out;
+  mdp::StateId s1 = s0;
+  for (std::size_t a = 0; a < m->num_actions(s0); ++a)
+    if (m->action_label(s0, a) == "(take-ka)") {
+      m->outcomes(s0, a, out);
+      s1 = out.at(0).target;
+    }
+  ASSERT_NE(s1, s0);
+  EXPECT_EQ(ph->impl->value(s1, pref), 5.0);
+  EXPECT_EQ(labels_of(s1, pref), std::vector<std::string>{"(open-a)"});
+  // Asked again (cached), the same answer; a state no goal is reachable from has none.
+  EXPECT_EQ(ph->impl->value(s1, pref), 5.0);
+  EXPECT_EQ(labels_of(s1, pref), std::vector<std::string>{"(open-a)"});
+  auto u = ground_text(kDeadEndDomain, "(define (problem x) (:domain d) (:init (tool)) (:goal (and (g) (q))))");
+  const mdp::Heuristic hu = u->replan_heuristic();
+  pref = {7};
+  EXPECT_EQ(hu.target<mdp::PreferredHeuristic>()->impl->value(u->initial_state(), pref), kInf);
+  EXPECT_TRUE(pref.empty());
+}
+
 TEST(Heuristics, NamesRoundTrip) {
   for (auto k : {HeuristicKind::Zero, HeuristicKind::HMax, HeuristicKind::LmCut, HeuristicKind::HAdd, HeuristicKind::FF})
     EXPECT_EQ(heuristic_kind_from_string(to_string(k)), k);

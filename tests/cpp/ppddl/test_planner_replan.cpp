@@ -108,7 +108,9 @@ TEST(PlannerReplan, ReplanningReachesTheGoalWhereTheGreedyIncumbentDoesNot) {
   o.search.anytime = true;
   o.search.expansion_limit = 30;
   o.search.rollouts = 40;
-  o.search.rollout_horizon = 300;
+  // The replanner's runs are long-tailed (a failed pick-up can undo several steps): with
+  // preferred actions one of these 40 runs takes more than 300 steps, all end by 1000.
+  o.search.rollout_horizon = 1000;
   o.search.seed = 5;
   o.search.time_limit_s = 60;  // a regression fails instead of hanging
   PlannerOptions greedy_only = o;

@@ -121,6 +121,8 @@ struct SearchOptions {
   bool replan = true;
   /// Heuristic (cost units, need not be admissible; +infinity: no goal reachable, the run ends
   /// there as in a dead end) that guides the replanner; null: the search's heuristic. Not owned.
+  /// A PreferredHeuristic's preferred actions get a second open list (see
+  /// PreferredActionsHeuristic).
   const Heuristic* replan_heuristic = nullptr;
   /// States one replanning search may take from its open list (each is evaluated, and expanded
   /// unless the heuristic finds it dead) before it gives up (the run then takes the greedy
@@ -278,6 +280,29 @@ class SuccessorBoundHeuristic {
 /// value_from with the parent that gave its tightest successor bound.
 struct BoundedHeuristic {
   std::shared_ptr<SuccessorBoundHeuristic> impl;
+  double operator()(StateId s) const { return impl->value(s); }
+};
+
+/// A heuristic that also names preferred actions (FF's helpful actions, Hoffmann & Nebel 2001):
+/// actions of the state that its relaxed plan uses. The replanner (SearchOptions::replan)
+/// recognises it (PreferredHeuristic) and searches with a second open list holding only the
+/// successors through preferred actions, as Fast Downward's lazy greedy search does.
+class PreferredActionsHeuristic {
+ public:
+  virtual ~PreferredActionsHeuristic() = default;
+  /// The heuristic value of @p s, in the sense of SearchOptions::replan_heuristic (+infinity: no
+  /// goal reachable).
+  virtual double value(StateId s) = 0;
+  /// The same value, and in @p preferred the indices (ascending, into the model's applicable
+  /// actions of @p s) of its preferred actions; empty for goals and relaxed dead ends. A
+  /// function of @p s alone.
+  virtual double value(StateId s, std::vector<std::uint32_t>& preferred) = 0;
+};
+
+/// Wraps a PreferredActionsHeuristic as a Heuristic (its value); the replanner recognises it
+/// (through std::function::target) and uses the preferred actions.
+struct PreferredHeuristic {
+  std::shared_ptr<PreferredActionsHeuristic> impl;
   double operator()(StateId s) const { return impl->value(s); }
 };
 

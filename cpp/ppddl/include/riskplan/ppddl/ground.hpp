@@ -141,8 +141,9 @@ class GroundModel : public mdp::ImplicitModel {
   /// The guide of the replanning base policy (mdp::SearchOptions::replan_heuristic): FF on the
   /// all-outcome determinization with every action's cost raised to max(c, 0) + 1, so that
   /// zero-cost actions (reward models that pay only at the goal) do not leave it blind on
-  /// plateaus. Not admissible, not a bound on anything; +infinity for relaxed dead ends. Same
-  /// lifetime and threading rules as heuristic().
+  /// plateaus. Not admissible, not a bound on anything; +infinity for relaxed dead ends. It is an
+  /// mdp::PreferredHeuristic: its preferred actions are FF's helpful actions, the applicable
+  /// actions its relaxed plan uses. Same lifetime and threading rules as heuristic().
   mdp::Heuristic replan_heuristic();
 
   /// The true non-constant atoms of @p s, e.g. "(at auv finalpoint)", in atom order.
