@@ -30,7 +30,15 @@ struct Stopped {
 };
 /// SearchOptions::incumbent_time_limit_s ran out (thrown after a stop, caught in anytime_result).
 struct IncumbentTimeUp {};
+/// The share of the incumbent budget of one stage after a stop (the closure completion, the
+/// nominal-path check, the first plan search, the replanner's first runs) ran out; thrown
+/// inside the stage (Search::Stage), caught where the stage ends.
+struct StageTimeUp {};
 constexpr const char* kByTime = "time limit";
+/// Share of SearchOptions::incumbent_time_limit_s the closure completion may use. On the IPPC
+/// corpus (2 s budget, 1 s after the stop) the completions that succeed take at most 0.13 s;
+/// the others used to spend half the budget, which the replanner and its runs need.
+constexpr double kCompletionShare = 0.25;
 constexpr const char* kByExpansions = "expansion limit";
 /// The incumbent's action at a state not decided yet (outside the envelope at the stop).
 constexpr std::int32_t kUndetermined = -2;
@@ -213,9 +221,31 @@ struct Search {
   /// After a stop: throws IncumbentTimeUp once incumbent_time_limit_s is used up. Checked before
   /// every heuristic evaluation and expansion, since one lookahead step can take seconds on a
   /// large task (ippc2008 rectangle-tireworld p15: seconds per LM-cut evaluation).
+  /// Inside a Stage, also throws StageTimeUp once the stage's share is used up: one lookahead
+  /// decision evaluates the heuristic on every successor, which can take the whole budget
+  /// (ippc2006 zenotravel p11: one decision, over a second), so a stage checks its share there.
   void check_incumbent_time() const {
-    if (incumbent_timed && std::chrono::steady_clock::now() > incumbent_deadline) throw IncumbentTimeUp{};
+    if (!incumbent_timed) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now > incumbent_deadline) throw IncumbentTimeUp{};
+    if (stage_timed && now > stage_deadline) throw StageTimeUp{};
   }
+  bool stage_timed = false;
+  std::chrono::steady_clock::time_point stage_deadline{};
+  /// A stage of what follows a stop, ending at @p until (when @p timed): check_incumbent_time()
+  /// throws StageTimeUp past it. What a stage interrupted leaves is consistent: a state's
+  /// heuristic value and lookahead decision are recorded only once computed, and an
+  /// interrupted expansion is redone in full (its partial transitions are never read).
+  struct Stage {
+    Search& S;
+    Stage(Search& s, bool timed, std::chrono::steady_clock::time_point until) : S(s) {
+      S.stage_timed = timed;
+      S.stage_deadline = until;
+    }
+    ~Stage() { S.stage_timed = false; }
+    Stage(const Stage&) = delete;
+    Stage& operator=(const Stage&) = delete;
+  };
 
   void note_heuristic(StateId s, double raw) {
     if (raw != kInf) return;
@@ -1186,6 +1216,9 @@ RunTally simulate(Search& S, Walker& walker, StateId s0, std::size_t runs, Strea
     } catch (const IncumbentTimeUp&) {
       aborted = true;
       tally.time_limited = true;
+    } catch (const StageTimeUp&) {
+      aborted = true;
+      tally.time_limited = true;
     }
     if (aborted) break;  // the runs so far stay a prefix of the fixed-seed runs
     if (end != 1) cost += D;
@@ -1262,23 +1295,29 @@ void summarize(const Search& S, const RunTally& tally, RolloutEstimate& est) {
 
 /// Whether the greedy incumbent's nominal path (the most likely outcome at each step, as in the
 /// plan shown) reaches the goal within the horizon without coming back to a state it visited.
-/// With @p timed, a walk still going at @p until counts as not reaching it.
+/// With @p timed, a walk still going at @p until counts as not reaching it (a Stage: also one
+/// interrupted inside a lookahead decision).
 bool greedy_nominal_reaches_goal(Search& S, StateId s0, bool timed, std::chrono::steady_clock::time_point until) {
+  const Search::Stage stage(S, timed, until);
   std::vector<std::uint8_t> on_path;
   StateId s = s0;
-  for (std::size_t step = 0; step <= S.so.rollout_horizon; ++step) {
-    if (S.nodes[s].goal) return true;
-    if (timed && std::chrono::steady_clock::now() > until) return false;
-    if (s >= on_path.size()) on_path.resize(static_cast<std::size_t>(s) + 1, 0);
-    if (on_path[s] || S.ends_dead(s)) return false;
-    on_path[s] = 1;
-    const std::int32_t a = S.policy_at(s);
-    if (a < 0) return false;
-    const auto k = S.nodes[s].cbeg + static_cast<std::uint32_t>(a);
-    auto best = S.tbeg[k];
-    for (auto t = S.tbeg[k]; t < S.tbeg[k + 1]; ++t)
-      if (S.tp[t] > S.tp[best]) best = t;
-    s = S.tt[best];
+  try {
+    for (std::size_t step = 0; step <= S.so.rollout_horizon; ++step) {
+      if (S.nodes[s].goal) return true;
+      if (timed && std::chrono::steady_clock::now() > until) return false;
+      if (s >= on_path.size()) on_path.resize(static_cast<std::size_t>(s) + 1, 0);
+      if (on_path[s] || S.ends_dead(s)) return false;
+      on_path[s] = 1;
+      const std::int32_t a = S.policy_at(s);
+      if (a < 0) return false;
+      const auto k = S.nodes[s].cbeg + static_cast<std::uint32_t>(a);
+      auto best = S.tbeg[k];
+      for (auto t = S.tbeg[k]; t < S.tbeg[k + 1]; ++t)
+        if (S.tp[t] > S.tp[best]) best = t;
+      s = S.tt[best];
+    }
+  } catch (const StageTimeUp&) {
+    return false;
   }
   return false;
 }
@@ -1359,13 +1398,16 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   bool state_limited = false, completion_timed_out = false;
   if (!decided && so.completion_limit > 0) {
     const auto deadline = t_stop + std::chrono::duration_cast<Clock::duration>(
-                                       std::chrono::duration<double>(0.5 * so.incumbent_time_limit_s));
+                                       std::chrono::duration<double>(kCompletionShare * so.incumbent_time_limit_s));
     try {
+      const Search::Stage stage(S, timed, deadline);
       decided = S.closure_decided(s0, true, so.completion_limit, deadline, timed);
       completion_timed_out = !decided && timed && Clock::now() > deadline;
     } catch (const StateLimitExceeded&) {
       state_limited = true;
     } catch (const IncumbentTimeUp&) {
+      completion_timed_out = true;
+    } catch (const StageTimeUp&) {
       completion_timed_out = true;
     }
   }
@@ -1377,7 +1419,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
       why_unbounded += " and the lookahead did not complete its closure (it expanded " +
                        std::to_string(completion_expansions) + " states; " +
                        (state_limited ? "state_limit reached"
-                        : completion_timed_out ? "half of incumbent_time_limit_s used up"
+                        : completion_timed_out ? "a quarter of incumbent_time_limit_s used up"
                                                : "completion_limit " + std::to_string(so.completion_limit) + " reached") +
                        ")";
   } else {
@@ -1468,7 +1510,15 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
         if (!est.greedy_nominal_reaches_goal) {
           replanner = std::make_unique<Replanner>(S, so.replan_heuristic ? *so.replan_heuristic : S.h,
                                                   so.replan_expansion_limit);
-          use_replan = replanner->plan_from(s0, timed, share(2)) >= 0;
+          const auto until = share(2);
+          std::int32_t plan0;
+          try {
+            const Search::Stage stage(S, timed, until);
+            plan0 = replanner->plan_from(s0, timed, until);
+          } catch (const StageTimeUp&) {  // (not cached)
+            plan0 = Replanner::kTimedOut;
+          }
+          use_replan = plan0 >= 0;
         }
       } catch (const StateLimitExceeded&) {
         est.state_limited = true;
@@ -1481,7 +1531,11 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
       const auto now = Clock::now();
       replanner->walk_timed = timed;
       replanner->walk_until = timed ? now + (deadline - now) / 2 : now;
-      RunTally tally = simulate(S, *replanner, s0, so.rollouts, main_stream, timed, replanner->walk_until);
+      RunTally tally;
+      {
+        const Search::Stage stage(S, timed, replanner->walk_until);
+        tally = simulate(S, *replanner, s0, so.rollouts, main_stream, timed, replanner->walk_until);
+      }
       if (tally.runs() > 0 && tally.runs() < so.rollouts && tally.time_limited && !tally.state_limited) {
         // Runs finish: the rest of the budget for the rest of them (the run cut at the half is
         // run again from its start, the same draws and, plans being cached, the same steps).

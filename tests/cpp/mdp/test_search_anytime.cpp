@@ -300,7 +300,7 @@ TEST(AnytimeSearch, SpentIncumbentBudgetLeavesTheLowerBound) {
   EXPECT_TRUE(std::isinf(r.upper_bound));
   EXPECT_GE(r.lower_bound, 40.0);
   EXPECT_LE(r.lower_bound, 80.0);
-  EXPECT_NE(r.message.find("half of incumbent_time_limit_s used up"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("a quarter of incumbent_time_limit_s used up"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("no rollout finished"), std::string::npos) << r.message;
 }
 

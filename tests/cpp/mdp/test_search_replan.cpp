@@ -4,8 +4,11 @@
 // value). Stops come from SearchOptions::expansion_limit (deterministic).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
+#include <thread>
 
 #include "riskplan/mdp/search.hpp"
 #include "riskplan/mdp/solve.hpp"
@@ -274,4 +277,62 @@ TEST(ReplanBasePolicy, MisleadingPreferredActionsStillFindThePlan) {
   EXPECT_EQ(r.estimate.goal_runs, 5u);
   EXPECT_EQ(r.estimate.expected_cost, static_cast<double>(n));
   EXPECT_EQ(r.estimate.replans_failed, 0u);
+}
+
+namespace {
+
+/// A line 0 .. n (goal n) where line state i has k detours (to side state n + 1 + i k + a, a dead
+/// end) and "forward" (action k). The search heuristic is 1 on the line and 2 on side states, and
+/// takes 20 ms per state beyond line state 1 (line states >= 2, side states of line states >= 1):
+/// one lookahead decision at line state 1 costs (k + 1) * 20 ms.
+class SlowFan : public ImplicitModel {
+ public:
+  SlowFan(StateId n, StateId k) : n_(n), k_(k) {}
+  StateId initial_state() override { return 0; }
+  bool is_goal(StateId s) override { return s == n_; }
+  std::size_t num_actions(StateId s) override { return s < n_ ? k_ + 1 : 0; }
+  void outcomes(StateId s, std::size_t a, std::vector<Outcome>& out) override {
+    out = {{a == k_ ? s + 1 : n_ + 1 + s * k_ + static_cast<StateId>(a), 1.0, 1.0}};
+  }
+  std::string action_label(StateId, std::size_t a) override { return a == k_ ? "forward" : "detour"; }
+  std::string state_label(StateId s) override { return std::to_string(s); }
+  std::size_t num_states() const override { return n_ + 1 + static_cast<std::size_t>(n_) * k_; }
+  double h(StateId s) const {
+    const bool line = s <= n_;
+    const StateId at = line ? s : (s - n_ - 1) / k_;  // the line state a side state hangs off
+    if ((line && at >= 2) || (!line && at >= 1)) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return s == n_ ? 0.0 : line ? 1.0 : 2.0;
+  }
+  /// The replanner's guide: the distance on the line, +infinity on side states (fast).
+  double distance(StateId s) const { return s <= n_ ? static_cast<double>(n_ - s) : INFINITY; }
+
+ private:
+  StateId n_, k_;
+};
+
+}  // namespace
+
+// Each stage after a stop is held to its share of incumbent_time_limit_s inside a lookahead
+// decision too: here one decision (at line state 1, the incumbent's first state outside the
+// envelope) takes 0.42 s, more than the whole budget of 0.4 s. The closure completion and the
+// nominal-path check are cut at their shares (0.1 s, then a quarter of what is left), which
+// leaves the replanner (a fast guide) time for its plan and all its runs. Before, the first
+// decision ran into the incumbent budget and no run was made (Unevaluated). This test depends
+// on the wall clock, with margins of about 0.2 s either way.
+TEST(ReplanBasePolicy, StageSharesHoldInsideALookaheadDecision) {
+  SlowFan m(6, 20);
+  const Heuristic h = [&](StateId s) { return m.h(s); };
+  const Heuristic guide = [&](StateId s) { return m.distance(s); };
+  SearchOptions so = stop_after(1, 20);
+  so.completion_limit = 100;
+  so.incumbent_time_limit_s = 0.4;
+  so.replan_heuristic = &guide;
+  const auto r = search(m, h, SolveOptions{}, so);
+  ASSERT_EQ(r.status, SearchStatus::Estimated) << r.message;
+  EXPECT_EQ(r.estimate.policy, "replan") << r.message;
+  EXPECT_EQ(r.estimate.runs, 20u) << r.message;
+  EXPECT_EQ(r.estimate.goal_runs, 20u);
+  EXPECT_EQ(r.estimate.expected_cost, 6.0);
+  EXPECT_FALSE(r.estimate.greedy_nominal_reaches_goal);
+  EXPECT_NE(r.message.find("a quarter of incumbent_time_limit_s used up"), std::string::npos) << r.message;
 }

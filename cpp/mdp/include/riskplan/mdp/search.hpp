@@ -93,11 +93,14 @@ struct SearchOptions {
   /// incumbent's closure for an exact evaluation (0: only a closure inside the envelope is
   /// evaluated exactly).
   std::size_t completion_limit = 20'000;
-  /// Wall-clock budget (s) of what follows a stop (0: none): the closure completion (at most half
-  /// of it), its dead-end checks, the rollouts and the nominal-path lookahead, checked before
-  /// every heuristic evaluation and expansion. When it is hit, the closure counts as not
-  /// completed and the estimate uses the runs completed (a prefix of the fixed-seed runs; the
-  /// estimate and the message say how many), so the result becomes machine-dependent.
+  /// Wall-clock budget (s) of what follows a stop (0: none): the closure completion (at most a
+  /// quarter of it), its dead-end checks, the rollouts and the nominal-path lookahead, checked
+  /// before every heuristic evaluation and expansion, as is the share of each stage (the
+  /// completion's quarter, and the replanner's shares, see replan), so that one lookahead
+  /// decision, which evaluates the heuristic on every successor, cannot overrun a share. When it
+  /// is hit, the closure counts as not completed and the estimate uses the runs completed (a
+  /// prefix of the fixed-seed runs; the estimate and the message say how many), so the result
+  /// becomes machine-dependent.
   double incumbent_time_limit_s = 0.0;
   /// Optional, indexed by model StateId: a sound lower bound on the criterion (cost units, as the
   /// heuristic) at this gamma, NaN where none (states past the end have none). A generated state
