@@ -110,8 +110,9 @@ def test_a_grounding_budget_raises_naming_the_problem(shared_data):
 
 def test_the_estimate_names_the_policy_its_runs_follow(blocksworld_p07):
     # Stopped after 30 expansions, the greedy incumbent's nominal path does not reach the goal
-    # (it loops on the lower bounds' plateau); the determinization replanner reaches it always.
-    r = stopped(blocksworld_p07)
+    # (it loops on the lower bounds' plateau); the determinization replanner reaches it always
+    # (its runs are long-tailed: one of these 40 takes more than 300 steps, all end by 1000).
+    r = stopped(blocksworld_p07, horizon=1000)
     assert r.status == "estimated" and not r.certified
     assert r.estimate.policy == "replan"
     assert r.estimate.to_dict()["policy"] == "replan"
