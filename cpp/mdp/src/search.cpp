@@ -235,7 +235,8 @@ struct Search {
   /// A stage of what follows a stop, ending at @p until (when @p timed): check_incumbent_time()
   /// throws StageTimeUp past it. What a stage interrupted leaves is consistent: a state's
   /// heuristic value and lookahead decision are recorded only once computed, and an
-  /// interrupted expansion is redone in full (its partial transitions are never read).
+  /// interrupted expansion leaves the state unexpanded: a later stage expands it again in full
+  /// (the partial transitions stay unused; only the backup flags of the search see them).
   struct Stage {
     Search& S;
     Stage(Search& s, bool timed, std::chrono::steady_clock::time_point until) : S(s) {
