@@ -30,7 +30,15 @@ struct Stopped {
 };
 /// SearchOptions::incumbent_time_limit_s ran out (thrown after a stop, caught in anytime_result).
 struct IncumbentTimeUp {};
+/// The share of the incumbent budget of one stage after a stop (the closure completion, the
+/// nominal-path check, the first plan search, the replanner's first runs) ran out; thrown
+/// inside the stage (Search::Stage), caught where the stage ends.
+struct StageTimeUp {};
 constexpr const char* kByTime = "time limit";
+/// Share of SearchOptions::incumbent_time_limit_s the closure completion may use. On the IPPC
+/// corpus (2 s budget, 1 s after the stop) the completions that succeed take at most 0.13 s;
+/// the others used to spend half the budget, which the replanner and its runs need.
+constexpr double kCompletionShare = 0.25;
 constexpr const char* kByExpansions = "expansion limit";
 /// The incumbent's action at a state not decided yet (outside the envelope at the stop).
 constexpr std::int32_t kUndetermined = -2;
@@ -231,9 +239,32 @@ struct Search {
   /// After a stop: throws IncumbentTimeUp once incumbent_time_limit_s is used up. Checked before
   /// every heuristic evaluation and expansion, since one lookahead step can take seconds on a
   /// large task (ippc2008 rectangle-tireworld p15: seconds per LM-cut evaluation).
+  /// Inside a Stage, also throws StageTimeUp once the stage's share is used up: one lookahead
+  /// decision evaluates the heuristic on every successor, which can take the whole budget
+  /// (ippc2006 zenotravel p11: one decision, over a second), so a stage checks its share there.
   void check_incumbent_time() const {
-    if (incumbent_timed && std::chrono::steady_clock::now() > incumbent_deadline) throw IncumbentTimeUp{};
+    if (!incumbent_timed) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now > incumbent_deadline) throw IncumbentTimeUp{};
+    if (stage_timed && now > stage_deadline) throw StageTimeUp{};
   }
+  bool stage_timed = false;
+  std::chrono::steady_clock::time_point stage_deadline{};
+  /// A stage of what follows a stop, ending at @p until (when @p timed): check_incumbent_time()
+  /// throws StageTimeUp past it. What a stage interrupted leaves is consistent: a state's
+  /// heuristic value and lookahead decision are recorded only once computed, and an
+  /// interrupted expansion leaves the state unexpanded: a later stage expands it again in full
+  /// (the partial transitions stay unused; only the backup flags of the search see them).
+  struct Stage {
+    Search& S;
+    Stage(Search& s, bool timed, std::chrono::steady_clock::time_point until) : S(s) {
+      S.stage_timed = timed;
+      S.stage_deadline = until;
+    }
+    ~Stage() { S.stage_timed = false; }
+    Stage(const Stage&) = delete;
+    Stage& operator=(const Stage&) = delete;
+  };
 
   void note_heuristic(StateId s, double raw) {
     if (raw != kInf) return;
@@ -947,9 +978,10 @@ struct GreedyWalker {
 /// that state alone (ties in the open list go to the earlier generated node, successors are
 /// generated in the model's action and outcome order), cached per state, so the runs are
 /// independent draws of one fixed (plan-following, history-dependent) policy whatever order
-/// they run in. Where a search gives up (replan_expansion_limit) the run takes the greedy
-/// incumbent's action; where it proves that no outcome sequence reaches the goal, the run
-/// ends there as in a dead end.
+/// they run in (a PreferredHeuristic's preferred actions, which fill a second open list, are a
+/// function of the state too). Where a search gives up (replan_expansion_limit) the run takes
+/// the greedy incumbent's action; where it proves that no outcome sequence reaches the goal,
+/// the run ends there as in a dead end.
 struct Replanner {
   Search& S;
   ImplicitModel& model;
@@ -977,7 +1009,24 @@ struct Replanner {
   std::vector<std::uint32_t> stamp;
   std::uint32_t epoch = 0;
 
-  Replanner(Search& s, const Heuristic& h, std::size_t lim) : S(s), model(s.model), hr(h), limit(lim) {}
+  // The heuristic's preferred actions, when it names them (PreferredHeuristic); prefbuf holds
+  // those of the state hv_preferred() was last called on.
+  PreferredActionsHeuristic* pref = nullptr;
+  std::vector<std::uint32_t> prefbuf;
+
+  Replanner(Search& s, const Heuristic& h, std::size_t lim) : S(s), model(s.model), hr(h), limit(lim) {
+    if (const auto* p = h.target<PreferredHeuristic>()) pref = p->impl.get();
+  }
+
+  /// hv(s), and the preferred actions of s in prefbuf.
+  double hv_preferred(StateId s) {
+    S.check_incumbent_time();
+    prefbuf.clear();
+    const double v = model.is_goal(s) ? 0.0 : pref->value(s, prefbuf);
+    if (s >= hval.size()) hval.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
+    hval[s] = std::isnan(v) ? kInf : v;
+    return hval[s];
+  }
 
   double hv(StateId s) {
     if (s >= hval.size()) hval.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
@@ -1024,9 +1073,19 @@ struct Replanner {
     // its parent's heuristic and gets its own when it is taken out, so each expansion costs one
     // heuristic evaluation rather than one per successor.
     using Entry = std::pair<double, std::uint32_t>;  // (parent's h, generation index): FIFO among equal h
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    using Open = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
+    // With preferred actions (PreferredActionsHeuristic), Fast Downward's alternation: open[1]
+    // holds only the successors through preferred actions (they are in open[0] too); each
+    // expansion takes from the non-empty list of least priority (ties: open[0]), whose priority
+    // then rises by one, and a node better than every one expanded before (a lower h) lowers
+    // open[1]'s priority by kBoost. A node taken from both lists is expanded once.
+    Open open[2];
+    long long priority[2] = {0, 0};
+    constexpr long long kBoost = 1000;
+    std::vector<std::uint8_t> expanded_node;  // per node, with preferred actions only
+    double best_h = kInf;
     seen(s);
-    open.push({0.0, 0});
+    open[0].push({0.0, 0});
     std::int32_t result = kNoPlan;
     std::uint32_t goal_node = ~std::uint32_t{0};
     std::size_t exp = 0;
@@ -1035,9 +1094,19 @@ struct Replanner {
       std::size_t& n;
       ~Count() { total += n; }
     } count{expansions, exp};
-    while (!open.empty() && goal_node == ~std::uint32_t{0}) {
-      const std::uint32_t i = open.top().second;
-      open.pop();
+    for (;;) {
+      if (goal_node != ~std::uint32_t{0}) break;
+      int l = open[0].empty() ? 1 : 0;
+      if (pref && !open[0].empty() && !open[1].empty() && priority[1] < priority[0]) l = 1;
+      if (open[l].empty()) break;
+      const std::uint32_t i = open[l].top().second;
+      open[l].pop();
+      if (pref) {
+        if (i >= expanded_node.size()) expanded_node.resize(g.size(), 0);
+        if (expanded_node[i]) continue;  // taken from the other list already
+        expanded_node[i] = 1;
+      }
+      ++priority[l];
       if (exp >= limit) {
         result = kGaveUp;
         break;
@@ -1046,10 +1115,20 @@ struct Replanner {
       ++exp;
       S.check_incumbent_time();
       const StateId x = g[i].s;
-      const double hx = hv(x);
+      const double hx = pref ? hv_preferred(x) : hv(x);
       if (hx == kInf || S.known_dead(x)) continue;  // no goal from there
+      if (pref && hx < best_h) {
+        if (best_h < kInf) priority[1] -= kBoost;  // progress (not the first node): favour preferred
+        best_h = hx;
+      }
       const std::size_t na = model.num_actions(x);
+      std::size_t next_pref = 0;
       for (std::size_t a = 0; a < na && goal_node == ~std::uint32_t{0}; ++a) {
+        bool preferred = false;
+        if (pref) {
+          while (next_pref < prefbuf.size() && prefbuf[next_pref] < a) ++next_pref;
+          preferred = next_pref < prefbuf.size() && prefbuf[next_pref] == a;
+        }
         model.outcomes(x, a, buf);
         for (const auto& o : buf) {
           if (!(o.probability > 0) || seen(o.target)) continue;
@@ -1059,7 +1138,8 @@ struct Replanner {
             goal_node = j;
             break;
           }
-          open.push({hx, j});
+          open[0].push({hx, j});
+          if (preferred) open[1].push({hx, j});
         }
       }
     }
@@ -1155,6 +1235,9 @@ RunTally simulate(Search& S, Walker& walker, StateId s0, std::size_t runs, Strea
     } catch (const IncumbentTimeUp&) {
       aborted = true;
       tally.time_limited = true;
+    } catch (const StageTimeUp&) {
+      aborted = true;
+      tally.time_limited = true;
     }
     if (aborted) break;  // the runs so far stay a prefix of the fixed-seed runs
     if (end != 1) cost += D;
@@ -1231,23 +1314,29 @@ void summarize(const Search& S, const RunTally& tally, RolloutEstimate& est) {
 
 /// Whether the greedy incumbent's nominal path (the most likely outcome at each step, as in the
 /// plan shown) reaches the goal within the horizon without coming back to a state it visited.
-/// With @p timed, a walk still going at @p until counts as not reaching it.
+/// With @p timed, a walk still going at @p until counts as not reaching it (a Stage: also one
+/// interrupted inside a lookahead decision).
 bool greedy_nominal_reaches_goal(Search& S, StateId s0, bool timed, std::chrono::steady_clock::time_point until) {
+  const Search::Stage stage(S, timed, until);
   std::vector<std::uint8_t> on_path;
   StateId s = s0;
-  for (std::size_t step = 0; step <= S.so.rollout_horizon; ++step) {
-    if (S.nodes[s].goal) return true;
-    if (timed && std::chrono::steady_clock::now() > until) return false;
-    if (s >= on_path.size()) on_path.resize(static_cast<std::size_t>(s) + 1, 0);
-    if (on_path[s] || S.ends_dead(s)) return false;
-    on_path[s] = 1;
-    const std::int32_t a = S.policy_at(s);
-    if (a < 0) return false;
-    const auto k = S.nodes[s].cbeg + static_cast<std::uint32_t>(a);
-    auto best = S.tbeg[k];
-    for (auto t = S.tbeg[k]; t < S.tbeg[k + 1]; ++t)
-      if (S.tp[t] > S.tp[best]) best = t;
-    s = S.tt[best];
+  try {
+    for (std::size_t step = 0; step <= S.so.rollout_horizon; ++step) {
+      if (S.nodes[s].goal) return true;
+      if (timed && std::chrono::steady_clock::now() > until) return false;
+      if (s >= on_path.size()) on_path.resize(static_cast<std::size_t>(s) + 1, 0);
+      if (on_path[s] || S.ends_dead(s)) return false;
+      on_path[s] = 1;
+      const std::int32_t a = S.policy_at(s);
+      if (a < 0) return false;
+      const auto k = S.nodes[s].cbeg + static_cast<std::uint32_t>(a);
+      auto best = S.tbeg[k];
+      for (auto t = S.tbeg[k]; t < S.tbeg[k + 1]; ++t)
+        if (S.tp[t] > S.tp[best]) best = t;
+      s = S.tt[best];
+    }
+  } catch (const StageTimeUp&) {
+    return false;
   }
   return false;
 }
@@ -1328,13 +1417,16 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   bool state_limited = false, completion_timed_out = false;
   if (!decided && so.completion_limit > 0) {
     const auto deadline = t_stop + std::chrono::duration_cast<Clock::duration>(
-                                       std::chrono::duration<double>(0.5 * so.incumbent_time_limit_s));
+                                       std::chrono::duration<double>(kCompletionShare * so.incumbent_time_limit_s));
     try {
+      const Search::Stage stage(S, timed, deadline);
       decided = S.closure_decided(s0, true, so.completion_limit, deadline, timed);
       completion_timed_out = !decided && timed && Clock::now() > deadline;
     } catch (const StateLimitExceeded&) {
       state_limited = true;
     } catch (const IncumbentTimeUp&) {
+      completion_timed_out = true;
+    } catch (const StageTimeUp&) {
       completion_timed_out = true;
     }
   }
@@ -1346,7 +1438,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
       why_unbounded += " and the lookahead did not complete its closure (it expanded " +
                        std::to_string(completion_expansions) + " states; " +
                        (state_limited ? "state_limit reached"
-                        : completion_timed_out ? "half of incumbent_time_limit_s used up"
+                        : completion_timed_out ? "a quarter of incumbent_time_limit_s used up"
                                                : "completion_limit " + std::to_string(so.completion_limit) + " reached") +
                        ")";
   } else {
@@ -1437,7 +1529,15 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
         if (!est.greedy_nominal_reaches_goal) {
           replanner = std::make_unique<Replanner>(S, so.replan_heuristic ? *so.replan_heuristic : S.h,
                                                   so.replan_expansion_limit);
-          use_replan = replanner->plan_from(s0, timed, share(2)) >= 0;
+          const auto until = share(2);
+          std::int32_t plan0;
+          try {
+            const Search::Stage stage(S, timed, until);
+            plan0 = replanner->plan_from(s0, timed, until);
+          } catch (const StageTimeUp&) {  // (not cached)
+            plan0 = Replanner::kTimedOut;
+          }
+          use_replan = plan0 >= 0;
         }
       } catch (const StateLimitExceeded&) {
         est.state_limited = true;
@@ -1450,7 +1550,11 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
       const auto now = Clock::now();
       replanner->walk_timed = timed;
       replanner->walk_until = timed ? now + (deadline - now) / 2 : now;
-      RunTally tally = simulate(S, *replanner, s0, so.rollouts, main_stream, timed, replanner->walk_until);
+      RunTally tally;
+      {
+        const Search::Stage stage(S, timed, replanner->walk_until);
+        tally = simulate(S, *replanner, s0, so.rollouts, main_stream, timed, replanner->walk_until);
+      }
       if (tally.runs() > 0 && tally.runs() < so.rollouts && tally.time_limited && !tally.state_limited) {
         // Runs finish: the rest of the budget for the rest of them (the run cut at the half is
         // run again from its start, the same draws and, plans being cached, the same steps).
