@@ -300,7 +300,7 @@ class SlowFan : public ImplicitModel {
   double h(StateId s) const {
     const bool line = s <= n_;
     const StateId at = line ? s : (s - n_ - 1) / k_;  // the line state a side state hangs off
-    if ((line && at >= 2) || (!line && at >= 1)) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if ((line && at >= 2) || (!line && at >= 1)) std::this_thread::sleep_for(std::chrono::milliseconds(60));
     return s == n_ ? 0.0 : line ? 1.0 : 2.0;
   }
   /// The replanner's guide: the distance on the line, +infinity on side states (fast).
@@ -314,18 +314,19 @@ class SlowFan : public ImplicitModel {
 
 // Each stage after a stop is held to its share of incumbent_time_limit_s inside a lookahead
 // decision too: here one decision (at line state 1, the incumbent's first state outside the
-// envelope) takes 0.42 s, more than the whole budget of 0.4 s. The closure completion and the
-// nominal-path check are cut at their shares (0.1 s, then a quarter of what is left), which
-// leaves the replanner (a fast guide) time for its plan and all its runs. Before, the first
-// decision ran into the incumbent budget and no run was made (Unevaluated). This test depends
-// on the wall clock, with margins of about 0.2 s either way.
+// envelope) takes 1.26 s (21 evaluations of 60 ms), more than the whole budget of 1.2 s. The
+// closure completion and the nominal-path check are cut at their shares (0.3 s, then a quarter
+// of what is left), which leaves the replanner (a fast guide) time for its plan and all its
+// runs. Before, the first decision ran into the incumbent budget and no run was made
+// (Unevaluated). This test depends on the wall clock, with margins of about 0.6 s either way
+// (a loaded CI machine: the sleeps only get longer, the runs take microseconds).
 TEST(ReplanBasePolicy, StageSharesHoldInsideALookaheadDecision) {
   SlowFan m(6, 20);
   const Heuristic h = [&](StateId s) { return m.h(s); };
   const Heuristic guide = [&](StateId s) { return m.distance(s); };
   SearchOptions so = stop_after(1, 20);
   so.completion_limit = 100;
-  so.incumbent_time_limit_s = 0.4;
+  so.incumbent_time_limit_s = 1.2;
   so.replan_heuristic = &guide;
   const auto r = search(m, h, SolveOptions{}, so);
   ASSERT_EQ(r.status, SearchStatus::Estimated) << r.message;
