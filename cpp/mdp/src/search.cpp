@@ -219,6 +219,16 @@ struct Search {
     throw Stopped{kByTime};
   }
 
+  /// The most likely outcome of choice @p a of expanded state @p s (the first of equally likely
+  /// ones): the next state of the nominal path.
+  StateId most_likely_successor(StateId s, std::int32_t a) const {
+    const auto k = nodes[s].cbeg + static_cast<std::uint32_t>(a);
+    auto best = tbeg[k];
+    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t)
+      if (tp[t] > tp[best]) best = t;
+    return tt[best];
+  }
+
   /// SearchOptions::progress, once progress_interval_s has passed since the last report.
   void report_progress() const {
     const auto now = std::chrono::steady_clock::now();
@@ -1329,11 +1339,7 @@ bool greedy_nominal_reaches_goal(Search& S, StateId s0, bool timed, std::chrono:
       on_path[s] = 1;
       const std::int32_t a = S.policy_at(s);
       if (a < 0) return false;
-      const auto k = S.nodes[s].cbeg + static_cast<std::uint32_t>(a);
-      auto best = S.tbeg[k];
-      for (auto t = S.tbeg[k]; t < S.tbeg[k + 1]; ++t)
-        if (S.tp[t] > S.tp[best]) best = t;
-      s = S.tt[best];
+      s = S.most_likely_successor(s, a);
     }
   } catch (const StageTimeUp&) {
     return false;
@@ -1604,11 +1610,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
         on_path[s] = 1;
         const std::int32_t a = S.policy_at(s);
         if (a < 0) break;
-        const auto k = S.nodes[s].cbeg + static_cast<std::uint32_t>(a);
-        auto best = S.tbeg[k];
-        for (auto t = S.tbeg[k]; t < S.tbeg[k + 1]; ++t)
-          if (S.tp[t] > S.tp[best]) best = t;
-        s = S.tt[best];
+        s = S.most_likely_successor(s, a);
       }
     } catch (const StateLimitExceeded&) {
       out.estimate.state_limited = true;
