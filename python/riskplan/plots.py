@@ -66,8 +66,10 @@ def plot_sweep(sweep: Sweep, path: Optional[Union[str, os.PathLike]] = None, tit
         try:
             fig.savefig(tmp, dpi=120)
             os.replace(tmp, path)
-        except BaseException:
+        except BaseException as e:
             if os.path.exists(tmp):
                 os.remove(tmp)
+            if isinstance(e, OSError) and e.filename == tmp:  # name the file the user asked for
+                raise OSError(e.errno, f"cannot write the figure {path}: {e.strerror}") from e
             raise
     return fig

@@ -58,3 +58,9 @@ def test_cli_sweep_plot(tank_field, tmp_path):
     assert p.returncode == 0, p.stderr
     assert f"figure: {out}" in p.stdout
     assert out.read_text().lstrip().startswith(("<?xml", "<svg"))
+
+
+def test_a_figure_in_a_missing_folder_names_the_users_path(tank_sweep, tmp_path):
+    out = tmp_path / "no-such-folder" / "sweep.png"
+    with pytest.raises(OSError, match=f"cannot write the figure {out}"):
+        plot_sweep(tank_sweep, out)
