@@ -112,6 +112,8 @@ void bind_mdp(py::module_& m) {
       .def_readonly("greedy_nominal_reaches_goal", &RolloutEstimate::greedy_nominal_reaches_goal)
       .def_readonly("replans", &RolloutEstimate::replans)
       .def_readonly("replans_failed", &RolloutEstimate::replans_failed)
+      .def_readonly("replan_resumes", &RolloutEstimate::replan_resumes,
+                    "off-plan steps that followed the rest of a plan found earlier instead of searching again")
       .def_readonly("goal_probability", &RolloutEstimate::goal_probability)
       .def_property_readonly("goal_probability_ci", [ci](const RolloutEstimate& e) { return ci(e.goal_probability_ci); })
       .def_readonly("expected_cost", &RolloutEstimate::expected_cost)

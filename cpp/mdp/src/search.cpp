@@ -1005,6 +1005,16 @@ struct Replanner {
   };
   std::vector<std::vector<Step>> plans;
   std::vector<std::int32_t> plan_of;  // per model state: index into plans, or kUnknown / kNoPlan / kGaveUp
+  // Per model state: where it first occurs as a step of a plan found (plan index, step), or
+  // (-1, 0). A run that leaves its plan for a state some plan passes through (an outcome that
+  // changed nothing, a retry, a detour back onto a known path) follows that plan's rest, which
+  // reaches the goal in the determinization, instead of searching again (as FF-Replan does).
+  struct Where {
+    std::int32_t plan = -1;
+    std::uint32_t step = 0;
+  };
+  std::vector<Where> where;
+  std::size_t plan_resumes = 0;  // off-plan steps that continued on a known plan
   std::vector<double> hval;           // per model state: hr, NaN until computed
   std::size_t searches = 0, failed = 0, expansions = 0;
   // A plan search during the runs still going at walk_until (when walk_timed) ends the run
@@ -1159,6 +1169,11 @@ struct Replanner {
         plan.push_back({g[g[j].parent].s, g[j].action, g[j].s});
       std::reverse(plan.begin(), plan.end());
       result = static_cast<std::int32_t>(plans.size());
+      for (std::size_t k = 0; k < plan.size(); ++k) {
+        const StateId x = plan[k].s;
+        if (x >= where.size()) where.resize(static_cast<std::size_t>(x) + 1);
+        if (where[x].plan < 0) where[x] = {result, static_cast<std::uint32_t>(k)};
+      }
       plans.push_back(std::move(plan));
     } else if (result == kGaveUp) {
       ++failed;
@@ -1174,6 +1189,11 @@ struct Replanner {
     bool on_plan = false;
     if (cur >= 0 && idx < plans[static_cast<std::size_t>(cur)].size() && plans[static_cast<std::size_t>(cur)][idx].s == s) {
       on_plan = true;
+    } else if (s < where.size() && where[s].plan >= 0) {
+      cur = where[s].plan;
+      idx = where[s].step;
+      on_plan = true;
+      ++plan_resumes;
     } else {
       const std::int32_t p = plan_from(s, walk_timed, walk_until);
       if (p == kTimedOut) throw IncumbentTimeUp{};
@@ -1591,6 +1611,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
       est.replans = replanner->searches;
       est.replans_failed = replanner->failed;
       est.replan_expansions = replanner->expansions;
+      est.replan_resumes = replanner->plan_resumes;
     }
   }
   out.estimate.state_limited = out.estimate.state_limited || state_limited;
@@ -1666,7 +1687,8 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
     m << "; the greedy incumbent's nominal path does not reach the goal and the replanner found no plan from the "
          "initial state in time, so the runs follow the greedy incumbent";
   if (e.replans > 0)
-    m << "; " << e.replans << " replanning searches (" << e.replans_failed << " gave up), " << e.replan_expansions
+    m << "; " << e.replans << " replanning searches (" << e.replans_failed << " gave up; " << e.replan_resumes
+      << " off-plan steps resumed a known plan), " << e.replan_expansions
       << " expansions";
   if (e.online_expansions > 0) m << "; the lookahead expanded " << e.online_expansions << " states";
   if (e.time_limited) m << "; the incumbent time limit stopped the rollouts after " << e.runs << " of " << e.requested << " runs";
@@ -1920,6 +1942,7 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   est.replans = R.searches;
   est.replans_failed = R.failed;
   est.replan_expansions = R.expansions;
+  est.replan_resumes = R.plan_resumes;
   est.online_expansions = S.online_expansions;
   out.status = est.runs > 0 ? SearchStatus::Estimated : SearchStatus::Unevaluated;
   replan_nominal_chain(S, R, s0, S.incumbent_timed, S.incumbent_deadline, out);
@@ -1937,7 +1960,8 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   } else {
     m << "; no rollout finished";
   }
-  m << "; " << est.replans << " replanning searches (" << est.replans_failed << " gave up), " << est.replan_expansions
+  m << "; " << est.replans << " replanning searches (" << est.replans_failed << " gave up; " << est.replan_resumes
+    << " off-plan steps resumed a known plan), " << est.replan_expansions
     << " expansions";
   if (est.time_limited) m << "; the time limit stopped the rollouts after " << est.runs << " of " << est.requested << " runs";
   if (est.state_limited) m << "; the state limit stopped the lookahead";

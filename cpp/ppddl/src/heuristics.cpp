@@ -85,7 +85,7 @@ class RelaxedTask {
   std::uint32_t true_fact = 0, goal_fact = 0;
   std::vector<Unit> units;
   std::vector<std::uint32_t> pre, add;
-  std::vector<double> owner_cost;  // min outcome cost per action; last owner: goal units (0)
+  std::vector<double> owner_cost;  // min outcome cost per action, then the goal units (0), then the shared-precondition units (0)
   std::vector<std::uint32_t> pre_of_begin, pre_of;  // fact -> units having it as precondition
   std::vector<std::uint32_t> units_of_begin, units_of;  // owner -> its units
   std::vector<std::uint32_t> add_of_begin, add_of;  // fact -> units adding it
@@ -94,6 +94,12 @@ class RelaxedTask {
   std::vector<std::uint32_t> neg_of_begin, neg_of;
   std::vector<char> never_deleted;  // per atom
   bool negative = false;
+  std::size_t num_atoms = 0;  // facts [0, num_atoms) are the state's atoms
+  /// Owner of the units that make shared-precondition facts (see share_preconditions): costs 0
+  /// under every criterion, and is no action. kNoOwner when there are none.
+  static constexpr std::uint32_t kNoOwner = ~std::uint32_t{0};
+  std::uint32_t shared_owner = kNoOwner;
+  std::uint32_t goal_owner = 0;  ///< owner of the goal units (cost 0, no action)
 
   /// Relaxed action costs for the exponential-utility criterion with risk parameter @p gamma
   /// (owner_cost itself for gamma = 1), in cost units: W(s) / lambda >= relaxed cost to go.
@@ -120,6 +126,7 @@ class RelaxedTask {
 
   explicit RelaxedTask(const GroundModel::Impl& m) : m_(m) {
     const std::size_t n = m.atom_names.size();
+    num_atoms = n;
     true_fact = static_cast<std::uint32_t>(n);
     goal_fact = static_cast<std::uint32_t>(n + 1);
     num_facts = n + 2;
@@ -144,9 +151,10 @@ class RelaxedTask {
       if (p.empty()) continue;
       effects(act.effect, p, a);
     }
-    const std::uint32_t goal_owner = static_cast<std::uint32_t>(owner_cost.size());
+    goal_owner = static_cast<std::uint32_t>(owner_cost.size());
     owner_cost.push_back(0.0);
     for (const auto& d : cond_dnf(m.conds[m.goal])) add_unit(d, {goal_fact}, goal_owner);
+    share_preconditions();
     index(pre_of_begin, pre_of, true);
     units_of_begin.assign(owner_cost.size() + 1, 0);
     for (const auto& u : units) ++units_of_begin[u.owner + 1];
@@ -226,6 +234,96 @@ class RelaxedTask {
     add.insert(add.end(), adds.begin(), adds.end());
     u.owner = owner;
     units.push_back(u);
+  }
+
+  /// Atoms that are preconditions of exactly the same units (two or more atoms, in two or more
+  /// units; typically a universally quantified precondition such as zenotravel's "no person is
+  /// boarding", twenty atoms in each of 10,752 flight units) become one fact, made by a unit of
+  /// cost 0 that needs them all: each unit then counts one precondition instead of the group.
+  /// h_max and h_add values are unchanged (the shared fact's cost is the max, resp. the sum, of
+  /// the group's), a relaxed plan through the new unit uses the same actions, and an LM-cut cut
+  /// never holds the zero-cost unit (its precondition of maximal cost lies in the goal zone
+  /// whenever its fact does), so LM-cut stays a cost partitioning of the same actions. The
+  /// evaluation's work on the group drops from (atoms x units) to (atoms + units).
+  void share_preconditions() {
+    const std::size_t n = num_atoms;
+    std::vector<std::uint32_t> count(n + 1, 0);
+    for (const auto& u : units)
+      for (std::uint32_t i = 0; i < u.pre_count; ++i)
+        if (pre[u.pre_begin + i] < n) ++count[pre[u.pre_begin + i] + 1];
+    for (std::size_t f = 0; f < n; ++f) count[f + 1] += count[f];
+    std::vector<std::uint32_t> list(count[n]);
+    {
+      std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
+      for (std::uint32_t ui = 0; ui < units.size(); ++ui) {  // each atom's units, ascending
+        const auto& u = units[ui];
+        for (std::uint32_t i = 0; i < u.pre_count; ++i)
+          if (pre[u.pre_begin + i] < n) list[fill[pre[u.pre_begin + i]]++] = ui;
+      }
+    }
+    auto units_of_atom = [&](std::uint32_t f) {
+      return std::make_pair(list.begin() + count[f], list.begin() + count[f + 1]);
+    };
+    // Group the atoms by their unit lists (hash, then exact comparison), in atom order.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+    for (std::uint32_t f = 0; f < n; ++f) {
+      if (count[f + 1] - count[f] < 2) continue;
+      std::uint64_t h = 1469598103934665603ull;
+      const auto [b, e] = units_of_atom(f);
+      for (auto it = b; it != e; ++it) h = (h ^ *it) * 1099511628211ull;
+      keyed.emplace_back(h, f);
+    }
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<std::int64_t> group_of(n, -1);
+    std::vector<std::vector<std::uint32_t>> groups;
+    for (std::size_t i = 0; i < keyed.size();) {
+      std::size_t j = i;
+      while (j < keyed.size() && keyed[j].first == keyed[i].first) ++j;
+      std::vector<char> taken(j - i, 0);
+      for (std::size_t a = i; a < j; ++a) {
+        if (taken[a - i]) continue;
+        std::vector<std::uint32_t> g{keyed[a].second};
+        const auto [ab, ae] = units_of_atom(keyed[a].second);
+        for (std::size_t b = a + 1; b < j; ++b) {
+          const auto [bb, be] = units_of_atom(keyed[b].second);
+          if (!taken[b - i] && std::equal(ab, ae, bb, be)) {
+            taken[b - i] = 1;
+            g.push_back(keyed[b].second);
+          }
+        }
+        if (g.size() < 2) continue;
+        std::sort(g.begin(), g.end());
+        for (auto f : g) group_of[f] = static_cast<std::int64_t>(groups.size());
+        groups.push_back(std::move(g));
+      }
+      i = j;
+    }
+    if (groups.empty()) return;
+    // The group's fact in place of its atoms, in every unit that needs them.
+    const auto first_shared = static_cast<std::uint32_t>(num_facts);
+    num_facts += groups.size();
+    std::vector<std::uint32_t> new_pre, stamp(groups.size(), ~std::uint32_t{0});
+    new_pre.reserve(pre.size());
+    for (std::uint32_t ui = 0; ui < units.size(); ++ui) {
+      auto& u = units[ui];
+      const auto begin = static_cast<std::uint32_t>(new_pre.size());
+      for (std::uint32_t i = 0; i < u.pre_count; ++i) {
+        const std::uint32_t f = pre[u.pre_begin + i];
+        if (f >= n || group_of[f] < 0) {
+          new_pre.push_back(f);
+        } else if (stamp[static_cast<std::size_t>(group_of[f])] != ui) {
+          stamp[static_cast<std::size_t>(group_of[f])] = ui;
+          new_pre.push_back(first_shared + static_cast<std::uint32_t>(group_of[f]));
+        }
+      }
+      u.pre_begin = begin;
+      u.pre_count = static_cast<std::uint32_t>(new_pre.size() - begin);
+    }
+    pre = std::move(new_pre);
+    shared_owner = static_cast<std::uint32_t>(owner_cost.size());
+    owner_cost.push_back(0.0);
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      add_unit(groups[g], {first_shared + static_cast<std::uint32_t>(g)}, shared_owner);
   }
 
   void index(std::vector<std::uint32_t>& begin, std::vector<std::uint32_t>& list, bool of_pre) {
@@ -368,6 +466,9 @@ class Evaluator {
     base_cost_ = t_->costs_for(gamma);
     if (kind == HeuristicKind::HAdd || kind == HeuristicKind::FF)
       for (auto& c : base_cost_) c = std::max(c, 0.0) + cost_offset;
+    // The goal units and the shared-precondition units are no actions: they cost nothing.
+    base_cost_[t_->goal_owner] = 0.0;
+    if (t_->shared_owner != RelaxedTask::kNoOwner) base_cost_[t_->shared_owner] = 0.0;
     rc_ = base_cost_;  // LM-cut's residual costs (see reset_charges)
   }
 
@@ -509,7 +610,7 @@ class Evaluator {
     const std::uint64_t* w = m_.state(s);
     init_.clear();
     init_.push_back(t_->true_fact);
-    for (std::uint32_t b = 0; b + 2 < t_->num_facts; ++b)
+    for (std::uint32_t b = 0; b < t_->num_atoms; ++b)
       if ((w[b / 64] >> (b % 64)) & 1u) init_.push_back(b);
   }
 

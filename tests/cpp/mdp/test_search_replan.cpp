@@ -90,11 +90,13 @@ TEST(ReplanBasePolicy, ReplanningReachesTheGoalWhereTheGreedyIncumbentLoops) {
   EXPECT_GE(e.expected_cost_ci.high, n / 0.8);
   EXPECT_NEAR(e.cost_std, std::sqrt(n * 0.2) / 0.8, 0.5);
   EXPECT_GE(e.expected_cost_ci.high, r.lower_bound);
-  // A plan per distinct start state: the initial state, then each state a "stay" outcome left
-  // the plan at (at most the n positions of lane 0).
-  EXPECT_GE(e.replans, 1u);
-  EXPECT_LE(e.replans, static_cast<std::size_t>(n));
+  // One plan search in all 400 runs: a "stay" outcome leaves the run off its plan's next state
+  // but on a state of that plan (the one it stayed in), so the run follows the plan's rest from
+  // there; every run's stays are resumes (about n * 0.25 per run, 2000 in all).
+  EXPECT_EQ(e.replans, 1u);
   EXPECT_EQ(e.replans_failed, 0u);
+  EXPECT_GT(e.replan_resumes, 400u * n / 8);
+  EXPECT_LT(e.replan_resumes, 400u * n / 2);
   EXPECT_NE(r.message.find("determinization replanner"), std::string::npos) << r.message;
   // The chain is the nominal execution: forward from the start to the goal.
   ASSERT_GE(r.chain.num_states(), static_cast<std::size_t>(n + 1));

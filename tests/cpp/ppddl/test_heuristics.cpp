@@ -420,8 +420,8 @@ TEST(Heuristics, ReplanHeuristicPrefersTheRelaxedPlansApplicableActions) {
   };
   const auto s0 = m->initial_state();
   std::vector<std::uint32_t> pref;
-  EXPECT_EQ(ph->impl->value(s0, pref), 7.0);  // take-ka, open-a, leave at 1 + 1 each, the goal unit 1
-  EXPECT_EQ(h(s0), 7.0);
+  EXPECT_EQ(ph->impl->value(s0, pref), 6.0);  // take-ka, open-a, leave at 1 + 1 each (the goal unit: 0)
+  EXPECT_EQ(h(s0), 6.0);
   EXPECT_EQ(labels_of(s0, pref), std::vector<std::string>{"(take-ka)"});
   // After take-ka: open-a is the only helpful action (take-kb stays applicable, not preferred).
   std::vector<mdp::Outcome> out;
@@ -432,16 +432,60 @@ TEST(Heuristics, ReplanHeuristicPrefersTheRelaxedPlansApplicableActions) {
       s1 = out.at(0).target;
     }
   ASSERT_NE(s1, s0);
-  EXPECT_EQ(ph->impl->value(s1, pref), 5.0);
+  EXPECT_EQ(ph->impl->value(s1, pref), 4.0);
   EXPECT_EQ(labels_of(s1, pref), std::vector<std::string>{"(open-a)"});
   // Asked again (cached), the same answer; a state no goal is reachable from has none.
-  EXPECT_EQ(ph->impl->value(s1, pref), 5.0);
+  EXPECT_EQ(ph->impl->value(s1, pref), 4.0);
   EXPECT_EQ(labels_of(s1, pref), std::vector<std::string>{"(open-a)"});
   auto u = ground_text(kDeadEndDomain, "(define (problem x) (:domain d) (:init (tool)) (:goal (and (g) (q))))");
   const mdp::Heuristic hu = u->replan_heuristic();
   pref = {7};
   EXPECT_EQ(hu.target<mdp::PreferredHeuristic>()->impl->value(u->initial_state(), pref), kInf);
   EXPECT_TRUE(pref.empty());
+}
+
+// A universally quantified precondition: "open" and "finish" both need every person ready, so
+// the ready atoms are preconditions of exactly the same actions and the relaxation shares them
+// as one fact made by a free unit. With k persons not ready, in the relaxation
+// h_max = [k > 0] + [not open] + 1; h_add = k + 1 when open, else (k + 1) + k + 1 (finish counts
+// the ready atoms once more); FF and LM-cut = k + [not open] + 1, the optimum (deterministic
+// unit costs), and the replanning FF (every action 1 more) twice that: the shared unit costs
+// nothing under every criterion.
+TEST(Heuristics, SharedUniversalPreconditionKeepsTheRelaxedValues) {
+  const char* domain = R"(
+(define (domain gate)
+  (:requirements :typing :universal-preconditions)
+  (:types person)
+  (:predicates (ready ?p - person) (open) (done))
+  (:action prepare :parameters (?p - person) :precondition (not (ready ?p)) :effect (ready ?p))
+  (:action open-gate :parameters () :precondition (forall (?p - person) (ready ?p)) :effect (open))
+  (:action finish :parameters () :precondition (and (open) (forall (?p - person) (ready ?p))) :effect (done)))
+)";
+  auto m = ground_text(domain,
+                       "(define (problem g) (:domain gate) (:objects a b c d - person) (:init) (:goal (done)))");
+  auto ex = explore(*m);
+  ASSERT_EQ(ex.size(), 16u + 2);  // the ready subsets, then open, then the goal
+  const auto opt = min_expected_cost(ex);
+  auto hmax = m->heuristic(HeuristicKind::HMax);
+  auto hadd = m->heuristic(HeuristicKind::HAdd);
+  auto ff = m->heuristic(HeuristicKind::FF);
+  auto lmcut = m->heuristic(HeuristicKind::LmCut);
+  auto replan = m->replan_heuristic();
+  for (mdp::StateId s = 0; s < ex.size(); ++s) {
+    if (ex.goal[s]) continue;
+    const std::string label = m->state_label(s);
+    int k = 4;
+    for (const char* p : {"(ready a)", "(ready b)", "(ready c)", "(ready d)"})
+      if (label.find(p) != std::string::npos) --k;
+    const int closed = label.find("(open)") == std::string::npos ? 1 : 0;
+    SCOPED_TRACE(label);
+    EXPECT_NEAR(hmax(s), (k > 0 ? 1 : 0) + closed + 1, 1e-12);
+    EXPECT_NEAR(hadd(s), closed ? 2 * k + 2 : k + 1, 1e-12);
+    EXPECT_NEAR(ff(s), k + closed + 1, 1e-12);
+    EXPECT_NEAR(lmcut(s), k + closed + 1, 1e-12);
+    EXPECT_NEAR(replan(s), 2 * (k + closed + 1), 1e-12);
+    EXPECT_NEAR(opt[s], k + closed + 1, 1e-9);
+  }
 }
 
 TEST(Heuristics, NamesRoundTrip) {

@@ -204,6 +204,10 @@ struct RolloutEstimate {
   /// Replanning searches run (each from a distinct state; plans are cached per state), those
   /// that found no plan within SearchOptions::replan_expansion_limit, and their expansions.
   std::size_t replans = 0, replans_failed = 0, replan_expansions = 0;
+  /// Steps at which a run was off its plan in a state some plan found earlier passes through, and
+  /// followed the rest of that plan instead of searching again (an outcome that changed nothing,
+  /// a retry, a detour back onto a known path).
+  std::size_t replan_resumes = 0;
   bool time_limited = false;       ///< incumbent_time_limit_s stopped the runs early
   bool state_limited = false;      ///< state_limit stopped the on-the-fly expansion (runs so far kept)
   double goal_probability = std::numeric_limits<double>::quiet_NaN();
