@@ -449,9 +449,9 @@ struct LandmarkPool {
 /// One heuristic evaluator with its scratch buffers.
 class Evaluator {
  public:
-  /// @p cost_offset (HAdd and FF only) is added to every action's cost (after max(c, 0)).
+  /// With @p unit_costs (HAdd and FF only) every action costs 1: the relaxed plan's length.
   Evaluator(std::shared_ptr<const RelaxedTask> task, GroundModel::Impl& model, HeuristicKind kind, double gamma,
-            double cost_offset = 0.0)
+            bool unit_costs = false)
       : t_(std::move(task)), m_(model), kind_(kind) {
     cost_.resize(t_->num_facts);
     unit_val_.resize(t_->units.size());
@@ -465,7 +465,7 @@ class Evaluator {
     lm_sum_.assign(t_->owner_cost.size(), 0.0);
     base_cost_ = t_->costs_for(gamma);
     if (kind == HeuristicKind::HAdd || kind == HeuristicKind::FF)
-      for (auto& c : base_cost_) c = std::max(c, 0.0) + cost_offset;
+      for (auto& c : base_cost_) c = unit_costs ? 1.0 : std::max(c, 0.0);
     // The goal units and the shared-precondition units are no actions: they cost nothing.
     base_cost_[t_->goal_owner] = 0.0;
     if (t_->shared_owner != RelaxedTask::kNoOwner) base_cost_[t_->shared_owner] = 0.0;
@@ -1061,7 +1061,7 @@ mdp::Heuristic GroundModel::replan_heuristic() {
   Impl& m = *impl_;
   m.ensure_initialized();
   if (!m.relaxed) m.relaxed = std::make_shared<RelaxedTask>(m);
-  auto eval = std::make_shared<Evaluator>(m.relaxed, m, HeuristicKind::FF, 1.0, 1.0);
+  auto eval = std::make_shared<Evaluator>(m.relaxed, m, HeuristicKind::FF, 1.0, true);
   return mdp::PreferredHeuristic{std::make_shared<CachedPreferredHeuristic>(std::move(eval))};
 }
 

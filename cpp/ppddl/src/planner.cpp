@@ -391,8 +391,8 @@ PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
     hit = impl_->heuristics.emplace(so.gamma, impl_->model->heuristic(opt.heuristic, so.gamma)).first;
   mdp::SearchOptions search_options = opt.search;
   if (search_options.anytime && search_options.replan && !search_options.replan_heuristic) {
-    // The replanning base policy of anytime stops is guided by FF with every action costing at
-    // least 1 (informative, not admissible, which a greedy best-first search does not need).
+    // The replanning base policy of anytime stops is guided by FF counting actions (the relaxed
+    // plan's length; not admissible, which a greedy best-first search does not need).
     if (!impl_->replan_heuristic) impl_->replan_heuristic = impl_->model->replan_heuristic();
     search_options.replan_heuristic = &impl_->replan_heuristic;
   }

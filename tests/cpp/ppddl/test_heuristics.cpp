@@ -420,8 +420,8 @@ TEST(Heuristics, ReplanHeuristicPrefersTheRelaxedPlansApplicableActions) {
   };
   const auto s0 = m->initial_state();
   std::vector<std::uint32_t> pref;
-  EXPECT_EQ(ph->impl->value(s0, pref), 6.0);  // take-ka, open-a, leave at 1 + 1 each (the goal unit: 0)
-  EXPECT_EQ(h(s0), 6.0);
+  EXPECT_EQ(ph->impl->value(s0, pref), 3.0);  // take-ka, open-a, leave (the goal unit costs nothing)
+  EXPECT_EQ(h(s0), 3.0);
   EXPECT_EQ(labels_of(s0, pref), std::vector<std::string>{"(take-ka)"});
   // After take-ka: open-a is the only helpful action (take-kb stays applicable, not preferred).
   std::vector<mdp::Outcome> out;
@@ -432,10 +432,10 @@ TEST(Heuristics, ReplanHeuristicPrefersTheRelaxedPlansApplicableActions) {
       s1 = out.at(0).target;
     }
   ASSERT_NE(s1, s0);
-  EXPECT_EQ(ph->impl->value(s1, pref), 4.0);
+  EXPECT_EQ(ph->impl->value(s1, pref), 2.0);
   EXPECT_EQ(labels_of(s1, pref), std::vector<std::string>{"(open-a)"});
   // Asked again (cached), the same answer; a state no goal is reachable from has none.
-  EXPECT_EQ(ph->impl->value(s1, pref), 4.0);
+  EXPECT_EQ(ph->impl->value(s1, pref), 2.0);
   EXPECT_EQ(labels_of(s1, pref), std::vector<std::string>{"(open-a)"});
   auto u = ground_text(kDeadEndDomain, "(define (problem x) (:domain d) (:init (tool)) (:goal (and (g) (q))))");
   const mdp::Heuristic hu = u->replan_heuristic();
@@ -449,8 +449,8 @@ TEST(Heuristics, ReplanHeuristicPrefersTheRelaxedPlansApplicableActions) {
 // as one fact made by a free unit. With k persons not ready, in the relaxation
 // h_max = [k > 0] + [not open] + 1; h_add = k + 1 when open, else (k + 1) + k + 1 (finish counts
 // the ready atoms once more); FF and LM-cut = k + [not open] + 1, the optimum (deterministic
-// unit costs), and the replanning FF (every action 1 more) twice that: the shared unit costs
-// nothing under every criterion.
+// unit costs), and so is the replanning FF (every action 1): the shared unit costs nothing
+// under every criterion.
 TEST(Heuristics, SharedUniversalPreconditionKeepsTheRelaxedValues) {
   const char* domain = R"(
 (define (domain gate)
@@ -483,7 +483,7 @@ TEST(Heuristics, SharedUniversalPreconditionKeepsTheRelaxedValues) {
     EXPECT_NEAR(hadd(s), closed ? 2 * k + 2 : k + 1, 1e-12);
     EXPECT_NEAR(ff(s), k + closed + 1, 1e-12);
     EXPECT_NEAR(lmcut(s), k + closed + 1, 1e-12);
-    EXPECT_NEAR(replan(s), 2 * (k + closed + 1), 1e-12);
+    EXPECT_NEAR(replan(s), k + closed + 1, 1e-12);
     EXPECT_NEAR(opt[s], k + closed + 1, 1e-9);
   }
 }

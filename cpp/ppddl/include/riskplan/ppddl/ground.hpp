@@ -139,9 +139,14 @@ class GroundModel : public mdp::ImplicitModel {
   /// which is tighter than the expected-cost bound where actions repeat (e.g. retries).
   mdp::Heuristic heuristic(HeuristicKind kind, double gamma);
   /// The guide of the replanning base policy (mdp::SearchOptions::replan_heuristic): FF on the
-  /// all-outcome determinization with every action's cost raised to max(c, 0) + 1, so that
-  /// zero-cost actions (reward models that pay only at the goal) do not leave it blind on
-  /// plateaus. Not admissible, not a bound on anything; +infinity for relaxed dead ends. It is an
+  /// all-outcome determinization with every action costing 1, i.e. the relaxed plan's length.
+  /// The plan search is greedy, so its effort depends on plan lengths, not costs: guided by
+  /// costs (the self-loop-aware expected costs, zenotravel's flights 25 times a boarding) it
+  /// needed 18k expansions for a plan on ippc2006 zenotravel p11 and 1,200 per plan on
+  /// blocksworld p13, against 530 and about 100 by length, whose plans were also cheaper on
+  /// blocksworld (and up to 30% dearer on some zenotravel problems). Zero-cost actions (reward
+  /// models that pay only at the goal) do not leave it blind on plateaus either. Not
+  /// admissible, not a bound on anything; +infinity for relaxed dead ends. It is an
   /// mdp::PreferredHeuristic: its preferred actions are FF's helpful actions, the applicable
   /// actions its relaxed plan uses. Same lifetime and threading rules as heuristic().
   mdp::Heuristic replan_heuristic();
