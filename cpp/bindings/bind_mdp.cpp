@@ -52,6 +52,12 @@ void bind_mdp(py::module_& m) {
       .value("ilao", SearchAlgorithm::ILao)
       .value("lrtdp", SearchAlgorithm::Lrtdp);
 
+  py::class_<BuildProgress>(m, "BuildProgress", "Figures of a running explicit build (Planner.set_build_progress).")
+      .def_readonly("elapsed_s", &BuildProgress::elapsed_s)
+      .def_readonly("states_built", &BuildProgress::states_built)
+      .def_readonly("states_discovered", &BuildProgress::states_discovered)
+      .def_readonly("transitions", &BuildProgress::transitions);
+
   py::class_<SearchProgress>(m, "SearchProgress", "Figures of a running search (SearchOptions.progress).")
       .def_readonly("elapsed_s", &SearchProgress::elapsed_s)
       .def_readonly("states_expanded", &SearchProgress::states_expanded)

@@ -1,4 +1,5 @@
 // Bindings of riskplan::ppddl: parsing, grounding and the planner front end (solve, sweep).
+#include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
 #include <fstream>
@@ -70,8 +71,17 @@ void bind_ppddl(py::module_& m) {
       .value("explicit", SolveMethod::Explicit)
       .value("search", SolveMethod::Search);
 
+  py::class_<GroundProgress>(m, "GroundProgress", "Figures of a running grounding (GroundOptions.progress).")
+      .def_readonly("elapsed_s", &GroundProgress::elapsed_s)
+      .def_readonly("stage", &GroundProgress::stage)
+      .def_readonly("ground_actions", &GroundProgress::ground_actions);
+
   py::class_<GroundOptions>(m, "GroundOptions")
       .def(py::init<>())
+      .def_readwrite("progress", &GroundOptions::progress,
+                     "callable(GroundProgress), called about every progress_interval_s seconds of a running "
+                     "grounding (None: never); an exception it raises aborts grounding")
+      .def_readwrite("progress_interval_s", &GroundOptions::progress_interval_s)
       .def_readwrite("state_limit", &GroundOptions::state_limit)
       .def_readwrite("relevance_analysis", &GroundOptions::relevance_analysis)
       .def_readwrite("costs", &GroundOptions::costs)
@@ -154,6 +164,9 @@ void bind_ppddl(py::module_& m) {
       .def("set_solve_options", &Planner::set_solve_options, py::arg("options"))
       .def("set_method", &Planner::set_method, py::arg("method"))
       .def("set_search_options", &Planner::set_search_options, py::arg("options"))
+      .def("set_build_progress", &Planner::set_build_progress, py::arg("progress"), py::arg("interval_s") = 1.0,
+           "callable(BuildProgress) (None: none), called about every interval_s seconds while an explicit model "
+           "is built; an exception it raises aborts the solve")
       .def_property_readonly("task", &Planner::task, py::return_value_policy::reference_internal)
       .def_property_readonly("options", &Planner::options)
       .def_property_readonly("stats", [](Planner& p) { return p.model().stats(); })

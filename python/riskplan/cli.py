@@ -138,7 +138,7 @@ def _search_progress_printer(time_limit: float):
 
 
 def _cmd_solve(a) -> int:
-    problem = load(a.files, costs=a.costs, state_limit=a.state_limit)
+    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, progress=_stderr_progress)
     r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
               method=a.method, epsilon=a.epsilon, time_limit=a.time_limit, anytime=not a.no_anytime,
               expansion_limit=a.expansion_limit, rollouts=a.rollouts, horizon=a.horizon, seed=a.seed,
@@ -198,7 +198,7 @@ def _status_line(r) -> str:
 def _cmd_sweep(a) -> int:
     if a.gammas is None and a.samples is None:
         raise ValueError("sweep needs --gammas G... or --samples N")
-    problem = load(a.files, costs=a.costs, state_limit=a.state_limit)
+    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, progress=_stderr_progress)
     r = sweep(problem, a.gammas, samples=a.samples, gamma_range=tuple(a.gamma_range), seed=a.seed,
               dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon, time_limit=a.time_limit,
               progress=_stderr_progress)

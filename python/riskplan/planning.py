@@ -240,6 +240,7 @@ def load(
     state_limit: int = 2_000_000,
     relevance: bool = True,
     time_limit: float = 0.0,
+    progress: Optional[Callable[[str], None]] = None,
 ) -> Problem:
     """Read one domain and one problem from PPDDL files and ground them.
 
@@ -256,6 +257,10 @@ def load(
         Drop atoms and actions that nothing reads (exact; off only for testing).
     time_limit : float
         Wall-clock budget of grounding in seconds (0: none).
+    progress : callable, optional
+        Called with one line of text about once a second while grounding runs (the stage and
+        the ground actions so far), never for a grounding that ends sooner. An exception it
+        raises (KeyboardInterrupt on Ctrl-C) stops grounding.
 
     Raises
     ------
@@ -279,6 +284,8 @@ def load(
     if not (float(time_limit) >= 0.0):
         raise ValueError(f"time_limit must be >= 0 seconds (0: none), got {time_limit}")
     g.time_limit_s = float(time_limit)
+    if progress is not None:
+        g.progress = _ground_progress(progress)
     options.ground = g
     return Problem(_core.Planner.from_files(paths, options), paths)
 
@@ -287,6 +294,21 @@ def _count(name: str, value, positive: bool = False) -> int:
     if isinstance(value, bool) or int(value) != value or int(value) < (1 if positive else 0):
         raise ValueError(f"{name} must be an integer >= {1 if positive else 0}, got {value!r}")
     return int(value)
+
+
+def _ground_progress(progress: Callable[[str], None]):
+    """A GroundOptions.progress callback that passes one line per report to ``progress``."""
+    def report(p) -> None:
+        progress(f"grounding: {p.stage}, {p.ground_actions} ground actions after {p.elapsed_s:.1f} s")
+    return report
+
+
+def _build_progress(progress: Callable[[str], None]):
+    """A Planner.set_build_progress callback that passes one line per report to ``progress``."""
+    def report(p) -> None:
+        progress(f"explicit model: {p.states_built} states built ({p.states_discovered} reached), "
+                 f"{p.transitions} transitions after {p.elapsed_s:.1f} s")
+    return report
 
 
 def _search_progress(progress: Callable[[str], None]):
@@ -306,6 +328,7 @@ def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method
     so.time_limit_s = float(time_limit)
     if progress is not None:
         so.progress = _search_progress(progress)
+    problem.planner.set_build_progress(None if progress is None else _build_progress(progress))
     if anytime is not None:  # solve(): see its docstring
         so.anytime = bool(anytime["anytime"])
         so.expansion_limit = _count("expansion_limit", anytime["expansion_limit"])
@@ -415,8 +438,9 @@ def solve(
     runs out during grounding raises :class:`riskplan.GroundingBudgetExceeded`: there is no policy.
 
     ``progress``: called with one line of text about once a second while a search runs (states
-    expanded, the sound lower bound so far); an exception it raises, such as the
-    KeyboardInterrupt of Ctrl-C, stops the search and propagates.
+    expanded, the sound lower bound so far) or an explicit model is built (states and transitions
+    so far); an exception it raises, such as the KeyboardInterrupt of Ctrl-C, stops the solve and
+    propagates. (Grounding reports through :func:`load`'s ``progress``.)
     """
     p = _as_problem(problem)
     _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit,
@@ -446,7 +470,7 @@ def sweep(
     ``gamma_range = (lo, hi)`` from ``seed`` (the paper: 100 samples in [0.4, 1)). Candidates
     need complete policies, so a search stopped by ``time_limit`` raises
     :class:`riskplan.SearchBudgetExceeded` here (no anytime incumbents). ``progress``: as for
-    :func:`solve`, for each gamma's search.
+    :func:`solve`, for each gamma's search and the explicit model's build.
     """
     if (gammas is None) == (samples is None):
         raise ValueError("sweep: give either gammas or samples, not both and not neither")

@@ -353,6 +353,39 @@ def test_search_progress_reaches_python_and_changes_nothing(shared_data):
     assert lines[-1].startswith(f"search: {reports[-1][0]} states expanded ({reports[-1][1]} generated), lower bound ")
 
 
+def test_build_and_ground_progress_reach_python(shared_data):
+    # The explicit build and grounding report through Python callables (GIL taken) and change
+    # nothing; one report per check at this interval (the build checks every 64 states).
+    d = shared_data / "seed-ppddl" / "20states"
+    files = [d / "SonarAUVDomain.pddl", d / "SonarAUVProblem.pddl"]
+    expected = riskplan.solve(riskplan.load(files), 1.0, method="explicit")
+    lines = []
+    p = riskplan.load(files, progress=lines.append)  # at 1 s intervals: no report for this one
+    assert riskplan.solve(p, 1.0, method="explicit", progress=lines.append).expected_cost == expected.expected_cost
+    assert lines == []
+    fresh = riskplan._core.Planner.from_files([str(f) for f in files])
+    fresh.set_method(riskplan._core.SolveMethod.explicit)
+    reports, lines = [], []
+    fmt = riskplan.planning._build_progress(lines.append)
+    fresh.set_build_progress(lambda b: (reports.append((b.states_built, b.states_discovered, b.transitions)), fmt(b)),
+                             1e-12)
+    got = fresh.solve(1.0)
+    assert got.expected_cost == expected.expected_cost
+    n = fresh.explicit_mdp().num_states
+    assert [b for b, _, _ in reports] == list(range(0, n, 64))
+    assert all(r >= b for b, r, _ in reports) and [t for _, _, t in reports] == sorted(t for _, _, t in reports)
+    assert lines[-1].startswith(f"explicit model: {reports[-1][0]} states built ({reports[-1][1]} reached), ")
+    g = riskplan._core.GroundOptions()
+    stages = []
+    g.progress = lambda r: stages.append((r.stage, r.ground_actions))
+    g.progress_interval_s = 1e-12
+    o = riskplan._core.PlannerOptions()
+    o.ground = g
+    riskplan._core.Planner.from_files([str(f) for f in files], o)
+    assert stages and stages[0][0] == "instantiating the actions"
+    assert [a for _, a in stages] == sorted(a for _, a in stages)
+
+
 def test_an_exception_in_the_progress_callback_stops_the_search(shared_data):
     class Stop(Exception):
         pass

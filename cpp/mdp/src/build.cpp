@@ -1,6 +1,7 @@
 #include "riskplan/mdp/build.hpp"
 
 #include <chrono>
+#include <stdexcept>
 #include <string>
 
 namespace riskplan::mdp {
@@ -22,6 +23,13 @@ ExplicitMdp explore(ImplicitModel& model, std::size_t state_limit, bool with_lab
                     Choose choose, const char* raise_hint, const BuildLimits& limits = {}) {
   ExplicitMdp out;
   const auto start = std::chrono::steady_clock::now();
+  if (limits.progress && !(limits.progress_interval_s > 0))
+    throw std::invalid_argument("BuildLimits.progress_interval_s must be > 0, got " +
+                                std::to_string(limits.progress_interval_s));
+  const auto interval = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(limits.progress ? limits.progress_interval_s : 0.0));
+  auto next_report = start + interval;
+  std::vector<StateId> order;  // explicit id -> model id
   std::size_t bytes = 0;
   // Checked once per state: the model's size so far against the budgets.
   auto check_limits = [&](std::size_t states) {
@@ -30,14 +38,23 @@ ExplicitMdp explore(ImplicitModel& model, std::size_t state_limit, bool with_lab
                               " MiB) after " + std::to_string(states) + " states and " +
                               std::to_string(out.num_transitions()) + " transitions; " + raise_hint,
                           states);
-    if (limits.time_limit_s > 0 && (states & 63) == 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > limits.time_limit_s)
+    if ((states & 63) != 0 || !(limits.time_limit_s > 0 || limits.progress)) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (limits.time_limit_s > 0 && std::chrono::duration<double>(now - start).count() > limits.time_limit_s)
       throw ModelTooLarge("building the explicit model exceeded its time budget (" + std::to_string(limits.time_limit_s) +
                               " s) after " + std::to_string(states) + " states; " + raise_hint,
                           states);
+    if (limits.progress && now >= next_report) {
+      BuildProgress p;
+      p.elapsed_s = std::chrono::duration<double>(now - start).count();
+      p.states_built = states;
+      p.states_discovered = order.size();
+      p.transitions = out.num_transitions();
+      limits.progress(p);
+      next_report = std::chrono::steady_clock::now() + interval;
+    }
   };
   std::vector<StateId> to_explicit;  // model id -> explicit id
-  std::vector<StateId> order;        // explicit id -> model id
   auto id_of = [&](StateId s) {
     if (s >= to_explicit.size()) to_explicit.resize(static_cast<std::size_t>(s) + 1, kUnseen);
     if (to_explicit[s] == kUnseen) {

@@ -45,6 +45,8 @@ GroundingBudgetExceeded::GroundingBudgetExceeded(double limit, std::size_t actio
 void GroundOptions::validate() const {
   if (state_limit == 0) throw std::invalid_argument("GroundOptions.state_limit must be positive");
   if (!(time_limit_s >= 0)) throw std::invalid_argument("GroundOptions.time_limit_s must be >= 0");
+  if (progress && !(progress_interval_s > 0))
+    throw std::invalid_argument("GroundOptions.progress_interval_s must be > 0 when progress is set");
   if (costs != CostModel::FromFile && costs != CostModel::Unit)
     throw std::invalid_argument("GroundOptions.costs is not a valid CostModel");
 }
@@ -397,12 +399,25 @@ class Grounder {
   }
   /// Throws GroundingBudgetExceeded past the time limit; @p every: check the clock only every
   /// so many calls (cheap steps).
+  /// Also makes the progress reports (GroundOptions::progress).
   void check_time(std::size_t every = 1) {
-    if (!(opt_.time_limit_s > 0) || ++ticks_ % every != 0) return;
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() > opt_.time_limit_s)
+    if (!(opt_.time_limit_s > 0 || opt_.progress) || ++ticks_ % every != 0) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - started_).count();
+    if (opt_.time_limit_s > 0 && elapsed > opt_.time_limit_s)
       throw GroundingBudgetExceeded(opt_.time_limit_s, std::max(ground_.size(), instantiated_), problem_label(),
                                     stage_);
+    if (opt_.progress && elapsed >= next_report_s_) {
+      GroundProgress p;
+      p.elapsed_s = elapsed;
+      p.stage = stage_;
+      p.ground_actions = std::max(ground_.size(), instantiated_);
+      opt_.progress(p);
+      next_report_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() +
+                       opt_.progress_interval_s;
+    }
   }
+  double next_report_s_ = 0;  // elapsed seconds of the next progress report (set in run())
 
   const Domain& dom_;
   const Problem& prob_;
@@ -1414,6 +1429,7 @@ class Compiler {
 };
 
 std::unique_ptr<GroundModel::Impl> Grounder::run() {
+  next_report_s_ = opt_.progress_interval_s;
   setup();
   for (const auto& a : dom_.actions) ground_schema(a);
   context_ = "the goal";

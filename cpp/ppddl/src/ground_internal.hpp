@@ -98,7 +98,10 @@ struct GroundModel::Impl {
   // discovered states
   std::vector<std::uint64_t> states;  // W words per state
   std::vector<std::uint8_t> goal_flag;
-  std::vector<std::uint32_t> table;  // open addressing, ~0u empty
+  /// Open addressing on the states: slot = (32 hash bits << 32) | state id, ~0 empty. The hash
+  /// bits place the slot and reject most mismatches without reading the state's words, and a
+  /// growing table is rebuilt without hashing the states again.
+  std::vector<std::uint64_t> table;
   std::vector<std::uint64_t> app_off;  // per state; ~0 when not computed
   std::vector<std::uint32_t> app_count;
   std::vector<std::uint32_t> app;  // arena of applicable action ids

@@ -61,27 +61,35 @@ bool GroundModel::Impl::eval(const detail::Cond& c, const std::uint64_t* s) cons
 }
 
 mdp::StateId GroundModel::Impl::intern(const std::uint64_t* words) {
+  constexpr std::uint64_t kFree = ~std::uint64_t{0};
   const std::size_t n = goal_flag.size();
   if (table.empty() || (n + 1) * 2 > table.size()) {
-    std::size_t cap = table.empty() ? 1024 : table.size() * 2;
-    table.assign(cap, kEmpty);
-    for (std::size_t id = 0; id < n; ++id) {
-      std::size_t h = hash_words(states.data() + id * W, W) & (cap - 1);
-      while (table[h] != kEmpty) h = (h + 1) & (cap - 1);
-      table[h] = static_cast<std::uint32_t>(id);
+    const std::size_t cap = table.empty() ? 1024 : table.size() * 2;
+    std::vector<std::uint64_t> old(cap, kFree);
+    old.swap(table);
+    for (const std::uint64_t slot : old) {
+      if (slot == kFree) continue;
+      std::size_t h = static_cast<std::size_t>(slot >> 32) & (cap - 1);
+      while (table[h] != kFree) h = (h + 1) & (cap - 1);
+      table[h] = slot;
     }
   }
   const std::size_t mask = table.size() - 1;
-  std::size_t h = hash_words(words, W) & mask;
-  while (table[h] != kEmpty) {
-    const std::uint64_t* x = states.data() + std::size_t(table[h]) * W;
-    std::size_t w = 0;
-    while (w < W && x[w] == words[w]) ++w;
-    if (w == W) return table[h];
+  const auto hash32 = static_cast<std::uint32_t>(hash_words(words, W));
+  std::size_t h = hash32 & mask;
+  while (table[h] != kFree) {
+    const std::uint64_t slot = table[h];
+    if (static_cast<std::uint32_t>(slot >> 32) == hash32) {
+      const auto id = static_cast<std::uint32_t>(slot);
+      const std::uint64_t* x = states.data() + std::size_t(id) * W;
+      std::size_t w = 0;
+      while (w < W && x[w] == words[w]) ++w;
+      if (w == W) return id;
+    }
     h = (h + 1) & mask;
   }
   if (n >= kEmpty - 1) throw std::length_error("GroundModel: more than 2^32-2 states");
-  table[h] = static_cast<std::uint32_t>(n);
+  table[h] = (std::uint64_t{hash32} << 32) | n;
   states.insert(states.end(), words, words + W);
   goal_flag.push_back(eval(conds[goal], words) ? 1 : 0);
   app_off.push_back(kNotComputed);

@@ -108,6 +108,8 @@ void PlannerOptions::validate() const {
   ground.validate();
   solve.validate();
   if (max_plan_length == 0) throw std::invalid_argument("PlannerOptions.max_plan_length must be positive");
+  if (build_progress && !(build_progress_interval_s > 0))
+    throw std::invalid_argument("PlannerOptions.build_progress_interval_s must be > 0 when build_progress is set");
 }
 
 std::vector<double> sample_gammas(std::size_t n, double lo, double hi, std::uint64_t seed) {
@@ -205,6 +207,12 @@ void Planner::set_search_options(const mdp::SearchOptions& options) {
   impl_->options.search = options;
 }
 
+void Planner::set_build_progress(std::function<void(const mdp::BuildProgress&)> progress, double interval_s) {
+  if (!(interval_s > 0)) throw std::invalid_argument("build progress interval must be > 0 seconds");
+  impl_->options.build_progress = std::move(progress);
+  impl_->options.build_progress_interval_s = interval_s;
+}
+
 const ParsedTask& Planner::task() const { return impl_->task; }
 const PlannerOptions& Planner::options() const { return impl_->options; }
 GroundModel& Planner::model() { return *impl_->model; }
@@ -223,6 +231,8 @@ const mdp::ExplicitMdp* Planner::explicit_within(std::size_t limit) {
     mdp::BuildLimits bl;
     bl.memory_bytes = impl_->options.explicit_memory_bytes;
     bl.time_limit_s = impl_->options.search.time_limit_s;
+    bl.progress = impl_->options.build_progress;
+    bl.progress_interval_s = impl_->options.build_progress_interval_s;
     try {
       impl_->mdp = mdp::build_explicit(*impl_->model, limit, false, &impl_->mdp_ids, bl);
       impl_->mdp_labelled = false;

@@ -34,6 +34,14 @@ class ModelTooLarge : public StateLimitExceeded {
   ModelTooLarge(const std::string& message, std::size_t states) : StateLimitExceeded(message, states) {}
 };
 
+/// Figures of a running build_explicit() (BuildLimits::progress).
+struct BuildProgress {
+  double elapsed_s = 0;         ///< wall-clock seconds since the build started
+  std::size_t states_built = 0;       ///< states whose choices are in the model
+  std::size_t states_discovered = 0;  ///< states reached (built, or waiting to be)
+  std::size_t transitions = 0;        ///< transitions so far
+};
+
 /// Budgets of build_explicit() besides its state limit.
 struct BuildLimits {
   /// Approximate bytes of the explicit model (transitions, choices, states and labels); 0: none.
@@ -41,6 +49,11 @@ struct BuildLimits {
   /// the state limit.
   std::size_t memory_bytes = std::size_t{4} << 30;
   double time_limit_s = 0.0;  ///< wall-clock budget (s); 0: none
+  /// Called about every progress_interval_s of wall-clock time while the build runs (never for a
+  /// build that ends sooner); null: never. It changes nothing in the model. An exception it
+  /// throws aborts the build and propagates out of build_explicit() (from Python: Ctrl-C).
+  std::function<void(const BuildProgress&)> progress;
+  double progress_interval_s = 1.0;  ///< must be > 0 when progress is set (std::invalid_argument)
 };
 
 /// Breadth-first exploration from the initial state. Explicit state i is the i-th state

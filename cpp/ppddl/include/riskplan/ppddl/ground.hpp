@@ -38,6 +38,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -58,6 +59,13 @@ enum class CostModel {
 };
 
 /// Options of ground().
+/// Figures of a running ground() (GroundOptions::progress).
+struct GroundProgress {
+  double elapsed_s = 0;        ///< wall-clock seconds since grounding started
+  std::string stage;           ///< e.g. "instantiating the actions"
+  std::size_t ground_actions = 0;  ///< ground actions instantiated so far
+};
+
 struct GroundOptions {
   std::size_t state_limit = 2'000'000;  ///< for explicit builds (see explicit_state_limit users)
   /// Drop ground atoms that no goal, precondition or effect condition reads, and ground actions
@@ -69,6 +77,11 @@ struct GroundOptions {
   /// Planner gives grounding its search budget (SearchOptions::time_limit_s) when this is 0 and
   /// it may search, so that a time limit covers the whole of a solve.
   double time_limit_s = 0.0;
+  /// Called about every progress_interval_s of wall-clock time while ground() runs (never for a
+  /// grounding that ends sooner); null: never. It changes nothing in the model. An exception it
+  /// throws aborts grounding and propagates out of ground() (from Python: Ctrl-C).
+  std::function<void(const GroundProgress&)> progress;
+  double progress_interval_s = 1.0;  ///< must be > 0 when progress is set
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
 };

@@ -5,11 +5,13 @@
 /// This is what onboard software links: `riskplan::ppddl`.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "riskplan/mdp/build.hpp"
 #include "riskplan/mdp/explicit_mdp.hpp"
 #include "riskplan/mdp/search.hpp"
 #include "riskplan/mdp/solve.hpp"
@@ -45,6 +47,10 @@ struct PlannerOptions {
   /// state outgrows memory long before the state limit. The explicit build also stops at
   /// `search.time_limit_s` when that is set.
   std::size_t explicit_memory_bytes = std::size_t{4} << 30;
+  /// Progress reports of the explicit builds (mdp::BuildLimits::progress, every
+  /// build_progress_interval_s); null: none. An exception it throws aborts the solve.
+  std::function<void(const mdp::BuildProgress&)> build_progress;
+  double build_progress_interval_s = 1.0;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -129,6 +135,8 @@ class Planner {
   void set_method(SolveMethod method);
   /// Replaces the heuristic-search options (algorithm, limits, time budget).
   void set_search_options(const mdp::SearchOptions& options);
+  /// PlannerOptions::build_progress (null: none) at @p interval_s (> 0, std::invalid_argument).
+  void set_build_progress(std::function<void(const mdp::BuildProgress&)> progress, double interval_s = 1.0);
 
   /// Solves one γ ∈ (0, 1]. Auto method with negative costs (search does not apply) whose explicit
   /// MDP is too large (state limit, time or memory budget): with SearchOptions::anytime,
