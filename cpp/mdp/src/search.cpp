@@ -1024,7 +1024,7 @@ struct Replanner {
   // The current run: following plans[cur] at step idx (cur < 0: none).
   std::int32_t cur = -1;
   std::size_t idx = 0;
-  std::vector<Outcome> buf;
+  std::vector<Outcome> buf, succ;  // succ: the plan search's
   // Search scratch.
   std::vector<std::uint32_t> stamp;
   std::uint32_t epoch = 0;
@@ -1089,23 +1089,26 @@ struct Replanner {
       std::uint32_t action;
     };
     std::vector<GNode> g{{s, ~std::uint32_t{0}, 0}};
-    // Deferred evaluation (as in Fast Downward's lazy search): a node enters the open list with
-    // its parent's heuristic and gets its own when it is taken out, so each expansion costs one
-    // heuristic evaluation rather than one per successor.
-    using Entry = std::pair<double, std::uint32_t>;  // (parent's h, generation index): FIFO among equal h
+    // Lazy search (as Fast Downward's): the open lists hold (node, action) pairs with the node's
+    // heuristic value; a pair's successors are computed only when it is taken out, and each new
+    // successor is evaluated then (one heuristic evaluation per state generated, and no successor
+    // state is made for the many pairs never taken out: boxworld's states have 3,600 actions).
+    struct Pair {
+      std::uint32_t node, action;
+    };
+    std::vector<Pair> pairs;
+    using Entry = std::pair<double, std::uint32_t>;  // (node's h, pair index): FIFO among equal h
     using Open = std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>>;
     // With preferred actions (PreferredActionsHeuristic), Fast Downward's alternation: open[1]
-    // holds only the successors through preferred actions (they are in open[0] too); each
-    // expansion takes from the non-empty list of least priority (ties: open[0]), whose priority
-    // then rises by one, and a node better than every one expanded before (a lower h) lowers
-    // open[1]'s priority by kBoost. A node taken from both lists is expanded once.
+    // holds only the pairs of preferred actions (they are in open[0] too); each step takes from
+    // the non-empty list of least priority (ties: open[0]), whose priority then rises by one, and
+    // a state better than every one evaluated before (a lower h) lowers open[1]'s priority by
+    // kBoost. A pair taken from both lists is used once.
     Open open[2];
     long long priority[2] = {0, 0};
     constexpr long long kBoost = 1000;
-    std::vector<std::uint8_t> expanded_node;  // per node, with preferred actions only
+    std::vector<std::uint8_t> used_pair;  // per pair, with preferred actions only
     double best_h = kInf;
-    seen(s);
-    open[0].push({0.0, 0});
     std::int32_t result = kNoPlan;
     std::uint32_t goal_node = ~std::uint32_t{0};
     std::size_t exp = 0;
@@ -1114,53 +1117,61 @@ struct Replanner {
       std::size_t& n;
       ~Count() { total += n; }
     } count{expansions, exp};
-    for (;;) {
-      if (goal_node != ~std::uint32_t{0}) break;
-      int l = open[0].empty() ? 1 : 0;
-      if (pref && !open[0].empty() && !open[1].empty() && priority[1] < priority[0]) l = 1;
-      if (open[l].empty()) break;
-      const std::uint32_t i = open[l].top().second;
-      open[l].pop();
-      if (pref) {
-        if (i >= expanded_node.size()) expanded_node.resize(g.size(), 0);
-        if (expanded_node[i]) continue;  // taken from the other list already
-        expanded_node[i] = 1;
-      }
-      ++priority[l];
+    // Evaluates node j (counted as an expansion) and opens its pairs; false when out of budget.
+    auto expand = [&](std::uint32_t j) {
       if (exp >= limit) {
         result = kGaveUp;
-        break;
+        return false;
       }
-      if (use_deadline && (exp & 15) == 0 && std::chrono::steady_clock::now() > until) return kTimedOut;
       ++exp;
       S.check_incumbent_time();
-      const StateId x = g[i].s;
+      const StateId x = g[j].s;
       const double hx = pref ? hv_preferred(x) : hv(x);
-      if (hx == kInf || S.known_dead(x)) continue;  // no goal from there
+      if (hx == kInf || S.known_dead(x)) return true;  // no goal from there
       if (pref && hx < best_h) {
-        if (best_h < kInf) priority[1] -= kBoost;  // progress (not the first node): favour preferred
+        if (best_h < kInf) priority[1] -= kBoost;  // progress (not the first state): favour preferred
         best_h = hx;
       }
       const std::size_t na = model.num_actions(x);
       std::size_t next_pref = 0;
-      for (std::size_t a = 0; a < na && goal_node == ~std::uint32_t{0}; ++a) {
-        bool preferred = false;
+      for (std::size_t a = 0; a < na; ++a) {
+        const auto k = static_cast<std::uint32_t>(pairs.size());
+        pairs.push_back({j, static_cast<std::uint32_t>(a)});
+        open[0].push({hx, k});
         if (pref) {
           while (next_pref < prefbuf.size() && prefbuf[next_pref] < a) ++next_pref;
-          preferred = next_pref < prefbuf.size() && prefbuf[next_pref] == a;
+          if (next_pref < prefbuf.size() && prefbuf[next_pref] == a) open[1].push({hx, k});
         }
-        model.outcomes(x, a, buf);
-        for (const auto& o : buf) {
-          if (!(o.probability > 0) || seen(o.target)) continue;
-          g.push_back({o.target, i, static_cast<std::uint32_t>(a)});
-          const auto j = static_cast<std::uint32_t>(g.size() - 1);
-          if (model.is_goal(o.target)) {
-            goal_node = j;
-            break;
-          }
-          open[0].push({hx, j});
-          if (preferred) open[1].push({hx, j});
+      }
+      return true;
+    };
+    seen(s);
+    std::size_t pops = 0;
+    bool budget_left = expand(0);
+    while (budget_left && goal_node == ~std::uint32_t{0}) {
+      int l = open[0].empty() ? 1 : 0;
+      if (pref && !open[0].empty() && !open[1].empty() && priority[1] < priority[0]) l = 1;
+      if (open[l].empty()) break;
+      const std::uint32_t k = open[l].top().second;
+      open[l].pop();
+      if (pref) {
+        if (k >= used_pair.size()) used_pair.resize(pairs.size(), 0);
+        if (used_pair[k]) continue;  // taken from the other list already
+        used_pair[k] = 1;
+      }
+      ++priority[l];
+      if (use_deadline && (++pops & 15) == 0 && std::chrono::steady_clock::now() > until) return kTimedOut;
+      const Pair pr = pairs[k];
+      model.outcomes(g[pr.node].s, pr.action, succ);
+      for (const auto& o : succ) {
+        if (!(o.probability > 0) || seen(o.target)) continue;
+        g.push_back({o.target, pr.node, pr.action});
+        const auto j = static_cast<std::uint32_t>(g.size() - 1);
+        if (model.is_goal(o.target)) {
+          goal_node = j;
+          break;
         }
+        if (!(budget_left = expand(j))) break;
       }
     }
     if (goal_node != ~std::uint32_t{0}) {

@@ -268,6 +268,37 @@ TEST(ReplanBasePolicy, PreferredActionsGuideThePlanSearchOnAPlateau) {
   EXPECT_GT(flat->calls, 0u);  // the preferred actions were asked for
 }
 
+// The plan search is lazy: a (state, action) pair's successors are made only when the pair is
+// taken from the open list. With the forward action listed first and a heuristic that falls
+// along the line, every pair taken is a forward one, so no detour successor is ever computed
+// (an eager search would compute all k + 1 successors of each of the n line states).
+TEST(ReplanBasePolicy, PlanSearchComputesOnlyTheSuccessorsItTakes) {
+  const StateId n = 20, k = 6, len = 3;
+  struct ForwardFirst : Distractors {
+    using Distractors::Distractors;
+    std::size_t calls = 0;
+    StateId k;
+    void outcomes(StateId s, std::size_t a, std::vector<Outcome>& out) override {
+      ++calls;
+      // action 0 is forward, 1 .. k the detours
+      Distractors::outcomes(s, on_line(s) ? (a == 0 ? k : a - 1) : a, out);
+    }
+  } m(n, k, len);
+  m.k = k;
+  const Heuristic dist = [&](StateId s) { return m.on_line(s) ? static_cast<double>(n - s) : INFINITY; };
+  SearchOptions so;
+  so.rollouts = 3;
+  so.rollout_horizon = 100;
+  const auto r = estimate_by_replanning(m, dist, SolveOptions{}, so);
+  ASSERT_EQ(r.estimate.goal_runs, 3u) << r.message;
+  EXPECT_EQ(r.estimate.expected_cost, static_cast<double>(n));
+  EXPECT_EQ(r.estimate.replans, 1u);
+  EXPECT_EQ(r.estimate.replan_expansions, static_cast<std::size_t>(n));  // the line's states, the goal not evaluated
+  // The search's n forward pairs, each run's n steps and the nominal chain's n: no detour was
+  // ever computed (eagerly, the search alone would make (k + 1) n of them).
+  EXPECT_EQ(m.calls, static_cast<std::size_t>(n) * (1 + 3 + 1));
+}
+
 // Preferred actions that point the wrong way (into the side chains) cost expansions but do not
 // lose the plan: every successor is in the first open list too.
 TEST(ReplanBasePolicy, MisleadingPreferredActionsStillFindThePlan) {

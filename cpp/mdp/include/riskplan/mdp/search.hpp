@@ -137,9 +137,10 @@ struct SearchOptions {
   /// A PreferredHeuristic's preferred actions get a second open list (see
   /// PreferredActionsHeuristic).
   const Heuristic* replan_heuristic = nullptr;
-  /// States one replanning search may take from its open list (each is evaluated, and expanded
-  /// unless the heuristic finds it dead) before it gives up (the run then takes the greedy
-  /// incumbent's action there). Must be > 0 when replan is set.
+  /// States one replanning search may evaluate (its start and each new successor of a (state,
+  /// action) pair it takes from its open lists; a state the heuristic does not find dead then
+  /// opens its pairs) before it gives up (the run then takes the greedy incumbent's action
+  /// there). Must be > 0 when replan is set.
   std::size_t replan_expansion_limit = 5'000;
   /// Called from the searching thread about every progress_interval_s of wall-clock time while
   /// the search grows and verifies its envelope (never for a search that ends sooner); null:
