@@ -118,6 +118,8 @@ void bind_mdp(py::module_& m) {
       .def_readonly("greedy_nominal_reaches_goal", &RolloutEstimate::greedy_nominal_reaches_goal)
       .def_readonly("replans", &RolloutEstimate::replans)
       .def_readonly("replans_failed", &RolloutEstimate::replans_failed)
+      .def_readonly("replan_joins", &RolloutEstimate::replan_joins,
+                    "replanning searches that ended on a state of a plan found before (and follow its rest)")
       .def_readonly("replan_resumes", &RolloutEstimate::replan_resumes,
                     "off-plan steps that followed the rest of a plan found earlier instead of searching again")
       .def_readonly("goal_probability", &RolloutEstimate::goal_probability)

@@ -1015,6 +1015,8 @@ struct Replanner {
   };
   std::vector<Where> where;
   std::size_t plan_resumes = 0;  // off-plan steps that continued on a known plan
+  std::size_t joins = 0;         // plan searches that ended on a state of a plan found before
+  bool on_a_plan(StateId s) const { return s < where.size() && where[s].plan >= 0; }
   std::vector<double> hval;           // per model state: hr, NaN until computed
   std::size_t searches = 0, failed = 0, expansions = 0;
   // A plan search during the runs still going at walk_until (when walk_timed) ends the run
@@ -1074,8 +1076,11 @@ struct Replanner {
     return false;
   }
 
-  /// The plan from @p s (index into plans), kNoPlan or kGaveUp; searched on the first call. With
-  /// @p use_deadline, a search still running at @p until returns kTimedOut and is not cached.
+  /// The plan from @p s (index into plans), kNoPlan or kGaveUp; searched on the first call. The
+  /// search ends at a goal or at a state some plan found before passes through, whose rest it
+  /// then follows (plan repair: after an unexpected outcome a few steps usually lead back onto
+  /// the plan). With @p use_deadline, a search still running at @p until returns kTimedOut and
+  /// is not cached.
   std::int32_t plan_from(StateId s, bool use_deadline = false, std::chrono::steady_clock::time_point until = {}) {
     if (s < plan_of.size() && plan_of[s] != kUnknown) return plan_of[s];
     ++searches;
@@ -1167,7 +1172,7 @@ struct Replanner {
         if (!(o.probability > 0) || seen(o.target)) continue;
         g.push_back({o.target, pr.node, pr.action});
         const auto j = static_cast<std::uint32_t>(g.size() - 1);
-        if (model.is_goal(o.target)) {
+        if (model.is_goal(o.target) || on_a_plan(o.target)) {  // a goal, or a plan's rest to one
           goal_node = j;
           break;
         }
@@ -1179,6 +1184,14 @@ struct Replanner {
       for (std::uint32_t j = goal_node; g[j].parent != ~std::uint32_t{0}; j = g[j].parent)
         plan.push_back({g[g[j].parent].s, g[j].action, g[j].s});
       std::reverse(plan.begin(), plan.end());
+      const StateId end = g[goal_node].s;
+      if (!model.is_goal(end)) {  // joined a plan found before: its rest follows
+        const Where w = where[end];
+        const std::vector<Step> rest(plans[static_cast<std::size_t>(w.plan)].begin() + w.step,
+                                     plans[static_cast<std::size_t>(w.plan)].end());
+        plan.insert(plan.end(), rest.begin(), rest.end());
+        ++joins;
+      }
       result = static_cast<std::int32_t>(plans.size());
       for (std::size_t k = 0; k < plan.size(); ++k) {
         const StateId x = plan[k].s;
@@ -1623,6 +1636,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
       est.replans_failed = replanner->failed;
       est.replan_expansions = replanner->expansions;
       est.replan_resumes = replanner->plan_resumes;
+      est.replan_joins = replanner->joins;
     }
   }
   out.estimate.state_limited = out.estimate.state_limited || state_limited;
@@ -1698,8 +1712,9 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
     m << "; the greedy incumbent's nominal path does not reach the goal and the replanner found no plan from the "
          "initial state in time, so the runs follow the greedy incumbent";
   if (e.replans > 0)
-    m << "; " << e.replans << " replanning searches (" << e.replans_failed << " gave up; " << e.replan_resumes
-      << " off-plan steps resumed a known plan), " << e.replan_expansions
+    m << "; " << e.replans << " replanning searches (" << e.replans_failed << " gave up, " << e.replan_joins
+      << " joined a plan found before; " << e.replan_resumes << " off-plan steps resumed a known plan), "
+      << e.replan_expansions
       << " expansions";
   if (e.online_expansions > 0) m << "; the lookahead expanded " << e.online_expansions << " states";
   if (e.time_limited) m << "; the incumbent time limit stopped the rollouts after " << e.runs << " of " << e.requested << " runs";
@@ -1954,6 +1969,7 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   est.replans_failed = R.failed;
   est.replan_expansions = R.expansions;
   est.replan_resumes = R.plan_resumes;
+  est.replan_joins = R.joins;
   est.online_expansions = S.online_expansions;
   out.status = est.runs > 0 ? SearchStatus::Estimated : SearchStatus::Unevaluated;
   replan_nominal_chain(S, R, s0, S.incumbent_timed, S.incumbent_deadline, out);
@@ -1971,8 +1987,9 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   } else {
     m << "; no rollout finished";
   }
-  m << "; " << est.replans << " replanning searches (" << est.replans_failed << " gave up; " << est.replan_resumes
-    << " off-plan steps resumed a known plan), " << est.replan_expansions
+  m << "; " << est.replans << " replanning searches (" << est.replans_failed << " gave up, " << est.replan_joins
+    << " joined a plan found before; " << est.replan_resumes << " off-plan steps resumed a known plan), "
+    << est.replan_expansions
     << " expansions";
   if (est.time_limited) m << "; the time limit stopped the rollouts after " << est.runs << " of " << est.requested << " runs";
   if (est.state_limited) m << "; the state limit stopped the lookahead";

@@ -299,6 +299,48 @@ TEST(ReplanBasePolicy, PlanSearchComputesOnlyTheSuccessorsItTakes) {
   EXPECT_EQ(m.calls, static_cast<std::size_t>(n) * (1 + 3 + 1));
 }
 
+// Plan repair: a replanning search ends where it reaches a state of a plan found before, whose
+// rest the run then follows. On a line 0 .. n whose forward step slips into a side state with
+// probability 0.3, from which one step leads back onto the line, every search after the first
+// evaluates its start and joins the first plan at the next line state.
+TEST(ReplanBasePolicy, SearchesAfterASlipJoinThePlanFoundBefore) {
+  const StateId n = 15;
+  class Slips : public ImplicitModel {
+   public:
+    explicit Slips(StateId n) : n_(n) {}
+    StateId initial_state() override { return 0; }
+    bool is_goal(StateId s) override { return s == n_; }
+    std::size_t num_actions(StateId s) override { return s == n_ ? 0 : 1; }
+    void outcomes(StateId s, std::size_t, std::vector<Outcome>& out) override {
+      if (s < n_) out = {{s + 1, 0.7, 1.0}, {n_ + 1 + s, 0.3, 1.0}};  // forward, or slip aside
+      else out = {{s - n_, 1.0, 1.0}};                                 // side state of i: back to i + 1
+    }
+    std::string action_label(StateId s, std::size_t) override { return s < n_ ? "forward" : "back"; }
+    std::string state_label(StateId s) override { return std::to_string(s); }
+    std::size_t num_states() const override { return 2 * static_cast<std::size_t>(n_) + 1; }
+
+   private:
+    StateId n_;
+  } m(n);
+  const Heuristic dist = [&](StateId s) { return static_cast<double>(s <= n ? n - s : 2 * n + 1 - s); };
+  SearchOptions so;
+  so.rollouts = 50;
+  so.rollout_horizon = 200;
+  const auto r = estimate_by_replanning(m, dist, SolveOptions{}, so);
+  const RolloutEstimate& e = r.estimate;
+  ASSERT_EQ(e.goal_runs, 50u) << r.message;
+  ASSERT_GT(e.replans, 5u);  // the side states the runs slipped into, one search each
+  EXPECT_EQ(e.replans_failed, 0u);
+  // All but the first and the one from the side state of n - 1, whose step back is the goal.
+  EXPECT_EQ(e.replan_joins, e.replans - 2);
+  // The first search evaluates 0 .. n - 1 and the side states of 0 .. n - 2 (the goal ends it);
+  // every later one only its start.
+  EXPECT_EQ(e.replan_expansions, (2 * static_cast<std::size_t>(n) - 1) + (e.replans - 1));
+  // Each slip costs the step back: E[C] = 1.3 n.
+  EXPECT_LE(e.expected_cost_ci.low, 1.3 * n);
+  EXPECT_GE(e.expected_cost_ci.high, 1.3 * n);
+}
+
 // Preferred actions that point the wrong way (into the side chains) cost expansions but do not
 // lose the plan: every successor is in the first open list too.
 TEST(ReplanBasePolicy, MisleadingPreferredActionsStillFindThePlan) {

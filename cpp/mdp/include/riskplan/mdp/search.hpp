@@ -209,6 +209,9 @@ struct RolloutEstimate {
   /// followed the rest of that plan instead of searching again (an outcome that changed nothing,
   /// a retry, a detour back onto a known path).
   std::size_t replan_resumes = 0;
+  /// Replanning searches that ended on a state of a plan found before (and follow its rest)
+  /// rather than at a goal.
+  std::size_t replan_joins = 0;
   bool time_limited = false;       ///< incumbent_time_limit_s stopped the runs early
   bool state_limited = false;      ///< state_limit stopped the on-the-fly expansion (runs so far kept)
   double goal_probability = std::numeric_limits<double>::quiet_NaN();
