@@ -1213,7 +1213,7 @@ struct Replanner {
     bool on_plan = false;
     if (cur >= 0 && idx < plans[static_cast<std::size_t>(cur)].size() && plans[static_cast<std::size_t>(cur)][idx].s == s) {
       on_plan = true;
-    } else if (s < where.size() && where[s].plan >= 0) {
+    } else if (on_a_plan(s)) {
       cur = where[s].plan;
       idx = where[s].step;
       on_plan = true;
@@ -1248,6 +1248,22 @@ struct Replanner {
     return true;
   }
 };
+
+/// The replanner's counts in @p est (RolloutEstimate::replans and the figures beside it).
+void put_replan_figures(const Replanner& R, RolloutEstimate& est) {
+  est.replans = R.searches;
+  est.replans_failed = R.failed;
+  est.replan_expansions = R.expansions;
+  est.replan_resumes = R.plan_resumes;
+  est.replan_joins = R.joins;
+}
+
+/// "; N replanning searches (...), M expansions" for a result's message.
+void describe_replans(std::ostream& m, const RolloutEstimate& e) {
+  m << "; " << e.replans << " replanning searches (" << e.replans_failed << " gave up, " << e.replan_joins
+    << " joined a plan found before; " << e.replan_resumes << " off-plan steps resumed a known plan), "
+    << e.replan_expansions << " expansions";
+}
 
 /// Runs of @p walker from @p s0: run i draws from stream(i) (SearchOptions::rollout_horizon steps
 /// at most), until @p runs are done, the incumbent budget is spent (IncumbentTimeUp, or the
@@ -1632,11 +1648,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
       summarize(S, simulate(S, greedy, s0, so.rollouts, main_stream, timed, deadline), est);
     }
     if (replanner) {
-      est.replans = replanner->searches;
-      est.replans_failed = replanner->failed;
-      est.replan_expansions = replanner->expansions;
-      est.replan_resumes = replanner->plan_resumes;
-      est.replan_joins = replanner->joins;
+      put_replan_figures(*replanner, est);
     }
   }
   out.estimate.state_limited = out.estimate.state_limited || state_limited;
@@ -1711,11 +1723,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   else if (replanner)
     m << "; the greedy incumbent's nominal path does not reach the goal and the replanner found no plan from the "
          "initial state in time, so the runs follow the greedy incumbent";
-  if (e.replans > 0)
-    m << "; " << e.replans << " replanning searches (" << e.replans_failed << " gave up, " << e.replan_joins
-      << " joined a plan found before; " << e.replan_resumes << " off-plan steps resumed a known plan), "
-      << e.replan_expansions
-      << " expansions";
+  if (e.replans > 0) describe_replans(m, e);
   if (e.online_expansions > 0) m << "; the lookahead expanded " << e.online_expansions << " states";
   if (e.time_limited) m << "; the incumbent time limit stopped the rollouts after " << e.runs << " of " << e.requested << " runs";
   if (e.state_limited) m << "; the state limit stopped the lookahead";
@@ -1965,11 +1973,7 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   summarize(S, simulate(S, R, s0, so.rollouts, [&](std::size_t run) { return run_stream(so.seed, run); },
                         S.incumbent_timed, S.incumbent_deadline),
             est);
-  est.replans = R.searches;
-  est.replans_failed = R.failed;
-  est.replan_expansions = R.expansions;
-  est.replan_resumes = R.plan_resumes;
-  est.replan_joins = R.joins;
+  put_replan_figures(R, est);
   est.online_expansions = S.online_expansions;
   out.status = est.runs > 0 ? SearchStatus::Estimated : SearchStatus::Unevaluated;
   replan_nominal_chain(S, R, s0, S.incumbent_timed, S.incumbent_deadline, out);
@@ -1987,10 +1991,7 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   } else {
     m << "; no rollout finished";
   }
-  m << "; " << est.replans << " replanning searches (" << est.replans_failed << " gave up, " << est.replan_joins
-    << " joined a plan found before; " << est.replan_resumes << " off-plan steps resumed a known plan), "
-    << est.replan_expansions
-    << " expansions";
+  describe_replans(m, est);
   if (est.time_limited) m << "; the time limit stopped the rollouts after " << est.runs << " of " << est.requested << " runs";
   if (est.state_limited) m << "; the state limit stopped the lookahead";
   out.message = m.str();
