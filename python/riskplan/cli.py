@@ -27,7 +27,8 @@ def _add_solver_options(p: argparse.ArgumentParser) -> None:
                    help="largest reachable state space built explicitly (default: 2000000)")
     p.add_argument("--epsilon", type=float, default=1e-9, help="bound on the error of reported values")
     p.add_argument("--time-limit", type=float, default=0.0, metavar="S",
-                   help="wall-clock budget of each heuristic search in seconds (default 0: none)")
+                   help="wall-clock budget of each heuristic search in seconds (default 0: none); grounding "
+                        "gets the same budget, except with --method explicit")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
 
 
@@ -137,8 +138,15 @@ def _search_progress_printer(time_limit: float):
     return report
 
 
+def _grounding_budget(a) -> float:
+    """--time-limit also bounds grounding (as the Planner does with a search budget), except for
+    --method explicit, whose solve the budget stops with its sound bracket instead."""
+    return 0.0 if a.method == "explicit" else max(float(a.time_limit), 0.0)
+
+
 def _cmd_solve(a) -> int:
-    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, progress=_stderr_progress)
+    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, progress=_stderr_progress,
+                   time_limit=_grounding_budget(a))
     r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
               method=a.method, epsilon=a.epsilon, time_limit=a.time_limit, anytime=not a.no_anytime,
               expansion_limit=a.expansion_limit, rollouts=a.rollouts, horizon=a.horizon, seed=a.seed,
@@ -198,7 +206,8 @@ def _status_line(r) -> str:
 def _cmd_sweep(a) -> int:
     if a.gammas is None and a.samples is None:
         raise ValueError("sweep needs --gammas G... or --samples N")
-    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, progress=_stderr_progress)
+    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, progress=_stderr_progress,
+                   time_limit=_grounding_budget(a))
     r = sweep(problem, a.gammas, samples=a.samples, gamma_range=tuple(a.gamma_range), seed=a.seed,
               dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon, time_limit=a.time_limit,
               progress=_stderr_progress)

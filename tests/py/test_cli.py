@@ -86,6 +86,19 @@ def test_time_limit_stops_a_hopeless_search_with_its_incumbent(shared_data):
     assert "stopped by its expansion limit" in human and "estimated by 20 runs" in human
 
 
+def test_time_limit_also_bounds_grounding(shared_data):
+    # rectangle-tireworld p15 grounds 13M ghostTeleport actions (37 s, 11.6 GB without a budget); with
+    # the budget the error names grounding, not the search that would follow it.
+    rt = shared_data / "ippc" / "ippc2008-rectangle-tireworld"
+    files = [rt / "domain.pddl", rt / "p15-x60-y60-h15-v25-u1500-s15.pddl"]
+    for cmd in (["solve", *files], ["sweep", *files, "--gammas", "1"]):
+        p = run(*cmd, "--time-limit", "0.5", check=False)
+        assert p.returncode == 2
+        err = [line for line in p.stderr.splitlines() if "warning" not in line]
+        assert len(err) == 1 and "grounding problem 'rect-60-60-15-25-15'" in err[0], p.stderr
+        assert "time limit of 0.5 s" in err[0]
+
+
 def test_no_anytime_stops_a_hopeless_search_with_its_lower_bound(shared_data):
     bw = shared_data / "ippc" / "ippc2006-blocksworld"
     p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.3", "--no-anytime", check=False)
