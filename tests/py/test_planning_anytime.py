@@ -118,3 +118,13 @@ def test_the_estimate_names_the_policy_its_runs_follow(blocksworld_p07):
     assert r.estimate.to_dict()["policy"] == "replan"
     assert r.estimate.goal_probability == 1.0
     assert "the runs follow the determinization replanner" in r.message
+
+
+def test_replan_likely_ratio_is_an_option_checked_by_name():
+    so = riskplan._core.SearchOptions()
+    assert so.replan_likely_ratio == 0.5  # the likely outcomes first, by default
+    so.replan_likely_ratio = 0.0
+    so.validate()
+    so.replan_likely_ratio = 1.5
+    with pytest.raises(ValueError, match="replan_likely_ratio must lie in \\[0, 1\\]"):
+        so.validate()

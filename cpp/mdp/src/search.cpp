@@ -982,9 +982,11 @@ struct GreedyWalker {
   }
 };
 
-/// Determinization replanning (SearchOptions::replan): a greedy best-first search on the
-/// all-outcome determinization from the current state finds a plan, the run follows it and
-/// plans again where an outcome is not the planned one. The plan from a state is a function of
+/// Determinization replanning (SearchOptions::replan): a greedy best-first search on a
+/// determinization from the current state finds a plan, the run follows it and plans again
+/// where an outcome is not the planned one. The search tries the likely-outcome determinization
+/// first (SearchOptions::replan_likely_ratio; guided by replan_likely_heuristic) and the
+/// all-outcome one where that finds no plan. The plan from a state is a function of
 /// that state alone (ties in the open list go to the earlier generated node, successors are
 /// generated in the model's action and outcome order), cached per state, so the runs are
 /// independent draws of one fixed (plan-following, history-dependent) policy whatever order
@@ -995,8 +997,24 @@ struct GreedyWalker {
 struct Replanner {
   Search& S;
   ImplicitModel& model;
-  const Heuristic& hr;
   std::size_t limit;
+  /// A heuristic guiding plan searches, with its per-state values (NaN until computed) and, when
+  /// it names them (PreferredHeuristic), its preferred actions.
+  struct Guide {
+    const Heuristic* h = nullptr;
+    PreferredActionsHeuristic* pref = nullptr;
+    std::vector<double> hval;
+    explicit Guide(const Heuristic& heur) : h(&heur) {
+      if (const auto* p = heur.target<PreferredHeuristic>()) pref = p->impl.get();
+    }
+  };
+  Guide all;  ///< the all-outcome phase's guide; dead() reads it
+  /// The likely-outcome phase: its outcome ratio (0: no such phase) and guide (&all when it is
+  /// the same heuristic, so the values are shared).
+  double likely_ratio = 0;
+  Guide likely_own;
+  Guide* likely = nullptr;
+  std::size_t fallbacks = 0;  // plan searches whose likely-outcome phase found no plan
   static constexpr std::int32_t kUnknown = -1, kNoPlan = -2, kGaveUp = -3, kTimedOut = -4;
   struct Step {
     StateId s;
@@ -1017,7 +1035,6 @@ struct Replanner {
   std::size_t plan_resumes = 0;  // off-plan steps that continued on a known plan
   std::size_t joins = 0;         // plan searches that ended on a state of a plan found before
   bool on_a_plan(StateId s) const { return s < where.size() && where[s].plan >= 0; }
-  std::vector<double> hval;           // per model state: hr, NaN until computed
   std::size_t searches = 0, failed = 0, expansions = 0;
   // A plan search during the runs still going at walk_until (when walk_timed) ends the run
   // (IncumbentTimeUp), uncached.
@@ -1031,36 +1048,37 @@ struct Replanner {
   std::vector<std::uint32_t> stamp;
   std::uint32_t epoch = 0;
 
-  // The heuristic's preferred actions, when it names them (PreferredHeuristic); prefbuf holds
-  // those of the state hv_preferred() was last called on.
-  PreferredActionsHeuristic* pref = nullptr;
+  // The preferred actions of the state hv_preferred() was last called on.
   std::vector<std::uint32_t> prefbuf;
 
-  Replanner(Search& s, const Heuristic& h, std::size_t lim) : S(s), model(s.model), hr(h), limit(lim) {
-    if (const auto* p = h.target<PreferredHeuristic>()) pref = p->impl.get();
+  /// @p h guides the all-outcome phase; with @p ratio > 0 a likely-outcome phase comes first,
+  /// guided by @p hl (null or &h: h).
+  Replanner(Search& s, const Heuristic& h, std::size_t lim, double ratio = 0, const Heuristic* hl = nullptr)
+      : S(s), model(s.model), limit(lim), all(h), likely_ratio(ratio), likely_own(hl ? *hl : h) {
+    if (ratio > 0) likely = hl && hl != &h ? &likely_own : &all;
   }
 
-  /// hv(s), and the preferred actions of s in prefbuf.
-  double hv_preferred(StateId s) {
+  /// hv(g, s), and the preferred actions of s in prefbuf (g.pref must be set).
+  double hv_preferred(Guide& g, StateId s) {
     S.check_incumbent_time();
     prefbuf.clear();
-    const double v = model.is_goal(s) ? 0.0 : pref->value(s, prefbuf);
-    if (s >= hval.size()) hval.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
-    hval[s] = std::isnan(v) ? kInf : v;
-    return hval[s];
+    const double v = model.is_goal(s) ? 0.0 : g.pref->value(s, prefbuf);
+    if (s >= g.hval.size()) g.hval.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
+    g.hval[s] = std::isnan(v) ? kInf : v;
+    return g.hval[s];
   }
 
-  double hv(StateId s) {
-    if (s >= hval.size()) hval.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
-    if (std::isnan(hval[s])) {
+  double hv(Guide& g, StateId s) {
+    if (s >= g.hval.size()) g.hval.resize(static_cast<std::size_t>(s) + 1, std::numeric_limits<double>::quiet_NaN());
+    if (std::isnan(g.hval[s])) {
       S.check_incumbent_time();
-      const double v = model.is_goal(s) ? 0.0 : hr(s);
-      hval[s] = std::isnan(v) ? kInf : v;
+      const double v = model.is_goal(s) ? 0.0 : (*g.h)(s);
+      g.hval[s] = std::isnan(v) ? kInf : v;
     }
-    return hval[s];
+    return g.hval[s];
   }
 
-  bool dead(StateId s) { return S.known_dead(s) || model.num_actions(s) == 0 || hv(s) == kInf; }
+  bool dead(StateId s) { return S.known_dead(s) || model.num_actions(s) == 0 || hv(all, s) == kInf; }
 
   void begin() { cur = -1; }
 
@@ -1076,14 +1094,38 @@ struct Replanner {
     return false;
   }
 
-  /// The plan from @p s (index into plans), kNoPlan or kGaveUp; searched on the first call. The
-  /// search ends at a goal or at a state some plan found before passes through, whose rest it
-  /// then follows (plan repair: after an unexpected outcome a few steps usually lead back onto
-  /// the plan). With @p use_deadline, a search still running at @p until returns kTimedOut and
-  /// is not cached.
+  /// The plan from @p s (index into plans), kNoPlan or kGaveUp; searched on the first call:
+  /// first on the likely-outcome determinization (when likely_ratio > 0), then, where that finds
+  /// no plan (none exists there, or it gave up), on the all-outcome one. With @p use_deadline, a
+  /// search still running at @p until returns kTimedOut and is not cached.
   std::int32_t plan_from(StateId s, bool use_deadline = false, std::chrono::steady_clock::time_point until = {}) {
     if (s < plan_of.size() && plan_of[s] != kUnknown) return plan_of[s];
     ++searches;
+    std::int32_t result = kNoPlan;
+    if (likely) {
+      result = search(s, *likely, likely_ratio, use_deadline, until);
+      if (result == kTimedOut) return result;
+      if (result < 0) ++fallbacks;
+    }
+    if (result < 0) {
+      result = search(s, all, 0.0, use_deadline, until);
+      if (result == kTimedOut) return result;
+      if (result == kGaveUp) ++failed;
+    }
+    if (s >= plan_of.size()) plan_of.resize(static_cast<std::size_t>(s) + 1, kUnknown);
+    plan_of[s] = result;
+    return result;
+  }
+
+  /// One plan search from @p s guided by @p guide: on the determinization whose actions are the
+  /// outcomes of each action that change the state with probability at least @p ratio times the
+  /// most likely of them (0: every outcome). It ends at a goal or at a state some plan found
+  /// before passes through, whose rest it then follows (plan repair: after an unexpected outcome
+  /// a few steps usually lead back onto the plan). The plan found is registered (plans, where);
+  /// returns its index, kNoPlan, kGaveUp or kTimedOut.
+  std::int32_t search(StateId s, Guide& guide, double ratio, bool use_deadline,
+                      std::chrono::steady_clock::time_point until) {
+    PreferredActionsHeuristic* const pref = guide.pref;
     if (++epoch == 0) {  // wrapped: clear the stamps
       std::fill(stamp.begin(), stamp.end(), 0);
       epoch = 1;
@@ -1131,7 +1173,7 @@ struct Replanner {
       ++exp;
       S.check_incumbent_time();
       const StateId x = g[j].s;
-      const double hx = pref ? hv_preferred(x) : hv(x);
+      const double hx = pref ? hv_preferred(guide, x) : hv(guide, x);
       if (hx == kInf || S.known_dead(x)) return true;  // no goal from there
       if (pref && hx < best_h) {
         if (best_h < kInf) priority[1] -= kBoost;  // progress (not the first state): favour preferred
@@ -1167,9 +1209,14 @@ struct Replanner {
       ++priority[l];
       if (use_deadline && (++pops & 15) == 0 && std::chrono::steady_clock::now() > until) return kTimedOut;
       const Pair pr = pairs[k];
-      model.outcomes(g[pr.node].s, pr.action, succ);
+      const StateId from = g[pr.node].s;
+      model.outcomes(from, pr.action, succ);
+      double pmax = 0;  // of the outcomes that change the state
+      if (ratio > 0)
+        for (const auto& o : succ)
+          if (o.target != from) pmax = std::max(pmax, o.probability);
       for (const auto& o : succ) {
-        if (!(o.probability > 0) || seen(o.target)) continue;
+        if (!(o.probability > 0) || o.probability < ratio * pmax || seen(o.target)) continue;
         g.push_back({o.target, pr.node, pr.action});
         const auto j = static_cast<std::uint32_t>(g.size() - 1);
         if (model.is_goal(o.target) || on_a_plan(o.target)) {  // a goal, or a plan's rest to one
@@ -1199,11 +1246,7 @@ struct Replanner {
         if (where[x].plan < 0) where[x] = {result, static_cast<std::uint32_t>(k)};
       }
       plans.push_back(std::move(plan));
-    } else if (result == kGaveUp) {
-      ++failed;
     }
-    if (s >= plan_of.size()) plan_of.resize(static_cast<std::size_t>(s) + 1, kUnknown);
-    plan_of[s] = result;
     return result;
   }
 
@@ -1256,13 +1299,14 @@ void put_replan_figures(const Replanner& R, RolloutEstimate& est) {
   est.replan_expansions = R.expansions;
   est.replan_resumes = R.plan_resumes;
   est.replan_joins = R.joins;
+  est.replan_fallbacks = R.fallbacks;
 }
 
 /// "; N replanning searches (...), M expansions" for a result's message.
 void describe_replans(std::ostream& m, const RolloutEstimate& e) {
   m << "; " << e.replans << " replanning searches (" << e.replans_failed << " gave up, " << e.replan_joins
-    << " joined a plan found before; " << e.replan_resumes << " off-plan steps resumed a known plan), "
-    << e.replan_expansions << " expansions";
+    << " joined a plan found before, " << e.replan_fallbacks << " needed unlikely outcomes; " << e.replan_resumes
+    << " off-plan steps resumed a known plan), " << e.replan_expansions << " expansions";
 }
 
 /// Runs of @p walker from @p s0: run i draws from stream(i) (SearchOptions::rollout_horizon steps
@@ -1593,8 +1637,9 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
         };
         est.greedy_nominal_reaches_goal = greedy_nominal_reaches_goal(S, s0, timed, share(4));
         if (!est.greedy_nominal_reaches_goal) {
-          replanner = std::make_unique<Replanner>(S, so.replan_heuristic ? *so.replan_heuristic : S.h,
-                                                  so.replan_expansion_limit);
+          const Heuristic& hr = so.replan_heuristic ? *so.replan_heuristic : S.h;
+          replanner = std::make_unique<Replanner>(S, hr, so.replan_expansion_limit, so.replan_likely_ratio,
+                                                  so.replan_likely_heuristic ? so.replan_likely_heuristic : &hr);
           const auto until = share(2);
           std::int32_t plan0;
           try {
@@ -1766,6 +1811,9 @@ void SearchOptions::validate() const {
   if (!(incumbent_time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.incumbent_time_limit_s must be >= 0");
   if (replan && replan_expansion_limit == 0)
     throw std::invalid_argument("SearchOptions.replan_expansion_limit must be > 0 when SearchOptions.replan is set");
+  if (!(replan_likely_ratio >= 0 && replan_likely_ratio <= 1))
+    throw std::invalid_argument("SearchOptions.replan_likely_ratio must lie in [0, 1], got " +
+                                std::to_string(replan_likely_ratio));
   if (progress && !(progress_interval_s > 0))
     throw std::invalid_argument("SearchOptions.progress_interval_s must be > 0 when SearchOptions.progress is set");
 }
@@ -1969,7 +2017,8 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   est.seed = so.seed;
   est.confidence = 0.95;
   est.policy = "replan";
-  Replanner R(S, h, so.replan_expansion_limit);
+  Replanner R(S, h, so.replan_expansion_limit, so.replan_likely_ratio,
+              so.replan_likely_heuristic ? so.replan_likely_heuristic : &h);
   summarize(S, simulate(S, R, s0, so.rollouts, [&](std::size_t run) { return run_stream(so.seed, run); },
                         S.incumbent_timed, S.incumbent_deadline),
             est);

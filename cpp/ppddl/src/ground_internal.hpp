@@ -135,6 +135,10 @@ struct GroundModel::Impl {
   std::vector<std::uint64_t> mm;
 
   std::shared_ptr<RelaxedTask> relaxed;
+  /// The relaxation of the likely-outcome determinization (GroundModel::replan_heuristic(ratio))
+  /// and its ratio, built on first use.
+  std::shared_ptr<RelaxedTask> relaxed_likely;
+  double relaxed_likely_ratio = -1;
 
   const std::uint64_t* state(mdp::StateId s) const { return states.data() + std::size_t(s) * W; }
   bool eval(const detail::Cond& c, const std::uint64_t* s) const;

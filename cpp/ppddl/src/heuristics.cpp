@@ -124,7 +124,11 @@ class RelaxedTask {
   }
   static constexpr double kCostCap = 1e12;
 
-  explicit RelaxedTask(const GroundModel::Impl& m) : m_(m) {
+  /// With @p likely_ratio > 0, the relaxation of the likely-outcome determinization: each
+  /// probabilistic effect keeps only its branches whose probability is at least likely_ratio
+  /// times its most likely branch's (the implicit no-change branch included where the node is
+  /// not the action's whole effect; GroundModel::replan_heuristic(ratio)).
+  explicit RelaxedTask(const GroundModel::Impl& m, double likely_ratio = 0.0) : m_(m), likely_ratio_(likely_ratio) {
     const std::size_t n = m.atom_names.size();
     num_atoms = n;
     true_fact = static_cast<std::uint32_t>(n);
@@ -149,7 +153,7 @@ class RelaxedTask {
       if (c == kInf) continue;  // never changes the state: useless
       Dnf p = cond_dnf(m.conds[act.pre]);
       if (p.empty()) continue;
-      effects(act.effect, p, a);
+      effects(act.effect, p, a, true);
     }
     goal_owner = static_cast<std::uint32_t>(owner_cost.size());
     owner_cost.push_back(0.0);
@@ -176,6 +180,7 @@ class RelaxedTask {
 
  private:
   const GroundModel::Impl& m_;
+  double likely_ratio_ = 0.0;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> neg_lits_;  // (fact, unit) while building
   std::vector<std::uint32_t> adds_scratch_;
 
@@ -399,7 +404,9 @@ class RelaxedTask {
     return d;
   }
 
-  void effects(std::uint32_t node, const Dnf& ctx, std::uint32_t owner) {
+  /// The units of effect @p node under the condition @p ctx. @p root: the node is the action's
+  /// whole effect (its root, or the body of a root `when`).
+  void effects(std::uint32_t node, const Dnf& ctx, std::uint32_t owner, bool root = false) {
     const detail::ENode& e = m_.enodes[node];
     switch (e.kind) {
       case detail::ENode::Leaf: {
@@ -415,13 +422,29 @@ class RelaxedTask {
       case detail::ENode::When: {
         Dnf c = dnf_and(ctx, cond_dnf(m_.conds[e.cond]));
         if (c.empty()) return;
-        effects(m_.echildren[e.begin], c, owner);
+        effects(m_.echildren[e.begin], c, owner, root);
         return;
       }
       case detail::ENode::And:
-      case detail::ENode::Prob:
-        for (std::uint32_t i = 0; i < e.count; ++i) effects(m_.echildren[e.begin + i], ctx, owner);
+        for (std::uint32_t i = 0; i < e.count; ++i) effects(m_.echildren[e.begin + i], ctx, owner, root && e.count == 1);
         return;
+      case detail::ENode::Prob: {
+        // The most likely branch. The implicit "no change" one (the remainder) counts too, except
+        // where this node is the whole effect: then it is a retry of the action (blocksworld's
+        // pick-tower succeeds 1 time in 10, zenotravel's flights 1 in 25), and the search, which
+        // looks at outcomes that change the state, keeps the rare success; elsewhere it is one
+        // part of the outcome (ippc2006 pitchcatch's pitch: eight independent 12-59% balls beside
+        // what always happens), and the search's joint outcomes with a rare part are rare.
+        double pmax = 0;
+        if (likely_ratio_ > 0) {
+          if (!root) pmax = detail::q_to_double(e.remainder);
+          for (std::uint32_t i = 0; i < e.count; ++i) pmax = std::max(pmax, detail::q_to_double(m_.eprobs[e.begin + i]));
+        }
+        for (std::uint32_t i = 0; i < e.count; ++i)
+          if (!(detail::q_to_double(m_.eprobs[e.begin + i]) < likely_ratio_ * pmax))
+            effects(m_.echildren[e.begin + i], ctx, owner, false);
+        return;
+      }
     }
   }
 };
@@ -1057,11 +1080,23 @@ mdp::Heuristic GroundModel::heuristic(HeuristicKind kind, double gamma) {
   return [cached](mdp::StateId s) { return cached->value(s); };
 }
 
-mdp::Heuristic GroundModel::replan_heuristic() {
+mdp::Heuristic GroundModel::replan_heuristic(double likely_ratio) {
+  if (!(likely_ratio >= 0 && likely_ratio <= 1))
+    throw std::invalid_argument("replan_heuristic: likely_ratio must lie in [0, 1], got " + std::to_string(likely_ratio));
   Impl& m = *impl_;
   m.ensure_initialized();
-  if (!m.relaxed) m.relaxed = std::make_shared<RelaxedTask>(m);
-  auto eval = std::make_shared<Evaluator>(m.relaxed, m, HeuristicKind::FF, 1.0, true);
+  std::shared_ptr<RelaxedTask> task;
+  if (likely_ratio > 0) {
+    if (!m.relaxed_likely || m.relaxed_likely_ratio != likely_ratio) {
+      m.relaxed_likely = std::make_shared<RelaxedTask>(m, likely_ratio);
+      m.relaxed_likely_ratio = likely_ratio;
+    }
+    task = m.relaxed_likely;
+  } else {
+    if (!m.relaxed) m.relaxed = std::make_shared<RelaxedTask>(m);
+    task = m.relaxed;
+  }
+  auto eval = std::make_shared<Evaluator>(task, m, HeuristicKind::FF, 1.0, true);
   return mdp::PreferredHeuristic{std::make_shared<CachedPreferredHeuristic>(std::move(eval))};
 }
 

@@ -167,6 +167,22 @@ struct Planner::Impl {
   Timings setup;
   std::map<double, mdp::Heuristic> heuristics;  // per gamma (their caches persist across solves)
   mdp::Heuristic replan_heuristic;  // GroundModel::replan_heuristic(), for the replanning base policy (on first use)
+  mdp::Heuristic replan_likely_heuristic;  // GroundModel::replan_heuristic(ratio), its likely-outcome phase
+  double replan_likely_ratio = -1;         //   and that ratio
+  /// Sets the replanner's guides in @p so (unless it has its own) from the model.
+  void set_replan_guides(mdp::SearchOptions& so) {
+    if (!so.replan_heuristic) {
+      if (!replan_heuristic) replan_heuristic = model->replan_heuristic();
+      so.replan_heuristic = &replan_heuristic;
+    }
+    if (so.replan_likely_ratio > 0 && !so.replan_likely_heuristic) {
+      if (!replan_likely_heuristic || replan_likely_ratio != so.replan_likely_ratio) {
+        replan_likely_heuristic = model->replan_heuristic(so.replan_likely_ratio);
+        replan_likely_ratio = so.replan_likely_ratio;
+      }
+      so.replan_likely_heuristic = &replan_likely_heuristic;
+    }
+  }
   std::vector<std::pair<mdp::StateId, double>> last_search_lower;  // of the last completed search
 };
 
@@ -400,11 +416,11 @@ PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
   if (hit == impl_->heuristics.end())
     hit = impl_->heuristics.emplace(so.gamma, impl_->model->heuristic(opt.heuristic, so.gamma)).first;
   mdp::SearchOptions search_options = opt.search;
-  if (search_options.anytime && search_options.replan && !search_options.replan_heuristic) {
+  if (search_options.anytime && search_options.replan) {
     // The replanning base policy of anytime stops is guided by FF counting actions (the relaxed
-    // plan's length; not admissible, which a greedy best-first search does not need).
-    if (!impl_->replan_heuristic) impl_->replan_heuristic = impl_->model->replan_heuristic();
-    search_options.replan_heuristic = &impl_->replan_heuristic;
+    // plan's length; not admissible, which a greedy best-first search does not need), its
+    // likely-outcome phase by FF on that determinization's relaxation.
+    impl_->set_replan_guides(search_options);
   }
   const mdp::SearchResult r = mdp::search(*impl_->model, hit->second, so, search_options);
   impl_->last_search_lower = r.lower_values;
@@ -425,8 +441,9 @@ PlanResult Planner::solve_by_replanning(const mdp::SolveOptions& so, const std::
   out.gamma = so.gamma;
   out.timings = impl_->setup;
   const auto t0 = Clock::now();
-  if (!impl_->replan_heuristic) impl_->replan_heuristic = impl_->model->replan_heuristic();
-  const mdp::SearchResult r = mdp::estimate_by_replanning(*impl_->model, impl_->replan_heuristic, so, opt.search);
+  mdp::SearchOptions search_options = opt.search;
+  impl_->set_replan_guides(search_options);
+  const mdp::SearchResult r = mdp::estimate_by_replanning(*impl_->model, *search_options.replan_heuristic, so, search_options);
   copy_search_figures(r, out);
   out.actions = 0;
   out.feasible = true;

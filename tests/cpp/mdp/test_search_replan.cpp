@@ -170,6 +170,98 @@ TEST(ReplanBasePolicy, InvalidReplanOptionsAreRejected) {
   }
   so.replan = false;  // irrelevant when replanning is off
   EXPECT_NO_THROW(search_lanes(5, so));
+  for (const double bad : {-0.1, 1.5, std::nan("")}) {
+    SearchOptions o = stop_after(4, 10);
+    o.replan_likely_ratio = bad;
+    try {
+      search_lanes(5, o);
+      FAIL() << "expected std::invalid_argument for " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("replan_likely_ratio"), std::string::npos) << e.what();
+    }
+  }
+}
+
+namespace {
+/// States 0 (start), 1, 2, 3 (goal), 4 (far). Start: "walk" to 1 or "jump": the goal with
+/// probability 0.1, far with 0.9. 1 walks to 2; 2 walks to the goal (or, @p road_to_goal false,
+/// back to the start); far walks back to the start. Every step costs 1.
+class Shortcut : public ImplicitModel {
+ public:
+  explicit Shortcut(bool road_to_goal) : road_(road_to_goal) {}
+  StateId initial_state() override { return 0; }
+  bool is_goal(StateId s) override { return s == 3; }
+  std::size_t num_actions(StateId s) override { return s == 3 ? 0 : s == 0 ? 2 : 1; }
+  void outcomes(StateId s, std::size_t a, std::vector<Outcome>& out) override {
+    if (s == 0 && a == 1) out = {{3, 0.1, 1.0}, {4, 0.9, 1.0}};
+    else if (s == 0) out = {{1, 1.0, 1.0}};
+    else if (s == 1) out = {{2, 1.0, 1.0}};
+    else if (s == 2) out = {{road_ ? 3u : 0u, 1.0, 1.0}};
+    else out = {{0, 1.0, 1.0}};
+  }
+  std::string action_label(StateId s, std::size_t a) override { return s == 0 && a == 1 ? "jump" : "walk"; }
+  std::string state_label(StateId s) override { return std::to_string(s); }
+  std::size_t num_states() const override { return 5; }
+
+ private:
+  bool road_;
+};
+
+RolloutEstimate shortcut_runs(bool road, double ratio, std::string* first_action = nullptr) {
+  Shortcut m(road);
+  const Heuristic zero = [](StateId) { return 0.0; };
+  SearchOptions so;
+  so.rollouts = 2000;
+  so.rollout_horizon = 1000;
+  so.seed = 11;
+  so.replan_likely_ratio = ratio;
+  const auto r = estimate_by_replanning(m, zero, SolveOptions{}, so);
+  // The nominal chain starts at the initial state (model state 0).
+  if (first_action && !r.chain_states.empty() && r.chain_states[0] == 0) *first_action = r.plan_labels_by_chain_state[0];
+  return r.estimate;
+}
+}  // namespace
+
+// The all-outcome plan from the start is the jump (one step, counting on the 1-in-10 outcome):
+// each try costs the jump and, 9 times in 10, the walk back, E[C] = 1.9 / 0.1 = 19. The
+// likely-outcome phase does not see the jump's goal outcome (0.1 < 0.5 x 0.9) and walks: E[C] = 3
+// in every run.
+TEST(ReplanBasePolicy, LikelyOutcomesFirstAvoidPlansThatCountOnLuck) {
+  std::string first;
+  const RolloutEstimate all = shortcut_runs(true, 0.0, &first);
+  EXPECT_EQ(first, "jump");
+  ASSERT_EQ(all.goal_runs, all.runs);
+  EXPECT_LE(all.expected_cost_ci.low, 19.0);
+  EXPECT_GE(all.expected_cost_ci.high, 19.0);
+  EXPECT_EQ(all.replan_fallbacks, 0u);
+
+  const RolloutEstimate likely = shortcut_runs(true, 0.5, &first);
+  EXPECT_EQ(first, "walk");
+  ASSERT_EQ(likely.goal_runs, likely.runs);
+  EXPECT_EQ(likely.expected_cost, 3.0);
+  EXPECT_EQ(likely.cost_std, 0.0);
+  EXPECT_EQ(likely.replans, 1u);
+  EXPECT_EQ(likely.replan_fallbacks, 0u);
+  // A ratio above the jump's 0.1 / 0.9 keeps it out too; one below it lets it in.
+  EXPECT_EQ(shortcut_runs(true, 0.2).expected_cost, 3.0);
+  EXPECT_GT(shortcut_runs(true, 0.1).expected_cost, 10.0);
+}
+
+// Where only the unlikely outcome reaches the goal, the likely-outcome phase finds no plan and
+// the all-outcome one is searched: the jump, E[C] = 19. The search from far, the only other one,
+// joins that plan at the start in its likely-outcome phase (a plan's rest is followed whatever
+// outcomes it counts on), so only the first fell back.
+TEST(ReplanBasePolicy, LikelyOutcomePhaseFallsBackToAllOutcomes) {
+  std::string first;
+  const RolloutEstimate e = shortcut_runs(false, 0.5, &first);
+  EXPECT_EQ(first, "jump");
+  ASSERT_EQ(e.goal_runs, e.runs);
+  EXPECT_EQ(e.replans, 2u);
+  EXPECT_EQ(e.replan_fallbacks, 1u);
+  EXPECT_EQ(e.replans_failed, 0u);
+  EXPECT_EQ(e.replan_joins, 1u);
+  EXPECT_LE(e.expected_cost_ci.low, 19.0);
+  EXPECT_GE(e.expected_cost_ci.high, 19.0);
 }
 
 // A completed search is untouched by the replanning options.
@@ -323,22 +415,28 @@ TEST(ReplanBasePolicy, SearchesAfterASlipJoinThePlanFoundBefore) {
     StateId n_;
   } m(n);
   const Heuristic dist = [&](StateId s) { return static_cast<double>(s <= n ? n - s : 2 * n + 1 - s); };
-  SearchOptions so;
-  so.rollouts = 50;
-  so.rollout_horizon = 200;
-  const auto r = estimate_by_replanning(m, dist, SolveOptions{}, so);
-  const RolloutEstimate& e = r.estimate;
-  ASSERT_EQ(e.goal_runs, 50u) << r.message;
-  ASSERT_GT(e.replans, 5u);  // the side states the runs slipped into, one search each
-  EXPECT_EQ(e.replans_failed, 0u);
-  // All but the first and the one from the side state of n - 1, whose step back is the goal.
-  EXPECT_EQ(e.replan_joins, e.replans - 2);
-  // The first search evaluates 0 .. n - 1 and the side states of 0 .. n - 2 (the goal ends it);
-  // every later one only its start.
-  EXPECT_EQ(e.replan_expansions, (2 * static_cast<std::size_t>(n) - 1) + (e.replans - 1));
-  // Each slip costs the step back: E[C] = 1.3 n.
-  EXPECT_LE(e.expected_cost_ci.low, 1.3 * n);
-  EXPECT_GE(e.expected_cost_ci.high, 1.3 * n);
+  for (const double ratio : {0.0, 0.5}) {
+    SearchOptions so;
+    so.rollouts = 50;
+    so.rollout_horizon = 200;
+    so.replan_likely_ratio = ratio;
+    const auto r = estimate_by_replanning(m, dist, SolveOptions{}, so);
+    const RolloutEstimate& e = r.estimate;
+    ASSERT_EQ(e.goal_runs, 50u) << r.message;
+    ASSERT_GT(e.replans, 5u);  // the side states the runs slipped into, one search each
+    EXPECT_EQ(e.replans_failed, 0u);
+    EXPECT_EQ(e.replan_fallbacks, 0u);
+    // All but the first and the one from the side state of n - 1, whose step back is the goal.
+    EXPECT_EQ(e.replan_joins, e.replans - 2);
+    // The first search evaluates 0 .. n - 1 and, on all outcomes, the side states of 0 .. n - 2
+    // (the goal ends it); the likely-outcome one does not generate them (0.3 < 0.5 x 0.7). Every
+    // later one evaluates only its start.
+    const std::size_t first = ratio > 0 ? n : 2 * static_cast<std::size_t>(n) - 1;
+    EXPECT_EQ(e.replan_expansions, first + (e.replans - 1)) << ratio;
+    // Each slip costs the step back: E[C] = 1.3 n.
+    EXPECT_LE(e.expected_cost_ci.low, 1.3 * n);
+    EXPECT_GE(e.expected_cost_ci.high, 1.3 * n);
+  }
 }
 
 // Preferred actions that point the wrong way (into the side chains) cost expansions but do not

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,27 @@ const char* kLineProblem = R"((define (problem line7) (:domain line)
   (:objects p0 p1 p2 p3 p4 p5 p6 - pos)
   (:init (at p0) (next p0 p1) (next p1 p2) (next p2 p3) (next p3 p4) (next p4 p5) (next p5 p6))
   (:goal (at p6))))";
+
+// Start s: walk along s - a - b - g (the goal) or jump, which lands on g with probability 0.1 and
+// on far with 0.9 (far walks back to s). Each step costs 1 (reward -1); collect gains 3 once (a
+// negative cost: no admissible heuristic, as in the line above).
+const char* kShortcutDomain = R"((define (domain shortcut)
+  (:requirements :typing :negative-preconditions :probabilistic-effects :rewards)
+  (:types pos)
+  (:predicates (at ?p - pos) (road ?a ?b - pos) (bonus))
+  (:action walk :parameters (?a ?b - pos)
+    :precondition (and (at ?a) (road ?a ?b))
+    :effect (and (not (at ?a)) (at ?b) (decrease (reward) 1)))
+  (:action jump :parameters ()
+    :precondition (at s)
+    :effect (and (not (at s)) (probabilistic 0.1 (at g) 0.9 (at far)) (decrease (reward) 1)))
+  (:action collect :parameters ()
+    :precondition (not (bonus))
+    :effect (and (bonus) (increase (reward) 3)))))";
+const char* kShortcutProblem = R"((define (problem shortcut1) (:domain shortcut)
+  (:objects s a b g far - pos)
+  (:init (at s) (road s a) (road a b) (road b g) (road far s))
+  (:goal (at g))))";
 
 PlannerOptions line_options() {
   PlannerOptions o;
@@ -127,4 +149,40 @@ TEST(PlannerReplan, ReplanningReachesTheGoalWhereTheGreedyIncumbentDoesNot) {
   EXPECT_EQ(r.lower_bound, g.lower_bound);
   EXPECT_LE(r.lower_bound, r.estimate.expected_cost_ci.high);
   EXPECT_FALSE(r.plan.empty());
+}
+
+// The replanner's guides: FF counting actions on the all-outcome relaxation sees the jump (1 step
+// to the goal), on the likely-outcome one (GroundModel::replan_heuristic(0.5)) only the walk (3).
+// Through the planner (the estimated replanning policy of a model with rewards) the likely
+// outcomes come first: every run walks, E[C] = 3 exactly; with replan_likely_ratio 0 the runs
+// jump until they land, E[C] = 1.9 / 0.1 = 19.
+TEST(PlannerReplan, LikelyOutcomeGuideAndPolicy) {
+  auto sources = [] { return riskplan::ppddl::parse_sources({{"shortcut-domain", kShortcutDomain}, {"shortcut-problem", kShortcutProblem}}); };
+  {
+    auto m = riskplan::ppddl::ground(sources());
+    const auto s0 = m->initial_state();
+    EXPECT_EQ(m->replan_heuristic()(s0), 1.0);
+    EXPECT_EQ(m->replan_heuristic(0.5)(s0), 3.0);
+    EXPECT_EQ(m->replan_heuristic(0.1)(s0), 1.0);  // 0.1 >= 0.1 x 0.9: the jump's goal outcome kept
+    EXPECT_THROW(m->replan_heuristic(1.5), std::invalid_argument);
+    EXPECT_THROW(m->replan_heuristic(-1), std::invalid_argument);
+  }
+  PlannerOptions o = line_options();
+  o.search.rollouts = 2000;
+  o.search.seed = 9;
+  const auto likely = Planner(sources(), o).solve(1.0);
+  ASSERT_EQ(likely.status, SearchStatus::Estimated) << likely.message;
+  ASSERT_EQ(likely.estimate.goal_runs, 2000u);
+  EXPECT_EQ(likely.estimate.expected_cost, 3.0);
+  EXPECT_EQ(likely.estimate.replan_fallbacks, 0u);
+  ASSERT_EQ(likely.plan.size(), 3u);
+  EXPECT_EQ(likely.plan.front(), "(walk s a)");
+  EXPECT_NE(likely.message.find("0 needed unlikely outcomes"), std::string::npos) << likely.message;
+  o.search.replan_likely_ratio = 0;
+  const auto all = Planner(sources(), o).solve(1.0);
+  ASSERT_EQ(all.estimate.goal_runs, 2000u);
+  ASSERT_EQ(all.plan.size(), 1u);
+  EXPECT_EQ(all.plan.front(), "(jump)");
+  EXPECT_LE(all.estimate.expected_cost_ci.low, 19.0);
+  EXPECT_GE(all.estimate.expected_cost_ci.high, 19.0);
 }

@@ -122,9 +122,10 @@ struct SearchOptions {
   const std::vector<double>* lower_floor = nullptr;
   /// Anytime stops whose incumbent is not bounded, with rollouts > 0: a second base policy may be
   /// estimated instead, determinization replanning (FF-Replan style): from the current state, a
-  /// greedy best-first search on the all-outcome determinization (every outcome of every action
-  /// is a deterministic action; guided by replan_heuristic) finds a plan; the run follows it and
-  /// plans again from the state an outcome leads to when it is not the planned one. The choice
+  /// greedy best-first search on a determinization (outcomes of actions as deterministic
+  /// actions: the likely ones first, see replan_likely_ratio, then all of them; guided by
+  /// replan_heuristic) finds a plan; the run follows it and plans again from the state an
+  /// outcome leads to when it is not the planned one. The choice
   /// uses no random draws (so the estimate's runs play no part in it): the replanner is taken
   /// when the greedy incumbent's nominal path (most likely outcomes) does not reach the goal and
   /// the replanner finds a plan from the initial state (with SearchOptions::incumbent_time_limit_s:
@@ -142,6 +143,20 @@ struct SearchOptions {
   /// opens its pairs) before it gives up (the run then takes the greedy incumbent's action
   /// there). Must be > 0 when replan is set.
   std::size_t replan_expansion_limit = 5'000;
+  /// In [0, 1]. Each replanning search first searches the likely-outcome determinization: of the
+  /// outcomes of an action that change the state, those whose probability is at least this times
+  /// the most likely one's; only where that finds no plan (none exists, or it gave up), the
+  /// all-outcome determinization. 0: all outcomes at once. Why: the all-outcome plans count on
+  /// whatever outcome is shortest; on ippc2008 boxworld they drive trucks to the wrong city on
+  /// purpose (a 1-in-15 outcome), 9 of the 34 steps of the first plan of p04, so a run spent
+  /// 437 steps on average, against 38 with the likely outcomes first (p14: 3,090 against 118).
+  /// Outcomes that change nothing (a retry) do not count, so a retry whose success is rare
+  /// (zenotravel's flights) is still planned with.
+  double replan_likely_ratio = 0.5;
+  /// The guide of the likely-outcome phase (same contract as replan_heuristic; ideally a
+  /// relaxation of that determinization, e.g. ppddl::GroundModel::replan_heuristic(ratio));
+  /// null: replan_heuristic. Not owned.
+  const Heuristic* replan_likely_heuristic = nullptr;
   /// Called from the searching thread about every progress_interval_s of wall-clock time while
   /// the search grows and verifies its envelope (never for a search that ends sooner); null:
   /// never. It changes nothing in the search. An exception it throws aborts the search and
@@ -150,7 +165,8 @@ struct SearchOptions {
   std::function<void(const SearchProgress&)> progress;
   double progress_interval_s = 1.0;  ///< must be > 0 when progress is set
   /// Throws std::invalid_argument naming the field (epsilon, state_limit, time_limit_s,
-  /// rollout_horizon, incumbent_time_limit_s, replan_expansion_limit, progress_interval_s).
+  /// rollout_horizon, incumbent_time_limit_s, replan_expansion_limit, replan_likely_ratio,
+  /// progress_interval_s).
   void validate() const;
 };
 
@@ -212,6 +228,9 @@ struct RolloutEstimate {
   /// Replanning searches that ended on a state of a plan found before (and follow its rest)
   /// rather than at a goal.
   std::size_t replan_joins = 0;
+  /// Replanning searches whose likely-outcome phase (SearchOptions::replan_likely_ratio) found no
+  /// plan, so that the all-outcome determinization was searched too.
+  std::size_t replan_fallbacks = 0;
   bool time_limited = false;       ///< incumbent_time_limit_s stopped the runs early
   bool state_limited = false;      ///< state_limit stopped the on-the-fly expansion (runs so far kept)
   double goal_probability = std::numeric_limits<double>::quiet_NaN();
@@ -349,7 +368,8 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
 /// policy rather than nothing. @p h guides the replanner (SearchOptions::replan_heuristic is not
 /// used; it need not be admissible, +infinity marks states from which no goal is reachable) and
 /// is the one-step lookahead where a replanning search gives up. Uses SearchOptions::rollouts
-/// (> 0), rollout_horizon, seed, replan_expansion_limit, state_limit and incumbent_time_limit_s
+/// (> 0), rollout_horizon, seed, replan_expansion_limit, replan_likely_ratio and
+/// replan_likely_heuristic (null: @p h), state_limit and incumbent_time_limit_s
 /// (the budget of the runs; 0: none). The result is Estimated (Unevaluated when no run
 /// finished): no bound is known (lower_bound = -infinity, upper_bound = +infinity), the policy
 /// figures are NaN and `estimate` holds the runs' figures (policy "replan"); the chain is the

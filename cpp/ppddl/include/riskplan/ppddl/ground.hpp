@@ -162,7 +162,17 @@ class GroundModel : public mdp::ImplicitModel {
   /// admissible, not a bound on anything; +infinity for relaxed dead ends. It is an
   /// mdp::PreferredHeuristic: its preferred actions are FF's helpful actions, the applicable
   /// actions its relaxed plan uses. Same lifetime and threading rules as heuristic().
-  mdp::Heuristic replan_heuristic();
+  /// With @p likely_ratio in (0, 1], the same on the likely-outcome determinization
+  /// (mdp::SearchOptions::replan_likely_ratio): each probabilistic effect keeps only the branches
+  /// whose probability is at least likely_ratio times its most likely branch's, so the guide of
+  /// that phase does not count on the outcomes its search may not use. The implicit no-change
+  /// branch of a sum below 1 counts as a branch, except where the probabilistic effect is the
+  /// action's whole effect: that is a retry (the search keeps a rare success beside "nothing
+  /// happens"), while a rare part of a larger outcome makes that outcome rare. Without the
+  /// no-change branches the guide of ippc2006 pitchcatch p15 counted on 12% balls the search
+  /// did not see: 24k expansions in 30 s without a plan. @throws std::invalid_argument outside
+  /// [0, 1].
+  mdp::Heuristic replan_heuristic(double likely_ratio = 0.0);
 
   /// The true non-constant atoms of @p s, e.g. "(at auv finalpoint)", in atom order.
   std::vector<std::string> true_atoms(mdp::StateId s);
