@@ -49,6 +49,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="Monte Carlo runs of a stopped search's incumbent (default 1000; 0: none)")
     s.add_argument("--horizon", type=int, default=1000, metavar="N", help="steps per run (default 1000)")
     s.add_argument("--seed", type=int, default=0, help="seed of the runs (default 0)")
+    s.add_argument("--likely-ratio", type=float, default=0.5, metavar="R",
+                   help="determinization replanning (the runs' policy where the incumbent's nominal path misses "
+                        "the goal) plans first with the outcomes at least R times as likely as their action's most "
+                        "likely one, with all outcomes where that finds no plan (default 0.5; 0: all outcomes at once)")
     s.add_argument("--incumbent-time-limit", type=float, default=None, metavar="S",
                    help="budget of what follows a stop (completing the incumbent, the runs); default: --time-limit")
 
@@ -150,7 +154,8 @@ def _cmd_solve(a) -> int:
     r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
               method=a.method, epsilon=a.epsilon, time_limit=a.time_limit, anytime=not a.no_anytime,
               expansion_limit=a.expansion_limit, rollouts=a.rollouts, horizon=a.horizon, seed=a.seed,
-              incumbent_time_limit=a.incumbent_time_limit, progress=_search_progress_printer(a.time_limit))
+              incumbent_time_limit=a.incumbent_time_limit, likely_ratio=a.likely_ratio,
+              progress=_search_progress_printer(a.time_limit))
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings

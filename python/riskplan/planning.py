@@ -340,6 +340,10 @@ def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method
         if not (limit >= 0.0):
             raise ValueError(f"incumbent_time_limit must be >= 0 seconds (0: none), got {anytime['incumbent_time_limit']}")
         so.incumbent_time_limit_s = limit
+        ratio = float(anytime["likely_ratio"])
+        if not (0.0 <= ratio <= 1.0):
+            raise ValueError(f"likely_ratio must lie in [0, 1], got {anytime['likely_ratio']}")
+        so.replan_likely_ratio = ratio
     problem.planner.set_search_options(so)
     o = _core.SolveOptions()
     o.dead_ends = _choice("dead_ends", dead_ends, _DEAD_ENDS)
@@ -415,6 +419,7 @@ def solve(
     horizon: int = 1000,
     seed: int = 0,
     incumbent_time_limit: Optional[float] = None,
+    likely_ratio: float = 0.5,
     progress: Optional[Callable[[str], None]] = None,
 ) -> Solution:
     """Solve for one risk parameter ``gamma`` in (0, 1] (1: minimum expected cost).
@@ -436,6 +441,10 @@ def solve(
     the same seed gives the same numbers on any machine). With ``anytime=False`` a stopped search
     raises :class:`riskplan.SearchBudgetExceeded` (with its lower bound) instead. A budget that
     runs out during grounding raises :class:`riskplan.GroundingBudgetExceeded`: there is no policy.
+    Where the incumbent's nominal path misses the goal, the runs follow determinization replanning
+    (``estimate.policy == "replan"``), which plans first with the outcomes at least
+    ``likely_ratio`` (in [0, 1]) times as likely as their action's most likely one that changes
+    the state, and with all outcomes where that finds no plan (0: all outcomes at once).
 
     ``progress``: called with one line of text about once a second while a search runs (states
     expanded, the sound lower bound so far) or an explicit model is built (states and transitions
@@ -445,7 +454,8 @@ def solve(
     p = _as_problem(problem)
     _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit,
                anytime={"anytime": anytime, "expansion_limit": expansion_limit, "rollouts": rollouts,
-                        "horizon": horizon, "seed": seed, "incumbent_time_limit": incumbent_time_limit},
+                        "horizon": horizon, "seed": seed, "incumbent_time_limit": incumbent_time_limit,
+                        "likely_ratio": likely_ratio},
                progress=progress)
     return _solution(p.planner.solve(float(gamma)))
 

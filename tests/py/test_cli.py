@@ -155,3 +155,20 @@ def test_a_failed_drn_export_keeps_the_old_file(tank_field, tmp_path, monkeypatc
     monkeypatch.undo()
     problem.write_drn(out)
     assert out.read_text().startswith("// riskplan explicit MDP")
+
+
+def test_likely_ratio_sets_the_replanners_determinization(shared_data):
+    # ippc2008 boxworld p04 stopped after 100 expansions: the runs follow determinization
+    # replanning. On all outcomes its plans drive trucks to the wrong city on purpose (a 1-in-15
+    # outcome); with the likely outcomes first (the default) a run costs about 38, ten times less.
+    p04 = shared_data / "ippc" / "ippc2008-boxworld" / "p04-b10-c10-dc0-fc0-dr0-gr1.pddl"
+    est = {}
+    for ratio in ("0.5", "0"):
+        d = json.loads(run("solve", p04, "--expansion-limit", "100", "--rollouts", "200", "--likely-ratio", ratio,
+                           "--json").stdout)
+        assert d["status"] == "estimated" and d["estimate"]["policy"] == "replan"
+        est[ratio] = d["estimate"]
+    assert est["0.5"]["goal_probability"] == 1.0
+    assert est["0"]["expected_cost"] > 5 * est["0.5"]["expected_cost"]
+    bad = run("solve", p04, "--likely-ratio", "2", check=False)
+    assert bad.returncode == 2 and bad.stderr.strip().splitlines()[-1].endswith("likely_ratio must lie in [0, 1], got 2.0")
