@@ -37,16 +37,38 @@ GroundingBudgetExceeded::GroundingBudgetExceeded(double limit, std::size_t actio
 
 GroundingBudgetExceeded::GroundingBudgetExceeded(double limit, std::size_t actions, const std::string& prob,
                                                  const std::string& stage)
-    : std::runtime_error(grounding_budget_message(limit, actions, prob, stage)),
-      limit_s(limit),
-      ground_actions(actions),
-      problem(prob) {}
+    : GroundingBudgetExceeded(grounding_budget_message(limit, actions, prob, stage), limit, actions, prob) {}
+
+GroundingBudgetExceeded::GroundingBudgetExceeded(const std::string& message, double limit, std::size_t actions,
+                                                 const std::string& prob)
+    : std::runtime_error(message), limit_s(limit), ground_actions(actions), problem(prob) {}
+
+namespace {
+std::string grounding_memory_message(std::size_t limit, std::size_t estimated, std::size_t actions,
+                                     const std::string& problem, const std::string& stage) {
+  std::ostringstream os;
+  os << "grounding" << (problem.empty() ? "" : " problem " + problem) << " stopped at its memory limit of " << limit
+     << " bytes" << (stage.empty() ? "" : " while " + stage) << ": the ground actions and compiled model were estimated at "
+     << estimated << " bytes after instantiating " << actions
+     << " ground actions; raise the memory limit (GroundOptions.memory_limit_bytes, 0 for none) or simplify the problem";
+  return os.str();
+}
+}  // namespace
+
+GroundingMemoryExceeded::GroundingMemoryExceeded(std::size_t limit, std::size_t estimated, std::size_t actions,
+                                                 const std::string& prob, const std::string& stage_name)
+    : GroundingBudgetExceeded(grounding_memory_message(limit, estimated, actions, prob, stage_name), 0.0, actions, prob),
+      limit_bytes(limit),
+      estimated_bytes(estimated),
+      stage(stage_name) {}
 
 void GroundOptions::validate() const {
   if (state_limit == 0) throw std::invalid_argument("GroundOptions.state_limit must be positive");
   if (!(time_limit_s >= 0)) throw std::invalid_argument("GroundOptions.time_limit_s must be >= 0");
   if (progress && !(progress_interval_s > 0))
     throw std::invalid_argument("GroundOptions.progress_interval_s must be > 0 when progress is set");
+  if (memory_limit_bytes != 0 && memory_limit_bytes < (std::size_t{1} << 20))
+    throw std::invalid_argument("GroundOptions.memory_limit_bytes must be 0 (none) or at least 1 MiB (1048576 bytes)");
   if (costs != CostModel::FromFile && costs != CostModel::Unit)
     throw std::invalid_argument("GroundOptions.costs is not a valid CostModel");
 }
@@ -375,13 +397,61 @@ class AtomTable {
   }
 };
 
+/// A ground action while grounding. Its label is not stored: it is its schema and its argument
+/// objects (GroundModel::Impl::action_label). Its precondition and effect are either a tree
+/// (TreeAction) or, for the common shape of actions with many bindings (a precondition that is a
+/// conjunction of literals, an effect that is one leaf of atom changes and costs), a FlatAction:
+/// the tree of such an action takes hundreds of bytes and several heap blocks, the flat one tens
+/// of bytes in shared arenas. Both are analysed to the same result (see the flat_* functions).
 struct SchemaAction {
-  const Action* action;
-  std::string label;
-  GF pre;
-  GE eff;
+  std::uint32_t schema = 0;  // index into the domain's actions
+  std::uint32_t args = 0;    // argument object ids at Grounder::action_args_[args, args + arity)
+  std::uint32_t index = 0;   // into Grounder::flats_ when flat, else into Grounder::trees_
+  bool flat = false;
   bool kept = true;
 };
+
+struct TreeAction {
+  GF pre;
+  GE eff;
+};
+
+/// A precondition that is a conjunction of literals (pos atoms, then neg atoms) and an effect
+/// that is one leaf (add atoms, then delete atoms): the four lists are consecutive in
+/// Grounder::flat_atoms_ from `atoms`. The analyses only ever remove entries, in place.
+struct FlatAction {
+  std::uint32_t atoms = 0;
+  std::uint16_t npos = 0, nneg = 0, nadd = 0, ndel = 0;
+  double tc = 0, rw = 0, cost = 0;  // as GE
+  std::uint32_t pos() const { return atoms; }
+  std::uint32_t neg() const { return atoms + npos; }
+  std::uint32_t add() const { return atoms + npos + nneg; }
+  std::uint32_t del() const { return atoms + npos + nneg + nadd; }
+};
+
+/// Rough heap footprint of a grounding-phase tree (for the memory budget).
+std::size_t tree_bytes(const GF& f) {
+  std::size_t b = f.ch.capacity() * sizeof(GF);
+  for (const auto& c : f.ch) b += tree_bytes(c);
+  return b;
+}
+std::size_t tree_bytes(const GE& e) {
+  std::size_t b = (e.add.capacity() + e.del.capacity()) * sizeof(std::uint32_t) + e.ch.capacity() * sizeof(GE) +
+                  e.probs.capacity() * sizeof(Q) + tree_bytes(e.cond);
+  for (const auto& c : e.ch) b += tree_bytes(c);
+  return b;
+}
+/// Leaves and non-leaf nodes of an effect tree, and the conditions it holds (to estimate the
+/// compiled size of an action before it is compiled).
+void count_nodes(const GE& e, std::size_t& leaves, std::size_t& inner, std::size_t& conds) {
+  if (e.kind == GE::Leaf) {
+    ++leaves;
+    return;
+  }
+  ++inner;
+  if (e.kind == GE::When) ++conds;
+  for (const auto& c : e.ch) count_nodes(c, leaves, inner, conds);
+}
 
 class Grounder {
  public:
@@ -450,6 +520,52 @@ class Grounder {
   SourceLocation context_loc_;
 
   std::vector<SchemaAction> ground_;
+  std::vector<TreeAction> trees_;
+  std::vector<FlatAction> flats_;
+  std::vector<std::uint32_t> flat_atoms_;   // the lists of the flat actions
+  std::vector<std::uint32_t> action_args_;  // argument object ids of the ground actions
+
+  // Memory budget (GroundOptions::memory_limit_bytes): a running estimate of the bytes of the
+  // grounding-phase actions (records, arenas, trees, atom names) and of the compiled structure
+  // they will need (projected while instantiating, measured while compiling).
+  std::size_t ground_bytes_ = 0;
+  std::size_t projected_bytes_ = 0;
+  void check_memory(std::size_t estimate) const {
+    if (opt_.memory_limit_bytes != 0 && estimate > opt_.memory_limit_bytes)
+      throw GroundingMemoryExceeded(opt_.memory_limit_bytes, estimate, std::max(ground_.size(), instantiated_),
+                                    problem_label(), stage_);
+  }
+  /// Words per state if every atom found so far had a bit (the compiled masks' size).
+  std::size_t words_so_far() const { return std::max<std::size_t>(1, (atom_names_.size() + 63) / 64); }
+  /// Records a ground action that passed instantiation (flat when its shape allows).
+  void add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF pre, GE eff);
+  static bool literal_conjunction(const GF& f);
+  // The analyses of run() on either representation (the tree ones are the free functions of
+  // the same names; the flat ones give what those give on the tree of a flat action).
+  bool relaxed_true(const SchemaAction& a, const std::vector<char>& reached) const;
+  bool relaxed_adds(const SchemaAction& a, std::vector<char>& reached) const;
+  void collect_changes(const SchemaAction& a, std::vector<char>& added, std::vector<char>& deleted) const;
+  bool mentions_any(const SchemaAction& a, const std::vector<char>& mark) const;  // pre or effect, conditions too
+  bool effect_mentions(const SchemaAction& a, const std::vector<char>& mark) const;  // atom changes only
+  void read_atoms(const SchemaAction& a, std::vector<char>& read) const;
+  /// Folds the precondition; false when it becomes false.
+  bool fold_pre(SchemaAction& a, const std::vector<std::uint8_t>& value);
+  template <class Keep>
+  void fold_effect(SchemaAction& a, const std::vector<std::uint8_t>& value, const Keep& keep);
+  void drop_noop_changes(SchemaAction& a);
+  bool has_atom_changes(const SchemaAction& a) const;
+  double min_cost(const SchemaAction& a) const;
+  void scan_costs(const SchemaAction& a, bool& any_tc, bool& any_rw) const;
+  void set_costs(SchemaAction& a, int mode);
+  /// Removes, in place, the entries of the four lists of @p f for which keep(list, atom) is false
+  /// (list: 0 pos, 1 neg, 2 add, 3 del).
+  template <class Keep>
+  void flat_filter(FlatAction& f, const Keep& keep);
+  bool flat_contains(std::uint32_t begin, std::uint32_t n, std::uint32_t atom) const {
+    for (std::uint32_t i = begin; i < begin + n; ++i)
+      if (flat_atoms_[i] == atom) return true;
+    return false;
+  }
 
   [[noreturn]] void fail(const SourceLocation& loc, const std::string& msg) const {
     SourceLocation l = loc.line > 0 ? loc : context_loc_;
@@ -524,6 +640,8 @@ class Grounder {
     if (got != id) return got;
     atom_names_.push_back(atom_name(pred, args));
     atom_init_.push_back(0);
+    // the name, the table entry (slots, key, value) and the per-atom vectors of run()
+    ground_bytes_ += sizeof(std::string) + atom_names_.back().capacity() + 4 * (args.size() + 6) + 16;
     return id;
   }
 
@@ -626,7 +744,7 @@ class Grounder {
   void inst_effect_into(const Effect& e, GE& leaf, std::vector<GE>& rest);
   void inst_when_into(const Effect& e, GF c, GE& leaf, std::vector<GE>& rest);
   double eval_amount(const NumericExpr& x);
-  void ground_schema(const Action& a);
+  void ground_schema(std::uint32_t schema);
 };
 
 void Grounder::setup() {
@@ -955,7 +1073,8 @@ void top_conjuncts(const Condition& c, std::vector<const Condition*>& out) {
   }
 }
 
-void Grounder::ground_schema(const Action& a) {
+void Grounder::ground_schema(std::uint32_t schema) {
+  const Action& a = dom_.actions[schema];
   const std::size_t k = a.parameters.size();
   std::vector<const std::vector<std::uint32_t>*> domains(k);
   for (std::size_t i = 0; i < k; ++i) domains[i] = &objects_of(a.parameters[i].types);
@@ -1009,34 +1128,18 @@ void Grounder::ground_schema(const Action& a) {
   // iterative enumeration
   std::vector<std::size_t> pos(k, 0);
   if (!passes(0)) return;
-  {
-    // room for every binding the static checks may let through (bounded: a hint only)
-    std::size_t n = 1;
-    for (const auto* d : domains) n = std::min<std::size_t>(n * std::max<std::size_t>(d->size(), 1), 1u << 16);
-    ground_.reserve(ground_.size() + n);
-  }
   const std::string schema_context = context_;
   auto emit = [&] {
-    SchemaAction g;
-    g.action = &a;
-    std::size_t len = a.name.size() + 2;
-    for (auto o : args) len += obj_names_[o].size() + 1;
-    g.label.reserve(len);
-    g.label += '(';
-    g.label += a.name;
-    for (auto o : args) {
-      g.label += ' ';
-      g.label += obj_names_[o];
-    }
-    g.label += ')';
     check_time(256);
-    context_.assign("action ");  // reuses the buffer
-    context_ += g.label;
-    g.pre = inst_cond(a.precondition);
-    if (g.pre.kind != GF::False) {
-      g.eff = inst_effect(a.effect);
-      ground_.push_back(std::move(g));
+    context_.assign("action (");  // "action " and the label; reuses the buffer
+    context_ += a.name;
+    for (auto o : args) {
+      context_ += ' ';
+      context_ += obj_names_[o];
     }
+    context_ += ')';
+    GF pre = inst_cond(a.precondition);
+    if (pre.kind != GF::False) add_action(schema, args, std::move(pre), inst_effect(a.effect));
     context_.assign(schema_context);
   };
   if (k == 0) {
@@ -1225,16 +1328,16 @@ bool mentions_add(const GE& e, std::uint32_t atom) {
 // Removes changes the precondition makes no-ops: an unconditional add of an atom the
 // precondition requires (true before, and true after in every outcome since adds win), and an
 // unconditional delete of an atom the precondition forbids when nothing adds it.
-void drop_noop_changes(SchemaAction& a) {
+void drop_noop_changes(const GF& pre, GE& eff) {
   const GE* leaf = nullptr;
-  if (a.eff.kind == GE::Leaf) leaf = &a.eff;
-  else if (a.eff.kind == GE::And && !a.eff.ch.empty() && a.eff.ch[0].kind == GE::Leaf) leaf = &a.eff.ch[0];
+  if (eff.kind == GE::Leaf) leaf = &eff;
+  else if (eff.kind == GE::And && !eff.ch.empty() && eff.ch[0].kind == GE::Leaf) leaf = &eff.ch[0];
   if (!leaf) return;
   std::vector<const GF*> lits;
-  if (a.pre.kind == GF::And) {
-    for (const auto& c : a.pre.ch) lits.push_back(&c);
+  if (pre.kind == GF::And) {
+    for (const auto& c : pre.ch) lits.push_back(&c);
   } else {
-    lits.push_back(&a.pre);
+    lits.push_back(&pre);
   }
   std::vector<std::uint32_t> drop;
   for (const GF* l : lits) {
@@ -1242,15 +1345,15 @@ void drop_noop_changes(SchemaAction& a) {
       drop.push_back(l->atom);
     if (l->kind == GF::Not && l->ch[0].kind == GF::Atom) {
       std::uint32_t p = l->ch[0].atom;
-      if (std::find(leaf->del.begin(), leaf->del.end(), p) != leaf->del.end() && !mentions_add(a.eff, p))
+      if (std::find(leaf->del.begin(), leaf->del.end(), p) != leaf->del.end() && !mentions_add(eff, p))
         drop.push_back(p);
     }
   }
   if (drop.empty()) return;
-  for (auto p : drop) erase_atom_changes(a.eff, p);
+  for (auto p : drop) erase_atom_changes(eff, p);
   std::vector<GE> parts;
-  parts.push_back(std::move(a.eff));
-  a.eff = ge_and(std::move(parts));
+  parts.push_back(std::move(eff));
+  eff = ge_and(std::move(parts));
 }
 
 bool has_atom_changes(const GE& e) {
@@ -1297,6 +1400,240 @@ double min_cost(const GE& e) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Ground actions in either representation
+// ---------------------------------------------------------------------------------------------
+bool Grounder::literal_conjunction(const GF& f) {
+  auto literal = [](const GF& g) {
+    return g.kind == GF::Atom || (g.kind == GF::Not && g.ch[0].kind == GF::Atom);
+  };
+  if (f.kind == GF::True || literal(f)) return true;
+  if (f.kind != GF::And) return false;
+  for (const auto& c : f.ch)
+    if (!literal(c)) return false;
+  return true;
+}
+
+void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF pre, GE eff) {
+  SchemaAction g;
+  g.schema = schema;
+  g.args = static_cast<std::uint32_t>(action_args_.size());
+  action_args_.insert(action_args_.end(), args.begin(), args.end());
+  const std::size_t W = words_so_far();
+  std::size_t bytes = sizeof(SchemaAction) + args.size() * sizeof(std::uint32_t);
+  std::size_t compiled = sizeof(detail::CAction);
+  constexpr std::size_t kMax = std::numeric_limits<std::uint16_t>::max();
+  std::size_t npos = 0, nneg = 0;
+  auto count_literal = [&](const GF& l) { (l.kind == GF::Atom ? npos : nneg) += 1; };
+  const bool flat = eff.kind == GE::Leaf && literal_conjunction(pre);
+  if (flat) {
+    if (pre.kind == GF::And) {
+      for (const auto& c : pre.ch) count_literal(c);
+    } else if (pre.kind != GF::True) {
+      count_literal(pre);
+    }
+  }
+  if (flat && npos <= kMax && nneg <= kMax && eff.add.size() <= kMax && eff.del.size() <= kMax) {
+    FlatAction f;
+    f.atoms = static_cast<std::uint32_t>(flat_atoms_.size());
+    f.npos = static_cast<std::uint16_t>(npos);
+    f.nneg = static_cast<std::uint16_t>(nneg);
+    f.nadd = static_cast<std::uint16_t>(eff.add.size());
+    f.ndel = static_cast<std::uint16_t>(eff.del.size());
+    f.tc = eff.tc;
+    f.rw = eff.rw;
+    f.cost = eff.cost;
+    auto put = [&](bool positive) {
+      auto one = [&](const GF& l) {
+        if ((l.kind == GF::Atom) == positive) flat_atoms_.push_back(positive ? l.atom : l.ch[0].atom);
+      };
+      if (pre.kind == GF::And) {
+        for (const auto& c : pre.ch) one(c);
+      } else if (pre.kind != GF::True) {
+        one(pre);
+      }
+    };
+    put(true);
+    put(false);
+    flat_atoms_.insert(flat_atoms_.end(), eff.add.begin(), eff.add.end());
+    flat_atoms_.insert(flat_atoms_.end(), eff.del.begin(), eff.del.end());
+    // consecutive bindings that differ only in effect parameters have the same precondition,
+    // which the compiled model then holds once (Compiler::cond)
+    bool same_pre = false;
+    if (!ground_.empty() && ground_.back().flat && ground_.back().schema == schema) {
+      const FlatAction& b = flats_.back();
+      same_pre = b.npos == f.npos && b.nneg == f.nneg &&
+                 std::equal(flat_atoms_.begin() + b.atoms, flat_atoms_.begin() + b.atoms + b.npos + b.nneg,
+                            flat_atoms_.begin() + f.atoms);
+    }
+    g.flat = true;
+    g.index = static_cast<std::uint32_t>(flats_.size());
+    flats_.push_back(f);
+    bytes += sizeof(FlatAction) + (npos + nneg + eff.add.size() + eff.del.size()) * sizeof(std::uint32_t);
+    compiled += sizeof(detail::ENode) + 16 * W;
+    if (!same_pre) compiled += sizeof(detail::Cond) + 16 * W;
+  } else {
+    std::size_t leaves = 0, inner = 0, conds = 1;
+    count_nodes(eff, leaves, inner, conds);
+    bytes += sizeof(TreeAction) + tree_bytes(pre) + tree_bytes(eff);
+    compiled += (leaves + inner) * sizeof(detail::ENode) + (leaves + conds) * 16 * W +
+                conds * sizeof(detail::Cond) + (leaves + inner) * (sizeof(std::uint32_t) + sizeof(Q));
+    g.index = static_cast<std::uint32_t>(trees_.size());
+    trees_.push_back(TreeAction{std::move(pre), std::move(eff)});
+  }
+  ground_.push_back(g);
+  ground_bytes_ += bytes;
+  projected_bytes_ += compiled;
+  check_memory(ground_bytes_ + projected_bytes_);
+}
+
+template <class Keep>
+void Grounder::flat_filter(FlatAction& f, const Keep& keep) {
+  std::uint32_t r = f.atoms, w = f.atoms;
+  std::uint16_t* counts[4] = {&f.npos, &f.nneg, &f.nadd, &f.ndel};
+  for (int list = 0; list < 4; ++list) {
+    const std::uint32_t n = *counts[list];
+    std::uint16_t kept = 0;
+    for (std::uint32_t i = 0; i < n; ++i, ++r) {
+      const std::uint32_t atom = flat_atoms_[r];
+      if (!keep(list, atom)) continue;
+      flat_atoms_[w++] = atom;
+      ++kept;
+    }
+    *counts[list] = kept;
+  }
+}
+
+bool Grounder::relaxed_true(const SchemaAction& a, const std::vector<char>& reached) const {
+  if (!a.flat) return ::riskplan::ppddl::relaxed_true(trees_[a.index].pre, reached);
+  const FlatAction& f = flats_[a.index];
+  for (std::uint32_t i = f.pos(); i < f.pos() + f.npos; ++i)
+    if (!reached[flat_atoms_[i]]) return false;
+  return true;  // negative literals hold in the relaxation
+}
+
+bool Grounder::relaxed_adds(const SchemaAction& a, std::vector<char>& reached) const {
+  if (!a.flat) return ::riskplan::ppddl::relaxed_adds(trees_[a.index].eff, reached, reached);
+  const FlatAction& f = flats_[a.index];
+  bool changed = false;
+  for (std::uint32_t i = f.add(); i < f.add() + f.nadd; ++i)
+    if (!reached[flat_atoms_[i]]) reached[flat_atoms_[i]] = 1, changed = true;
+  return changed;
+}
+
+void Grounder::collect_changes(const SchemaAction& a, std::vector<char>& added, std::vector<char>& deleted) const {
+  if (!a.flat) return ::riskplan::ppddl::collect_changes(trees_[a.index].eff, added, deleted);
+  const FlatAction& f = flats_[a.index];
+  for (std::uint32_t i = f.add(); i < f.add() + f.nadd; ++i) added[flat_atoms_[i]] = 1;
+  for (std::uint32_t i = f.del(); i < f.del() + f.ndel; ++i) deleted[flat_atoms_[i]] = 1;
+}
+
+bool Grounder::mentions_any(const SchemaAction& a, const std::vector<char>& mark) const {
+  if (!a.flat) {
+    const TreeAction& t = trees_[a.index];
+    return ::riskplan::ppddl::mentions_any(t.pre, mark) || ::riskplan::ppddl::mentions_any(t.eff, mark, true);
+  }
+  const FlatAction& f = flats_[a.index];
+  for (std::uint32_t i = f.atoms; i < f.del() + f.ndel; ++i)
+    if (mark[flat_atoms_[i]]) return true;
+  return false;
+}
+
+bool Grounder::effect_mentions(const SchemaAction& a, const std::vector<char>& mark) const {
+  if (!a.flat) return ::riskplan::ppddl::mentions_any(trees_[a.index].eff, mark, false);
+  const FlatAction& f = flats_[a.index];
+  for (std::uint32_t i = f.add(); i < f.del() + f.ndel; ++i)
+    if (mark[flat_atoms_[i]]) return true;
+  return false;
+}
+
+void Grounder::read_atoms(const SchemaAction& a, std::vector<char>& read) const {
+  if (!a.flat) {
+    ::riskplan::ppddl::read_atoms(trees_[a.index].pre, read);
+    ::riskplan::ppddl::read_atoms(trees_[a.index].eff, read);
+    return;
+  }
+  const FlatAction& f = flats_[a.index];  // a leaf reads no atom
+  for (std::uint32_t i = f.pos(); i < f.add(); ++i) read[flat_atoms_[i]] = 1;
+}
+
+bool Grounder::fold_pre(SchemaAction& a, const std::vector<std::uint8_t>& value) {
+  if (!a.flat) {
+    GF& pre = trees_[a.index].pre;
+    pre = fold(pre, value);
+    return pre.kind != GF::False;
+  }
+  FlatAction& f = flats_[a.index];
+  // the conjunction is false when a literal is; constant true literals are dropped
+  for (std::uint32_t i = f.pos(); i < f.pos() + f.npos; ++i)
+    if (value[flat_atoms_[i]] == 0) return false;
+  for (std::uint32_t i = f.neg(); i < f.neg() + f.nneg; ++i)
+    if (value[flat_atoms_[i]] == 1) return false;
+  flat_filter(f, [&](int list, std::uint32_t atom) { return list >= 2 || value[atom] == 2; });
+  return true;
+}
+
+template <class Keep>
+void Grounder::fold_effect(SchemaAction& a, const std::vector<std::uint8_t>& value, const Keep& keep) {
+  if (!a.flat) {
+    GE& eff = trees_[a.index].eff;
+    eff = ::riskplan::ppddl::fold_effect(eff, value, keep);
+    return;
+  }
+  flat_filter(flats_[a.index], [&](int list, std::uint32_t atom) { return list < 2 || (value[atom] == 2 && keep(atom)); });
+}
+
+void Grounder::drop_noop_changes(SchemaAction& a) {
+  if (!a.flat) {
+    TreeAction& t = trees_[a.index];
+    ::riskplan::ppddl::drop_noop_changes(t.pre, t.eff);
+    return;
+  }
+  // as the tree version: required atoms that are added, forbidden atoms deleted and not added
+  FlatAction& f = flats_[a.index];
+  bool any = false;
+  for (std::uint32_t i = f.pos(); i < f.pos() + f.npos && !any; ++i)
+    any = flat_contains(f.add(), f.nadd, flat_atoms_[i]);
+  for (std::uint32_t i = f.neg(); i < f.neg() + f.nneg && !any; ++i)
+    any = flat_contains(f.del(), f.ndel, flat_atoms_[i]) && !flat_contains(f.add(), f.nadd, flat_atoms_[i]);
+  if (!any) return;
+  std::vector<std::uint32_t> drop;
+  for (std::uint32_t i = f.pos(); i < f.pos() + f.npos; ++i)
+    if (flat_contains(f.add(), f.nadd, flat_atoms_[i])) drop.push_back(flat_atoms_[i]);
+  for (std::uint32_t i = f.neg(); i < f.neg() + f.nneg; ++i)
+    if (flat_contains(f.del(), f.ndel, flat_atoms_[i]) && !flat_contains(f.add(), f.nadd, flat_atoms_[i]))
+      drop.push_back(flat_atoms_[i]);
+  flat_filter(f, [&](int list, std::uint32_t atom) {
+    return list < 2 || std::find(drop.begin(), drop.end(), atom) == drop.end();
+  });
+  // the lists stay sorted and disjoint; the tree version sums the leaf's deltas into a new leaf
+  f.tc = 0.0 + f.tc;
+  f.rw = 0.0 + f.rw;
+  f.cost = 0.0 + f.cost;
+}
+
+bool Grounder::has_atom_changes(const SchemaAction& a) const {
+  if (!a.flat) return ::riskplan::ppddl::has_atom_changes(trees_[a.index].eff);
+  const FlatAction& f = flats_[a.index];
+  return f.nadd + f.ndel > 0;
+}
+
+double Grounder::min_cost(const SchemaAction& a) const {
+  return a.flat ? flats_[a.index].cost : ::riskplan::ppddl::min_cost(trees_[a.index].eff);
+}
+
+void Grounder::scan_costs(const SchemaAction& a, bool& any_tc, bool& any_rw) const {
+  if (!a.flat) return ::riskplan::ppddl::scan_costs(trees_[a.index].eff, any_tc, any_rw);
+  any_tc |= flats_[a.index].tc != 0;
+  any_rw |= flats_[a.index].rw != 0;
+}
+
+void Grounder::set_costs(SchemaAction& a, int mode) {
+  if (!a.flat) return ::riskplan::ppddl::set_costs(trees_[a.index].eff, mode);
+  FlatAction& f = flats_[a.index];
+  f.cost = mode == 1 ? f.tc : (mode == 2 ? -f.rw : 0.0);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Compilation
 // ---------------------------------------------------------------------------------------------
 class Compiler {
@@ -1305,19 +1642,18 @@ class Compiler {
 
   std::uint32_t cond(const GF& f) {
     detail::Cond c;
-    c.mask_off = static_cast<std::uint32_t>(m_.masks.size());
-    m_.masks.resize(m_.masks.size() + 2 * m_.W, 0);
+    scratch_.assign(2 * m_.W, 0);
     if (f.kind == GF::False) {
       c.always_false = true;
     } else if (f.kind != GF::True) {
       std::vector<const GF*> rest;
       auto literal = [&](const GF& g) {
         if (g.kind == GF::Atom) {
-          set_bit(c.mask_off, bit_[g.atom]);
+          set_bit(scratch_.data(), bit_[g.atom]);
           return true;
         }
         if (g.kind == GF::Not && g.ch[0].kind == GF::Atom) {
-          set_bit(c.mask_off + static_cast<std::uint32_t>(m_.W), bit_[g.ch[0].atom]);
+          set_bit(scratch_.data() + m_.W, bit_[g.ch[0].atom]);
           return true;
         }
         return false;
@@ -1328,9 +1664,6 @@ class Compiler {
       } else if (!literal(f)) {
         rest.push_back(&f);
       }
-      // a literal both required and forbidden
-      for (std::size_t w = 0; w < m_.W; ++w)
-        if (m_.masks[c.mask_off + w] & m_.masks[c.mask_off + m_.W + w]) c.always_false = true;
       if (rest.size() == 1) {
         c.formula = static_cast<std::int32_t>(formula(*rest[0]));
       } else if (rest.size() > 1) {
@@ -1339,8 +1672,40 @@ class Compiler {
         c.formula = static_cast<std::int32_t>(node(detail::FNode::And, 0, kids));
       }
     }
-    m_.conds.push_back(c);
-    return static_cast<std::uint32_t>(m_.conds.size() - 1);
+    return finish_cond(c);
+  }
+
+  /// The condition "all of @p pos and none of @p neg" (atom ids), as cond() compiles it.
+  std::uint32_t literal_cond(const std::uint32_t* pos, std::size_t npos, const std::uint32_t* neg, std::size_t nneg) {
+    detail::Cond c;
+    scratch_.assign(2 * m_.W, 0);
+    for (std::size_t i = 0; i < npos; ++i) set_bit(scratch_.data(), bit_[pos[i]]);
+    for (std::size_t i = 0; i < nneg; ++i) set_bit(scratch_.data() + m_.W, bit_[neg[i]]);
+    return finish_cond(c);
+  }
+
+  /// A leaf adding @p add and deleting @p del (atom ids), of cost @p cost, as effect() compiles it.
+  std::uint32_t leaf(const std::uint32_t* add, std::size_t nadd, const std::uint32_t* del, std::size_t ndel,
+                     double cost) {
+    detail::ENode n;
+    n.kind = detail::ENode::Leaf;
+    n.mask_off = static_cast<std::uint32_t>(m_.masks.size());
+    m_.masks.resize(m_.masks.size() + 2 * m_.W, 0);
+    std::uint64_t* m = m_.masks.data() + n.mask_off;
+    for (std::size_t i = 0; i < nadd; ++i) set_bit(m, bit_[add[i]]);
+    for (std::size_t i = 0; i < ndel; ++i) set_bit(m + m_.W, bit_[del[i]]);
+    n.cost = cost;
+    m_.enodes.push_back(n);
+    return static_cast<std::uint32_t>(m_.enodes.size() - 1);
+  }
+
+  /// Bytes of the compiled structure so far (for the memory budget).
+  std::size_t bytes() const {
+    return m_.masks.size() * sizeof(std::uint64_t) + m_.conds.size() * sizeof(detail::Cond) +
+           m_.fnodes.size() * sizeof(detail::FNode) + m_.fchildren.size() * sizeof(std::uint32_t) +
+           m_.enodes.size() * sizeof(detail::ENode) + m_.echildren.size() * sizeof(std::uint32_t) +
+           (m_.eprobs.size() + m_.remainders.size()) * sizeof(Q) + m_.actions.size() * sizeof(detail::CAction) +
+           slots_.size() * sizeof(std::uint32_t);
   }
 
   std::uint32_t effect(const GE& e) {
@@ -1379,7 +1744,10 @@ class Compiler {
           m_.eprobs.push_back(p);
           if (e.kind == GE::Prob) sum = detail::q_add(sum, p, "compile");
         }
-        if (e.kind == GE::Prob) n.remainder = detail::q_sub(Q{1, 1}, sum, "compile");
+        if (e.kind == GE::Prob) {
+          n.cond = static_cast<std::uint32_t>(m_.remainders.size());
+          m_.remainders.push_back(detail::q_sub(Q{1, 1}, sum, "compile"));
+        }
         break;
       }
     }
@@ -1391,9 +1759,65 @@ class Compiler {
   GroundModel::Impl& m_;
   const std::vector<std::int32_t>& bit_;
 
-  void set_bit(std::uint32_t off, std::int32_t b) {
+  std::vector<std::uint64_t> scratch_;  // the masks of the condition being compiled
+  // Conditions without a formula are shared: open addressing on their masks, cond indices
+  // (kFree: empty); a precondition shared by the many bindings of effect-only parameters is
+  // held once.
+  static constexpr std::uint32_t kFree = ~std::uint32_t{0};
+  std::vector<std::uint32_t> slots_;
+  std::size_t shared_ = 0;  // conditions in slots_
+
+  static void set_bit(std::uint64_t* m, std::int32_t b) {
     if (b < 0) throw std::logic_error("grounding: atom without a state bit in a compiled condition");
-    m_.masks[off + static_cast<std::uint32_t>(b) / 64] |= std::uint64_t{1} << (static_cast<std::uint32_t>(b) % 64);
+    m[static_cast<std::uint32_t>(b) / 64] |= std::uint64_t{1} << (static_cast<std::uint32_t>(b) % 64);
+  }
+  void set_bit(std::uint32_t off, std::int32_t b) { set_bit(m_.masks.data() + off, b); }
+
+  std::size_t hash_masks(const std::uint64_t* w) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (std::size_t i = 0; i < 2 * m_.W; ++i) {
+      h = (h ^ w[i]) * 0xBF58476D1CE4E5B9ull;
+      h ^= h >> 29;
+    }
+    return static_cast<std::size_t>(h);
+  }
+  bool same_masks(const detail::Cond& c, const std::uint64_t* w) const {
+    return std::equal(w, w + 2 * m_.W, m_.masks.begin() + c.mask_off);
+  }
+
+  /// Adds @p c with the masks in scratch_ (a literal both required and forbidden makes it always
+  /// false), or returns the equal condition compiled before.
+  std::uint32_t finish_cond(detail::Cond c) {
+    const std::uint64_t* w = scratch_.data();
+    for (std::size_t i = 0; i < m_.W; ++i)
+      if (w[i] & w[m_.W + i]) c.always_false = true;
+    const bool share = c.formula < 0 && !c.always_false;
+    std::size_t slot = 0;
+    if (share) {
+      if ((shared_ + 1) * 2 > slots_.size()) {
+        slots_.assign(std::max<std::size_t>(64, 2 * slots_.size()), kFree);
+        const std::size_t mask = slots_.size() - 1;
+        for (std::uint32_t i = 0; i < m_.conds.size(); ++i) {
+          const detail::Cond& o = m_.conds[i];
+          if (o.formula >= 0 || o.always_false) continue;
+          std::size_t h = hash_masks(m_.masks.data() + o.mask_off) & mask;
+          while (slots_[h] != kFree) h = (h + 1) & mask;
+          slots_[h] = i;
+        }
+      }
+      const std::size_t mask = slots_.size() - 1;
+      for (slot = hash_masks(w) & mask; slots_[slot] != kFree; slot = (slot + 1) & mask)
+        if (same_masks(m_.conds[slots_[slot]], w)) return slots_[slot];
+    }
+    c.mask_off = static_cast<std::uint32_t>(m_.masks.size());
+    m_.masks.insert(m_.masks.end(), scratch_.begin(), scratch_.end());
+    m_.conds.push_back(c);
+    const auto id = static_cast<std::uint32_t>(m_.conds.size() - 1);
+    if (share) {
+      slots_[slot] = id;
+      ++shared_;
+    }
+    return id;
   }
 
   std::uint32_t node(detail::FNode::Kind k, std::uint32_t atom, const std::vector<std::uint32_t>& kids) {
@@ -1431,7 +1855,7 @@ class Compiler {
 std::unique_ptr<GroundModel::Impl> Grounder::run() {
   next_report_s_ = opt_.progress_interval_s;
   setup();
-  for (const auto& a : dom_.actions) ground_schema(a);
+  for (std::uint32_t a = 0; a < dom_.actions.size(); ++a) ground_schema(a);
   context_ = "the goal";
   context_loc_ = prob_.goal.location;
   GF goal = inst_cond(prob_.goal);
@@ -1447,19 +1871,25 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
     changed = false;
     for (std::size_t i = 0; i < ground_.size(); ++i) {
       if (!applicable[i]) {
-        if (!relaxed_true(ground_[i].pre, reached)) continue;
+        if (!relaxed_true(ground_[i], reached)) continue;
         applicable[i] = 1;
         changed = true;
       }
-      changed |= relaxed_adds(ground_[i].eff, reached, reached);
+      changed |= relaxed_adds(ground_[i], reached);
     }
   }
   instantiated_ = ground_.size();
-  std::vector<SchemaAction> acts;
-  acts.reserve(ground_.size());
-  for (std::size_t i = 0; i < ground_.size(); ++i)
-    if (applicable[i]) acts.push_back(std::move(ground_[i]));
-  ground_.clear();
+  // the applicable actions, in order (in place; the trees of the others are freed)
+  std::vector<SchemaAction>& acts = ground_;
+  {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < acts.size(); ++i) {
+      if (applicable[i]) acts[n++] = acts[i];
+      else if (!acts[i].flat) trees_[acts[i].index] = TreeAction{};
+    }
+    acts.resize(n);
+  }
+  std::vector<char>().swap(applicable);
 
   auto impl = std::make_unique<GroundModel::Impl>();
   impl->options = opt_;
@@ -1471,7 +1901,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   int mode = 0;
   if (opt_.costs == CostModel::FromFile) {
     bool any_tc = false, any_rw = false;
-    for (const auto& a : acts) scan_costs(a.eff, any_tc, any_rw);
+    for (const auto& a : acts) scan_costs(a, any_tc, any_rw);
     if (prob_.metric.kind == Metric::Kind::MinimizeTotalCost && any_tc) mode = 1;
     else if (any_rw) mode = 2;
     else if (any_tc) mode = 1;
@@ -1479,7 +1909,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   st.unit_costs = mode == 0;
   st.total_cost_costs = mode == 1;
   st.reward_costs = mode == 2;
-  for (auto& a : acts) set_costs(a.eff, mode);
+  for (auto& a : acts) set_costs(a, mode);
 
   // constants, folding and relevance to a fixpoint
   stage_ = "folding constants and analysing relevance";
@@ -1494,7 +1924,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
     value_before = value;
     std::vector<char> added(n_atoms, 0), deleted(n_atoms, 0);
     for (const auto& a : acts)
-      if (a.kept) collect_changes(a.eff, added, deleted);
+      if (a.kept) collect_changes(a, added, deleted);
     bool changed = false;
     for (std::size_t i = 0; i < n_atoms; ++i) {
       if (value[i] != 2) continue;
@@ -1518,28 +1948,26 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
       goal = fold(goal, value);
       for (auto& a : acts) {
         if (!a.kept) continue;
-        if (!mentions_any(a.pre, fresh) && !mentions_any(a.eff, fresh, true)) {
+        if (!mentions_any(a, fresh)) {
           if (round == 0) drop_noop_changes(a);
           continue;
         }
-        a.pre = fold(a.pre, value);
-        if (a.pre.kind == GF::False) {
+        if (!fold_pre(a, value)) {
           a.kept = false;
           changed = true;
           continue;
         }
-        a.eff = fold_effect(a.eff, value, keep);
+        fold_effect(a, value, keep);
         drop_noop_changes(a);
       }
     }
     refold = false;
     if (opt_.relevance_analysis) {
       std::vector<char> read(n_atoms, 0);
-      read_atoms(goal, read);
+      ::riskplan::ppddl::read_atoms(goal, read);
       for (const auto& a : acts) {
         if (!a.kept) continue;
-        read_atoms(a.pre, read);
-        read_atoms(a.eff, read);
+        read_atoms(a, read);
       }
       bool dropped_atoms = false;
       std::vector<char> dropped(n_atoms, 0);
@@ -1547,10 +1975,10 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
         if (relevant[i] && !read[i]) relevant[i] = 0, dropped[i] = 1, dropped_atoms = true;
       for (auto& a : acts) {
         if (!a.kept) continue;
-        if (dropped_atoms && mentions_any(a.eff, dropped, false)) a.eff = fold_effect(a.eff, value, keep);
+        if (dropped_atoms && effect_mentions(a, dropped)) fold_effect(a, value, keep);
         // an action that cannot change the relevant state and never has a negative cost is a
         // self-loop no optimal policy needs
-        if (!has_atom_changes(a.eff) && min_cost(a.eff) >= 0) {
+        if (!has_atom_changes(a) && min_cost(a) >= 0) {
           a.kept = false;
           changed = true;
         }
@@ -1579,29 +2007,66 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   st.relevant_atoms = impl->atom_names.size();
   impl->W = std::max<std::size_t>(1, (impl->atom_names.size() + 63) / 64);
 
+  stage_ = "compiling the model";
   Compiler comp(*impl, bit);
   impl->goal = comp.cond(goal);
+  {
+    std::size_t n = 0;
+    for (const auto& a : acts) n += a.kept ? 1 : 0;
+    impl->actions.reserve(n);
+  }
+  std::size_t args_end = 0;  // the kept actions' arguments, moved to the front of action_args_
+  std::size_t compiled = 0;
   for (auto& a : acts) {
     if (!a.kept) continue;
+    if (++compiled % 4096 == 0) {
+      check_time();
+      check_memory(ground_bytes_ + comp.bytes());
+    }
     detail::CAction c;
-    c.label = std::move(a.label);
-    c.pre = comp.cond(a.pre);
-    c.effect = comp.effect(a.eff);
-    c.simple = impl->enodes[c.effect].kind == detail::ENode::Leaf;
-    c.deterministic = !impl->has_prob(c.effect);
-    if (!c.deterministic) {
-      const detail::ENode& root = impl->enodes[c.effect];
-      if (!impl->has_when(c.effect)) c.independent = static_cast<std::int32_t>(c.effect);
-      else if (root.kind == detail::ENode::When && !impl->has_when(impl->echildren[root.begin]))
-        c.independent = static_cast<std::int32_t>(impl->echildren[root.begin]);
+    c.schema = a.schema;
+    if (a.flat) {
+      const FlatAction& f = flats_[a.index];
+      const std::uint32_t* at = flat_atoms_.data();
+      c.pre = comp.literal_cond(at + f.pos(), f.npos, at + f.neg(), f.nneg);
+      c.effect = comp.leaf(at + f.add(), f.nadd, at + f.del(), f.ndel, f.cost);
+      c.simple = true;
+      c.deterministic = true;
+    } else {
+      TreeAction& t = trees_[a.index];
+      c.pre = comp.cond(t.pre);
+      c.effect = comp.effect(t.eff);
+      c.simple = impl->enodes[c.effect].kind == detail::ENode::Leaf;
+      c.deterministic = !impl->has_prob(c.effect);
+      if (!c.deterministic) {
+        const detail::ENode& root = impl->enodes[c.effect];
+        if (!impl->has_when(c.effect)) c.independent = static_cast<std::int32_t>(c.effect);
+        else if (root.kind == detail::ENode::When && !impl->has_when(impl->echildren[root.begin]))
+          c.independent = static_cast<std::int32_t>(impl->echildren[root.begin]);
+      }
     }
     c.base_cost = mode == 0 ? 1.0 : 0.0;
-    c.min_cost = c.base_cost + min_cost(a.eff);
+    c.min_cost = c.base_cost + min_cost(a);
+    if (!a.flat) trees_[a.index] = TreeAction{};  // compiled: no longer needed
     if (c.min_cost < 0) st.negative_costs = true;
     if (impl->conds[c.pre].always_false) continue;
-    impl->actions.push_back(std::move(c));
+    const std::size_t arity = dom_.actions[a.schema].parameters.size();
+    std::copy(action_args_.begin() + a.args, action_args_.begin() + a.args + arity, action_args_.begin() + args_end);
+    c.args = static_cast<std::uint32_t>(args_end);
+    args_end += arity;
+    impl->actions.push_back(c);
   }
+  st.estimated_bytes = ground_bytes_ + comp.bytes();
+  check_memory(st.estimated_bytes);
   st.relevant_actions = impl->actions.size();
+  action_args_.resize(args_end);
+  if (args_end < action_args_.capacity() / 2) action_args_.shrink_to_fit();
+  impl->action_args = std::move(action_args_);
+  impl->object_names = obj_names_;
+  for (const auto& a : dom_.actions) {
+    impl->schema_names.push_back(a.name);
+    impl->schema_arity.push_back(static_cast<std::uint32_t>(a.parameters.size()));
+  }
   impl->initial_words.assign(impl->W, 0);
   for (std::size_t i = 0; i < n_atoms; ++i)
     if (atom_init_[i] && bit[i] >= 0)

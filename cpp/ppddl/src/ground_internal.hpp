@@ -44,21 +44,23 @@ struct Cond {
   bool always_false = false;
 };
 
-/// A node of a compiled effect.
+/// A node of a compiled effect (32 bytes: a model may hold tens of millions).
 struct ENode {
   enum Kind : std::uint8_t { Leaf, And, When, Prob };
   Kind kind = Leaf;
   std::uint32_t mask_off = 0;  // Leaf: add mask at mask_off, delete mask at mask_off + W
   double cost = 0;             // Leaf: cost contribution
-  std::uint32_t cond = 0;      // When: index into conds
+  std::uint32_t cond = 0;      // When: index into conds; Prob: its "no change" mass in remainders
   std::uint32_t begin = 0;     // children in echildren (Prob: probabilities in eprobs too)
   std::uint32_t count = 0;
-  Q remainder;                 // Prob: the "no change" mass
 };
 
+/// A ground action. Its label "(name arg1 arg2 ...)" is not stored: it is built on demand from
+/// the schema and the argument objects (GroundModel::Impl::action_label).
 struct CAction {
-  std::string label;
-  std::uint32_t pre = 0;  // index into conds
+  std::uint32_t schema = 0;  // index into GroundModel::Impl::schema_names / schema_arity
+  std::uint32_t args = 0;    // its arguments (object ids) at action_args[args, args + arity)
+  std::uint32_t pre = 0;  // index into conds (conditions with equal masks are shared)
   std::uint32_t effect = 0;  // ENode root
   bool simple = false;       // effect is a single leaf
   bool deterministic = false;  // effect has no probabilistic node (one outcome in every state)
@@ -91,7 +93,15 @@ struct GroundModel::Impl {
   std::vector<detail::ENode> enodes;
   std::vector<std::uint32_t> echildren;
   std::vector<detail::Q> eprobs;  // parallel to echildren for Prob nodes
+  std::vector<detail::Q> remainders;  // of Prob nodes (ENode::cond)
   std::vector<detail::CAction> actions;
+  // what action labels are made of
+  std::vector<std::string> schema_names;       // action schemas, as the domain spells them
+  std::vector<std::uint32_t> schema_arity;     // their parameter counts
+  std::vector<std::string> object_names;       // objects and constants
+  std::vector<std::uint32_t> action_args;      // arena of argument object ids (CAction::args)
+  /// "(name arg1 arg2 ...)" of action @p a.
+  std::string action_label(std::size_t a) const;
   std::uint32_t goal = 0;  // index into conds
   std::vector<std::uint64_t> initial_words;
 

@@ -233,7 +233,7 @@ void GroundModel::Impl::eval_effect(std::uint32_t node, const std::uint64_t* s, 
         const Q& p = eprobs[n.begin + i];
         for (std::size_t j = b0; j < dp.size(); ++j) dp[j] = detail::q_mul(dp[j], p, action);
       }
-      if (!detail::q_is_zero(n.remainder)) push_entry(n.remainder, 0.0, nullptr, nullptr);
+      if (const Q& rem = remainders[n.cond]; !detail::q_is_zero(rem)) push_entry(rem, 0.0, nullptr, nullptr);
       merge_entries(base, action);
       return;
     }
@@ -354,9 +354,45 @@ std::size_t GroundModel::action_index(mdp::StateId s, std::size_t a) {
   return impl_->app[impl_->app_off[s] + a];
 }
 
+std::string GroundModel::Impl::action_label(std::size_t a) const {
+  const detail::CAction& act = actions[a];
+  const std::string& name = schema_names[act.schema];
+  const std::uint32_t* args = action_args.data() + act.args;
+  const std::uint32_t n = schema_arity[act.schema];
+  std::size_t len = name.size() + 2;
+  for (std::uint32_t i = 0; i < n; ++i) len += object_names[args[i]].size() + 1;
+  std::string out;
+  out.reserve(len);
+  out += '(';
+  out += name;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    out += ' ';
+    out += object_names[args[i]];
+  }
+  out += ')';
+  return out;
+}
+
+namespace {
+void outcomes_of(GroundModel::Impl& m, mdp::StateId s, std::size_t ai, std::vector<mdp::Outcome>& out);
+}  // namespace
+
 void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outcome>& out) {
-  Impl& m = *impl_;
-  const detail::CAction& act = m.actions[action_index(s, a)];
+  const std::size_t ai = action_index(s, a);
+  try {
+    outcomes_of(*impl_, s, ai, out);
+  } catch (const std::overflow_error&) {
+    // the exact arithmetic names no action (labels are made on demand, only here)
+    throw std::overflow_error("exact probability arithmetic overflows 128 bits in " + impl_->action_label(ai));
+  }
+}
+
+namespace {
+/// outcomes() of action @p ai (model-wide index) in @p s.
+void outcomes_of(GroundModel::Impl& m, mdp::StateId s, std::size_t ai, std::vector<mdp::Outcome>& out) {
+  using Impl = GroundModel::Impl;
+  const detail::CAction& act = m.actions[ai];
+  static const std::string kAction = "an action";  // context of the exact arithmetic (see outcomes())
   const std::size_t W = m.W;
   if (m.tmp_state.size() != W) {
     m.tmp_state.resize(W);
@@ -393,14 +429,13 @@ void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outco
   };
   auto check_total = [&](const Q& total) {
     if (total.n != total.d)
-      throw std::logic_error("GroundModel: outcome probabilities of " + act.label + " sum to " +
+      throw std::logic_error("GroundModel: outcome probabilities of " + m.action_label(ai) + " sum to " +
                              detail::q_str(total));
   };
   m.succs.clear();
   if (act.independent >= 0) {
     // The distribution of the effect (of its root `when`'s body) is the same in every state:
     // its entries are computed once, checked to sum to 1, and applied to each state.
-    const std::size_t ai = m.app[m.app_off[s] + a];
     if (m.ecache_off.empty()) {
       m.ecache_off.assign(m.actions.size(), Impl::kNoCache);
       m.ecache_count.assign(m.actions.size(), 0);
@@ -409,9 +444,9 @@ void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outco
       m.dp.clear();
       m.dc.clear();
       m.dm.clear();
-      m.eval_effect(static_cast<std::uint32_t>(act.independent), m.tmp_state.data(), act.label);
+      m.eval_effect(static_cast<std::uint32_t>(act.independent), m.tmp_state.data(), kAction);
       Q total;
-      for (const Q& p : m.dp) total = detail::q_add(total, p, act.label);
+      for (const Q& p : m.dp) total = detail::q_add(total, p, kAction);
       check_total(total);
       m.ecache_off[ai] = static_cast<std::uint32_t>(m.ecache_c.size());
       m.ecache_count[ai] = static_cast<std::uint32_t>(m.dp.size());
@@ -433,7 +468,7 @@ void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outco
     Q cur;
     for (const Impl::Succ& x : m.succs) {
       if (!out.empty() && out.back().target == x.target && out.back().cost == x.cost) {
-        cur = detail::q_add(cur, x.p, act.label);
+        cur = detail::q_add(cur, x.p, kAction);
         out.back().probability = detail::q_to_double(cur);
       } else {
         cur = x.p;
@@ -445,7 +480,7 @@ void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outco
   m.dp.clear();
   m.dc.clear();
   m.dm.clear();
-  m.eval_effect(act.effect, m.tmp_state.data(), act.label);
+  m.eval_effect(act.effect, m.tmp_state.data(), kAction);
   for (std::size_t j = 0; j < m.dp.size(); ++j) {
     const std::uint64_t* add = m.dm.data() + j * 2 * W;
     const std::uint64_t* del = add + W;
@@ -455,9 +490,9 @@ void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outco
   sort_succs();
   Q total, cur;
   for (const Impl::Succ& x : m.succs) {
-    total = detail::q_add(total, x.p, act.label);
+    total = detail::q_add(total, x.p, kAction);
     if (!out.empty() && out.back().target == x.target && out.back().cost == x.cost) {
-      cur = detail::q_add(cur, x.p, act.label);
+      cur = detail::q_add(cur, x.p, kAction);
       out.back().probability = detail::q_to_double(cur);
     } else {
       cur = x.p;
@@ -466,16 +501,17 @@ void GroundModel::outcomes(mdp::StateId s, std::size_t a, std::vector<mdp::Outco
   }
   check_total(total);
 }
+}  // namespace
 
 std::string GroundModel::action_label(mdp::StateId s, std::size_t a) {
-  return impl_->actions[action_index(s, a)].label;
+  return impl_->action_label(action_index(s, a));
 }
 
-const std::string& GroundModel::known_action_label(mdp::StateId s, std::size_t a) const {
+std::string GroundModel::known_action_label(mdp::StateId s, std::size_t a) const {
   if (!(s < impl_->app_off.size() && impl_->app_off[s] != kNotComputed && a < impl_->app_count[s]))
     throw std::logic_error("GroundModel::known_action_label: the applicable actions of state " + std::to_string(s) +
                            " are not known (or it has no action " + std::to_string(a) + ")");
-  return impl_->actions[impl_->app[impl_->app_off[s] + a]].label;
+  return impl_->action_label(impl_->app[impl_->app_off[s] + a]);
 }
 
 std::vector<std::string> GroundModel::true_atoms(mdp::StateId s) {
@@ -516,7 +552,7 @@ const std::vector<std::string>& GroundModel::atom_names() const { return impl_->
 std::vector<std::string> GroundModel::action_names() const {
   std::vector<std::string> out;
   out.reserve(impl_->actions.size());
-  for (const auto& a : impl_->actions) out.push_back(a.label);
+  for (std::size_t a = 0; a < impl_->actions.size(); ++a) out.push_back(impl_->action_label(a));
   return out;
 }
 

@@ -210,7 +210,7 @@ class RelaxedTask {
         return p;
       }
       case detail::ENode::Prob: {
-        double p = detail::q_to_double(e.remainder);
+        double p = detail::q_to_double(m_.remainders[e.cond]);
         for (std::uint32_t i = 0; i < e.count; ++i)
           p += detail::q_to_double(m_.eprobs[e.begin + i]) * noop(m_.echildren[e.begin + i]);
         return p;

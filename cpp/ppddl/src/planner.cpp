@@ -38,7 +38,7 @@ double seconds_since(Clock::time_point t0) {
 }
 
 /// Action labels of an explicit MDP built without them: (explicit state, action index) -> label.
-using ChoiceLabeler = std::function<const std::string&(mdp::StateId, std::size_t)>;
+using ChoiceLabeler = std::function<std::string(mdp::StateId, std::size_t)>;
 
 /// The Markov chain a policy induces on an explicit MDP, restricted to the states it reaches.
 /// Choice labels: the model's, else @p labeler's, else "a<choice index>".
@@ -141,7 +141,7 @@ struct Planner::Impl {
   std::optional<mdp::ExplicitMdp> mdp;
   std::vector<mdp::StateId> mdp_ids;  // ground-model state of each explicit state
   bool mdp_labelled = false;
-  ChoiceLabeler labeler = [this](mdp::StateId s, std::size_t a) -> const std::string& {
+  ChoiceLabeler labeler = [this](mdp::StateId s, std::size_t a) -> std::string {
     return model->known_action_label(mdp_ids[s], a);
   };
   /// Adds the state and choice labels to mdp (once; not thread-safe).

@@ -82,6 +82,18 @@ struct GroundOptions {
   /// throws aborts grounding and propagates out of ground() (from Python: Ctrl-C).
   std::function<void(const GroundProgress&)> progress;
   double progress_interval_s = 1.0;  ///< must be > 0 when progress is set
+  /// Memory budget of ground() in bytes (0: none); GroundingMemoryExceeded beyond. Checked while
+  /// the actions are instantiated and while the model is compiled, against a running estimate of
+  /// the bytes the ground actions and the compiled model take (their records, arenas and trees,
+  /// plus the compiled structure each action will need), not against the process's resident
+  /// size: the estimate is deterministic (the same problem fails at the same point on every
+  /// machine) and leaves out allocator overhead and vector slack, so the resident size may be up
+  /// to about twice it. The default is 0 because a library cannot know how much memory its
+  /// caller's machine has or may use, and a default limit would make the same call succeed on one
+  /// machine and fail on another; callers that ground untrusted or large problems should set it
+  /// (e.g. to half of the physical memory). For scale: ippc2008 rectangle-tireworld p15, 13M
+  /// ground actions, is estimated at about 1.9 GB.
+  std::size_t memory_limit_bytes = 0;
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
 };
@@ -96,6 +108,22 @@ class GroundingBudgetExceeded : public std::runtime_error {
   double limit_s;
   std::size_t ground_actions;  ///< ground actions instantiated when it stopped
   std::string problem;         ///< "name (file)" of the problem, or empty
+
+ protected:
+  /// For derived budgets: @p message is what() as is.
+  GroundingBudgetExceeded(const std::string& message, double limit_s, std::size_t ground_actions,
+                          const std::string& problem);
+};
+
+/// Thrown when ground() exceeds GroundOptions::memory_limit_bytes. A GroundingBudgetExceeded
+/// (with limit_s 0), so that callers handling the time budget handle this one too.
+class GroundingMemoryExceeded : public GroundingBudgetExceeded {
+ public:
+  GroundingMemoryExceeded(std::size_t limit_bytes, std::size_t estimated_bytes, std::size_t ground_actions,
+                          const std::string& problem, const std::string& stage);
+  std::size_t limit_bytes;
+  std::size_t estimated_bytes;  ///< the estimate that went over the limit
+  std::string stage;            ///< e.g. "instantiating the actions"
 };
 
 /// What grounding found.
@@ -111,6 +139,9 @@ struct GroundStats {
   bool total_cost_costs = false;     ///< costs are total-cost increases
   double goal_reward = 0;            ///< `(:goal-reward r)`, not part of any transition cost
   double grounding_seconds = 0;      ///< wall time of ground()
+  /// The final estimate of the memory budget (GroundOptions::memory_limit_bytes): bytes of the
+  /// grounding-phase actions and of the compiled model, at the end of compilation.
+  std::size_t estimated_bytes = 0;
 };
 
 /// A ground PPDDL task as an implicit MDP. States are interned as packed bit vectors over the
@@ -135,7 +166,7 @@ class GroundModel : public mdp::ImplicitModel {
   /// The label of action @p a of @p s where the applicable actions of s are already known (every
   /// state an explicit build or a search expanded): a read only, safe to call from several
   /// threads while nothing else uses the model. @throws std::logic_error where they are not.
-  const std::string& known_action_label(mdp::StateId s, std::size_t a) const;
+  std::string known_action_label(mdp::StateId s, std::size_t a) const;
 
   const GroundStats& stats() const;
   /// The options the model was grounded with.
@@ -187,7 +218,8 @@ class GroundModel : public mdp::ImplicitModel {
 /// for models that are wrong at grounding time (unbound variable, unknown object, probability
 /// sum above 1, unsupported numeric effect), naming the action; std::overflow_error when an
 /// exact probability does not fit 128 bits; std::invalid_argument for bad options;
-/// GroundingBudgetExceeded beyond GroundOptions::time_limit_s.
+/// GroundingBudgetExceeded beyond GroundOptions::time_limit_s, GroundingMemoryExceeded beyond
+/// GroundOptions::memory_limit_bytes.
 std::unique_ptr<GroundModel> ground(const Domain& domain, const Problem& problem,
                                     const GroundOptions& options = {});
 /// Same, on the parser's result.
