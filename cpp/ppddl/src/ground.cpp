@@ -516,7 +516,23 @@ class Grounder {
 
   // binding stack
   std::vector<std::pair<std::string, std::uint32_t>> binding_;
-  std::string context_;  // "action (label)" for errors
+  std::string context_;  // what is being grounded, for errors (see context())
+  // While a ground action is instantiated: its arguments; context() then names the action,
+  // "action (name arg ...)", built only when an error or the exact arithmetic needs it.
+  const Action* ctx_action_ = nullptr;
+  const std::vector<std::uint32_t>* ctx_args_ = nullptr;
+  mutable std::string ctx_label_;
+  const std::string& context() const {
+    if (!ctx_args_) return context_;
+    ctx_label_.assign("action (");
+    ctx_label_ += ctx_action_->name;
+    for (auto o : *ctx_args_) {
+      ctx_label_ += ' ';
+      ctx_label_ += obj_names_[o];
+    }
+    ctx_label_ += ')';
+    return ctx_label_;
+  }
   SourceLocation context_loc_;
 
   std::vector<SchemaAction> ground_;
@@ -538,7 +554,8 @@ class Grounder {
   /// Words per state if every atom found so far had a bit (the compiled masks' size).
   std::size_t words_so_far() const { return std::max<std::size_t>(1, (atom_names_.size() + 63) / 64); }
   /// Records a ground action that passed instantiation (flat when its shape allows).
-  void add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF pre, GE eff);
+  /// @p pre is moved from unless @p keep_pre.
+  void add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF& pre, bool keep_pre, GE eff);
   static bool literal_conjunction(const GF& f);
   // The analyses of run() on either representation (the tree ones are the free functions of
   // the same names; the flat ones give what those give on the tree of a flat action).
@@ -569,7 +586,8 @@ class Grounder {
 
   [[noreturn]] void fail(const SourceLocation& loc, const std::string& msg) const {
     SourceLocation l = loc.line > 0 ? loc : context_loc_;
-    throw ParseError(l, msg + (context_.empty() ? std::string() : " (in " + context_ + ")"));
+    const std::string& c = context();
+    throw ParseError(l, msg + (c.empty() ? std::string() : " (in " + c + ")"));
   }
 
   bool is_subtype(const std::string& t, const std::string& super, int depth = 0) const {
@@ -975,13 +993,14 @@ void Grounder::inst_effect_into(const Effect& e, GE& leaf, std::vector<GE>& rest
           fail(e.location, "probabilistic effect with mismatched probabilities and outcomes");
         std::vector<Q> ps;
         Q sum;
+        const std::string ctx = context();
         for (std::size_t i = 0; i < e.children.size(); ++i) {
-          Q p = detail::q_make(e.probabilities[i].num, e.probabilities[i].den, context_);
+          Q p = detail::q_make(e.probabilities[i].num, e.probabilities[i].den, ctx);
           if (p.n < 0) fail(e.location, "negative probability " + detail::q_str(p));
-          sum = detail::q_add(sum, p, context_);
+          sum = detail::q_add(sum, p, ctx);
           ps.push_back(p);
         }
-        if (detail::q_cmp(sum, Q{1, 1}, context_) > 0)
+        if (detail::q_cmp(sum, Q{1, 1}, ctx) > 0)
           fail(e.location, "probabilities sum to " + detail::q_str(sum) + " > 1");
         it = prob_cache_.emplace(&e, std::move(ps)).first;
       }
@@ -1073,6 +1092,19 @@ void top_conjuncts(const Condition& c, std::vector<const Condition*>& out) {
   }
 }
 
+// Marks the parameters whose names occur in @p c (as a term anywhere, also where a quantifier
+// rebinds the name: an over-approximation).
+void mark_parameters(const Condition& c, const std::vector<TypedName>& params, std::vector<char>& mentioned) {
+  auto term = [&](const Term& t) {
+    if (!t.is_variable()) return;
+    for (std::size_t i = 0; i < params.size(); ++i)
+      if (params[i].name == t.name) mentioned[i] = 1;
+  };
+  for (const auto& t : c.atom.args) term(t);
+  for (const auto& t : c.terms) term(t);
+  for (const auto& ch : c.children) mark_parameters(ch, params, mentioned);
+}
+
 void Grounder::ground_schema(std::uint32_t schema) {
   const Action& a = dom_.actions[schema];
   const std::size_t k = a.parameters.size();
@@ -1128,19 +1160,57 @@ void Grounder::ground_schema(std::uint32_t schema) {
   // iterative enumeration
   std::vector<std::size_t> pos(k, 0);
   if (!passes(0)) return;
-  const std::string schema_context = context_;
+  // Without static checks every binding whose precondition is not false becomes a ground action:
+  // room for all of them (up to 2^24) saves copying the growing arrays (and faulting their pages
+  // in twice); reserved memory that is never used costs no physical memory.
+  std::size_t expected = 0;
+  {
+    bool unchecked = true;
+    for (const auto& c : checks) unchecked = unchecked && c.empty();
+    std::size_t n = 1;
+    for (const auto* d : domains) n = std::min<std::size_t>(n * d->size(), std::size_t{1} << 24);
+    if (unchecked && n > 1024) {
+      expected = n;
+      ground_.reserve(ground_.size() + n);
+      action_args_.reserve(action_args_.size() + n * k);
+    }
+  }
+  bool reserved_flat = false;  // flats_ and flat_atoms_ reserved after the first flat action
+  // The precondition depends on the first pre_depth parameters only: bindings that differ in
+  // the others only (effect-only parameters) reuse the one instantiated for the last ground
+  // action, which is the same.
+  std::size_t pre_depth = 0;
+  {
+    std::vector<char> mentioned(k, 0);
+    mark_parameters(a.precondition, a.parameters, mentioned);
+    for (std::size_t i = 0; i < k; ++i)
+      if (mentioned[i]) pre_depth = i + 1;
+  }
+  GF pre;
+  bool pre_valid = false;    // pre is that of the last ground action
+  std::size_t changed = 0;   // the lowest parameter bound again since the last ground action
   auto emit = [&] {
     check_time(256);
-    context_.assign("action (");  // "action " and the label; reuses the buffer
-    context_ += a.name;
-    for (auto o : args) {
-      context_ += ' ';
-      context_ += obj_names_[o];
+    ctx_action_ = &a;
+    ctx_args_ = &args;
+    if (!pre_valid || changed < pre_depth) {
+      pre = inst_cond(a.precondition);
+      pre_valid = true;
     }
-    context_ += ')';
-    GF pre = inst_cond(a.precondition);
-    if (pre.kind != GF::False) add_action(schema, args, std::move(pre), inst_effect(a.effect));
-    context_.assign(schema_context);
+    changed = k;
+    if (pre.kind != GF::False) {
+      const bool keep = pre_depth < k;  // the next bindings may reuse it
+      if (!keep) pre_valid = false;
+      add_action(schema, args, pre, keep, inst_effect(a.effect));
+      if (expected > 0 && !reserved_flat && ground_.back().flat) {
+        reserved_flat = true;
+        const FlatAction& f = flats_.back();
+        const std::size_t atoms = std::size_t{f.npos} + f.nneg + f.nadd + f.ndel;
+        flats_.reserve(flats_.size() + expected);
+        flat_atoms_.reserve(flat_atoms_.size() + expected * atoms);
+      }
+    }
+    ctx_args_ = nullptr;
   };
   if (k == 0) {
     emit();
@@ -1151,6 +1221,7 @@ void Grounder::ground_schema(std::uint32_t schema) {
     if (pos[depth] < domains[depth]->size()) {
       std::uint32_t o = (*domains[depth])[pos[depth]++];
       args[depth] = o;
+      changed = std::min(changed, depth);
       binding_.resize(depth);
       binding_.emplace_back(a.parameters[depth].name, o);
       if (!passes(depth + 1)) continue;
@@ -1413,7 +1484,8 @@ bool Grounder::literal_conjunction(const GF& f) {
   return true;
 }
 
-void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF pre, GE eff) {
+void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF& pre, bool keep_pre,
+                          GE eff) {
   SchemaAction g;
   g.schema = schema;
   g.args = static_cast<std::uint32_t>(action_args_.size());
@@ -1478,7 +1550,7 @@ void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>
     compiled += (leaves + inner) * sizeof(detail::ENode) + (leaves + conds) * 16 * W +
                 conds * sizeof(detail::Cond) + (leaves + inner) * (sizeof(std::uint32_t) + sizeof(Q));
     g.index = static_cast<std::uint32_t>(trees_.size());
-    trees_.push_back(TreeAction{std::move(pre), std::move(eff)});
+    trees_.push_back(TreeAction{keep_pre ? pre : std::move(pre), std::move(eff)});
   }
   ground_.push_back(g);
   ground_bytes_ += bytes;
@@ -2011,6 +2083,8 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   Compiler comp(*impl, bit);
   impl->goal = comp.cond(goal);
   {
+    // (reserving the effect nodes and masks as well made the peak resident size larger: 3.04
+    // instead of 2.68 GB on ippc2008 rectangle-tireworld p15)
     std::size_t n = 0;
     for (const auto& a : acts) n += a.kept ? 1 : 0;
     impl->actions.reserve(n);
