@@ -86,7 +86,10 @@ void bind_ppddl(py::module_& m) {
       .def_readwrite("relevance_analysis", &GroundOptions::relevance_analysis)
       .def_readwrite("costs", &GroundOptions::costs)
       .def_readwrite("time_limit_s", &GroundOptions::time_limit_s,
-                     "wall-clock budget of grounding in seconds (0: none); GroundingBudgetExceeded beyond");
+                     "wall-clock budget of grounding in seconds (0: none); GroundingBudgetExceeded beyond")
+      .def_readwrite("memory_limit_bytes", &GroundOptions::memory_limit_bytes,
+                     "memory budget of grounding in bytes (0: none, else at least 1 MiB), checked against an "
+                     "estimate of the ground actions and compiled model; GroundingBudgetExceeded beyond");
 
   py::class_<GroundStats>(m, "GroundStats")
       .def_readonly("atoms", &GroundStats::atoms)
@@ -94,7 +97,8 @@ void bind_ppddl(py::module_& m) {
       .def_readonly("ground_actions", &GroundStats::ground_actions)
       .def_readonly("relevant_actions", &GroundStats::relevant_actions)
       .def_readonly("unit_costs", &GroundStats::unit_costs)
-      .def_readonly("goal_reward", &GroundStats::goal_reward);
+      .def_readonly("goal_reward", &GroundStats::goal_reward)
+      .def_readonly("estimated_bytes", &GroundStats::estimated_bytes);
 
   py::class_<PlannerOptions>(m, "PlannerOptions")
       .def(py::init<>())

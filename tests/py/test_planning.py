@@ -386,6 +386,22 @@ def test_build_and_ground_progress_reach_python(shared_data):
     assert [a for _, a in stages] == sorted(a for _, a in stages)
 
 
+def test_grounding_memory_limit(shared_data):
+    d = shared_data / "ippc" / "ippc2008-rectangle-tireworld"
+    files = [str(d / "domain.pddl"), str(d / "p13-x30-y30-h8-v8-u100-s13.pddl")]  # ~160 MB estimated
+    o = riskplan._core.PlannerOptions()
+    g = riskplan._core.GroundOptions()
+    assert g.memory_limit_bytes == 0
+    g.memory_limit_bytes = 4 << 20
+    o.ground = g
+    with pytest.raises(riskplan.GroundingBudgetExceeded, match="memory limit of 4194304 bytes"):
+        riskplan._core.Planner.from_files(files, o)
+    g.memory_limit_bytes = 1000
+    o.ground = g
+    with pytest.raises(ValueError, match="memory_limit_bytes"):
+        riskplan._core.Planner.from_files(files, o)
+
+
 def test_an_exception_in_the_progress_callback_stops_the_search(shared_data):
     class Stop(Exception):
         pass

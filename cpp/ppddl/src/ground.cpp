@@ -402,7 +402,8 @@ class AtomTable {
 /// (TreeAction) or, for the common shape of actions with many bindings (a precondition that is a
 /// conjunction of literals, an effect that is one leaf of atom changes and costs), a FlatAction:
 /// the tree of such an action takes hundreds of bytes and several heap blocks, the flat one tens
-/// of bytes in shared arenas. Both are analysed to the same result (see the flat_* functions).
+/// of bytes in shared arenas. Both are analysed to the same result (the Grounder's analysis
+/// members, which take either).
 struct SchemaAction {
   std::uint32_t schema = 0;  // index into the domain's actions
   std::uint32_t args = 0;    // argument object ids at Grounder::action_args_[args, args + arity)
@@ -1486,6 +1487,12 @@ bool Grounder::literal_conjunction(const GF& f) {
 
 void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF& pre, bool keep_pre,
                           GE eff) {
+  constexpr std::size_t kIndexMax = std::numeric_limits<std::uint32_t>::max();
+  if (ground_.size() >= kIndexMax || action_args_.size() + args.size() > kIndexMax ||
+      flat_atoms_.size() + 4 * std::size_t{std::numeric_limits<std::uint16_t>::max()} > kIndexMax)
+    throw std::length_error("grounding problem " + problem_label() +
+                            ": more ground actions than 32-bit indices can hold (set GroundOptions.memory_limit_bytes "
+                            "to stop such groundings early)");
   SchemaAction g;
   g.schema = schema;
   g.args = static_cast<std::uint32_t>(action_args_.size());
