@@ -296,7 +296,9 @@ void ge_merge_leaf(GE& leaf, const GE& c) {
 
 // What ge_and() returns for a conjunction whose leaf parts are merged into @p leaf and whose
 // other (non-empty, non-leaf, non-conjunction) parts are @p rest, in order.
-GE ge_finish(GE leaf, std::vector<GE> rest) {
+// The normalisation of ge_finish()'s leaf part: sorted lists without duplicates, no delete of
+// an added atom.
+void ge_normalize_leaf(GE& leaf) {
   auto dedupe = [](std::vector<std::uint32_t>& v) {
     if (v.size() < 2) return;
     std::sort(v.begin(), v.end());
@@ -315,6 +317,10 @@ GE ge_finish(GE leaf, std::vector<GE> rest) {
     }
     leaf.del.erase(out, leaf.del.end());
   }
+}
+
+GE ge_finish(GE leaf, std::vector<GE> rest) {
+  ge_normalize_leaf(leaf);
   if (rest.empty()) return leaf;
   GE out;
   out.kind = GE::And;
@@ -556,7 +562,10 @@ class Grounder {
   std::size_t words_so_far() const { return std::max<std::size_t>(1, (atom_names_.size() + 63) / 64); }
   /// Records a ground action that passed instantiation (flat when its shape allows).
   /// @p pre is moved from unless @p keep_pre.
-  void add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF& pre, bool keep_pre, GE eff);
+  /// @p eff is moved from when the action is kept as a tree.
+  void add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF& pre, bool keep_pre, GE& eff);
+  GE leaf_;                // the effect being instantiated (see ground_schema())
+  std::vector<GE> rest_;
   static bool literal_conjunction(const GF& f);
   // The analyses of run() on either representation (the tree ones are the free functions of
   // the same names; the flat ones give what those give on the tree of a flat action).
@@ -1202,7 +1211,19 @@ void Grounder::ground_schema(std::uint32_t schema) {
     if (pre.kind != GF::False) {
       const bool keep = pre_depth < k;  // the next bindings may reuse it
       if (!keep) pre_valid = false;
-      add_action(schema, args, pre, keep, inst_effect(a.effect));
+      // inst_effect() into buffers that keep their capacity from one action to the next
+      leaf_.add.clear();
+      leaf_.del.clear();
+      leaf_.tc = leaf_.rw = leaf_.cost = 0;
+      rest_.clear();
+      inst_effect_into(a.effect, leaf_, rest_);
+      if (rest_.empty()) {
+        ge_normalize_leaf(leaf_);  // as ge_finish()
+        add_action(schema, args, pre, keep, leaf_);
+      } else {
+        GE eff = ge_finish(std::move(leaf_), std::move(rest_));
+        add_action(schema, args, pre, keep, eff);
+      }
       if (expected > 0 && !reserved_flat && ground_.back().flat) {
         reserved_flat = true;
         const FlatAction& f = flats_.back();
@@ -1486,7 +1507,7 @@ bool Grounder::literal_conjunction(const GF& f) {
 }
 
 void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF& pre, bool keep_pre,
-                          GE eff) {
+                          GE& eff) {
   constexpr std::size_t kIndexMax = std::numeric_limits<std::uint32_t>::max();
   if (ground_.size() >= kIndexMax || action_args_.size() + args.size() > kIndexMax ||
       flat_atoms_.size() + 4 * std::size_t{std::numeric_limits<std::uint16_t>::max()} > kIndexMax)
