@@ -121,6 +121,51 @@ TEST(GroundCompact, FlatAndTreeActionsHaveTheSameOutcomes) {
   EXPECT_GT(compared, 30u);
 }
 
+TEST(GroundCompact, ErrorsNameTheGroundAction) {
+  // labels are made on demand: the errors that name an action still do, with its arguments
+  const std::string dom = R"(
+(define (domain d)
+  (:requirements :typing :probabilistic-effects)
+  (:types pos)
+  (:predicates (at ?p - pos) (p1) (p2) (p3))
+  (:action go
+    :parameters (?from ?to - pos)
+    :precondition (at ?from)
+    :effect (and (not (at ?from)) (at ?to)
+                 (probabilistic 1/999999999999999989 (p1))
+                 (probabilistic 1/999999999999999877 (p2))
+                 (probabilistic 1/99999999999999997 (p3)))))
+)";
+  const std::string prob = R"(
+(define (problem q) (:domain d) (:objects a b - pos) (:init (at a)) (:goal (and (p1) (p2) (p3)))))";
+  auto m = testing::ground_text(dom, prob);
+  const auto s0 = m->initial_state();
+  ASSERT_EQ(m->num_actions(s0), 2u);
+  std::vector<mdp::Outcome> out;
+  try {
+    m->outcomes(s0, 1, out);  // the product of the three denominators does not fit 128 bits
+    FAIL() << "expected std::overflow_error";
+  } catch (const std::overflow_error& e) {
+    EXPECT_NE(std::string(e.what()).find("overflows 128 bits in (go a b)"), std::string::npos) << e.what();
+  }
+  const std::string bad = R"(
+(define (domain d)
+  (:requirements :typing :rewards)
+  (:types pos)
+  (:predicates (at ?p - pos))
+  (:action go
+    :parameters (?from ?to - pos)
+    :precondition (at ?from)
+    :effect (and (not (at ?from)) (at ?to) (decrease (reward) (/ 1 0)))))
+)";
+  try {
+    testing::ground_text(bad, R"((define (problem q) (:domain d) (:objects a b - pos) (:init (at a)) (:goal (at b))))");
+    FAIL() << "expected ParseError";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("division by zero (in action (go a a))"), std::string::npos) << e.what();
+  }
+}
+
 TEST(GroundCompact, MemoryLimitStopsGroundingWithAClearError) {
   GroundOptions o;
   o.memory_limit_bytes = 4u << 20;  // rectangle-tireworld p13 needs ~100 MB (810k ghostTeleport actions)

@@ -87,12 +87,14 @@ struct GroundOptions {
   /// the bytes the ground actions and the compiled model take (their records, arenas and trees,
   /// plus the compiled structure each action will need), not against the process's resident
   /// size: the estimate is deterministic (the same problem fails at the same point on every
-  /// machine) and leaves out allocator overhead and vector slack, so the resident size may be up
-  /// to about twice it. The default is 0 because a library cannot know how much memory its
-  /// caller's machine has or may use, and a default limit would make the same call succeed on one
-  /// machine and fail on another; callers that ground untrusted or large problems should set it
-  /// (e.g. to half of the physical memory). For scale: ippc2008 rectangle-tireworld p15, 13M
-  /// ground actions, is estimated at about 1.9 GB.
+  /// machine) and leaves out allocator overhead, vector slack while arrays grow and the parsed
+  /// task, so the resident size may exceed it. The default is 0 because a library cannot know how
+  /// much memory its caller's machine has or may use, and a default limit would make the same
+  /// call succeed on one machine and fail on another; callers that ground untrusted or large
+  /// problems should set it (e.g. to half of the physical memory). For scale: ippc2008
+  /// rectangle-tireworld p15 (13M ground actions) is estimated at 2.68 GB and peaks at 2.66 GB
+  /// resident; GroundStats::estimated_bytes reports the estimate of a grounding that completed.
+  /// Values between 1 and 1 MiB are rejected (surely a unit mistake).
   std::size_t memory_limit_bytes = 0;
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
