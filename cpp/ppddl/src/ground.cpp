@@ -2,10 +2,13 @@
 // reachability, constant folding, relevance analysis, compilation into bit masks.
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cstring>
 #include <iterator>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -406,16 +409,28 @@ class AtomTable {
 /// A ground action while grounding. Its label is not stored: it is its schema and its argument
 /// objects (GroundModel::Impl::action_label). Its precondition and effect are either a tree
 /// (TreeAction) or, for the common shape of actions with many bindings (a precondition that is a
-/// conjunction of literals, an effect that is one leaf of atom changes and costs), a FlatAction:
-/// the tree of such an action takes hundreds of bytes and several heap blocks, the flat one tens
-/// of bytes in shared arenas. Both are analysed to the same result (the Grounder's analysis
-/// members, which take either).
+/// conjunction of literals, an effect that is one leaf of atom changes and costs), flat: the
+/// tree of such an action takes hundreds of bytes and several heap blocks, the flat one 28 bytes
+/// here plus its atoms in a shared arena. Both are analysed to the same result (the Grounder's
+/// analysis members, which take either).
+///
+/// Flat: a precondition that is a conjunction of literals (pos atoms, then neg atoms) and an
+/// effect that is one leaf (add atoms, then delete atoms); the four lists are consecutive in
+/// Grounder::flat_atoms_ from `index`, and the analyses only ever remove entries, in place. The
+/// leaf's total-cost and reward deltas and its cost are Grounder::costs_[costs] (shared: the
+/// bindings of a schema mostly have the same).
 struct SchemaAction {
   std::uint32_t schema = 0;  // index into the domain's actions
   std::uint32_t args = 0;    // argument object ids at Grounder::action_args_[args, args + arity)
-  std::uint32_t index = 0;   // into Grounder::flats_ when flat, else into Grounder::trees_
+  std::uint32_t index = 0;   // flat: its lists in Grounder::flat_atoms_; else into Grounder::trees_
+  std::uint16_t npos = 0, nneg = 0, nadd = 0, ndel = 0;  // flat: the lengths of the lists
+  std::uint32_t costs = 0;   // flat: into Grounder::costs_
   bool flat = false;
   bool kept = true;
+  std::uint32_t pos() const { return index; }
+  std::uint32_t neg() const { return index + npos; }
+  std::uint32_t add() const { return index + npos + nneg; }
+  std::uint32_t del() const { return index + npos + nneg + nadd; }
 };
 
 struct TreeAction {
@@ -423,17 +438,11 @@ struct TreeAction {
   GE eff;
 };
 
-/// A precondition that is a conjunction of literals (pos atoms, then neg atoms) and an effect
-/// that is one leaf (add atoms, then delete atoms): the four lists are consecutive in
-/// Grounder::flat_atoms_ from `atoms`. The analyses only ever remove entries, in place.
-struct FlatAction {
-  std::uint32_t atoms = 0;
-  std::uint16_t npos = 0, nneg = 0, nadd = 0, ndel = 0;
-  double tc = 0, rw = 0, cost = 0;  // as GE
-  std::uint32_t pos() const { return atoms; }
-  std::uint32_t neg() const { return atoms + npos; }
-  std::uint32_t add() const { return atoms + npos + nneg; }
-  std::uint32_t del() const { return atoms + npos + nneg + nadd; }
+static_assert(sizeof(SchemaAction) <= 28, "a ground action's record while grounding (13M of them on rectangle-tireworld p15)");
+
+/// The cost fields of a flat action's leaf (as GE's).
+struct LeafCosts {
+  double tc = 0, rw = 0, cost = 0;
 };
 
 /// Rough heap footprint of a grounding-phase tree (for the memory budget).
@@ -544,7 +553,33 @@ class Grounder {
 
   std::vector<SchemaAction> ground_;
   std::vector<TreeAction> trees_;
-  std::vector<FlatAction> flats_;
+  std::vector<LeafCosts> costs_;  // of the flat actions, each distinct (bit for bit) once
+  std::map<std::array<std::uint64_t, 3>, std::uint32_t> costs_index_;
+  static std::array<std::uint64_t, 3> costs_key(const LeafCosts& c) {
+    std::array<std::uint64_t, 3> key{};
+    std::memcpy(key.data(), &c.tc, 8);
+    std::memcpy(key.data() + 1, &c.rw, 8);
+    std::memcpy(key.data() + 2, &c.cost, 8);
+    return key;
+  }
+  /// The index of @p c in costs_ (added when new; the last one found is remembered, as the
+  /// bindings of a schema mostly ask for the same).
+  std::uint32_t intern_costs(const LeafCosts& c) {
+    const std::array<std::uint64_t, 3> key = costs_key(c);
+    if (last_costs_valid_ && key == last_costs_key_) return last_costs_;
+    auto it = costs_index_.find(key);
+    if (it == costs_index_.end()) {
+      it = costs_index_.emplace(key, static_cast<std::uint32_t>(costs_.size())).first;
+      costs_.push_back(c);
+    }
+    last_costs_valid_ = true;
+    last_costs_key_ = key;
+    last_costs_ = it->second;
+    return it->second;
+  }
+  bool last_costs_valid_ = false;
+  std::array<std::uint64_t, 3> last_costs_key_{};
+  std::uint32_t last_costs_ = 0;
   std::vector<std::uint32_t> flat_atoms_;   // the lists of the flat actions
   std::vector<std::uint32_t> action_args_;  // argument object ids of the ground actions
 
@@ -583,11 +618,12 @@ class Grounder {
   bool has_atom_changes(const SchemaAction& a) const;
   double min_cost(const SchemaAction& a) const;
   void scan_costs(const SchemaAction& a, bool& any_tc, bool& any_rw) const;
-  void set_costs(SchemaAction& a, int mode);
+  void set_costs(SchemaAction& a, int mode);  // tree actions (set_flat_costs() does the flat ones)
+  void set_flat_costs(int mode);
   /// Removes, in place, the entries of the four lists of @p f for which keep(list, atom) is false
   /// (list: 0 pos, 1 neg, 2 add, 3 del).
   template <class Keep>
-  void flat_filter(FlatAction& f, const Keep& keep);
+  void flat_filter(SchemaAction& f, const Keep& keep);
   bool flat_contains(std::uint32_t begin, std::uint32_t n, std::uint32_t atom) const {
     for (std::uint32_t i = begin; i < begin + n; ++i)
       if (flat_atoms_[i] == atom) return true;
@@ -1185,7 +1221,7 @@ void Grounder::ground_schema(std::uint32_t schema) {
       action_args_.reserve(action_args_.size() + n * k);
     }
   }
-  bool reserved_flat = false;  // flats_ and flat_atoms_ reserved after the first flat action
+  bool reserved_flat = false;  // flat_atoms_ reserved after the first flat action
   // The precondition depends on the first pre_depth parameters only: bindings that differ in
   // the others only (effect-only parameters) reuse the one instantiated for the last ground
   // action, which is the same.
@@ -1226,9 +1262,8 @@ void Grounder::ground_schema(std::uint32_t schema) {
       }
       if (expected > 0 && !reserved_flat && ground_.back().flat) {
         reserved_flat = true;
-        const FlatAction& f = flats_.back();
+        const SchemaAction& f = ground_.back();
         const std::size_t atoms = std::size_t{f.npos} + f.nneg + f.nadd + f.ndel;
-        flats_.reserve(flats_.size() + expected);
         flat_atoms_.reserve(flat_atoms_.size() + expected * atoms);
       }
     }
@@ -1533,15 +1568,13 @@ void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>
     }
   }
   if (flat && npos <= kMax && nneg <= kMax && eff.add.size() <= kMax && eff.del.size() <= kMax) {
-    FlatAction f;
-    f.atoms = static_cast<std::uint32_t>(flat_atoms_.size());
+    SchemaAction& f = g;
+    f.index = static_cast<std::uint32_t>(flat_atoms_.size());
     f.npos = static_cast<std::uint16_t>(npos);
     f.nneg = static_cast<std::uint16_t>(nneg);
     f.nadd = static_cast<std::uint16_t>(eff.add.size());
     f.ndel = static_cast<std::uint16_t>(eff.del.size());
-    f.tc = eff.tc;
-    f.rw = eff.rw;
-    f.cost = eff.cost;
+    f.costs = intern_costs(LeafCosts{eff.tc, eff.rw, eff.cost});
     auto put = [&](bool positive) {
       auto one = [&](const GF& l) {
         if ((l.kind == GF::Atom) == positive) flat_atoms_.push_back(positive ? l.atom : l.ch[0].atom);
@@ -1560,15 +1593,13 @@ void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>
     // which the compiled model then holds once (Compiler::cond)
     bool same_pre = false;
     if (!ground_.empty() && ground_.back().flat && ground_.back().schema == schema) {
-      const FlatAction& b = flats_.back();
+      const SchemaAction& b = ground_.back();
       same_pre = b.npos == f.npos && b.nneg == f.nneg &&
-                 std::equal(flat_atoms_.begin() + b.atoms, flat_atoms_.begin() + b.atoms + b.npos + b.nneg,
-                            flat_atoms_.begin() + f.atoms);
+                 std::equal(flat_atoms_.begin() + b.index, flat_atoms_.begin() + b.index + b.npos + b.nneg,
+                            flat_atoms_.begin() + f.index);
     }
     g.flat = true;
-    g.index = static_cast<std::uint32_t>(flats_.size());
-    flats_.push_back(f);
-    bytes += sizeof(FlatAction) + (npos + nneg + eff.add.size() + eff.del.size()) * sizeof(std::uint32_t);
+    bytes += (npos + nneg + eff.add.size() + eff.del.size()) * sizeof(std::uint32_t);
     compiled += sizeof(detail::ENode) + 16 * W;
     if (!same_pre) compiled += sizeof(detail::Cond) + 16 * W;
   } else {
@@ -1587,8 +1618,8 @@ void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>
 }
 
 template <class Keep>
-void Grounder::flat_filter(FlatAction& f, const Keep& keep) {
-  std::uint32_t r = f.atoms, w = f.atoms;
+void Grounder::flat_filter(SchemaAction& f, const Keep& keep) {
+  std::uint32_t r = f.index, w = f.index;
   std::uint16_t* counts[4] = {&f.npos, &f.nneg, &f.nadd, &f.ndel};
   for (int list = 0; list < 4; ++list) {
     const std::uint32_t n = *counts[list];
@@ -1605,7 +1636,7 @@ void Grounder::flat_filter(FlatAction& f, const Keep& keep) {
 
 bool Grounder::relaxed_true(const SchemaAction& a, const std::vector<char>& reached) const {
   if (!a.flat) return ::riskplan::ppddl::relaxed_true(trees_[a.index].pre, reached);
-  const FlatAction& f = flats_[a.index];
+  const SchemaAction& f = a;
   for (std::uint32_t i = f.pos(); i < f.pos() + f.npos; ++i)
     if (!reached[flat_atoms_[i]]) return false;
   return true;  // negative literals hold in the relaxation
@@ -1613,7 +1644,7 @@ bool Grounder::relaxed_true(const SchemaAction& a, const std::vector<char>& reac
 
 bool Grounder::relaxed_adds(const SchemaAction& a, std::vector<char>& reached) const {
   if (!a.flat) return ::riskplan::ppddl::relaxed_adds(trees_[a.index].eff, reached, reached);
-  const FlatAction& f = flats_[a.index];
+  const SchemaAction& f = a;
   bool changed = false;
   for (std::uint32_t i = f.add(); i < f.add() + f.nadd; ++i)
     if (!reached[flat_atoms_[i]]) reached[flat_atoms_[i]] = 1, changed = true;
@@ -1622,7 +1653,7 @@ bool Grounder::relaxed_adds(const SchemaAction& a, std::vector<char>& reached) c
 
 void Grounder::collect_changes(const SchemaAction& a, std::vector<char>& added, std::vector<char>& deleted) const {
   if (!a.flat) return ::riskplan::ppddl::collect_changes(trees_[a.index].eff, added, deleted);
-  const FlatAction& f = flats_[a.index];
+  const SchemaAction& f = a;
   for (std::uint32_t i = f.add(); i < f.add() + f.nadd; ++i) added[flat_atoms_[i]] = 1;
   for (std::uint32_t i = f.del(); i < f.del() + f.ndel; ++i) deleted[flat_atoms_[i]] = 1;
 }
@@ -1632,15 +1663,15 @@ bool Grounder::mentions_any(const SchemaAction& a, const std::vector<char>& mark
     const TreeAction& t = trees_[a.index];
     return ::riskplan::ppddl::mentions_any(t.pre, mark) || ::riskplan::ppddl::mentions_any(t.eff, mark, true);
   }
-  const FlatAction& f = flats_[a.index];
-  for (std::uint32_t i = f.atoms; i < f.del() + f.ndel; ++i)
+  const SchemaAction& f = a;
+  for (std::uint32_t i = f.pos(); i < f.del() + f.ndel; ++i)
     if (mark[flat_atoms_[i]]) return true;
   return false;
 }
 
 bool Grounder::effect_mentions(const SchemaAction& a, const std::vector<char>& mark) const {
   if (!a.flat) return ::riskplan::ppddl::mentions_any(trees_[a.index].eff, mark, false);
-  const FlatAction& f = flats_[a.index];
+  const SchemaAction& f = a;
   for (std::uint32_t i = f.add(); i < f.del() + f.ndel; ++i)
     if (mark[flat_atoms_[i]]) return true;
   return false;
@@ -1652,7 +1683,7 @@ void Grounder::read_atoms(const SchemaAction& a, std::vector<char>& read) const 
     ::riskplan::ppddl::read_atoms(trees_[a.index].eff, read);
     return;
   }
-  const FlatAction& f = flats_[a.index];  // a leaf reads no atom
+  const SchemaAction& f = a;  // a leaf reads no atom
   for (std::uint32_t i = f.pos(); i < f.add(); ++i) read[flat_atoms_[i]] = 1;
 }
 
@@ -1662,7 +1693,7 @@ bool Grounder::fold_pre(SchemaAction& a, const std::vector<std::uint8_t>& value)
     pre = fold(pre, value);
     return pre.kind != GF::False;
   }
-  FlatAction& f = flats_[a.index];
+  SchemaAction& f = a;
   // the conjunction is false when a literal is; constant true literals are dropped
   for (std::uint32_t i = f.pos(); i < f.pos() + f.npos; ++i)
     if (value[flat_atoms_[i]] == 0) return false;
@@ -1679,7 +1710,7 @@ void Grounder::fold_effect(SchemaAction& a, const std::vector<std::uint8_t>& val
     eff = ::riskplan::ppddl::fold_effect(eff, value, keep);
     return;
   }
-  flat_filter(flats_[a.index], [&](int list, std::uint32_t atom) { return list < 2 || (value[atom] == 2 && keep(atom)); });
+  flat_filter(a, [&](int list, std::uint32_t atom) { return list < 2 || (value[atom] == 2 && keep(atom)); });
 }
 
 void Grounder::drop_noop_changes(SchemaAction& a) {
@@ -1689,7 +1720,7 @@ void Grounder::drop_noop_changes(SchemaAction& a) {
     return;
   }
   // as the tree version: required atoms that are added, forbidden atoms deleted and not added
-  FlatAction& f = flats_[a.index];
+  SchemaAction& f = a;
   bool any = false;
   for (std::uint32_t i = f.pos(); i < f.pos() + f.npos && !any; ++i)
     any = flat_contains(f.add(), f.nadd, flat_atoms_[i]);
@@ -1706,31 +1737,41 @@ void Grounder::drop_noop_changes(SchemaAction& a) {
     return list < 2 || std::find(drop.begin(), drop.end(), atom) == drop.end();
   });
   // the lists stay sorted and disjoint; the tree version sums the leaf's deltas into a new leaf
-  f.tc = 0.0 + f.tc;
-  f.rw = 0.0 + f.rw;
-  f.cost = 0.0 + f.cost;
+  const LeafCosts& c = costs_[f.costs];
+  const LeafCosts summed{0.0 + c.tc, 0.0 + c.rw, 0.0 + c.cost};  // differs from c where it holds -0.0
+  if (std::signbit(c.tc) || std::signbit(c.rw) || std::signbit(c.cost)) f.costs = intern_costs(summed);
 }
 
 bool Grounder::has_atom_changes(const SchemaAction& a) const {
   if (!a.flat) return ::riskplan::ppddl::has_atom_changes(trees_[a.index].eff);
-  const FlatAction& f = flats_[a.index];
+  const SchemaAction& f = a;
   return f.nadd + f.ndel > 0;
 }
 
 double Grounder::min_cost(const SchemaAction& a) const {
-  return a.flat ? flats_[a.index].cost : ::riskplan::ppddl::min_cost(trees_[a.index].eff);
+  return a.flat ? costs_[a.costs].cost : ::riskplan::ppddl::min_cost(trees_[a.index].eff);
 }
 
 void Grounder::scan_costs(const SchemaAction& a, bool& any_tc, bool& any_rw) const {
   if (!a.flat) return ::riskplan::ppddl::scan_costs(trees_[a.index].eff, any_tc, any_rw);
-  any_tc |= flats_[a.index].tc != 0;
-  any_rw |= flats_[a.index].rw != 0;
+  any_tc |= costs_[a.costs].tc != 0;
+  any_rw |= costs_[a.costs].rw != 0;
 }
 
 void Grounder::set_costs(SchemaAction& a, int mode) {
-  if (!a.flat) return ::riskplan::ppddl::set_costs(trees_[a.index].eff, mode);
-  FlatAction& f = flats_[a.index];
-  f.cost = mode == 1 ? f.tc : (mode == 2 ? -f.rw : 0.0);
+  if (!a.flat) ::riskplan::ppddl::set_costs(trees_[a.index].eff, mode);
+}
+
+void Grounder::set_flat_costs(int mode) {
+  // the shared entries change in place (entries with equal contents afterwards would be
+  // interchangeable), and the index follows
+  costs_index_.clear();
+  last_costs_valid_ = false;
+  for (std::uint32_t i = 0; i < costs_.size(); ++i) {
+    LeafCosts& c = costs_[i];
+    c.cost = mode == 1 ? c.tc : (mode == 2 ? -c.rw : 0.0);
+    costs_index_.emplace(costs_key(c), i);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -2010,6 +2051,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   st.total_cost_costs = mode == 1;
   st.reward_costs = mode == 2;
   for (auto& a : acts) set_costs(a, mode);
+  set_flat_costs(mode);
 
   // constants, folding and relevance to a fixpoint
   stage_ = "folding constants and analysing relevance";
@@ -2128,10 +2170,10 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
     detail::CAction c;
     c.schema = a.schema;
     if (a.flat) {
-      const FlatAction& f = flats_[a.index];
+      const SchemaAction& f = a;
       const std::uint32_t* at = flat_atoms_.data();
       c.pre = comp.literal_cond(at + f.pos(), f.npos, at + f.neg(), f.nneg);
-      c.effect = comp.leaf(at + f.add(), f.nadd, at + f.del(), f.ndel, f.cost);
+      c.effect = comp.leaf(at + f.add(), f.nadd, at + f.del(), f.ndel, costs_[f.costs].cost);
       c.simple = true;
       c.deterministic = true;
     } else {
