@@ -2150,6 +2150,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   impl->W = std::max<std::size_t>(1, (impl->atom_names.size() + 63) / 64);
 
   stage_ = "compiling the model";
+  impl->base_cost = mode == 0 ? 1.0 : 0.0;
   Compiler comp(*impl, bit);
   impl->goal = comp.cond(goal);
   {
@@ -2189,8 +2190,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
           c.independent = static_cast<std::int32_t>(impl->echildren[root.begin]);
       }
     }
-    c.base_cost = mode == 0 ? 1.0 : 0.0;
-    c.min_cost = c.base_cost + min_cost(a);
+    c.min_cost = impl->base_cost + min_cost(a);
     if (!a.flat) trees_[a.index] = TreeAction{};  // compiled: no longer needed
     if (c.min_cost < 0) st.negative_costs = true;
     if (impl->conds[c.pre].always_false) continue;

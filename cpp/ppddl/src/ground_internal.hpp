@@ -56,7 +56,8 @@ struct ENode {
 };
 
 /// A ground action. Its label "(name arg1 arg2 ...)" is not stored: it is built on demand from
-/// the schema and the argument objects (GroundModel::Impl::action_label).
+/// the schema and the argument objects (GroundModel::Impl::action_label). 32 bytes: a model may
+/// hold tens of millions.
 struct CAction {
   std::uint32_t schema = 0;  // index into GroundModel::Impl::schema_names / schema_arity
   std::uint32_t args = 0;    // its arguments (object ids) at action_args[args, args + arity)
@@ -68,7 +69,6 @@ struct CAction {
   /// it): the whole effect, or the body of a root `when`; -1 when none. Its entries are
   /// computed once per action (GroundModel::Impl::ecache_*).
   std::int32_t independent = -1;
-  double base_cost = 0;      // added to every outcome (1 with unit costs)
   double min_cost = 0;       // minimum outcome cost
 };
 
@@ -95,6 +95,7 @@ struct GroundModel::Impl {
   std::vector<detail::Q> eprobs;  // parallel to echildren for Prob nodes
   std::vector<detail::Q> remainders;  // of Prob nodes (ENode::cond)
   std::vector<detail::CAction> actions;
+  double base_cost = 0;  // added to every outcome of every action (1 with unit costs)
   // what action labels are made of
   std::vector<std::string> schema_names;       // action schemas, as the domain spells them
   std::vector<std::uint32_t> schema_arity;     // their parameter counts

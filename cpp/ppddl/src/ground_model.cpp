@@ -406,7 +406,7 @@ void outcomes_of(GroundModel::Impl& m, mdp::StateId s, std::size_t ai, std::vect
     const std::uint64_t* add = m.masks.data() + n.mask_off;
     const std::uint64_t* del = add + W;
     for (std::size_t w = 0; w < W; ++w) m.succ[w] = (m.tmp_state[w] & ~del[w]) | add[w];
-    out.push_back(mdp::Outcome{m.intern(m.succ.data()), 1.0, act.base_cost + n.cost});
+    out.push_back(mdp::Outcome{m.intern(m.succ.data()), 1.0, m.base_cost + n.cost});
     return;
   }
   if (act.deterministic) {
@@ -414,12 +414,12 @@ void outcomes_of(GroundModel::Impl& m, mdp::StateId s, std::size_t ai, std::vect
     std::fill(m.det_masks.begin(), m.det_masks.end(), 0);
     const double c = m.eval_deterministic(act.effect, m.tmp_state.data(), m.det_masks.data(), m.det_masks.data() + W);
     for (std::size_t w = 0; w < W; ++w) m.succ[w] = (m.tmp_state[w] & ~m.det_masks[W + w]) | m.det_masks[w];
-    out.push_back(mdp::Outcome{m.intern(m.succ.data()), 1.0, act.base_cost + c});
+    out.push_back(mdp::Outcome{m.intern(m.succ.data()), 1.0, m.base_cost + c});
     return;
   }
   if (const detail::ENode& root = m.enodes[act.effect]; root.kind == detail::ENode::When && !m.eval(m.conds[root.cond], m.tmp_state.data())) {
     // a conditional effect whose condition is false: the state stays, at the base cost
-    out.push_back(mdp::Outcome{m.intern(m.tmp_state.data()), 1.0, act.base_cost + 0.0});
+    out.push_back(mdp::Outcome{m.intern(m.tmp_state.data()), 1.0, m.base_cost + 0.0});
     return;
   }
   auto sort_succs = [&] {
@@ -462,7 +462,7 @@ void outcomes_of(GroundModel::Impl& m, mdp::StateId s, std::size_t ai, std::vect
       const std::uint64_t* add = m.ecache_m.data() + j * 2 * W;
       const std::uint64_t* del = add + W;
       for (std::size_t w = 0; w < W; ++w) m.succ[w] = (m.tmp_state[w] & ~del[w]) | add[w];
-      m.succs.push_back(Impl::Succ{m.intern(m.succ.data()), act.base_cost + m.ecache_c[j], m.ecache_p[j], m.ecache_pd[j]});
+      m.succs.push_back(Impl::Succ{m.intern(m.succ.data()), m.base_cost + m.ecache_c[j], m.ecache_p[j], m.ecache_pd[j]});
     }
     sort_succs();
     Q cur;
@@ -485,7 +485,7 @@ void outcomes_of(GroundModel::Impl& m, mdp::StateId s, std::size_t ai, std::vect
     const std::uint64_t* add = m.dm.data() + j * 2 * W;
     const std::uint64_t* del = add + W;
     for (std::size_t w = 0; w < W; ++w) m.succ[w] = (m.tmp_state[w] & ~del[w]) | add[w];
-    m.succs.push_back(Impl::Succ{m.intern(m.succ.data()), act.base_cost + m.dc[j], m.dp[j]});
+    m.succs.push_back(Impl::Succ{m.intern(m.succ.data()), m.base_cost + m.dc[j], m.dp[j]});
   }
   sort_succs();
   Q total, cur;
