@@ -92,7 +92,7 @@ struct GroundOptions {
   /// much memory its caller's machine has or may use, and a default limit would make the same
   /// call succeed on one machine and fail on another; callers that ground untrusted or large
   /// problems should set it (e.g. to half of the physical memory). For scale: ippc2008
-  /// rectangle-tireworld p15 (13M ground actions) is estimated at 2.68 GB and peaks at 2.66 GB
+  /// rectangle-tireworld p15 (13M ground actions) is estimated at 2.22 GB and peaks at 2.20 GB
   /// resident; GroundStats::estimated_bytes reports the estimate of a grounding that completed.
   /// Values between 1 and 1 MiB are rejected (surely a unit mistake).
   std::size_t memory_limit_bytes = 0;
