@@ -2,10 +2,13 @@
 // reachability, constant folding, relevance analysis, compilation into bit masks.
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cstring>
 #include <iterator>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -37,16 +40,38 @@ GroundingBudgetExceeded::GroundingBudgetExceeded(double limit, std::size_t actio
 
 GroundingBudgetExceeded::GroundingBudgetExceeded(double limit, std::size_t actions, const std::string& prob,
                                                  const std::string& stage)
-    : std::runtime_error(grounding_budget_message(limit, actions, prob, stage)),
-      limit_s(limit),
-      ground_actions(actions),
-      problem(prob) {}
+    : GroundingBudgetExceeded(grounding_budget_message(limit, actions, prob, stage), limit, actions, prob) {}
+
+GroundingBudgetExceeded::GroundingBudgetExceeded(const std::string& message, double limit, std::size_t actions,
+                                                 const std::string& prob)
+    : std::runtime_error(message), limit_s(limit), ground_actions(actions), problem(prob) {}
+
+namespace {
+std::string grounding_memory_message(std::size_t limit, std::size_t estimated, std::size_t actions,
+                                     const std::string& problem, const std::string& stage) {
+  std::ostringstream os;
+  os << "grounding" << (problem.empty() ? "" : " problem " + problem) << " stopped at its memory limit of " << limit
+     << " bytes" << (stage.empty() ? "" : " while " + stage) << ": the ground actions and compiled model were estimated at "
+     << estimated << " bytes after instantiating " << actions
+     << " ground actions; raise the memory limit (GroundOptions.memory_limit_bytes, 0 for none) or simplify the problem";
+  return os.str();
+}
+}  // namespace
+
+GroundingMemoryExceeded::GroundingMemoryExceeded(std::size_t limit, std::size_t estimated, std::size_t actions,
+                                                 const std::string& prob, const std::string& stage_name)
+    : GroundingBudgetExceeded(grounding_memory_message(limit, estimated, actions, prob, stage_name), 0.0, actions, prob),
+      limit_bytes(limit),
+      estimated_bytes(estimated),
+      stage(stage_name) {}
 
 void GroundOptions::validate() const {
   if (state_limit == 0) throw std::invalid_argument("GroundOptions.state_limit must be positive");
   if (!(time_limit_s >= 0)) throw std::invalid_argument("GroundOptions.time_limit_s must be >= 0");
   if (progress && !(progress_interval_s > 0))
     throw std::invalid_argument("GroundOptions.progress_interval_s must be > 0 when progress is set");
+  if (memory_limit_bytes != 0 && memory_limit_bytes < (std::size_t{1} << 20))
+    throw std::invalid_argument("GroundOptions.memory_limit_bytes must be 0 (none) or at least 1 MiB (1048576 bytes)");
   if (costs != CostModel::FromFile && costs != CostModel::Unit)
     throw std::invalid_argument("GroundOptions.costs is not a valid CostModel");
 }
@@ -274,7 +299,9 @@ void ge_merge_leaf(GE& leaf, const GE& c) {
 
 // What ge_and() returns for a conjunction whose leaf parts are merged into @p leaf and whose
 // other (non-empty, non-leaf, non-conjunction) parts are @p rest, in order.
-GE ge_finish(GE leaf, std::vector<GE> rest) {
+// The normalisation of ge_finish()'s leaf part: sorted lists without duplicates, no delete of
+// an added atom.
+void ge_normalize_leaf(GE& leaf) {
   auto dedupe = [](std::vector<std::uint32_t>& v) {
     if (v.size() < 2) return;
     std::sort(v.begin(), v.end());
@@ -293,6 +320,10 @@ GE ge_finish(GE leaf, std::vector<GE> rest) {
     }
     leaf.del.erase(out, leaf.del.end());
   }
+}
+
+GE ge_finish(GE leaf, std::vector<GE> rest) {
+  ge_normalize_leaf(leaf);
   if (rest.empty()) return leaf;
   GE out;
   out.kind = GE::And;
@@ -375,13 +406,68 @@ class AtomTable {
   }
 };
 
+/// A ground action while grounding. Its label is not stored: it is its schema and its argument
+/// objects (GroundModel::Impl::action_label). Its precondition and effect are either a tree
+/// (TreeAction) or, for the common shape of actions with many bindings (a precondition that is a
+/// conjunction of literals, an effect that is one leaf of atom changes and costs), flat: the
+/// tree of such an action takes hundreds of bytes and several heap blocks, the flat one 28 bytes
+/// here plus its atoms in a shared arena. Both are analysed to the same result (the Grounder's
+/// analysis members, which take either).
+///
+/// Flat: a precondition that is a conjunction of literals (pos atoms, then neg atoms) and an
+/// effect that is one leaf (add atoms, then delete atoms); the four lists are consecutive in
+/// Grounder::flat_atoms_ from `index`, and the analyses only ever remove entries, in place. The
+/// leaf's total-cost and reward deltas and its cost are Grounder::costs_[costs] (shared: the
+/// bindings of a schema mostly have the same).
 struct SchemaAction {
-  const Action* action;
-  std::string label;
+  std::uint32_t schema = 0;  // index into the domain's actions
+  std::uint32_t args = 0;    // argument object ids at Grounder::action_args_[args, args + arity)
+  std::uint32_t index = 0;   // flat: its lists in Grounder::flat_atoms_; else into Grounder::trees_
+  std::uint16_t npos = 0, nneg = 0, nadd = 0, ndel = 0;  // flat: the lengths of the lists
+  std::uint32_t costs = 0;   // flat: into Grounder::costs_
+  bool flat = false;
+  bool kept = true;
+  std::uint32_t pos() const { return index; }
+  std::uint32_t neg() const { return index + npos; }
+  std::uint32_t add() const { return index + npos + nneg; }
+  std::uint32_t del() const { return index + npos + nneg + nadd; }
+};
+
+struct TreeAction {
   GF pre;
   GE eff;
-  bool kept = true;
 };
+
+static_assert(sizeof(SchemaAction) <= 28, "a ground action's record while grounding (13M of them on rectangle-tireworld p15)");
+
+/// The cost fields of a flat action's leaf (as GE's).
+struct LeafCosts {
+  double tc = 0, rw = 0, cost = 0;
+};
+
+/// Rough heap footprint of a grounding-phase tree (for the memory budget).
+std::size_t tree_bytes(const GF& f) {
+  std::size_t b = f.ch.capacity() * sizeof(GF);
+  for (const auto& c : f.ch) b += tree_bytes(c);
+  return b;
+}
+std::size_t tree_bytes(const GE& e) {
+  std::size_t b = (e.add.capacity() + e.del.capacity()) * sizeof(std::uint32_t) + e.ch.capacity() * sizeof(GE) +
+                  e.probs.capacity() * sizeof(Q) + tree_bytes(e.cond);
+  for (const auto& c : e.ch) b += tree_bytes(c);
+  return b;
+}
+/// Leaves and non-leaf nodes of an effect tree, and the conditions it holds (to estimate the
+/// compiled size of an action before it is compiled).
+void count_nodes(const GE& e, std::size_t& leaves, std::size_t& inner, std::size_t& conds) {
+  if (e.kind == GE::Leaf) {
+    ++leaves;
+    return;
+  }
+  ++inner;
+  if (e.kind == GE::When) ++conds;
+  for (const auto& c : e.ch) count_nodes(c, leaves, inner, conds);
+}
 
 class Grounder {
  public:
@@ -446,14 +532,108 @@ class Grounder {
 
   // binding stack
   std::vector<std::pair<std::string, std::uint32_t>> binding_;
-  std::string context_;  // "action (label)" for errors
+  std::string context_;  // what is being grounded, for errors (see context())
+  // While a ground action is instantiated: its arguments; context() then names the action,
+  // "action (name arg ...)", built only when an error or the exact arithmetic needs it.
+  const Action* ctx_action_ = nullptr;
+  const std::vector<std::uint32_t>* ctx_args_ = nullptr;
+  mutable std::string ctx_label_;
+  const std::string& context() const {
+    if (!ctx_args_) return context_;
+    ctx_label_.assign("action (");
+    ctx_label_ += ctx_action_->name;
+    for (auto o : *ctx_args_) {
+      ctx_label_ += ' ';
+      ctx_label_ += obj_names_[o];
+    }
+    ctx_label_ += ')';
+    return ctx_label_;
+  }
   SourceLocation context_loc_;
 
   std::vector<SchemaAction> ground_;
+  std::vector<TreeAction> trees_;
+  std::vector<LeafCosts> costs_;  // of the flat actions, each distinct (bit for bit) once
+  std::map<std::array<std::uint64_t, 3>, std::uint32_t> costs_index_;
+  static std::array<std::uint64_t, 3> costs_key(const LeafCosts& c) {
+    std::array<std::uint64_t, 3> key{};
+    std::memcpy(key.data(), &c.tc, 8);
+    std::memcpy(key.data() + 1, &c.rw, 8);
+    std::memcpy(key.data() + 2, &c.cost, 8);
+    return key;
+  }
+  /// The index of @p c in costs_ (added when new; the last one found is remembered, as the
+  /// bindings of a schema mostly ask for the same).
+  std::uint32_t intern_costs(const LeafCosts& c) {
+    const std::array<std::uint64_t, 3> key = costs_key(c);
+    if (last_costs_valid_ && key == last_costs_key_) return last_costs_;
+    auto it = costs_index_.find(key);
+    if (it == costs_index_.end()) {
+      it = costs_index_.emplace(key, static_cast<std::uint32_t>(costs_.size())).first;
+      costs_.push_back(c);
+    }
+    last_costs_valid_ = true;
+    last_costs_key_ = key;
+    last_costs_ = it->second;
+    return it->second;
+  }
+  bool last_costs_valid_ = false;
+  std::array<std::uint64_t, 3> last_costs_key_{};
+  std::uint32_t last_costs_ = 0;
+  std::vector<std::uint32_t> flat_atoms_;   // the lists of the flat actions
+  std::vector<std::uint32_t> action_args_;  // argument object ids of the ground actions
+
+  // Memory budget (GroundOptions::memory_limit_bytes): a running estimate of the bytes of the
+  // grounding-phase actions (records, arenas, trees, atom names) and of the compiled structure
+  // they will need (projected while instantiating, measured while compiling).
+  std::size_t ground_bytes_ = 0;
+  std::size_t projected_bytes_ = 0;
+  void check_memory(std::size_t estimate) const {
+    if (opt_.memory_limit_bytes != 0 && estimate > opt_.memory_limit_bytes)
+      throw GroundingMemoryExceeded(opt_.memory_limit_bytes, estimate, std::max(ground_.size(), instantiated_),
+                                    problem_label(), stage_);
+  }
+  /// Words per state if every atom found so far had a bit (the compiled masks' size).
+  std::size_t words_so_far() const { return std::max<std::size_t>(1, (atom_names_.size() + 63) / 64); }
+  /// Records a ground action that passed instantiation (flat when its shape allows).
+  /// @p pre is moved from unless @p keep_pre.
+  /// @p eff is moved from when the action is kept as a tree.
+  void add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF& pre, bool keep_pre, GE& eff);
+  GE leaf_;                // the effect being instantiated (see ground_schema())
+  std::vector<GE> rest_;
+  static bool literal_conjunction(const GF& f);
+  // The analyses of run() on either representation (the tree ones are the free functions of
+  // the same names; the flat ones give what those give on the tree of a flat action).
+  bool relaxed_true(const SchemaAction& a, const std::vector<char>& reached) const;
+  bool relaxed_adds(const SchemaAction& a, std::vector<char>& reached) const;
+  void collect_changes(const SchemaAction& a, std::vector<char>& added, std::vector<char>& deleted) const;
+  bool mentions_any(const SchemaAction& a, const std::vector<char>& mark) const;  // pre or effect, conditions too
+  bool effect_mentions(const SchemaAction& a, const std::vector<char>& mark) const;  // atom changes only
+  void read_atoms(const SchemaAction& a, std::vector<char>& read) const;
+  /// Folds the precondition; false when it becomes false.
+  bool fold_pre(SchemaAction& a, const std::vector<std::uint8_t>& value);
+  template <class Keep>
+  void fold_effect(SchemaAction& a, const std::vector<std::uint8_t>& value, const Keep& keep);
+  void drop_noop_changes(SchemaAction& a);
+  bool has_atom_changes(const SchemaAction& a) const;
+  double min_cost(const SchemaAction& a) const;
+  void scan_costs(const SchemaAction& a, bool& any_tc, bool& any_rw) const;
+  void set_costs(SchemaAction& a, int mode);  // tree actions (set_flat_costs() does the flat ones)
+  void set_flat_costs(int mode);
+  /// Removes, in place, the entries of the four lists of @p f for which keep(list, atom) is false
+  /// (list: 0 pos, 1 neg, 2 add, 3 del).
+  template <class Keep>
+  void flat_filter(SchemaAction& f, const Keep& keep);
+  bool flat_contains(std::uint32_t begin, std::uint32_t n, std::uint32_t atom) const {
+    for (std::uint32_t i = begin; i < begin + n; ++i)
+      if (flat_atoms_[i] == atom) return true;
+    return false;
+  }
 
   [[noreturn]] void fail(const SourceLocation& loc, const std::string& msg) const {
     SourceLocation l = loc.line > 0 ? loc : context_loc_;
-    throw ParseError(l, msg + (context_.empty() ? std::string() : " (in " + context_ + ")"));
+    const std::string& c = context();
+    throw ParseError(l, msg + (c.empty() ? std::string() : " (in " + c + ")"));
   }
 
   bool is_subtype(const std::string& t, const std::string& super, int depth = 0) const {
@@ -524,6 +704,8 @@ class Grounder {
     if (got != id) return got;
     atom_names_.push_back(atom_name(pred, args));
     atom_init_.push_back(0);
+    // the name, the table entry (slots, key, value) and the per-atom vectors of run()
+    ground_bytes_ += sizeof(std::string) + atom_names_.back().capacity() + 4 * (args.size() + 6) + 16;
     return id;
   }
 
@@ -626,7 +808,7 @@ class Grounder {
   void inst_effect_into(const Effect& e, GE& leaf, std::vector<GE>& rest);
   void inst_when_into(const Effect& e, GF c, GE& leaf, std::vector<GE>& rest);
   double eval_amount(const NumericExpr& x);
-  void ground_schema(const Action& a);
+  void ground_schema(std::uint32_t schema);
 };
 
 void Grounder::setup() {
@@ -857,13 +1039,14 @@ void Grounder::inst_effect_into(const Effect& e, GE& leaf, std::vector<GE>& rest
           fail(e.location, "probabilistic effect with mismatched probabilities and outcomes");
         std::vector<Q> ps;
         Q sum;
+        const std::string ctx = context();
         for (std::size_t i = 0; i < e.children.size(); ++i) {
-          Q p = detail::q_make(e.probabilities[i].num, e.probabilities[i].den, context_);
+          Q p = detail::q_make(e.probabilities[i].num, e.probabilities[i].den, ctx);
           if (p.n < 0) fail(e.location, "negative probability " + detail::q_str(p));
-          sum = detail::q_add(sum, p, context_);
+          sum = detail::q_add(sum, p, ctx);
           ps.push_back(p);
         }
-        if (detail::q_cmp(sum, Q{1, 1}, context_) > 0)
+        if (detail::q_cmp(sum, Q{1, 1}, ctx) > 0)
           fail(e.location, "probabilities sum to " + detail::q_str(sum) + " > 1");
         it = prob_cache_.emplace(&e, std::move(ps)).first;
       }
@@ -955,7 +1138,21 @@ void top_conjuncts(const Condition& c, std::vector<const Condition*>& out) {
   }
 }
 
-void Grounder::ground_schema(const Action& a) {
+// Marks the parameters whose names occur in @p c (as a term anywhere, also where a quantifier
+// rebinds the name: an over-approximation).
+void mark_parameters(const Condition& c, const std::vector<TypedName>& params, std::vector<char>& mentioned) {
+  auto term = [&](const Term& t) {
+    if (!t.is_variable()) return;
+    for (std::size_t i = 0; i < params.size(); ++i)
+      if (params[i].name == t.name) mentioned[i] = 1;
+  };
+  for (const auto& t : c.atom.args) term(t);
+  for (const auto& t : c.terms) term(t);
+  for (const auto& ch : c.children) mark_parameters(ch, params, mentioned);
+}
+
+void Grounder::ground_schema(std::uint32_t schema) {
+  const Action& a = dom_.actions[schema];
   const std::size_t k = a.parameters.size();
   std::vector<const std::vector<std::uint32_t>*> domains(k);
   for (std::size_t i = 0; i < k; ++i) domains[i] = &objects_of(a.parameters[i].types);
@@ -1009,35 +1206,68 @@ void Grounder::ground_schema(const Action& a) {
   // iterative enumeration
   std::vector<std::size_t> pos(k, 0);
   if (!passes(0)) return;
+  // Without static checks every binding whose precondition is not false becomes a ground action:
+  // room for all of them (up to 2^24) saves copying the growing arrays (and faulting their pages
+  // in twice); reserved memory that is never used costs no physical memory.
+  std::size_t expected = 0;
   {
-    // room for every binding the static checks may let through (bounded: a hint only)
+    bool unchecked = true;
+    for (const auto& c : checks) unchecked = unchecked && c.empty();
     std::size_t n = 1;
-    for (const auto* d : domains) n = std::min<std::size_t>(n * std::max<std::size_t>(d->size(), 1), 1u << 16);
-    ground_.reserve(ground_.size() + n);
+    for (const auto* d : domains) n = std::min<std::size_t>(n * d->size(), std::size_t{1} << 24);
+    if (unchecked && n > 1024) {
+      expected = n;
+      ground_.reserve(ground_.size() + n);
+      action_args_.reserve(action_args_.size() + n * k);
+    }
   }
-  const std::string schema_context = context_;
+  bool reserved_flat = false;  // flat_atoms_ reserved after the first flat action
+  // The precondition depends on the first pre_depth parameters only: bindings that differ in
+  // the others only (effect-only parameters) reuse the one instantiated for the last ground
+  // action, which is the same.
+  std::size_t pre_depth = 0;
+  {
+    std::vector<char> mentioned(k, 0);
+    mark_parameters(a.precondition, a.parameters, mentioned);
+    for (std::size_t i = 0; i < k; ++i)
+      if (mentioned[i]) pre_depth = i + 1;
+  }
+  GF pre;
+  bool pre_valid = false;    // pre is that of the last ground action
+  std::size_t changed = 0;   // the lowest parameter bound again since the last ground action
   auto emit = [&] {
-    SchemaAction g;
-    g.action = &a;
-    std::size_t len = a.name.size() + 2;
-    for (auto o : args) len += obj_names_[o].size() + 1;
-    g.label.reserve(len);
-    g.label += '(';
-    g.label += a.name;
-    for (auto o : args) {
-      g.label += ' ';
-      g.label += obj_names_[o];
-    }
-    g.label += ')';
     check_time(256);
-    context_.assign("action ");  // reuses the buffer
-    context_ += g.label;
-    g.pre = inst_cond(a.precondition);
-    if (g.pre.kind != GF::False) {
-      g.eff = inst_effect(a.effect);
-      ground_.push_back(std::move(g));
+    ctx_action_ = &a;
+    ctx_args_ = &args;
+    if (!pre_valid || changed < pre_depth) {
+      pre = inst_cond(a.precondition);
+      pre_valid = true;
     }
-    context_.assign(schema_context);
+    changed = k;
+    if (pre.kind != GF::False) {
+      const bool keep = pre_depth < k;  // the next bindings may reuse it
+      if (!keep) pre_valid = false;
+      // inst_effect() into buffers that keep their capacity from one action to the next
+      leaf_.add.clear();
+      leaf_.del.clear();
+      leaf_.tc = leaf_.rw = leaf_.cost = 0;
+      rest_.clear();
+      inst_effect_into(a.effect, leaf_, rest_);
+      if (rest_.empty()) {
+        ge_normalize_leaf(leaf_);  // as ge_finish()
+        add_action(schema, args, pre, keep, leaf_);
+      } else {
+        GE eff = ge_finish(std::move(leaf_), std::move(rest_));
+        add_action(schema, args, pre, keep, eff);
+      }
+      if (expected > 0 && !reserved_flat && ground_.back().flat) {
+        reserved_flat = true;
+        const SchemaAction& f = ground_.back();
+        const std::size_t atoms = std::size_t{f.npos} + f.nneg + f.nadd + f.ndel;
+        flat_atoms_.reserve(flat_atoms_.size() + expected * atoms);
+      }
+    }
+    ctx_args_ = nullptr;
   };
   if (k == 0) {
     emit();
@@ -1048,6 +1278,7 @@ void Grounder::ground_schema(const Action& a) {
     if (pos[depth] < domains[depth]->size()) {
       std::uint32_t o = (*domains[depth])[pos[depth]++];
       args[depth] = o;
+      changed = std::min(changed, depth);
       binding_.resize(depth);
       binding_.emplace_back(a.parameters[depth].name, o);
       if (!passes(depth + 1)) continue;
@@ -1225,16 +1456,16 @@ bool mentions_add(const GE& e, std::uint32_t atom) {
 // Removes changes the precondition makes no-ops: an unconditional add of an atom the
 // precondition requires (true before, and true after in every outcome since adds win), and an
 // unconditional delete of an atom the precondition forbids when nothing adds it.
-void drop_noop_changes(SchemaAction& a) {
+void drop_noop_changes(const GF& pre, GE& eff) {
   const GE* leaf = nullptr;
-  if (a.eff.kind == GE::Leaf) leaf = &a.eff;
-  else if (a.eff.kind == GE::And && !a.eff.ch.empty() && a.eff.ch[0].kind == GE::Leaf) leaf = &a.eff.ch[0];
+  if (eff.kind == GE::Leaf) leaf = &eff;
+  else if (eff.kind == GE::And && !eff.ch.empty() && eff.ch[0].kind == GE::Leaf) leaf = &eff.ch[0];
   if (!leaf) return;
   std::vector<const GF*> lits;
-  if (a.pre.kind == GF::And) {
-    for (const auto& c : a.pre.ch) lits.push_back(&c);
+  if (pre.kind == GF::And) {
+    for (const auto& c : pre.ch) lits.push_back(&c);
   } else {
-    lits.push_back(&a.pre);
+    lits.push_back(&pre);
   }
   std::vector<std::uint32_t> drop;
   for (const GF* l : lits) {
@@ -1242,15 +1473,15 @@ void drop_noop_changes(SchemaAction& a) {
       drop.push_back(l->atom);
     if (l->kind == GF::Not && l->ch[0].kind == GF::Atom) {
       std::uint32_t p = l->ch[0].atom;
-      if (std::find(leaf->del.begin(), leaf->del.end(), p) != leaf->del.end() && !mentions_add(a.eff, p))
+      if (std::find(leaf->del.begin(), leaf->del.end(), p) != leaf->del.end() && !mentions_add(eff, p))
         drop.push_back(p);
     }
   }
   if (drop.empty()) return;
-  for (auto p : drop) erase_atom_changes(a.eff, p);
+  for (auto p : drop) erase_atom_changes(eff, p);
   std::vector<GE> parts;
-  parts.push_back(std::move(a.eff));
-  a.eff = ge_and(std::move(parts));
+  parts.push_back(std::move(eff));
+  eff = ge_and(std::move(parts));
 }
 
 bool has_atom_changes(const GE& e) {
@@ -1297,6 +1528,253 @@ double min_cost(const GE& e) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Ground actions in either representation
+// ---------------------------------------------------------------------------------------------
+bool Grounder::literal_conjunction(const GF& f) {
+  auto literal = [](const GF& g) {
+    return g.kind == GF::Atom || (g.kind == GF::Not && g.ch[0].kind == GF::Atom);
+  };
+  if (f.kind == GF::True || literal(f)) return true;
+  if (f.kind != GF::And) return false;
+  for (const auto& c : f.ch)
+    if (!literal(c)) return false;
+  return true;
+}
+
+void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>& args, GF& pre, bool keep_pre,
+                          GE& eff) {
+  constexpr std::size_t kIndexMax = std::numeric_limits<std::uint32_t>::max();
+  if (ground_.size() >= kIndexMax || action_args_.size() + args.size() > kIndexMax ||
+      flat_atoms_.size() + 4 * std::size_t{std::numeric_limits<std::uint16_t>::max()} > kIndexMax)
+    throw std::length_error("grounding problem " + problem_label() +
+                            ": more ground actions than 32-bit indices can hold (set GroundOptions.memory_limit_bytes "
+                            "to stop such groundings early)");
+  SchemaAction g;
+  g.schema = schema;
+  g.args = static_cast<std::uint32_t>(action_args_.size());
+  action_args_.insert(action_args_.end(), args.begin(), args.end());
+  const std::size_t W = words_so_far();
+  std::size_t bytes = sizeof(SchemaAction) + args.size() * sizeof(std::uint32_t);
+  std::size_t compiled = sizeof(detail::CAction);
+  constexpr std::size_t kMax = std::numeric_limits<std::uint16_t>::max();
+  std::size_t npos = 0, nneg = 0;
+  auto count_literal = [&](const GF& l) { (l.kind == GF::Atom ? npos : nneg) += 1; };
+  const bool flat = eff.kind == GE::Leaf && literal_conjunction(pre);
+  if (flat) {
+    if (pre.kind == GF::And) {
+      for (const auto& c : pre.ch) count_literal(c);
+    } else if (pre.kind != GF::True) {
+      count_literal(pre);
+    }
+  }
+  if (flat && npos <= kMax && nneg <= kMax && eff.add.size() <= kMax && eff.del.size() <= kMax) {
+    SchemaAction& f = g;
+    f.index = static_cast<std::uint32_t>(flat_atoms_.size());
+    f.npos = static_cast<std::uint16_t>(npos);
+    f.nneg = static_cast<std::uint16_t>(nneg);
+    f.nadd = static_cast<std::uint16_t>(eff.add.size());
+    f.ndel = static_cast<std::uint16_t>(eff.del.size());
+    f.costs = intern_costs(LeafCosts{eff.tc, eff.rw, eff.cost});
+    auto put = [&](bool positive) {
+      auto one = [&](const GF& l) {
+        if ((l.kind == GF::Atom) == positive) flat_atoms_.push_back(positive ? l.atom : l.ch[0].atom);
+      };
+      if (pre.kind == GF::And) {
+        for (const auto& c : pre.ch) one(c);
+      } else if (pre.kind != GF::True) {
+        one(pre);
+      }
+    };
+    put(true);
+    put(false);
+    flat_atoms_.insert(flat_atoms_.end(), eff.add.begin(), eff.add.end());
+    flat_atoms_.insert(flat_atoms_.end(), eff.del.begin(), eff.del.end());
+    // consecutive bindings that differ only in effect parameters have the same precondition,
+    // which the compiled model then holds once (Compiler::cond)
+    bool same_pre = false;
+    if (!ground_.empty() && ground_.back().flat && ground_.back().schema == schema) {
+      const SchemaAction& b = ground_.back();
+      same_pre = b.npos == f.npos && b.nneg == f.nneg &&
+                 std::equal(flat_atoms_.begin() + b.index, flat_atoms_.begin() + b.index + b.npos + b.nneg,
+                            flat_atoms_.begin() + f.index);
+    }
+    g.flat = true;
+    bytes += (npos + nneg + eff.add.size() + eff.del.size()) * sizeof(std::uint32_t);
+    compiled += sizeof(detail::ENode) + 16 * W;
+    if (!same_pre) compiled += sizeof(detail::Cond) + 16 * W;
+  } else {
+    std::size_t leaves = 0, inner = 0, conds = 1;
+    count_nodes(eff, leaves, inner, conds);
+    bytes += sizeof(TreeAction) + tree_bytes(pre) + tree_bytes(eff);
+    compiled += (leaves + inner) * sizeof(detail::ENode) + (leaves + conds) * 16 * W +
+                conds * sizeof(detail::Cond) + (leaves + inner) * (sizeof(std::uint32_t) + sizeof(Q));
+    g.index = static_cast<std::uint32_t>(trees_.size());
+    trees_.push_back(TreeAction{keep_pre ? pre : std::move(pre), std::move(eff)});
+  }
+  ground_.push_back(g);
+  ground_bytes_ += bytes;
+  projected_bytes_ += compiled;
+  check_memory(ground_bytes_ + projected_bytes_);
+}
+
+template <class Keep>
+void Grounder::flat_filter(SchemaAction& f, const Keep& keep) {
+  std::uint32_t r = f.index, w = f.index;
+  std::uint16_t* counts[4] = {&f.npos, &f.nneg, &f.nadd, &f.ndel};
+  for (int list = 0; list < 4; ++list) {
+    const std::uint32_t n = *counts[list];
+    std::uint16_t kept = 0;
+    for (std::uint32_t i = 0; i < n; ++i, ++r) {
+      const std::uint32_t atom = flat_atoms_[r];
+      if (!keep(list, atom)) continue;
+      flat_atoms_[w++] = atom;
+      ++kept;
+    }
+    *counts[list] = kept;
+  }
+}
+
+bool Grounder::relaxed_true(const SchemaAction& a, const std::vector<char>& reached) const {
+  if (!a.flat) return ::riskplan::ppddl::relaxed_true(trees_[a.index].pre, reached);
+  const SchemaAction& f = a;
+  for (std::uint32_t i = f.pos(); i < f.pos() + f.npos; ++i)
+    if (!reached[flat_atoms_[i]]) return false;
+  return true;  // negative literals hold in the relaxation
+}
+
+bool Grounder::relaxed_adds(const SchemaAction& a, std::vector<char>& reached) const {
+  if (!a.flat) return ::riskplan::ppddl::relaxed_adds(trees_[a.index].eff, reached, reached);
+  const SchemaAction& f = a;
+  bool changed = false;
+  for (std::uint32_t i = f.add(); i < f.add() + f.nadd; ++i)
+    if (!reached[flat_atoms_[i]]) reached[flat_atoms_[i]] = 1, changed = true;
+  return changed;
+}
+
+void Grounder::collect_changes(const SchemaAction& a, std::vector<char>& added, std::vector<char>& deleted) const {
+  if (!a.flat) return ::riskplan::ppddl::collect_changes(trees_[a.index].eff, added, deleted);
+  const SchemaAction& f = a;
+  for (std::uint32_t i = f.add(); i < f.add() + f.nadd; ++i) added[flat_atoms_[i]] = 1;
+  for (std::uint32_t i = f.del(); i < f.del() + f.ndel; ++i) deleted[flat_atoms_[i]] = 1;
+}
+
+bool Grounder::mentions_any(const SchemaAction& a, const std::vector<char>& mark) const {
+  if (!a.flat) {
+    const TreeAction& t = trees_[a.index];
+    return ::riskplan::ppddl::mentions_any(t.pre, mark) || ::riskplan::ppddl::mentions_any(t.eff, mark, true);
+  }
+  const SchemaAction& f = a;
+  for (std::uint32_t i = f.pos(); i < f.del() + f.ndel; ++i)
+    if (mark[flat_atoms_[i]]) return true;
+  return false;
+}
+
+bool Grounder::effect_mentions(const SchemaAction& a, const std::vector<char>& mark) const {
+  if (!a.flat) return ::riskplan::ppddl::mentions_any(trees_[a.index].eff, mark, false);
+  const SchemaAction& f = a;
+  for (std::uint32_t i = f.add(); i < f.del() + f.ndel; ++i)
+    if (mark[flat_atoms_[i]]) return true;
+  return false;
+}
+
+void Grounder::read_atoms(const SchemaAction& a, std::vector<char>& read) const {
+  if (!a.flat) {
+    ::riskplan::ppddl::read_atoms(trees_[a.index].pre, read);
+    ::riskplan::ppddl::read_atoms(trees_[a.index].eff, read);
+    return;
+  }
+  const SchemaAction& f = a;  // a leaf reads no atom
+  for (std::uint32_t i = f.pos(); i < f.add(); ++i) read[flat_atoms_[i]] = 1;
+}
+
+bool Grounder::fold_pre(SchemaAction& a, const std::vector<std::uint8_t>& value) {
+  if (!a.flat) {
+    GF& pre = trees_[a.index].pre;
+    pre = fold(pre, value);
+    return pre.kind != GF::False;
+  }
+  SchemaAction& f = a;
+  // the conjunction is false when a literal is; constant true literals are dropped
+  for (std::uint32_t i = f.pos(); i < f.pos() + f.npos; ++i)
+    if (value[flat_atoms_[i]] == 0) return false;
+  for (std::uint32_t i = f.neg(); i < f.neg() + f.nneg; ++i)
+    if (value[flat_atoms_[i]] == 1) return false;
+  flat_filter(f, [&](int list, std::uint32_t atom) { return list >= 2 || value[atom] == 2; });
+  return true;
+}
+
+template <class Keep>
+void Grounder::fold_effect(SchemaAction& a, const std::vector<std::uint8_t>& value, const Keep& keep) {
+  if (!a.flat) {
+    GE& eff = trees_[a.index].eff;
+    eff = ::riskplan::ppddl::fold_effect(eff, value, keep);
+    return;
+  }
+  flat_filter(a, [&](int list, std::uint32_t atom) { return list < 2 || (value[atom] == 2 && keep(atom)); });
+}
+
+void Grounder::drop_noop_changes(SchemaAction& a) {
+  if (!a.flat) {
+    TreeAction& t = trees_[a.index];
+    ::riskplan::ppddl::drop_noop_changes(t.pre, t.eff);
+    return;
+  }
+  // as the tree version: required atoms that are added, forbidden atoms deleted and not added
+  SchemaAction& f = a;
+  bool any = false;
+  for (std::uint32_t i = f.pos(); i < f.pos() + f.npos && !any; ++i)
+    any = flat_contains(f.add(), f.nadd, flat_atoms_[i]);
+  for (std::uint32_t i = f.neg(); i < f.neg() + f.nneg && !any; ++i)
+    any = flat_contains(f.del(), f.ndel, flat_atoms_[i]) && !flat_contains(f.add(), f.nadd, flat_atoms_[i]);
+  if (!any) return;
+  std::vector<std::uint32_t> drop;
+  for (std::uint32_t i = f.pos(); i < f.pos() + f.npos; ++i)
+    if (flat_contains(f.add(), f.nadd, flat_atoms_[i])) drop.push_back(flat_atoms_[i]);
+  for (std::uint32_t i = f.neg(); i < f.neg() + f.nneg; ++i)
+    if (flat_contains(f.del(), f.ndel, flat_atoms_[i]) && !flat_contains(f.add(), f.nadd, flat_atoms_[i]))
+      drop.push_back(flat_atoms_[i]);
+  flat_filter(f, [&](int list, std::uint32_t atom) {
+    return list < 2 || std::find(drop.begin(), drop.end(), atom) == drop.end();
+  });
+  // the lists stay sorted and disjoint; the tree version sums the leaf's deltas into a new leaf
+  const LeafCosts& c = costs_[f.costs];
+  const LeafCosts summed{0.0 + c.tc, 0.0 + c.rw, 0.0 + c.cost};  // differs from c where it holds -0.0
+  if (std::signbit(c.tc) || std::signbit(c.rw) || std::signbit(c.cost)) f.costs = intern_costs(summed);
+}
+
+bool Grounder::has_atom_changes(const SchemaAction& a) const {
+  if (!a.flat) return ::riskplan::ppddl::has_atom_changes(trees_[a.index].eff);
+  const SchemaAction& f = a;
+  return f.nadd + f.ndel > 0;
+}
+
+double Grounder::min_cost(const SchemaAction& a) const {
+  return a.flat ? costs_[a.costs].cost : ::riskplan::ppddl::min_cost(trees_[a.index].eff);
+}
+
+void Grounder::scan_costs(const SchemaAction& a, bool& any_tc, bool& any_rw) const {
+  if (!a.flat) return ::riskplan::ppddl::scan_costs(trees_[a.index].eff, any_tc, any_rw);
+  any_tc |= costs_[a.costs].tc != 0;
+  any_rw |= costs_[a.costs].rw != 0;
+}
+
+void Grounder::set_costs(SchemaAction& a, int mode) {
+  if (!a.flat) ::riskplan::ppddl::set_costs(trees_[a.index].eff, mode);
+}
+
+void Grounder::set_flat_costs(int mode) {
+  // the shared entries change in place (entries with equal contents afterwards would be
+  // interchangeable), and the index follows
+  costs_index_.clear();
+  last_costs_valid_ = false;
+  for (std::uint32_t i = 0; i < costs_.size(); ++i) {
+    LeafCosts& c = costs_[i];
+    c.cost = mode == 1 ? c.tc : (mode == 2 ? -c.rw : 0.0);
+    costs_index_.emplace(costs_key(c), i);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Compilation
 // ---------------------------------------------------------------------------------------------
 class Compiler {
@@ -1305,19 +1783,18 @@ class Compiler {
 
   std::uint32_t cond(const GF& f) {
     detail::Cond c;
-    c.mask_off = static_cast<std::uint32_t>(m_.masks.size());
-    m_.masks.resize(m_.masks.size() + 2 * m_.W, 0);
+    scratch_.assign(2 * m_.W, 0);
     if (f.kind == GF::False) {
       c.always_false = true;
     } else if (f.kind != GF::True) {
       std::vector<const GF*> rest;
       auto literal = [&](const GF& g) {
         if (g.kind == GF::Atom) {
-          set_bit(c.mask_off, bit_[g.atom]);
+          set_bit(scratch_.data(), bit_[g.atom]);
           return true;
         }
         if (g.kind == GF::Not && g.ch[0].kind == GF::Atom) {
-          set_bit(c.mask_off + static_cast<std::uint32_t>(m_.W), bit_[g.ch[0].atom]);
+          set_bit(scratch_.data() + m_.W, bit_[g.ch[0].atom]);
           return true;
         }
         return false;
@@ -1328,9 +1805,6 @@ class Compiler {
       } else if (!literal(f)) {
         rest.push_back(&f);
       }
-      // a literal both required and forbidden
-      for (std::size_t w = 0; w < m_.W; ++w)
-        if (m_.masks[c.mask_off + w] & m_.masks[c.mask_off + m_.W + w]) c.always_false = true;
       if (rest.size() == 1) {
         c.formula = static_cast<std::int32_t>(formula(*rest[0]));
       } else if (rest.size() > 1) {
@@ -1339,8 +1813,40 @@ class Compiler {
         c.formula = static_cast<std::int32_t>(node(detail::FNode::And, 0, kids));
       }
     }
-    m_.conds.push_back(c);
-    return static_cast<std::uint32_t>(m_.conds.size() - 1);
+    return finish_cond(c);
+  }
+
+  /// The condition "all of @p pos and none of @p neg" (atom ids), as cond() compiles it.
+  std::uint32_t literal_cond(const std::uint32_t* pos, std::size_t npos, const std::uint32_t* neg, std::size_t nneg) {
+    detail::Cond c;
+    scratch_.assign(2 * m_.W, 0);
+    for (std::size_t i = 0; i < npos; ++i) set_bit(scratch_.data(), bit_[pos[i]]);
+    for (std::size_t i = 0; i < nneg; ++i) set_bit(scratch_.data() + m_.W, bit_[neg[i]]);
+    return finish_cond(c);
+  }
+
+  /// A leaf adding @p add and deleting @p del (atom ids), of cost @p cost, as effect() compiles it.
+  std::uint32_t leaf(const std::uint32_t* add, std::size_t nadd, const std::uint32_t* del, std::size_t ndel,
+                     double cost) {
+    detail::ENode n;
+    n.kind = detail::ENode::Leaf;
+    n.mask_off = static_cast<std::uint32_t>(m_.masks.size());
+    m_.masks.resize(m_.masks.size() + 2 * m_.W, 0);
+    std::uint64_t* m = m_.masks.data() + n.mask_off;
+    for (std::size_t i = 0; i < nadd; ++i) set_bit(m, bit_[add[i]]);
+    for (std::size_t i = 0; i < ndel; ++i) set_bit(m + m_.W, bit_[del[i]]);
+    n.cost = cost;
+    m_.enodes.push_back(n);
+    return static_cast<std::uint32_t>(m_.enodes.size() - 1);
+  }
+
+  /// Bytes of the compiled structure so far (for the memory budget).
+  std::size_t bytes() const {
+    return m_.masks.size() * sizeof(std::uint64_t) + m_.conds.size() * sizeof(detail::Cond) +
+           m_.fnodes.size() * sizeof(detail::FNode) + m_.fchildren.size() * sizeof(std::uint32_t) +
+           m_.enodes.size() * sizeof(detail::ENode) + m_.echildren.size() * sizeof(std::uint32_t) +
+           (m_.eprobs.size() + m_.remainders.size()) * sizeof(Q) + m_.actions.size() * sizeof(detail::CAction) +
+           slots_.size() * sizeof(std::uint32_t);
   }
 
   std::uint32_t effect(const GE& e) {
@@ -1379,7 +1885,10 @@ class Compiler {
           m_.eprobs.push_back(p);
           if (e.kind == GE::Prob) sum = detail::q_add(sum, p, "compile");
         }
-        if (e.kind == GE::Prob) n.remainder = detail::q_sub(Q{1, 1}, sum, "compile");
+        if (e.kind == GE::Prob) {
+          n.cond = static_cast<std::uint32_t>(m_.remainders.size());
+          m_.remainders.push_back(detail::q_sub(Q{1, 1}, sum, "compile"));
+        }
         break;
       }
     }
@@ -1391,9 +1900,65 @@ class Compiler {
   GroundModel::Impl& m_;
   const std::vector<std::int32_t>& bit_;
 
-  void set_bit(std::uint32_t off, std::int32_t b) {
+  std::vector<std::uint64_t> scratch_;  // the masks of the condition being compiled
+  // Conditions without a formula are shared: open addressing on their masks, cond indices
+  // (kFree: empty); a precondition shared by the many bindings of effect-only parameters is
+  // held once.
+  static constexpr std::uint32_t kFree = ~std::uint32_t{0};
+  std::vector<std::uint32_t> slots_;
+  std::size_t shared_ = 0;  // conditions in slots_
+
+  static void set_bit(std::uint64_t* m, std::int32_t b) {
     if (b < 0) throw std::logic_error("grounding: atom without a state bit in a compiled condition");
-    m_.masks[off + static_cast<std::uint32_t>(b) / 64] |= std::uint64_t{1} << (static_cast<std::uint32_t>(b) % 64);
+    m[static_cast<std::uint32_t>(b) / 64] |= std::uint64_t{1} << (static_cast<std::uint32_t>(b) % 64);
+  }
+  void set_bit(std::uint32_t off, std::int32_t b) { set_bit(m_.masks.data() + off, b); }
+
+  std::size_t hash_masks(const std::uint64_t* w) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (std::size_t i = 0; i < 2 * m_.W; ++i) {
+      h = (h ^ w[i]) * 0xBF58476D1CE4E5B9ull;
+      h ^= h >> 29;
+    }
+    return static_cast<std::size_t>(h);
+  }
+  bool same_masks(const detail::Cond& c, const std::uint64_t* w) const {
+    return std::equal(w, w + 2 * m_.W, m_.masks.begin() + c.mask_off);
+  }
+
+  /// Adds @p c with the masks in scratch_ (a literal both required and forbidden makes it always
+  /// false), or returns the equal condition compiled before.
+  std::uint32_t finish_cond(detail::Cond c) {
+    const std::uint64_t* w = scratch_.data();
+    for (std::size_t i = 0; i < m_.W; ++i)
+      if (w[i] & w[m_.W + i]) c.always_false = true;
+    const bool share = c.formula < 0 && !c.always_false;
+    std::size_t slot = 0;
+    if (share) {
+      if ((shared_ + 1) * 2 > slots_.size()) {
+        slots_.assign(std::max<std::size_t>(64, 2 * slots_.size()), kFree);
+        const std::size_t mask = slots_.size() - 1;
+        for (std::uint32_t i = 0; i < m_.conds.size(); ++i) {
+          const detail::Cond& o = m_.conds[i];
+          if (o.formula >= 0 || o.always_false) continue;
+          std::size_t h = hash_masks(m_.masks.data() + o.mask_off) & mask;
+          while (slots_[h] != kFree) h = (h + 1) & mask;
+          slots_[h] = i;
+        }
+      }
+      const std::size_t mask = slots_.size() - 1;
+      for (slot = hash_masks(w) & mask; slots_[slot] != kFree; slot = (slot + 1) & mask)
+        if (same_masks(m_.conds[slots_[slot]], w)) return slots_[slot];
+    }
+    c.mask_off = static_cast<std::uint32_t>(m_.masks.size());
+    m_.masks.insert(m_.masks.end(), scratch_.begin(), scratch_.end());
+    m_.conds.push_back(c);
+    const auto id = static_cast<std::uint32_t>(m_.conds.size() - 1);
+    if (share) {
+      slots_[slot] = id;
+      ++shared_;
+    }
+    return id;
   }
 
   std::uint32_t node(detail::FNode::Kind k, std::uint32_t atom, const std::vector<std::uint32_t>& kids) {
@@ -1431,7 +1996,7 @@ class Compiler {
 std::unique_ptr<GroundModel::Impl> Grounder::run() {
   next_report_s_ = opt_.progress_interval_s;
   setup();
-  for (const auto& a : dom_.actions) ground_schema(a);
+  for (std::uint32_t a = 0; a < dom_.actions.size(); ++a) ground_schema(a);
   context_ = "the goal";
   context_loc_ = prob_.goal.location;
   GF goal = inst_cond(prob_.goal);
@@ -1447,19 +2012,25 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
     changed = false;
     for (std::size_t i = 0; i < ground_.size(); ++i) {
       if (!applicable[i]) {
-        if (!relaxed_true(ground_[i].pre, reached)) continue;
+        if (!relaxed_true(ground_[i], reached)) continue;
         applicable[i] = 1;
         changed = true;
       }
-      changed |= relaxed_adds(ground_[i].eff, reached, reached);
+      changed |= relaxed_adds(ground_[i], reached);
     }
   }
   instantiated_ = ground_.size();
-  std::vector<SchemaAction> acts;
-  acts.reserve(ground_.size());
-  for (std::size_t i = 0; i < ground_.size(); ++i)
-    if (applicable[i]) acts.push_back(std::move(ground_[i]));
-  ground_.clear();
+  // the applicable actions, in order (in place; the trees of the others are freed)
+  std::vector<SchemaAction>& acts = ground_;
+  {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < acts.size(); ++i) {
+      if (applicable[i]) acts[n++] = acts[i];
+      else if (!acts[i].flat) trees_[acts[i].index] = TreeAction{};
+    }
+    acts.resize(n);
+  }
+  std::vector<char>().swap(applicable);
 
   auto impl = std::make_unique<GroundModel::Impl>();
   impl->options = opt_;
@@ -1471,7 +2042,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   int mode = 0;
   if (opt_.costs == CostModel::FromFile) {
     bool any_tc = false, any_rw = false;
-    for (const auto& a : acts) scan_costs(a.eff, any_tc, any_rw);
+    for (const auto& a : acts) scan_costs(a, any_tc, any_rw);
     if (prob_.metric.kind == Metric::Kind::MinimizeTotalCost && any_tc) mode = 1;
     else if (any_rw) mode = 2;
     else if (any_tc) mode = 1;
@@ -1479,7 +2050,8 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   st.unit_costs = mode == 0;
   st.total_cost_costs = mode == 1;
   st.reward_costs = mode == 2;
-  for (auto& a : acts) set_costs(a.eff, mode);
+  for (auto& a : acts) set_costs(a, mode);
+  set_flat_costs(mode);
 
   // constants, folding and relevance to a fixpoint
   stage_ = "folding constants and analysing relevance";
@@ -1494,7 +2066,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
     value_before = value;
     std::vector<char> added(n_atoms, 0), deleted(n_atoms, 0);
     for (const auto& a : acts)
-      if (a.kept) collect_changes(a.eff, added, deleted);
+      if (a.kept) collect_changes(a, added, deleted);
     bool changed = false;
     for (std::size_t i = 0; i < n_atoms; ++i) {
       if (value[i] != 2) continue;
@@ -1518,28 +2090,26 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
       goal = fold(goal, value);
       for (auto& a : acts) {
         if (!a.kept) continue;
-        if (!mentions_any(a.pre, fresh) && !mentions_any(a.eff, fresh, true)) {
+        if (!mentions_any(a, fresh)) {
           if (round == 0) drop_noop_changes(a);
           continue;
         }
-        a.pre = fold(a.pre, value);
-        if (a.pre.kind == GF::False) {
+        if (!fold_pre(a, value)) {
           a.kept = false;
           changed = true;
           continue;
         }
-        a.eff = fold_effect(a.eff, value, keep);
+        fold_effect(a, value, keep);
         drop_noop_changes(a);
       }
     }
     refold = false;
     if (opt_.relevance_analysis) {
       std::vector<char> read(n_atoms, 0);
-      read_atoms(goal, read);
+      ::riskplan::ppddl::read_atoms(goal, read);
       for (const auto& a : acts) {
         if (!a.kept) continue;
-        read_atoms(a.pre, read);
-        read_atoms(a.eff, read);
+        read_atoms(a, read);
       }
       bool dropped_atoms = false;
       std::vector<char> dropped(n_atoms, 0);
@@ -1547,10 +2117,10 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
         if (relevant[i] && !read[i]) relevant[i] = 0, dropped[i] = 1, dropped_atoms = true;
       for (auto& a : acts) {
         if (!a.kept) continue;
-        if (dropped_atoms && mentions_any(a.eff, dropped, false)) a.eff = fold_effect(a.eff, value, keep);
+        if (dropped_atoms && effect_mentions(a, dropped)) fold_effect(a, value, keep);
         // an action that cannot change the relevant state and never has a negative cost is a
         // self-loop no optimal policy needs
-        if (!has_atom_changes(a.eff) && min_cost(a.eff) >= 0) {
+        if (!has_atom_changes(a) && min_cost(a) >= 0) {
           a.kept = false;
           changed = true;
         }
@@ -1579,29 +2149,68 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   st.relevant_atoms = impl->atom_names.size();
   impl->W = std::max<std::size_t>(1, (impl->atom_names.size() + 63) / 64);
 
+  stage_ = "compiling the model";
+  impl->base_cost = mode == 0 ? 1.0 : 0.0;
   Compiler comp(*impl, bit);
   impl->goal = comp.cond(goal);
+  {
+    // (reserving the effect nodes and masks as well made the peak resident size larger: 3.04
+    // instead of 2.68 GB on ippc2008 rectangle-tireworld p15)
+    std::size_t n = 0;
+    for (const auto& a : acts) n += a.kept ? 1 : 0;
+    impl->actions.reserve(n);
+  }
+  std::size_t args_end = 0;  // the kept actions' arguments, moved to the front of action_args_
+  std::size_t compiled = 0;
   for (auto& a : acts) {
     if (!a.kept) continue;
-    detail::CAction c;
-    c.label = std::move(a.label);
-    c.pre = comp.cond(a.pre);
-    c.effect = comp.effect(a.eff);
-    c.simple = impl->enodes[c.effect].kind == detail::ENode::Leaf;
-    c.deterministic = !impl->has_prob(c.effect);
-    if (!c.deterministic) {
-      const detail::ENode& root = impl->enodes[c.effect];
-      if (!impl->has_when(c.effect)) c.independent = static_cast<std::int32_t>(c.effect);
-      else if (root.kind == detail::ENode::When && !impl->has_when(impl->echildren[root.begin]))
-        c.independent = static_cast<std::int32_t>(impl->echildren[root.begin]);
+    if (++compiled % 4096 == 0) {
+      check_time();
+      check_memory(ground_bytes_ + comp.bytes());
     }
-    c.base_cost = mode == 0 ? 1.0 : 0.0;
-    c.min_cost = c.base_cost + min_cost(a.eff);
+    detail::CAction c;
+    c.schema = a.schema;
+    if (a.flat) {
+      const SchemaAction& f = a;
+      const std::uint32_t* at = flat_atoms_.data();
+      c.pre = comp.literal_cond(at + f.pos(), f.npos, at + f.neg(), f.nneg);
+      c.effect = comp.leaf(at + f.add(), f.nadd, at + f.del(), f.ndel, costs_[f.costs].cost);
+      c.simple = true;
+      c.deterministic = true;
+    } else {
+      TreeAction& t = trees_[a.index];
+      c.pre = comp.cond(t.pre);
+      c.effect = comp.effect(t.eff);
+      c.simple = impl->enodes[c.effect].kind == detail::ENode::Leaf;
+      c.deterministic = !impl->has_prob(c.effect);
+      if (!c.deterministic) {
+        const detail::ENode& root = impl->enodes[c.effect];
+        if (!impl->has_when(c.effect)) c.independent = static_cast<std::int32_t>(c.effect);
+        else if (root.kind == detail::ENode::When && !impl->has_when(impl->echildren[root.begin]))
+          c.independent = static_cast<std::int32_t>(impl->echildren[root.begin]);
+      }
+    }
+    c.min_cost = impl->base_cost + min_cost(a);
+    if (!a.flat) trees_[a.index] = TreeAction{};  // compiled: no longer needed
     if (c.min_cost < 0) st.negative_costs = true;
     if (impl->conds[c.pre].always_false) continue;
-    impl->actions.push_back(std::move(c));
+    const std::size_t arity = dom_.actions[a.schema].parameters.size();
+    std::copy(action_args_.begin() + a.args, action_args_.begin() + a.args + arity, action_args_.begin() + args_end);
+    c.args = static_cast<std::uint32_t>(args_end);
+    args_end += arity;
+    impl->actions.push_back(c);
   }
+  st.estimated_bytes = ground_bytes_ + comp.bytes();
+  check_memory(st.estimated_bytes);
   st.relevant_actions = impl->actions.size();
+  action_args_.resize(args_end);
+  if (args_end < action_args_.capacity() / 2) action_args_.shrink_to_fit();
+  impl->action_args = std::move(action_args_);
+  impl->object_names = obj_names_;
+  for (const auto& a : dom_.actions) {
+    impl->schema_names.push_back(a.name);
+    impl->schema_arity.push_back(static_cast<std::uint32_t>(a.parameters.size()));
+  }
   impl->initial_words.assign(impl->W, 0);
   for (std::size_t i = 0; i < n_atoms; ++i)
     if (atom_init_[i] && bit[i] >= 0)
