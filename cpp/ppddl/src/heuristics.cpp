@@ -437,7 +437,7 @@ class RelaxedTask {
         // what always happens), and the search's joint outcomes with a rare part are rare.
         double pmax = 0;
         if (likely_ratio_ > 0) {
-          if (!root) pmax = detail::q_to_double(e.remainder);
+          if (!root) pmax = detail::q_to_double(m_.remainders[e.cond]);
           for (std::uint32_t i = 0; i < e.count; ++i) pmax = std::max(pmax, detail::q_to_double(m_.eprobs[e.begin + i]));
         }
         for (std::uint32_t i = 0; i < e.count; ++i)
