@@ -26,6 +26,9 @@ def _add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--state-limit", type=int, default=2_000_000, metavar="N",
                    help="largest reachable state space built explicitly (default: 2000000)")
     p.add_argument("--epsilon", type=float, default=1e-9, help="bound on the error of reported values")
+    p.add_argument("--memory-limit", type=float, default=0.0, metavar="GIB",
+                   help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
+                        "an error naming the problem")
     p.add_argument("--time-limit", type=float, default=0.0, metavar="S",
                    help="wall-clock budget of each heuristic search in seconds (default 0: none); grounding "
                         "gets the same budget, except with --method explicit")
@@ -74,6 +77,9 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--costs", choices=["file", "unit"], default="file")
     g.add_argument("--state-limit", type=int, default=2_000_000, metavar="N")
     g.add_argument("--no-relevance", action="store_true", help="keep atoms and actions nothing reads")
+    g.add_argument("--memory-limit", type=float, default=0.0, metavar="GIB",
+                   help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
+                        "an error naming the problem")
     g.add_argument("--json", action="store_true")
     mp = sub.add_parser("map", help="sonar survey of a scenario's scene into an occupancy map (.bt/.ot)")
     mp.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
@@ -148,9 +154,16 @@ def _grounding_budget(a) -> float:
     return 0.0 if a.method == "explicit" else max(float(a.time_limit), 0.0)
 
 
+def _memory_budget(a) -> int:
+    """--memory-limit (GiB) in bytes for load()."""
+    if not (a.memory_limit >= 0.0):
+        raise ValueError(f"--memory-limit must be >= 0 GiB (0: none), got {a.memory_limit}")
+    return int(round(a.memory_limit * 2**30))
+
+
 def _cmd_solve(a) -> int:
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit, progress=_stderr_progress,
-                   time_limit=_grounding_budget(a))
+                   time_limit=_grounding_budget(a), memory_limit=_memory_budget(a))
     r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
               method=a.method, epsilon=a.epsilon, time_limit=a.time_limit, anytime=not a.no_anytime,
               expansion_limit=a.expansion_limit, rollouts=a.rollouts, horizon=a.horizon, seed=a.seed,
@@ -212,7 +225,7 @@ def _cmd_sweep(a) -> int:
     if a.gammas is None and a.samples is None:
         raise ValueError("sweep needs --gammas G... or --samples N")
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit, progress=_stderr_progress,
-                   time_limit=_grounding_budget(a))
+                   time_limit=_grounding_budget(a), memory_limit=_memory_budget(a))
     r = sweep(problem, a.gammas, samples=a.samples, gamma_range=tuple(a.gamma_range), seed=a.seed,
               dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon, time_limit=a.time_limit,
               progress=_stderr_progress)
@@ -252,7 +265,8 @@ def _cmd_sweep(a) -> int:
 
 def _cmd_ground(a) -> int:
     t0 = time.perf_counter()
-    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, relevance=not a.no_relevance)
+    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, relevance=not a.no_relevance,
+                   memory_limit=_memory_budget(a))
     m = problem.mdp()
     s = problem.stats
     out = {

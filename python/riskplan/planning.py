@@ -240,6 +240,7 @@ def load(
     state_limit: int = 2_000_000,
     relevance: bool = True,
     time_limit: float = 0.0,
+    memory_limit: int = 0,
     progress: Optional[Callable[[str], None]] = None,
 ) -> Problem:
     """Read one domain and one problem from PPDDL files and ground them.
@@ -257,6 +258,10 @@ def load(
         Drop atoms and actions that nothing reads (exact; off only for testing).
     time_limit : float
         Wall-clock budget of grounding in seconds (0: none).
+    memory_limit : int
+        Budget of grounding in bytes (0: none), checked against a running estimate of what the
+        ground actions and the compiled model take (``stats.estimated_bytes`` after a
+        grounding); at least 1 MiB when set.
     progress : callable, optional
         Called with one line of text about once a second while grounding runs (the stage and
         the ground actions so far), never for a grounding that ends sooner. An exception it
@@ -267,7 +272,8 @@ def load(
     riskplan.ParseError
         With ``file``, ``line``, ``column`` and ``reason`` attributes.
     riskplan.GroundingBudgetExceeded
-        When grounding takes longer than ``time_limit`` (the message names the problem).
+        When grounding takes longer than ``time_limit`` or its estimate exceeds ``memory_limit``
+        (the message names the problem and the stage).
     """
     if isinstance(files, (str, os.PathLike)):
         files = [files]
@@ -284,6 +290,7 @@ def load(
     if not (float(time_limit) >= 0.0):
         raise ValueError(f"time_limit must be >= 0 seconds (0: none), got {time_limit}")
     g.time_limit_s = float(time_limit)
+    g.memory_limit_bytes = _count("memory_limit", memory_limit)
     if progress is not None:
         g.progress = _ground_progress(progress)
     options.ground = g

@@ -172,3 +172,20 @@ def test_likely_ratio_sets_the_replanners_determinization(shared_data):
     assert est["0"]["expected_cost"] > 5 * est["0.5"]["expected_cost"]
     bad = run("solve", p04, "--likely-ratio", "2", check=False)
     assert bad.returncode == 2 and bad.stderr.strip().splitlines()[-1].endswith("likely_ratio must lie in [0, 1], got 2.0")
+
+
+def test_memory_limit_bounds_grounding(shared_data):
+    # rectangle-tireworld p13 grounds 817k actions (about 160 MB estimated): 4 MiB stops it with
+    # one line naming the problem and the limit; 0.5 GiB does not; a negative limit is refused.
+    rt = shared_data / "ippc" / "ippc2008-rectangle-tireworld"
+    files = [rt / "domain.pddl", rt / "p13-x30-y30-h8-v8-u100-s13.pddl"]
+    for cmd in (["solve", *files], ["ground", *files]):
+        p = run(*cmd, "--memory-limit", str(4 / 1024), check=False)
+        assert p.returncode == 2
+        err = [line for line in p.stderr.splitlines() if "warning" not in line]
+        assert len(err) == 1 and "grounding problem 'rect-30-30-8-8-13'" in err[0], p.stderr
+        assert f"memory limit of {4 << 20} bytes" in err[0]
+    d = json.loads(run("ground", *files, "--memory-limit", "0.5", "--json").stdout)
+    assert d["ground_actions"] == 816844
+    bad = run("ground", *files, "--memory-limit", "-1", check=False)
+    assert bad.returncode == 2 and "--memory-limit must be >= 0 GiB" in bad.stderr
