@@ -15,6 +15,11 @@ Figures, all measured in one invocation on this machine:
   exponential utility) on large ground IPPC models: of the whole solve (every transition the
   solver touched, over all its time) and of its Bellman-sweep kernel alone
   (``SolveResult.sweep_updates / sweep_seconds``).
+* ``replan``: the determinization-replanning policy (the runs' policy where a stopped search's
+  incumbent misses the goal) with the likely outcomes first (``likely_ratio`` 0.5, the default)
+  against all outcomes at once (0, the baseline), on IPPC problems stopped after 100
+  expansions: 200 (full run: 1000) seeded runs each, with the ratios of expected cost and CPU
+  time.
 * ``storm``: the same minimum-expected-cost query on the same exported DRN models in Storm
   (stormpy, optional: ``pip install stormpy``), with its default (unsound) value iteration and
   with its sound methods (``stormpy.environments.sound()``; riskplan's values carry an error
@@ -360,6 +365,50 @@ def bench_storm(models: list, repeats: int) -> Optional[list]:
     return rows
 
 
+#: The replanner comparison's problems (bench_replan); the full run adds REPLAN_MODELS_FULL.
+REPLAN_MODELS = [("ippc2008-boxworld", "p04-b10-c10-dc0-fc0-dr0-gr1.pddl"),
+                 ("ippc2008-boxworld", "p08-b15-c10-dc0-fc0-dr0-gr1.pddl"),
+                 ("ippc2006-random", "p12.pddl"), ("ippc2006-random", "p15.pddl"),
+                 ("ippc2006-blocksworld", "p08.pddl"), ("ippc2006-zenotravel", "p05.pddl"),
+                 ("ippc2006-elevators", "p15.pddl"), ("ippc2008-ex-blocksworld", "p08.pddl")]
+#: All outcomes at once take about 45 s on ippc2008 blocksworld p10 (1000 runs, under 1 s first).
+REPLAN_MODELS_FULL = [("ippc2008-blocksworld", "p10.pddl")]
+
+
+def bench_replan(data: pathlib.Path, runs: int, full: bool = False) -> list:
+    """The replanner's policy with likely outcomes first (ratio 0.5) and with all outcomes (0).
+
+    Each problem is loaded afresh for each ratio, stopped after 100 expansions (a deterministic
+    stop) and estimated by ``runs`` seeded runs with no incumbent time limit, so the figures are
+    the same on any machine except the times."""
+    tasks = {(f, pn): files for f, pn, files in _ippc_tasks(data)}
+    rows = []
+    for folder, pname in REPLAN_MODELS + (REPLAN_MODELS_FULL if full else []):
+        files = tasks.get((folder, pname))
+        if files is None:
+            continue
+        row = {"model": f"{folder}/{pname}"}
+        for ratio, key in ((0.0, "all"), (0.5, "likely")):
+            _progress(f"replan {folder}/{pname} likely_ratio {ratio} ...")
+            p = load(files)
+            c0 = time.process_time()
+            r = solve(p, 1.0, expansion_limit=100, rollouts=runs, incumbent_time_limit=0, likely_ratio=ratio)
+            cpu = time.process_time() - c0
+            e = r.estimate
+            row[key] = {"status": r.status, "policy": e.policy if e else None,
+                        "goal_probability": e.goal_probability if e else None,
+                        "expected_cost": e.expected_cost if e else None,
+                        "expected_cost_ci": list(e.expected_cost_ci) if e else None,
+                        "runs": e.runs if e else 0, "solve_cpu_s": cpu}
+        a, b = row["all"], row["likely"]
+        same = a["policy"] == b["policy"] == "replan"
+        row["cost_ratio_all_over_likely"] = (a["expected_cost"] / b["expected_cost"]
+                                             if same and b["expected_cost"] else None)
+        row["cpu_ratio_all_over_likely"] = a["solve_cpu_s"] / b["solve_cpu_s"] if b["solve_cpu_s"] > 0 else None
+        rows.append(row)
+    return rows
+
+
 def run(quick: bool = False, data: Optional[str] = None, corpus: bool = True) -> dict:
     d = pathlib.Path(data) if data else _default_data()
     if not (d / "seed-ppddl").is_dir():
@@ -374,6 +423,7 @@ def run(quick: bool = False, data: Optional[str] = None, corpus: bool = True) ->
     out["throughput"] = bench_throughput(models, 1 if quick else 3)
     storm = bench_storm(models, 1 if quick else 3)
     out["storm"] = storm if storm is not None else "stormpy not installed (pip install stormpy)"
+    out["replan"] = bench_replan(d, 200 if quick else 1000, full=not quick)
     if corpus:
         out["corpus"] = bench_corpus(d, time_limit_s=2.0 if quick else 10.0)
         out["corpus_counts"] = corpus_counts(out["corpus"])
@@ -410,6 +460,25 @@ def _print_human(res: dict) -> None:
                      if r.get("storm_sound_s") is not None else "")
             print(f"{r['model']:<50} storm {r['storm_s'] * 1e3:9.2f} ms  riskplan {r['riskplan_s'] * 1e3:9.2f} ms  "
                   f"ratio {r['storm_over_riskplan']:6.2f}  |diff| {r['abs_difference']:.2e}{sound}")
+    if "replan" in res:
+        print("\n== determinization replanning: likely outcomes first (ratio 0.5) against all outcomes (0) ==")
+        print("(stopped after 100 expansions; seeded runs; E[cost] with its 95% interval; CPU: the solve, its 100-expansion search included, and its runs)")
+        print(f"{'model':<52} {'ratio':>5} {'policy':<7} {'P(goal)':>7} {'E[cost]':>9} {'interval':>19} {'CPU s':>7}"
+              f"  {'E all/likely':>12} {'CPU all/likely':>14}")
+        for r in res["replan"]:
+            for key, ratio in (("all", 0.0), ("likely", 0.5)):
+                x = r[key]
+                ci = x["expected_cost_ci"]
+                ci_s = f"[{ci[0]:.4g}, {ci[1]:.4g}]" if ci else ""
+                tail = ""
+                if key == "likely":
+                    cr, tr = r["cost_ratio_all_over_likely"], r["cpu_ratio_all_over_likely"]
+                    tail = f"  {cr:12.2f}" if cr is not None else f"  {'-':>12}"
+                    tail += f" {tr:14.2f}" if tr is not None else ""
+                gp = f"{x['goal_probability']:7.3g}" if x["goal_probability"] is not None else f"{'-':>7}"
+                ec = f"{x['expected_cost']:9.4g}" if x["expected_cost"] is not None else f"{'-':>9}"
+                print(f"{r['model'] if key == 'all' else '':<52} {ratio:5.1f} {str(x['policy']):<7} {gp} {ec} "
+                      f"{ci_s:>19} {x['solve_cpu_s']:7.2f}{tail}")
     if "corpus" in res:
         _print_corpus(res["corpus"])
 
