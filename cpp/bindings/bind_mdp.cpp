@@ -91,6 +91,8 @@ void bind_mdp(py::module_& m) {
                      "at an estimated stop, estimate determinization replanning where the greedy incumbent's nominal path misses the goal")
       .def_readwrite("replan_expansion_limit", &SearchOptions::replan_expansion_limit,
                      "states one replanning search may expand before the run takes the greedy action")
+      .def_readwrite("replan_symmetry", &SearchOptions::replan_symmetry,
+                     "replanning searches keep one state per orbit of interchangeable objects")
       .def_readwrite("replan_likely_ratio", &SearchOptions::replan_likely_ratio,
                      "in [0, 1]: replanning searches first use only the outcomes at least this likely relative to their "
                      "action's most likely state-changing outcome, all outcomes where that finds no plan (0: all at once)")
@@ -123,6 +125,8 @@ void bind_mdp(py::module_& m) {
       .def_readonly("replans_failed", &RolloutEstimate::replans_failed)
       .def_readonly("replan_joins", &RolloutEstimate::replan_joins,
                     "replanning searches that ended on a state of a plan found before (and follow its rest)")
+      .def_readonly("replan_symmetric_skips", &RolloutEstimate::replan_symmetric_skips,
+                    "successors the replanning searches left out as symmetric to a state they had")
       .def_readonly("replan_fallbacks", &RolloutEstimate::replan_fallbacks,
                     "replanning searches whose likely-outcome phase found no plan (the all-outcome one was searched)")
       .def_readonly("replan_resumes", &RolloutEstimate::replan_resumes,

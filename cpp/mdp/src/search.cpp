@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "detail.hpp"
 #include "riskplan/mdp/build.hpp"
@@ -1015,6 +1016,17 @@ struct Replanner {
   Guide likely_own;
   Guide* likely = nullptr;
   std::size_t fallbacks = 0;  // plan searches whose likely-outcome phase found no plan
+  /// One state per orbit in a plan search (ImplicitModel::canonical_key;
+  /// SearchOptions::replan_symmetry), and the successors left out as symmetric to one seen.
+  bool symmetry = true;
+  std::size_t symmetric_skips = 0;
+  std::unordered_set<std::string> orbits;
+  std::vector<std::uint64_t> keybuf;
+  /// Whether a state symmetric to @p x was seen in this search (records x's orbit otherwise).
+  bool orbit_seen(StateId x) {
+    if (!symmetry || !model.canonical_key(x, keybuf)) return false;
+    return !orbits.emplace(reinterpret_cast<const char*>(keybuf.data()), keybuf.size() * sizeof(std::uint64_t)).second;
+  }
   static constexpr std::int32_t kUnknown = -1, kNoPlan = -2, kGaveUp = -3, kTimedOut = -4;
   struct Step {
     StateId s;
@@ -1136,6 +1148,8 @@ struct Replanner {
       std::uint32_t action;
     };
     std::vector<GNode> g{{s, ~std::uint32_t{0}, 0}};
+    orbits.clear();
+    orbit_seen(s);
     // Lazy search (as Fast Downward's): the open lists hold (node, action) pairs with the node's
     // heuristic value; a pair's successors are computed only when it is taken out, and each new
     // successor is evaluated then (one heuristic evaluation per state generated, and no successor
@@ -1217,9 +1231,14 @@ struct Replanner {
           if (o.target != from) pmax = std::max(pmax, o.probability);
       for (const auto& o : succ) {
         if (!(o.probability > 0) || o.probability < ratio * pmax || seen(o.target)) continue;
+        const bool ends = model.is_goal(o.target) || on_a_plan(o.target);  // a goal, or a plan's rest to one
+        if (!ends && orbit_seen(o.target)) {  // symmetric to a state this search has: the same continuations
+          ++symmetric_skips;
+          continue;
+        }
         g.push_back({o.target, pr.node, pr.action});
         const auto j = static_cast<std::uint32_t>(g.size() - 1);
-        if (model.is_goal(o.target) || on_a_plan(o.target)) {  // a goal, or a plan's rest to one
+        if (ends) {
           goal_node = j;
           break;
         }
@@ -1300,6 +1319,7 @@ void put_replan_figures(const Replanner& R, RolloutEstimate& est) {
   est.replan_resumes = R.plan_resumes;
   est.replan_joins = R.joins;
   est.replan_fallbacks = R.fallbacks;
+  est.replan_symmetric_skips = R.symmetric_skips;
 }
 
 /// "; N replanning searches (...), M expansions" for a result's message.
@@ -1640,6 +1660,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
           const Heuristic& hr = so.replan_heuristic ? *so.replan_heuristic : S.h;
           replanner = std::make_unique<Replanner>(S, hr, so.replan_expansion_limit, so.replan_likely_ratio,
                                                   so.replan_likely_heuristic ? so.replan_likely_heuristic : &hr);
+          replanner->symmetry = so.replan_symmetry;
           const auto until = share(2);
           std::int32_t plan0;
           try {
@@ -2019,6 +2040,7 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   est.policy = "replan";
   Replanner R(S, h, so.replan_expansion_limit, so.replan_likely_ratio,
               so.replan_likely_heuristic ? so.replan_likely_heuristic : &h);
+  R.symmetry = so.replan_symmetry;
   summarize(S, simulate(S, R, s0, so.rollouts, [&](std::size_t run) { return run_stream(so.seed, run); },
                         S.incumbent_timed, S.incumbent_deadline),
             est);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ground_internal.hpp"
+#include "symmetry.hpp"
 #include "riskplan/ppddl/ground.hpp"
 
 namespace riskplan::ppddl {
@@ -2225,6 +2226,7 @@ std::unique_ptr<GroundModel> ground(const Domain& domain, const Problem& problem
   auto t0 = std::chrono::steady_clock::now();
   Grounder g(domain, problem, options);
   auto impl = g.run();
+  impl->symmetry_classes = detail::interchangeable_objects(domain, problem);
   impl->stats.grounding_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return std::make_unique<GroundModel>(std::move(impl));

@@ -103,6 +103,20 @@ struct GroundModel::Impl {
   std::vector<std::uint32_t> action_args;      // arena of argument object ids (CAction::args)
   /// "(name arg1 arg2 ...)" of action @p a.
   std::string action_label(std::size_t a) const;
+  // Symmetry (symmetry.cpp): the classes of interchangeable objects (detail::
+  // interchangeable_objects) and, built on first use, per object its class (~0: none) and the
+  // state atoms naming it with their patterns (the atom with the object written "*").
+  std::vector<std::vector<std::string>> symmetry_classes;
+  bool symmetry_built = false, symmetry_active = false;
+  std::vector<std::uint32_t> object_class;
+  struct SymAtom {
+    std::uint32_t bit, pattern;
+  };
+  std::vector<std::uint32_t> sym_atoms_begin;
+  std::vector<SymAtom> sym_atoms;
+  std::vector<std::uint32_t> class_objects_begin, class_objects;  // active classes' objects
+  void build_symmetry();
+  bool canonical_key(mdp::StateId s, std::vector<std::uint64_t>& key);
   std::uint32_t goal = 0;  // index into conds
   std::vector<std::uint64_t> initial_words;
 

@@ -44,6 +44,15 @@ class ImplicitModel {
   virtual std::string state_label(StateId s) = 0;
   /// Number of states discovered so far.
   virtual std::size_t num_states() const = 0;
+  /// A key of @p s that is equal for two states exactly when some automorphism of the model
+  /// (a renaming of interchangeable objects, say) maps one onto the other, so that a search for
+  /// a continuation to the goal needs only one state of each orbit; false (the default, @p key
+  /// unspecified) where the model knows no symmetry.
+  virtual bool canonical_key(StateId s, std::vector<std::uint64_t>& key) {
+    (void)s;
+    (void)key;
+    return false;
+  }
 };
 
 /// A lower bound on the expected cost-to-go of a state (an admissible heuristic).

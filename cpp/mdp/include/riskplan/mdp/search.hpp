@@ -157,6 +157,11 @@ struct SearchOptions {
   /// relaxation of that determinization, e.g. ppddl::GroundModel::replan_heuristic(ratio));
   /// null: replan_heuristic. Not owned.
   const Heuristic* replan_likely_heuristic = nullptr;
+  /// A replanning search keeps one state of each orbit (ImplicitModel::canonical_key: states
+  /// that a renaming of interchangeable objects maps onto each other have the same
+  /// continuations, so a plan exists from one exactly when from the other); the plan is still
+  /// made of the model's own states and actions.
+  bool replan_symmetry = true;
   /// Called from the searching thread about every progress_interval_s of wall-clock time while
   /// the search grows and verifies its envelope (never for a search that ends sooner); null:
   /// never. It changes nothing in the search. An exception it throws aborts the search and
@@ -231,6 +236,9 @@ struct RolloutEstimate {
   /// Replanning searches whose likely-outcome phase (SearchOptions::replan_likely_ratio) found no
   /// plan, so that the all-outcome determinization was searched too.
   std::size_t replan_fallbacks = 0;
+  /// Successors the replanning searches left out as symmetric to a state they had
+  /// (SearchOptions::replan_symmetry).
+  std::size_t replan_symmetric_skips = 0;
   bool time_limited = false;       ///< incumbent_time_limit_s stopped the runs early
   bool state_limited = false;      ///< state_limit stopped the on-the-fly expansion (runs so far kept)
   double goal_probability = std::numeric_limits<double>::quiet_NaN();

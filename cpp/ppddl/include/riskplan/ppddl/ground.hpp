@@ -165,6 +165,15 @@ class GroundModel : public mdp::ImplicitModel {
   std::string action_label(mdp::StateId s, std::size_t a) override;
   std::string state_label(mdp::StateId s) override;
   std::size_t num_states() const override;
+  /// The orbit key of @p s under permutations of interchangeable objects
+  /// (interchangeable_objects()): its atoms that name no such object, and per class the sorted
+  /// multiset of its objects' profiles (each object's true atoms with the object written "*").
+  /// False (no key) when the task has no interchangeable objects.
+  bool canonical_key(mdp::StateId s, std::vector<std::uint64_t>& key) override;
+  /// Classes of problem objects that any permutation within a class maps the task onto itself
+  /// (see detail::interchangeable_objects: one type, named in neither the domain nor the goal,
+  /// the same initial facts), e.g. ippc2008 schedule's packets.
+  const std::vector<std::vector<std::string>>& interchangeable_objects() const;
   /// The label of action @p a of @p s where the applicable actions of s are already known (every
   /// state an explicit build or a search expanded): a read only, safe to call from several
   /// threads while nothing else uses the model. @throws std::logic_error where they are not.
