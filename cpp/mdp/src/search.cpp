@@ -103,6 +103,9 @@ struct Search {
   std::vector<double> sbound;
   /// The budgets (time_limit_s, expansion_limit) apply; off once the search stopped (rollouts).
   bool stop_checks = true;
+  /// Off while the initial state is generated (outside search()'s handler of Stopped): that
+  /// expansion always completes, even when time_spent_s has used up the limit already.
+  bool time_checks = true;
   /// After a stop: the end of SearchOptions::incumbent_time_limit_s, when it is set.
   bool incumbent_timed = false;
   std::chrono::steady_clock::time_point incumbent_deadline{};
@@ -215,7 +218,7 @@ struct Search {
       return;
     }
     if (so.progress) report_progress();
-    if (!(so.time_limit_s > 0)) return;
+    if (!(so.time_limit_s > 0) || !time_checks) return;
     if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() <= so.time_limit_s) return;
     throw Stopped{kByTime};
   }
@@ -1827,6 +1830,7 @@ void SearchOptions::validate() const {
   if (!(epsilon > 0)) throw std::invalid_argument("SearchOptions.epsilon must be > 0");
   if (state_limit == 0) throw std::invalid_argument("SearchOptions.state_limit must be > 0");
   if (!(time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.time_limit_s must be >= 0");
+  if (!(time_spent_s >= 0)) throw std::invalid_argument("SearchOptions.time_spent_s must be >= 0");
   if (rollouts > 0 && rollout_horizon == 0)
     throw std::invalid_argument("SearchOptions.rollout_horizon must be > 0 when SearchOptions.rollouts > 0");
   if (!(incumbent_time_limit_s >= 0)) throw std::invalid_argument("SearchOptions.incumbent_time_limit_s must be >= 0");
@@ -1850,11 +1854,15 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
   SolveOptions opt = opt_in;
   opt.find_min_gamma = false;
   Search S(model, h, opt, so);
+  // The caller's setup counts against time_limit_s (SearchOptions::time_spent_s).
+  S.started -= std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(so.time_spent_s));
   const StateId s0 = model.initial_state();
   S.root = s0;
   S.next_progress = S.started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                     std::chrono::duration<double>(so.progress_interval_s));
+  S.time_checks = false;
   S.generate(s0);
+  S.time_checks = true;
   const double eps = so.epsilon * S.scale();
   std::mt19937_64 rng(so.seed);
   SearchResult out;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <cctype>
 #include <cstdint>
 #include <limits>
@@ -1024,7 +1025,9 @@ class CachedHeuristic final : public mdp::SuccessorBoundHeuristic {
 /// replanner's preferred actions, mdp::PreferredActionsHeuristic).
 class CachedPreferredHeuristic final : public mdp::PreferredActionsHeuristic {
  public:
-  explicit CachedPreferredHeuristic(std::shared_ptr<Evaluator> eval) : eval_(std::move(eval)) {}
+  /// @p make builds the evaluator, on the first evaluation (a model of 13M ground actions takes
+  /// seconds to relax, which a replanner that is never used should not pay).
+  explicit CachedPreferredHeuristic(std::function<std::shared_ptr<Evaluator>()> make) : make_(std::move(make)) {}
 
   double value(mdp::StateId s) override { return entry(s).h; }
 
@@ -1041,12 +1044,14 @@ class CachedPreferredHeuristic final : public mdp::PreferredActionsHeuristic {
     bool known = false;
     std::size_t off = 0, count = 0;  // into preferred_
   };
+  std::function<std::shared_ptr<Evaluator>()> make_;
   std::shared_ptr<Evaluator> eval_;
   std::vector<Entry> cache_;
   std::vector<std::uint32_t> preferred_, scratch_;
 
   const Entry& entry(mdp::StateId s) {
     if (s < cache_.size() && cache_[s].known) return cache_[s];
+    if (!eval_) eval_ = make_();
     const double h = eval_->ff_with_preferred(s, scratch_);  // throws for unknown states
     if (s >= cache_.size()) cache_.resize(static_cast<std::size_t>(s) + 1);
     Entry& e = cache_[s];
@@ -1085,19 +1090,23 @@ mdp::Heuristic GroundModel::replan_heuristic(double likely_ratio) {
     throw std::invalid_argument("replan_heuristic: likely_ratio must lie in [0, 1], got " + std::to_string(likely_ratio));
   Impl& m = *impl_;
   m.ensure_initialized();
-  std::shared_ptr<RelaxedTask> task;
-  if (likely_ratio > 0) {
-    if (!m.relaxed_likely || m.relaxed_likely_ratio != likely_ratio) {
-      m.relaxed_likely = std::make_shared<RelaxedTask>(m, likely_ratio);
-      m.relaxed_likely_ratio = likely_ratio;
+  // The relaxation is built on the first evaluation (the planner sets the replanner's guides
+  // before every anytime search, and most searches never replan).
+  auto make = [&m, likely_ratio]() {
+    std::shared_ptr<RelaxedTask> task;
+    if (likely_ratio > 0) {
+      if (!m.relaxed_likely || m.relaxed_likely_ratio != likely_ratio) {
+        m.relaxed_likely = std::make_shared<RelaxedTask>(m, likely_ratio);
+        m.relaxed_likely_ratio = likely_ratio;
+      }
+      task = m.relaxed_likely;
+    } else {
+      if (!m.relaxed) m.relaxed = std::make_shared<RelaxedTask>(m);
+      task = m.relaxed;
     }
-    task = m.relaxed_likely;
-  } else {
-    if (!m.relaxed) m.relaxed = std::make_shared<RelaxedTask>(m);
-    task = m.relaxed;
-  }
-  auto eval = std::make_shared<Evaluator>(task, m, HeuristicKind::FF, 1.0, true);
-  return mdp::PreferredHeuristic{std::make_shared<CachedPreferredHeuristic>(std::move(eval))};
+    return std::make_shared<Evaluator>(task, m, HeuristicKind::FF, 1.0, true);
+  };
+  return mdp::PreferredHeuristic{std::make_shared<CachedPreferredHeuristic>(std::move(make))};
 }
 
 }  // namespace riskplan::ppddl

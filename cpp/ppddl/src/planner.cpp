@@ -422,6 +422,9 @@ PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
     // likely-outcome phase by FF on that determinization's relaxation.
     impl_->set_replan_guides(search_options);
   }
+  // The time limit covers the heuristic's construction too (relaxing ippc2008
+  // rectangle-tireworld p15's 13M ground actions takes 3 s).
+  search_options.time_spent_s += seconds_since(t0);
   const mdp::SearchResult r = mdp::search(*impl_->model, hit->second, so, search_options);
   impl_->last_search_lower = r.lower_values;
   copy_search_figures(r, out);

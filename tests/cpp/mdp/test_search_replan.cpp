@@ -510,3 +510,20 @@ TEST(ReplanBasePolicy, StageSharesHoldInsideALookaheadDecision) {
   EXPECT_FALSE(r.estimate.greedy_nominal_reaches_goal);
   EXPECT_NE(r.message.find("a quarter of incumbent_time_limit_s used up"), std::string::npos) << r.message;
 }
+
+// SearchOptions::time_spent_s counts a caller's setup against the time limit: with all of it
+// spent, the search stops at its first check, and the error still names the limit as given.
+TEST(SearchBudget, TimeSpentBeforeTheSearchCounts) {
+  SearchOptions so;
+  so.time_limit_s = 0.05;
+  so.time_spent_s = 0.05;
+  try {
+    search_lanes(200000, so);
+    FAIL() << "expected SearchBudgetExceeded";
+  } catch (const SearchBudgetExceeded& e) {
+    EXPECT_EQ(e.limit_s, 0.05);
+    EXPECT_LT(e.states_expanded, 10000u);  // stopped at once, not after 0.05 s of search
+  }
+  so.time_spent_s = -1;
+  EXPECT_THROW(search_lanes(5, so), std::invalid_argument);
+}

@@ -169,7 +169,11 @@ struct SearchOptions {
   /// long search).
   std::function<void(const SearchProgress&)> progress;
   double progress_interval_s = 1.0;  ///< must be > 0 when progress is set
-  /// Throws std::invalid_argument naming the field (epsilon, state_limit, time_limit_s,
+  /// Seconds of time_limit_s already spent before search() was called (>= 0): a caller's setup,
+  /// such as the Planner building the heuristic (3 s on ippc2008 rectangle-tireworld p15), so
+  /// that the limit covers the whole solve. Progress reports count from that earlier start.
+  double time_spent_s = 0.0;
+  /// Throws std::invalid_argument naming the field (epsilon, state_limit, time_limit_s, time_spent_s,
   /// rollout_horizon, incumbent_time_limit_s, replan_expansion_limit, replan_likely_ratio,
   /// progress_interval_s).
   void validate() const;
