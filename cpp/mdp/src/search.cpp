@@ -1066,11 +1066,19 @@ struct Replanner {
   // The preferred actions of the state hv_preferred() was last called on.
   std::vector<std::uint32_t> prefbuf;
 
-  /// @p h guides the all-outcome phase; with @p ratio > 0 a likely-outcome phase comes first,
-  /// guided by @p hl (null or &h: h).
-  Replanner(Search& s, const Heuristic& h, std::size_t lim, double ratio = 0, const Heuristic* hl = nullptr)
-      : S(s), model(s.model), limit(lim), all(h), likely_ratio(ratio), likely_own(hl ? *hl : h) {
-    if (ratio > 0) likely = hl && hl != &h ? &likely_own : &all;
+  /// @p h guides the all-outcome phase; the rest comes from @p so: replan_expansion_limit,
+  /// replan_symmetry and, with replan_likely_ratio > 0, a likely-outcome phase first, guided by
+  /// replan_likely_heuristic (null: h).
+  Replanner(Search& s, const Heuristic& h, const SearchOptions& so)
+      : S(s),
+        model(s.model),
+        limit(so.replan_expansion_limit),
+        all(h),
+        likely_ratio(so.replan_likely_ratio),
+        likely_own(so.replan_likely_heuristic ? *so.replan_likely_heuristic : h),
+        symmetry(so.replan_symmetry) {
+    const Heuristic* hl = so.replan_likely_heuristic;
+    if (likely_ratio > 0) likely = hl && hl != &h ? &likely_own : &all;
   }
 
   /// hv(g, s), and the preferred actions of s in prefbuf (g.pref must be set).
@@ -1328,7 +1336,7 @@ void put_replan_figures(const Replanner& R, RolloutEstimate& est) {
 /// "; N replanning searches (...), M expansions" for a result's message.
 void describe_replans(std::ostream& m, const RolloutEstimate& e) {
   m << "; " << e.replans << " replanning searches (" << e.replans_failed << " gave up, " << e.replan_joins
-    << " joined a plan found before, " << e.replan_fallbacks << " needed unlikely outcomes; " << e.replan_resumes
+    << " joined a plan found before, " << e.replan_fallbacks << " searched all outcomes; " << e.replan_resumes
     << " off-plan steps resumed a known plan), " << e.replan_expansions << " expansions";
 }
 
@@ -1661,9 +1669,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
         est.greedy_nominal_reaches_goal = greedy_nominal_reaches_goal(S, s0, timed, share(4));
         if (!est.greedy_nominal_reaches_goal) {
           const Heuristic& hr = so.replan_heuristic ? *so.replan_heuristic : S.h;
-          replanner = std::make_unique<Replanner>(S, hr, so.replan_expansion_limit, so.replan_likely_ratio,
-                                                  so.replan_likely_heuristic ? so.replan_likely_heuristic : &hr);
-          replanner->symmetry = so.replan_symmetry;
+          replanner = std::make_unique<Replanner>(S, hr, so);
           const auto until = share(2);
           std::int32_t plan0;
           try {
@@ -2046,9 +2052,7 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   est.seed = so.seed;
   est.confidence = 0.95;
   est.policy = "replan";
-  Replanner R(S, h, so.replan_expansion_limit, so.replan_likely_ratio,
-              so.replan_likely_heuristic ? so.replan_likely_heuristic : &h);
-  R.symmetry = so.replan_symmetry;
+  Replanner R(S, h, so);
   summarize(S, simulate(S, R, s0, so.rollouts, [&](std::size_t run) { return run_stream(so.seed, run); },
                         S.incumbent_timed, S.incumbent_deadline),
             est);

@@ -177,7 +177,7 @@ TEST(PlannerReplan, LikelyOutcomeGuideAndPolicy) {
   EXPECT_EQ(likely.estimate.replan_fallbacks, 0u);
   ASSERT_EQ(likely.plan.size(), 3u);
   EXPECT_EQ(likely.plan.front(), "(walk s a)");
-  EXPECT_NE(likely.message.find("0 needed unlikely outcomes"), std::string::npos) << likely.message;
+  EXPECT_NE(likely.message.find("0 searched all outcomes"), std::string::npos) << likely.message;
   o.search.replan_likely_ratio = 0;
   const auto all = Planner(sources(), o).solve(1.0);
   ASSERT_EQ(all.estimate.goal_runs, 2000u);
