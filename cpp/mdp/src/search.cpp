@@ -113,8 +113,17 @@ struct Search {
   /// the state is dead), recorded for the anytime rollouts.
   std::vector<std::uint8_t> relaxed_dead;
 
+  /// A lower bound on the cost-to-go of every non-goal state (cost units): the model's cheapest
+  /// transition (ImplicitModel::min_transition_cost), where positive. A placeholder is never
+  /// below it, so that a choice into a goal is not tied with choices into states whose heuristic
+  /// is not computed yet (ippc2008 rectangle-tireworld p15: the 3,600 teleports of its dead
+  /// state, each successor one LM-cut evaluation on 13M actions before the one into the goal
+  /// was tried).
+  double step_floor = 0;
+
   Search(ImplicitModel& m, const Heuristic& hh, const SolveOptions& o, const SearchOptions& s)
       : model(m), h(hh), opt(o), so(s), log_mode(o.gamma < 1.0), lambda(o.gamma < 1.0 ? -std::log(o.gamma) : 1.0) {
+    step_floor = std::max(0.0, m.min_transition_cost());
     if (const auto* b = hh.target<BoundedHeuristic>()) bounded = b->impl.get();
     // The per-state arrays are indexed by model StateId, and a model searched before (a sweep's
     // earlier gammas) numbers its states far beyond what one search generates: without a
@@ -344,7 +353,7 @@ struct Search {
     const double fl = n.goal || !so.lower_floor || s >= so.lower_floor->size() ? std::numeric_limits<double>::quiet_NaN()
                                                                                : (*so.lower_floor)[s];
     n.evaluated = n.goal || !lazy;
-    n.h = n.goal ? 0.0 : lazy ? std::min(bound, opt.dead_end_penalty) : heuristic(s);
+    n.h = n.goal ? 0.0 : lazy ? std::min(step_floor > 0 ? std::max(bound, step_floor) : bound, opt.dead_end_penalty) : heuristic(s);
     if (!std::isnan(fl)) n.h = std::max(n.h, std::min(fl, opt.dead_end_penalty));
     set_val(s, scale() * n.h);
     if (!n.goal && s < reach.size() && reach[s] == 2) make_dead_end(s);

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -96,6 +97,7 @@ struct GroundModel::Impl {
   std::vector<detail::Q> remainders;  // of Prob nodes (ENode::cond)
   std::vector<detail::CAction> actions;
   double base_cost = 0;  // added to every outcome of every action (1 with unit costs)
+  double min_action_cost = std::numeric_limits<double>::quiet_NaN();  // GroundModel::min_transition_cost, once computed
   // what action labels are made of
   std::vector<std::string> schema_names;       // action schemas, as the domain spells them
   std::vector<std::uint32_t> schema_arity;     // their parameter counts

@@ -1,6 +1,8 @@
 // GroundModel: state interning, applicable actions, exact successor distributions.
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -546,6 +548,15 @@ std::string GroundModel::state_label(mdp::StateId s) {
 
 std::size_t GroundModel::num_states() const { return impl_->goal_flag.size(); }
 const GroundStats& GroundModel::stats() const { return impl_->stats; }
+double GroundModel::min_transition_cost() {
+  Impl& m = *impl_;
+  if (std::isnan(m.min_action_cost)) {
+    double c = std::numeric_limits<double>::infinity();
+    for (const auto& a : m.actions) c = std::min(c, a.min_cost);
+    m.min_action_cost = m.actions.empty() ? 0.0 : c;
+  }
+  return m.min_action_cost;
+}
 const GroundOptions& GroundModel::options() const { return impl_->options; }
 std::vector<std::string> GroundModel::constant_true_atoms() const { return impl_->constant_true; }
 const std::vector<std::string>& GroundModel::atom_names() const { return impl_->atom_names; }

@@ -361,3 +361,47 @@ TEST(Search, LowerFloorFromAnEarlierSearch) {
 }
 
 }  // namespace
+
+namespace {
+/// A DiscoveryView that declares a lower bound on every transition's cost.
+class FlooredView : public View {
+ public:
+  FlooredView(const ExplicitMdp& m, double floor) : View(m), floor_(floor) {}
+  double min_transition_cost() override { return floor_; }
+
+ private:
+  double floor_;
+};
+}  // namespace
+
+TEST(Search, CheapestStepBoundsUnevaluatedStates) {
+  // A fan: from the start, 40 unit-cost deterministic moves into states that need 5 more, and
+  // one last move straight into the goal. Every move gets the lazy placeholder h(start) - 1 = 0,
+  // so without a floor all 41 choices tie at Q = 1 and the search evaluates the heuristic of
+  // fan states until it reaches the goal's move; with the model's cheapest step (1) as the
+  // floor of a non-goal state, the goal's move is strictly best at once.
+  constexpr int kFan = 40;
+  std::vector<S> st(kFan + 2);
+  const StateId goal = kFan + 1;
+  for (int k = 0; k < kFan; ++k) st[0].choices.push_back({{static_cast<StateId>(k + 1), 1.0, 1.0}});
+  st[0].choices.push_back({{goal, 1.0, 1.0}});
+  for (int k = 1; k <= kFan; ++k) st[k].choices.push_back({{goal, 1.0, 5.0}});
+  st[goal].goal = true;
+  const auto m = make(st);
+  for (double floor : {0.0, 1.0}) {
+    FlooredView v(m, floor);
+    int calls = 0;
+    Heuristic h = [&](StateId s) {
+      ++calls;
+      return v.original(s) == 0 ? 1.0 : 5.0;  // exact
+    };
+    SolveOptions o;
+    o.find_min_gamma = false;
+    const auto r = search(v, h, o, SearchOptions{});
+    ASSERT_TRUE(r.feasible);
+    EXPECT_DOUBLE_EQ(r.upper_bound, 1.0);
+    EXPECT_DOUBLE_EQ(r.lower_bound, 1.0);
+    if (floor > 0) EXPECT_LE(calls, 2) << "the floor leaves the fan unevaluated";
+    else EXPECT_GT(calls, kFan / 2) << "the test model must tie the moves without a floor";
+  }
+}

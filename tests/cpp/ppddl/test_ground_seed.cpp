@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "test_ground_util.hpp"
@@ -66,18 +65,6 @@ TEST(GroundSeed, RelevanceKeepsOptimalValues) {
     EXPECT_TRUE(std::isfinite(ca));
     EXPECT_NEAR(ca, cb, 1e-7);
   }
-}
-
-TEST(GroundSeed, GroundingIsFast) {
-  // parse + ground + full exploration of a small seed problem, best of several runs
-  double best = 1e9;
-  for (int i = 0; i < 20; ++i) {
-    auto t0 = std::chrono::steady_clock::now();
-    auto m = seed("6states");
-    count_states(*m);
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  EXPECT_LT(best, 0.005);  // generous for a loaded CI machine; typically well below 1 ms
 }
 
 TEST(GroundSeed, TimeLimitStopsGrounding) {

@@ -194,6 +194,35 @@ TEST(GroundSemantics, RewardsGiveOutcomeDependentCosts) {
   for (const auto& [k, v] : dist(*u, "(go)")) EXPECT_DOUBLE_EQ(v.second, 1.0) << k;
 }
 
+TEST(GroundSemantics, MinTransitionCostIsTheCheapestOutcome) {
+  // go: 3, or 3 - 1 = 2 on its 1/4 branch; pay: 4, or 5 where (a) holds. A search bounds
+  // unevaluated states by the cheapest (mdp::ImplicitModel::min_transition_cost).
+  const std::string d = domain_with("(a) (b) (c)",
+                                    "(:action go :precondition (not (a)) :effect (and (a) (decrease (reward) 3) "
+                                    "(probabilistic 1/4 (and (b) (increase (reward) 1)))))"
+                                    " (:action pay :effect (and (c) (decrease (reward) 4) (when (a) (decrease (reward) 1))))");
+  auto m = ground_text(d, problem_with("", "(and (a) (b) (c))"));
+  EXPECT_DOUBLE_EQ(m->min_transition_cost(), 2.0);
+  // Every outcome of the explored model costs at least that, and one costs exactly that.
+  const auto ex = testing::explore(*m);
+  double cheapest = 1e300;
+  for (const auto& state : ex.actions)
+    for (const auto& outcomes : state)
+      for (const auto& o : outcomes) {
+        EXPECT_GE(o.cost, 2.0);
+        cheapest = std::min(cheapest, o.cost);
+      }
+  EXPECT_DOUBLE_EQ(cheapest, 2.0);
+  GroundOptions unit;
+  unit.costs = CostModel::Unit;
+  EXPECT_DOUBLE_EQ(ground_text(d, problem_with("", "(and (a) (b) (c))"), unit)->min_transition_cost(), 1.0);
+  // A reward larger than the cost: negative.
+  auto r = ground_text(domain_with("(a) (b)", "(:action go :precondition (not (a)) :effect (and (a) (decrease (reward) 3) "
+                                              "(probabilistic 1/4 (and (b) (increase (reward) 5)))))"),
+                       problem_with("", "(and (a) (b))"));
+  EXPECT_DOUBLE_EQ(r->min_transition_cost(), -2.0);
+}
+
 TEST(GroundSemantics, SameSuccessorDifferentCostsStaySeparate) {
   auto m = ground_text(domain_with("(a)", "(:action go :effect (and (a) (probabilistic 1/2 (decrease (reward) 1) 1/2 (decrease (reward) 5))))"),
                        problem_with("", "(a)"));

@@ -53,6 +53,11 @@ class ImplicitModel {
     (void)key;
     return false;
   }
+  /// A lower bound on the cost of every transition of the model (the default, 0, is what a
+  /// search of a model without negative costs may always assume). A search bounds the
+  /// cost-to-go of a non-goal state from below by it where the heuristic is not computed yet:
+  /// every run from that state takes at least one more step.
+  virtual double min_transition_cost() { return 0; }
 };
 
 /// A lower bound on the expected cost-to-go of a state (an admissible heuristic).

@@ -170,6 +170,9 @@ class GroundModel : public mdp::ImplicitModel {
   /// multiset of its objects' profiles (each object's true atoms with the object written "*").
   /// False (no key) when the task has no interchangeable objects.
   bool canonical_key(mdp::StateId s, std::vector<std::uint64_t>& key) override;
+  /// The cheapest outcome cost of any ground action (negative where rewards can exceed costs),
+  /// computed on the first call.
+  double min_transition_cost() override;
   /// Classes of problem objects that any permutation within a class maps the task onto itself
   /// (see detail::interchangeable_objects: one type, named in neither the domain nor the goal,
   /// the same initial facts), e.g. ippc2008 schedule's packets.
