@@ -719,12 +719,38 @@ struct Search {
     return hpure[s];
   }
 
-  /// The lookahead's value of successor @p t (internal units).
+  /// The lookahead's value of successor @p t (internal units): its value at the stop where it
+  /// was expanded then, else the largest of its value at the stop (generated then), h and the
+  /// cheapest step (step_floor).
   double look_value(StateId t) {
     if (nodes[t].goal) return 0.0;
     if (was_frozen(t)) return vstop[t];  // expanded at the stop: its value then is >= h
-    const double hv = scale() * pure_h(t);
-    return t < vstop.size() && nodes[t].status != 0 ? std::max(vstop[t], hv) : hv;
+    return std::max(look_floor(t), scale() * pure_h(t));
+  }
+  /// A lower bound on look_value(t) that computes no heuristic: the same terms without h
+  /// (h itself where it is known already).
+  double look_floor(StateId t) const {
+    if (nodes[t].goal) return 0.0;
+    if (was_frozen(t)) return vstop[t];
+    double v = scale() * std::min(step_floor, opt.dead_end_penalty);
+    if (t < vstop.size() && nodes[t].status != 0) v = std::max(v, vstop[t]);
+    if (t < hpure.size() && !std::isnan(hpure[t])) v = std::max(v, scale() * hpure[t]);
+    return v;
+  }
+  /// Q of choice @p k valued by @p value (look_value or look_floor), internal units.
+  template <class Value>
+  double look_q(std::uint32_t k, Value value) {
+    if (!log_mode) {
+      double x = 0;
+      for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) x += tp[t] * (tc[t] + value(tt[t]));
+      return x;
+    }
+    double mx = -kInf;
+    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) mx = std::max(mx, tw[t] + value(tt[t]));
+    if (!(mx < kInf)) return kInf;
+    double sum = 0;
+    for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) sum += std::exp(tw[t] + value(tt[t]) - mx);
+    return mx + std::log(sum);
   }
 
   /// A state a run ends in at cost D: no actions, proven dead, or +infinite heuristic.
@@ -754,28 +780,30 @@ struct Search {
       }
       if (!terminal(s)) {
         // Greedy on Q with look_value; ties (relative 1e-9) go to the lowest action index.
+        // Branch and bound: the choices in the order of their Q on look_floor (a lower bound
+        // that evaluates no heuristic), and none whose bound exceeds the best Q found (plus the
+        // tie tolerance) is valued, as it cannot be chosen: the choice is the one a valuation of
+        // every choice makes, with fewer heuristic evaluations where some successor is a goal or
+        // valued already (ippc2008 rectangle-tireworld p15: 3,600 teleports, one into the goal).
         const auto cb = nodes[s].cbeg, ce = nodes[s].cend;
-        std::vector<double> qs;
+        const std::size_t nc = ce - cb;
+        std::vector<double> lbq(nc), qs(nc, kInf);
+        std::vector<std::uint32_t> order(nc);
+        for (std::uint32_t i = 0; i < nc; ++i) {
+          lbq[i] = look_q(cb + i, [this](StateId t) { return look_floor(t); });
+          order[i] = i;
+        }
+        std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) { return lbq[x] < lbq[y]; });
+        auto tol_of = [](double b) { return 1e-9 * std::max(1.0, std::abs(b)); };
         double best = kInf;
-        for (auto k = cb; k < ce; ++k) {
-          double x;
-          if (!log_mode) {
-            x = 0;
-            for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) x += tp[t] * (tc[t] + look_value(tt[t]));
-          } else {
-            double mx = -kInf;
-            for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) mx = std::max(mx, tw[t] + look_value(tt[t]));
-            double sum = 0;
-            if (mx < kInf)
-              for (auto t = tbeg[k]; t < tbeg[k + 1]; ++t) sum += std::exp(tw[t] + look_value(tt[t]) - mx);
-            x = mx < kInf ? mx + std::log(sum) : kInf;
-          }
-          qs.push_back(x);
-          best = std::min(best, x);
+        for (const std::uint32_t i : order) {
+          if (std::isfinite(best) && lbq[i] > best + tol_of(best)) break;  // and so are the rest
+          qs[i] = look_q(cb + i, [this](StateId t) { return look_value(t); });
+          best = std::min(best, qs[i]);
         }
         a = 0;
         if (std::isfinite(best)) {
-          const double tol = 1e-9 * std::max(1.0, std::abs(best));
+          const double tol = tol_of(best);
           while (!(qs[static_cast<std::size_t>(a)] <= best + tol)) ++a;
         }
       }

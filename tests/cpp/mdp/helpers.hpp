@@ -96,4 +96,15 @@ class DiscoveryView : public ImplicitModel {
   std::vector<StateId> id_, orig_;
 };
 
+/// A DiscoveryView that declares @p floor as the lower bound of every transition's cost
+/// (ImplicitModel::min_transition_cost).
+class FlooredView : public DiscoveryView {
+ public:
+  FlooredView(const ExplicitMdp& m, double floor) : DiscoveryView(m), floor_(floor) {}
+  double min_transition_cost() override { return floor_; }
+
+ private:
+  double floor_;
+};
+
 }  // namespace riskplan::mdp::testing

@@ -330,3 +330,45 @@ TEST(AnytimeSearch, ClosureInsideTheEnvelopeIsBoundedByTheExplicitOptimum) {
   EXPECT_EQ(r.estimate.expected_cost, 5.0);
   EXPECT_EQ(r.estimate.goal_runs, 50u);
 }
+
+TEST(AnytimeSearch, LookaheadValuesOnlyTheChoicesThatCanWin) {
+  // 0 -> 1 at cost 1; from 1, 40 unit-cost moves into states that need 5 more and a last one
+  // into the goal. Stopped after expanding 0, the incumbent decides state 1 by lookahead: with
+  // the model's cheapest step (1) bounding every non-goal successor, the goal's move (Q = 1) is
+  // proven best with no heuristic evaluated in the fan; without it (floor 0) every move ties at
+  // the bound Q >= 1 and each fan state is valued. Both choose the same move.
+  constexpr int kFan = 40;
+  std::vector<riskplan::mdp::testing::S> st(kFan + 3);
+  const StateId goal = kFan + 2;
+  st[0].choices.push_back({{1, 1.0, 1.0}});
+  for (int k = 0; k < kFan; ++k) st[1].choices.push_back({{static_cast<StateId>(k + 2), 1.0, 1.0}});
+  st[1].choices.push_back({{goal, 1.0, 1.0}});
+  for (int k = 2; k < kFan + 2; ++k) st[k].choices.push_back({{goal, 1.0, 5.0}});
+  st[goal].goal = true;
+  const auto m = riskplan::mdp::testing::make(st);
+  int calls_with = 0, calls_without = 0;
+  for (double floor : {1.0, 0.0}) {
+    riskplan::mdp::testing::FlooredView v(m, floor);
+    int& calls = floor > 0 ? calls_with : calls_without;
+    Heuristic h = [&](StateId s) {
+      ++calls;
+      const StateId o = v.original(s);
+      return o == 0 ? 2.0 : o == 1 ? 1.0 : 5.0;  // exact
+    };
+    SolveOptions opt;
+    opt.find_min_gamma = false;
+    const auto r = search(v, h, opt, anytime_options(1, 0));
+    EXPECT_EQ(r.stopped_by, std::string("expansion limit")) << r.message;
+    EXPECT_TRUE(r.status == SearchStatus::Solved || r.status == SearchStatus::Bounded) << r.message;
+    EXPECT_DOUBLE_EQ(r.upper_bound, 2.0);
+    bool decided = false;
+    for (std::size_t i = 0; i < r.chain_states.size(); ++i)
+      if (v.original(r.chain_states[i]) == 1) {
+        EXPECT_EQ(r.plan_labels_by_chain_state[i], "a" + std::to_string(kFan) + "@1");
+        decided = true;
+      }
+    EXPECT_TRUE(decided);
+  }
+  EXPECT_LE(calls_with, 3);  // states 0 and 1 (1 twice: the search's value and the lookahead's h)
+  EXPECT_GE(calls_without, kFan);
+}

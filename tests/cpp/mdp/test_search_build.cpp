@@ -21,6 +21,7 @@ using riskplan::mdp::testing::S;
 namespace {
 
 using View = riskplan::mdp::testing::DiscoveryView;
+using riskplan::mdp::testing::FlooredView;
 
 /// An unbounded random walk on the integers (state i <-> i +- 1), goal at +5: infinitely many states.
 class Walk : public ImplicitModel {
@@ -360,18 +361,6 @@ TEST(Search, LowerFloorFromAnEarlierSearch) {
   EXPECT_LT(second.states_expanded, first.states_expanded);
 }
 
-}  // namespace
-
-namespace {
-/// A DiscoveryView that declares a lower bound on every transition's cost.
-class FlooredView : public View {
- public:
-  FlooredView(const ExplicitMdp& m, double floor) : View(m), floor_(floor) {}
-  double min_transition_cost() override { return floor_; }
-
- private:
-  double floor_;
-};
 }  // namespace
 
 TEST(Search, CheapestStepBoundsUnevaluatedStates) {
