@@ -40,10 +40,11 @@ SccDecomposition strongly_connected_components(const ExplicitMdp& m, const std::
       if ((*choice_enabled)[k])
         for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t) tmask[t] = 1;
   }
-  auto eb = [&](std::uint32_t v) -> std::uint64_t { return m.choice_begin[m.state_begin[v]]; };
+  const std::vector<std::uint64_t> tb = detail::state_transition_begin(m);
+  auto eb = [&](std::uint32_t v) -> std::uint64_t { return tb[v]; };
   auto ee = [&](std::uint32_t v) -> std::uint64_t {
-    if (no_successors && (*no_successors)[v]) return m.choice_begin[m.state_begin[v]];
-    return m.choice_begin[m.state_begin[v + 1]];
+    if (no_successors && (*no_successors)[v]) return tb[v];
+    return tb[v + 1];
   };
   auto et = [&](std::uint64_t t) -> std::int64_t {
     if (!tmask.empty() && !tmask[t]) return -1;
@@ -61,14 +62,15 @@ namespace {
 /// Whether the component @p id with members [first, last) reaches the goal: it holds a goal state
 /// or a transition into an earlier component that does (components come successors first, and
 /// the members of one reach each other). @p comp: component per state; @p reach: per earlier component.
+/// @p tb: per state, where its transitions begin (detail::state_transition_begin).
 template <class It>
-std::uint8_t component_reaches_goal(const ExplicitMdp& m, std::uint32_t id, It first, It last,
+std::uint8_t component_reaches_goal(const ExplicitMdp& m, const std::uint64_t* tb, std::uint32_t id, It first, It last,
                                     const std::uint32_t* comp, const std::vector<std::uint8_t>& reach) {
   for (It it = first; it != last; ++it) {
     const StateId s = *it;
     if (m.is_goal(s)) return 1;
-    const auto t1 = m.choice_begin[m.state_begin[s + 1]];
-    for (auto t = m.choice_begin[m.state_begin[s]]; t < t1; ++t) {
+    const auto t1 = tb[s + 1];
+    for (auto t = tb[s]; t < t1; ++t) {
       const std::uint32_t cx = comp[m.target[t]];
       if (cx < id && reach[cx]) return 1;
     }
@@ -78,18 +80,29 @@ std::uint8_t component_reaches_goal(const ExplicitMdp& m, std::uint32_t id, It f
 }  // namespace
 
 namespace detail {
+std::vector<std::uint64_t> state_transition_begin(const ExplicitMdp& m) {
+  const std::size_t n = m.num_states();
+  std::vector<std::uint64_t> tb(n + 1);
+  const auto* sb = m.state_begin.data();
+  const auto* cb = m.choice_begin.data();
+  for (std::size_t s = 0; s <= n; ++s) tb[s] = cb[sb[s]];  // sb increases: a forward gather
+  return tb;
+}
+
 SccDecomposition scc_and_prob0(const ExplicitMdp& m, std::vector<std::uint8_t>& p0) {
   const auto n = static_cast<std::uint32_t>(m.num_states());
   std::vector<std::uint8_t> reach;  // per component: reaches the goal
   reach.reserve(n);
-  const auto* sb = m.state_begin.data();
-  const auto* cb = m.choice_begin.data();
+  // One read per state for its transition range instead of two dependent ones (state_begin,
+  // then choice_begin): Tarjan opens the states in graph order, so both would be cache misses.
+  const std::vector<std::uint64_t> tbv = state_transition_begin(m);
+  const std::uint64_t* tb = tbv.data();
   const StateId* target = m.target.data();
-  auto eb = [&](std::uint32_t v) -> std::uint64_t { return cb[sb[v]]; };
-  auto ee = [&](std::uint32_t v) -> std::uint64_t { return cb[sb[v + 1]]; };
+  auto eb = [&](std::uint32_t v) -> std::uint64_t { return tb[v]; };
+  auto ee = [&](std::uint32_t v) -> std::uint64_t { return tb[v + 1]; };
   auto et = [&](std::uint64_t t) -> std::int64_t { return target[t]; };
   auto on_component = [&](std::uint32_t id, const std::uint32_t* first, const std::uint32_t* last,
-                          const std::uint32_t* comp) { reach.push_back(component_reaches_goal(m, id, first, last, comp, reach)); };
+                          const std::uint32_t* comp) { reach.push_back(component_reaches_goal(m, tb, id, first, last, comp, reach)); };
   auto c = tarjan(n, eb, ee, et, [](std::uint32_t) { return true; }, on_component);
   p0.resize(n);
   for (std::uint32_t s = 0; s < n; ++s) p0[s] = !reach[c.comp[s]];
@@ -161,8 +174,9 @@ std::vector<std::uint8_t> prob0_max(const ExplicitMdp& m, const SccDecomposition
   const std::size_t nc = scc.num_components();
   std::vector<std::uint8_t> reach;
   reach.reserve(nc);
+  const std::vector<std::uint64_t> tb = detail::state_transition_begin(m);
   for (std::size_t c = 0; c < nc; ++c)
-    reach.push_back(component_reaches_goal(m, static_cast<std::uint32_t>(c), scc.states.begin() + scc.begin[c],
+    reach.push_back(component_reaches_goal(m, tb.data(), static_cast<std::uint32_t>(c), scc.states.begin() + scc.begin[c],
                                            scc.states.begin() + scc.begin[c + 1], scc.component.data(), reach));
   std::vector<std::uint8_t> p0(n);
   for (std::size_t s = 0; s < n; ++s) p0[s] = !reach[scc.component[s]];
