@@ -361,6 +361,11 @@ void bench_model(const Options& o, const std::string& arg) {
     const double c0 = thread_cpu();
     const mdp::PreparedMdp pm(m);
     prep.keep_best(thread_cpu() - c0, since(w0));
+    // The first solve also builds the dead-end mode's renumbered model and block structure
+    // (once per model and mode): timed apart, not among the repeats.
+    const double c_first = thread_cpu();
+    r = mdp::solve(pm, solve_options(o, g));
+    const double first_cpu = thread_cpu() - c_first;
     Timed t;
     for (int rep = 0; rep < o.repeats; ++rep) {
       const auto w1 = Clock::now();
@@ -369,7 +374,10 @@ void bench_model(const Options& o, const std::string& arg) {
       t.keep_best(thread_cpu() - c1, since(w1));
     }
     report_solve(o, name, m, "prepared", g, t, r);
-    if (!o.json) std::printf("  (PreparedMdp construction, once per model: %.3f ms CPU)\n", 1e3 * prep.cpu);
+    if (!o.json)
+      std::printf("  (PreparedMdp, once per model: constructor %.3f ms CPU, and the first solve %.3f ms, which builds "
+                  "the dead-end mode's renumbered model and blocks: %.3f ms more than the best steady solve)\n",
+                  1e3 * prep.cpu, 1e3 * first_cpu, 1e3 * (first_cpu - t.cpu));
   }
   sweeps_of(o, name, m, planner);
 }
