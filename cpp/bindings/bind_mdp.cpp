@@ -63,7 +63,9 @@ void bind_mdp(py::module_& m) {
       .def_readonly("states_expanded", &SearchProgress::states_expanded)
       .def_readonly("states_generated", &SearchProgress::states_generated)
       .def_readonly("lower_bound", &SearchProgress::lower_bound,
-                    "sound lower bound on the optimum at the initial state so far");
+                    "the search's value at the initial state so far: a lower bound on the optimum, except where "
+                    "states valued above the dead-end penalty are dead ends not recognised yet (the result's "
+                    "lower_bound accounts for those)");
 
   py::class_<SearchOptions>(m, "SearchOptions", "Options of heuristic search on implicit models.")
       .def(py::init<>())

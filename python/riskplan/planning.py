@@ -454,7 +454,7 @@ def solve(
     the state, and with all outcomes where that finds no plan (0: all outcomes at once).
 
     ``progress``: called with one line of text about once a second while a search runs (states
-    expanded, the sound lower bound so far) or an explicit model is built (states and transitions
+    expanded, its value at the initial state so far) or an explicit model is built (states and transitions
     so far); an exception it raises, such as the KeyboardInterrupt of Ctrl-C, stops the solve and
     propagates. (Grounding reports through :func:`load`'s ``progress``.)
     """

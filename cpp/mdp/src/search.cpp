@@ -460,6 +460,80 @@ struct Search {
     return mx + std::log(sum);
   }
 
+  // ------------------------------------------------------------ a lower bound capped at D
+  /// Whether the search's values may overstate the optimum: an expanded state valued above D
+  /// that is not proven to reach the goal may be a dead end the search has not recognised (its
+  /// value then counts the steps taken inside the dead region on top of D, while under the
+  /// penalty semantics such a state is terminal at exactly D), or a dead-end check ran out.
+  bool values_may_overstate() const {
+    if (inconclusive) return true;
+    const double cap = scale() * opt.dead_end_penalty * (1 + 1e-12);
+    for (StateId x = 0; x < nodes.size(); ++x) {
+      const Node& n = nodes[x];
+      if (n.status == 2 && !terminal(x) && val[x] > cap && !(x < reach.size() && reach[x] == 1)) return true;
+    }
+    return false;
+  }
+
+  /// Budget of capped_lower_bound(): sweeps and transitions backed up (deterministic; every
+  /// iterate is a sound bound, so stopping early only loosens it).
+  static constexpr std::size_t kCappedSweeps = 10'000;
+  static constexpr std::uint64_t kCappedUpdates = 200'000'000;
+
+  /// A lower bound on the optimum at @p s0 (criterion units) that holds whether or not the
+  /// states the search values above D are dead: value iteration of the capped operator
+  /// min(D, T) over the expanded states, from their heuristic bounds (unexpanded states at
+  /// theirs, terminals exact), latest expanded first. The optimum V* satisfies min(D, T V*) <= V*
+  /// (a dead state is terminal at D; elsewhere V* = T V*), so iterates from bounds below V* stay
+  /// below it.
+  double capped_lower_bound(StateId s0) const {
+    const double cap = scale() * opt.dead_end_penalty;
+    std::vector<double> lv(nodes.size(), 0.0);
+    std::vector<StateId> order;
+    for (StateId x = 0; x < nodes.size(); ++x) {
+      const Node& n = nodes[x];
+      if (n.status == 0 || n.goal) continue;
+      if (terminal(x)) {
+        lv[x] = val[x];  // a dead end: exactly D
+        continue;
+      }
+      lv[x] = scale() * n.h;
+      if (n.status == 2) order.push_back(x);
+    }
+    std::reverse(order.begin(), order.end());
+    auto qv = [&](std::uint32_t k) {
+      const auto b = tbeg[k], e = tbeg[k + 1];
+      if (!log_mode) {
+        double acc = 0;
+        for (auto t = b; t < e; ++t) acc += tp[t] * (tc[t] + lv[tt[t]]);
+        return acc;
+      }
+      double mx = -kInf;
+      for (auto t = b; t < e; ++t) mx = std::max(mx, tw[t] + lv[tt[t]]);
+      if (!(mx < kInf)) return kInf;
+      double sum = 0;
+      for (auto t = b; t < e; ++t) sum += std::exp(tw[t] + lv[tt[t]] - mx);
+      return mx + std::log(sum);
+    };
+    std::uint64_t used = 0;
+    for (std::size_t sweep = 0; sweep < kCappedSweeps && used < kCappedUpdates; ++sweep) {
+      double change = 0;
+      for (const StateId x : order) {
+        const Node& n = nodes[x];
+        double best = kInf;
+        for (auto k = n.cbeg; k < n.cend; ++k) best = std::min(best, qv(k));
+        used += tbeg[n.cend] - tbeg[n.cbeg];
+        const double v = std::min(cap, best);
+        if (v > lv[x]) {
+          change = std::max(change, v - lv[x]);
+          lv[x] = v;
+        }
+      }
+      if (change <= 1e-12 * std::max(1.0, std::abs(lv[s0]))) break;
+    }
+    return lv[s0] / scale();
+  }
+
   /// Greedy choice of expanded non-terminal @p s and its Q value. Ties within a relative 1e-9
   /// keep the previous choice (then the lowest index): floating-point noise in equal Q values
   /// must not make the greedy graph wander across equivalent branches.
@@ -1564,7 +1638,11 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   SearchResult out;
   out.stopped_by = by;
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const double lb = S.val[s0] / S.scale();  // as SearchBudgetExceeded::lower_bound
+  // The search's value at the stop, unless it may overstate the optimum (states valued above D
+  // not checked for dead ends): then the bound of values capped at D (capped_lower_bound).
+  const double search_lb = S.val[s0] / S.scale();
+  const bool capped = S.values_may_overstate();
+  const double lb = capped ? std::min(search_lb, S.capped_lower_bound(s0)) : search_lb;  // as SearchBudgetExceeded::lower_bound
   out.lower_bound = lb;
   out.states_expanded = S.expanded;
   S.stop_checks = false;
@@ -1573,7 +1651,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
                                       std::chrono::duration<double>(so.incumbent_time_limit_s));
   S.freeze();
   // Expanded states valued above D not proven to reach the goal: the verification would check
-  // them for dead ends (dead_region); here the lower bound assumes they reach the goal.
+  // them for dead ends (dead_region); here the lower bound is the capped one (above).
   std::size_t above_penalty = 0;
   for (StateId x = 0; x < S.nodes.size(); ++x) {
     const Node& n = S.nodes[x];
@@ -1674,7 +1752,9 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
     }
   }
   if (bounded) {
-    const bool closed = out.upper_bound - lb <= opt.epsilon && above_penalty == 0;
+    // lb is sound either way: the search's value where no state may be an unrecognised dead end,
+    // else the capped bound.
+    const bool closed = out.upper_bound - lb <= opt.epsilon;
     out.status = closed ? SearchStatus::Solved : SearchStatus::Bounded;
   } else {
     out.status = so.rollouts > 0 ? SearchStatus::Estimated : SearchStatus::Unevaluated;
@@ -1841,9 +1921,11 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   if (e.state_limited) m << "; the state limit stopped the lookahead";
   if (above_penalty > 0)
     m << "; " << above_penalty << " expanded states are valued above the dead-end penalty and were not checked for dead "
-      << "ends, so the lower bound assumes they reach the goal";
-  if (S.inconclusive)
-    m << "; a dead-end check ran out of its state limit: the lower bound assumes the states it left undecided reach the goal";
+      << "ends";
+  if (S.inconclusive) m << "; a dead-end check ran out of its state limit";
+  if (capped)
+    m << "; so the lower bound is that of values capped at the penalty (a dead state costs exactly D), which holds "
+         "whether or not they are dead (" << fmt(search_lb) << " if they all reach the goal)";
   out.message = m.str();
   return out;
 }
@@ -2024,7 +2106,7 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
     }
   } catch (const Stopped& stop) {
     if (so.anytime) return anytime_result(S, s0, stop.by);
-    const double lb = S.val[s0] / S.scale();
+    const double lb = S.values_may_overstate() ? std::min(S.val[s0] / S.scale(), S.capped_lower_bound(s0)) : S.val[s0] / S.scale();
     if (std::string(stop.by) == kByExpansions) throw SearchBudgetExceeded(0.0, so.expansion_limit, S.expanded, lb);
     throw SearchBudgetExceeded(so.time_limit_s, S.expanded, lb);
   }
@@ -2040,11 +2122,16 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
   out.cost_variance = sol.cost_variance;
   out.certainty_equivalent = sol.certainty_equivalent;
   out.message = sol.message;
-  if (S.inconclusive)
+  if (S.inconclusive) {
+    // The envelope's lower bound may overstate the optimum: the bound of values capped at D.
+    const double capped = std::min(out.lower_bound, S.capped_lower_bound(s0));
     out.message += std::string(out.message.empty() ? "" : "; ") +
                    "a dead-end check ran out of its state limit: states valued above the dead-end penalty were "
-                   "not all proven to reach the goal, so the lower bound assumes they do";
-  else
+                   "not all proven to reach the goal, so the lower bound is that of values capped at the penalty, " +
+                   fmt(capped) + " (" + fmt(out.lower_bound) + " if they all reach the goal)";
+    out.lower_bound = capped;
+    if (out.upper_bound - out.lower_bound > opt.epsilon) out.status = SearchStatus::Bounded;
+  } else
     for (std::size_t i = 0; i + 1 < env.model_of.size(); ++i)
       if (std::isfinite(sol.lower_value[i])) out.lower_values.emplace_back(env.model_of[i], sol.lower_value[i]);
   // The policy's Markov chain in model terms.

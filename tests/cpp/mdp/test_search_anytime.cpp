@@ -372,3 +372,48 @@ TEST(AnytimeSearch, LookaheadValuesOnlyTheChoicesThatCanWin) {
   EXPECT_LE(calls_with, 3);  // states 0 and 1 (1 twice: the search's value and the lookahead's h)
   EXPECT_GE(calls_without, kFan);
 }
+
+TEST(AnytimeSearch, LowerBoundHoldsWhereUncheckedStatesAreDead) {
+  // From the start, "risky" (cost 1) reaches the goal or, with probability 1/2, a 20-state cycle
+  // of cost-1 steps that never reaches it; "safe" reaches the goal at cost 6. With the dead-end
+  // penalty D = 5 the cycle's states are dead (terminal at 5), so risky is optimal: 1 + 5/2 =
+  // 3.5. With h = 0 the search walks into the cycle, whose values grow past D by the steps it
+  // has expanded (they are checked for dead ends only once the search would complete), so after
+  // 8 or 10 expansions its own value of the start is min(6, 1 + (steps)/2) > 3.5. The reported
+  // lower bound must still hold: the values capped at D give exactly 3.5.
+  std::vector<riskplan::mdp::testing::S> st(23);
+  const StateId goal = 22;
+  st[0].choices.push_back({{goal, 0.5, 1.0}, {2, 0.5, 1.0}});  // risky
+  st[0].choices.push_back({{goal, 1.0, 6.0}});                 // safe
+  for (StateId i = 2; i < 22; ++i) st[i].choices.push_back({{i + 1 < 22 ? i + 1 : StateId{2}, 1.0, 1.0}});
+  st[goal].goal = true;
+  const auto m = riskplan::mdp::testing::make(st);
+  SolveOptions opt;
+  opt.dead_end_penalty = 5;
+  opt.find_min_gamma = false;
+  const auto exact = solve(m, opt);
+  ASSERT_DOUBLE_EQ(exact.value_at_initial, 3.5);
+  for (std::size_t limit : {6u, 8u, 10u}) {
+    Discovered v(m);
+    Heuristic h = [](StateId) { return 0.0; };
+    const auto r = search(v, h, opt, anytime_options(limit, 0));
+    ASSERT_EQ(r.stopped_by, std::string("expansion limit")) << limit << ": " << r.message;
+    EXPECT_LE(r.lower_bound, exact.value_at_initial + 1e-9) << limit << ": " << r.message;
+    if (limit >= 8) {  // the cycle's values are above D at the stop
+      EXPECT_NEAR(r.lower_bound, 3.5, 1e-9) << r.message;
+      EXPECT_NE(r.message.find("capped at the penalty"), std::string::npos) << r.message;
+    }
+    if (std::isfinite(r.upper_bound)) EXPECT_GE(r.upper_bound, exact.value_at_initial - 1e-9) << r.message;
+  }
+  // Without the anytime result the budget error carries the same sound bound.
+  Discovered v(m);
+  Heuristic h = [](StateId) { return 0.0; };
+  SearchOptions so = anytime_options(10, 0);
+  so.anytime = false;
+  try {
+    search(v, h, opt, so);
+    FAIL() << "the expansion limit must stop the search";
+  } catch (const SearchBudgetExceeded& e) {
+    EXPECT_LE(e.lower_bound, exact.value_at_initial + 1e-9) << e.what();
+  }
+}

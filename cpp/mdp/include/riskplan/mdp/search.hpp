@@ -62,8 +62,11 @@ enum class SearchAlgorithm { ILao, Lrtdp };
 struct SearchProgress {
   double elapsed_s = 0;  ///< wall-clock seconds since the search started
   std::size_t states_expanded = 0, states_generated = 0;
-  /// The search's current value at the initial state: a sound lower bound on the optimum
-  /// (objective units, as SearchResult::lower_bound); it rises as the search goes on.
+  /// The search's current value at the initial state (objective units, as
+  /// SearchResult::lower_bound); it rises as the search goes on. A sound lower bound on the
+  /// optimum except where expanded states valued above the dead-end penalty are dead ends the
+  /// search has not recognised yet (it would count steps inside a dead region on top of D): the
+  /// result's lower_bound, and SearchBudgetExceeded's, cap such values at D and always hold.
   double lower_bound = 0;
 };
 
