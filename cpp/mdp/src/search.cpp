@@ -483,10 +483,13 @@ struct Search {
   /// A lower bound on the optimum at @p s0 (criterion units) that holds whether or not the
   /// states the search values above D are dead: value iteration of the capped operator
   /// min(D, T) over the expanded states, from their heuristic bounds (unexpanded states at
-  /// theirs, terminals exact), latest expanded first. The optimum V* satisfies min(D, T V*) <= V*
-  /// (a dead state is terminal at D; elsewhere V* = T V*), so iterates from bounds below V* stay
-  /// below it.
-  double capped_lower_bound(StateId s0) const {
+  /// theirs, terminals exact), latest expanded first; states proven to reach the goal are not
+  /// capped. The optimum V* satisfies min(D, T V*) <= V* (a dead state is terminal at D;
+  /// elsewhere V* = T V*), so iterates from bounds below V* stay below it, and the iteration may
+  /// stop at any sweep: after kCappedSweeps sweeps, kCappedUpdates transitions, or at
+  /// @p deadline when @p timed.
+  double capped_lower_bound(StateId s0, bool timed = false,
+                            std::chrono::steady_clock::time_point deadline = {}) const {
     const double cap = scale() * opt.dead_end_penalty;
     std::vector<double> lv(nodes.size(), 0.0);
     std::vector<StateId> order;
@@ -517,13 +520,15 @@ struct Search {
     };
     std::uint64_t used = 0;
     for (std::size_t sweep = 0; sweep < kCappedSweeps && used < kCappedUpdates; ++sweep) {
+      if (timed && std::chrono::steady_clock::now() > deadline) break;
       double change = 0;
       for (const StateId x : order) {
         const Node& n = nodes[x];
         double best = kInf;
         for (auto k = n.cbeg; k < n.cend; ++k) best = std::min(best, qv(k));
         used += tbeg[n.cend] - tbeg[n.cbeg];
-        const double v = std::min(cap, best);
+        const bool live = x < reach.size() && reach[x] == 1;  // proven to reach the goal: not dead
+        const double v = live ? best : std::min(cap, best);
         if (v > lv[x]) {
           change = std::max(change, v - lv[x]);
           lv[x] = v;
@@ -1642,7 +1647,12 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   // not checked for dead ends): then the bound of values capped at D (capped_lower_bound).
   const double search_lb = S.val[s0] / S.scale();
   const bool capped = S.values_may_overstate();
-  const double lb = capped ? std::min(search_lb, S.capped_lower_bound(s0)) : search_lb;  // as SearchBudgetExceeded::lower_bound
+  // At most a tenth of the incumbent budget (a timed stop's iterate is sound, only looser).
+  const double lb = capped ? std::min(search_lb, S.capped_lower_bound(
+                                                     s0, timed, t_stop + std::chrono::duration_cast<Clock::duration>(
+                                                                             std::chrono::duration<double>(
+                                                                                 0.1 * so.incumbent_time_limit_s))))
+                           : search_lb;  // as SearchBudgetExceeded::lower_bound
   out.lower_bound = lb;
   out.states_expanded = S.expanded;
   S.stop_checks = false;
