@@ -443,20 +443,24 @@ struct Search {
   }
 
   double q(std::uint32_t k) {
+    updates += tbeg[k + 1] - tbeg[k];
+    return q_over(val.data(), k);
+  }
+  /// Q of choice @p k with the successors valued by @p v (internal units).
+  double q_over(const double* v, std::uint32_t k) const {
     const auto b = tbeg[k], e = tbeg[k + 1];
-    updates += e - b;
     if (!log_mode) {
       double acc = 0;
-      for (auto t = b; t < e; ++t) acc += tp[t] * (tc[t] + val[tt[t]]);
+      for (auto t = b; t < e; ++t) acc += tp[t] * (tc[t] + v[tt[t]]);
       return acc;
     }
     // tw = ln p + lambda c, precomputed per transition
-    if (e - b == 1) return tw[b] + val[tt[b]];  // ln(e^x) = x: no exp/log round trip
+    if (e - b == 1) return tw[b] + v[tt[b]];  // ln(e^x) = x: no exp/log round trip
     double mx = -kInf;
-    for (auto t = b; t < e; ++t) mx = std::max(mx, tw[t] + val[tt[t]]);
+    for (auto t = b; t < e; ++t) mx = std::max(mx, tw[t] + v[tt[t]]);
     if (!(mx < kInf)) return kInf;
     double sum = 0;
-    for (auto t = b; t < e; ++t) sum += std::exp(tw[t] + val[tt[t]] - mx);
+    for (auto t = b; t < e; ++t) sum += std::exp(tw[t] + v[tt[t]] - mx);
     return mx + std::log(sum);
   }
 
@@ -504,20 +508,6 @@ struct Search {
       if (n.status == 2) order.push_back(x);
     }
     std::reverse(order.begin(), order.end());
-    auto qv = [&](std::uint32_t k) {
-      const auto b = tbeg[k], e = tbeg[k + 1];
-      if (!log_mode) {
-        double acc = 0;
-        for (auto t = b; t < e; ++t) acc += tp[t] * (tc[t] + lv[tt[t]]);
-        return acc;
-      }
-      double mx = -kInf;
-      for (auto t = b; t < e; ++t) mx = std::max(mx, tw[t] + lv[tt[t]]);
-      if (!(mx < kInf)) return kInf;
-      double sum = 0;
-      for (auto t = b; t < e; ++t) sum += std::exp(tw[t] + lv[tt[t]] - mx);
-      return mx + std::log(sum);
-    };
     std::uint64_t used = 0;
     for (std::size_t sweep = 0; sweep < kCappedSweeps && used < kCappedUpdates; ++sweep) {
       if (timed && std::chrono::steady_clock::now() > deadline) break;
@@ -525,7 +515,7 @@ struct Search {
       for (const StateId x : order) {
         const Node& n = nodes[x];
         double best = kInf;
-        for (auto k = n.cbeg; k < n.cend; ++k) best = std::min(best, qv(k));
+        for (auto k = n.cbeg; k < n.cend; ++k) best = std::min(best, q_over(lv.data(), k));
         used += tbeg[n.cend] - tbeg[n.cbeg];
         const bool live = x < reach.size() && reach[x] == 1;  // proven to reach the goal: not dead
         const double v = live ? best : std::min(cap, best);
