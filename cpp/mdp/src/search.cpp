@@ -318,7 +318,9 @@ struct Search {
     check_time();
     n.evaluated = true;
     double hv;
-    if (bounded && n.parent != Node::kNoParent) {
+    // After the stop, by value (which may take a symmetric state's value): no expansion then
+    // needs the landmarks value_from would inherit (see expand).
+    if (bounded && n.parent != Node::kNoParent && stop_checks) {
       const double raw = bounded->value_from(s, n.parent, n.parent_action);
       note_heuristic(s, raw);
       hv = std::min(raw, opt.dead_end_penalty);
@@ -392,7 +394,12 @@ struct Search {
     // W >= lambda E[C] for gamma < 1. Their heuristic is computed only when they are about to be
     // expanded. Other successors get their heuristic now.
     const double hs = nodes[s].h;
-    if (bounded) bounded->successor_bounds(s, sbound);
+    // After the stop (the lookahead of the runs and of the closure completion) no placeholder
+    // is read: the lookahead values successors by their heuristic (look_value), so landmark
+    // bounds, which need an LM-cut of s itself where its value came from a symmetric state's,
+    // would be computed for nothing. The placeholders are then 0 (and the bounds below).
+    if (bounded && stop_checks) bounded->successor_bounds(s, sbound);
+    else if (bounded) sbound.assign(na, 0.0);
     for (auto k = cb; k < tbeg.size() - 1; ++k) {
       if (bounded) {  // every successor lazily, with the larger of both bounds
         const double lb = sbound[k - cb];

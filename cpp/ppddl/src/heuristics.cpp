@@ -12,6 +12,7 @@
 #include <queue>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -932,20 +933,28 @@ namespace {
 /// - h(s) - (cost of the landmarks of s containing a) is a lower bound at t (successor_bounds);
 /// - those landmarks, plus an LM-cut of t on the costs they leave over, are a cost partitioning
 ///   at t, whose sum is the value of t (value_from): usually only a few cuts are left to find.
+/// Where the model has interchangeable objects (GroundModel::canonical_key), a state symmetric
+/// to one evaluated before takes that state's value (from_orbit): ippc2006 schedule's lookahead
+/// values some ninety successors per state, most of them one packet's arrival or another's.
 class CachedHeuristic final : public mdp::SuccessorBoundHeuristic {
  public:
   CachedHeuristic(std::shared_ptr<Evaluator> eval, GroundModel::Impl& model) : eval_(std::move(eval)), m_(model) {}
 
   double value(mdp::StateId s) override {
     if (s < cache_.size() && cache_[s].known) return cache_[s].h;
-    return compute(s, nullptr, 0);
+    if (from_orbit(s)) return cache_[s].h;
+    return computed_for_orbit(compute(s, nullptr, 0));
   }
 
+  /// Not from the orbit cache: the search evaluates a state so just before it expands it, and
+  /// the expansion needs the state's own landmarks (successor_bounds), so a symmetric state's
+  /// value would save no LM-cut, while the inherited landmarks make this one the tighter.
   double value_from(mdp::StateId s, mdp::StateId parent, std::size_t action) override {
     if (s < cache_.size() && cache_[s].known) return cache_[s].h;
+    key_of(s);  // for computed_for_orbit
     if (eval_->kind() != HeuristicKind::LmCut || !(parent < cache_.size() && cache_[parent].has_landmarks) ||
         parent == s)
-      return value(s);
+      return computed_for_orbit(compute(s, nullptr, 0));
     m_.compute_applicable(parent);
     if (action >= m_.app_count[parent]) throw std::out_of_range("heuristic: action index out of range");
     const std::uint32_t owner = m_.app[m_.app_off[parent] + action];
@@ -953,8 +962,10 @@ class CachedHeuristic final : public mdp::SuccessorBoundHeuristic {
     seed_.clear();
     for (std::size_t i = pe.lm_off; i < pe.lm_off + pe.lm_count; ++i)
       if (!pool_.contains(state_lms_[i], owner)) seed_.push_back(state_lms_[i]);
-    return compute(s, seed_.data(), seed_.size());
+    return computed_for_orbit(compute(s, seed_.data(), seed_.size()));
   }
+
+  std::size_t computed_values() const override { return computed_; }
 
   void successor_bounds(mdp::StateId s, std::vector<double>& bound) override {
     m_.compute_applicable(s);
@@ -996,8 +1007,88 @@ class CachedHeuristic final : public mdp::SuccessorBoundHeuristic {
   std::vector<std::uint32_t> state_lms_, seed_;
   std::vector<double> sum_;
   mdp::StateId last_ = ~mdp::StateId{0};  // the state whose landmark costs the evaluator holds
+  // Orbit cache: the value computed for one state of each orbit of the model's symmetry
+  // (GroundModel::canonical_key), keys stored one after another in orbit_words_.
+  static constexpr std::size_t kMaxOrbitBytes = std::size_t{256} << 20;
+  std::vector<std::uint64_t> key_, orbit_words_;
+  std::vector<std::size_t> orbit_begin_{0};
+  std::vector<double> orbit_h_;
+  std::vector<std::uint32_t> orbit_next_;  // chain of entries with the same hash
+  std::unordered_map<std::uint64_t, std::uint32_t> orbit_head_;
+  bool orbits_off_ = false;
+  std::size_t computed_ = 0;
+  static constexpr std::uint32_t kNoOrbit = ~std::uint32_t{0};
+
+  static std::uint64_t hash_key(const std::vector<std::uint64_t>& k) {
+    std::uint64_t x = 0x9e3779b97f4a7c15ull ^ k.size();
+    for (const std::uint64_t w : k) {
+      x ^= w + 0x9e3779b97f4a7c15ull + (x << 6) + (x >> 2);
+      x *= 0xff51afd7ed558ccdull;
+    }
+    return x;
+  }
+
+  /// The orbit cache's entry of the key in key_, or kNoOrbit.
+  std::uint32_t find_orbit() const {
+    auto it = orbit_head_.find(hash_key(key_));
+    if (it == orbit_head_.end()) return kNoOrbit;
+    for (std::uint32_t e = it->second; e != kNoOrbit; e = orbit_next_[e]) {
+      const std::size_t b = orbit_begin_[e];
+      if (orbit_begin_[e + 1] - b == key_.size() &&
+          std::equal(key_.begin(), key_.end(), orbit_words_.begin() + static_cast<std::ptrdiff_t>(b)))
+        return e;
+    }
+    return kNoOrbit;
+  }
+
+  /// Puts the key of @p s in key_ (false where the model knows no symmetry: then never again).
+  bool key_of(mdp::StateId s) {
+    if (orbits_off_) return false;
+    if (!m_.canonical_key(s, key_)) orbits_off_ = true;
+    return !orbits_off_;
+  }
+
+  /// Gives @p s the value of a symmetric state computed before, where there is one: V* is the
+  /// same on an orbit (an automorphism of the model maps every policy onto one of equal
+  /// outcomes), so a lower bound at one state of it is a lower bound at every other. Keeps no
+  /// landmarks for @p s (successor_bounds computes its own LM-cut where it needs them). Leaves
+  /// the key of @p s in key_ for computed_for_orbit.
+  bool from_orbit(mdp::StateId s) {
+    if (!key_of(s)) return false;
+    const std::uint32_t e = find_orbit();
+    if (e == kNoOrbit) return false;
+    if (s >= cache_.size()) cache_.resize(static_cast<std::size_t>(s) + 1);
+    Entry& en = cache_[s];
+    en = Entry{};
+    en.h = orbit_h_[e];
+    en.known = true;
+    return true;
+  }
+
+  /// Records @p h, just computed for the state whose key is in key_, as a value of its orbit
+  /// (the larger of the values found for it: each is a lower bound on all of it), within
+  /// kMaxOrbitBytes; returns @p h.
+  double computed_for_orbit(double h) {
+    if (orbits_off_) return h;
+    const std::uint32_t e = find_orbit();
+    if (e != kNoOrbit) {
+      orbit_h_[e] = std::max(orbit_h_[e], h);
+      return h;
+    }
+    // Per entry: its key, its begin, value and chain link, and a hash-map node (about 48 bytes).
+    if (8 * (orbit_words_.size() + key_.size()) + 72 * (orbit_h_.size() + 1) > kMaxOrbitBytes) return h;
+    const auto n = static_cast<std::uint32_t>(orbit_h_.size());
+    orbit_words_.insert(orbit_words_.end(), key_.begin(), key_.end());
+    orbit_begin_.push_back(orbit_words_.size());
+    orbit_h_.push_back(h);
+    auto ins = orbit_head_.emplace(hash_key(key_), n);
+    orbit_next_.push_back(ins.second ? kNoOrbit : ins.first->second);
+    if (!ins.second) ins.first->second = n;
+    return h;
+  }
 
   double compute(mdp::StateId s, const std::uint32_t* seed, std::size_t n) {
+    ++computed_;
     if (s >= cache_.size()) cache_.resize(static_cast<std::size_t>(s) + 1);
     double h;
     bool stored = false;

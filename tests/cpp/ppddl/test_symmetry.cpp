@@ -6,7 +6,13 @@
 #include <string>
 #include <vector>
 
+#include <algorithm>
+#include <numeric>
+#include <set>
+
+#include "riskplan/mdp/build.hpp"
 #include "riskplan/mdp/search.hpp"
+#include "riskplan/mdp/solve.hpp"
 #include "test_ground_util.hpp"
 
 namespace riskplan::ppddl {
@@ -106,6 +112,48 @@ TEST(Symmetry, ReplanningSearchesOneStatePerOrbit) {
   for (const auto& x : e) {
     EXPECT_LE(x.expected_cost_ci.low, 9.0);
     EXPECT_GE(x.expected_cost_ci.high, 9.0);
+  }
+}
+
+// LM-cut computes one value per orbit and gives it to every symmetric state (GroundModel's
+// heuristics share values along canonical_key), and stays admissible. The states are valued
+// from the farthest from the goal to the nearest, so that a key joining states of different
+// distances would give a near state a far one's value, above its optimum.
+TEST(Symmetry, HeuristicValuesAreComputedOncePerOrbit) {
+  for (const bool gamma_form : {false, true}) {
+    auto m = ground_text(kBalls, problem("", kAll));
+    std::vector<mdp::StateId> ids;
+    const mdp::ExplicitMdp x = mdp::build_explicit(*m, 1000, false, &ids);
+    mdp::SolveOptions so;
+    so.epsilon = 1e-9;
+    const mdp::SolveResult opt = mdp::solve(x, so);
+    std::vector<std::size_t> order(x.num_states());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return opt.value[a] > opt.value[b]; });
+    const mdp::Heuristic h = gamma_form ? m->heuristic(HeuristicKind::LmCut, 1.0) : m->heuristic(HeuristicKind::LmCut);
+    const auto* bounded = h.target<mdp::BoundedHeuristic>();
+    ASSERT_NE(bounded, nullptr);
+    std::set<std::vector<std::uint64_t>> orbits;
+    std::vector<std::uint64_t> key;
+    std::vector<double> first_of_orbit;
+    std::vector<std::vector<std::uint64_t>> seen;
+    for (const std::size_t i : order) {
+      const double v = h(ids[i]);
+      EXPECT_LE(v, opt.value[i] + 1e-9) << m->state_label(ids[i]);
+      ASSERT_TRUE(m->canonical_key(ids[i], key));
+      const auto at = std::find(seen.begin(), seen.end(), key);
+      if (at == seen.end()) {
+        seen.push_back(key);
+        first_of_orbit.push_back(v);
+      } else {
+        EXPECT_EQ(v, first_of_orbit[static_cast<std::size_t>(at - seen.begin())]) << m->state_label(ids[i]);
+      }
+    }
+    // An orbit per (balls on the table, held, in the box) with at most one held: 5 + 4 = 9, of
+    // 48 states.
+    EXPECT_EQ(seen.size(), 9u);
+    EXPECT_EQ(x.num_states(), 48u);
+    EXPECT_EQ(bounded->impl->computed_values(), seen.size());
   }
 }
 

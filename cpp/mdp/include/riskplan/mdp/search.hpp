@@ -334,6 +334,9 @@ class SuccessorBoundHeuristic {
     (void)action;
     return value(s);
   }
+  /// How many values it has computed so far, not counting those it took from a cache (a
+  /// diagnostic of its cost).
+  virtual std::size_t computed_values() const = 0;
 };
 
 /// Wraps a SuccessorBoundHeuristic as a Heuristic; search() recognises it (through
