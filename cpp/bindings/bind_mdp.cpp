@@ -52,6 +52,12 @@ void bind_mdp(py::module_& m) {
       .value("ilao", SearchAlgorithm::ILao)
       .value("lrtdp", SearchAlgorithm::Lrtdp);
 
+  py::enum_<SearchPhase>(m, "SearchPhase", "What a running search is doing when it reports (SearchProgress.phase).")
+      .value("search", SearchPhase::Search, "growing and verifying the envelope")
+      .value("completion", SearchPhase::Completion,
+             "after an anytime stop: bounding the optimum and completing the incumbent's closure by the lookahead")
+      .value("rollouts", SearchPhase::Rollouts, "choosing the runs' policy and the Monte Carlo runs");
+
   py::class_<BuildProgress>(m, "BuildProgress", "Figures of a running explicit build (Planner.set_build_progress).")
       .def_readonly("elapsed_s", &BuildProgress::elapsed_s)
       .def_readonly("states_built", &BuildProgress::states_built)
@@ -59,6 +65,11 @@ void bind_mdp(py::module_& m) {
       .def_readonly("transitions", &BuildProgress::transitions);
 
   py::class_<SearchProgress>(m, "SearchProgress", "Figures of a running search (SearchOptions.progress).")
+      .def_readonly("phase", &SearchProgress::phase)
+      .def_readonly("lookahead_expansions", &SearchProgress::lookahead_expansions,
+                    "states the lookahead has expanded since the stop (0 in the search phase)")
+      .def_readonly("runs_done", &SearchProgress::runs_done, "rollouts phase: runs finished so far")
+      .def_readonly("runs_requested", &SearchProgress::runs_requested, "rollouts phase: SearchOptions.rollouts")
       .def_readonly("elapsed_s", &SearchProgress::elapsed_s)
       .def_readonly("states_expanded", &SearchProgress::states_expanded)
       .def_readonly("states_generated", &SearchProgress::states_generated)

@@ -321,8 +321,15 @@ def _build_progress(progress: Callable[[str], None]):
 def _search_progress(progress: Callable[[str], None]):
     """A SearchOptions.progress callback that passes one line per report to ``progress``."""
     def report(p) -> None:
-        progress(f"search: {p.states_expanded} states expanded ({p.states_generated} generated), "
-                 f"lower bound {p.lower_bound:.6g} after {p.elapsed_s:.1f} s")
+        if p.phase == _core.SearchPhase.completion:
+            progress(f"after the stop: completing the incumbent's closure, the lookahead has expanded "
+                     f"{p.lookahead_expansions} states after {p.elapsed_s:.1f} s")
+        elif p.phase == _core.SearchPhase.rollouts:
+            progress(f"rollouts: {p.runs_done} of {p.runs_requested} runs done, the lookahead has expanded "
+                     f"{p.lookahead_expansions} states after {p.elapsed_s:.1f} s")
+        else:
+            progress(f"search: {p.states_expanded} states expanded ({p.states_generated} generated), "
+                     f"lower bound {p.lower_bound:.6g} after {p.elapsed_s:.1f} s")
     return report
 
 

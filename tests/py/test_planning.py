@@ -353,6 +353,35 @@ def test_search_progress_reaches_python_and_changes_nothing(shared_data):
     assert lines[-1].startswith(f"search: {reports[-1][0]} states expanded ({reports[-1][1]} generated), lower bound ")
 
 
+def test_progress_after_an_anytime_stop_reports_the_lookahead_and_the_runs(shared_data):
+    # After the stop the lookahead completes the incumbent's closure, then 30 runs go: both report,
+    # in that order, with their own lines, and the result is the one without reports.
+    def stopped(progress=None):
+        so = riskplan._core.SearchOptions()
+        so.anytime, so.expansion_limit, so.rollouts, so.rollout_horizon, so.seed = True, 8, 30, 500, 3
+        if progress is not None:
+            so.progress, so.progress_interval_s = progress, 1e-12
+        p = _seed_problem(shared_data, "40states")
+        riskplan.solve(p, 1.0, method="search")  # configures the planner
+        p.planner.set_search_options(so)
+        return p.planner.solve(1.0)
+
+    expected = stopped()
+    phases, lines = [], []
+    fmt = riskplan.planning._search_progress(lines.append)
+    got = stopped(lambda r: (phases.append((r.phase, r.runs_done)), fmt(r)))
+    assert got.estimate.runs == expected.estimate.runs == 30
+    assert got.estimate.expected_cost == expected.estimate.expected_cost
+    ph = riskplan._core.SearchPhase
+    order = [ph.search, ph.completion, ph.rollouts]
+    assert [order.index(x) for x, _ in phases] == sorted(order.index(x) for x, _ in phases)
+    assert {x for x, _ in phases} == set(order)
+    assert phases[-1] == (ph.rollouts, 29)
+    assert any(s.startswith("after the stop: completing the incumbent's closure, the lookahead has expanded ")
+               for s in lines)
+    assert lines[-1].startswith("rollouts: 29 of 30 runs done, the lookahead has expanded "), lines[-1]
+
+
 def test_build_and_ground_progress_reach_python(shared_data):
     # The explicit build and grounding report through Python callables (GIL taken) and change
     # nothing; one report per check at this interval (the build checks every 64 states).

@@ -253,11 +253,20 @@ struct Search {
     p.states_expanded = expanded;
     p.states_generated = generated;
     p.lower_bound = root < val.size() ? val[root] / scale() : 0.0;
+    p.phase = phase;
+    p.lookahead_expansions = online_expansions;
+    if (phase == SearchPhase::Rollouts) {
+      p.runs_done = runs_done;
+      p.runs_requested = so.rollouts;
+    }
     so.progress(p);
   }
   /// The state the search started from (SearchProgress::lower_bound), and the time of the next report.
   StateId root = 0;
   mutable std::chrono::steady_clock::time_point next_progress{};
+  /// What the search is doing, and the runs finished in the Rollouts phase (SearchProgress).
+  SearchPhase phase = SearchPhase::Search;
+  std::size_t runs_done = 0;
 
   /// After a stop: throws IncumbentTimeUp once incumbent_time_limit_s is used up. Checked before
   /// every heuristic evaluation and expansion, since one lookahead step can take seconds on a
@@ -266,6 +275,7 @@ struct Search {
   /// decision evaluates the heuristic on every successor, which can take the whole budget
   /// (ippc2006 zenotravel p11: one decision, over a second), so a stage checks its share there.
   void check_incumbent_time() const {
+    if (so.progress) report_progress();
     if (!incumbent_timed) return;
     const auto now = std::chrono::steady_clock::now();
     if (now > incumbent_deadline) throw IncumbentTimeUp{};
@@ -1465,6 +1475,7 @@ RunTally simulate(Search& S, Walker& walker, StateId s0, std::size_t runs, Strea
   RunTally tally;
   tally.costs.reserve(runs);
   for (std::size_t run = 0; run < runs; ++run) {
+    S.runs_done = run;
     SplitMix64 rng = stream(run);
     walker.begin();
     StateId s = s0;
@@ -1480,6 +1491,7 @@ RunTally simulate(Search& S, Walker& walker, StateId s0, std::size_t runs, Strea
           tally.time_limited = true;
           break;
         }
+        if (so.progress) S.report_progress();
         if (!S.was_frozen(s)) left = true;
         double c = 0;
         StateId next = s;
@@ -1639,6 +1651,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   auto since_stop = [&] { return std::chrono::duration<double>(Clock::now() - t_stop).count(); };
   SearchResult out;
   out.stopped_by = by;
+  S.phase = SearchPhase::Completion;
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   // The search's value at the stop, unless it may overstate the optimum (states valued above D
   // not checked for dead ends): then the bound of values capped at D (capped_lower_bound).
@@ -1772,6 +1785,7 @@ SearchResult anytime_result(Search& S, StateId s0, const char* by) {
   std::unique_ptr<Replanner> replanner;
   bool use_replan = false, replan_too_slow = false;
   if (so.rollouts > 0) {
+    S.phase = SearchPhase::Rollouts;
     est.requested = so.rollouts;
     est.horizon = so.rollout_horizon;
     est.seed = so.seed;
@@ -2167,6 +2181,9 @@ SearchResult estimate_by_replanning(ImplicitModel& model, const Heuristic& h, co
   Search S(model, h, opt, so);
   const StateId s0 = model.initial_state();
   const auto t0 = Clock::now();
+  S.root = s0;
+  S.phase = SearchPhase::Rollouts;
+  S.next_progress = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(so.progress_interval_s));
   S.stop_checks = false;  // no search: only the runs' own budget applies
   S.incumbent_timed = so.incumbent_time_limit_s > 0;
   S.incumbent_deadline =

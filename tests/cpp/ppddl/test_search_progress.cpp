@@ -67,6 +67,91 @@ TEST(SearchProgress, ReportsTheCourseOfTheSearchWithoutChangingIt) {
   }
 }
 
+// After an anytime stop the lookahead and the runs report too (they take minutes on ippc2008
+// schedule p15), in phase order, with the runs counted, and the result is the same.
+TEST(SearchProgress, ReportsTheLookaheadAndTheRunsAfterAStop) {
+  auto stopped = [] {
+    auto o = search_options();
+    o.search.anytime = true;
+    o.search.expansion_limit = 8;
+    o.search.rollouts = 40;
+    o.search.rollout_horizon = 500;
+    o.search.seed = 3;
+    return o;
+  };
+  auto plain = ppddl::Planner::from_files(seed("40states"), stopped());
+  const auto expected = plain.solve(1.0);
+  // Bounded: the lookahead completed the incumbent's closure (89 states), then the runs.
+  ASSERT_EQ(expected.status, mdp::SearchStatus::Bounded) << expected.message;
+  ASSERT_EQ(expected.estimate.runs, 40u);
+  ASSERT_GT(expected.estimate.online_expansions, 0u) << "the runs must leave the envelope for this test";
+
+  std::vector<mdp::SearchProgress> reports;
+  auto o = stopped();
+  o.search.progress = [&](const mdp::SearchProgress& p) { reports.push_back(p); };
+  o.search.progress_interval_s = 1e-12;
+  auto watched = ppddl::Planner::from_files(seed("40states"), o);
+  const auto r = watched.solve(1.0);
+  EXPECT_EQ(r.status, expected.status);
+  EXPECT_EQ(r.estimate.runs, expected.estimate.runs);
+  EXPECT_EQ(r.estimate.expected_cost, expected.estimate.expected_cost);
+  EXPECT_EQ(r.estimate.goal_runs, expected.estimate.goal_runs);
+  EXPECT_EQ(r.estimate.online_expansions, expected.estimate.online_expansions);
+  EXPECT_EQ(r.plan, expected.plan);
+
+  std::size_t in_phase[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    const auto& p = reports[i];
+    ++in_phase[static_cast<int>(p.phase)];
+    EXPECT_LE(p.lookahead_expansions, r.estimate.online_expansions) << "report " << i;
+    if (p.phase == mdp::SearchPhase::Search) {
+      EXPECT_EQ(p.lookahead_expansions, 0u);
+      EXPECT_LE(p.states_expanded, 8u);
+    }
+    if (p.phase == mdp::SearchPhase::Rollouts) {
+      EXPECT_EQ(p.runs_requested, 40u);
+      EXPECT_LT(p.runs_done, 40u) << "a run is under way at every report";
+    } else {
+      EXPECT_EQ(p.runs_requested, 0u);
+    }
+    if (i > 0) {
+      const auto& q = reports[i - 1];
+      EXPECT_GE(static_cast<int>(p.phase), static_cast<int>(q.phase)) << "phases in order, report " << i;
+      EXPECT_GE(p.lookahead_expansions, q.lookahead_expansions);
+      EXPECT_GE(p.elapsed_s, q.elapsed_s);
+      if (p.phase == q.phase) EXPECT_GE(p.runs_done, q.runs_done);
+    }
+  }
+  EXPECT_GT(in_phase[0], 0u);
+  EXPECT_GT(in_phase[1], 0u);
+  EXPECT_GT(in_phase[2], 10u);
+  // Every run reports at each of its steps: the last runs are among the reports.
+  EXPECT_EQ(reports.back().phase, mdp::SearchPhase::Rollouts);
+  EXPECT_EQ(reports.back().runs_done, 39u);
+}
+
+TEST(SearchProgress, AnExceptionFromTheCallbackAbortsTheRuns) {
+  struct Abort : std::runtime_error {
+    Abort() : std::runtime_error("aborted by the progress callback") {}
+  };
+  auto o = search_options();
+  o.search.anytime = true;
+  o.search.expansion_limit = 8;
+  o.search.rollouts = 40;
+  o.search.rollout_horizon = 500;
+  std::size_t runs_seen = 0;
+  o.search.progress = [&](const mdp::SearchProgress& p) {
+    if (p.phase == mdp::SearchPhase::Rollouts && p.runs_done == 5) {
+      runs_seen = p.runs_done;
+      throw Abort{};
+    }
+  };
+  o.search.progress_interval_s = 1e-12;
+  auto p = ppddl::Planner::from_files(seed("40states"), o);
+  EXPECT_THROW(p.solve(1.0), Abort);
+  EXPECT_EQ(runs_seen, 5u);
+}
+
 TEST(SearchProgress, AnExceptionFromTheCallbackAbortsTheSearch) {
   struct Abort : std::runtime_error {
     Abort() : std::runtime_error("aborted by the progress callback") {}

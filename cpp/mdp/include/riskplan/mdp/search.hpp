@@ -58,8 +58,20 @@ namespace riskplan::mdp {
 
 enum class SearchAlgorithm { ILao, Lrtdp };
 
+/// What a running search is doing when it reports (SearchProgress::phase).
+enum class SearchPhase {
+  Search,      ///< growing and verifying the envelope
+  /// After an anytime stop: bounding the optimum and completing the incumbent's closure by the
+  /// lookahead (its policy decided state by state), then checking the closure for dead ends.
+  Completion,
+  /// After an anytime stop, and in estimate_by_replanning: choosing the runs' policy and the
+  /// Monte Carlo runs (SearchOptions::rollouts).
+  Rollouts,
+};
+
 /// Figures of a running search, passed to SearchOptions::progress.
 struct SearchProgress {
+  SearchPhase phase = SearchPhase::Search;
   double elapsed_s = 0;  ///< wall-clock seconds since the search started
   std::size_t states_expanded = 0, states_generated = 0;
   /// The search's current value at the initial state (objective units, as
@@ -68,6 +80,10 @@ struct SearchProgress {
   /// search has not recognised yet (it would count steps inside a dead region on top of D): the
   /// result's lower_bound, and SearchBudgetExceeded's, cap such values at D and always hold.
   double lower_bound = 0;
+  /// States the lookahead has expanded since the stop (0 in the Search phase).
+  std::size_t lookahead_expansions = 0;
+  /// Rollouts phase: runs finished so far, of runs_requested (SearchOptions::rollouts).
+  std::size_t runs_done = 0, runs_requested = 0;
 };
 
 struct SearchOptions {
@@ -166,10 +182,11 @@ struct SearchOptions {
   /// made of the model's own states and actions.
   bool replan_symmetry = true;
   /// Called from the searching thread about every progress_interval_s of wall-clock time while
-  /// the search grows and verifies its envelope (never for a search that ends sooner); null:
-  /// never. It changes nothing in the search. An exception it throws aborts the search and
-  /// propagates out of search() (from Python: a KeyboardInterrupt raised in the callback stops a
-  /// long search).
+  /// the search grows and verifies its envelope, and after an anytime stop while the lookahead
+  /// completes the incumbent's closure and the rollouts run (SearchProgress::phase; never for a
+  /// search that ends sooner); null: never. It changes nothing in the search. An exception it
+  /// throws aborts the search and propagates out of search() and estimate_by_replanning() (from
+  /// Python: a KeyboardInterrupt raised in the callback stops a long search or its runs).
   std::function<void(const SearchProgress&)> progress;
   double progress_interval_s = 1.0;  ///< must be > 0 when progress is set
   /// Seconds of time_limit_s already spent before search() was called (>= 0): a caller's setup,
