@@ -42,8 +42,8 @@ class Estimate:
     ``runs`` seeded runs (``seed``; the same seed gives the same numbers) of at most ``horizon``
     steps from the initial state; outside the search's envelope the policy acts greedily on a
     one-step lookahead on the heuristic. Intervals are ``(low, high)`` at ``confidence``: Wilson
-    for ``goal_probability``, normal for ``expected_cost``, and for gamma < 1 the normal interval
-    of the mean of gamma^-C mapped to the certainty equivalent. Runs truncated at the horizon count
+    for ``goal_probability``, Student's t (``runs - 1`` degrees of freedom) for ``expected_cost``,
+    and for gamma < 1 the t interval of the mean of gamma^-C mapped to the certainty equivalent. Runs truncated at the horizon count
     as not reaching the goal and as entering a dead end there (cost so far + D).
     """
 

@@ -49,6 +49,19 @@ def test_a_stopped_search_returns_its_incumbent(blocksworld_p07):
     assert d["estimate"]["runs"] == 40 and len(d["estimate"]["expected_cost_ci"]) == 2
 
 
+@pytest.mark.parametrize("runs", [2, 3, 7, 40])
+def test_expected_cost_interval_is_students_t(blocksworld_p07, runs):
+    # A few runs (ippc schedule problems give 1-5 in the corpus) need the t quantile: with 3 runs
+    # the normal 1.96 is 2.2 times too narrow. Checked against SciPy's quantile.
+    from scipy import stats
+
+    e = stopped(blocksworld_p07, rollouts=runs).estimate
+    assert e.runs == runs and e.cost_std > 0
+    half = stats.t.ppf(0.975, runs - 1) * e.cost_std / math.sqrt(runs)
+    assert e.expected_cost_ci[0] == pytest.approx(e.expected_cost - half, rel=1e-7)
+    assert e.expected_cost_ci[1] == pytest.approx(e.expected_cost + half, rel=1e-7)
+
+
 def test_same_seed_same_numbers(blocksworld_p07):
     a, b, c = stopped(blocksworld_p07), stopped(blocksworld_p07), stopped(blocksworld_p07, seed=6)
     assert a.estimate == b.estimate and a.message == b.message and a.plan == b.plan

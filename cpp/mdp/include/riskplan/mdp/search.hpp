@@ -229,8 +229,10 @@ struct ConfidenceInterval {
 /// of the model from the initial state, same dead-end semantics as evaluate_policy: entering a
 /// dead end, i.e. a state without actions, one the search proved dead, or one whose heuristic is
 /// +infinity, costs D and ends the run). Intervals are at `confidence`: Wilson score interval for
-/// the goal probability, normal interval (sample standard deviation) for the expected cost, and
-/// for gamma < 1 the normal interval of the mean of e^(lambda C) mapped through ln(.)/lambda.
+/// the goal probability, Student's t interval (sample standard deviation, runs - 1 degrees of
+/// freedom) for the expected cost, and for gamma < 1 the t interval of the mean of e^(lambda C)
+/// mapped through ln(.)/lambda. (Before 2026-12-22 the mean's intervals used the normal quantile
+/// 1.96 whatever the run count: with the 3 runs of a long schedule problem, 2.2 times too narrow.)
 struct RolloutEstimate {
   std::size_t runs = 0;            ///< completed runs (0: no estimate)
   std::size_t requested = 0;       ///< SearchOptions::rollouts
