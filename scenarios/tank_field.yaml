@@ -1,7 +1,7 @@
 # The paper's gas-infrastructure tank field (Kashani et al., "Risk-Averse Planning and Plan
 # Assessment for Marine Robots"), the default scenario of riskplan.
 #
-# Object poses are the Gazebo world's (../shared/data/tank-field/gas_infrastructure.world and its
+# Object poses are the Gazebo world's (data/tank-field/gas_infrastructure.world in the repository and its
 # README table): [x, y, z, yaw] in metres and radians, world frame, z up, seafloor at z = -20.
 # The tank meshes are not public, so every structure is built from primitives; the sizes are
 # chosen here, consistent with the paper's inspection helices, and stated in each object's note.

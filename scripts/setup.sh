@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 DEBIAN_PACKAGES=(g++ cmake ninja-build pkg-config python3 python3-venv python3-dev
                  libeigen3-dev libgtest-dev libgmock-dev liboctomap-dev libdynamicedt3d-dev octomap-tools
-                 libompl-dev libfcl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev)
+                 libompl-dev libfcl-dev libboost-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+                 nlohmann-json3-dev)
 if [ "${RISKPLAN_WITH_FUZZ:-0}" = 1 ]; then
   DEBIAN_PACKAGES+=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
 fi
@@ -30,5 +31,5 @@ fi
 # Build requirements are installed into the venv so the package builds without isolation
 # (incremental rebuilds in build/pip). pybind11 >= 2.12 from PyPI: Debian's 2.10 breaks with NumPy 2.
 .venv/bin/python -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.23" "pytest>=7" "scipy>=1.10" pyyaml \
-  "matplotlib>=3.6"
+  "matplotlib>=3.6" "pydantic>=2.5"
 .venv/bin/python -m pip install -q --no-build-isolation ".[test]"

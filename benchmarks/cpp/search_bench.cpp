@@ -1,8 +1,8 @@
-// Search benchmark: parse + ground + solve of the paper's seed problems (shared/data/seed-ppddl)
+// Search benchmark: parse + ground + solve of the paper's seed problems (data/seed-ppddl)
 // by heuristic search, against the paper planner's published planning time (Table II).
 //
 //   search_bench [options]
-//     --data DIR         seed problems folder (default: the build's shared data/seed-ppddl)
+//     --data DIR         seed problems folder (default: the repository's data/seed-ppddl)
 //     --problems A,B     only these problems (e.g. 40states,50states; default all)
 //     --gammas G,...     gammas (default 1,0.9); each is solved by a fresh planner
 //     --repeats R        each measurement is repeated R times, the minimum is reported (default 10)
@@ -68,7 +68,7 @@ const std::map<std::string, PaperRow>& paper() {
 }
 
 struct Options {
-  std::string data = std::string(RISKPLAN_SHARED_DATA_DIR) + "/seed-ppddl";
+  std::string data = std::string(RISKPLAN_DATA_DIR) + "/seed-ppddl";
   std::vector<std::string> problems;
   std::vector<double> gammas{1.0, 0.9};
   int repeats = 10;

@@ -188,7 +188,7 @@ Options parse(int argc, char** argv) {
     }
   }
   if (o.models.empty()) {
-    const std::string d = std::string(RISKPLAN_SHARED_DATA_DIR) + "/ippc/";
+    const std::string d = std::string(RISKPLAN_DATA_DIR) + "/ippc/";
     o.models = {d + "ippc2006-tireworld/domain.pddl," + d + "ippc2006-tireworld/p05.pddl",
                 d + "ippc2006-blocksworld/domain.pddl," + d + "ippc2006-blocksworld/p01.pddl"};
     o.model_gammas = {o.gammas, o.gammas};

@@ -7,7 +7,7 @@ Figures, all measured in one invocation on this machine:
   speed-up against that planner's published planning time for the same problem (the paper's
   Table II) and against its fastest published time (about 0.03 s; its range is 0.03-0.9 s). It
   cannot be run here (no network), so the baseline is the published figure.
-* ``corpus``: every IPPC problem in shared/data/ippc at gamma = 1 (automatic method) with a
+* ``corpus``: every IPPC problem in data/ippc at gamma = 1 (automatic method) with a
   per-problem budget, each classified (``CORPUS_CLASSES``): solved (certified), bounded (a
   sound gap), estimated (a policy with P(goal) and cost estimated by rollouts), over budget
   (nothing returned), rejected (invalid file or unsupported model).
@@ -42,7 +42,7 @@ from typing import Optional
 from riskplan import _core
 from riskplan.planning import load, solve, sweep
 
-#: Plan lengths the paper's planner reported (shared/data/tank-field/README.md).
+#: Plan lengths the paper's planner reported (data/tank-field/README.md).
 PAPER_PLAN_LENGTH = {"3states": 5, "4states": 5, "5states": 6, "6states": 17, "10states": 13,
                      "20states": 17, "40states": 66, "50states": 86}
 #: The paper's planner: published and re-measured solve times lie in about 0.03-0.9 s.
@@ -54,15 +54,17 @@ PAPER_PLANNING_TIME_S = {"3states": 0.05, "4states": 0.06, "5states": 0.11, "6st
 
 
 def _default_data() -> pathlib.Path:
-    env = os.environ.get("RISKPLAN_SHARED_DATA_DIR")
+    """The benchmark data: RISKPLAN_DATA_DIR, else the repository's data/ folder (beside the
+    working directory, or above this file for an editable checkout)."""
+    env = os.environ.get("RISKPLAN_DATA_DIR")
     if env:
         return pathlib.Path(env)
     here = pathlib.Path(__file__).resolve()
     for base in [pathlib.Path.cwd(), *here.parents]:
-        cand = base.parent / "shared" / "data"
+        cand = base / "data" / "seed-ppddl"
         if cand.is_dir():
-            return cand
-    return pathlib.Path.cwd().parent / "shared" / "data"
+            return cand.parent
+    return pathlib.Path.cwd() / "data"
 
 
 def _best_of(fn, repeats: int, clock=time.perf_counter) -> tuple:
@@ -412,7 +414,7 @@ def bench_replan(data: pathlib.Path, runs: int, full: bool = False) -> list:
 def run(quick: bool = False, data: Optional[str] = None, corpus: bool = True) -> dict:
     d = pathlib.Path(data) if data else _default_data()
     if not (d / "seed-ppddl").is_dir():
-        raise ValueError(f"benchmark data not found in {d} (give --data DIR, the shared/data folder)")
+        raise ValueError(f"benchmark data not found in {d} (give --data DIR, the repository's data/ folder)")
     repeats = 3 if quick else 10
     out = {"seed": bench_seed(d, repeats)}
     models = fixed_models(d)
@@ -518,7 +520,7 @@ def _print_corpus(rows: list) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="riskplan bench", description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
-    ap.add_argument("--data", help="the shared/data folder (default: ../shared/data beside the repository)")
+    ap.add_argument("--data", help="the data folder (default: the repository's data/)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--no-corpus", action="store_true", help="skip the IPPC corpus pass")
     a = ap.parse_args(argv)

@@ -4,13 +4,13 @@ non-zero with one line on stderr."""
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time
 from typing import List, Optional
 
 from riskplan import _core
+from riskplan._io import json_dumps
 from riskplan.planning import DEFAULT_DEAD_END_PENALTY, load, solve, sweep
 
 
@@ -104,7 +104,7 @@ def _parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="the benchmark suite (see benchmarks/README.md)")
     b.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
-    b.add_argument("--data", help="the shared/data folder (default: ../shared/data beside the repository)")
+    b.add_argument("--data", help="the data folder (default: the repository's data/)")
     b.add_argument("--json", action="store_true")
     b.add_argument("--no-corpus", action="store_true", help="skip the IPPC corpus pass")
     return ap
@@ -127,8 +127,7 @@ def _fmt(x: float) -> str:
 
 
 def _print_json(obj) -> None:
-    json.dump(obj, sys.stdout, indent=2, allow_nan=True)
-    sys.stdout.write("\n")
+    sys.stdout.write(json_dumps(obj) + "\n")
 
 
 def _stderr_progress(message: str) -> None:

@@ -7,7 +7,7 @@ foreach(module mdp ppddl)
     add_executable(test_${module} ${_tests})
     target_link_libraries(test_${module} PRIVATE riskplan::${module} GTest::gtest GTest::gtest_main)
     target_compile_definitions(test_${module} PRIVATE
-      RISKPLAN_SHARED_DATA_DIR="${RISKPLAN_SHARED_DATA_DIR}"
+      RISKPLAN_DATA_DIR="${RISKPLAN_DATA_DIR}"
       RISKPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module} TIMEOUT 300)
   endif()

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Usage: tests/fuzz/run_fuzz.sh [SECONDS]
 # Builds the PPDDL fuzzer with clang (libFuzzer + ASan + UBSan) in build/fuzz, seeds a corpus from
-# the shared PPDDL files and fuzzes for SECONDS (default 20). Exits non-zero on a crash or a hang.
+# the repository's PPDDL files (data/) and fuzzes for SECONDS (default 20). Exits non-zero on a crash or a hang.
 set -euo pipefail
 
 seconds="${1:-20}"
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="$repo/build/fuzz"
-data="${RISKPLAN_SHARED_DATA_DIR:-$repo/../shared/data}"
+data="${RISKPLAN_DATA_DIR:-$repo/data}"
 cxx="${CXX_FUZZ:-clang++-14}"
 sanitize="-fsanitize=address,undefined -fno-omit-frame-pointer"
 

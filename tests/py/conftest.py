@@ -12,11 +12,11 @@ def repo() -> pathlib.Path:
 
 
 @pytest.fixture(scope="session")
-def shared_data() -> pathlib.Path:
-    """The shared test data (../shared/data beside the repository, or RISKPLAN_SHARED_DATA_DIR)."""
-    p = pathlib.Path(os.environ.get("RISKPLAN_SHARED_DATA_DIR", REPO.parent / "shared" / "data"))
+def data_dir() -> pathlib.Path:
+    """The test data shipped in the repository (``data/``; RISKPLAN_DATA_DIR overrides it)."""
+    p = pathlib.Path(os.environ.get("RISKPLAN_DATA_DIR", REPO / "data"))
     if not p.is_dir():
-        pytest.fail(f"shared test data not found at {p}")
+        pytest.fail(f"test data not found at {p} (the repository's data/ folder)")
     return p
 
 

@@ -70,9 +70,9 @@ def test_bad_input_gives_one_line_on_stderr(tank_field, args, fragment):
     assert fragment in lines[0]
 
 
-def test_time_limit_stops_a_hopeless_search_with_its_incumbent(shared_data):
+def test_time_limit_stops_a_hopeless_search_with_its_incumbent(data_dir):
     # Since anytime solves: the incumbent with its certified lower bound and its estimates.
-    bw = shared_data / "ippc" / "ippc2006-blocksworld"
+    bw = data_dir / "ippc" / "ippc2006-blocksworld"
     p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.2", "--incumbent-time-limit", "0.1",
             "--rollouts", "20", "--json")
     d = json.loads(p.stdout)
@@ -86,10 +86,10 @@ def test_time_limit_stops_a_hopeless_search_with_its_incumbent(shared_data):
     assert "stopped by its expansion limit" in human and "estimated by 20 runs" in human
 
 
-def test_time_limit_also_bounds_grounding(shared_data):
+def test_time_limit_also_bounds_grounding(data_dir):
     # rectangle-tireworld p15 grounds 13M ghostTeleport actions (37 s, 11.6 GB without a budget); with
     # the budget the error names grounding, not the search that would follow it.
-    rt = shared_data / "ippc" / "ippc2008-rectangle-tireworld"
+    rt = data_dir / "ippc" / "ippc2008-rectangle-tireworld"
     files = [rt / "domain.pddl", rt / "p15-x60-y60-h15-v25-u1500-s15.pddl"]
     for cmd in (["solve", *files], ["sweep", *files, "--gammas", "1"]):
         p = run(*cmd, "--time-limit", "0.5", check=False)
@@ -99,8 +99,8 @@ def test_time_limit_also_bounds_grounding(shared_data):
         assert "time limit of 0.5 s" in err[0]
 
 
-def test_no_anytime_stops_a_hopeless_search_with_its_lower_bound(shared_data):
-    bw = shared_data / "ippc" / "ippc2006-blocksworld"
+def test_no_anytime_stops_a_hopeless_search_with_its_lower_bound(data_dir):
+    bw = data_dir / "ippc" / "ippc2006-blocksworld"
     p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.3", "--no-anytime", check=False)
     assert p.returncode == 2
     lines = p.stderr.strip().splitlines()
@@ -113,12 +113,12 @@ def test_solve_json_of_a_certified_solve_has_the_status_fields(tank_field):
     assert d["estimate"] is None
 
 
-def test_ctrl_c_stops_a_long_search_cleanly(shared_data):
+def test_ctrl_c_stops_a_long_search_cleanly(data_dir):
     # zenotravel p06 searches for minutes; SIGINT after the first progress line (about 1 s in)
     # must end the command at the next report with exit 130 and one line, no traceback.
     import signal
 
-    d = shared_data / "ippc" / "ippc2006-zenotravel"
+    d = data_dir / "ippc" / "ippc2006-zenotravel"
     p = subprocess.Popen([sys.executable, "-m", "riskplan", "solve", str(d / "domain.pddl"), str(d / "p06.pddl")],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -157,11 +157,11 @@ def test_a_failed_drn_export_keeps_the_old_file(tank_field, tmp_path, monkeypatc
     assert out.read_text().startswith("// riskplan explicit MDP")
 
 
-def test_likely_ratio_sets_the_replanners_determinization(shared_data):
+def test_likely_ratio_sets_the_replanners_determinization(data_dir):
     # ippc2008 boxworld p04 stopped after 100 expansions: the runs follow determinization
     # replanning. On all outcomes its plans drive trucks to the wrong city on purpose (a 1-in-15
     # outcome); with the likely outcomes first (the default) a run costs about 38, ten times less.
-    p04 = shared_data / "ippc" / "ippc2008-boxworld" / "p04-b10-c10-dc0-fc0-dr0-gr1.pddl"
+    p04 = data_dir / "ippc" / "ippc2008-boxworld" / "p04-b10-c10-dc0-fc0-dr0-gr1.pddl"
     est = {}
     for ratio in ("0.5", "0"):
         d = json.loads(run("solve", p04, "--expansion-limit", "100", "--rollouts", "200", "--likely-ratio", ratio,
@@ -174,10 +174,10 @@ def test_likely_ratio_sets_the_replanners_determinization(shared_data):
     assert bad.returncode == 2 and bad.stderr.strip().splitlines()[-1].endswith("likely_ratio must lie in [0, 1], got 2.0")
 
 
-def test_memory_limit_bounds_grounding(shared_data):
+def test_memory_limit_bounds_grounding(data_dir):
     # rectangle-tireworld p13 grounds 817k actions (about 160 MB estimated): 4 MiB stops it with
     # one line naming the problem and the limit; 0.5 GiB does not; a negative limit is refused.
-    rt = shared_data / "ippc" / "ippc2008-rectangle-tireworld"
+    rt = data_dir / "ippc" / "ippc2008-rectangle-tireworld"
     files = [rt / "domain.pddl", rt / "p13-x30-y30-h8-v8-u100-s13.pddl"]
     for cmd in (["solve", *files], ["ground", *files]):
         p = run(*cmd, "--memory-limit", str(4 / 1024), check=False)

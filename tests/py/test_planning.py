@@ -254,12 +254,12 @@ def test_time_limit_reaches_the_explicit_solver(tmp_path):
     assert stopped.status == "unevaluated" and not stopped.certified
 
 
-def test_search_sees_dead_ends_the_heuristic_cannot(shared_data):
+def test_search_sees_dead_ends_the_heuristic_cannot(data_dir):
     # Exploding blocksworld p04: states from which the goal is unreachable although the delete
     # relaxation still reaches it. The penalty semantics value them at D (the explicit solver
     # fixes every such state at D); the search used to expand them and value them at D plus the
     # cost of the steps they can still take, a lower bound of 410.8 above the optimum 408.
-    d = shared_data / "ippc" / "ippc2006-ex-blocksworld"
+    d = data_dir / "ippc" / "ippc2006-ex-blocksworld"
     files = [d / "domain.pddl", d / "p04.pddl"] if (d / "domain.pddl").exists() else [d / "p04.pddl"]
     ex = riskplan.solve(riskplan.load(files), 1.0, method="explicit")
     se = riskplan.solve(riskplan.load(files), 1.0, method="search")
@@ -270,14 +270,14 @@ def test_search_sees_dead_ends_the_heuristic_cannot(shared_data):
     assert se.goal_probability == pytest.approx(ex.goal_probability, abs=1e-9)
 
 
-def test_radius_one_region_is_proven_infinite_and_avoided(shared_data, tmp_path):
+def test_radius_one_region_is_proven_infinite_and_avoided(data_dir, tmp_path):
     # ippc2006 blocksworld p01 at gamma = 0.9: pick-tower fails (no change) w.p. 9/10 and
     # put-tower-on-block drops the tower w.p. 9/10, so e^lambda = 10/9 makes about half of the
     # 103k-state SCC a region of spectral radius exactly 1 (infinite utility; value iteration
     # grows only linearly there). The solver proves it infinite and avoids it. Independent
     # check: without the three tower actions (5,551 states, nothing near the boundary) the
     # optimum can only be higher, and here it is the same value: the brackets overlap.
-    d = shared_data / "ippc" / "ippc2006-blocksworld"
+    d = data_dir / "ippc" / "ippc2006-blocksworld"
     text = (d / "domain.pddl").read_text()
     no_tower = tmp_path / "domain_no_tower.pddl"
     no_tower.write_text(text[:text.index("(:action pick-tower")] + ")\n")
@@ -327,17 +327,17 @@ def test_unit_costs_count_actions(tank_field):
     assert r.expected_cost == pytest.approx(3 + 2 / 0.9, abs=1e-7)
 
 
-def _seed_problem(shared_data, name):
-    d = shared_data / "seed-ppddl" / name
+def _seed_problem(data_dir, name):
+    d = data_dir / "seed-ppddl" / name
     return riskplan.load([d / "SonarAUVDomain.pddl", d / "SonarAUVProblem.pddl"])
 
 
-def test_search_progress_reaches_python_and_changes_nothing(shared_data):
+def test_search_progress_reaches_python_and_changes_nothing(data_dir):
     # Reports from the C++ search (GIL taken for the callback) with their figures; the search is
     # the same as without them. The interval is far below one heuristic evaluation: every check reports.
-    quiet = _seed_problem(shared_data, "40states")
+    quiet = _seed_problem(data_dir, "40states")
     expected = riskplan.solve(quiet, 1.0, method="search")
-    p = _seed_problem(shared_data, "40states")
+    p = _seed_problem(data_dir, "40states")
     riskplan.solve(p, 1.0, method="search")  # configures the planner
     reports, lines = [], []
     so = riskplan._core.SearchOptions()
@@ -353,7 +353,7 @@ def test_search_progress_reaches_python_and_changes_nothing(shared_data):
     assert lines[-1].startswith(f"search: {reports[-1][0]} states expanded ({reports[-1][1]} generated), lower bound ")
 
 
-def test_progress_after_an_anytime_stop_reports_the_lookahead_and_the_runs(shared_data):
+def test_progress_after_an_anytime_stop_reports_the_lookahead_and_the_runs(data_dir):
     # After the stop the lookahead completes the incumbent's closure, then 30 runs go: both report,
     # in that order, with their own lines, and the result is the one without reports.
     def stopped(progress=None):
@@ -361,7 +361,7 @@ def test_progress_after_an_anytime_stop_reports_the_lookahead_and_the_runs(share
         so.anytime, so.expansion_limit, so.rollouts, so.rollout_horizon, so.seed = True, 8, 30, 500, 3
         if progress is not None:
             so.progress, so.progress_interval_s = progress, 1e-12
-        p = _seed_problem(shared_data, "40states")
+        p = _seed_problem(data_dir, "40states")
         riskplan.solve(p, 1.0, method="search")  # configures the planner
         p.planner.set_search_options(so)
         return p.planner.solve(1.0)
@@ -382,10 +382,10 @@ def test_progress_after_an_anytime_stop_reports_the_lookahead_and_the_runs(share
     assert lines[-1].startswith("rollouts: 29 of 30 runs done, the lookahead has expanded "), lines[-1]
 
 
-def test_build_and_ground_progress_reach_python(shared_data):
+def test_build_and_ground_progress_reach_python(data_dir):
     # The explicit build and grounding report through Python callables (GIL taken) and change
     # nothing; one report per check at this interval (the build checks every 64 states).
-    d = shared_data / "seed-ppddl" / "20states"
+    d = data_dir / "seed-ppddl" / "20states"
     files = [d / "SonarAUVDomain.pddl", d / "SonarAUVProblem.pddl"]
     expected = riskplan.solve(riskplan.load(files), 1.0, method="explicit")
     lines = []
@@ -415,8 +415,8 @@ def test_build_and_ground_progress_reach_python(shared_data):
     assert [a for _, a in stages] == sorted(a for _, a in stages)
 
 
-def test_grounding_memory_limit(shared_data):
-    d = shared_data / "ippc" / "ippc2008-rectangle-tireworld"
+def test_grounding_memory_limit(data_dir):
+    d = data_dir / "ippc" / "ippc2008-rectangle-tireworld"
     files = [str(d / "domain.pddl"), str(d / "p13-x30-y30-h8-v8-u100-s13.pddl")]  # ~160 MB estimated
     o = riskplan._core.PlannerOptions()
     g = riskplan._core.GroundOptions()
@@ -431,14 +431,14 @@ def test_grounding_memory_limit(shared_data):
         riskplan._core.Planner.from_files(files, o)
 
 
-def test_an_exception_in_the_progress_callback_stops_the_search(shared_data):
+def test_an_exception_in_the_progress_callback_stops_the_search(data_dir):
     class Stop(Exception):
         pass
 
     def stop(_):
         raise Stop("enough")
 
-    p = _seed_problem(shared_data, "40states")
+    p = _seed_problem(data_dir, "40states")
     riskplan.solve(p, 1.0, method="search")
     so = riskplan._core.SearchOptions()
     so.progress = stop

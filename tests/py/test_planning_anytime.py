@@ -11,9 +11,9 @@ import riskplan
 
 
 @pytest.fixture(scope="module")
-def blocksworld_p07(shared_data):
+def blocksworld_p07(data_dir):
     """ippc2006 blocksworld p07: a search does not finish in seconds."""
-    bw = shared_data / "ippc" / "ippc2006-blocksworld"
+    bw = data_dir / "ippc" / "ippc2006-blocksworld"
     return [str(bw / "domain.pddl"), str(bw / "p07.pddl")]
 
 
@@ -112,8 +112,8 @@ def test_corpus_classes_cover_every_row_status():
     assert counts == {"solved": 1, "bounded": 1, "estimated": 1, "over budget": 4, "rejected": 2, "infeasible": 1}
 
 
-def test_a_grounding_budget_raises_naming_the_problem(shared_data):
-    files = [str(shared_data / "seed-ppddl" / "50states" / f) for f in ("SonarAUVDomain.pddl", "SonarAUVProblem.pddl")]
+def test_a_grounding_budget_raises_naming_the_problem(data_dir):
+    files = [str(data_dir / "seed-ppddl" / "50states" / f) for f in ("SonarAUVDomain.pddl", "SonarAUVProblem.pddl")]
     with pytest.raises(riskplan.GroundingBudgetExceeded, match="SonarAUVProblem.pddl"):
         riskplan.load(files, time_limit=1e-9)
     with pytest.raises(ValueError, match="time_limit"):

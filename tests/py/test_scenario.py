@@ -89,8 +89,8 @@ def test_tank_field_objects_and_poses(tf):
     assert tf.vehicle.name == "bluerov2_heavy" and tf.vehicle.mass_kg == 13.5
 
 
-def test_tank_field_poses_match_world_file(tf, shared_data):
-    world = ET.parse(shared_data / "tank-field" / "gas_infrastructure.world").getroot()
+def test_tank_field_poses_match_world_file(tf, data_dir):
+    world = ET.parse(data_dir / "tank-field" / "gas_infrastructure.world").getroot()
     poses = {}
     for inc in world.iter("include"):
         n = inc.find("name")

@@ -15,7 +15,7 @@
 
 namespace riskplan::ppddl::testing {
 
-inline std::string data_dir() { return RISKPLAN_SHARED_DATA_DIR; }
+inline std::string data_dir() { return RISKPLAN_DATA_DIR; }
 
 inline std::unique_ptr<GroundModel> ground_files(const std::vector<std::string>& files,
                                                  GroundOptions options = {}) {

@@ -1,4 +1,4 @@
-// Every PPDDL file set of the shared test data is read (or rejected with the right location and
+// Every PPDDL file set of the test data (data/) is read (or rejected with the right location and
 // message), and survives a write -> read round trip.
 
 #include <gtest/gtest.h>
@@ -18,7 +18,7 @@ using namespace riskplan::ppddl;
 
 namespace {
 
-const fs::path data_dir{RISKPLAN_SHARED_DATA_DIR};
+const fs::path data_dir{RISKPLAN_DATA_DIR};
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

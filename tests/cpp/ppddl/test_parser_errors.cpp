@@ -242,10 +242,10 @@ TEST(ParserErrors, UnreadableFileIsNamed) {
 
 TEST(ParserErrors, DirectoryIsNotAFile) {
   try {
-    parse_files({RISKPLAN_SHARED_DATA_DIR});
+    parse_files({RISKPLAN_DATA_DIR});
     FAIL();
   } catch (const ParseError& e) {
-    EXPECT_EQ(e.location().file, RISKPLAN_SHARED_DATA_DIR);
+    EXPECT_EQ(e.location().file, RISKPLAN_DATA_DIR);
     EXPECT_NE(e.message().find("cannot read file"), std::string::npos) << e.what();
   }
 }

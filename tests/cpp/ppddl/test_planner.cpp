@@ -18,7 +18,7 @@ using riskplan::ppddl::Planner;
 using riskplan::ppddl::sample_gammas;
 
 const std::string kSource = RISKPLAN_SOURCE_DIR;
-const std::string kData = RISKPLAN_SHARED_DATA_DIR;
+const std::string kData = RISKPLAN_DATA_DIR;
 
 std::vector<std::string> tank_field() {
   return {kSource + "/scenarios/planning/tank_field/domain.pddl", kSource + "/scenarios/planning/tank_field/problem.pddl"};

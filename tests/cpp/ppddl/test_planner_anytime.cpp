@@ -14,7 +14,7 @@ namespace {
 using riskplan::mdp::SearchStatus;
 using riskplan::ppddl::Planner;
 
-const std::string kData = RISKPLAN_SHARED_DATA_DIR;
+const std::string kData = RISKPLAN_DATA_DIR;
 
 riskplan::ppddl::PlannerOptions anytime_options(std::size_t expansion_limit, std::size_t rollouts) {
   riskplan::ppddl::PlannerOptions o;

@@ -18,7 +18,7 @@ using riskplan::mdp::SearchStatus;
 using riskplan::ppddl::Planner;
 using riskplan::ppddl::PlannerOptions;
 
-const std::string kData = RISKPLAN_SHARED_DATA_DIR;
+const std::string kData = RISKPLAN_DATA_DIR;
 
 // A line p0 .. p6: move goes on with probability 0.8 (else stays) and costs 1 (reward -1);
 // collect (once) gains reward 3, a negative cost, so no admissible heuristic applies. The

@@ -10,7 +10,7 @@
 namespace {
 
 riskplan::ppddl::PlanResult solve_40states(bool deep, double gamma) {
-  const std::string d = std::string(RISKPLAN_SHARED_DATA_DIR) + "/seed-ppddl/40states";
+  const std::string d = std::string(RISKPLAN_DATA_DIR) + "/seed-ppddl/40states";
   riskplan::ppddl::PlannerOptions o;
   o.method = riskplan::ppddl::SolveMethod::Search;
   o.search.deep_passes = deep;

@@ -13,7 +13,7 @@
 namespace {
 
 std::vector<std::string> seed(const std::string& name) {
-  const std::string d = std::string(RISKPLAN_SHARED_DATA_DIR) + "/seed-ppddl/" + name;
+  const std::string d = std::string(RISKPLAN_DATA_DIR) + "/seed-ppddl/" + name;
   return {d + "/SonarAUVDomain.pddl", d + "/SonarAUVProblem.pddl"};
 }
 

@@ -19,7 +19,7 @@ namespace mdp = riskplan::mdp;
 namespace ppddl = riskplan::ppddl;
 
 std::vector<std::string> seed(const std::string& name) {
-  const std::string d = std::string(RISKPLAN_SHARED_DATA_DIR) + "/seed-ppddl/" + name;
+  const std::string d = std::string(RISKPLAN_DATA_DIR) + "/seed-ppddl/" + name;
   return {d + "/SonarAUVDomain.pddl", d + "/SonarAUVProblem.pddl"};
 }
 

@@ -19,7 +19,7 @@ std::vector<std::string> files_of(const std::string& name) {
   if (name == "tank_field")
     return {std::string(RISKPLAN_SOURCE_DIR) + "/scenarios/planning/tank_field/domain.pddl",
             std::string(RISKPLAN_SOURCE_DIR) + "/scenarios/planning/tank_field/problem.pddl"};
-  const std::string d = std::string(RISKPLAN_SHARED_DATA_DIR) + "/seed-ppddl/" + name;
+  const std::string d = std::string(RISKPLAN_DATA_DIR) + "/seed-ppddl/" + name;
   return {d + "/SonarAUVDomain.pddl", d + "/SonarAUVProblem.pddl"};
 }
 

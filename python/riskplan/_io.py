@@ -1,0 +1,103 @@
+"""Files riskplan writes and reads: atomic writes and strict JSON (RFC 8259).
+
+Every file the Python layer writes goes through :func:`atomic_write_bytes` (a temporary file in
+the same folder, flushed and fsynced, then renamed over the target), so that an error or an
+interrupt never leaves a half-written file where a user's file was. JSON is written strictly: a
+non-finite number (NaN, an infinity) becomes ``null`` (RFC 8259 has no such numbers), NumPy scalars
+and arrays become numbers and lists.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from typing import Any, Union
+
+PathLike = Union[str, os.PathLike]
+
+__all__ = ["atomic_write_bytes", "atomic_write_text", "json_dumps", "write_json", "read_json", "JsonFileError"]
+
+
+def atomic_write_bytes(path: PathLike, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically: the old file (if any) stays whole until the new
+    one is complete on disk."""
+    p = os.path.abspath(os.fspath(path))
+    folder = os.path.dirname(p)
+    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(p) + ".", suffix=".tmp", dir=folder)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, p)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def atomic_write_text(path: PathLike, text: str) -> None:
+    """:func:`atomic_write_bytes` of ``text`` in UTF-8."""
+    atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def _plain(v: Any) -> Any:
+    """``v`` with every non-finite float replaced by None and NumPy values made plain."""
+    if isinstance(v, float):
+        return v if math.isfinite(v) else None
+    if isinstance(v, dict):
+        return {k: _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    if isinstance(v, (str, int, bool)) or v is None:
+        return v
+    tolist = getattr(v, "tolist", None)  # NumPy scalars and arrays
+    if tolist is not None:
+        return _plain(tolist())
+    return v
+
+
+def json_dumps(obj: Any, *, indent: Union[int, None] = 2) -> str:
+    """``obj`` as strict JSON text: no NaN or Infinity (they become ``null``)."""
+    return json.dumps(_plain(obj), indent=indent, allow_nan=False)
+
+
+def write_json(path: PathLike, obj: Any) -> None:
+    """Write ``obj`` to ``path`` as strict JSON, atomically."""
+    atomic_write_text(path, json_dumps(obj) + "\n")
+
+
+class JsonFileError(ValueError):
+    """A JSON file that cannot be read: the message names the file (and line and column)."""
+
+
+def read_json(path: PathLike) -> Any:
+    """The JSON document in ``path``.
+
+    Raises
+    ------
+    JsonFileError
+        (a ValueError) naming the file, line and column of a syntax error, or a document that
+        uses NaN or Infinity (not JSON).
+    OSError
+        When the file cannot be read.
+    """
+    p = os.fspath(path)
+    with open(p, encoding="utf-8") as f:
+        text = f.read()
+
+    def _reject(name: str):
+        raise ValueError(f"{name} is not a JSON number (RFC 8259)")
+
+    try:
+        return json.loads(text, parse_constant=_reject)
+    except json.JSONDecodeError as e:
+        raise JsonFileError(f"{p}:{e.lineno}:{e.colno}: invalid JSON: {e.msg}") from None
+    except ValueError as e:
+        raise JsonFileError(f"{p}: invalid JSON: {e}") from None
+    except RecursionError:
+        raise JsonFileError(f"{p}: invalid JSON: nested too deeply") from None
