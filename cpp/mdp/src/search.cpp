@@ -2070,10 +2070,10 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
       }
       sol = solve(env.mdp, vo);
       S.updates += sol.transition_updates;
-      if (sol.message.find("time_limit_s reached") != std::string::npos) {
+      if (sol.stopped_by == StopReason::TimeLimit) {
         S.check_time();  // throws once the search's budget is spent
       }
-      const bool unfinished = vo.max_sweeps < opt.max_sweeps && sol.message.find("max_sweeps reached") != std::string::npos;
+      const bool unfinished = vo.max_sweeps < opt.max_sweeps && sol.stopped_by == StopReason::SweepLimit;
       if (unfinished) {
         S.check_time();
         verify_sweeps *= 4;

@@ -2639,6 +2639,7 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
   if (!std::isfinite(r.upper_bound) && (in.sweep_limit_hit || in.time_limit_hit)) {
     // Stopped before any finite-utility policy was found: undecided, not proven infeasible.
     r.feasible = false;
+    r.stopped_by = in.time_limit_hit ? StopReason::TimeLimit : StopReason::SweepLimit;
     r.message = std::string(in.time_limit_hit ? "time_limit_s" : "max_sweeps") +
                 " reached before a finite-utility policy was found from the initial state at gamma = " +
                 std::to_string(opt.gamma) + ": undecided (the lower bound is still sound)";
@@ -2697,10 +2698,13 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
     infinite_utility_figures();
     return r;
   }
-  if (in.sweep_limit_hit)
+  if (in.sweep_limit_hit) {
+    r.stopped_by = StopReason::SweepLimit;
     r.message = "max_sweeps reached before the bracket closed to epsilon; the bracket [lower_bound, upper_bound] is still sound";
-  else if (in.time_limit_hit)
+  } else if (in.time_limit_hit) {
+    r.stopped_by = StopReason::TimeLimit;
     r.message = "time_limit_s reached before the bracket closed to epsilon; the bracket [lower_bound, upper_bound] is still sound";
+  }
   if (in.pi_infeasible) r.message += (r.message.empty() ? "" : "; ") + std::string("policy iteration found no finite-utility policy in an SCC with negative costs");
   fill_policy_figures(m, opt, r, p0);
   return r;

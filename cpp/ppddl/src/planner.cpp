@@ -293,8 +293,7 @@ PlanResult solve_on_explicit(const mdp::PreparedMdp& pm, const mdp::SolveOptions
   copy_value_figures(r, out);
   // Stopped by its sweep or time limit with a finite bracket: the policy's figures are exact,
   // the optimum is only bracketed (an undecided stop is infeasible, see solve()).
-  const bool stopped = r.message.find("time_limit_s reached") != std::string::npos ||
-                       r.message.find("max_sweeps reached") != std::string::npos;
+  const bool stopped = r.stopped_by != mdp::StopReason::None;
   if (stopped) out.status = r.feasible ? mdp::SearchStatus::Bounded : mdp::SearchStatus::Unevaluated;  // else undecided
   if (r.feasible) {
     extract_chain(m, r.policy, out.chain, out.chain_states, labeler);

@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "riskplan/mdp/explicit_mdp.hpp"
+#include "riskplan/mdp/stop.hpp"
 
 namespace riskplan::mdp {
 
@@ -71,6 +72,9 @@ using Policy = std::vector<std::int32_t>;
 struct SolveResult {
   bool feasible = true;
   std::string message;
+  /// The budget that stopped value iteration before the bracket closed to epsilon (TimeLimit or
+  /// SweepLimit; the bracket [lower_bound, upper_bound] is still sound), else None.
+  StopReason stopped_by = StopReason::None;
   Policy policy;
   /// Optimal objective per state (value of the returned policy, within epsilon of the optimum):
   /// expected cost (gamma = 1) or certainty equivalent ln U / lambda (gamma < 1); +inf where
