@@ -7,7 +7,8 @@
 # chosen here, consistent with the paper's inspection helices, and stated in each object's note.
 # Keys, units and defaults: scenarios/README.md. Lengths in metres, angles in radians unless a
 # key's suffix says otherwise.
-schema_version: 1
+# yaml-language-server: $schema=scenario.schema.json
+schema_version: 2
 name: tank_field
 description: >-
   Gas-infrastructure field of the paper: large vertical tank, platform, horizontal tank pair,
@@ -92,7 +93,7 @@ scene:
       inspectable: true
       note: >-
         Body r 1.0 m, h 7 m (z -20 to -13) on a base r 1.2 m, h 0.5 m. The helix (r 2 m,
-        z -17 to -14) clears it by 1 m; this is the object displaced per run.
+        z -17 to -14) clears it by 1 m; the paper displaces it per run (r 0.5 m, h 1 m).
       parts:
         - {name: base, kind: cylinder, pose: [0.0, 0.0, 0.25, 0.0], dimensions: {radius: 1.2, height: 0.5}}
         - {name: body, kind: cylinder, pose: [0.0, 0.0, 3.5, 0.0], dimensions: {radius: 1.0, height: 7.0}}
@@ -144,32 +145,32 @@ mission:
   targets:
     - name: lg_tank
       object: large_vertical_tank
-      pattern: {kind: helix, center: [20.0, 7.0, -13.0], radius: 4.0, turns: 4.0, dz: -3.0, points: 50,
-                speed_mps: 0.6, start_angle: -1.5708}
+      pattern: {kind: helix, center: [20.0, 7.0, -13.0], radius_m: 4.0, turns: 4.0, dz_m: -3.0, points: 50,
+                speed_mps: 0.6, start_angle_rad: -1.5708}
     - name: platform
       object: platform
       required: false
       # Inside the platform: under the deck, between the legs.
-      pattern: {kind: station, position: [0.0, -20.0, -16.0], dwell_s: 10.0, speed_mps: 0.3}
+      pattern: {kind: station, position: [0.0, -20.0, -16.0], dwell_s: 10.0}
     - name: tank_pairs
       object: horizontal_tank_pair
       required: false
       # In front of the tank pair (its south end).
-      pattern: {kind: station, position: [0.0, 12.0, -17.0], dwell_s: 10.0, speed_mps: 0.3}
+      pattern: {kind: station, position: [0.0, 12.0, -17.0], dwell_s: 10.0}
     - name: quad_tank
       object: vertical_tank_quad
       required: false
       # In front of the quad tank (east side), where the paper's safe and risky routes part.
-      pattern: {kind: station, position: [-11.0, 0.0, -17.0], dwell_s: 10.0, speed_mps: 0.3}
+      pattern: {kind: station, position: [-11.0, 0.0, -17.0], dwell_s: 10.0}
     - name: lg_tank_clone
       object: large_vertical_tank_clone
       required: false
       # Next to the clone, on its east side.
-      pattern: {kind: station, position: [-24.0, -10.5, -15.0], dwell_s: 10.0, speed_mps: 0.3}
+      pattern: {kind: station, position: [-24.0, -10.5, -15.0], dwell_s: 10.0}
     - name: sm_tank
       object: small_vertical_tank
-      pattern: {kind: helix, center: [-30.0, 0.0, -17.0], radius: 2.0, turns: 3.0, dz: 3.0, points: 50,
-                speed_mps: 0.5, start_angle: 0.0}
+      pattern: {kind: helix, center: [-30.0, 0.0, -17.0], radius_m: 2.0, turns: 3.0, dz_m: 3.0, points: 50,
+                speed_mps: 0.5, start_angle_rad: 0.0}
 
 sonar:
   model: p900-90
@@ -193,7 +194,7 @@ sonar:
   seed: 1
 
 map:
-  resolution: 0.5
+  resolution_m: 0.5
   unknown_space: risk
   unknown_probability: 0.5
   bounds: [-45.0, -35.0, -20.5, 35.0, 35.0, 0.0]
@@ -204,7 +205,7 @@ map:
   occupancy_threshold: 0.5
 
 roadmap:
-  critical_clearance: 3.0
+  critical_clearance_m: 3.0
   # The paper's four critical waypoints. Left and right are as seen by the vehicle heading west
   # towards the small tank; "the largest tank" is read as the large tank clone, the large tank
   # next to the quad.
@@ -213,40 +214,31 @@ roadmap:
     - {name: quad_passage, position: [-15.0, 0.0, -17.0]}    # in front of the quad's narrow passage
     - {name: quad_clone_gap, position: [-25.0, -6.0, -17.0]} # between the quad and the large tank clone
     - {name: sm_tank_left, position: [-30.0, -3.0, -17.0]}   # left of the small tank
-  vehicle_radius: 0.4
-  nav_sigma: 0.25
-  max_edge_length: 40.0
+  vehicle_radius_m: 0.4
+  # The navigation error the planner assumes: 0.25 m per horizontal axis, 0.05 m in depth,
+  # correlated over 6 m (30 s at the slow speed near structures, where the error matters).
+  nav_sigma_m: 0.25
+  nav_vertical_sigma_m: 0.05
+  nav_correlation_length_m: 6.0
+  max_edge_length_m: 40.0
   # Mean distance between hidden obstacles in water the map knows nothing about.
-  unknown_hazard_length: 100.0
+  unknown_hazard_length_m: 100.0
+
+model:
+  collision: recovery
+  recovery_cost_s: 60.0
   inspection_success_probability: 0.95
-  collision: {outcome: recovery, recovery_cost_s: 60.0}
+  # Costs in minutes.
+  cost_unit_s: 60.0
 
 vehicle:
   name: bluerov2_heavy
-  mass_kg: 13.5
-  displaced_volume_m3: 0.0134
-  cob_offset: [0.0, 0.0, 0.01]
-  inertia_kgm2: [0.26, 0.23, 0.37]
-  added_mass: [6.36, 7.12, 18.68, 0.189, 0.135, 0.222]
-  linear_damping: [13.7, 0.0, 33.0, 0.0, 0.8, 0.0]
-  quadratic_damping: [141.0, 217.0, 190.0, 1.19, 0.47, 1.5]
-  size: [0.457, 0.575, 0.254]
-  thrusters: {horizontal: 4, vertical: 4, horizontal_angle_deg: 45.0, max_thrust_n: 30.4, time_constant_s: 0.05}
-  # Thrust-limited steady surge is 0.734 m/s: plans stay at or below 0.7 m/s.
+  # The BlueROV2 Heavy's thrust-limited steady surge is about 0.73 m/s (4 x 30.4 N x cos 45 deg
+  # against 13.7 u + 141 u^2): plans stay at or below 0.7 m/s.
   max_speed_mps: 0.7
   cruise_speed_mps: 0.6
   slow_speed_mps: 0.2
   max_accel_mps2: 0.3
-
-environment:
-  water_density_kgm3: 1025.0
-  gravity_mps2: 9.81
-  # The paper's runs had no current.
-  current: {mean_mps: [0.0, 0.0, 0.0], sigma_mps: 0.0, correlation_time_s: 60.0}
-  # The paper's perturbation: the small tank displaced per run within a cylinder r 0.5 m, h 1 m.
-  perturbations:
-    - {object: small_vertical_tank, shape: cylinder, radius: 0.5, height: 1.0, radial: uniform_radius}
-  navigation: {sigma: 0.25, vertical_sigma: 0.05, correlation_time_s: 30.0}
 
 sweep:
   gamma_range: [0.4, 1.0]
@@ -260,24 +252,16 @@ motion:
   planner: rrt_connect
   time_limit_s: 1.0
   max_iterations: 2000
-  margin: 0.1
+  margin_m: 0.1
   # The survey leaves gaps between its rays, and the low water around the quad tank unseen: as
   # obstacles (the default) they would block most waypoints. 'map' follows map.unknown_space
   # ('risk'): passable, as in the roadmap, whose collision model already charges for it.
   unknown_space: map
-  corner_radius: 10.0
+  corner_radius_m: 10.0
   sample_rate_hz: 10.0
-  max_clearance: 5.0
+  max_clearance_m: 5.0
   # The small tank's helix (r 2 m, 1 m from the tank) is not free in the 0.5 m map for the 0.4 m
   # sphere + margin: voxels make the tank look up to ~0.7 m fatter; it is flown at r 2.25 m.
-  helix_max_expansion: 1.0
+  helix_max_expansion_m: 1.0
   seed: 1
 
-assessment:
-  runs_per_plan: 10
-  seed: 1
-  metrics: [mean, variance, entropy, cvar, collision_rate]
-  entropy_bin_s: 1.0
-  cvar_alpha: 0.9
-  time_limit_s: 1200.0
-  selection: {strategy: lexicographic, order: [collision_rate, mean, variance], tolerance: 0.05}

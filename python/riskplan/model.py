@@ -8,7 +8,8 @@ occupancy map -> roadmap -> PPDDL domain and problem.
 >>> out["domain"], out["problem"], out["roadmap"]                        # file paths
 
 The roadmap and its collision model are C++ (``riskplan::mapping``, see ``roadmap.hpp``): this
-module maps the scenario's keys onto the C++ option structs and orchestrates the stages.
+module fills the C++ option structs from the scenario's settings of the same names
+(``riskplan._options.fill``) and orchestrates the stages.
 
 How the scenario maps onto the roadmap:
 
@@ -18,14 +19,15 @@ How the scenario maps onto the roadmap:
 - an inspection's duration: a helix's length over its speed plus the straight way back from its
   last point to its first at the same speed (the vehicle ends where it started, at its waypoint);
   a station's ``dwell_s``;
-- the collision model: ``roadmap.vehicle_radius`` and ``roadmap.nav_sigma``, the vertical error
-  ``environment.navigation.vertical_sigma``, the error's correlation length
-  ``environment.navigation.correlation_time_s`` x ``vehicle.slow_speed_mps`` (the speed near
-  structures, where the error matters), ``map.unknown_space``, ``map.unknown_probability`` and ``roadmap.unknown_hazard_length``;
+- the collision model (``RoadmapOptions``): ``roadmap.vehicle_radius_m``, the navigation error
+  the planner assumes (``roadmap.nav_sigma_m``, ``nav_vertical_sigma_m``,
+  ``nav_correlation_length_m``), ``map.unknown_space``, ``map.unknown_probability`` and
+  ``roadmap.unknown_hazard_length_m``;
 - the speed law: ``vehicle.slow_speed_mps`` at the free-space limit rising linearly to
-  ``vehicle.cruise_speed_mps`` at ``roadmap.critical_clearance``;
-- the model: costs in minutes, ``roadmap.collision`` (recovery with its cost, or a dead end) and
-  ``roadmap.inspection_success_probability``.
+  ``vehicle.cruise_speed_mps`` at ``roadmap.critical_clearance_m``;
+- the model (``ModelOptions``): costs in units of ``model.cost_unit_s`` seconds (minutes by
+  default), ``model.collision`` (recovery with ``model.recovery_cost_s``, or a dead end) and
+  ``model.inspection_success_probability``.
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ import numpy as np
 
 from riskplan import _core
 from riskplan import scenario as _scenario
+from riskplan._options import fill
 
 __all__ = [
     "build_map",
@@ -53,13 +56,7 @@ __all__ = [
     "map_bounds",
     "survey_poses",
     "inspection_duration_s",
-    "COST_UNIT_S",
 ]
-
-#: Seconds per unit of the generated models' total-cost: costs are minutes, so that the gamma
-#: range of the sweep (0.4 to 1 per unit) spans risk-neutral to strongly risk-averse plans of a
-#: mission that lasts minutes (with seconds, gamma = 0.9 would already weigh a 60 s delay e^6).
-COST_UNIT_S = 60.0
 
 #: Margin (m) around the scene's objects of the default mapped volume (``map.bounds: null``).
 MAP_BOUNDS_MARGIN_M = 5.0
@@ -83,15 +80,8 @@ def stderr_progress(message: str) -> None:
 
 
 def sonar_model(s: "_scenario.Scenario") -> "_core.SonarModel":
-    """The scenario's sonar as a ``riskplan._core.SonarModel``."""
-    c = s.sonar
-    m = _core.SonarModel()
-    for key in ("horizontal_fov_deg", "vertical_fov_deg", "beams", "elevation_rays", "min_range_m", "max_range_m",
-                "range_noise_sigma_m", "dropout_normal", "dropout_grazing", "dropout_exponent", "ping_rate_hz",
-                "elevation_ambiguity"):
-        setattr(m, key, getattr(c, key))
-    m.validate()
-    return m
+    """The scenario's sonar as a ``riskplan._core.SonarModel`` (every field from ``sonar``)."""
+    return fill(_core.SonarModel(), [s.sonar])
 
 
 def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
@@ -116,8 +106,7 @@ def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
 def sensor_model(s: "_scenario.Scenario") -> "_core.SensorModel":
     """The scenario's OctoMap sensor model (``map.prob_hit``, ``prob_miss``, ``clamp_min``,
     ``clamp_max``, ``occupancy_threshold``)."""
-    m = s.map
-    return _core.SensorModel(m.prob_hit, m.prob_miss, m.clamp_min, m.clamp_max, m.occupancy_threshold)
+    return fill(_core.SensorModel(), [s.map])
 
 
 def map_bounds(s: "_scenario.Scenario", scene: Optional["_core.Scene"] = None) -> Tuple[Tuple[float, ...], Tuple[float, ...]]:
@@ -178,9 +167,9 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     t0 = time.perf_counter()
     scan = _core.sonar_survey(scene, sonar_model(s), poses, seed, threads)
     survey_s = time.perf_counter() - t0
-    _say(progress, f"inserting {scan.num_pings} pings into the octree (resolution {s.map.resolution:g} m)")
+    _say(progress, f"inserting {scan.num_pings} pings into the octree (resolution {s.map.resolution_m:g} m)")
     t0 = time.perf_counter()
-    occupancy = _core.OccupancyMap(s.map.resolution)
+    occupancy = _core.OccupancyMap(s.map.resolution_m)
     _configure(occupancy, s, scene)
     occupancy.insert_scan(scan)
     insert_s = time.perf_counter() - t0
@@ -233,43 +222,29 @@ def mission_spec(s: "_scenario.Scenario") -> "_core.MissionSpec":
     return _core.MissionSpec(tuple(s.mission.start.position), tuple(s.mission.goal), targets, critical)
 
 
+#: RoadmapOptions fields whose C++ default stands: no margin beyond the vehicle's radius (the
+#: collision model charges the navigation error instead), the automatic search for critical
+#: waypoints on its default grid, and the edge sampling at half the map's resolution.
+ROADMAP_LIBRARY = ("margin_m", "find_critical", "critical_grid_m", "critical_suppression_m", "max_critical",
+                   "sample_spacing_m")
+#: ModelOptions fields whose C++ default stands: the rational grids of costs and probabilities,
+#: and inspect actions for optional targets.
+MODEL_LIBRARY = ("cost_denominator", "probability_denominator", "optional_inspections")
+
+
 def roadmap_options(s: "_scenario.Scenario", threads: int = 0) -> "_core.RoadmapOptions":
-    """The scenario's roadmap settings as ``riskplan._core.RoadmapOptions`` (see the module doc)."""
-    o = _core.RoadmapOptions()
-    r = s.roadmap
-    o.vehicle_radius_m = r.vehicle_radius
-    o.critical_clearance_m = r.critical_clearance
-    o.max_edge_length_m = r.max_edge_length
-    o.nav_sigma_m = r.nav_sigma
-    o.nav_vertical_sigma_m = s.environment.navigation.vertical_sigma
-    o.nav_correlation_length_m = max(1e-3, s.environment.navigation.correlation_time_s * s.vehicle.slow_speed_mps)
-    o.unknown_space = {"risk": _core.UnknownSpace.risk, "free": _core.UnknownSpace.free,
-                       "occupied": _core.UnknownSpace.occupied}[s.map.unknown_space]
-    o.unknown_probability = s.map.unknown_probability
-    o.unknown_hazard_length_m = r.unknown_hazard_length
-    o.cruise_speed_mps = s.vehicle.cruise_speed_mps
-    o.slow_speed_mps = min(s.vehicle.slow_speed_mps, s.vehicle.cruise_speed_mps)
-    o.threads = int(threads)
-    o.validate()
-    return o
+    """The scenario's roadmap settings as ``riskplan._core.RoadmapOptions``: from ``roadmap``,
+    ``map`` (``unknown_space``, ``unknown_probability``) and ``vehicle`` (the speeds), ``threads``
+    from the argument (see the module doc)."""
+    return fill(_core.RoadmapOptions(), [s.roadmap, s.map, s.vehicle], derived={"threads": int(threads)},
+                library=ROADMAP_LIBRARY)
 
 
 def model_options(s: "_scenario.Scenario") -> "_core.ModelOptions":
-    """The scenario's model settings as ``riskplan._core.ModelOptions`` (costs in minutes)."""
-    o = _core.ModelOptions()
-    o.domain_name = s.name
-    o.problem_name = f"{s.name}-mission"
-    c = s.roadmap.collision
-    if c.outcome == "dead_end":
-        o.collision = _core.CollisionOutcome.dead_end
-        o.recovery_cost_s = 0.0
-    else:
-        o.collision = _core.CollisionOutcome.recovery
-        o.recovery_cost_s = float(c.recovery_cost_s)
-    o.inspection_success_probability = s.roadmap.inspection_success_probability
-    o.cost_unit_s = COST_UNIT_S
-    o.validate()
-    return o
+    """The scenario's model settings as ``riskplan._core.ModelOptions`` (from ``model``; the
+    domain is named after the scenario, the problem ``<name>-mission``)."""
+    return fill(_core.ModelOptions(), [s.model], derived={"domain_name": s.name, "problem_name": f"{s.name}-mission"},
+                library=MODEL_LIBRARY)
 
 
 def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap", str, os.PathLike]] = None,
@@ -313,9 +288,9 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap"
     else:
         occupancy = map
     map_s = time.perf_counter() - t0
-    if abs(occupancy.resolution - s.map.resolution) > 1e-9 and map is not None:
+    if abs(occupancy.resolution - s.map.resolution_m) > 1e-9 and map is not None:
         _say(progress, f"note: the map's resolution {occupancy.resolution:g} m differs from the scenario's "
-                       f"{s.map.resolution:g} m")
+                       f"{s.map.resolution_m:g} m")
     _say(progress, "roadmap: clearance, critical passages, edges")
     t0 = time.perf_counter()
     roadmap = _core.build_roadmap(occupancy, mission_spec(s), roadmap_options(s, threads))

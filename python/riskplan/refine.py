@@ -8,9 +8,9 @@ Each candidate's nominal action sequence is mapped onto the roadmap: ``move-<fro
 move between the two waypoints (``roadmap.json``), ``inspect-<target>`` the target's pattern (a
 helix from and back to its entry point, or a hold at a station for ``dwell_s``). The C++
 ``riskplan::motion`` refiner (``refiner.hpp``) plans and times them: straight moves where the
-vehicle's sphere (``roadmap.vehicle_radius`` + ``motion.margin``) stays free, OMPL elsewhere,
+vehicle's sphere (``roadmap.vehicle_radius_m`` + ``motion.margin_m``) stays free, OMPL elsewhere,
 LIPB-style corner blends and a speed profile with the roadmap's clearance law (slow at the
-free-space limit, cruise from ``roadmap.critical_clearance`` on), each helix's speed and
+free-space limit, cruise from ``roadmap.critical_clearance_m`` on), each helix's speed and
 ``vehicle.max_accel_mps2``. A plan whose action cannot be refined is reported with the action and
 the reason; the other plans go on.
 """
@@ -28,44 +28,46 @@ from riskplan import _core
 from riskplan import model as _model
 from riskplan import planning as _planning
 from riskplan import scenario as _scenario
+from riskplan._options import fill
 
-__all__ = ["refine", "refine_options", "plan_actions", "load_trajectory"]
+__all__ = ["refine", "refine_options", "timing_options", "plan_actions", "load_trajectory"]
 
 PathLike = Union[str, os.PathLike]
 
 
+#: RefineOptions fields whose C++ default stands: the straight-line shortcut and OMPL's path
+#: simplification on, the planning region the map's known box.
+REFINE_LIBRARY = ("try_straight_line", "simplify", "bounds")
+#: TimingOptions fields the library sets or keeps: the free-space limit of the speed law is the
+#: refiner's collision radius (vehicle_radius_m + margin_m), the speed profile's point spacing
+#: its default.
+TIMING_LIBRARY = ("free_clearance_m", "profile_spacing_m")
+
+
+def refine_unknown_space(s: "_scenario.Scenario") -> str:
+    """``motion.unknown_space`` as the refiner reads it: 'map' follows ``map.unknown_space``
+    (occupied: obstacle; risk, free: free, as in the roadmap's collision check)."""
+    m = s.motion.unknown_space
+    if m == "map":
+        return "obstacle" if s.map.unknown_space == "occupied" else "free"
+    return m
+
+
+def timing_options(s: "_scenario.Scenario") -> "_core.TimingOptions":
+    """The speed law and limits as ``_core.TimingOptions``: the speeds and acceleration from
+    ``vehicle``, ``roadmap.critical_clearance_m``, ``motion.corner_radius_m`` and
+    ``sample_rate_hz``."""
+    return fill(_core.TimingOptions(), [s.vehicle, s.roadmap, s.motion], library=TIMING_LIBRARY, validate=False)
+
+
 def refine_options(s: "_scenario.Scenario") -> "_core.RefineOptions":
     """The scenario's ``motion``, ``roadmap`` and ``vehicle`` settings as ``_core.RefineOptions``."""
-    m = s.motion
-    o = _core.RefineOptions()
-    o.vehicle_radius_m = s.roadmap.vehicle_radius
-    o.margin_m = m.margin
-    if m.unknown_space == "map":
-        o.unknown_space = "obstacle" if s.map.unknown_space == "occupied" else "free"
-    else:
-        o.unknown_space = m.unknown_space
-    o.planner = m.planner
-    o.time_limit_s = m.time_limit_s
-    o.max_iterations = int(m.max_iterations)
-    o.seed = int(m.seed)
-    o.max_clearance_m = m.max_clearance
-    o.helix_max_expansion_m = m.helix_max_expansion
-    t = o.timing
-    t.max_speed_mps = s.vehicle.max_speed_mps
-    t.cruise_speed_mps = s.vehicle.cruise_speed_mps
-    t.slow_speed_mps = min(s.vehicle.slow_speed_mps, s.vehicle.cruise_speed_mps)
-    t.critical_clearance_m = s.roadmap.critical_clearance
-    t.max_accel_mps2 = s.vehicle.max_accel_mps2
-    t.corner_radius_m = m.corner_radius
-    t.sample_rate_hz = m.sample_rate_hz
-    o.timing = t
-    o.validate()
-    return o
+    return fill(_core.RefineOptions(), [s.motion, s.roadmap],
+                derived={"unknown_space": refine_unknown_space(s), "timing": timing_options(s)}, library=REFINE_LIBRARY)
 
 
 def _helix_spec(p: "_scenario.HelixPattern") -> "_core.HelixSpec":
-    return _core.HelixSpec(center=tuple(p.center), radius_m=p.radius, turns=p.turns, dz_m=p.dz, points=int(p.points),
-                           start_angle_rad=p.start_angle, speed_mps=p.speed_mps)
+    return fill(_core.HelixSpec(), [p])
 
 
 def plan_actions(s: "_scenario.Scenario", roadmap: dict, plan: List[str]) -> List["_core.ActionSpec"]:

@@ -86,7 +86,7 @@ def test_model_cli_json_and_files(default_model, default_scenario):
     e = rm["edges"][0]
     assert {"a", "b", "length_m", "min_clearance_m", "travel_time_s", "collision_probability"} <= set(e)
     assert all(0.0 <= e["collision_probability"] < 1.0 for e in rm["edges"])
-    assert all(e["length_m"] <= default_scenario.roadmap.max_edge_length + 1e-9 for e in rm["edges"])
+    assert all(e["length_m"] <= default_scenario.roadmap.max_edge_length_m + 1e-9 for e in rm["edges"])
     loaded = _core.Roadmap.load(d["roadmap"])
     assert len(loaded.waypoints) == d["waypoints"] and len(loaded.edges) == d["edges"]
     # The PPDDL reads back and solves.
@@ -116,11 +116,12 @@ def test_build_model_in_python_matches_options(default_scenario, default_map, tm
     out = model.build_model(default_scenario, occupancy, tmp_path)
     assert out["map"] is None and out["timings"]["total_s"] < 10
     o = model.roadmap_options(default_scenario)
-    assert o.vehicle_radius_m == default_scenario.roadmap.vehicle_radius
-    assert o.nav_correlation_length_m == pytest.approx(30.0 * 0.2)
+    assert o.vehicle_radius_m == default_scenario.roadmap.vehicle_radius_m
+    assert o.nav_correlation_length_m == default_scenario.roadmap.nav_correlation_length_m == 6.0
     assert o.unknown_space == _core.UnknownSpace.risk
     mo = model.model_options(default_scenario)
     assert mo.collision == _core.CollisionOutcome.recovery and mo.recovery_cost_s == 60.0
+    assert mo.cost_unit_s == default_scenario.model.cost_unit_s == 60.0
     helix = default_scenario.mission.targets[0]
     assert model.inspection_duration_s(helix) == pytest.approx((helix.pattern.length() + 3.0) / 0.6)
 
@@ -192,7 +193,7 @@ def test_unknown_hazard_length_scales_the_map_term(default_scenario, default_map
     model._configure(occupancy, default_scenario)
     spec = model.mission_spec(default_scenario)
     o1 = model.roadmap_options(default_scenario)
-    assert o1.unknown_hazard_length_m == default_scenario.roadmap.unknown_hazard_length == 100.0
+    assert o1.unknown_hazard_length_m == default_scenario.roadmap.unknown_hazard_length_m == 100.0
     o2 = model.roadmap_options(default_scenario)
     o2.unknown_hazard_length_m = 25.0
     r1, r2 = (_core.build_roadmap(occupancy, spec, o) for o in (o1, o2))

@@ -127,7 +127,7 @@ def test_unrefinable_actions_are_reported_per_plan(repo, full_run, tmp_path):
     d, out = full_run
     # A margin that leaves the large tank's inspection waypoint (1 m from the tank) blocked.
     s = scenario.load(repo / "scenarios" / "tank_field.yaml").to_dict()
-    s["motion"]["margin"] = 0.7
+    s["motion"]["margin_m"] = 0.7
     path = tmp_path / "wide.yaml"
     scenario.dump(scenario.from_dict(s, source=str(path), base_dir=str(repo / "scenarios")), path)
     r = _run("refine", path, "--model-dir", out / "model", "--map", out / "map.ot", "--out-dir", tmp_path / "o", "--json")

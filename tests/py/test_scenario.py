@@ -44,7 +44,7 @@ MINI = textwrap.dedent("""\
           object: tank
           pattern: {kind: station, position: [4.0, 0.0, -15.0]}
     map:
-      resolution: 0.5
+      resolution_m: 0.5
       unknown_space: risk
     """)
 
@@ -86,7 +86,7 @@ def test_tank_field_objects_and_poses(tf):
     inspectable = {o.name for o in tf.scene.objects if o.inspectable}
     assert inspectable == set(names[:6])
     assert tf.mission.start == S.Pose(20.0, 0.0, -13.0, 1.5708)
-    assert tf.vehicle.name == "bluerov2_heavy" and tf.vehicle.mass_kg == 13.5
+    assert tf.vehicle.name == "bluerov2_heavy"
 
 
 def test_tank_field_poses_match_world_file(tf, data_dir):
@@ -110,8 +110,8 @@ def test_tank_field_targets(tf):
     assert list(t) == ["lg_tank", "platform", "tank_pairs", "quad_tank", "lg_tank_clone", "sm_tank"]
     lg, sm = t["lg_tank"].pattern, t["sm_tank"].pattern
     assert isinstance(lg, S.HelixPattern) and isinstance(sm, S.HelixPattern)
-    assert (lg.center, lg.radius, lg.turns, lg.dz, lg.points) == ((20.0, 7.0, -13.0), 4.0, 4.0, -3.0, 50)
-    assert (sm.center, sm.radius, sm.turns, sm.dz, sm.points) == ((-30.0, 0.0, -17.0), 2.0, 3.0, 3.0, 50)
+    assert (lg.center, lg.radius_m, lg.turns, lg.dz_m, lg.points) == ((20.0, 7.0, -13.0), 4.0, 4.0, -3.0, 50)
+    assert (sm.center, sm.radius_m, sm.turns, sm.dz_m, sm.points) == ((-30.0, 0.0, -17.0), 2.0, 3.0, 3.0, 50)
     assert sm.speed_mps == 0.5 and lg.speed_mps <= tf.vehicle.max_speed_mps
     assert [x.name for x in tf.mission.targets if x.required] == ["lg_tank", "sm_tank"]
     assert t["quad_tank"].object == "vertical_tank_quad"
@@ -128,7 +128,7 @@ def test_tank_field_targets(tf):
     assert min(S.clearance(tf, p, seafloor=False)[0] for p in sm.waypoints()) == pytest.approx(1.0)
     for w in tf.roadmap.critical_waypoints:
         d, _ = S.clearance(tf, w.position)
-        assert tf.roadmap.vehicle_radius < d < tf.roadmap.critical_clearance, w.name
+        assert tf.roadmap.vehicle_radius_m < d < tf.roadmap.critical_clearance_m, w.name
 
 
 def test_tank_field_quad_passage_is_narrow(tf):
@@ -147,32 +147,30 @@ def test_tank_field_other_sections(tf):
     assert tf.sonar.horizontal_fov_deg == 90 and tf.sonar.vertical_fov_deg == 20 and tf.sonar.beams == 512
     assert tf.sonar.range_noise_sigma_m == 0.027
     assert isinstance(tf.sonar.survey, S.LawnmowerSurvey)
-    assert tf.map.resolution == 0.5 and tf.map.unknown_space == "risk"
-    assert tf.roadmap.collision == S.Collision("recovery", 60.0)
-    (p,) = tf.environment.perturbations
-    assert (p.object, p.radius, p.height, p.radial) == ("small_vertical_tank", 0.5, 1.0, "uniform_radius")
+    assert tf.map.resolution_m == 0.5 and tf.map.unknown_space == "risk"
+    assert (tf.model.collision, tf.model.recovery_cost_s, tf.model.cost_unit_s) == ("recovery", 60.0, 60.0)
     assert tf.sweep.gamma_range == (0.4, 1.0)
-    assert tf.assessment.runs_per_plan == 10
-    surge, heave = tf.vehicle.steady_speeds()
-    assert surge == pytest.approx(0.734, abs=1e-3) and heave == pytest.approx(0.718, abs=1e-3)
-    assert tf.vehicle.max_speed_mps <= surge
+    # The navigation error the roadmap assumes is what schema 1 derived from the simulated
+    # vehicle's: 0.05 m in depth, correlated over 30 s at the slow speed of 0.2 m/s.
+    assert tf.roadmap.nav_vertical_sigma_m == 0.05
+    assert tf.roadmap.nav_correlation_length_m == 30.0 * tf.vehicle.slow_speed_mps == 6.0
+    assert tf.vehicle.slow_speed_mps <= tf.vehicle.cruise_speed_mps <= tf.vehicle.max_speed_mps
 
 
 def test_minimal_file_takes_documented_defaults():
     s = S.loads(MINI)
-    assert s.schema_version == 1 and s.description == ""
+    assert s.schema_version == 2 and s.description == ""
     assert s.sonar == S.SonarConfig()
     assert (s.sonar.horizontal_fov_deg, s.sonar.vertical_fov_deg, s.sonar.beams, s.sonar.min_range_m,
             s.sonar.max_range_m, s.sonar.dropout_grazing) == (90.0, 20.0, 512, 1.0, 60.0, 0.95)
     assert isinstance(s.sonar.survey, S.ApproachSurvey)
     assert s.survey_points() == [(10.0, 0.0, -15.0), (4.0, 0.0, -15.0), (-10.0, 0.0, -15.0)]
-    assert s.map.resolution == 0.5 and s.map.bounds is None
-    assert s.roadmap.collision.outcome == "recovery" and s.roadmap.collision.recovery_cost_s == 60.0
+    assert s.map.resolution_m == 0.5 and s.map.bounds is None
+    assert s.model.collision == "recovery" and s.model.recovery_cost_s == 60.0 and s.model.cost_unit_s == 60.0
     assert s.sweep.gamma_range == (0.4, 1.0) and s.sweep.samples == 100
-    assert s.assessment.selection == S.LexicographicSelection("lexicographic")
-    assert s.vehicle == S.VehicleConfig()
+    assert s.vehicle == S.VehicleConfig() and s.motion == S.MotionConfig() and s.roadmap == S.RoadmapConfig()
     t = s.mission.targets[0]
-    assert t.required and t.pattern == S.StationPattern("station", (4.0, 0.0, -15.0), 10.0, 0.3)
+    assert t.required and t.pattern == S.StationPattern(kind="station", position=(4.0, 0.0, -15.0), dwell_s=10.0)
 
 
 # --- round trip -------------------------------------------------------------------------------
@@ -201,20 +199,17 @@ def test_dump_replaces_atomically(tf, tmp_path):
 
 
 def test_round_trip_other_variants(tmp_path):
-    text = MINI.replace("map:\n  resolution: 0.5\n", textwrap.dedent("""\
+    text = MINI.replace("map:\n  resolution_m: 0.5\n", textwrap.dedent("""\
         sonar:
           survey: {kind: polyline, points: [[10, 0, -15], [0, 8, -15]], speed_mps: 0.4}
-        roadmap:
-          collision: {outcome: dead_end}
-        assessment:
-          metrics: [mean, std, min_clearance]
-          selection: {strategy: weighted, weights: {mean: 1.0, min_clearance: 2.0}}
+        model:
+          collision: dead_end
         map:
-          resolution: 0.5
+          resolution_m: 0.5
         """))
     s = S.loads(text)
-    assert s.roadmap.collision == S.Collision("dead_end", None)
-    assert s.assessment.selection.weights == (("mean", 1.0), ("min_clearance", 2.0))
+    assert s.model.collision == "dead_end"
+    assert "recovery_cost_s" not in s.to_dict()["model"]  # it has no meaning for a dead end
     S.dump(s, tmp_path / "v.yaml")
     assert S.load(tmp_path / "v.yaml") == s
 
@@ -224,7 +219,7 @@ def test_round_trip_other_variants(tmp_path):
 
 def test_error_unknown_top_level_key():
     e = _error(MINI + "colour: blue\n")
-    _assert_names(e, "colour", "'colour'", "expected one of the keys name, scene, mission", 20)
+    _assert_names(e, "colour", "'colour'", "expected one of the keys schema_version, name, description, scene, mission", 20)
 
 
 def test_error_unknown_nested_key():
@@ -235,8 +230,8 @@ def test_error_unknown_nested_key():
 
 
 def test_error_wrong_type():
-    e = _error(MINI.replace("resolution: 0.5", "resolution: fine"))
-    _assert_names(e, "map.resolution", "'fine'", "expected a number > 0", 18)
+    e = _error(MINI.replace("resolution_m: 0.5", "resolution_m: fine"))
+    _assert_names(e, "map.resolution_m", "'fine'", "expected a number > 0", 18)
     e = _error(MINI.replace("inspectable: true", "inspectable: 1"))
     _assert_names(e, "scene.objects[0].inspectable", "got 1", "expected true or false", 8)
     e = _error(MINI.replace("goal: [-10.0, 0.0, -15.0]", "goal: [-10.0, 0.0]"))
@@ -248,8 +243,11 @@ def test_error_out_of_range():
     _assert_names(e, "scene.objects[0].dimensions.radius", "got -1", "expected a number > 0", 9)
     e = _error(MINI + "sweep: {gamma_range: [0.9, 0.5]}\n")
     _assert_names(e, "sweep.gamma_range", "[0.9, 0.5]", "0 < lo < hi <= 1", 20)
-    e = _error(MINI + "vehicle: {max_speed_mps: 1.5}\n")
-    _assert_names(e, "vehicle.max_speed_mps", "1.5", "thrust-limited surge speed 0.734", 20)
+    e = _error(MINI + "vehicle: {max_speed_mps: 0.5}\n")
+    _assert_names(e, "vehicle.cruise_speed_mps", "0.6", "a speed <= max_speed_mps (0.5)", 20)
+    e = _error(MINI + "roadmap: {critical_clearance_m: 0.5}\n")
+    _assert_names(e, "roadmap.critical_clearance_m", "0.5",
+                  "a clearance > roadmap.vehicle_radius_m + motion.margin_m (0.5 m)", 20)
 
 
 def test_error_missing_required_key():
@@ -273,8 +271,8 @@ def test_error_yaml_syntax_with_line():
     e = _error(MINI.replace("goal: [-10.0, 0.0, -15.0]", "goal: [-10.0, 0.0, -15.0"))
     assert e.line == 13 and e.key == ""
     assert str(e).startswith("mini.yaml:13:") and "YAML syntax error" in str(e)
-    e = _error(MINI.replace("  resolution: 0.5\n", "  resolution: 0.5\n  resolution: 1.0\n"))
-    _assert_names(e, "map.resolution", "duplicate key", "line 18", 19)
+    e = _error(MINI.replace("  resolution_m: 0.5\n", "  resolution_m: 0.5\n  resolution_m: 1.0\n"))
+    _assert_names(e, "map.resolution_m", "duplicate key", "line 18", 19)
 
 
 def test_error_references_and_geometry():
@@ -288,8 +286,10 @@ def test_error_references_and_geometry():
     _assert_names(e, "mission.goal", "[-10.0, 0.0, -25.0]", "between the seafloor (z = -20)", 12)
     e = _error(MINI.replace("name: look", "name: start"))
     _assert_names(e, "mission.targets[0].name", "'start'", "other than 'start' and 'goal'", 14)
-    e = _error(MINI + "assessment: {metrics: [mean], selection: {strategy: min, metric: cvar}}\n")
-    _assert_names(e, "assessment.selection.metric", "'cvar'", "listed in assessment.metrics", 20)
+    e = _error(MINI.replace("name: look", "name: tank_side") + "roadmap: {critical_waypoints: [{name: Tank_Side, position: [0, 5, -15]}]}\n")
+    _assert_names(e, "roadmap.critical_waypoints[0].name", "'Tank_Side'", "mission.targets[0].name is 'Tank_Side'", 20)
+    e = _error(MINI + "mission: {}\n")
+    _assert_names(e, "mission", "duplicate key", "line 10", 20)
 
 
 def test_error_without_file_positions():
@@ -298,12 +298,12 @@ def test_error_without_file_positions():
     with pytest.raises(S.ScenarioError) as ei:
         S.from_dict(d)
     assert ei.value.key == "sonar.beams" and ei.value.line is None
-    assert str(ei.value) == "<dict>: sonar.beams: expected an integer >= 1, got 0"
+    assert str(ei.value) == "<dict>: sonar.beams: expected an integer in [1, 1000000], got 0"
 
 
 def test_load_names_the_file(tmp_path):
     p = tmp_path / "bad.yaml"
-    p.write_text(MINI.replace("resolution: 0.5", "resolution: 0"))
+    p.write_text(MINI.replace("resolution_m: 0.5", "resolution_m: 0"))
     with pytest.raises(S.ScenarioError) as ei:
         S.load(p)
     assert ei.value.path == str(p) and str(ei.value).startswith(f"{p}:18:")
@@ -435,7 +435,7 @@ def test_generator_explicit_counts_and_passages():
     for w in s.roadmap.critical_waypoints:
         d, who = S.clearance(s, w.position, seafloor=False)
         assert who.startswith("row_")
-        assert s.roadmap.vehicle_radius < d < s.roadmap.critical_clearance  # narrow but passable
+        assert s.roadmap.vehicle_radius_m < d < s.roadmap.critical_clearance_m  # narrow but passable
         assert G.GAP_RANGE[0] / 2 - 1e-3 <= d <= G.GAP_RANGE[1] / 2 + 1e-3
     for t in s.mission.targets:
         d = min(S.clearance(s, p, seafloor=False)[0] for p in t.pattern.waypoints())
@@ -524,9 +524,9 @@ def test_survey_list_round_trips_and_names_its_parts(tmp_path):
             - {kind: lawnmower, bounds: [-10, -10, 10, 10], spacing: 5.0, depths: [-5.0]}
             - {kind: polyline, points: [[10, 0, -15], [0, 8, -15]], speed_mps: 0.4, pitch_deg: 5.0}
         map:
-          resolution: 0.5
+          resolution_m: 0.5
         """)
-    s = S.loads(MINI.replace("map:\n  resolution: 0.5\n", two))
+    s = S.loads(MINI.replace("map:\n  resolution_m: 0.5\n", two))
     parts = s.survey_parts()
     assert [type(p) for p in parts] == [S.LawnmowerSurvey, S.PolylineSurvey]
     assert parts[0].pitch_deg is None and parts[1].pitch_deg == 5.0
@@ -535,10 +535,10 @@ def test_survey_list_round_trips_and_names_its_parts(tmp_path):
     assert S.load(tmp_path / "two.yaml") == s
     # Errors name the part: its index in the list.
     bad = two.replace("speed_mps: 0.4", "speed_mps: 0.9")
-    e = _error(MINI.replace("map:\n  resolution: 0.5\n", bad))
+    e = _error(MINI.replace("map:\n  resolution_m: 0.5\n", bad))
     assert "sonar.survey[1].speed_mps" in str(e)
     bad = two.replace("[0, 8, -15]", "[0, 8, -25]")
-    e = _error(MINI.replace("map:\n  resolution: 0.5\n", bad))
+    e = _error(MINI.replace("map:\n  resolution_m: 0.5\n", bad))
     assert "sonar.survey[1].points[1]" in str(e)
-    e = _error(MINI.replace("map:\n  resolution: 0.5\n", "sonar:\n  survey: []\nmap:\n  resolution: 0.5\n"))
+    e = _error(MINI.replace("map:\n  resolution_m: 0.5\n", "sonar:\n  survey: []\nmap:\n  resolution_m: 0.5\n"))
     assert "sonar.survey" in str(e) and "non-empty list" in str(e)

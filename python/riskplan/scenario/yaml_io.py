@@ -1,0 +1,356 @@
+"""Reading and writing scenario files: YAML with the position of every key, validation by the
+pydantic models, and every problem turned into one :class:`ScenarioError` that names the file,
+line and column, the key path, the bad value and what was expected."""
+
+from __future__ import annotations
+
+import difflib
+import os
+import re
+from typing import Any, Dict, List, Optional, Tuple, Union
+
+import yaml
+from pydantic import ValidationError
+
+from riskplan._io import atomic_write_text
+from riskplan.scenario import reference
+from riskplan.scenario.document import SCHEMA_VERSION, Scenario
+from riskplan.scenario.errors import FieldProblem, ScenarioError, key_str, show
+
+#: Sections a file may not have yet: what will read them (riskplan reads no such key today).
+NOT_READ = {
+    "environment": "the simulation will read it",
+    "assessment": "the plan assessment will read it",
+}
+
+#: Keys of schema version 1 that version 2 renamed or moved ("*" is any list index), with their
+#: new place; and the ones it no longer reads.
+RENAMED_V1 = {
+    ("map", "resolution"): "map.resolution_m",
+    ("roadmap", "critical_clearance"): "roadmap.critical_clearance_m",
+    ("roadmap", "vehicle_radius"): "roadmap.vehicle_radius_m",
+    ("roadmap", "nav_sigma"): "roadmap.nav_sigma_m",
+    ("roadmap", "max_edge_length"): "roadmap.max_edge_length_m",
+    ("roadmap", "unknown_hazard_length"): "roadmap.unknown_hazard_length_m",
+    ("roadmap", "inspection_success_probability"): "model.inspection_success_probability",
+    ("roadmap", "collision", "outcome"): "model.collision",
+    ("roadmap", "collision", "recovery_cost_s"): "model.recovery_cost_s",
+    ("environment", "navigation", "vertical_sigma"): "roadmap.nav_vertical_sigma_m",
+    ("environment", "navigation", "correlation_time_s"):
+        "roadmap.nav_correlation_length_m (a length: correlation_time_s x vehicle.slow_speed_mps)",
+    ("motion", "margin"): "motion.margin_m",
+    ("motion", "corner_radius"): "motion.corner_radius_m",
+    ("motion", "max_clearance"): "motion.max_clearance_m",
+    ("motion", "helix_max_expansion"): "motion.helix_max_expansion_m",
+    ("mission", "targets", "*", "pattern", "radius"): "mission.targets[].pattern.radius_m",
+    ("mission", "targets", "*", "pattern", "dz"): "mission.targets[].pattern.dz_m",
+    ("mission", "targets", "*", "pattern", "start_angle"): "mission.targets[].pattern.start_angle_rad",
+}
+REMOVED_V1 = [("environment",), ("assessment",)] + [("vehicle", k) for k in (
+    "mass_kg", "displaced_volume_m3", "cob_offset", "inertia_kgm2", "added_mass", "linear_damping",
+    "quadratic_damping", "size", "thrusters")]
+
+_EXPONENT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+")
+
+
+class _Where:
+    """Where the data came from: the source's name and the YAML mark of each key path."""
+
+    def __init__(self, source: str, marks: Optional[Dict[tuple, Any]]):
+        self.source = source
+        self.marks = marks or {}
+
+    def position(self, path: tuple) -> Tuple[Optional[int], Optional[int]]:
+        p = tuple(path)
+        while True:
+            m = self.marks.get(p)
+            if m is not None:
+                return m.line + 1, m.column + 1
+            if not p:
+                return None, None
+            p = p[:-1]
+
+    def error(self, path: tuple, problem: str, value: Any, expected: str, at: Optional[tuple] = None) -> ScenarioError:
+        key = key_str(path)
+        line, col = self.position(at if at is not None else path)
+        where = self.source + (f":{line}:{col}" if line is not None else "")
+        return ScenarioError(f"{where}: {key or '(document)'}: {problem}", path=self.source, key=key,
+                             line=line, column=col, value=value, expected=expected)
+
+    def expected(self, path: tuple, value: Any, expected: str, hint: str = "") -> ScenarioError:
+        problem = f"expected {expected}, got {show(value)}" + (f" ({hint})" if hint else "")
+        return self.error(path, problem, value, expected)
+
+
+# --- validation errors -> ScenarioError -----------------------------------------------------------
+
+
+def _pick(errors: List[dict]) -> dict:
+    """The error to report: the first, except that an unknown key beats a missing one in the
+    same mapping (the unknown key is usually the missing one misspelt)."""
+    first = errors[0]
+    if first["type"] == "missing":
+        for e in errors:
+            if e["type"] == "extra_forbidden" and tuple(e["loc"][:-1]) == tuple(first["loc"][:-1]):
+                return e
+    return first
+
+
+def _value_at(data: Any, path: tuple) -> Any:
+    for k in path:
+        if isinstance(data, dict) and k in data:
+            data = data[k]
+        elif isinstance(data, list) and isinstance(k, int) and 0 <= k < len(data):
+            data = data[k]
+        else:
+            return None
+    return data
+
+
+def _generic(path: tuple) -> tuple:
+    return tuple("*" if isinstance(k, int) else k for k in path)
+
+
+def _unknown_key(path: tuple, parent: Optional[dict], where: _Where) -> ScenarioError:
+    name = path[-1]
+    if len(path) == 1 and name in NOT_READ:
+        return where.error(path, f"not read by this version of riskplan ({NOT_READ[name]}); remove the section",
+                           name, "no such section")
+    allowed = list((parent or {}).get("properties", {}))
+    expected = "one of the keys " + ", ".join(allowed)
+    problem = f"unknown key {show(name)}; expected {expected}"
+    renamed = RENAMED_V1.get(_generic(path))
+    if renamed is not None:
+        problem += f" (schema 1's key, now {renamed})"
+    else:
+        close = difflib.get_close_matches(str(name), allowed, n=1)
+        if close:
+            problem += f" (did you mean {close[0]!r}?)"
+    return where.error(path, problem, name, expected)
+
+
+def _translate(exc: ValidationError, data: Any, where: _Where) -> ScenarioError:
+    err = _pick(exc.errors(include_url=False))
+    kind, ctx = err["type"], err.get("ctx") or {}
+    path, node, parent = reference.locate(err["loc"], data)
+    problem = ctx.get("error")
+    if isinstance(problem, FieldProblem):
+        full = path + problem.key
+        if problem.problem:
+            return where.error(full, problem.problem, problem.value, problem.expected)
+        return where.expected(full, problem.value, problem.expected)
+    if kind == "extra_forbidden":
+        return _unknown_key(path, parent, where)
+    if kind == "missing" and path and isinstance(path[-1], int):
+        # A list one value short: the list is wrong, not a missing key.
+        path = path[:-1]
+        return where.expected(path, _value_at(data, path), reference.describe(parent or {}))
+    if kind == "missing":
+        expected = reference.describe(node) if node is not None else "a value"
+        return where.error(path, f"missing required key (expected {expected})", None, expected, at=path[:-1])
+    if kind in ("union_tag_not_found", "union_tag_invalid"):
+        tag = node["discriminator"]["propertyName"] if node and "discriminator" in node else "kind"
+        expected = "one of " + ", ".join(repr(t) for t in reference._tags(node)) if node else "a known kind"
+        if kind == "union_tag_not_found":
+            return where.error(path + (tag,), f"missing required key (expected {expected})", None, expected, at=path)
+        return where.expected(path + (tag,), _value_at(data, path + (tag,)), expected)
+    value = _value_at(data, path)
+    if path == ("schema_version",):
+        return where.expected(path, value, f"{SCHEMA_VERSION} (the schema this riskplan reads)")
+    expected = reference.describe(node) if node is not None else "a valid value"
+    hint = ""
+    if isinstance(value, str) and _EXPONENT.fullmatch(value.strip()) and expected.startswith(("a number", "an integer")):
+        hint = ("YAML 1.1 reads a number with an exponent as a string unless it has a dot and a signed "
+                "exponent: write e.g. 1.0e-3 or 1.0e+26")
+    elif kind == "finite_number":
+        hint = "not finite"
+    return where.expected(path, value, expected, hint)
+
+
+# --- schema versions ------------------------------------------------------------------------------
+
+
+def _present(data: Any, pattern: tuple) -> List[tuple]:
+    """The key paths of ``data`` that match ``pattern`` ("*" matches any list index)."""
+    found = []
+
+    def walk(node, i, path):
+        if i == len(pattern):
+            found.append(path)
+            return
+        k = pattern[i]
+        if k == "*" and isinstance(node, list):
+            for j, x in enumerate(node):
+                walk(x, i + 1, path + (j,))
+        elif isinstance(node, dict) and k in node:
+            walk(node[k], i + 1, path + (k,))
+
+    walk(data, 0, ())
+    return found
+
+
+def _pattern_str(pattern: tuple) -> str:
+    return key_str(pattern).replace(".*", "[]")
+
+
+def _check_version(data: dict, where: _Where) -> None:
+    if data.get("schema_version") != 1 or isinstance(data.get("schema_version"), bool):
+        return
+    renamed = [f"{_pattern_str(pat)} -> {new}" for pat, new in RENAMED_V1.items() if _present(data, pat)]
+    removed = [key_str(p) for pat in REMOVED_V1 for p in _present(data, pat)]
+    targets = data.get("mission", {}).get("targets", []) if isinstance(data.get("mission"), dict) else []
+    if isinstance(targets, list):
+        removed += [f"mission.targets[{i}].pattern.speed_mps" for i, t in enumerate(targets)
+                    if isinstance(t, dict) and isinstance(t.get("pattern"), dict)
+                    and t["pattern"].get("kind") == "station" and "speed_mps" in t["pattern"]][:1]
+    parts = [f"this file is schema 1; riskplan reads schema {SCHEMA_VERSION}, which renamed keys to the names "
+             f"of the C++ settings"]
+    if renamed:
+        parts.append("renamed here: " + ", ".join(renamed))
+    if removed:
+        parts.append("not read any more (remove them): " + ", ".join(removed))
+    parts.append(f"then set schema_version: {SCHEMA_VERSION} (scenarios/README.md lists every key)")
+    raise where.error(("schema_version",), "; ".join(parts), 1, f"{SCHEMA_VERSION} (the schema this riskplan reads)")
+
+
+# --- reading --------------------------------------------------------------------------------------
+
+
+def _compose(text: str, source: str) -> Tuple[Any, Dict[tuple, Any]]:
+    loader = yaml.SafeLoader(text)
+    try:
+        try:
+            node = loader.get_single_node()
+            marks: Dict[tuple, Any] = {}
+            if node is not None:
+                marks[()] = node.start_mark
+                _walk(node, (), marks, source)
+                data = loader.construct_document(node)
+            else:
+                data = None
+        except yaml.MarkedYAMLError as e:
+            m = e.problem_mark or e.context_mark
+            line = m.line + 1 if m is not None else None
+            col = m.column + 1 if m is not None else None
+            what = " ".join(x for x in (e.context, e.problem) if x)
+            where = f"{source}:{line}:{col}" if line is not None else source
+            raise ScenarioError(f"{where}: YAML syntax error: {what}", path=source, key="", line=line,
+                                column=col, value=None, expected="valid YAML") from None
+        except yaml.YAMLError as e:
+            raise ScenarioError(f"{source}: YAML error: {e}", path=source, expected="valid YAML") from None
+    finally:
+        loader.dispose()
+    return data, marks
+
+
+def _walk(node, path: tuple, marks: Dict[tuple, Any], source: str) -> None:
+    if isinstance(node, yaml.MappingNode):
+        seen: Dict[Any, Any] = {}
+        for k, v in node.value:
+            key = k.value if isinstance(k, yaml.ScalarNode) else None
+            if key == "<<":
+                continue
+            if key in seen:
+                line = k.start_mark.line + 1
+                ks = key_str(path + (key,))
+                raise ScenarioError(f"{source}:{line}:{k.start_mark.column + 1}: {ks}: duplicate key "
+                                    f"(first given on line {seen[key].line + 1})", path=source, key=ks,
+                                    line=line, column=k.start_mark.column + 1, value=key,
+                                    expected="each key once")
+            seen[key] = k.start_mark
+            marks[path + (key,)] = k.start_mark
+            _walk(v, path + (key,), marks, source)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            marks[path + (i,)] = item.start_mark
+            _walk(item, path + (i,), marks, source)
+
+
+def from_dict(data: Any, *, source: Optional[str] = None, base_dir: Optional[str] = None,
+              _marks: Optional[Dict[tuple, Any]] = None) -> Scenario:
+    """Validate plain data (as read from YAML) into a :class:`Scenario`.
+
+    ``base_dir`` is the folder relative mesh paths are resolved against (default: the current
+    folder).
+
+    Raises
+    ------
+    ScenarioError
+        On the first violation of the schema, naming the key path, value and expectation.
+    """
+    where = _Where(source or "<dict>", _marks)
+    base = base_dir if base_dir is not None else os.getcwd()
+    if not isinstance(data, dict):
+        what = " (the document is empty)" if data is None else ""
+        raise where.expected((), data, "a mapping with the scenario's sections" + what)
+    _check_version(data, where)
+    for name in NOT_READ:
+        if name in data:
+            raise _unknown_key((name,), None, where)
+    try:
+        s = Scenario.model_validate(data, context={"base_dir": base})
+    except ValidationError as e:
+        raise _translate(e, data, where) from None
+    s._source = source
+    s._base_dir = base
+    return s
+
+
+def loads(text: str, *, source: str = "<string>", base_dir: Optional[str] = None) -> Scenario:
+    """Read a scenario from YAML text (``source`` names it in error messages)."""
+    data, marks = _compose(text, source)
+    return from_dict(data, source=source, base_dir=base_dir, _marks=marks)
+
+
+def load(path: Union[str, os.PathLike]) -> Scenario:
+    """Read and validate the scenario file ``path``.
+
+    Raises
+    ------
+    ScenarioError
+        For a file that does not follow the schema or is not valid YAML (also a ValueError).
+    OSError
+        When the file cannot be read.
+    """
+    p = os.fspath(path)
+    with open(p, encoding="utf-8") as f:
+        text = f.read()
+    return loads(text, source=p, base_dir=os.path.dirname(os.path.abspath(p)))
+
+
+# --- writing --------------------------------------------------------------------------------------
+
+
+def dumps(scenario: Scenario) -> str:
+    """The scenario as YAML text (what :func:`dump` writes)."""
+    header = f"# riskplan scenario (schema {SCHEMA_VERSION}); keys and defaults: scenarios/README.md\n"
+    return header + yaml.safe_dump(scenario.to_dict(), sort_keys=False, default_flow_style=None,
+                                   allow_unicode=True, width=100)
+
+
+def dump(scenario: Scenario, path: Union[str, os.PathLike]) -> None:
+    """Write ``scenario`` to ``path`` as YAML, atomically (``riskplan._io.atomic_write_text``).
+    ``load(path)`` gives back an equal scenario. Relative mesh paths are rewritten for the new
+    folder when it differs from the scenario's own."""
+    p = os.path.abspath(os.fspath(path))
+    folder = os.path.dirname(p)
+    s = scenario
+    if scenario.base_dir and os.path.abspath(scenario.base_dir) != folder:
+        s = _rebase_meshes(scenario, scenario.base_dir, folder)
+    atomic_write_text(p, dumps(s))
+
+
+def _rebase_meshes(s: Scenario, old: str, new: str) -> Scenario:
+    def fix(o):
+        if o.kind == "mesh" and not os.path.isabs(o.dimensions.path):
+            rel = os.path.relpath(os.path.join(old, o.dimensions.path), new)
+            return o.model_copy(update={"dimensions": o.dimensions.model_copy(update={"path": rel})})
+        if o.kind == "composite":
+            return o.model_copy(update={"parts": tuple(fix(c) for c in o.parts)})
+        return o
+
+    scene = s.scene.model_copy(update={"objects": tuple(fix(o) for o in s.scene.objects)})
+    out = s.model_copy(update={"scene": scene})
+    out._source = s.source
+    out._base_dir = new
+    return out
