@@ -120,7 +120,7 @@ def main(argv=None):
         if args.quick:
             map_poses = map_poses[: min(len(map_poses), 300)]
         map_scan = core.sonar_survey(scene, model.sonar_model(scen), map_poses, seed=scen.sonar.seed)
-        resolution = scen.map.resolution
+        resolution = scen.map.resolution_m
 
         def configure(m):
             m.sensor_model = model.sensor_model(scen)

@@ -126,6 +126,24 @@ def test_build_model_in_python_matches_options(default_scenario, default_map, tm
     assert model.inspection_duration_s(helix) == pytest.approx((helix.pattern.length() + 3.0) / 0.6)
 
 
+def test_cost_unit_scales_the_model_costs(default_scenario, default_map):
+    """model.cost_unit_s is ModelOptions.cost_unit_s: halving it doubles every cost of the model."""
+    occupancy = model.load_map(default_map[0])
+    model._configure(occupancy, default_scenario)
+    roadmap = _core.build_roadmap(occupancy, model.mission_spec(default_scenario), model.roadmap_options(default_scenario))
+    d = default_scenario.to_dict()
+    d["model"]["cost_unit_s"] = 30.0
+    g60, g30 = (_core.generate_model(roadmap, model.model_options(s)) for s in (default_scenario, scenario.from_dict(d)))
+    assert len(g60.moves) > 10 and [a.action for a in g60.moves] == [a.action for a in g30.moves]
+
+    def value(r):
+        n, _, q = r.partition("/")
+        return int(n) / int(q or 1)
+
+    for a, b in zip(list(g60.moves) + list(g60.inspections), list(g30.moves) + list(g30.inspections)):
+        assert value(b.cost) == pytest.approx(2 * value(a.cost), abs=2e-3)
+
+
 def test_errors_are_one_line_and_non_zero(repo, tmp_path):
     r = subprocess.run([sys.executable, "-m", "riskplan", "model", str(repo / "scenarios" / "tank_field.yaml"),
                         "--map", str(tmp_path / "missing.bt"), "--out-dir", str(tmp_path)], capture_output=True, text=True)

@@ -542,3 +542,196 @@ def test_survey_list_round_trips_and_names_its_parts(tmp_path):
     assert "sonar.survey[1].points[1]" in str(e)
     e = _error(MINI.replace("map:\n  resolution_m: 0.5\n", "sonar:\n  survey: []\nmap:\n  resolution_m: 0.5\n"))
     assert "sonar.survey" in str(e) and "non-empty list" in str(e)
+
+
+# --- strict values, C++ integer types, schema versions --------------------------------------------
+
+
+UINT64_MAX = 2**64 - 1
+
+
+@pytest.mark.parametrize("key", ["sonar.seed", "motion.seed", "sweep.seed"])
+@pytest.mark.parametrize("text,shown", [("-3", "got -3"), ("1e26", "got '1e26'"), ("1.0e+26", "got 1e+26"),
+                                        ("99999999999999999999999", "got 99999999999999999999999"),
+                                        ("18446744073709551616", "got 18446744073709551616"),
+                                        ("true", "got true"), ("7.0", "got 7.0")])
+def test_seeds_fit_their_cpp_type(key, text, shown):
+    """Seeds are std::uint64_t in C++: anything else is a ScenarioError naming the key and the
+    range, before any C++ code sees it."""
+    section, name = key.split(".")
+    e = _error(MINI + f"{section}: {{{name}: {text}}}\n")
+    _assert_names(e, key, shown, f"expected an integer in [0, {UINT64_MAX}]", 20)
+    if text == "1e26":
+        assert "YAML 1.1" in str(e) and "1.0e+26" in str(e)
+
+
+def test_largest_seed_is_accepted():
+    s = S.loads(MINI + f"sonar: {{seed: {UINT64_MAX}}}\nmotion: {{seed: 0}}\nsweep: {{seed: {UINT64_MAX}}}\n")
+    assert (s.sonar.seed, s.motion.seed, s.sweep.seed) == (UINT64_MAX, 0, UINT64_MAX)
+
+
+@pytest.mark.parametrize("edit,key,shown,expected", [
+    ("sonar: {beams: 1000001}", "sonar.beams", "got 1000001", "an integer in [1, 1000000]"),
+    ("sonar: {elevation_rays: 512.0}", "sonar.elevation_rays", "got 512.0", "an integer in [1, 10000]"),
+    ("motion: {max_iterations: 18446744073709551616}", "motion.max_iterations", "got 18446744073709551616",
+     "an integer in [1, 18446744073709551615]"),
+    ("sonar: {max_range_m: .inf}", "sonar.max_range_m", "got inf", "a number > 0"),
+    ("map: {unknown_probability: .nan}", "map.unknown_probability", "got nan", "a number in [0, 1]"),
+    ("vehicle: {max_accel_mps2: true}", "vehicle.max_accel_mps2", "got true", "a number > 0"),
+    ("sonar: {elevation_ambiguity: 0}", "sonar.elevation_ambiguity", "got 0", "true or false"),
+    ("roadmap: {nav_sigma_m: 1e-2}", "roadmap.nav_sigma_m", "got '1e-2'", "YAML 1.1"),
+    ("motion: {planner: dijkstra}", "motion.planner", "got 'dijkstra'", "one of 'rrt_connect', 'rrt_star'"),
+])
+def test_strict_values(edit, key, shown, expected):
+    e = _error(MINI.replace("map:\n  resolution_m: 0.5\n  unknown_space: risk\n", "") + edit + "\n")
+    _assert_names(e, key, shown, expected, 17)
+
+
+def test_helix_points_are_bounded():
+    text = MINI.replace("pattern: {kind: station, position: [4.0, 0.0, -15.0]}",
+                        "pattern: {kind: helix, center: [0.0, 0.0, -15.0], radius_m: 3.0, turns: 1.0, dz_m: 1.0, "
+                        "points: 10001}")
+    _assert_names(_error(text), "mission.targets[0].pattern.points", "got 10001", "an integer in [2, 10000]", 16)
+    s = S.loads(text.replace("points: 10001", "points: 10000"))
+    assert len(s.mission.targets[0].pattern.waypoints()) == 10000
+
+
+# A schema 1 file (the keys it uses that schema 2 renamed or no longer reads).
+V1 = MINI.replace("resolution_m: 0.5", "resolution: 0.5").replace(
+    "pattern: {kind: station, position: [4.0, 0.0, -15.0]}",
+    "pattern: {kind: station, position: [4.0, 0.0, -15.0], speed_mps: 0.3}") + textwrap.dedent("""\
+    roadmap:
+      vehicle_radius: 0.4
+      collision: {outcome: recovery, recovery_cost_s: 60.0}
+    motion:
+      margin: 0.1
+    vehicle:
+      mass_kg: 13.5
+    environment:
+      navigation: {vertical_sigma: 0.05, correlation_time_s: 30.0}
+    """)
+
+
+def test_schema_1_file_is_rejected_naming_its_renamed_keys():
+    e = _error("schema_version: 1\n" + V1)
+    assert e.key == "schema_version" and e.line == 1 and e.value == 1
+    msg = str(e)
+    for old, new in [("map.resolution", "map.resolution_m"), ("roadmap.vehicle_radius", "roadmap.vehicle_radius_m"),
+                     ("roadmap.collision.outcome", "model.collision"),
+                     ("roadmap.collision.recovery_cost_s", "model.recovery_cost_s"),
+                     ("motion.margin", "motion.margin_m"),
+                     ("environment.navigation.vertical_sigma", "roadmap.nav_vertical_sigma_m"),
+                     ("environment.navigation.correlation_time_s", "roadmap.nav_correlation_length_m")]:
+        assert f"{old} -> {new}" in msg, old
+    for gone in ("vehicle.mass_kg", "environment", "mission.targets[0].pattern.speed_mps"):
+        assert gone in msg.split("not read any more")[1], gone
+    # Only the keys this file uses are named.
+    assert "corner_radius" not in msg and "nav_sigma " not in msg and "assessment" not in msg
+
+
+def test_schema_1_key_in_a_schema_2_file_names_its_new_name():
+    e = _error(MINI + "motion: {corner_radius: 5.0}\n")
+    _assert_names(e, "motion.corner_radius", "unknown key 'corner_radius'", "now motion.corner_radius_m", 20)
+    e = _error(MINI.replace("position: [4.0, 0.0, -15.0]}", "position: [4.0, 0.0, -15.0], speed_mps: 0.3}"))
+    _assert_names(e, "mission.targets[0].pattern.speed_mps", "unknown key 'speed_mps'", "one of the keys kind, position, dwell_s", 16)
+
+
+@pytest.mark.parametrize("section,reader", [("environment", "the simulation"), ("assessment", "the plan assessment")])
+def test_sections_no_code_reads_are_errors(section, reader):
+    e = _error(MINI + f"{section}:\n  seed: 1\n")
+    _assert_names(e, section, "not read by this version of riskplan", reader, 20)
+
+
+@pytest.mark.parametrize("key", ["mass_kg", "displaced_volume_m3", "cob_offset", "inertia_kgm2", "added_mass",
+                                 "linear_damping", "quadratic_damping", "size", "thrusters"])
+def test_vehicle_physics_is_not_accepted(key):
+    e = _error(MINI + f"vehicle:\n  {key}: 1\n")
+    _assert_names(e, f"vehicle.{key}", f"unknown key '{key}'", "name, max_speed_mps, cruise_speed_mps", 21)
+
+
+def test_helix_speed_within_the_vehicle_limit():
+    text = MINI.replace("pattern: {kind: station, position: [4.0, 0.0, -15.0]}",
+                        "pattern: {kind: helix, center: [0.0, 0.0, -15.0], radius_m: 3.0, turns: 1.0, dz_m: 1.0, "
+                        "speed_mps: 0.71}")
+    _assert_names(_error(text), "mission.targets[0].pattern.speed_mps", "got 0.71", "vehicle.max_speed_mps (0.7", 16)
+    assert S.loads(text.replace("0.71", "0.7")).mission.targets[0].pattern.speed_mps == 0.7
+
+
+# --- JSON Schema and key reference ---------------------------------------------------------------
+
+
+def test_shipped_json_schema_is_the_generated_one(repo):
+    shipped = (repo / "scenarios" / "scenario.schema.json").read_text()
+    assert shipped == S.json_schema_text(), \
+        "regenerate it: python -m riskplan.scenario --schema scenarios/scenario.schema.json"
+
+
+def test_schema_command_writes_the_files(repo, tmp_path):
+    import subprocess
+    import sys
+
+    readme = tmp_path / "README.md"
+    text = (repo / "scenarios" / "README.md").read_text()
+    start = text.index("| `schema_version`")
+    readme.write_text(text[:start] + "| stale |\n" + text[text.index("<!-- end of key reference -->"):])
+    r = subprocess.run([sys.executable, "-m", "riskplan.scenario", "--schema", str(tmp_path / "s.json"),
+                        "--readme", str(readme), str(repo / "scenarios" / "tank_field.yaml")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "s.json").read_text() == S.json_schema_text()
+    assert readme.read_text() == text
+    assert "tank_field.yaml: ok" in r.stdout
+    r = subprocess.run([sys.executable, "-m", "riskplan.scenario", "--schema"], capture_output=True, text=True)
+    assert r.stdout == S.json_schema_text()
+
+
+def test_json_schema_accepts_the_scenarios_and_rejects_what_the_models_reject(repo, tf):
+    """An independent validator (jsonschema) with the shipped schema agrees with the models on
+    the tank field, a generated scenario and a few bad edits."""
+    jsonschema = pytest.importorskip("jsonschema")
+    import yaml
+
+    schema = json.loads((repo / "scenarios" / "scenario.schema.json").read_text())
+    jsonschema.Draft202012Validator.check_schema(schema)
+    v = jsonschema.Draft202012Validator(schema)
+    raw = yaml.safe_load((repo / "scenarios" / "tank_field.yaml").read_text())
+    assert not list(v.iter_errors(raw))
+    assert not list(v.iter_errors(tf.to_dict()))
+    assert not list(v.iter_errors(G.generate(4, 9, 5, seed=2).to_dict()))
+    two = json.loads(json.dumps(raw))
+    two["sonar"]["survey"] = [raw["sonar"]["survey"], {"kind": "approach"}]
+    assert not list(v.iter_errors(two))
+    for path, value in [(("sonar", "seed"), -3), (("sonar", "beams"), 512.5), (("vehicle", "mass_kg"), 13.5),
+                        (("mission", "start"), [1, 2, 3]), (("map", "unknown_space"), "maybe"),
+                        (("roadmap", "vehicle_radius_m"), 0), (("sonar", "elevation_ambiguity"), 1)]:
+        bad = json.loads(json.dumps(raw))
+        bad[path[0]][path[1]] = value
+        assert list(v.iter_errors(bad)), path
+        with pytest.raises(S.ScenarioError):
+            S.from_dict(bad)
+
+
+def test_tank_field_points_editors_at_the_schema(repo, tank_field_yaml):
+    lines = tank_field_yaml.read_text().splitlines()
+    assert "# yaml-language-server: $schema=scenario.schema.json" in lines
+    assert (tank_field_yaml.parent / "scenario.schema.json").is_file()
+
+
+def test_every_model_field_is_documented():
+    """Each setting carries its one line of documentation (the JSON Schema's descriptions)."""
+    missing = []
+
+    def walk(node, where):
+        if isinstance(node, dict):
+            for name, prop in node.get("properties", {}).items():
+                if name != "kind" and not prop.get("description"):
+                    missing.append(f"{where}.{name}")
+            for k, v in node.items():
+                if k != "default":
+                    walk(v, f"{where}/{k}")
+        elif isinstance(node, list):
+            for x in node:
+                walk(x, where)
+
+    walk(S.json_schema(), "")
+    assert not missing

@@ -8,7 +8,11 @@ from typing import Annotated, List, Literal, Tuple, Union
 
 from pydantic import Field
 
-from riskplan.scenario.base import INT_MAX, Bool, Integer, Name, Number, Pose, Section, Vec3
+from riskplan.scenario.base import Bool, Integer, Name, Number, Pose, Section, Vec3
+
+#: Most waypoints of a helix: the loader checks each one against every structure (HelixSpec's
+#: C++ int would take 2147483647).
+MAX_HELIX_POINTS = 10_000
 
 
 class HelixPattern(Section):
@@ -20,7 +24,8 @@ class HelixPattern(Section):
     radius_m: Number = Field(gt=0, description="helix radius r (m)")
     turns: Number = Field(gt=0, description="number of turns n")
     dz_m: Number = Field(description="rise over the whole helix (m, negative goes down)")
-    points: Integer = Field(50, ge=2, le=INT_MAX, description="number of waypoints on the helix (C++ int)")
+    points: Integer = Field(50, ge=2, le=MAX_HELIX_POINTS,
+                            description="number of waypoints on the helix (the checks visit every one)")
     speed_mps: Number = Field(0.5, gt=0, description="nominal speed along the helix (m/s)")
     start_angle_rad: Number = Field(0.0, description="angle a0 of the first point (rad)")
 

@@ -35,7 +35,7 @@
 
 namespace riskplan::mapping {
 
-/// What a collision on an edge does in the model (scenario `roadmap.collision.outcome`).
+/// What a collision on an edge does in the model (scenario `model.collision`).
 enum class CollisionOutcome : std::uint8_t {
   Recovery = 0,  ///< back off to the edge's origin, pay recovery_cost_s, try again
   DeadEnd = 1,   ///< the mission is lost
