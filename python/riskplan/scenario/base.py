@@ -72,6 +72,10 @@ ORIGIN = Pose(0.0, 0.0, 0.0, 0.0)
 
 
 class Section(BaseModel):
-    """A mapping of the scenario file: unknown keys are errors, instances are frozen."""
+    """A mapping of the scenario file: unknown keys are errors, instances are frozen.
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    Validators are built when first used (``defer_build``), not at import: a process that
+    reads a scenario builds the document's once, and the section defaults are made with
+    ``model_construct`` (the declared defaults, not validated again) for the same reason."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, defer_build=True)

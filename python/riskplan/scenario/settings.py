@@ -128,8 +128,8 @@ class SonarConfig(Section):
     ping_rate_hz: Number = Field(10.0, gt=0.0, description="pings per second along the survey path (Hz)")
     elevation_ambiguity: Bool = Field(
         False, description="true: a return is placed on the beam's centre axis (a 2-D imaging sonar)")
-    mount: SonarMount = Field(SonarMount(), description="mounting on the vehicle")
-    survey: Surveys = Field(ApproachSurvey(kind="approach"),
+    mount: SonarMount = Field(SonarMount.model_construct(), description="mounting on the vehicle")
+    survey: Surveys = Field(ApproachSurvey.model_construct(kind="approach"),
                             description="the survey path, or a list of survey paths flown in order (no pings between them)")
     seed: Integer = seed_field("seed of the sonar noise and dropouts (C++ std::uint64_t)")
 

@@ -216,8 +216,13 @@ def _check_version(data: dict, where: _Where) -> None:
 # --- reading --------------------------------------------------------------------------------------
 
 
+#: libyaml's parser where PyYAML has it (ten times faster); the same YAML 1.1 resolver and safe
+#: constructor either way, so the data are the same.
+_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def _compose(text: str, source: str) -> Tuple[Any, Dict[tuple, Any]]:
-    loader = yaml.SafeLoader(text)
+    loader = _LOADER(text)
     try:
         try:
             node = loader.get_single_node()
