@@ -1,5 +1,7 @@
-"""Scenario files: the default tank field, round trips, every kind of error, composite
-transforms, and the scaled-scenario generator."""
+"""Scenario files: the default tank field, round trips, every kind of error (with its place in
+the file), integers within their C++ types, schema versions and removed keys, composite
+transforms, the JSON Schema and key reference generated from the models, and the
+scaled-scenario generator."""
 
 import itertools
 import json

@@ -16,7 +16,7 @@ options struct also has carries the C++ field's name, unit suffix included (``ve
 settings into the struct by that name. Defaults are declared here, in the models, rather than
 read from the default-constructed C++ structs: reading a scenario, its JSON Schema and its key
 reference need no compiled extension, and a file means the same whatever build reads it; a test
-(``tests/py/test_scenario_settings.py``) checks every such default against the C++ struct's.
+(``tests/py/test_scenario_options.py``) checks every such default against the C++ struct's.
 
 Validation is strict: unknown keys, wrong types (a bool is not a number, 512.5 is not an
 integer), non-finite numbers, values out of range (integers that reach C++ within their C++

@@ -76,8 +76,6 @@ def show(v: Any) -> str:
         s = "null"
     elif isinstance(v, (dict, list, tuple)):
         s = yaml.safe_dump(_plain_value(v), default_flow_style=True, width=10_000).strip()
-        if s.endswith("\n..."):
-            s = s[:-4].strip()
     else:
         s = repr(v)
     return s if len(s) <= 80 else s[:77] + "..."

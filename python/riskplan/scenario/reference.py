@@ -79,7 +79,7 @@ def describe(node: Dict[str, Any]) -> str:
     if alts is not None:
         if "discriminator" in node:
             tag = node["discriminator"]["propertyName"]
-            return f"a mapping with {tag!r} one of " + ", ".join(repr(k) for k in _tags(node))
+            return f"a mapping with {tag!r} one of " + ", ".join(repr(k) for k in tags(node))
         rest = [a for a in alts if a.get("type") != "null"]
         if len(rest) < len(alts):
             return " or ".join(describe(a) for a in rest) + " or null"
@@ -121,7 +121,7 @@ def describe(node: Dict[str, Any]) -> str:
     return "a value"
 
 
-def _tags(node: Dict[str, Any]) -> List[str]:
+def tags(node: Dict[str, Any]) -> List[str]:
     """The tags of a discriminated union in the order of its alternatives."""
     by_ref = {v: k for k, v in node["discriminator"]["mapping"].items()}
     return [by_ref[a["$ref"]] for a in node["oneOf"]]
@@ -138,30 +138,26 @@ def locate(loc: Sequence[Any], data: Any) -> Tuple[Tuple[Any, ...], Optional[Dic
     raw = data
     path: List[Any] = []
     i = 0
-    while node is not None:
+    while node is not None and i < len(loc):
         node = resolve(node)
         alts = node.get("oneOf") or node.get("anyOf")
         if alts is not None:
-            if "discriminator" in node:
+            if "discriminator" in node:  # a tagged union: pydantic's location names the tag
                 mapping = node["discriminator"]["mapping"]
-                if i < len(loc) and loc[i] in mapping:
-                    node, i = {"$ref": mapping[loc[i]]}, i + 1
-                    continue
-                break
-            rest = [a for a in alts if a.get("type") != "null"]
-            if len(rest) < len(alts):  # optional: the value's own schema
-                node = rest[0] if len(rest) == 1 else node
-                if len(rest) == 1:
-                    continue
-                break
-            if i < len(loc) and loc[i] in ("one", "list"):  # a survey, or a list of them
-                if i + 1 == len(loc):  # the value itself is wrong: say what either form must be
-                    i += 1
+                if loc[i] not in mapping:
                     break
-                node, i = (rest[0] if loc[i] == "one" else rest[1]), i + 1
+                node, i = {"$ref": mapping[loc[i]]}, i + 1
                 continue
-            break
-        if i >= len(loc):
+            rest = [a for a in alts if a.get("type") != "null"]
+            if len(rest) == 1:  # an optional value: its own schema
+                node = rest[0]
+                continue
+            if loc[i] in ("one", "list"):  # a survey, or a list of them
+                i += 1
+                if i == len(loc):  # the value itself is wrong: say what either form must be
+                    break
+                node = rest[0] if loc[i - 1] == "one" else rest[1]
+                continue
             break
         key = loc[i]
         i += 1
@@ -177,7 +173,7 @@ def locate(loc: Sequence[Any], data: Any) -> Tuple[Tuple[Any, ...], Optional[Dic
         else:
             node = None
     path.extend(loc[i:])
-    return tuple(path), node, parent
+    return tuple(path), (resolve(node) if node is not None else None), parent
 
 
 def _default_text(prop: Dict[str, Any], required: bool) -> str:
@@ -252,7 +248,7 @@ class _Rows:
     def union(self, key: str, node: Dict[str, Any]) -> None:
         """A tagged union: its tag, the keys all variants share, then each variant's own keys."""
         tag = node["discriminator"]["propertyName"]
-        variants = [(t, resolve({"$ref": node["discriminator"]["mapping"][t]})) for t in _tags(node)]
+        variants = [(t, resolve({"$ref": node["discriminator"]["mapping"][t]})) for t in tags(node)]
         first = variants[0][1]
         shared = [k for k in first.get("properties", {}) if k != tag and all(
             v.get("properties", {}).get(k) == first["properties"][k]

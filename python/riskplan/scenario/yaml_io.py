@@ -150,7 +150,7 @@ def _translate(exc: ValidationError, data: Any, where: _Where) -> ScenarioError:
         return where.error(path, f"missing required key (expected {expected})", None, expected, at=path[:-1])
     if kind in ("union_tag_not_found", "union_tag_invalid"):
         tag = node["discriminator"]["propertyName"] if node and "discriminator" in node else "kind"
-        expected = "one of " + ", ".join(repr(t) for t in reference._tags(node)) if node else "a known kind"
+        expected = "one of " + ", ".join(repr(t) for t in reference.tags(node)) if node else "a known kind"
         if kind == "union_tag_not_found":
             return where.error(path + (tag,), f"missing required key (expected {expected})", None, expected, at=path)
         return where.expected(path + (tag,), _value_at(data, path + (tag,)), expected)
