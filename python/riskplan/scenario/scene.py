@@ -114,7 +114,6 @@ class CompositePart(Part):
 
 AnyPart = Annotated[Union[CylinderPart, BoxPart, SpherePart, CapsulePart, MeshPart, CompositePart],
                     Field(discriminator="kind")]
-CompositePart.model_rebuild()
 
 
 # --- top-level objects: named, posed in the world ------------------------------------------------
