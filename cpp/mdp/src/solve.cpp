@@ -140,6 +140,9 @@ struct Solver {
   double sweep_seconds = 0;         // time in those sweeps
   bool sweep_limit_hit = false;
   bool pi_infeasible = false;
+  /// Some block ended with its bracket wider than its target because its lower iterates stopped
+  /// moving (see solve_block): the floating-point resolution of its values, not a limit.
+  bool resolution_hit = false;
   /// Warm start (Cost/Log): a sound lower bound per state in internal units, or empty.
   std::vector<double> warm;
   const double* lnp = nullptr;  // ln probability per transition (prepared models), or null
@@ -1482,9 +1485,11 @@ struct Solver {
   /// with T_pol u <= u; lower: l = v - exit_gap - tau_l d with T l >= l). On success @p vlo is
   /// raised to l, @p vhi is u and @p pol the policy (upper - lower <= target). False when the
   /// policies stop improving before both certificates hold (the caller keeps iterating values).
+  /// @p tau_min > 0 (stalled iterates, see solve_block): the certificates' step at least this, so
+  /// that they can hold where the room the target leaves is below the rounding of the checks.
   bool large_block_pi(const Block& b, std::vector<double>& vlo, double target, std::vector<double>& vhi,
-                      std::vector<std::uint32_t>& pol) {
-    if (target <= num.exit_gap) return false;
+                      std::vector<std::uint32_t>& pol, double tau_min = 0.0) {
+    if (target <= num.exit_gap && !(tau_min > 0)) return false;
     auto g = greedy(b, num.k_lo, vlo, tie_tolerance(target));
     {
       // Make it proper: states that do not reach an exit under g take the attractor's choice
@@ -1523,8 +1528,8 @@ struct Solver {
       updates += b.tg.size();
       // Both certificates get 0.45 of the room (upper - lower = (tau_u + tau_l) d + exit_gap <=
       // target); they hold when the residual |T_g v - v| is below tau d minus the rounding margin.
-      const double room = (target - num.exit_gap) / dmax;
-      const double tau = 0.45 * room;
+      const double room = std::max(0.0, target - num.exit_gap) / dmax;
+      const double tau = std::max(0.45 * room, tau_min);
       if (r * dmax < tau && upper_certificate(b, g, val, d, tau, u)) {
         updates += b.tg.size();
         if (lower_certificate(b, val, d, tau, l)) {
@@ -1872,6 +1877,39 @@ struct Solver {
   std::vector<double> dl_d, dl_rc;
   std::vector<std::pair<double, std::uint32_t>> dl_heap;
 
+  /// The largest finite |v| over the block's super states.
+  static double magnitude(const Block& b, const std::vector<double>& v) {
+    double a = 0;
+    for (std::uint32_t u = 0; u < b.ns; ++u)
+      if (std::isfinite(v[u])) a = std::max(a, std::abs(v[u]));
+    return a;
+  }
+
+  /// Whether a sweep that changed no value by more than @p delta left the lower iterates @p v
+  /// where rounding alone moves them (a fixpoint of the sweep in floating point, or changes of a
+  /// few ulps): more sweeps cannot narrow the bracket.
+  static bool stalled(const Block& b, const std::vector<double>& v, double delta) {
+    constexpr double ulp = 1.2e-16;
+    return delta <= 16.0 * ulp * (1.0 + magnitude(b, v));
+  }
+
+  /// A step tau for the certificates (l = v - tau d, u = v + tau d) well above the rounding
+  /// margins of their checks (q_with_error, lower_certificate_linear: a few ulps per term of
+  /// the largest magnitude involved), so that they hold at the iterates' fixpoint.
+  double rounding_step(const Block& b, const std::vector<double>& v) const {
+    constexpr double ulp = 1.2e-16;
+    double a = magnitude(b, v);
+    for (std::size_t k = 0; k < b.gch.size(); ++k) {
+      if (std::isfinite(num.k_lo[k])) a = std::max(a, std::abs(num.k_lo[k]));
+      if (std::isfinite(num.k_hi[k])) a = std::max(a, std::abs(num.k_hi[k]));
+    }
+    std::uint32_t terms = 0;
+    for (std::size_t k = 0; k < b.gch.size(); ++k) terms = std::max(terms, b.cbeg[k + 1] - b.cbeg[k]);
+    if (mode == Mode::Log)
+      for (const double c : b.tc) a = std::max(a, lambda * std::abs(c));
+    return 32.0 * (terms + 4.0) * ulp * (a + 2.0);
+  }
+
   // ---------------------------------------------------------------- block solve
   /// Returns the super states proven infinite (Log) to be removed, or empty when solved.
   std::vector<StateId> solve_block(const Block& b) {
@@ -1952,12 +1990,24 @@ struct Solver {
           } else {
             std::vector<std::uint32_t> g;
             bool have = false;
+            // The lower iterates stopped moving: the certificates get a step above their rounding
+            // margins (the room target - exit_gap can be below what the checks resolve at the
+            // values' magnitude: 1e-11 at values of 650 in mdp-lib's exploding blocksworld p03),
+            // and a block whose bracket then still does not close ends here instead of sweeping on.
+            const bool stuck = delta == 0.0 || (stalled(b, vlo, delta) && stalled(b, vlo, last_check_delta));
             if (b.ns > kExactEvaluationLimit) {
               have = optimistic_upper(b, vlo, 0.5 * target, cand, g);
-              if (!have && local >= 8 && large_block_pi(b, vlo, target, cand, g)) {
-                pol = g;
-                vhi = cand;
-                break;
+              if (!have && (local >= 8 || stuck)) {
+                bool done = large_block_pi(b, vlo, target, cand, g);
+                if (!done && stuck && large_block_pi(b, vlo, target, cand, g, rounding_step(b, vlo))) {
+                  done = true;
+                  for (std::uint32_t u = 0; u < b.ns && !resolution_hit; ++u) resolution_hit = cand[u] - vlo[u] > target;
+                }
+                if (done) {
+                  pol = g;
+                  vhi = cand;
+                  break;
+                }
               }
             } else {
               g = greedy(b, num.k_lo, vlo, tie_tolerance(target));
@@ -1975,7 +2025,13 @@ struct Solver {
                 double dmax = 0;
                 for (double d : steps) dmax = std::max(dmax, d);
                 const double tau = 0.9 * (target - num.exit_gap) / dmax;
-                if (tau > 0 && lower_certificate(b, cand, steps, tau, lcert)) {
+                bool certified = tau > 0 && lower_certificate(b, cand, steps, tau, lcert);
+                if (!certified && stuck) {
+                  const double step = std::max(tau, rounding_step(b, cand));
+                  certified = lower_certificate(b, cand, steps, step, lcert);
+                  updates += b.tg.size();
+                }
+                if (certified) {
                   updates += b.tg.size();  // the check backed up every internal transition
                   gap = 0;
                   for (std::uint32_t u = 0; u < b.ns; ++u) {
@@ -1984,7 +2040,8 @@ struct Solver {
                   }
                 }
               }
-              if (gap <= target || feasibility_only) {
+              if (gap <= target || feasibility_only || stuck) {
+                if (gap > target && !feasibility_only) resolution_hit = true;
                 pol = g;
                 vhi = cand;
                 break;
@@ -1997,6 +2054,18 @@ struct Solver {
                 if (cert[u] || vlo[u] == kInf)
                   for (auto j = b.super_begin[u]; j < b.super_begin[u + 1]; ++j) gone.push_back(b.members[b.super_members[j]]);
               if (!gone.empty()) return gone;
+            } else if (stuck && b.ns > kExactEvaluationLimit) {
+              // No certificate closed at the iterates' fixpoint: the greedy policy's exact value
+              // bounds the block from above (as at a limit), the iterates from below.
+              g = greedy(b, num.k_lo, vlo);
+              updates += b.tg.size();
+              if (evaluate(b, g, vlo, cand)) {
+                for (std::uint32_t u = 0; u < b.ns; ++u) cand[u] = std::max(cand[u], vlo[u]);
+                resolution_hit = true;
+                pol = g;
+                vhi = cand;
+                break;
+              }
             }
           }
         }
@@ -2207,7 +2276,7 @@ struct Internal {
   std::size_t sweeps = 0;
   std::uint64_t updates = 0, sweep_updates = 0;
   double sweep_seconds = 0;
-  bool sweep_limit_hit = false, pi_infeasible = false, time_limit_hit = false;
+  bool sweep_limit_hit = false, pi_infeasible = false, time_limit_hit = false, resolution_hit = false;
   std::vector<std::uint8_t> p0;  // prob0_max of the model (solve_internal only)
 };
 
@@ -2345,6 +2414,7 @@ Internal solve_renumbered(const ExplicitMdp& m, const PreparedMode& pm, const So
   out.sweep_limit_hit = s.sweep_limit_hit;
   out.time_limit_hit = s.time_limit_hit;
   out.pi_infeasible = s.pi_infeasible;
+  out.resolution_hit = s.resolution_hit;
   return out;
 }
 
@@ -2380,6 +2450,7 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
     out.sweep_limit_hit = r.sweep_limit_hit;
     out.time_limit_hit = r.time_limit_hit;
     out.pi_infeasible = r.pi_infeasible;
+    out.resolution_hit = r.resolution_hit;
     if (allowed_out) {  // original numbering
       allowed_out->assign(m.num_choices(), 1);
       if (!pmode->allowed.empty())
@@ -2442,6 +2513,7 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
   out.sweep_limit_hit = s.sweep_limit_hit;
   out.time_limit_hit = s.time_limit_hit;
   out.pi_infeasible = s.pi_infeasible;
+  out.resolution_hit = s.resolution_hit;
   out.p0 = std::move(p0_own);
   if (allowed_out) *allowed_out = pmode ? pmode->allowed : std::move(allowed);
   return out;
@@ -2698,12 +2770,18 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
     infinite_utility_figures();
     return r;
   }
-  if (in.sweep_limit_hit) {
+  // Closed: the bracket at the initial state is within epsilon (absolute, see solve.hpp), whether
+  // or not a limit stopped value iteration in some block on the way.
+  const bool closed = r.upper_bound - r.lower_bound <= opt.epsilon;
+  if (!closed && in.sweep_limit_hit) {
     r.stopped_by = StopReason::SweepLimit;
     r.message = "max_sweeps reached before the bracket closed to epsilon; the bracket [lower_bound, upper_bound] is still sound";
-  } else if (in.time_limit_hit) {
+  } else if (!closed && in.time_limit_hit) {
     r.stopped_by = StopReason::TimeLimit;
     r.message = "time_limit_s reached before the bracket closed to epsilon; the bracket [lower_bound, upper_bound] is still sound";
+  } else if (!closed && in.resolution_hit) {
+    r.message = "the bracket [lower_bound, upper_bound] is sound but wider than epsilon: value iteration reached the "
+                "floating-point resolution of the values (gap " + std::to_string(r.upper_bound - r.lower_bound) + ")";
   }
   if (in.pi_infeasible) r.message += (r.message.empty() ? "" : "; ") + std::string("policy iteration found no finite-utility policy in an SCC with negative costs");
   fill_policy_figures(m, opt, r, p0);

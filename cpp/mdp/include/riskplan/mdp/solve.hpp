@@ -31,7 +31,19 @@
 ///   feasible gamma is bisected to 1e-6 (gamma = 1 is always feasible).
 /// - Error bound: the lower values come from value iteration started at a lower bound (sound when
 ///   the costs inside an SCC are >= 0); the upper values are the exact values of the returned
-///   policy (sparse LU per SCC). Each SCC iterates until upper - lower <= epsilon/2 (cost units).
+///   policy (sparse LU per SCC). Each SCC iterates until upper - lower <= epsilon/2 (cost units)
+///   plus the gap its exits inherit, or until its lower iterates stop moving (a fixpoint of the
+///   sweep in floating point): then it ends with the tightest bracket its certificates prove at
+///   the rounding of their checks (a few hundred ulps of the values, times the expected number of
+///   steps inside the SCC), sound but possibly wider than epsilon, and never sweeps on.
+/// - Epsilon is absolute: cost units (certainty-equivalent units for gamma < 1). Why absolute:
+///   the Planner compares candidate policies' values in these units across gammas, and values
+///   near 0 (next to the goal) and values dominated by the dead-end penalty D need the same
+///   tolerance in cost; a relative one would tie the precision to D. Where epsilon is below the
+///   floating-point resolution of the values (about 1e-16 |value| per term of a Bellman
+///   update), the bracket closes at that resolution instead and `message` says so, without a
+///   stop reason. The solve counts as closed when upper_bound - lower_bound <= epsilon at the
+///   initial state, even if a limit cut value iteration short in a block elsewhere.
 
 #include <cstddef>
 #include <cstdint>
@@ -53,7 +65,9 @@ struct SolveOptions {
   double gamma = 1.0;                 ///< (0,1]; 1 = expected cost
   DeadEndMode dead_ends = DeadEndMode::Penalty;
   double dead_end_penalty = 1000.0;   ///< D, cost of entering a state from which the goal is unreachable
-  double epsilon = 1e-9;              ///< bound on the absolute error of reported values (cost units)
+  /// Bound on the absolute error of the reported values (cost units; see the file comment for
+  /// why absolute and what happens below the values' floating-point resolution).
+  double epsilon = 1e-9;
   std::size_t max_sweeps = 10'000'000;
   /// > 0: value iteration stops after about this many seconds (wall) like at max_sweeps, with
   /// the sound bracket reached so far (or "undecided" when no finite-utility policy was found
@@ -72,8 +86,11 @@ using Policy = std::vector<std::int32_t>;
 struct SolveResult {
   bool feasible = true;
   std::string message;
-  /// The budget that stopped value iteration before the bracket closed to epsilon (TimeLimit or
-  /// SweepLimit; the bracket [lower_bound, upper_bound] is still sound), else None.
+  /// The budget that stopped value iteration before the bracket at the initial state closed to
+  /// epsilon (TimeLimit or SweepLimit; the bracket [lower_bound, upper_bound] is still sound),
+  /// else None: a bracket within epsilon counts as closed even if a limit stopped a block whose
+  /// values it does not depend on within epsilon, and a bracket left wider than epsilon by the
+  /// values' floating-point resolution (see the file comment) is not a stop.
   StopReason stopped_by = StopReason::None;
   Policy policy;
   /// Optimal objective per state (value of the returned policy, within epsilon of the optimum):
