@@ -20,6 +20,11 @@
 //     --plain-only     time only solves on the ExplicitMdp (the form solve_mdp and Storm's comparison use)
 //     --planner-sweep  also time parse + ground + Planner::sweep of the sweep gammas (threads 2)
 //     --json           print one JSON document (every figure below) instead of the human lines
+//     --small          the per-solve micro-benchmark: fixed per-solve cost on small models (the
+//                      MODELs, default: ippc2006 tireworld p01-p03 and the seed problems, plus a
+//                      synthetic sysadmin ring of 8 machines, 256 states with 256 outcomes per
+//                      action); median CPU time of --repeats solves (default 200) per model, gamma
+//                      and form (plain, prepared)
 //
 // With no MODEL, the throughput models, unit costs, epsilon 1e-6: ippc2006 tireworld p05 (the
 // largest ground IPPC model with small SCCs) at the --gammas, and blocksworld p01 (one 103k-state
@@ -42,6 +47,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -125,7 +131,8 @@ struct Options {
   double time_limit_s = 0;
   bool unit_costs = false, maxprob = false, planner = false, cold_sweep = true, stats = false, prepared_only = false,
        plain_only = false;
-  bool planner_sweep = false, json = false, defaults = false;
+  bool planner_sweep = false, json = false, defaults = false, small = false;
+  bool repeats_given = false;
   std::vector<std::vector<double>> model_gammas;  // per model, overriding gammas (defaults)
   std::size_t state_limit = 3'000'000;
 };
@@ -149,6 +156,7 @@ Options parse(int argc, char** argv) {
       for (const auto& g : split(next(), ',')) o.gammas.push_back(std::stod(g));
     } else if (a == "--repeats") {
       o.repeats = std::max(1, std::stoi(next()));
+      o.repeats_given = true;
     } else if (a == "--sweep") {
       o.sweep = std::stoul(next());
     } else if (a == "--sweep-range") {
@@ -175,6 +183,8 @@ Options parse(int argc, char** argv) {
       o.planner_sweep = true;
     } else if (a == "--json") {
       o.json = true;
+    } else if (a == "--small") {
+      o.small = true;
     } else if (a == "--stats") {
       o.stats = true;
     } else if (a == "--no-cold-sweep") {
@@ -186,6 +196,17 @@ Options parse(int argc, char** argv) {
     } else {
       o.models.push_back(a);
     }
+  }
+  if (o.small) {
+    if (!o.repeats_given) o.repeats = 200;
+    if (o.models.empty()) {
+      const std::string d = std::string(RISKPLAN_DATA_DIR) + "/";
+      for (const char* p : {"p01", "p02", "p03"})
+        o.models.push_back(d + "ippc/ippc2006-tireworld/domain.pddl," + d + "ippc/ippc2006-tireworld/" + p + ".pddl");
+      for (const char* p : {"3states", "5states", "10states", "15states", "20states"}) o.models.push_back(d + "seed-ppddl/" + p);
+      o.models.push_back("sysadmin");
+    }
+    return o;
   }
   if (o.models.empty()) {
     const std::string d = std::string(RISKPLAN_DATA_DIR) + "/ippc/";
@@ -450,6 +471,88 @@ void planner_sweep(const Options& o, const std::string& arg) {
               candidates, infeasible);
 }
 
+/// A synthetic sysadmin ring of @p n machines (2^n states, bit i = machine i up): each step costs
+/// 1; an up machine fails w.p. 0.05 + 0.3 (share of its two neighbours that are down), a down one
+/// stays down unless rebooted (action i, or noop): every action has all 2^n outcomes where the
+/// down machines are the rebooted one's complement. Goal: every machine up. One SCC of 2^n - 1
+/// states with dense transitions: the shape of IPPC 2011 sysadmin, whose small instances solve in
+/// milliseconds in Storm.
+mdp::ExplicitMdp sysadmin(unsigned n) {
+  mdp::ExplicitMdp m;
+  const std::uint32_t ns = 1u << n, all = ns - 1;
+  for (std::uint32_t s = 0; s < ns; ++s) {
+    m.add_state(s == all);
+    if (s == all) continue;
+    for (unsigned a = 0; a <= n; ++a) {  // a < n: reboot machine a; a = n: noop
+      std::vector<double> up(n);
+      for (unsigned i = 0; i < n; ++i) {
+        const bool on = (s >> i & 1u) != 0 || i == a;
+        const unsigned down = !((s >> ((i + 1) % n)) & 1u) + !((s >> ((i + n - 1) % n)) & 1u);
+        up[i] = on ? 1.0 - (0.05 + 0.15 * down) : 0.0;
+      }
+      std::vector<mdp::Outcome> outs;
+      for (std::uint32_t t = 0; t < ns; ++t) {
+        double p = 1.0;
+        for (unsigned i = 0; i < n && p > 0; ++i) p *= (t >> i & 1u) ? up[i] : 1.0 - up[i];
+        if (p > 0) outs.push_back({t, p, 1.0});
+      }
+      m.add_choice(outs);
+    }
+  }
+  m.initial = 0;
+  m.validate();
+  return m;
+}
+
+/// Median of @p v (sorted in place).
+double median(std::vector<double>& v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+/// --small: the median CPU time of o.repeats solves per model, gamma and form.
+void small_model(const Options& o, const std::string& arg) {
+  std::unique_ptr<ppddl::Planner> planner;
+  mdp::ExplicitMdp own;
+  const mdp::ExplicitMdp* mp = &own;
+  std::string name = arg;
+  if (arg == "sysadmin") {
+    own = sysadmin(8);
+    name = "sysadmin-ring-8";
+  } else {
+    planner = std::make_unique<ppddl::Planner>(ppddl::Planner::from_files(model_files(arg), planner_options(o)));
+    mp = planner->explicit_mdp();
+    name = short_name(arg);
+    if (!mp) return;
+  }
+  const mdp::ExplicitMdp& m = *mp;
+  for (const double g : o.gammas) {
+    const mdp::PreparedMdp pm(m);
+    for (const bool prepared : {false, true}) {
+      std::vector<double> cpu;
+      mdp::SolveResult r;
+      for (int rep = 0; rep < o.repeats; ++rep) {
+        const double c0 = thread_cpu();
+        r = prepared ? mdp::solve(pm, solve_options(o, g)) : mdp::solve(m, solve_options(o, g));
+        cpu.push_back(thread_cpu() - c0);
+      }
+      const double med = median(cpu);
+      const char* form = prepared ? "prepared" : "plain";
+      if (o.json) {
+        json_entries.push_back("{\"kind\": \"small_solve\", \"model\": " + jstr(name) + ", \"variant\": " + jstr(form) +
+                               ", \"gamma\": " + jnum(g) + ", \"states\": " + std::to_string(m.num_states()) +
+                               ", \"transitions\": " + std::to_string(m.num_transitions()) + ", \"median_cpu_s\": " +
+                               jnum(med) + ", \"repeats\": " + std::to_string(o.repeats) + ", \"lower_bound\": " +
+                               jnum(r.lower_bound) + ", \"upper_bound\": " + jnum(r.upper_bound) + "}");
+      } else {
+        std::printf("  SMALL %-28s %8zu states %9zu transitions  %-8s gamma %-4g %10.4f ms CPU per solve (median of %d)  [%.12g, %.12g]\n",
+                    name.c_str(), m.num_states(), m.num_transitions(), form, g, 1e3 * med, o.repeats, r.lower_bound,
+                    r.upper_bound);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -461,7 +564,8 @@ int main(int argc, char** argv) {
     try {
       Options om = o;
       if (mi < o.model_gammas.size()) om.gammas = o.model_gammas[mi];
-      if (o.planner_sweep) planner_sweep(om, model);
+      if (o.small) small_model(om, model);
+      else if (o.planner_sweep) planner_sweep(om, model);
       else bench_model(om, model);
     } catch (const std::exception& e) {
       if (o.json) json_entries.push_back("{\"kind\": \"error\", \"model\": " + jstr(model) + ", \"error\": " + jstr(e.what()) + "}");

@@ -131,6 +131,7 @@ bool solve_by_components(const PolicyEvaluator::PolicyComponents& comps, std::ve
     for (auto i = c0; i < c1; ++i) local[comps.nodes[i]] = i - c0;
     Eigen::VectorXd cx(sz), cy;
     if (y) cy.resize(sz);
+    std::uint64_t inside = 0;  // nonzeros of the component's matrix
     for (auto i = c0; i < c1; ++i) {
       const std::uint32_t u = comps.nodes[i];
       double ax = rhs[u], ay = 1.0;
@@ -139,11 +140,13 @@ bool solve_by_components(const PolicyEvaluator::PolicyComponents& comps, std::ve
           const double a = coef(u, t);
           ax += a * x[b.tg[t]];
           if (y) ay += a * (*y)[b.tg[t]];
+        } else {
+          ++inside;
         }
       cx[i - c0] = ax;
       if (y) cy[i - c0] = ay;
     }
-    if (sz <= kDenseLimit) {
+    if (sz <= kDenseLimit || (sz <= kDenseComponentLimit && kDenseShare * inside >= std::uint64_t{sz} * sz)) {
       dense.assign(static_cast<std::size_t>(sz) * sz, 0.0);
       for (auto i = c0; i < c1; ++i) {
         const std::uint32_t u = comps.nodes[i];

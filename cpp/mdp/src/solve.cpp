@@ -219,32 +219,35 @@ void fill_policy_figures(const ExplicitMdp& m, const SolveOptions& opt, SolveRes
 std::uint64_t fingerprint(const ExplicitMdp& m) {
   // One multiply-xorshift step per 64-bit word (a byte-wise FNV-1a took 24 multiplies per
   // transition: 7.6% of a 100-gamma search sweep of the paper's 50states problem, whose every
-  // envelope solve fingerprints its model).
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](std::uint64_t x) {
-    h = (h ^ x) * 0xbf58476d1ce4e5b9ull;
-    h ^= h >> 31;
+  // envelope solve fingerprints its model), in four independent lanes folded at the end, so that
+  // the steps overlap instead of waiting on one another (one chain was 12% of a solve of the
+  // 120-state 10states problem).
+  std::uint64_t h[4] = {1469598103934665603ull, 0x9e3779b97f4a7c15ull, 0xc2b2ae3d27d4eb4full, 0x165667b19e3779f9ull};
+  auto mix = [](std::uint64_t& lane, std::uint64_t x) {
+    lane = (lane ^ x) * 0xbf58476d1ce4e5b9ull;
+    lane ^= lane >> 31;
   };
   auto bits = [](double d) {
     std::uint64_t x;
     std::memcpy(&x, &d, sizeof x);
     return x;
   };
-  mix(m.num_states());
-  mix(m.num_choices());
-  mix(m.num_transitions());
+  mix(h[0], m.num_states());
+  mix(h[1], m.num_choices());
+  mix(h[2], m.num_transitions());
   const std::size_t nt = m.num_transitions(), ns = m.num_states(), nc = m.num_choices();
   for (std::size_t t = 0, step = std::max<std::size_t>(1, nt / 4096); t < nt; t += step) {
-    mix(m.target[t]);
-    mix(bits(m.probability[t]));
-    mix(bits(m.cost[t]));
+    mix(h[0], m.target[t]);
+    mix(h[1], bits(m.probability[t]));
+    mix(h[2], bits(m.cost[t]));
   }
   for (std::size_t i = 0, step = std::max<std::size_t>(1, ns / 4096); i < ns; i += step) {
-    mix(m.state_begin[i]);
-    mix(m.goal[i]);
+    mix(h[3], m.state_begin[i]);
+    mix(h[0], m.goal[i]);
   }
-  for (std::size_t k = 0, step = std::max<std::size_t>(1, nc / 4096); k < nc; k += step) mix(m.choice_begin[k]);
-  return h;
+  for (std::size_t k = 0, step = std::max<std::size_t>(1, nc / 4096); k < nc; k += step) mix(h[3], m.choice_begin[k]);
+  for (int lane = 1; lane < 4; ++lane) mix(h[0], h[lane]);
+  return h[0];
 }
 
 void check_warm(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult& w, std::uint64_t fp) {

@@ -77,6 +77,12 @@ constexpr std::uint32_t kExactEvaluationLimit = 2000;
 constexpr std::uint32_t kDeterministicStartMin = 64;
 /// Blocks up to this size are evaluated by a dense LU.
 constexpr std::uint32_t kDenseLimit = 96;
+/// Components of a policy's chain up to this size whose matrix has at least 1/kDenseShare of its
+/// entries nonzero are evaluated by a dense LU too: on such a matrix a sparse LU does the same
+/// arithmetic with far more bookkeeping (a sysadmin ring of 8 machines, 255 states each with up
+/// to 256 successors: the sparse LU was half of its solve).
+constexpr std::uint32_t kDenseComponentLimit = 1024;
+constexpr std::uint64_t kDenseShare = 8;
 /// Relative rounding allowance of the divergence certificate's check (log space, nats): a
 /// spectral radius within rounding of 1 counts as divergent, as a retry loop of mass
 /// >= 1 - 1e-15 does in the sweeps.
