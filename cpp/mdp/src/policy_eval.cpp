@@ -1,10 +1,9 @@
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 
 #include "policy_eval.hpp"
+#include "sparse_solve.hpp"
 
 namespace riskplan::mdp::solver {
 
@@ -52,38 +51,6 @@ bool dense_solve(std::vector<double>& dense, std::uint32_t n, Eigen::VectorXd& x
     }
     x[c] = sx / rc[c];
     if (y) (*y)[c] = sy / rc[c];
-  }
-  return true;
-}
-
-/// BiCGSTAB with iterative refinement (residual recomputed, correction solved) until the
-/// residual is at the rounding level of the system. False if the solver makes no progress.
-template <class SpMat, class It>
-bool refined_solve(const SpMat& a, It& it, const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess,
-                          Eigen::VectorXd& x) {
-  // Restarted in chunks of iterations while the residual keeps falling (a policy with
-  // infinite utility gives an indefinite system on which BiCGSTAB does not converge).
-  x = guess;
-  double prev = kInf;
-  bool converged = false;
-  for (int chunk = 0; chunk < 40 && !converged; ++chunk) {
-    Eigen::VectorXd next = it.solveWithGuess(rhs, x);
-    if (!next.allFinite()) return false;
-    const double err = it.error();
-    if (!(err < prev)) return false;
-    x = std::move(next);
-    converged = it.info() == Eigen::Success;
-    if (!converged && chunk >= 2 && !(err < 0.7 * prev)) return false;
-    prev = err;
-  }
-  if (!converged) return false;
-  for (int round = 0; round < 6; ++round) {
-    const Eigen::VectorXd r = rhs - a * x;
-    const double scale = rhs.lpNorm<Eigen::Infinity>() + x.lpNorm<Eigen::Infinity>();
-    if (r.lpNorm<Eigen::Infinity>() <= 1e-15 * scale) break;
-    const Eigen::VectorXd dx = it.solve(r);
-    if (!dx.allFinite() || (it.info() != Eigen::Success && !(it.error() < 1e-3))) break;
-    x += dx;
   }
   return true;
 }
@@ -157,7 +124,6 @@ bool solve_by_components(const PolicyEvaluator::PolicyComponents& comps, std::ve
       }
       if (!dense_solve(dense, sz, cx, y ? &cy : nullptr)) return false;
     } else {
-      using SpMat = Eigen::SparseMatrix<double>;
       std::vector<Eigen::Triplet<double>> trip;
       for (auto i = c0; i < c1; ++i) {
         const std::uint32_t u = comps.nodes[i];
@@ -165,14 +131,9 @@ bool solve_by_components(const PolicyEvaluator::PolicyComponents& comps, std::ve
         for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t)
           if (comps.comp[b.tg[t]] == c) trip.emplace_back(i - c0, local[b.tg[t]], -coef(u, t));
       }
-      SpMat a(sz, sz);
+      SparseMatrix a(sz, sz);
       a.setFromTriplets(trip.begin(), trip.end());
-      Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
-      lu.compute(a);
-      if (lu.info() != Eigen::Success) return false;
-      cx = lu.solve(Eigen::VectorXd(cx));
-      if (lu.info() != Eigen::Success) return false;
-      if (y) cy = lu.solve(Eigen::VectorXd(cy));
+      if (!sparse_lu_solve(a, cx, y ? &cy : nullptr)) return false;
     }
     for (auto i = c0; i < c1; ++i) {
       x[comps.nodes[i]] = cx[i - c0];
@@ -336,31 +297,21 @@ bool PolicyEvaluator::evaluate(const Block& b, const std::vector<std::uint32_t>&
     if (steps) y = Eigen::VectorXd::Ones(n);
     if (!dense_solve(dense, n, x, steps ? &y : nullptr)) return false;
   } else {
-    using SpMat = Eigen::SparseMatrix<double>;
     std::vector<Eigen::Triplet<double>> trip;
     for (std::uint32_t u = 0; u < n; ++u) {
       trip.emplace_back(u, u, 1.0);
       for (auto t = b.cbeg[pol[u]]; t < b.cbeg[pol[u] + 1]; ++t) trip.emplace_back(u, b.tg[t], -coef(u, t));
     }
-    SpMat a(n, n);
+    SparseMatrix a(n, n);
     a.setFromTriplets(trip.begin(), trip.end());
     if (iterative) {
-      Eigen::BiCGSTAB<SpMat> it;
-      it.setTolerance(1e-10);
-      it.setMaxIterations(100);
-      it.compute(a);
-      if (it.info() != Eigen::Success) return false;
       Eigen::VectorXd guess(n);
       for (std::uint32_t u = 0; u < n; ++u) guess[u] = mode == Mode::Log ? 1.0 : (std::isfinite(scale[u]) ? scale[u] : 0.0);
-      if (!refined_solve(a, it, rhs, guess, x)) return false;
-      if (steps && !refined_solve(a, it, Eigen::VectorXd::Ones(n), Eigen::VectorXd::Ones(n), y)) return false;
-          } else {
-      Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
-      lu.compute(a);
-      if (lu.info() != Eigen::Success) return false;
-      x = lu.solve(rhs);
-      if (lu.info() != Eigen::Success) return false;
-      if (steps) y = lu.solve(Eigen::VectorXd::Ones(n));
+      if (!bicgstab_solve(a, rhs, guess, x, steps ? &y : nullptr)) return false;
+    } else {
+      x = rhs;
+      if (steps) y = Eigen::VectorXd::Ones(n);
+      if (!sparse_lu_solve(a, x, steps ? &y : nullptr)) return false;
     }
   }
   out.resize(n);

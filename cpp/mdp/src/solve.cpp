@@ -71,7 +71,8 @@ Internal solve_renumbered(const ExplicitMdp& m, const PreparedMode& pm, const So
   Solver s(rm, log_mode ? Mode::Log : Mode::Cost, lambda, maxprob ? &pm.allowed : nullptr, pm.rlnp.data());
   s.naming.names = &m;
   s.naming.old_of = pm.old_of.data();
-  set_options(s, opt, lambda, feasibility_only, std::chrono::steady_clock::now());
+  set_options(s, opt, lambda, feasibility_only,
+              opt.time_limit_s > 0 ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{});
   const double dead_value = maxprob ? 0.0 : opt.dead_end_penalty;
   const std::size_t n = rm.num_states();
   s.fix_terminals(pm.rp0, dead_value, warm_lower);
@@ -160,7 +161,8 @@ Internal solve_internal(const ExplicitMdp& m, const SolveOptions& opt, bool feas
     }
     return out;
   }
-  const auto started = std::chrono::steady_clock::now();
+  // The time limit counts from here, as before the SCC and prob0 analyses (no clock read without one).
+  const auto started = opt.time_limit_s > 0 ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   const double lambda = log_mode ? -std::log(opt.gamma) : 0.0;
   std::vector<std::uint8_t> allowed, p0_own;
   // Penalty mode, no warm start: one SCC decomposition of the whole model serves prob0 and the
