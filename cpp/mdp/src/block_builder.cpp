@@ -10,21 +10,6 @@ BlockBuilder::BlockBuilder(const ExplicitMdp& model, Mode md, const std::vector<
                            const double* ln_p)
     : m(model), mode(md), allowed(allowed_choices), lnp(ln_p), loc(model.num_states(), kNone) {}
 
-/// ln p of transition t: the prepared model's, else a small cache keyed by the value (models
-/// repeat a few probabilities: ippc2006 tireworld p05 has 1.5 M logs of a handful of values).
-double BlockBuilder::log_p(std::uint64_t t) const {
-  if (lnp) return lnp[t];
-  const double p = m.probability[t];
-  std::uint64_t bits;
-  std::memcpy(&bits, &p, sizeof bits);
-  const std::size_t slot = static_cast<std::size_t>((bits ^ (bits >> 31)) & (kLogCache - 1));
-  if (log_key[slot] != p) {
-    log_key[slot] = p;
-    log_val[slot] = std::log(p);
-  }
-  return log_val[slot];
-}
-
 bool BlockBuilder::has_zero_cost() const {
   if (zero_cost < 0) zero_cost = std::find(m.cost.begin(), m.cost.end(), 0.0) != m.cost.end();
   return zero_cost != 0;

@@ -2,7 +2,9 @@
 // Block construction of the explicit solver (internal): the structure of an SCC's block, with
 // zero-cost end components collapsed into super states and the exits folded out.
 
+#include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "solve_common.hpp"
@@ -30,7 +32,7 @@ class BlockBuilder {
   std::uint32_t local(StateId s) const { return loc[s]; }
   /// Whether choice @p k stays inside super state @p u (a choice of a collapsed end component).
   bool internal_to(const Block& b, std::uint64_t k, std::uint32_t u) const;
-  /// ln p of transition @p t.
+  /// ln p of transition @p t (inline: the singletons' Log-mode updates call it per transition).
   double log_p(std::uint64_t t) const;
 
  private:
@@ -61,5 +63,20 @@ class BlockBuilder {
   };
   Gathered gathered;
 };
+
+/// ln p of transition t: the prepared model's, else a small cache keyed by the value (models
+/// repeat a few probabilities: ippc2006 tireworld p05 has 1.5 M logs of a handful of values).
+inline double BlockBuilder::log_p(std::uint64_t t) const {
+  if (lnp) return lnp[t];
+  const double p = m.probability[t];
+  std::uint64_t bits;
+  std::memcpy(&bits, &p, sizeof bits);
+  const std::size_t slot = static_cast<std::size_t>((bits ^ (bits >> 31)) & (kLogCache - 1));
+  if (log_key[slot] != p) {
+    log_key[slot] = p;
+    log_val[slot] = std::log(p);
+  }
+  return log_val[slot];
+}
 
 }  // namespace riskplan::mdp::solver
