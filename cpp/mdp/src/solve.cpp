@@ -282,6 +282,58 @@ using solver::fill_policy_figures;
 using solver::fingerprint;
 using solver::solve_internal;
 
+/// Infeasible at opt.gamma: the smallest feasible gamma in (opt.gamma, 1], bisected to 5e-7 by
+/// feasibility solves; their counters are added to @p r. @p cut_short: the solve's time limit
+/// ended the search or stopped a probe (counted infeasible), so a smaller gamma may be feasible.
+double min_feasible_gamma(const ExplicitMdp& m, const SolveOptions& opt, const PreparedMdp::Impl* prep,
+                          const std::vector<std::uint8_t>* p0, std::chrono::steady_clock::time_point started,
+                          SolveResult& r, bool& cut_short) {
+  // Bisection on gamma between the infeasible opt.gamma and the feasible 1, with a shortcut:
+  // once a probe finds a finite-utility policy, that policy's own threshold (bisected on its
+  // chain by exact evaluation, no solve) is where the next probe goes, just below it. A probe
+  // there is either infeasible (done) or finds a policy with a lower threshold. ippc2006
+  // elevators p10 at gamma 0.9: 3 probes instead of 18 (each a feasibility solve of about
+  // 1,100-2,500 sweeps).
+  constexpr double kPrecision = 5e-7;
+  double bad = opt.gamma, good = 1.0;
+  Policy found;  // finite at `good` (empty: none yet)
+  while (good - bad > kPrecision) {
+    if (!found.empty()) {
+      double lo = bad, hi = good;
+      while (hi - lo > kPrecision) {
+        const double g = 0.5 * (lo + hi);
+        const bool finite = std::isfinite(detail::evaluate_policy_p0(m, found, g, opt, p0).certainty_equivalent);
+        (finite ? hi : lo) = g;
+      }
+      good = hi;
+      found.clear();
+      if (good - bad <= kPrecision) break;
+    }
+    const double mid = std::max(0.5 * (good + bad), good - kPrecision);
+    SolveOptions o = opt;
+    o.gamma = mid;
+    o.find_min_gamma = false;
+    o.max_sweeps = std::min<std::size_t>(opt.max_sweeps, 20'000);  // undecided probes count as infeasible
+    if (opt.time_limit_s > 0) {  // the probes share what is left of the solve's time limit
+      o.time_limit_s = opt.time_limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      if (o.time_limit_s <= 0) {
+        cut_short = true;
+        break;
+      }
+    }
+    const Internal probe = solve_internal(m, o, true, nullptr, nullptr, prep);
+    r.sweeps += probe.sweeps;
+    r.transition_updates += probe.updates;
+    r.sweep_updates += probe.sweep_updates;
+    r.sweep_seconds += probe.sweep_seconds;
+    const bool feasible = std::isfinite(probe.hi[m.initial]) && !probe.sweep_limit_hit && !probe.time_limit_hit;
+    cut_short = cut_short || probe.time_limit_hit;
+    (feasible ? good : bad) = mid;
+    if (feasible) found = probe.policy;
+  }
+  return good;
+}
+
 SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const SolveResult* warm,
                        const PreparedMdp::Impl* prep) {
   opt.validate();
@@ -335,47 +387,11 @@ SolveResult solve_impl(const ExplicitMdp& m, const SolveOptions& opt, const Solv
                 " (every policy either reaches a loop whose transformed spectral radius P*e^(lambda*c) is >= 1"
                 " or cannot terminate)";
     if (opt.find_min_gamma && opt.gamma < 1.0) {
-      // Bisection on gamma between the infeasible opt.gamma and the feasible 1, with a shortcut:
-      // once a probe finds a finite-utility policy, that policy's own threshold (bisected on its
-      // chain by exact evaluation, no solve) is where the next probe goes, just below it. A probe
-      // there is either infeasible (done) or finds a policy with a lower threshold. ippc2006
-      // elevators p10 at gamma 0.9: 3 probes instead of 18 (each a feasibility solve of about
-      // 1,100-2,500 sweeps).
-      constexpr double kPrecision = 5e-7;
-      double bad = opt.gamma, good = 1.0;
-      Policy found;  // finite at `good` (empty: none yet)
-      while (good - bad > kPrecision) {
-        if (!found.empty()) {
-          double lo = bad, hi = good;
-          while (hi - lo > kPrecision) {
-            const double g = 0.5 * (lo + hi);
-            const bool finite = std::isfinite(detail::evaluate_policy_p0(m, found, g, opt, p0).certainty_equivalent);
-            (finite ? hi : lo) = g;
-          }
-          good = hi;
-          found.clear();
-          if (good - bad <= kPrecision) break;
-        }
-        const double mid = std::max(0.5 * (good + bad), good - kPrecision);
-        SolveOptions o = opt;
-        o.gamma = mid;
-        o.find_min_gamma = false;
-        o.max_sweeps = std::min<std::size_t>(opt.max_sweeps, 20'000);  // undecided probes count as infeasible
-        if (opt.time_limit_s > 0) {  // the probes share what is left of the solve's time limit
-          o.time_limit_s = opt.time_limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-          if (o.time_limit_s <= 0) break;
-        }
-        const Internal probe = solve_internal(m, o, true, nullptr, nullptr, prep);
-        r.sweeps += probe.sweeps;
-        r.transition_updates += probe.updates;
-        r.sweep_updates += probe.sweep_updates;
-        r.sweep_seconds += probe.sweep_seconds;
-        const bool feasible = std::isfinite(probe.hi[m.initial]) && !probe.sweep_limit_hit && !probe.time_limit_hit;
-        (feasible ? good : bad) = mid;
-        if (feasible) found = probe.policy;
-      }
+      bool cut_short = false;
+      const double good = min_feasible_gamma(m, opt, prep, p0, started, r, cut_short);
       r.min_feasible_gamma = good;
       r.message += "; smallest feasible gamma found: " + std::to_string(good);
+      if (cut_short) r.message += " (the search for it was cut short by time_limit_s)";
     }
     infinite_utility_figures();
     return r;
