@@ -49,79 +49,36 @@ bool small_dense_solve(std::size_t n, std::vector<double>& a, std::vector<double
   return true;
 }
 
-}  // namespace
+/// The warm policy's chain on R for certify_policy: R's states (reach) and their index (local).
+struct ChainOnR {
+  const ExplicitMdp& m;
+  const Policy& policy;
+  const std::vector<StateId>& reach;
+  const std::vector<std::uint32_t>& local;  // per state: its index in R, or kNone
+  const double* lnp;                        // ln p per transition
+  bool lg;                                  // gamma < 1 (internal units lambda * CE)
+  double lambda, dead;                      // dead: the dead-end value (internal units)
+};
 
-bool certify_policy(const PreparedMdp& pm, const SolveOptions& opt, const SolveResult& warm, SolveResult& out) {
-  opt.validate();
-  const ExplicitMdp& m = pm.model();
-  const auto& prep = pm.impl();
-  check_warm(m, opt, warm, prep.fp);
-  if (opt.dead_ends != DeadEndMode::Penalty || !warm.feasible) return false;
-  const bool lg = opt.gamma < 1.0;
-  const double lambda = lg ? -std::log(opt.gamma) : 1.0;  // internal units: lambda * CE (Log), E (Cost)
-  const double eps_int = lg ? lambda * opt.epsilon : opt.epsilon;
-  const double dead = lg ? lambda * opt.dead_end_penalty : opt.dead_end_penalty;
-  const std::size_t n = m.num_states();
-  const StateId s0 = m.initial;
-  auto is_fixed = [&](StateId s) { return m.is_goal(s) || prep.p0[s]; };
-  auto fixed_value = [&](StateId s) { return m.is_goal(s) ? 0.0 : dead; };
-  auto chosen = [&](StateId s) -> std::uint64_t {
-    return m.state_begin[s] + static_cast<std::uint64_t>(warm.policy[s]);
-  };
-  // R: the non-fixed states the policy reaches from the initial state (local numbering).
-  std::vector<std::uint32_t> local(n, kNone);
-  std::vector<StateId> reach;
-  auto visit = [&](StateId s) {
-    if (local[s] != kNone || is_fixed(s)) return true;
-    if (warm.policy[s] < 0 || static_cast<std::size_t>(warm.policy[s]) >= m.num_choices(s)) return false;
-    local[s] = static_cast<std::uint32_t>(reach.size());
-    reach.push_back(s);
-    return true;
-  };
-  if (!visit(s0) || reach.empty()) return false;
-  // R starts as the policy's closure from the initial state and grows where a check fails, in
-  // rounds. Seeds: when the warm start was itself a certificate (finite values on its R, +inf
-  // elsewhere), its R, so that a chain of certified gammas does not grow R afresh each time
-  // (the 20states sweep: 5 rounds, R 15 -> 825 states, for every gamma without them). Not after
-  // a full solve, whose values are finite everywhere: R would be every non-fixed state (2,578
-  // there instead of 825; 8-34% more instructions per sweep on the seed problems).
-  constexpr std::size_t kMaxReach = 4096;
-  if (warm.value.size() == n) {
-    std::size_t known = 0, free = 0;
-    for (std::size_t st = 0; st < n; ++st)
-      if (!is_fixed(static_cast<StateId>(st))) {
-        ++free;
-        known += std::isfinite(warm.value[st]);
-      }
-    if (known < free && known <= kMaxReach)
-      for (std::size_t st = 0; st < n; ++st)
-        if (std::isfinite(warm.value[st]) && !visit(static_cast<StateId>(st))) return false;
-  }
-  std::size_t closed = 0;  // reach[0, closed) have their policy successors in R
-  auto close = [&]() {
-    for (; closed < reach.size(); ++closed) {
-      const auto k = chosen(reach[closed]);
-      for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t)
-        if (!visit(m.target[t])) return false;
-    }
-    return true;
-  };
-  // R grows where the check fails on a choice into states outside R (there only the warm lower
-  // bounds, stale by the change of gamma, are known; tied alternative branches need R's values).
-  constexpr int kMaxRounds = 12;
-  std::uint64_t updates = 0;
-  std::vector<double> val, d, l, low;
-  std::uint32_t nr = 0;
-  for (int round = 0;; ++round) {
-  if (!close() || reach.size() > kMaxReach) return false;
-  nr = static_cast<std::uint32_t>(reach.size());
+/// Exact values V of the policy on R and the steps d (below), component by component of its
+/// chain; false where a component is larger than 96 states or a system is singular or not
+/// positive (then certify_policy leaves the gamma to the solver).
+bool chain_values(const ChainOnR& c, std::vector<double>& val, std::vector<double>& d, std::uint64_t& updates) {
+  const ExplicitMdp& m = c.m;
+  const std::vector<StateId>& reach = c.reach;
+  const std::vector<std::uint32_t>& local = c.local;
+  const bool lg = c.lg;
+  const double lambda = c.lambda;
+  const double* lnp = c.lnp;
+  const auto nr = static_cast<std::uint32_t>(reach.size());
+  auto chosen = [&](StateId s) { return m.state_begin[s] + static_cast<std::uint64_t>(c.policy[s]); };
+  auto fixed_value = [&](StateId s) { return m.is_goal(s) ? 0.0 : c.dead; };
   // Exact values V of the policy on R (SCCs of its chain, successors first) and d > 0, the
   // expected number of steps to leave R in the chain with the risk-weighted probabilities
   // rho = p e^(lambda c + W(t) - W(s)) (p for gamma = 1): the direction of the lower certificate.
   val.assign(nr, 0.0);
   d.assign(nr, 0.0);
   auto value_of = [&](StateId t) { return local[t] != kNone ? val[local[t]] : fixed_value(t); };
-  const double* lnp = prep.lnp.data();
   auto weight = [&](std::uint64_t t) { return lg ? lnp[t] + lambda * m.cost[t] : 0.0; };
   const auto comps = detail::tarjan(
       nr, [&](std::uint32_t v) { return m.choice_begin[chosen(reach[v])]; },
@@ -208,6 +165,79 @@ bool certify_policy(const PreparedMdp& pm, const SolveOptions& opt, const SolveR
       d[comps.nodes[b0 + i]] = r1[i];
     }
   }
+  return true;
+}
+
+}  // namespace
+
+bool certify_policy(const PreparedMdp& pm, const SolveOptions& opt, const SolveResult& warm, SolveResult& out) {
+  opt.validate();
+  const ExplicitMdp& m = pm.model();
+  const auto& prep = pm.impl();
+  check_warm(m, opt, warm, prep.fp);
+  if (opt.dead_ends != DeadEndMode::Penalty || !warm.feasible) return false;
+  const bool lg = opt.gamma < 1.0;
+  const double lambda = lg ? -std::log(opt.gamma) : 1.0;  // internal units: lambda * CE (Log), E (Cost)
+  const double eps_int = lg ? lambda * opt.epsilon : opt.epsilon;
+  const double dead = lg ? lambda * opt.dead_end_penalty : opt.dead_end_penalty;
+  const std::size_t n = m.num_states();
+  const StateId s0 = m.initial;
+  auto is_fixed = [&](StateId s) { return m.is_goal(s) || prep.p0[s]; };
+  auto fixed_value = [&](StateId s) { return m.is_goal(s) ? 0.0 : dead; };
+  auto chosen = [&](StateId s) -> std::uint64_t {
+    return m.state_begin[s] + static_cast<std::uint64_t>(warm.policy[s]);
+  };
+  // R: the non-fixed states the policy reaches from the initial state (local numbering).
+  std::vector<std::uint32_t> local(n, kNone);
+  std::vector<StateId> reach;
+  auto visit = [&](StateId s) {
+    if (local[s] != kNone || is_fixed(s)) return true;
+    if (warm.policy[s] < 0 || static_cast<std::size_t>(warm.policy[s]) >= m.num_choices(s)) return false;
+    local[s] = static_cast<std::uint32_t>(reach.size());
+    reach.push_back(s);
+    return true;
+  };
+  if (!visit(s0) || reach.empty()) return false;
+  // R starts as the policy's closure from the initial state and grows where a check fails, in
+  // rounds. Seeds: when the warm start was itself a certificate (finite values on its R, +inf
+  // elsewhere), its R, so that a chain of certified gammas does not grow R afresh each time
+  // (the 20states sweep: 5 rounds, R 15 -> 825 states, for every gamma without them). Not after
+  // a full solve, whose values are finite everywhere: R would be every non-fixed state (2,578
+  // there instead of 825; 8-34% more instructions per sweep on the seed problems).
+  constexpr std::size_t kMaxReach = 4096;
+  if (warm.value.size() == n) {
+    std::size_t known = 0, free = 0;
+    for (std::size_t st = 0; st < n; ++st)
+      if (!is_fixed(static_cast<StateId>(st))) {
+        ++free;
+        known += std::isfinite(warm.value[st]);
+      }
+    if (known < free && known <= kMaxReach)
+      for (std::size_t st = 0; st < n; ++st)
+        if (std::isfinite(warm.value[st]) && !visit(static_cast<StateId>(st))) return false;
+  }
+  std::size_t closed = 0;  // reach[0, closed) have their policy successors in R
+  auto close = [&]() {
+    for (; closed < reach.size(); ++closed) {
+      const auto k = chosen(reach[closed]);
+      for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t)
+        if (!visit(m.target[t])) return false;
+    }
+    return true;
+  };
+  // R grows where the check fails on a choice into states outside R (there only the warm lower
+  // bounds, stale by the change of gamma, are known; tied alternative branches need R's values).
+  constexpr int kMaxRounds = 12;
+  std::uint64_t updates = 0;
+  std::vector<double> val, d, l, low;
+  std::uint32_t nr = 0;
+  for (int round = 0;; ++round) {
+  if (!close() || reach.size() > kMaxReach) return false;
+  nr = static_cast<std::uint32_t>(reach.size());
+  // Exact values V of the policy on R and d > 0 (chain_values).
+  if (!chain_values(ChainOnR{m, warm.policy, reach, local, prep.lnp.data(), lg, lambda, dead}, val, d, updates))
+    return false;
+  const double* lnp = prep.lnp.data();
   // Lower certificate on R: l = V - tau d on R, the warm lower bounds outside (sound at this
   // gamma: the certainty equivalent does not decrease as gamma does), exact values at fixed
   // states. If T l >= l on R (every choice, checked with a rounding margin), then l <= v*: for
