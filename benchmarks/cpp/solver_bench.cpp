@@ -29,7 +29,10 @@
 // With no MODEL, the throughput models, unit costs, epsilon 1e-6: ippc2006 tireworld p05 (the
 // largest ground IPPC model with small SCCs) at the --gammas, and blocksworld p01 (one 103k-state
 // SCC, the large-block policy iteration; at gamma = 0.9 half of it is proven infinite by the
-// divergence certificate), both at the --gammas.
+// divergence certificate), both at the --gammas; and, with the costs of its domain and epsilon
+// 1e-9 (the CLI's defaults), mdp-lib's exploding blocksworld p03 with its fix to put-on-block
+// (1,966,479 states in 12,888 blocks up to 6,934 states, whose solve swept one block until a
+// limit before the solver ended blocks at the values' floating-point resolution) at gamma 1.
 //
 // Times are CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID), so that other load on the
 // machine does not count; the best of --repeats is reported, wall time alongside. Updates/s =
@@ -132,8 +135,9 @@ struct Options {
   bool unit_costs = false, maxprob = false, planner = false, cold_sweep = true, stats = false, prepared_only = false,
        plain_only = false;
   bool planner_sweep = false, json = false, defaults = false, small = false;
-  bool repeats_given = false;
+  bool repeats_given = false, epsilon_given = false;
   std::vector<std::vector<double>> model_gammas;  // per model, overriding gammas (defaults)
+  std::vector<int> model_unit_costs;              // per model, overriding unit_costs (defaults)
   std::size_t state_limit = 3'000'000;
 };
 
@@ -211,11 +215,14 @@ Options parse(int argc, char** argv) {
   if (o.models.empty()) {
     const std::string d = std::string(RISKPLAN_DATA_DIR) + "/ippc/";
     o.models = {d + "ippc2006-tireworld/domain.pddl," + d + "ippc2006-tireworld/p05.pddl",
-                d + "ippc2006-blocksworld/domain.pddl," + d + "ippc2006-blocksworld/p01.pddl"};
-    o.model_gammas = {o.gammas, o.gammas};
+                d + "ippc2006-blocksworld/domain.pddl," + d + "ippc2006-blocksworld/p01.pddl",
+                d + "mdplib-ex-blocksworld-fixed/domain.pddl," + d + "mdplib-ex-blocksworld-fixed/p03.pddl"};
+    o.model_gammas = {o.gammas, o.gammas, {1.0}};
+    o.model_unit_costs = {1, 1, 0};
     o.unit_costs = true;
     o.defaults = true;
     if (!eps_given) o.epsilon = 1e-6;
+    o.epsilon_given = eps_given;
   }
   return o;
 }
@@ -564,6 +571,10 @@ int main(int argc, char** argv) {
     try {
       Options om = o;
       if (mi < o.model_gammas.size()) om.gammas = o.model_gammas[mi];
+      if (mi < o.model_unit_costs.size() && !o.model_unit_costs[mi]) {
+        om.unit_costs = false;
+        if (!o.epsilon_given) om.epsilon = 1e-9;
+      }
       if (o.small) small_model(om, model);
       else if (o.planner_sweep) planner_sweep(om, model);
       else bench_model(om, model);
