@@ -76,8 +76,7 @@ def main(argv=None):
     occupancy = model.load_map(a.map) if a.map else model.build_map(s, quality=False)[0]
     with tempfile.TemporaryDirectory() as tmp:
         model.build_model(s, occupancy, tmp)
-        with open(os.path.join(tmp, "roadmap.json")) as f:
-            roadmap = json.load(f)
+        roadmap = refine.load_roadmap(os.path.join(tmp, "roadmap.json"))
         problem = planning.load([os.path.join(tmp, "domain.pddl"), os.path.join(tmp, "problem.pddl")])
     sw = s.sweep
     sweep = planning.sweep(problem, samples=sw.samples, gamma_range=tuple(sw.gamma_range), seed=sw.seed,

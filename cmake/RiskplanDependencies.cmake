@@ -5,6 +5,9 @@ find_package(Threads REQUIRED)
 # liboctomap-dev libdynamicedt3d-dev; both export plain imported targets from their config files.
 find_package(octomap 1.9 REQUIRED CONFIG)
 find_package(dynamicEDT3D 1.9 REQUIRED CONFIG)
+# nlohmann-json 3.11 (Debian nlohmann-json3-dev, header only): the JSON artifacts of riskplan::mapping
+# and riskplan::motion (roadmap.json, trajectories), linked privately by both.
+find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 # riskplan::motion: FCL 0.7 (target fcl, built with OctoMap support) and OMPL 1.5 (Debian's config
 # gives variables only; RiskplanOMPL.cmake wraps them in the imported target riskplan_deps::ompl).
 find_package(fcl 0.7 REQUIRED CONFIG)

@@ -197,10 +197,13 @@ void bind_motion(py::module_& m) {
       .def_readonly("duration_s", &Trajectory::duration_s)
       .def_readonly("min_clearance_m", &Trajectory::min_clearance_m)
       .def("__len__", &Trajectory::size)
-      .def("to_json", &Trajectory::to_json)
-      .def_static("from_json", &Trajectory::from_json, "text"_a)
+      .def("to_json", &Trajectory::to_json, "The trajectory JSON's text (docs/formats.md).")
+      .def_static("from_json", &Trajectory::from_json, "text"_a, "file"_a = "trajectory JSON",
+                  "Read a trajectory JSON's text; ArtifactError (a ValueError) naming `file` and the key when it is not one.")
       .def("save", &Trajectory::save, "path"_a, "Write the JSON atomically.")
-      .def_static("load", &Trajectory::load, "path"_a);
+      .def_static("load", &Trajectory::load, "path"_a,
+                  "Read a trajectory JSON file: ArtifactError (a ValueError) naming the file and the key when it is not "
+                  "one, FileError (an OSError) when it cannot be read.");
 
   py::class_<ActionReport>(m, "RefinedAction", "What refining one action gave (C++ riskplan::motion::ActionReport).")
       .def_readonly("index", &ActionReport::index)

@@ -6,6 +6,5 @@ namespace riskplan::bindings {
 void bind_mdp(pybind11::module_& m);
 void bind_ppddl(pybind11::module_& m);
 void bind_mapping(pybind11::module_& m);
-void bind_roadmap(pybind11::module_& m);
 void bind_motion(pybind11::module_& m);
 }  // namespace riskplan::bindings

@@ -5,6 +5,5 @@ PYBIND11_MODULE(_core, m) {
   riskplan::bindings::bind_mdp(m);
   riskplan::bindings::bind_ppddl(m);
   riskplan::bindings::bind_mapping(m);
-  riskplan::bindings::bind_roadmap(m);
   riskplan::bindings::bind_motion(m);
 }

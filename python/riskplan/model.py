@@ -326,6 +326,7 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap"
     paths = {k: os.path.join(out, f) for k, f in
              (("domain", "domain.pddl"), ("problem", "problem.pddl"), ("roadmap", "roadmap.json"))}
     generated.write(paths["domain"], paths["problem"])
+    roadmap.actions = generated.action_table()  # roadmap.json names every ground action (refine resolves plans by it)
     roadmap.save(paths["roadmap"])
     model_s = time.perf_counter() - t0
     return {

@@ -4,9 +4,10 @@
 >>> out = refine.refine("scenarios/tank_field.yaml", out_dir="out")          # doctest: +SKIP
 >>> [(p["id"], p["low_level_length"], p["duration"]) for p in out["plans"]]  # doctest: +SKIP
 
-Each candidate's nominal action sequence is mapped onto the roadmap: ``move-<from>-<to>`` is a
-move between the two waypoints (``roadmap.json``), ``inspect-<target>`` the target's pattern (a
-helix from and back to its entry point, or a hold at a station for ``dwell_s``). The C++
+Each candidate's nominal action sequence is mapped onto the roadmap through its action table
+(``roadmap.json``'s ``actions``, docs/formats.md), which names every ground action of the model:
+a move is the straight line between its edge's two waypoints, an inspection its target's pattern
+(a helix from and back to its entry point, or a hold at a station for ``dwell_s``). The C++
 ``riskplan::motion`` refiner (``refiner.hpp``) plans and times them: straight moves where the
 vehicle's sphere (``roadmap.vehicle_radius`` + ``motion.margin``) stays free, OMPL elsewhere,
 LIPB-style corner blends and a speed profile with the roadmap's clearance law (slow at the
@@ -29,7 +30,7 @@ from riskplan import model as _model
 from riskplan import planning as _planning
 from riskplan import scenario as _scenario
 
-__all__ = ["refine", "refine_options", "plan_actions", "load_trajectory"]
+__all__ = ["refine", "refine_options", "plan_actions", "load_roadmap", "load_trajectory"]
 
 PathLike = Union[str, os.PathLike]
 
@@ -68,37 +69,58 @@ def _helix_spec(p: "_scenario.HelixPattern") -> "_core.HelixSpec":
                            start_angle_rad=p.start_angle, speed_mps=p.speed_mps)
 
 
-def plan_actions(s: "_scenario.Scenario", roadmap: dict, plan: List[str]) -> List["_core.ActionSpec"]:
+def plan_actions(s: "_scenario.Scenario", roadmap: "_core.Roadmap", plan: List[str]) -> List["_core.ActionSpec"]:
     """The ``_core.ActionSpec`` list of a nominal plan (action strings such as ``(move-a-b)``).
 
-    Raises ValueError naming an action that is neither a roadmap move nor a scenario inspection.
+    Each name is looked up in the roadmap's action table (``roadmap.actions``, from
+    :func:`load_roadmap`; names compare case-insensitively, as in PPDDL): a move runs between its
+    two waypoints, an inspection flies the scenario's pattern of its target. Names are never
+    taken apart, so waypoint names with hyphens and names made unique with ``-2`` resolve as
+    the model generator wrote them.
+
+    Raises ValueError naming an action that is not in the table, or an inspection of a target the
+    scenario does not have.
     """
-    positions = {w["name"].lower(): tuple(w["position"]) for w in roadmap["waypoints"]}
-    moves = {}
-    for e in roadmap["edges"]:
-        a, b = e["a"].lower(), e["b"].lower()
-        moves[f"move-{a}-{b}"] = (a, b)
-        moves[f"move-{b}-{a}"] = (b, a)
+    table = {a.name.lower(): a for a in roadmap.actions}
+    waypoints = roadmap.waypoints
     targets = {t.name.lower(): t for t in s.mission.targets}
     out = []
     for raw in plan:
-        name = raw.strip().strip("()").strip().split()[0].lower()
-        if name in moves:
-            a, b = moves[name]
-            out.append(_core.ActionSpec.move(name, positions[a], positions[b]))
-        elif name.startswith("inspect-") and name[len("inspect-"):] in targets:
-            t = targets[name[len("inspect-"):]]
-            if isinstance(t.pattern, _scenario.HelixPattern):
-                out.append(_core.ActionSpec.inspect_helix(name, _helix_spec(t.pattern)))
-            else:
-                out.append(_core.ActionSpec.inspect_station(name, tuple(t.pattern.position), float(t.pattern.dwell_s)))
+        words = raw.strip().strip("()").split()
+        name = words[0].lower() if words else ""
+        action = table.get(name)
+        if action is None:
+            raise ValueError(f"plan action {raw!r} is not in the roadmap's action table of {len(table)} actions "
+                             "(the model and the roadmap must come from the same 'riskplan model' run)")
+        if action.kind == _core.ActionKind.move:
+            out.append(_core.ActionSpec.move(name, waypoints[action.from_].position, waypoints[action.to].position))
+            continue
+        target = waypoints[action.waypoint].name
+        t = targets.get(target.lower())
+        if t is None:
+            raise ValueError(f"plan action {raw!r} inspects {target!r}, which is not a target of the scenario")
+        if isinstance(t.pattern, _scenario.HelixPattern):
+            out.append(_core.ActionSpec.inspect_helix(name, _helix_spec(t.pattern)))
         else:
-            raise ValueError(f"plan action {raw!r} is neither a move along a roadmap edge nor an inspection of the scenario")
+            out.append(_core.ActionSpec.inspect_station(name, tuple(t.pattern.position), float(t.pattern.dwell_s)))
     return out
 
 
+def load_roadmap(path: PathLike) -> "_core.Roadmap":
+    """Read a ``roadmap.json`` (docs/formats.md) with its action table.
+
+    Raises ``_core.ArtifactError`` (a ValueError) naming the file and the key of what is wrong,
+    ``_core.FileError`` (an OSError) when the file cannot be read.
+    """
+    return _core.Roadmap.load(os.fspath(path))
+
+
 def load_trajectory(path: PathLike) -> "_core.Trajectory":
-    """Read a trajectory JSON file (DESIGN §4)."""
+    """Read a trajectory JSON file (docs/formats.md; DESIGN §4).
+
+    Raises ``_core.ArtifactError`` (a ValueError) naming the file and the key of what is wrong,
+    ``_core.FileError`` (an OSError) when the file cannot be read.
+    """
     return _core.Trajectory.load(os.fspath(path))
 
 
@@ -171,8 +193,7 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
     for k, p in paths.items():
         if not os.path.exists(p):
             raise ValueError(f"{model_dir}: no {os.path.basename(p)} (a folder written by 'riskplan model' is expected)")
-    with open(paths["roadmap"]) as f:
-        roadmap = json.load(f)
+    roadmap = load_roadmap(paths["roadmap"])
     t0 = time.perf_counter()
     problem = _planning.load([paths["domain"], paths["problem"]])
     sw = s.sweep
@@ -186,7 +207,10 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
     plans = []
     t_refine = time.perf_counter()
     for c in result.candidates:
-        actions = plan_actions(s, roadmap, list(c.plan))
+        try:
+            actions = plan_actions(s, roadmap, list(c.plan))
+        except ValueError as e:
+            raise ValueError(f"{paths['roadmap']}: candidate {c.id}: {e}") from None
         r = refiner.refine_plan(c.id, actions)
         entry = {
             "id": c.id,

@@ -24,7 +24,7 @@ file(GLOB _mapping_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mapping/*
 find_program(RISKPLAN_OCTOMAP_CONVERT convert_octree)
 find_program(RISKPLAN_OCTOMAP_BT2VRML bt2vrml)
 add_executable(test_mapping ${_mapping_tests})
-target_link_libraries(test_mapping PRIVATE riskplan::mapping octomap GTest::gtest GTest::gtest_main)
+target_link_libraries(test_mapping PRIVATE riskplan::mapping octomap nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_mapping PRIVATE
   RISKPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   RISKPLAN_OCTOMAP_CONVERT="$<$<BOOL:${RISKPLAN_OCTOMAP_CONVERT}>:${RISKPLAN_OCTOMAP_CONVERT}>"
@@ -34,5 +34,5 @@ gtest_discover_tests(test_mapping DISCOVERY_TIMEOUT 60 PROPERTIES LABELS mapping
 # riskplan::motion; the independent collision checks use OctoMap directly.
 file(GLOB _motion_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/motion/*.cpp)
 add_executable(test_motion ${_motion_tests})
-target_link_libraries(test_motion PRIVATE riskplan::motion octomap GTest::gtest GTest::gtest_main)
+target_link_libraries(test_motion PRIVATE riskplan::motion octomap nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 gtest_discover_tests(test_motion DISCOVERY_TIMEOUT 60 PROPERTIES LABELS motion TIMEOUT 300)

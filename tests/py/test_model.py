@@ -75,7 +75,7 @@ def test_model_cli_json_and_files(default_model, default_scenario):
     assert "roadmap" in stderr
     # The roadmap file: every fixed waypoint by name and kind, edges with all their fields.
     rm = json.load(open(d["roadmap"]))
-    assert rm["format"] == "riskplan-roadmap"
+    assert rm["format"] == "riskplan.roadmap" and rm["version"] == 1
     kinds = {w["name"]: w["kind"] for w in rm["waypoints"]}
     assert kinds["start"] == "start" and kinds["goal"] == "goal"
     for t in default_scenario.mission.targets:

@@ -142,14 +142,15 @@ def test_unrefinable_actions_are_reported_per_plan(repo, full_run, tmp_path):
     assert "move-start-lg_tank" in human.stdout
 
 
-def test_bad_input_is_one_line_error(repo, tmp_path):
+def test_bad_input_is_one_line_error(repo, full_run, tmp_path):
     r = _run("refine", repo / "scenarios" / "tank_field.yaml", "--model-dir", tmp_path / "missing", "--map",
              tmp_path / "none.ot", "--out-dir", tmp_path, check=False)
     assert r.returncode == 2
     assert r.stderr.startswith("riskplan: error:") and len(r.stderr.strip().splitlines()) == 1
     s = scenario.load(repo / "scenarios" / "tank_field.yaml")
-    with pytest.raises(ValueError, match="move-nowhere"):
-        refine.plan_actions(s, {"waypoints": [], "edges": []}, ["(move-nowhere-else)"])
+    roadmap = refine.load_roadmap(full_run[1] / "model" / "roadmap.json")
+    with pytest.raises(ValueError, match="'\\(move-nowhere-else\\)' is not in the roadmap's action table"):
+        refine.plan_actions(s, roadmap, ["(move-nowhere-else)"])
     with pytest.raises(ValueError, match="planner"):
         _core.RefineOptions(planner="dijkstra")
     with pytest.raises(TypeError, match="radius"):

@@ -1,22 +1,15 @@
 // PPDDL model generation from a roadmap (the model is documented in model_gen.hpp).
 #include "riskplan/mapping/model_gen.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
-#include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <numeric>
 #include <set>
 #include <stdexcept>
 
+#include "riskplan/mapping/files.hpp"
 #include "riskplan/ppddl/writer.hpp"
+#include "text.hpp"
 
 namespace riskplan::mapping {
 namespace {
@@ -29,16 +22,8 @@ using ppddl::NumericExpr;
 using ppddl::Rational;
 using ppddl::Term;
 using ppddl::TypedName;
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-bool ppddl_name(const std::string& s) {
-  if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) return false;
-  return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isalnum(c) || c == '_' || c == '-'; });
-}
+using detail::lower;
+using detail::ppddl_name;
 
 Rational reduced(std::int64_t num, std::int64_t den) {
   const std::int64_t g = std::gcd(num < 0 ? -num : num, den);
@@ -127,32 +112,6 @@ std::string unique_name(const std::string& base, std::set<std::string>& used) {
   for (int k = 2; used.count(name); ++k) name = base + "-" + std::to_string(k);
   used.insert(name);
   return name;
-}
-
-std::atomic<unsigned> temp_counter{0};
-
-void write_atomically(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw std::runtime_error(path + ": cannot write: the directory " + dir.string() + " does not exist");
-  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(temp_counter.fetch_add(1)));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
-    out << text;
-    out.flush();
-    if (!out.good()) {
-      fs::remove(tmp, ec);
-      throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
-    }
-  }
-  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot replace the file: " + why);
-  }
 }
 
 }  // namespace
@@ -277,8 +236,30 @@ std::string GeneratedModel::domain_text() const { return ppddl::write_domain(dom
 std::string GeneratedModel::problem_text() const { return ppddl::write_problem(problem); }
 
 void GeneratedModel::write(const std::string& domain_path, const std::string& problem_path) const {
-  write_atomically(domain_path, domain_text());
-  write_atomically(problem_path, problem_text());
+  write_file_atomically(domain_path, domain_text());
+  write_file_atomically(problem_path, problem_text());
+}
+
+std::vector<RoadmapAction> GeneratedModel::action_table() const {
+  std::vector<RoadmapAction> out;
+  out.reserve(moves.size() + inspections.size());
+  for (const MoveAction& m : moves) {
+    RoadmapAction a;
+    a.name = m.action;
+    a.kind = ActionKind::Move;
+    a.edge = m.edge;
+    a.from = m.from;
+    a.to = m.to;
+    out.push_back(std::move(a));
+  }
+  for (const InspectAction& i : inspections) {
+    RoadmapAction a;
+    a.name = i.action;
+    a.kind = ActionKind::Inspect;
+    a.waypoint = i.waypoint;
+    out.push_back(std::move(a));
+  }
+  return out;
 }
 
 }  // namespace riskplan::mapping

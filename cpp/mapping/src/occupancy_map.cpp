@@ -2,10 +2,7 @@
 // map quality against the scene and the raw-OctoMap insertion baseline.
 #include "riskplan/mapping/occupancy_map.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -23,6 +20,7 @@
 #include <octomap/OcTree.h>
 
 #include "riskplan/mapping/errors.hpp"
+#include "riskplan/mapping/files.hpp"
 #include "riskplan/mapping/scene.hpp"
 #include "riskplan/mapping/sonar.hpp"
 #include "parallel.hpp"
@@ -154,8 +152,6 @@ Header read_header(const std::string& data, const std::string& path, bool binary
   }
   throw MapFileError(path, "bad OctoMap header: no 'data' line (truncated file?)");
 }
-
-std::atomic<unsigned> temp_counter{0};
 
 void apply_sensor_model(octomap::OcTree& tree, const SensorModel& m) {
   tree.setProbHit(m.prob_hit);
@@ -376,39 +372,20 @@ void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free, std
 
 void OccupancyMap::save(const std::string& path) const {
   const std::string ext = map_extension(path, "save");
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::error_code ec;
-  if (fs::is_directory(target, ec)) throw MapFileError(path, "cannot save: is a directory");
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir, ec)) throw MapFileError(path, "cannot save: the directory " + dir.string() + " does not exist");
-  const fs::path tmp = dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                              std::to_string(temp_counter.fetch_add(1)));
-  bool ok = false;
-  std::string reason;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw MapFileError(path, std::string("cannot write a file in ") + dir.string() + ": " + std::strerror(errno));
-    }
-    if (ext == ".bt") {
-      // writeBinary() thresholds and prunes in place: do it on a copy, never on the live tree.
-      octomap::OcTree copy(*impl_->tree);
-      ok = copy.writeBinary(out);
-    } else {
-      ok = impl_->tree->write(out);
-    }
-    out.flush();
-    ok = ok && out.good();
-    if (!ok) reason = std::string("write failed: ") + std::strerror(errno);
+  std::ostringstream out(std::ios::binary);
+  bool ok;
+  if (ext == ".bt") {
+    // writeBinary() thresholds and prunes in place: do it on a copy, never on the live tree.
+    octomap::OcTree copy(*impl_->tree);
+    ok = copy.writeBinary(out);
+  } else {
+    ok = impl_->tree->write(out);
   }
-  if (ok && std::rename(tmp.c_str(), target.c_str()) != 0) {
-    ok = false;
-    reason = std::string("cannot replace the file: ") + std::strerror(errno);
-  }
-  if (!ok) {
-    fs::remove(tmp, ec);
-    throw MapFileError(path, reason);
+  if (!ok) throw MapFileError(path, "OctoMap could not serialise the octree");
+  try {
+    write_file_atomically(path, out.str());
+  } catch (const FileError& e) {
+    throw MapFileError(path, e.reason());
   }
 }
 

@@ -1,191 +1,29 @@
-// Trajectory JSON (DESIGN §4) with a small reader for exactly what to_json() writes (any JSON
-// value is accepted where the format allows it; unknown keys are ignored).
+// The trajectory JSON (docs/formats.md, format "riskplan.trajectory"; DESIGN §4): the writer and
+// the checked reader, on riskplan::mapping's JSON helpers.
 #include "riskplan/motion/trajectory.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <map>
-#include <memory>
-#include <sstream>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
+
+#include "riskplan/mapping/errors.hpp"
+#include "riskplan/mapping/files.hpp"
+#include "riskplan/mapping/json.hpp"
 
 namespace riskplan::motion {
 namespace {
 
-struct Json {
-  enum Kind { Null, Bool, Number, String, Array, Object } kind = Null;
-  double number = 0.0;
-  bool boolean = false;
-  std::string text;
-  std::vector<Json> items;
-  std::map<std::string, Json> fields;
-};
+using mapping::json::Json;
+using mapping::json::Node;
 
-class Reader {
- public:
-  explicit Reader(const std::string& s) : s_(s) {}
-  Json document() {
-    Json v = value();
-    ws();
-    if (i_ != s_.size()) fail("trailing characters");
-    return v;
-  }
+constexpr const char* kFormat = "riskplan.trajectory";
+constexpr int kVersion = 1;
 
- private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw std::invalid_argument("trajectory JSON: " + what + " at offset " + std::to_string(i_));
-  }
-  void ws() {
-    while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\n' || s_[i_] == '\t' || s_[i_] == '\r')) ++i_;
-  }
-  bool eat(char c) {
-    ws();
-    if (i_ < s_.size() && s_[i_] == c) {
-      ++i_;
-      return true;
-    }
-    return false;
-  }
-  void expect(char c) {
-    if (!eat(c)) fail(std::string("expected '") + c + "'");
-  }
-  bool word(const char* w) {
-    const std::size_t n = std::char_traits<char>::length(w);
-    if (s_.compare(i_, n, w) == 0) {
-      i_ += n;
-      return true;
-    }
-    return false;
-  }
-  std::string str() {
-    expect('"');
-    std::string out;
-    while (true) {
-      if (i_ >= s_.size()) fail("unterminated string");
-      const char c = s_[i_++];
-      if (c == '"') break;
-      if (c == '\\') {
-        if (i_ >= s_.size()) fail("unterminated escape");
-        const char e = s_[i_++];
-        switch (e) {
-          case 'n': out += '\n'; break;
-          case 't': out += '\t'; break;
-          case 'r': out += '\r'; break;
-          case 'b': out += '\b'; break;
-          case 'f': out += '\f'; break;
-          case 'u': {
-            if (i_ + 4 > s_.size()) fail("bad \\u escape");
-            const unsigned cp = static_cast<unsigned>(std::stoul(s_.substr(i_, 4), nullptr, 16));
-            i_ += 4;
-            if (cp < 0x80) out += static_cast<char>(cp);
-            else if (cp < 0x800) {
-              out += static_cast<char>(0xC0 | (cp >> 6));
-              out += static_cast<char>(0x80 | (cp & 0x3F));
-            } else {
-              out += static_cast<char>(0xE0 | (cp >> 12));
-              out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
-              out += static_cast<char>(0x80 | (cp & 0x3F));
-            }
-            break;
-          }
-          default: out += e;
-        }
-      } else {
-        out += c;
-      }
-    }
-    return out;
-  }
-  Json value() {
-    ws();
-    if (i_ >= s_.size()) fail("unexpected end");
-    Json v;
-    const char c = s_[i_];
-    if (c == '{') {
-      ++i_;
-      v.kind = Json::Object;
-      if (eat('}')) return v;
-      do {
-        ws();
-        std::string k = str();
-        expect(':');
-        v.fields[k] = value();
-      } while (eat(','));
-      expect('}');
-    } else if (c == '[') {
-      ++i_;
-      v.kind = Json::Array;
-      if (eat(']')) return v;
-      do v.items.push_back(value());
-      while (eat(','));
-      expect(']');
-    } else if (c == '"') {
-      v.kind = Json::String;
-      v.text = str();
-    } else if (word("true")) {
-      v.kind = Json::Bool;
-      v.boolean = true;
-    } else if (word("false")) {
-      v.kind = Json::Bool;
-    } else if (word("null")) {
-      v.kind = Json::Null;
-    } else if (word("NaN")) {
-      v.kind = Json::Number;
-      v.number = std::nan("");
-    } else {
-      const char* start = s_.c_str() + i_;
-      char* end = nullptr;
-      v.number = std::strtod(start, &end);
-      if (end == start) fail("expected a value");
-      v.kind = Json::Number;
-      i_ += static_cast<std::size_t>(end - start);
-    }
-    return v;
-  }
-  const std::string& s_;
-  std::size_t i_ = 0;
-};
-
-void num(std::ostringstream& os, double x) {
-  if (std::isnan(x)) {
-    os << "NaN";
-    return;
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  os << buf;
-}
-
-void str(std::ostringstream& os, const std::string& s) {
-  os << '"';
-  for (char c : s) {
-    if (c == '"' || c == '\\') os << '\\' << c;
-    else if (c == '\n') os << "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      os << buf;
-    } else os << c;
-  }
-  os << '"';
-}
-
-const Json& field(const Json& o, const char* key) {
-  auto it = o.fields.find(key);
-  if (it == o.fields.end()) throw std::invalid_argument(std::string("trajectory JSON: missing key '") + key + "'");
-  return it->second;
-}
-
-double number(const Json& v, const std::string& what) {
-  if (v.kind == Json::Null) return std::nan("");
-  if (v.kind != Json::Number) throw std::invalid_argument("trajectory JSON: " + what + ": expected a number");
-  return v.number;
-}
-
-const Json& array(const Json& v, const std::string& what) {
-  if (v.kind != Json::Array) throw std::invalid_argument("trajectory JSON: " + what + ": expected an array");
-  return v;
+Json rows_json(const Points& m) {
+  Json out = Json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) out.push_back(Json::array({m(i, 0), m(i, 1), m(i, 2)}));
+  return out;
 }
 
 }  // namespace
@@ -214,123 +52,75 @@ void Trajectory::validate() const {
 
 std::string Trajectory::to_json() const {
   validate();
-  std::ostringstream os;
-  os << "{\"format\": \"riskplan-trajectory\", \"version\": 1, \"plan_id\": ";
-  str(os, plan_id);
-  os << ", \"sample_rate_hz\": ";
-  num(os, sample_rate_hz);
-  os << ", \"length_m\": ";
-  num(os, length_m);
-  os << ", \"duration_s\": ";
-  num(os, duration_s);
-  os << ", \"min_clearance_m\": ";
-  num(os, min_clearance_m);
-  os << ",\n \"actions\": [";
-  for (std::size_t i = 0; i < action_names.size(); ++i) {
-    if (i) os << ", ";
-    str(os, action_names[i]);
+  if (!(sample_rate_hz > 0.0) || !std::isfinite(sample_rate_hz))
+    throw std::invalid_argument("Trajectory.sample_rate_hz: expected a finite number > 0");
+  const Json root{{"format", kFormat},
+                  {"version", kVersion},
+                  {"plan_id", plan_id},
+                  {"sample_rate_hz", sample_rate_hz},
+                  {"length_m", length_m},
+                  {"duration_s", duration_s},
+                  {"min_clearance_m", mapping::json::number_or_null(min_clearance_m)},
+                  {"actions", action_names},
+                  {"t", t},
+                  {"position", rows_json(position)},
+                  {"velocity", rows_json(velocity)},
+                  {"heading", heading},
+                  {"action", action}};
+  try {
+    // One key per line, each array on its line.
+    return mapping::json::dump(root, 1);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("Trajectory: ") + e.what());
   }
-  os << "],\n \"t\": [";
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (i) os << ", ";
-    num(os, t[i]);
-  }
-  for (const auto& [key, m] : {std::pair<const char*, const Points*>{"position", &position}, {"velocity", &velocity}}) {
-    os << "],\n \"" << key << "\": [";
-    for (Eigen::Index i = 0; i < m->rows(); ++i) {
-      if (i) os << ", ";
-      os << '[';
-      for (int k = 0; k < 3; ++k) {
-        if (k) os << ", ";
-        num(os, (*m)(i, k));
-      }
-      os << ']';
-    }
-  }
-  os << "],\n \"heading\": [";
-  for (std::size_t i = 0; i < heading.size(); ++i) {
-    if (i) os << ", ";
-    num(os, heading[i]);
-  }
-  os << "],\n \"action\": [";
-  for (std::size_t i = 0; i < action.size(); ++i) {
-    if (i) os << ", ";
-    os << action[i];
-  }
-  os << "]}\n";
-  return os.str();
 }
 
-Trajectory Trajectory::from_json(const std::string& text) {
-  const Json root = Reader(text).document();
-  if (root.kind != Json::Object) throw std::invalid_argument("trajectory JSON: expected an object");
-  const Json& fmt = field(root, "format");
-  if (fmt.kind != Json::String || fmt.text != "riskplan-trajectory")
-    throw std::invalid_argument("trajectory JSON: format: expected \"riskplan-trajectory\"");
-  if (number(field(root, "version"), "version") != 1.0) throw std::invalid_argument("trajectory JSON: version: expected 1");
+Trajectory Trajectory::from_json(const std::string& text, const std::string& file) {
+  const Json doc = mapping::json::parse(text, file);
+  const Node root(doc, file);
+  mapping::json::check_header(root, kFormat, kVersion);
+  root.only_keys({"format", "version", "plan_id", "sample_rate_hz", "length_m", "duration_s", "min_clearance_m", "actions", "t",
+                  "position", "velocity", "heading", "action"});
   Trajectory tr;
-  const Json& id = field(root, "plan_id");
-  if (id.kind != Json::String) throw std::invalid_argument("trajectory JSON: plan_id: expected a string");
-  tr.plan_id = id.text;
-  auto opt = [&](const char* key, double& out) {
-    auto it = root.fields.find(key);
-    if (it != root.fields.end()) out = number(it->second, key);
+  tr.plan_id = root["plan_id"].string();
+  const Node rate = root["sample_rate_hz"];
+  tr.sample_rate_hz = rate.number();
+  if (!(tr.sample_rate_hz > 0.0)) rate.fail("expected a number > 0, got " + mapping::json::describe(rate.value()));
+  tr.length_m = root["length_m"].number_in(0.0);
+  tr.duration_s = root["duration_s"].number_in(0.0);
+  tr.min_clearance_m = root["min_clearance_m"].number_or_null();
+  tr.action_names = root["actions"].strings();
+  tr.t = root["t"].numbers();
+  const std::size_t n = tr.t.size();
+  // Every per-sample array has one entry per time.
+  auto same_length = [&](const char* key) {
+    const Node a = root[key];
+    if (a.size() != n)
+      a.fail("expected " + std::to_string(n) + " samples (as many as t), got " + std::to_string(a.size()));
+    return a;
   };
-  opt("sample_rate_hz", tr.sample_rate_hz);
-  opt("length_m", tr.length_m);
-  opt("duration_s", tr.duration_s);
-  opt("min_clearance_m", tr.min_clearance_m);
-  if (auto it = root.fields.find("actions"); it != root.fields.end())
-    for (const Json& a : array(it->second, "actions").items) {
-      if (a.kind != Json::String) throw std::invalid_argument("trajectory JSON: actions: expected strings");
-      tr.action_names.push_back(a.text);
-    }
-  for (const Json& v : array(field(root, "t"), "t").items) tr.t.push_back(number(v, "t"));
-  for (const auto& [key, m] : {std::pair<const char*, Points*>{"position", &tr.position}, {"velocity", &tr.velocity}}) {
-    const Json& a = array(field(root, key), key);
-    m->resize(static_cast<Eigen::Index>(a.items.size()), 3);
-    for (std::size_t i = 0; i < a.items.size(); ++i) {
-      const Json& row = array(a.items[i], key);
-      if (row.items.size() != 3)
-        throw std::invalid_argument(std::string("trajectory JSON: ") + key + ": sample " + std::to_string(i) + " is not [x, y, z]");
-      for (int k = 0; k < 3; ++k) (*m)(static_cast<Eigen::Index>(i), k) = number(row.items[k], key);
-    }
+  tr.position = same_length("position").points();
+  tr.velocity = same_length("velocity").points();
+  tr.heading = same_length("heading").numbers();
+  const Node action = same_length("action");
+  const std::vector<std::int64_t> indices = action.integers();
+  // Indices into the plan's actions (any action index when the names are not given).
+  const std::size_t actions = tr.action_names.empty() ? static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())
+                                                      : tr.action_names.size();
+  tr.action.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (indices[i] < 0 || static_cast<std::uint64_t>(indices[i]) >= actions) action.at(i).index(actions, "actions");
+    tr.action[i] = static_cast<std::int32_t>(indices[i]);
   }
-  for (const Json& v : array(field(root, "heading"), "heading").items) tr.heading.push_back(number(v, "heading"));
-  for (const Json& v : array(field(root, "action"), "action").items) {
-    const double a = number(v, "action");
-    if (a != std::floor(a)) throw std::invalid_argument("trajectory JSON: action: expected integers");
-    tr.action.push_back(static_cast<std::int32_t>(a));
-  }
-  tr.validate();
+  for (std::size_t i = 1; i < n; ++i)
+    if (!(tr.t[i] > tr.t[i - 1]))
+      root["t"].at(i).fail("expected a time after the previous sample's " + Json(tr.t[i - 1]).dump() + " s, got " +
+                           Json(tr.t[i]).dump());
   return tr;
 }
 
-void Trajectory::save(const std::string& path) const {
-  const std::string text = to_json();
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw std::runtime_error(path + ": cannot write the trajectory");
-    f << text;
-    if (!f.flush()) throw std::runtime_error(path + ": cannot write the trajectory");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot write the trajectory (rename failed)");
-  }
-}
+void Trajectory::save(const std::string& path) const { mapping::write_file_atomically(path, to_json()); }
 
-Trajectory Trajectory::load(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open the trajectory");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  try {
-    return from_json(ss.str());
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path + ": " + e.what());
-  }
-}
+Trajectory Trajectory::load(const std::string& path) { return from_json(mapping::read_file(path), path); }
 
 }  // namespace riskplan::motion

@@ -429,7 +429,7 @@ TEST_F(GapMap, JsonRoundTrip) {
   EXPECT_EQ(back.options.unknown_space, rm.options.unknown_space);
   EXPECT_EQ(back.to_json(), rm.to_json());
   // Bad files name what is wrong.
-  riskplan::mapping::testing::write_text(dir.file("bad.json"), "{\"format\": \"riskplan-roadmap\", \"version\": 1, \"resolution_m\": 0.5, \"waypoints\": [], \"edges\": []");
+  riskplan::mapping::testing::write_text(dir.file("bad.json"), "{\"format\": \"riskplan.roadmap\", \"version\": 1, \"resolution_m\": 0.5, \"waypoints\": [], \"edges\": []");
   try {
     Roadmap::load(dir.file("bad.json"));
     FAIL();

@@ -178,7 +178,7 @@ TEST(TrajectoryJson, RoundTripIsExact) {
   EXPECT_EQ(back.action_names, tr.action_names);
   EXPECT_EQ(back.length_m, tr.length_m);
   EXPECT_EQ(back.duration_s, tr.duration_s);
-  EXPECT_THROW(Trajectory::from_json("{\"format\": \"riskplan-roadmap\"}"), std::invalid_argument);
+  EXPECT_THROW(Trajectory::from_json("{\"format\": \"riskplan.roadmap\"}"), std::invalid_argument);
   std::string text = tr.to_json();
   text.replace(text.find("\"heading\": ["), 12, "\"heading\": [1, ");
   EXPECT_THROW(Trajectory::from_json(text), std::invalid_argument);

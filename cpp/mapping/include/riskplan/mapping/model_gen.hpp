@@ -83,9 +83,12 @@ struct GeneratedModel {
   /// The domain and problem as PPDDL text (ppddl::write_domain / write_problem).
   std::string domain_text() const;
   std::string problem_text() const;
-  /// Writes both files atomically (temporary file + rename). Throws std::runtime_error naming the
-  /// file on I/O errors.
+  /// Writes both files atomically (write_file_atomically). Throws FileError naming the file on
+  /// I/O errors.
   void write(const std::string& domain_path, const std::string& problem_path) const;
+  /// Every ground action by name, in the domain's order (the moves, then the inspections): what
+  /// Roadmap::actions holds in the roadmap.json saved with this model.
+  std::vector<RoadmapAction> action_table() const;
 };
 
 /// The PPDDL model of a roadmap (see the file comment). Throws std::invalid_argument for bad

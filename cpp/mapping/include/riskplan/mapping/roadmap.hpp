@@ -48,6 +48,11 @@
 /// occupied or unknown voxel (so the vehicle proceeds at slow speed through unsurveyed water and
 /// its shadows, where the walls it cannot see may be); the travel time is the sum over the sample
 /// intervals of their length over v at their midpoint.
+///
+/// The action table. A roadmap saved with its PPDDL model (model_gen.hpp) carries the model's
+/// ground actions by name (Roadmap::actions): each a move along an edge or an inspection at a
+/// target's waypoint, so that a plan's action names resolve to geometry without parsing them
+/// (waypoint names may contain '-', and repeated action names get a "-2" suffix).
 
 #include <cstddef>
 #include <cstdint>
@@ -158,6 +163,20 @@ struct RoadmapEdge {
   std::size_t unknown_voxels = 0;      ///< never-observed voxels the vehicle sweeps
 };
 
+/// What a ground action of the generated model does.
+enum class ActionKind : std::uint8_t { Move = 0, Inspect = 1 };
+/// "move", "inspect".
+const char* to_string(ActionKind kind);
+
+/// One ground action of the PPDDL model generated from the roadmap.
+struct RoadmapAction {
+  std::string name;              ///< the PPDDL action name, as the model's domain writes it
+  ActionKind kind = ActionKind::Move;
+  std::size_t edge = 0;          ///< Move: index into Roadmap::edges
+  std::size_t from = 0, to = 0;  ///< Move: waypoint indices, the edge's endpoints in the direction of travel
+  std::size_t waypoint = 0;      ///< Inspect: the target's waypoint (of kind Inspection)
+};
+
 /// Figures of a roadmap build.
 struct RoadmapStats {
   double resolution_m = 0.0;
@@ -185,29 +204,33 @@ class Roadmap {
  public:
   std::vector<RoadmapWaypoint> waypoints;
   std::vector<RoadmapEdge> edges;
+  /// The ground actions of the model generated from this roadmap (GeneratedModel::action_table());
+  /// empty for a roadmap that has no model yet.
+  std::vector<RoadmapAction> actions;
   RoadmapOptions options;  ///< the options it was built with
   RoadmapStats stats;
 
   /// Index of the waypoint named `name` (case-insensitive), or -1.
   int find(const std::string& name) const;
+  /// Index into `actions` of the action named `name` (case-insensitive, as PPDDL names are), or -1.
+  int find_action(const std::string& name) const;
   std::size_t num_critical() const;
   std::size_t num_automatic() const;
   /// Edges incident to waypoint `i` (indices into `edges`).
   std::vector<std::size_t> incident(std::size_t i) const;
 
-  /// JSON: {"format": "riskplan-roadmap", "version": 1, "resolution_m", "options": {...},
-  /// "waypoints": [{"name", "kind", "position", "clearance_m", "automatic", "required",
-  /// "inspection_time_s"}], "edges": [{"a", "b" (names), "length_m", "min_clearance_m",
-  /// "travel_time_s", "collision_probability", "nav_probability", "map_probability", "samples",
-  /// "unknown_voxels"}], "stats": {...}}. Numbers are written with 17 significant digits, so
-  /// from_json(to_json()) gives back the same values.
+  /// The JSON form, docs/formats.md (format "riskplan.roadmap", version 1): the options,
+  /// waypoints, edges (waypoints by index), the action table and the build's figures. Numbers
+  /// keep every bit (from_json(to_json()) gives back the same values). Throws
+  /// std::invalid_argument for a roadmap that is not consistent (an edge or action naming a
+  /// waypoint or edge that does not exist, a non-finite number).
   std::string to_json() const;
-  /// Reads to_json() output. Throws std::invalid_argument naming what is wrong.
-  static Roadmap from_json(const std::string& text);
-  /// Writes to_json() atomically (temporary file + rename); throws std::runtime_error on I/O errors.
+  /// Reads to_json() output; `file` names the source in messages. Throws ArtifactError
+  /// (errors.hpp, a std::invalid_argument) naming the file, the key path and what is wrong.
+  static Roadmap from_json(const std::string& text, const std::string& file = "roadmap JSON");
+  /// Writes to_json() atomically (write_file_atomically); throws FileError on I/O errors.
   void save(const std::string& path) const;
-  /// Throws std::runtime_error when the file cannot be read, std::invalid_argument when it is
-  /// not a roadmap (both messages start with the path).
+  /// Throws FileError when the file cannot be read, ArtifactError when it is not a roadmap.
   static Roadmap load(const std::string& path);
 };
 

@@ -34,16 +34,18 @@ struct Trajectory {
   /// non-finite value.
   void validate() const;
 
-  /// {"format": "riskplan-trajectory", "version": 1, "plan_id", "sample_rate_hz", "length_m",
-  /// "duration_s", "min_clearance_m", "actions": [names], "t": [...], "position": [[x, y, z]...],
-  /// "velocity": [[...]...], "heading": [...], "action": [...]}; numbers with 17 significant digits
-  /// so from_json(to_json()) gives back the same values.
+  /// The JSON form, docs/formats.md (format "riskplan.trajectory", version 1: "plan_id",
+  /// "sample_rate_hz", "length_m", "duration_s", "min_clearance_m" (null when unknown), "actions"
+  /// (the names), and per sample "t", "position", "velocity", "heading", "action"). Numbers keep
+  /// every bit, so from_json(to_json()) gives back the same values. Throws std::invalid_argument
+  /// as validate() does.
   std::string to_json() const;
-  /// Reads to_json() output. Throws std::invalid_argument naming what is wrong.
-  static Trajectory from_json(const std::string& text);
-  /// Writes to_json() atomically (temporary file + rename); std::runtime_error on I/O errors.
+  /// Reads to_json() output; `file` names the source in messages. Throws mapping::ArtifactError
+  /// (a std::invalid_argument) naming the file, the key path and what is wrong.
+  static Trajectory from_json(const std::string& text, const std::string& file = "trajectory JSON");
+  /// Writes to_json() atomically (mapping::write_file_atomically); mapping::FileError on I/O errors.
   void save(const std::string& path) const;
-  /// std::runtime_error when the file cannot be read, std::invalid_argument when it is not a
+  /// mapping::FileError when the file cannot be read, mapping::ArtifactError when it is not a
   /// trajectory (messages start with the path).
   static Trajectory load(const std::string& path);
 };
