@@ -59,15 +59,16 @@ std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::si
   return {line, column};
 }
 
-}  // namespace
+/// Thrown by parse()'s fast pass at nesting too deep or a key twice; the tracking pass then reads
+/// the text again to say where.
+struct Retrace {};
 
-Json parse(const std::string& text, const std::string& file, int max_depth) {
+/// Parses `text` keeping the key path of every value (which costs a string per key), to name the
+/// place of a document parse() refused.
+Json parse_tracked(const std::string& text, const std::string& file, int max_depth) {
   using Event = Json::parse_event_t;
   std::vector<Frame> frames;
-  // Tracks where the parser is (for messages), limits the depth and refuses repeated keys.
-  // nlohmann's own parser is iterative, so a deep document cannot overflow the stack before this
-  // limit is reached.
-  const Json::parser_callback_t check = [&](int /*depth*/, Event event, Json& parsed) {
+  const Json::parser_callback_t track = [&](int /*depth*/, Event event, Json& parsed) {
     switch (event) {
       case Event::object_start:
       case Event::array_start:
@@ -96,12 +97,49 @@ Json parse(const std::string& text, const std::string& file, int max_depth) {
     return true;
   };
   try {
-    return Json::parse(text, check);
+    return Json::parse(text, track);
   } catch (const Json::parse_error& e) {
     const auto [line, column] = line_column(text, e.byte);
     throw ArtifactError(file, line, column, bare_message(e.what()));
   } catch (const Json::exception& e) {  // a number too large for a double
     throw ArtifactError(file, path_of(frames, frames.size()), "invalid JSON: " + bare_message(e.what()));
+  }
+}
+
+}  // namespace
+
+Json parse(const std::string& text, const std::string& file, int max_depth) {
+  using Event = Json::parse_event_t;
+  // The fast pass limits the depth and counts each object's keys: fewer members than keys means a
+  // key came twice. nlohmann's parser is iterative, so a deep document cannot overflow the stack
+  // before the limit is reached.
+  std::vector<std::size_t> keys;
+  const Json::parser_callback_t check = [&](int depth, Event event, Json& parsed) {
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        if (depth >= max_depth) throw Retrace{};
+        keys.push_back(0);
+        break;
+      case Event::key: ++keys.back(); break;
+      case Event::object_end:
+        if (parsed.size() != keys.back()) throw Retrace{};
+        keys.pop_back();
+        break;
+      case Event::array_end: keys.pop_back(); break;
+      case Event::value: break;
+    }
+    return true;
+  };
+  try {
+    return Json::parse(text, check);
+  } catch (const Retrace&) {
+    return parse_tracked(text, file, max_depth);
+  } catch (const Json::parse_error& e) {
+    const auto [line, column] = line_column(text, e.byte);
+    throw ArtifactError(file, line, column, bare_message(e.what()));
+  } catch (const Json::exception&) {
+    return parse_tracked(text, file, max_depth);
   }
 }
 

@@ -126,14 +126,17 @@ RoadmapEdge read_edge(const Node& n, std::size_t waypoints) {
   return e;
 }
 
+/// Waypoint indices by lower-cased name.
+using NameIndex = std::map<std::string, std::size_t>;
+
 /// The waypoint a name in the action table stands for.
-std::size_t waypoint_named(const Node& n, const Roadmap& rm) {
-  const int i = rm.find(n.string());
-  if (i < 0) n.fail("no waypoint is named " + json::describe(n.value()));
-  return static_cast<std::size_t>(i);
+std::size_t waypoint_named(const Node& n, const NameIndex& names) {
+  const auto it = names.find(detail::lower(n.string()));
+  if (it == names.end()) n.fail("no waypoint is named " + json::describe(n.value()));
+  return it->second;
 }
 
-RoadmapAction read_action(const Node& n, const Roadmap& rm) {
+RoadmapAction read_action(const Node& n, const Roadmap& rm, const NameIndex& names) {
   RoadmapAction a;
   const Node name = n["name"];
   a.name = name.string();
@@ -143,8 +146,8 @@ RoadmapAction read_action(const Node& n, const Roadmap& rm) {
     n.only_keys({"name", "kind", "edge", "from", "to"});
     a.kind = ActionKind::Move;
     a.edge = n["edge"].index(rm.edges.size(), "edges");
-    a.from = waypoint_named(n["from"], rm);
-    a.to = waypoint_named(n["to"], rm);
+    a.from = waypoint_named(n["from"], names);
+    a.to = waypoint_named(n["to"], names);
     const RoadmapEdge& e = rm.edges[a.edge];
     if (!((a.from == e.a && a.to == e.b) || (a.from == e.b && a.to == e.a)))
       n.fail("moves from '" + rm.waypoints[a.from].name + "' to '" + rm.waypoints[a.to].name + "', but edge " +
@@ -159,7 +162,7 @@ RoadmapAction read_action(const Node& n, const Roadmap& rm) {
       wp.fail("waypoint " + std::to_string(a.waypoint) + " ('" + w.name + "') is a " + to_string(w.kind) +
               " waypoint, not an inspection target");
     const Node target = n["target"];
-    if (waypoint_named(target, rm) != a.waypoint)
+    if (waypoint_named(target, names) != a.waypoint)
       target.fail("'" + target.string() + "' is not waypoint " + std::to_string(a.waypoint) + " ('" + w.name + "')");
   } else {
     kind.fail("expected move or inspect, got " + json::describe(kind.value()));
@@ -260,7 +263,7 @@ Roadmap Roadmap::from_json(const std::string& text, const std::string& file) {
   rm.options = read_options(root["options"]);
 
   const Node wps = root["waypoints"];
-  std::map<std::string, std::size_t> names;
+  NameIndex names;
   for (std::size_t i = 0; i < wps.size(); ++i) {
     rm.waypoints.push_back(read_waypoint(wps.at(i)));
     if (!names.emplace(detail::lower(rm.waypoints.back().name), i).second)
@@ -278,7 +281,7 @@ Roadmap Roadmap::from_json(const std::string& text, const std::string& file) {
   const Node as = root["actions"];
   std::map<std::string, std::size_t> action_names;
   for (std::size_t i = 0; i < as.size(); ++i) {
-    rm.actions.push_back(read_action(as.at(i), rm));
+    rm.actions.push_back(read_action(as.at(i), rm, names));
     const std::string key = detail::lower(rm.actions.back().name);
     if (!action_names.emplace(key, i).second)
       as.at(i)["name"].fail("the name '" + rm.actions.back().name + "' is used by action " + std::to_string(action_names[key]) + " too");
