@@ -274,7 +274,13 @@ std::vector<std::int64_t> Node::integers() const {
   std::vector<std::int64_t> out(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Json& v = (*value_)[i];
-    out[i] = v.is_number_integer() && !v.is_number_unsigned() ? v.get<std::int64_t>() : at(i).integer();
+    // JSON reads a non-negative integer as unsigned: take both without the checked path.
+    if (v.is_number_unsigned() && v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+      out[i] = static_cast<std::int64_t>(v.get<std::uint64_t>());
+    else if (v.is_number_integer() && !v.is_number_unsigned())
+      out[i] = v.get<std::int64_t>();
+    else
+      out[i] = at(i).integer();
   }
   return out;
 }
