@@ -12,6 +12,7 @@
 #include "riskplan/mdp/explicit_mdp.hpp"
 #include "riskplan/mdp/search.hpp"
 #include "riskplan/mdp/solve.hpp"
+#include "riskplan/mdp/stop.hpp"
 
 namespace py = pybind11;
 
@@ -30,8 +31,40 @@ py::array_t<T> view(const std::vector<T>& v, py::handle owner) {
 
 void bind_mdp(py::module_& m) {
   using namespace riskplan::mdp;
-  py::register_exception<StateLimitExceeded>(m, "StateLimitExceeded", PyExc_RuntimeError);
-  py::register_exception<SearchBudgetExceeded>(m, "SearchBudgetExceeded", PyExc_RuntimeError);
+  py::enum_<StopReason> stop_reason(m, "StopReason",
+                                    "Why a budgeted computation (a search, an explicit solve or build) stopped before it "
+                                    "finished; `none` when it completed. The names are the snake_case strings that "
+                                    "Solution.stopped_by and the JSON output give.");
+  auto stop_value = [&](StopReason r, const char* doc) { stop_reason.value(std::string(to_string(r)).c_str(), r, doc); };
+  stop_value(StopReason::None, "not stopped: the computation finished");
+  stop_value(StopReason::TimeLimit, "its wall-clock limit (time_limit_s)");
+  stop_value(StopReason::ExpansionLimit, "a search's expansion limit");
+  stop_value(StopReason::SweepLimit, "an explicit solve's sweep limit (max_sweeps)");
+  stop_value(StopReason::StateLimit, "a state limit (the explicit model or the search's envelope)");
+  stop_value(StopReason::MemoryLimit, "a memory limit");
+
+  // StateLimitExceeded(RuntimeError) and SearchBudgetExceeded(RuntimeError) carry the budget that
+  // stopped them as .stopped_by (StopReason's snake_case name); SearchBudgetExceeded also its
+  // .lower_bound and .states_expanded.
+  static py::exception<StateLimitExceeded> state_limit_exceeded(m, "StateLimitExceeded", PyExc_RuntimeError);
+  static py::exception<SearchBudgetExceeded> search_budget_exceeded(m, "SearchBudgetExceeded", PyExc_RuntimeError);
+  state_limit_exceeded.attr("stopped_by") = std::string(to_string(StopReason::StateLimit));  // raised from Python
+  search_budget_exceeded.attr("stopped_by") = py::none();
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const SearchBudgetExceeded& e) {
+      py::object err = py::reinterpret_borrow<py::object>(search_budget_exceeded.ptr())(e.what());
+      err.attr("stopped_by") = std::string(to_string(e.stopped_by));
+      err.attr("lower_bound") = e.lower_bound;
+      err.attr("states_expanded") = e.states_expanded;
+      PyErr_SetObject(search_budget_exceeded.ptr(), err.ptr());
+    } catch (const StateLimitExceeded& e) {
+      py::object err = py::reinterpret_borrow<py::object>(state_limit_exceeded.ptr())(e.what());
+      err.attr("stopped_by") = std::string(to_string(e.stopped_by()));
+      PyErr_SetObject(state_limit_exceeded.ptr(), err.ptr());
+    }
+  });
 
   py::enum_<DeadEndMode>(m, "DeadEndMode", "How states from which the goal is unreachable are treated.")
       .value("penalty", DeadEndMode::Penalty, "entering such a state costs the finite dead-end penalty D")
@@ -182,6 +215,8 @@ void bind_mdp(py::module_& m) {
   py::class_<SolveResult>(m, "MdpSolveResult")
       .def_readonly("feasible", &SolveResult::feasible)
       .def_readonly("message", &SolveResult::message)
+      .def_readonly("stopped_by", &SolveResult::stopped_by,
+                    "the budget that stopped value iteration before its bracket closed (StopReason.none: it closed)")
       .def_readonly("policy", &SolveResult::policy)
       .def_readonly("value", &SolveResult::value)
       .def_readonly("value_at_initial", &SolveResult::value_at_initial)

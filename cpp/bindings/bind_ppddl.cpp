@@ -120,7 +120,8 @@ void bind_ppddl(py::module_& m) {
       .def_readonly("gamma", &PlanResult::gamma)
       .def_readonly("feasible", &PlanResult::feasible)
       .def_readonly("status", &PlanResult::status)
-      .def_readonly("stopped_by", &PlanResult::stopped_by)
+      .def_readonly("stopped_by", &PlanResult::stopped_by,
+                    "the budget that stopped the solve (StopReason.none: it completed)")
       .def_readonly("message", &PlanResult::message)
       .def_readonly("min_feasible_gamma", &PlanResult::min_feasible_gamma)
       .def_readonly("explicit_model", &PlanResult::explicit_model)

@@ -175,7 +175,7 @@ def bench_corpus(data: pathlib.Path, time_limit_s: float, rollouts: int = 1000, 
             left = max(time_limit_s - (time.perf_counter() - t0), 0.01 * time_limit_s)
             r = solve(p, 1.0, time_limit=left, rollouts=rollouts, seed=seed,
                       incumbent_time_limit=CORPUS_INCUMBENT_SHARE * time_limit_s)
-            undecided = not r.feasible and "undecided" in r.message  # an explicit solve out of time
+            undecided = not r.feasible and r.stopped_by is not None  # an explicit solve out of time
             status = "over budget" if undecided else r.status if r.feasible else "no finite-cost policy"
             row.update(status=status, method=r.method, certified=r.certified, stopped_by=r.stopped_by,
                        states=r.states, goal_probability=r.goal_probability, expected_cost=r.expected_cost,
@@ -195,11 +195,10 @@ def bench_corpus(data: pathlib.Path, time_limit_s: float, rollouts: int = 1000, 
         except (_core.SearchBudgetExceeded, _core.GroundingBudgetExceeded) as e:
             row.update(status="over budget", reason=str(e))
         except _core.StateLimitExceeded as e:
-            # ModelTooLarge (a StateLimitExceeded) names the budget the explicit build ran out of.
-            msg = str(e)
-            status = ("over budget" if "time budget" in msg else
-                      "over memory budget" if "memory budget" in msg else "over state limit")
-            row.update(status=status, reason=msg)
+            # ModelTooLarge (a StateLimitExceeded) carries the budget the explicit build ran out of.
+            status = ("over budget" if e.stopped_by == "time_limit" else
+                      "over memory budget" if e.stopped_by == "memory_limit" else "over state limit")
+            row.update(status=status, reason=str(e))
         except (ValueError, RuntimeError) as e:
             row.update(status="rejected", reason=str(e))
         row["class"] = _corpus_class(row["status"])
@@ -295,7 +294,7 @@ def bench_throughput(models: list, repeats: int) -> list:
                 o.time_limit_s = THROUGHPUT_TIME_LIMIT_S
             t, r = _cpu_best_of(lambda: _core.solve_mdp(m, o), repeats)
             tp, rp = _cpu_best_of(lambda: _core.solve_mdp(pm, o), repeats)
-            timed_out = "undecided" in r.message or "undecided" in rp.message  # stopped by the time limit
+            timed_out = _core.StopReason.time_limit in (r.stopped_by, rp.stopped_by)  # stopped by the time limit
             if not timed_out and (rp.value_at_initial != r.value_at_initial or list(rp.policy) != list(r.policy)):
                 raise RuntimeError(f"{folder}/{pname}: the prepared solve differs from the plain one at gamma {gamma}")
             rows.append({

@@ -212,7 +212,8 @@ def _cmd_solve(a) -> int:
 def _status_line(r) -> str:
     if r.status == "solved":
         return "solved (certified)"
-    by = f"stopped by its {r.stopped_by}" if r.stopped_by else "stopped by its budget"
+    # stopped_by is a StopReason name ("time_limit"): in words, "stopped by its time limit".
+    by = f"stopped by its {r.stopped_by.replace('_', ' ')}" if r.stopped_by else "stopped by its budget"
     if r.status == "bounded":
         return f"bounded with gap {_fmt(r.gap)} ({by})"
     if r.status == "estimated":

@@ -102,7 +102,10 @@ class Solution:
     accumulated cost, which includes the dead-end penalty in ``penalty`` mode;
     ``certainty_equivalent`` is ln E[gamma^-C] / -ln gamma (equal to ``expected_cost`` at
     ``gamma = 1``); these and ``goal_probability`` are exact, or None when only estimated.
-    ``message`` says in words what holds.
+    ``stopped_by`` names the budget that stopped the solve, as the snake_case name of
+    ``riskplan._core.StopReason`` (``"time_limit"``, ``"expansion_limit"``, ``"sweep_limit"``,
+    ``"state_limit"``, ``"memory_limit"``), or is None when it completed. ``message`` says in
+    words what holds.
     """
 
     gamma: float
@@ -398,7 +401,7 @@ def _solution(r) -> Solution:
         feasible=r.feasible,
         status=status,
         certified=status == "solved",
-        stopped_by=r.stopped_by or None,
+        stopped_by=None if r.stopped_by == _core.StopReason.none else r.stopped_by.name,
         message=r.message,
         min_feasible_gamma=r.min_feasible_gamma,
         method="explicit" if r.explicit_model else "search",

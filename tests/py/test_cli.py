@@ -78,7 +78,7 @@ def test_time_limit_stops_a_hopeless_search_with_its_incumbent(data_dir):
     d = json.loads(p.stdout)
     # Which of these depends on the machine's speed (how many runs fit in the incumbent budget).
     assert d["status"] in ("bounded", "estimated", "unevaluated") and d["certified"] is False
-    assert d["stopped_by"] == "time limit" and "time limit of 0.2 s" in d["message"]
+    assert d["stopped_by"] == "time_limit" and "time limit of 0.2 s" in d["message"]
     assert d["lower_bound"] > 0 and d["plan"]
     if d["status"] == "estimated":
         assert d["estimate"]["runs"] >= 1 and d["expected_cost"] is None

@@ -249,9 +249,10 @@ def test_time_limit_reaches_the_explicit_solver(tmp_path):
     assert proven.min_feasible_gamma == pytest.approx(2 ** -0.5, abs=1e-5)
     assert proven.status == "solved" and proven.certified  # infeasibility is proven
     stopped = riskplan.solve(p, 0.3, method="explicit", time_limit=1e-9)
-    assert not stopped.feasible
+    assert not stopped.feasible and stopped.stopped_by == "time_limit"
     assert "time_limit_s" in stopped.message and "undecided" in stopped.message
     assert stopped.status == "unevaluated" and not stopped.certified
+    assert stopped.to_dict()["stopped_by"] == "time_limit" and proven.to_dict()["stopped_by"] is None
 
 
 def test_search_sees_dead_ends_the_heuristic_cannot(data_dir):

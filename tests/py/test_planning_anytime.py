@@ -27,7 +27,7 @@ def test_a_stopped_search_returns_its_incumbent(blocksworld_p07):
     r = stopped(blocksworld_p07)
     assert r.feasible and not r.certified
     assert r.status in ("bounded", "estimated")
-    assert r.stopped_by == "expansion limit"
+    assert r.stopped_by == "expansion_limit"
     assert r.actions == 30  # states expanded by the search
     assert r.lower_bound > 0 and r.plan
     e = r.estimate
@@ -45,7 +45,7 @@ def test_a_stopped_search_returns_its_incumbent(blocksworld_p07):
         assert r.expected_cost is not None and "bounded with gap" in r.message
     # JSON: the new fields are there and plain values.
     d = json.loads(json.dumps(r.to_dict()))
-    assert d["status"] == r.status and d["certified"] is False and d["stopped_by"] == "expansion limit"
+    assert d["status"] == r.status and d["certified"] is False and d["stopped_by"] == "expansion_limit"
     assert d["estimate"]["runs"] == 40 and len(d["estimate"]["expected_cost_ci"]) == 2
 
 
@@ -70,8 +70,22 @@ def test_same_seed_same_numbers(blocksworld_p07):
 
 
 def test_without_anytime_the_stop_raises(blocksworld_p07):
-    with pytest.raises(riskplan.SearchBudgetExceeded, match="expansion limit of 30"):
+    with pytest.raises(riskplan.SearchBudgetExceeded, match="expansion limit of 30") as e:
         stopped(blocksworld_p07, anytime=False)
+    # The exception carries what stopped the search and its sound lower bound as values.
+    assert e.value.stopped_by == "expansion_limit"
+    assert e.value.states_expanded == 30
+    assert e.value.lower_bound == stopped(blocksworld_p07, rollouts=0).lower_bound > 0
+
+
+def test_stop_reasons_are_an_enum_named_as_stopped_by():
+    sr = riskplan._core.StopReason
+    assert "stopped" in sr.__doc__ and "none" in sr.__doc__
+    assert [r.name for r in sr.__members__.values()] == [
+        "none", "time_limit", "expansion_limit", "sweep_limit", "state_limit", "memory_limit"]
+    assert int(sr.none) == 0
+    # Raised from Python, StateLimitExceeded has the class's default reason.
+    assert riskplan.StateLimitExceeded("x").stopped_by == "state_limit"
 
 
 def test_no_rollouts_leaves_only_the_lower_bound_or_a_bound(blocksworld_p07):

@@ -37,13 +37,13 @@ ExplicitMdp explore(ImplicitModel& model, std::size_t state_limit, bool with_lab
       throw ModelTooLarge("the explicit model outgrows its memory budget (" + std::to_string(limits.memory_bytes >> 20) +
                               " MiB) after " + std::to_string(states) + " states and " +
                               std::to_string(out.num_transitions()) + " transitions; " + raise_hint,
-                          states);
+                          states, StopReason::MemoryLimit);
     if ((states & 63) != 0 || !(limits.time_limit_s > 0 || limits.progress)) return;
     const auto now = std::chrono::steady_clock::now();
     if (limits.time_limit_s > 0 && std::chrono::duration<double>(now - start).count() > limits.time_limit_s)
       throw ModelTooLarge("building the explicit model exceeded its time budget (" + std::to_string(limits.time_limit_s) +
                               " s) after " + std::to_string(states) + " states; " + raise_hint,
-                          states);
+                          states, StopReason::TimeLimit);
     if (limits.progress && now >= next_report) {
       BuildProgress p;
       p.elapsed_s = std::chrono::duration<double>(now - start).count();

@@ -20,13 +20,18 @@ namespace {
 
 using namespace search_impl;
 
-std::string budget_message(double limit_s, std::size_t expansion_limit, std::size_t expanded, double lower_bound) {
+std::string budget_message(StopReason by, double limit_s, std::size_t expansion_limit, std::size_t expanded,
+                           double lower_bound) {
+  if (by != StopReason::TimeLimit && by != StopReason::ExpansionLimit)
+    throw std::invalid_argument("SearchBudgetExceeded: stopped_by must be TimeLimit or ExpansionLimit, got " +
+                                std::string(to_string(by)));
+  const bool expansions = by == StopReason::ExpansionLimit;
   std::ostringstream os;
   os << "search stopped at its ";
-  if (expansion_limit > 0) os << "expansion limit of " << expansion_limit << " states";
+  if (expansions) os << "expansion limit of " << expansion_limit << " states";
   else os << "time limit of " << limit_s << " s after expanding " << expanded << " states";
   os << " without a certified policy; the optimum at the initial state is at least " << lower_bound
-     << "; raise the " << (expansion_limit > 0 ? "expansion" : "time") << " limit or use a more informed heuristic";
+     << "; raise the " << (expansions ? "expansion" : "time") << " limit or use a more informed heuristic";
   return os.str();
 }
 
@@ -74,6 +79,12 @@ SearchResult completed_result(Search& S, StateId s0, const Search::Envelope& env
   out.cost_variance = sol.cost_variance;
   out.certainty_equivalent = sol.certainty_equivalent;
   out.message = sol.message;
+  if (sol.stopped_by != StopReason::None) {
+    // The verification stopped at SolveOptions::max_sweeps or time_limit_s before its bracket
+    // closed: the bracket is sound, the policy (which reaches no tip) evaluated on it.
+    out.stopped_by = sol.stopped_by;
+    if (out.upper_bound - out.lower_bound > opt.epsilon) out.status = SearchStatus::Bounded;
+  }
   if (S.inconclusive) {
     // The envelope's lower bound may overstate the optimum: the bound of values capped at D.
     const double capped = std::min(out.lower_bound, S.capped_lower_bound(s0));
@@ -98,11 +109,10 @@ SearchResult completed_result(Search& S, StateId s0, const Search::Envelope& env
 
 }  // namespace
 
-SearchBudgetExceeded::SearchBudgetExceeded(double limit, std::size_t expanded, double lb)
-    : std::runtime_error(budget_message(limit, 0, expanded, lb)), limit_s(limit), states_expanded(expanded), lower_bound(lb) {}
-
-SearchBudgetExceeded::SearchBudgetExceeded(double limit, std::size_t expansion_lim, std::size_t expanded, double lb)
-    : std::runtime_error(budget_message(limit, expansion_lim, expanded, lb)),
+SearchBudgetExceeded::SearchBudgetExceeded(StopReason by, double limit, std::size_t expansion_lim, std::size_t expanded,
+                                           double lb)
+    : std::runtime_error(budget_message(by, limit, expansion_lim, expanded, lb)),
+      stopped_by(by),
       limit_s(limit),
       expansion_limit(expansion_lim),
       states_expanded(expanded),
@@ -163,8 +173,9 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
   } catch (const Stopped& stop) {
     if (so.anytime) return anytime_result(S, s0, stop.by);
     const double lb = S.values_may_overstate() ? std::min(S.val[s0] / S.scale(), S.capped_lower_bound(s0)) : S.val[s0] / S.scale();
-    if (std::string(stop.by) == kByExpansions) throw SearchBudgetExceeded(0.0, so.expansion_limit, S.expanded, lb);
-    throw SearchBudgetExceeded(so.time_limit_s, S.expanded, lb);
+    if (stop.by == StopReason::ExpansionLimit)
+      throw SearchBudgetExceeded(StopReason::ExpansionLimit, 0.0, so.expansion_limit, S.expanded, lb);
+    throw SearchBudgetExceeded(StopReason::TimeLimit, so.time_limit_s, 0, S.expanded, lb);
   }
   if (verdict == Verdict::Infeasible) {
     SearchResult out;
@@ -172,9 +183,18 @@ SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions
     out.states_generated = S.generated;
     out.transition_updates = S.updates;
     out.feasible = false;
+    out.lower_bound = out.upper_bound = out.value_at_initial = kInf;
+    if (sol.stopped_by != StopReason::None) {
+      // The verification stopped (SolveOptions::max_sweeps or time_limit_s) before it found a
+      // finite-utility policy: undecided, as an explicit solve would be.
+      out.status = SearchStatus::Unevaluated;
+      out.stopped_by = sol.stopped_by;
+      out.lower_bound = sol.lower_bound;
+      out.message = "the envelope verification stopped (" + sol.message + ")";
+      return out;
+    }
     out.message = "infeasible: even the relaxed envelope (unexpanded states valued by the heuristic) has no "
                   "finite-utility policy at gamma = " + std::to_string(opt.gamma);
-    out.lower_bound = out.upper_bound = out.value_at_initial = kInf;
     return out;
   }
   return completed_result(S, s0, env, sol);

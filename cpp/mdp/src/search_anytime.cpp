@@ -434,13 +434,12 @@ struct StopBound {
 };
 
 /// What holds, in words: the anytime result's message.
-std::string describe_anytime(const Search& S, const char* by, const StopBound& sb, std::size_t above_penalty,
+std::string describe_anytime(const Search& S, StopReason by, const StopBound& sb, std::size_t above_penalty,
                              const IncumbentBound& b, const RunsPolicy& rp, const SearchResult& out) {
   const SearchOptions& so = S.so;
   std::ostringstream m;
-  m << "search stopped at its " << by;
-  if (std::string(by) == kByTime) m << " of " << so.time_limit_s << " s";
-  else m << " of " << so.expansion_limit << " expansions";
+  if (by == StopReason::TimeLimit) m << "search stopped at its time limit of " << so.time_limit_s << " s";
+  else m << "search stopped at its expansion limit of " << so.expansion_limit << " expansions";
   m << " after expanding " << out.states_expanded
     << " states; the incumbent (greedy on the envelope's values, one-step lookahead on the heuristic outside it) is "
        "returned. Certified: the optimum at the initial state is at least "
@@ -488,7 +487,7 @@ std::string describe_anytime(const Search& S, const char* by, const StopBound& s
 
 }  // namespace
 
-SearchResult anytime_result(Search& S, StateId s0, const char* by) {
+SearchResult anytime_result(Search& S, StateId s0, StopReason by) {
   const SearchOptions& so = S.so;
   const SolveOptions& opt = S.opt;
   const auto t_stop = Clock::now();

@@ -85,7 +85,7 @@ void Search::check_time() const {
   if (so.progress) report_progress();
   if (!(so.time_limit_s > 0) || !time_checks) return;
   if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() <= so.time_limit_s) return;
-  throw Stopped{kByTime};
+  throw Stopped{StopReason::TimeLimit};
 }
 
 void Search::report_progress() const {
@@ -177,7 +177,7 @@ void Search::expand(StateId s) {
   if (nodes[s].status == 2 || nodes[s].goal) return;
   if (expanded >= so.state_limit)
     throw StateLimitExceeded(so.state_limit, "raise SearchOptions.state_limit or use a more informed heuristic");
-  if (stop_checks && so.expansion_limit > 0 && expanded >= so.expansion_limit) throw Stopped{kByExpansions};
+  if (stop_checks && so.expansion_limit > 0 && expanded >= so.expansion_limit) throw Stopped{StopReason::ExpansionLimit};
   // Every expansion: on large tasks one expansion (its successors' heuristic) can take a
   // good fraction of a second, so a sparser check would overrun the budget by far.
   check_time();

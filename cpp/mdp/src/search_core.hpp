@@ -22,14 +22,16 @@
 #include "riskplan/mdp/model.hpp"
 #include "riskplan/mdp/search.hpp"
 #include "riskplan/mdp/solve.hpp"
+#include "riskplan/mdp/stop.hpp"
 
 namespace riskplan::mdp::search_impl {
 
 using detail::kInf;
 
-/// Why a search stopped at a budget (thrown inside the search, caught by search()).
+/// Why a search stopped at a budget (thrown inside the search, caught by search()):
+/// StopReason::TimeLimit or StopReason::ExpansionLimit.
 struct Stopped {
-  const char* by;
+  StopReason by;
 };
 /// SearchOptions::incumbent_time_limit_s ran out (thrown after a stop, caught in anytime_result).
 struct IncumbentTimeUp {};
@@ -37,12 +39,10 @@ struct IncumbentTimeUp {};
 /// nominal-path check, the first plan search, the replanner's first runs) ran out; thrown
 /// inside the stage (Search::Stage), caught where the stage ends.
 struct StageTimeUp {};
-constexpr const char* kByTime = "time limit";
 /// Share of SearchOptions::incumbent_time_limit_s the closure completion may use. On the IPPC
 /// corpus (2 s budget, 1 s after the stop) the completions that succeed take at most 0.13 s;
 /// the others used to spend half the budget, which the replanner and its runs need.
 constexpr double kCompletionShare = 0.25;
-constexpr const char* kByExpansions = "expansion limit";
 /// The incumbent's action at a state not decided yet (outside the envelope at the stop).
 constexpr std::int32_t kUndetermined = -2;
 
@@ -392,6 +392,6 @@ enum class Verdict {
 Verdict verify_envelope(Search& S, std::size_t& verify_sweeps, Search::Envelope& env, SolveResult& sol);
 
 /// The result of a search stopped by @p by with SearchOptions::anytime (search_anytime.cpp).
-SearchResult anytime_result(Search& S, StateId s0, const char* by);
+SearchResult anytime_result(Search& S, StateId s0, StopReason by);
 
 }  // namespace riskplan::mdp::search_impl

@@ -164,6 +164,7 @@ struct Planner::Impl {
   std::unique_ptr<mdp::PreparedMdp> prepared;  // gamma-independent analyses of mdp, for sweeps
   std::size_t explicit_failed_at = 0;  // the largest limit the reachable space exceeded
   std::string explicit_failure;        // why the last explicit build failed
+  mdp::StopReason explicit_failure_by = mdp::StopReason::StateLimit;  // the budget it ran out of
   Timings setup;
   std::map<double, mdp::Heuristic> heuristics;  // per gamma (their caches persist across solves)
   mdp::Heuristic replan_heuristic;  // GroundModel::replan_heuristic(), for the replanning base policy (on first use)
@@ -256,10 +257,12 @@ const mdp::ExplicitMdp* Planner::explicit_within(std::size_t limit) {
       impl_->mdp.reset();
       impl_->explicit_failed_at = std::min(limit, e.limit());  // any larger limit fails the same way
       impl_->explicit_failure = e.what();
+      impl_->explicit_failure_by = e.stopped_by();
     } catch (const mdp::StateLimitExceeded& e) {
       impl_->mdp.reset();
       impl_->explicit_failed_at = limit;  // more than `limit` reachable states
       impl_->explicit_failure = e.what();
+      impl_->explicit_failure_by = e.stopped_by();
     }
     impl_->setup.ground_s += seconds_since(t0);
   }
@@ -293,6 +296,7 @@ PlanResult solve_on_explicit(const mdp::PreparedMdp& pm, const mdp::SolveOptions
   copy_value_figures(r, out);
   // Stopped by its sweep or time limit with a finite bracket: the policy's figures are exact,
   // the optimum is only bracketed (an undecided stop is infeasible, see solve()).
+  out.stopped_by = r.stopped_by;
   const bool stopped = r.stopped_by != mdp::StopReason::None;
   if (stopped) out.status = r.feasible ? mdp::SearchStatus::Bounded : mdp::SearchStatus::Unevaluated;  // else undecided
   if (r.feasible) {
@@ -310,7 +314,7 @@ const mdp::ExplicitMdp* Planner::model_for_solving(bool several_gammas) {
   if (opt.method == SolveMethod::Search) return nullptr;
   if (opt.method == SolveMethod::Explicit) {
     const mdp::ExplicitMdp* m = explicit_within(opt.ground.state_limit);
-    if (!m) throw mdp::ModelTooLarge(impl_->explicit_failure, impl_->explicit_failed_at);
+    if (!m) throw mdp::ModelTooLarge(impl_->explicit_failure, impl_->explicit_failed_at, impl_->explicit_failure_by);
     return m;
   }
   // Auto. Search needs penalty-mode dead ends and an admissible heuristic.
@@ -321,7 +325,7 @@ const mdp::ExplicitMdp* Planner::model_for_solving(bool several_gammas) {
     throw mdp::ModelTooLarge(impl_->explicit_failure + " (heuristic search does not apply: " +
                                  (opt.solve.dead_ends != mdp::DeadEndMode::Penalty ? "max-probability dead ends"
                                                                                   : "negative costs") + ")",
-                             impl_->explicit_failed_at);
+                             impl_->explicit_failed_at, impl_->explicit_failure_by);
   }
   return several_gammas ? explicit_within(opt.auto_explicit_limit) : nullptr;
 }
@@ -373,7 +377,7 @@ PlanResult Planner::solve(double gamma) {
     if (!(automatic && opt.solve.dead_ends == mdp::DeadEndMode::Penalty && impl_->model->stats().negative_costs &&
           so_.anytime && so_.rollouts > 0 && so_.replan))
       throw;
-    return solve_by_replanning(so, e.what());
+    return solve_by_replanning(so, e.what(), e.stopped_by());
   }
   if (explicit_model) return on_explicit(*explicit_model);
   PlanResult out;
@@ -437,7 +441,7 @@ PlanResult Planner::solve_by_search(const mdp::SolveOptions& so) {
   return out;
 }
 
-PlanResult Planner::solve_by_replanning(const mdp::SolveOptions& so, const std::string& why) {
+PlanResult Planner::solve_by_replanning(const mdp::SolveOptions& so, const std::string& why, mdp::StopReason why_by) {
   auto& opt = impl_->options;
   PlanResult out;
   out.gamma = so.gamma;
@@ -447,6 +451,7 @@ PlanResult Planner::solve_by_replanning(const mdp::SolveOptions& so, const std::
   impl_->set_replan_guides(search_options);
   const mdp::SearchResult r = mdp::estimate_by_replanning(*impl_->model, *search_options.replan_heuristic, so, search_options);
   copy_search_figures(r, out);
+  out.stopped_by = why_by;
   out.actions = 0;
   out.feasible = true;
   out.message = "not solved: " + why + "; " + r.message;

@@ -74,6 +74,7 @@ TEST(AnytimeSearch, WithoutAnytimeTheExpansionLimitThrows) {
     search(c, [&](StateId s) { return c.h(s); }, SolveOptions{}, so);
     FAIL() << "expected SearchBudgetExceeded";
   } catch (const SearchBudgetExceeded& e) {
+    EXPECT_EQ(e.stopped_by, StopReason::ExpansionLimit);
     EXPECT_EQ(e.expansion_limit, 3u);
     EXPECT_EQ(e.states_expanded, 3u);
     EXPECT_EQ(e.limit_s, 0.0);
@@ -115,7 +116,7 @@ TEST(AnytimeSearch, EstimateOutsideTheEnvelopeMatchesTheAnalyticValues) {
     const auto r = search_corridor(n, p, gamma, anytime_options(5, 400, 1, 0));
     const double exact = corridor_value(n, p, gamma);
     EXPECT_EQ(r.status, SearchStatus::Estimated) << r.message;
-    EXPECT_EQ(r.stopped_by, "expansion limit");
+    EXPECT_EQ(r.stopped_by, StopReason::ExpansionLimit);
     EXPECT_EQ(r.states_expanded, 5u);
     EXPECT_TRUE(std::isinf(r.upper_bound));
     EXPECT_TRUE(std::isnan(r.goal_probability) && std::isnan(r.expected_cost));
@@ -227,7 +228,7 @@ TEST(AnytimeSearch, BoundsAreSoundAndEstimatesCoverTheExactValues) {
           const auto r = search(v, h, o, anytime_options(limit, 300, seed, completion));
           const double opt_value = exact.value_at_initial;
           EXPECT_LE(r.lower_bound, opt_value + 1e-7) << seed << " g" << g << " limit " << limit;
-          if (r.stopped_by.empty()) continue;  // finished within the limit
+          if (r.stopped_by == StopReason::None) continue;  // finished within the limit
           const Policy pol = explicit_policy(r, v, m);
           const bool complete = r.undetermined_chain_states == 0;
           if (r.status == SearchStatus::Bounded || r.status == SearchStatus::Solved) {
@@ -358,7 +359,7 @@ TEST(AnytimeSearch, LookaheadValuesOnlyTheChoicesThatCanWin) {
     SolveOptions opt;
     opt.find_min_gamma = false;
     const auto r = search(v, h, opt, anytime_options(1, 0));
-    EXPECT_EQ(r.stopped_by, std::string("expansion limit")) << r.message;
+    EXPECT_EQ(r.stopped_by, StopReason::ExpansionLimit) << r.message;
     EXPECT_TRUE(r.status == SearchStatus::Solved || r.status == SearchStatus::Bounded) << r.message;
     EXPECT_DOUBLE_EQ(r.upper_bound, 2.0);
     bool decided = false;
@@ -397,7 +398,7 @@ TEST(AnytimeSearch, LowerBoundHoldsWhereUncheckedStatesAreDead) {
     Discovered v(m);
     Heuristic h = [](StateId) { return 0.0; };
     const auto r = search(v, h, opt, anytime_options(limit, 0));
-    ASSERT_EQ(r.stopped_by, std::string("expansion limit")) << limit << ": " << r.message;
+    ASSERT_EQ(r.stopped_by, StopReason::ExpansionLimit) << limit << ": " << r.message;
     EXPECT_LE(r.lower_bound, exact.value_at_initial + 1e-9) << limit << ": " << r.message;
     if (limit >= 8) {  // the cycle's values are above D at the stop
       EXPECT_NEAR(r.lower_bound, 3.5, 1e-9) << r.message;

@@ -299,6 +299,7 @@ TEST(Build, MemoryBudgetStopsBeforeTheStateLimit) {
     build_explicit(w, 100000, true, nullptr, limits);
     FAIL() << "expected ModelTooLarge";
   } catch (const ModelTooLarge& e) {
+    EXPECT_EQ(e.stopped_by(), StopReason::MemoryLimit);
     EXPECT_NE(std::string(e.what()).find("memory budget"), std::string::npos) << e.what();
     EXPECT_GT(e.limit(), 5u);
     EXPECT_LT(e.limit(), 60u);
@@ -329,6 +330,7 @@ TEST(Build, MemoryBudgetStopsBeforeTheStateLimit) {
     FAIL() << "the state limit, not a budget, should stop it";
   } catch (const StateLimitExceeded& e) {
     EXPECT_EQ(e.limit(), 50u);
+    EXPECT_EQ(e.stopped_by(), StopReason::StateLimit);
   }
 }
 

@@ -230,7 +230,7 @@ TEST(Planner, SearchBudgetStopsWithALowerBound) {
     EXPECT_EQ(e.limit_s, 0.2);
     EXPECT_GT(e.states_expanded, 0u);
     EXPECT_GT(e.lower_bound, 0.0);
-    EXPECT_NE(std::string(e.what()).find("time limit"), std::string::npos);
+    EXPECT_EQ(e.stopped_by, riskplan::mdp::StopReason::TimeLimit);
   }
   // The search budget bounds grounding too (where the planner may search), not explicit solving.
   o.search.time_limit_s = 1e-9;

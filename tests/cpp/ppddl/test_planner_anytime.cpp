@@ -41,12 +41,12 @@ TEST(PlannerAnytime, TriangleTireworldBracketAndEstimate) {
     ASSERT_TRUE(r.feasible) << r.message;
     EXPECT_FALSE(r.explicit_model);
     EXPECT_LE(r.lower_bound, optimum + 1e-9) << limit;
-    if (r.stopped_by.empty()) {  // finished within the limit
+    if (r.stopped_by == riskplan::mdp::StopReason::None) {  // finished within the limit
       EXPECT_EQ(r.status, SearchStatus::Solved);
       EXPECT_NEAR(r.expected_cost, optimum, 1e-6);
       continue;
     }
-    EXPECT_EQ(r.stopped_by, "expansion limit");
+    EXPECT_EQ(r.stopped_by, riskplan::mdp::StopReason::ExpansionLimit);
     EXPECT_EQ(r.actions, limit);  // expanded by the search
     ASSERT_EQ(r.estimate.runs, 400u);
     EXPECT_LE(r.lower_bound, r.estimate.expected_cost_ci.high);
@@ -74,7 +74,7 @@ TEST(PlannerAnytime, HopelessSearchReturnsTheSameIncumbentTwice) {
   auto o = anytime_options(30, 20);
   auto a = Planner::from_files(files, o).solve(1.0);
   auto b = Planner::from_files(files, o).solve(1.0);
-  EXPECT_EQ(a.stopped_by, "expansion limit");
+  EXPECT_EQ(a.stopped_by, riskplan::mdp::StopReason::ExpansionLimit);
   EXPECT_NE(a.status, SearchStatus::Solved);
   EXPECT_GT(a.lower_bound, 0.0);
   EXPECT_EQ(a.message, b.message);
@@ -88,6 +88,52 @@ TEST(PlannerAnytime, HopelessSearchReturnsTheSameIncumbentTwice) {
   auto sweeper = Planner::from_files(files, o);
   EXPECT_THROW(sweeper.sweep({1.0}), riskplan::mdp::SearchBudgetExceeded);
   EXPECT_TRUE(sweeper.options().search.anytime);  // restored after the sweep
+}
+
+// A two-state retry cycle (unit costs; back to the start with probability 1/2 every two steps):
+// finite utility iff gamma > 2^(-1/2). The planner's result names the budget that stopped an
+// explicit solve as it does a search's (it used to leave stopped_by empty there).
+const char* kRetryDomain = R"((define (domain retry) (:requirements :probabilistic-effects)
+  (:predicates (at-a) (at-b) (done))
+  (:action go :precondition (at-a) :effect (and (not (at-a)) (at-b)))
+  (:action try :precondition (at-b)
+    :effect (probabilistic 1/2 (and (not (at-b)) (done)) 1/2 (and (not (at-b)) (at-a))))))";
+const char* kRetryProblem = "(define (problem retry-1) (:domain retry) (:init (at-a)) (:goal (done)))";
+
+TEST(PlannerAnytime, AnExplicitSolveNamesTheBudgetThatStoppedIt) {
+  riskplan::ppddl::PlannerOptions o;
+  o.method = riskplan::ppddl::SolveMethod::Explicit;
+  auto task = [] { return riskplan::ppddl::parse_sources({{"retry-domain", kRetryDomain}, {"retry-problem", kRetryProblem}}); };
+  // Undecided at gamma 0.3: the time limit is over at the first check.
+  o.solve.time_limit_s = 1e-9;
+  const auto undecided = Planner(task(), o).solve(0.3);
+  EXPECT_FALSE(undecided.feasible);
+  EXPECT_EQ(undecided.status, SearchStatus::Unevaluated);
+  EXPECT_EQ(undecided.stopped_by, riskplan::mdp::StopReason::TimeLimit) << undecided.message;
+  o.solve.time_limit_s = 0;
+  const auto solved = Planner(task(), o).solve(1.0);
+  EXPECT_EQ(solved.status, SearchStatus::Solved);
+  EXPECT_EQ(solved.stopped_by, riskplan::mdp::StopReason::None);
+  EXPECT_NEAR(solved.expected_cost, 4.0, 1e-9);
+  // The paper's 20states problem under a sweep limit: undecided, or a bracket of the optimum.
+  const std::vector<std::string> files{kData + "/seed-ppddl/20states/SonarAUVDomain.pddl",
+                                       kData + "/seed-ppddl/20states/SonarAUVProblem.pddl"};
+  const double optimum = Planner::from_files(files, o).solve(1.0).expected_cost;
+  int bounded = 0;
+  for (const std::size_t sweeps : {1, 64}) {
+    o.solve.max_sweeps = sweeps;
+    const auto r = Planner::from_files(files, o).solve(1.0);
+    EXPECT_EQ(r.stopped_by, riskplan::mdp::StopReason::SweepLimit) << sweeps << ": " << r.message;
+    EXPECT_LE(r.lower_bound, optimum + 1e-9);
+    if (r.feasible) {
+      ++bounded;
+      EXPECT_EQ(r.status, SearchStatus::Bounded);
+      EXPECT_GE(r.upper_bound, optimum - 1e-9);
+    } else {
+      EXPECT_EQ(r.status, SearchStatus::Unevaluated);
+    }
+  }
+  EXPECT_GT(bounded, 0);
 }
 
 }  // namespace

@@ -95,6 +95,7 @@ TEST(PlannerReplan, NegativeCostsWithoutExplicitModelGiveAnEstimatedReplanningPo
   const auto r = p.solve(1.0);
   ASSERT_TRUE(r.feasible) << r.message;
   EXPECT_EQ(r.status, SearchStatus::Estimated) << r.message;
+  EXPECT_EQ(r.stopped_by, riskplan::mdp::StopReason::StateLimit);  // of the explicit model
   EXPECT_FALSE(r.explicit_model);
   EXPECT_TRUE(std::isinf(r.lower_bound) && r.lower_bound < 0);  // no bound is known
   EXPECT_TRUE(std::isinf(r.upper_bound));

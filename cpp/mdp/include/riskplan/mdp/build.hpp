@@ -10,6 +10,7 @@
 
 #include "riskplan/mdp/explicit_mdp.hpp"
 #include "riskplan/mdp/model.hpp"
+#include "riskplan/mdp/stop.hpp"
 
 namespace riskplan::mdp {
 
@@ -19,19 +20,25 @@ class StateLimitExceeded : public std::runtime_error {
  public:
   StateLimitExceeded(std::size_t limit, const std::string& what_to_raise);
   std::size_t limit() const { return limit_; }
+  /// The budget that stopped the exploration: StateLimit, or a ModelTooLarge's MemoryLimit or
+  /// TimeLimit.
+  StopReason stopped_by() const { return stopped_by_; }
 
  protected:
-  StateLimitExceeded(const std::string& message, std::size_t limit) : std::runtime_error(message), limit_(limit) {}
+  StateLimitExceeded(const std::string& message, std::size_t limit, StopReason by)
+      : std::runtime_error(message), limit_(limit), stopped_by_(by) {}
 
  private:
   std::size_t limit_;
+  StopReason stopped_by_ = StopReason::StateLimit;
 };
 
-/// The explicit model of a build_explicit() call would exceed BuildLimits::memory_bytes or
-/// BuildLimits::time_limit_s; limit() is the number of states built when it stopped.
+/// The explicit model of a build_explicit() call would exceed BuildLimits::memory_bytes
+/// (@p by = MemoryLimit) or BuildLimits::time_limit_s (TimeLimit); limit() is the number of
+/// states built when it stopped. (Callers passing on a failed build may give StateLimit.)
 class ModelTooLarge : public StateLimitExceeded {
  public:
-  ModelTooLarge(const std::string& message, std::size_t states) : StateLimitExceeded(message, states) {}
+  ModelTooLarge(const std::string& message, std::size_t states, StopReason by) : StateLimitExceeded(message, states, by) {}
 };
 
 /// Figures of a running build_explicit() (BuildLimits::progress).

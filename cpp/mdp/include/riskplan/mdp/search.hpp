@@ -53,6 +53,7 @@
 #include "riskplan/mdp/explicit_mdp.hpp"
 #include "riskplan/mdp/model.hpp"
 #include "riskplan/mdp/solve.hpp"
+#include "riskplan/mdp/stop.hpp"
 
 namespace riskplan::mdp {
 
@@ -277,14 +278,16 @@ struct RolloutEstimate {
   ConfidenceInterval certainty_equivalent_ci;
 };
 
-/// Thrown when a search exceeds SearchOptions::time_limit_s. Carries what was established.
+/// Thrown when a search without SearchOptions::anytime exceeds SearchOptions::time_limit_s or
+/// expansion_limit. Carries what was established.
 class SearchBudgetExceeded : public std::runtime_error {
  public:
-  SearchBudgetExceeded(double limit_s, std::size_t expanded, double lower_bound);
-  /// Stopped by SearchOptions::expansion_limit (@p limit_s = 0) or, with expansion_limit = 0, by
-  /// the time limit.
-  SearchBudgetExceeded(double limit_s, std::size_t expansion_limit, std::size_t expanded, double lower_bound);
-  double limit_s;
+  /// @p stopped_by: StopReason::TimeLimit (then @p limit_s is the limit and @p expansion_limit 0)
+  /// or StopReason::ExpansionLimit (then @p limit_s is 0); std::invalid_argument otherwise.
+  SearchBudgetExceeded(StopReason stopped_by, double limit_s, std::size_t expansion_limit, std::size_t expanded,
+                       double lower_bound);
+  StopReason stopped_by;            ///< the budget that stopped the search
+  double limit_s;                   ///< when stopped by SearchOptions::time_limit_s, else 0
   std::size_t expansion_limit = 0;  ///< when stopped by SearchOptions::expansion_limit, else 0
   std::size_t states_expanded;
   double lower_bound;  ///< a lower bound on the optimum at the initial state (criterion units)
@@ -294,8 +297,11 @@ struct SearchResult {
   bool feasible = true;
   /// Solved for a completed search; see SearchStatus for the anytime stops.
   SearchStatus status = SearchStatus::Solved;
-  /// "" (completed), "time limit" or "expansion limit".
-  std::string stopped_by;
+  /// The budget that stopped the search: None (completed), TimeLimit or ExpansionLimit (an
+  /// anytime stop), or the budget that stopped the envelope verification of a search that
+  /// completed otherwise (SolveOptions::max_sweeps or time_limit_s: status Bounded, or
+  /// Unevaluated and not feasible when no finite-utility policy was found before it).
+  StopReason stopped_by = StopReason::None;
   /// What holds: the solver's remarks for a completed search; for an anytime stop which budget
   /// stopped it and "certified at the stop", "bounded with gap g" or "not bounded", and
   /// "estimated by N rollouts ..." with the estimates.

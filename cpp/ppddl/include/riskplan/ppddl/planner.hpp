@@ -75,7 +75,11 @@ struct PlanResult {
   /// explicit solve stopped before it found a finite-utility policy ("undecided", feasible =
   /// false) is Unevaluated too.
   mdp::SearchStatus status = mdp::SearchStatus::Solved;
-  std::string stopped_by;                  ///< search stopped by "time limit" / "expansion limit", or ""
+  /// The budget that stopped the solve (None: it completed): a search's time or expansion limit,
+  /// its envelope verification's or an explicit solve's sweep or time limit (mdp::SolveResult::
+  /// stopped_by); for an estimated replanning policy (solve_by_replanning), the budget that
+  /// stopped the explicit model's build (state, memory or time limit).
+  mdp::StopReason stopped_by = mdp::StopReason::None;
   std::string message;                     ///< why infeasible, what holds for a stopped solve, or empty
   std::optional<double> min_feasible_gamma;///< when infeasible and found
   bool explicit_model = true;              ///< solved on the explicit MDP (else by search)
@@ -167,8 +171,9 @@ class Planner {
   const mdp::ExplicitMdp* explicit_within(std::size_t limit);
   bool search_applicable() const;
   PlanResult solve_by_search(const mdp::SolveOptions& so);
-  /// Auto method, negative costs, no explicit model (@p why): an estimated replanning policy.
-  PlanResult solve_by_replanning(const mdp::SolveOptions& so, const std::string& why);
+  /// Auto method, negative costs, no explicit model (@p why, stopped by @p why_by): an estimated
+  /// replanning policy.
+  PlanResult solve_by_replanning(const mdp::SolveOptions& so, const std::string& why, mdp::StopReason why_by);
   std::unique_ptr<Impl> impl_;
 };
 
