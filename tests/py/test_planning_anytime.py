@@ -58,8 +58,8 @@ def test_expected_cost_interval_is_students_t(blocksworld_p07, runs):
     e = stopped(blocksworld_p07, rollouts=runs).estimate
     assert e.runs == runs and e.cost_std > 0
     half = stats.t.ppf(0.975, runs - 1) * e.cost_std / math.sqrt(runs)
-    assert e.expected_cost_ci[0] == pytest.approx(e.expected_cost - half, rel=1e-7)
-    assert e.expected_cost_ci[1] == pytest.approx(e.expected_cost + half, rel=1e-7)
+    assert e.expected_cost_ci[0] == pytest.approx(e.expected_cost - half, rel=1e-12)
+    assert e.expected_cost_ci[1] == pytest.approx(e.expected_cost + half, rel=1e-12)
 
 
 def test_same_seed_same_numbers(blocksworld_p07):

@@ -5,31 +5,18 @@
 #include <cmath>
 #include <limits>
 
+#include <boost/math/distributions/students_t.hpp>
+
 namespace riskplan::mdp::search_impl {
 
 namespace {
 
-constexpr double kZ95 = 1.959963984540054;  // two-sided 95% normal quantile
+constexpr double kZ95 = 1.959963984540054;  // two-sided 95% normal quantile (the Wilson interval)
 
-/// The two-sided 95% quantile of Student's t with @p df >= 1 degrees of freedom (the 0.975
-/// quantile): exact to the digits given up to 30, then the Cornish-Fisher expansion in 1/df
-/// around kZ95 (relative error below 2e-8 from 31 on).
+/// The two-sided 95% quantile of Student's t with @p df >= 1 degrees of freedom (its 0.975
+/// quantile).
 double student_t95(std::size_t df) {
-  static constexpr double kTable[31] = {
-      0,                 12.706204736174694, 4.302652729749462, 3.1824463052837078, 2.7764451051977934,
-      2.5705818356363146, 2.4469118511449786, 2.364624251592784,  2.306004135204166,  2.262157162798205,
-      2.228138851986274,  2.200985160091639,  2.1788128296672284, 2.1603686564627913, 2.144786687917804,
-      2.131449545559776,  2.1199052992212546, 2.1098155778333156, 2.1009220402410382, 2.0930240544083087,
-      2.085963447265864,  2.0796138447276795, 2.0738730679040254, 2.0686576104190486, 2.0638985616280245,
-      2.0595385527532972, 2.0555294386428735, 2.0518305164802846, 2.0484071417952454, 2.045229642132703,
-      2.0422724563012378};
-  if (df <= 30) return kTable[df];
-  const double z = kZ95, z2 = z * z, d = static_cast<double>(df);
-  const double g1 = (z2 + 1) * z / 4;
-  const double g2 = ((5 * z2 + 16) * z2 + 3) * z / 96;
-  const double g3 = (((3 * z2 + 19) * z2 + 17) * z2 - 15) * z / 384;
-  const double g4 = ((((79 * z2 + 776) * z2 + 1482) * z2 - 1920) * z2 - 945) * z / 92160;
-  return z + (g1 + (g2 + (g3 + g4 / d) / d) / d) / d;
+  return boost::math::quantile(boost::math::students_t_distribution<double>(static_cast<double>(df)), 0.975);
 }
 
 }  // namespace
