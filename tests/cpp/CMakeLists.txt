@@ -12,6 +12,9 @@ foreach(module mdp ppddl)
     gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module} TIMEOUT 300)
   endif()
 endforeach()
+# The search tests take PPDDL-ground models (the paper's seed problems) as fixtures
+# (tests/cpp/mdp/ppddl_fixture.hpp); riskplan::mdp itself does not depend on riskplan::ppddl.
+target_link_libraries(test_mdp PRIVATE riskplan::ppddl)
 
 # The install works for a downstream find_package(riskplan) project.
 add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}

@@ -5,17 +5,11 @@
 // the counts measured when this test was written (40states: 97 at gamma 1 and 0.9; 50states: 127).
 #include <gtest/gtest.h>
 
-#include <string>
-#include <vector>
-
-#include "riskplan/ppddl/planner.hpp"
+#include "ppddl_fixture.hpp"
 
 namespace {
 
-std::vector<std::string> seed(const std::string& name) {
-  const std::string d = std::string(RISKPLAN_DATA_DIR) + "/seed-ppddl/" + name;
-  return {d + "/SonarAUVDomain.pddl", d + "/SonarAUVProblem.pddl"};
-}
+using namespace riskplan::mdp;
 
 struct Case {
   const char* name;
@@ -28,17 +22,17 @@ class SearchExpansions : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SearchExpansions, StayNearThePinnedCount) {
   const Case c = GetParam();
-  riskplan::ppddl::PlannerOptions o;
-  o.method = riskplan::ppddl::SolveMethod::Search;
-  o.search.time_limit_s = 60;  // a regression fails here instead of hanging the suite
-  auto p = riskplan::ppddl::Planner::from_files(seed(c.name), o);
-  const auto r = p.solve(c.gamma);
+  auto model = riskplan::mdp::testing::ground_seed(c.name);
+  SolveOptions opt;
+  opt.gamma = c.gamma;
+  SearchOptions so;
+  so.time_limit_s = 60;  // a regression fails here instead of hanging the suite
+  const SearchResult r = riskplan::mdp::testing::search_lmcut(*model, opt, so);
   ASSERT_TRUE(r.feasible) << r.message;
-  EXPECT_FALSE(r.explicit_model);
+  EXPECT_EQ(r.status, SearchStatus::Solved);
   EXPECT_NEAR(r.expected_cost, c.expected_cost, 1e-3) << c.name;
-  // PlanResult::actions holds the number of expanded states for search results.
-  EXPECT_LE(r.actions, 2 * c.measured_expansions) << c.name << " gamma " << c.gamma;
-  EXPECT_GT(r.actions, 0u);
+  EXPECT_LE(r.states_expanded, 2 * c.measured_expansions) << c.name << " gamma " << c.gamma;
+  EXPECT_GT(r.states_expanded, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, SearchExpansions,
