@@ -1,9 +1,17 @@
 // Search benchmark: parse + ground + solve of the paper's seed problems (data/seed-ppddl)
-// by heuristic search, against the paper planner's published planning time (Table II).
+// by heuristic search, against the paper planner's published planning time (Table II); or of
+// IPPC problems (--ippc), typically stopped by an expansion limit (--expansion-limit) so that
+// the anytime result (incumbent, closure completion, rollouts, replanner) is measured too.
 //
 //   search_bench [options]
 //     --data DIR         seed problems folder (default: the repository's data/seed-ppddl)
 //     --problems A,B     only these problems (e.g. 40states,50states; default all)
+//     --ippc F/P,...     IPPC problems instead, as folder/problem file under data/ippc (e.g.
+//                        ippc2006-blocksworld/p07.pddl; the folder's domain.pddl is added unless
+//                        the problem file holds its domain)
+//     --expansion-limit N  anytime stop after N expansions (0: none, the default), with no
+//                        incumbent time limit, so that the results do not depend on the machine
+//     --rollouts R       Monte Carlo runs of an anytime stop's incumbent (default 1000)
 //     --gammas G,...     gammas (default 1,0.9); each is solved by a fresh planner
 //     --repeats R        each measurement is repeated R times, the minimum is reported (default 10)
 //     --heuristic H      lmcut (default), hmax, zero, ...
@@ -25,6 +33,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -70,6 +79,9 @@ const std::map<std::string, PaperRow>& paper() {
 struct Options {
   std::string data = std::string(RISKPLAN_DATA_DIR) + "/seed-ppddl";
   std::vector<std::string> problems;
+  std::vector<std::string> ippc;  // folder/problem under data/ippc (instead of the seed problems)
+  std::size_t expansion_limit = 0;
+  std::size_t rollouts = 1000;
   std::vector<double> gammas{1.0, 0.9};
   int repeats = 10;
   ppddl::HeuristicKind heuristic = ppddl::HeuristicKind::LmCut;
@@ -96,6 +108,9 @@ Options parse_args(int argc, char** argv) {
     try {
       if (a == "--data") o.data = value();
       else if (a == "--problems") o.problems = split(value(), ',');
+      else if (a == "--ippc") o.ippc = split(value(), ',');
+      else if (a == "--expansion-limit") o.expansion_limit = std::stoul(value());
+      else if (a == "--rollouts") o.rollouts = std::stoul(value());
       else if (a == "--gammas") {
         o.gammas.clear();
         for (const auto& g : split(value(), ',')) o.gammas.push_back(std::stod(g));
@@ -118,6 +133,11 @@ Options parse_args(int argc, char** argv) {
       usage(e.what());
     }
   }
+  if (!o.ippc.empty()) {
+    if (!o.problems.empty()) usage("--problems and --ippc exclude each other");
+    o.problems = o.ippc;  // in the order given
+    return o;
+  }
   if (o.problems.empty())
     for (const auto& [name, row] : paper()) o.problems.push_back(name);
   std::sort(o.problems.begin(), o.problems.end(), [](const std::string& a, const std::string& b) {
@@ -134,19 +154,45 @@ struct Row {
   double goal_probability = 0, expected_cost = 0, certainty_equivalent = 0;
   double lower_bound = 0, upper_bound = 0;  // the search's sound bracket at the initial state
   std::size_t transition_updates = 0;
+  std::string status;  // mdp::to_string(SearchStatus)
+  mdp::RolloutEstimate estimate;  // anytime stops: the incumbent's Monte Carlo figures
   bool feasible = false;
   bool rejected = false;  // the input does not parse or ground (15states: an undeclared object)
   std::string error;
 };
 
-Row measure(const Options& o, const std::string& problem, double gamma) {
+std::vector<std::string> seed_files(const Options& o, const std::string& problem) {
+  const std::filesystem::path dir = std::filesystem::path(o.data) / problem;
+  return {(dir / "SonarAUVDomain.pddl").string(), (dir / "SonarAUVProblem.pddl").string()};
+}
+
+/// The files of IPPC problem "folder/problem": the folder's domain.pddl and the problem, or the
+/// problem alone when it holds its domain (some IPPC 2008 folders).
+std::vector<std::string> ippc_files(const std::string& problem) {
   namespace fs = std::filesystem;
+  const fs::path file = fs::path(RISKPLAN_DATA_DIR) / "ippc" / problem;
+  const fs::path domain = file.parent_path() / "domain.pddl";
+  std::ifstream in(file);
+  if (!in) usage("cannot read IPPC problem " + file.string());
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (auto& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool own_domain = text.find("(domain") < text.find("(problem");
+  if (own_domain || !fs::exists(domain)) return {file.string()};
+  return {domain.string(), file.string()};
+}
+
+Row measure(const Options& o, const std::string& problem, double gamma) {
   Row row;
   row.problem = problem;
   row.gamma = gamma;
-  const fs::path dir = fs::path(o.data) / problem;
-  const std::vector<std::string> files{(dir / "SonarAUVDomain.pddl").string(), (dir / "SonarAUVProblem.pddl").string()};
+  const std::vector<std::string> files = o.ippc.empty() ? seed_files(o, problem) : ippc_files(problem);
   ppddl::PlannerOptions po;
+  if (o.expansion_limit > 0) {
+    po.search.anytime = true;
+    po.search.expansion_limit = o.expansion_limit;
+    po.search.rollouts = o.rollouts;
+    po.search.incumbent_time_limit_s = 0;
+  }
   po.method = o.method;
   po.heuristic = o.heuristic;
   po.search.algorithm = o.algorithm;
@@ -176,8 +222,12 @@ Row measure(const Options& o, const std::string& problem, double gamma) {
         row.lower_bound = res.lower_bound;
         row.upper_bound = res.upper_bound;
         row.transition_updates = res.transitions;
+        row.status = mdp::to_string(res.status);
+        row.estimate = res.estimate;
         first = false;
-      } else if (res.actions != row.expanded || res.plan.size() != row.plan_length) {
+      } else if (res.actions != row.expanded || res.plan.size() != row.plan_length ||
+                 !(res.estimate.expected_cost == row.estimate.expected_cost ||
+                   (std::isnan(res.estimate.expected_cost) && std::isnan(row.estimate.expected_cost)))) {
         row.error = "results differ between repetitions";
       }
     } catch (const ppddl::ParseError& e) {
@@ -190,6 +240,19 @@ Row measure(const Options& o, const std::string& problem, double gamma) {
     }
   }
   return row;
+}
+
+/// The figures of an anytime stop's estimate as a JSON object ("null" without runs).
+std::string estimate_json(const mdp::RolloutEstimate& e) {
+  if (e.runs == 0) return "null";
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "{\"runs\": %zu, \"policy\": \"%s\", \"goal_probability\": %.17g, \"goal_probability_ci\": [%.17g, %.17g], "
+                "\"expected_cost\": %.17g, \"expected_cost_ci\": [%.17g, %.17g], \"online_expansions\": %zu, "
+                "\"replans\": %zu}",
+                e.runs, e.policy.c_str(), e.goal_probability, e.goal_probability_ci.low, e.goal_probability_ci.high,
+                e.expected_cost, e.expected_cost_ci.low, e.expected_cost_ci.high, e.online_expansions, e.replans);
+  return buf;
 }
 
 std::string json_escape(const std::string& s) {
@@ -230,21 +293,22 @@ int main(int argc, char** argv) {
           "\"paper_plan_length\": %d, \"goal_probability\": %.12g, \"expected_cost\": %.12g, "
           "\"certainty_equivalent\": %.12g, \"lower_bound\": %.17g, \"upper_bound\": %.17g, "
           "\"transition_updates\": %zu, \"feasible\": %s, \"paper_time_s\": %.3f, \"speedup_vs_paper\": %s, "
-          "\"rejected\": %s, \"error\": \"%s\"}%s\n",
+          "\"rejected\": %s, \"error\": \"%s\", \"status\": \"%s\", \"estimate\": %s}%s\n",
           r.problem.c_str(), r.gamma, num(r.parse_s, "%.6f").c_str(), num(r.ground_s, "%.6f").c_str(),
           num(r.solve_s, "%.6f").c_str(), num(r.total_s, "%.6f").c_str(), r.expanded, r.generated, r.plan_length, pl,
           r.goal_probability, r.expected_cost, r.certainty_equivalent, r.lower_bound, r.upper_bound,
           r.transition_updates, r.feasible ? "true" : "false", pt,
           pt > 0 && r.error.empty() ? num(pt / r.total_s, "%.3f").c_str() : "null", r.rejected ? "true" : "false",
-          json_escape(r.error).c_str(), i + 1 < rows.size() ? "," : "");
+          json_escape(r.error).c_str(), r.status.c_str(), estimate_json(r.estimate).c_str(), i + 1 < rows.size() ? "," : "");
       ok = ok && (r.error.empty() || r.rejected);
     }
     std::printf("  ]\n}\n");
   } else {
     std::printf("CPU time (getrusage user+sys), min of %d repetitions; heuristic %s\n", o.repeats,
                 ppddl::to_string(o.heuristic).c_str());
-    std::printf("%-9s %5s %8s %8s %8s %8s %8s %7s %5s %6s %8s %9s\n", "problem", "gamma", "parse_ms", "ground_ms",
-                "solve_ms", "total_ms", "expanded", "plan", "paper", "P(goal)", "paper_ms", "speedup");
+    std::printf("%-9s %5s %8s %8s %8s %8s %8s %7s %5s %6s %8s %9s %s\n", "problem", "gamma", "parse_ms", "ground_ms",
+                "solve_ms", "total_ms", "expanded", "plan", "paper", "P(goal)", "paper_ms", "speedup",
+                "status [estimate: runs, policy, E[cost] and its 95% interval]");
     for (const Row& r : rows) {
       const auto it = paper().find(r.problem);
       const double pt = it != paper().end() ? it->second.time_s : 0.0;
@@ -255,10 +319,15 @@ int main(int argc, char** argv) {
         ok = ok && r.rejected;
         continue;
       }
-      std::printf("%-9s %5.3g %8.2f %8.2f %8.2f %8.2f %8zu %7zu %5s %6.4f %8.0f %8.1fx\n", r.problem.c_str(), r.gamma,
+      std::printf("%-9s %5.3g %8.2f %8.2f %8.2f %8.2f %8zu %7zu %5s %6.4f %8.0f %8.1fx %s", r.problem.c_str(), r.gamma,
                   1e3 * r.parse_s, 1e3 * r.ground_s, 1e3 * r.solve_s, 1e3 * r.total_s, r.expanded, r.plan_length,
                   pl < 0 ? "-" : std::to_string(pl).c_str(), r.goal_probability, 1e3 * pt,
-                  pt > 0 ? pt / r.total_s : 0.0);
+                  pt > 0 ? pt / r.total_s : 0.0, r.status.c_str());
+      const mdp::RolloutEstimate& e = r.estimate;
+      if (e.runs > 0)
+        std::printf(" [%zu %s %.6g [%.6g, %.6g]]", e.runs, e.policy.c_str(), e.expected_cost, e.expected_cost_ci.low,
+                    e.expected_cost_ci.high);
+      std::printf("\n");
     }
   }
   return ok ? 0 : 1;
