@@ -242,17 +242,25 @@ Row measure(const Options& o, const std::string& problem, double gamma) {
   return row;
 }
 
+/// @p v in JSON: printed with @p fmt, null when not finite (NaN figures of an estimated policy,
+/// an unknown upper bound).
+std::string json_number(double v, const char* fmt = "%.17g") {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
 /// The figures of an anytime stop's estimate as a JSON object ("null" without runs).
 std::string estimate_json(const mdp::RolloutEstimate& e) {
   if (e.runs == 0) return "null";
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "{\"runs\": %zu, \"policy\": \"%s\", \"goal_probability\": %.17g, \"goal_probability_ci\": [%.17g, %.17g], "
-                "\"expected_cost\": %.17g, \"expected_cost_ci\": [%.17g, %.17g], \"online_expansions\": %zu, "
-                "\"replans\": %zu}",
-                e.runs, e.policy.c_str(), e.goal_probability, e.goal_probability_ci.low, e.goal_probability_ci.high,
-                e.expected_cost, e.expected_cost_ci.low, e.expected_cost_ci.high, e.online_expansions, e.replans);
-  return buf;
+  return "{\"runs\": " + std::to_string(e.runs) + ", \"policy\": \"" + e.policy +
+         "\", \"goal_probability\": " + json_number(e.goal_probability) + ", \"goal_probability_ci\": [" +
+         json_number(e.goal_probability_ci.low) + ", " + json_number(e.goal_probability_ci.high) +
+         "], \"expected_cost\": " + json_number(e.expected_cost) + ", \"expected_cost_ci\": [" +
+         json_number(e.expected_cost_ci.low) + ", " + json_number(e.expected_cost_ci.high) +
+         "], \"online_expansions\": " + std::to_string(e.online_expansions) +
+         ", \"replans\": " + std::to_string(e.replans) + "}";
 }
 
 std::string json_escape(const std::string& s) {
@@ -281,24 +289,20 @@ int main(int argc, char** argv) {
       const auto it = paper().find(r.problem);
       const double pt = it != paper().end() ? it->second.time_s : 0.0;
       const int pl = it != paper().end() ? it->second.plan_length : -1;
-      auto num = [](double v, const char* fmt) {
-        if (!std::isfinite(v)) return std::string("null");
-        char buf[64];
-        std::snprintf(buf, sizeof buf, fmt, v);
-        return std::string(buf);
-      };
       std::printf(
           "    {\"problem\": \"%s\", \"gamma\": %.6g, \"parse_s\": %s, \"ground_s\": %s, \"solve_s\": %s, "
           "\"total_s\": %s, \"states_expanded\": %zu, \"states_generated\": %zu, \"plan_length\": %zu, "
-          "\"paper_plan_length\": %d, \"goal_probability\": %.12g, \"expected_cost\": %.12g, "
-          "\"certainty_equivalent\": %.12g, \"lower_bound\": %.17g, \"upper_bound\": %.17g, "
+          "\"paper_plan_length\": %d, \"goal_probability\": %s, \"expected_cost\": %s, "
+          "\"certainty_equivalent\": %s, \"lower_bound\": %s, \"upper_bound\": %s, "
           "\"transition_updates\": %zu, \"feasible\": %s, \"paper_time_s\": %.3f, \"speedup_vs_paper\": %s, "
           "\"rejected\": %s, \"error\": \"%s\", \"status\": \"%s\", \"estimate\": %s}%s\n",
-          r.problem.c_str(), r.gamma, num(r.parse_s, "%.6f").c_str(), num(r.ground_s, "%.6f").c_str(),
-          num(r.solve_s, "%.6f").c_str(), num(r.total_s, "%.6f").c_str(), r.expanded, r.generated, r.plan_length, pl,
-          r.goal_probability, r.expected_cost, r.certainty_equivalent, r.lower_bound, r.upper_bound,
+          r.problem.c_str(), r.gamma, json_number(r.parse_s, "%.6f").c_str(), json_number(r.ground_s, "%.6f").c_str(),
+          json_number(r.solve_s, "%.6f").c_str(), json_number(r.total_s, "%.6f").c_str(), r.expanded, r.generated, r.plan_length, pl,
+          json_number(r.goal_probability, "%.12g").c_str(), json_number(r.expected_cost, "%.12g").c_str(),
+          json_number(r.certainty_equivalent, "%.12g").c_str(), json_number(r.lower_bound).c_str(),
+          json_number(r.upper_bound).c_str(),
           r.transition_updates, r.feasible ? "true" : "false", pt,
-          pt > 0 && r.error.empty() ? num(pt / r.total_s, "%.3f").c_str() : "null", r.rejected ? "true" : "false",
+          pt > 0 && r.error.empty() ? json_number(pt / r.total_s, "%.3f").c_str() : "null", r.rejected ? "true" : "false",
           json_escape(r.error).c_str(), r.status.c_str(), estimate_json(r.estimate).c_str(), i + 1 < rows.size() ? "," : "");
       ok = ok && (r.error.empty() || r.rejected);
     }
