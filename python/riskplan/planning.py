@@ -456,8 +456,9 @@ def solve(
     follows a search's stop (completing the policy, the rollouts) takes at most
     ``incumbent_time_limit`` seconds (None: the same as ``time_limit``; 0: no limit, and then
     the same seed gives the same numbers on any machine). With ``anytime=False`` a stopped search
-    raises :class:`riskplan.SearchBudgetExceeded` (with its lower bound) instead. A budget that
-    runs out during grounding raises :class:`riskplan.GroundingBudgetExceeded`: there is no policy.
+    raises :class:`riskplan.SearchBudgetExceeded` instead, with its ``lower_bound``,
+    ``states_expanded`` and ``stopped_by`` (as :class:`Solution`'s). A budget that runs out during
+    grounding raises :class:`riskplan.GroundingBudgetExceeded`: there is no policy.
     Where the incumbent's nominal path misses the goal, the runs follow determinization replanning
     (``estimate.policy == "replan"``), which plans first with the outcomes at least
     ``likely_ratio`` (in [0, 1]) times as likely as their action's most likely one that changes

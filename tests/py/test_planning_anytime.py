@@ -88,6 +88,18 @@ def test_stop_reasons_are_an_enum_named_as_stopped_by():
     assert riskplan.StateLimitExceeded("x").stopped_by == "state_limit"
 
 
+def test_an_explicit_solve_result_carries_its_stop_reason(data_dir):
+    files = [str(data_dir / "seed-ppddl" / "20states" / f) for f in ("SonarAUVDomain.pddl", "SonarAUVProblem.pddl")]
+    m = riskplan.load(files).mdp()
+    o = riskplan._core.SolveOptions()
+    full = riskplan._core.solve_mdp(m, o)
+    assert full.stopped_by == riskplan._core.StopReason.none
+    o.max_sweeps = 64  # the paper's 20states problem needs more: a sound bracket around the optimum
+    r = riskplan._core.solve_mdp(m, o)
+    assert r.stopped_by == riskplan._core.StopReason.sweep_limit
+    assert r.lower_bound <= full.value_at_initial <= r.upper_bound
+
+
 def test_no_rollouts_leaves_only_the_lower_bound_or_a_bound(blocksworld_p07):
     r = stopped(blocksworld_p07, rollouts=0)
     assert r.estimate is None
