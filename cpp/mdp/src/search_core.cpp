@@ -107,14 +107,6 @@ void Search::report_progress() const {
   so.progress(p);
 }
 
-void Search::check_incumbent_time() const {
-  if (so.progress) report_progress();
-  if (!incumbent_timed) return;
-  const auto now = std::chrono::steady_clock::now();
-  if (now > incumbent_deadline) throw IncumbentTimeUp{};
-  if (stage_timed && now > stage_deadline) throw StageTimeUp{};
-}
-
 double Search::heuristic(StateId s) {
   try {
     check_time();
@@ -254,23 +246,6 @@ void Search::expand(StateId s) {
   n.cend = static_cast<std::uint32_t>(tbeg.size() - 1);
   if (n.cbeg == n.cend) set_val(s, scale() * opt.dead_end_penalty);  // dead end (its predecessors see it)
   dirty[s] = 1;  // new choices
-}
-
-double Search::q_over(const double* v, std::uint32_t k) const {
-  const auto b = tbeg[k], e = tbeg[k + 1];
-  if (!log_mode) {
-    double acc = 0;
-    for (auto t = b; t < e; ++t) acc += tp[t] * (tc[t] + v[tt[t]]);
-    return acc;
-  }
-  // tw = ln p + lambda c, precomputed per transition
-  if (e - b == 1) return tw[b] + v[tt[b]];  // ln(e^x) = x: no exp/log round trip
-  double mx = -kInf;
-  for (auto t = b; t < e; ++t) mx = std::max(mx, tw[t] + v[tt[t]]);
-  if (!(mx < kInf)) return kInf;
-  double sum = 0;
-  for (auto t = b; t < e; ++t) sum += std::exp(tw[t] + v[tt[t]] - mx);
-  return mx + std::log(sum);
 }
 
 std::uint32_t Search::select(StateId s, double& bv) {

@@ -9,7 +9,9 @@
 //   search_replan.*     the determinization replanner and estimate_by_replanning()
 //   search.cpp          the public entry points
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -190,7 +192,13 @@ struct Search {
   /// Inside a Stage, also throws StageTimeUp once the stage's share is used up: one lookahead
   /// decision evaluates the heuristic on every successor, which can take the whole budget
   /// (ippc2006 zenotravel p11: one decision, over a second), so a stage checks its share there.
-  void check_incumbent_time() const;
+  void check_incumbent_time() const {
+    if (so.progress) report_progress();
+    if (!incumbent_timed) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now > incumbent_deadline) throw IncumbentTimeUp{};
+    if (stage_timed && now > stage_deadline) throw StageTimeUp{};
+  }
   bool stage_timed = false;
   std::chrono::steady_clock::time_point stage_deadline{};
   /// A stage of what follows a stop, ending at @p until (when @p timed): check_incumbent_time()
@@ -237,8 +245,24 @@ struct Search {
     updates += tbeg[k + 1] - tbeg[k];
     return q_over(val.data(), k);
   }
-  /// Q of choice @p k with the successors valued by @p v (internal units).
-  double q_over(const double* v, std::uint32_t k) const;
+  /// Q of choice @p k with the successors valued by @p v (internal units). In the header: the
+  /// capped lower bound's sweeps (search_verify.cpp) call it once per choice.
+  double q_over(const double* v, std::uint32_t k) const {
+    const auto b = tbeg[k], e = tbeg[k + 1];
+    if (!log_mode) {
+      double acc = 0;
+      for (auto t = b; t < e; ++t) acc += tp[t] * (tc[t] + v[tt[t]]);
+      return acc;
+    }
+    // tw = ln p + lambda c, precomputed per transition
+    if (e - b == 1) return tw[b] + v[tt[b]];  // ln(e^x) = x: no exp/log round trip
+    double mx = -kInf;
+    for (auto t = b; t < e; ++t) mx = std::max(mx, tw[t] + v[tt[t]]);
+    if (!(mx < kInf)) return kInf;
+    double sum = 0;
+    for (auto t = b; t < e; ++t) sum += std::exp(tw[t] + v[tt[t]] - mx);
+    return mx + std::log(sum);
+  }
 
   // ------------------------------------------------------------ a lower bound capped at D
   // (search_verify.cpp)
