@@ -2,7 +2,7 @@
 // lowest-indexed one, whatever the arithmetic that produced each Q. The heuristic search relies
 // on it: it verifies its envelope with solve() and expands the tips the returned policy reaches,
 // so a policy that flips between tied branches on rounding noise makes it wander (see the pinned
-// expansion counts in tests/cpp/ppddl/test_search_expansions.cpp).
+// expansion counts in tests/cpp/mdp/test_search_expansions.cpp).
 #include <gtest/gtest.h>
 
 #include "helpers.hpp"
