@@ -102,7 +102,10 @@ class Solution:
     accumulated cost, which includes the dead-end penalty in ``penalty`` mode;
     ``certainty_equivalent`` is ln E[gamma^-C] / -ln gamma (equal to ``expected_cost`` at
     ``gamma = 1``); these and ``goal_probability`` are exact, or None when only estimated.
-    ``message`` says in words what holds.
+    ``stopped_by`` names the budget that stopped the solve, as the snake_case name of
+    ``riskplan._core.StopReason`` (``"time_limit"``, ``"expansion_limit"``, ``"sweep_limit"``,
+    ``"state_limit"``, ``"memory_limit"``), or is None when it completed. ``message`` says in
+    words what holds.
     """
 
     gamma: float
@@ -398,7 +401,7 @@ def _solution(r) -> Solution:
         feasible=r.feasible,
         status=status,
         certified=status == "solved",
-        stopped_by=r.stopped_by or None,
+        stopped_by=None if r.stopped_by == _core.StopReason.none else r.stopped_by.name,
         message=r.message,
         min_feasible_gamma=r.min_feasible_gamma,
         method="explicit" if r.explicit_model else "search",
@@ -453,8 +456,9 @@ def solve(
     follows a search's stop (completing the policy, the rollouts) takes at most
     ``incumbent_time_limit`` seconds (None: the same as ``time_limit``; 0: no limit, and then
     the same seed gives the same numbers on any machine). With ``anytime=False`` a stopped search
-    raises :class:`riskplan.SearchBudgetExceeded` (with its lower bound) instead. A budget that
-    runs out during grounding raises :class:`riskplan.GroundingBudgetExceeded`: there is no policy.
+    raises :class:`riskplan.SearchBudgetExceeded` instead, with its ``lower_bound``,
+    ``states_expanded`` and ``stopped_by`` (as :class:`Solution`'s). A budget that runs out during
+    grounding raises :class:`riskplan.GroundingBudgetExceeded`: there is no policy.
     Where the incumbent's nominal path misses the goal, the runs follow determinization replanning
     (``estimate.policy == "replan"``), which plans first with the outcomes at least
     ``likely_ratio`` (in [0, 1]) times as likely as their action's most likely one that changes

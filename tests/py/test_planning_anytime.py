@@ -27,7 +27,7 @@ def test_a_stopped_search_returns_its_incumbent(blocksworld_p07):
     r = stopped(blocksworld_p07)
     assert r.feasible and not r.certified
     assert r.status in ("bounded", "estimated")
-    assert r.stopped_by == "expansion limit"
+    assert r.stopped_by == "expansion_limit"
     assert r.actions == 30  # states expanded by the search
     assert r.lower_bound > 0 and r.plan
     e = r.estimate
@@ -45,7 +45,7 @@ def test_a_stopped_search_returns_its_incumbent(blocksworld_p07):
         assert r.expected_cost is not None and "bounded with gap" in r.message
     # JSON: the new fields are there and plain values.
     d = json.loads(json.dumps(r.to_dict()))
-    assert d["status"] == r.status and d["certified"] is False and d["stopped_by"] == "expansion limit"
+    assert d["status"] == r.status and d["certified"] is False and d["stopped_by"] == "expansion_limit"
     assert d["estimate"]["runs"] == 40 and len(d["estimate"]["expected_cost_ci"]) == 2
 
 
@@ -58,8 +58,8 @@ def test_expected_cost_interval_is_students_t(blocksworld_p07, runs):
     e = stopped(blocksworld_p07, rollouts=runs).estimate
     assert e.runs == runs and e.cost_std > 0
     half = stats.t.ppf(0.975, runs - 1) * e.cost_std / math.sqrt(runs)
-    assert e.expected_cost_ci[0] == pytest.approx(e.expected_cost - half, rel=1e-7)
-    assert e.expected_cost_ci[1] == pytest.approx(e.expected_cost + half, rel=1e-7)
+    assert e.expected_cost_ci[0] == pytest.approx(e.expected_cost - half, rel=1e-12)
+    assert e.expected_cost_ci[1] == pytest.approx(e.expected_cost + half, rel=1e-12)
 
 
 def test_same_seed_same_numbers(blocksworld_p07):
@@ -70,8 +70,34 @@ def test_same_seed_same_numbers(blocksworld_p07):
 
 
 def test_without_anytime_the_stop_raises(blocksworld_p07):
-    with pytest.raises(riskplan.SearchBudgetExceeded, match="expansion limit of 30"):
+    with pytest.raises(riskplan.SearchBudgetExceeded, match="expansion limit of 30") as e:
         stopped(blocksworld_p07, anytime=False)
+    # The exception carries what stopped the search and its sound lower bound as values.
+    assert e.value.stopped_by == "expansion_limit"
+    assert e.value.states_expanded == 30
+    assert e.value.lower_bound == stopped(blocksworld_p07, rollouts=0).lower_bound > 0
+
+
+def test_stop_reasons_are_an_enum_named_as_stopped_by():
+    sr = riskplan._core.StopReason
+    assert "stopped" in sr.__doc__ and "none" in sr.__doc__
+    assert [r.name for r in sr.__members__.values()] == [
+        "none", "time_limit", "expansion_limit", "sweep_limit", "state_limit", "memory_limit"]
+    assert int(sr.none) == 0
+    # Raised from Python, StateLimitExceeded has the class's default reason.
+    assert riskplan.StateLimitExceeded("x").stopped_by == "state_limit"
+
+
+def test_an_explicit_solve_result_carries_its_stop_reason(data_dir):
+    files = [str(data_dir / "seed-ppddl" / "20states" / f) for f in ("SonarAUVDomain.pddl", "SonarAUVProblem.pddl")]
+    m = riskplan.load(files).mdp()
+    o = riskplan._core.SolveOptions()
+    full = riskplan._core.solve_mdp(m, o)
+    assert full.stopped_by == riskplan._core.StopReason.none
+    o.max_sweeps = 64  # the paper's 20states problem needs more: a sound bracket around the optimum
+    r = riskplan._core.solve_mdp(m, o)
+    assert r.stopped_by == riskplan._core.StopReason.sweep_limit
+    assert r.lower_bound <= full.value_at_initial <= r.upper_bound
 
 
 def test_no_rollouts_leaves_only_the_lower_bound_or_a_bound(blocksworld_p07):
