@@ -1,5 +1,6 @@
 #pragma once
-// Internal representation of a ground model, shared by ground.cpp and heuristics.cpp.
+// Internal representation of a ground model, shared by the grounding steps (ground*.cpp), the
+// model (ground_model.cpp), its symmetry (symmetry.cpp) and its heuristics (heuristics*.hpp).
 
 #include <cstddef>
 #include <cstdint>
@@ -77,7 +78,7 @@ struct CAction {
 
 namespace riskplan::ppddl {
 
-class RelaxedTask;  // heuristics.cpp
+class RelaxedTask;  // heuristics_internal.hpp
 
 struct GroundModel::Impl {
   GroundOptions options;
