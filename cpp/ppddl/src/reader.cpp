@@ -102,12 +102,14 @@ class Reader {
     return peek().kind == Token::Kind::Symbol && iequals(peek().text, keyword);
   }
 
-  /// A name: a symbol that is not a variable, keyword or number.
-  static bool is_name(const Token& t) {
-    if (t.kind != Token::Kind::Symbol) return false;
-    const char c = t.text[0];
-    return c != '?' && c != ':' && !looks_numeric(t.text) && t.text != "-";
+  /// A name: text that is not a variable, keyword or number. A name may contain '-' but not
+  /// start with it (as in mdpsim, whose names start with a letter).
+  static bool is_name_text(std::string_view text) {
+    if (text.empty()) return false;
+    const char c = text[0];
+    return c != '?' && c != ':' && c != '-' && !looks_numeric(text);
   }
+  static bool is_name(const Token& t) { return t.kind == Token::Kind::Symbol && is_name_text(t.text); }
   std::string read_name(const char* what) {
     const Token& t = next();
     if (!is_name(t)) expected(what, t);
@@ -168,7 +170,9 @@ class Reader {
   }
 
   /// Reads `name... - type name... - type name...` up to and including the closing ')'.
-  /// Accepts the sloppy `name- type` (a name glued to the dash) with a warning.
+  /// Accepts the sloppy `name- type` (a name glued to the dash) and `name -type` (the dash glued
+  /// to the type; no name starts with '-', so mdpsim reads `?loc -zone` as `?loc - zone` too),
+  /// each with a warning.
   std::vector<TypedName> read_typed_list(bool variables) {
     const char* what = variables ? "a variable such as '?x'" : "a name";
     std::vector<TypedName> out;
@@ -187,11 +191,17 @@ class Reader {
         assign(t, read_type_spec());
         continue;
       }
+      if (t.text[0] == '-' && !looks_numeric(t.text)) {
+        const std::string_view type = t.text.substr(1);
+        if (!is_name_text(type)) expected("a type name after '-'", t);
+        assign(t, {lower(type)});
+        warn(t, "missing space after '-' in '" + std::string(t.text) + "'; read as '- " + std::string(type) + "'");
+        continue;
+      }
       std::string_view text = t.text;
       const bool glued = text.size() > 1 && text.back() == '-';
       if (glued) text.remove_suffix(1);
-      const bool ok = variables ? (text.size() > 1 && text[0] == '?')
-                                : (text[0] != '?' && text[0] != ':' && !looks_numeric(text));
+      const bool ok = variables ? (text.size() > 1 && text[0] == '?') : is_name_text(text);
       if (!ok) expected(what, t);
       out.push_back(TypedName{lower(text), {}, loc(t)});
       if (glued) {
@@ -204,7 +214,7 @@ class Reader {
 
   Term read_term() {
     const Token& t = next();
-    if (t.kind != Token::Kind::Symbol || t.text[0] == ':' || looks_numeric(t.text) || t.text == "-" ||
+    if (t.kind != Token::Kind::Symbol || t.text[0] == ':' || looks_numeric(t.text) || t.text[0] == '-' ||
         (t.text[0] == '?' && t.text.size() == 1)) {
       expected("a term (a variable or an object name)", t);
     }

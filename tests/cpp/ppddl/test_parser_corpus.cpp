@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "riskplan/ppddl/ground.hpp"
 #include "riskplan/ppddl/parser.hpp"
 #include "riskplan/ppddl/writer.hpp"
 
@@ -65,6 +66,13 @@ std::vector<FileSet> corpus() {
       sets.push_back(std::move(s));
     }
   }
+  // Little & Thiebaux's problems: each file holds its domain and its problem.
+  std::vector<fs::path> lt;
+  for (const auto& e : fs::directory_iterator(data_dir / "little-thiebaux")) {
+    if (e.path().extension() == ".pddl") lt.push_back(e.path());
+  }
+  std::sort(lt.begin(), lt.end());
+  for (const fs::path& f : lt) sets.push_back(FileSet{"little_thiebaux_" + f.stem().string(), {f.string()}});
   std::vector<fs::path> seeds;
   for (const auto& e : fs::directory_iterator(data_dir / "seed-ppddl")) {
     if (e.is_directory()) seeds.push_back(e.path());
@@ -161,12 +169,16 @@ INSTANTIATE_TEST_SUITE_P(SharedData, Corpus, ::testing::ValuesIn(corpus()),
 
 TEST(CorpusShape, HasEveryFileSet) {
   const std::vector<FileSet> sets = corpus();
-  // 9 seed problems and every ippc problem file (domain.pddl files are not problems).
+  // 9 seed problems, every ippc problem file (domain.pddl files are not problems) and every
+  // Little-Thiebaux file.
   std::size_t problems = 0;
   for (const auto& e : fs::recursive_directory_iterator(data_dir / "ippc")) {
     if (e.path().extension() == ".pddl" && e.path().filename() != "domain.pddl") ++problems;
   }
-  EXPECT_EQ(sets.size(), problems + 9);
+  std::size_t lt = 0;
+  for (const auto& e : fs::directory_iterator(data_dir / "little-thiebaux")) lt += e.path().extension() == ".pddl";
+  EXPECT_GE(lt, 1u);
+  EXPECT_EQ(sets.size(), problems + lt + 9);
   EXPECT_GE(sets.size(), 240u);
   // The folders whose problems embed their domain are read alone; the others with domain.pddl.
   for (const FileSet& s : sets) {
@@ -209,6 +221,57 @@ TEST(CorpusFacts, ReadsKnownContent) {
   }
   EXPECT_TRUE(found);
   EXPECT_EQ(t.problem.metric.kind, Metric::Kind::MaximizeReward);
+}
+
+// `?loc -zone` (ippc2008 search-and-rescue's takeoff) and `?p -person` (the Little-Thiebaux
+// zeno-pc predicate debarking): the dash glued to the type is the separator, as mdpsim reads it
+// (its names start with a letter), with a warning at the glued token.
+TEST(CorpusFacts, DashGluedToTheTypeInRealFiles) {
+  const fs::path sar = data_dir / "ippc/ippc2008-search-and-rescue";
+  ParsedTask t = parse_files({(sar / "p01-z4.pddl").string()});
+  const Action* takeoff = nullptr;
+  for (const Action& a : t.domain.actions) {
+    if (a.name == "takeoff") takeoff = &a;
+  }
+  ASSERT_NE(takeoff, nullptr);
+  ASSERT_EQ(takeoff->parameters.size(), 1u);
+  EXPECT_EQ(takeoff->parameters[0].name, "?loc");
+  EXPECT_EQ(takeoff->parameters[0].types, std::vector<std::string>{"zone"});
+  ASSERT_EQ(t.warnings.size(), 1u);
+  EXPECT_EQ(t.warnings[0].location.line, 120);
+  EXPECT_EQ(t.warnings[0].location.column, 23);
+  EXPECT_NE(t.warnings[0].message.find("missing space after '-' in '-zone'; read as '- zone'"), std::string::npos);
+  // One takeoff per zone (the constant base and the four objects), as with `?loc - zone`.
+  const auto model = ground(t);
+  std::vector<std::string> takeoffs;
+  for (const std::string& name : model->action_names()) {
+    if (name.rfind("(takeoff ", 0) == 0) takeoffs.push_back(name);
+  }
+  EXPECT_EQ(takeoffs, (std::vector<std::string>{"(takeoff base)", "(takeoff z1)", "(takeoff z2)", "(takeoff z3)",
+                                                   "(takeoff z4)"}));
+  // The folder's domain.pddl (the same domain, indented with spaces) reads the same.
+  ParsedTask d = parse_sources({{"domain.pddl", read_text(sar / "domain.pddl")}, {"p.pddl", write_problem(t.problem)}});
+  EXPECT_TRUE(same(t.domain, d.domain));
+
+  ParsedTask z = parse_files({(data_dir / "little-thiebaux/zeno-pc.pddl").string()});
+  const Predicate* debarking = nullptr;
+  for (const Predicate& p : z.domain.predicates) {
+    if (p.name == "debarking") debarking = &p;
+  }
+  ASSERT_NE(debarking, nullptr);
+  ASSERT_EQ(debarking->parameters.size(), 2u);
+  EXPECT_EQ(debarking->parameters[0].types, std::vector<std::string>{"person"});
+  EXPECT_EQ(debarking->parameters[1].types, std::vector<std::string>{"aircraft"});
+  ASSERT_EQ(z.warnings.size(), 1u);
+  EXPECT_EQ(z.warnings[0].location.line, 9);
+  EXPECT_EQ(z.warnings[0].location.column, 26);
+  // Grounded: debarking atoms of the two persons and the plane only (argument types hold).
+  const auto zm = ground(z);
+  std::vector<std::string> atoms;
+  for (const std::string& a : zm->atom_names()) {
+    if (a.rfind("(debarking ", 0) == 0) atoms.push_back(a);
+  }
+  EXPECT_EQ(atoms, (std::vector<std::string>{"(debarking person1 plane1)", "(debarking person2 plane1)"}));
 }
 
 }  // namespace

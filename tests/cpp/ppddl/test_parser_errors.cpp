@@ -117,6 +117,22 @@ TEST(ParserErrors, DashWithoutName) {
                "expected a type name after '-', found ')'");
 }
 
+// A name never starts with '-': `-x` after a name in a typed list is the dash glued to the type
+// (ParserQuirks.DashGluedToTheType), so it must be followed by a type name; anywhere else it is
+// no name at all.
+TEST(ParserErrors, DashGluedToWhatIsNoType) {
+  domain_error("(?x - block)\n", "(?x -?y)\n", "-?y", "expected a type name after '-', found '-?y'");
+  domain_error("(?x - block)\n", "(?x --block)\n", "--block", "expected a type name after '-', found '--block'");
+  domain_error("(?x - block)\n", "(?x -:block)\n", "-:block", "expected a type name after '-', found '-:block'");
+  domain_error("(:types block", "(:types -thing block", "-thing block", "expected a name before '-'");
+  domain_error("(?x - block)\n", "(-block)\n", "-block)\n", "expected a variable such as '?x' before '-'");
+  domain_error("(?x - block)\n", "(?x -5)\n", "-5", "expected a variable such as '?x', found '-5'");
+  domain_error("(clear ?x)\n", "(clear -b)\n", "-b)\n", "expected a term (a variable or an object name), found '-b'");
+  domain_error(":precondition (clear ?x)", ":precondition (-clear ?x)", "-clear",
+               "expected a connective or predicate name, found '-clear'");
+  problem_error("(clear b1) (on b1 b2)", "(clear b1) -flag", "-flag", "expected an atom or ')' to end :init, found '-flag'");
+}
+
 TEST(ParserErrors, EitherWithoutTypes) {
   domain_error("?x - block)\n", "?x - (either))\n", "either", "'either' needs at least one type");
   domain_error("?x - block)\n", "?x - (neither a))\n", "neither", "expected 'either', found 'neither'");

@@ -78,6 +78,45 @@ TEST(ParserQuirks, SonarSeedQuirks) {
   EXPECT_EQ(t.warnings.size(), 5u);
 }
 
+// `?x -type` (no space after the dash) is `?x - type`, as mdpsim reads it, in every typed list:
+// types, constants, objects, predicate and action parameters, quantified variables.
+TEST(ParserQuirks, DashGluedToTheType) {
+  const std::string glued = R"((define (domain d)
+  (:types zone -object place)
+  (:constants base -zone)
+  (:predicates (at ?z -zone) (near ?a ?b -place))
+  (:action go
+    :parameters (?from -zone ?to -zone)
+    :precondition (and (at ?from) (forall (?p -place) (near ?p ?p)))
+    :effect (and (not (at ?from)) (at ?to))))
+(define (problem p) (:domain d) (:objects z1 z2 -zone q -place) (:init (at z1) (near q q)) (:goal (at base)))
+)";
+  std::string spaced = glued;
+  for (std::size_t at = spaced.find(" -"); at != std::string::npos; at = spaced.find(" -", at + 3)) spaced.insert(at + 2, " ");
+  const ParsedTask a = parse_sources({{"glued.pddl", glued}});
+  const ParsedTask b = parse_sources({{"spaced.pddl", spaced}});
+  EXPECT_TRUE(same(a.domain, b.domain));
+  EXPECT_TRUE(same(a.problem, b.problem));
+  EXPECT_TRUE(b.warnings.empty());
+  ASSERT_EQ(a.domain.actions.size(), 1u);
+  EXPECT_EQ(a.domain.actions[0].parameters[1].types, std::vector<std::string>{"zone"});
+  EXPECT_EQ(a.domain.constants[0].types, std::vector<std::string>{"zone"});
+  EXPECT_TRUE(a.domain.types[0].types.empty());  // `zone -object`: object, stored as no type
+  EXPECT_EQ(a.problem.objects[2].types, std::vector<std::string>{"place"});
+  // one warning per glued dash, at the glued token
+  EXPECT_EQ(count_warnings(a, "missing space after '-'"), 9u);
+  EXPECT_EQ(count_warnings(a, "missing space after '-' in '-zone'; read as '- zone'"), 5u);
+  const auto [line, column] = position_of(glued, "-object");
+  bool found = false;
+  for (const Diagnostic& d : a.warnings) {
+    if (d.message.find("'-object'") == std::string::npos) continue;
+    found = true;
+    EXPECT_EQ(d.location.line, line);
+    EXPECT_EQ(d.location.column, column);
+  }
+  EXPECT_TRUE(found);
+}
+
 TEST(ParserQuirks, ZeroAryAtomWithoutParentheses) {
   const std::string d = R"((define (domain w)
   (:predicates (dead) (p))
