@@ -14,7 +14,9 @@
 
 namespace riskplan::ppddl::detail {
 
-/// An exact rational with 128-bit numerator and denominator (den > 0, lowest terms).
+/// An exact rational with 128-bit numerator and denominator (den > 0). Not always in lowest
+/// terms: q_add and q_mul leave small results unreduced; q_to_double and q_str give the same
+/// for every representation of a value, and the operations reduce where values grow large.
 struct Q {
   __int128 n = 0;
   __int128 d = 1;
@@ -151,6 +153,12 @@ struct GroundModel::Impl {
   std::vector<std::uint64_t> succ;
   std::vector<std::uint64_t> det_masks;  // add, delete masks of eval_deterministic (2 W words)
   std::vector<std::uint32_t> idx;
+  struct Key2 {  // merge_entries() with one word per mask: the masks' sort keys, cost, entry
+    std::uint64_t add, del;
+    double cost;
+    std::uint32_t entry;
+  };
+  std::vector<Key2> keys2;
   struct Succ {
     mdp::StateId target;
     double cost;

@@ -32,6 +32,15 @@ std::uint64_t hash_words(const std::uint64_t* w, std::size_t n) {
   h ^= h >> 29;
   return h;
 }
+
+/// A word whose unsigned order is the order memcmp gives the word's bytes.
+inline std::uint64_t byte_order_key(std::uint64_t w) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  return __builtin_bswap64(w);
+#else
+  return w;
+#endif
+}
 }  // namespace
 
 bool GroundModel::Impl::eval_formula(std::uint32_t node, const std::uint64_t* s) const {
@@ -181,22 +190,42 @@ void GroundModel::Impl::merge_entries(std::size_t base, const std::string& actio
   const std::size_t end = dp.size();
   if (end - base < 2) return;
   const std::size_t stride = 2 * W;
+  // Sorted by the masks in the order of memcmp on their bytes (the order numbers the new
+  // successors), then by cost; equal neighbours merge. One word of each mask (W == 1, the
+  // common case) sorts as plain keys.
   idx.clear();
-  for (std::size_t i = base; i < end; ++i) idx.push_back(static_cast<std::uint32_t>(i));
-  auto less = [&](std::uint32_t a, std::uint32_t b) {
-    int c = std::memcmp(dm.data() + a * stride, dm.data() + b * stride, stride * sizeof(std::uint64_t));
-    if (c != 0) return c < 0;
-    return dc[a] < dc[b];
-  };
-  std::sort(idx.begin(), idx.end(), less);
+  if (stride == 2) {
+    keys2.clear();
+    for (std::size_t i = base; i < end; ++i)
+      keys2.push_back(Key2{byte_order_key(dm[2 * i]), byte_order_key(dm[2 * i + 1]), dc[i], static_cast<std::uint32_t>(i)});
+    std::sort(keys2.begin(), keys2.end(), [](const Key2& x, const Key2& y) {
+      if (x.add != y.add) return x.add < y.add;
+      if (x.del != y.del) return x.del < y.del;
+      return x.cost < y.cost;
+    });
+    for (const Key2& k : keys2) idx.push_back(k.entry);
+  } else {
+    for (std::size_t i = base; i < end; ++i) idx.push_back(static_cast<std::uint32_t>(i));
+    auto less = [&](std::uint32_t a, std::uint32_t b) {
+      const std::uint64_t* x = dm.data() + a * stride;
+      const std::uint64_t* y = dm.data() + b * stride;
+      for (std::size_t w = 0; w < stride; ++w)
+        if (x[w] != y[w]) return byte_order_key(x[w]) < byte_order_key(y[w]);
+      return dc[a] < dc[b];
+    };
+    std::sort(idx.begin(), idx.end(), less);
+  }
   mp.clear();
   mc.clear();
   mm.clear();
   for (std::size_t k = 0; k < idx.size(); ++k) {
     std::uint32_t i = idx[k];
-    const bool same = !mp.empty() && dc[i] == mc.back() &&
-                      std::memcmp(dm.data() + i * stride, mm.data() + mm.size() - stride,
-                                  stride * sizeof(std::uint64_t)) == 0;
+    bool same = !mp.empty() && dc[i] == mc.back();
+    if (same) {
+      const std::uint64_t* x = dm.data() + std::size_t{i} * stride;
+      const std::uint64_t* y = mm.data() + mm.size() - stride;
+      for (std::size_t w = 0; w < stride && same; ++w) same = x[w] == y[w];
+    }
     if (same) {
       mp.back() = detail::q_add(mp.back(), dp[i], action);
     } else {
