@@ -1,11 +1,20 @@
 // Grounding of PPDDL tasks: ground() runs the Grounder's steps (grounder.hpp) in order: type
 // hierarchy and binding enumeration with static pruning, relaxed reachability, the cost model,
 // constant folding and relevance analysis, state bits and compilation into bit masks.
+//
+// The steps live in ground_instantiate.inc, ground_analysis.inc and ground_compile.inc, which
+// this file includes: one translation unit, in which the Grounder and the grounding-phase trees
+// (GF, GE) have internal linkage. Compiled apart, their vector and tree helpers (destructors,
+// emplace_back, gf_junction) were not inlined or cloned as before, and grounding ippc2008
+// zenotravel p11 took 10.8% more instructions.
 
 #include <chrono>
 #include <memory>
 
 #include "grounder.hpp"
+#include "ground_instantiate.inc"
+#include "ground_analysis.inc"
+#include "ground_compile.inc"
 #include "symmetry.hpp"
 #include "riskplan/ppddl/ground.hpp"
 #include "riskplan/ppddl/parser.hpp"
@@ -13,6 +22,7 @@
 namespace riskplan::ppddl {
 
 namespace detail {
+namespace {
 
 std::unique_ptr<GroundModel::Impl> Grounder::run() {
   next_report_s_ = opt_.progress_interval_s;
@@ -30,6 +40,7 @@ std::unique_ptr<GroundModel::Impl> Grounder::run() {
   return impl;
 }
 
+}  // namespace
 }  // namespace detail
 
 std::unique_ptr<GroundModel> ground(const Domain& domain, const Problem& problem, const GroundOptions& options) {

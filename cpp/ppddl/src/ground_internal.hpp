@@ -1,6 +1,6 @@
 #pragma once
 // Internal representation of a ground model, shared by the grounding steps (ground*.cpp), the
-// model (ground_model.cpp), its symmetry (symmetry.cpp) and its heuristics (heuristics*.hpp).
+// model (ground_model.cpp), its symmetry (symmetry.cpp) and its heuristics (heuristics.cpp, relaxed_task.cpp).
 
 #include <cstddef>
 #include <cstdint>
@@ -80,7 +80,7 @@ struct CAction {
 
 namespace riskplan::ppddl {
 
-class RelaxedTask;  // heuristics_internal.hpp
+class RelaxedTask;  // relaxed_task.hpp
 
 struct GroundModel::Impl {
   GroundOptions options;

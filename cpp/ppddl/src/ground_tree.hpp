@@ -1,6 +1,7 @@
 #pragma once
 // The grounding-phase representation of conditions (GF) and effects (GE) over global atom ids,
 // and the constructors that keep them in normal form; shared by the steps of grounding.
+// Included by ground.cpp and its parts only: everything here has internal linkage (see ground.cpp).
 
 #include <algorithm>
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include "ground_internal.hpp"
 
 namespace riskplan::ppddl::detail {
+namespace {
 
 struct GF {
   enum Kind : std::uint8_t { True, False, Atom, Not, And, Or };
@@ -132,4 +134,5 @@ inline GE ge_finish(GE leaf, std::vector<GE> rest) {
   return out;
 }
 
+}  // namespace
 }  // namespace riskplan::ppddl::detail

@@ -1,8 +1,9 @@
 #pragma once
 // The Grounder: the state of one ground() call and its steps, which live in
-// ground_instantiate.cpp (binding enumeration with static pruning), ground_analysis.cpp (relaxed
-// reachability, the cost model, constant folding and relevance) and ground_compile.cpp (state
+// ground_instantiate.inc (binding enumeration with static pruning), ground_analysis.inc (relaxed
+// reachability, the cost model, constant folding and relevance) and ground_compile.inc (state
 // bits and the compiled model); ground.cpp runs them in order.
+// Included by ground.cpp and its parts only: everything here has internal linkage (see ground.cpp).
 
 #include <algorithm>
 #include <array>
@@ -21,6 +22,7 @@
 #include "riskplan/ppddl/ground.hpp"
 
 namespace riskplan::ppddl::detail {
+namespace {
 
 /// Open-addressing map from a ground atom (predicate id, argument object ids) to a number:
 /// grounding looks atoms up once per literal of every ground action, so without allocating.
@@ -483,10 +485,10 @@ class Grounder {
       resolve_args(atom);  // throws the error that names the term
       return p.pred;
     }
-    args_.clear();
+    args_.resize(p.count);
     for (std::uint32_t i = 0; i < p.count; ++i) {
       const std::int64_t c = plan_codes_[p.begin + i];
-      args_.push_back(c >= 0 ? binding_[static_cast<std::size_t>(c)].second : static_cast<std::uint32_t>(-(c + 1)));
+      args_[i] = c >= 0 ? binding_[static_cast<std::size_t>(c)].second : static_cast<std::uint32_t>(-(c + 1));
     }
     return p.pred;
   }
@@ -508,4 +510,5 @@ class Grounder {
   static std::size_t precondition_depth(const Action& a);
 };
 
+}  // namespace
 }  // namespace riskplan::ppddl::detail

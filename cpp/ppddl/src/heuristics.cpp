@@ -1,6 +1,11 @@
 // Delete-relaxation heuristics on the all-outcome determinization (h_max, LM-cut, h_add, FF) as
 // the searches use them: per-state caches around an Evaluator (heuristics_internal.hpp), landmark
 // inheritance and values shared along orbits of interchangeable objects.
+//
+// The Evaluator's h_max, h_add and FF (relaxed_eval.inc) and its LM-cut (lmcut.inc) are included
+// here: one translation unit, in which the Evaluator has internal linkage. Compiled apart, its
+// propagation lost its clones for constant arguments and LM-cut its inlined h_max updates (3.9%
+// more instructions evaluating LM-cut, h_max and FF on ippc2006 elevators p06).
 
 #include "riskplan/ppddl/heuristics.hpp"
 
@@ -17,7 +22,9 @@
 #include <utility>
 #include <vector>
 
-#include "heuristics_internal.hpp"
+#include "evaluator.hpp"
+#include "relaxed_eval.inc"
+#include "lmcut.inc"
 #include "riskplan/mdp/search.hpp"
 #include "riskplan/ppddl/ground.hpp"
 

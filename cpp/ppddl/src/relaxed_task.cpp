@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "heuristics_internal.hpp"
+#include "relaxed_task.hpp"
 
 namespace riskplan::ppddl {
 

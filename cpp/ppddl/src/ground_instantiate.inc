@@ -2,6 +2,7 @@
 // the static literals of its precondition as soon as their parameters are bound; each binding's
 // precondition and effect instantiated into normal form and recorded (flat when its shape
 // allows); the goal.
+// Part of the ground.cpp translation unit (included there, not compiled on its own; see there).
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "grounder.hpp"
 
 namespace riskplan::ppddl::detail {
+namespace {
 
 namespace {
 /// Rough heap footprint of a grounding-phase tree (for the memory budget).
@@ -638,4 +640,5 @@ void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>
   check_memory(ground_bytes_ + projected_bytes_);
 }
 
+}  // namespace
 }  // namespace riskplan::ppddl::detail

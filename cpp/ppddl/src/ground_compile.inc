@@ -1,5 +1,6 @@
 // Grounding, step 3: the state bits of the atoms left variable and relevant, and the compiled
 // model: conditions and effects as bit masks over them (GroundModel::Impl).
+// Part of the ground.cpp translation unit (included there, not compiled on its own; see there).
 
 #include <algorithm>
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include "grounder.hpp"
 
 namespace riskplan::ppddl::detail {
+namespace {
 
 namespace {
 
@@ -325,4 +327,5 @@ void Grounder::compile(GroundModel::Impl& impl) {
       impl.initial_words[static_cast<std::size_t>(bit_[i]) / 64] |= std::uint64_t{1} << (bit_[i] % 64);
 }
 
+}  // namespace
 }  // namespace riskplan::ppddl::detail

@@ -1,13 +1,15 @@
 // LM-cut (Helmert & Domshlak 2009) on the delete relaxation, with landmark inheritance from a
 // predecessor's landmarks and incremental h_max updates after each cut.
+// Part of the heuristics.cpp translation unit (included there, not compiled on its own).
 
 #include <algorithm>
 #include <stdexcept>
 #include <vector>
 
-#include "heuristics_internal.hpp"
+#include "evaluator.hpp"
 
 namespace riskplan::ppddl::detail {
+namespace {
 
 double Evaluator::lmcut_from(mdp::StateId s, const std::uint32_t* seed, std::size_t n, LandmarkPool& pool,
                   std::vector<std::uint32_t>* ids) {
@@ -285,4 +287,5 @@ void Evaluator::finish_hmax() {
   }
 }
 
+}  // namespace
 }  // namespace riskplan::ppddl::detail

@@ -1,6 +1,7 @@
 // Grounding, step 2: relaxed reachability, the cost model, constant folding and relevance
 // analysis, on ground actions in either representation (trees, or the flat lists of the common
 // shape; both are analysed to the same result).
+// Part of the ground.cpp translation unit (included there, not compiled on its own; see there).
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "grounder.hpp"
 
 namespace riskplan::ppddl::detail {
+namespace {
 
 namespace {
 
@@ -595,4 +597,5 @@ bool Grounder::drop_irrelevant() {
   return changed || dropped_atoms;
 }
 
+}  // namespace
 }  // namespace riskplan::ppddl::detail

@@ -1,12 +1,14 @@
 // h_max, h_add and FF on the delete relaxation (Evaluator; LM-cut is in lmcut.cpp).
+// Part of the heuristics.cpp translation unit (included there, not compiled on its own).
 
 #include <algorithm>
 #include <stdexcept>
 #include <vector>
 
-#include "heuristics_internal.hpp"
+#include "evaluator.hpp"
 
 namespace riskplan::ppddl::detail {
+namespace {
 
 Evaluator::Evaluator(std::shared_ptr<const RelaxedTask> task, GroundModel::Impl& model, HeuristicKind kind, double gamma,
           bool unit_costs)
@@ -124,4 +126,5 @@ double Evaluator::ff() {
   return h;
 }
 
+}  // namespace
 }  // namespace riskplan::ppddl::detail
