@@ -217,13 +217,13 @@ void GroundModel::Impl::merge_entries(std::size_t base, const std::string& actio
   }
   mp.clear();
   mc.clear();
-  mm.clear();
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    std::uint32_t i = idx[k];
-    bool same = !mp.empty() && dc[i] == mc.back();
+  mm.resize(idx.size() * stride);  // room for every entry; the merged ones take less
+  std::size_t merged = 0;
+  for (const std::uint32_t i : idx) {
+    const std::uint64_t* x = dm.data() + std::size_t{i} * stride;
+    bool same = merged > 0 && dc[i] == mc.back();
     if (same) {
-      const std::uint64_t* x = dm.data() + std::size_t{i} * stride;
-      const std::uint64_t* y = mm.data() + mm.size() - stride;
+      const std::uint64_t* y = mm.data() + (merged - 1) * stride;
       for (std::size_t w = 0; w < stride && same; ++w) same = x[w] == y[w];
     }
     if (same) {
@@ -231,16 +231,17 @@ void GroundModel::Impl::merge_entries(std::size_t base, const std::string& actio
     } else {
       mp.push_back(dp[i]);
       mc.push_back(dc[i]);
-      mm.insert(mm.end(), dm.begin() + static_cast<std::ptrdiff_t>(i * stride),
-                dm.begin() + static_cast<std::ptrdiff_t>((i + 1) * stride));
+      std::copy(x, x + stride, mm.data() + merged * stride);
+      ++merged;
     }
   }
-  dp.resize(base);
-  dc.resize(base);
-  dm.resize(base * stride);
-  dp.insert(dp.end(), mp.begin(), mp.end());
-  dc.insert(dc.end(), mc.begin(), mc.end());
-  dm.insert(dm.end(), mm.begin(), mm.end());
+  dp.resize(base + merged);
+  dc.resize(base + merged);
+  dm.resize((base + merged) * stride);
+  std::copy(mp.begin(), mp.end(), dp.begin() + static_cast<std::ptrdiff_t>(base));
+  std::copy(mc.begin(), mc.end(), dc.begin() + static_cast<std::ptrdiff_t>(base));
+  std::copy(mm.begin(), mm.begin() + static_cast<std::ptrdiff_t>(merged * stride),
+            dm.begin() + static_cast<std::ptrdiff_t>(base * stride));
 }
 
 void GroundModel::Impl::eval_effect(std::uint32_t node, const std::uint64_t* s, const std::string& action) {
@@ -287,13 +288,18 @@ void GroundModel::Impl::eval_effect(std::uint32_t node, const std::uint64_t* s, 
           dm.resize(c0 * stride);
           continue;
         }
+        // the products, after the child's entries (room made once: no reallocation inside)
+        const std::size_t products = (c0 - base) * (c1 - c0);
+        dp.reserve(c1 + products);
+        dc.reserve(c1 + products);
+        std::size_t off = dm.size();
+        dm.resize(off + products * stride);
         for (std::size_t i = base; i < c0; ++i) {
           for (std::size_t j = c0; j < c1; ++j) {
             dp.push_back(detail::q_mul(dp[i], dp[j], action));
             dc.push_back(dc[i] + dc[j]);
-            const std::size_t off = dm.size();
-            dm.resize(off + stride);
             for (std::size_t w = 0; w < stride; ++w) dm[off + w] = dm[i * stride + w] | dm[j * stride + w];
+            off += stride;
           }
         }
         const std::size_t c2 = dp.size();
