@@ -82,7 +82,7 @@ def main(argv=None):
     scene, scene_name, scen = default_scene()
     sonar = core.SonarModel()
     path = lawnmower(scene)
-    poses = core.survey_poses(path, speed=1.0, ping_rate=sonar.ping_rate_hz, pitch=math.radians(20))
+    poses = core.survey_poses(path, speed_mps=1.0, ping_rate_hz=sonar.ping_rate_hz, pitch_rad=math.radians(20))
     if args.quick:
         poses = poses[: min(len(poses), 300)]
     cores = os.cpu_count() or 1

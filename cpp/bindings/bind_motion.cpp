@@ -1,7 +1,7 @@
-// Bindings of riskplan::motion: RefineOptions / TimingOptions (kwargs), HelixSpec, ActionSpec,
-// Refiner (refine_plan releases the GIL), PlanResult / ActionReport, Trajectory (arrays are
-// read-only NumPy views of the C++ buffers, kept alive by the trajectory; JSON save/load).
-#include <pybind11/numpy.h>
+// Bindings of riskplan::motion into riskplan._core.motion: RefineOptions / TimingOptions (kwargs),
+// HelixSpec, ActionSpec, Refiner (refine_plan releases the GIL), RefinedPlan / RefinedAction (C++
+// PlanResult / ActionReport), Trajectory (arrays are read-only NumPy views of the C++ buffers, kept
+// alive by the trajectory; JSON save/load).
 #include <pybind11/stl.h>
 
 #include <array>
@@ -14,18 +14,12 @@
 #include "riskplan/motion/timing.hpp"
 #include "riskplan/motion/trajectory.hpp"
 
-namespace py = pybind11;
-using namespace py::literals;
+using namespace pybind11::literals;
 
 namespace riskplan::bindings {
 namespace {
 
 using namespace riskplan::motion;
-using Vec3 = std::array<double, 3>;
-using InArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-Vec3 arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-Eigen::Vector3d vec(const Vec3& a) { return {a[0], a[1], a[2]}; }
 
 Eigen::Map<const Points> points_in(const InArray& a, const char* what) {
   if (a.ndim() != 2 || a.shape(1) != 3)
@@ -33,25 +27,11 @@ Eigen::Map<const Points> points_in(const InArray& a, const char* what) {
   return {a.data(), a.shape(0), 3};
 }
 
-/// A read-only NumPy view of `data` owned by the Python object `owner`.
-template <typename T>
-py::array view(std::vector<py::ssize_t> shape, const T* data, py::handle owner) {
-  std::vector<py::ssize_t> strides(shape.size());
-  py::ssize_t s = sizeof(T);
-  for (std::size_t i = shape.size(); i-- > 0;) {
-    strides[i] = s;
-    s *= shape[i];
-  }
-  py::array a(py::dtype::of<T>(), shape, strides, data, owner);
-  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return a;
+py::array_t<double> points_view(const Points& p, py::handle owner) {
+  return readonly_view<double>({static_cast<py::ssize_t>(p.rows()), 3}, p.data(), owner);
 }
 
-py::array points_view(const Points& p, py::handle owner) {
-  return view<double>({static_cast<py::ssize_t>(p.rows()), 3}, p.data(), owner);
-}
-
-py::array path_array(const std::vector<Eigen::Vector3d>& path) {
+py::array_t<double> path_array(const std::vector<Eigen::Vector3d>& path) {
   py::array_t<double> a({static_cast<py::ssize_t>(path.size()), static_cast<py::ssize_t>(3)});
   auto m = a.mutable_unchecked<2>();
   for (std::size_t i = 0; i < path.size(); ++i)
@@ -69,36 +49,53 @@ void apply_kwargs(py::object obj, const py::kwargs& kwargs, const char* type) {
   }
 }
 
-}  // namespace
+/// Options structs and HelixSpec take their fields as keyword arguments.
+template <typename T>
+T from_kwargs(const py::kwargs& kwargs, const char* type) {
+  py::object o = py::cast(T{});
+  apply_kwargs(o, kwargs, type);
+  return o.cast<T>();
+}
 
-void bind_motion(py::module_& m) {
+std::string xyz(const Eigen::Vector3d& v) { return "(" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + ")"; }
+
+void declare_classes(py::module_& m) {
   py::class_<TimingOptions>(m, "TimingOptions",
-                            "Speed law and limits of the time parameterization (m/s, m/s^2, m, Hz); see timing.hpp.")
-      .def(py::init([](py::kwargs kwargs) {
-        py::object o = py::cast(TimingOptions{});
-        apply_kwargs(o, kwargs, "TimingOptions");
-        return o.cast<TimingOptions>();
-      }))
-      .def_readwrite("max_speed_mps", &TimingOptions::max_speed_mps)
-      .def_readwrite("cruise_speed_mps", &TimingOptions::cruise_speed_mps)
-      .def_readwrite("slow_speed_mps", &TimingOptions::slow_speed_mps)
-      .def_readwrite("critical_clearance_m", &TimingOptions::critical_clearance_m)
-      .def_readwrite("free_clearance_m", &TimingOptions::free_clearance_m)
-      .def_readwrite("max_accel_mps2", &TimingOptions::max_accel_mps2)
-      .def_readwrite("corner_radius_m", &TimingOptions::corner_radius_m)
-      .def_readwrite("sample_rate_hz", &TimingOptions::sample_rate_hz)
-      .def_readwrite("profile_spacing_m", &TimingOptions::profile_spacing_m)
-      .def("validate", &TimingOptions::validate, "Raise ValueError naming a bad field.")
-      .def("clearance_speed", &TimingOptions::clearance_speed, "clearance_m"_a, "The clearance law v(c) (m/s).");
+                            "Speed law and limits of the time parameterization (m/s, m/s^2, m, Hz); see timing.hpp.");
+  py::class_<RefineOptions>(m, "RefineOptions", "How plans are refined (lengths m, times s); see refiner.hpp.");
+  py::class_<HelixSpec>(m, "HelixSpec", "A helical inspection path (see refiner.hpp for the closed form).");
+  py::class_<ActionSpec>(m, "ActionSpec", "One plan action to refine: a move, a helix inspection or a station inspection.");
+  py::class_<Trajectory>(m, "Trajectory", "A refined plan sampled at a fixed rate (DESIGN section 4); arrays are read-only views.");
+  py::class_<ActionReport>(m, "RefinedAction", "What refining one action gave (C++ ActionReport).");
+  py::class_<PlanResult>(m, "RefinedPlan",
+                         "One refined plan (C++ PlanResult): its actions' reports and (when ok) its trajectory.");
+  py::class_<Refiner>(m, "Refiner", "Refines plans on one occupancy map (FCL + OMPL); see refiner.hpp.");
+}
 
-  py::class_<RefineOptions>(m, "RefineOptions", "How plans are refined (lengths m, times s); see refiner.hpp.")
-      .def(py::init([](py::kwargs kwargs) {
-        py::object o = py::cast(RefineOptions{});
-        apply_kwargs(o, kwargs, "RefineOptions");
-        return o.cast<RefineOptions>();
-      }))
-      .def_readwrite("vehicle_radius_m", &RefineOptions::vehicle_radius_m)
-      .def_readwrite("margin_m", &RefineOptions::margin_m)
+void define_options(py::module_& m) {
+  registered<TimingOptions>(m, "TimingOptions")
+      .def(py::init([](py::kwargs kwargs) { return from_kwargs<TimingOptions>(kwargs, "TimingOptions"); }),
+           "The defaults, with the fields named as keyword arguments set (TypeError for an unknown name).")
+      .def_readwrite("max_speed_mps", &TimingOptions::max_speed_mps, "absolute speed limit (m/s)")
+      .def_readwrite("cruise_speed_mps", &TimingOptions::cruise_speed_mps, "clearance law: speed in open water (m/s)")
+      .def_readwrite("slow_speed_mps", &TimingOptions::slow_speed_mps, "clearance law: speed at the free-space limit (m/s)")
+      .def_readwrite("critical_clearance_m", &TimingOptions::critical_clearance_m, "clearance law: cruise from here on (m)")
+      .def_readwrite("free_clearance_m", &TimingOptions::free_clearance_m,
+                     "clearance law: the free-space limit, vehicle radius + margin (m)")
+      .def_readwrite("max_accel_mps2", &TimingOptions::max_accel_mps2, "tangential and lateral acceleration limit (m/s^2)")
+      .def_readwrite("corner_radius_m", &TimingOptions::corner_radius_m, "blend radius at corners (m; 0: stop at corners)")
+      .def_readwrite("sample_rate_hz", &TimingOptions::sample_rate_hz, "trajectory sample rate (Hz)")
+      .def_readwrite("profile_spacing_m", &TimingOptions::profile_spacing_m, "spacing of the speed-profile points (m)")
+      .def("validate", &TimingOptions::validate, "Raise ValueError naming a bad field.")
+      .def("clearance_speed", &TimingOptions::clearance_speed, "clearance_m"_a,
+           "The clearance law v(c) (m/s) at clearance_m (m).")
+      .def("__repr__", [](py::object self) { return fields_repr(self); });
+
+  registered<RefineOptions>(m, "RefineOptions")
+      .def(py::init([](py::kwargs kwargs) { return from_kwargs<RefineOptions>(kwargs, "RefineOptions"); }),
+           "The defaults, with the fields named as keyword arguments set (TypeError for an unknown name).")
+      .def_readwrite("vehicle_radius_m", &RefineOptions::vehicle_radius_m, "radius of the sphere bounding the vehicle (m)")
+      .def_readwrite("margin_m", &RefineOptions::margin_m, "safety margin added to the radius (m)")
       .def_property(
           "unknown_space", [](const RefineOptions& o) { return std::string(to_string(o.unknown_space)); },
           [](RefineOptions& o, const std::string& s) {
@@ -111,13 +108,15 @@ void bind_motion(py::module_& m) {
           "planner", [](const RefineOptions& o) { return std::string(to_string(o.planner)); },
           [](RefineOptions& o, const std::string& s) { o.planner = planner_kind(s); },
           "'rrt_connect' (default), 'rrt_star', 'informed_rrt_star' or 'bit_star'")
-      .def_readwrite("time_limit_s", &RefineOptions::time_limit_s)
-      .def_readwrite("max_iterations", &RefineOptions::max_iterations)
-      .def_readwrite("try_straight_line", &RefineOptions::try_straight_line)
-      .def_readwrite("simplify", &RefineOptions::simplify)
-      .def_readwrite("seed", &RefineOptions::seed)
-      .def_readwrite("max_clearance_m", &RefineOptions::max_clearance_m)
-      .def_readwrite("helix_max_expansion_m", &RefineOptions::helix_max_expansion_m)
+      .def_readwrite("time_limit_s", &RefineOptions::time_limit_s, "wall-clock budget of one move query (s)")
+      .def_readwrite("max_iterations", &RefineOptions::max_iterations, "iterations of the optimizing planners")
+      .def_readwrite("try_straight_line", &RefineOptions::try_straight_line,
+                     "take the straight segment when it is free (no OMPL query)")
+      .def_readwrite("simplify", &RefineOptions::simplify, "OMPL shortcutting and vertex reduction of planned paths")
+      .def_readwrite("seed", &RefineOptions::seed, "seed of the planning queries")
+      .def_readwrite("max_clearance_m", &RefineOptions::max_clearance_m, "clearance is capped here (m)")
+      .def_readwrite("helix_max_expansion_m", &RefineOptions::helix_max_expansion_m,
+                     "a helix that is not free is pushed outwards up to this much (m; 0: report it)")
       .def_property(
           "bounds",
           [](const RefineOptions& o) -> std::optional<std::array<double, 6>> {
@@ -132,116 +131,176 @@ void bind_motion(py::module_& m) {
               o.bounds.max = {(*b)[3], (*b)[4], (*b)[5]};
             }
           },
-          "planning region [xmin, ymin, zmin, xmax, ymax, zmax] or None (the map's known box)")
-      .def_readwrite("timing", &RefineOptions::timing)
-      .def_property_readonly("collision_radius_m", &RefineOptions::collision_radius_m)
-      .def("validate", &RefineOptions::validate, "Raise ValueError naming a bad field.");
+          "planning region [xmin, ymin, zmin, xmax, ymax, zmax] (m) or None (the map's known box)")
+      .def_readwrite("timing", &RefineOptions::timing, "speed law and limits (TimingOptions)")
+      .def_property_readonly("collision_radius_m", &RefineOptions::collision_radius_m, "vehicle_radius_m + margin_m")
+      .def("validate", &RefineOptions::validate, "Raise ValueError naming a bad field.")
+      .def("__repr__", [](py::object self) { return fields_repr(self); });
 
-  py::class_<HelixSpec> helix(m, "HelixSpec", "A helical inspection path (see refiner.hpp for the closed form).");
-  helix.def(py::init([](py::kwargs kwargs) {
-         py::object o = py::cast(HelixSpec{});
-         apply_kwargs(o, kwargs, "HelixSpec");
-         return o.cast<HelixSpec>();
-       }))
+  auto helix = registered<HelixSpec>(m, "HelixSpec");
+  helix.def(py::init([](py::kwargs kwargs) { return from_kwargs<HelixSpec>(kwargs, "HelixSpec"); }),
+            "The defaults, with the fields named as keyword arguments set (TypeError for an unknown name).")
       .def_property(
-          "center", [](const HelixSpec& h) { return arr(h.center); }, [](HelixSpec& h, const Vec3& v) { h.center = vec(v); }, "[x, y, z] (m)")
-      .def_readwrite("radius_m", &HelixSpec::radius_m)
-      .def_readwrite("turns", &HelixSpec::turns)
-      .def_readwrite("dz_m", &HelixSpec::dz_m)
-      .def_readwrite("points", &HelixSpec::points)
-      .def_readwrite("start_angle_rad", &HelixSpec::start_angle_rad)
-      .def_readwrite("speed_mps", &HelixSpec::speed_mps)
-      .def("validate", &HelixSpec::validate)
-      .def("point", [](const HelixSpec& h, double u) { return arr(h.point(u)); }, "u"_a)
+          "center", [](const HelixSpec& h) { return arr(h.center); }, [](HelixSpec& h, const Vec3& v) { h.center = vec(v); },
+          "[x, y, z] (m)")
+      .def_readwrite("radius_m", &HelixSpec::radius_m, "radius (m)")
+      .def_readwrite("turns", &HelixSpec::turns, "number of turns n")
+      .def_readwrite("dz_m", &HelixSpec::dz_m, "rise over the whole helix (m)")
+      .def_readwrite("points", &HelixSpec::points, "vertices, >= 2")
+      .def_readwrite("start_angle_rad", &HelixSpec::start_angle_rad, "angle of the first vertex (rad)")
+      .def_readwrite("speed_mps", &HelixSpec::speed_mps, "speed limit along the helix (m/s)")
+      .def("validate", &HelixSpec::validate, "Raise ValueError naming a bad field.")
+      .def("point", [](const HelixSpec& h, double u) { return arr(h.point(u)); }, "u"_a,
+           "The point (m) at parameter u in [0, 1].")
       .def("vertices", [](const HelixSpec& h) {
         const Points p = h.vertices();
         std::vector<Eigen::Vector3d> v;
         for (Eigen::Index i = 0; i < p.rows(); ++i) v.push_back(p.row(i).transpose());
         return path_array(v);
-      }, "The (points, 3) vertices.")
-      .def_property_readonly("length_m", &HelixSpec::length_m, "arc length of the exact helix (m)");
+      }, "The (points, 3) vertices (m).")
+      .def_property_readonly("length_m", &HelixSpec::length_m, "arc length of the exact helix (m)")
+      .def("__repr__", [](py::object self) { return fields_repr(self); });
+}
 
-  py::class_<ActionSpec>(m, "ActionSpec", "One plan action to refine: a move, a helix inspection or a station inspection.")
+void define_actions(py::module_& m) {
+  registered<ActionSpec>(m, "ActionSpec")
       .def_static("move", [](const std::string& name, const Vec3& from, const Vec3& to, double speed_mps) {
         return ActionSpec::move(name, vec(from), vec(to), speed_mps);
-      }, "name"_a, "from_"_a, "to"_a, "speed_mps"_a = 0.0)
-      .def_static("inspect_helix", &ActionSpec::inspect_helix, "name"_a, "helix"_a)
+      }, "name"_a, "from_"_a, "to"_a, "speed_mps"_a = 0.0,
+                  "A move named name from from_ (the previous action's end) to to (m), at most speed_mps (m/s; 0: "
+                  "no limit beyond the speed law).")
+      .def_static("inspect_helix", &ActionSpec::inspect_helix, "name"_a, "helix"_a,
+                  "A helical inspection; it starts and ends at the helix's first vertex.")
       .def_static("inspect_station", [](const std::string& name, const Vec3& position, double dwell_s) {
         return ActionSpec::inspect_station(name, vec(position), dwell_s);
-      }, "name"_a, "position"_a, "dwell_s"_a)
-      .def_property_readonly("kind", [](const ActionSpec& a) { return std::string(to_string(a.kind)); })
-      .def_readonly("name", &ActionSpec::name)
-      .def_property_readonly("start", [](const ActionSpec& a) { return arr(a.start()); })
-      .def_property_readonly("end", [](const ActionSpec& a) { return arr(a.end()); })
+      }, "name"_a, "position"_a, "dwell_s"_a, "A station inspection: hold at position (m) for dwell_s (s).")
+      .def_property_readonly("kind", [](const ActionSpec& a) { return std::string(to_string(a.kind)); },
+                             "'move', 'helix' or 'station'")
+      .def_readonly("name", &ActionSpec::name, "the plan's action (e.g. 'move-start-lg_tank')")
+      .def_property_readonly("start", [](const ActionSpec& a) { return arr(a.start()); }, "where the action starts (m)")
+      .def_property_readonly("end", [](const ActionSpec& a) { return arr(a.end()); }, "where the action ends (m)")
       .def("__repr__", [](const ActionSpec& a) { return "<ActionSpec " + std::string(to_string(a.kind)) + " " + a.name + ">"; });
 
-  py::class_<Trajectory>(m, "Trajectory", "A refined plan sampled at a fixed rate (DESIGN §4); arrays are read-only views.")
-      .def_readonly("plan_id", &Trajectory::plan_id)
-      .def_readonly("sample_rate_hz", &Trajectory::sample_rate_hz)
-      .def_property_readonly("t", [](py::object self) {
-        const auto& tr = self.cast<const Trajectory&>();
-        return view<double>({static_cast<py::ssize_t>(tr.t.size())}, tr.t.data(), self);
-      }, "(N,) s")
-      .def_property_readonly("position", [](py::object self) { return points_view(self.cast<const Trajectory&>().position, self); }, "(N, 3) m")
-      .def_property_readonly("velocity", [](py::object self) { return points_view(self.cast<const Trajectory&>().velocity, self); }, "(N, 3) m/s")
-      .def_property_readonly("heading", [](py::object self) {
-        const auto& tr = self.cast<const Trajectory&>();
-        return view<double>({static_cast<py::ssize_t>(tr.heading.size())}, tr.heading.data(), self);
-      }, "(N,) rad")
-      .def_property_readonly("action", [](py::object self) {
-        const auto& tr = self.cast<const Trajectory&>();
-        return view<std::int32_t>({static_cast<py::ssize_t>(tr.action.size())}, tr.action.data(), self);
-      }, "(N,) index into action_names")
-      .def_readonly("action_names", &Trajectory::action_names)
-      .def_readonly("length_m", &Trajectory::length_m)
-      .def_readonly("duration_s", &Trajectory::duration_s)
-      .def_readonly("min_clearance_m", &Trajectory::min_clearance_m)
-      .def("__len__", &Trajectory::size)
-      .def("to_json", &Trajectory::to_json, "The trajectory JSON's text (docs/formats.md).")
+  registered<ActionReport>(m, "RefinedAction")
+      .def_readonly("index", &ActionReport::index, "index of the action in the plan")
+      .def_readonly("name", &ActionReport::name, "the plan's action")
+      .def_property_readonly("kind", [](const ActionReport& r) { return std::string(to_string(r.kind)); },
+                             "'move', 'helix' or 'station'")
+      .def_readonly("ok", &ActionReport::ok, "whether it was refined")
+      .def_readonly("reason", &ActionReport::reason, "why it failed (empty when ok)")
+      .def_readonly("method", &ActionReport::method, "'straight', the planner's name, 'helix' or 'station'")
+      .def_readonly("planning_s", &ActionReport::planning_s, "time spent refining it (s)")
+      .def_readonly("path_length_m", &ActionReport::path_length_m, "length of its polyline path (m, before blending)")
+      .def_readonly("straight_length_m", &ActionReport::straight_length_m,
+                    "the straight-line lower bound (m; a helix's exact length plus the way back)")
+      .def_readonly("vertices", &ActionReport::vertices, "path vertices")
+      .def_readonly("hit_time_limit", &ActionReport::hit_time_limit, "the OMPL query stopped at time_limit_s (not reproducible)")
+      .def_readonly("helix_radius_m", &ActionReport::helix_radius_m, "helix: the radius flown (m)")
+      .def_property_readonly("path", [](const ActionReport& r) { return path_array(r.path); }, "(vertices, 3) polyline (m)")
+      .def("__repr__", [](const ActionReport& r) {
+        return "<RefinedAction " + std::to_string(r.index) + " " + r.name + " ok=" + boolean(r.ok) + " method=" +
+               quoted(r.method) + " path_length_m=" + num(r.path_length_m, 5) + " planning_s=" + num(r.planning_s, 3) + ">";
+      });
+}
+
+template <typename T>
+py::array_t<T> samples_view(py::object self, const std::vector<T>& v) {
+  return readonly_view<T>({static_cast<py::ssize_t>(v.size())}, v.data(), self);
+}
+
+void define_trajectory(py::module_& m) {
+  registered<Trajectory>(m, "Trajectory")
+      .def_readonly("plan_id", &Trajectory::plan_id, "the candidate plan (e.g. 'P1')")
+      .def_readonly("sample_rate_hz", &Trajectory::sample_rate_hz, "rate of the samples (Hz)")
+      .def_property_readonly("t", [](py::object self) { return samples_view(self, self.cast<const Trajectory&>().t); },
+                             "(N,) s, from 0, strictly increasing")
+      .def_property_readonly("position", [](py::object self) { return points_view(self.cast<const Trajectory&>().position, self); },
+                             "(N, 3) m, world frame, z up")
+      .def_property_readonly("velocity", [](py::object self) { return points_view(self.cast<const Trajectory&>().velocity, self); },
+                             "(N, 3) m/s")
+      .def_property_readonly("heading", [](py::object self) { return samples_view(self, self.cast<const Trajectory&>().heading); },
+                             "(N,) rad, yaw of the horizontal velocity")
+      .def_property_readonly("action", [](py::object self) { return samples_view(self, self.cast<const Trajectory&>().action); },
+                             "(N,) int32 index into action_names")
+      .def_readonly("action_names", &Trajectory::action_names, "the plan's actions")
+      .def_readonly("length_m", &Trajectory::length_m, "arc length of the blended path (m)")
+      .def_readonly("duration_s", &Trajectory::duration_s, "nominal duration, the last t (s)")
+      .def_readonly("min_clearance_m", &Trajectory::min_clearance_m, "smallest clearance along the path (m; NaN when unknown)")
+      .def("__len__", &Trajectory::size, "The number of samples.")
+      .def("to_json", &Trajectory::to_json, "The trajectory JSON's text (docs/formats.md); ValueError for an invalid one.")
       .def_static("from_json", &Trajectory::from_json, "text"_a, "file"_a = "trajectory JSON",
-                  "Read a trajectory JSON's text; ArtifactError (a ValueError) naming `file` and the key when it is not one.")
-      .def("save", &Trajectory::save, "path"_a, "Write the JSON atomically.")
+                  "Read a trajectory JSON's text; ArtifactError (a ValueError) naming file and the key when it is not one.")
+      .def("save", &Trajectory::save, "path"_a, "Write the JSON atomically; FileError (an OSError) on I/O errors.")
       .def_static("load", &Trajectory::load, "path"_a,
                   "Read a trajectory JSON file: ArtifactError (a ValueError) naming the file and the key when it is not "
-                  "one, FileError (an OSError) when it cannot be read.");
+                  "one, FileError (an OSError) when it cannot be read.")
+      .def("__repr__", [](const Trajectory& t) {
+        return "<Trajectory plan_id=" + quoted(t.plan_id) + " samples=" + std::to_string(t.size()) + " duration_s=" +
+               num(t.duration_s, 5) + " length_m=" + num(t.length_m, 5) + " min_clearance_m=" + num(t.min_clearance_m, 4) + ">";
+      });
 
-  py::class_<ActionReport>(m, "RefinedAction", "What refining one action gave (C++ riskplan::motion::ActionReport).")
-      .def_readonly("index", &ActionReport::index)
-      .def_readonly("name", &ActionReport::name)
-      .def_property_readonly("kind", [](const ActionReport& r) { return std::string(to_string(r.kind)); })
-      .def_readonly("ok", &ActionReport::ok)
-      .def_readonly("reason", &ActionReport::reason)
-      .def_readonly("method", &ActionReport::method)
-      .def_readonly("planning_s", &ActionReport::planning_s)
-      .def_readonly("path_length_m", &ActionReport::path_length_m)
-      .def_readonly("straight_length_m", &ActionReport::straight_length_m)
-      .def_readonly("vertices", &ActionReport::vertices)
-      .def_readonly("hit_time_limit", &ActionReport::hit_time_limit)
-      .def_readonly("helix_radius_m", &ActionReport::helix_radius_m)
-      .def_property_readonly("path", [](const ActionReport& r) { return path_array(r.path); }, "(vertices, 3) polyline (m)");
+  registered<PlanResult>(m, "RefinedPlan")
+      .def_readonly("plan_id", &PlanResult::plan_id, "the candidate plan")
+      .def_readonly("ok", &PlanResult::ok, "every action was refined")
+      .def_readonly("actions", &PlanResult::actions, "RefinedAction list")
+      .def_readonly("failed_action", &PlanResult::failed_action, "index of the first action not refined, or -1")
+      .def_readonly("reason", &PlanResult::reason, "its reason ('' when ok)")
+      .def_readonly("trajectory", &PlanResult::trajectory, "the Trajectory (empty unless ok)")
+      .def_readonly("blends_reduced", &PlanResult::blends_reduced, "corner blends whose radius had to shrink to stay free")
+      .def_readonly("refine_s", &PlanResult::refine_s, "wall time of the whole plan (s)")
+      .def_readonly("timing_s", &PlanResult::timing_s, "of which the time parameterization and its validation (s)")
+      .def("__repr__", [](const PlanResult& r) {
+        std::string out = "<RefinedPlan plan_id=" + quoted(r.plan_id) + " ok=" + boolean(r.ok) + " actions=" +
+                          std::to_string(r.actions.size());
+        if (r.ok) out += " samples=" + std::to_string(r.trajectory.size()) + " duration_s=" + num(r.trajectory.duration_s, 5) +
+                         " length_m=" + num(r.trajectory.length_m, 5);
+        else out += " failed_action=" + std::to_string(r.failed_action);
+        return out + " refine_s=" + num(r.refine_s, 3) + ">";
+      });
+}
 
-  py::class_<PlanResult>(m, "RefinedPlan", "One refined plan (C++ riskplan::motion::PlanResult): its actions' reports and (when ok) its trajectory.")
-      .def_readonly("plan_id", &PlanResult::plan_id)
-      .def_readonly("ok", &PlanResult::ok)
-      .def_readonly("actions", &PlanResult::actions)
-      .def_readonly("failed_action", &PlanResult::failed_action)
-      .def_readonly("reason", &PlanResult::reason)
-      .def_readonly("trajectory", &PlanResult::trajectory)
-      .def_readonly("blends_reduced", &PlanResult::blends_reduced)
-      .def_readonly("refine_s", &PlanResult::refine_s)
-      .def_readonly("timing_s", &PlanResult::timing_s);
+void define_refiner(py::module_& m) {
+  registered<Refiner>(m, "Refiner")
+      .def(py::init<const mapping::OccupancyMap&, const RefineOptions&>(), "map"_a,
+           py::arg_v("options", RefineOptions{}, "RefineOptions()"), py::call_guard<py::gil_scoped_release>(),
+           R"doc(Build the collision structures of a map (FCL's octree, a dense grid and its distance transform).
 
-  py::class_<Refiner>(m, "Refiner", "Refines plans on one occupancy map (FCL + OMPL); see refiner.hpp.")
-      .def(py::init<const mapping::OccupancyMap&, const RefineOptions&>(), "map"_a, "options"_a = RefineOptions{},
-           py::call_guard<py::gil_scoped_release>())
-      .def_property_readonly("options", &Refiner::options)
+Parameters
+----------
+map : OccupancyMap
+    The map (copied).
+options : RefineOptions
+    Vehicle, unknown space, planner, region and speed law.
+
+Raises
+------
+ValueError
+    For bad options or an empty map.)doc")
+      .def_property_readonly("options", &Refiner::options, "the RefineOptions (a copy)")
       .def_property_readonly("setup_s", &Refiner::setup_s, "time the constructor took (s)")
       .def_property_readonly("bounds", [](const Refiner& r) {
         const auto b = r.bounds();
         return std::array<double, 6>{b.min.x(), b.min.y(), b.min.z(), b.max.x(), b.max.y(), b.max.z()};
-      })
+      }, "the planning region [xmin, ymin, zmin, xmax, ymax, zmax] (m)")
       .def("refine_plan", &Refiner::refine_plan, "plan_id"_a, "actions"_a, py::call_guard<py::gil_scoped_release>(),
-           "Refine the actions in order; a failed action stops the plan (RefinedPlan.ok False with the reason).")
+           R"doc(Refine a plan's actions in order into one trajectory.
+
+Parameters
+----------
+plan_id : str
+    The candidate plan (e.g. 'P1').
+actions : list of ActionSpec
+    Each move starts where the previous action ended.
+
+Returns
+-------
+RefinedPlan
+    A failed action stops the plan (ok False with its index and reason); no exception.
+
+Raises
+------
+ValueError
+    For malformed actions (a move that does not start where the previous action ended, a bad helix).)doc")
       .def("is_free", [](const Refiner& r, const InArray& p) {
         const auto pts = points_in(p, "is_free");
         std::vector<bool> f;
@@ -252,7 +311,7 @@ void bind_motion(py::module_& m) {
         py::array_t<bool> out(static_cast<py::ssize_t>(f.size()));
         for (std::size_t i = 0; i < f.size(); ++i) out.mutable_at(static_cast<py::ssize_t>(i)) = f[i];
         return out;
-      }, "points"_a, "Whether the vehicle sphere at each point is free.")
+      }, "points"_a, "Whether the vehicle sphere at each point (points (N, 3), m) is free: (N,) bool.")
       .def("clearance", [](const Refiner& r, const InArray& p) {
         const auto pts = points_in(p, "clearance");
         std::vector<double> c;
@@ -260,10 +319,30 @@ void bind_motion(py::module_& m) {
           py::gil_scoped_release release;
           c = r.clearance(pts);
         }
-        return py::array_t<double>(static_cast<py::ssize_t>(c.size()), c.data());
-      }, "points"_a, "Clearance c(p) (m; NaN outside the region).")
-      .def("segment_free", [](const Refiner& r, const Vec3& a, const Vec3& b) { return r.segment_free(vec(a), vec(b)); }, "a"_a, "b"_a)
-      .def("why_blocked", [](const Refiner& r, const Vec3& p) { return r.why_blocked(vec(p)); }, "p"_a);
+        return adopt(std::move(c));
+      }, "points"_a, "Clearance c(p) (N,) (m; NaN outside the region) at each point (points (N, 3), m).")
+      .def("segment_free", [](const Refiner& r, const Vec3& a, const Vec3& b) { return r.segment_free(vec(a), vec(b)); },
+           "a"_a, "b"_a, "Whether the vehicle sphere moving straight from a to b (m) stays free.")
+      .def("why_blocked", [](const Refiner& r, const Vec3& p) { return r.why_blocked(vec(p)); }, "p"_a,
+           "Why the position p (m) is not free ('' when it is): which obstacle (occupied / unknown / outside).")
+      .def("__repr__", [](const Refiner& r) {
+        const auto b = r.bounds();
+        return "<Refiner planner=" + quoted(to_string(r.options().planner)) + " collision_radius_m=" +
+               num(r.options().collision_radius_m()) + " bounds=[" + num(b.min.x()) + ", " + num(b.min.y()) + ", " +
+               num(b.min.z()) + ", " + num(b.max.x()) + ", " + num(b.max.y()) + ", " + num(b.max.z()) + "] setup_s=" +
+               num(r.setup_s(), 3) + ">";
+      });
+}
+
+}  // namespace
+
+void declare_motion(py::module_& m) { declare_classes(m); }
+
+void define_motion(py::module_& m) {
+  define_options(m);
+  define_actions(m);
+  define_trajectory(m);
+  define_refiner(m);
 }
 
 }  // namespace riskplan::bindings

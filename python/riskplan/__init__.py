@@ -4,6 +4,22 @@ The planning core reads PPDDL, grounds it (with relevance analysis), and solves 
 Koenig–Simmons exponential utility with risk parameter ``gamma`` in (0, 1]; a sweep over many
 ``gamma`` gives the distinct candidate plans, from risk-neutral (``gamma = 1``) to risk-averse.
 
+The C++ core is the extension ``riskplan._core``, one submodule per C++ module; the public
+modules below re-export them (their classes, functions, enums and exceptions, documented and
+typed in the shipped stubs):
+
+- ``riskplan.mdp``: explicit MDPs, the risk-sensitive solvers, heuristic search's options and
+  results, ``StateLimitExceeded`` and ``SearchBudgetExceeded``;
+- ``riskplan.ppddl``: reading PPDDL (``ParseError``), grounding (``GroundingBudgetExceeded``) and
+  the ``Planner`` (solve one gamma, sweep many);
+- ``riskplan.mapping``: the true scene, the sonar and surveys, the OctoMap occupancy map, the
+  roadmap and PPDDL model generation (``MeshError``, ``FileError``, ``ArtifactError``, ...);
+- ``riskplan.motion``: refinement of plans into trajectories (``Refiner``, ``Trajectory``).
+
+The pipeline on top of them: ``riskplan.planning`` (``load``, ``solve``, ``sweep``, re-exported
+here), ``riskplan.model`` (map and model from a scenario), ``riskplan.refine``,
+``riskplan.scenario`` and the command line ``riskplan.cli``.
+
 >>> import riskplan
 >>> problem = riskplan.load(["domain.pddl", "problem.pddl"])      # doctest: +SKIP
 >>> riskplan.solve(problem, gamma=0.8).plan                        # doctest: +SKIP
@@ -11,7 +27,9 @@ Koenig–Simmons exponential utility with risk parameter ``gamma`` in (0, 1]; a 
 ...     print(c.id, c.expected_cost, " -> ".join(c.plan))
 """
 
-from riskplan._core import GroundingBudgetExceeded, ParseError, SearchBudgetExceeded, StateLimitExceeded
+from riskplan import mapping, mdp, motion, ppddl
+from riskplan.mdp import SearchBudgetExceeded, StateLimitExceeded
+from riskplan.ppddl import GroundingBudgetExceeded, ParseError
 from riskplan.planning import (
     Candidate,
     Estimate,
@@ -34,6 +52,10 @@ __all__ = [
     "StateLimitExceeded",
     "Sweep",
     "load",
+    "mapping",
+    "mdp",
+    "motion",
+    "ppddl",
     "solve",
     "sweep",
 ]

@@ -17,7 +17,7 @@ def scene():
     for x in (-2.0, 2.0):
         for y in (-2.0, 2.0):
             s.add_cylinder((20 + x, y, -4), 1.0, 8.0, object="quad_tank")
-    s.add_box((30, 15, -5), (4, 3, 3), yaw=0.4, object="platform")
+    s.add_box((30, 15, -5), (4, 3, 3), yaw_rad=0.4, object="platform")
     s.add_sphere((10, -12, -6), 2.0)
     s.add_capsule((35, -10, -7), (45, -5, -7), 1.5, object="pipe")
     s.add_seafloor(-8)
@@ -27,7 +27,7 @@ def scene():
 @pytest.fixture()
 def poses():
     path = np.array([[0.0, -12, -2], [40, -12, -2], [40, 12, -2]])
-    return core.survey_poses(path, speed=2.0, ping_rate=2.0, pitch=math.radians(15))
+    return core.survey_poses(path, speed_mps=2.0, ping_rate_hz=2.0, pitch_rad=math.radians(15))
 
 
 def test_scene_raycast_and_distance(scene):
@@ -131,7 +131,7 @@ def test_survey_releases_the_gil(scene):
 
 def test_occupancy_map_roundtrip_and_queries(scene, poses, tmp_path):
     scan = core.sonar_survey(scene, core.SonarModel(beams=128), poses, seed=2)
-    m = core.OccupancyMap(resolution=0.5)
+    m = core.OccupancyMap(resolution_m=0.5)
     assert m.resolution == 0.5 and m.num_occupied == 0
     m.insert_scan(scan)
     assert m.num_occupied > 100 and m.num_free > m.num_occupied
@@ -144,7 +144,7 @@ def test_occupancy_map_roundtrip_and_queries(scene, poses, tmp_path):
     states = m.state(np.vstack([centers[:1], fc[:1], [[500.0, 500, 500]]]))
     assert states.tolist() == [int(core.VoxelState.occupied), int(core.VoxelState.free), int(core.VoxelState.unknown)]
     assert np.isnan(m.probability([[500.0, 500, 500]])[0])
-    c = m.clearance(np.vstack([centers[:1], [[1000.0, 0, 0]]]), max_distance=4.0)
+    c = m.clearance(np.vstack([centers[:1], [[1000.0, 0, 0]]]), max_distance_m=4.0)
     assert c[0] == 0.0 and np.isnan(c[1])
     c = m.clearance([[10.0, -12, -2]], 4.0, bounds=((0, -20, -9), (45, 20, 0)))
     assert 0.0 < c[0] <= 4.0
@@ -160,7 +160,7 @@ def test_occupancy_map_roundtrip_and_queries(scene, poses, tmp_path):
         np.testing.assert_array_equal(back.state(centers), m.state(centers))
     # The point-cloud entry point with OctoMap's max-range rule.
     p = core.OccupancyMap(0.5)
-    p.insert_ping((0.25, 0.25, 0.25), np.array([[10.25, 0.25, 0.25], [0.25, 10.25, 0.25]]), max_range=5.0)
+    p.insert_ping((0.25, 0.25, 0.25), np.array([[10.25, 0.25, 0.25], [0.25, 10.25, 0.25]]), max_range_m=5.0)
     assert p.num_occupied == 0 and p.num_free > 0
 
 
@@ -177,8 +177,8 @@ def test_map_errors(tmp_path):
     with pytest.raises(OSError):
         m.save(str(tmp_path / "no" / "dir" / "map.bt"))
     with pytest.raises(ValueError):
-        core.OccupancyMap(resolution=0.0)
+        core.OccupancyMap(resolution_m=0.0)
     with pytest.raises(ValueError, match=r"points: expected an \(N, 3\) array"):
         m.probability(np.zeros((4, 2)))
     with pytest.raises(ValueError):
-        m.clearance([[0.0, 0, 0]], max_distance=-1.0)
+        m.clearance([[0.0, 0, 0]], max_distance_m=-1.0)
