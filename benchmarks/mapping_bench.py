@@ -39,7 +39,7 @@ def default_scene():
     except Exception as e:  # the scenario layer is developed separately; the bench must still run
         print(f"mapping_bench: default scenario unavailable ({type(e).__name__}: {e}); using a built-in field",
               file=sys.stderr)
-    s = core.Scene()
+    s = core.mapping.Scene()
     for x in (-1.8, 1.8):
         for y in (-1.8, 1.8):
             s.add_cylinder((20 + x, y, -15), 1.3, 10.0, object="quad_tank")
@@ -80,9 +80,9 @@ def main(argv=None):
     args = ap.parse_args(argv)
     repeats = 2 if args.quick else 5
     scene, scene_name, scen = default_scene()
-    sonar = core.SonarModel()
+    sonar = core.mapping.SonarModel()
     path = lawnmower(scene)
-    poses = core.survey_poses(path, speed_mps=1.0, ping_rate_hz=sonar.ping_rate_hz, pitch_rad=math.radians(20))
+    poses = core.mapping.survey_poses(path, speed_mps=1.0, ping_rate_hz=sonar.ping_rate_hz, pitch_rad=math.radians(20))
     if args.quick:
         poses = poses[: min(len(poses), 300)]
     cores = os.cpu_count() or 1
@@ -90,10 +90,10 @@ def main(argv=None):
            "cores": cores}
 
     # Sonar ray casting.
-    scan = core.sonar_survey(scene, sonar, poses, seed=1, threads=1)
+    scan = core.mapping.sonar_survey(scene, sonar, poses, seed=1, threads=1)
     rays = scan.rays
-    t1 = best(lambda: core.sonar_survey(scene, sonar, poses, seed=1, threads=1), repeats)
-    tn = best(lambda: core.sonar_survey(scene, sonar, poses, seed=1, threads=0), repeats)
+    t1 = best(lambda: core.mapping.sonar_survey(scene, sonar, poses, seed=1, threads=1), repeats)
+    tn = best(lambda: core.mapping.sonar_survey(scene, sonar, poses, seed=1, threads=0), repeats)
     out["survey"] = {"rays": int(rays), "rays_per_s_1_thread": rays / t1, "rays_per_s_all_cores": rays / tn,
                      "speedup": t1 / tn, "hit_fraction": float(scan.hit.mean())}
 
@@ -119,7 +119,7 @@ def main(argv=None):
         map_poses = model.survey_poses(scen)
         if args.quick:
             map_poses = map_poses[: min(len(map_poses), 300)]
-        map_scan = core.sonar_survey(scene, model.sonar_model(scen), map_poses, seed=scen.sonar.seed)
+        map_scan = core.mapping.sonar_survey(scene, model.sonar_model(scen), map_poses, seed=scen.sonar.seed)
         resolution = scen.map.resolution_m
 
         def configure(m):
@@ -127,7 +127,7 @@ def main(argv=None):
             m.bounds = model.map_bounds(scen, scene)
 
     def ours(threads):
-        m = core.OccupancyMap(resolution)
+        m = core.mapping.OccupancyMap(resolution)
         if configure:
             configure(m)
         m.insert_scan(map_scan, threads=threads)
@@ -138,7 +138,7 @@ def main(argv=None):
     for _ in range(repeats):
         t_1.append(best(lambda: ours(1), 1))
         t_n.append(best(lambda: ours(0), 1))
-        t_raw.append(core.octomap_insert_baseline_s(map_scan, resolution))
+        t_raw.append(core.mapping.octomap_insert_baseline_s(map_scan, resolution))
     ours_1, ours_n, raw_s = min(t_1), min(t_n), min(t_raw)
     m = ours(0)
     out["insert"] = {"survey": "scenario" if scen is not None else "lawnmower", "pings": int(map_scan.num_pings),
@@ -147,7 +147,7 @@ def main(argv=None):
                      "ms_per_ping": 1e3 * ours_n / map_scan.num_pings,
                      "occupied_voxels": m.num_occupied, "free_voxels": m.num_free}
 
-    q = core.map_quality(m, scene, map_scan)
+    q = core.mapping.map_quality(m, scene, map_scan)
     out["quality"] = {"precision": q.precision, "recall": q.recall, "occupied_voxels_full_res": q.occupied_voxels,
                       "visible_voxels": q.visible_voxels}
 

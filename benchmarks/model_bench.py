@@ -55,7 +55,7 @@ def bench_one(label, scenario_path, work, repeats, sweep=False):
     from_map_s, out = best(from_map, repeats)
     end_to_end_s, _ = best(lambda: model.build_model(scenario.load(scenario_path), None, os.path.join(work, label + "_e2e")),
                            1 if repeats <= 2 else 2)
-    rm = _core.Roadmap.load(out["roadmap"])
+    rm = _core.mapping.Roadmap.load(out["roadmap"])
     probs = sorted(e.collision_probability for e in rm.edges)
     res = {
         "scenario": str(scenario_path),

@@ -83,7 +83,7 @@ def main(argv=None):
                            dead_ends=sw.dead_ends, dead_end_penalty=sw.dead_end_penalty)
     plans = [(c.id, refine.plan_actions(s, roadmap, list(c.plan))) for c in sweep.candidates]
     options = refine.refine_options(s)
-    setup_wall, setup_cpu, refiner = timed(lambda: _core.Refiner(occupancy, options), max(1, repeats // 3))
+    setup_wall, setup_cpu, refiner = timed(lambda: _core.motion.Refiner(occupancy, options), max(1, repeats // 3))
     out = {"scenario": s.name, "candidates": len(plans), "repeats": repeats,
            "setup": {"wall_s": setup_wall, "cpu_s": setup_cpu}, "plans": {}}
     total_wall = total_cpu = 0.0
@@ -99,7 +99,7 @@ def main(argv=None):
         o = refine.refine_options(s)
         o.try_straight_line = False
         o.planner = name
-        r = _core.Refiner(occupancy, o)
+        r = _core.motion.Refiner(occupancy, o)
         entry = {}
         for pid, actions in plans:
             wall, cpu, res = timed(lambda: r.refine_plan(pid, actions), 1)

@@ -190,11 +190,11 @@ def bench_corpus(data: pathlib.Path, time_limit_s: float, rollouts: int = 1000, 
                                    "policy": e.policy}
             if not r.feasible or not r.certified:
                 row["reason"] = r.message
-        except _core.ParseError as e:
+        except _core.ppddl.ParseError as e:
             row.update(status="rejected (invalid file)", reason=str(e))
-        except (_core.SearchBudgetExceeded, _core.GroundingBudgetExceeded) as e:
+        except (_core.mdp.SearchBudgetExceeded, _core.ppddl.GroundingBudgetExceeded) as e:
             row.update(status="over budget", reason=str(e))
-        except _core.StateLimitExceeded as e:
+        except _core.mdp.StateLimitExceeded as e:
             # ModelTooLarge (a StateLimitExceeded) carries the budget the explicit build ran out of.
             status = ("over budget" if e.stopped_by == "time_limit" else
                       "over memory budget" if e.stopped_by == "memory_limit" else "over state limit")
@@ -279,22 +279,22 @@ def bench_throughput(models: list, repeats: int) -> list:
         # on it. Its one-off cost (the constructor, and the first solve's building of the penalty
         # mode beyond a steady solve) is reported beside it.
         c0 = time.process_time()
-        pm = _core.PreparedMdp(m)
-        o1 = _core.SolveOptions()
+        pm = _core.mdp.PreparedMdp(m)
+        o1 = _core.mdp.SolveOptions()
         o1.epsilon = 1e-6
         o1.find_min_gamma = False
-        _core.solve_mdp(pm, o1)
+        _core.mdp.solve_mdp(pm, o1)
         first_s = time.process_time() - c0
         for gamma in (1.0, 0.9):
-            o = _core.SolveOptions()
+            o = _core.mdp.SolveOptions()
             o.gamma = gamma
             o.epsilon = 1e-6
             o.find_min_gamma = False
             if gamma < 1.0:
                 o.time_limit_s = THROUGHPUT_TIME_LIMIT_S
-            t, r = _cpu_best_of(lambda: _core.solve_mdp(m, o), repeats)
-            tp, rp = _cpu_best_of(lambda: _core.solve_mdp(pm, o), repeats)
-            timed_out = _core.StopReason.time_limit in (r.stopped_by, rp.stopped_by)  # stopped by the time limit
+            t, r = _cpu_best_of(lambda: _core.mdp.solve_mdp(m, o), repeats)
+            tp, rp = _cpu_best_of(lambda: _core.mdp.solve_mdp(pm, o), repeats)
+            timed_out = _core.mdp.StopReason.time_limit in (r.stopped_by, rp.stopped_by)  # stopped by the time limit
             if not timed_out and (rp.value_at_initial != r.value_at_initial or list(rp.policy) != list(r.policy)):
                 raise RuntimeError(f"{folder}/{pname}: the prepared solve differs from the plain one at gamma {gamma}")
             rows.append({
@@ -346,9 +346,9 @@ def bench_storm(models: list, repeats: int) -> Optional[list]:
                 env = stormpy.environments.sound()
                 t_sound, res_s = _cpu_best_of(lambda: stormpy.model_checking(model, prop, environment=env), repeats)
                 sound_value = res_s.at(s0) if hasattr(res_s, "at") else res_s.get_value(s0)
-            o = _core.SolveOptions()
+            o = _core.mdp.SolveOptions()
             o.epsilon = 1e-6
-            t_ours, r = _cpu_best_of(lambda: _core.solve_mdp(m, o), repeats)
+            t_ours, r = _cpu_best_of(lambda: _core.mdp.solve_mdp(m, o), repeats)
             rows.append({
                 "model": f"{folder}/{pname}",
                 "states": m.num_states,

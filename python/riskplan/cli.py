@@ -368,9 +368,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         return {"solve": _cmd_solve, "sweep": _cmd_sweep, "ground": _cmd_ground, "bench": _cmd_bench,
                 "map": _cmd_map, "model": _cmd_model, "refine": _cmd_refine}[args.command](args)
-    except _core.ParseError as e:
+    except _core.ppddl.ParseError as e:
         print(str(e), file=sys.stderr)
-    except (ValueError, _core.StateLimitExceeded, OSError, RuntimeError) as e:
+    except (ValueError, _core.mdp.StateLimitExceeded, OSError, RuntimeError) as e:
         print(f"riskplan: error: {e}", file=sys.stderr)
     except KeyboardInterrupt:  # Ctrl-C; a running search stops at its next progress report
         print("riskplan: interrupted", file=sys.stderr)

@@ -79,9 +79,9 @@ def stderr_progress(message: str) -> None:
     print(f"riskplan: {message}", file=sys.stderr, flush=True)
 
 
-def sonar_model(s: "_scenario.Scenario") -> "_core.SonarModel":
-    """The scenario's sonar as a ``riskplan._core.SonarModel`` (every field from ``sonar``)."""
-    return fill(_core.SonarModel(), [s.sonar])
+def sonar_model(s: "_scenario.Scenario") -> "_core.mapping.SonarModel":
+    """The scenario's sonar as a ``riskplan._core.mapping.SonarModel`` (every field from ``sonar``)."""
+    return fill(_core.mapping.SonarModel(), [s.sonar])
 
 
 def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
@@ -93,7 +93,7 @@ def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
     for i, sv in enumerate(s.survey_parts()):
         path = np.asarray(s.survey_points(i), dtype=float)
         pitch = math.radians(s.sonar.mount.pitch_deg if sv.pitch_deg is None else sv.pitch_deg)
-        parts.append(np.array(_core.survey_poses(path, sv.speed_mps, s.sonar.ping_rate_hz, pitch), dtype=float).reshape(-1, 5))
+        parts.append(np.array(_core.mapping.survey_poses(path, sv.speed_mps, s.sonar.ping_rate_hz, pitch), dtype=float).reshape(-1, 5))
     poses = np.concatenate(parts, axis=0)
     off = s.sonar.mount.offset
     cy, sy = np.cos(poses[:, 3]), np.sin(poses[:, 3])
@@ -103,13 +103,13 @@ def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
     return np.ascontiguousarray(poses)
 
 
-def sensor_model(s: "_scenario.Scenario") -> "_core.SensorModel":
+def sensor_model(s: "_scenario.Scenario") -> "_core.mapping.SensorModel":
     """The scenario's OctoMap sensor model (``map.prob_hit``, ``prob_miss``, ``clamp_min``,
     ``clamp_max``, ``occupancy_threshold``)."""
-    return fill(_core.SensorModel(), [s.map])
+    return fill(_core.mapping.SensorModel(), [s.map])
 
 
-def map_bounds(s: "_scenario.Scenario", scene: Optional["_core.Scene"] = None) -> Tuple[Tuple[float, ...], Tuple[float, ...]]:
+def map_bounds(s: "_scenario.Scenario", scene: Optional["_core.mapping.Scene"] = None) -> Tuple[Tuple[float, ...], Tuple[float, ...]]:
     """The mapped volume (min, max): ``map.bounds``, or when it is null the bounding box of the
     scene's objects and the mission's points grown by ``MAP_BOUNDS_MARGIN_M`` horizontally, from
     1 m below the seafloor (the seafloor's voxels and its noisy returns) to the surface."""
@@ -128,13 +128,13 @@ def map_bounds(s: "_scenario.Scenario", scene: Optional["_core.Scene"] = None) -
             (float(hi[0]) + m, float(hi[1]) + m, 0.0))
 
 
-def _configure(occupancy: "_core.OccupancyMap", s: "_scenario.Scenario", scene=None) -> None:
+def _configure(occupancy: "_core.mapping.OccupancyMap", s: "_scenario.Scenario", scene=None) -> None:
     occupancy.sensor_model = sensor_model(s)
     occupancy.bounds = map_bounds(s, scene)
 
 
 def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: Progress = None,
-              quality: bool = True, threads: int = 0) -> Tuple["_core.OccupancyMap", dict]:
+              quality: bool = True, threads: int = 0) -> Tuple["_core.mapping.OccupancyMap", dict]:
     """Survey the scenario's true scene with its sonar and insert every ping into an octree.
 
     Parameters
@@ -165,11 +165,11 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     poses = survey_poses(s)
     _say(progress, f"sonar survey: {len(poses)} pings x {s.sonar.beams} beams x {s.sonar.elevation_rays} rays")
     t0 = time.perf_counter()
-    scan = _core.sonar_survey(scene, sonar_model(s), poses, seed, threads)
+    scan = _core.mapping.sonar_survey(scene, sonar_model(s), poses, seed, threads)
     survey_s = time.perf_counter() - t0
     _say(progress, f"inserting {scan.num_pings} pings into the octree (resolution {s.map.resolution_m:g} m)")
     t0 = time.perf_counter()
-    occupancy = _core.OccupancyMap(s.map.resolution_m)
+    occupancy = _core.mapping.OccupancyMap(s.map.resolution_m)
     _configure(occupancy, s, scene)
     occupancy.insert_scan(scan)
     insert_s = time.perf_counter() - t0
@@ -178,7 +178,7 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     if quality:
         _say(progress, "map quality against the true scene")
         t0 = time.perf_counter()
-        q = _core.map_quality(occupancy, scene, scan, threads)
+        q = _core.mapping.map_quality(occupancy, scene, scan, threads)
         quality_s = time.perf_counter() - t0
         precision, recall = q.precision, q.recall
     stats = {
@@ -196,11 +196,11 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     return occupancy, stats
 
 
-def load_map(path: Union[str, os.PathLike]) -> "_core.OccupancyMap":
+def load_map(path: Union[str, os.PathLike]) -> "_core.mapping.OccupancyMap":
     """Read a ``.bt`` or ``.ot`` map (``.bt`` keeps only free/occupied: every observed voxel is at
     a clamping bound, so the roadmap's map risk comes from unknown voxels alone; ``.ot`` keeps the
     occupancy probabilities)."""
-    return _core.OccupancyMap.load(os.fspath(path))
+    return _core.mapping.OccupancyMap.load(os.fspath(path))
 
 
 def inspection_duration_s(target: "_scenario.Target") -> float:
@@ -214,12 +214,12 @@ def inspection_duration_s(target: "_scenario.Target") -> float:
     return float(p.dwell_s)
 
 
-def mission_spec(s: "_scenario.Scenario") -> "_core.MissionSpec":
-    """The scenario's fixed waypoints as a ``riskplan._core.MissionSpec``."""
-    targets = [_core.InspectionSpec(t.name, tuple(t.pattern.waypoints()[0]), t.required, inspection_duration_s(t))
+def mission_spec(s: "_scenario.Scenario") -> "_core.mapping.MissionSpec":
+    """The scenario's fixed waypoints as a ``riskplan._core.mapping.MissionSpec``."""
+    targets = [_core.mapping.InspectionSpec(t.name, tuple(t.pattern.waypoints()[0]), t.required, inspection_duration_s(t))
                for t in s.mission.targets]
-    critical = [_core.NamedWaypoint(w.name, tuple(w.position)) for w in s.roadmap.critical_waypoints]
-    return _core.MissionSpec(tuple(s.mission.start.position), tuple(s.mission.goal), targets, critical)
+    critical = [_core.mapping.NamedWaypoint(w.name, tuple(w.position)) for w in s.roadmap.critical_waypoints]
+    return _core.mapping.MissionSpec(tuple(s.mission.start.position), tuple(s.mission.goal), targets, critical)
 
 
 #: RoadmapOptions fields whose C++ default stands: no margin beyond the vehicle's radius (the
@@ -232,22 +232,22 @@ ROADMAP_LIBRARY = ("margin_m", "find_critical", "critical_grid_m", "critical_sup
 MODEL_LIBRARY = ("cost_denominator", "probability_denominator", "optional_inspections")
 
 
-def roadmap_options(s: "_scenario.Scenario", threads: int = 0) -> "_core.RoadmapOptions":
-    """The scenario's roadmap settings as ``riskplan._core.RoadmapOptions``: from ``roadmap``,
+def roadmap_options(s: "_scenario.Scenario", threads: int = 0) -> "_core.mapping.RoadmapOptions":
+    """The scenario's roadmap settings as ``riskplan._core.mapping.RoadmapOptions``: from ``roadmap``,
     ``map`` (``unknown_space``, ``unknown_probability``) and ``vehicle`` (the speeds), ``threads``
     from the argument (see the module doc)."""
-    return fill(_core.RoadmapOptions(), [s.roadmap, s.map, s.vehicle], derived={"threads": int(threads)},
+    return fill(_core.mapping.RoadmapOptions(), [s.roadmap, s.map, s.vehicle], derived={"threads": int(threads)},
                 library=ROADMAP_LIBRARY)
 
 
-def model_options(s: "_scenario.Scenario") -> "_core.ModelOptions":
-    """The scenario's model settings as ``riskplan._core.ModelOptions`` (from ``model``; the
+def model_options(s: "_scenario.Scenario") -> "_core.mapping.ModelOptions":
+    """The scenario's model settings as ``riskplan._core.mapping.ModelOptions`` (from ``model``; the
     domain is named after the scenario, the problem ``<name>-mission``)."""
-    return fill(_core.ModelOptions(), [s.model], derived={"domain_name": s.name, "problem_name": f"{s.name}-mission"},
+    return fill(_core.mapping.ModelOptions(), [s.model], derived={"domain_name": s.name, "problem_name": f"{s.name}-mission"},
                 library=MODEL_LIBRARY)
 
 
-def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap", str, os.PathLike]] = None,
+def build_model(scenario: ScenarioLike, map: Optional[Union["_core.mapping.OccupancyMap", str, os.PathLike]] = None,
                 out_dir: Union[str, os.PathLike] = ".", *, seed: Optional[int] = None, progress: Progress = None,
                 threads: int = 0) -> dict:
     """Roadmap and PPDDL model of a scenario, written to ``out_dir``.
@@ -270,7 +270,7 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap"
 
     Raises
     ------
-    riskplan._core.RoadmapError
+    riskplan._core.mapping.RoadmapError
         (a ValueError) naming a target or waypoint that is blocked or cannot be reached.
     """
     t_start = time.perf_counter()
@@ -293,11 +293,11 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap"
                        f"{s.map.resolution_m:g} m")
     _say(progress, "roadmap: clearance, critical passages, edges")
     t0 = time.perf_counter()
-    roadmap = _core.build_roadmap(occupancy, mission_spec(s), roadmap_options(s, threads))
+    roadmap = _core.mapping.build_roadmap(occupancy, mission_spec(s), roadmap_options(s, threads))
     roadmap_s = time.perf_counter() - t0
     _say(progress, f"PPDDL model: {len(roadmap.waypoints)} waypoints, {len(roadmap.edges)} edges")
     t0 = time.perf_counter()
-    generated = _core.generate_model(roadmap, model_options(s))
+    generated = _core.mapping.generate_model(roadmap, model_options(s))
     paths = {k: os.path.join(out, f) for k, f in
              (("domain", "domain.pddl"), ("problem", "problem.pddl"), ("roadmap", "roadmap.json"))}
     generated.write(paths["domain"], paths["problem"])

@@ -10,17 +10,17 @@ from typing import Callable, Iterable, Optional, Sequence, Union
 from riskplan import _core
 
 #: The solver's default dead-end penalty D (one source of truth: the C++ default).
-DEFAULT_DEAD_END_PENALTY: float = _core.SolveOptions().dead_end_penalty
+DEFAULT_DEAD_END_PENALTY: float = _core.mdp.SolveOptions().dead_end_penalty
 
-_DEAD_ENDS = {"penalty": _core.DeadEndMode.penalty, "maxprob": _core.DeadEndMode.maxprob}
-_METHODS = {"auto": _core.SolveMethod.auto, "explicit": _core.SolveMethod.explicit, "search": _core.SolveMethod.search}
-_COSTS = {"file": _core.CostModel.from_file, "unit": _core.CostModel.unit}
+_DEAD_ENDS = {"penalty": _core.mdp.DeadEndMode.penalty, "maxprob": _core.mdp.DeadEndMode.maxprob}
+_METHODS = {"auto": _core.ppddl.SolveMethod.auto, "explicit": _core.ppddl.SolveMethod.explicit, "search": _core.ppddl.SolveMethod.search}
+_COSTS = {"file": _core.ppddl.CostModel.from_file, "unit": _core.ppddl.CostModel.unit}
 _HEURISTICS = {
-    "zero": _core.HeuristicKind.zero,
-    "hmax": _core.HeuristicKind.hmax,
-    "lmcut": _core.HeuristicKind.lmcut,
-    "hadd": _core.HeuristicKind.hadd,
-    "ff": _core.HeuristicKind.ff,
+    "zero": _core.ppddl.HeuristicKind.zero,
+    "hmax": _core.ppddl.HeuristicKind.hmax,
+    "lmcut": _core.ppddl.HeuristicKind.lmcut,
+    "hadd": _core.ppddl.HeuristicKind.hadd,
+    "ff": _core.ppddl.HeuristicKind.ff,
 }
 
 
@@ -103,7 +103,7 @@ class Solution:
     ``certainty_equivalent`` is ln E[gamma^-C] / -ln gamma (equal to ``expected_cost`` at
     ``gamma = 1``); these and ``goal_probability`` are exact, or None when only estimated.
     ``stopped_by`` names the budget that stopped the solve, as the snake_case name of
-    ``riskplan._core.StopReason`` (``"time_limit"``, ``"expansion_limit"``, ``"sweep_limit"``,
+    ``riskplan._core.mdp.StopReason`` (``"time_limit"``, ``"expansion_limit"``, ``"sweep_limit"``,
     ``"state_limit"``, ``"memory_limit"``), or is None when it completed. ``message`` says in
     words what holds.
     """
@@ -187,7 +187,7 @@ class Problem:
     NumPy views) when its reachable space fits the state limit.
     """
 
-    def __init__(self, planner: "_core.Planner", files: Sequence[str]):
+    def __init__(self, planner: "_core.ppddl.Planner", files: Sequence[str]):
         self._planner = planner
         self.files = tuple(files)
 
@@ -210,7 +210,7 @@ class Problem:
         return self._planner.stats
 
     @property
-    def planner(self) -> "_core.Planner":
+    def planner(self) -> "_core.ppddl.Planner":
         return self._planner
 
     def mdp(self):
@@ -221,7 +221,7 @@ class Problem:
         """Write the explicit MDP in Storm's DRN format (dead ends go to the goal at the penalty)."""
         m = self.mdp()
         if m is None:
-            raise _core.StateLimitExceeded(
+            raise _core.mdp.StateLimitExceeded(
                 f"{self.files[-1]}: the reachable state space exceeds the state limit; no explicit model to export"
             )
         text = m.to_drn(dead_end_penalty)
@@ -283,8 +283,8 @@ def load(
     paths = [os.fspath(f) for f in files]
     if not paths:
         raise ValueError("load: at least one PPDDL file is required")
-    options = _core.PlannerOptions()
-    g = _core.GroundOptions()
+    options = _core.ppddl.PlannerOptions()
+    g = _core.ppddl.GroundOptions()
     g.costs = _choice("costs", costs, _COSTS)
     if int(state_limit) <= 0:
         raise ValueError(f"state_limit must be positive, got {state_limit}")
@@ -297,7 +297,7 @@ def load(
     if progress is not None:
         g.progress = _ground_progress(progress)
     options.ground = g
-    return Problem(_core.Planner.from_files(paths, options), paths)
+    return Problem(_core.ppddl.Planner.from_files(paths, options), paths)
 
 
 def _count(name: str, value, positive: bool = False) -> int:
@@ -324,10 +324,10 @@ def _build_progress(progress: Callable[[str], None]):
 def _search_progress(progress: Callable[[str], None]):
     """A SearchOptions.progress callback that passes one line per report to ``progress``."""
     def report(p) -> None:
-        if p.phase == _core.SearchPhase.completion:
+        if p.phase == _core.mdp.SearchPhase.completion:
             progress(f"after the stop: completing the incumbent's closure, the lookahead has expanded "
                      f"{p.lookahead_expansions} states after {p.elapsed_s:.1f} s")
-        elif p.phase == _core.SearchPhase.rollouts:
+        elif p.phase == _core.mdp.SearchPhase.rollouts:
             progress(f"rollouts: {p.runs_done} of {p.runs_requested} runs done, the lookahead has expanded "
                      f"{p.lookahead_expansions} states after {p.elapsed_s:.1f} s")
         else:
@@ -341,7 +341,7 @@ def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method
                progress: Optional[Callable[[str], None]] = None) -> None:
     if not (float(time_limit) >= 0.0):
         raise ValueError(f"time_limit must be >= 0 seconds (0: none), got {time_limit}")
-    so = _core.SearchOptions()
+    so = _core.mdp.SearchOptions()
     so.time_limit_s = float(time_limit)
     if progress is not None:
         so.progress = _search_progress(progress)
@@ -362,7 +362,7 @@ def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method
             raise ValueError(f"likely_ratio must lie in [0, 1], got {anytime['likely_ratio']}")
         so.replan_likely_ratio = ratio
     problem.planner.set_search_options(so)
-    o = _core.SolveOptions()
+    o = _core.mdp.SolveOptions()
     o.dead_ends = _choice("dead_ends", dead_ends, _DEAD_ENDS)
     o.dead_end_penalty = float(dead_end_penalty)
     o.epsilon = float(epsilon)
@@ -401,7 +401,7 @@ def _solution(r) -> Solution:
         feasible=r.feasible,
         status=status,
         certified=status == "solved",
-        stopped_by=None if r.stopped_by == _core.StopReason.none else r.stopped_by.name,
+        stopped_by=None if r.stopped_by == _core.mdp.StopReason.none else r.stopped_by.name,
         message=r.message,
         min_feasible_gamma=r.min_feasible_gamma,
         method="explicit" if r.explicit_model else "search",
@@ -506,7 +506,7 @@ def sweep(
         lo, hi = gamma_range
         if int(samples) <= 0:
             raise ValueError(f"samples must be positive, got {samples}")
-        gammas = _core.sample_gammas(int(samples), float(lo), float(hi), int(seed))
+        gammas = _core.ppddl.sample_gammas(int(samples), float(lo), float(hi), int(seed))
     gammas = [float(g) for g in gammas]
     if not gammas:
         raise ValueError("sweep: the list of gammas is empty")

@@ -54,25 +54,25 @@ def refine_unknown_space(s: "_scenario.Scenario") -> str:
     return m
 
 
-def timing_options(s: "_scenario.Scenario") -> "_core.TimingOptions":
-    """The speed law and limits as ``_core.TimingOptions``: the speeds and acceleration from
+def timing_options(s: "_scenario.Scenario") -> "_core.motion.TimingOptions":
+    """The speed law and limits as ``_core.motion.TimingOptions``: the speeds and acceleration from
     ``vehicle``, ``roadmap.critical_clearance_m``, ``motion.corner_radius_m`` and
     ``sample_rate_hz``."""
-    return fill(_core.TimingOptions(), [s.vehicle, s.roadmap, s.motion], library=TIMING_LIBRARY, validate=False)
+    return fill(_core.motion.TimingOptions(), [s.vehicle, s.roadmap, s.motion], library=TIMING_LIBRARY, validate=False)
 
 
-def refine_options(s: "_scenario.Scenario") -> "_core.RefineOptions":
-    """The scenario's ``motion``, ``roadmap`` and ``vehicle`` settings as ``_core.RefineOptions``."""
-    return fill(_core.RefineOptions(), [s.motion, s.roadmap],
+def refine_options(s: "_scenario.Scenario") -> "_core.motion.RefineOptions":
+    """The scenario's ``motion``, ``roadmap`` and ``vehicle`` settings as ``_core.motion.RefineOptions``."""
+    return fill(_core.motion.RefineOptions(), [s.motion, s.roadmap],
                 derived={"unknown_space": refine_unknown_space(s), "timing": timing_options(s)}, library=REFINE_LIBRARY)
 
 
-def _helix_spec(p: "_scenario.HelixPattern") -> "_core.HelixSpec":
-    return fill(_core.HelixSpec(), [p])
+def _helix_spec(p: "_scenario.HelixPattern") -> "_core.motion.HelixSpec":
+    return fill(_core.motion.HelixSpec(), [p])
 
 
-def plan_actions(s: "_scenario.Scenario", roadmap: "_core.Roadmap", plan: List[str]) -> List["_core.ActionSpec"]:
-    """The ``_core.ActionSpec`` list of a nominal plan (action strings such as ``(move-a-b)``).
+def plan_actions(s: "_scenario.Scenario", roadmap: "_core.mapping.Roadmap", plan: List[str]) -> List["_core.motion.ActionSpec"]:
+    """The ``_core.motion.ActionSpec`` list of a nominal plan (action strings such as ``(move-a-b)``).
 
     Each name is looked up in the roadmap's action table (``roadmap.actions``, from
     :func:`load_roadmap`; names compare case-insensitively, as in PPDDL): a move runs between its
@@ -94,36 +94,36 @@ def plan_actions(s: "_scenario.Scenario", roadmap: "_core.Roadmap", plan: List[s
         if action is None:
             raise ValueError(f"plan action {raw!r} is not in the roadmap's action table of {len(table)} actions "
                              "(the model and the roadmap must come from the same 'riskplan model' run)")
-        if action.kind == _core.ActionKind.move:
-            out.append(_core.ActionSpec.move(name, waypoints[action.from_].position, waypoints[action.to].position))
+        if action.kind == _core.mapping.ActionKind.move:
+            out.append(_core.motion.ActionSpec.move(name, waypoints[action.from_].position, waypoints[action.to].position))
             continue
         target = waypoints[action.waypoint].name
         t = targets.get(target.lower())
         if t is None:
             raise ValueError(f"plan action {raw!r} inspects {target!r}, which is not a target of the scenario")
         if isinstance(t.pattern, _scenario.HelixPattern):
-            out.append(_core.ActionSpec.inspect_helix(name, _helix_spec(t.pattern)))
+            out.append(_core.motion.ActionSpec.inspect_helix(name, _helix_spec(t.pattern)))
         else:
-            out.append(_core.ActionSpec.inspect_station(name, tuple(t.pattern.position), float(t.pattern.dwell_s)))
+            out.append(_core.motion.ActionSpec.inspect_station(name, tuple(t.pattern.position), float(t.pattern.dwell_s)))
     return out
 
 
-def load_roadmap(path: PathLike) -> "_core.Roadmap":
+def load_roadmap(path: PathLike) -> "_core.mapping.Roadmap":
     """Read a ``roadmap.json`` (docs/formats.md) with its action table.
 
-    Raises ``_core.ArtifactError`` (a ValueError) naming the file and the key of what is wrong,
-    ``_core.FileError`` (an OSError) when the file cannot be read.
+    Raises ``_core.mapping.ArtifactError`` (a ValueError) naming the file and the key of what is wrong,
+    ``_core.mapping.FileError`` (an OSError) when the file cannot be read.
     """
-    return _core.Roadmap.load(os.fspath(path))
+    return _core.mapping.Roadmap.load(os.fspath(path))
 
 
-def load_trajectory(path: PathLike) -> "_core.Trajectory":
+def load_trajectory(path: PathLike) -> "_core.motion.Trajectory":
     """Read a trajectory JSON file (docs/formats.md; DESIGN §4).
 
-    Raises ``_core.ArtifactError`` (a ValueError) naming the file and the key of what is wrong,
-    ``_core.FileError`` (an OSError) when the file cannot be read.
+    Raises ``_core.mapping.ArtifactError`` (a ValueError) naming the file and the key of what is wrong,
+    ``_core.mapping.FileError`` (an OSError) when the file cannot be read.
     """
-    return _core.Trajectory.load(os.fspath(path))
+    return _core.motion.Trajectory.load(os.fspath(path))
 
 
 def _find_map(model_dir: str) -> Optional[str]:
@@ -204,7 +204,7 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
     timings["sweep_s"] = time.perf_counter() - t0
     if progress:
         progress(f"refining {len(result.candidates)} candidate plans")
-    refiner = _core.Refiner(occupancy, refine_options(s))
+    refiner = _core.motion.Refiner(occupancy, refine_options(s))
     timings["setup_s"] = refiner.setup_s
     plans = []
     t_refine = time.perf_counter()
@@ -248,7 +248,7 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
     return summary
 
 
-def _options_dict(o: "_core.RefineOptions") -> dict:
+def _options_dict(o: "_core.motion.RefineOptions") -> dict:
     return {"planner": o.planner, "vehicle_radius_m": o.vehicle_radius_m, "margin_m": o.margin_m,
             "unknown_space": o.unknown_space, "time_limit_s": o.time_limit_s, "max_iterations": int(o.max_iterations),
             "seed": int(o.seed), "corner_radius_m": o.timing.corner_radius_m, "sample_rate_hz": o.timing.sample_rate_hz}

@@ -1,7 +1,7 @@
 """The JSON artifacts from Python (docs/formats.md): roadmap.json's action table resolves plan
 actions by name (hyphenated waypoint names, names made unique with ``-2``), and every class of
 malformed roadmap.json or trajectory file reaches Python as a ValueError naming the file and the
-key (``_core.ArtifactError``), also through ``riskplan refine`` as one line on stderr."""
+key (``_core.mapping.ArtifactError``), also through ``riskplan refine`` as one line on stderr."""
 
 import json
 import subprocess
@@ -22,13 +22,13 @@ TARGET = ("a-b", (10.0, -5.0, -10.0))
 def hyphenated(tmp_path_factory):
     """roadmap.json of a mission with hyphenated names on an empty map (unknown space free: every
     pair within reach is an edge), with its model's action table."""
-    mission = _core.MissionSpec((0.0, 0.0, -10.0), (30.0, 0.0, -10.0), [_core.InspectionSpec(TARGET[0], TARGET[1], True, 60.0)],
-                                [_core.NamedWaypoint(n, p) for n, p in CRITICAL.items()])
-    o = _core.RoadmapOptions()
-    o.unknown_space = _core.UnknownSpace.free
+    mission = _core.mapping.MissionSpec((0.0, 0.0, -10.0), (30.0, 0.0, -10.0), [_core.mapping.InspectionSpec(TARGET[0], TARGET[1], True, 60.0)],
+                                [_core.mapping.NamedWaypoint(n, p) for n, p in CRITICAL.items()])
+    o = _core.mapping.RoadmapOptions()
+    o.unknown_space = _core.mapping.UnknownSpace.free
     o.find_critical = False
-    roadmap = _core.build_roadmap(_core.OccupancyMap(0.5), mission, o)
-    generated = _core.generate_model(roadmap)
+    roadmap = _core.mapping.build_roadmap(_core.mapping.OccupancyMap(0.5), mission, o)
+    generated = _core.mapping.generate_model(roadmap)
     roadmap.actions = generated.action_table()
     path = tmp_path_factory.mktemp("roadmap") / "roadmap.json"
     roadmap.save(str(path))
@@ -77,7 +77,7 @@ def _roadmap_error(tmp_path, text):
     path.write_text(text)
     with pytest.raises(ValueError) as e:
         refine.load_roadmap(path)
-    assert isinstance(e.value, _core.ArtifactError) and e.value.file == str(path)
+    assert isinstance(e.value, _core.mapping.ArtifactError) and e.value.file == str(path)
     message = str(e.value)
     assert message.startswith(f"{path}:")
     return message[len(str(path)):]
@@ -124,7 +124,7 @@ def _trajectory_error(tmp_path, text):
     path.write_text(text)
     with pytest.raises(ValueError) as e:
         refine.load_trajectory(path)
-    assert isinstance(e.value, _core.ArtifactError) and e.value.file == str(path)
+    assert isinstance(e.value, _core.mapping.ArtifactError) and e.value.file == str(path)
     assert str(e.value).startswith(f"{path}:")
     return str(e.value)[len(str(path)):]
 
@@ -162,7 +162,7 @@ def test_refine_reports_a_bad_roadmap_in_one_line(repo, tmp_path):
     for name in ("domain.pddl", "problem.pddl"):
         (model / name).write_text("")
     (model / "roadmap.json").write_text('{"format": "riskplan.roadmap", "version": 7}')
-    _core.OccupancyMap(0.5).save(str(tmp_path / "map.ot"))
+    _core.mapping.OccupancyMap(0.5).save(str(tmp_path / "map.ot"))
     r = subprocess.run([sys.executable, "-m", "riskplan", "refine", str(repo / "scenarios" / "tank_field.yaml"),
                         "--model-dir", str(model), "--map", str(tmp_path / "map.ot"), "--out-dir", str(tmp_path / "out")],
                        capture_output=True, text=True)

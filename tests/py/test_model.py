@@ -60,7 +60,7 @@ def test_map_cli_json(coarse_scenario_file, tmp_path):
     assert 0.5 < d["precision"] <= 1.0 and 0.5 < d["recall"] <= 1.0
     assert {"survey_s", "insert_s", "total_s"} <= set(d["timings"])
     assert "sonar survey" in r.stderr  # progress on stderr
-    assert _core.OccupancyMap.load(str(out)).num_occupied > 0
+    assert _core.mapping.OccupancyMap.load(str(out)).num_occupied > 0
 
 
 def test_model_cli_json_and_files(default_model, default_scenario):
@@ -87,7 +87,7 @@ def test_model_cli_json_and_files(default_model, default_scenario):
     assert {"a", "b", "length_m", "min_clearance_m", "travel_time_s", "collision_probability"} <= set(e)
     assert all(0.0 <= e["collision_probability"] < 1.0 for e in rm["edges"])
     assert all(e["length_m"] <= default_scenario.roadmap.max_edge_length_m + 1e-9 for e in rm["edges"])
-    loaded = _core.Roadmap.load(d["roadmap"])
+    loaded = _core.mapping.Roadmap.load(d["roadmap"])
     assert len(loaded.waypoints) == d["waypoints"] and len(loaded.edges) == d["edges"]
     # The PPDDL reads back and solves.
     problem = riskplan.load([d["domain"], d["problem"]])
@@ -118,9 +118,9 @@ def test_build_model_in_python_matches_options(default_scenario, default_map, tm
     o = model.roadmap_options(default_scenario)
     assert o.vehicle_radius_m == default_scenario.roadmap.vehicle_radius_m
     assert o.nav_correlation_length_m == default_scenario.roadmap.nav_correlation_length_m == 6.0
-    assert o.unknown_space == _core.UnknownSpace.risk
+    assert o.unknown_space == _core.mapping.UnknownSpace.risk
     mo = model.model_options(default_scenario)
-    assert mo.collision == _core.CollisionOutcome.recovery and mo.recovery_cost_s == 60.0
+    assert mo.collision == _core.mapping.CollisionOutcome.recovery and mo.recovery_cost_s == 60.0
     assert mo.cost_unit_s == default_scenario.model.cost_unit_s == 60.0
     helix = default_scenario.mission.targets[0]
     assert model.inspection_duration_s(helix) == pytest.approx((helix.pattern.length() + 3.0) / 0.6)
@@ -130,10 +130,10 @@ def test_cost_unit_scales_the_model_costs(default_scenario, default_map):
     """model.cost_unit_s is ModelOptions.cost_unit_s: halving it doubles every cost of the model."""
     occupancy = model.load_map(default_map[0])
     model._configure(occupancy, default_scenario)
-    roadmap = _core.build_roadmap(occupancy, model.mission_spec(default_scenario), model.roadmap_options(default_scenario))
+    roadmap = _core.mapping.build_roadmap(occupancy, model.mission_spec(default_scenario), model.roadmap_options(default_scenario))
     d = default_scenario.to_dict()
     d["model"]["cost_unit_s"] = 30.0
-    g60, g30 = (_core.generate_model(roadmap, model.model_options(s)) for s in (default_scenario, scenario.from_dict(d)))
+    g60, g30 = (_core.mapping.generate_model(roadmap, model.model_options(s)) for s in (default_scenario, scenario.from_dict(d)))
     assert len(g60.moves) > 10 and [a.action for a in g60.moves] == [a.action for a in g30.moves]
 
     def value(r):
@@ -161,10 +161,10 @@ def test_blocked_target_is_named(default_scenario, default_map):
     spec = model.mission_spec(default_scenario)
     # Put the large tank's inspection point just inside the tank's mapped wall.
     targets = list(spec.targets)
-    targets[0] = _core.InspectionSpec("lg_tank", (20.0, 4.6, -13.0), True, 10.0)
+    targets[0] = _core.mapping.InspectionSpec("lg_tank", (20.0, 4.6, -13.0), True, 10.0)
     spec.targets = targets
-    with pytest.raises(_core.RoadmapError) as e:
-        _core.build_roadmap(occupancy, spec, model.roadmap_options(default_scenario))
+    with pytest.raises(_core.mapping.RoadmapError) as e:
+        _core.mapping.build_roadmap(occupancy, spec, model.roadmap_options(default_scenario))
     assert e.value.waypoint == "lg_tank"
     assert "lg_tank" in str(e.value)
 
@@ -214,7 +214,7 @@ def test_unknown_hazard_length_scales_the_map_term(default_scenario, default_map
     assert o1.unknown_hazard_length_m == default_scenario.roadmap.unknown_hazard_length_m == 100.0
     o2 = model.roadmap_options(default_scenario)
     o2.unknown_hazard_length_m = 25.0
-    r1, r2 = (_core.build_roadmap(occupancy, spec, o) for o in (o1, o2))
+    r1, r2 = (_core.mapping.build_roadmap(occupancy, spec, o) for o in (o1, o2))
     e1 = {(e.a, e.b): e.map_probability for e in r1.edges}
     e2 = {(e.a, e.b): e.map_probability for e in r2.edges}
     common = [k for k in e1 if k in e2 and 1e-6 < e1[k] < 0.5]

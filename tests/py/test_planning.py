@@ -174,28 +174,28 @@ def test_exponential_utility_agrees_with_an_lp_oracle(problem):
 
 def test_solve_mdp_options_and_kernel_counters(problem):
     m = problem.mdp()
-    o = riskplan._core.SolveOptions()
+    o = riskplan._core.mdp.SolveOptions()
     o.gamma = 0.8
-    r = riskplan._core.solve_mdp(m, o)
+    r = riskplan._core.mdp.solve_mdp(m, o)
     assert r.feasible and 0 < r.sweep_updates < r.transition_updates and r.sweep_seconds >= 0
     o.time_limit_s = -1.0
     with pytest.raises(ValueError, match="time_limit_s"):
-        riskplan._core.solve_mdp(m, o)
+        riskplan._core.mdp.solve_mdp(m, o)
     o.time_limit_s = 60.0  # generous: the same result
-    assert riskplan._core.solve_mdp(m, o).value_at_initial == r.value_at_initial
+    assert riskplan._core.mdp.solve_mdp(m, o).value_at_initial == r.value_at_initial
 
 
 def test_prepared_mdp_solves_like_the_plain_model(problem):
     # The prepared form (renumbered model, cached blocks) must give the same values and policy as
     # the plain solve at every gamma and in both dead-end modes, counting only per-solve work.
     m = problem.mdp()
-    pm = riskplan._core.PreparedMdp(m)
-    for mode in (riskplan._core.DeadEndMode.penalty, riskplan._core.DeadEndMode.maxprob):
+    pm = riskplan._core.mdp.PreparedMdp(m)
+    for mode in (riskplan._core.mdp.DeadEndMode.penalty, riskplan._core.mdp.DeadEndMode.maxprob):
         for gamma in (1.0, 0.9, 0.6):
-            o = riskplan._core.SolveOptions()
+            o = riskplan._core.mdp.SolveOptions()
             o.gamma = gamma
             o.dead_ends = mode
-            a, b = riskplan._core.solve_mdp(m, o), riskplan._core.solve_mdp(pm, o)
+            a, b = riskplan._core.mdp.solve_mdp(m, o), riskplan._core.mdp.solve_mdp(pm, o)
             assert b.feasible == a.feasible
             assert list(b.policy) == list(a.policy)
             assert np.array_equal(np.asarray(b.value), np.asarray(a.value))
@@ -211,13 +211,13 @@ def test_prepared_mdp_keeps_its_model_alive(tmp_path):
     d.write_text(RETRY_DOMAIN)
     p.write_text(RETRY_PROBLEM)
     prob = riskplan.load([d, p])
-    o = riskplan._core.SolveOptions()
-    expected = riskplan._core.solve_mdp(prob.mdp(), o).value_at_initial
-    pm = riskplan._core.PreparedMdp(prob.mdp())
+    o = riskplan._core.mdp.SolveOptions()
+    expected = riskplan._core.mdp.solve_mdp(prob.mdp(), o).value_at_initial
+    pm = riskplan._core.mdp.PreparedMdp(prob.mdp())
     del prob
     import gc
     gc.collect()
-    assert riskplan._core.solve_mdp(pm, o).value_at_initial == expected == pytest.approx(4.0)
+    assert riskplan._core.mdp.solve_mdp(pm, o).value_at_initial == expected == pytest.approx(4.0)
 
 
 RETRY_DOMAIN = """(define (domain retry)
@@ -341,7 +341,7 @@ def test_search_progress_reaches_python_and_changes_nothing(data_dir):
     p = _seed_problem(data_dir, "40states")
     riskplan.solve(p, 1.0, method="search")  # configures the planner
     reports, lines = [], []
-    so = riskplan._core.SearchOptions()
+    so = riskplan._core.mdp.SearchOptions()
     fmt = riskplan.planning._search_progress(lines.append)
     so.progress = lambda r: (reports.append((r.states_expanded, r.states_generated, r.lower_bound)), fmt(r))
     so.progress_interval_s = 1e-12
@@ -358,7 +358,7 @@ def test_progress_after_an_anytime_stop_reports_the_lookahead_and_the_runs(data_
     # After the stop the lookahead completes the incumbent's closure, then 30 runs go: both report,
     # in that order, with their own lines, and the result is the one without reports.
     def stopped(progress=None):
-        so = riskplan._core.SearchOptions()
+        so = riskplan._core.mdp.SearchOptions()
         so.anytime, so.expansion_limit, so.rollouts, so.rollout_horizon, so.seed = True, 8, 30, 500, 3
         if progress is not None:
             so.progress, so.progress_interval_s = progress, 1e-12
@@ -373,7 +373,7 @@ def test_progress_after_an_anytime_stop_reports_the_lookahead_and_the_runs(data_
     got = stopped(lambda r: (phases.append((r.phase, r.runs_done)), fmt(r)))
     assert got.estimate.runs == expected.estimate.runs == 30
     assert got.estimate.expected_cost == expected.estimate.expected_cost
-    ph = riskplan._core.SearchPhase
+    ph = riskplan._core.mdp.SearchPhase
     order = [ph.search, ph.completion, ph.rollouts]
     assert [order.index(x) for x, _ in phases] == sorted(order.index(x) for x, _ in phases)
     assert {x for x, _ in phases} == set(order)
@@ -393,8 +393,8 @@ def test_build_and_ground_progress_reach_python(data_dir):
     p = riskplan.load(files, progress=lines.append)  # at 1 s intervals: no report for this one
     assert riskplan.solve(p, 1.0, method="explicit", progress=lines.append).expected_cost == expected.expected_cost
     assert lines == []
-    fresh = riskplan._core.Planner.from_files([str(f) for f in files])
-    fresh.set_method(riskplan._core.SolveMethod.explicit)
+    fresh = riskplan._core.ppddl.Planner.from_files([str(f) for f in files])
+    fresh.set_method(riskplan._core.ppddl.SolveMethod.explicit)
     reports, lines = [], []
     fmt = riskplan.planning._build_progress(lines.append)
     fresh.set_build_progress(lambda b: (reports.append((b.states_built, b.states_discovered, b.transitions)), fmt(b)),
@@ -405,13 +405,13 @@ def test_build_and_ground_progress_reach_python(data_dir):
     assert [b for b, _, _ in reports] == list(range(0, n, 64))
     assert all(r >= b for b, r, _ in reports) and [t for _, _, t in reports] == sorted(t for _, _, t in reports)
     assert lines[-1].startswith(f"explicit model: {reports[-1][0]} states built ({reports[-1][1]} reached), ")
-    g = riskplan._core.GroundOptions()
+    g = riskplan._core.ppddl.GroundOptions()
     stages = []
     g.progress = lambda r: stages.append((r.stage, r.ground_actions))
     g.progress_interval_s = 1e-12
-    o = riskplan._core.PlannerOptions()
+    o = riskplan._core.ppddl.PlannerOptions()
     o.ground = g
-    riskplan._core.Planner.from_files([str(f) for f in files], o)
+    riskplan._core.ppddl.Planner.from_files([str(f) for f in files], o)
     assert stages and stages[0][0] == "instantiating the actions"
     assert [a for _, a in stages] == sorted(a for _, a in stages)
 
@@ -419,17 +419,17 @@ def test_build_and_ground_progress_reach_python(data_dir):
 def test_grounding_memory_limit(data_dir):
     d = data_dir / "ippc" / "ippc2008-rectangle-tireworld"
     files = [str(d / "domain.pddl"), str(d / "p13-x30-y30-h8-v8-u100-s13.pddl")]  # ~160 MB estimated
-    o = riskplan._core.PlannerOptions()
-    g = riskplan._core.GroundOptions()
+    o = riskplan._core.ppddl.PlannerOptions()
+    g = riskplan._core.ppddl.GroundOptions()
     assert g.memory_limit_bytes == 0
     g.memory_limit_bytes = 4 << 20
     o.ground = g
     with pytest.raises(riskplan.GroundingBudgetExceeded, match="memory limit of 4194304 bytes"):
-        riskplan._core.Planner.from_files(files, o)
+        riskplan._core.ppddl.Planner.from_files(files, o)
     g.memory_limit_bytes = 1000
     o.ground = g
     with pytest.raises(ValueError, match="memory_limit_bytes"):
-        riskplan._core.Planner.from_files(files, o)
+        riskplan._core.ppddl.Planner.from_files(files, o)
 
 
 def test_an_exception_in_the_progress_callback_stops_the_search(data_dir):
@@ -441,7 +441,7 @@ def test_an_exception_in_the_progress_callback_stops_the_search(data_dir):
 
     p = _seed_problem(data_dir, "40states")
     riskplan.solve(p, 1.0, method="search")
-    so = riskplan._core.SearchOptions()
+    so = riskplan._core.mdp.SearchOptions()
     so.progress = stop
     so.progress_interval_s = 1e-12
     p.planner.set_search_options(so)

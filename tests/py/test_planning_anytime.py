@@ -79,7 +79,7 @@ def test_without_anytime_the_stop_raises(blocksworld_p07):
 
 
 def test_stop_reasons_are_an_enum_named_as_stopped_by():
-    sr = riskplan._core.StopReason
+    sr = riskplan._core.mdp.StopReason
     assert "stopped" in sr.__doc__ and "none" in sr.__doc__
     assert [r.name for r in sr.__members__.values()] == [
         "none", "time_limit", "expansion_limit", "sweep_limit", "state_limit", "memory_limit"]
@@ -91,12 +91,12 @@ def test_stop_reasons_are_an_enum_named_as_stopped_by():
 def test_an_explicit_solve_result_carries_its_stop_reason(data_dir):
     files = [str(data_dir / "seed-ppddl" / "20states" / f) for f in ("SonarAUVDomain.pddl", "SonarAUVProblem.pddl")]
     m = riskplan.load(files).mdp()
-    o = riskplan._core.SolveOptions()
-    full = riskplan._core.solve_mdp(m, o)
-    assert full.stopped_by == riskplan._core.StopReason.none
+    o = riskplan._core.mdp.SolveOptions()
+    full = riskplan._core.mdp.solve_mdp(m, o)
+    assert full.stopped_by == riskplan._core.mdp.StopReason.none
     o.max_sweeps = 64  # the paper's 20states problem needs more: a sound bracket around the optimum
-    r = riskplan._core.solve_mdp(m, o)
-    assert r.stopped_by == riskplan._core.StopReason.sweep_limit
+    r = riskplan._core.mdp.solve_mdp(m, o)
+    assert r.stopped_by == riskplan._core.mdp.StopReason.sweep_limit
     assert r.lower_bound <= full.value_at_initial <= r.upper_bound
 
 
@@ -160,7 +160,7 @@ def test_the_estimate_names_the_policy_its_runs_follow(blocksworld_p07):
 
 
 def test_replan_likely_ratio_is_an_option_checked_by_name():
-    so = riskplan._core.SearchOptions()
+    so = riskplan._core.mdp.SearchOptions()
     assert so.replan_likely_ratio == 0.5  # the likely outcomes first, by default
     so.replan_likely_ratio = 0.0
     so.validate()

@@ -65,7 +65,7 @@ def test_trajectory_file_and_round_trip(full_run):
     # Every action of the plan has samples, in order.
     assert list(np.unique(tr.action)) == list(range(len(p["actions"])))
     assert np.all(np.diff(tr.action) >= 0)
-    back = _core.Trajectory.from_json(tr.to_json())
+    back = _core.motion.Trajectory.from_json(tr.to_json())
     np.testing.assert_array_equal(back.velocity, tr.velocity)
     np.testing.assert_array_equal(back.heading, tr.heading)
     assert back.to_json() == tr.to_json()
@@ -79,7 +79,7 @@ def test_trajectories_are_collision_free_in_the_map(full_run):
     vehicle radius + margin of a sample, or of points between samples a quarter voxel apart, is
     looked up in the OctoMap and must not be occupied."""
     d, out = full_run
-    occupancy = _core.OccupancyMap.load(str(out / "map.ot"))
+    occupancy = _core.mapping.OccupancyMap.load(str(out / "map.ot"))
     res = occupancy.resolution
     radius = d["options"]["vehicle_radius_m"] + d["options"]["margin_m"]
     k = np.arange(-2, 3)
@@ -95,7 +95,7 @@ def test_trajectories_are_collision_free_in_the_map(full_run):
         near = np.linalg.norm(nearest - pts[:, None, :], axis=2) < radius
         centres = np.ascontiguousarray((cells[near] + 0.5) * res)
         states = np.asarray(occupancy.state(centres))
-        assert not np.any(states == int(_core.VoxelState.occupied)), p["id"]
+        assert not np.any(states == int(_core.mapping.VoxelState.occupied)), p["id"]
         assert len(centres) > len(pts)
 
 
@@ -152,6 +152,6 @@ def test_bad_input_is_one_line_error(repo, full_run, tmp_path):
     with pytest.raises(ValueError, match="'\\(move-nowhere-else\\)' is not in the roadmap's action table"):
         refine.plan_actions(s, roadmap, ["(move-nowhere-else)"])
     with pytest.raises(ValueError, match="planner"):
-        _core.RefineOptions(planner="dijkstra")
+        _core.motion.RefineOptions(planner="dijkstra")
     with pytest.raises(TypeError, match="radius"):
-        _core.RefineOptions(radius=1.0)
+        _core.motion.RefineOptions(radius=1.0)

@@ -84,27 +84,29 @@ def test_every_cpp_field_is_a_setting_derived_or_left_to_the_library(mini):
 def test_a_cpp_field_without_a_setting_is_an_error(mini):
     """As with a new C++ field that no scenario key, derived value or library default covers."""
     with pytest.raises(OptionsError, match=r"RoadmapOptions\.cruise_speed_mps"):
-        fill(_core.RoadmapOptions(), [mini.roadmap, mini.map], derived={"threads": 0}, library=model.ROADMAP_LIBRARY)
+        fill(_core.mapping.RoadmapOptions(), [mini.roadmap, mini.map], derived={"threads": 0}, library=model.ROADMAP_LIBRARY)
     with pytest.raises(OptionsError, match=r"RoadmapOptions\.margin_m"):
-        fill(_core.RoadmapOptions(), [mini.roadmap, mini.map, mini.vehicle], derived={"threads": 0})
+        fill(_core.mapping.RoadmapOptions(), [mini.roadmap, mini.map, mini.vehicle], derived={"threads": 0})
     with pytest.raises(OptionsError, match=r"no such field\(s\) nav_sigma"):
-        fill(_core.RoadmapOptions(), [mini.roadmap, mini.map, mini.vehicle], derived={"threads": 0},
+        fill(_core.mapping.RoadmapOptions(), [mini.roadmap, mini.map, mini.vehicle], derived={"threads": 0},
              library=(*model.ROADMAP_LIBRARY, "nav_sigma"))
     # A name two sections have would be ambiguous.
     with pytest.raises(OptionsError, match=r"RefineOptions\.seed: in MotionConfig and SonarConfig"):
-        fill(_core.RefineOptions(), [mini.motion, mini.roadmap, mini.sonar],
-             derived={"unknown_space": "free", "timing": _core.TimingOptions()}, library=refine.REFINE_LIBRARY)
+        fill(_core.motion.RefineOptions(), [mini.motion, mini.roadmap, mini.sonar],
+             derived={"unknown_space": "free", "timing": _core.motion.TimingOptions()}, library=refine.REFINE_LIBRARY)
 
 
 def test_defaults_are_the_cpp_defaults():
     """The defaults declared in the models equal those of the default-constructed structs."""
-    classes = {"SonarModel": [S.SonarConfig], "SensorModel": [S.MapConfig],
-               "RoadmapOptions": [S.RoadmapConfig, S.MapConfig, S.VehicleConfig], "ModelOptions": [S.ModelConfig],
-               "RefineOptions": [S.MotionConfig, S.RoadmapConfig],
-               "TimingOptions": [S.VehicleConfig, S.RoadmapConfig, S.MotionConfig], "HelixSpec": [S.HelixPattern]}
+    classes = {_core.mapping.SonarModel: [S.SonarConfig], _core.mapping.SensorModel: [S.MapConfig],
+               _core.mapping.RoadmapOptions: [S.RoadmapConfig, S.MapConfig, S.VehicleConfig],
+               _core.mapping.ModelOptions: [S.ModelConfig],
+               _core.motion.RefineOptions: [S.MotionConfig, S.RoadmapConfig],
+               _core.motion.TimingOptions: [S.VehicleConfig, S.RoadmapConfig, S.MotionConfig],
+               _core.motion.HelixSpec: [S.HelixPattern]}
     compared = 0
-    for what, models in classes.items():
-        obj = getattr(_core, what)()
+    for cls, models in classes.items():
+        obj, what = cls(), cls.__name__
         for name in cpp_fields(obj):
             for m in models:
                 f = m.model_fields.get(name)
@@ -172,7 +174,7 @@ def test_cpp_accepts_every_value_the_schema_accepts(mini):
                 assert e.key and "Options." not in str(e) and "SonarModel" not in str(e), (key, v, str(e))
                 continue
             built = _builders(s)
-            _core.OccupancyMap(s.map.resolution_m)
+            _core.mapping.OccupancyMap(s.map.resolution_m)
             built["RefineOptions"].validate()
             checked += 1
         for v in outside:
@@ -217,8 +219,8 @@ def test_extreme_integers_reach_cpp(mini, tmp_path):
     assert (o.seed, o.max_iterations) == (UINT64_MAX, UINT64_MAX)
     sonar = model.sonar_model(s)
     assert (sonar.beams, sonar.elevation_rays) == (1_000_000, 10_000)
-    assert len(_core.sample_gammas(3, 0.4, 1.0, s.sweep.seed)) == 3
+    assert len(_core.ppddl.sample_gammas(3, 0.4, 1.0, s.sweep.seed)) == 3
     small = S.from_dict({**mini.to_dict(), "sonar": {"beams": 4, "elevation_rays": 1, "seed": UINT64_MAX}})
-    scan = _core.sonar_survey(S.build_scene(small), model.sonar_model(small), model.survey_poses(small)[:2],
+    scan = _core.mapping.sonar_survey(S.build_scene(small), model.sonar_model(small), model.survey_poses(small)[:2],
                               small.sonar.seed)
     assert scan.num_pings == 2

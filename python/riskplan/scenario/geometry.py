@@ -20,7 +20,7 @@ _AXIS_VEC = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 @dataclass(frozen=True)
 class Primitive:
-    """One world-frame primitive of the scene (what ``riskplan._core.Scene`` is built from).
+    """One world-frame primitive of the scene (what ``riskplan._core.mapping.Scene`` is built from).
 
     ``kind`` is box, cylinder, sphere, capsule or mesh; ``object`` the top-level scene object it
     belongs to and ``part`` its path inside it (``"tank_ne"``, ``"frame/leg_0"``, or ``""``).
@@ -175,15 +175,15 @@ def scene_spec(scenario) -> List[Primitive]:
 
 
 def build_scene(scenario):
-    """The true scene as a ``riskplan._core.Scene``: every primitive of :func:`scene_spec` under
+    """The true scene as a ``riskplan._core.mapping.Scene``: every primitive of :func:`scene_spec` under
     its top-level object's name, plus the seafloor plane ``scene.seafloor_z``.
 
-    Meshes are read by the C++ loader (a bad file raises ``riskplan._core.MeshError`` naming the
+    Meshes are read by the C++ loader (a bad file raises ``riskplan._core.mapping.MeshError`` naming the
     file and line).
     """
     from riskplan import _core  # the extension is only needed here, not to read scenarios
 
-    scene = _core.Scene()
+    scene = _core.mapping.Scene()
     for q in scene_spec(scenario):
         if q.kind == "box":
             scene.add_box(q.center, q.half_extents, q.yaw, q.object)
