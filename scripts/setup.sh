@@ -29,7 +29,8 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install -q --upgrade pip >/dev/null
 # Build requirements are installed into the venv so the package builds without isolation
-# (incremental rebuilds in build/pip). pybind11 >= 2.12 from PyPI: Debian's 2.10 breaks with NumPy 2.
-.venv/bin/python -m pip install -q "scikit-build-core>=0.10" "pybind11>=2.12" "numpy>=1.23" "pytest>=7" "scipy>=1.10" pyyaml \
+# (incremental rebuilds in build/pip). pybind11 from PyPI (Debian's 2.10 breaks with NumPy 2), pinned as
+# in pyproject.toml: the committed stubs python/riskplan/_core/*.pyi are generated from its signatures.
+.venv/bin/python -m pip install -q "scikit-build-core>=0.10" "pybind11==3.1.0" "numpy>=1.23" "pytest>=7" "scipy>=1.10" pyyaml \
   "matplotlib>=3.6" "pydantic>=2.5"
 .venv/bin/python -m pip install -q --no-build-isolation ".[test]"

@@ -7,7 +7,9 @@
 #include <pybind11/stl.h>
 #include <pybind11/typing.h>
 
+#include <initializer_list>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "bindings.hpp"
@@ -47,13 +49,16 @@ Bounds bounds_tuple(const Aabb& b) {
                         adopt(std::vector<double>{b.max.x(), b.max.y(), b.max.z()}));
 }
 
-/// A (min, max) pair from Python as a non-empty box; ValueError naming `what` otherwise.
-Aabb box(const py::handle& bounds, const char* what) {
-  const auto v = bounds.cast<std::pair<Vec3, Vec3>>();
+/// A (min, max) pair of corners from Python.
+using Corners = std::pair<Vec3, Vec3>;
+
+/// The box of `corners`, empty for None; ValueError with `message` when min > max.
+Aabb box(const std::optional<Corners>& corners, const char* message) {
   Aabb b;
-  b.min = vec(v.first);
-  b.max = vec(v.second);
-  if (b.empty()) throw py::value_error(std::string(what) + ": expected (min, max) with min <= max, or None");
+  if (!corners) return b;
+  b.min = vec(corners->first);
+  b.max = vec(corners->second);
+  if (b.empty()) throw py::value_error(message);
   return b;
 }
 
@@ -87,6 +92,16 @@ void declare_errors(py::module_& m) {
   set_doc(roadmap_error,
           "A fixed waypoint that is blocked, or a goal or required target that cannot be reached (a ValueError).\n\n"
           "Attributes\n----------\nwaypoint : str\n    its name");
+  // Class-level defaults: what an instance raised from Python has, and what the stubs type.
+  auto defaults = [](const py::handle& type, std::initializer_list<const char*> strings,
+                     std::initializer_list<const char*> numbers) {
+    for (const char* name : strings) type.attr(name) = "";
+    for (const char* name : numbers) type.attr(name) = 0;
+  };
+  defaults(mesh_error, {"file", "reason"}, {"line"});
+  defaults(file_error, {"path", "reason"}, {});
+  defaults(artifact_error, {"file", "key", "reason"}, {"line", "column"});
+  defaults(roadmap_error, {"waypoint"}, {});
   py::register_exception_translator([](std::exception_ptr p) {
     // The instance of `type` with what() and the attributes set by `attrs`.
     auto raise = [](const py::object& type, const std::exception& e, const auto& attrs) {
@@ -450,8 +465,8 @@ void define_occupancy_map(py::module_& m) {
              const Aabb b = map.bounds();
              if (b.empty()) return py::none();
              return bounds_tuple(b);
-           }, [](OccupancyMap& map, py::object bounds) {
-             const Aabb b = bounds.is_none() ? Aabb{} : box(bounds, "OccupancyMap.bounds");
+           }, [](OccupancyMap& map, const std::optional<Corners>& bounds) {
+             const Aabb b = box(bounds, "OccupancyMap.bounds: expected (min, max) with min <= max, or None");
              py::gil_scoped_release release;
              map.set_bounds(b);
            }, "mapped volume (min, max) (m) or None: voxels whose centre lies outside are dropped after each insertion")
@@ -507,12 +522,13 @@ max_range_m : float
              for (std::size_t i = 0; i < st.size(); ++i) codes[i] = static_cast<std::uint8_t>(st[i]);
              return adopt(std::move(codes));
            }, "points"_a, "VoxelState codes (N,) uint8 of each point's voxel (points (N, 3), m): 0 unknown, 1 free, 2 occupied.")
-      .def("clearance", [](const OccupancyMap& map, const InArray& points, double max_distance_m, py::object bounds, bool unknown_as_occupied) {
+      .def("clearance", [](const OccupancyMap& map, const InArray& points, double max_distance_m,
+                           const std::optional<Corners>& bounds, bool unknown_as_occupied) {
              const auto p = matrix<3>(points, "points");
              ClearanceOptions o;
              o.max_distance_m = max_distance_m;
              o.unknown_as_occupied = unknown_as_occupied;
-             if (!bounds.is_none()) o.bounds = box(bounds, "clearance: bounds");
+             o.bounds = box(bounds, "clearance: bounds must be (min, max) with min <= max");
              std::vector<double> out;
              {
                py::gil_scoped_release release;

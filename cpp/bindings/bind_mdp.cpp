@@ -4,6 +4,7 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <limits>
 #include <sstream>
 
 #include "bindings.hpp"
@@ -43,6 +44,8 @@ void declare_exceptions(py::module_& m) {
           "states_expanded : int\n    states the search had expanded");
   state_limit_exceeded.attr("stopped_by") = std::string(to_string(StopReason::StateLimit));  // raised from Python
   search_budget_exceeded.attr("stopped_by") = py::none();
+  search_budget_exceeded.attr("lower_bound") = -std::numeric_limits<double>::infinity();  // trivially sound
+  search_budget_exceeded.attr("states_expanded") = 0;
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -166,9 +169,9 @@ void define_options(py::module_& m) {
 
   registered<SearchOptions>(m, "SearchOptions")
       .def(py::init<>(), "The defaults: ILAO*, 5,000,000 states, epsilon 1e-6, no budget, not anytime.")
-      .def_readwrite("progress", &SearchOptions::progress,
-                     "callable(SearchProgress), called about every progress_interval_s seconds of a running "
-                     "search (None: never); an exception it raises aborts the search")
+      .def_property("progress", &progress_get<SearchOptions, SearchProgress>, &progress_set<SearchOptions, SearchProgress>,
+                    "callable(SearchProgress), called about every progress_interval_s seconds of a running "
+                    "search (None: never); an exception it raises aborts the search")
       .def_readwrite("progress_interval_s", &SearchOptions::progress_interval_s,
                      "seconds between progress reports, > 0 when progress is set")
       .def_readwrite("algorithm", &SearchOptions::algorithm, "ILAO* or LRTDP (SearchAlgorithm)")

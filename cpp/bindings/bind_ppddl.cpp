@@ -23,6 +23,9 @@ void declare_exceptions(py::module_& m) {
           "that cannot be read (a ValueError). str() is 'file:line:column: reason'.\n\nAttributes\n----------\n"
           "file : str\n    the file (or the name given to parse_text)\nline : int\n    1-based line\n"
           "column : int\n    1-based column, in bytes\nreason : str\n    the message without the location");
+  // Class-level defaults: what an instance raised from Python has, and what the stubs type.
+  for (const char* name : {"file", "reason"}) parse_error.attr(name) = "";
+  for (const char* name : {"line", "column"}) parse_error.attr(name) = 0;
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -147,9 +150,9 @@ void define_grounding(py::module_& m) {
 
   registered<GroundOptions>(m, "GroundOptions")
       .def(py::init<>(), "The defaults: 2,000,000 states, relevance analysis, costs from the file, no budgets.")
-      .def_readwrite("progress", &GroundOptions::progress,
-                     "callable(GroundProgress), called about every progress_interval_s seconds of a running "
-                     "grounding (None: never); an exception it raises aborts grounding")
+      .def_property("progress", &progress_get<GroundOptions, GroundProgress>, &progress_set<GroundOptions, GroundProgress>,
+                    "callable(GroundProgress), called about every progress_interval_s seconds of a running "
+                    "grounding (None: never); an exception it raises aborts grounding")
       .def_readwrite("progress_interval_s", &GroundOptions::progress_interval_s,
                      "seconds between progress reports, > 0 when progress is set")
       .def_readwrite("state_limit", &GroundOptions::state_limit, "state limit of explicit builds")
@@ -361,7 +364,9 @@ StateLimitExceeded
       .def("set_method", &Planner::set_method, py::arg("method"), "Choose explicit solving, search or automatic (SolveMethod).")
       .def("set_search_options", &Planner::set_search_options, py::arg("options"),
            "Replace the heuristic-search options (algorithm, limits, time budget).")
-      .def("set_build_progress", &Planner::set_build_progress, py::arg("progress"), py::arg("interval_s") = 1.0,
+      .def("set_build_progress", [](Planner& p, const std::optional<Callback<mdp::BuildProgress>>& progress, double interval_s) {
+             p.set_build_progress(progress ? *progress : nullptr, interval_s);
+           }, py::arg("progress"), py::arg("interval_s") = 1.0,
            R"doc(Report the progress of explicit builds.
 
 Parameters

@@ -12,6 +12,8 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -93,6 +95,19 @@ py::array_t<double> adopt(Eigen::Matrix<double, Eigen::Dynamic, Cols, Eigen::Row
   auto* heap = new M(std::move(m));
   py::capsule owner(heap, [](void* p) { delete static_cast<M*>(p); });
   return py::array_t<double>({static_cast<py::ssize_t>(heap->rows()), static_cast<py::ssize_t>(Cols)}, heap->data(), owner);
+}
+
+/// A progress callback: None from and to Python when there is none.
+template <typename Progress>
+using Callback = std::function<void(const Progress&)>;
+template <typename Options, typename Progress>
+std::optional<Callback<Progress>> progress_get(const Options& o) {
+  if (!o.progress) return std::nullopt;
+  return o.progress;
+}
+template <typename Options, typename Progress>
+void progress_set(Options& o, const std::optional<Callback<Progress>>& f) {
+  o.progress = f ? *f : nullptr;
 }
 
 /// "Name(field=value, ...)" over the read-write properties of `self`'s type in definition order:
