@@ -195,6 +195,7 @@ void declare_classes(py::module_& m) {
   py::class_<GeneratedModel>(m, "GeneratedModel", "A PPDDL domain and problem generated from a roadmap.");
 }
 
+constexpr const char* kDeepCopyDoc = "A deep copy.\n\nParameters\n----------\nmemo : dict\n    copy.deepcopy's memo (not used)";
 constexpr const char* kThreads = "threads : int\n    Threads (0: all cores); results do not depend on it.\n";
 
 void define_scene(py::module_& m) {
@@ -203,20 +204,32 @@ void define_scene(py::module_& m) {
       .def("add_box", [](Scene& s, Vec3 center, Vec3 half_extents, double yaw_rad, const std::string& object) {
              return s.add_box(vec(center), vec(half_extents), yaw_rad, object);
            }, "center"_a, "half_extents"_a, "yaw_rad"_a = 0.0, "object"_a = "",
-           "Add a box with half extents (m, > 0) in its own frame, yawed by yaw_rad about +z; returns the primitive "
-           "index. An empty object name makes a new object '<kind>_<index>'.")
+           numpy_doc("Add a box.", {{"center", "(x, y, z)", "its centre (m)"},
+                                    {"half_extents", "(x, y, z)", "half extents in its own frame (m), > 0"},
+                                    {"yaw_rad", "float", "rotation about +z (rad)"},
+                                    {"object", "str", "the object's name ('' makes a new object '<kind>_<index>')"}},
+                     "int\n    The primitive index.").c_str())
       .def("add_cylinder", [](Scene& s, Vec3 center, double radius, double height, Vec3 axis, const std::string& object) {
              return s.add_cylinder(vec(center), radius, height, vec(axis), object);
            }, "center"_a, "radius"_a, "height"_a, "axis"_a = Vec3{0, 0, 1}, "object"_a = "",
-           "Add a closed cylinder (m): center is the middle of its axis, height its full length along axis; returns "
-           "the primitive index.")
+           numpy_doc("Add a closed cylinder.", {{"center", "(x, y, z)", "the middle of its axis (m)"},
+                                                {"radius", "float", "radius (m)"},
+                                                {"height", "float", "full length along the axis (m)"},
+                                                {"axis", "(x, y, z)", "axis direction (normalised here)"},
+                                                {"object", "str", "the object's name ('' makes a new object)"}},
+                     "int\n    The primitive index.").c_str())
       .def("add_sphere", [](Scene& s, Vec3 center, double radius, const std::string& object) {
              return s.add_sphere(vec(center), radius, object);
-           }, "center"_a, "radius"_a, "object"_a = "", "Add a sphere (m); returns the primitive index.")
+           }, "center"_a, "radius"_a, "object"_a = "", numpy_doc("Add a sphere.", {{"center", "(x, y, z)", "its centre (m)"}, {"radius", "float", "radius (m)"},
+                                       {"object", "str", "the object's name ('' makes a new object)"}},
+                     "int\n    The primitive index.").c_str())
       .def("add_capsule", [](Scene& s, Vec3 p0, Vec3 p1, double radius, const std::string& object) {
              return s.add_capsule(vec(p0), vec(p1), radius, object);
            }, "p0"_a, "p1"_a, "radius"_a, "object"_a = "",
-           "Add all points within radius (m) of the segment p0-p1; returns the primitive index.")
+           numpy_doc("Add a capsule: all points within radius of the segment p0-p1.",
+                     {{"p0, p1", "(x, y, z)", "the segment's ends (m; equal ends make a sphere)"},
+                      {"radius", "float", "radius (m)"}, {"object", "str", "the object's name ('' makes a new object)"}},
+                     "int\n    The primitive index.").c_str())
       .def("add_mesh", [](Scene& s, const std::string& path, std::array<double, 4> pose, double scale, const std::string& object) {
              py::gil_scoped_release release;
              return s.add_mesh(path, MeshPose{pose[0], pose[1], pose[2], pose[3]}, scale, object);
@@ -243,7 +256,9 @@ Raises
 ------
 MeshError
     Naming file and line, for a file that cannot be read.)doc")
-      .def("add_seafloor", &Scene::add_seafloor, "z0"_a, "Add (or move) the seafloor plane z = z0 (object 'seafloor').")
+      .def("add_seafloor", &Scene::add_seafloor, "z0"_a,
+           numpy_doc("Add (or move) the seafloor plane (object 'seafloor').",
+                     {{"z0", "float", "its height z = z0 (m)"}}).c_str())
       .def("raycast", [](const Scene& s, const InArray& origins, const InArray& directions, double max_range, std::size_t threads) {
              const auto o = matrix<3>(origins, "origins");
              const auto d = matrix<3>(directions, "directions");
@@ -288,14 +303,15 @@ dict of arrays
                         "points : (N, 3) array\n    Points (m).\n") + kThreads +
             "\nReturns\n-------\n(N,) array\n    inf for an empty scene.").c_str())
       .def_property_readonly("object_names", &Scene::object_names, "object names, by index")
-      .def("find_object", &Scene::find_object, "name"_a, "Index of the named object, or -1.")
+      .def("find_object", &Scene::find_object, "name"_a,
+           numpy_doc("Find an object.", {{"name", "str", "its name"}}, "int\n    Its index, or -1.").c_str())
       .def_property_readonly("bounds", [](const Scene& s) { return bounds_tuple(s.bounds()); },
                              "(min, max) corners of the finite primitives; the seafloor extends z only")
       .def_property_readonly("num_primitives", [](const Scene& s) { return s.primitives().size(); }, "number of primitives")
       .def_property_readonly("num_triangles", &Scene::num_triangles, "triangles of the meshes")
       .def_property_readonly("seafloor_z", &Scene::seafloor_z, "the seafloor's height (m), NaN without a seafloor")
       .def("__copy__", [](const Scene& s) { return Scene(s); }, "A deep copy.")
-      .def("__deepcopy__", [](const Scene& s, py::dict) { return Scene(s); }, "memo"_a, "A deep copy.")
+      .def("__deepcopy__", [](const Scene& s, py::dict) { return Scene(s); }, "memo"_a, kDeepCopyDoc)
       .def("__repr__", [](const Scene& s) {
         return "<Scene objects=" + std::to_string(s.object_names().size()) + " primitives=" +
                std::to_string(s.primitives().size()) + " triangles=" + std::to_string(s.num_triangles()) +
@@ -316,7 +332,8 @@ void define_sonar(py::module_& m) {
           self.attr(key.c_str()) = item.second;
         }
         return s;
-      }), "The P900-90 defaults, with the fields named as keyword arguments set (TypeError for an unknown name).")
+      }), numpy_doc("The P900-90 defaults, with fields set by name.", {{"**kwargs", "", "field values"}}, "",
+                   "TypeError\n    For an unknown field name.").c_str())
       .def_readwrite("horizontal_fov_deg", &SonarModel::horizontal_fov_deg, "total horizontal aperture (deg), (0, 360)")
       .def_readwrite("vertical_fov_deg", &SonarModel::vertical_fov_deg, "vertical aperture of each beam's fan (deg)")
       .def_readwrite("beams", &SonarModel::beams, "beams across the horizontal aperture, >= 1")
@@ -333,7 +350,9 @@ void define_sonar(py::module_& m) {
                      "True: endpoints on the beam's centre plane (a 2-D imaging sonar)")
       .def_property_readonly("rays_per_ping", &SonarModel::rays_per_ping, "beams * elevation_rays")
       .def("dropout_probability", &SonarModel::dropout_probability, "incidence_rad"_a,
-           "Probability that a return at incidence angle incidence_rad (0 to pi/2, 0 head-on) drops out.")
+           numpy_doc("Probability that a return drops out.",
+                     {{"incidence_rad", "float", "incidence angle (rad) from 0 (head-on) to pi/2 (grazing)"}},
+                     "float").c_str())
       .def("validate", &SonarModel::validate, "Raise ValueError naming a bad field.")
       .def("__repr__", [](py::object self) { return fields_repr(self); });
 
@@ -445,7 +464,12 @@ void define_occupancy_map(py::module_& m) {
              s.validate();
              return s;
            }), "prob_hit"_a = 0.7, "prob_miss"_a = 0.4, "clamp_min"_a = 0.1192, "clamp_max"_a = 0.971,
-           "occupancy_threshold"_a = 0.5, "A sensor model (validated: ValueError naming a bad field).")
+           "occupancy_threshold"_a = 0.5,
+           numpy_doc("A sensor model.", {{"prob_hit", "float", "occupancy probability a hit updates a voxel with, (0.5, 1)"},
+                                         {"prob_miss", "float", "the same for a miss, (0, 0.5)"},
+                                         {"clamp_min, clamp_max", "float", "clamping bounds of the stored probability"},
+                                         {"occupancy_threshold", "float", "occupied above this probability"}},
+                     "", "ValueError\n    Naming a bad field and its range.").c_str())
       .def_readwrite("prob_hit", &SensorModel::prob_hit, "occupancy probability a hit updates a voxel with, (0.5, 1)")
       .def_readwrite("prob_miss", &SensorModel::prob_miss, "occupancy probability a miss updates a voxel with, (0, 0.5)")
       .def_readwrite("clamp_min", &SensorModel::clamp_min, "lower clamping bound of the stored probability")
@@ -455,9 +479,13 @@ void define_occupancy_map(py::module_& m) {
       .def("__repr__", [](py::object self) { return fields_repr(self); });
 
   registered<OccupancyMap>(m, "OccupancyMap")
-      .def(py::init<double>(), "resolution_m"_a = 0.5, "An empty map with voxels of resolution_m (> 0) metres.")
+      .def(py::init<double>(), "resolution_m"_a = 0.5,
+           numpy_doc("An empty map with OctoMap's sensor model.", {{"resolution_m", "float", "voxel edge (m), > 0"}}, "",
+                     "ValueError\n    For a resolution that is not positive.").c_str())
       .def(py::init<double, const SensorModel&>(), "resolution_m"_a, "sensor"_a,
-           "An empty map with voxels of resolution_m metres and the given sensor model.")
+           numpy_doc("An empty map.", {{"resolution_m", "float", "voxel edge (m), > 0"},
+                                       {"sensor", "SensorModel", "the sensor model of insertions and queries"}},
+                     "", "ValueError\n    For a resolution that is not positive.").c_str())
       .def_property_readonly("resolution", &OccupancyMap::resolution, "voxel edge (m)")
       .def_property("sensor_model", &OccupancyMap::sensor_model, &OccupancyMap::set_sensor_model,
                     "sensor model of later insertions and of occupancy queries (files do not store it)")
@@ -497,11 +525,13 @@ points : (N, 3) array
 max_range_m : float
     A point farther than this (> 0) inserts free space up to max_range_m only.)doc")
       .def("save", &OccupancyMap::save, "path"_a, py::call_guard<py::gil_scoped_release>(),
-           "Write .bt (free/occupied) or .ot (log-odds) by the extension of path, atomically (temp file + rename); "
-           "MapFileError on I/O errors, ValueError for another extension.")
+           numpy_doc("Write the map atomically (temp file + rename).",
+                     {{"path", "str", ".bt (free/occupied) or .ot (log-odds), by the extension"}}, "",
+                     "MapFileError\n    On I/O errors.\nValueError\n    For another extension.").c_str())
       .def_static("load", &OccupancyMap::load, "path"_a, py::call_guard<py::gil_scoped_release>(),
-                  "Read a .bt or .ot file; MapFileError when it cannot be opened or is not an octree, ValueError for "
-                  "another extension.")
+                  numpy_doc("Read a map.", {{"path", "str", "a .bt or .ot file"}}, "OccupancyMap",
+                            "MapFileError\n    When it cannot be opened or is not an octree.\nValueError\n"
+                            "    For another extension.").c_str())
       .def("probability", [](const OccupancyMap& map, const InArray& points) {
              const auto p = matrix<3>(points, "points");
              std::vector<double> out;
@@ -510,7 +540,9 @@ max_range_m : float
                out = map.probability(p);
              }
              return adopt(std::move(out));
-           }, "points"_a, "Occupancy probability (N,) of each point's voxel (points (N, 3), m), NaN where unknown.")
+           }, "points"_a,
+           numpy_doc("Occupancy probability of each point's voxel.", {{"points", "(N, 3) array", "query points (m)"}},
+                     "(N,) array\n    NaN where unknown.").c_str())
       .def("state", [](const OccupancyMap& map, const InArray& points) {
              const auto p = matrix<3>(points, "points");
              std::vector<VoxelState> st;
@@ -521,7 +553,9 @@ max_range_m : float
              std::vector<std::uint8_t> codes(st.size());
              for (std::size_t i = 0; i < st.size(); ++i) codes[i] = static_cast<std::uint8_t>(st[i]);
              return adopt(std::move(codes));
-           }, "points"_a, "VoxelState codes (N,) uint8 of each point's voxel (points (N, 3), m): 0 unknown, 1 free, 2 occupied.")
+           }, "points"_a,
+           numpy_doc("State of each point's voxel.", {{"points", "(N, 3) array", "query points (m)"}},
+                     "(N,) uint8 array\n    VoxelState codes: 0 unknown, 1 free, 2 occupied.").c_str())
       .def("clearance", [](const OccupancyMap& map, const InArray& points, double max_distance_m,
                            const std::optional<Corners>& bounds, bool unknown_as_occupied) {
              const auto p = matrix<3>(points, "points");
@@ -566,10 +600,14 @@ Returns
              const MapQuality q = map_quality(map, scene, scan);
              return std::make_pair(q.precision, q.recall);
            }, "scene"_a, "scan"_a,
-           "(precision, recall) against the true scene: occupied voxels within one voxel of a surface; visible surface "
-           "voxels (from the scan's noise-free returns) with an occupied voxel among themselves and their 26 neighbours.")
+           numpy_doc("Map quality against the true scene (map_quality's two figures).",
+                     {{"scene", "Scene", "the true scene"},
+                      {"scan", "SonarScan", "the survey (its noise-free returns sample the visible surface)"}},
+                     "(precision, recall)\n    The share of occupied voxels within one voxel of a surface; the share "
+                     "of visible\n    surface voxels with an occupied voxel among themselves and their 26 neighbours.")
+               .c_str())
       .def("__copy__", [](const OccupancyMap& map) { return OccupancyMap(map); }, "A deep copy.")
-      .def("__deepcopy__", [](const OccupancyMap& map, py::dict) { return OccupancyMap(map); }, "memo"_a, "A deep copy.")
+      .def("__deepcopy__", [](const OccupancyMap& map, py::dict) { return OccupancyMap(map); }, "memo"_a, kDeepCopyDoc)
       .def("__repr__", [](const OccupancyMap& map) {
         return "<OccupancyMap resolution_m=" + num(map.resolution()) + " occupied_voxels=" +
                std::to_string(map.num_occupied()) + " free_voxels=" + std::to_string(map.num_free()) + ">";
@@ -589,8 +627,10 @@ scan : SonarScan
   m.def("octomap_insert_baseline_s", [](const SonarScan& scan, double resolution_m, bool dropouts_as_free) {
           return octomap_insert_baseline_s(scan, resolution_m, dropouts_as_free);
         }, "scan"_a, "resolution_m"_a, "dropouts_as_free"_a = false, py::call_guard<py::gil_scoped_release>(),
-        "Benchmark baseline: seconds of raw insertPointCloud calls into a fresh octree of resolution_m (m) on the "
-        "clouds insert_scan builds from scan.");
+        numpy_doc("Benchmark baseline: raw insertPointCloud calls on the clouds insert_scan builds.",
+                  {{"scan", "SonarScan", "the survey"}, {"resolution_m", "float", "voxel edge of the fresh octree (m)"},
+                   {"dropouts_as_free", "bool", "as for insert_scan"}},
+                  "float\n    Seconds spent in the calls.").c_str());
 }
 
 void define_mission(py::module_& m) {
@@ -599,8 +639,11 @@ void define_mission(py::module_& m) {
              return InspectionSpec{name, vec(position), required, duration_s};
            }),
            "name"_a, "position"_a, "required"_a = true, "duration_s"_a = 0.0,
-           "A target named name (a PPDDL name) at position (m); required by the goal or not; duration_s (>= 0) the "
-           "inspection's time from and back to its waypoint.")
+           numpy_doc("An inspection target.", {{"name", "str", "target and waypoint name (a PPDDL name)"},
+                                               {"position", "(x, y, z)", "where its pattern starts (m)"},
+                                               {"required", "bool", "the mission's goal needs it"},
+                                               {"duration_s", "float", "time from and back to its waypoint (s), >= 0"}})
+               .c_str())
       .def_readwrite("name", &InspectionSpec::name, "target and waypoint name (PPDDL object name)")
       .def_readwrite("required", &InspectionSpec::required, "the mission's goal needs it")
       .def_readwrite("duration_s", &InspectionSpec::duration_s, "time of the inspection (s)")
@@ -612,7 +655,8 @@ void define_mission(py::module_& m) {
 
   auto named = registered<NamedWaypoint>(m, "NamedWaypoint");
   named.def(py::init([](const std::string& name, const Vec3& position) { return NamedWaypoint{name, vec(position)}; }),
-            "name"_a, "position"_a, "A waypoint named name (a PPDDL name) at position (m).")
+            "name"_a, "position"_a,
+            numpy_doc("A named waypoint.", {{"name", "str", "a PPDDL name"}, {"position", "(x, y, z)", "m"}}).c_str())
       .def_readwrite("name", &NamedWaypoint::name, "its name (PPDDL object name)")
       .def("__repr__", [](const NamedWaypoint& w) {
         return "<NamedWaypoint " + quoted(w.name) + " position=(" + num(w.position.x()) + ", " + num(w.position.y()) +
@@ -631,7 +675,10 @@ void define_mission(py::module_& m) {
                 return s;
               }),
               "start"_a, "goal"_a, "targets"_a = std::vector<InspectionSpec>{}, "critical_waypoints"_a = std::vector<NamedWaypoint>{},
-              "A mission from start to goal (m) with inspection targets and user-named critical waypoints.")
+              numpy_doc("A mission.", {{"start, goal", "(x, y, z)", "where it starts and ends (m)"},
+                                       {"targets", "list of InspectionSpec", "the inspection targets"},
+                                       {"critical_waypoints", "list of NamedWaypoint", "known critical spots"}})
+                  .c_str())
       .def_readwrite("targets", &MissionSpec::targets, "InspectionSpec list")
       .def_readwrite("critical_waypoints", &MissionSpec::critical_waypoints, "NamedWaypoint list")
       .def("validate", &MissionSpec::validate, "Raise ValueError naming a bad name or value.")
@@ -741,17 +788,26 @@ void define_roadmap(py::module_& m) {
                      "the generated model's action table (GeneratedModel.action_table()), saved in roadmap.json; a copy")
       .def_readonly("options", &Roadmap::options, "the RoadmapOptions it was built with")
       .def_readonly("stats", &Roadmap::stats, "figures of the build (RoadmapStats)")
-      .def("find", &Roadmap::find, "name"_a, "Index of the named waypoint (case-insensitive), or -1.")
-      .def("find_action", &Roadmap::find_action, "name"_a, "Index into actions of the named action (case-insensitive), or -1.")
+      .def("find", &Roadmap::find, "name"_a,
+           numpy_doc("Find a waypoint.", {{"name", "str", "its name (case-insensitive)"}},
+                     "int\n    Its index into waypoints, or -1.").c_str())
+      .def("find_action", &Roadmap::find_action, "name"_a,
+           numpy_doc("Find an action of the action table.", {{"name", "str", "its PPDDL name (case-insensitive)"}},
+                     "int\n    Its index into actions, or -1.").c_str())
       .def_property_readonly("num_critical", &Roadmap::num_critical, "critical waypoints (named and automatic)")
       .def_property_readonly("num_automatic", &Roadmap::num_automatic, "critical waypoints found in the map")
       .def("to_json", &Roadmap::to_json, "roadmap.json's text (docs/formats.md); ValueError for an inconsistent roadmap.")
       .def_static("from_json", &Roadmap::from_json, "text"_a, "file"_a = "roadmap JSON",
-                  "Read roadmap.json's text; ArtifactError (a ValueError) naming file and the key when it is not one.")
-      .def("save", &Roadmap::save, "path"_a, "Write roadmap.json atomically; FileError (an OSError) on I/O errors.")
+                  numpy_doc("Read roadmap.json's text.", {{"text", "str", "the JSON"}, {"file", "str", "its name in messages"}},
+                            "Roadmap", "ArtifactError\n    A ValueError naming file and the key when it is not a roadmap.")
+                      .c_str())
+      .def("save", &Roadmap::save, "path"_a,
+           numpy_doc("Write roadmap.json atomically.", {{"path", "str", "the file"}}, "",
+                     "FileError\n    An OSError, on I/O errors.").c_str())
       .def_static("load", &Roadmap::load, "path"_a,
-                  "Read roadmap.json: ArtifactError (a ValueError) naming the file and the key when it is not one, "
-                  "FileError (an OSError) when it cannot be read.")
+                  numpy_doc("Read roadmap.json.", {{"path", "str", "the file"}}, "Roadmap",
+                            "ArtifactError\n    A ValueError naming the file and the key when it is not a roadmap.\n"
+                            "FileError\n    An OSError, when it cannot be read.").c_str())
       .def("__repr__", [](const Roadmap& r) {
         return "<Roadmap waypoints=" + std::to_string(r.waypoints.size()) + " edges=" + std::to_string(r.edges.size()) +
                " critical=" + std::to_string(r.num_critical()) + " actions=" + std::to_string(r.actions.size()) + ">";
@@ -781,7 +837,7 @@ RoadmapError
     required target that cannot be reached.
 ValueError
     For bad options or mission.)doc");
-  m.def("normal_cdf", &normal_cdf, "x"_a, "The standard normal CDF Phi(x).");
+  m.def("normal_cdf", &normal_cdf, "x"_a, numpy_doc("The standard normal CDF.", {{"x", "float", "the argument"}}, "float\n    Phi(x).").c_str());
   m.def("collision_probability", &collision_probability, "clearance_m"_a, "spacing_m"_a, "two_sided"_a, "unknown_q"_a,
         "options"_a,
         R"doc(The roadmap's collision model on a given clearance profile.
@@ -857,7 +913,9 @@ void define_model(py::module_& m) {
       .def("domain_text", &GeneratedModel::domain_text, "The domain as PPDDL text.")
       .def("problem_text", &GeneratedModel::problem_text, "The problem as PPDDL text.")
       .def("write", &GeneratedModel::write, "domain_path"_a, "problem_path"_a, py::call_guard<py::gil_scoped_release>(),
-           "Write the domain and problem files atomically; FileError (an OSError) naming the file on I/O errors.")
+           numpy_doc("Write the domain and problem files atomically.",
+                     {{"domain_path, problem_path", "str", "the files"}}, "",
+                     "FileError\n    An OSError naming the file, on I/O errors.").c_str())
       .def("action_table", &GeneratedModel::action_table,
            "Every ground action by name, in the domain's order (RoadmapAction list): what Roadmap.actions holds in "
            "the roadmap.json saved with this model.")

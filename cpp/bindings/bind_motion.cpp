@@ -75,7 +75,8 @@ void declare_classes(py::module_& m) {
 void define_options(py::module_& m) {
   registered<TimingOptions>(m, "TimingOptions")
       .def(py::init([](py::kwargs kwargs) { return from_kwargs<TimingOptions>(kwargs, "TimingOptions"); }),
-           "The defaults, with the fields named as keyword arguments set (TypeError for an unknown name).")
+           numpy_doc("The defaults, with fields set by name.", {{"**kwargs", "", "field values"}}, "",
+                     "TypeError\n    For an unknown field name.").c_str())
       .def_readwrite("max_speed_mps", &TimingOptions::max_speed_mps, "absolute speed limit (m/s)")
       .def_readwrite("cruise_speed_mps", &TimingOptions::cruise_speed_mps, "clearance law: speed in open water (m/s)")
       .def_readwrite("slow_speed_mps", &TimingOptions::slow_speed_mps, "clearance law: speed at the free-space limit (m/s)")
@@ -88,12 +89,13 @@ void define_options(py::module_& m) {
       .def_readwrite("profile_spacing_m", &TimingOptions::profile_spacing_m, "spacing of the speed-profile points (m)")
       .def("validate", &TimingOptions::validate, "Raise ValueError naming a bad field.")
       .def("clearance_speed", &TimingOptions::clearance_speed, "clearance_m"_a,
-           "The clearance law v(c) (m/s) at clearance_m (m).")
+           numpy_doc("The clearance law v(c).", {{"clearance_m", "float", "clearance c (m)"}}, "float\n    m/s").c_str())
       .def("__repr__", [](py::object self) { return fields_repr(self); });
 
   registered<RefineOptions>(m, "RefineOptions")
       .def(py::init([](py::kwargs kwargs) { return from_kwargs<RefineOptions>(kwargs, "RefineOptions"); }),
-           "The defaults, with the fields named as keyword arguments set (TypeError for an unknown name).")
+           numpy_doc("The defaults, with fields set by name.", {{"**kwargs", "", "field values"}}, "",
+                     "TypeError\n    For an unknown field name.").c_str())
       .def_readwrite("vehicle_radius_m", &RefineOptions::vehicle_radius_m, "radius of the sphere bounding the vehicle (m)")
       .def_readwrite("margin_m", &RefineOptions::margin_m, "safety margin added to the radius (m)")
       .def_property(
@@ -139,7 +141,8 @@ void define_options(py::module_& m) {
 
   auto helix = registered<HelixSpec>(m, "HelixSpec");
   helix.def(py::init([](py::kwargs kwargs) { return from_kwargs<HelixSpec>(kwargs, "HelixSpec"); }),
-            "The defaults, with the fields named as keyword arguments set (TypeError for an unknown name).")
+            numpy_doc("The defaults, with fields set by name.", {{"**kwargs", "", "field values"}}, "",
+                     "TypeError\n    For an unknown field name.").c_str())
       .def_property(
           "center", [](const HelixSpec& h) { return arr(h.center); }, [](HelixSpec& h, const Vec3& v) { h.center = vec(v); },
           "[x, y, z] (m)")
@@ -151,7 +154,7 @@ void define_options(py::module_& m) {
       .def_readwrite("speed_mps", &HelixSpec::speed_mps, "speed limit along the helix (m/s)")
       .def("validate", &HelixSpec::validate, "Raise ValueError naming a bad field.")
       .def("point", [](const HelixSpec& h, double u) { return arr(h.point(u)); }, "u"_a,
-           "The point (m) at parameter u in [0, 1].")
+           numpy_doc("A point of the helix.", {{"u", "float", "parameter in [0, 1]"}}, "(x, y, z)\n    m").c_str())
       .def("vertices", [](const HelixSpec& h) {
         const Points p = h.vertices();
         std::vector<Eigen::Vector3d> v;
@@ -167,13 +170,22 @@ void define_actions(py::module_& m) {
       .def_static("move", [](const std::string& name, const Vec3& from, const Vec3& to, double speed_mps) {
         return ActionSpec::move(name, vec(from), vec(to), speed_mps);
       }, "name"_a, "from_"_a, "to"_a, "speed_mps"_a = 0.0,
-                  "A move named name from from_ (the previous action's end) to to (m), at most speed_mps (m/s; 0: "
-                  "no limit beyond the speed law).")
+                  numpy_doc("A move.", {{"name", "str", "the plan's action"},
+                                        {"from_", "(x, y, z)", "where it starts: the previous action's end (m)"},
+                                        {"to", "(x, y, z)", "where it ends (m)"},
+                                        {"speed_mps", "float", "speed limit (m/s; 0: none beyond the speed law)"}},
+                            "ActionSpec").c_str())
       .def_static("inspect_helix", &ActionSpec::inspect_helix, "name"_a, "helix"_a,
-                  "A helical inspection; it starts and ends at the helix's first vertex.")
+                  numpy_doc("A helical inspection; it starts and ends at the helix's first vertex.",
+                            {{"name", "str", "the plan's action"}, {"helix", "HelixSpec", "the pattern"}}, "ActionSpec")
+                      .c_str())
       .def_static("inspect_station", [](const std::string& name, const Vec3& position, double dwell_s) {
         return ActionSpec::inspect_station(name, vec(position), dwell_s);
-      }, "name"_a, "position"_a, "dwell_s"_a, "A station inspection: hold at position (m) for dwell_s (s).")
+      }, "name"_a, "position"_a, "dwell_s"_a,
+                  numpy_doc("A station inspection.", {{"name", "str", "the plan's action"},
+                                                      {"position", "(x, y, z)", "the station (m)"},
+                                                      {"dwell_s", "float", "time held there (s), >= 0"}},
+                            "ActionSpec").c_str())
       .def_property_readonly("kind", [](const ActionSpec& a) { return std::string(to_string(a.kind)); },
                              "'move', 'helix' or 'station'")
       .def_readonly("name", &ActionSpec::name, "the plan's action (e.g. 'move-start-lg_tank')")
@@ -229,11 +241,16 @@ void define_trajectory(py::module_& m) {
       .def("__len__", &Trajectory::size, "The number of samples.")
       .def("to_json", &Trajectory::to_json, "The trajectory JSON's text (docs/formats.md); ValueError for an invalid one.")
       .def_static("from_json", &Trajectory::from_json, "text"_a, "file"_a = "trajectory JSON",
-                  "Read a trajectory JSON's text; ArtifactError (a ValueError) naming file and the key when it is not one.")
-      .def("save", &Trajectory::save, "path"_a, "Write the JSON atomically; FileError (an OSError) on I/O errors.")
+                  numpy_doc("Read a trajectory JSON's text.", {{"text", "str", "the JSON"}, {"file", "str", "its name in messages"}},
+                            "Trajectory", "ArtifactError\n    A ValueError naming file and the key when it is not a trajectory.")
+                      .c_str())
+      .def("save", &Trajectory::save, "path"_a,
+           numpy_doc("Write the JSON atomically.", {{"path", "str", "the file"}}, "",
+                     "FileError\n    An OSError, on I/O errors.").c_str())
       .def_static("load", &Trajectory::load, "path"_a,
-                  "Read a trajectory JSON file: ArtifactError (a ValueError) naming the file and the key when it is not "
-                  "one, FileError (an OSError) when it cannot be read.")
+                  numpy_doc("Read a trajectory JSON file.", {{"path", "str", "the file"}}, "Trajectory",
+                            "ArtifactError\n    A ValueError naming the file and the key when it is not a trajectory.\n"
+                            "FileError\n    An OSError, when it cannot be read.").c_str())
       .def("__repr__", [](const Trajectory& t) {
         return "<Trajectory plan_id=" + quoted(t.plan_id) + " samples=" + std::to_string(t.size()) + " duration_s=" +
                num(t.duration_s, 5) + " length_m=" + num(t.length_m, 5) + " min_clearance_m=" + num(t.min_clearance_m, 4) + ">";
@@ -311,7 +328,9 @@ ValueError
         py::array_t<bool> out(static_cast<py::ssize_t>(f.size()));
         for (std::size_t i = 0; i < f.size(); ++i) out.mutable_at(static_cast<py::ssize_t>(i)) = f[i];
         return out;
-      }, "points"_a, "Whether the vehicle sphere at each point (points (N, 3), m) is free: (N,) bool.")
+      }, "points"_a,
+           numpy_doc("Whether the vehicle sphere at each point is free.", {{"points", "(N, 3) array", "positions (m)"}},
+                     "(N,) bool array").c_str())
       .def("clearance", [](const Refiner& r, const InArray& p) {
         const auto pts = points_in(p, "clearance");
         std::vector<double> c;
@@ -320,11 +339,16 @@ ValueError
           c = r.clearance(pts);
         }
         return adopt(std::move(c));
-      }, "points"_a, "Clearance c(p) (N,) (m; NaN outside the region) at each point (points (N, 3), m).")
+      }, "points"_a,
+           numpy_doc("Clearance c(p) at each point.", {{"points", "(N, 3) array", "positions (m)"}},
+                     "(N,) array\n    m; NaN outside the planning region.").c_str())
       .def("segment_free", [](const Refiner& r, const Vec3& a, const Vec3& b) { return r.segment_free(vec(a), vec(b)); },
-           "a"_a, "b"_a, "Whether the vehicle sphere moving straight from a to b (m) stays free.")
+           "a"_a, "b"_a,
+           numpy_doc("Whether the vehicle sphere moving straight between two points stays free.",
+                     {{"a, b", "(x, y, z)", "the segment's ends (m)"}}, "bool").c_str())
       .def("why_blocked", [](const Refiner& r, const Vec3& p) { return r.why_blocked(vec(p)); }, "p"_a,
-           "Why the position p (m) is not free ('' when it is): which obstacle (occupied / unknown / outside).")
+           numpy_doc("Why a position is not free.", {{"p", "(x, y, z)", "the position (m)"}},
+                     "str\n    Which obstacle (occupied / unknown / outside); '' when it is free.").c_str())
       .def("__repr__", [](const Refiner& r) {
         const auto b = r.bounds();
         return "<Refiner planner=" + quoted(to_string(r.options().planner)) + " collision_radius_m=" +

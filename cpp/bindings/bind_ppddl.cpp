@@ -360,10 +360,13 @@ SearchBudgetExceeded
 StateLimitExceeded
     When the model is too large for the method.)doc")
       .def("set_solve_options", &Planner::set_solve_options, py::arg("options"),
-           "Replace the solve options (the grounding is kept); ValueError for bad options.")
-      .def("set_method", &Planner::set_method, py::arg("method"), "Choose explicit solving, search or automatic (SolveMethod).")
+           numpy_doc("Replace the solve options (the grounding is kept).",
+                     {{"options", "SolveOptions", "the criterion (its gamma is set per call)"}}, "",
+                     "ValueError\n    For bad options.").c_str())
+      .def("set_method", &Planner::set_method, py::arg("method"), numpy_doc("Choose how gammas are solved.", {{"method", "SolveMethod", "explicit, search or automatic"}}).c_str())
       .def("set_search_options", &Planner::set_search_options, py::arg("options"),
-           "Replace the heuristic-search options (algorithm, limits, time budget).")
+           numpy_doc("Replace the heuristic-search options.",
+                     {{"options", "SearchOptions", "algorithm, limits, time budget"}}).c_str())
       .def("set_build_progress", [](Planner& p, const std::optional<Callback<mdp::BuildProgress>>& progress, double interval_s) {
              p.set_build_progress(progress ? *progress : nullptr, interval_s);
            }, py::arg("progress"), py::arg("interval_s") = 1.0,

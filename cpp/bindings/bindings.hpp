@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <functional>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <utility>
@@ -109,6 +110,17 @@ template <typename Options, typename Progress>
 void progress_set(Options& o, const std::optional<Callback<Progress>>& f) {
   o.progress = f ? *f : nullptr;
 }
+
+/// One entry of a NumPy-style Parameters section.
+struct Param {
+  const char* name;
+  const char* type;
+  const char* text;
+};
+/// A NumPy-style docstring: `summary`, the Parameters section, and the Returns and Raises sections
+/// when given (their bodies as written: "type\n    text" lines).
+std::string numpy_doc(const std::string& summary, std::initializer_list<Param> params, const std::string& returns = "",
+                      const std::string& raises = "");
 
 /// "Name(field=value, ...)" over the read-write properties of `self`'s type in definition order:
 /// the repr of an options struct, which follows its fields as they are added.

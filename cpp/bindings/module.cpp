@@ -21,6 +21,17 @@ std::string fields_repr(py::handle self) {
   return out + ")";
 }
 
+std::string numpy_doc(const std::string& summary, std::initializer_list<Param> params, const std::string& returns,
+                      const std::string& raises) {
+  std::string out = summary + "\n\nParameters\n----------\n";
+  for (const Param& p : params)
+    out += std::string(p.name) + (*p.type ? std::string(" : ") + p.type : "") + "\n    " + p.text + "\n";
+  if (!returns.empty()) out += "\nReturns\n-------\n" + returns + "\n";
+  if (!raises.empty()) out += "\nRaises\n------\n" + raises + "\n";
+  out.pop_back();
+  return out;
+}
+
 std::string num(double x, int digits) {
   if (std::isnan(x)) return "nan";
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";

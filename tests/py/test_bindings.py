@@ -25,7 +25,7 @@ from riskplan._options import cpp_fields
 SUBMODULES = ("mdp", "ppddl", "mapping", "motion")
 REPO = pathlib.Path(__file__).resolve().parents[2]
 STUBS = REPO / "python" / "riskplan" / "_core"
-REGENERATE = "pybind11-stubgen riskplan._core -o python --exit-code  (from the repository root, after scripts/setup.sh)"
+REGENERATE = ".venv/bin/pybind11-stubgen riskplan._core -o python --exit-code  (from the repository root, after bash scripts/setup.sh; README, Python)"
 #: Dunder methods the bindings define and document (__repr__ is only checked for C++ names).
 OWN_DUNDERS = {"__init__", "__str__", "__len__", "__copy__", "__deepcopy__", "__repr__"}
 
@@ -92,6 +92,39 @@ def _descriptions(name, doc):
     return blocks, [line for line in doc.splitlines() if sig.match(line)]
 
 
+def _parameters(signature):
+    """The parameter names of a pybind11 signature line, self left out."""
+    inner = signature[signature.index("(") + 1:signature.rindex(")")]
+    names, depth, current = [], 0, ""
+    for ch in inner + ",":
+        if ch in "([{":
+            depth += 1
+        elif ch in ")]}":
+            depth -= 1
+        if ch == "," and depth == 0:
+            name = current.split(":")[0].split("=")[0].strip().lstrip("*")
+            if name and name != "self":
+                names.append(name)
+            current = ""
+        else:
+            current += ch
+    return names
+
+
+def _documented_parameters(block):
+    """The names a NumPy-style Parameters section lists ('a, b : type' lists two)."""
+    lines = [line.rstrip() for line in block]
+    if "Parameters" not in lines:
+        return None
+    names = []
+    for line in lines[lines.index("Parameters") + 2:]:
+        if line in ("Returns", "Raises", "Yields", "Notes"):
+            break
+        if line and not line.startswith(" "):
+            names += [n.strip().lstrip("*") for n in line.split(" : ")[0].split(",")]
+    return names
+
+
 def _check_routine(where, name, routine, problems, described=True):
     doc = routine.__doc__ or ""
     blocks, signatures = _descriptions(name, doc)
@@ -99,9 +132,16 @@ def _check_routine(where, name, routine, problems, described=True):
         problems.append(f"{where}: no signature in its docstring")
     if described and (not blocks or any(not b for b in blocks)):
         problems.append(f"{where}: missing description")
-    for s in signatures:
+    for i, s in enumerate(signatures[1:] if "Overloaded function." in doc else signatures):
         if "::" in s:
             problems.append(f"{where}: C++ type in the signature {s!r}")
+        params = _parameters(s)
+        if described and params and i < len(blocks):
+            listed = _documented_parameters(blocks[i])
+            if listed is None:
+                problems.append(f"{where}: parameters {params} without a NumPy-style Parameters section")
+            elif sorted(listed) != sorted(params):
+                problems.append(f"{where}: Parameters section lists {listed}, the signature has {params}")
 
 
 def _walk(problems):
@@ -156,13 +196,20 @@ def test_every_public_attribute_has_a_docstring_and_python_signatures():
 def test_the_walk_sees_what_it_checks():
     """The walk fails on what it must fail on (a pybind11 docstring without description, a C++ type)."""
     problems = []
-    _check_routine("f", "f", type("F", (), {"__doc__": "f(x: float) -> float\n"}), problems)
-    _check_routine("g", "g", type("G", (), {"__doc__": "g(m: riskplan::mdp::ExplicitMdp) -> None\n\nText.\n"}), problems)
-    assert problems == ["f: missing description", "g: C++ type in the signature 'g(m: riskplan::mdp::ExplicitMdp) -> None'"]
+    _check_routine("f", "f", type("F", (), {"__doc__": "f(self: F) -> float\n"}), problems)
+    _check_routine("g", "g", type("G", (), {"__doc__": "g(self: G) -> riskplan::mdp::ExplicitMdp\n\nText.\n"}), problems)
+    _check_routine("k", "k", type("K", (), {"__doc__": "k(self: K, x: dict[str, int], y_m: float = 1.0) -> None\n\n"
+                                                         "Text.\n\nParameters\n----------\nx : dict\n    the x\n"}), problems)
+    assert problems == ["f: missing description", "g: C++ type in the signature 'g(self: G) -> riskplan::mdp::ExplicitMdp'",
+                        "k: Parameters section lists ['x'], the signature has ['x', 'y_m']"]
+    assert _parameters("f(self: A, a: tuple[int, int] = (1, 2), *args, **kwargs) -> None") == ["a", "args", "kwargs"]
     overloaded = ("h(*args, **kwargs)\nOverloaded function.\n\n1. h(x: int) -> None\n\nOne.\n\n2. h(x: str) -> None\n\n")
     problems = []
     _check_routine("h", "h", type("H", (), {"__doc__": overloaded}), problems)
-    assert problems == ["h: missing description"]
+    assert problems == ["h: missing description"] + ["h: parameters ['x'] without a NumPy-style Parameters section"] * 2
+    problems = []
+    _check_routine("p", "p", type("P", (), {"__doc__": "p(x: int) -> None\n\nText.\n"}), problems)
+    assert problems == ["p: parameters ['x'] without a NumPy-style Parameters section"]
 
 
 def test_argument_names_are_the_cpp_names_with_units():

@@ -384,6 +384,11 @@ class Scene:
     def __deepcopy__(self, memo: dict) -> Scene:
         """
         A deep copy.
+        
+        Parameters
+        ----------
+        memo : dict
+            copy.deepcopy's memo (not used)
         """
     def __init__(self) -> None:
         """
@@ -393,15 +398,63 @@ class Scene:
         ...
     def add_box(self, center: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], half_extents: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], yaw_rad: typing.SupportsFloat | typing.SupportsIndex = 0.0, object: str = '') -> int:
         """
-        Add a box with half extents (m, > 0) in its own frame, yawed by yaw_rad about +z; returns the primitive index. An empty object name makes a new object '<kind>_<index>'.
+        Add a box.
+        
+        Parameters
+        ----------
+        center : (x, y, z)
+            its centre (m)
+        half_extents : (x, y, z)
+            half extents in its own frame (m), > 0
+        yaw_rad : float
+            rotation about +z (rad)
+        object : str
+            the object's name ('' makes a new object '<kind>_<index>')
+        
+        Returns
+        -------
+        int
+            The primitive index.
         """
     def add_capsule(self, p0: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], p1: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], radius: typing.SupportsFloat | typing.SupportsIndex, object: str = '') -> int:
         """
-        Add all points within radius (m) of the segment p0-p1; returns the primitive index.
+        Add a capsule: all points within radius of the segment p0-p1.
+        
+        Parameters
+        ----------
+        p0, p1 : (x, y, z)
+            the segment's ends (m; equal ends make a sphere)
+        radius : float
+            radius (m)
+        object : str
+            the object's name ('' makes a new object)
+        
+        Returns
+        -------
+        int
+            The primitive index.
         """
     def add_cylinder(self, center: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], radius: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, axis: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"] = [0.0, 0.0, 1.0], object: str = '') -> int:
         """
-        Add a closed cylinder (m): center is the middle of its axis, height its full length along axis; returns the primitive index.
+        Add a closed cylinder.
+        
+        Parameters
+        ----------
+        center : (x, y, z)
+            the middle of its axis (m)
+        radius : float
+            radius (m)
+        height : float
+            full length along the axis (m)
+        axis : (x, y, z)
+            axis direction (normalised here)
+        object : str
+            the object's name ('' makes a new object)
+        
+        Returns
+        -------
+        int
+            The primitive index.
         """
     def add_mesh(self, path: str, pose: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(4)"] = [0.0, 0.0, 0.0, 0.0], scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, object: str = '') -> int:
         """
@@ -430,11 +483,30 @@ class Scene:
         """
     def add_seafloor(self, z0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """
-        Add (or move) the seafloor plane z = z0 (object 'seafloor').
+        Add (or move) the seafloor plane (object 'seafloor').
+        
+        Parameters
+        ----------
+        z0 : float
+            its height z = z0 (m)
         """
     def add_sphere(self, center: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], radius: typing.SupportsFloat | typing.SupportsIndex, object: str = '') -> int:
         """
-        Add a sphere (m); returns the primitive index.
+        Add a sphere.
+        
+        Parameters
+        ----------
+        center : (x, y, z)
+            its centre (m)
+        radius : float
+            radius (m)
+        object : str
+            the object's name ('' makes a new object)
+        
+        Returns
+        -------
+        int
+            The primitive index.
         """
     def distance(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], threads: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -454,7 +526,17 @@ class Scene:
         """
     def find_object(self, name: str) -> int:
         """
-        Index of the named object, or -1.
+        Find an object.
+        
+        Parameters
+        ----------
+        name : str
+            its name
+        
+        Returns
+        -------
+        int
+            Its index, or -1.
         """
     def raycast(self, origins: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], directions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_range: typing.SupportsFloat | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> dict[str, numpy.ndarray]:
         """
@@ -507,13 +589,32 @@ class SonarModel:
     """
     def __init__(self, **kwargs) -> None:
         """
-        The P900-90 defaults, with the fields named as keyword arguments set (TypeError for an unknown name).
+        The P900-90 defaults, with fields set by name.
+        
+        Parameters
+        ----------
+        **kwargs
+            field values
+        
+        Raises
+        ------
+        TypeError
+            For an unknown field name.
         """
     def __repr__(self) -> str:
         ...
     def dropout_probability(self, incidence_rad: typing.SupportsFloat | typing.SupportsIndex) -> float:
         """
-        Probability that a return at incidence angle incidence_rad (0 to pi/2, 0 head-on) drops out.
+        Probability that a return drops out.
+        
+        Parameters
+        ----------
+        incidence_rad : float
+            incidence angle (rad) from 0 (head-on) to pi/2 (grazing)
+        
+        Returns
+        -------
+        float
         """
     def validate(self) -> None:
         """
@@ -718,7 +819,23 @@ class SensorModel:
     """
     def __init__(self, prob_hit: typing.SupportsFloat | typing.SupportsIndex = 0.7, prob_miss: typing.SupportsFloat | typing.SupportsIndex = 0.4, clamp_min: typing.SupportsFloat | typing.SupportsIndex = 0.1192, clamp_max: typing.SupportsFloat | typing.SupportsIndex = 0.971, occupancy_threshold: typing.SupportsFloat | typing.SupportsIndex = 0.5) -> None:
         """
-        A sensor model (validated: ValueError naming a bad field).
+        A sensor model.
+        
+        Parameters
+        ----------
+        prob_hit : float
+            occupancy probability a hit updates a voxel with, (0.5, 1)
+        prob_miss : float
+            the same for a miss, (0, 0.5)
+        clamp_min, clamp_max : float
+            clamping bounds of the stored probability
+        occupancy_threshold : float
+            occupied above this probability
+        
+        Raises
+        ------
+        ValueError
+            Naming a bad field and its range.
         """
     def __repr__(self) -> str:
         ...
@@ -773,7 +890,23 @@ class OccupancyMap:
     @staticmethod
     def load(path: str) -> OccupancyMap:
         """
-        Read a .bt or .ot file; MapFileError when it cannot be opened or is not an octree, ValueError for another extension.
+        Read a map.
+        
+        Parameters
+        ----------
+        path : str
+            a .bt or .ot file
+        
+        Returns
+        -------
+        OccupancyMap
+        
+        Raises
+        ------
+        MapFileError
+            When it cannot be opened or is not an octree.
+        ValueError
+            For another extension.
         """
     def __copy__(self) -> OccupancyMap:
         """
@@ -782,16 +915,43 @@ class OccupancyMap:
     def __deepcopy__(self, memo: dict) -> OccupancyMap:
         """
         A deep copy.
+        
+        Parameters
+        ----------
+        memo : dict
+            copy.deepcopy's memo (not used)
         """
     @typing.overload
     def __init__(self, resolution_m: typing.SupportsFloat | typing.SupportsIndex = 0.5) -> None:
         """
-        An empty map with voxels of resolution_m (> 0) metres.
+        An empty map with OctoMap's sensor model.
+        
+        Parameters
+        ----------
+        resolution_m : float
+            voxel edge (m), > 0
+        
+        Raises
+        ------
+        ValueError
+            For a resolution that is not positive.
         """
     @typing.overload
     def __init__(self, resolution_m: typing.SupportsFloat | typing.SupportsIndex, sensor: SensorModel) -> None:
         """
-        An empty map with voxels of resolution_m metres and the given sensor model.
+        An empty map.
+        
+        Parameters
+        ----------
+        resolution_m : float
+            voxel edge (m), > 0
+        sensor : SensorModel
+            the sensor model of insertions and queries
+        
+        Raises
+        ------
+        ValueError
+            For a resolution that is not positive.
         """
     def __repr__(self) -> str:
         ...
@@ -851,19 +1011,64 @@ class OccupancyMap:
         """
     def probability(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Occupancy probability (N,) of each point's voxel (points (N, 3), m), NaN where unknown.
+        Occupancy probability of each point's voxel.
+        
+        Parameters
+        ----------
+        points : (N, 3) array
+            query points (m)
+        
+        Returns
+        -------
+        (N,) array
+            NaN where unknown.
         """
     def quality(self, scene: Scene, scan: SonarScan) -> tuple[float, float]:
         """
-        (precision, recall) against the true scene: occupied voxels within one voxel of a surface; visible surface voxels (from the scan's noise-free returns) with an occupied voxel among themselves and their 26 neighbours.
+        Map quality against the true scene (map_quality's two figures).
+        
+        Parameters
+        ----------
+        scene : Scene
+            the true scene
+        scan : SonarScan
+            the survey (its noise-free returns sample the visible surface)
+        
+        Returns
+        -------
+        (precision, recall)
+            The share of occupied voxels within one voxel of a surface; the share of visible
+            surface voxels with an occupied voxel among themselves and their 26 neighbours.
         """
     def save(self, path: str) -> None:
         """
-        Write .bt (free/occupied) or .ot (log-odds) by the extension of path, atomically (temp file + rename); MapFileError on I/O errors, ValueError for another extension.
+        Write the map atomically (temp file + rename).
+        
+        Parameters
+        ----------
+        path : str
+            .bt (free/occupied) or .ot (log-odds), by the extension
+        
+        Raises
+        ------
+        MapFileError
+            On I/O errors.
+        ValueError
+            For another extension.
         """
     def state(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.uint8]:
         """
-        VoxelState codes (N,) uint8 of each point's voxel (points (N, 3), m): 0 unknown, 1 free, 2 occupied.
+        State of each point's voxel.
+        
+        Parameters
+        ----------
+        points : (N, 3) array
+            query points (m)
+        
+        Returns
+        -------
+        (N,) uint8 array
+            VoxelState codes: 0 unknown, 1 free, 2 occupied.
         """
     @property
     def bounds(self) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]] | None:
@@ -907,7 +1112,18 @@ class InspectionSpec:
     """
     def __init__(self, name: str, position: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], required: bool = True, duration_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         """
-        A target named name (a PPDDL name) at position (m); required by the goal or not; duration_s (>= 0) the inspection's time from and back to its waypoint.
+        An inspection target.
+        
+        Parameters
+        ----------
+        name : str
+            target and waypoint name (a PPDDL name)
+        position : (x, y, z)
+            where its pattern starts (m)
+        required : bool
+            the mission's goal needs it
+        duration_s : float
+            time from and back to its waypoint (s), >= 0
         """
     def __repr__(self) -> str:
         ...
@@ -949,7 +1165,14 @@ class NamedWaypoint:
     """
     def __init__(self, name: str, position: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"]) -> None:
         """
-        A waypoint named name (a PPDDL name) at position (m).
+        A named waypoint.
+        
+        Parameters
+        ----------
+        name : str
+            a PPDDL name
+        position : (x, y, z)
+            m
         """
     def __repr__(self) -> str:
         ...
@@ -975,7 +1198,16 @@ class MissionSpec:
     """
     def __init__(self, start: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], goal: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], targets: collections.abc.Sequence[InspectionSpec] = [], critical_waypoints: collections.abc.Sequence[NamedWaypoint] = []) -> None:
         """
-        A mission from start to goal (m) with inspection targets and user-named critical waypoints.
+        A mission.
+        
+        Parameters
+        ----------
+        start, goal : (x, y, z)
+            where it starts and ends (m)
+        targets : list of InspectionSpec
+            the inspection targets
+        critical_waypoints : list of NamedWaypoint
+            known critical spots
         """
     def __repr__(self) -> str:
         ...
@@ -1364,26 +1596,88 @@ class Roadmap:
     @staticmethod
     def from_json(text: str, file: str = 'roadmap JSON') -> Roadmap:
         """
-        Read roadmap.json's text; ArtifactError (a ValueError) naming file and the key when it is not one.
+        Read roadmap.json's text.
+        
+        Parameters
+        ----------
+        text : str
+            the JSON
+        file : str
+            its name in messages
+        
+        Returns
+        -------
+        Roadmap
+        
+        Raises
+        ------
+        ArtifactError
+            A ValueError naming file and the key when it is not a roadmap.
         """
     @staticmethod
     def load(path: str) -> Roadmap:
         """
-        Read roadmap.json: ArtifactError (a ValueError) naming the file and the key when it is not one, FileError (an OSError) when it cannot be read.
+        Read roadmap.json.
+        
+        Parameters
+        ----------
+        path : str
+            the file
+        
+        Returns
+        -------
+        Roadmap
+        
+        Raises
+        ------
+        ArtifactError
+            A ValueError naming the file and the key when it is not a roadmap.
+        FileError
+            An OSError, when it cannot be read.
         """
     def __repr__(self) -> str:
         ...
     def find(self, name: str) -> int:
         """
-        Index of the named waypoint (case-insensitive), or -1.
+        Find a waypoint.
+        
+        Parameters
+        ----------
+        name : str
+            its name (case-insensitive)
+        
+        Returns
+        -------
+        int
+            Its index into waypoints, or -1.
         """
     def find_action(self, name: str) -> int:
         """
-        Index into actions of the named action (case-insensitive), or -1.
+        Find an action of the action table.
+        
+        Parameters
+        ----------
+        name : str
+            its PPDDL name (case-insensitive)
+        
+        Returns
+        -------
+        int
+            Its index into actions, or -1.
         """
     def save(self, path: str) -> None:
         """
-        Write roadmap.json atomically; FileError (an OSError) on I/O errors.
+        Write roadmap.json atomically.
+        
+        Parameters
+        ----------
+        path : str
+            the file
+        
+        Raises
+        ------
+        FileError
+            An OSError, on I/O errors.
         """
     def to_json(self) -> str:
         """
@@ -1600,7 +1894,17 @@ class GeneratedModel:
         """
     def write(self, domain_path: str, problem_path: str) -> None:
         """
-        Write the domain and problem files atomically; FileError (an OSError) naming the file on I/O errors.
+        Write the domain and problem files atomically.
+        
+        Parameters
+        ----------
+        domain_path, problem_path : str
+            the files
+        
+        Raises
+        ------
+        FileError
+            An OSError naming the file, on I/O errors.
         """
     @property
     def domain_name(self) -> str:
@@ -1716,11 +2020,35 @@ def map_quality(map: OccupancyMap, scene: Scene, scan: SonarScan, threads: typin
     """
 def normal_cdf(x: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
-    The standard normal CDF Phi(x).
+    The standard normal CDF.
+    
+    Parameters
+    ----------
+    x : float
+        the argument
+    
+    Returns
+    -------
+    float
+        Phi(x).
     """
 def octomap_insert_baseline_s(scan: SonarScan, resolution_m: typing.SupportsFloat | typing.SupportsIndex, dropouts_as_free: bool = False) -> float:
     """
-    Benchmark baseline: seconds of raw insertPointCloud calls into a fresh octree of resolution_m (m) on the clouds insert_scan builds from scan.
+    Benchmark baseline: raw insertPointCloud calls on the clouds insert_scan builds.
+    
+    Parameters
+    ----------
+    scan : SonarScan
+        the survey
+    resolution_m : float
+        voxel edge of the fresh octree (m)
+    dropouts_as_free : bool
+        as for insert_scan
+    
+    Returns
+    -------
+    float
+        Seconds spent in the calls.
     """
 def sonar_survey(scene: Scene, sonar: SonarModel, poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seed: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> SonarScan:
     """

@@ -14,13 +14,33 @@ class TimingOptions:
     """
     def __init__(self, **kwargs) -> None:
         """
-        The defaults, with the fields named as keyword arguments set (TypeError for an unknown name).
+        The defaults, with fields set by name.
+        
+        Parameters
+        ----------
+        **kwargs
+            field values
+        
+        Raises
+        ------
+        TypeError
+            For an unknown field name.
         """
     def __repr__(self) -> str:
         ...
     def clearance_speed(self, clearance_m: typing.SupportsFloat | typing.SupportsIndex) -> float:
         """
-        The clearance law v(c) (m/s) at clearance_m (m).
+        The clearance law v(c).
+        
+        Parameters
+        ----------
+        clearance_m : float
+            clearance c (m)
+        
+        Returns
+        -------
+        float
+            m/s
         """
     def validate(self) -> None:
         """
@@ -104,7 +124,17 @@ class RefineOptions:
     """
     def __init__(self, **kwargs) -> None:
         """
-        The defaults, with the fields named as keyword arguments set (TypeError for an unknown name).
+        The defaults, with fields set by name.
+        
+        Parameters
+        ----------
+        **kwargs
+            field values
+        
+        Raises
+        ------
+        TypeError
+            For an unknown field name.
         """
     def __repr__(self) -> str:
         ...
@@ -227,13 +257,33 @@ class HelixSpec:
     """
     def __init__(self, **kwargs) -> None:
         """
-        The defaults, with the fields named as keyword arguments set (TypeError for an unknown name).
+        The defaults, with fields set by name.
+        
+        Parameters
+        ----------
+        **kwargs
+            field values
+        
+        Raises
+        ------
+        TypeError
+            For an unknown field name.
         """
     def __repr__(self) -> str:
         ...
     def point(self, u: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(3)"]:
         """
-        The point (m) at parameter u in [0, 1].
+        A point of the helix.
+        
+        Parameters
+        ----------
+        u : float
+            parameter in [0, 1]
+        
+        Returns
+        -------
+        (x, y, z)
+            m
         """
     def validate(self) -> None:
         """
@@ -312,16 +362,55 @@ class ActionSpec:
     def inspect_helix(name: str, helix: HelixSpec) -> ActionSpec:
         """
         A helical inspection; it starts and ends at the helix's first vertex.
+        
+        Parameters
+        ----------
+        name : str
+            the plan's action
+        helix : HelixSpec
+            the pattern
+        
+        Returns
+        -------
+        ActionSpec
         """
     @staticmethod
     def inspect_station(name: str, position: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], dwell_s: typing.SupportsFloat | typing.SupportsIndex) -> ActionSpec:
         """
-        A station inspection: hold at position (m) for dwell_s (s).
+        A station inspection.
+        
+        Parameters
+        ----------
+        name : str
+            the plan's action
+        position : (x, y, z)
+            the station (m)
+        dwell_s : float
+            time held there (s), >= 0
+        
+        Returns
+        -------
+        ActionSpec
         """
     @staticmethod
     def move(name: str, from_: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], to: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], speed_mps: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> ActionSpec:
         """
-        A move named name from from_ (the previous action's end) to to (m), at most speed_mps (m/s; 0: no limit beyond the speed law).
+        A move.
+        
+        Parameters
+        ----------
+        name : str
+            the plan's action
+        from_ : (x, y, z)
+            where it starts: the previous action's end (m)
+        to : (x, y, z)
+            where it ends (m)
+        speed_mps : float
+            speed limit (m/s; 0: none beyond the speed law)
+        
+        Returns
+        -------
+        ActionSpec
         """
     def __repr__(self) -> str:
         ...
@@ -352,12 +441,44 @@ class Trajectory:
     @staticmethod
     def from_json(text: str, file: str = 'trajectory JSON') -> Trajectory:
         """
-        Read a trajectory JSON's text; ArtifactError (a ValueError) naming file and the key when it is not one.
+        Read a trajectory JSON's text.
+        
+        Parameters
+        ----------
+        text : str
+            the JSON
+        file : str
+            its name in messages
+        
+        Returns
+        -------
+        Trajectory
+        
+        Raises
+        ------
+        ArtifactError
+            A ValueError naming file and the key when it is not a trajectory.
         """
     @staticmethod
     def load(path: str) -> Trajectory:
         """
-        Read a trajectory JSON file: ArtifactError (a ValueError) naming the file and the key when it is not one, FileError (an OSError) when it cannot be read.
+        Read a trajectory JSON file.
+        
+        Parameters
+        ----------
+        path : str
+            the file
+        
+        Returns
+        -------
+        Trajectory
+        
+        Raises
+        ------
+        ArtifactError
+            A ValueError naming the file and the key when it is not a trajectory.
+        FileError
+            An OSError, when it cannot be read.
         """
     def __len__(self) -> int:
         """
@@ -367,7 +488,17 @@ class Trajectory:
         ...
     def save(self, path: str) -> None:
         """
-        Write the JSON atomically; FileError (an OSError) on I/O errors.
+        Write the JSON atomically.
+        
+        Parameters
+        ----------
+        path : str
+            the file
+        
+        Raises
+        ------
+        FileError
+            An OSError, on I/O errors.
         """
     def to_json(self) -> str:
         """
@@ -574,11 +705,30 @@ class Refiner:
         ...
     def clearance(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
         """
-        Clearance c(p) (N,) (m; NaN outside the region) at each point (points (N, 3), m).
+        Clearance c(p) at each point.
+        
+        Parameters
+        ----------
+        points : (N, 3) array
+            positions (m)
+        
+        Returns
+        -------
+        (N,) array
+            m; NaN outside the planning region.
         """
     def is_free(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.bool]:
         """
-        Whether the vehicle sphere at each point (points (N, 3), m) is free: (N,) bool.
+        Whether the vehicle sphere at each point is free.
+        
+        Parameters
+        ----------
+        points : (N, 3) array
+            positions (m)
+        
+        Returns
+        -------
+        (N,) bool array
         """
     def refine_plan(self, plan_id: str, actions: collections.abc.Sequence[ActionSpec]) -> RefinedPlan:
         """
@@ -603,11 +753,30 @@ class Refiner:
         """
     def segment_free(self, a: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"], b: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"]) -> bool:
         """
-        Whether the vehicle sphere moving straight from a to b (m) stays free.
+        Whether the vehicle sphere moving straight between two points stays free.
+        
+        Parameters
+        ----------
+        a, b : (x, y, z)
+            the segment's ends (m)
+        
+        Returns
+        -------
+        bool
         """
     def why_blocked(self, p: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(3)"]) -> str:
         """
-        Why the position p (m) is not free ('' when it is): which obstacle (occupied / unknown / outside).
+        Why a position is not free.
+        
+        Parameters
+        ----------
+        p : (x, y, z)
+            the position (m)
+        
+        Returns
+        -------
+        str
+            Which obstacle (occupied / unknown / outside); '' when it is free.
         """
     @property
     def bounds(self) -> typing.Annotated[list[float], "FixedSize(6)"]:

@@ -712,15 +712,35 @@ class Planner:
         """
     def set_method(self, method: SolveMethod) -> None:
         """
-        Choose explicit solving, search or automatic (SolveMethod).
+        Choose how gammas are solved.
+        
+        Parameters
+        ----------
+        method : SolveMethod
+            explicit, search or automatic
         """
     def set_search_options(self, options: riskplan._core.mdp.SearchOptions) -> None:
         """
-        Replace the heuristic-search options (algorithm, limits, time budget).
+        Replace the heuristic-search options.
+        
+        Parameters
+        ----------
+        options : SearchOptions
+            algorithm, limits, time budget
         """
     def set_solve_options(self, options: riskplan._core.mdp.SolveOptions) -> None:
         """
-        Replace the solve options (the grounding is kept); ValueError for bad options.
+        Replace the solve options (the grounding is kept).
+        
+        Parameters
+        ----------
+        options : SolveOptions
+            the criterion (its gamma is set per call)
+        
+        Raises
+        ------
+        ValueError
+            For bad options.
         """
     def solve(self, gamma: typing.SupportsFloat | typing.SupportsIndex) -> PlanResult:
         """
