@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -29,6 +30,26 @@ namespace riskplan::mapping {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// While alive, what is written to std::cerr is dropped: OctoMap's readers report there
+/// ("Reading octree type OcTree", "Done (N nodes)") and riskplan's errors are one line of their own
+/// (a failed read is a MapFileError). Loads take turns, since std::cerr is one stream.
+class QuietCerr {
+ public:
+  QuietCerr() : lock_(mutex()), old_(std::cerr.rdbuf(sink_.rdbuf())) {}
+  ~QuietCerr() { std::cerr.rdbuf(old_); }
+  QuietCerr(const QuietCerr&) = delete;
+  QuietCerr& operator=(const QuietCerr&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  std::ostringstream sink_;
+  std::streambuf* old_;
+};
 
 std::string extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -406,6 +427,7 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
   data.append(4096, '\0');
   std::istringstream s(data);
   std::shared_ptr<octomap::OcTree> tree;
+  QuietCerr quiet;
   if (binary) {
     tree = std::make_shared<octomap::OcTree>(h.res);
     if (!tree->readBinary(s)) throw MapFileError(path, "not a readable OctoMap binary tree (truncated or corrupt data)");

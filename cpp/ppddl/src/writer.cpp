@@ -343,4 +343,17 @@ std::string write_problem(const Problem& p) {
   return out;
 }
 
+std::string write_comment(const std::string& text) {
+  std::string out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t end = text.find('\n', start);
+    const std::string line = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    out += line.empty() ? ";\n" : "; " + line + "\n";
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
 }  // namespace riskplan::ppddl

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <map>
 #include <random>
 #include <sstream>
@@ -172,6 +173,32 @@ TEST(MapFiles, OtRoundTripKeepsEveryLogOdds) {
   EXPECT_EQ(leaves(*back.octree()), leaves(*m.octree()));
   EXPECT_EQ(back.num_occupied(), m.num_occupied());
   EXPECT_EQ(back.num_free(), m.num_free());
+}
+
+TEST(MapFiles, LoadingSaysNothingOnStderr) {
+  // OctoMap's .ot reader prints "Reading octree type OcTree" and "Done (N nodes)" on std::cerr;
+  // a load keeps them off it (errors are one line of riskplan's), and std::cerr works after it.
+  TempDir dir;
+  const OccupancyMap& m = surveyed_map();
+  m.save(dir.file("map.ot"));
+  m.save(dir.file("map.bt"));
+  write_text(dir.file("cut.ot"), read_bytes(dir.file("map.ot")).substr(0, 4000));
+  std::ostringstream captured;
+  std::streambuf* old = std::cerr.rdbuf(captured.rdbuf());
+  const std::size_t ot = OccupancyMap::load(dir.file("map.ot")).num_occupied();
+  const std::size_t bt = OccupancyMap::load(dir.file("map.bt")).num_occupied();
+  bool refused = false;
+  try {
+    OccupancyMap::load(dir.file("cut.ot"));
+  } catch (const MapFileError&) {
+    refused = true;
+  }
+  std::cerr << "after";
+  std::cerr.rdbuf(old);
+  EXPECT_EQ(captured.str(), "after");
+  EXPECT_EQ(ot, m.num_occupied());
+  EXPECT_EQ(bt, m.num_occupied());
+  EXPECT_TRUE(refused);
 }
 
 TEST(MapFiles, BtRoundTripKeepsTheOccupiedSetAndLeavesTheLiveTree) {

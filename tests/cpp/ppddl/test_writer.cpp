@@ -198,6 +198,19 @@ TEST(Writer, MetricsAndGoals) {
   EXPECT_EQ(write_problem(p).find(":goal"), std::string::npos);
 }
 
+TEST(Writer, CommentLinesReadAsNothing) {
+  EXPECT_EQ(write_comment("one line"), "; one line\n");
+  EXPECT_EQ(write_comment("a\n\n(define (domain x))\n"), "; a\n;\n; (define (domain x))\n;\n");
+  EXPECT_EQ(write_comment(""), ";\n");
+  const Domain d = make_domain();
+  const Problem p = make_problem();
+  const std::string header = write_comment("made by a test\n(define (domain other))");
+  ParsedTask t = parse_sources({{"d", header + write_domain(d)}, {"p", header + write_problem(p)}});
+  EXPECT_TRUE(same(d, t.domain));
+  EXPECT_TRUE(same(p, t.problem));
+  EXPECT_TRUE(t.warnings.empty());
+}
+
 TEST(Writer, LongFormulasAreBrokenAndStillRead) {
   Domain d = make_domain();
   Condition big;

@@ -24,6 +24,10 @@
 /// 1/probability_denominator, a collision probability at most 1 - 1/probability_denominator, and
 /// the branches of every probabilistic effect sum to exactly 1 (a failed inspection is the
 /// implicit remainder).
+///
+/// The cost unit is stated in both files: each begins with a comment header (GeneratedModel::
+/// header()) whose line `; cost_unit_s = <seconds>: ...` says how many seconds one unit of
+/// total-cost is (docs/formats.md, "PPDDL model files"); `riskplan sweep` reads it from there.
 
 #include <cstddef>
 #include <cstdint>
@@ -80,7 +84,12 @@ struct GeneratedModel {
   ppddl::Problem problem;
   std::vector<MoveAction> moves;
   std::vector<InspectAction> inspections;
-  /// The domain and problem as PPDDL text (ppddl::write_domain / write_problem).
+  double cost_unit_s = 60.0;  ///< ModelOptions::cost_unit_s of the model: seconds per unit of total-cost
+  /// The comment both files begin with (without the "; " of its lines): what made them, and the
+  /// line `cost_unit_s = <seconds>: ...` (the number in its shortest round-trip form).
+  std::string header() const;
+  /// The domain and problem as PPDDL text: the header as comment lines (ppddl::write_comment),
+  /// then ppddl::write_domain / write_problem.
   std::string domain_text() const;
   std::string problem_text() const;
   /// Writes both files atomically (write_file_atomically). Throws FileError naming the file on

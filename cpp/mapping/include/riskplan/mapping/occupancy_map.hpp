@@ -110,7 +110,8 @@ class OccupancyMap {
   /// errors, std::invalid_argument for another extension.
   void save(const std::string& path) const;
   /// Reads a `.bt` or `.ot` file. Throws MapFileError when it cannot be opened or is not an
-  /// OcTree, std::invalid_argument for another extension.
+  /// OcTree, std::invalid_argument for another extension. What OctoMap's readers print on
+  /// std::cerr meanwhile ("Reading octree type OcTree") is dropped.
   static OccupancyMap load(const std::string& path);
 
   /// Occupancy probability of each point's voxel; NaN where unknown (never observed or outside

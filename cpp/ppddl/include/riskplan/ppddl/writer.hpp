@@ -16,4 +16,9 @@ std::string write_domain(const Domain& domain);
 /// The problem as indented PPDDL: a `(define (problem ...) ...)` form.
 std::string write_problem(const Problem& problem);
 
+/// `text` as PPDDL comment lines: each of its lines (split at '\n') prefixed with "; ", an empty
+/// line as ";", every line ending in '\n'. Put before a `(define ...)` form, the result reads as
+/// nothing (a header a reader of the file sees, that the parser skips).
+std::string write_comment(const std::string& text);
+
 }  // namespace riskplan::ppddl
