@@ -46,7 +46,7 @@ def bench_one(label, scenario_path, work, repeats, sweep=False):
     t0 = time.perf_counter()
     occupancy, mstats = model.build_map(s, quality=False)
     survey_and_map_s = time.perf_counter() - t0
-    occupancy.save(map_path)
+    model.save_map(occupancy, mstats, map_path)
 
     def from_map():
         sc = scenario.load(scenario_path)
@@ -55,7 +55,8 @@ def bench_one(label, scenario_path, work, repeats, sweep=False):
     from_map_s, out = best(from_map, repeats)
     end_to_end_s, _ = best(lambda: model.build_model(scenario.load(scenario_path), None, os.path.join(work, label + "_e2e")),
                            1 if repeats <= 2 else 2)
-    rm = _core.Roadmap.load(out["roadmap"])
+    folder = os.path.join(work, label)  # model.json's paths are relative to its folder
+    rm = _core.Roadmap.load(os.path.join(folder, out["roadmap"]))
     probs = sorted(e.collision_probability for e in rm.edges)
     res = {
         "scenario": str(scenario_path),
@@ -64,8 +65,8 @@ def bench_one(label, scenario_path, work, repeats, sweep=False):
         "automatic_critical_waypoints": out["automatic_critical_waypoints"],
         "edges": out["edges"],
         "actions": out["actions"],
-        "pings": mstats["pings"],
-        "rays": mstats["rays"],
+        "pings": mstats["survey"]["pings"],
+        "rays": mstats["survey"]["rays"],
         "from_map_s": from_map_s,
         "end_to_end_s": end_to_end_s,
         "survey_and_map_s": survey_and_map_s,
@@ -78,7 +79,7 @@ def bench_one(label, scenario_path, work, repeats, sweep=False):
     if sweep:
         sw = s.sweep
         t0 = time.perf_counter()
-        problem = riskplan.load([out["domain"], out["problem"]])
+        problem = riskplan.load([os.path.join(folder, out["domain"]), os.path.join(folder, out["problem"])])
         r = riskplan.sweep(problem, samples=sw.samples, gamma_range=tuple(sw.gamma_range), seed=sw.seed)
         res["sweep"] = {
             "s": time.perf_counter() - t0,

@@ -69,11 +69,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats, two planners in the forced-OMPL pass")
     ap.add_argument("--json", action="store_true")
-    ap.add_argument("--map", help="an occupancy map of the default scenario (default: survey now)")
+    ap.add_argument("--map", help="an occupancy map of the default scenario, with its map.json (default: survey now)")
     a = ap.parse_args(argv)
     repeats = 3 if a.quick else 10
     s = scenario.load(REPO / "scenarios" / "tank_field.yaml")
-    occupancy = model.load_map(a.map) if a.map else model.build_map(s, quality=False)[0]
+    occupancy = model.load_map(a.map)[0] if a.map else model.build_map(s, quality=False)[0]
     with tempfile.TemporaryDirectory() as tmp:
         model.build_model(s, occupancy, tmp)
         roadmap = refine.load_roadmap(os.path.join(tmp, "roadmap.json"))

@@ -61,9 +61,26 @@ def _plain(v: Any) -> Any:
     return v
 
 
+def _layout(v: Any, indent: int, level: int) -> str:
+    """Objects one key per line; a list of plain values on one line, other lists one entry per line."""
+    pad, inner = " " * (indent * level), " " * (indent * (level + 1))
+    if isinstance(v, dict):
+        if not v:
+            return "{}"
+        items = [f"{inner}{json.dumps(str(k))}: {_layout(x, indent, level + 1)}" for k, x in v.items()]
+        return "{\n" + ",\n".join(items) + "\n" + pad + "}"
+    if isinstance(v, list) and any(isinstance(x, (dict, list)) for x in v):
+        return "[\n" + ",\n".join(inner + _layout(x, indent, level + 1) for x in v) + "\n" + pad + "]"
+    return json.dumps(v, allow_nan=False)
+
+
 def json_dumps(obj: Any, *, indent: Union[int, None] = 2) -> str:
-    """``obj`` as strict JSON text: no NaN or Infinity (they become ``null``)."""
-    return json.dumps(_plain(obj), indent=indent, allow_nan=False)
+    """``obj`` as strict JSON text: no NaN or Infinity (they become ``null``). With ``indent``,
+    objects have one key per line and lists of numbers or strings stay on one line."""
+    plain = _plain(obj)
+    if indent is None:
+        return json.dumps(plain, allow_nan=False)
+    return _layout(plain, indent, 0)
 
 
 def write_json(path: PathLike, obj: Any) -> None:
@@ -72,7 +89,27 @@ def write_json(path: PathLike, obj: Any) -> None:
 
 
 class JsonFileError(ValueError):
-    """A JSON file that cannot be read: the message names the file (and line and column)."""
+    """A JSON file that cannot be read: the message names the file (and line and column).
+
+    Attributes: ``file``, ``line`` and ``column`` (1-based; 0 when the error has no place, such as
+    a document nested too deeply) and ``reason``."""
+
+    def __init__(self, file: str, reason: str, line: int = 0, column: int = 0):
+        super().__init__(f"{file}:{line}:{column}: invalid JSON: {reason}" if line else f"{file}: invalid JSON: {reason}")
+        self.file, self.reason, self.line, self.column = file, f"invalid JSON: {reason}", line, column
+
+
+class _Duplicate(ValueError):
+    pass
+
+
+def _unique_keys(pairs):
+    out = {}
+    for k, v in pairs:
+        if k in out:
+            raise _Duplicate(f"the key {json.dumps(k)} appears twice in one object")
+        out[k] = v
+    return out
 
 
 def read_json(path: PathLike) -> Any:
@@ -82,22 +119,26 @@ def read_json(path: PathLike) -> Any:
     ------
     JsonFileError
         (a ValueError) naming the file, line and column of a syntax error, or a document that
-        uses NaN or Infinity (not JSON).
+        uses NaN or Infinity (not JSON) or repeats a key in an object.
     OSError
         When the file cannot be read.
     """
     p = os.fspath(path)
-    with open(p, encoding="utf-8") as f:
-        text = f.read()
+    with open(p, "rb") as f:
+        data = f.read()
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise JsonFileError(p, f"not UTF-8 text (byte {e.start})") from None
 
     def _reject(name: str):
         raise ValueError(f"{name} is not a JSON number (RFC 8259)")
 
     try:
-        return json.loads(text, parse_constant=_reject)
+        return json.loads(text, parse_constant=_reject, object_pairs_hook=_unique_keys)
     except json.JSONDecodeError as e:
-        raise JsonFileError(f"{p}:{e.lineno}:{e.colno}: invalid JSON: {e.msg}") from None
+        raise JsonFileError(p, e.msg, e.lineno, e.colno) from None
     except ValueError as e:
-        raise JsonFileError(f"{p}: invalid JSON: {e}") from None
+        raise JsonFileError(p, str(e)) from None
     except RecursionError:
-        raise JsonFileError(f"{p}: invalid JSON: nested too deeply") from None
+        raise JsonFileError(p, "nested too deeply") from None

@@ -16,7 +16,7 @@ Figures, all measured in one invocation on this machine:
   solver touched, over all its time) and of its Bellman-sweep kernel alone
   (``SolveResult.sweep_updates / sweep_seconds``).
 * ``replan``: the determinization-replanning policy (the runs' policy where a stopped search's
-  incumbent misses the goal) with the likely outcomes first (``likely_ratio`` 0.5, the default)
+  incumbent misses the goal) with the likely outcomes first (``replan_likely_ratio`` 0.5, the default)
   against all outcomes at once (0, the baseline), on IPPC problems stopped after 100
   expansions: 200 (full run: 1000) seeded runs each, with the ratios of expected cost and CPU
   time.
@@ -29,7 +29,6 @@ Figures, all measured in one invocation on this machine:
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import pathlib
@@ -40,6 +39,7 @@ import time
 from typing import Optional
 
 from riskplan import _core
+from riskplan._io import json_dumps
 from riskplan.planning import load, solve, sweep
 
 #: Plan lengths the paper's planner reported (data/tank-field/README.md).
@@ -155,7 +155,7 @@ def _corpus_class(status: str) -> str:
 def bench_corpus(data: pathlib.Path, time_limit_s: float, rollouts: int = 1000, seed: int = 0) -> list:
     """Every IPPC problem at gamma = 1 (automatic method), classified (CORPUS_CLASSES).
 
-    ``time_limit_s`` covers parsing, grounding (``load(time_limit=...)``: a grounding that
+    ``time_limit_s`` covers parsing, grounding (``load(time_limit_s=...)``: a grounding that
     runs out raises GroundingBudgetExceeded, naming the problem, and the row is over budget) and
     the solve, which gets what grounding left of it. A search stopped by its budget returns its
     incumbent (riskplan.solve's anytime result) with another ``CORPUS_INCUMBENT_SHARE *
@@ -169,12 +169,12 @@ def bench_corpus(data: pathlib.Path, time_limit_s: float, rollouts: int = 1000, 
         t0 = time.perf_counter()
         row = {"problem": f"{folder}/{pname}"}
         try:
-            p = load(files, time_limit=time_limit_s)
+            p = load(files, time_limit_s=time_limit_s)
             # What grounding left of the budget (at least a hundredth of it, so that a solve is
             # always attempted: solve() takes 0 as no limit).
             left = max(time_limit_s - (time.perf_counter() - t0), 0.01 * time_limit_s)
-            r = solve(p, 1.0, time_limit=left, rollouts=rollouts, seed=seed,
-                      incumbent_time_limit=CORPUS_INCUMBENT_SHARE * time_limit_s)
+            r = solve(p, 1.0, time_limit_s=left, rollouts=rollouts, seed=seed,
+                      incumbent_time_limit_s=CORPUS_INCUMBENT_SHARE * time_limit_s)
             undecided = not r.feasible and r.stopped_by is not None  # an explicit solve out of time
             status = "over budget" if undecided else r.status if r.feasible else "no finite-cost policy"
             row.update(status=status, method=r.method, certified=r.certified, stopped_by=r.stopped_by,
@@ -390,10 +390,10 @@ def bench_replan(data: pathlib.Path, runs: int, full: bool = False) -> list:
             continue
         row = {"model": f"{folder}/{pname}"}
         for ratio, key in ((0.0, "all"), (0.5, "likely")):
-            _progress(f"replan {folder}/{pname} likely_ratio {ratio} ...")
+            _progress(f"replan {folder}/{pname} replan_likely_ratio {ratio} ...")
             p = load(files)
             c0 = time.process_time()
-            r = solve(p, 1.0, expansion_limit=100, rollouts=runs, incumbent_time_limit=0, likely_ratio=ratio)
+            r = solve(p, 1.0, expansion_limit=100, rollouts=runs, incumbent_time_limit_s=0, replan_likely_ratio=ratio)
             cpu = time.process_time() - c0
             e = r.estimate
             row[key] = {"status": r.status, "policy": e.policy if e else None,
@@ -525,8 +525,7 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     res = run(quick=a.quick, data=a.data, corpus=not a.no_corpus)
     if a.json:
-        json.dump(res, sys.stdout, indent=2)
-        print()
+        sys.stdout.write(json_dumps(res) + "\n")
     else:
         _print_human(res)
     return 0

@@ -1,108 +1,212 @@
-"""The ``riskplan`` command (DESIGN §5). Every subcommand accepts ``--json``; bad input exits
-non-zero with one line on stderr."""
+"""The ``riskplan`` command (DESIGN §5; docs/cli.md is its contract). Every subcommand accepts
+``--json``; an error is one line on stderr and an exit code that says what kind it was
+(:data:`EXIT_CODES`). Options are named as the C++ option fields they set, unit suffix included
+(``--time-limit-s`` sets ``SearchOptions.time_limit_s``), and out-of-range values are usage errors
+that name the option and its range."""
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 import time
-from typing import List, Optional
+from typing import Callable, List, Optional
 
 from riskplan import _core
 from riskplan._io import json_dumps
-from riskplan.planning import DEFAULT_DEAD_END_PENALTY, load, solve, sweep
+from riskplan.planning import DEFAULT_DEAD_END_PENALTY, cost_unit_label, load, solve, sweep
+
+#: Exit codes (docs/cli.md).
+EXIT_OK = 0
+EXIT_INTERNAL = 1      #: a bug or a broken installation (one line, no traceback)
+EXIT_USAGE = 2         #: the command line is wrong: unknown option, missing or out-of-range value
+EXIT_INFEASIBLE = 3    #: the input is fine but has no solution: no policy of finite utility, a blocked target
+EXIT_BAD_INPUT = 4     #: a file cannot be read or written, or its content is wrong
+EXIT_BUDGET = 5        #: a time, memory, state or expansion budget stopped the work with nothing to return
+EXIT_INTERRUPTED = 130  #: Ctrl-C
+EXIT_CODES = {EXIT_OK: "success", EXIT_INTERNAL: "internal error", EXIT_USAGE: "usage error",
+              EXIT_INFEASIBLE: "infeasible problem", EXIT_BAD_INPUT: "bad input", EXIT_BUDGET: "budget stop",
+              EXIT_INTERRUPTED: "interrupted"}
+
+#: The C++ integer ranges the options end in (64-bit Linux, as the extension is built).
+SIZE_MAX = 2**64 - 1
+UINT64_MAX = 2**64 - 1
+#: Options renamed to the C++ names (one name per setting): the old spelling gets a usage error
+#: that says the new one.
+RENAMED = {"--time-limit": "--time-limit-s", "--incumbent-time-limit": "--incumbent-time-limit-s",
+           "--memory-limit": "--memory-limit-gib", "--horizon": "--rollout-horizon",
+           "--likely-ratio": "--replan-likely-ratio", "--no-relevance": "--no-relevance-analysis"}
+
+
+# --- argument types: out-of-range values are usage errors naming the option and the range ----------
+
+
+def _integer(lo: int, hi: int) -> Callable[[str], int]:
+    rng = f"an integer in [{lo}, {hi}]"
+
+    def parse(text: str) -> int:
+        try:
+            v = int(text.strip(), 10)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {rng}, got {text!r}") from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"expected {rng}, got {v}")
+        return v
+    return parse
+
+
+def _number(lo: Optional[float] = None, hi: Optional[float] = None, *, lo_open: bool = False,
+            hi_open: bool = False) -> Callable[[str], float]:
+    if lo is not None and hi is not None:
+        rng = f"a number in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+    elif lo is not None:
+        rng = f"a number {'>' if lo_open else '>='} {lo:g}"
+    else:
+        rng = "a number"
+
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {rng}, got {text!r}") from None
+        ok = math.isfinite(v)
+        if ok and lo is not None:
+            ok = v > lo if lo_open else v >= lo
+        if ok and hi is not None:
+            ok = v < hi if hi_open else v <= hi
+        if not ok:
+            raise argparse.ArgumentTypeError(f"expected {rng}, got {text}")
+        return v
+    return parse
+
+
+_GAMMA = _number(0.0, 1.0, lo_open=True)
+_SEED = _integer(0, UINT64_MAX)
+_SECONDS = _number(0.0)
+_COUNT = _integer(0, SIZE_MAX)
+_POSITIVE_COUNT = _integer(1, SIZE_MAX)
+#: --memory-limit-gib in bytes must fit GroundOptions.memory_limit_bytes (std::size_t).
+_GIB = _number(0.0, SIZE_MAX / 2**30)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with usage errors in one line (and exit code EXIT_USAGE)."""
+
+    def error(self, message: str):  # noqa: D401 - argparse's hook
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
 def _add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dead-ends", choices=["penalty", "maxprob"], default="penalty",
                    help="dead-end treatment (default: penalty)")
-    p.add_argument("--dead-end-penalty", type=float, default=DEFAULT_DEAD_END_PENALTY, metavar="D",
-                   help=f"cost of entering a dead end in penalty mode (default: {DEFAULT_DEAD_END_PENALTY:g})")
+    p.add_argument("--dead-end-penalty", type=_number(0.0), default=DEFAULT_DEAD_END_PENALTY, metavar="D",
+                   help=f"cost of entering a dead end in penalty mode, in the model's cost units (default: "
+                        f"{DEFAULT_DEAD_END_PENALTY:g})")
     p.add_argument("--method", choices=["auto", "explicit", "search"], default="auto",
                    help="explicit value iteration, heuristic search, or automatic (default)")
     p.add_argument("--costs", choices=["file", "unit"], default="file",
                    help="action costs from the file (default) or 1 per action")
-    p.add_argument("--state-limit", type=int, default=2_000_000, metavar="N",
+    p.add_argument("--state-limit", type=_POSITIVE_COUNT, default=2_000_000, metavar="N",
                    help="largest reachable state space built explicitly (default: 2000000)")
-    p.add_argument("--epsilon", type=float, default=1e-9, help="bound on the error of reported values")
-    p.add_argument("--memory-limit", type=float, default=0.0, metavar="GIB",
+    p.add_argument("--epsilon", type=_number(0.0, lo_open=True), default=1e-9,
+                   help="bound on the error of reported values, in cost units (default: 1e-9)")
+    p.add_argument("--memory-limit-gib", type=_GIB, default=0.0, metavar="GIB",
                    help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
                         "an error naming the problem")
-    p.add_argument("--time-limit", type=float, default=0.0, metavar="S",
+    p.add_argument("--time-limit-s", type=_SECONDS, default=0.0, metavar="S",
                    help="wall-clock budget of each heuristic search in seconds (default 0: none); grounding "
                         "gets the same budget, except with --method explicit")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="riskplan", description="Risk-averse mission planning for AUVs.")
-    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    ap = _Parser(prog="riskplan", description="Risk-averse mission planning for AUVs (docs/cli.md).",
+                 allow_abbrev=False)
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
 
-    s = sub.add_parser("solve", help="parse, ground and solve one risk parameter gamma")
+    ap.commands = {}  # name -> the subcommand's parser (for its usage errors)
+
+    def command(name: str, **kw) -> argparse.ArgumentParser:
+        ap.commands[name] = sub.add_parser(name, allow_abbrev=False, **kw)
+        return ap.commands[name]
+
+    s = command("solve", help="parse, ground and solve one risk parameter gamma")
     s.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
-    s.add_argument("--gamma", type=float, default=1.0, help="risk parameter in (0, 1] (default 1: expected cost)")
+    s.add_argument("--gamma", type=_GAMMA, default=1.0, help="risk parameter in (0, 1] (default 1: expected cost)")
     _add_solver_options(s)
     s.add_argument("--no-anytime", action="store_true",
-                   help="a search stopped by its budget fails (exit 2, its lower bound on stderr) instead of "
-                        "returning its incumbent with bounds and estimates")
-    s.add_argument("--expansion-limit", type=int, default=0, metavar="N",
+                   help=f"a search stopped by its budget fails (exit {EXIT_BUDGET}, its lower bound on stderr) instead "
+                        "of returning its incumbent with bounds and estimates")
+    s.add_argument("--expansion-limit", type=_COUNT, default=0, metavar="N",
                    help="deterministic search budget: stop after expanding N states (default 0: none)")
-    s.add_argument("--rollouts", type=int, default=1000, metavar="N",
+    s.add_argument("--rollouts", type=_COUNT, default=1000, metavar="N",
                    help="Monte Carlo runs of a stopped search's incumbent (default 1000; 0: none)")
-    s.add_argument("--horizon", type=int, default=1000, metavar="N", help="steps per run (default 1000)")
-    s.add_argument("--seed", type=int, default=0, help="seed of the runs (default 0)")
-    s.add_argument("--likely-ratio", type=float, default=0.5, metavar="R",
+    s.add_argument("--rollout-horizon", type=_POSITIVE_COUNT, default=1000, metavar="N",
+                   help="steps per run (default 1000)")
+    s.add_argument("--seed", type=_SEED, default=0, help="seed of the runs (default 0)")
+    s.add_argument("--replan-likely-ratio", type=_number(0.0, 1.0), default=0.5, metavar="R",
                    help="determinization replanning (the runs' policy where the incumbent's nominal path misses "
                         "the goal) plans first with the outcomes at least R times as likely as their action's most "
                         "likely one, with all outcomes where that finds no plan (default 0.5; 0: all outcomes at once)")
-    s.add_argument("--incumbent-time-limit", type=float, default=None, metavar="S",
-                   help="budget of what follows a stop (completing the incumbent, the runs); default: --time-limit")
+    s.add_argument("--incumbent-time-limit-s", type=_SECONDS, default=None, metavar="S",
+                   help="budget of what follows a stop (completing the incumbent, the runs); default: --time-limit-s")
 
-    w = sub.add_parser("sweep", help="candidate plans over many gamma")
-    w.add_argument("files", nargs="+", metavar="FILES")
-    w.add_argument("--gammas", type=float, nargs="+", metavar="G", help="explicit gamma values")
-    w.add_argument("--samples", type=int, metavar="N", help="number of gamma samples")
-    w.add_argument("--gamma-range", type=float, nargs=2, default=[0.4, 1.0], metavar=("LO", "HI"),
+    w = command("sweep", help="candidate plans over many gamma (candidates.json with --out)")
+    w.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
+    w.add_argument("--gammas", type=_GAMMA, nargs="+", metavar="G", help="explicit gamma values")
+    w.add_argument("--samples", type=_POSITIVE_COUNT, metavar="N", help="number of gamma samples")
+    w.add_argument("--gamma-range", type=_GAMMA, nargs=2, default=[0.4, 1.0], metavar=("LO", "HI"),
                    help="sampling interval [LO, HI) (default: 0.4 1, as in the paper)")
-    w.add_argument("--seed", type=int, default=0, help="seed of the gamma samples (default 0)")
+    w.add_argument("--seed", type=_SEED, default=0, help="seed of the gamma samples (default 0)")
+    w.add_argument("--out", metavar="FILE", help="write the candidates to FILE (candidates.json, docs/formats.md), "
+                   "which 'riskplan refine --candidates' reads")
     w.add_argument("--plot", metavar="FIG", help="also draw the candidates (certainty equivalent over gamma, "
                    "expected cost and goal probability) into FIG (.png, .svg or .pdf; needs matplotlib)")
     _add_solver_options(w)
 
-    g = sub.add_parser("ground", help="ground a problem; optionally export the MDP to Storm's DRN format")
-    g.add_argument("files", nargs="+", metavar="FILES")
+    g = command("ground", help="ground a problem; optionally export the MDP to Storm's DRN format")
+    g.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
     g.add_argument("--drn", metavar="OUT", help="write the explicit MDP as a DRN file")
-    g.add_argument("--dead-end-penalty", type=float, default=DEFAULT_DEAD_END_PENALTY, metavar="D")
+    g.add_argument("--dead-end-penalty", type=_number(0.0), default=DEFAULT_DEAD_END_PENALTY, metavar="D",
+                   help=f"cost of the DRN's dead-end transitions (default: {DEFAULT_DEAD_END_PENALTY:g})")
     g.add_argument("--costs", choices=["file", "unit"], default="file")
-    g.add_argument("--state-limit", type=int, default=2_000_000, metavar="N")
-    g.add_argument("--no-relevance", action="store_true", help="keep atoms and actions nothing reads")
-    g.add_argument("--memory-limit", type=float, default=0.0, metavar="GIB",
+    g.add_argument("--state-limit", type=_POSITIVE_COUNT, default=2_000_000, metavar="N")
+    g.add_argument("--no-relevance-analysis", action="store_true", help="keep atoms and actions nothing reads")
+    g.add_argument("--memory-limit-gib", type=_GIB, default=0.0, metavar="GIB",
                    help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
                         "an error naming the problem")
     g.add_argument("--json", action="store_true")
-    mp = sub.add_parser("map", help="sonar survey of a scenario's scene into an occupancy map (.bt/.ot)")
+
+    mp = command("map", help="sonar survey of a scenario's scene into an occupancy map (.bt/.ot) and its map.json")
     mp.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
-    mp.add_argument("--out", required=True, metavar="MAP", help="map file to write: .bt (free/occupied) or .ot (log-odds)")
-    mp.add_argument("--seed", type=int, help="seed of the sonar noise (default: the scenario's sonar.seed)")
+    mp.add_argument("--out", required=True, metavar="MAP",
+                    help="map file to write: .bt (free/occupied) or .ot (log-odds); map.json goes beside it")
+    mp.add_argument("--seed", type=_SEED, help="seed of the sonar noise (default: the scenario's sonar.seed)")
     mp.add_argument("--no-quality", action="store_true", help="skip precision/recall against the true scene")
     mp.add_argument("--json", action="store_true")
 
-    md = sub.add_parser("model", help="roadmap and PPDDL model of a scenario (from a map, or surveying first)")
+    md = command("model", help="roadmap and PPDDL model of a scenario (from a map, or surveying first)")
     md.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
-    md.add_argument("--map", metavar="MAP", help="occupancy map (.bt/.ot) from 'riskplan map' (default: survey now)")
-    md.add_argument("--out-dir", required=True, metavar="DIR", help="folder for domain.pddl, problem.pddl, roadmap.json")
-    md.add_argument("--seed", type=int, help="seed of the sonar noise when surveying")
+    md.add_argument("--map", metavar="MAP", help="occupancy map from 'riskplan map', with its map.json beside it "
+                    "(default: survey now, saved as DIR/map.ot)")
+    md.add_argument("--out-dir", required=True, metavar="DIR",
+                    help="folder for domain.pddl, problem.pddl, roadmap.json and model.json")
+    md.add_argument("--seed", type=_SEED, help="seed of the sonar noise when surveying (not with --map)")
     md.add_argument("--json", action="store_true")
 
-    rf = sub.add_parser("refine", help="refine the candidate plans into trajectories (OMPL + FCL paths, LIPB timing)")
+    rf = command("refine", help="refine candidate plans into trajectories (OMPL + FCL paths, LIPB timing)")
     rf.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
-    rf.add_argument("--model-dir", metavar="DIR", help="folder from 'riskplan model' (default: run map, model and sweep now)")
-    rf.add_argument("--map", metavar="MAP", help="occupancy map (default: DIR/map.ot or .bt, else a new survey)")
-    rf.add_argument("--out-dir", required=True, metavar="DIR", help="folder for trajectories/<id>.json and refine.json")
+    rf.add_argument("--candidates", metavar="FILE", help="refine exactly these plans (a candidates.json from "
+                    "'riskplan sweep --out'), on the model and map they name (default: sweep now)")
+    rf.add_argument("--model-dir", metavar="DIR", help="folder from 'riskplan model' (default: the one the candidates "
+                    "name, else build the model now into DIR/model)")
+    rf.add_argument("--map", metavar="MAP", help="occupancy map (default: the one the model names, else survey now)")
+    rf.add_argument("--out-dir", required=True, metavar="DIR",
+                    help="folder for trajectories/<id>.json and refine.json (and what the stages run here make)")
     rf.add_argument("--json", action="store_true")
 
-    b = sub.add_parser("bench", help="the benchmark suite (see benchmarks/README.md)")
+    b = command("bench", help="the benchmark suite (see benchmarks/README.md)")
     b.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
     b.add_argument("--data", help="the data folder (default: the repository's data/)")
     b.add_argument("--json", action="store_true")
@@ -110,15 +214,10 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
-def _cmd_bench(a) -> int:
-    from riskplan import bench
-
-    argv = ((["--quick"] if a.quick else []) + (["--data", a.data] if a.data else []) + (["--json"] if a.json else [])
-            + (["--no-corpus"] if a.no_corpus else []))
-    return bench.main(argv)
+# --- output helpers ------------------------------------------------------------------------------
 
 
-def _fmt(x: float) -> str:
+def _fmt(x: Optional[float]) -> str:
     if x is None:
         return "-"
     if math.isinf(x):
@@ -134,40 +233,50 @@ def _stderr_progress(message: str) -> None:
     print(f"riskplan: {message}", file=sys.stderr, flush=True)
 
 
-def _search_progress_printer(time_limit: float):
+def _unit_line(cost_unit_s: Optional[float]) -> str:
+    if cost_unit_s is None:
+        return "costs in cost units of the model (its files do not state a unit)"
+    return f"costs in {cost_unit_label(cost_unit_s)} (cost_unit_s = {cost_unit_s:g}, stated by the model's files)"
+
+
+def _search_progress_printer(time_limit_s: float):
     """Progress lines on stderr; the first one of a search without a budget says how to bound it."""
-    first = [time_limit <= 0]
+    first = [time_limit_s <= 0]
 
     def report(message: str) -> None:
         _stderr_progress(message)
         if first[0]:
             first[0] = False
-            _stderr_progress("(no time limit: --time-limit S returns the best policy found within S seconds; "
+            _stderr_progress("(no time limit: --time-limit-s S returns the best policy found within S seconds; "
                              "Ctrl-C aborts)")
     return report
 
 
 def _grounding_budget(a) -> float:
-    """--time-limit also bounds grounding (as the Planner does with a search budget), except for
+    """--time-limit-s also bounds grounding (as the Planner does with a search budget), except for
     --method explicit, whose solve the budget stops with its sound bracket instead."""
-    return 0.0 if a.method == "explicit" else max(float(a.time_limit), 0.0)
+    return 0.0 if a.method == "explicit" else a.time_limit_s
 
 
 def _memory_budget(a) -> int:
-    """--memory-limit (GiB) in bytes for load()."""
-    if not (a.memory_limit >= 0.0):
-        raise ValueError(f"--memory-limit must be >= 0 GiB (0: none), got {a.memory_limit}")
-    return int(round(a.memory_limit * 2**30))
+    """--memory-limit-gib in bytes (GroundOptions.memory_limit_bytes)."""
+    return int(round(a.memory_limit_gib * 2**30))
+
+
+def _load(a, **kw):
+    return load(a.files, costs=a.costs, state_limit=a.state_limit, memory_limit_bytes=_memory_budget(a), **kw)
+
+
+# --- subcommands ---------------------------------------------------------------------------------
 
 
 def _cmd_solve(a) -> int:
-    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, progress=_stderr_progress,
-                   time_limit=_grounding_budget(a), memory_limit=_memory_budget(a))
+    problem = _load(a, progress=_stderr_progress, time_limit_s=_grounding_budget(a))
     r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
-              method=a.method, epsilon=a.epsilon, time_limit=a.time_limit, anytime=not a.no_anytime,
-              expansion_limit=a.expansion_limit, rollouts=a.rollouts, horizon=a.horizon, seed=a.seed,
-              incumbent_time_limit=a.incumbent_time_limit, likely_ratio=a.likely_ratio,
-              progress=_search_progress_printer(a.time_limit))
+              method=a.method, epsilon=a.epsilon, time_limit_s=a.time_limit_s, anytime=not a.no_anytime,
+              expansion_limit=a.expansion_limit, rollouts=a.rollouts, rollout_horizon=a.rollout_horizon, seed=a.seed,
+              incumbent_time_limit_s=a.incumbent_time_limit_s, replan_likely_ratio=a.replan_likely_ratio,
+              progress=_search_progress_printer(a.time_limit_s))
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings
@@ -175,38 +284,46 @@ def _cmd_solve(a) -> int:
     else:
         for w in problem.warnings:
             print(w, file=sys.stderr)
-        print(f"problem {problem.problem_name} (domain {problem.domain_name}), gamma = {r.gamma:g}, "
-              f"{r.method} model: {r.states} states, {r.actions} actions, {r.transitions} transitions")
-        if not r.feasible:
-            print(f"infeasible: {r.message}")
-            if r.min_feasible_gamma is not None:
-                print(f"smallest feasible gamma found: {r.min_feasible_gamma:.6g}")
+        _print_solution(problem, r)
+    return EXIT_OK if r.feasible else EXIT_INFEASIBLE
+
+
+def _print_solution(problem, r) -> None:
+    u = cost_unit_label(r.cost_unit_s)
+    print(f"problem {problem.problem_name} (domain {problem.domain_name}), gamma = {r.gamma:g}, "
+          f"{r.method} model: {r.states} states, {r.actions} actions, {r.transitions} transitions")
+    if not r.feasible:
+        print(f"infeasible: {r.message}")
+        if r.min_feasible_gamma is not None:
+            print(f"smallest feasible gamma found: {r.min_feasible_gamma:.6g}")
+    else:
+        print(_unit_line(r.cost_unit_s))
+        print(f"status                {_status_line(r)}")
+        exact = "" if r.certified else "   (exact, of the returned policy)"
+        if r.expected_cost is not None:
+            print(f"goal probability      {_fmt(r.goal_probability)}{exact}")
+            print(f"expected cost         {_fmt(r.expected_cost)} {u}   (optimum in [{_fmt(r.lower_bound)}, "
+                  f"{_fmt(r.upper_bound)}])")
+            print(f"cost variance         {_fmt(r.cost_variance)} ({u})^2")
+            print(f"certainty equivalent  {_fmt(r.certainty_equivalent)} {u}")
         else:
-            print(f"status                {_status_line(r)}")
-            exact = "" if r.certified else "   (exact, of the returned policy)"
-            if r.expected_cost is not None:
-                print(f"goal probability      {_fmt(r.goal_probability)}{exact}")
-                print(f"expected cost         {_fmt(r.expected_cost)}   (optimum in [{_fmt(r.lower_bound)}, {_fmt(r.upper_bound)}])")
-                print(f"cost variance         {_fmt(r.cost_variance)}")
-                print(f"certainty equivalent  {_fmt(r.certainty_equivalent)}")
-            else:
-                print(f"optimum               >= {_fmt(r.lower_bound)} (certified); the policy's figures are not certified")
-            e = r.estimate
-            if e is not None:
-                ci = lambda t: f"[{_fmt(t[0])}, {_fmt(t[1])}]"  # noqa: E731
-                print(f"estimated by {e.runs} runs (horizon {e.horizon}, seed {e.seed}, "
-                      f"{e.confidence:.0%} intervals; {e.truncated_runs} truncated):")
-                print(f"  goal probability      {_fmt(e.goal_probability)} {ci(e.goal_probability_ci)}")
-                print(f"  expected cost         {_fmt(e.expected_cost)} {ci(e.expected_cost_ci)}")
-                if r.gamma < 1.0:
-                    print(f"  certainty equivalent  {_fmt(e.certainty_equivalent)} {ci(e.certainty_equivalent_ci)}")
-            print(f"plan ({len(r.plan)} actions):")
-            for i, act in enumerate(r.plan, 1):
-                print(f"  {i:3d}. {act}")
-        t = r.timings
-        print(f"time: parse {t['parse_s'] * 1e3:.3f} ms, ground {t['ground_s'] * 1e3:.3f} ms, "
-              f"solve {t['solve_s'] * 1e3:.3f} ms")
-    return 0 if r.feasible else 3
+            print(f"optimum               >= {_fmt(r.lower_bound)} {u} (certified); the policy's figures are not "
+                  "certified")
+        e = r.estimate
+        if e is not None:
+            ci = lambda t: f"[{_fmt(t[0])}, {_fmt(t[1])}]"  # noqa: E731
+            print(f"estimated by {e.runs} runs (horizon {e.horizon}, seed {e.seed}, "
+                  f"{e.confidence:.0%} intervals; {e.truncated_runs} truncated):")
+            print(f"  goal probability      {_fmt(e.goal_probability)} {ci(e.goal_probability_ci)}")
+            print(f"  expected cost         {_fmt(e.expected_cost)} {ci(e.expected_cost_ci)} {u}")
+            if r.gamma < 1.0:
+                print(f"  certainty equivalent  {_fmt(e.certainty_equivalent)} {ci(e.certainty_equivalent_ci)} {u}")
+        print(f"plan ({len(r.plan)} actions):")
+        for i, act in enumerate(r.plan, 1):
+            print(f"  {i:3d}. {act}")
+    t = r.timings
+    print(f"time: parse {t['parse_s'] * 1e3:.3f} ms, ground {t['ground_s'] * 1e3:.3f} ms, "
+          f"solve {t['solve_s'] * 1e3:.3f} ms")
 
 
 def _status_line(r) -> str:
@@ -221,36 +338,46 @@ def _status_line(r) -> str:
     return f"unevaluated ({by}; only the lower bound is known)"
 
 
-def _cmd_sweep(a) -> int:
+def _cmd_sweep(a, usage: Callable[[str], None]) -> int:
+    from riskplan import artifacts
+
     if a.gammas is None and a.samples is None:
-        raise ValueError("sweep needs --gammas G... or --samples N")
-    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, progress=_stderr_progress,
-                   time_limit=_grounding_budget(a), memory_limit=_memory_budget(a))
+        usage("sweep needs --gammas G... or --samples N")
+    if a.gammas is not None and a.samples is not None:
+        usage("give --gammas or --samples, not both")
+    if a.samples is not None and not a.gamma_range[0] < a.gamma_range[1]:
+        usage(f"argument --gamma-range: expected LO < HI, got {a.gamma_range[0]:g} {a.gamma_range[1]:g}")
+    problem = _load(a, progress=_stderr_progress, time_limit_s=_grounding_budget(a))
     r = sweep(problem, a.gammas, samples=a.samples, gamma_range=tuple(a.gamma_range), seed=a.seed,
-              dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon, time_limit=a.time_limit,
-              progress=_stderr_progress)
+              dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon,
+              time_limit_s=a.time_limit_s, progress=_stderr_progress)
     if a.plot:
         from riskplan.plots import plot_sweep
 
         plot_sweep(r, a.plot, title=f"{problem.problem_name}: {len(r.candidates)} candidate plans over "
-                                    f"{len(r.gammas)} gammas")
+                                    f"{len(r.gammas)} gammas", cost_unit=cost_unit_label(r.cost_unit_s))
+    folder = os.path.dirname(os.path.abspath(a.out)) if a.out else os.getcwd()
+    doc = artifacts.candidates_file(problem, r, folder, plot=a.plot)
+    if a.out:
+        artifacts.write(a.out, doc)
+    code = EXIT_OK if r.candidates else EXIT_INFEASIBLE
     if a.json:
-        d = r.to_dict()
-        d["warnings"] = problem.warnings
-        if a.plot:
-            d["plot"] = a.plot
-        _print_json(d)
-        return 0
+        _print_json(doc.document())
+        return code
     for w in problem.warnings:
         print(w, file=sys.stderr)
+    u = cost_unit_label(r.cost_unit_s)
     print(f"problem {problem.problem_name}: {len(r.gammas)} gamma values in "
           f"[{min(r.gammas):.4g}, {max(r.gammas):.4g}] -> {len(r.candidates)} distinct candidate plans")
-    header = f"{'id':<4} {'gammas':>5} {'gamma range':>15} {'E[cost]':>10} {'Var[cost]':>10} {'P(goal)':>8} {'len':>4}  plan"
+    print(_unit_line(r.cost_unit_s))
+    short = u if len(u) <= 8 else "cost"
+    e_head, v_head = f"E[cost] ({short})", f"Var ({short}^2)"
+    header = f"{'id':<4} {'gammas':>5} {'gamma range':>15} {e_head:>14} {v_head:>15} {'P(goal)':>8} {'len':>4}  plan"
     print(header)
     print("-" * len(header))
     for c in r.candidates:
         rng = f"{min(c.gammas):.3f}-{max(c.gammas):.3f}"
-        print(f"{c.id:<4} {len(c.gammas):>5} {rng:>15} {_fmt(c.expected_cost):>10} {_fmt(c.cost_variance):>10} "
+        print(f"{c.id:<4} {len(c.gammas):>5} {rng:>15} {_fmt(c.expected_cost):>14} {_fmt(c.cost_variance):>15} "
               f"{_fmt(c.goal_probability):>8} {len(c.plan):>4}  {c.schema}")
     if r.infeasible_gammas:
         print(f"{len(r.infeasible_gammas)} gamma values had no policy of finite utility "
@@ -258,15 +385,17 @@ def _cmd_sweep(a) -> int:
     t = r.timings
     print(f"time: parse {t['parse_s'] * 1e3:.3f} ms, ground {t['ground_s'] * 1e3:.3f} ms, "
           f"solve (all gamma) {t['solve_s'] * 1e3:.3f} ms")
+    if a.out:
+        print(f"candidates: {a.out}")
     if a.plot:
         print(f"figure: {a.plot}")
-    return 0
+    return code
 
 
 def _cmd_ground(a) -> int:
     t0 = time.perf_counter()
-    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, relevance=not a.no_relevance,
-                   memory_limit=_memory_budget(a))
+    problem = load(a.files, costs=a.costs, state_limit=a.state_limit, relevance_analysis=not a.no_relevance_analysis,
+                   memory_limit_bytes=_memory_budget(a))
     m = problem.mdp()
     s = problem.stats
     out = {
@@ -297,85 +426,139 @@ def _cmd_ground(a) -> int:
         print(f"atoms {s.relevant_atoms}/{s.atoms} relevant, ground actions {s.relevant_actions}/{s.ground_actions} relevant")
         if a.drn:
             print(f"wrote {a.drn}")
-    return 0
+    return EXIT_OK
 
 
-def _cmd_map(a) -> int:
-    from riskplan import model
+def _cmd_map(a, usage: Callable[[str], None]) -> int:
+    from riskplan import artifacts, model
 
-    t0 = time.perf_counter()
+    if os.path.splitext(a.out)[1].lower() not in (".bt", ".ot"):
+        usage(f"argument --out: expected a .bt or .ot file, got {a.out!r}")
     occupancy, stats = model.build_map(a.scenario, a.seed, progress=model.stderr_progress, quality=not a.no_quality)
-    t1 = time.perf_counter()
-    occupancy.save(a.out)
-    stats["timings"]["save_s"] = time.perf_counter() - t1
-    stats["timings"]["total_s"] = time.perf_counter() - t0
-    stats["out"] = a.out
+    doc = model.save_map(occupancy, stats, a.out)
     if a.json:
-        _print_json(stats)
-        return 0
-    t = stats["timings"]
-    print(f"map {a.out}: resolution {stats['resolution']:g} m, {stats['pings']} pings, {stats['rays']} rays")
-    print(f"voxels: {stats['occupied_voxels']} occupied, {stats['free_voxels']} free (leaves)")
-    if stats["precision"] is not None:
-        print(f"quality: precision {_fmt(stats['precision'])}, recall {_fmt(stats['recall'])}")
-    print(f"time: survey {t['survey_s']:.3f} s, insert {t['insert_s']:.3f} s, quality {t['quality_s']:.3f} s, "
-          f"total {t['total_s']:.3f} s")
-    return 0
+        _print_json(doc.document())
+        return EXIT_OK
+    t = doc.timings
+    print(f"map {a.out} (and {artifacts.map_json_path(a.out)}): resolution {doc.resolution_m:g} m, "
+          f"{doc.survey.pings} pings, {doc.survey.rays} rays")
+    print(f"voxels: {doc.voxels.occupied} occupied, {doc.voxels.free} free (leaves)")
+    if doc.quality.precision is not None:
+        print(f"quality: precision {_fmt(doc.quality.precision)}, recall {_fmt(doc.quality.recall)}")
+    print(f"time: survey {t.survey_s:.3f} s, insert {t.insert_s:.3f} s, quality {t.quality_s:.3f} s, "
+          f"save {t.save_s:.3f} s, total {t.total_s:.3f} s")
+    return EXIT_OK
 
 
-def _cmd_model(a) -> int:
+def _cmd_model(a, usage: Callable[[str], None]) -> int:
     from riskplan import model
 
+    if a.seed is not None and a.map is not None:
+        usage("argument --seed: only without --map (the seed of a map is in its map.json)")
     out = model.build_model(a.scenario, a.map, a.out_dir, seed=a.seed, progress=model.stderr_progress)
     for w in out["warnings"]:
         print(f"riskplan: warning: {w}", file=sys.stderr)
     if a.json:
         _print_json(out)
-        return 0
+        return EXIT_OK
     t = out["timings"]
-    print(f"roadmap {out['roadmap']}: {out['waypoints']} waypoints ({out['critical_waypoints']} critical, "
+    path = lambda k: os.path.join(a.out_dir, out[k])  # noqa: E731
+    print(f"roadmap {path('roadmap')}: {out['waypoints']} waypoints ({out['critical_waypoints']} critical, "
           f"{out['automatic_critical_waypoints']} of them found in the map), {out['edges']} edges")
-    print(f"model {out['domain']} + {out['problem']}: {out['actions']} actions")
+    print(f"model {path('domain')} + {path('problem')}: {out['actions']} actions, costs in "
+          f"{cost_unit_label(out['options']['cost_unit_s'])} (cost_unit_s = {out['options']['cost_unit_s']:g})")
     print(f"time: map {t['map_s']:.3f} s, roadmap {t['roadmap_s']:.3f} s, model {t['model_s']:.3f} s, "
           f"total {t['total_s']:.3f} s")
-    return 0
+    return EXIT_OK
 
 
 def _cmd_refine(a) -> int:
     from riskplan import model, refine
 
-    out = refine.refine(a.scenario, a.model_dir, a.out_dir, map=a.map, progress=model.stderr_progress)
+    out = refine.refine(a.scenario, a.model_dir, a.out_dir, map=a.map, candidates=a.candidates,
+                        progress=model.stderr_progress)
     if a.json:
         _print_json(out)
-        return 0
-    header = f"{'id':<4} {'ok':<3} {'length m':>9} {'duration s':>10} {'min clr m':>9} {'refine ms':>9}  trajectory / reason"
+        return EXIT_OK
+    header = (f"{'id':<4} {'ok':<3} {'length m':>9} {'duration s':>10} {'min clr m':>9} {'refine ms':>9}  "
+              "trajectory / reason")
     print(header)
     print("-" * len(header))
     for p in out["plans"]:
         if p["ok"]:
-            print(f"{p['id']:<4} {'yes':<3} {p['low_level_length']:>9.2f} {p['duration']:>10.1f} {_fmt(p['min_clearance']):>9} "
-                  f"{p['refine_s'] * 1e3:>9.1f}  {p['trajectory']}")
+            print(f"{p['id']:<4} {'yes':<3} {p['low_level_length_m']:>9.2f} {p['duration_s']:>10.1f} "
+                  f"{_fmt(p['min_clearance_m']):>9} {p['refine_s'] * 1e3:>9.1f}  {os.path.join(a.out_dir, p['trajectory'])}")
         else:
             print(f"{p['id']:<4} {'no':<3} {'-':>9} {'-':>10} {'-':>9} {p['refine_s'] * 1e3:>9.1f}  {p['reason']}")
     t = out["timings"]
     print(f"time: map {t['map_s']:.3f} s, model {t['model_s']:.3f} s, sweep {t['sweep_s']:.3f} s, "
           f"refiner setup {t['setup_s']:.3f} s, refine (all plans) {t['refine_s']:.3f} s, total {t['total_s']:.3f} s")
-    return 0
+    print(f"summary: {os.path.join(a.out_dir, 'refine.json')} (candidates {os.path.join(a.out_dir, out['candidates'])})")
+    return EXIT_OK
+
+
+def _cmd_bench(a) -> int:
+    from riskplan import bench
+
+    argv = ((["--quick"] if a.quick else []) + (["--data", a.data] if a.data else []) + (["--json"] if a.json else [])
+            + (["--no-corpus"] if a.no_corpus else []))
+    return bench.main(argv)
+
+
+# --- main ----------------------------------------------------------------------------------------
+
+
+def _renamed(argv: List[str]) -> Optional[str]:
+    for arg in argv:
+        if arg == "--":
+            return None
+        name = arg.split("=", 1)[0]
+        if name in RENAMED:
+            return f"{name} is now {RENAMED[name]} (options take the names of the C++ settings, unit included)"
+    return None
+
+
+def _error_line(e: BaseException) -> str:
+    from riskplan._options import scenario_keys
+
+    return f"riskplan: error: {scenario_keys(str(e))}"
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    args = _parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else [str(x) for x in argv]
+    ap = _parser()
+    moved = _renamed(argv)
+    if moved:
+        ap.error(moved)
+    args = ap.parse_args(argv)
+    sub = ap.commands[args.command]
+    commands = {"solve": _cmd_solve, "ground": _cmd_ground, "bench": _cmd_bench, "refine": _cmd_refine,
+                "sweep": lambda a: _cmd_sweep(a, sub.error), "map": lambda a: _cmd_map(a, sub.error),
+                "model": lambda a: _cmd_model(a, sub.error)}
+    budget = (_core.GroundingBudgetExceeded, _core.SearchBudgetExceeded, _core.StateLimitExceeded)
     try:
-        return {"solve": _cmd_solve, "sweep": _cmd_sweep, "ground": _cmd_ground, "bench": _cmd_bench,
-                "map": _cmd_map, "model": _cmd_model, "refine": _cmd_refine}[args.command](args)
-    except _core.ParseError as e:
-        print(str(e), file=sys.stderr)
-    except (ValueError, _core.StateLimitExceeded, OSError, RuntimeError) as e:
-        print(f"riskplan: error: {e}", file=sys.stderr)
+        return commands[args.command](args)
     except KeyboardInterrupt:  # Ctrl-C; a running search stops at its next progress report
         print("riskplan: interrupted", file=sys.stderr)
-        return 130
-    return 2
+        return EXIT_INTERRUPTED
+    except budget as e:
+        print(_error_line(e), file=sys.stderr)
+        return EXIT_BUDGET
+    except _core.RoadmapError as e:  # a target or waypoint blocked or out of reach: no mission on this map
+        print(_error_line(e), file=sys.stderr)
+        return EXIT_INFEASIBLE
+    except _core.ParseError as e:
+        print(str(e), file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except (ValueError, OSError) as e:
+        print(_error_line(e), file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except RuntimeError as e:  # e.g. plotting without matplotlib
+        print(_error_line(e), file=sys.stderr)
+        return EXIT_INTERNAL
+    except Exception as e:  # a bug: still one line, naming what failed
+        print(f"riskplan: internal error: {type(e).__name__}: {e}", file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

@@ -41,13 +41,17 @@ from typing import Callable, Optional, Tuple, Union
 import numpy as np
 
 from riskplan import _core
+from riskplan import artifacts as _artifacts
 from riskplan import scenario as _scenario
 from riskplan._options import fill
 
 __all__ = [
     "build_map",
-    "build_model",
+    "save_map",
     "load_map",
+    "map_notes",
+    "build_model",
+    "read_model",
     "mission_spec",
     "roadmap_options",
     "model_options",
@@ -81,7 +85,7 @@ def stderr_progress(message: str) -> None:
 
 def sonar_model(s: "_scenario.Scenario") -> "_core.SonarModel":
     """The scenario's sonar as a ``riskplan._core.SonarModel`` (every field from ``sonar``)."""
-    return fill(_core.SonarModel(), [s.sonar])
+    return fill(_core.SonarModel(), {"sonar": s.sonar})
 
 
 def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
@@ -90,10 +94,17 @@ def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
     ``sonar.mount.offset`` in the body frame (x forward along the heading) and looks the path's
     ``pitch_deg`` (default ``mount.pitch_deg``) down."""
     parts = []
+    many = len(s.survey_parts()) > 1
     for i, sv in enumerate(s.survey_parts()):
         path = np.asarray(s.survey_points(i), dtype=float)
         pitch = math.radians(s.sonar.mount.pitch_deg if sv.pitch_deg is None else sv.pitch_deg)
-        parts.append(np.array(_core.survey_poses(path, sv.speed_mps, s.sonar.ping_rate_hz, pitch), dtype=float).reshape(-1, 5))
+        try:
+            poses = _core.survey_poses(path, sv.speed_mps, s.sonar.ping_rate_hz, pitch)
+        except ValueError as e:  # too many pings: name the scenario's keys, not the C++ arguments
+            where = f"sonar.survey[{i}]" if many else "sonar.survey"
+            raise ValueError(f"{s.source or 'scenario'}: {where}.speed_mps {sv.speed_mps:g} with sonar.ping_rate_hz "
+                             f"{s.sonar.ping_rate_hz:g}: {str(e).split(': ', 1)[-1]}") from None
+        parts.append(np.array(poses, dtype=float).reshape(-1, 5))
     poses = np.concatenate(parts, axis=0)
     off = s.sonar.mount.offset
     cy, sy = np.cos(poses[:, 3]), np.sin(poses[:, 3])
@@ -106,7 +117,7 @@ def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
 def sensor_model(s: "_scenario.Scenario") -> "_core.SensorModel":
     """The scenario's OctoMap sensor model (``map.prob_hit``, ``prob_miss``, ``clamp_min``,
     ``clamp_max``, ``occupancy_threshold``)."""
-    return fill(_core.SensorModel(), [s.map])
+    return fill(_core.SensorModel(), {"map": s.map})
 
 
 def map_bounds(s: "_scenario.Scenario", scene: Optional["_core.Scene"] = None) -> Tuple[Tuple[float, ...], Tuple[float, ...]]:
@@ -129,6 +140,7 @@ def map_bounds(s: "_scenario.Scenario", scene: Optional["_core.Scene"] = None) -
 
 
 def _configure(occupancy: "_core.OccupancyMap", s: "_scenario.Scenario", scene=None) -> None:
+    """Give a new map the scenario's sensor model and mapped volume (before the survey's pings)."""
     occupancy.sensor_model = sensor_model(s)
     occupancy.bounds = map_bounds(s, scene)
 
@@ -152,9 +164,12 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     Returns
     -------
     (OccupancyMap, dict)
-        The map and its figures: ``resolution``, ``pings``, ``rays``, ``occupied_voxels``,
-        ``free_voxels``, ``precision``, ``recall`` (None without ``quality``) and ``timings``
-        (``scene_s``, ``survey_s``, ``insert_s``, ``quality_s``, ``total_s``).
+        The map and its figures, the content of its ``map.json`` but the map file's path
+        (:func:`save_map` adds it): ``scenario``, ``resolution_m``, ``sensor_model``, ``bounds``
+        (``min_m``, ``max_m``), ``seed``, ``survey`` (``pings``, ``rays``), ``quality``
+        (``precision``, ``recall``: None without ``quality``), ``voxels`` (``occupied``, ``free``)
+        and ``timings`` (``scene_s``, ``survey_s``, ``insert_s``, ``quality_s``, ``save_s``,
+        ``total_s``).
     """
     t_start = time.perf_counter()
     s = _as_scenario(scenario)
@@ -180,27 +195,100 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
         t0 = time.perf_counter()
         q = _core.map_quality(occupancy, scene, scan, threads)
         quality_s = time.perf_counter() - t0
-        precision, recall = q.precision, q.recall
+        precision, recall = (None if math.isnan(v) else v for v in (q.precision, q.recall))
+    sm = occupancy.sensor_model
+    lo, hi = occupancy.bounds
     stats = {
-        "resolution": occupancy.resolution,
-        "pings": int(scan.num_pings),
-        "rays": int(scan.rays),
-        "occupied_voxels": int(occupancy.num_occupied),
-        "free_voxels": int(occupancy.num_free),
-        "precision": precision,
-        "recall": recall,
+        "scenario": s.name,
+        "resolution_m": occupancy.resolution,
+        "sensor_model": {k: getattr(sm, k) for k in ("prob_hit", "prob_miss", "clamp_min", "clamp_max",
+                                                     "occupancy_threshold")},
+        "bounds": {"min_m": [float(v) for v in lo], "max_m": [float(v) for v in hi]},
         "seed": seed,
+        "survey": {"pings": int(scan.num_pings), "rays": int(scan.rays)},
+        "quality": {"precision": precision, "recall": recall},
+        "voxels": {"occupied": int(occupancy.num_occupied), "free": int(occupancy.num_free)},
         "timings": {"scene_s": scene_s, "survey_s": survey_s, "insert_s": insert_s, "quality_s": quality_s,
-                    "total_s": time.perf_counter() - t_start},
+                    "save_s": 0.0, "total_s": time.perf_counter() - t_start},
     }
     return occupancy, stats
 
 
-def load_map(path: Union[str, os.PathLike]) -> "_core.OccupancyMap":
-    """Read a ``.bt`` or ``.ot`` map (``.bt`` keeps only free/occupied: every observed voxel is at
-    a clamping bound, so the roadmap's map risk comes from unknown voxels alone; ``.ot`` keeps the
-    occupancy probabilities)."""
-    return _core.OccupancyMap.load(os.fspath(path))
+def save_map(occupancy: "_core.OccupancyMap", stats: dict, path: Union[str, os.PathLike]) -> "_artifacts.MapFile":
+    """Write the map to ``path`` (``.bt`` or ``.ot``) and its ``map.json`` beside it
+    (:func:`riskplan.artifacts.map_json_path`; docs/formats.md), both atomically. ``stats`` are
+    :func:`build_map`'s figures; ``save_s`` and ``total_s`` gain the time of the save. Returns
+    the map.json document."""
+    p = os.fspath(path)
+    t0 = time.perf_counter()
+    occupancy.save(p)
+    info_path = _artifacts.map_json_path(p)
+    save_s = time.perf_counter() - t0
+    timings = dict(stats["timings"], save_s=save_s, total_s=stats["timings"]["total_s"] + save_s)
+    doc = _artifacts.MapFile(**{**stats, "map": _artifacts.relative_path(p, os.path.dirname(os.path.abspath(p))),
+                                "timings": timings})
+    _artifacts.write(info_path, doc)
+    return doc
+
+
+def load_map(path: Union[str, os.PathLike]) -> Tuple["_core.OccupancyMap", "_artifacts.MapFile"]:
+    """Read a ``.bt`` or ``.ot`` map and its ``map.json`` (written beside it by ``riskplan map``),
+    and configure the map from it: its sensor model and mapped volume, which OctoMap's files do
+    not keep. (``.bt`` keeps only free/occupied: every observed voxel is at a clamping bound, so
+    the roadmap's map risk comes from unknown voxels alone; ``.ot`` keeps the occupancy
+    probabilities.)
+
+    Returns the map and the map.json document.
+
+    Raises
+    ------
+    riskplan._core.ArtifactError
+        (a ValueError) for a missing or malformed map.json (naming it, and how to make one), one
+        that describes another map file, or one whose resolution is not the map's.
+    riskplan._core.MapFileError
+        (an OSError) when the map cannot be read.
+    """
+    p = os.fspath(path)
+    info_path = _artifacts.map_json_path(p)
+    if not os.path.exists(info_path):
+        raise _artifacts.error(info_path, "", f"no such file: every map needs its map.json beside it (run "
+                                              f"'riskplan map SCENARIO --out {p}' to make both)")
+    info = _artifacts.read(info_path, _artifacts.MapFile)
+    described = _artifacts.resolve(info_path, info.map)
+    if os.path.normpath(os.path.abspath(p)) != described and not (os.path.exists(described) and os.path.samefile(p, described)):
+        raise _artifacts.error(info_path, "map", f"describes {info.map!r}, not the map {os.path.basename(p)!r} "
+                                                 f"(run 'riskplan map SCENARIO --out {p}' to make both)")
+    occupancy = _core.OccupancyMap.load(p)
+    if occupancy.resolution != info.resolution_m:
+        raise _artifacts.error(info_path, "resolution_m", f"{info.resolution_m:g} m is not the resolution of "
+                                                          f"{os.path.basename(p)} ({occupancy.resolution:g} m)")
+    sm = info.sensor_model
+    occupancy.sensor_model = _core.SensorModel(sm.prob_hit, sm.prob_miss, sm.clamp_min, sm.clamp_max, sm.occupancy_threshold)
+    occupancy.bounds = (tuple(info.bounds.min_m), tuple(info.bounds.max_m))
+    return occupancy, info
+
+
+def map_notes(s: "_scenario.Scenario", info: "_artifacts.MapFile", info_path: str, scene=None) -> list:
+    """Where the scenario's map settings disagree with the map.json of a map built before: one
+    note naming each key (the map's own settings are used; ``riskplan map`` makes a map with the
+    scenario's). Empty when they agree."""
+    diffs = []
+    if s.name != info.scenario:
+        diffs.append(f"scenario {info.scenario!r} (this one is {s.name!r})")
+    if s.map.resolution_m != info.resolution_m:
+        diffs.append(f"map.resolution_m {info.resolution_m:g} (the scenario's: {s.map.resolution_m:g})")
+    for k in ("prob_hit", "prob_miss", "clamp_min", "clamp_max", "occupancy_threshold"):
+        mine, theirs = getattr(s.map, k), getattr(info.sensor_model, k)
+        if mine != theirs:
+            diffs.append(f"map.{k} {theirs:g} (the scenario's: {mine:g})")
+    lo, hi = map_bounds(s, scene)
+    if (tuple(lo), tuple(hi)) != (tuple(info.bounds.min_m), tuple(info.bounds.max_m)):
+        diffs.append(f"map.bounds {list(info.bounds.min_m) + list(info.bounds.max_m)} (the scenario's: "
+                     f"{list(lo) + list(hi)})")
+    if not diffs:
+        return []
+    return [f"{info_path}: the map was made with " + "; ".join(diffs) + ": the map's own settings are used "
+            "(run 'riskplan map' to make a map with the scenario's)"]
 
 
 def inspection_duration_s(target: "_scenario.Target") -> float:
@@ -236,15 +324,20 @@ def roadmap_options(s: "_scenario.Scenario", threads: int = 0) -> "_core.Roadmap
     """The scenario's roadmap settings as ``riskplan._core.RoadmapOptions``: from ``roadmap``,
     ``map`` (``unknown_space``, ``unknown_probability``) and ``vehicle`` (the speeds), ``threads``
     from the argument (see the module doc)."""
-    return fill(_core.RoadmapOptions(), [s.roadmap, s.map, s.vehicle], derived={"threads": int(threads)},
+    return fill(_core.RoadmapOptions(), {"roadmap": s.roadmap, "map": s.map, "vehicle": s.vehicle},
+                derived={"threads": int(threads)},
                 library=ROADMAP_LIBRARY)
 
 
 def model_options(s: "_scenario.Scenario") -> "_core.ModelOptions":
     """The scenario's model settings as ``riskplan._core.ModelOptions`` (from ``model``; the
     domain is named after the scenario, the problem ``<name>-mission``)."""
-    return fill(_core.ModelOptions(), [s.model], derived={"domain_name": s.name, "problem_name": f"{s.name}-mission"},
+    return fill(_core.ModelOptions(), {"model": s.model}, derived={"domain_name": s.name, "problem_name": f"{s.name}-mission"},
                 library=MODEL_LIBRARY)
+
+
+#: The files of a model folder (``riskplan model --out-dir``).
+MODEL_FILES = {"domain": "domain.pddl", "problem": "problem.pddl", "roadmap": "roadmap.json", "model": "model.json"}
 
 
 def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap", str, os.PathLike]] = None,
@@ -255,42 +348,54 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap"
     Parameters
     ----------
     scenario : Scenario or path
-    map : OccupancyMap, path of a .bt/.ot file, or None
-        The occupancy map; None surveys the scene first (:func:`build_map`).
+    map : path of a .bt/.ot file, OccupancyMap, or None
+        The occupancy map: a file from ``riskplan map`` (read with its map.json,
+        :func:`load_map`: the map's settings are its own, and where the scenario's map settings
+        disagree a note says so in ``warnings``); a map in memory (used as it is; model.json then
+        names no map); None surveys the scene first (:func:`build_map`, with ``seed``) and saves
+        the map as ``out_dir/map.ot`` with its ``map.json``.
     out_dir : path
-        Created if missing; receives ``domain.pddl``, ``problem.pddl`` and ``roadmap.json``.
+        Created if missing; receives ``domain.pddl``, ``problem.pddl``, ``roadmap.json`` and
+        ``model.json`` (docs/formats.md).
 
     Returns
     -------
     dict
-        ``domain``, ``problem``, ``roadmap`` (paths), ``waypoints``, ``critical_waypoints`` (named
-        and found), ``automatic_critical_waypoints``, ``edges``, ``actions``, ``warnings``, ``map``
-        (the figures of :func:`build_map` when it ran, else None) and ``timings`` (``map_s``,
-        ``roadmap_s``, ``model_s``, ``total_s``).
+        The model.json document (paths relative to ``out_dir``): ``scenario``, ``domain``,
+        ``problem``, ``roadmap``, ``map``, ``options`` (the model options, ``cost_unit_s`` among
+        them), ``waypoints``, ``critical_waypoints`` (named and found),
+        ``automatic_critical_waypoints``, ``edges``, ``actions``, ``warnings`` and ``timings``
+        (``map_s``, ``roadmap_s``, ``model_s``, ``total_s``).
 
     Raises
     ------
     riskplan._core.RoadmapError
         (a ValueError) naming a target or waypoint that is blocked or cannot be reached.
+    riskplan._core.ArtifactError
+        For a map file without a readable map.json.
     """
     t_start = time.perf_counter()
     s = _as_scenario(scenario)
     out = os.fspath(out_dir)
     os.makedirs(out, exist_ok=True)
-    map_stats = None
+    paths = {k: os.path.join(out, f) for k, f in MODEL_FILES.items()}
+    notes = []
+    map_path: Optional[str] = None
     t0 = time.perf_counter()
     if map is None:
-        occupancy, map_stats = build_map(s, seed, progress=progress, quality=False, threads=threads)
+        occupancy, stats = build_map(s, seed, progress=progress, quality=False, threads=threads)
+        map_path = os.path.join(out, "map.ot")
+        save_map(occupancy, stats, map_path)
     elif isinstance(map, (str, os.PathLike)):
-        _say(progress, f"loading map {os.fspath(map)}")
-        occupancy = load_map(map)
-        _configure(occupancy, s)  # files keep neither the sensor model nor the volume
+        map_path = os.fspath(map)
+        _say(progress, f"loading map {map_path}")
+        occupancy, info = load_map(map_path)
+        notes = map_notes(s, info, _artifacts.map_json_path(map_path))
     else:
         occupancy = map
     map_s = time.perf_counter() - t0
-    if abs(occupancy.resolution - s.map.resolution_m) > 1e-9 and map is not None:
-        _say(progress, f"note: the map's resolution {occupancy.resolution:g} m differs from the scenario's "
-                       f"{s.map.resolution_m:g} m")
+    for n in notes:
+        _say(progress, f"note: {n}")
     _say(progress, "roadmap: clearance, critical passages, edges")
     t0 = time.perf_counter()
     roadmap = _core.build_roadmap(occupancy, mission_spec(s), roadmap_options(s, threads))
@@ -298,21 +403,36 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.OccupancyMap"
     _say(progress, f"PPDDL model: {len(roadmap.waypoints)} waypoints, {len(roadmap.edges)} edges")
     t0 = time.perf_counter()
     generated = _core.generate_model(roadmap, model_options(s))
-    paths = {k: os.path.join(out, f) for k, f in
-             (("domain", "domain.pddl"), ("problem", "problem.pddl"), ("roadmap", "roadmap.json"))}
     generated.write(paths["domain"], paths["problem"])
     roadmap.actions = generated.action_table()  # roadmap.json names every ground action (refine resolves plans by it)
     roadmap.save(paths["roadmap"])
     model_s = time.perf_counter() - t0
-    return {
-        **paths,
-        "waypoints": len(roadmap.waypoints),
-        "critical_waypoints": int(roadmap.num_critical),
-        "automatic_critical_waypoints": int(roadmap.num_automatic),
-        "edges": len(roadmap.edges),
-        "actions": int(generated.num_actions),
-        "warnings": list(roadmap.stats.warnings),
-        "map": map_stats,
-        "timings": {"map_s": map_s, "roadmap_s": roadmap_s, "model_s": model_s,
-                    "total_s": time.perf_counter() - t_start},
-    }
+    m = s.model
+    doc = _artifacts.ModelFile(
+        scenario=s.name, domain=MODEL_FILES["domain"], problem=MODEL_FILES["problem"], roadmap=MODEL_FILES["roadmap"],
+        map=None if map_path is None else _artifacts.relative_path(map_path, out),
+        options={"collision": m.collision, "recovery_cost_s": None if m.collision == "dead_end" else m.recovery_cost_s,
+                 "inspection_success_probability": m.inspection_success_probability, "cost_unit_s": m.cost_unit_s},
+        waypoints=len(roadmap.waypoints), critical_waypoints=int(roadmap.num_critical),
+        automatic_critical_waypoints=int(roadmap.num_automatic), edges=len(roadmap.edges),
+        actions=int(generated.num_actions), warnings=list(roadmap.stats.warnings) + notes,
+        timings={"map_s": map_s, "roadmap_s": roadmap_s, "model_s": model_s, "total_s": time.perf_counter() - t_start})
+    _artifacts.write(paths["model"], doc)
+    return doc.document()
+
+
+def read_model(model_dir: Union[str, os.PathLike]) -> Tuple[str, "_artifacts.ModelFile"]:
+    """The ``model.json`` of a ``riskplan model`` folder: its path and its document.
+
+    Raises ``riskplan._core.ArtifactError`` naming the file when it is missing (with how to make
+    it) or malformed, or when a file it names does not exist."""
+    path = os.path.join(os.fspath(model_dir), MODEL_FILES["model"])
+    if not os.path.exists(path):
+        raise _artifacts.error(path, "", "no such file: expected a folder written by 'riskplan model' (run "
+                                         f"'riskplan model SCENARIO --map MAP --out-dir {os.fspath(model_dir)}')")
+    doc = _artifacts.read(path, _artifacts.ModelFile)
+    for key in ("domain", "problem", "roadmap", "map"):
+        rel = getattr(doc, key)
+        if rel is not None and not os.path.exists(_artifacts.resolve(path, rel)):
+            raise _artifacts.error(path, key, f"{_artifacts.resolve(path, rel)} does not exist (the folder's files moved?)")
+    return path, doc

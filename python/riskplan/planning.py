@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import asdict, dataclass, field
 from typing import Callable, Iterable, Optional, Sequence, Union
 
@@ -96,7 +97,7 @@ class Solution:
       expanded; ``upper_bound`` is ``inf``, the exact figures are None, and ``estimate`` holds
       Monte Carlo figures with confidence intervals.
     * ``"unevaluated"``: as ``"estimated"`` without rollouts (``rollouts=0``, or none finished
-      within ``incumbent_time_limit``): only the lower bound.
+      within ``incumbent_time_limit_s``): only the lower bound.
 
     ``lower_bound`` is sound in every case. ``expected_cost`` and ``cost_variance`` are of the
     accumulated cost, which includes the dead-end penalty in ``penalty`` mode;
@@ -105,7 +106,9 @@ class Solution:
     ``stopped_by`` names the budget that stopped the solve, as the snake_case name of
     ``riskplan._core.StopReason`` (``"time_limit"``, ``"expansion_limit"``, ``"sweep_limit"``,
     ``"state_limit"``, ``"memory_limit"``), or is None when it completed. ``message`` says in
-    words what holds.
+    words what holds. Costs (expected cost, bounds, certainty equivalents; the variance in their
+    square) are in the model's cost units: ``cost_unit_s`` seconds each, as the model's files state
+    (:attr:`Problem.cost_unit_s`; None when they do not say).
     """
 
     gamma: float
@@ -129,6 +132,7 @@ class Solution:
     estimate: Optional[Estimate]
     plan: tuple
     timings: dict
+    cost_unit_s: Optional[float] = None
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -139,7 +143,9 @@ class Solution:
 
 @dataclass(frozen=True)
 class Candidate:
-    """A distinct policy of a sweep and the ``gammas`` that produced it."""
+    """A distinct policy of a sweep and the ``gammas`` that produced it: its nominal ``plan`` (the
+    action names), the figures of its cost in the model's cost units, and its certainty equivalent
+    at each of its gammas."""
 
     id: str
     gammas: tuple
@@ -156,26 +162,38 @@ class Candidate:
         return " -> ".join(self.plan)
 
     def to_dict(self) -> dict:
-        d = asdict(self)
-        for k in ("gammas", "plan", "certainty_equivalents"):
-            d[k] = list(d[k])
-        return d
+        """The candidate's entry in candidates.json (docs/formats.md): ``id``, ``gammas``,
+        ``actions`` (the plan), ``schema``, ``expected_cost``, ``cost_variance``,
+        ``goal_probability``, ``certainty_equivalents``, ``policy_states``."""
+        return {"id": self.id, "gammas": list(self.gammas), "actions": list(self.plan), "schema": self.schema,
+                "expected_cost": self.expected_cost, "cost_variance": self.cost_variance,
+                "goal_probability": self.goal_probability, "certainty_equivalents": list(self.certainty_equivalents),
+                "policy_states": self.policy_states}
 
 
 @dataclass(frozen=True)
 class Sweep:
-    """Candidate plans P1..Pn (ordered by expected cost) over the swept ``gammas``."""
+    """Candidate plans P1..Pn (ordered by expected cost) over the swept ``gammas``.
+
+    ``settings`` are the sweep's (``gammas`` given, or ``samples``, ``gamma_range`` and ``seed``;
+    ``dead_ends``, ``dead_end_penalty``, ``method``, ``epsilon``, ``time_limit_s``, and the
+    problem's ``costs`` and ``state_limit``); costs are in units of ``cost_unit_s`` seconds (None:
+    not stated by the model's files)."""
 
     candidates: tuple
     gammas: tuple
     infeasible_gammas: tuple
     timings: dict = field(default_factory=dict)
+    settings: dict = field(default_factory=dict)
+    cost_unit_s: Optional[float] = None
 
     def to_dict(self) -> dict:
         return {
-            "candidates": [c.to_dict() for c in self.candidates],
+            "cost_unit_s": self.cost_unit_s,
+            "settings": dict(self.settings),
             "gammas": list(self.gammas),
             "infeasible_gammas": list(self.infeasible_gammas),
+            "candidates": [c.to_dict() for c in self.candidates],
             "timings": dict(self.timings),
         }
 
@@ -187,9 +205,20 @@ class Problem:
     NumPy views) when its reachable space fits the state limit.
     """
 
-    def __init__(self, planner: "_core.Planner", files: Sequence[str]):
+    def __init__(self, planner: "_core.Planner", files: Sequence[str], *, costs: str = "file",
+                 state_limit: int = 2_000_000):
         self._planner = planner
         self.files = tuple(files)
+        self.costs = costs
+        self.state_limit = int(state_limit)
+        self._cost_unit_s = model_cost_unit_s(self.files) if costs == "file" else None
+
+    @property
+    def cost_unit_s(self) -> Optional[float]:
+        """Seconds per unit of the model's total-cost, as the header comment of riskplan's model
+        files states it (``; cost_unit_s = 60: ...``, docs/formats.md); None for files that do not
+        say (the unit is the model's own) and with ``costs="unit"`` (costs count actions)."""
+        return self._cost_unit_s
 
     @property
     def warnings(self) -> list:
@@ -241,9 +270,9 @@ def load(
     *,
     costs: str = "file",
     state_limit: int = 2_000_000,
-    relevance: bool = True,
-    time_limit: float = 0.0,
-    memory_limit: int = 0,
+    relevance_analysis: bool = True,
+    time_limit_s: float = 0.0,
+    memory_limit_bytes: int = 0,
     progress: Optional[Callable[[str], None]] = None,
 ) -> Problem:
     """Read one domain and one problem from PPDDL files and ground them.
@@ -257,11 +286,11 @@ def load(
         file gives none); ``"unit"``: every action costs 1.
     state_limit : int
         Largest reachable state space built explicitly; larger models are solved by search.
-    relevance : bool
+    relevance_analysis : bool
         Drop atoms and actions that nothing reads (exact; off only for testing).
-    time_limit : float
+    time_limit_s : float
         Wall-clock budget of grounding in seconds (0: none).
-    memory_limit : int
+    memory_limit_bytes : int
         Budget of grounding in bytes (0: none), checked against a running estimate of what the
         ground actions and the compiled model take (``stats.estimated_bytes`` after a
         grounding); at least 1 MiB when set.
@@ -275,8 +304,12 @@ def load(
     riskplan.ParseError
         With ``file``, ``line``, ``column`` and ``reason`` attributes.
     riskplan.GroundingBudgetExceeded
-        When grounding takes longer than ``time_limit`` or its estimate exceeds ``memory_limit``
-        (the message names the problem and the stage).
+        When grounding takes longer than ``time_limit_s`` or its estimate exceeds
+        ``memory_limit_bytes`` (the message names the problem and the stage).
+    ValueError
+        For files whose cost-unit comments disagree (:attr:`Problem.cost_unit_s`).
+
+    The keyword arguments are named as the C++ ``GroundOptions`` fields they set.
     """
     if isinstance(files, (str, os.PathLike)):
         files = [files]
@@ -286,23 +319,83 @@ def load(
     options = _core.PlannerOptions()
     g = _core.GroundOptions()
     g.costs = _choice("costs", costs, _COSTS)
-    if int(state_limit) <= 0:
-        raise ValueError(f"state_limit must be positive, got {state_limit}")
-    g.state_limit = int(state_limit)
-    g.relevance_analysis = bool(relevance)
-    if not (float(time_limit) >= 0.0):
-        raise ValueError(f"time_limit must be >= 0 seconds (0: none), got {time_limit}")
-    g.time_limit_s = float(time_limit)
-    g.memory_limit_bytes = _count("memory_limit", memory_limit)
+    g.state_limit = _count("state_limit", state_limit, positive=True)
+    g.relevance_analysis = bool(relevance_analysis)
+    if not (float(time_limit_s) >= 0.0):
+        raise ValueError(f"time_limit_s must be >= 0 seconds (0: none), got {time_limit_s}")
+    g.time_limit_s = float(time_limit_s)
+    g.memory_limit_bytes = _count("memory_limit_bytes", memory_limit_bytes)
     if progress is not None:
         g.progress = _ground_progress(progress)
     options.ground = g
-    return Problem(_core.Planner.from_files(paths, options), paths)
+    return Problem(_core.Planner.from_files(paths, options), paths, costs=costs, state_limit=state_limit)
 
 
-def _count(name: str, value, positive: bool = False) -> int:
-    if isinstance(value, bool) or int(value) != value or int(value) < (1 if positive else 0):
-        raise ValueError(f"{name} must be an integer >= {1 if positive else 0}, got {value!r}")
+#: The line of a riskplan model file's header comment that states its cost unit
+#: (``riskplan::mapping::GeneratedModel::header``).
+_COST_UNIT_LINE = re.compile(r"^;+\s*cost_unit_s\s*=\s*([0-9][0-9.eE+-]*)\s*:")
+
+
+def _stated_cost_unit(path: str) -> Optional[float]:
+    """The cost unit a PPDDL file's leading comment lines state, or None."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            for line in f:
+                line = line.strip()
+                if not line:
+                    continue
+                if not line.startswith(";"):
+                    return None
+                m = _COST_UNIT_LINE.match(line)
+                if m:
+                    try:
+                        v = float(m.group(1))
+                    except ValueError:
+                        return None
+                    return v if math.isfinite(v) and v > 0 else None
+    except OSError:
+        return None
+    return None
+
+
+def cost_unit_label(cost_unit_s: Optional[float]) -> str:
+    """A cost unit in words for tables and figures: "s", "min", "h", "x 30 s" (units of 30 s), or
+    "cost units of the model" when the model's files state none."""
+    if cost_unit_s is None:
+        return "cost units of the model"
+    return {1.0: "s", 60.0: "min", 3600.0: "h"}.get(cost_unit_s, f"x {cost_unit_s:g} s")
+
+
+def model_cost_unit_s(files: Sequence[Union[str, os.PathLike]]) -> Optional[float]:
+    """Seconds per unit of total-cost as the PPDDL files' header comments state it (riskplan's
+    model files begin with ``; cost_unit_s = 60: ...``); None when none states it.
+
+    Raises ValueError naming the files when they state different units."""
+    stated = {}
+    for f in files:
+        v = _stated_cost_unit(os.fspath(f))
+        if v is not None:
+            stated[os.fspath(f)] = v
+    if len(set(stated.values())) > 1:
+        raise ValueError("the model's files state different cost units: " +
+                         ", ".join(f"{k} cost_unit_s = {v:g}" for k, v in stated.items()))
+    return next(iter(stated.values()), None)
+
+
+#: The ranges of the C++ integer types the keyword arguments end in (64-bit Linux).
+_SIZE_MAX = 2**64 - 1
+_UINT64_MAX = 2**64 - 1
+
+
+def _count(name: str, value, positive: bool = False, maximum: int = _SIZE_MAX) -> int:
+    """``value`` as a C++ unsigned integer (std::size_t unless ``maximum`` says otherwise)."""
+    lo = 1 if positive else 0
+    try:
+        ok = not isinstance(value, bool) and int(value) == value and lo <= int(value) <= maximum
+    except (TypeError, ValueError, OverflowError):
+        ok = False
+    if not ok:
+        raise ValueError(f"{name} must be an integer in [{lo}, {maximum}], got {value!r}")
     return int(value)
 
 
@@ -337,12 +430,16 @@ def _search_progress(progress: Callable[[str], None]):
 
 
 def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method: str, epsilon: float,
-               time_limit: float = 0.0, anytime: Optional[dict] = None,
+               time_limit_s: float = 0.0, anytime: Optional[dict] = None,
                progress: Optional[Callable[[str], None]] = None) -> None:
-    if not (float(time_limit) >= 0.0):
-        raise ValueError(f"time_limit must be >= 0 seconds (0: none), got {time_limit}")
+    if not (float(time_limit_s) >= 0.0):
+        raise ValueError(f"time_limit_s must be >= 0 seconds (0: none), got {time_limit_s}")
+    if not (math.isfinite(float(dead_end_penalty)) and float(dead_end_penalty) >= 0.0):
+        raise ValueError(f"dead_end_penalty must be a finite number >= 0, got {dead_end_penalty}")
+    if not (math.isfinite(float(epsilon)) and float(epsilon) > 0.0):
+        raise ValueError(f"epsilon must be a finite number > 0, got {epsilon}")
     so = _core.SearchOptions()
-    so.time_limit_s = float(time_limit)
+    so.time_limit_s = float(time_limit_s)
     if progress is not None:
         so.progress = _search_progress(progress)
     problem.planner.set_build_progress(None if progress is None else _build_progress(progress))
@@ -350,23 +447,23 @@ def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method
         so.anytime = bool(anytime["anytime"])
         so.expansion_limit = _count("expansion_limit", anytime["expansion_limit"])
         so.rollouts = _count("rollouts", anytime["rollouts"])
-        so.rollout_horizon = _count("horizon", anytime["horizon"], positive=True)
-        so.seed = _count("seed", anytime["seed"])
-        limit = anytime["incumbent_time_limit"]
-        limit = float(time_limit) if limit is None else float(limit)
+        so.rollout_horizon = _count("rollout_horizon", anytime["rollout_horizon"], positive=True)
+        so.seed = _count("seed", anytime["seed"], maximum=_UINT64_MAX)
+        limit = anytime["incumbent_time_limit_s"]
+        limit = float(time_limit_s) if limit is None else float(limit)
         if not (limit >= 0.0):
-            raise ValueError(f"incumbent_time_limit must be >= 0 seconds (0: none), got {anytime['incumbent_time_limit']}")
+            raise ValueError(f"incumbent_time_limit_s must be >= 0 seconds (0: none), got {anytime['incumbent_time_limit_s']}")
         so.incumbent_time_limit_s = limit
-        ratio = float(anytime["likely_ratio"])
+        ratio = float(anytime["replan_likely_ratio"])
         if not (0.0 <= ratio <= 1.0):
-            raise ValueError(f"likely_ratio must lie in [0, 1], got {anytime['likely_ratio']}")
+            raise ValueError(f"replan_likely_ratio must lie in [0, 1], got {anytime['replan_likely_ratio']}")
         so.replan_likely_ratio = ratio
     problem.planner.set_search_options(so)
     o = _core.SolveOptions()
     o.dead_ends = _choice("dead_ends", dead_ends, _DEAD_ENDS)
     o.dead_end_penalty = float(dead_end_penalty)
     o.epsilon = float(epsilon)
-    o.time_limit_s = float(time_limit)  # explicit solves: stop with the sound bracket so far
+    o.time_limit_s = float(time_limit_s)  # explicit solves: stop with the sound bracket so far
     problem.planner.set_solve_options(o)
     problem.planner.set_method(_choice("method", method, _METHODS))
 
@@ -393,7 +490,7 @@ def _estimate(e) -> Optional[Estimate]:
     )
 
 
-def _solution(r) -> Solution:
+def _solution(r, cost_unit_s: Optional[float] = None) -> Solution:
     status = r.status.name
     gap = r.upper_bound - r.lower_bound if r.feasible and math.isfinite(r.upper_bound) and math.isfinite(r.lower_bound) else None
     return Solution(
@@ -418,6 +515,7 @@ def _solution(r) -> Solution:
         estimate=_estimate(r.estimate),
         plan=tuple(r.plan),
         timings=_timings(r.timings),
+        cost_unit_s=cost_unit_s,
     )
 
 
@@ -429,14 +527,14 @@ def solve(
     dead_end_penalty: float = DEFAULT_DEAD_END_PENALTY,
     method: str = "auto",
     epsilon: float = 1e-9,
-    time_limit: float = 0.0,
+    time_limit_s: float = 0.0,
     anytime: bool = True,
     expansion_limit: int = 0,
     rollouts: int = 1000,
-    horizon: int = 1000,
+    rollout_horizon: int = 1000,
     seed: int = 0,
-    incumbent_time_limit: Optional[float] = None,
-    likely_ratio: float = 0.5,
+    incumbent_time_limit_s: Optional[float] = None,
+    replan_likely_ratio: float = 0.5,
     progress: Optional[Callable[[str], None]] = None,
 ) -> Solution:
     """Solve for one risk parameter ``gamma`` in (0, 1] (1: minimum expected cost).
@@ -445,23 +543,26 @@ def solve(
     (heuristic search for one gamma; the explicit MDP where search cannot be used or is
     exhausted), ``"explicit"`` or ``"search"``.
 
-    Budgets: ``time_limit`` (seconds, 0: none) bounds grounding, a search and an explicit solve's
+    The keyword arguments are named as the C++ option fields they set (``SolveOptions``,
+    ``SearchOptions``).
+
+    Budgets: ``time_limit_s`` (seconds, 0: none) bounds grounding, a search and an explicit solve's
     value iteration; ``expansion_limit`` (states, 0: none) bounds a search deterministically.
     A solve stopped by its budget returns the best policy found so far, with what is known about
     it (see :class:`Solution`): an explicit solve its sound bracket (``status="bounded"``); a
     search its incumbent, the greedy policy on its current values, with the sound lower bound,
     an exact upper bound when the policy's reachable states are all expanded or can be completed
     by a one-step lookahead (``"bounded"``), and otherwise only estimates (``"estimated"``):
-    ``rollouts`` seeded runs (``seed``) of at most ``horizon`` steps, in ``estimate``. What
+    ``rollouts`` seeded runs (``seed``) of at most ``rollout_horizon`` steps, in ``estimate``. What
     follows a search's stop (completing the policy, the rollouts) takes at most
-    ``incumbent_time_limit`` seconds (None: the same as ``time_limit``; 0: no limit, and then
+    ``incumbent_time_limit_s`` seconds (None: the same as ``time_limit_s``; 0: no limit, and then
     the same seed gives the same numbers on any machine). With ``anytime=False`` a stopped search
     raises :class:`riskplan.SearchBudgetExceeded` instead, with its ``lower_bound``,
     ``states_expanded`` and ``stopped_by`` (as :class:`Solution`'s). A budget that runs out during
     grounding raises :class:`riskplan.GroundingBudgetExceeded`: there is no policy.
     Where the incumbent's nominal path misses the goal, the runs follow determinization replanning
     (``estimate.policy == "replan"``), which plans first with the outcomes at least
-    ``likely_ratio`` (in [0, 1]) times as likely as their action's most likely one that changes
+    ``replan_likely_ratio`` (in [0, 1]) times as likely as their action's most likely one that changes
     the state, and with all outcomes where that finds no plan (0: all outcomes at once).
 
     ``progress``: called with one line of text about once a second while a search runs (states
@@ -470,12 +571,15 @@ def solve(
     propagates. (Grounding reports through :func:`load`'s ``progress``.)
     """
     p = _as_problem(problem)
-    _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit,
+    g = float(gamma)
+    if not (0.0 < g <= 1.0):
+        raise ValueError(f"gamma must lie in (0, 1], got {gamma}")
+    _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit_s,
                anytime={"anytime": anytime, "expansion_limit": expansion_limit, "rollouts": rollouts,
-                        "horizon": horizon, "seed": seed, "incumbent_time_limit": incumbent_time_limit,
-                        "likely_ratio": likely_ratio},
+                        "rollout_horizon": rollout_horizon, "seed": seed,
+                        "incumbent_time_limit_s": incumbent_time_limit_s, "replan_likely_ratio": replan_likely_ratio},
                progress=progress)
-    return _solution(p.planner.solve(float(gamma)))
+    return _solution(p.planner.solve(g), p.cost_unit_s)
 
 
 def sweep(
@@ -489,24 +593,27 @@ def sweep(
     dead_end_penalty: float = DEFAULT_DEAD_END_PENALTY,
     method: str = "auto",
     epsilon: float = 1e-9,
-    time_limit: float = 0.0,
+    time_limit_s: float = 0.0,
     progress: Optional[Callable[[str], None]] = None,
 ) -> Sweep:
     """Solve many ``gamma`` and group equal policies into candidate plans.
 
     Give either an explicit list ``gammas`` or ``samples`` values drawn uniformly in
     ``gamma_range = (lo, hi)`` from ``seed`` (the paper: 100 samples in [0.4, 1)). Candidates
-    need complete policies, so a search stopped by ``time_limit`` raises
+    need complete policies, so a search stopped by ``time_limit_s`` raises
     :class:`riskplan.SearchBudgetExceeded` here (no anytime incumbents). ``progress``: as for
     :func:`solve`, for each gamma's search and the explicit model's build.
     """
     if (gammas is None) == (samples is None):
         raise ValueError("sweep: give either gammas or samples, not both and not neither")
+    given = gammas is not None
     if gammas is None:
-        lo, hi = gamma_range
-        if int(samples) <= 0:
-            raise ValueError(f"samples must be positive, got {samples}")
-        gammas = _core.sample_gammas(int(samples), float(lo), float(hi), int(seed))
+        lo, hi = (float(v) for v in gamma_range)
+        if not (0.0 < lo < hi <= 1.0):
+            raise ValueError(f"gamma_range must be (lo, hi) with 0 < lo < hi <= 1, got {tuple(gamma_range)}")
+        samples = _count("samples", samples, positive=True)
+        seed = _count("seed", seed, maximum=_UINT64_MAX)
+        gammas = _core.sample_gammas(samples, lo, hi, seed)
     gammas = [float(g) for g in gammas]
     if not gammas:
         raise ValueError("sweep: the list of gammas is empty")
@@ -514,7 +621,12 @@ def sweep(
         if not (0.0 < g <= 1.0):
             raise ValueError(f"every gamma must lie in (0, 1], got {g}")
     p = _as_problem(problem)
-    _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit, progress=progress)
+    _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit_s, progress=progress)
+    settings = {"gammas": gammas if given else None, "samples": None if given else samples,
+                "gamma_range": None if given else [lo, hi], "seed": None if given else seed,
+                "dead_ends": dead_ends, "dead_end_penalty": float(dead_end_penalty), "method": method,
+                "epsilon": float(epsilon), "costs": p.costs, "state_limit": p.state_limit,
+                "time_limit_s": float(time_limit_s)}
     r = p.planner.sweep(gammas)
     candidates = tuple(
         Candidate(
@@ -534,4 +646,6 @@ def sweep(
         gammas=tuple(sorted(gammas)),
         infeasible_gammas=tuple(r.infeasible_gammas),
         timings=_timings(r.timings),
+        settings=settings,
+        cost_unit_s=p.cost_unit_s,
     )

@@ -157,15 +157,34 @@ def test_each_bad_trajectory_is_a_value_error_naming_file_and_key(tmp_path):
 
 
 def test_refine_reports_a_bad_roadmap_in_one_line(repo, tmp_path):
+    # A model folder whose model.json and map are fine, and whose roadmap.json is of a newer version:
+    # refine checks the artifacts it reads before any work, and says so in one line.
+    from riskplan import artifacts, model as model_stage
+
     model = tmp_path / "model"
     model.mkdir()
     for name in ("domain.pddl", "problem.pddl"):
         (model / name).write_text("")
     (model / "roadmap.json").write_text('{"format": "riskplan.roadmap", "version": 7}')
-    _core.OccupancyMap(0.5).save(str(tmp_path / "map.ot"))
+    occupancy = _core.OccupancyMap(0.5)
+    occupancy.bounds = ((-1.0, -1.0, -1.0), (1.0, 1.0, 0.0))
+    stats = {"scenario": "tank_field", "resolution_m": 0.5, "seed": 1,
+             "sensor_model": {"prob_hit": 0.7, "prob_miss": 0.4, "clamp_min": 0.1192, "clamp_max": 0.971,
+                              "occupancy_threshold": 0.5},
+             "bounds": {"min_m": [-1.0, -1.0, -1.0], "max_m": [1.0, 1.0, 0.0]}, "survey": {"pings": 0, "rays": 0},
+             "quality": {"precision": None, "recall": None}, "voxels": {"occupied": 0, "free": 0},
+             "timings": {"scene_s": 0, "survey_s": 0, "insert_s": 0, "quality_s": 0, "save_s": 0, "total_s": 0}}
+    model_stage.save_map(occupancy, stats, tmp_path / "map.ot")
+    artifacts.write(model / "model.json", artifacts.ModelFile(
+        scenario="tank_field", domain="domain.pddl", problem="problem.pddl", roadmap="roadmap.json", map="../map.ot",
+        options={"collision": "recovery", "recovery_cost_s": 60.0, "inspection_success_probability": 0.95,
+                 "cost_unit_s": 60.0},
+        waypoints=0, critical_waypoints=0, automatic_critical_waypoints=0, edges=0, actions=0, warnings=[],
+        timings={"map_s": 0, "roadmap_s": 0, "model_s": 0, "total_s": 0}))
     r = subprocess.run([sys.executable, "-m", "riskplan", "refine", str(repo / "scenarios" / "tank_field.yaml"),
                         "--model-dir", str(model), "--map", str(tmp_path / "map.ot"), "--out-dir", str(tmp_path / "out")],
                        capture_output=True, text=True)
-    assert r.returncode == 2
-    # (OctoMap itself prints two lines when it reads the .ot map.)
-    assert r.stderr.strip().splitlines()[-1] == f"riskplan: error: {model / 'roadmap.json'}: version 7 is newer than the 1 this riskplan reads"
+    assert r.returncode == 4
+    # Nothing but that line: loading the .ot map keeps OctoMap's own messages off stderr.
+    assert r.stderr.strip().splitlines() == [f"riskplan: error: {model / 'roadmap.json'}: version 7 is newer than the 1 "
+                                             "this riskplan reads"]

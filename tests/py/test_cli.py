@@ -1,10 +1,20 @@
-"""The riskplan command: JSON contract of DESIGN §5, human output, exit codes, errors."""
+"""The riskplan command: JSON contract of DESIGN §5 (strict JSON, costs with their unit), human
+output, exit codes (docs/cli.md), option ranges and errors in one line."""
 
 import json
 import subprocess
 import sys
 
 import pytest
+
+from riskplan import cli
+
+
+def strict(text):
+    """json.loads that refuses NaN and Infinity (RFC 8259)."""
+    def refuse(name):
+        raise ValueError(f"{name} is not JSON")
+    return json.loads(text, parse_constant=refuse)
 
 
 def run(*args, check=True):
@@ -15,10 +25,12 @@ def run(*args, check=True):
 
 
 def test_solve_json_fields(tank_field):
-    d = json.loads(run("solve", *tank_field, "--gamma", "0.8", "--json").stdout)
+    d = strict(run("solve", *tank_field, "--gamma", "0.8", "--json").stdout)
     for key in ("states", "actions", "transitions", "gamma", "goal_probability", "expected_cost",
-                "cost_variance", "certainty_equivalent", "plan", "timings", "feasible"):
+                "cost_variance", "certainty_equivalent", "plan", "timings", "feasible", "cost_unit_s"):
         assert key in d, key
+    # The shipped example is not a riskplan model: its files state no cost unit.
+    assert d["cost_unit_s"] is None
     assert set(d["timings"]) >= {"parse_s", "ground_s", "solve_s"}
     assert d["gamma"] == 0.8 and d["feasible"] is True
     assert isinstance(d["plan"], list) and all(isinstance(a, str) for a in d["plan"])
@@ -26,13 +38,18 @@ def test_solve_json_fields(tank_field):
 
 
 def test_sweep_json_fields(tank_field):
-    d = json.loads(run("sweep", *tank_field, "--samples", "30", "--seed", "3", "--json").stdout)
+    d = strict(run("sweep", *tank_field, "--samples", "30", "--seed", "3", "--json").stdout)
+    assert (d["format"], d["version"]) == ("riskplan.candidates", 1)
     assert len(d["candidates"]) >= 2
     for c in d["candidates"]:
-        assert set(c) >= {"id", "gammas", "plan", "expected_cost", "cost_variance", "goal_probability"}
-    assert "timings" in d
-    d2 = json.loads(run("sweep", *tank_field, "--gammas", "1", "0.5", "--json").stdout)
+        assert set(c) == {"id", "gammas", "actions", "schema", "expected_cost", "cost_variance", "goal_probability",
+                          "certainty_equivalents", "policy_states"}
+        assert c["schema"] == " -> ".join(c["actions"]) and len(c["certainty_equivalents"]) == len(c["gammas"])
+    assert "timings" in d and d["cost_unit_s"] is None and d["model"] is None
+    assert d["settings"]["samples"] == 30 and d["settings"]["seed"] == 3 and d["settings"]["gammas"] is None
+    d2 = strict(run("sweep", *tank_field, "--gammas", "1", "0.5", "--json").stdout)
     assert sorted(g for c in d2["candidates"] for g in c["gammas"]) == [0.5, 1.0]
+    assert d2["settings"]["gammas"] == [1.0, 0.5] and d2["settings"]["samples"] is None
 
 
 def test_sweep_human_table(tank_field):
@@ -42,14 +59,14 @@ def test_sweep_human_table(tank_field):
 
 def test_infeasible_gamma_exit_code(tank_field):
     p = run("solve", *tank_field, "--gamma", "0.1", "--json", check=False)
-    assert p.returncode != 0
-    d = json.loads(p.stdout)
+    assert p.returncode == cli.EXIT_INFEASIBLE == 3
+    d = strict(p.stdout)
     assert d["feasible"] is False and d["min_feasible_gamma"] == pytest.approx(10 ** (-2 / 3), abs=1e-5)
 
 
 def test_ground_exports_drn(tank_field, tmp_path):
     out = tmp_path / "m.drn"
-    d = json.loads(run("ground", *tank_field, "--drn", out, "--json").stdout)
+    d = strict(run("ground", *tank_field, "--drn", out, "--json").stdout)
     text = out.read_text()
     assert "@type: MDP" in text and "@model" in text
     assert f"@nr_states\n{d['states']}" in text
@@ -64,7 +81,7 @@ def test_ground_exports_drn(tank_field, tmp_path):
 def test_bad_input_gives_one_line_on_stderr(tank_field, args, fragment):
     args = [a.format(d=tank_field[0], p=tank_field[1]) for a in args]
     p = run(*args, check=False)
-    assert p.returncode != 0
+    assert p.returncode in (cli.EXIT_USAGE, cli.EXIT_BAD_INPUT)
     lines = [l for l in p.stderr.splitlines() if l.strip()]
     assert len(lines) == 1, p.stderr
     assert fragment in lines[0]
@@ -73,9 +90,9 @@ def test_bad_input_gives_one_line_on_stderr(tank_field, args, fragment):
 def test_time_limit_stops_a_hopeless_search_with_its_incumbent(data_dir):
     # Since anytime solves: the incumbent with its certified lower bound and its estimates.
     bw = data_dir / "ippc" / "ippc2006-blocksworld"
-    p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.2", "--incumbent-time-limit", "0.1",
+    p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit-s", "0.2", "--incumbent-time-limit-s", "0.1",
             "--rollouts", "20", "--json")
-    d = json.loads(p.stdout)
+    d = strict(p.stdout)
     # Which of these depends on the machine's speed (how many runs fit in the incumbent budget).
     assert d["status"] in ("bounded", "estimated", "unevaluated") and d["certified"] is False
     assert d["stopped_by"] == "time_limit" and "time limit of 0.2 s" in d["message"]
@@ -92,8 +109,8 @@ def test_time_limit_also_bounds_grounding(data_dir):
     rt = data_dir / "ippc" / "ippc2008-rectangle-tireworld"
     files = [rt / "domain.pddl", rt / "p15-x60-y60-h15-v25-u1500-s15.pddl"]
     for cmd in (["solve", *files], ["sweep", *files, "--gammas", "1"]):
-        p = run(*cmd, "--time-limit", "0.5", check=False)
-        assert p.returncode == 2
+        p = run(*cmd, "--time-limit-s", "0.5", check=False)
+        assert p.returncode == cli.EXIT_BUDGET
         err = [line for line in p.stderr.splitlines() if "warning" not in line]
         assert len(err) == 1 and "grounding problem 'rect-60-60-15-25-15'" in err[0], p.stderr
         assert "time limit of 0.5 s" in err[0]
@@ -101,14 +118,14 @@ def test_time_limit_also_bounds_grounding(data_dir):
 
 def test_no_anytime_stops_a_hopeless_search_with_its_lower_bound(data_dir):
     bw = data_dir / "ippc" / "ippc2006-blocksworld"
-    p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit", "0.3", "--no-anytime", check=False)
-    assert p.returncode == 2
+    p = run("solve", bw / "domain.pddl", bw / "p07.pddl", "--time-limit-s", "0.3", "--no-anytime", check=False)
+    assert p.returncode == cli.EXIT_BUDGET
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and "time limit of 0.3 s" in lines[0] and "at least" in lines[0]
 
 
 def test_solve_json_of_a_certified_solve_has_the_status_fields(tank_field):
-    d = json.loads(run("solve", *tank_field, "--json").stdout)
+    d = strict(run("solve", *tank_field, "--json").stdout)
     assert d["status"] == "solved" and d["certified"] is True and d["stopped_by"] is None
     assert d["estimate"] is None
 
@@ -124,14 +141,14 @@ def test_ctrl_c_stops_a_long_search_cleanly(data_dir):
     try:
         first = p.stderr.readline()
         assert first.startswith("riskplan: search: ") and "states expanded" in first, first
-        hint = p.stderr.readline()  # without --time-limit the first report says how to bound the search
-        assert "--time-limit" in hint and "Ctrl-C" in hint, hint
+        hint = p.stderr.readline()  # without --time-limit-s the first report says how to bound the search
+        assert "--time-limit-s" in hint and "Ctrl-C" in hint, hint
         p.send_signal(signal.SIGINT)
         out, err = p.communicate(timeout=60)
     finally:
         if p.poll() is None:
             p.kill()
-    assert p.returncode == 130, err
+    assert p.returncode == cli.EXIT_INTERRUPTED == 130, err
     assert "Traceback" not in err and err.strip().splitlines()[-1] == "riskplan: interrupted", err
 
 
@@ -164,14 +181,16 @@ def test_likely_ratio_sets_the_replanners_determinization(data_dir):
     p04 = data_dir / "ippc" / "ippc2008-boxworld" / "p04-b10-c10-dc0-fc0-dr0-gr1.pddl"
     est = {}
     for ratio in ("0.5", "0"):
-        d = json.loads(run("solve", p04, "--expansion-limit", "100", "--rollouts", "200", "--likely-ratio", ratio,
-                           "--json").stdout)
+        d = strict(run("solve", p04, "--expansion-limit", "100", "--rollouts", "200", "--replan-likely-ratio", ratio,
+                       "--json").stdout)
         assert d["status"] == "estimated" and d["estimate"]["policy"] == "replan"
         est[ratio] = d["estimate"]
     assert est["0.5"]["goal_probability"] == 1.0
     assert est["0"]["expected_cost"] > 5 * est["0.5"]["expected_cost"]
-    bad = run("solve", p04, "--likely-ratio", "2", check=False)
-    assert bad.returncode == 2 and bad.stderr.strip().splitlines()[-1].endswith("likely_ratio must lie in [0, 1], got 2.0")
+    bad = run("solve", p04, "--replan-likely-ratio", "2", check=False)
+    assert bad.returncode == cli.EXIT_USAGE
+    assert bad.stderr.strip() == ("riskplan solve: error: argument --replan-likely-ratio: expected a number in [0, 1], "
+                                  "got 2 (see 'riskplan solve --help')")
 
 
 def test_memory_limit_bounds_grounding(data_dir):
@@ -180,12 +199,94 @@ def test_memory_limit_bounds_grounding(data_dir):
     rt = data_dir / "ippc" / "ippc2008-rectangle-tireworld"
     files = [rt / "domain.pddl", rt / "p13-x30-y30-h8-v8-u100-s13.pddl"]
     for cmd in (["solve", *files], ["ground", *files]):
-        p = run(*cmd, "--memory-limit", str(4 / 1024), check=False)
-        assert p.returncode == 2
+        p = run(*cmd, "--memory-limit-gib", str(4 / 1024), check=False)
+        assert p.returncode == cli.EXIT_BUDGET
         err = [line for line in p.stderr.splitlines() if "warning" not in line]
         assert len(err) == 1 and "grounding problem 'rect-30-30-8-8-13'" in err[0], p.stderr
         assert f"memory limit of {4 << 20} bytes" in err[0]
-    d = json.loads(run("ground", *files, "--memory-limit", "0.5", "--json").stdout)
+    d = strict(run("ground", *files, "--memory-limit-gib", "0.5", "--json").stdout)
     assert d["ground_actions"] == 816844
-    bad = run("ground", *files, "--memory-limit", "-1", check=False)
-    assert bad.returncode == 2 and "--memory-limit must be >= 0 GiB" in bad.stderr
+    bad = run("ground", *files, "--memory-limit-gib", "-1", check=False)
+    assert bad.returncode == cli.EXIT_USAGE and "argument --memory-limit-gib: expected a number in [0, " in bad.stderr
+
+
+def one_usage_error(p, option):
+    """Exit 2 and one line that names the option."""
+    assert p.returncode == cli.EXIT_USAGE, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and f"argument {option}:" in lines[0] and "Traceback" not in p.stderr, p.stderr
+    return lines[0]
+
+
+@pytest.mark.parametrize("args, option, expected", [
+    (("solve", "{d}", "{p}", "--seed", "-3"), "--seed", "expected an integer in [0, 18446744073709551615], got -3"),
+    (("solve", "{d}", "{p}", "--seed", "99999999999999999999999"), "--seed",
+     "expected an integer in [0, 18446744073709551615], got 99999999999999999999999"),
+    (("solve", "{d}", "{p}", "--seed", "18446744073709551616"), "--seed", "got 18446744073709551616"),
+    (("solve", "{d}", "{p}", "--seed", "1.5"), "--seed", "expected an integer in [0, 18446744073709551615], got '1.5'"),
+    (("solve", "{d}", "{p}", "--rollouts", "-1"), "--rollouts", "expected an integer in [0, 18446744073709551615], got -1"),
+    (("solve", "{d}", "{p}", "--rollout-horizon", "0"), "--rollout-horizon", "expected an integer in [1, "),
+    (("solve", "{d}", "{p}", "--expansion-limit", "-2"), "--expansion-limit", "got -2"),
+    (("solve", "{d}", "{p}", "--state-limit", "0"), "--state-limit", "expected an integer in [1, "),
+    (("solve", "{d}", "{p}", "--gamma", "0"), "--gamma", "expected a number in (0, 1], got 0"),
+    (("solve", "{d}", "{p}", "--gamma", "nan"), "--gamma", "got nan"),
+    (("solve", "{d}", "{p}", "--epsilon", "0"), "--epsilon", "expected a number > 0, got 0"),
+    (("solve", "{d}", "{p}", "--time-limit-s", "-1"), "--time-limit-s", "expected a number >= 0, got -1"),
+    (("solve", "{d}", "{p}", "--incumbent-time-limit-s", "inf"), "--incumbent-time-limit-s", "got inf"),
+    (("solve", "{d}", "{p}", "--dead-end-penalty", "-5"), "--dead-end-penalty", "expected a number >= 0, got -5"),
+    (("sweep", "{d}", "{p}", "--samples", "0"), "--samples", "expected an integer in [1, 18446744073709551615], got 0"),
+    (("sweep", "{d}", "{p}", "--samples", "5", "--seed", "-1"), "--seed", "got -1"),
+    (("sweep", "{d}", "{p}", "--gammas", "0.5", "1.2"), "--gammas", "expected a number in (0, 1], got 1.2"),
+    (("sweep", "{d}", "{p}", "--samples", "5", "--gamma-range", "0.8", "0.6"), "--gamma-range", "expected LO < HI"),
+    (("ground", "{d}", "{p}", "--state-limit", "-4"), "--state-limit", "got -4"),
+    (("map", "{s}", "--out", "m.ot", "--seed", "-3"), "--seed", "expected an integer in [0, 18446744073709551615]"),
+    (("map", "{s}", "--out", "m.png"), "--out", "expected a .bt or .ot file, got 'm.png'"),
+    (("model", "{s}", "--out-dir", "x", "--seed", "99999999999999999999999"), "--seed", "got 99999999999999999999999"),
+    (("model", "{s}", "--out-dir", "x", "--map", "m.ot", "--seed", "3"), "--seed", "only without --map"),
+])
+def test_out_of_range_options_are_usage_errors_naming_option_and_range(repo, tank_field, tmp_path, args, option, expected):
+    scenario_file = repo / "scenarios" / "tank_field.yaml"
+    args = [a.format(d=tank_field[0], p=tank_field[1], s=scenario_file) for a in args]
+    p = subprocess.run([sys.executable, "-m", "riskplan", *args], capture_output=True, text=True, timeout=120, cwd=tmp_path)
+    line = one_usage_error(p, option)
+    assert expected in line, line
+    assert not list(tmp_path.iterdir())  # refused before any work: nothing written
+
+
+@pytest.mark.parametrize("old, new", sorted(cli.RENAMED.items()))
+def test_renamed_options_say_their_new_name(tank_field, old, new):
+    p = run("solve", *tank_field, old, "1", check=False)
+    assert p.returncode == cli.EXIT_USAGE
+    assert p.stderr.strip().splitlines() == [f"riskplan: error: {old} is now {new} (options take the names of the C++ "
+                                             "settings, unit included) (see 'riskplan --help')"]
+
+
+def test_exit_codes_tell_the_kinds_of_failure_apart(tank_field, tmp_path):
+    assert cli.EXIT_CODES == {0: "success", 1: "internal error", 2: "usage error", 3: "infeasible problem",
+                              4: "bad input", 5: "budget stop", 130: "interrupted"}
+    assert run("solve", *tank_field).returncode == cli.EXIT_OK
+    assert run("solve", *tank_field, "--no-such-option", check=False).returncode == cli.EXIT_USAGE
+    assert run("solve", *tank_field, "--gamma", "0.1", check=False).returncode == cli.EXIT_INFEASIBLE
+    bad = tmp_path / "bad.pddl"
+    bad.write_text("(define (domain x) (:action a :effect (and (p)))")
+    p = run("solve", bad, check=False)
+    assert p.returncode == cli.EXIT_BAD_INPUT and len(p.stderr.strip().splitlines()) == 1
+    p = run("solve", *tank_field, "--expansion-limit", "1", "--no-anytime", check=False)
+    assert p.returncode == cli.EXIT_BUDGET and len(p.stderr.strip().splitlines()) == 1, p.stderr
+
+
+def test_human_output_states_the_cost_unit(tank_field):
+    out = run("solve", *tank_field).stdout
+    assert "costs in cost units of the model (its files do not state a unit)" in out
+    assert "expected cost" in out and "cost units of the model" in out.split("expected cost", 1)[1].splitlines()[0]
+    table = run("sweep", *tank_field, "--samples", "10").stdout
+    assert "E[cost] (cost)" in table and "Var (cost^2)" in table
+
+
+def test_bench_json_is_strict(monkeypatch, capsys):
+    """bench --json writes through riskplan._io: a figure that is not finite is null, not NaN."""
+    from riskplan import bench
+
+    monkeypatch.setattr(bench, "run", lambda **kw: {"cores": 2, "ratio": float("nan"), "speed": [float("inf"), 1.0]})
+    assert bench.main(["--json"]) == 0
+    assert strict(capsys.readouterr().out) == {"cores": 2, "ratio": None, "speed": [None, 1.0]}

@@ -248,7 +248,7 @@ def test_time_limit_reaches_the_explicit_solver(tmp_path):
     assert not proven.feasible and "infeasible" in proven.message
     assert proven.min_feasible_gamma == pytest.approx(2 ** -0.5, abs=1e-5)
     assert proven.status == "solved" and proven.certified  # infeasibility is proven
-    stopped = riskplan.solve(p, 0.3, method="explicit", time_limit=1e-9)
+    stopped = riskplan.solve(p, 0.3, method="explicit", time_limit_s=1e-9)
     assert not stopped.feasible and stopped.stopped_by == "time_limit"
     assert "time_limit_s" in stopped.message and "undecided" in stopped.message
     assert stopped.status == "unevaluated" and not stopped.certified
@@ -283,7 +283,7 @@ def test_radius_one_region_is_proven_infinite_and_avoided(data_dir, tmp_path):
     no_tower = tmp_path / "domain_no_tower.pddl"
     no_tower.write_text(text[:text.index("(:action pick-tower")] + ")\n")
     full = riskplan.solve(riskplan.load([d / "domain.pddl", d / "p01.pddl"]), 0.9, method="explicit",
-                          epsilon=1e-6, time_limit=120)
+                          epsilon=1e-6, time_limit_s=120)
     less = riskplan.solve(riskplan.load([no_tower, d / "p01.pddl"]), 0.9, method="explicit", epsilon=1e-6)
     assert full.feasible and less.feasible, (full.message, less.message)
     assert "time_limit_s" not in full.message

@@ -18,7 +18,7 @@ def blocksworld_p07(data_dir):
 
 
 def stopped(files, **kw):
-    args = dict(method="search", expansion_limit=30, rollouts=40, horizon=300, seed=5)
+    args = dict(method="search", expansion_limit=30, rollouts=40, rollout_horizon=300, seed=5)
     args.update(kw)
     return riskplan.solve(riskplan.load(files), 1.0, **args)
 
@@ -117,10 +117,11 @@ def test_a_completed_solve_is_certified(tank_field):
 
 @pytest.mark.parametrize("kw, field", [
     ({"rollouts": -1}, "rollouts"),
-    ({"horizon": 0}, "horizon"),
+    ({"rollout_horizon": 0}, "rollout_horizon"),
     ({"expansion_limit": 2.5}, "expansion_limit"),
     ({"seed": -3}, "seed"),
-    ({"incumbent_time_limit": -1.0}, "incumbent_time_limit"),
+    ({"seed": 2**64}, "seed"),
+    ({"incumbent_time_limit_s": -1.0}, "incumbent_time_limit_s"),
 ])
 def test_bad_anytime_options_are_rejected(tank_field, kw, field):
     with pytest.raises(ValueError, match=field):
@@ -141,17 +142,17 @@ def test_corpus_classes_cover_every_row_status():
 def test_a_grounding_budget_raises_naming_the_problem(data_dir):
     files = [str(data_dir / "seed-ppddl" / "50states" / f) for f in ("SonarAUVDomain.pddl", "SonarAUVProblem.pddl")]
     with pytest.raises(riskplan.GroundingBudgetExceeded, match="SonarAUVProblem.pddl"):
-        riskplan.load(files, time_limit=1e-9)
-    with pytest.raises(ValueError, match="time_limit"):
-        riskplan.load(files, time_limit=-1)
-    assert riskplan.load(files, time_limit=600).stats.relevant_actions > 0  # a budget not used up
+        riskplan.load(files, time_limit_s=1e-9)
+    with pytest.raises(ValueError, match="time_limit_s"):
+        riskplan.load(files, time_limit_s=-1)
+    assert riskplan.load(files, time_limit_s=600).stats.relevant_actions > 0  # a budget not used up
 
 
 def test_the_estimate_names_the_policy_its_runs_follow(blocksworld_p07):
     # Stopped after 30 expansions, the greedy incumbent's nominal path does not reach the goal
     # (it loops on the lower bounds' plateau); the determinization replanner reaches it always
     # (its runs are long-tailed: one of these 40 takes more than 300 steps, all end by 1000).
-    r = stopped(blocksworld_p07, horizon=1000)
+    r = stopped(blocksworld_p07, rollout_horizon=1000)
     assert r.status == "estimated" and not r.certified
     assert r.estimate.policy == "replan"
     assert r.estimate.to_dict()["policy"] == "replan"
