@@ -478,8 +478,8 @@ def _reason(err: dict, value: Any) -> str:
     bounds = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<", "less_than_equal": "<="}
     if kind in bounds:
         limit = next(iter(ctx.values()))
-        what = "an integer" if isinstance(value, int) and not isinstance(value, bool) else "a number"
-        return f"expected {what} {bounds[kind]} {limit}, got {got}"
+        what = "a number" if isinstance(limit, float) else "an integer"  # the field's type, not the value's
+        return f"expected {what} {bounds[kind]} {limit:g}, got {got}"
     if kind == "literal_error":
         return f"expected {ctx.get('expected', 'a known value')}, got {got}"
     if kind == "string_pattern_mismatch":
@@ -511,6 +511,10 @@ def _translate(exc: ValidationError, data: Any, file: str) -> "_core.ArtifactErr
     if isinstance(problem, _Problem):
         key = _key(loc)
         return error(file, f"{key}.{problem.key}" if key else problem.key, problem.reason)
+    if err["type"] == "missing" and isinstance(loc[-1], int):  # a fixed-length list (a point) one value short
+        n = 1 + max(e["loc"][-1] for e in errors if e["type"] == "missing" and tuple(e["loc"][:-1]) == tuple(err["loc"][:-1]))
+        value = _value_at(data, loc[:-1])
+        return error(file, _key(loc[:-1]), f"expected a list of {n} values, got {len(value) if isinstance(value, list) else 0}")
     if err["type"] == "missing":
         return error(file, _key(loc[:-1]), f"missing key '{loc[-1]}'")
     if err["type"] == "extra_forbidden":
