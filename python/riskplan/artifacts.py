@@ -525,6 +525,27 @@ def _translate(exc: ValidationError, data: Any, file: str) -> "_core.ArtifactErr
 # --- reading and writing -------------------------------------------------------------------------
 
 
+#: Objects and lists nest at most this deep in an artifact (docs/formats.md; as the C++ readers).
+MAX_DEPTH = 16
+
+
+def _too_deep(v: Any, key: str, level: int) -> Optional[str]:
+    """The key path of the first object or list nested deeper than MAX_DEPTH, or None."""
+    if isinstance(v, dict):
+        items = [(f"{key}.{k}" if key else str(k), x) for k, x in v.items()]
+    elif isinstance(v, list):
+        items = [(f"{key}[{i}]", x) for i, x in enumerate(v)]
+    else:
+        return None
+    if level > MAX_DEPTH:
+        return key
+    for k, x in items:
+        found = _too_deep(x, k, level + 1)
+        if found is not None:
+            return found
+    return None
+
+
 def read(path: PathLike, cls: Type[A]) -> A:
     """The artifact of class ``cls`` in ``path``.
 
@@ -543,6 +564,9 @@ def read(path: PathLike, cls: Type[A]) -> A:
     except JsonFileError as e:
         raise error(p, "", e.reason, e.line, e.column) from None
     fmt = cls.FORMAT
+    deep = _too_deep(data, "", 1)
+    if deep is not None:
+        raise error(p, deep, f"nested deeper than {MAX_DEPTH} levels (riskplan artifacts nest a few levels)")
     if not isinstance(data, dict):
         raise error(p, "", f"expected an object (a {fmt} document), got {_describe(data)}")
     if "format" not in data:

@@ -493,7 +493,8 @@ def _cmd_refine(a) -> int:
     t = out["timings"]
     print(f"time: map {t['map_s']:.3f} s, model {t['model_s']:.3f} s, sweep {t['sweep_s']:.3f} s, "
           f"refiner setup {t['setup_s']:.3f} s, refine (all plans) {t['refine_s']:.3f} s, total {t['total_s']:.3f} s")
-    print(f"summary: {os.path.join(a.out_dir, 'refine.json')} (candidates {os.path.join(a.out_dir, out['candidates'])})")
+    print(f"summary: {os.path.join(a.out_dir, 'refine.json')} "
+          f"(candidates {os.path.normpath(os.path.join(a.out_dir, out['candidates']))})")
     return EXIT_OK
 
 

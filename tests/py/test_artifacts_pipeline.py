@@ -251,6 +251,11 @@ def test_map_json_syntax_errors_name_the_line(map_copy):
     assert _artifact_error(load, info) == ': invalid JSON: the key "seed" appears twice in one object'
     info.write_bytes(b'{"format": "\xff"}')
     assert _artifact_error(load, info) == ": invalid JSON: not UTF-8 text (byte 12)"
+    info.write_text('{"format": "riskplan.map", "survey": ' + "[" * 40 + "]" * 40 + "}")
+    assert _artifact_error(load, info) == \
+        ": survey" + "[0]" * 15 + ": nested deeper than 16 levels (riskplan artifacts nest a few levels)"
+    info.write_text('{"survey": ' + "[" * 100000 + "]" * 100000 + "}")
+    assert _artifact_error(load, info) == ": invalid JSON: nested too deeply"
 
 
 def test_the_loaded_map_is_configured_from_map_json_not_the_scenario(chain, coarse, map_copy, tmp_path):
