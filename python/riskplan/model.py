@@ -4,8 +4,9 @@ occupancy map -> roadmap -> PPDDL domain and problem.
 >>> from riskplan import model, scenario
 >>> s = scenario.load("scenarios/tank_field.yaml")                       # doctest: +SKIP
 >>> occupancy, stats = model.build_map(s)                                # the sonar survey
->>> out = model.build_model(s, occupancy, out_dir="out")                 # roadmap + PPDDL
->>> out["domain"], out["problem"], out["roadmap"]                        # file paths
+>>> model.save_map(occupancy, stats, "out/map.ot")                       # map.ot + map.json
+>>> out = model.build_model(s, "out/map.ot", out_dir="out/model")        # roadmap + PPDDL
+>>> out["domain"], out["problem"], out["roadmap"]                        # in out/model/
 
 The roadmap and its collision model are C++ (``riskplan::mapping``, see ``roadmap.hpp``): this
 module fills the C++ option structs from the scenario's settings of the same names
@@ -101,9 +102,12 @@ def survey_poses(s: "_scenario.Scenario") -> np.ndarray:
         try:
             poses = _core.survey_poses(path, sv.speed_mps, s.sonar.ping_rate_hz, pitch)
         except ValueError as e:  # too many pings: name the scenario's keys, not the C++ arguments
+            if "pings" not in str(e):
+                raise
             where = f"sonar.survey[{i}]" if many else "sonar.survey"
             raise ValueError(f"{s.source or 'scenario'}: {where}.speed_mps {sv.speed_mps:g} with sonar.ping_rate_hz "
-                             f"{s.sonar.ping_rate_hz:g}: {str(e).split(': ', 1)[-1]}") from None
+                             f"{s.sonar.ping_rate_hz:g} makes more than 1e8 pings; raise {where}.speed_mps or lower "
+                             "sonar.ping_rate_hz") from None
         parts.append(np.array(poses, dtype=float).reshape(-1, 5))
     poses = np.concatenate(parts, axis=0)
     off = s.sonar.mount.offset

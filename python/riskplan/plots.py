@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import io
 import math
 import os
 from typing import Optional, Union
 
+from riskplan._io import atomic_write_bytes
 from riskplan.planning import Sweep, cost_unit_label
 
 
@@ -31,8 +33,8 @@ def plot_sweep(sweep: Sweep, path: Optional[Union[str, os.PathLike]] = None, tit
     units of the model" when the model's files state none).
 
     Returns the matplotlib Figure; with ``path`` it is also written there (PNG, SVG or PDF by the
-    file's extension), through a temporary file, so that a failed write leaves an earlier figure
-    as it was.
+    file's extension), atomically (``riskplan._io``), so that a failed write leaves an earlier
+    figure as it was.
     """
     plt = _pyplot()
     if cost_unit is None:
@@ -67,15 +69,11 @@ def plot_sweep(sweep: Sweep, path: Optional[Union[str, os.PathLike]] = None, tit
     fig.tight_layout()
     if path is not None:
         path = os.fspath(path)
-        root, ext = os.path.splitext(path)
-        tmp = f"{root}.tmp{ext}"  # same extension: matplotlib picks the format from it
+        ext = os.path.splitext(path)[1].lstrip(".").lower()
+        buf = io.BytesIO()
+        fig.savefig(buf, format=ext or None, dpi=120)  # the format from the extension (PNG without one)
         try:
-            fig.savefig(tmp, dpi=120)
-            os.replace(tmp, path)
-        except BaseException as e:
-            if os.path.exists(tmp):
-                os.remove(tmp)
-            if isinstance(e, OSError) and e.filename == tmp:  # name the file the user asked for
-                raise OSError(e.errno, f"cannot write the figure {path}: {e.strerror}") from e
-            raise
+            atomic_write_bytes(path, buf.getvalue())
+        except OSError as e:  # name the file the user asked for, not the temporary one
+            raise OSError(e.errno, f"cannot write the figure {path}: {e.strerror or e}") from e
     return fig

@@ -256,3 +256,37 @@ def test_survey_parts_are_flown_in_order_with_their_pitch(default_scenario):
     assert np.allclose(p_second[:, 4], np.radians(5.0))
     # 70 m at 0.5 m/s and 1 Hz: a ping every 0.5 m.
     assert len(p_second) == pytest.approx(70.0 / 0.5 + 1, abs=1)
+
+
+def test_option_errors_name_the_scenario_key_not_the_cpp_field(default_scenario):
+    """An options struct's validate() speaks of its C++ fields; through fill() (and
+    _options.scenario_keys, which the CLI applies to every error) they read as the scenario's keys."""
+    from riskplan import _options, refine
+
+    # Settings the schema would refuse, made without it, reach the C++ check.
+    bad = default_scenario.model_copy(update={"roadmap": default_scenario.roadmap.model_copy(
+        update={"critical_clearance_m": 0.3})})
+    with pytest.raises(ValueError) as e:
+        model.roadmap_options(bad)
+    assert str(e.value).startswith("roadmap.critical_clearance_m: expected more than vehicle_radius_m + margin_m")
+    assert "RoadmapOptions" not in str(e.value)
+    refine.refine_options(default_scenario)  # fills TimingOptions and RefineOptions (timing is derived)
+    assert _options.scenario_keys("RefineOptions.timing: TimingOptions.slow_speed_mps: expected at most "
+                                  "cruise_speed_mps (0.6), got 0.7") == \
+        "vehicle.slow_speed_mps: expected at most cruise_speed_mps (0.6), got 0.7"
+    model.sonar_model(default_scenario)
+    assert _options.scenario_keys("SonarModel.beams: expected 1 to 1000000 beams, got 0") == \
+        "sonar.beams: expected 1 to 1000000 beams, got 0"
+    # Names that no scenario setting filled stay as they are.
+    assert _options.scenario_keys("RoadmapOptions.threads: x; Foo.bar: y") == "RoadmapOptions.threads: x; Foo.bar: y"
+
+
+def test_a_survey_with_too_many_pings_names_the_scenario_keys(default_scenario):
+    d = default_scenario.to_dict()
+    d["sonar"]["ping_rate_hz"] = 1e9
+    s = scenario.from_dict(d, source="big.yaml")
+    with pytest.raises(ValueError) as e:
+        model.survey_poses(s)
+    speed = s.survey_parts()[0].speed_mps
+    assert str(e.value) == (f"big.yaml: sonar.survey.speed_mps {speed:g} with sonar.ping_rate_hz 1e+09 makes more than "
+                            "1e8 pings; raise sonar.survey.speed_mps or lower sonar.ping_rate_hz")

@@ -64,3 +64,14 @@ def test_a_figure_in_a_missing_folder_names_the_users_path(tank_sweep, tmp_path)
     out = tmp_path / "no-such-folder" / "sweep.png"
     with pytest.raises(OSError, match=f"cannot write the figure {out}"):
         plot_sweep(tank_sweep, out)
+
+
+def test_the_cost_axes_carry_the_cost_unit(tank_sweep):
+    # The shipped example's files state no unit; a riskplan model's say minutes.
+    assert tank_sweep.cost_unit_s is None
+    ax, bx, _ = plot_sweep(tank_sweep).axes
+    assert ax.get_ylabel() == "certainty equivalent of the optimal plan (cost units of the model)"
+    assert bx.get_ylabel().startswith("expected cost (cost units of the model;")
+    ax, bx, _ = plot_sweep(tank_sweep, cost_unit="min").axes
+    assert ax.get_ylabel().endswith("(min)") and bx.get_ylabel().startswith("expected cost (min;")
+    assert ax.get_lines()[0].get_label().startswith(f"P1: E[C] {tank_sweep.candidates[0].expected_cost:.4g} min,")
