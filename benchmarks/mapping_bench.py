@@ -14,7 +14,6 @@ is the best of several repeats.
 """
 
 import argparse
-import json
 import math
 import os
 import pathlib
@@ -24,6 +23,7 @@ import time
 import numpy as np
 
 from riskplan import _core as core
+from riskplan._io import json_dumps
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 
@@ -152,7 +152,7 @@ def main(argv=None):
                       "visible_voxels": q.visible_voxels}
 
     if args.json:
-        print(json.dumps(out, indent=2))
+        print(json_dumps(out))  # strict JSON: a figure that is not finite is null
         return 0
     s, r, i = out["survey"], out["raycast"], out["insert"]
     print(f"scene: {scene_name}; survey {out['pings']} pings x {out['beams']} beams x {out['elevation_rays']} rays "

@@ -18,7 +18,6 @@ Each time is the best of several repeats (the survey once in --quick mode).
 """
 
 import argparse
-import json
 import os
 import pathlib
 import sys
@@ -29,6 +28,7 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 
 import riskplan  # noqa: E402
 from riskplan import _core, model, scenario, scenario_gen  # noqa: E402
+from riskplan._io import json_dumps  # noqa: E402
 
 
 def best(fn, repeats):
@@ -108,8 +108,7 @@ def main(argv=None):
     out["target_default_from_map_s"] = 2.0
     out["target_met"] = out["default"]["from_map_s"] < 2.0
     if args.json:
-        json.dump(out, sys.stdout, indent=2)
-        sys.stdout.write("\n")
+        sys.stdout.write(json_dumps(out) + "\n")  # strict JSON: a figure that is not finite is null
         return 0
     for key in ("default", "scaled_100_35"):
         r = out[key]

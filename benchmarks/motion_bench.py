@@ -20,7 +20,6 @@ Target: all candidate plans refined in under 1 s in total (default settings).
 """
 
 import argparse
-import json
 import os
 import pathlib
 import sys
@@ -32,6 +31,7 @@ import numpy as np
 REPO = pathlib.Path(__file__).resolve().parents[1]
 
 from riskplan import _core, model, planning, refine, scenario  # noqa: E402
+from riskplan._io import json_dumps  # noqa: E402
 
 
 def timed(fn, repeats):
@@ -111,8 +111,7 @@ def main(argv=None):
         forced[name] = entry
     out["forced_ompl"] = forced
     if a.json:
-        json.dump(out, sys.stdout, indent=2)
-        print()
+        sys.stdout.write(json_dumps(out) + "\n")  # strict JSON: a figure that is not finite is null
         return 0
     print(f"refiner setup on the map: {setup_wall * 1e3:.1f} ms wall, {setup_cpu * 1e3:.1f} ms CPU")
     for pid, p in out["plans"].items():

@@ -22,10 +22,13 @@ __all__ = ["atomic_write_bytes", "atomic_write_text", "json_dumps", "write_json"
 
 def atomic_write_bytes(path: PathLike, data: bytes) -> None:
     """Write ``data`` to ``path`` atomically: the old file (if any) stays whole until the new
-    one is complete on disk."""
+    one is complete on disk. An OSError names ``path`` (its ``filename``), not the temporary file."""
     p = os.path.abspath(os.fspath(path))
     folder = os.path.dirname(p)
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(p) + ".", suffix=".tmp", dir=folder)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(p) + ".", suffix=".tmp", dir=folder)
+    except OSError as e:  # no such folder, no permission: say which file could not be written
+        raise OSError(e.errno, e.strerror, os.fspath(path)) from e
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)

@@ -225,44 +225,19 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
         cands = _artifacts.candidates_file(problem, result, out)
         _artifacts.write(cand_path, cands)
         timings["sweep_s"] = time.perf_counter() - t0
+    specs = []  # every plan resolved through the action table before the first is refined
+    for i, c in enumerate(cands.candidates):
+        try:
+            specs.append(plan_actions(s, roadmap, list(c.actions)))
+        except PlanActionError as e:
+            raise _artifacts.error(cand_path, f"candidates[{i}].actions[{e.index}]",
+                                   f"{e} ({roadmap_path}, candidate {c.id})") from None
     if progress:
         progress(f"refining {len(cands.candidates)} candidate plans")
     refiner = _core.Refiner(occupancy, refine_options(s))
     timings["setup_s"] = refiner.setup_s
-    plans = []
     t_refine = time.perf_counter()
-    for i, c in enumerate(cands.candidates):
-        try:
-            actions = plan_actions(s, roadmap, list(c.actions))
-        except PlanActionError as e:
-            raise _artifacts.error(cand_path, f"candidates[{i}].actions[{e.index}]",
-                                   f"{e} ({roadmap_path}, candidate {c.id})") from None
-        r = refiner.refine_plan(c.id, actions)
-        entry = {
-            "id": c.id,
-            "gamma_range": [min(c.gammas), max(c.gammas)],
-            "actions": list(c.actions),
-            "ok": bool(r.ok),
-            "low_level_length_m": None,
-            "duration_s": None,
-            "min_clearance_m": None,
-            "trajectory": None,
-            "failed_action": None if r.ok else int(r.failed_action),
-            "reason": None if r.ok else r.reason,
-            "refine_s": r.refine_s,
-            "blends_reduced": int(r.blends_reduced),
-            "action_reports": [{"name": a.name, "kind": a.kind, "method": a.method, "ok": a.ok, "reason": a.reason or None,
-                                "path_length_m": _finite(a.path_length_m), "straight_length_m": _finite(a.straight_length_m),
-                                "vertices": int(a.vertices), "planning_s": a.planning_s,
-                                "hit_time_limit": bool(a.hit_time_limit)} for a in r.actions],
-        }
-        if r.ok:
-            tr = r.trajectory
-            path = os.path.join(out, "trajectories", f"{c.id}.json")
-            tr.save(path)
-            entry.update(low_level_length_m=tr.length_m, duration_s=tr.duration_s,
-                         min_clearance_m=_finite(tr.min_clearance_m), trajectory=_artifacts.relative_path(path, out))
-        plans.append(entry)
+    plans = [_plan_entry(c, refiner.refine_plan(c.id, actions), out) for c, actions in zip(cands.candidates, specs)]
     timings["refine_s"] = time.perf_counter() - t_refine
     timings["total_s"] = time.perf_counter() - t_start
     doc = _artifacts.RefineFile(scenario=s.name, candidates=_artifacts.relative_path(cand_path, out),
@@ -270,6 +245,36 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
                                 options=_options_dict(refiner.options), plans=plans, timings=timings)
     _artifacts.write(os.path.join(out, "refine.json"), doc)
     return doc.document()
+
+
+def _plan_entry(c: "_artifacts.CandidateDoc", r, out: str) -> dict:
+    """refine.json's entry of candidate ``c`` refined into ``r`` (a ``_core`` refine result); its
+    trajectory is saved in ``out/trajectories``."""
+    entry = {
+        "id": c.id,
+        "gamma_range": [min(c.gammas), max(c.gammas)],
+        "actions": list(c.actions),
+        "ok": bool(r.ok),
+        "low_level_length_m": None,
+        "duration_s": None,
+        "min_clearance_m": None,
+        "trajectory": None,
+        "failed_action": None if r.ok else int(r.failed_action),
+        "reason": None if r.ok else r.reason,
+        "refine_s": r.refine_s,
+        "blends_reduced": int(r.blends_reduced),
+        "action_reports": [{"name": a.name, "kind": a.kind, "method": a.method, "ok": a.ok, "reason": a.reason or None,
+                            "path_length_m": _finite(a.path_length_m), "straight_length_m": _finite(a.straight_length_m),
+                            "vertices": int(a.vertices), "planning_s": a.planning_s,
+                            "hit_time_limit": bool(a.hit_time_limit)} for a in r.actions],
+    }
+    if r.ok:
+        tr = r.trajectory
+        path = os.path.join(out, "trajectories", f"{c.id}.json")
+        tr.save(path)
+        entry.update(low_level_length_m=tr.length_m, duration_s=tr.duration_s,
+                     min_clearance_m=_finite(tr.min_clearance_m), trajectory=_artifacts.relative_path(path, out))
+    return entry
 
 
 def _finite(x: float) -> Optional[float]:

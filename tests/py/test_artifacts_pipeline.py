@@ -341,6 +341,8 @@ def test_a_plan_action_the_model_does_not_have_is_named(coarse, cands_copy, tmp_
         f"riskplan: error: {cands_copy}: candidates[1].actions[2]: plan action '(move-start-atlantis)' is not in the "
         f"roadmap's action table of {n} actions (the model and the roadmap must come from the same 'riskplan model' "
         f"run) ({roadmap}, candidate {c['id']})")
+    # Every plan is resolved before the first is refined: no trajectory of P1 either.
+    assert not (tmp_path / "refined" / "trajectories" / "P1.json").exists()
 
 
 def test_candidates_whose_model_moved_or_changed_are_refused(coarse, cands_copy, tmp_path):
