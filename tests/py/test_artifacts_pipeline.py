@@ -89,6 +89,20 @@ def test_each_stage_prints_the_artifact_it_writes(chain):
         assert f["sha256"] == artifacts.sha256(w / f["path"])
 
 
+def test_model_without_a_map_saves_its_survey_beside_the_model(chain, coarse, tmp_path):
+    d = strict(run("model", coarse, "--out-dir", tmp_path / "m", "--seed", "1", "--json").stdout)
+    assert d["map"] == "map.ot"
+    info = artifacts.read(tmp_path / "m" / "map.json", artifacts.MapFile)
+    assert (info.map, info.seed, info.quality.precision) == ("map.ot", 1, None)
+    # The scenario's seed is 1 too: the same map as riskplan map's, hence the same model.
+    assert (tmp_path / "m" / "map.ot").read_bytes() == (chain["work"] / "map.ot").read_bytes()
+    assert (tmp_path / "m" / "domain.pddl").read_bytes() == (chain["work"] / "model" / "domain.pddl").read_bytes()
+    other = strict(run("model", coarse, "--out-dir", tmp_path / "m2", "--seed", "7", "--json").stdout)
+    assert artifacts.read(tmp_path / "m2" / "map.json", artifacts.MapFile).seed == 7
+    assert (tmp_path / "m2" / "map.ot").read_bytes() != (tmp_path / "m" / "map.ot").read_bytes()
+    assert other["waypoints"] >= len(scenario.load(coarse).waypoint_names())
+
+
 def test_the_sweeps_candidates_refine_to_refines_own_trajectories(chain):
     """sweep -> candidates.json -> refine --candidates gives what refine's own pipeline gives: the
     same seeds survey the same map, sweep the same plans and refine them into the same files."""
