@@ -619,8 +619,8 @@ def sha256(path: PathLike) -> str:
 
 def model_json_beside(files) -> Optional[str]:
     """The model.json of the riskplan model folder that holds the PPDDL ``files`` (beside the
-    last one, the problem), when it names exactly these files as its domain and problem; else
-    None."""
+    last one), when it names exactly these files, in either order, as its domain and problem;
+    else None."""
     paths = [os.path.abspath(os.fspath(f)) for f in files]
     candidate = os.path.join(os.path.dirname(paths[-1]), "model.json")
     if not os.path.exists(candidate):
@@ -630,7 +630,9 @@ def model_json_beside(files) -> Optional[str]:
     except (ValueError, OSError):
         return None
     named = [resolve(candidate, doc.domain), resolve(candidate, doc.problem)]
-    same = len(paths) == 2 and all(os.path.exists(n) and os.path.samefile(a, n) for a, n in zip(paths, named))
+    if len(paths) != 2 or not all(os.path.exists(n) for n in named):
+        return None
+    same = any(all(os.path.samefile(a, n) for a, n in zip(order, named)) for order in (paths, paths[::-1]))
     return candidate if same else None
 
 

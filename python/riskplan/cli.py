@@ -56,12 +56,16 @@ def _integer(lo: int, hi: int) -> Callable[[str], int]:
     return parse
 
 
+def _show(v: float) -> str:
+    return str(int(v)) if v.is_integer() and abs(v) < 1e18 else f"{v:g}"
+
+
 def _number(lo: Optional[float] = None, hi: Optional[float] = None, *, lo_open: bool = False,
             hi_open: bool = False) -> Callable[[str], float]:
     if lo is not None and hi is not None:
-        rng = f"a number in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+        rng = f"a number in {'(' if lo_open else '['}{_show(lo)}, {_show(hi)}{')' if hi_open else ']'}"
     elif lo is not None:
-        rng = f"a number {'>' if lo_open else '>='} {lo:g}"
+        rng = f"a number {'>' if lo_open else '>='} {_show(lo)}"
     else:
         rng = "a number"
 
@@ -87,7 +91,7 @@ _SECONDS = _number(0.0)
 _COUNT = _integer(0, SIZE_MAX)
 _POSITIVE_COUNT = _integer(1, SIZE_MAX)
 #: --memory-limit-gib in bytes must fit GroundOptions.memory_limit_bytes (std::size_t).
-_GIB = _number(0.0, SIZE_MAX / 2**30)
+_GIB = _number(0.0, float(SIZE_MAX >> 30))
 
 
 class _Parser(argparse.ArgumentParser):

@@ -135,6 +135,10 @@ def test_a_copied_folder_continues_the_pipeline_from_another_working_directory(c
         "1", "--seed", "1", "--out", "../copy/again.json", cwd=elsewhere)
     again = strict((copy / "again.json").read_text())
     assert again["files"] == chain["sweep"]["files"] and again["model"] == "model/model.json"
+    # The files in the other order are the same model.
+    other = strict(run("sweep", "../copy/model/problem.pddl", "../copy/model/domain.pddl", "--gammas", "1", "--json",
+                       cwd=elsewhere).stdout)
+    assert other["model"] == "../copy/model/model.json"
     # Refine the copied candidates.json from there, into a folder of its own.
     d = strict(run("refine", coarse, "--candidates", "../copy/candidates.json", "--out-dir", "out", "--json",
                    cwd=elsewhere).stdout)

@@ -234,6 +234,8 @@ def one_usage_error(p, option):
     (("solve", "{d}", "{p}", "--time-limit-s", "-1"), "--time-limit-s", "expected a number >= 0, got -1"),
     (("solve", "{d}", "{p}", "--incumbent-time-limit-s", "inf"), "--incumbent-time-limit-s", "got inf"),
     (("solve", "{d}", "{p}", "--dead-end-penalty", "-5"), "--dead-end-penalty", "expected a number >= 0, got -5"),
+    (("solve", "{d}", "{p}", "--memory-limit-gib", "17179869184"), "--memory-limit-gib",
+     "expected a number in [0, 17179869183], got 17179869184"),  # more bytes than a std::size_t holds
     (("sweep", "{d}", "{p}", "--samples", "0"), "--samples", "expected an integer in [1, 18446744073709551615], got 0"),
     (("sweep", "{d}", "{p}", "--samples", "5", "--seed", "-1"), "--seed", "got -1"),
     (("sweep", "{d}", "{p}", "--gammas", "0.5", "1.2"), "--gammas", "expected a number in (0, 1], got 1.2"),
