@@ -136,8 +136,11 @@ def test_ctrl_c_stops_a_long_search_cleanly(data_dir):
     import signal
 
     d = data_dir / "ippc" / "ippc2006-zenotravel"
+    # A shell that starts the suite in the background leaves SIGINT ignored, and the child would
+    # inherit that: give it the default disposition, as a terminal does.
     p = subprocess.Popen([sys.executable, "-m", "riskplan", "solve", str(d / "domain.pddl"), str(d / "p06.pddl")],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         first = p.stderr.readline()
         assert first.startswith("riskplan: search: ") and "states expanded" in first, first
