@@ -24,6 +24,7 @@ add_subdirectory(cpp/mdp)
 add_subdirectory(cpp/ppddl)
 add_subdirectory(cpp/mapping)
 add_subdirectory(cpp/motion)
+add_subdirectory(cpp/sim)
 
 if(RISKPLAN_BUILD_PYTHON)
   add_subdirectory(cpp/bindings)
@@ -40,11 +41,12 @@ if(RISKPLAN_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks/cpp)
 endif()
 
-# The installed CMake package: find_package(riskplan) gives riskplan::mdp, riskplan::ppddl, riskplan::mapping, riskplan::motion.
+# The installed CMake package: find_package(riskplan) gives riskplan::mdp, riskplan::ppddl, riskplan::mapping, riskplan::motion,
+# riskplan::sim.
 install(EXPORT riskplanTargets NAMESPACE riskplan:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/riskplan COMPONENT dev)
 configure_package_config_file(cmake/riskplanConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/riskplanConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/riskplan)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/riskplanConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/riskplanConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/riskplanConfigVersion.cmake
-              cmake/RiskplanOMPL.cmake
+              cmake/RiskplanOMPL.cmake cmake/RiskplanBullet.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/riskplan COMPONENT dev)

@@ -15,3 +15,7 @@ find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 # gives variables only; RiskplanOMPL.cmake wraps them in the imported target riskplan_deps::ompl).
 find_package(fcl 0.7 REQUIRED CONFIG)
 include(${CMAKE_CURRENT_LIST_DIR}/RiskplanOMPL.cmake)
+# riskplan::sim: double-precision Bullet (Debian libbullet-dev, pkg-config bullet-float64), wrapped by
+# RiskplanBullet.cmake in the imported target riskplan_deps::bullet (private: no public header
+# includes Bullet).
+include(${CMAKE_CURRENT_LIST_DIR}/RiskplanBullet.cmake)

@@ -1,0 +1,107 @@
+// Collision monitoring with exact broad-phase culling. The hull-to-object distance is 1-Lipschitz
+// in the displacement of the hull's points, and a hull point at body position b moves by at most
+// |dp| + |b| |R - R_k| = |dp| + r sqrt(3 - tr(R_k^T R)) since the last exact query k (r: the hull's
+// half diagonal). An object is skipped while that lower bound stays above both the warning
+// distance and the run's current minimum clearance, so neither the minimum nor any incident can
+// differ from querying every object at every step.
+#include "monitor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "simulator_impl.hpp"
+
+namespace riskplan::sim {
+
+Monitor::Monitor(const Simulator::Impl& sim, std::vector<Eigen::Vector3d> offsets, std::size_t run)
+    : sim_(sim), offsets_(std::move(offsets)), run_(run), state_(sim.object_names.size()) {}
+
+const std::string& Monitor::min_clearance_object() const {
+  static const std::string none;
+  return min_object_ < 0 ? none : sim_.object_names[static_cast<std::size_t>(min_object_)];
+}
+
+double Monitor::update(double t, const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation, bool all) {
+  const SimOptions& o = sim_.config.options;
+  const bool cull = o.cull && !all;
+  fcl::Transform3d hull = fcl::Transform3d::Identity();
+  hull.linear() = rotation;
+  hull.translation() = position;
+  double step_min = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < state_.size(); ++k) {
+    ObjectState& s = state_[k];
+    double d;
+    if (static_cast<int>(k) == sim_.seafloor_object) {
+      d = sim_.seafloor_distance(position, rotation);
+    } else {
+      const std::vector<int>& parts = sim_.object_parts[k];
+      if (parts.empty()) continue;
+      if (cull && s.known) {
+        const double chord = std::sqrt(std::max(0.0, 3.0 - (s.rotation.transpose() * rotation).trace()));
+        const double bound = s.distance - (position - s.position).norm() - sim_.hull_radius * chord;
+        if (bound > std::max(o.warning_distance_m, min_clearance_)) continue;
+      }
+      d = std::numeric_limits<double>::infinity();
+      for (int p : parts) d = std::min(d, sim_.part_distance(sim_.parts[static_cast<std::size_t>(p)], offsets_[k], hull));
+      ++queries_;
+      s.known = true;
+      s.distance = d;
+      s.position = position;
+      s.rotation = rotation;
+    }
+    step_min = std::min(step_min, d);
+    record(k, d, t, position);
+  }
+  return step_min;
+}
+
+void Monitor::record(std::size_t k, double d, double t, const Eigen::Vector3d& position) {
+  ObjectState& s = state_[k];
+  const SimOptions& o = sim_.config.options;
+  if (d < min_clearance_) {
+    min_clearance_ = d;
+    min_object_ = static_cast<int>(k);
+  }
+  auto episode = [&](int& open, bool inside, IncidentKind kind, std::size_t& count) {
+    if (inside) {
+      if (open < 0) {
+        Incident inc;
+        inc.kind = kind;
+        inc.run = run_;
+        inc.t_s = t;
+        inc.object = sim_.object_names[k];
+        inc.distance_m = d;
+        inc.position_m = position;
+        incidents_.push_back(std::move(inc));
+        open = static_cast<int>(incidents_.size() - 1);
+        ++count;
+        if (kind == IncidentKind::Contact) ++contacts_open_;
+      } else {
+        Incident& inc = incidents_[static_cast<std::size_t>(open)];
+        if (d < inc.distance_m) {
+          inc.distance_m = d;
+          inc.position_m = position;
+        }
+      }
+    } else if (open >= 0) {
+      Incident& inc = incidents_[static_cast<std::size_t>(open)];
+      inc.duration_s = t - inc.t_s;
+      if (kind == IncidentKind::Contact) --contacts_open_;
+      open = -1;
+    }
+  };
+  episode(s.near_episode, d < o.warning_distance_m, IncidentKind::NearMiss, near_misses_);
+  episode(s.contact_episode, d <= 0.0, IncidentKind::Contact, contacts_);
+}
+
+void Monitor::finish(double t) {
+  for (ObjectState& s : state_)
+    for (int* open : {&s.near_episode, &s.contact_episode})
+      if (*open >= 0) {
+        incidents_[static_cast<std::size_t>(*open)].duration_s = t - incidents_[static_cast<std::size_t>(*open)].t_s;
+        *open = -1;
+      }
+  contacts_open_ = 0;
+}
+
+}  // namespace riskplan::sim
