@@ -39,3 +39,10 @@ file(GLOB _motion_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/motion/*.c
 add_executable(test_motion ${_motion_tests})
 target_link_libraries(test_motion PRIVATE riskplan::motion octomap nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 gtest_discover_tests(test_motion DISCOVERY_TIMEOUT 60 PROPERTIES LABELS motion TIMEOUT 300)
+
+# riskplan::sim: closed-form physics, the random processes, allocation, the monitor against an
+# independent distance computation, determinism across thread counts.
+file(GLOB _sim_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
+add_executable(test_sim ${_sim_tests})
+target_link_libraries(test_sim PRIVATE riskplan::sim GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_sim DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim TIMEOUT 300)
