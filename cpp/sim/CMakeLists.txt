@@ -4,3 +4,5 @@
 # and FCL stay private (no public header includes them).
 riskplan_add_module(sim DEPENDS riskplan::motion riskplan::mapping Eigen3::Eigen Threads::Threads
                    PRIVATE_DEPENDS fcl riskplan_deps::bullet)
+# Boost.Random (the ziggurat normal draws) is header-only and included by the sources only.
+target_link_libraries(riskplan_sim PRIVATE $<BUILD_INTERFACE:Boost::headers>)

@@ -1,9 +1,12 @@
-// Collision monitoring with exact broad-phase culling. The hull-to-object distance is 1-Lipschitz
-// in the displacement of the hull's points, and a hull point at body position b moves by at most
-// |dp| + |b| |R - R_k| = |dp| + r sqrt(3 - tr(R_k^T R)) since the last exact query k (r: the hull's
-// half diagonal). An object is skipped while that lower bound stays above both the warning
-// distance and the run's current minimum clearance, so neither the minimum nor any incident can
-// differ from querying every object at every step.
+// Collision monitoring with exact broad-phase culling, per primitive. The hull-to-primitive
+// distance is 1-Lipschitz in the displacement of the hull's points; over one step a hull point at
+// body position b moves by at most |dp| + |b| |R_prev - R| = |dp| + r sqrt(3 - tr(R_prev^T R))
+// (r: the hull's half diagonal), so the odometer M summing that bound over steps gives the lower
+// bound d_k - (M - M_k) on the distance since the last exact query k. A primitive is skipped while it
+// stays
+// above both the warning distance and the run's current minimum clearance: an object's distance is
+// then exact whenever it is below that threshold, and above it whenever it is not, so neither the
+// minimum nor any incident can differ from querying everything at every step.
 #include "monitor.hpp"
 
 #include <algorithm>
@@ -14,7 +17,7 @@
 namespace riskplan::sim {
 
 Monitor::Monitor(const Simulator::Impl& sim, std::vector<Eigen::Vector3d> offsets, std::size_t run)
-    : sim_(sim), offsets_(std::move(offsets)), run_(run), state_(sim.object_names.size()) {}
+    : sim_(sim), offsets_(std::move(offsets)), run_(run), state_(sim.object_names.size()), parts_(sim.parts.size()) {}
 
 const std::string& Monitor::min_clearance_object() const {
   static const std::string none;
@@ -27,27 +30,38 @@ double Monitor::update(double t, const Eigen::Vector3d& position, const Eigen::M
   fcl::Transform3d hull = fcl::Transform3d::Identity();
   hull.linear() = rotation;
   hull.translation() = position;
+  if (started_) {
+    const double trace = (last_rotation_.array() * rotation.array()).sum();  // tr(R_prev^T R)
+    odometer_ += (position - last_position_).norm() + sim_.hull_radius * std::sqrt(std::max(0.0, 3.0 - trace));
+  }
+  started_ = true;
+  last_position_ = position;
+  last_rotation_ = rotation;
   double step_min = std::numeric_limits<double>::infinity();
+  lower_bound_ = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < state_.size(); ++k) {
-    ObjectState& s = state_[k];
-    double d;
+    double d = std::numeric_limits<double>::infinity();
     if (static_cast<int>(k) == sim_.seafloor_object) {
       d = sim_.seafloor_distance(position, rotation);
+      lower_bound_ = std::min(lower_bound_, d);
     } else {
-      const std::vector<int>& parts = sim_.object_parts[k];
-      if (parts.empty()) continue;
-      if (cull && s.known) {
-        const double chord = std::sqrt(std::max(0.0, 3.0 - (s.rotation.transpose() * rotation).trace()));
-        const double bound = s.distance - (position - s.position).norm() - sim_.hull_radius * chord;
-        if (bound > std::max(o.warning_distance_m, min_clearance_)) continue;
+      bool queried = false;
+      const double threshold = std::max(o.warning_distance_m, min_clearance_);
+      for (int index : sim_.object_parts[k]) {
+        PartState& s = parts_[static_cast<std::size_t>(index)];
+        if (cull && s.known && s.key - odometer_ > threshold) {
+          lower_bound_ = std::min(lower_bound_, s.key - odometer_);
+          continue;
+        }
+        const double dp = sim_.part_distance(sim_.parts[static_cast<std::size_t>(index)], offsets_[k], hull);
+        ++queries_;
+        s.known = true;
+        s.key = dp + odometer_;
+        d = std::min(d, dp);
+        lower_bound_ = std::min(lower_bound_, dp);
+        queried = true;
       }
-      d = std::numeric_limits<double>::infinity();
-      for (int p : parts) d = std::min(d, sim_.part_distance(sim_.parts[static_cast<std::size_t>(p)], offsets_[k], hull));
-      ++queries_;
-      s.known = true;
-      s.distance = d;
-      s.position = position;
-      s.rotation = rotation;
+      if (!queried) continue;
     }
     step_min = std::min(step_min, d);
     record(k, d, t, position);

@@ -149,6 +149,7 @@ RunResult Simulator::run(const motion::Trajectory& trajectory, std::uint64_t see
       s.thrusters.allocate(controller.wrench(e, ref, scale < 1.0), demand, &scale);
     }
     vehicle.set_current(current.value());
+    vehicle.set_structures_far(monitor.lower_bound() > 0.25);
     vehicle.step(demand);
     current.step();
     const Eigen::Vector3d next = vehicle.position();

@@ -9,13 +9,35 @@
 
 namespace riskplan::sim {
 
+namespace {
+/// One vehicle and a few nearby structures need small pools (the defaults allocate and clear
+/// megabytes per world).
+btDefaultCollisionConstructionInfo small_pools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 64;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  return info;
+}
+
+/// A dispatcher whose narrow phase can be switched off while the structures are out of reach.
+struct Dispatcher : btCollisionDispatcher {
+  using btCollisionDispatcher::btCollisionDispatcher;
+  bool far = false;
+  static void near_callback(btBroadphasePair& pair, btCollisionDispatcher& d, const btDispatcherInfo& info) {
+    if (!static_cast<Dispatcher&>(d).far) btCollisionDispatcher::defaultNearCallback(pair, d, info);
+  }
+};
+
+}  // namespace
+
 struct VehicleSim::Impl {
   const Simulator::Impl& sim;
-  btDefaultCollisionConfiguration collision_config;
-  btCollisionDispatcher dispatcher{&collision_config};
+  btDefaultCollisionConfiguration collision_config{small_pools()};
+  Dispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  std::unique_ptr<btCompoundShape> structures;  // this run's placement of the shared primitive shapes
   std::vector<std::unique_ptr<btRigidBody>> statics;
   std::unique_ptr<btRigidBody> body;
   double dt;
@@ -41,6 +63,7 @@ VehicleSim::Impl::Impl(const Simulator::Impl& s, const std::vector<ObjectOffset>
       thrust_alpha(-std::expm1(-s.config.options.step_s / s.config.vehicle.thrusters.time_constant_s)),
       demand(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(s.thrusters.size()))),
       thrust(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(s.thrusters.size()))) {
+  dispatcher.setNearCallback(&Dispatcher::near_callback);
   world.setGravity(btVector3(0, 0, 0));
   world.setForceUpdateAllAabbs(false);
   world.setInternalTickCallback(&Impl::pre_tick, this, true);
@@ -57,8 +80,15 @@ VehicleSim::Impl::Impl(const Simulator::Impl& s, const std::vector<ObjectOffset>
     world.addRigidBody(statics.back().get());
     statics.back()->setActivationState(ISLAND_SLEEPING);
   };
-  for (const StaticPart& p : s.parts)
-    add_static(p.shape, btTransform(bt_matrix(p.rotation), bt(p.translation + offset[static_cast<std::size_t>(p.object)])));
+  // All primitives in one static compound (its own AABB tree finds the children near the hull),
+  // so Bullet's per-step loops over collision objects see three objects, not one per primitive.
+  if (!s.parts.empty()) {
+    structures = std::make_unique<btCompoundShape>(true, static_cast<int>(s.parts.size()));
+    for (const StaticPart& p : s.parts)
+      structures->addChildShape(btTransform(bt_matrix(p.rotation), bt(p.translation + offset[static_cast<std::size_t>(p.object)])),
+                                p.shape);
+    add_static(structures.get(), btTransform::getIdentity());
+  }
   if (s.seafloor_shape) add_static(s.seafloor_shape, btTransform::getIdentity());
 
   btRigidBody::btRigidBodyConstructionInfo info(s.bullet_mass, nullptr, s.hull_shape.get(), bt(s.bullet_inertia));
@@ -124,6 +154,8 @@ void VehicleSim::reset(const Eigen::Vector3d& position_m, const Eigen::Quaternio
   s.demand.setZero();
   s.time = 0.0;
 }
+
+void VehicleSim::set_structures_far(bool far) { impl_->dispatcher.far = far; }
 
 void VehicleSim::set_current(const Eigen::Vector3d& current_mps) { impl_->current = current_mps; }
 

@@ -30,8 +30,7 @@ class OuCurrent {
   Eigen::Vector3d mean_, sigma_, value_;
   double decay_ = 0.0;   ///< e^(-dt/T)
   double spread_ = 0.0;  ///< sqrt(1 - e^(-2 dt/T))
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_;
+  std::mt19937_64 rng_;  ///< normal draws by Boost.Random's ziggurat (stateless), in processes.cpp
 };
 
 /// Dead-reckoning error (estimated - true position, world frame), see NavigationParams.
@@ -54,8 +53,7 @@ class NavigationError {
   double heading_bias_ = 0.0, scale_ = 0.0, depth_error_ = 0.0;
   Eigen::Matrix2d drift_;  ///< (1 + s) Rz(b) - I
   Eigen::Vector2d horizontal_ = Eigen::Vector2d::Zero();
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_;
+  std::mt19937_64 rng_;  ///< normal draws by Boost.Random's ziggurat (stateless), in processes.cpp
 };
 
 }  // namespace riskplan::sim

@@ -74,7 +74,7 @@ struct RunResult {
   double final_nav_error_m = 0.0;  ///< |estimated - true position| at the end
   Eigen::Vector3d final_position_m = Eigen::Vector3d::Zero();  ///< true position at the end
   std::size_t steps = 0;           ///< physics steps taken
-  std::size_t distance_queries = 0;  ///< object distance queries of the monitor (what culling saves)
+  std::size_t distance_queries = 0;  ///< primitive distance queries of the monitor (what culling saves)
   std::vector<Incident> incidents;  ///< in order of beginning
   std::vector<ObjectOffset> offsets;  ///< one per SimConfig::perturbations entry, same order
 };

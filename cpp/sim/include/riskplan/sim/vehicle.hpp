@@ -32,6 +32,10 @@ class VehicleSim {
   /// (u, v, w, p, q, r); thrusts to zero.
   void reset(const Eigen::Vector3d& position_m, const Eigen::Quaterniond& attitude,
              const Vector6d& body_velocity = Vector6d::Zero());
+  /// With `far` true, Bullet's contact generation is skipped in the following steps: for the
+  /// caller who knows that no structure is within reach (Simulator::run sets it while the
+  /// monitor's lower bound on the clearance exceeds 0.25 m). Default false.
+  void set_structures_far(bool far);
   /// The water's velocity (world) from the next step on.
   void set_current(const Eigen::Vector3d& current_mps);
 
