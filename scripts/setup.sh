@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 DEBIAN_PACKAGES=(g++ cmake ninja-build pkg-config python3 python3-venv python3-dev
                  libeigen3-dev libgtest-dev libgmock-dev liboctomap-dev libdynamicedt3d-dev octomap-tools
                  libompl-dev libfcl-dev libboost-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-                 nlohmann-json3-dev)
+                 nlohmann-json3-dev libbullet-dev)
 if [ "${RISKPLAN_WITH_FUZZ:-0}" = 1 ]; then
   DEBIAN_PACKAGES+=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
 fi

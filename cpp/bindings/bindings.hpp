@@ -1,7 +1,7 @@
 #pragma once
 // Shared declarations and helpers of the riskplan._core binding files (one per C++ module, each
 // binding its namespace into the submodule of the same name: riskplan._core.mdp, .ppddl, .mapping,
-// .motion).
+// .motion, .sim).
 //
 // Registration runs in two phases (module.cpp): declare_<module> registers every class and enum of
 // every module, define_<module> then adds constructors, methods, properties and functions. pybind11
@@ -27,10 +27,12 @@ void declare_mdp(py::module_& m);
 void declare_ppddl(py::module_& m);
 void declare_mapping(py::module_& m);
 void declare_motion(py::module_& m);
+void declare_sim(py::module_& m);
 void define_mdp(py::module_& m);
 void define_ppddl(py::module_& m);
 void define_mapping(py::module_& m);
 void define_motion(py::module_& m);
+void define_sim(py::module_& m);
 
 /// The class that phase 1 registered as `name` in `m` (the template arguments must match).
 template <typename... Ts>

@@ -1,5 +1,5 @@
 // The extension riskplan._core: one submodule per C++ module (riskplan._core.mdp, .ppddl, .mapping,
-// .motion), registered in two phases (see bindings.hpp), and the helpers the binding files share.
+// .motion, .sim), registered in two phases (see bindings.hpp), and the helpers the binding files share.
 #include <cmath>
 #include <cstdio>
 
@@ -52,8 +52,9 @@ PYBIND11_MODULE(_core, m) {
   m.doc() =
       "riskplan's C++ core, one submodule per C++ module: mdp (explicit MDPs, risk-sensitive solvers, heuristic "
       "search), ppddl (PPDDL reading, grounding, the planner), mapping (scene, sonar, occupancy map, roadmap, model "
-      "generation), motion (plan refinement into trajectories). The public modules riskplan.mdp, riskplan.ppddl, "
-      "riskplan.mapping and riskplan.motion re-export them.";
+      "generation), motion (plan refinement into trajectories), sim (Monte Carlo simulation of trajectories in the "
+      "true scene). The public modules riskplan.mdp, riskplan.ppddl, riskplan.mapping, riskplan.motion and riskplan.sim "
+      "re-export them.";
   py::module_ mdp = m.def_submodule(
       "mdp",
       "riskplan::mdp: explicit MDPs (CSR arrays shared with NumPy), the risk-sensitive solvers (expected cost and "
@@ -76,16 +77,25 @@ PYBIND11_MODULE(_core, m) {
       "riskplan::motion: refinement of a plan's actions into a trajectory on the occupancy map (FCL collision "
       "checks, OMPL planners, helical and station inspections, time parameterization by the clearance speed law); "
       "trajectory JSON files.");
+  py::module_ sim = m.def_submodule(
+      "sim",
+      "riskplan::sim: simulation of a refined trajectory in the true scene: a double-precision Bullet rigid body with "
+      "Fossen hydrodynamics (added mass, Coriolis, damping, restoring), eight thrusters, a cascaded controller on the "
+      "estimated state, dead-reckoning error, an Ornstein-Uhlenbeck current, per-run object perturbation and FCL "
+      "collision monitoring; Monte Carlo on a thread pool with results identical for any thread count. World frame "
+      "x east, y north, z up; body frame x forward, y left, z up; SI units.");
   // Submodules are importable by name (import riskplan._core.mdp), as the stubs describe them.
   py::dict modules = py::module_::import("sys").attr("modules");
-  for (const py::module_* sub : {&mdp, &ppddl, &mapping, &motion}) modules[sub->attr("__name__")] = *sub;
+  for (const py::module_* sub : {&mdp, &ppddl, &mapping, &motion, &sim}) modules[sub->attr("__name__")] = *sub;
 
   b::declare_mdp(mdp);
   b::declare_ppddl(ppddl);
   b::declare_mapping(mapping);
   b::declare_motion(motion);
+  b::declare_sim(sim);
   b::define_mdp(mdp);
   b::define_ppddl(ppddl);
   b::define_mapping(mapping);
   b::define_motion(motion);
+  b::define_sim(sim);
 }

@@ -14,7 +14,9 @@ typed in the shipped stubs):
   the ``Planner`` (solve one gamma, sweep many);
 - ``riskplan.mapping``: the true scene, the sonar and surveys, the OctoMap occupancy map, the
   roadmap and PPDDL model generation (``MeshError``, ``FileError``, ``ArtifactError``, ...);
-- ``riskplan.motion``: refinement of plans into trajectories (``Refiner``, ``Trajectory``).
+- ``riskplan.motion``: refinement of plans into trajectories (``Refiner``, ``Trajectory``);
+- ``riskplan.sim``: simulation of trajectories in the true scene (``Simulator``, ``SimConfig``,
+  Monte Carlo results).
 
 The pipeline on top of them: ``riskplan.planning`` (``load``, ``solve``, ``sweep``, re-exported
 here), ``riskplan.model`` (map and model from a scenario), ``riskplan.refine``,
@@ -27,7 +29,7 @@ here), ``riskplan.model`` (map and model from a scenario), ``riskplan.refine``,
 ...     print(c.id, c.expected_cost, " -> ".join(c.plan))
 """
 
-from riskplan import mapping, mdp, motion, ppddl
+from riskplan import mapping, mdp, motion, ppddl, sim
 from riskplan.mdp import SearchBudgetExceeded, StateLimitExceeded
 from riskplan.ppddl import GroundingBudgetExceeded, ParseError
 from riskplan.planning import (
@@ -56,6 +58,7 @@ __all__ = [
     "mdp",
     "motion",
     "ppddl",
+    "sim",
     "solve",
     "sweep",
 ]

@@ -1,5 +1,6 @@
 // Solves a PPDDL problem through the installed riskplan package and checks the risk-neutral
-// expected cost against a value given on the command line.
+// expected cost against a value given on the command line; times a straight line and flies it in
+// the simulator.
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -7,6 +8,7 @@
 
 #include <riskplan/motion/timing.hpp>
 #include <riskplan/ppddl/planner.hpp>
+#include <riskplan/sim/simulator.hpp>
 
 int main(int argc, char** argv) {
   if (argc != 4) {
@@ -25,6 +27,17 @@ int main(int argc, char** argv) {
     const auto tr = riskplan::motion::time_parameterize({run}, riskplan::motion::TimingOptions{}, {});
     if (std::abs(tr.length_m - 6.0) > 1e-9) {
       std::cerr << "consumer: trajectory length " << tr.length_m << " differs from 6\n";
+      return 1;
+    }
+    // riskplan::sim links (Bullet through the package config): that line flown once in a scene with
+    // a seafloor, which ends at the goal in about the nominal duration.
+    riskplan::mapping::Scene scene;
+    scene.add_seafloor(-20.0);
+    const riskplan::sim::Simulator simulator(scene, riskplan::sim::SimConfig{});
+    const auto flown = simulator.run(tr, 1, 0);
+    if (flown.outcome != riskplan::sim::Outcome::Completed || flown.exec_time_s > tr.duration_s + 5.0) {
+      std::cerr << "consumer: simulated run " << riskplan::sim::to_string(flown.outcome) << " after " << flown.exec_time_s
+                << " s (nominal " << tr.duration_s << " s)\n";
       return 1;
     }
     const double expected = std::stod(argv[3]);

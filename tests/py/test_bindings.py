@@ -1,5 +1,5 @@
 """The extension explains itself: riskplan._core holds one submodule per C++ module (re-exported by
-riskplan.mdp, .ppddl, .mapping, .motion), every public class, function, method, property, enum
+riskplan.mdp, .ppddl, .mapping, .motion, .sim), every public class, function, method, property, enum
 value and exception has a docstring and a signature in Python types, result types have one-line
 reprs with their key figures, and the committed type stubs are what pybind11-stubgen makes of the
 built extension, shipped with py.typed and good enough for mypy --strict on a script."""
@@ -22,7 +22,7 @@ import riskplan
 from riskplan import _core
 from riskplan._options import cpp_fields
 
-SUBMODULES = ("mdp", "ppddl", "mapping", "motion")
+SUBMODULES = ("mdp", "ppddl", "mapping", "motion", "sim")
 REPO = pathlib.Path(__file__).resolve().parents[2]
 STUBS = REPO / "python" / "riskplan" / "_core"
 REGENERATE = ".venv/bin/pybind11-stubgen riskplan._core -o python --exit-code  (from the repository root, after bash scripts/setup.sh; README, Python)"
@@ -34,7 +34,7 @@ def public(module):
     return sorted(n for n in dir(module) if not n.startswith("_"))
 
 
-def test_core_holds_only_the_four_submodules():
+def test_core_holds_only_the_five_submodules():
     assert public(_core) == sorted(SUBMODULES)
     for sub in SUBMODULES:
         mod = getattr(_core, sub)
@@ -145,7 +145,7 @@ def _check_routine(where, name, routine, problems, described=True):
 
 
 def _walk(problems):
-    """Every public attribute of the four submodules, and of their classes."""
+    """Every public attribute of the five submodules, and of their classes."""
     for sub in SUBMODULES:
         mod = getattr(_core, sub)
         for name in public(mod):
@@ -225,7 +225,9 @@ def test_options_reprs_list_their_fields():
     for cls in (riskplan.mdp.SolveOptions, riskplan.mdp.SearchOptions, riskplan.ppddl.GroundOptions,
                 riskplan.ppddl.PlannerOptions, riskplan.mapping.RoadmapOptions, riskplan.mapping.ModelOptions,
                 riskplan.mapping.SonarModel, riskplan.mapping.SensorModel, riskplan.motion.TimingOptions,
-                riskplan.motion.RefineOptions, riskplan.motion.HelixSpec):
+                riskplan.motion.RefineOptions, riskplan.motion.HelixSpec, riskplan.sim.SimConfig, riskplan.sim.VehicleParams,
+                riskplan.sim.ThrusterParams, riskplan.sim.CurrentParams, riskplan.sim.NavigationParams,
+                riskplan.sim.ControllerParams, riskplan.sim.SimOptions, riskplan.sim.Perturbation):
         obj = cls()
         text = repr(obj)
         assert text.startswith(cls.__name__ + "(") and "\n" not in text
