@@ -5,6 +5,7 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
+#include <Eigen/Geometry>
 #include <array>
 #include <optional>
 #include <string>

@@ -157,7 +157,7 @@ RunResult Simulator::run(const motion::Trajectory& trajectory, std::uint64_t see
     if (!next.allFinite() || !velocity.allFinite() || !vehicle.angular_velocity().allFinite() ||
         velocity.norm() > opt.max_speed_mps) {
       outcome = Outcome::Diverged;
-      result.exec_time_s = t + dt;
+      result.exec_time_s = static_cast<double>(k + 1) * dt;
       break;
     }
     const Eigen::Vector3d dp = next - position;

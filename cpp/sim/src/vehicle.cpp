@@ -42,7 +42,7 @@ struct VehicleSim::Impl {
   std::unique_ptr<btRigidBody> body;
   double dt;
   double thrust_alpha;  // 1 - exp(-dt / tau)
-  double time = 0.0;
+  long steps = 0;  // time = steps * dt (no accumulated rounding)
   Eigen::Vector3d current = Eigen::Vector3d::Zero();
   Eigen::VectorXd demand, thrust;
   Vector6d extra = Vector6d::Zero();
@@ -152,7 +152,7 @@ void VehicleSim::reset(const Eigen::Vector3d& position_m, const Eigen::Quaternio
   s.body->clearForces();
   s.thrust.setZero();
   s.demand.setZero();
-  s.time = 0.0;
+  s.steps = 0;
 }
 
 void VehicleSim::set_structures_far(bool far) { impl_->dispatcher.far = far; }
@@ -165,7 +165,7 @@ void VehicleSim::step(const Eigen::Ref<const Eigen::VectorXd>& thrust_demand_n, 
   s.extra = extra_wrench;
   s.use_thrusters = true;
   s.world.stepSimulation(s.dt, 1, s.dt);
-  s.time += s.dt;
+  ++s.steps;
 }
 
 void VehicleSim::step_wrench(const Vector6d& wrench) {
@@ -173,10 +173,10 @@ void VehicleSim::step_wrench(const Vector6d& wrench) {
   s.extra = wrench;
   s.use_thrusters = false;
   s.world.stepSimulation(s.dt, 1, s.dt);
-  s.time += s.dt;
+  ++s.steps;
 }
 
-double VehicleSim::time_s() const { return impl_->time; }
+double VehicleSim::time_s() const { return static_cast<double>(impl_->steps) * impl_->dt; }
 Eigen::Vector3d VehicleSim::position() const { return eig(impl_->body->getWorldTransform().getOrigin()); }
 Eigen::Quaterniond VehicleSim::attitude() const {
   const btQuaternion q = impl_->body->getWorldTransform().getRotation();
