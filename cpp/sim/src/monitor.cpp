@@ -39,7 +39,13 @@ double Monitor::update(double t, const Eigen::Vector3d& position, const Eigen::M
   last_rotation_ = rotation;
   double step_min = std::numeric_limits<double>::infinity();
   lower_bound_ = std::numeric_limits<double>::infinity();
+  // Fast path: when every primitive's bound clears the threshold (which can only fall during the
+  // step), only the seafloor needs looking at.
+  const bool skip_parts = cull && min_key_ - odometer_ > std::max(o.warning_distance_m, min_clearance_);
+  if (skip_parts) lower_bound_ = min_key_ - odometer_;
+  double min_key = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < state_.size(); ++k) {
+    if (skip_parts && static_cast<int>(k) != sim_.seafloor_object) continue;
     double d = std::numeric_limits<double>::infinity();
     if (static_cast<int>(k) == sim_.seafloor_object) {
       d = sim_.seafloor_distance(position, rotation);
@@ -51,12 +57,14 @@ double Monitor::update(double t, const Eigen::Vector3d& position, const Eigen::M
         PartState& s = parts_[static_cast<std::size_t>(index)];
         if (cull && s.known && s.key - odometer_ > threshold) {
           lower_bound_ = std::min(lower_bound_, s.key - odometer_);
+          min_key = std::min(min_key, s.key);
           continue;
         }
         const double dp = sim_.part_distance(sim_.parts[static_cast<std::size_t>(index)], offsets_[k], hull);
         ++queries_;
         s.known = true;
         s.key = dp + odometer_;
+        min_key = std::min(min_key, s.key);
         d = std::min(d, dp);
         lower_bound_ = std::min(lower_bound_, dp);
         queried = true;
@@ -66,6 +74,7 @@ double Monitor::update(double t, const Eigen::Vector3d& position, const Eigen::M
     step_min = std::min(step_min, d);
     record(k, d, t, position);
   }
+  if (!skip_parts) min_key_ = min_key;
   return step_min;
 }
 

@@ -51,6 +51,7 @@ class Monitor {
   // has moved between two calls.
   double odometer_ = 0.0;
   double lower_bound_ = std::numeric_limits<double>::infinity();
+  double min_key_ = -std::numeric_limits<double>::infinity();  // min over primitives of key (-inf: query all)
   bool started_ = false;
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d last_rotation_ = Eigen::Matrix3d::Identity();

@@ -28,6 +28,16 @@ struct Dispatcher : btCollisionDispatcher {
   }
 };
 
+/// Bullet's world without the two predictions this vehicle does not use: continuous collision
+/// detection (the hull moves about a centimetre per step against structures tens of centimetres
+/// thick; Simulator::run's monitor bounds the motion) and velocity damping (zero: the
+/// hydrodynamics damp). Each prediction integrates the body's transform once more per step.
+struct World : btDiscreteDynamicsWorld {
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+  void predictUnconstraintMotion(btScalar) override {}
+  void createPredictiveContacts(btScalar) override { releasePredictiveContacts(); }
+};
+
 }  // namespace
 
 struct VehicleSim::Impl {
@@ -36,7 +46,7 @@ struct VehicleSim::Impl {
   Dispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  World world{&dispatcher, &broadphase, &solver, &collision_config};
   std::unique_ptr<btCompoundShape> structures;  // this run's placement of the shared primitive shapes
   std::vector<std::unique_ptr<btRigidBody>> statics;
   std::unique_ptr<btRigidBody> body;
@@ -65,6 +75,7 @@ VehicleSim::Impl::Impl(const Simulator::Impl& s, const std::vector<ObjectOffset>
       thrust(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(s.thrusters.size()))) {
   dispatcher.setNearCallback(&Dispatcher::near_callback);
   world.setGravity(btVector3(0, 0, 0));
+  world.getDispatchInfo().m_useContinuous = false;
   world.setForceUpdateAllAabbs(false);
   world.setInternalTickCallback(&Impl::pre_tick, this, true);
   std::vector<Eigen::Vector3d> offset(s.object_names.size(), Eigen::Vector3d::Zero());
