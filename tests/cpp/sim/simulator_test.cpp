@@ -310,3 +310,50 @@ TEST(Simulator, ConfigurationErrorsNameTheField) {
 
 }  // namespace
 }  // namespace riskplan::sim
+
+namespace riskplan::sim {
+namespace {
+
+/// The surface of an axis-aligned box as a triangle mesh.
+mapping::TriangleMesh box_mesh(const Eigen::Vector3d& c, const Eigen::Vector3d& h) {
+  mapping::TriangleMesh m;
+  for (int i = 0; i < 8; ++i)
+    m.vertices.push_back(c + Eigen::Vector3d((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(), (i & 4) ? h.z() : -h.z()));
+  const std::uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    m.triangles.push_back({f[0], f[1], f[2]});
+    m.triangles.push_back({f[0], f[2], f[3]});
+  }
+  return m;
+}
+
+TEST(Simulator, MeshStructuresGiveTheDistancesOfTheSameSolid) {
+  const Eigen::Vector3d c(4, 0, -11.2), h(1.0, 1.0, 0.5);
+  mapping::Scene prim, mesh;
+  prim.add_box(c, h, 0.0, "block");
+  mesh.add_mesh(box_mesh(c, h), {}, 1.0, "block");
+  SimConfig config;
+  config.perturbations.push_back({"block", 0.0, 1.0});
+  const Simulator a(prim, config), b(mesh, config);
+  const std::vector<ObjectOffset> up = {{"block", {0.0, 0.0, 0.2}}};
+  for (const Eigen::Vector3d p : {Eigen::Vector3d(4, 0, -10), Eigen::Vector3d(6, 1.5, -10.3), Eigen::Vector3d(2.2, -0.4, -11)}) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 0.1, 1).normalized()).toRotationMatrix();
+    EXPECT_NEAR(a.distances(p, R)[0], b.distances(p, R)[0], 1e-6);
+    EXPECT_NEAR(a.distances(p, R, up)[0], b.distances(p, R, up)[0], 1e-6);
+    EXPECT_GT(b.distances(p, R)[0], 0.0);
+  }
+  // Penetrating: the primitive gives a depth, the mesh reports touching (0).
+  EXPECT_LT(a.distances({4, 0, -10.6}, Eigen::Matrix3d::Identity())[0], 0.0);
+  EXPECT_EQ(b.distances({4, 0, -10.6}, Eigen::Matrix3d::Identity())[0], 0.0);
+  // And a run over the raised mesh block ends in a contact, as over the primitive one.
+  const auto tr = straight({0, 0, -10}, {8, 0, -10}, 0.5);
+  for (std::uint64_t run = 0; run < 24; ++run) {
+    const RunResult ra = a.run(tr, 5, run), rb = b.run(tr, 5, run);
+    EXPECT_EQ(ra.outcome, rb.outcome) << run;
+    EXPECT_EQ(ra.contacts > 0, rb.contacts > 0) << run;
+    if (ra.contacts == 0) EXPECT_NEAR(ra.min_clearance_m, rb.min_clearance_m, 1e-6) << run;
+  }
+}
+
+}  // namespace
+}  // namespace riskplan::sim
