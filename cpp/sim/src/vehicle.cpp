@@ -24,7 +24,13 @@ struct Dispatcher : btCollisionDispatcher {
   using btCollisionDispatcher::btCollisionDispatcher;
   bool far = false;
   static void near_callback(btBroadphasePair& pair, btCollisionDispatcher& d, const btDispatcherInfo& info) {
-    if (!static_cast<Dispatcher&>(d).far) btCollisionDispatcher::defaultNearCallback(pair, d, info);
+    if (!static_cast<Dispatcher&>(d).far) return btCollisionDispatcher::defaultNearCallback(pair, d, info);
+    // Far: no narrow phase, and no stale contact points from an earlier touch left for the solver.
+    if (pair.m_algorithm) {
+      btManifoldArray manifolds;
+      pair.m_algorithm->getAllContactManifolds(manifolds);
+      for (int i = 0; i < manifolds.size(); ++i) manifolds[i]->clearManifold();
+    }
   }
 };
 

@@ -357,3 +357,31 @@ TEST(Simulator, MeshStructuresGiveTheDistancesOfTheSameSolid) {
 
 }  // namespace
 }  // namespace riskplan::sim
+
+namespace riskplan::sim {
+namespace {
+
+// With contacts not ending the mission, Bullet keeps the hull out of a wall across the path: the
+// vehicle presses against it (a contact episode, a penetration of at most a few centimetres, as
+// Bullet's contact margin allows) and never reaches the goal behind it.
+TEST(Simulator, BulletResolvesContactWithAStructure) {
+  mapping::Scene scene;
+  scene.add_box({3.5, 0, -10}, {0.2, 3.0, 3.0}, 0.0, "wall");
+  SimConfig c = quiet();
+  c.options.contact_ends_mission = false;
+  c.options.timeout_factor = 1.0;
+  c.options.timeout_margin_s = 10.0;
+  const Simulator sim(scene, c);
+  const auto tr = straight({0, 0, -10}, {7, 0, -10}, 0.5);
+  const RunResult r = sim.run(tr, 1, 0);
+  EXPECT_EQ(r.outcome, Outcome::Timeout);
+  EXPECT_GE(r.contacts, 1u);
+  EXPECT_EQ(r.min_clearance_object, "wall");
+  EXPECT_LE(r.min_clearance_m, 0.0);
+  EXPECT_GT(r.min_clearance_m, -0.05);
+  EXPECT_LT(r.final_position_m.x(), 3.3 - 0.2285 + 0.05);  // the hull's front stays at the wall's face
+  EXPECT_GT(r.final_position_m.x(), 2.5);
+}
+
+}  // namespace
+}  // namespace riskplan::sim
