@@ -145,7 +145,7 @@ RunResult Simulator::run(const motion::Trajectory& trajectory, std::uint64_t see
     ++steps;
 
     if (k % control_every == 0) {
-      Estimate e{estimate, vehicle.velocity() + nav.velocity_noise(), R, vehicle.body_velocity().tail<3>()};
+      Estimate e{estimate, vehicle.velocity() + nav.velocity_noise(), R, R.transpose() * vehicle.angular_velocity()};
       s.thrusters.allocate(controller.wrench(e, ref, scale < 1.0), demand, &scale);
     }
     vehicle.set_current(current.value());

@@ -63,6 +63,7 @@ struct VehicleSim::Impl {
   Eigen::VectorXd demand, thrust;
   Vector6d extra = Vector6d::Zero();
   bool use_thrusters = true;
+  double thrust_power = 0.0;  // W, at the thrusts of the last step
 
   Impl(const Simulator::Impl& s, const std::vector<ObjectOffset>& offsets);
   ~Impl() {
@@ -132,8 +133,13 @@ void VehicleSim::Impl::apply_forces() {
   Vector6d tau = extra;
   if (use_thrusters) {
     const double fmax = sim.thrusters.max_thrust_n();
-    for (Eigen::Index j = 0; j < thrust.size(); ++j)
+    double p = 0.0;
+    for (Eigen::Index j = 0; j < thrust.size(); ++j) {
       thrust[j] += (std::clamp(demand[j], -fmax, fmax) - thrust[j]) * thrust_alpha;
+      const double a = std::abs(thrust[j]);
+      p += a * std::sqrt(a);
+    }
+    thrust_power = sim.config.vehicle.thrusters.power_coefficient * p;  // ThrusterModel::power_w, fused
     tau.noalias() += sim.thrusters.matrix() * thrust;
   }
   tau -= (v.linear_damping + v.quadratic_damping.cwiseProduct(nu.cwiseAbs())).cwiseProduct(nu);
@@ -169,6 +175,7 @@ void VehicleSim::reset(const Eigen::Vector3d& position_m, const Eigen::Quaternio
   s.body->clearForces();
   s.thrust.setZero();
   s.demand.setZero();
+  s.thrust_power = 0.0;
   s.steps = 0;
 }
 
@@ -189,6 +196,7 @@ void VehicleSim::step_wrench(const Vector6d& wrench) {
   Impl& s = *impl_;
   s.extra = wrench;
   s.use_thrusters = false;
+  s.thrust_power = 0.0;
   s.world.stepSimulation(s.dt, 1, s.dt);
   ++s.steps;
 }
@@ -209,9 +217,7 @@ Vector6d VehicleSim::body_velocity() const {
   return nu;
 }
 const Eigen::VectorXd& VehicleSim::thrust_n() const { return impl_->thrust; }
-double VehicleSim::power_w() const {
-  return impl_->sim.thrusters.power_w(impl_->thrust) + impl_->sim.config.vehicle.thrusters.hotel_power_w;
-}
+double VehicleSim::power_w() const { return impl_->thrust_power + impl_->sim.config.vehicle.thrusters.hotel_power_w; }
 int VehicleSim::contact_points() const {
   int n = 0;
   for (int i = 0; i < impl_->dispatcher.getNumManifolds(); ++i) n += impl_->dispatcher.getManifoldByIndexInternal(i)->getNumContacts();

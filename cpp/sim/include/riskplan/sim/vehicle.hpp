@@ -53,7 +53,7 @@ class VehicleSim {
   Eigen::Vector3d angular_velocity() const; ///< world
   Vector6d body_velocity() const;           ///< (u, v, w, p, q, r), body
   const Eigen::VectorXd& thrust_n() const;  ///< actual thrusts (after the lag)
-  /// Thruster power at the current thrusts plus hotel power (W).
+  /// Thruster power at the thrusts of the last step (none after step_wrench) plus hotel power (W).
   double power_w() const;
   /// Bullet contact points of the vehicle with the structures after the last step.
   int contact_points() const;
