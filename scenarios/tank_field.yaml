@@ -239,6 +239,16 @@ vehicle:
   cruise_speed_mps: 0.6
   slow_speed_mps: 0.2
   max_accel_mps2: 0.3
+  # Its physics for the simulation (von Benzon et al. 2022; data/tank-field/README.md), body frame
+  # x forward, y left, z up. The thrusters (8 T200: layout, curve, lag, power) keep their defaults.
+  mass_kg: 13.5
+  displaced_volume_m3: 0.0134
+  center_of_buoyancy_m: [0.0, 0.0, 0.01]
+  inertia_kgm2: [0.26, 0.23, 0.37]
+  added_mass: [6.36, 7.12, 18.68, 0.189, 0.135, 0.222]
+  linear_damping: [13.7, 0.0, 33.0, 0.0, 0.8, 0.0]
+  quadratic_damping: [141.0, 217.0, 190.0, 1.19, 0.47, 1.5]
+  hull_size_m: [0.457, 0.575, 0.254]
 
 sweep:
   gamma_range: [0.4, 1.0]
@@ -265,3 +275,34 @@ motion:
   helix_max_expansion_m: 1.0
   seed: 1
 
+# What the simulation (riskplan simulate, riskplan calibrate) flies the trajectories in.
+environment:
+  water_density_kgpm3: 1025.0
+  # The paper's Gazebo had no current. A mild one is kept so that the plans are judged with some
+  # disturbance a real field has: 0.05 m/s towards the north-east (7 % of the cruise speed),
+  # varying by 0.02 m/s per axis over a minute.
+  current: {mean_mps: [0.035, 0.035, 0.0], sigma_mps: 0.02, vertical_sigma_mps: 0.0, correlation_time_s: 60.0}
+  # Dead reckoning from DVL and INS without GPS, the library's defaults (about 0.5 % of the
+  # distance travelled), with a position fix at the end of each inspection (the structure seen).
+  navigation:
+    heading_bias_sigma_rad: 0.004
+    scale_factor_sigma: 0.003
+    random_walk_m_per_sqrt_m: 0.01
+    depth_sigma_m: 0.01
+    velocity_sigma_mps: 0.005
+    fix_sigma_m: 0.1
+    fixes_at_inspections: true
+  # The paper's perturbation: the small tank displaced per run within a cylinder r 0.5 m, h 1 m.
+  perturbations:
+    - {object: small_vertical_tank, radius_m: 0.5, height_m: 1.0}
+
+simulation:
+  step_s: 0.01
+  warning_distance_m: 1.0
+  contact_ends_mission: true
+  timeout_factor: 2.0
+  timeout_margin_s: 60.0
+  goal_tolerance_m: 0.5
+  runs: 200
+  seed: 1
+  workers: 0

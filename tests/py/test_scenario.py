@@ -609,8 +609,11 @@ V1 = MINI.replace("resolution_m: 0.5", "resolution: 0.5").replace(
       margin: 0.1
     vehicle:
       mass_kg: 13.5
+      cob_offset: [0.0, 0.0, 0.01]
     environment:
       navigation: {vertical_sigma: 0.05, correlation_time_s: 30.0}
+      perturbations:
+        - {object: tank, shape: cylinder, radius: 0.5, height: 1.0}
     """)
 
 
@@ -623,12 +626,17 @@ def test_schema_1_file_is_rejected_naming_its_renamed_keys():
                      ("roadmap.collision.recovery_cost_s", "model.recovery_cost_s"),
                      ("motion.margin", "motion.margin_m"),
                      ("environment.navigation.vertical_sigma", "roadmap.nav_vertical_sigma_m"),
-                     ("environment.navigation.correlation_time_s", "roadmap.nav_correlation_length_m")]:
+                     ("environment.navigation.correlation_time_s", "roadmap.nav_correlation_length_m"),
+                     ("vehicle.cob_offset", "vehicle.center_of_buoyancy_m"),
+                     ("environment.perturbations[].radius", "environment.perturbations[].radius_m"),
+                     ("environment.perturbations[].height", "environment.perturbations[].height_m")]:
         assert f"{old} -> {new}" in msg, old
-    for gone in ("vehicle.mass_kg", "environment", "mission.targets[0].pattern.speed_mps"):
+    for gone in ("environment.perturbations[0].shape", "mission.targets[0].pattern.speed_mps"):
         assert gone in msg.split("not read any more")[1], gone
-    # Only the keys this file uses are named.
+    # Only the keys this file uses are named; vehicle.mass_kg and the environment section are read
+    # by schema 2 under the same names.
     assert "corner_radius" not in msg and "nav_sigma " not in msg and "assessment" not in msg
+    assert "mass_kg" not in msg and "environment," not in msg
 
 
 def test_schema_1_key_in_a_schema_2_file_names_its_new_name():
@@ -638,17 +646,15 @@ def test_schema_1_key_in_a_schema_2_file_names_its_new_name():
     _assert_names(e, "mission.targets[0].pattern.speed_mps", "unknown key 'speed_mps'", "one of the keys kind, position, dwell_s", 16)
 
 
-@pytest.mark.parametrize("section,reader", [("environment", "the simulation"), ("assessment", "the plan assessment")])
-def test_sections_no_code_reads_are_errors(section, reader):
-    e = _error(MINI + f"{section}:\n  seed: 1\n")
-    _assert_names(e, section, "not read by this version of riskplan", reader, 20)
+def test_sections_no_code_reads_are_errors():
+    e = _error(MINI + "assessment:\n  seed: 1\n")
+    _assert_names(e, "assessment", "not read by this version of riskplan", "the plan assessment", 20)
 
 
-@pytest.mark.parametrize("key", ["mass_kg", "displaced_volume_m3", "cob_offset", "inertia_kgm2", "added_mass",
-                                 "linear_damping", "quadratic_damping", "size", "thrusters"])
-def test_vehicle_physics_is_not_accepted(key):
-    e = _error(MINI + f"vehicle:\n  {key}: 1\n")
-    _assert_names(e, f"vehicle.{key}", f"unknown key '{key}'", "name, max_speed_mps, cruise_speed_mps", 21)
+@pytest.mark.parametrize("old,new", [("cob_offset", "vehicle.center_of_buoyancy_m"), ("size", "vehicle.hull_size_m")])
+def test_vehicle_physics_under_its_schema_1_name_says_the_new_one(old, new):
+    e = _error(MINI + f"vehicle:\n  {old}: [0.1, 0.2, 0.3]\n")
+    _assert_names(e, f"vehicle.{old}", f"unknown key '{old}'", f"schema 1's key, now {new}", 21)
 
 
 def test_helix_speed_within_the_vehicle_limit():
@@ -703,7 +709,7 @@ def test_json_schema_accepts_the_scenarios_and_rejects_what_the_models_reject(re
     two = json.loads(json.dumps(raw))
     two["sonar"]["survey"] = [raw["sonar"]["survey"], {"kind": "approach"}]
     assert not list(v.iter_errors(two))
-    for path, value in [(("sonar", "seed"), -3), (("sonar", "beams"), 512.5), (("vehicle", "mass_kg"), 13.5),
+    for path, value in [(("sonar", "seed"), -3), (("sonar", "beams"), 512.5), (("vehicle", "mass_kg"), -13.5),
                         (("mission", "start"), [1, 2, 3]), (("map", "unknown_space"), "maybe"),
                         (("roadmap", "vehicle_radius_m"), 0), (("sonar", "elevation_ambiguity"), 1)]:
         bad = json.loads(json.dumps(raw))

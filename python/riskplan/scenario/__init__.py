@@ -3,8 +3,9 @@
 A scenario holds everything the pipeline reads (DESIGN §1, §4): the ``scene`` (structures built
 from primitives, the seafloor), the ``mission`` (start pose, goal, inspection targets), the
 ``sonar`` and its survey path, the occupancy ``map``, the ``roadmap`` and its collision model,
-the PPDDL ``model``, the ``vehicle``'s speeds, the gamma ``sweep`` and the refinement of plans
-into trajectories (``motion``). ``scenarios/README.md`` documents every key, its unit and its
+the PPDDL ``model``, the ``vehicle`` (its speeds and physics), the gamma ``sweep``, the refinement
+of plans into trajectories (``motion``), and what the simulation flies in (``environment``: water,
+current, navigation error, perturbations) and how (``simulation``). ``scenarios/README.md`` documents every key, its unit and its
 default (:func:`schema_reference` prints the same table), and ``scenarios/scenario.schema.json``
 is the JSON Schema of the file (:func:`json_schema`); ``python -m riskplan.scenario --schema FILE
 --readme FILE`` regenerates both.
@@ -50,7 +51,10 @@ from riskplan.scenario.scene import (KINDS, Box, BoxObject, BoxPart, Capsule, Ca
                                      SpherePart)
 from riskplan.scenario.settings import (ApproachSurvey, LawnmowerSurvey, MapConfig, ModelConfig, MotionConfig,
                                         PolylineSurvey, RoadmapConfig, SonarConfig, SonarMount, SweepConfig,
-                                        VehicleConfig, Waypoint)
+                                        Waypoint)
+from riskplan.scenario.simulation import (ControllerConfig, CurrentConfig, EnvironmentConfig, NavigationConfig,
+                                          PerturbationConfig, SimulationConfig, ThrusterConfig, ThrusterMount,
+                                          VehicleConfig)
 from riskplan.scenario.yaml_io import dump, dumps, from_dict, load, loads
 
 __all__ = [
@@ -92,6 +96,14 @@ __all__ = [
     "RoadmapConfig",
     "ModelConfig",
     "VehicleConfig",
+    "ThrusterConfig",
+    "ThrusterMount",
+    "EnvironmentConfig",
+    "CurrentConfig",
+    "NavigationConfig",
+    "PerturbationConfig",
+    "SimulationConfig",
+    "ControllerConfig",
     "MotionConfig",
     "SweepConfig",
     "Primitive",

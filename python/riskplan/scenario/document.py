@@ -1,10 +1,11 @@
 """The whole scenario document and the checks that span its sections: unique waypoint names,
-references to scene objects, points between the seafloor and the surface and outside every
-structure, speeds within ``vehicle.max_speed_mps``, the roadmap's critical clearance beyond the
-refiner's collision radius."""
+references to scene objects (targets, perturbations), points between the seafloor and the surface
+and outside every structure, speeds within ``vehicle.max_speed_mps``, the roadmap's critical
+clearance beyond the refiner's collision radius."""
 
 from __future__ import annotations
 
+import difflib
 from typing import Dict, List, Literal, Optional, Sequence, Tuple
 
 from pydantic import Field, PrivateAttr, ValidationInfo, model_validator
@@ -15,7 +16,8 @@ from riskplan.scenario.geometry import nearest, scene_primitives
 from riskplan.scenario.mission import HelixPattern, Mission
 from riskplan.scenario.scene import Scene
 from riskplan.scenario.settings import (ApproachSurvey, LawnmowerSurvey, MapConfig, ModelConfig, MotionConfig,
-                                        PolylineSurvey, RoadmapConfig, SonarConfig, SweepConfig, VehicleConfig)
+                                        PolylineSurvey, RoadmapConfig, SonarConfig, SweepConfig)
+from riskplan.scenario.simulation import EnvironmentConfig, SimulationConfig, VehicleConfig
 
 #: The schema version this package reads and writes (the file's ``schema_version`` key).
 SCHEMA_VERSION = 2
@@ -38,9 +40,14 @@ class Scenario(Section):
     map: MapConfig = Field(MapConfig.model_construct(), description="occupancy map")
     roadmap: RoadmapConfig = Field(RoadmapConfig.model_construct(), description="roadmap and its collision model")
     model: ModelConfig = Field(ModelConfig.model_construct(), description="the PPDDL model generated from the roadmap")
-    vehicle: VehicleConfig = Field(VehicleConfig.model_construct(), description="vehicle speeds")
+    vehicle: VehicleConfig = Field(VehicleConfig.model_construct(), description="vehicle speeds and physics")
     sweep: SweepConfig = Field(SweepConfig.model_construct(), description="gamma sweep")
     motion: MotionConfig = Field(MotionConfig.model_construct(), description="plan refinement into trajectories")
+    environment: EnvironmentConfig = Field(EnvironmentConfig.model_construct(),
+                                           description="water, current, navigation error and perturbations the "
+                                                       "simulation flies in")
+    simulation: SimulationConfig = Field(SimulationConfig.model_construct(),
+                                         description="simulation options, controller and Monte Carlo defaults")
 
     _source: Optional[str] = PrivateAttr(None)
     _base_dir: Optional[str] = PrivateAttr(None)
@@ -128,6 +135,20 @@ def _check(s: Scenario, base_dir: Optional[str]) -> None:
             if not (floor < p[2] <= 0.0):
                 raise FieldProblem(k, list(p), f"a pattern whose points (here point {j}) lie between the seafloor "
                                                f"(z = {floor:g}) and the surface")
+    perturbed: Dict[str, int] = {}
+    for i, p in enumerate(s.environment.perturbations):
+        key = ("environment", "perturbations", i, "object")
+        known = [o.name for o in s.scene.objects]
+        if p.object not in known:  # exactly: the simulator finds the object by its name
+            close = difflib.get_close_matches(p.object, known, n=1) or [n for n in known if n.lower() == p.object.lower()]
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise FieldProblem(key, p.object, "the name of a scene object (" + ", ".join(known) + ")",
+                               problem=f"expected the name of a scene object, got {p.object!r}{hint}; the scene's "
+                                       "objects are " + ", ".join(known))
+        if p.object in perturbed:
+            raise FieldProblem(key, p.object, f"an object not perturbed before (environment.perturbations"
+                                              f"[{perturbed[p.object]}] perturbs {p.object!r})")
+        perturbed[p.object] = i
     for i, w in enumerate(s.roadmap.critical_waypoints):
         claim(w.name, ("roadmap", "critical_waypoints", i, "name"))
         depth(w.position, ("roadmap", "critical_waypoints", i, "position"))

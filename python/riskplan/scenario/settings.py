@@ -1,13 +1,13 @@
-"""The settings sections: ``sonar`` and its survey, ``map``, ``roadmap``, ``model``, ``vehicle``,
-``motion`` and ``sweep``.
+"""The settings sections: ``sonar`` and its survey, ``map``, ``roadmap``, ``model``, ``motion`` and
+``sweep`` (``vehicle``, ``environment`` and ``simulation`` are in ``riskplan.scenario.simulation``).
 
 A key that a C++ options struct also has carries that field's name, unit suffix included, and its
 bounds are at least as strict as the struct's ``validate()``: ``sonar`` holds the fields of
 ``riskplan::mapping::SonarModel``, ``map`` those of ``SensorModel`` (and ``unknown_space``,
 ``unknown_probability`` of ``RoadmapOptions``), ``roadmap`` those of ``RoadmapOptions``,
 ``model`` those of ``ModelOptions``, ``vehicle`` the speeds of ``RoadmapOptions`` and
-``riskplan::motion::TimingOptions``, ``motion`` those of ``RefineOptions`` and the rest of
-``TimingOptions``. ``riskplan._options.fill`` copies them into the structs by name.
+``riskplan::motion::TimingOptions`` (and the physics of ``riskplan::sim::VehicleParams``), ``motion``
+those of ``RefineOptions`` and the rest of ``TimingOptions``. ``riskplan._options.fill`` copies them into the structs by name.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from pydantic import Discriminator, Field, Tag, model_serializer, model_validato
 from riskplan.scenario.base import (SIZE_MAX, Bool, Integer, Label, Name, Number, Section, Vec3,
                                     seed_field)
 from riskplan.scenario.errors import FieldProblem
+from riskplan.scenario.simulation import VehicleConfig  # noqa: F401 - defined with the physics, re-exported here
 
 Tilt = Annotated[Number, Field(ge=-90.0, le=90.0)]
 Probability = Annotated[Number, Field(ge=0.0, le=1.0)]
@@ -228,29 +229,7 @@ class ModelConfig(Section):
         return d
 
 
-# --- vehicle, motion, sweep ----------------------------------------------------------------------
-
-
-class VehicleConfig(Section):
-    """The vehicle's speeds (defaults: BlueROV2 Heavy, whose thrust-limited steady surge speed
-    is about 0.73 m/s)."""
-
-    name: Label = Field("bluerov2_heavy", description="label")
-    max_speed_mps: Number = Field(0.7, gt=0.0, description="top speed used by plans (m/s)")
-    cruise_speed_mps: Number = Field(0.6, gt=0.0, description="nominal speed in open water (m/s), <= max_speed_mps")
-    slow_speed_mps: Number = Field(0.2, gt=0.0,
-                                   description="nominal speed at the free-space limit (m/s), <= cruise_speed_mps")
-    max_accel_mps2: Number = Field(0.3, gt=0.0, description="acceleration limit of the speed profile (m/s^2)")
-
-    @model_validator(mode="after")
-    def _ordered(self) -> "VehicleConfig":
-        if self.cruise_speed_mps > self.max_speed_mps:
-            raise FieldProblem(("cruise_speed_mps",), self.cruise_speed_mps,
-                               f"a speed <= max_speed_mps ({self.max_speed_mps:g})")
-        if self.slow_speed_mps > self.cruise_speed_mps:
-            raise FieldProblem(("slow_speed_mps",), self.slow_speed_mps,
-                               f"a speed <= cruise_speed_mps ({self.cruise_speed_mps:g})")
-        return self
+# --- motion, sweep ----------------------------------------------------------------------
 
 
 class MotionConfig(Section):

@@ -19,7 +19,6 @@ from riskplan.scenario.errors import FieldProblem, ScenarioError, key_str, show
 
 #: Sections a file may not have yet: what will read them (riskplan reads no such key today).
 NOT_READ = {
-    "environment": "the simulation will read it",
     "assessment": "the plan assessment will read it",
 }
 
@@ -38,6 +37,18 @@ RENAMED_V1 = {
     ("environment", "navigation", "vertical_sigma"): "roadmap.nav_vertical_sigma_m",
     ("environment", "navigation", "correlation_time_s"):
         "roadmap.nav_correlation_length_m (a length: correlation_time_s x vehicle.slow_speed_mps)",
+    ("environment", "navigation", "sigma"):
+        "roadmap.nav_sigma_m (the planner's assumption; the simulated error is environment.navigation's "
+        "heading_bias_sigma_rad, scale_factor_sigma and random_walk_m_per_sqrt_m)",
+    ("environment", "water_density_kgm3"): "environment.water_density_kgpm3",
+    ("environment", "perturbations", "*", "radius"): "environment.perturbations[].radius_m",
+    ("environment", "perturbations", "*", "height"): "environment.perturbations[].height_m",
+    ("vehicle", "cob_offset"): "vehicle.center_of_buoyancy_m",
+    ("vehicle", "size"): "vehicle.hull_size_m",
+    ("vehicle", "thrusters", "horizontal"): "vehicle.thrusters.layout (one entry per thruster)",
+    ("vehicle", "thrusters", "vertical"): "vehicle.thrusters.layout (one entry per thruster)",
+    ("vehicle", "thrusters", "horizontal_angle_deg"): "vehicle.thrusters.layout[].direction",
+    ("vehicle", "thrusters", "max_thrust_n"): "vehicle.thrusters.curve_coefficients (the thrust curve)",
     ("motion", "margin"): "motion.margin_m",
     ("motion", "corner_radius"): "motion.corner_radius_m",
     ("motion", "max_clearance"): "motion.max_clearance_m",
@@ -46,9 +57,8 @@ RENAMED_V1 = {
     ("mission", "targets", "*", "pattern", "dz"): "mission.targets[].pattern.dz_m",
     ("mission", "targets", "*", "pattern", "start_angle"): "mission.targets[].pattern.start_angle_rad",
 }
-REMOVED_V1 = [("environment",), ("assessment",)] + [("vehicle", k) for k in (
-    "mass_kg", "displaced_volume_m3", "cob_offset", "inertia_kgm2", "added_mass", "linear_damping",
-    "quadratic_damping", "size", "thrusters")]
+REMOVED_V1 = [("assessment",), ("environment", "perturbations", "*", "shape"),
+              ("environment", "perturbations", "*", "radial")]
 
 _EXPONENT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+")
 
