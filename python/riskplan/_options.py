@@ -113,6 +113,10 @@ def fill(target: Any, sections: Union[Mapping[str, Any], Sequence[Any]], *, deri
     for name, value in derived.items():
         if hasattr(value, "validate") and cpp_fields(value):  # an options struct filled in turn
             _KEYS[(what, name)] = None
+        else:  # a value computed from the setting of its name (a list of structs), if one section has it
+            owners = [i for i, sec in enumerate(sections) if name in type(sec).model_fields]
+            if len(owners) == 1 and keys[owners[0]] is not None:
+                _KEYS[(what, name)] = f"{keys[owners[0]]}.{name}"
     for name, value in values.items():
         setattr(target, name, _convert(getattr(target, name), value))
     if validate:

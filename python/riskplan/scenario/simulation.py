@@ -26,8 +26,6 @@ NonNegative = Annotated[Number, Field(ge=0.0)]
 PositiveVec3 = Tuple[Positive, Positive, Positive]
 #: Six values of a 6-DOF diagonal: surge, sway, heave (N s/m, ...), roll, pitch, yaw.
 Six = Tuple[NonNegative, NonNegative, NonNegative, NonNegative, NonNegative, NonNegative]
-Vector6 = Tuple[Number, Number, Number, Number, Number, Number]
-
 _S45 = 0.7071067811865476  # cos 45 deg = sin 45 deg, as the C++ layout computes it
 
 
@@ -83,9 +81,10 @@ class ThrusterConfig(Section):
 
     @model_validator(mode="after")
     def _curve(self) -> "ThrusterConfig":
-        if self.curve_coefficients[0] <= 0.0:
-            raise FieldProblem(("curve_coefficients", 0), self.curve_coefficients[0],
-                               "a number > 0 (the thrust must rise from V = 0)")
+        c = self.curve_coefficients
+        if c[0] < 0.0 or not sum(c) > 0.0:
+            raise FieldProblem(("curve_coefficients",), list(c), "coefficients of a curve rising from F(0) = 0 "
+                                                                 "(first coefficient >= 0) with F(1) = their sum > 0")
         return self
 
 
@@ -180,7 +179,7 @@ class EnvironmentConfig(Section):
     current, navigation and perturbation structs)."""
 
     water_density_kgpm3: Positive = Field(1025.0, description="density of the water (kg/m^3)")
-    gravity_mps2: Positive = Field(9.81, description="gravitational acceleration (m/s^2)")
+    gravity_mps2: NonNegative = Field(9.81, description="gravitational acceleration (m/s^2)")
     current: CurrentConfig = Field(CurrentConfig.model_construct(), description="ocean current")
     navigation: NavigationConfig = Field(NavigationConfig.model_construct(), description="navigation error")
     perturbations: Tuple[PerturbationConfig, ...] = Field(
@@ -213,10 +212,11 @@ class SimulationConfig(Section):
     """How the simulation runs (``riskplan::sim::SimOptions``), the controller, and the Monte Carlo
     defaults of ``riskplan simulate`` (``--runs``, ``--seed``, ``--workers`` override them)."""
 
-    step_s: Positive = Field(0.01, description="fixed physics step (s; 0.01 as the paper's Gazebo)")
+    step_s: Annotated[Number, Field(gt=0.0, le=0.1)] = Field(0.01, description="fixed physics step (s; 0.01 as the "
+                                                                                "paper's Gazebo)")
     warning_distance_m: NonNegative = Field(1.0, description="a near miss is a clearance below this (m)")
     contact_ends_mission: Bool = Field(True, description="a contact with a structure ends the run (outcome collision)")
-    timeout_factor: Positive = Field(2.0, description="a run times out after the trajectory's duration times this "
+    timeout_factor: NonNegative = Field(2.0, description="a run times out after the trajectory's duration times this "
                                                       "plus timeout_margin_s")
     timeout_margin_s: NonNegative = Field(60.0, description="see timeout_factor (s)")
     goal_tolerance_m: Positive = Field(0.5, description="the goal is reached past the trajectory's end time within "
@@ -233,7 +233,8 @@ class SimulationConfig(Section):
                                                            "not depend on it")
 
     @model_validator(mode="after")
-    def _step(self) -> "SimulationConfig":
-        if self.step_s > 1.0:
-            raise FieldProblem(("step_s",), self.step_s, "a step <= 1 s")
+    def _rate(self) -> "SimulationConfig":
+        if self.step_s * self.controller.rate_hz > 1.0 + 1e-9:
+            raise FieldProblem(("controller", "rate_hz"), self.controller.rate_hz,
+                               f"a rate <= 1 / step_s ({1.0 / self.step_s:g} Hz): one control update per step at most")
         return self
