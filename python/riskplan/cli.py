@@ -197,6 +197,8 @@ def _parser() -> argparse.ArgumentParser:
     md.add_argument("--out-dir", required=True, metavar="DIR",
                     help="folder for domain.pddl, problem.pddl, roadmap.json and model.json")
     md.add_argument("--seed", type=_SEED, help="seed of the sonar noise when surveying (not with --map)")
+    md.add_argument("--edge-probabilities", metavar="FILE", help="collision probabilities of the edges observed in "
+                    "the simulation ('riskplan calibrate --out'), used instead of the formula for the edges it has")
     md.add_argument("--json", action="store_true")
 
     rf = command("refine", help="refine candidate plans into trajectories (OMPL + FCL paths, LIPB timing)")
@@ -209,6 +211,40 @@ def _parser() -> argparse.ArgumentParser:
     rf.add_argument("--out-dir", required=True, metavar="DIR",
                     help="folder for trajectories/<id>.json and refine.json (and what the stages run here make)")
     rf.add_argument("--json", action="store_true")
+
+    sm = command("simulate", help="Monte Carlo runs of a trajectory in the scenario's true scene (riskplan::sim)")
+    sm.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML): its scene, vehicle, environment and "
+                    "simulation settings")
+    sm.add_argument("--trajectory", required=True, metavar="FILE",
+                    help="trajectory JSON from 'riskplan refine' (trajectories/<id>.json)")
+    sm.add_argument("--runs", type=_POSITIVE_COUNT, metavar="N", help="runs (default: the scenario's simulation.runs)")
+    sm.add_argument("--workers", type=_COUNT, metavar="K",
+                    help="threads (default: simulation.workers; 0: all cores); the results do not depend on it")
+    sm.add_argument("--seed", type=_SEED, help="experiment seed (default: simulation.seed); run i's random streams "
+                    "come from the seed and i")
+    sm.add_argument("--out", metavar="CSV", help="write one row per run (docs/formats.md, runs CSV)")
+    sm.add_argument("--history-runs", type=_COUNT, nargs="+", metavar="I",
+                    help="keep the state history of these runs (for --history-out and --plot)")
+    sm.add_argument("--history-out", metavar="NPZ", help="write the kept histories (NumPy .npz, docs/formats.md)")
+    sm.add_argument("--plot", metavar="FIG", help="draw the kept runs over the reference (top view) and their "
+                    "clearance over time into FIG (.png, .svg or .pdf; needs matplotlib; default runs 0-4)")
+    sm.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
+
+    cb = command("calibrate", help="fly each roadmap edge in the simulation: predicted vs simulated collision "
+                 "probability")
+    cb.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
+    cb.add_argument("--model-dir", required=True, metavar="DIR", help="folder from 'riskplan model' (its roadmap.json "
+                    "and map)")
+    cb.add_argument("--runs", type=_POSITIVE_COUNT, default=100, metavar="N", help="runs per edge, flown from "
+                    "its first waypoint to its second (default 100)")
+    cb.add_argument("--seed", type=_SEED, help="experiment seed (default: simulation.seed)")
+    cb.add_argument("--workers", type=_COUNT, metavar="K", help="threads (default: simulation.workers; 0: all cores)")
+    cb.add_argument("--confidence", type=_number(0.0, 1.0, lo_open=True, hi_open=True), default=0.95, metavar="C",
+                    help="confidence of the Wilson intervals (default 0.95)")
+    cb.add_argument("--out", metavar="FILE", help="write the observed probabilities (edge_probabilities.json, "
+                    "docs/formats.md), which 'riskplan model --edge-probabilities' reads")
+    cb.add_argument("--plot", metavar="FIG", help="draw the reliability diagram (predicted against observed) into FIG")
+    cb.add_argument("--json", action="store_true", help="print the calibration document")
 
     b = command("bench", help="the benchmark suite (see benchmarks/README.md)")
     b.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
@@ -459,7 +495,8 @@ def _cmd_model(a, usage: Callable[[str], None]) -> int:
 
     if a.seed is not None and a.map is not None:
         usage("argument --seed: only without --map (the seed of a map is in its map.json)")
-    out = model.build_model(a.scenario, a.map, a.out_dir, seed=a.seed, progress=model.stderr_progress)
+    out = model.build_model(a.scenario, a.map, a.out_dir, seed=a.seed, progress=model.stderr_progress,
+                            edge_probabilities=a.edge_probabilities)
     for w in out["warnings"]:
         print(f"riskplan: warning: {w}", file=sys.stderr)
     if a.json:
@@ -502,6 +539,111 @@ def _cmd_refine(a) -> int:
     return EXIT_OK
 
 
+class _RunProgress:
+    """The C++ progress callback (done, total): a line on stderr about once a second once the work
+    has taken a second (short work prints none). Ctrl-C raises KeyboardInterrupt in it, which stops
+    the runs."""
+
+    def __init__(self, what: str):
+        self.what = what
+        self.start = time.monotonic()
+        self.last = self.start
+
+    def __call__(self, done: int, total: int) -> None:
+        now = time.monotonic()
+        if now - self.last >= 1.0 or (done == total and now - self.start >= 1.0):
+            self.last = now
+            _stderr_progress(f"{self.what}: {done}/{total} runs, {now - self.start:.0f} s")
+
+
+def _cmd_simulate(a, usage: Callable[[str], None]) -> int:
+    from riskplan import scenario as _scenario
+    from riskplan import simulate as _simulate
+
+    if a.history_out and not a.history_runs:
+        usage("argument --history-out: give the runs to keep with --history-runs I...")
+    s = _scenario.load(a.scenario)
+    runs = s.simulation.runs if a.runs is None else a.runs
+    keep = list(a.history_runs or [])
+    if a.plot and not keep:
+        keep = list(range(min(5, runs)))
+    for h in keep:
+        if h >= runs:
+            usage(f"argument --history-runs: expected run indices in [0, {runs - 1}], got {h}")
+    r = _simulate.simulate(s, a.trajectory, runs=runs, seed=a.seed, workers=a.workers, history_runs=keep,
+                           progress=_RunProgress(f"simulate {os.path.basename(a.trajectory)}"))
+    for n in r.notes:
+        print(f"riskplan: note: {n}", file=sys.stderr)
+    # Every file is made in memory first, then written atomically: an error or Ctrl-C leaves none half-written.
+    if a.plot:
+        from riskplan.plots import plot_runs
+
+        plot_runs(r, _core.motion.Trajectory.load(a.trajectory), a.plot, scenario=s)
+    if a.history_out:
+        _simulate.write_histories(a.history_out, r)
+    if a.out:
+        _simulate.write_runs_csv(a.out, r)
+    if a.json:
+        d = r.to_dict()
+        d.update(out=a.out, history_out=a.history_out, plot=a.plot)
+        _print_json(d)
+        return EXIT_OK
+    _print_simulation(r)
+    for label, path in (("runs", a.out), ("histories", a.history_out), ("figure", a.plot)):
+        if path:
+            print(f"{label}: {path}")
+    return EXIT_OK
+
+
+def _print_simulation(r) -> None:
+    from riskplan.calibrate import wilson_interval
+
+    print(f"trajectory {r.plan_id} ({r.trajectory}): nominal {r.duration_s:.1f} s, {r.length_m:.1f} m; "
+          f"{r.runs} runs, seed {r.seed}, {r.workers or 'all'} workers, "
+          f"{len(r.fixes)} position fixes (at inspections)")
+    c = r.outcome_counts()
+    k = int(r.collided.sum())
+    lo, hi = wilson_interval(k, r.runs)
+    print(f"outcomes: {c['completed']} completed, {c['timeout']} timeout, {c['collision']} collision, "
+          f"{c['diverged']} diverged; collided {k}/{r.runs} = {k / r.runs:.3g} (95% Wilson [{lo:.3g}, {hi:.3g}])")
+    header = f"{'per run':<22} {'mean':>10} {'std':>10} {'min':>10} {'max':>10}"
+    print(header)
+    print("-" * len(header))
+    for name, st in r.to_dict()["summary"].items():
+        print(f"{name:<22} {_fmt(st['mean']):>10} {_fmt(st['std']):>10} {_fmt(st['min']):>10} {_fmt(st['max']):>10}")
+    contacts = [i for i in r.incidents if i["kind"] == "contact"]
+    near = [i for i in r.incidents if i["kind"] == "near_miss"]
+    line = f"incidents: {len(contacts)} contacts, {len(near)} near misses"
+    if contacts:
+        f = contacts[0]
+        line += f" (first contact: run {f['run']} at t = {f['t_s']:.1f} s with {f['object']})"
+    print(line)
+    print(f"simulated {r.simulated_s:.0f} s in {r.wall_s:.3f} s: real-time factor {r.real_time_factor:.0f}x")
+
+
+def _cmd_calibrate(a) -> int:
+    from riskplan import calibrate as _calibrate
+
+    doc = _calibrate.calibrate(a.scenario, a.model_dir, runs=a.runs, seed=a.seed, workers=a.workers,
+                               confidence=a.confidence, progress=_stderr_progress,
+                               run_progress=_RunProgress("calibrate"),
+                               folder=os.path.dirname(os.path.abspath(a.out)) if a.out else None)
+    if a.plot:
+        from riskplan.plots import plot_reliability
+
+        plot_reliability(doc, a.plot)
+    if a.out:
+        _calibrate.write(a.out, doc)
+    if a.json:
+        _print_json(doc.document())
+        return EXIT_OK
+    _calibrate.print_table(doc)
+    for label, path in (("edge probabilities", a.out), ("figure", a.plot)):
+        if path:
+            print(f"{label}: {path}")
+    return EXIT_OK
+
+
 def _cmd_bench(a) -> int:
     from riskplan import bench
 
@@ -539,7 +681,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     sub = ap.commands[args.command]
     commands = {"solve": _cmd_solve, "ground": _cmd_ground, "bench": _cmd_bench, "refine": _cmd_refine,
                 "sweep": lambda a: _cmd_sweep(a, sub.error), "map": lambda a: _cmd_map(a, sub.error),
-                "model": lambda a: _cmd_model(a, sub.error)}
+                "model": lambda a: _cmd_model(a, sub.error), "simulate": lambda a: _cmd_simulate(a, sub.error),
+                "calibrate": _cmd_calibrate}
     budget = (_core.ppddl.GroundingBudgetExceeded, _core.mdp.SearchBudgetExceeded, _core.mdp.StateLimitExceeded)
     try:
         return commands[args.command](args)

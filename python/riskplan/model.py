@@ -61,6 +61,7 @@ __all__ = [
     "map_bounds",
     "survey_poses",
     "inspection_duration_s",
+    "with_edge_probabilities",
 ]
 
 #: Margin (m) around the scene's objects of the default mapped volume (``map.bounds: null``).
@@ -344,9 +345,45 @@ def model_options(s: "_scenario.Scenario") -> "_core.mapping.ModelOptions":
 MODEL_FILES = {"domain": "domain.pddl", "problem": "problem.pddl", "roadmap": "roadmap.json", "model": "model.json"}
 
 
+def with_edge_probabilities(roadmap: "_core.mapping.Roadmap", path: Union[str, os.PathLike]) -> Tuple["_core.mapping.Roadmap", list]:
+    """The roadmap with the collision probability of each edge that the calibration file ``path``
+    (``riskplan calibrate --out``, docs/formats.md) observed in the simulation in place of the
+    formula's, and the notes that say what was replaced. Edges are matched by the names of their
+    two waypoints (case-insensitively), never by index; an edge the file does not have keeps the
+    formula's probability, and the notes name it.
+
+    Raises ``riskplan._core.mapping.ArtifactError`` naming the file and key of a malformed file."""
+    import json
+
+    from riskplan import calibrate as _calibrate
+
+    p = os.fspath(path)
+    doc = _calibrate.read(p)
+    observed = _calibrate.observed_probabilities(doc)
+    data = json.loads(roadmap.to_json())
+    names = [w["name"] for w in data["waypoints"]]
+    used, kept = set(), []
+    for e in data["edges"]:
+        key = frozenset((names[e["a"]].lower(), names[e["b"]].lower()))
+        if key in observed:
+            e["collision_probability"] = observed[key]
+            used.add(key)
+        else:
+            kept.append(f"{names[e['a']]}-{names[e['b']]}")
+    unused = [f"{e.a}-{e.b}" for e in doc.edges
+              if e.observed is not None and frozenset((e.a.lower(), e.b.lower())) not in used]
+    note = (f"{p}: the collision probabilities of {len(used)} of {len(data['edges'])} edges are the ones observed in "
+            f"the simulation ({doc.runs} runs per edge, sha256 {_artifacts.sha256(p)[:16]}...), not the formula's")
+    if kept:
+        note += f"; the formula's for {', '.join(kept[:8])}{' ...' if len(kept) > 8 else ''} (not in the file)"
+    if unused:
+        note += f"; the file's {', '.join(unused[:8])}{' ...' if len(unused) > 8 else ''} are not edges of this roadmap"
+    return _core.mapping.Roadmap.from_json(json.dumps(data), "roadmap with observed edge probabilities"), [note]
+
+
 def build_model(scenario: ScenarioLike, map: Optional[Union["_core.mapping.OccupancyMap", str, os.PathLike]] = None,
                 out_dir: Union[str, os.PathLike] = ".", *, seed: Optional[int] = None, progress: Progress = None,
-                threads: int = 0) -> dict:
+                threads: int = 0, edge_probabilities: Optional[Union[str, os.PathLike]] = None) -> dict:
     """Roadmap and PPDDL model of a scenario, written to ``out_dir``.
 
     Parameters
@@ -361,6 +398,10 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.mapping.Occup
     out_dir : path
         Created if missing; receives ``domain.pddl``, ``problem.pddl``, ``roadmap.json`` and
         ``model.json`` (docs/formats.md).
+    edge_probabilities : path, optional
+        A calibration file (``riskplan calibrate --out``): the edges' collision probabilities
+        observed in the simulation replace the formula's (:func:`with_edge_probabilities`); the
+        roadmap.json holds the probabilities used, and model.json's ``warnings`` say so.
 
     Returns
     -------
@@ -404,6 +445,9 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.mapping.Occup
     t0 = time.perf_counter()
     roadmap = _core.mapping.build_roadmap(occupancy, mission_spec(s), roadmap_options(s, threads))
     roadmap_s = time.perf_counter() - t0
+    if edge_probabilities is not None:
+        roadmap, calibrated = with_edge_probabilities(roadmap, edge_probabilities)
+        notes = notes + calibrated  # in model.json's warnings (riskplan model prints them)
     _say(progress, f"PPDDL model: {len(roadmap.waypoints)} waypoints, {len(roadmap.edges)} edges")
     t0 = time.perf_counter()
     generated = _core.mapping.generate_model(roadmap, model_options(s))

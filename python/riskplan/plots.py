@@ -1,4 +1,4 @@
-"""Figures of planning results (matplotlib, optional: ``pip install riskplan[plot]``)."""
+"""Figures of planning and simulation results (matplotlib, optional: ``pip install riskplan[plot]``)."""
 
 from __future__ import annotations
 
@@ -67,13 +67,93 @@ def plot_sweep(sweep: Sweep, path: Optional[Union[str, os.PathLike]] = None, tit
     px.set_ylim(0, 1.05)
     fig.suptitle(title or f"{len(ids)} candidate plans over {len(sweep.gammas)} gammas")
     fig.tight_layout()
-    if path is not None:
-        path = os.fspath(path)
-        ext = os.path.splitext(path)[1].lstrip(".").lower()
-        buf = io.BytesIO()
-        fig.savefig(buf, format=ext or None, dpi=120)  # the format from the extension (PNG without one)
-        try:
-            atomic_write_bytes(path, buf.getvalue())
-        except OSError as e:  # name the file the user asked for, not the temporary one
-            raise OSError(e.errno, f"cannot write the figure {path}: {e.strerror or e}") from e
+    _save(fig, path)
+    return fig
+
+
+def _save(fig, path: Optional[Union[str, os.PathLike]]) -> None:
+    """Write ``fig`` to ``path`` (format from the extension, PNG without one) atomically."""
+    if path is None:
+        return
+    path = os.fspath(path)
+    ext = os.path.splitext(path)[1].lstrip(".").lower()
+    buf = io.BytesIO()
+    fig.savefig(buf, format=ext or None, dpi=120)
+    try:
+        atomic_write_bytes(path, buf.getvalue())
+    except OSError as e:  # name the file the user asked for, not the temporary one
+        raise OSError(e.errno, f"cannot write the figure {path}: {e.strerror or e}") from e
+
+
+def plot_runs(sim, trajectory, path: Optional[Union[str, os.PathLike]] = None, scenario=None, title: Optional[str] = None):
+    """Simulated runs of one trajectory (``riskplan.simulate.Simulation`` with histories): the
+    kept runs' true paths over the reference in a top view, with the scene's objects as their
+    bounding circles when ``scenario`` is given (left), and each run's clearance over time with
+    the warning distance (right). Returns the Figure; with ``path`` it is written there
+    atomically."""
+    plt = _pyplot()
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [1, 1]})
+    ref = trajectory.position
+    ax.plot(ref[:, 0], ref[:, 1], "k--", lw=1.2, label=f"reference {trajectory.plan_id}", zorder=3)
+    if scenario is not None:
+        from riskplan.scenario import object_bounding_circles
+
+        for name, (cx, cy, r) in object_bounding_circles(scenario).items():
+            ax.add_patch(plt.Circle((cx, cy), r, color="0.75", alpha=0.5, zorder=1))
+            ax.annotate(name, (cx, cy), fontsize=6, ha="center", color="0.3")
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for j, (run, h) in enumerate(sorted(sim.histories.items())):
+        c = colors[j % len(colors)]
+        pos = h.position_m
+        ax.plot(pos[:, 0], pos[:, 1], "-", lw=0.9, color=c, label=f"run {run}: {sim.outcome[run]}", zorder=2)
+        bx.plot(h.t_s, h.clearance_m, "-", lw=0.9, color=c, label=f"run {run}")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x east (m)")
+    ax.set_ylabel("y north (m)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="best")
+    warning = getattr(sim, "warning_distance_m", None)
+    if warning:
+        bx.axhline(warning, color="tab:orange", lw=0.8, ls=":", label=f"warning {warning:g} m")
+    bx.axhline(0.0, color="tab:red", lw=0.8)
+    bx.set_xlabel("time (s)")
+    bx.set_ylabel("clearance of the hull (m)")
+    bx.set_ylim(bottom=min(0.0, bx.get_ylim()[0]))
+    bx.grid(alpha=0.3)
+    bx.legend(fontsize=7, loc="best")
+    k = int(sim.collided.sum())
+    fig.suptitle(title or f"{sim.plan_id}: {len(sim.histories)} of {sim.runs} runs (seed {sim.seed}); "
+                          f"{k} collided")
+    fig.tight_layout()
+    _save(fig, path)
+    return fig
+
+
+def plot_reliability(doc, path: Optional[Union[str, os.PathLike]] = None, title: Optional[str] = None):
+    """The reliability diagram of a calibration (``riskplan.calibrate.CalibrationFile``): each
+    edge's predicted collision probability against the simulated frequency with its Wilson
+    interval; points on the diagonal are calibrated, above it the model underestimates the risk.
+    Returns the Figure; with ``path`` it is written there atomically."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 5.5))
+    flown = [e for e in doc.edges if e.observed is not None]
+    xs = [e.predicted for e in flown]
+    ys = [e.observed for e in flown]
+    lo = [e.observed - e.interval[0] for e in flown]
+    hi = [e.interval[1] - e.observed for e in flown]
+    cols = ["tab:blue" if e.within else "tab:red" for e in flown]
+    ax.errorbar(xs, ys, yerr=[lo, hi], fmt="none", ecolor="0.6", lw=0.8, zorder=1)
+    ax.scatter(xs, ys, c=cols, s=18, zorder=2)
+    top = max([0.05] + xs + [e.interval[1] for e in flown])
+    ax.plot([0, top], [0, top], "k--", lw=0.8)
+    ax.set_xlim(-0.02 * top, 1.05 * top)
+    ax.set_ylim(-0.02 * top, 1.05 * top)
+    ax.set_xlabel("predicted collision probability (roadmap)")
+    ax.set_ylabel(f"simulated frequency ({doc.runs} runs; {doc.confidence:.0%} Wilson interval)")
+    ax.grid(alpha=0.3)
+    sm = doc.summary
+    ax.set_title(title or f"{doc.scenario}: {sm.within} of {sm.flown} edges within the interval (red: outside)",
+                 fontsize=9)
+    fig.tight_layout()
+    _save(fig, path)
     return fig

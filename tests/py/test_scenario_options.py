@@ -8,7 +8,9 @@ import textwrap
 
 import pytest
 
-from riskplan import _core, model, refine
+import numpy as np
+
+from riskplan import _core, model, refine, simulate
 from riskplan import scenario as S
 from riskplan._options import OptionsError, cpp_fields, fill
 from riskplan.scenario import reference
@@ -44,7 +46,14 @@ def _builders(s):
     return {"SonarModel": model.sonar_model(s), "SensorModel": model.sensor_model(s),
             "RoadmapOptions": model.roadmap_options(s), "ModelOptions": model.model_options(s),
             "RefineOptions": refine.refine_options(s), "TimingOptions": refine.refine_options(s).timing,
-            "HelixSpec": refine._helix_spec(helix)}
+            "HelixSpec": refine._helix_spec(helix), **_sim_builders(s)}
+
+
+def _sim_builders(s):
+    c = simulate.sim_config(s)
+    return {"VehicleParams": c.vehicle, "ThrusterParams": c.vehicle.thrusters, "Thruster": c.vehicle.thrusters.layout[0],
+            "EnvironmentParams": c.environment, "CurrentParams": c.current, "NavigationParams": c.navigation,
+            "ControllerParams": c.controller, "SimOptions": c.options}
 
 
 def _sources(s):
@@ -52,14 +61,23 @@ def _sources(s):
     helix = next(t.pattern for t in s.mission.targets if t.pattern.kind == "helix")
     return {"SonarModel": [s.sonar], "SensorModel": [s.map], "RoadmapOptions": [s.roadmap, s.map, s.vehicle],
             "ModelOptions": [s.model], "RefineOptions": [s.motion, s.roadmap],
-            "TimingOptions": [s.vehicle, s.roadmap, s.motion], "HelixSpec": [helix]}
+            "TimingOptions": [s.vehicle, s.roadmap, s.motion], "HelixSpec": [helix],
+            "VehicleParams": [s.vehicle], "ThrusterParams": [s.vehicle.thrusters], "Thruster": [s.vehicle.thrusters.layout[0]],
+            "EnvironmentParams": [s.environment], "CurrentParams": [s.environment.current],
+            "NavigationParams": [s.environment.navigation], "ControllerParams": [s.simulation.controller],
+            "SimOptions": [s.simulation]}
 
 
 def _plain(v):
     if hasattr(type(v), "__members__"):
         return v.name
+    if isinstance(v, np.ndarray):
+        return tuple(v.reshape(-1).tolist())
     if isinstance(v, (list, tuple)):
-        return tuple(v)
+        return tuple(_plain(x) for x in v)
+    if hasattr(v, "validate") or hasattr(type(v), "model_fields"):  # a struct or a section: its fields
+        names = list(type(v).model_fields) if hasattr(type(v), "model_fields") else cpp_fields(v)
+        return tuple((n, _plain(getattr(v, n))) for n in names)
     return v
 
 
@@ -69,7 +87,7 @@ def test_every_cpp_field_is_a_setting_derived_or_left_to_the_library(mini):
     named = {"RoadmapOptions": set(model.ROADMAP_LIBRARY) | {"threads"},
              "ModelOptions": set(model.MODEL_LIBRARY) | {"domain_name", "problem_name"},
              "RefineOptions": set(refine.REFINE_LIBRARY) | {"unknown_space", "timing"},
-             "TimingOptions": set(refine.TIMING_LIBRARY)}
+             "TimingOptions": set(refine.TIMING_LIBRARY), "VehicleParams": {"thrusters"}, "ThrusterParams": {"layout"}}
     built, sources = _builders(mini), _sources(mini)
     for what, obj in built.items():
         for name in cpp_fields(obj):
@@ -103,7 +121,11 @@ def test_defaults_are_the_cpp_defaults():
                _core.mapping.ModelOptions: [S.ModelConfig],
                _core.motion.RefineOptions: [S.MotionConfig, S.RoadmapConfig],
                _core.motion.TimingOptions: [S.VehicleConfig, S.RoadmapConfig, S.MotionConfig],
-               _core.motion.HelixSpec: [S.HelixPattern]}
+               _core.motion.HelixSpec: [S.HelixPattern],
+               _core.sim.VehicleParams: [S.VehicleConfig], _core.sim.ThrusterParams: [S.ThrusterConfig],
+               _core.sim.EnvironmentParams: [S.EnvironmentConfig], _core.sim.CurrentParams: [S.CurrentConfig],
+               _core.sim.NavigationParams: [S.NavigationConfig], _core.sim.Perturbation: [S.PerturbationConfig],
+               _core.sim.ControllerParams: [S.ControllerConfig], _core.sim.SimOptions: [S.SimulationConfig]}
     compared = 0
     for cls, models in classes.items():
         obj, what = cls(), cls.__name__
@@ -113,7 +135,13 @@ def test_defaults_are_the_cpp_defaults():
                 if f is not None and not f.is_required():
                     assert _plain(getattr(obj, name)) == _plain(f.default), f"{m.__name__}.{name} vs {what}.{name}"
                     compared += 1
-    assert compared >= 45
+    assert compared >= 100
+    # The thruster layout: the C++ default (the BlueROV2 Heavy's) entry by entry.
+    layout = _core.sim.ThrusterParams().layout
+    assert len(layout) == len(S.ThrusterConfig().layout) == 8
+    for cpp, py in zip(layout, S.ThrusterConfig().layout):
+        assert np.allclose(cpp.position_m, py.position_m, rtol=0, atol=1e-15), (cpp.position_m, py.position_m)
+        assert np.allclose(cpp.direction, py.direction, rtol=0, atol=1e-15), (cpp.direction, py.direction)
 
 
 def _bounded_fields():
@@ -124,6 +152,9 @@ def _bounded_fields():
     sections = {"sonar": "SonarConfig", "map": "MapConfig", "roadmap": "RoadmapConfig", "model": "ModelConfig",
                 "vehicle": "VehicleConfig", "motion": "MotionConfig"}
     out = []
+    sections.update({"vehicle.thrusters": "ThrusterConfig", "environment": "EnvironmentConfig",
+                     "environment.current": "CurrentConfig", "environment.navigation": "NavigationConfig",
+                     "simulation": "SimulationConfig", "simulation.controller": "ControllerConfig"})
     for sec, d in [*sections.items(), ("mission.targets.1.pattern", "HelixPattern")]:
         for name, prop in defs[d]["properties"].items():
             prop = reference.resolve(prop)
