@@ -73,7 +73,7 @@ class EdgeCalibration(Section):
     edge: Count
     a: Name
     b: Name
-    action: Text
+    action: Optional[Text]
     length_m: NonNegative
     min_clearance_m: NonNegative
     predicted: Probability
@@ -200,9 +200,11 @@ def calibrate(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: PathLi
     entries: List[dict] = []
     simulated = wall = 0.0
     edges = roadmap.edges
+    last = -1.0
     for idx, e in enumerate(edges):
-        name = moves.get((e.a, e.b), f"move-{wps[e.a].name}-{wps[e.b].name}")
-        if progress is not None:
+        name = moves.get((e.a, e.b))  # None for a roadmap saved without its model's action table
+        if progress is not None and (last < 0 or time.perf_counter() - last >= 1.0):  # about once a second
+            last = time.perf_counter()
             progress(f"calibrate: edge {idx + 1}/{len(edges)} {wps[e.a].name} -> {wps[e.b].name} ({e.length_m:.1f} m), "
                      f"{runs} runs")
         entry = {"edge": idx, "a": wps[e.a].name, "b": wps[e.b].name, "action": name, "length_m": e.length_m,
@@ -210,16 +212,13 @@ def calibrate(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: PathLi
                  "nav_probability": max(0.0, e.nav_probability), "map_probability": max(0.0, e.map_probability),
                  "runs": 0, "collisions": 0, "observed": None, "interval": None, "within": None,
                  "sim_min_clearance_m": None, "mean_exec_time_s": None, "reason": None}
-        spec = _core.motion.ActionSpec.move(name, tuple(wps[e.a].position), tuple(wps[e.b].position))
+        spec = _core.motion.ActionSpec.move(name or f"edge{idx}", tuple(wps[e.a].position), tuple(wps[e.b].position))
         refined = refiner.refine_plan(f"edge{idx}", [spec])
         if not refined.ok:
             entry["reason"] = f"not refined: {refined.reason}"
             entries.append(entry)
             continue
-        opts = _core.sim.MonteCarloOptions()
-        if run_progress is not None:
-            opts.progress = run_progress
-        mc = sim.monte_carlo(refined.trajectory, runs, edge_seed(seed, idx), workers, opts)
+        mc = sim.monte_carlo(refined.trajectory, runs, edge_seed(seed, idx), workers, progress=run_progress)
         simulated += float(mc.simulated_s)
         wall += float(mc.wall_s)
         k = int(np.count_nonzero(np.asarray(mc.collided)))

@@ -180,8 +180,8 @@ RUN_COLUMNS = ("run", "seed", "outcome", "collided") + RUN_ARRAYS + ("min_cleara
 
 @dataclass
 class Simulation:
-    """Monte Carlo runs of one trajectory: per-run NumPy arrays (index = run index), the
-    incidents, and the totals. ``histories`` maps a run index to its ``riskplan._core.sim.History``
+    """Monte Carlo runs of one trajectory: per-run NumPy arrays (index = run index; ``collided``:
+    at least one contact), the incidents, and the totals. ``histories`` maps a run index to its ``riskplan._core.sim.History``
     for the runs asked for."""
 
     scenario: str
@@ -278,17 +278,9 @@ def _summary(r: Simulation) -> dict:
     return {k: _stats(v) for k, v in r.arrays.items()}
 
 
-def _incident(i, run: Optional[int] = None) -> dict:
-    kind = getattr(i.kind, "name", str(i.kind))
-    return {"run": int(i.run if run is None else run), "kind": _snake(kind), "t_s": float(i.t_s),
-            "position_m": [float(v) for v in i.position], "object": i.object, "distance_m": float(i.distance_m)}
-
-
-def _snake(name: str) -> str:
-    out = ""
-    for c in name:
-        out += ("_" + c.lower()) if c.isupper() and out else c.lower()
-    return out
+def _incident(i) -> dict:
+    return {"run": int(i.run), "kind": i.kind, "t_s": float(i.t_s), "duration_s": float(i.duration_s),
+            "position_m": [float(v) for v in i.position_m], "object": i.object, "distance_m": float(i.distance_m)}
 
 
 def simulate(scenario: Union[PathLike, "_scenario.Scenario"], trajectory: PathLike, *, runs: Optional[int] = None,
@@ -328,28 +320,22 @@ def simulate(scenario: Union[PathLike, "_scenario.Scenario"], trajectory: PathLi
     if bad:
         raise ValueError(f"history run {bad[0]} is not a run index in [0, {runs})")
     sim = simulator(s, scene)
-    opts = _core.sim.MonteCarloOptions()
-    opts.history_runs = sorted({int(h) for h in history_runs})
-    opts.fix_actions = fixes
-    if progress is not None:
-        opts.progress = progress
-    mc = sim.monte_carlo(traj, runs, seed, workers, opts)
+    mc = sim.monte_carlo(traj, runs, seed, workers, fix_actions=fixes, history_runs=sorted({int(h) for h in history_runs}),
+                         progress=progress)
     return _result(s, path, traj, mc, runs, seed, workers, fixes, tm)
 
 
 def _result(s, path, traj, mc, runs, seed, workers, fixes, tm) -> Simulation:
-    outcome = np.array([_snake(getattr(o, "name", str(o))) for o in mc.outcome], dtype=object) \
-        if not isinstance(mc.outcome, np.ndarray) or mc.outcome.dtype.kind not in "USO" else np.asarray(mc.outcome, dtype=object)
-    arrays = {k: np.asarray(getattr(mc, k)) for k in RUN_ARRAYS}
-    histories = dict(getattr(mc, "histories", {}) or {})
     notes = [tm.note] if tm.note else []
     return Simulation(
         scenario=s.name, trajectory=path, plan_id=traj.plan_id, duration_s=float(traj.duration_s),
-        length_m=float(traj.length_m), runs=runs, seed=seed, workers=workers, fixes=list(fixes), outcome=outcome,
-        collided=np.asarray(mc.collided, dtype=bool), arrays=arrays,
-        min_clearance_object=[str(o) for o in mc.min_clearance_object],
+        length_m=float(traj.length_m), runs=runs, seed=seed, workers=workers, fixes=list(fixes),
+        outcome=np.asarray(mc.outcome).astype(str), collided=np.asarray(mc.collided, dtype=bool),
+        arrays={k: np.asarray(getattr(mc, k)) for k in RUN_ARRAYS},
+        min_clearance_object=[r.min_clearance_object for r in mc.runs],
         incidents=[_incident(i) for i in mc.incidents], simulated_s=float(mc.simulated_s), wall_s=float(mc.wall_s),
-        real_time_factor=float(mc.real_time_factor), histories=histories, notes=notes)
+        real_time_factor=float(mc.real_time_factor), histories={int(h.run): h for h in mc.histories}, notes=notes,
+        warning_distance_m=s.simulation.warning_distance_m)
 
 
 # --- the runs CSV ---------------------------------------------------------------------------------

@@ -180,13 +180,14 @@ def test_simulate_json_contract(case, sim_json):
     assert sum(d["outcomes"].values()) == n and set(d["outcomes"]) == set(simulate.OUTCOMES)
     assert d["collided"] == [o == "collision" for o in d["outcome"]]
     # A 20 m straight line, 3 m from the axis of a tank of radius 1 perturbed by at most 0.5 m,
-    # flown at the scenario's speeds: completed in about its nominal time, never closer than
-    # 3 - 1 - 0.5 - half the hull's diagonal.
+    # flown at the scenario's speeds: completed in about its nominal time, the hull (at most half
+    # its diagonal from its centre, at least half its width) between 3 - 1 - 0.5 - that and
+    # 3 - 1 + 0.5 from the tank, give or take 0.3 m of tracking and navigation error.
     nominal = case["traj"].duration_s
     assert d["outcomes"]["completed"] == n
     assert all(nominal <= t <= nominal + 30.0 for t in d["exec_time"]), (nominal, d["exec_time"])
-    half_diag = 0.5 * float(np.hypot(0.457, 0.575))
-    assert all(3.0 - 1.5 - half_diag - 0.3 <= c <= 3.0 - 1.0 for c in d["min_clearance"]), d["min_clearance"]
+    half_diag, half_width = 0.5 * float(np.hypot(0.457, 0.575)), 0.575 / 2
+    assert all(1.5 - half_diag - 0.3 <= c <= 2.5 - half_width + 0.3 for c in d["min_clearance"]), d["min_clearance"]
     assert all(19.0 <= x <= 22.0 for x in d["distance_m"]), d["distance_m"]
     assert all(e > 30.0 * nominal for e in d["energy_j"])  # at least the 30 W hotel load
 
