@@ -8,7 +8,7 @@
 #      and drawing them (sweep.png),
 #   4. refine exactly those candidates into trajectories (OMPL + FCL paths on the octree, helical
 #      inspections, LIPB timing), printing the refined plans (refine/refine.json, refine/trajectories/),
-#   5. fly each trajectory $RISKPLAN_SIM_RUNS times (default 100, seed 1) in the true scene with the
+#   5. fly each trajectory $RISKPLAN_SIM_RUNS times (default 20, seed 1) in the true scene with the
 #      simulator, printing its outcomes, clearances and times (sim/<id>.csv).
 # Artifacts go to out/tank_field/ (or $RISKPLAN_OUT); extra arguments go to the sweep.
 set -euo pipefail
@@ -26,7 +26,7 @@ echo "== 3. gamma sweep: candidate plans ($OUT/candidates.json, $OUT/sweep.png) 
   --samples 100 --gamma-range 0.4 1 --seed 1 --out "$OUT/candidates.json" --plot "$OUT/sweep.png" "$@"
 echo "== 4. refinement of those candidates: each one's trajectory ($OUT/refine/) =="
 .venv/bin/riskplan refine "$SCENARIO" --candidates "$OUT/candidates.json" --out-dir "$OUT/refine"
-SIM_RUNS=${RISKPLAN_SIM_RUNS:-100}
+SIM_RUNS=${RISKPLAN_SIM_RUNS:-20}
 echo "== 5. simulation: each trajectory flown $SIM_RUNS times in the true scene ($OUT/sim/) =="
 mkdir -p "$OUT/sim"
 for t in "$OUT"/refine/trajectories/*.json; do

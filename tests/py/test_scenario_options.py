@@ -75,9 +75,10 @@ def _plain(v):
         return tuple(v.reshape(-1).tolist())
     if isinstance(v, (list, tuple)):
         return tuple(_plain(x) for x in v)
-    if hasattr(v, "validate") or hasattr(type(v), "model_fields"):  # a struct or a section: its fields
-        names = list(type(v).model_fields) if hasattr(type(v), "model_fields") else cpp_fields(v)
-        return tuple((n, _plain(getattr(v, n))) for n in names)
+    if hasattr(type(v), "model_fields"):  # a section: its keys
+        return tuple((n, _plain(getattr(v, n))) for n in type(v).model_fields)
+    if not isinstance(v, (str, int, float)) and v is not None and cpp_fields(v):  # a C++ struct: its fields
+        return tuple((n, _plain(getattr(v, n))) for n in cpp_fields(v))
     return v
 
 

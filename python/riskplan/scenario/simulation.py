@@ -75,7 +75,7 @@ class ThrusterConfig(Section):
         description="thrust F(V) = sum_k c_k V^(2k+1) (N) of the command V in [-1, 1]: coefficients of V^1, V^3, "
                     "V^5, ... (default: the T200 fit, 30.4 N at V = 1)")
     time_constant_s: Positive = Field(0.05, description="first-order lag of each thruster's thrust (s)")
-    power_coefficient: NonNegative = Field(0.9, description="k of the electrical power k |F|^1.5 per thruster "
+    power_coefficient: NonNegative = Field(0.93, description="k of the electrical power k |F|^1.5 per thruster "
                                                             "(W per N^1.5)")
     hotel_power_w: NonNegative = Field(30.0, description="electronics, sensors and lights, always on (W)")
 
