@@ -551,7 +551,7 @@ class _RunProgress:
 
     def __call__(self, done: int, total: int) -> None:
         now = time.monotonic()
-        if now - self.last >= 1.0 or (done == total and now - self.start >= 1.0):
+        if now - self.last >= 1.0:
             self.last = now
             _stderr_progress(f"{self.what}: {done}/{total} runs, {now - self.start:.0f} s")
 
