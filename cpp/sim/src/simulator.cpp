@@ -161,14 +161,15 @@ double Simulator::Impl::part_distance(const StaticPart& p, const Eigen::Vector3d
   fcl::Transform3d tf = fcl::Transform3d::Identity();
   tf.linear() = p.rotation;
   tf.translation() = p.translation + offset;
+  // Unsigned distance (GJK only): FCL 0.7's signed distance runs libccd's EPA on penetrating pairs,
+  // which aborts on an assertion for some box-cylinder contacts (fcl issues #322, #578). A pair in
+  // contact reports -1 here (as meshes always do): it counts as touching, distance 0.
   fcl::DistanceRequestd request;
-  request.enable_signed_distance = true;
+  request.enable_signed_distance = false;
   request.gjk_solver_type = fcl::GST_LIBCCD;
   fcl::DistanceResultd result;
   const double d = fcl::distance(hull_geometry.get(), hull, p.geometry.get(), tf, request, result);
-  // Meshes report intersection as -1 rather than a depth: count it as touching.
-  if (d < 0 && dynamic_cast<const fcl::BVHModel<fcl::OBBRSSd>*>(p.geometry.get())) return 0.0;
-  return d;
+  return d < 0 ? 0.0 : d;
 }
 
 double Simulator::Impl::seafloor_distance(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation) const {
