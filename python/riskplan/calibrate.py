@@ -5,7 +5,9 @@ one-move plan from the edge's first waypoint ``a`` to its second ``b``, the dire
 computes its probability in, refined by the same refiner as the plans, so at its planned speed)
 with the scenario's navigation error, current and perturbations. Per edge the roadmap's predicted
 collision probability (``roadmap.json``'s ``collision_probability``) stands beside the simulated
-frequency (runs that touched a structure) and its Wilson score interval.
+frequency (runs that touched a structure) and its Wilson score interval. Each edge starts from rest
+with a fresh navigation error, as after a position fix: the error a mission accumulates before it
+reaches the edge is not included.
 
 ``--out`` writes the observed frequencies as an ``edge_probabilities.json`` artifact (docs/formats.md)
 that ``riskplan model --edge-probabilities FILE`` uses instead of the formula. Edges are matched by

@@ -149,12 +149,18 @@ def test_sim_config_fills_every_field_from_the_scenario(case):
     assert tuple(c.current.mean_mps) == (0.02, 0.0, 0.0) and c.current.sigma_mps == 0.01
     assert c.options.step_s == 0.01 and c.vehicle.mass_kg == 13.5
     assert len(c.vehicle.thrusters.layout) == 8
-    # A value only C++ rejects names the scenario's key (here the layout's rank).
+    # A value only C++ rejects names the scenario's key (here the layout's rank); the control rate
+    # against the step is checked in the scenario, as SimConfig.validate() checks it.
     d = s.to_dict()
     d["vehicle"] = {"thrusters": {"layout": [{"position_m": [0.0, 0.0, 0.0], "direction": [1.0, 0.0, 0.0]}] * 6}}
     with pytest.raises(ValueError) as ei:
         simulate.simulator(scenario.from_dict(d))
-    assert "Params." not in str(ei.value) or "vehicle.thrusters" in str(ei.value), str(ei.value)
+    msg = str(ei.value)
+    assert msg.startswith("vehicle.thrusters.layout: ") and "rank < 6" in msg and "Params" not in msg, msg
+    d["vehicle"] = {}
+    d["simulation"] = {"controller": {"rate_hz": 200.0}}
+    with pytest.raises(scenario.ScenarioError, match=r"simulation\.controller\.rate_hz: expected a rate <= 1 / step_s"):
+        scenario.from_dict(d)
 
 
 # --- riskplan simulate ---------------------------------------------------------------------------
