@@ -24,8 +24,24 @@ struct Dispatcher : btCollisionDispatcher {
   using btCollisionDispatcher::btCollisionDispatcher;
   bool far = false;
   static void near_callback(btBroadphasePair& pair, btCollisionDispatcher& d, const btDispatcherInfo& info) {
-    if (!static_cast<Dispatcher&>(d).far) btCollisionDispatcher::defaultNearCallback(pair, d, info);
+    if (!static_cast<Dispatcher&>(d).far) return btCollisionDispatcher::defaultNearCallback(pair, d, info);
+    // Far: no narrow phase, and no stale contact points from an earlier touch left for the solver.
+    if (pair.m_algorithm) {
+      btManifoldArray manifolds;
+      pair.m_algorithm->getAllContactManifolds(manifolds);
+      for (int i = 0; i < manifolds.size(); ++i) manifolds[i]->clearManifold();
+    }
   }
+};
+
+/// Bullet's world without the two predictions this vehicle does not use: continuous collision
+/// detection (the hull moves about a centimetre per step against structures tens of centimetres
+/// thick; Simulator::run's monitor bounds the motion) and velocity damping (zero: the
+/// hydrodynamics damp). Each prediction integrates the body's transform once more per step.
+struct World : btDiscreteDynamicsWorld {
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+  void predictUnconstraintMotion(btScalar) override {}
+  void createPredictiveContacts(btScalar) override { releasePredictiveContacts(); }
 };
 
 }  // namespace
@@ -36,7 +52,7 @@ struct VehicleSim::Impl {
   Dispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
+  World world{&dispatcher, &broadphase, &solver, &collision_config};
   std::unique_ptr<btCompoundShape> structures;  // this run's placement of the shared primitive shapes
   std::vector<std::unique_ptr<btRigidBody>> statics;
   std::unique_ptr<btRigidBody> body;
@@ -47,6 +63,7 @@ struct VehicleSim::Impl {
   Eigen::VectorXd demand, thrust;
   Vector6d extra = Vector6d::Zero();
   bool use_thrusters = true;
+  double thrust_power = 0.0;  // W, at the thrusts of the last step
 
   Impl(const Simulator::Impl& s, const std::vector<ObjectOffset>& offsets);
   ~Impl() {
@@ -65,6 +82,7 @@ VehicleSim::Impl::Impl(const Simulator::Impl& s, const std::vector<ObjectOffset>
       thrust(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(s.thrusters.size()))) {
   dispatcher.setNearCallback(&Dispatcher::near_callback);
   world.setGravity(btVector3(0, 0, 0));
+  world.getDispatchInfo().m_useContinuous = false;
   world.setForceUpdateAllAabbs(false);
   world.setInternalTickCallback(&Impl::pre_tick, this, true);
   std::vector<Eigen::Vector3d> offset(s.object_names.size(), Eigen::Vector3d::Zero());
@@ -115,8 +133,13 @@ void VehicleSim::Impl::apply_forces() {
   Vector6d tau = extra;
   if (use_thrusters) {
     const double fmax = sim.thrusters.max_thrust_n();
-    for (Eigen::Index j = 0; j < thrust.size(); ++j)
+    double p = 0.0;
+    for (Eigen::Index j = 0; j < thrust.size(); ++j) {
       thrust[j] += (std::clamp(demand[j], -fmax, fmax) - thrust[j]) * thrust_alpha;
+      const double a = std::abs(thrust[j]);
+      p += a * std::sqrt(a);
+    }
+    thrust_power = sim.config.vehicle.thrusters.power_coefficient * p;  // ThrusterModel::power_w, fused
     tau.noalias() += sim.thrusters.matrix() * thrust;
   }
   tau -= (v.linear_damping + v.quadratic_damping.cwiseProduct(nu.cwiseAbs())).cwiseProduct(nu);
@@ -152,6 +175,7 @@ void VehicleSim::reset(const Eigen::Vector3d& position_m, const Eigen::Quaternio
   s.body->clearForces();
   s.thrust.setZero();
   s.demand.setZero();
+  s.thrust_power = 0.0;
   s.steps = 0;
 }
 
@@ -172,6 +196,7 @@ void VehicleSim::step_wrench(const Vector6d& wrench) {
   Impl& s = *impl_;
   s.extra = wrench;
   s.use_thrusters = false;
+  s.thrust_power = 0.0;
   s.world.stepSimulation(s.dt, 1, s.dt);
   ++s.steps;
 }
@@ -192,9 +217,7 @@ Vector6d VehicleSim::body_velocity() const {
   return nu;
 }
 const Eigen::VectorXd& VehicleSim::thrust_n() const { return impl_->thrust; }
-double VehicleSim::power_w() const {
-  return impl_->sim.thrusters.power_w(impl_->thrust) + impl_->sim.config.vehicle.thrusters.hotel_power_w;
-}
+double VehicleSim::power_w() const { return impl_->thrust_power + impl_->sim.config.vehicle.thrusters.hotel_power_w; }
 int VehicleSim::contact_points() const {
   int n = 0;
   for (int i = 0; i < impl_->dispatcher.getNumManifolds(); ++i) n += impl_->dispatcher.getManifoldByIndexInternal(i)->getNumContacts();
