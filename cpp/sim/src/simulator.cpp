@@ -16,6 +16,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
 #include "controller.hpp"
@@ -161,15 +162,27 @@ double Simulator::Impl::part_distance(const StaticPart& p, const Eigen::Vector3d
   fcl::Transform3d tf = fcl::Transform3d::Identity();
   tf.linear() = p.rotation;
   tf.translation() = p.translation + offset;
-  // Unsigned distance (GJK only): FCL 0.7's signed distance runs libccd's EPA on penetrating pairs,
-  // which aborts on an assertion for some box-cylinder contacts (fcl issues #322, #578). A pair in
-  // contact reports -1 here (as meshes always do): it counts as touching, distance 0.
+  // Unsigned distance (libccd's GJK): FCL 0.7's signed distance runs libccd's EPA on penetrating
+  // pairs, which aborts on an assertion for some box-cylinder contacts (fcl issues #322, #578). A
+  // pair in contact reports -1 here; its depth comes from FCL's own GJK/EPA contact instead (meshes,
+  // and a contact whose depth FCL cannot give, count as touching: 0).
   fcl::DistanceRequestd request;
   request.enable_signed_distance = false;
   request.gjk_solver_type = fcl::GST_LIBCCD;
   fcl::DistanceResultd result;
   const double d = fcl::distance(hull_geometry.get(), hull, p.geometry.get(), tf, request, result);
-  return d < 0 ? 0.0 : d;
+  if (d >= 0 || dynamic_cast<const fcl::BVHModel<fcl::OBBRSSd>*>(p.geometry.get())) return std::max(d, 0.0);
+  fcl::CollisionRequestd contact(1, true);
+  contact.gjk_solver_type = fcl::GST_INDEP;
+  fcl::CollisionResultd found;
+  double depth = 0.0;
+  try {
+    fcl::collide(hull_geometry.get(), hull, p.geometry.get(), tf, contact, found);
+    for (std::size_t i = 0; i < found.numContacts(); ++i) depth = std::max(depth, found.getContact(i).penetration_depth);
+  } catch (const std::exception&) {  // FCL's "failed at this configuration": no depth
+    depth = 0.0;
+  }
+  return std::isfinite(depth) ? -depth : 0.0;
 }
 
 double Simulator::Impl::seafloor_distance(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation) const {
