@@ -54,7 +54,8 @@ def wilson_interval(k: int, n: int, confidence: float = 0.95) -> Tuple[float, fl
     z2n = z * z / n
     centre = (p + z2n / 2.0) / (1.0 + z2n)
     half = z * math.sqrt(p * (1.0 - p) / n + z2n / (4.0 * n)) / (1.0 + z2n)
-    return max(0.0, centre - half), min(1.0, centre + half)
+    # The bounds are exactly 0 and 1 at k = 0 and k = n (the formula leaves rounding there).
+    return 0.0 if k == 0 else max(0.0, centre - half), 1.0 if k == n else min(1.0, centre + half)
 
 
 def edge_seed(seed: int, edge: int) -> int:

@@ -182,7 +182,7 @@ double Simulator::Impl::part_distance(const StaticPart& p, const Eigen::Vector3d
   } catch (const std::exception&) {  // FCL's "failed at this configuration": no depth
     depth = 0.0;
   }
-  return std::isfinite(depth) ? -depth : 0.0;
+  return std::isfinite(depth) && depth > 0 ? -depth : 0.0;
 }
 
 double Simulator::Impl::seafloor_distance(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation) const {
