@@ -224,7 +224,7 @@ def report(out):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--quick", action="store_true", help="2 rounds of 2 runs per trajectory (default 5 rounds of 8 runs)")
+    ap.add_argument("--quick", action="store_true", help="2 rounds of 2 runs per trajectory (default 5 rounds of 4 runs)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--refine-dir", help="a folder riskplan refine wrote (default: run the pipeline into a temporary one)")
     ap.add_argument("--rounds", type=int, help="interleaved rounds")
@@ -233,7 +233,7 @@ def main(argv=None):
     ap.add_argument("--no-pybullet", action="store_true", help="skip the pybullet baseline")
     a = ap.parse_args(argv)
     rounds = a.rounds or (2 if a.quick else 5)
-    runs = a.runs or (2 if a.quick else 8)
+    runs = a.runs or (2 if a.quick else 4)
     if rounds < 1 or runs < 2:
         ap.error("--rounds must be >= 1 and --runs >= 2 (two threads need two runs)")
     with_pybullet = not a.no_pybullet
