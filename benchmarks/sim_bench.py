@@ -34,7 +34,11 @@ import sys
 import tempfile
 import time
 
-import numpy as np
+# NumPy's BLAS threads would spin beside the simulator's workers on a 2-core machine; nothing
+# here needs them. Set before NumPy is first imported.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "benchmarks"))
