@@ -230,6 +230,8 @@ class RunResult:
     rms_tracking_error_m: float
     max_tracking_error_m: float
     monitored: bool
+    final_position_m: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    final_velocity_mps: Tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     @property
     def real_time_factor(self) -> float:
@@ -240,10 +242,12 @@ def fly(ref: Reference, primitives, seafloor_z: Optional[float], *, monitor: boo
         vehicle: Optional[Vehicle] = None, gains: Optional[Gains] = None,
         current_mps: Sequence[float] = (0.0, 0.0, 0.0), warning_distance_m: float = 1.0,
         monitor_range_m: float = 1000.0, goal_tolerance_m: float = 0.5, timeout_factor: float = 2.0,
-        timeout_margin_s: float = 60.0, water_density: float = 1025.0, gravity: float = 9.81) -> RunResult:
+        timeout_margin_s: float = 60.0, water_density: float = 1025.0, gravity: float = 9.81,
+        controlled: bool = True) -> RunResult:
     """Fly ``ref`` once in a fresh pybullet world (DIRECT mode); the wall time covers the stepping
     loop only (not building the world). ``monitor_range_m`` is getClosestPoints' search distance:
-    every object within it reports its distance at every step."""
+    every object within it reports its distance at every step. ``controlled`` false leaves the
+    vehicle passive (no wrench: a check of the physics against closed forms)."""
     import pybullet as p
 
     veh = vehicle or Vehicle()
@@ -321,6 +325,8 @@ def fly(ref: Reference, primitives, seafloor_z: Optional[float], *, monitor: boo
                                       -g.tilt_kp * pitch - g.tilt_kd * nu2[1],
                                       g.yaw_kp * yaw_err + g.yaw_kd * (rr - nu2[2])]), -tmax, tmax)
 
+            if not controlled:
+                f_cmd, t_cmd = 0.0, 0.0
             f_world = R @ ((f_hydro + f_rest + f_cmd) * force_scale)
             t_world = R @ (t_hydro + t_rest + t_cmd)
             p.applyExternalForce(auv, -1, f_world.tolist(), pos.tolist(), p.WORLD_FRAME, physicsClientId=client)
@@ -343,8 +349,10 @@ def fly(ref: Reference, primitives, seafloor_z: Optional[float], *, monitor: boo
                     near += close and not in_near[name]
                     in_contact[name], in_near[name] = hit, close
         wall = time.perf_counter() - wall0
+        pos, _ = p.getBasePositionAndOrientation(auv, physicsClientId=client)
+        lin, _ = p.getBaseVelocity(auv, physicsClientId=client)
         return RunResult(ref.plan_id, outcome, steps, steps * step_s, wall, t, min_clear, min_obj, near, contacts,
-                         math.sqrt(err_sq_sum / max(1, steps)), err_max, monitor)
+                         math.sqrt(err_sq_sum / max(1, steps)), err_max, monitor, tuple(pos), tuple(lin))
     finally:
         p.disconnect(physicsClientId=client)
 
