@@ -148,8 +148,11 @@ def summarize(rows, loads, cases, runs, rounds, settings):
     def per_round(name, key="wall_s"):
         return [rtf(rr, key) for rr in rows[name]]
 
+    def ratios(a, b, key="wall_s"):
+        return [x / y for x, y in zip(per_round(a, key), per_round(b, key))]
+
     def ratio(a, b):
-        return median([x / y for x, y in zip(per_round(a), per_round(b))])
+        return median(ratios(a, b))
 
     one = median(per_round("riskplan_1"))
     out = {"scenario": "tank_field", "trajectories": [c.plan_id for c in cases], "rounds": rounds,
@@ -157,6 +160,7 @@ def summarize(rows, loads, cases, runs, rounds, settings):
            "load_average_1min": {"per_round": loads, "median": median(loads), "max": max(loads)}}
     out["per_core"] = {
         "real_time_factor": one, "real_time_factor_cpu": median(per_round("riskplan_1", "cpu_s")),
+        "per_round": per_round("riskplan_1"),
         "mission_550s_ms": MISSION_S / one * 1e3, "target": TARGET_RTF, "goal": GOAL_RTF,
         "met": one >= TARGET_RTF, "goal_met": one >= GOAL_RTF,
         "per_trajectory": {c.plan_id: {
@@ -171,6 +175,7 @@ def summarize(rows, loads, cases, runs, rounds, settings):
             for i, c in enumerate(cases)}}
     sc = ratio("riskplan_2", "riskplan_1")
     out["scaling"] = {"real_time_factor_2_threads": median(per_round("riskplan_2")), "speedup": sc,
+                      "per_round": ratios("riskplan_2", "riskplan_1"),
                       "target": TARGET_SCALING, "met": sc >= TARGET_SCALING}
     nc = median(per_round("riskplan_no_cull"))
     def queries(name):  # primitive distance queries per physics step, all trajectories of the first round
@@ -178,13 +183,14 @@ def summarize(rows, loads, cases, runs, rounds, settings):
         return sum(r["queries_per_step"] * r["steps"] for r in rr) / max(1, sum(r["steps"] for r in rr))
 
     out["vs_no_cull"] = {"real_time_factor_no_cull": nc, "ratio": ratio("riskplan_1", "riskplan_no_cull"),
+                         "per_round": ratios("riskplan_1", "riskplan_no_cull"),
                          "queries_per_step_cull": queries("riskplan_1"), "queries_per_step_no_cull": queries("riskplan_no_cull")}
     if "pybullet" in rows:
         out["vs_pybullet"] = {
             "real_time_factor_pybullet": median(per_round("pybullet")),
             "real_time_factor_pybullet_no_monitor": median(per_round("pybullet_no_monitor")),
-            "ratio": ratio("riskplan_1", "pybullet"),
-            "ratio_cpu": median([x / y for x, y in zip(per_round("riskplan_1", "cpu_s"), per_round("pybullet", "cpu_s"))]),
+            "ratio": ratio("riskplan_1", "pybullet"), "per_round": ratios("riskplan_1", "pybullet"),
+            "ratio_cpu": median(ratios("riskplan_1", "pybullet", "cpu_s")),
             "monitoring_cost": ratio("pybullet_no_monitor", "pybullet"),
             "per_trajectory": {c.plan_id: {k: rows["pybullet"][0][i][k] for k in
                                            ("outcome", "exec_time_s", "min_clearance_m", "contacts", "near_misses",
@@ -210,7 +216,8 @@ def report(out):
               f"{p['exec_time_s_median']:>8.1f} {p['min_clearance_m']:>9.3f} {p['collided_runs']:>8} "
               f"{p['completed_runs']:>9} {p['rms_tracking_error_m_median']:>9.3f}")
     print(f"\n1 -> 2 threads: {sc['speedup']:.2f}x ({sc['real_time_factor_2_threads']:,.0f}x on 2 threads): "
-          f"target 1.8x {'met' if sc['met'] else 'NOT met'}")
+          f"target 1.8x {'met' if sc['met'] else 'NOT met'}; per round "
+          f"{', '.join(f'{x:.2f}' for x in sc['per_round'])}")
     print(f"culling on / monitoring every object every step: {nc['ratio']:.2f}x "
           f"(no culling {nc['real_time_factor_no_cull']:,.0f}x); primitive distance queries per step "
           f"{nc['queries_per_step_cull']:.2f} against {nc['queries_per_step_no_cull']:.2f}")
