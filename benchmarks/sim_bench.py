@@ -160,7 +160,7 @@ def summarize(rows, loads, cases, runs, rounds, settings):
            "load_average_1min": {"per_round": loads, "median": median(loads), "max": max(loads)}}
     out["per_core"] = {
         "real_time_factor": one, "real_time_factor_cpu": median(per_round("riskplan_1", "cpu_s")),
-        "per_round": per_round("riskplan_1"),
+        "per_round": per_round("riskplan_1"), "best_round": max(per_round("riskplan_1")),
         "mission_550s_ms": MISSION_S / one * 1e3, "target": TARGET_RTF, "goal": GOAL_RTF,
         "met": one >= TARGET_RTF, "goal_met": one >= GOAL_RTF,
         "per_trajectory": {c.plan_id: {
@@ -208,7 +208,8 @@ def report(out):
           f"{out['cpu_count']} cores, load average {ld['median']:.2f} (max {ld['max']:.2f})")
     print(f"\nper core (1 thread): real-time factor {pc['real_time_factor']:,.0f}x (over CPU time "
           f"{pc['real_time_factor_cpu']:,.0f}x); a 550 s mission in {pc['mission_550s_ms']:.1f} ms: target 5,000x "
-          f"{'met' if pc['met'] else 'NOT met'}, goal 10,000x {'met' if pc['goal_met'] else 'not met'}")
+          f"{'met' if pc['met'] else 'NOT met'}, goal 10,000x {'met' if pc['goal_met'] else 'not met'}; per round "
+          f"{', '.join(f'{x:,.0f}' for x in pc['per_round'])}")
     print(f"  {'plan':<6} {'nominal s':>9} {'RTF':>9} {'ms/run':>8} {'exec s':>8} {'min clr m':>9} {'collided':>8} "
           f"{'completed':>9} {'rms err m':>9}")
     for pid, p in pc["per_trajectory"].items():
