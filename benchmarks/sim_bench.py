@@ -200,6 +200,17 @@ def summarize(rows, loads, cases, runs, rounds, settings):
     return out
 
 
+def pybullet_skipped(no_pybullet):
+    """Why the pybullet baseline is not run, or None when it is."""
+    if no_pybullet:
+        return "--no-pybullet"
+    try:
+        import pybullet  # noqa: F401
+    except ImportError:
+        return "pybullet is not installed: .venv/bin/python -m pip install pybullet==3.2.7 (riskplan[bench])"
+    return None
+
+
 def report(out):
     pc, sc, nc, pb = out["per_core"], out["scaling"], out["vs_no_cull"], out["vs_pybullet"]
     ld = out["load_average_1min"]
@@ -223,7 +234,7 @@ def report(out):
           f"(no culling {nc['real_time_factor_no_cull']:,.0f}x); primitive distance queries per step "
           f"{nc['queries_per_step_cull']:.2f} against {nc['queries_per_step_no_cull']:.2f}")
     if pb is None:
-        print("riskplan / pybullet: not measured (pybullet is not installed: pip install 'riskplan[bench]')")
+        print(f"riskplan / pybullet: not measured ({out['pybullet_skipped']})")
         return
     print(f"riskplan (1 thread) / pybullet loop (getClosestPoints on every object every step): {pb['ratio']:,.0f}x "
           f"(over CPU time {pb['ratio_cpu']:,.0f}x); pybullet {pb['real_time_factor_pybullet']:,.0f}x, without "
@@ -248,17 +259,13 @@ def main(argv=None):
     runs = a.runs or (2 if a.quick else 4)
     if rounds < 1 or runs < 2:
         ap.error("--rounds must be >= 1 and --runs >= 2 (two threads need two runs)")
-    with_pybullet = not a.no_pybullet
-    if with_pybullet:
-        try:
-            import pybullet  # noqa: F401
-        except ImportError:
-            with_pybullet = False
+    skipped = pybullet_skipped(a.no_pybullet)
     s = scenario.load(REPO / "scenarios" / "tank_field.yaml")
     with tempfile.TemporaryDirectory() as tmp:
         cases = [Case(s, path, traj) for path, traj in load_trajectories(s, a.refine_dir or tmp)]
-        rows, loads, settings = measure(s, cases, rounds, runs, a.seed, with_pybullet)
+        rows, loads, settings = measure(s, cases, rounds, runs, a.seed, skipped is None)
     out = summarize(rows, loads, cases, runs, rounds, settings)
+    out["pybullet_skipped"] = skipped
     if a.json:
         sys.stdout.write(json_dumps(out) + "\n")
     else:
