@@ -6,7 +6,10 @@
 // stays
 // above both the warning distance and the run's current minimum clearance: an object's distance is
 // then exact whenever it is below that threshold, and above it whenever it is not, so neither the
-// minimum nor any incident can differ from querying everything at every step.
+// minimum nor any incident can differ from querying everything at every step. Inside an open
+// near-miss episode a part is also skipped while its bound stays above the episode's smallest
+// distance and its upper bound (last distance plus the odometer since) below the warning distance:
+// the episode can then neither gain a new minimum nor end through that part.
 #include "monitor.hpp"
 
 #include <algorithm>
@@ -47,23 +50,41 @@ double Monitor::update(double t, const Eigen::Vector3d& position, const Eigen::M
   for (std::size_t k = 0; k < state_.size(); ++k) {
     if (skip_parts && static_cast<int>(k) != sim_.seafloor_object) continue;
     double d = std::numeric_limits<double>::infinity();
+    bool inside = false;  // a skipped part is known to be within the warning distance
     if (static_cast<int>(k) == sim_.seafloor_object) {
       d = sim_.seafloor_distance(position, rotation);
       lower_bound_ = std::min(lower_bound_, d);
     } else {
       bool queried = false;
       const double threshold = std::max(o.warning_distance_m, min_clearance_);
+      // Inside an open near-miss episode (no contact), the floor a part's bound must clear: the
+      // episode's smallest distance (which bounds the run's minimum too) and zero.
+      const ObjectState& os = state_[k];
+      const double floor = os.near_episode >= 0 && os.contact_episode < 0
+                               ? std::max(incidents_[static_cast<std::size_t>(os.near_episode)].distance_m, 0.0)
+                               : std::numeric_limits<double>::infinity();
       for (int index : sim_.object_parts[k]) {
         PartState& s = parts_[static_cast<std::size_t>(index)];
-        if (cull && s.known && s.key - odometer_ > threshold) {
-          lower_bound_ = std::min(lower_bound_, s.key - odometer_);
-          min_key = std::min(min_key, s.key);
-          continue;
+        if (cull && s.known) {
+          const double bound = s.key - odometer_;
+          // Far: neither an incident nor the minimum can come from this part.
+          // In an episode: it can neither lower the episode's minimum nor have left the warning
+          // distance (an upper bound, the same odometer), so the episode goes on without it.
+          const bool far = bound > threshold;
+          const bool held = !far && bound > floor && s.dist + (odometer_ - s.odo) < o.warning_distance_m;
+          if (far || held) {
+            inside = inside || held;
+            lower_bound_ = std::min(lower_bound_, bound);
+            min_key = std::min(min_key, s.key);
+            continue;
+          }
         }
         const double dp = sim_.part_distance(sim_.parts[static_cast<std::size_t>(index)], offsets_[k], hull);
         ++queries_;
         s.known = true;
         s.key = dp + odometer_;
+        s.dist = dp;
+        s.odo = odometer_;
         min_key = std::min(min_key, s.key);
         d = std::min(d, dp);
         lower_bound_ = std::min(lower_bound_, dp);
@@ -72,13 +93,13 @@ double Monitor::update(double t, const Eigen::Vector3d& position, const Eigen::M
       if (!queried) continue;
     }
     step_min = std::min(step_min, d);
-    record(k, d, t, position);
+    record(k, d, t, position, inside);
   }
   if (!skip_parts) min_key_ = min_key;
   return step_min;
 }
 
-void Monitor::record(std::size_t k, double d, double t, const Eigen::Vector3d& position) {
+void Monitor::record(std::size_t k, double d, double t, const Eigen::Vector3d& position, bool inside) {
   ObjectState& s = state_[k];
   const SimOptions& o = sim_.config.options;
   if (d < min_clearance_) {
@@ -113,7 +134,7 @@ void Monitor::record(std::size_t k, double d, double t, const Eigen::Vector3d& p
       open = -1;
     }
   };
-  episode(s.near_episode, d < o.warning_distance_m, IncidentKind::NearMiss, near_misses_);
+  episode(s.near_episode, inside || d < o.warning_distance_m, IncidentKind::NearMiss, near_misses_);
   episode(s.contact_episode, d <= 0.0, IncidentKind::Contact, contacts_);
 }
 

@@ -36,11 +36,14 @@ class Monitor {
   struct PartState {
     bool known = false;  // a distance has been computed
     double key = 0.0;    // distance at the last query + the odometer then
+    double dist = 0.0;   // distance at the last query
+    double odo = 0.0;    // the odometer then
   };
   struct ObjectState {
     int near_episode = -1, contact_episode = -1;  // open incidents (index into incidents_)
   };
-  void record(std::size_t object, double d, double t, const Eigen::Vector3d& position);
+  /// `inside`: a skipped part is known to be within the warning distance.
+  void record(std::size_t object, double d, double t, const Eigen::Vector3d& position, bool inside);
 
   const Simulator::Impl& sim_;
   std::vector<Eigen::Vector3d> offsets_;

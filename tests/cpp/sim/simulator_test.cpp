@@ -228,6 +228,34 @@ TEST(Simulator, CullingChangesNoClearanceOrIncident) {
   EXPECT_LT(q_culled, q_full);
 }
 
+TEST(Simulator, CullingInsideALongNearMissChangesNothing) {
+  // A corridor: one object of two walls, both within the 1 m warning distance of the whole
+  // flight, so every run is one long near-miss episode, in which parts are skipped while they can
+  // neither lower the episode's minimum nor have left the warning distance.
+  mapping::Scene scene;
+  scene.add_box({10.0, 0.9, -10.0}, {12.0, 0.05, 2.0}, 0.0, "corridor");
+  scene.add_box({10.0, -1.15, -10.0}, {12.0, 0.05, 2.0}, 0.0, "corridor");
+  SimConfig c;
+  c.current.mean_mps = {0.0, 0.03, 0.0};
+  c.current.sigma_mps = 0.02;
+  const Simulator culled(scene, c);
+  c.options.cull = false;
+  const Simulator full(scene, c);
+  const auto tr = straight({0, 0, -10}, {20, 0, -10}, 0.5);
+  std::size_t q_culled = 0, q_full = 0;
+  for (std::uint64_t run = 0; run < 3; ++run) {
+    const RunResult a = culled.run(tr, 21, run), b = full.run(tr, 21, run);
+    expect_same(a, b);
+    EXPECT_GE(a.near_misses, 1u);
+    EXPECT_GT(a.min_clearance_m, 0.0);
+    EXPECT_LT(a.min_clearance_m, 1.0);
+    q_culled += a.distance_queries;
+    q_full += b.distance_queries;
+  }
+  // Without the in-episode rule both walls would be queried at every step.
+  EXPECT_LT(2 * q_culled, q_full);
+}
+
 TEST(Simulator, PositionFixResetsTheNavigationError) {
   mapping::Scene scene;
   SimConfig c;
