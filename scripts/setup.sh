@@ -31,6 +31,6 @@ fi
 # Build requirements are installed into the venv so the package builds without isolation
 # (incremental rebuilds in build/pip). pybind11 from PyPI (Debian's 2.10 breaks with NumPy 2), pinned as
 # in pyproject.toml: the committed stubs python/riskplan/_core/*.pyi are generated from its signatures.
-.venv/bin/python -m pip install -q "scikit-build-core>=0.10" "pybind11==3.1.0" "numpy>=1.23" "pytest>=7" "scipy>=1.10" pyyaml \
+.venv/bin/python -m pip install -q "scikit-build-core>=0.10" "pybind11==3.1.0" "numpy>=1.23" "pytest>=7" "scipy>=1.15" pyyaml \
   "matplotlib>=3.6" "pydantic>=2.5"
 .venv/bin/python -m pip install -q --no-build-isolation ".[test]"

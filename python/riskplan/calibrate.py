@@ -21,10 +21,8 @@ long as its waypoints keep their names.
 
 from __future__ import annotations
 
-import math
 import os
 import time
-from statistics import NormalDist
 from typing import Annotated, Callable, ClassVar, Dict, List, Optional, Tuple, Union
 
 import numpy as np
@@ -33,6 +31,7 @@ from pydantic import Field, Strict, model_validator
 from riskplan import _core
 from riskplan import artifacts as _artifacts
 from riskplan import scenario as _scenario
+from riskplan.metrics import wilson_interval  # re-exported: calibrate.wilson_interval is public
 from riskplan.artifacts import (Artifact, Count, Name, NonNegative, Number, Probability, RelPath, Section, Seed, Sha256,
                                 Text, _Problem)
 
@@ -40,22 +39,6 @@ __all__ = ["wilson_interval", "calibrate", "CalibrationFile", "EdgeCalibration",
            "print_table", "observed_probabilities"]
 
 PathLike = Union[str, os.PathLike]
-
-
-def wilson_interval(k: int, n: int, confidence: float = 0.95) -> Tuple[float, float]:
-    """The Wilson score interval of a binomial proportion: k successes in n trials, at
-    ``confidence`` (two-sided; z the standard normal quantile of (1 + confidence) / 2)."""
-    if n <= 0:
-        raise ValueError(f"wilson_interval: n must be >= 1, got {n}")
-    if not 0 <= k <= n:
-        raise ValueError(f"wilson_interval: k must be in [0, n = {n}], got {k}")
-    z = NormalDist().inv_cdf(0.5 + confidence / 2.0)
-    p = k / n
-    z2n = z * z / n
-    centre = (p + z2n / 2.0) / (1.0 + z2n)
-    half = z * math.sqrt(p * (1.0 - p) / n + z2n / (4.0 * n)) / (1.0 + z2n)
-    # The bounds are exactly 0 and 1 at k = 0 and k = n (the formula leaves rounding there).
-    return 0.0 if k == 0 else max(0.0, centre - half), 1.0 if k == n else min(1.0, centre + half)
 
 
 def edge_seed(seed: int, edge: int) -> int:

@@ -596,7 +596,7 @@ def _cmd_simulate(a, usage: Callable[[str], None]) -> int:
 
 
 def _print_simulation(r) -> None:
-    from riskplan.calibrate import wilson_interval
+    from riskplan.metrics import wilson_interval
 
     print(f"trajectory {r.plan_id} ({r.trajectory}): nominal {r.duration_s:.1f} s, {r.length_m:.1f} m; "
           f"{r.runs} runs, seed {r.seed}, {r.workers or 'all'} workers, "

@@ -73,15 +73,6 @@ def calibrated(model_dir):
     return json.loads(p.stdout), out
 
 
-def test_wilson_interval_matches_scipy():
-    for k, n, c in [(0, 20, 0.95), (3, 20, 0.95), (20, 20, 0.9), (7, 1000, 0.99), (1, 1, 0.5)]:
-        ci = stats.binomtest(k, n).proportion_ci(confidence_level=c, method="wilson")
-        lo, hi = calibrate.wilson_interval(k, n, c)
-        assert lo == pytest.approx(ci.low, abs=1e-12) and hi == pytest.approx(ci.high, abs=1e-12), (k, n, c)
-    with pytest.raises(ValueError, match="k must be in"):
-        calibrate.wilson_interval(3, 2)
-
-
 def test_every_edge_is_flown_beside_its_prediction(model_dir, calibrated):
     _, md = model_dir
     d, out = calibrated
