@@ -81,6 +81,13 @@ def _values(where: str, values: Any, *, min_n: int = 1) -> np.ndarray:
     return x
 
 
+def _check_seed(where: str, seed: Any) -> int:
+    """``seed`` as a non-negative int, or a ValueError naming it."""
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+        raise ValueError(f"{where}: seed must be a non-negative integer, got {seed!r}")
+    return int(seed)
+
+
 def _flags(where: str, flags: Any) -> np.ndarray:
     """``flags`` as a non-empty 1-D bool array (one per run), or a ValueError."""
     x = np.asarray(flags)
@@ -269,14 +276,15 @@ def bootstrap_ci(values: Any, statistic: Callable[[np.ndarray], Any], *, seed: i
 
     x = _values("bootstrap_ci", values, min_n=2)
     c = _check_level("bootstrap_ci", "confidence", confidence)
-    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
-        raise ValueError(f"bootstrap_ci: seed must be a non-negative integer, got {seed!r}")
+    _check_seed("bootstrap_ci", seed)
     if not isinstance(n_resamples, (int, np.integer)) or n_resamples < 1:
         raise ValueError(f"bootstrap_ci: n_resamples must be a positive integer, got {n_resamples!r}")
     if x.max() == x.min():
         s = float(np.asarray(statistic(x[None, :], axis=-1)).reshape(-1)[0])
         return Interval(s, s, c, "bootstrap-percentile")
+    # Resamples in batches of about 2e6 values, so that memory stays bounded for long samples.
     res = stats.bootstrap((x,), statistic, n_resamples=int(n_resamples), vectorized=True, axis=-1,
+                          batch=max(1, 2_000_000 // x.size),
                           confidence_level=c, method="percentile", rng=np.random.default_rng(int(seed)))
     ci = res.confidence_interval
     return Interval(float(ci.low), float(ci.high), c, "bootstrap-percentile")
@@ -351,6 +359,7 @@ def summarize(values: Any, *, quantity: str, unit: str, alpha: float = 0.95, bou
     x = _values(f"summarize({quantity})", values)
     a = _check_level("summarize", "alpha", alpha)
     c = _check_level("summarize", "confidence", confidence)
+    seed = _check_seed("summarize", seed)
     n = int(x.size)
     ent = entropy_bits(x, bin_width)
 
