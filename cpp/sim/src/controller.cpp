@@ -42,6 +42,20 @@ Reference ReferenceTrack::at(double t) {
   return r;
 }
 
+double governor_rate(const ControllerParams& p, const Reference& ref, const Eigen::Vector3d& estimate) {
+  const double speed = ref.velocity.norm();
+  if (!(speed > 1e-9)) return 1.0;
+  const double lag = (ref.position - estimate).dot(ref.velocity) / speed;
+  return std::clamp(1.0 - (lag - p.governor_lag_start_m) / p.governor_lag_span_m, p.governor_min_rate, 1.0);
+}
+
+Reference scale_reference(Reference ref, double rate) {
+  ref.velocity *= rate;
+  ref.acceleration *= rate * rate;
+  ref.heading_rate *= rate;
+  return ref;
+}
+
 Controller::Controller(const ControllerParams& params, const VehicleParams& vehicle, double weight_n, double buoyancy_n,
                        double period_s)
     : p_(params), v_(vehicle), weight_(weight_n), buoyancy_(buoyancy_n), dt_(period_s) {

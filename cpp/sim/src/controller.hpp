@@ -35,6 +35,15 @@ class ReferenceTrack {
   std::size_t index_ = 0;
 };
 
+/// The reference governor (ControllerParams.governor): the rate in [governor_min_rate, 1] at which
+/// the reference time advances, from the along-track lag of `estimate` behind `ref`; 1 where the
+/// reference is at rest (no along-track direction).
+double governor_rate(const ControllerParams& params, const Reference& ref, const Eigen::Vector3d& estimate);
+
+/// `ref` as seen by a reference time advancing at `rate` per second: velocity and heading rate
+/// times rate, acceleration times rate^2 (the rate's own change is not fed forward).
+Reference scale_reference(Reference ref, double rate);
+
 /// What the controller sees: the estimated position and velocity (world), the attitude (body to
 /// world, from the INS) and the body angular velocity.
 struct Estimate {

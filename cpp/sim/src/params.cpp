@@ -143,6 +143,11 @@ void ControllerParams::validate() const {
   non_negative("ControllerParams.kp_attitude", kp_attitude);
   non_negative("ControllerParams.kd_attitude", kd_attitude);
   positive("ControllerParams.rate_hz", rate_hz);
+  non_negative("ControllerParams.governor_lag_start_m", governor_lag_start_m);
+  positive("ControllerParams.governor_lag_span_m", governor_lag_span_m);
+  non_negative("ControllerParams.governor_min_rate", governor_min_rate);
+  if (governor_min_rate > 1.0)
+    throw std::invalid_argument("ControllerParams.governor_min_rate: expected at most 1, got " + fmt(governor_min_rate));
 }
 
 void SimOptions::validate() const {

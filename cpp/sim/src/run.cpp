@@ -120,11 +120,18 @@ RunResult Simulator::run(const motion::Trajectory& trajectory, std::uint64_t see
   long steps = 0;
   Eigen::Vector3d position = start, estimate = start;
   Outcome outcome = Outcome::Timeout;
+  const bool governed = s.config.controller.governor;
+  double tau = 0.0, rate = 1.0;  // the reference time and its rate (ControllerParams.governor)
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const Reference ref = track.at(t);
+    if (!governed) tau = t;
     const Eigen::Matrix3d R = vehicle.rotation();
     estimate = position + nav.error();
+    Reference ref = track.at(tau);
+    if (governed) {
+      rate = governor_rate(s.config.controller, ref, estimate);
+      ref = scale_reference(ref, rate);
+    }
     const double clearance = monitor.update(t, position, R, history && k % history_every == 0);
     if (history && k % history_every == 0) record_history(*history, t, vehicle, estimate, ref, current.value(), clearance);
     const double err = (position - ref.position).norm();
@@ -134,7 +141,7 @@ RunResult Simulator::run(const motion::Trajectory& trajectory, std::uint64_t see
         outcome = Outcome::Collision;
         break;
       }
-      if (t >= t_end && (estimate - goal).norm() <= opt.goal_tolerance_m) {
+      if (tau >= t_end && (estimate - goal).norm() <= opt.goal_tolerance_m) {
         outcome = Outcome::Completed;
         break;
       }
@@ -165,10 +172,13 @@ RunResult Simulator::run(const motion::Trajectory& trajectory, std::uint64_t see
     nav.advance(dp);
     position = next;
     energy += vehicle.power_w() * dt;
-    while (next_fix < fixes.size() && t + dt >= fixes[next_fix]) {
+    // Fixes at the end of their action on the reference's clock.
+    const double tau_next = governed ? tau + rate * dt : t + dt;
+    while (next_fix < fixes.size() && tau_next >= fixes[next_fix]) {
       nav.fix();
       ++next_fix;
     }
+    if (governed) tau = tau_next;
   }
   const double t_final = outcome == Outcome::Diverged ? result.exec_time_s : vehicle.time_s();
   if (history) {
@@ -176,7 +186,8 @@ RunResult Simulator::run(const motion::Trajectory& trajectory, std::uint64_t see
       // The last state (re-querying the monitor at the same pose changes none of its results).
       const double clearance = outcome == Outcome::Diverged ? std::numeric_limits<double>::quiet_NaN()
                                                             : monitor.update(t_final, position, vehicle.rotation(), true);
-      record_history(*history, t_final, vehicle, estimate, track.at(t_final), current.value(), clearance);
+      record_history(*history, t_final, vehicle, estimate, track.at(governed ? tau : t_final), current.value(),
+                     clearance);
     }
     trim_history(*history);
   }

@@ -58,6 +58,70 @@ TEST(Simulator, StraightTrajectoryIsTrackedInAboutLengthOverSpeed) {
   EXPECT_LT(std::abs(h.attitude_rad.col(2).maxCoeff()), 0.05);  // heading held at 0
 }
 
+// Time-indexed tracking (governor off) completes at the first step at or past the end time; the
+// governor (on) never runs the reference ahead of the clock and, unhindered, barely slows it.
+TEST(Simulator, UnhinderedStraightRunTakesTheNominalTime) {
+  mapping::Scene scene;
+  scene.add_seafloor(-20.0);
+  const auto tr = straight({0, 0, -10}, {12, 0, -10}, 0.5);
+  SimConfig off = quiet();
+  off.controller.governor = false;
+  const RunResult a = Simulator(scene, off).run(tr, 1, 0);
+  ASSERT_EQ(a.outcome, Outcome::Completed);
+  const double dt = off.options.step_s;
+  EXPECT_NEAR(a.exec_time_s, std::ceil(tr.duration_s / dt - 1e-9) * dt, 1e-9);
+  const RunResult b = Simulator(scene, quiet()).run(tr, 1, 0);
+  ASSERT_EQ(b.outcome, Outcome::Completed);
+  EXPECT_GE(b.exec_time_s, a.exec_time_s);
+  EXPECT_LT(b.exec_time_s, tr.duration_s + 0.2);
+}
+
+/// Largest thrust of the T200 curve on [0, 1] (a fine grid; the curve's own maximum is at V = 1).
+double max_thrust(const ThrusterParams& p) {
+  double best = 0.0;
+  for (int i = 0; i <= 10000; ++i) {
+    const double v = i / 10000.0;
+    double f = 0.0, pw = v;
+    for (double c : p.curve_coefficients) {
+      f += c * pw;
+      pw *= v * v;
+    }
+    best = std::max(best, f);
+  }
+  return best;
+}
+
+// Against a head current of 0.4 m/s the vehicle commanded at 0.5 m/s can make only u_max - 0.4 over
+// the ground, u_max the surge speed at which the four horizontal thrusters at full thrust (at 45
+// degrees) balance the damping. With the governor the run then takes about L / (u_max - 0.4) and the
+// reference waits: the lag settles near e0 + e1 (1 - rate), rate = (u_max - 0.4) / 0.5.
+TEST(Simulator, GovernorMakesAHeadCurrentRunLateByTheSpeedDeficit) {
+  mapping::Scene scene;
+  scene.add_seafloor(-20.0);
+  const double length = 20.0, v = 0.5, head = 0.4;
+  const auto tr = straight({0, 0, -10}, {length, 0, -10}, v);
+  SimConfig c = quiet();
+  c.current.mean_mps = Eigen::Vector3d(-head, 0, 0);
+  const VehicleParams& vp = c.vehicle;
+  const double thrust = 4.0 * max_thrust(vp.thrusters) * std::cos(M_PI / 4);
+  const double a = vp.quadratic_damping[0], b = vp.linear_damping[0];
+  const double u_max = (-b + std::sqrt(b * b + 4 * a * thrust)) / (2 * a);
+  const double ground = u_max - head;
+  ASSERT_GT(ground, 0.2);
+  ASSERT_LT(ground, v - 0.1);
+  const RunResult r = Simulator(scene, c).run(tr, 1, 0);
+  ASSERT_EQ(r.outcome, Outcome::Completed);
+  const double predicted = length / ground;
+  EXPECT_NEAR(r.exec_time_s, predicted, 0.05 * predicted);
+  EXPECT_GT(r.exec_time_s, tr.duration_s + 0.5 * (predicted - tr.duration_s));
+  const double lag = c.controller.governor_lag_start_m + c.controller.governor_lag_span_m * (1.0 - ground / v);
+  EXPECT_LT(r.max_tracking_error_m, lag + 0.5);  // plus the sinking of the scaled-down heave and the nav error
+  // Time-indexed, the reference runs away: the vehicle ends many metres behind it.
+  c.controller.governor = false;
+  const RunResult off = Simulator(scene, c).run(tr, 1, 0);
+  EXPECT_GT(off.max_tracking_error_m, 0.5 * (v - ground) * tr.duration_s);
+}
+
 /// Smallest distance from samples (spacing <= h) on the hull's surface to `scene`.
 double sampled_clearance(const mapping::Scene& scene, const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
                          const Eigen::Vector3d& half, double h) {
@@ -333,6 +397,18 @@ TEST(Simulator, ConfigurationErrorsNameTheField) {
   }
   c = SimConfig{};
   c.options.step_s = 0;
+  EXPECT_THROW(Simulator(scene, c), std::invalid_argument);
+  c = SimConfig{};
+  c.controller.governor_min_rate = 1.5;
+  try {
+    Simulator s(scene, c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("SimConfig.controller: ControllerParams.governor_min_rate: expected at most 1"),
+              std::string::npos) << e.what();
+  }
+  c = SimConfig{};
+  c.controller.governor_lag_span_m = 0;
   EXPECT_THROW(Simulator(scene, c), std::invalid_argument);
 }
 

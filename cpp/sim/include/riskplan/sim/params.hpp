@@ -123,6 +123,14 @@ struct Perturbation {
 /// effective mass (m + m_A per body axis) a_c + damping and restoring compensation; attitude:
 /// roll and pitch level, yaw tracking the trajectory's heading, PD on the rotation error with the
 /// heading rate as feed-forward.
+///
+/// The reference is the trajectory at the reference time tau. With `governor` on (the default),
+/// tau advances at rate = clamp(1 - (e_along - governor_lag_start_m) / governor_lag_span_m,
+/// governor_min_rate, 1) per second, e_along the along-track lag of the estimated position behind
+/// the reference (the lag projected on the reference velocity's direction), and the reference
+/// velocity, acceleration and heading rate are scaled by rate, rate^2 and rate: a vehicle slowed by
+/// current, saturation or contact is led along the path later instead of chasing a reference that
+/// runs away. With it off, tau is the simulated time (time-indexed tracking).
 struct ControllerParams {
   double kp_position = 0.8;       ///< 1/s
   double ki_position = 0.0;       ///< 1/s^2
@@ -135,6 +143,10 @@ struct ControllerParams {
   bool acceleration_feedforward = true;
   bool model_compensation = true;  ///< damping and restoring compensation in the wrench
   double rate_hz = 100.0;          ///< control rate; the period is rounded to whole steps
+  bool governor = true;                ///< progress-based reference time (false: tau = simulated time)
+  double governor_lag_start_m = 0.1;   ///< e0: along-track lag (m) below which tau runs at full rate, >= 0
+  double governor_lag_span_m = 4.0;    ///< e1: further lag (m) over which the rate falls from 1 to 0, > 0
+  double governor_min_rate = 0.0;      ///< lower bound of the rate, in [0, 1]
   void validate() const;
 };
 
