@@ -162,7 +162,15 @@ void define_vehicle(py::module_& m) {
       .def_readwrite("velocity_feedforward", &ControllerParams::velocity_feedforward, "add the trajectory's velocity")
       .def_readwrite("acceleration_feedforward", &ControllerParams::acceleration_feedforward, "add the trajectory's acceleration")
       .def_readwrite("model_compensation", &ControllerParams::model_compensation, "damping and restoring compensation")
-      .def_readwrite("rate_hz", &ControllerParams::rate_hz, "control rate (Hz; whole steps)");
+      .def_readwrite("rate_hz", &ControllerParams::rate_hz, "control rate (Hz; whole steps)")
+      .def_readwrite("governor", &ControllerParams::governor,
+                     "progress-based reference time: it slows as the estimate lags (False: time-indexed tracking)")
+      .def_readwrite("governor_lag_start_m", &ControllerParams::governor_lag_start_m,
+                     "along-track lag below which the reference time runs at full rate (m)")
+      .def_readwrite("governor_lag_span_m", &ControllerParams::governor_lag_span_m,
+                     "further lag over which the reference time's rate falls from 1 to 0 (m)")
+      .def_readwrite("governor_min_rate", &ControllerParams::governor_min_rate,
+                     "lower bound of the reference time's rate, in [0, 1]");
 
   auto so = registered<SimOptions>(m, "SimOptions");
   options_common(so, "SimOptions");

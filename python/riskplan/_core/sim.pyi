@@ -462,6 +462,38 @@ class ControllerParams:
     def acceleration_feedforward(self, arg0: bool) -> None:
         ...
     @property
+    def governor(self) -> bool:
+        """
+        progress-based reference time: it slows as the estimate lags (False: time-indexed tracking)
+        """
+    @governor.setter
+    def governor(self, arg0: bool) -> None:
+        ...
+    @property
+    def governor_lag_span_m(self) -> float:
+        """
+        further lag over which the reference time's rate falls from 1 to 0 (m)
+        """
+    @governor_lag_span_m.setter
+    def governor_lag_span_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def governor_lag_start_m(self) -> float:
+        """
+        along-track lag below which the reference time runs at full rate (m)
+        """
+    @governor_lag_start_m.setter
+    def governor_lag_start_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def governor_min_rate(self) -> float:
+        """
+        lower bound of the reference time's rate, in [0, 1]
+        """
+    @governor_min_rate.setter
+    def governor_min_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def integral_limit_mps(self) -> float:
         """
         bound on the velocity integral's acceleration contribution (m/s^2)

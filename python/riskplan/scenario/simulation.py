@@ -192,7 +192,8 @@ class EnvironmentConfig(Section):
 class ControllerConfig(Section):
     """Trajectory tracking on the estimated state (``riskplan::sim::ControllerParams``): a
     cascaded position -> velocity PID in the world frame with velocity and acceleration
-    feed-forward and a model-based wrench; roll and pitch held level, yaw tracking the heading."""
+    feed-forward and a model-based wrench; roll and pitch held level, yaw tracking the heading.
+    The reference follows a reference time that the governor slows while the vehicle lags."""
 
     kp_position: NonNegative = Field(0.8, description="position gain (1/s)")
     ki_position: NonNegative = Field(0.0, description="position integral gain (1/s^2)")
@@ -206,6 +207,16 @@ class ControllerConfig(Section):
     acceleration_feedforward: Bool = Field(True, description="feed the trajectory's acceleration forward")
     model_compensation: Bool = Field(True, description="compensate damping and restoring forces in the wrench")
     rate_hz: Positive = Field(100.0, description="control rate (Hz; the period is rounded to whole steps)")
+    governor: Bool = Field(True, description="progress-based reference: the reference time advances at "
+                                             "clamp(1 - (lag - governor_lag_start_m) / governor_lag_span_m, "
+                                             "governor_min_rate, 1) per second, lag the estimate's along-track lag "
+                                             "behind the reference (false: time-indexed tracking)")
+    governor_lag_start_m: NonNegative = Field(0.1, description="along-track lag below which the reference time runs "
+                                                               "at full rate (m)")
+    governor_lag_span_m: Positive = Field(4.0, description="further lag over which the reference time's rate falls "
+                                                           "from 1 to 0 (m)")
+    governor_min_rate: Annotated[Number, Field(ge=0.0, le=1.0)] = Field(0.0, description="lower bound of the reference "
+                                                                                         "time's rate")
 
 
 class SimulationConfig(Section):
