@@ -39,23 +39,6 @@ py::array_t<double> path_array(const std::vector<Eigen::Vector3d>& path) {
   return a;
 }
 
-/// Sets the attributes of `obj` from kwargs; TypeError for an unknown name.
-void apply_kwargs(py::object obj, const py::kwargs& kwargs, const char* type) {
-  for (auto item : kwargs) {
-    const std::string key = py::str(item.first);
-    if (!py::hasattr(obj, key.c_str()) || key.rfind('_', 0) == 0)
-      throw py::type_error(std::string(type) + ": unexpected keyword argument '" + key + "'");
-    obj.attr(key.c_str()) = item.second;
-  }
-}
-
-/// Options structs and HelixSpec take their fields as keyword arguments.
-template <typename T>
-T from_kwargs(const py::kwargs& kwargs, const char* type) {
-  py::object o = py::cast(T{});
-  apply_kwargs(o, kwargs, type);
-  return o.cast<T>();
-}
 
 std::string xyz(const Eigen::Vector3d& v) { return "(" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + ")"; }
 

@@ -28,23 +28,6 @@ using Vec6 = std::array<double, 6>;
 Vec6 arr6(const Vector6d& v) { return {v[0], v[1], v[2], v[3], v[4], v[5]}; }
 Vector6d vec6(const Vec6& a) { return (Vector6d() << a[0], a[1], a[2], a[3], a[4], a[5]).finished(); }
 
-/// Sets the attributes of `obj` from kwargs; TypeError for an unknown name.
-void apply_kwargs(py::object obj, const py::kwargs& kwargs, const char* type) {
-  for (auto item : kwargs) {
-    const std::string key = py::str(item.first);
-    if (!py::hasattr(obj, key.c_str()) || key.rfind('_', 0) == 0)
-      throw py::type_error(std::string(type) + ": unexpected keyword argument '" + key + "'");
-    obj.attr(key.c_str()) = item.second;
-  }
-}
-
-template <typename T>
-T from_kwargs(const py::kwargs& kwargs, const char* type) {
-  py::object o = py::cast(T{});
-  apply_kwargs(o, kwargs, type);
-  return o.cast<T>();
-}
-
 const std::string kKwargsDoc = numpy_doc("The defaults, with fields set by name.", {{"**kwargs", "", "field values"}}, "",
                                          "TypeError\n    For an unknown field name.");
 

@@ -133,6 +133,24 @@ std::string num(double x, int digits = 6);
 std::string quoted(const std::string& s);
 /// "True" / "False".
 inline const char* boolean(bool b) { return b ? "True" : "False"; }
+
+/// Sets the attributes of `obj` from kwargs; TypeError for an unknown name.
+inline void apply_kwargs(py::object obj, const py::kwargs& kwargs, const char* type) {
+  for (auto item : kwargs) {
+    const std::string key = py::str(item.first);
+    if (!py::hasattr(obj, key.c_str()) || key.rfind('_', 0) == 0)
+      throw py::type_error(std::string(type) + ": unexpected keyword argument '" + key + "'");
+    obj.attr(key.c_str()) = item.second;
+  }
+}
+
+/// A default-constructed T (a bound struct) with fields set by name from kwargs.
+template <typename T>
+T from_kwargs(const py::kwargs& kwargs, const char* type) {
+  py::object o = py::cast(T{});
+  apply_kwargs(o, kwargs, type);
+  return o.cast<T>();
+}
 /// Gives an exception type registered with py::exception its docstring.
 void set_doc(py::handle type, const char* doc);
 

@@ -30,6 +30,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, Strict, Stri
 from riskplan import _core
 from riskplan._io import JsonFileError, read_json, write_json
 from riskplan.scenario.base import NAME_PATTERN, UINT64_MAX
+from riskplan.scenario.errors import key_str, value_at
 
 __all__ = [
     "Artifact", "MapFile", "ModelFile", "CandidatesFile", "RefineFile", "read", "write", "error",
@@ -443,22 +444,6 @@ def _describe(v: Any) -> str:
     return json.dumps(v)
 
 
-def _key(loc: Tuple) -> str:
-    out = ""
-    for p in loc:
-        out += f"[{p}]" if isinstance(p, int) else (("." if out else "") + str(p))
-    return out
-
-
-def _value_at(data: Any, loc: Tuple) -> Any:
-    for k in loc:
-        if isinstance(data, dict) and k in data:
-            data = data[k]
-        elif isinstance(data, list) and isinstance(k, int) and 0 <= k < len(data):
-            data = data[k]
-        else:
-            return None
-    return data
 
 
 _EXPECTED = {
@@ -509,17 +494,17 @@ def _translate(exc: ValidationError, data: Any, file: str) -> "_core.mapping.Art
     loc = tuple("schema" if p == "schema_" else p for p in err["loc"])
     problem = (err.get("ctx") or {}).get("error")
     if isinstance(problem, _Problem):
-        key = _key(loc)
+        key = key_str(loc)
         return error(file, f"{key}.{problem.key}" if key else problem.key, problem.reason)
     if err["type"] == "missing" and isinstance(loc[-1], int):  # a fixed-length list (a point) one value short
         n = 1 + max(e["loc"][-1] for e in errors if e["type"] == "missing" and tuple(e["loc"][:-1]) == tuple(err["loc"][:-1]))
-        value = _value_at(data, loc[:-1])
-        return error(file, _key(loc[:-1]), f"expected a list of {n} values, got {len(value) if isinstance(value, list) else 0}")
+        value = value_at(data, loc[:-1])
+        return error(file, key_str(loc[:-1]), f"expected a list of {n} values, got {len(value) if isinstance(value, list) else 0}")
     if err["type"] == "missing":
-        return error(file, _key(loc[:-1]), f"missing key '{loc[-1]}'")
+        return error(file, key_str(loc[:-1]), f"missing key '{loc[-1]}'")
     if err["type"] == "extra_forbidden":
-        return error(file, _key(loc[:-1]), f"unknown key '{loc[-1]}'")
-    return error(file, _key(loc), _reason(err, _value_at(data, loc)))
+        return error(file, key_str(loc[:-1]), f"unknown key '{loc[-1]}'")
+    return error(file, key_str(loc), _reason(err, value_at(data, loc)))
 
 
 # --- reading and writing -------------------------------------------------------------------------

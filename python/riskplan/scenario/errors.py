@@ -55,6 +55,18 @@ class FieldProblem(ValueError):
         self.problem = problem
 
 
+def value_at(data: Any, path: KeyPath) -> Any:
+    """The value at ``path`` in nested dicts and lists, or None where the path does not lead."""
+    for k in path:
+        if isinstance(data, dict) and k in data:
+            data = data[k]
+        elif isinstance(data, list) and isinstance(k, int) and 0 <= k < len(data):
+            data = data[k]
+        else:
+            return None
+    return data
+
+
 def key_str(path: KeyPath) -> str:
     """``("scene", "objects", 3, "name")`` -> ``scene.objects[3].name``."""
     out = ""

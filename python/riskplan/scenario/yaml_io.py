@@ -15,7 +15,7 @@ from pydantic import ValidationError
 from riskplan._io import atomic_write_text
 from riskplan.scenario import reference
 from riskplan.scenario.document import SCHEMA_VERSION, Scenario
-from riskplan.scenario.errors import FieldProblem, ScenarioError, key_str, show
+from riskplan.scenario.errors import FieldProblem, ScenarioError, key_str, show, value_at
 
 #: Sections a file may not have yet: what will read them (riskplan reads no such key today).
 NOT_READ = {
@@ -106,15 +106,6 @@ def _pick(errors: List[dict]) -> dict:
     return first
 
 
-def _value_at(data: Any, path: tuple) -> Any:
-    for k in path:
-        if isinstance(data, dict) and k in data:
-            data = data[k]
-        elif isinstance(data, list) and isinstance(k, int) and 0 <= k < len(data):
-            data = data[k]
-        else:
-            return None
-    return data
 
 
 def _generic(path: tuple) -> tuple:
@@ -154,7 +145,7 @@ def _translate(exc: ValidationError, data: Any, where: _Where) -> ScenarioError:
     if kind == "missing" and path and isinstance(path[-1], int):
         # A list one value short: the list is wrong, not a missing key.
         path = path[:-1]
-        return where.expected(path, _value_at(data, path), reference.describe(parent or {}))
+        return where.expected(path, value_at(data, path), reference.describe(parent or {}))
     if kind == "missing":
         expected = reference.describe(node) if node is not None else "a value"
         return where.error(path, f"missing required key (expected {expected})", None, expected, at=path[:-1])
@@ -163,8 +154,8 @@ def _translate(exc: ValidationError, data: Any, where: _Where) -> ScenarioError:
         expected = "one of " + ", ".join(repr(t) for t in reference.tags(node)) if node else "a known kind"
         if kind == "union_tag_not_found":
             return where.error(path + (tag,), f"missing required key (expected {expected})", None, expected, at=path)
-        return where.expected(path + (tag,), _value_at(data, path + (tag,)), expected)
-    value = _value_at(data, path)
+        return where.expected(path + (tag,), value_at(data, path + (tag,)), expected)
+    value = value_at(data, path)
     if path == ("schema_version",):
         return where.expected(path, value, f"{SCHEMA_VERSION} (the schema this riskplan reads)")
     expected = reference.describe(node) if node is not None else "a valid value"
