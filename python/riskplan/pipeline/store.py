@@ -81,6 +81,14 @@ CREATE TABLE IF NOT EXISTS runs (
     PRIMARY KEY (experiment_id, plan_id, run_index),
     FOREIGN KEY (experiment_id, plan_id) REFERENCES plans(experiment_id, plan_id) ON DELETE CASCADE
 );
+CREATE TABLE IF NOT EXISTS histories (
+    experiment_id INTEGER NOT NULL,
+    plan_id TEXT NOT NULL,
+    run_index INTEGER NOT NULL,
+    json TEXT NOT NULL,
+    PRIMARY KEY (experiment_id, plan_id, run_index),
+    FOREIGN KEY (experiment_id, plan_id) REFERENCES plans(experiment_id, plan_id) ON DELETE CASCADE
+);
 CREATE TABLE IF NOT EXISTS documents (
     experiment_id INTEGER NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
     kind TEXT NOT NULL,
@@ -244,7 +252,9 @@ class Store:
                              (experiment_id, plan.plan_id)).fetchone()
             kept = row is not None and row[0] == plan.trajectory_sha256
             if row is not None and not kept:
-                db.execute("DELETE FROM runs WHERE experiment_id = ? AND plan_id = ?", (experiment_id, plan.plan_id))
+                for table in ("runs", "histories"):
+                    db.execute(f"DELETE FROM {table} WHERE experiment_id = ? AND plan_id = ?",
+                               (experiment_id, plan.plan_id))
             db.execute(
                 "INSERT INTO plans (experiment_id, plan_id, source, trajectory_path, trajectory_sha256, info_json) "
                 "VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT (experiment_id, plan_id) DO UPDATE SET "
@@ -261,6 +271,7 @@ class Store:
         with self._transaction() as db:
             for pid in gone:
                 db.execute("DELETE FROM runs WHERE experiment_id = ? AND plan_id = ?", (experiment_id, pid))
+                db.execute("DELETE FROM histories WHERE experiment_id = ? AND plan_id = ?", (experiment_id, pid))
                 db.execute("DELETE FROM plans WHERE experiment_id = ? AND plan_id = ?", (experiment_id, pid))
         return gone
 
@@ -332,6 +343,25 @@ class Store:
             else:
                 out[c] = np.array([np.nan if v is None else v for v in vals], dtype=float)
         return out
+
+    # --- histories -----------------------------------------------------------------------------------
+
+    def put_history(self, experiment_id: int, plan_id: str, run_index: int, history: Mapping[str, Any]) -> None:
+        """Store (replace) the flown state history of one run: ``history`` holds at least ``t_s``
+        (one time per sample) and ``position_m`` (one [x, y, z] per sample), as lists."""
+        for k in ("t_s", "position_m"):
+            if k not in history:
+                raise StoreError(f"{self.path}: plan {plan_id!r} run {run_index}: a history without {k!r}")
+        with self._transaction() as db:
+            db.execute("INSERT INTO histories (experiment_id, plan_id, run_index, json) VALUES (?, ?, ?, ?) "
+                       "ON CONFLICT (experiment_id, plan_id, run_index) DO UPDATE SET json = excluded.json",
+                       (experiment_id, plan_id, int(run_index), json_dumps(dict(history), indent=None)))
+
+    def histories(self, experiment_id: int, plan_id: str) -> Dict[int, Dict[str, Any]]:
+        """The plan's stored run histories by run index (see :meth:`put_history`)."""
+        rows = self._db.execute("SELECT run_index, json FROM histories WHERE experiment_id = ? AND plan_id = ? "
+                                "ORDER BY run_index", (experiment_id, plan_id))
+        return {int(r[0]): json.loads(r[1]) for r in rows}
 
     # --- documents ----------------------------------------------------------------------------------
 
