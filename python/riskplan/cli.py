@@ -246,6 +246,33 @@ def _parser() -> argparse.ArgumentParser:
     cb.add_argument("--plot", metavar="FIG", help="draw the reliability diagram (predicted against observed) into FIG")
     cb.add_argument("--json", action="store_true", help="print the calibration document")
 
+    rn = command("run", help="the whole pipeline: map, model, sweep, refine, routes, simulate, assess, select, "
+                 "report", description="Run every stage on SCENARIO, each reading the previous stage's artifact in "
+                 "--out; a stage whose inputs have not changed is not run again, and the simulation resumes from "
+                 "the runs the store holds (docs/pipeline.md). Example: riskplan run scenarios/tank_field.yaml "
+                 "--runs 100 --workers 2")
+    rn.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
+    rn.add_argument("--runs", type=_POSITIVE_COUNT, metavar="N", help="Monte Carlo runs per plan (default: "
+                    "simulation.runs)")
+    rn.add_argument("--workers", type=_COUNT, default=0, metavar="K", help="worker processes (local) or Dask workers "
+                    "of a LocalCluster (default 0: the machine's cores); the results do not depend on it")
+    rn.add_argument("--executor", choices=("local", "dask"), default="local", help="where the runs are flown: local "
+                    "processes (default) or Dask distributed")
+    rn.add_argument("--scheduler", metavar="ADDR", help="Dask scheduler address (tcp://host:port); without it "
+                    "--executor dask starts a LocalCluster of --workers workers")
+    rn.add_argument("--db", metavar="FILE", help="the SQLite store (default OUT/riskplan.db); the same store and "
+                    "seed resume an interrupted run")
+    rn.add_argument("--out", metavar="DIR", help="output folder of every artifact (default out/<scenario name>)")
+    rn.add_argument("--seed", type=_SEED, help="experiment seed of the simulation (default: simulation.seed)")
+    rn.add_argument("--strategy", choices=("lexicographic", "mean_variance", "constrained"),
+                    help="selection strategy (default: assessment.strategy)")
+    rn.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=None,
+                    help="allocate more runs to the two leading plans until the choice is separated or "
+                    "assessment.budget_runs is spent (default: assessment.adaptive)")
+    rn.add_argument("--force", action="store_true", help="run every stage, even those whose inputs have not changed")
+    rn.add_argument("--quiet", action="store_true", help="no progress display")
+    rn.add_argument("--json", action="store_true", help="print the result as one JSON object")
+
     b = command("bench", help="the benchmark suite (see benchmarks/README.md)")
     b.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
     b.add_argument("--data", help="the data folder (default: the repository's data/)")
@@ -652,6 +679,31 @@ def _cmd_bench(a) -> int:
     return bench.main(argv)
 
 
+def _cmd_run(a, usage: Callable[[str], None]) -> int:
+    from riskplan.pipeline import run as _run
+    from riskplan.pipeline.progress import StageProgress
+
+    if a.scheduler and a.executor != "dask":
+        usage("argument --scheduler: only with --executor dask")
+    options = _run.RunOptions(runs=a.runs, workers=a.workers, executor=a.executor, scheduler=a.scheduler, db=a.db,
+                              out=a.out, seed=a.seed, strategy=a.strategy, adaptive=a.adaptive, force=a.force)
+    with StageProgress(sys.stderr, quiet=a.quiet or a.json) as progress:
+        result = _run.run(a.scenario, options, progress)
+    if a.json:
+        _print_json(_run.result_dict(result))
+        return EXIT_OK
+    for n in result.notes:
+        print(f"riskplan: note: {n}", file=sys.stderr)
+    print(_run.table(result))
+    times = ", ".join(f"{k} {'skipped' if v['skipped'] else format(v['seconds'], '.1f') + ' s'}"
+                      for k, v in result.stages.items())
+    print(f"stages: {times}")
+    print(f"artifacts: {result.out_dir}  store: {result.db}  report: {result.report}")
+    if result.selected_dir:
+        print(f"selected plan for the executor: {result.selected_dir}")
+    return EXIT_OK
+
+
 # --- main ----------------------------------------------------------------------------------------
 
 
@@ -682,7 +734,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     commands = {"solve": _cmd_solve, "ground": _cmd_ground, "bench": _cmd_bench, "refine": _cmd_refine,
                 "sweep": lambda a: _cmd_sweep(a, sub.error), "map": lambda a: _cmd_map(a, sub.error),
                 "model": lambda a: _cmd_model(a, sub.error), "simulate": lambda a: _cmd_simulate(a, sub.error),
-                "calibrate": _cmd_calibrate}
+                "calibrate": _cmd_calibrate, "run": lambda a: _cmd_run(a, sub.error)}
     budget = (_core.ppddl.GroundingBudgetExceeded, _core.mdp.SearchBudgetExceeded, _core.mdp.StateLimitExceeded)
     try:
         return commands[args.command](args)
