@@ -172,6 +172,148 @@ mission:
       pattern: {kind: helix, center: [-30.0, 0.0, -17.0], radius_m: 2.0, turns: 3.0, dz_m: 3.0, points: 50,
                 speed_mps: 0.5, start_angle_rad: 0.0}
 
+# The paper's five hand-made routes (P1-P5 of data/tank-field/README.md, Table I), from its UUV
+# Simulator waypoint files (data/tank-field/waypoints_bluerov_*.yaml), copied here: the scenario
+# never reads data/. Each route starts at mission.start, inspects the large tank with the mission's
+# helix, flies the files' waypoints, inspects the small tank and ends at mission.goal, as the
+# paper's runs did. Speeds: each file's max_forward_speed capped at vehicle.max_speed_mps
+# (min(file, 0.7 m/s); the files ask for up to 1.5 m/s, the BlueROV2 Heavy holds ~0.73 m/s); the
+# refiner's speed law (cruise 0.6 m/s in open water, slower near structures) applies on top, as for
+# the candidates. A waypoint with no speed is not from a file (see the route's note).
+# Which file is which route (the matching is from the geometry and the README's lengths):
+# - dangerous_path runs along y = 0 from (0, 0) through the quad tank's narrow passage (its tanks
+#   at y = +-2.75 m, r 1.5 m, leave 1.25 m each side) to (-25, 0): P1; the polyline through its 9
+#   waypoints is 25.2 m long, the README's transit of P1.
+# - safest_path leaves the same line at (-11, 0), passes 4 m south of the quad (y = -8) and ends
+#   at (-25, -6) between the quad and the large tank clone: P4; its polyline is 34.1 m long, the
+#   README's transit of P4, and it is the file with 1.5 m/s in open water.
+# - other1_path heads north to (0, 12), in front of the tank pair (battery_path and battery_path1
+#   are the same without the last point), and back_init_path comes back south-east to (6, 5):
+#   the "tank pair" leg of P2 and P3. Their first point (0, 5) makes a 6 m back-and-forth before
+#   (6, 6); back_init_path reversed starts at (6, 5), so (0, 5) may be a slip, kept as the file has it.
+# - platform_path goes from (0, 0) 6 m south towards the platform: the start of P3's and P5's
+#   platform leg. other2_path is empty.
+# P2, P3 and P5 are reconstructions with less confidence: no file holds their legs after the tank
+# pair or the platform, so they join the files at (0, 0, -18) (where dangerous, safest and
+# platform paths all begin; read as P2's "start"), pass through the platform's and the clone's
+# inspection stations (mission.targets, no speed) and go round the quad by safest_path's waypoints
+# (P2, P5; the README does not say whether they took the passage: their low variance in Table I
+# suggests not).
+routes:
+  - id: P1
+    name: large tank, through the quad tank's narrow passage, small tank
+    note: waypoints_bluerov_dangerous_path.yaml (all 9 waypoints)
+    legs:
+      - {inspect: lg_tank}
+      - {point: [0.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [-5.0, 0.0, -18.0], speed_mps: 0.7}
+      - {point: [-9.0, 0.0, -18.0], speed_mps: 0.7}
+      - {point: [-11.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [-15.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [-17.0, 0.0, -17.0], speed_mps: 0.5}
+      - {point: [-20.0, 0.0, -17.0], speed_mps: 0.5}
+      - {point: [-23.0, 0.0, -17.0], speed_mps: 0.2}
+      - {point: [-25.0, 0.0, -17.0], speed_mps: 0.2}
+      - {inspect: sm_tank}
+  - id: P2
+    name: large tank, tank pair, start, quad tank (around it), small tank
+    note: >-
+      waypoints_bluerov_other1_path.yaml (to the tank pair), waypoints_bluerov_back_init_path.yaml
+      (back), then waypoints_bluerov_safest_path.yaml from (0, 0, -18) (round the quad); the
+      composition is a reconstruction
+    legs:
+      - {inspect: lg_tank}
+      - {point: [0.0, 5.0, -18.0], speed_mps: 0.5}
+      - {point: [6.0, 6.0, -18.0], speed_mps: 0.5}
+      - {point: [3.0, 6.0, -18.0], speed_mps: 0.5}
+      - {point: [0.0, 6.0, -18.0], speed_mps: 0.7}
+      - {point: [0.0, 10.0, -18.0], speed_mps: 0.7}
+      - {point: [0.0, 12.0, -18.0], speed_mps: 0.7}
+      - {point: [0.0, 10.0, -18.0], speed_mps: 0.7}
+      - {point: [0.0, 6.0, -18.0], speed_mps: 0.7}
+      - {point: [3.0, 6.0, -18.0], speed_mps: 0.5}
+      - {point: [6.0, 6.0, -18.0], speed_mps: 0.5}
+      - {point: [6.0, 5.0, -18.0], speed_mps: 0.5}
+      - {point: [0.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [-5.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [-9.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [-11.0, 0.0, -18.0], speed_mps: 0.7}
+      - {point: [-11.0, -2.0, -18.0], speed_mps: 0.7}
+      - {point: [-11.0, -4.0, -18.0], speed_mps: 0.7}
+      - {point: [-13.0, -4.0, -18.0], speed_mps: 0.7}
+      - {point: [-13.0, -6.0, -18.0], speed_mps: 0.7}
+      - {point: [-13.0, -8.0, -18.0], speed_mps: 0.7}
+      - {point: [-15.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-17.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-20.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-23.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-25.0, -6.0, -17.0], speed_mps: 0.5}
+      - {inspect: sm_tank}
+  - id: P3
+    name: large tank, tank pair, platform, large tank clone, small tank
+    note: >-
+      waypoints_bluerov_other1_path.yaml, waypoints_bluerov_back_init_path.yaml,
+      waypoints_bluerov_platform_path.yaml, then the platform's and the clone's inspection stations
+      (mission.targets platform, lg_tank_clone) as waypoints; the composition is a reconstruction
+    legs:
+      - {inspect: lg_tank}
+      - {point: [0.0, 5.0, -18.0], speed_mps: 0.5}
+      - {point: [6.0, 6.0, -18.0], speed_mps: 0.5}
+      - {point: [3.0, 6.0, -18.0], speed_mps: 0.5}
+      - {point: [0.0, 6.0, -18.0], speed_mps: 0.7}
+      - {point: [0.0, 10.0, -18.0], speed_mps: 0.7}
+      - {point: [0.0, 12.0, -18.0], speed_mps: 0.7}
+      - {point: [0.0, 10.0, -18.0], speed_mps: 0.7}
+      - {point: [0.0, 6.0, -18.0], speed_mps: 0.7}
+      - {point: [3.0, 6.0, -18.0], speed_mps: 0.5}
+      - {point: [6.0, 6.0, -18.0], speed_mps: 0.5}
+      - {point: [6.0, 5.0, -18.0], speed_mps: 0.5}
+      - {point: [0.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [0.0, -3.0, -18.0], speed_mps: 0.5}
+      - {point: [0.0, -6.0, -18.0], speed_mps: 0.3}
+      - {point: [0.0, -20.0, -16.0]}
+      - {point: [-24.0, -10.5, -15.0]}
+      - {inspect: sm_tank}
+  - id: P4
+    name: large tank, quad tank (around it), large tank clone, small tank
+    note: waypoints_bluerov_safest_path.yaml (all 14 waypoints); the paper's pick
+    legs:
+      - {inspect: lg_tank}
+      - {point: [0.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [-5.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [-9.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [-11.0, 0.0, -18.0], speed_mps: 0.7}
+      - {point: [-11.0, -2.0, -18.0], speed_mps: 0.7}
+      - {point: [-11.0, -4.0, -18.0], speed_mps: 0.7}
+      - {point: [-13.0, -4.0, -18.0], speed_mps: 0.7}
+      - {point: [-13.0, -6.0, -18.0], speed_mps: 0.7}
+      - {point: [-13.0, -8.0, -18.0], speed_mps: 0.7}
+      - {point: [-15.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-17.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-20.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-23.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-25.0, -6.0, -17.0], speed_mps: 0.5}
+      - {inspect: sm_tank}
+  - id: P5
+    name: large tank, platform, quad tank (around it), small tank
+    note: >-
+      waypoints_bluerov_platform_path.yaml, the platform's inspection station (mission.targets
+      platform) as a waypoint, then waypoints_bluerov_safest_path.yaml from (-13, -8, -18); the
+      composition is a reconstruction
+    legs:
+      - {inspect: lg_tank}
+      - {point: [0.0, 0.0, -18.0], speed_mps: 0.5}
+      - {point: [0.0, -3.0, -18.0], speed_mps: 0.5}
+      - {point: [0.0, -6.0, -18.0], speed_mps: 0.3}
+      - {point: [0.0, -20.0, -16.0]}
+      - {point: [-13.0, -8.0, -18.0], speed_mps: 0.7}
+      - {point: [-15.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-17.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-20.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-23.0, -8.0, -17.0], speed_mps: 0.7}
+      - {point: [-25.0, -6.0, -17.0], speed_mps: 0.5}
+      - {inspect: sm_tank}
+
 sonar:
   model: p900-90
   horizontal_fov_deg: 90.0

@@ -1,6 +1,7 @@
 """The JSON artifacts of the pipeline's Python stages (docs/formats.md): ``map.json`` (``riskplan
-map``), ``model.json`` (``riskplan model``), ``candidates.json`` (``riskplan sweep --out``) and
-``refine.json`` (``riskplan refine``). (``roadmap.json`` and the trajectories are the C++ core's.)
+map``), ``model.json`` (``riskplan model``), ``candidates.json`` (``riskplan sweep --out``),
+``refine.json`` (``riskplan refine``) and ``routes.json`` (the scenario's hand-written routes,
+``riskplan.routes.refine_routes``). (``roadmap.json`` and the trajectories are the C++ core's.)
 
 Each artifact is a pydantic model here, written by :func:`write` and read back by :func:`read`,
 which follow the rules every riskplan artifact follows (docs/formats.md): the header keys
@@ -33,7 +34,7 @@ from riskplan.scenario.base import NAME_PATTERN, UINT64_MAX
 from riskplan.scenario.errors import key_str, value_at
 
 __all__ = [
-    "Artifact", "MapFile", "ModelFile", "CandidatesFile", "RefineFile", "read", "write", "error",
+    "Artifact", "MapFile", "ModelFile", "CandidatesFile", "RefineFile", "RouteDoc", "RoutesFile", "read", "write", "error",
     "relative_path", "resolve", "sha256", "map_json_path", "model_json_beside", "candidates_file", "FORMATS",
 ]
 
@@ -401,8 +402,67 @@ class RefineFile(Artifact):
     timings: RefineTimings
 
 
+# --- routes.json ---------------------------------------------------------------------------------
+
+
+class RouteDoc(PlanDoc):
+    """A hand-written route refined: refine.json's plan entry (no gamma gave it: ``gamma_range``
+    is null) with the route's name, note and source, the SHA-256 of its trajectory file, its
+    numbers of legs and waypoints, and which of its actions are inspections."""
+
+    gamma_range: None
+    name: Text
+    note: Text
+    source: Literal["route"]
+    trajectory_sha256: Optional[Sha256]
+    legs: Count
+    waypoints: Count
+    inspections: List[Count]
+
+    @model_validator(mode="after")
+    def _route(self) -> "RouteDoc":
+        if (self.trajectory is None) != (self.trajectory_sha256 is None):
+            raise _Problem("trajectory_sha256", "expected a digest with a trajectory and null without one, got "
+                                                f"{_describe(self.trajectory_sha256)}")
+        for i, k in enumerate(self.inspections):
+            if k >= len(self.actions):
+                raise _Problem(f"inspections[{i}]", f"expected an index into the {len(self.actions)} actions, got {k}")
+        if list(self.inspections) != sorted(set(self.inspections)):
+            raise _Problem("inspections", "expected increasing action indices, each once")
+        return self
+
+
+class RoutesTimings(Section):
+    map_s: Seconds
+    setup_s: Seconds
+    refine_s: Seconds
+    total_s: Seconds
+
+
+class RoutesFile(Artifact):
+    """``routes.json``: each route of the scenario's ``routes`` refined into a trajectory on the
+    candidates' map (or the action that could not be, and why)."""
+
+    FORMAT: ClassVar[str] = "riskplan.routes"
+
+    scenario: Name
+    map: RelPath
+    options: RefineOptionsDoc
+    routes: List[RouteDoc]
+    timings: RoutesTimings
+
+    @model_validator(mode="after")
+    def _unique_ids(self) -> "RoutesFile":
+        seen = set()
+        for i, r in enumerate(self.routes):
+            if r.id.lower() in seen:
+                raise _Problem(f"routes[{i}].id", f"the id {r.id!r} is used by another route too")
+            seen.add(r.id.lower())
+        return self
+
+
 #: Every artifact class by its format name.
-FORMATS = {c.FORMAT: c for c in (MapFile, ModelFile, CandidatesFile, RefineFile)}
+FORMATS = {c.FORMAT: c for c in (MapFile, ModelFile, CandidatesFile, RefineFile, RoutesFile)}
 
 
 # --- errors --------------------------------------------------------------------------------------

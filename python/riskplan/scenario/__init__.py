@@ -2,7 +2,8 @@
 
 A scenario holds everything the pipeline reads (DESIGN §1, §4): the ``scene`` (structures built
 from primitives, the seafloor), the ``mission`` (start pose, goal, inspection targets), the
-``sonar`` and its survey path, the occupancy ``map``, the ``roadmap`` and its collision model,
+``routes`` written by hand (waypoints and inspections, refined and assessed beside the planner's
+candidates), the ``sonar`` and its survey path, the occupancy ``map``, the ``roadmap`` and its collision model,
 the PPDDL ``model``, the ``vehicle`` (its speeds and physics), the gamma ``sweep``, the refinement
 of plans into trajectories (``motion``), and what the simulation flies in (``environment``: water,
 current, navigation error, perturbations) and how (``simulation``). ``scenarios/README.md`` documents every key, its unit and its
@@ -44,6 +45,7 @@ from riskplan.scenario.errors import ScenarioError
 from riskplan.scenario.geometry import (Primitive, build_scene, clearance, mesh_vertices,
                                         object_bounding_circles, scene_spec)
 from riskplan.scenario.mission import HelixPattern, Mission, StationPattern, Target
+from riskplan.scenario.routes import Route, RouteLeg
 from riskplan.scenario.reference import json_schema, json_schema_text, schema_reference
 from riskplan.scenario.scene import (KINDS, Box, BoxObject, BoxPart, Capsule, CapsuleObject, CapsulePart,
                                      CompositeObject, CompositePart, Cylinder, CylinderObject, CylinderPart,
@@ -86,6 +88,8 @@ __all__ = [
     "Target",
     "HelixPattern",
     "StationPattern",
+    "Route",
+    "RouteLeg",
     "Waypoint",
     "SonarConfig",
     "SonarMount",

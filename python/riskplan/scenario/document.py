@@ -1,7 +1,7 @@
 """The whole scenario document and the checks that span its sections: unique waypoint names,
-references to scene objects (targets, perturbations), points between the seafloor and the surface
-and outside every structure, speeds within ``vehicle.max_speed_mps``, the roadmap's critical
-clearance beyond the refiner's collision radius."""
+references to scene objects (targets, perturbations) and to targets (routes), points between the
+seafloor and the surface and outside every structure, speeds within ``vehicle.max_speed_mps``,
+the roadmap's critical clearance beyond the refiner's collision radius."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ from riskplan.scenario.base import Name, Section, Text
 from riskplan.scenario.errors import FieldProblem, key_str
 from riskplan.scenario.geometry import nearest, scene_primitives
 from riskplan.scenario.mission import HelixPattern, Mission
+from riskplan.scenario.routes import Route, check_routes
 from riskplan.scenario.scene import Scene
 from riskplan.scenario.settings import (ApproachSurvey, LawnmowerSurvey, MapConfig, ModelConfig, MotionConfig,
                                         PolylineSurvey, RoadmapConfig, SonarConfig, SweepConfig)
@@ -36,6 +37,8 @@ class Scenario(Section):
     description: Text = Field("", description="free text")
     scene: Scene = Field(description="structures and seafloor")
     mission: Mission = Field(description="start, goal, inspection targets")
+    routes: Tuple[Route, ...] = Field((), description="plans written by hand (start -> legs -> goal), refined and "
+                                                      "assessed beside the planner's candidates")
     sonar: SonarConfig = Field(SonarConfig.model_construct(), description="sonar and survey")
     map: MapConfig = Field(MapConfig.model_construct(), description="occupancy map")
     roadmap: RoadmapConfig = Field(RoadmapConfig.model_construct(), description="roadmap and its collision model")
@@ -196,3 +199,4 @@ def _check(s: Scenario, base_dir: Optional[str]) -> None:
         d, who = nearest(p, prims)
         if d <= 0.0:
             raise FieldProblem(key, [round(c, 3) for c in p], f"a point outside every structure (it lies inside {who!r})")
+    check_routes(s, prims)
