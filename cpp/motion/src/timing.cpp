@@ -138,9 +138,10 @@ BlendedPath blend_run(const PathRun& run_in, const TimingOptions& o) {
   auto push = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& t, double k, std::int32_t a, double lim) {
     if (!out.points.empty()) {
       const double ds = (p - out.points.back()).norm();
-      if (ds < 1e-12) {  // same point (a stop corner): keep the outgoing direction and the stop
-        out.tangents.back() = t;
-        out.action.back() = a;
+      if (ds < 1e-12) {  // same point (a stop corner or a straight-through vertex): keep the outgoing
+        out.tangents.back() = t;  // direction, and the lower of the two limits, since the point now
+        out.action.back() = a;    // starts the new action's intervals
+        out.speed_limit.back() = std::min(out.speed_limit.back(), lim);
         return;
       }
       out.s.push_back(out.s.back() + ds);

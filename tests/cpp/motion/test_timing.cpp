@@ -121,6 +121,33 @@ TEST(Timing, CornerBlendsAndSegmentSpeeds) {
   EXPECT_LT(vmin_at_corner, 0.06);
 }
 
+TEST(Timing, SegmentSpeedsHoldAcrossStraightThroughVertices) {
+  // Collinear vertices get no blend; a slower segment after one must be slow from the vertex on
+  // (the hand-written routes slow down along straight lines, e.g. the paper's P1 at 0.2 m/s).
+  const auto o = opts();
+  PathRun r = run({{0, 0, 0}, {6, 0, 0}, {9, 0, 0}, {12, 0, 0}});
+  r.segment_speed_mps = {0.6, 0.2, 0.5};
+  const Trajectory tr = time_parameterize({r}, o, {});
+  check_dynamics(tr, o, 0.6);
+  bool slow_seen = false;
+  for (std::size_t i = 0; i < tr.size(); ++i) {
+    const double lim = tr.action[i] == 1 ? 0.2 : (tr.action[i] == 2 ? 0.5 : 0.6);
+    EXPECT_LE(tr.velocity.row(i).norm(), lim + 1e-9) << "sample " << i << " of action " << tr.action[i];
+    if (tr.position(i, 0) > 6.0 + 1e-9 && tr.position(i, 0) < 9.0 - 1e-9) {
+      EXPECT_EQ(tr.action[i], 1) << i;
+      slow_seen = true;
+    }
+  }
+  EXPECT_TRUE(slow_seen);
+  // 6 m from rest to 0.2 m/s at the vertex, 3 m at 0.2 m/s: the slow segment alone takes 15 s.
+  double t_in = -1, t_out = -1;
+  for (std::size_t i = 0; i < tr.size(); ++i) {
+    if (t_in < 0 && tr.action[i] == 1) t_in = tr.t[i];
+    if (tr.action[i] == 1) t_out = tr.t[i];
+  }
+  EXPECT_NEAR(t_out - t_in, 15.0, 2.0 / o.sample_rate_hz + 1e-9);
+}
+
 TEST(Timing, HoldsAndRuns) {
   const auto o = opts();
   PathRun a = run({{0, 0, 0}, {5, 0, 0}});
