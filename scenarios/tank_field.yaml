@@ -196,9 +196,9 @@ mission:
 # P2, P3 and P5 are reconstructions with less confidence: no file holds their legs after the tank
 # pair or the platform, so they join the files at (0, 0, -18) (where dangerous, safest and
 # platform paths all begin; read as P2's "start"), pass through the platform's and the clone's
-# inspection stations (mission.targets, no speed) and go round the quad by safest_path's waypoints
-# (P2, P5; the README does not say whether they took the passage: their low variance in Table I
-# suggests not).
+# inspection stations (mission.targets, no speed; P5 leaves the platform by its west side) and go
+# round the quad by safest_path's waypoints (P2, P5; the README does not say whether they took the
+# passage: their low variance in Table I suggests not).
 routes:
   - id: P1
     name: large tank, through the quad tank's narrow passage, small tank
@@ -298,14 +298,17 @@ routes:
     name: large tank, platform, quad tank (around it), small tank
     note: >-
       waypoints_bluerov_platform_path.yaml, the platform's inspection station (mission.targets
-      platform) as a waypoint, then waypoints_bluerov_safest_path.yaml from (-13, -8, -18); the
-      composition is a reconstruction
+      platform) as a waypoint, out of the platform's west side (-8, -20, -16) between its legs, then
+      waypoints_bluerov_safest_path.yaml from (-13, -8, -18); the composition is a reconstruction
     legs:
       - {inspect: lg_tank}
       - {point: [0.0, 0.0, -18.0], speed_mps: 0.5}
       - {point: [0.0, -3.0, -18.0], speed_mps: 0.5}
       - {point: [0.0, -6.0, -18.0], speed_mps: 0.3}
       - {point: [0.0, -20.0, -16.0]}
+      # Out between the west legs: straight from the station to (-13, -8) would pass 0.23 m from the
+      # north-west leg's axis (r 0.4 m), which the survey from above does not see under the deck.
+      - {point: [-8.0, -20.0, -16.0]}
       - {point: [-13.0, -8.0, -18.0], speed_mps: 0.7}
       - {point: [-15.0, -8.0, -17.0], speed_mps: 0.7}
       - {point: [-17.0, -8.0, -17.0], speed_mps: 0.7}

@@ -19,8 +19,8 @@ copies each setting into the C++ field of its name):
 Position fixes at inspections (``environment.navigation.fixes_at_inspections``) happen at the end
 of the trajectory's inspect actions. Which actions inspect is read from the action table of the
 model the trajectory was refined from (``roadmap.json``, reached through the ``refine.json`` that
-lists the trajectory and the ``model.json`` it names; docs/formats.md), never from the names'
-spelling.
+lists the trajectory and the ``model.json`` it names; docs/formats.md), or for a route written by
+hand from the ``routes.json`` that lists it (its ``inspections``), never from the names' spelling.
 """
 
 from __future__ import annotations
@@ -97,28 +97,37 @@ def simulator(s: "_scenario.Scenario", scene: Optional["_core.mapping.Scene"] = 
 
 @dataclass(frozen=True)
 class TrajectoryModel:
-    """Where a trajectory came from: the ``refine.json`` that lists it, the ``roadmap.json`` of its
-    model, and per trajectory action whether it is an inspection (by the action table)."""
+    """Where a trajectory came from: the ``refine.json`` that lists it and the ``roadmap.json`` of
+    its model (a candidate), or the ``routes.json`` that lists it (a route written by hand), and
+    per trajectory action whether it is an inspection (by the action table, or the route's
+    inspections)."""
 
     refine_json: Optional[str]
     roadmap_json: Optional[str]
     inspections: Tuple[int, ...]
     note: Optional[str] = None
+    routes_json: Optional[str] = None
+
+
+def _find_listing(trajectory_path: str, name: str, cls, entries: str):
+    """The artifact ``name`` (refine.json or routes.json; beside the trajectory, or in the folder
+    above ``trajectories/``) whose ``entries`` list this trajectory file, with the entry's index."""
+    here = os.path.dirname(os.path.abspath(trajectory_path))
+    for folder in (here, os.path.dirname(here)):
+        path = os.path.join(folder, name)
+        if not os.path.exists(path):
+            continue
+        doc = _artifacts.read(path, cls)
+        for i, p in enumerate(getattr(doc, entries)):
+            if p.trajectory is not None and _same(_artifacts.resolve(path, p.trajectory), trajectory_path):
+                return path, doc, i
+    return None
 
 
 def _find_refine_json(trajectory_path: str) -> Optional[Tuple[str, "_artifacts.RefineFile", int]]:
     """The refine.json (beside the trajectory, or in the folder above ``trajectories/``) whose
     plans list this trajectory file, with the plan's index."""
-    here = os.path.dirname(os.path.abspath(trajectory_path))
-    for folder in (here, os.path.dirname(here)):
-        path = os.path.join(folder, "refine.json")
-        if not os.path.exists(path):
-            continue
-        doc = _artifacts.read(path, _artifacts.RefineFile)
-        for i, p in enumerate(doc.plans):
-            if p.trajectory is not None and _same(_artifacts.resolve(path, p.trajectory), trajectory_path):
-                return path, doc, i
-    return None
+    return _find_listing(trajectory_path, "refine.json", _artifacts.RefineFile, "plans")
 
 
 def _same(a: str, b: str) -> bool:
@@ -127,23 +136,29 @@ def _same(a: str, b: str) -> bool:
 
 
 def trajectory_model(trajectory_path: PathLike, trajectory: "_core.motion.Trajectory") -> TrajectoryModel:
-    """Which of the trajectory's actions are inspections, from the action table of the model it was
-    refined from (the refine.json that lists the file -> its model.json -> roadmap.json).
+    """Which of the trajectory's actions are inspections: for a candidate, from the action table
+    of the model it was refined from (the refine.json that lists the file -> its model.json ->
+    roadmap.json); for a route written by hand, from the routes.json that lists the file (its
+    ``inspections``, the actions refine_routes made from the route's inspect legs).
 
-    A trajectory no refine.json lists (one written by hand or by a script) has no model: no action
+    A trajectory neither lists (one written by hand or by a script) has no model: no action
     counts as an inspection, and ``note`` says so.
 
     Raises ``riskplan._core.mapping.ArtifactError`` (a ValueError) naming the file and key when the
-    refine.json, model.json or roadmap.json is malformed, or the trajectory names an action that the
-    action table does not have.
+    refine.json, model.json, roadmap.json or routes.json is malformed, the trajectory names an
+    action that the action table does not have, or the trajectory is not the one routes.json
+    describes (its SHA-256 or its actions differ).
     """
     from riskplan import model as _model
 
     p = os.fspath(trajectory_path)
     found = _find_refine_json(p)
     if found is None:
-        note = (f"{p}: no refine.json lists this trajectory, so no action is known to be an inspection "
-                "(no position fixes)") if len(trajectory.action_names) else None
+        route = _find_listing(p, "routes.json", _artifacts.RoutesFile, "routes")
+        if route is not None:
+            return _route_model(p, trajectory, *route)
+        note = (f"{p}: no refine.json lists this trajectory (nor a routes.json), so no action is known to be an "
+                "inspection (no position fixes)") if len(trajectory.action_names) else None
         return TrajectoryModel(None, None, (), note)
     refine_json, doc, index = found
     model_json = _artifacts.resolve(refine_json, doc.model)
@@ -160,6 +175,22 @@ def trajectory_model(trajectory_path: PathLike, trajectory: "_core.motion.Trajec
         if a.kind == _core.mapping.ActionKind.inspect:
             inspections.append(i)
     return TrajectoryModel(refine_json, roadmap_json, tuple(inspections))
+
+
+def _route_model(path: str, trajectory: "_core.motion.Trajectory", routes_json: str, doc: "_artifacts.RoutesFile",
+                 index: int) -> TrajectoryModel:
+    """The inspections of a route's trajectory, from the routes.json entry that lists it, after
+    checking that the file is the one refined (its SHA-256 and its actions)."""
+    r = doc.routes[index]
+    key = f"routes[{index}]"
+    if _artifacts.sha256(path) != r.trajectory_sha256:
+        raise _artifacts.error(routes_json, f"{key}.trajectory_sha256", f"{path} changed since the route {r.id} was "
+                                                                         "refined (refine the routes again)")
+    names = [a.strip().strip("()") for a in r.actions]
+    if list(trajectory.action_names) != names:
+        raise _artifacts.error(routes_json, f"{key}.actions", f"the actions of {path} are not the route {r.id}'s "
+                                                              f"({len(trajectory.action_names)} against {len(names)})")
+    return TrajectoryModel(None, None, tuple(r.inspections), routes_json=routes_json)
 
 
 def fix_actions(s: "_scenario.Scenario", model: TrajectoryModel) -> List[int]:
