@@ -40,6 +40,7 @@ def tank_field_with_target_a_b(repo):
     """The default scenario with its large tank's target renamed 'a-b' (its helix is what matters)."""
     d = scenario.load(repo / "scenarios" / "tank_field.yaml").to_dict()
     d["mission"]["targets"][0]["name"] = TARGET[0]
+    d["routes"] = []  # they inspect the target by its old name
     return scenario.from_dict(d, source=str(repo / "scenarios" / "x.yaml"), base_dir=str(repo / "scenarios"))
 
 

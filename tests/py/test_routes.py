@@ -310,6 +310,26 @@ def test_a_route_that_cannot_be_refined_is_reported_and_the_others_go_on(refined
     artifacts.read(out / "routes.json", artifacts.RoutesFile)
 
 
+def test_a_station_inspection_holds_at_the_station_for_its_dwell(refined):
+    d = refined["scenario"].to_dict()
+    d["routes"] = [route([LG, {"inspect": "quad_tank"}, {"point": [-13.0, -8.0, -18.0], "speed_mps": 0.4}, SM], "S1")]
+    s = scenario.from_dict(d)
+    out = refined["dir"] / "station"
+    e = routes.refine_routes(s, refined["dir"] / "map.ot", out)["routes"][0]
+    assert e["ok"], e["reason"]
+    assert e["actions"][:5] == ["(move-start-lg_tank)", "(inspect-lg_tank)", "(move-lg_tank-quad_tank)",
+                                "(inspect-quad_tank)", "(move-quad_tank-wp2)"]
+    assert e["inspections"] == [1, 3, 6] and e["action_reports"][3]["method"] == "station"
+    tr = refine.load_trajectory(out / e["trajectory"])
+    station = next(t.pattern for t in s.mission.targets if t.name == "quad_tank")
+    held = tr.action == 3
+    np.testing.assert_allclose(tr.position[held], np.tile(station.position, (held.sum(), 1)), atol=1e-9)
+    assert np.abs(tr.velocity[held]).max() == 0.0
+    assert tr.t[held].max() - tr.t[held].min() == pytest.approx(station.dwell_s, abs=1.5 / s.motion.sample_rate_hz)
+    tm = simulate.trajectory_model(out / e["trajectory"], tr)
+    assert tm.inspections == (1, 3, 6)
+
+
 def test_no_routes_gives_an_empty_routes_json(refined, tank):
     d = refined["scenario"].to_dict()
     d["routes"] = []

@@ -15,6 +15,7 @@ from pydantic import Field, model_validator
 
 from riskplan.scenario.base import Label, Name, Number, Section, Text, Vec3
 from riskplan.scenario.errors import FieldProblem
+from riskplan.scenario.geometry import nearest
 
 #: Two consecutive places closer than this are the same place (m): a move between them has no length.
 SAME_PLACE_M = 1e-6
@@ -65,8 +66,6 @@ def check_routes(s, prims: Sequence) -> None:
     unique ids, inspections of mission targets, every required target inspected, speeds within
     ``vehicle.max_speed_mps``, waypoints between the seafloor and the surface and outside every
     structure, and no leg that starts where it ends. Raises FieldProblem with the key path."""
-    from riskplan.scenario.geometry import nearest
-
     targets = {t.name: t for t in s.mission.targets}
     required = [t.name for t in s.mission.targets if t.required]
     vmax = s.vehicle.max_speed_mps
