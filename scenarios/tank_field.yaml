@@ -184,9 +184,9 @@ mission:
 # - dangerous_path runs along y = 0 from (0, 0) through the quad tank's narrow passage (its tanks
 #   at y = +-2.75 m, r 1.5 m, leave 1.25 m each side) to (-25, 0): P1; the polyline through its 9
 #   waypoints is 25.2 m long, the README's transit of P1.
-# - safest_path leaves the same line at (-11, 0), passes 4 m south of the quad (y = -8) and ends
-#   at (-25, -6) between the quad and the large tank clone: P4; its polyline is 34.1 m long, the
-#   README's transit of P4, and it is the file with 1.5 m/s in open water.
+# - safest_path leaves the same line at (-11, 0), passes 3.75 m south of the quad's tanks (y = -8)
+#   and ends at (-25, -6) between the quad and the large tank clone: P4; its polyline is 34.1 m
+#   long, the README's transit of P4, and it is the file with 1.5 m/s in open water.
 # - other1_path heads north to (0, 12), in front of the tank pair (battery_path and battery_path1
 #   are the same without the last point), and back_init_path comes back south-east to (6, 5):
 #   the "tank pair" leg of P2 and P3. Their first point (0, 5) makes a 6 m back-and-forth before
