@@ -200,8 +200,8 @@ mission:
 # round the quad by safest_path's waypoints (P2, P5; the README does not say whether they took the
 # passage: their low variance in Table I suggests not).
 routes:
-  - id: P1
-    name: large tank, through the quad tank's narrow passage, small tank
+  - id: H1
+    name: paper P1 - large tank, through the quad tank's narrow passage, small tank
     note: waypoints_bluerov_dangerous_path.yaml (all 9 waypoints)
     legs:
       - {inspect: lg_tank}
@@ -215,8 +215,8 @@ routes:
       - {point: [-23.0, 0.0, -17.0], speed_mps: 0.2}
       - {point: [-25.0, 0.0, -17.0], speed_mps: 0.2}
       - {inspect: sm_tank}
-  - id: P2
-    name: large tank, tank pair, start, quad tank (around it), small tank
+  - id: H2
+    name: paper P2 - large tank, tank pair, start, quad tank (around it), small tank
     note: >-
       waypoints_bluerov_other1_path.yaml (to the tank pair), waypoints_bluerov_back_init_path.yaml
       (back), then waypoints_bluerov_safest_path.yaml from (0, 0, -18) (round the quad); the
@@ -249,8 +249,8 @@ routes:
       - {point: [-23.0, -8.0, -17.0], speed_mps: 0.7}
       - {point: [-25.0, -6.0, -17.0], speed_mps: 0.5}
       - {inspect: sm_tank}
-  - id: P3
-    name: large tank, tank pair, platform, large tank clone, small tank
+  - id: H3
+    name: paper P3 - large tank, tank pair, platform, large tank clone, small tank
     note: >-
       waypoints_bluerov_other1_path.yaml, waypoints_bluerov_back_init_path.yaml,
       waypoints_bluerov_platform_path.yaml, then the platform's and the clone's inspection stations
@@ -274,8 +274,8 @@ routes:
       - {point: [0.0, -20.0, -16.0]}
       - {point: [-24.0, -10.5, -15.0]}
       - {inspect: sm_tank}
-  - id: P4
-    name: large tank, quad tank (around it), large tank clone, small tank
+  - id: H4
+    name: paper P4 - large tank, quad tank (around it), large tank clone, small tank
     note: waypoints_bluerov_safest_path.yaml (all 14 waypoints); the paper's pick
     legs:
       - {inspect: lg_tank}
@@ -294,8 +294,8 @@ routes:
       - {point: [-23.0, -8.0, -17.0], speed_mps: 0.7}
       - {point: [-25.0, -6.0, -17.0], speed_mps: 0.5}
       - {inspect: sm_tank}
-  - id: P5
-    name: large tank, platform, quad tank (around it), small tank
+  - id: H5
+    name: paper P5 - large tank, platform, quad tank (around it), small tank
     note: >-
       waypoints_bluerov_platform_path.yaml, the platform's inspection station (mission.targets
       platform) as a waypoint, out of the platform's west side (-8, -20, -16) between its legs, then

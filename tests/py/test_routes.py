@@ -103,6 +103,10 @@ def test_route_ids_are_unique_and_names_required(tank):
     assert e.key == "routes[0].name" and "missing required key" in str(e)
     e = error(with_routes(tank, [route(legs, "1st")]))
     assert e.key == "routes[0].id"
+    # P<digits> are the planner's candidate ids: a route named so would be mistaken for one.
+    e = error(with_routes(tank, [route(legs, "P3")]))
+    assert e.key == "routes[0].id" and "other than P<digits>" in str(e)
+    assert scenario.from_dict(with_routes(tank, [route(legs, "P3b")])).routes[0].id == "P3b"
 
 
 def test_errors_give_the_file_line_and_column(tank):
@@ -133,14 +137,14 @@ def test_the_paper_routes_are_the_waypoint_files_with_capped_speeds(tank, data_d
     vehicle.max_speed_mps), between the two helices; P2, P3 and P5 are made of the files' waypoints
     (each with its file's capped speed) and of the mission's stations (no speed)."""
     vmax = tank.vehicle.max_speed_mps
-    assert [r.id for r in tank.routes] == ["P1", "P2", "P3", "P4", "P5"]
+    assert [r.id for r in tank.routes] == ["H1", "H2", "H3", "H4", "H5"]
     files = {n: _file_waypoints(data_dir, n) for n in ("dangerous", "safest", "other1", "back_init", "platform")}
     capped = {n: [(p, min(v, vmax)) for p, v in w] for n, w in files.items()}
     # The README's transit lengths identify P1 and P4.
     length = {n: sum(math.dist(a[0], b[0]) for a, b in zip(w, w[1:])) for n, w in files.items()}
     assert round(length["dangerous"], 1) == 25.2 and round(length["safest"], 1) == 34.1
     by_id = {r.id: r for r in tank.routes}
-    for rid, name in (("P1", "dangerous"), ("P4", "safest")):
+    for rid, name in (("H1", "dangerous"), ("H4", "safest")):
         legs = by_id[rid].legs
         assert legs[0].inspect == "lg_tank" and legs[-1].inspect == "sm_tank"
         assert [(tuple(g.point), g.speed_mps) for g in legs[1:-1]] == capped[name]
@@ -153,7 +157,7 @@ def test_the_paper_routes_are_the_waypoint_files_with_capped_speeds(tank, data_d
             if g.point is None:
                 continue
             if g.speed_mps is None:
-                assert tuple(g.point) in stations or r.id == "P5" and tuple(g.point) == (-8.0, -20.0, -16.0), (r.id, g)
+                assert tuple(g.point) in stations or r.id == "H5" and tuple(g.point) == (-8.0, -20.0, -16.0), (r.id, g)
             else:
                 assert (tuple(g.point), g.speed_mps) in known and g.speed_mps <= vmax, (r.id, g)
 
@@ -176,7 +180,7 @@ def _legs_by_action(r):
 def test_every_route_refines_and_its_trajectory_is_saved(refined):
     doc, out, s = refined["doc"], refined["out"], refined["scenario"]
     assert (doc["format"], doc["version"], doc["scenario"], doc["map"]) == ("riskplan.routes", 1, "tank_field", "../map.ot")
-    assert [r["id"] for r in doc["routes"]] == ["P1", "P2", "P3", "P4", "P5"]
+    assert [r["id"] for r in doc["routes"]] == ["H1", "H2", "H3", "H4", "H5"]
     for e, r in zip(doc["routes"], s.routes):
         assert e["ok"], e["reason"]
         assert e["source"] == "route" and e["gamma_range"] is None and e["name"] == r.name and e["note"] == r.note
@@ -301,7 +305,7 @@ def test_a_route_that_cannot_be_refined_is_reported_and_the_others_go_on(refined
     out = refined["dir"] / "far"
     doc = routes.refine_routes(s, refined["dir"] / "map.ot", out)
     ok = {e["id"]: e["ok"] for e in doc["routes"]}
-    assert ok == {"P1": True, "Far": False, "P4": True}
+    assert ok == {"H1": True, "Far": False, "H4": True}
     far = doc["routes"][1]
     assert far["failed_action"] == 2 and far["actions"][2] == "(move-lg_tank-wp1)"
     assert "(40, 0, -10)" in far["reason"] and "not free" in far["reason"]
@@ -373,7 +377,7 @@ def test_routes_json_round_trips_and_bad_ones_name_the_key(refined, tmp_path):
     assert bad(entry(trajectory_sha256=None)).startswith(": routes[0].trajectory_sha256: expected a digest")
     assert bad(entry(trajectory_sha256="abc")).startswith(": routes[0].trajectory_sha256: expected a SHA-256")
     assert bad(lambda d: {**d, "routes": [d["routes"][0], d["routes"][0]]}) == \
-        ": routes[1].id: the id 'P1' is used by another route too"
+        ": routes[1].id: the id 'H1' is used by another route too"
     assert bad(lambda d: {**d, "format": "riskplan.refine"}) == ": format 'riskplan.refine' is not 'riskplan.routes'"
     assert bad(lambda d: {**d, "timings": {}}) == ": timings: missing key 'map_s'"
 
@@ -394,7 +398,7 @@ def test_simulate_finds_a_routes_inspections(refined, tmp_path, repo):
                         "--runs", "2", "--json"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     d = strict(p.stdout)
-    assert d["fix_actions"] == [1, 12] and d["notes"] == [] and d["plan_id"] == "P1"
+    assert d["fix_actions"] == [1, 12] and d["notes"] == [] and d["plan_id"] == "H1"
 
 
 def test_a_route_trajectory_changed_since_routes_json_is_refused(refined, tmp_path):
@@ -402,15 +406,15 @@ def test_a_route_trajectory_changed_since_routes_json_is_refused(refined, tmp_pa
 
     copy = tmp_path / "routes"
     shutil.copytree(refined["out"], copy)
-    path = copy / "trajectories" / "P4.json"
+    path = copy / "trajectories" / "H4.json"
     raw = json.loads(path.read_text())
-    raw["plan_id"] = "P4b"
+    raw["plan_id"] = "H4b"
     path.write_text(json.dumps(raw))
     with pytest.raises(ValueError) as e:
         simulate.trajectory_model(path, refine.load_trajectory(path))
     assert str(e.value).startswith(f"{copy / 'routes.json'}: routes[3].trajectory_sha256: ") and "changed" in str(e.value)
     # A copy no routes.json lists has no known inspections, and a note says so.
-    lonely = tmp_path / "P1.json"
-    lonely.write_bytes((refined["out"] / "trajectories" / "P1.json").read_bytes())
+    lonely = tmp_path / "H1.json"
+    lonely.write_bytes((refined["out"] / "trajectories" / "H1.json").read_bytes())
     tm = simulate.trajectory_model(lonely, refine.load_trajectory(lonely))
     assert tm.inspections == () and "no refine.json lists this trajectory (nor a routes.json)" in tm.note

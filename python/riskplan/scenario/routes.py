@@ -9,6 +9,8 @@ the target's own pattern, so a helix is the mission's helix).
 
 from __future__ import annotations
 
+import re
+
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from pydantic import Field, model_validator
@@ -50,7 +52,8 @@ class RouteLeg(Section):
 class Route(Section):
     """A plan written by hand: start -> legs -> goal."""
 
-    id: Name = Field(description="route id (its trajectory file is <id>.json; e.g. 'P1')")
+    id: Name = Field(description="route id (its trajectory file is <id>.json; e.g. 'H1'); not P<digits>, the "
+                                 "planner's candidate ids")
     name: Label = Field(description="what the route does, in a few words")
     note: Text = Field("", description="free text: where the route comes from, how it was made")
     legs: Tuple[RouteLeg, ...] = Field(min_length=2, description="waypoints and inspections, flown in order from "
@@ -77,6 +80,9 @@ def check_routes(s, prims: Sequence) -> None:
             raise FieldProblem(key + ("id",), r.id, f"a route id not used before (routes[{ids[r.id.lower()]}] is "
                                                     f"{s.routes[ids[r.id.lower()]].id!r})")
         ids[r.id.lower()] = i
+        if re.fullmatch(r"[Pp][0-9]+", r.id):
+            raise FieldProblem(key + ("id",), r.id, "an id other than P<digits> (the planner names its candidate "
+                                                    "plans P1, P2, ...; e.g. H1 for a hand-written route)")
         here: Tuple[float, ...] = tuple(s.mission.start.position)
         inspected: List[str] = []
         for j, leg in enumerate(r.legs):
