@@ -300,6 +300,12 @@ void define_results(py::module_& m) {
       .def_readonly("dead_end_probability", &CostDistribution::dead_end_probability,
                     "mass absorbed in dead ends (included in values)")
       .def_readonly("truncated_mass", &CostDistribution::truncated_mass, "mass still unabsorbed when the pass stopped")
+      .def_readonly("goal_values", &CostDistribution::goal_values,
+                    "distinct costs of the outcomes that reach the goal, ascending (cost units)")
+      .def_readonly("goal_probabilities", &CostDistribution::goal_probabilities, "their probabilities")
+      .def_readonly("dead_end_values", &CostDistribution::dead_end_values,
+                    "distinct costs accumulated on entering a dead end (the penalty not added), ascending")
+      .def_readonly("dead_end_probabilities", &CostDistribution::dead_end_probabilities, "their probabilities")
       .def("__repr__", [](const CostDistribution& d) {
         return "<CostDistribution values=" + std::to_string(d.values.size()) + " dead_end_probability=" +
                num(d.dead_end_probability, 4) + " truncated_mass=" + num(d.truncated_mass, 3) + ">";

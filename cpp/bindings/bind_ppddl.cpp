@@ -249,6 +249,9 @@ void define_results(py::module_& m) {
       .def_readonly("expected_cost", &CandidatePlan::expected_cost, "of the policy (cost units)")
       .def_readonly("cost_variance", &CandidatePlan::cost_variance, "of the policy (cost units squared)")
       .def_readonly("policy_states", &CandidatePlan::policy_states, "states the policy reaches")
+      .def_readonly("chain", &CandidatePlan::chain,
+                    "the policy's Markov chain (ExplicitMdp, one choice per state), as PlanResult.chain")
+      .def_readonly("explicit_model", &CandidatePlan::explicit_model, "solved on the explicit MDP (else by search)")
       .def("__repr__", [](const CandidatePlan& c) {
         std::string gammas = c.gammas.empty() ? "[]" : "[" + num(c.gammas.front(), 4) + ", " + num(c.gammas.back(), 4) + "]";
         return "<CandidatePlan id=" + quoted(c.id) + " gammas=" + gammas + " (" + std::to_string(c.gammas.size()) +

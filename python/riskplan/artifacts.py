@@ -262,6 +262,34 @@ class SweepSettings(Section):
         return self
 
 
+class PredictedDoc(Section):
+    """A candidate's exact cost distribution (``riskplan.planning.PredictedCost``), in cost units."""
+
+    values: List[Number]
+    probabilities: List[Probability]
+    failure_probability: Probability
+    failure_values: List[Number]
+    failure_probabilities: List[Probability]
+    tail_mass: Probability
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "PredictedDoc":
+        for v, p in (("values", "probabilities"), ("failure_values", "failure_probabilities")):
+            values, probs = getattr(self, v), getattr(self, p)
+            if len(probs) != len(values):
+                raise _Problem(p, f"expected {len(values)} probabilities (one per entry of {v}), got {len(probs)}")
+            if any(b <= a for a, b in zip(values, values[1:])):
+                raise _Problem(v, "expected distinct values in ascending order")
+        if abs(sum(self.failure_probabilities) - self.failure_probability) > 1e-6:
+            raise _Problem("failure_probability", f"expected the sum of failure_probabilities "
+                                                  f"({sum(self.failure_probabilities):.9g}), got {self.failure_probability:.9g}")
+        total = sum(self.probabilities) + self.failure_probability + self.tail_mass
+        if abs(total - 1.0) > 1e-6:
+            raise _Problem("tail_mass", f"expected probabilities, failure_probability and tail_mass to sum to 1, "
+                                        f"they sum to {total:.9g}")
+        return self
+
+
 class CandidateDoc(Section):
     id: Annotated[str, Strict(), StringConstraints(min_length=1)]
     gammas: Annotated[List[Gamma], Field(min_length=1)]
@@ -272,6 +300,7 @@ class CandidateDoc(Section):
     goal_probability: Probability
     certainty_equivalents: List[Optional[Number]]
     policy_states: Count
+    predicted: Optional[PredictedDoc]
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
@@ -297,6 +326,8 @@ class CandidatesFile(Artifact):
     the cost unit."""
 
     FORMAT: ClassVar[str] = "riskplan.candidates"
+    #: Version 2 added each candidate's ``predicted`` cost distribution (null when read from version 1).
+    VERSION: ClassVar[int] = 2
 
     files: Annotated[List[FileRef], Field(min_length=1)]
     model: Optional[RelPath]
@@ -310,6 +341,15 @@ class CandidatesFile(Artifact):
     warnings: List[Text]
     plot: Optional[RelPath]
     timings: SweepTimings
+
+    @model_validator(mode="before")
+    @classmethod
+    def _version_1(cls, data: Any) -> Any:
+        # Version 1 had no predicted distributions: its candidates read with predicted null.
+        if isinstance(data, dict) and _integral(data.get("version")) == 1 and isinstance(data.get("candidates"), list):
+            data = {**data, "candidates": [{"predicted": None, **c} if isinstance(c, dict) else c
+                                           for c in data["candidates"]]}
+        return data
 
     @model_validator(mode="after")
     def _unique_ids(self) -> "CandidatesFile":

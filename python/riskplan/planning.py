@@ -142,10 +142,57 @@ class Solution:
 
 
 @dataclass(frozen=True)
+class PredictedCost:
+    """The exact distribution of a policy's accumulated cost, as the MDP predicts it
+    (``riskplan._core.mdp.cost_distribution`` on the policy's Markov chain), in the model's cost
+    units: ``values`` (ascending) with ``probabilities`` of the outcomes that reach the goal;
+    ``failure_probability``, the mass that ends in a dead end (never reaching the goal), spread
+    over ``failure_values``, the cost accumulated on entering the dead end (without the penalty D
+    that the candidate's expected cost adds in ``penalty`` mode), with ``failure_probabilities``;
+    and ``tail_mass``, the mass still unabsorbed when the forward pass stopped (below its
+    ``tail_mass`` threshold, or at ``max_steps`` steps). The three masses sum to 1."""
+
+    values: tuple
+    probabilities: tuple
+    failure_probability: float
+    failure_values: tuple
+    failure_probabilities: tuple
+    tail_mass: float
+
+    def to_dict(self) -> dict:
+        return {"values": list(self.values), "probabilities": list(self.probabilities),
+                "failure_probability": self.failure_probability, "failure_values": list(self.failure_values),
+                "failure_probabilities": list(self.failure_probabilities), "tail_mass": self.tail_mass}
+
+
+#: When sweep() computes a candidate's PredictedCost.
+PREDICTED = ("explicit", "always", "never")
+
+
+def predicted_cost(chain, dead_ends: str = "penalty", dead_end_penalty: float = DEFAULT_DEAD_END_PENALTY,
+                   tail_mass: float = 1e-9, max_steps: int = 1_000_000) -> PredictedCost:
+    """The :class:`PredictedCost` of a policy's Markov chain (``riskplan._core.mdp.ExplicitMdp``
+    with one choice per state and none in its dead ends, as ``PlanResult.chain`` and
+    ``CandidatePlan.chain``), by the forward pass of ``riskplan._core.mdp.cost_distribution``,
+    which stops when less than ``tail_mass`` is unabsorbed or after ``max_steps`` steps."""
+    import numpy as np
+
+    o = _core.mdp.SolveOptions()
+    o.dead_ends = _choice("dead_ends", dead_ends, _DEAD_ENDS)
+    o.dead_end_penalty = float(dead_end_penalty)
+    policy = np.where(np.diff(np.asarray(chain.state_begin)) > 0, 0, -1).tolist()
+    d = _core.mdp.cost_distribution(chain, policy, o, float(tail_mass), _count("max_steps", max_steps, positive=True))
+    return PredictedCost(values=tuple(d.goal_values), probabilities=tuple(d.goal_probabilities),
+                         failure_probability=d.dead_end_probability, failure_values=tuple(d.dead_end_values),
+                         failure_probabilities=tuple(d.dead_end_probabilities), tail_mass=d.truncated_mass)
+
+
+@dataclass(frozen=True)
 class Candidate:
     """A distinct policy of a sweep and the ``gammas`` that produced it: its nominal ``plan`` (the
-    action names), the figures of its cost in the model's cost units, and its certainty equivalent
-    at each of its gammas."""
+    action names), the figures of its cost in the model's cost units, its certainty equivalent
+    at each of its gammas, and its exact cost distribution (``predicted``; None where the sweep
+    did not compute it, see :func:`sweep`)."""
 
     id: str
     gammas: tuple
@@ -155,6 +202,7 @@ class Candidate:
     goal_probability: float
     certainty_equivalents: tuple
     policy_states: int
+    predicted: Optional[PredictedCost] = None
 
     @property
     def schema(self) -> str:
@@ -164,11 +212,13 @@ class Candidate:
     def to_dict(self) -> dict:
         """The candidate's entry in candidates.json (docs/formats.md): ``id``, ``gammas``,
         ``actions`` (the plan), ``schema``, ``expected_cost``, ``cost_variance``,
-        ``goal_probability``, ``certainty_equivalents``, ``policy_states``."""
+        ``goal_probability``, ``certainty_equivalents``, ``policy_states``, ``predicted`` (an
+        object, or None)."""
         return {"id": self.id, "gammas": list(self.gammas), "actions": list(self.plan), "schema": self.schema,
                 "expected_cost": self.expected_cost, "cost_variance": self.cost_variance,
                 "goal_probability": self.goal_probability, "certainty_equivalents": list(self.certainty_equivalents),
-                "policy_states": self.policy_states}
+                "policy_states": self.policy_states,
+                "predicted": None if self.predicted is None else self.predicted.to_dict()}
 
 
 @dataclass(frozen=True)
@@ -594,6 +644,7 @@ def sweep(
     method: str = "auto",
     epsilon: float = 1e-9,
     time_limit_s: float = 0.0,
+    predicted: str = "explicit",
     progress: Optional[Callable[[str], None]] = None,
 ) -> Sweep:
     """Solve many ``gamma`` and group equal policies into candidate plans.
@@ -603,6 +654,12 @@ def sweep(
     need complete policies, so a search stopped by ``time_limit_s`` raises
     :class:`riskplan.SearchBudgetExceeded` here (no anytime incumbents). ``progress``: as for
     :func:`solve`, for each gamma's search and the explicit model's build.
+
+    ``predicted`` says which candidates get their exact cost distribution
+    (:class:`PredictedCost`, from the policy's chain the sweep already holds: no second solve):
+    ``"explicit"`` (default) those solved on the explicit MDP (a search-based sweep of a large
+    model leaves it None: the forward pass grows with the distinct costs a policy accumulates),
+    ``"always"`` every one, ``"never"`` none.
     """
     if (gammas is None) == (samples is None):
         raise ValueError("sweep: give either gammas or samples, not both and not neither")
@@ -620,6 +677,7 @@ def sweep(
     for g in gammas:
         if not (0.0 < g <= 1.0):
             raise ValueError(f"every gamma must lie in (0, 1], got {g}")
+    _choice("predicted", predicted, {k: k for k in PREDICTED})
     p = _as_problem(problem)
     _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit_s, progress=progress)
     settings = {"gammas": gammas if given else None, "samples": None if given else samples,
@@ -628,6 +686,12 @@ def sweep(
                 "epsilon": float(epsilon), "costs": p.costs, "state_limit": p.state_limit,
                 "time_limit_s": float(time_limit_s)}
     r = p.planner.sweep(gammas)
+
+    def predict(c) -> Optional[PredictedCost]:
+        if predicted == "never" or (predicted == "explicit" and not c.explicit_model):
+            return None
+        return predicted_cost(c.chain, dead_ends, dead_end_penalty)
+
     candidates = tuple(
         Candidate(
             id=c.id,
@@ -638,6 +702,7 @@ def sweep(
             goal_probability=c.goal_probability,
             certainty_equivalents=tuple(c.certainty_equivalents),
             policy_states=c.policy_states,
+            predicted=predict(c),
         )
         for c in r.candidates
     )

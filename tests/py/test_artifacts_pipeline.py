@@ -70,12 +70,12 @@ def chain(coarse, tmp_path_factory):
 
 def test_each_stage_prints_the_artifact_it_writes(chain):
     w = chain["work"]
-    for key, path, fmt in (("map", "map.json", "riskplan.map"), ("model", "model/model.json", "riskplan.model"),
-                           ("sweep", "candidates.json", "riskplan.candidates"),
-                           ("refine", "refine/refine.json", "riskplan.refine")):
+    for key, path, fmt, version in (("map", "map.json", "riskplan.map", 1), ("model", "model/model.json", "riskplan.model", 1),
+                                    ("sweep", "candidates.json", "riskplan.candidates", 2),
+                                    ("refine", "refine/refine.json", "riskplan.refine", 1)):
         doc = chain[key]
         assert strict((w / path).read_text()) == doc, path
-        assert list(doc)[:2] == ["format", "version"] and (doc["format"], doc["version"]) == (fmt, 1)
+        assert list(doc)[:2] == ["format", "version"] and (doc["format"], doc["version"]) == (fmt, version)
     # Every path in an artifact is relative to the artifact's own folder.
     assert chain["map"]["map"] == "map.ot"
     assert (chain["model"]["map"], chain["model"]["domain"]) == ("../map.ot", "domain.pddl")
@@ -320,7 +320,7 @@ def _refine_error(coarse, cands, tmp_path, *extra):
 @pytest.mark.parametrize("edit, expected", [
     (lambda d: None, ": expected an object (a riskplan.candidates document), got null"),
     (lambda d: [], ": expected an object (a riskplan.candidates document), got an empty list"),
-    (lambda d: {**d, "version": 9}, ": version 9 is newer than the 1 this riskplan reads"),
+    (lambda d: {**d, "version": 9}, ": version 9 is newer than the 2 this riskplan reads"),
     (lambda d: {**d, "format": "riskplan.refine"}, ": format 'riskplan.refine' is not 'riskplan.candidates'"),
     (lambda d: {k: v for k, v in d.items() if k != "candidates"}, ": missing key 'candidates'"),
     (lambda d: {**d, "candidates": {}}, ": candidates: expected a list, got an empty object"),

@@ -39,11 +39,12 @@ def test_solve_json_fields(tank_field):
 
 def test_sweep_json_fields(tank_field):
     d = strict(run("sweep", *tank_field, "--samples", "30", "--seed", "3", "--json").stdout)
-    assert (d["format"], d["version"]) == ("riskplan.candidates", 1)
+    assert (d["format"], d["version"]) == ("riskplan.candidates", 2)
     assert len(d["candidates"]) >= 2
     for c in d["candidates"]:
         assert set(c) == {"id", "gammas", "actions", "schema", "expected_cost", "cost_variance", "goal_probability",
-                          "certainty_equivalents", "policy_states"}
+                          "certainty_equivalents", "policy_states", "predicted"}
+        assert sum(c["predicted"]["probabilities"]) == pytest.approx(c["goal_probability"], abs=1e-8)
         assert c["schema"] == " -> ".join(c["actions"]) and len(c["certainty_equivalents"]) == len(c["gammas"])
     assert "timings" in d and d["cost_unit_s"] is None and d["model"] is None
     assert d["settings"]["samples"] == 30 and d["settings"]["seed"] == 3 and d["settings"]["gammas"] is None

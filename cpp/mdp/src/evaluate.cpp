@@ -322,13 +322,15 @@ CostDistribution cost_distribution(const ExplicitMdp& m, const Policy& policy, c
     double cost, prob;
   };
   auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); };
-  std::vector<std::pair<double, double>> absorbed;  // (cost, prob)
+  std::vector<std::pair<double, double>> absorbed, at_goal, at_dead_end;  // (cost, prob)
   CostDistribution out;
   auto absorb = [&](StateId s, double c, double p) {
     if (ch.kind[s] == kGoal) {
       absorbed.emplace_back(c, p);
+      at_goal.emplace_back(c, p);
     } else {
       absorbed.emplace_back(c + dval, p);
+      at_dead_end.emplace_back(c, p);
       out.dead_end_probability += p;
     }
   };
@@ -361,14 +363,20 @@ CostDistribution cost_distribution(const ExplicitMdp& m, const Policy& policy, c
       else cur.push_back(e);
     }
   }
-  std::sort(absorbed.begin(), absorbed.end());
-  for (const auto& [c, p] : absorbed) {
-    if (!out.values.empty() && close(out.values.back(), c)) out.probabilities.back() += p;
-    else {
-      out.values.push_back(c);
-      out.probabilities.push_back(p);
+  auto merge = [&](std::vector<std::pair<double, double>>& outcomes, std::vector<double>& values,
+                   std::vector<double>& probabilities) {
+    std::sort(outcomes.begin(), outcomes.end());
+    for (const auto& [c, p] : outcomes) {
+      if (!values.empty() && close(values.back(), c)) probabilities.back() += p;
+      else {
+        values.push_back(c);
+        probabilities.push_back(p);
+      }
     }
-  }
+  };
+  merge(absorbed, out.values, out.probabilities);
+  merge(at_goal, out.goal_values, out.goal_probabilities);
+  merge(at_dead_end, out.dead_end_values, out.dead_end_probabilities);
   return out;
 }
 

@@ -554,7 +554,6 @@ SweepResult Planner::sweep(const std::vector<double>& gammas) {
   SweepResult out;
   out.timings = impl_->setup;
   std::map<std::vector<std::pair<mdp::StateId, std::string>>, std::size_t> by_signature;
-  std::vector<mdp::ExplicitMdp> chains;  // per candidate (creation order): its policy's Markov chain
   const mdp::SolveOptions base = impl_->options.solve;
   auto opt_tolerance = [&](double v) { return base.epsilon * std::max(1.0, std::abs(v)); };
   auto chain_certainty_equivalent = [&](const mdp::ExplicitMdp& chain, double g) {
@@ -600,7 +599,7 @@ SweepResult Planner::sweep(const std::vector<double>& gammas) {
       const double tol = opt_tolerance(r.upper_bound);
       std::size_t match = out.candidates.size();
       for (std::size_t ci = 0; ci < out.candidates.size() && match == out.candidates.size(); ++ci) {
-        const double ce = chain_certainty_equivalent(chains[ci], g);
+        const double ce = chain_certainty_equivalent(out.candidates[ci].chain, g);
         if (ce <= r.upper_bound + tol) {
           match = ci;
           r.certainty_equivalent = ce;
@@ -618,7 +617,8 @@ SweepResult Planner::sweep(const std::vector<double>& gammas) {
       c.cost_variance = r.cost_variance;
       c.policy_states = r.chain.num_states();
       c.signature = sig;
-      chains.push_back(std::move(r.chain));
+      c.chain = std::move(r.chain);
+      c.explicit_model = r.explicit_model;
       by_signature.emplace(std::move(sig), out.candidates.size());
       out.candidates.push_back(std::move(c));
       it = by_signature.find(out.candidates.back().signature);

@@ -963,9 +963,29 @@ class CostDistribution:
     def __repr__(self) -> str:
         ...
     @property
+    def dead_end_probabilities(self) -> list[float]:
+        """
+        their probabilities
+        """
+    @property
     def dead_end_probability(self) -> float:
         """
         mass absorbed in dead ends (included in values)
+        """
+    @property
+    def dead_end_values(self) -> list[float]:
+        """
+        distinct costs accumulated on entering a dead end (the penalty not added), ascending
+        """
+    @property
+    def goal_probabilities(self) -> list[float]:
+        """
+        their probabilities
+        """
+    @property
+    def goal_values(self) -> list[float]:
+        """
+        distinct costs of the outcomes that reach the goal, ascending (cost units)
         """
     @property
     def probabilities(self) -> list[float]:

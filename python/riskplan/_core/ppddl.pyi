@@ -592,6 +592,11 @@ class CandidatePlan:
         at each of gammas (cost units)
         """
     @property
+    def chain(self) -> riskplan._core.mdp.ExplicitMdp:
+        """
+        the policy's Markov chain (ExplicitMdp, one choice per state), as PlanResult.chain
+        """
+    @property
     def cost_variance(self) -> float:
         """
         of the policy (cost units squared)
@@ -600,6 +605,11 @@ class CandidatePlan:
     def expected_cost(self) -> float:
         """
         of the policy (cost units)
+        """
+    @property
+    def explicit_model(self) -> bool:
+        """
+        solved on the explicit MDP (else by search)
         """
     @property
     def gammas(self) -> list[float]:

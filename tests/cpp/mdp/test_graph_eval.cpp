@@ -87,10 +87,32 @@ void enumerate(const ExplicitMdp& m, const Policy& pol, const std::vector<std::u
   for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t)
     enumerate(m, pol, dead, D, m.target[t], c + m.cost[t], p * m.probability[t], out);
 }
+
+// The same paths, split into those reaching the goal and those entering a dead end (cost without D).
+void enumerate_split(const ExplicitMdp& m, const Policy& pol, const std::vector<std::uint8_t>& dead, StateId s,
+                     double c, double p, std::map<double, double>& goal, std::map<double, double>& dead_end) {
+  if (m.is_goal(s)) { goal[c] += p; return; }
+  if (dead[s] || pol[s] < 0) { dead_end[c] += p; return; }
+  const auto k = m.state_begin[s] + pol[s];
+  for (auto t = m.choice_begin[k]; t < m.choice_begin[k + 1]; ++t)
+    enumerate_split(m, pol, dead, m.target[t], c + m.cost[t], p * m.probability[t], goal, dead_end);
+}
+
+void expect_same(const std::vector<double>& values, const std::vector<double>& probabilities,
+                 const std::map<double, double>& brute, std::uint64_t seed) {
+  ASSERT_EQ(values.size(), brute.size()) << seed;
+  ASSERT_EQ(probabilities.size(), brute.size()) << seed;
+  std::size_t i = 0;
+  for (auto& [c, p] : brute) {
+    EXPECT_NEAR(values[i], c, 1e-12) << seed;
+    EXPECT_NEAR(probabilities[i], p, 1e-12) << seed;
+    ++i;
+  }
+}
 }  // namespace
 
 TEST(Evaluate, CostDistributionMatchesEnumerationAndMoments) {
-  int checked = 0;
+  int checked = 0, with_dead_ends = 0;
   for (std::uint64_t seed = 100; seed < 140; ++seed) {
     // Forward-only random chains (targets > source) are acyclic: enumerate all paths.
     auto m = random_mdp(seed, 12, 0, 4, 0.15);
@@ -134,9 +156,15 @@ TEST(Evaluate, CostDistributionMatchesEnumerationAndMoments) {
     EXPECT_NEAR(m2 - mean * mean, ev.cost_variance, 1e-7);
     EXPECT_NEAR(dist.dead_end_probability, ev.dead_end_probability, 1e-12);
     EXPECT_EQ(dist.truncated_mass, 0.0);
+    std::map<double, double> goal, dead_end;
+    enumerate_split(a, r.policy, prob0_max(a), a.initial, 0, 1, goal, dead_end);
+    expect_same(dist.goal_values, dist.goal_probabilities, goal, seed);
+    expect_same(dist.dead_end_values, dist.dead_end_probabilities, dead_end, seed);
+    with_dead_ends += !dead_end.empty();
     ++checked;
   }
   EXPECT_EQ(checked, 40);
+  EXPECT_GT(with_dead_ends, 5);  // the split was checked on policies that do enter dead ends
 }
 
 TEST(Evaluate, CostDistributionOfRetryLoopIsGeometric) {

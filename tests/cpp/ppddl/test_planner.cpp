@@ -10,6 +10,7 @@
 #include <numeric>
 #include <string>
 
+#include "riskplan/mdp/evaluate.hpp"
 #include "riskplan/ppddl/planner.hpp"
 
 namespace {
@@ -99,6 +100,19 @@ TEST(Planner, TankFieldSweepSwitchesRoutesWhereCertaintyEquivalentsCross) {
   EXPECT_EQ(by_route['C']->gammas, (std::vector<double>{0.4, g_bc - 1e-4}));
   EXPECT_NEAR(by_route['C']->expected_cost, 2.0 + 2 * 1.5 / 0.9 + 5.6, 1e-7);
   EXPECT_NEAR(by_route['C']->cost_variance, 2 * 2.25 * 0.1 / 0.81, 1e-7);
+  // Each candidate holds its own policy's chain (after the sort by expected cost): evaluated
+  // again it gives the candidate's figures at every one of its gammas.
+  for (const auto& c : s.candidates) {
+    ASSERT_EQ(c.policy_states, c.chain.num_states()) << c.id;
+    riskplan::mdp::Policy pol(c.chain.num_states(), -1);
+    for (riskplan::mdp::StateId i = 0; i < c.chain.num_states(); ++i)
+      if (c.chain.num_choices(i) > 0) pol[i] = 0;
+    const auto ev = riskplan::mdp::evaluate_policy(c.chain, pol, 1.0, p.options().solve);
+    EXPECT_NEAR(ev.expected_cost, c.expected_cost, 1e-9) << c.id;
+    for (std::size_t i = 0; i < c.gammas.size(); ++i)
+      EXPECT_NEAR(riskplan::mdp::evaluate_policy(c.chain, pol, c.gammas[i], p.options().solve).certainty_equivalent,
+                  c.certainty_equivalents[i], 1e-7) << c.id;
+  }
 }
 
 TEST(Planner, InfeasibleGammaReportsSmallestFeasible) {

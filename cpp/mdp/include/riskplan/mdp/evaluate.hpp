@@ -42,6 +42,10 @@ struct CostDistribution {
   std::vector<double> probabilities;   ///< their probabilities
   double dead_end_probability = 0;     ///< mass absorbed in dead ends (included in values)
   double truncated_mass = 0;           ///< mass still unabsorbed when the pass stopped
+  /// The same outcomes split by how they end: reaching the goal at a cost, and entering a dead
+  /// end having accumulated a cost (D not added), each merged and ascending as `values`.
+  std::vector<double> goal_values, goal_probabilities;
+  std::vector<double> dead_end_values, dead_end_probabilities;
 };
 
 /// Forward pass over (state, accumulated cost) pairs from the initial state; costs within

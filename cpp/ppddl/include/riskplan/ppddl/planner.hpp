@@ -111,6 +111,10 @@ struct CandidatePlan {
   double cost_variance = 0.0;
   std::size_t policy_states = 0;           ///< states the policy reaches
   std::vector<std::pair<mdp::StateId, std::string>> signature;  ///< (state, action) pairs
+  /// The policy's Markov chain (one choice per state; PlanResult::chain of its first gamma), for
+  /// exact evaluations such as mdp::cost_distribution without solving again.
+  mdp::ExplicitMdp chain;
+  bool explicit_model = true;              ///< solved on the explicit MDP (else by search)
 };
 
 struct SweepResult {
