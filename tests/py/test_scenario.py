@@ -646,9 +646,24 @@ def test_schema_1_key_in_a_schema_2_file_names_its_new_name():
     _assert_names(e, "mission.targets[0].pattern.speed_mps", "unknown key 'speed_mps'", "one of the keys kind, position, dwell_s", 16)
 
 
-def test_sections_no_code_reads_are_errors():
-    e = _error(MINI + "assessment:\n  seed: 1\n")
-    _assert_names(e, "assessment", "not read by this version of riskplan", "the plan assessment", 20)
+def test_assessment_section_reads_and_checks_its_keys():
+    assert S.loads(MINI).assessment == S.AssessmentConfig()
+    a = S.loads(MINI + "assessment:\n  strategy: constrained\n  max_cvar_s: 120.0\n  alpha: 0.95\n").assessment
+    assert (a.strategy, a.max_cvar_s, a.alpha, a.max_failure_probability) == ("constrained", 120.0, 0.95, 0.05)
+    assert S.loads(S.dumps(S.loads(MINI + "assessment: {strategy: mean_variance, k: 2.0}\n"))).assessment.k == 2.0
+    e = _error(MINI + "assessment:\n  strategy: safest\n")
+    _assert_names(e, "assessment.strategy", "'safest'", "one of 'lexicographic', 'mean_variance', 'constrained'", 21)
+    e = _error(MINI + "assessment:\n  cvar_alpha: 0.9\n")
+    _assert_names(e, "assessment.cvar_alpha", "unknown key 'cvar_alpha'", "schema 1's key, now assessment.alpha", 21)
+    e = _error(MINI + "assessment:\n  adaptive: true\n  budget_runs: 30\n  batch_runs: 20\n")
+    assert e.key == "assessment.batch_runs" and "at most half of budget_runs (30)" in str(e)
+
+
+def test_schema_1_assessment_keys_are_named():
+    e = _error("schema_version: 1\n" + MINI + "assessment: {cvar_alpha: 0.9, metrics: [mean], runs_per_plan: 10}\n")
+    msg = str(e)
+    assert "assessment.cvar_alpha -> assessment.alpha" in msg and "assessment.runs_per_plan -> simulation.runs" in msg
+    assert "assessment.metrics" in msg.split("not read any more")[1]
 
 
 @pytest.mark.parametrize("old,new", [("cob_offset", "vehicle.center_of_buoyancy_m"), ("size", "vehicle.hull_size_m")])

@@ -38,6 +38,7 @@ has them). The world frame has z up; the sea surface is z = 0 and the seafloor i
 >>> prims = scenario.scene_spec(s)                               # world-frame primitives
 """
 
+from riskplan.scenario.assessment import AssessmentConfig
 from riskplan.scenario.base import Pose
 from riskplan.scenario.document import SCHEMA_VERSION, Scenario
 from riskplan.scenario.errors import ScenarioError
@@ -106,6 +107,7 @@ __all__ = [
     "ControllerConfig",
     "MotionConfig",
     "SweepConfig",
+    "AssessmentConfig",
     "Primitive",
     "SCHEMA_VERSION",
     "load",

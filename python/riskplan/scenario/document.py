@@ -10,6 +10,7 @@ from typing import Dict, List, Literal, Optional, Sequence, Tuple
 
 from pydantic import Field, PrivateAttr, ValidationInfo, model_validator
 
+from riskplan.scenario.assessment import AssessmentConfig
 from riskplan.scenario.base import Name, Section, Text
 from riskplan.scenario.errors import FieldProblem, key_str
 from riskplan.scenario.geometry import nearest, scene_primitives
@@ -48,6 +49,8 @@ class Scenario(Section):
                                                        "simulation flies in")
     simulation: SimulationConfig = Field(SimulationConfig.model_construct(),
                                          description="simulation options, controller and Monte Carlo defaults")
+    assessment: AssessmentConfig = Field(AssessmentConfig.model_construct(),
+                                         description="metrics and the selection of a plan from its simulated runs")
 
     _source: Optional[str] = PrivateAttr(None)
     _base_dir: Optional[str] = PrivateAttr(None)

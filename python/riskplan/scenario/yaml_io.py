@@ -18,9 +18,7 @@ from riskplan.scenario.document import SCHEMA_VERSION, Scenario
 from riskplan.scenario.errors import FieldProblem, ScenarioError, key_str, show, value_at
 
 #: Sections a file may not have yet: what will read them (riskplan reads no such key today).
-NOT_READ = {
-    "assessment": "the plan assessment will read it",
-}
+NOT_READ: Dict[str, str] = {}
 
 #: Keys of schema version 1 that version 2 renamed or moved ("*" is any list index), with their
 #: new place; and the ones it no longer reads.
@@ -56,8 +54,13 @@ RENAMED_V1 = {
     ("mission", "targets", "*", "pattern", "radius"): "mission.targets[].pattern.radius_m",
     ("mission", "targets", "*", "pattern", "dz"): "mission.targets[].pattern.dz_m",
     ("mission", "targets", "*", "pattern", "start_angle"): "mission.targets[].pattern.start_angle_rad",
+    ("assessment", "runs_per_plan"): "simulation.runs",
+    ("assessment", "cvar_alpha"): "assessment.alpha",
+    ("assessment", "entropy_bin_s"): "assessment.bin_width_s",
+    ("assessment", "selection", "strategy"): "assessment.strategy",
 }
-REMOVED_V1 = [("assessment",), ("environment", "perturbations", "*", "shape"),
+REMOVED_V1 = [("assessment", "metrics"), ("assessment", "time_limit_s"), ("assessment", "selection", "order"),
+              ("assessment", "selection", "tolerance"), ("environment", "perturbations", "*", "shape"),
               ("environment", "perturbations", "*", "radial")]
 
 _EXPONENT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+")
