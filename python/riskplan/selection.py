@@ -368,7 +368,9 @@ def _lex_pick(ids: List[str], keys: Mapping[str, PlanKeys], tests: _Tests, pos: 
 
 
 def _lex_rank(keys: Mapping[str, PlanKeys], tests: _Tests, pos: Mapping[str, int]) -> List[str]:
-    left = [i for i in keys if keys[i].completed > 0]
+    """Every plan, by repeated :func:`_lex_pick`: a plan with no completed run takes part (its
+    failure probability is known) but ranks after those with one that its failure test keeps."""
+    left = list(keys)
     ranking: List[str] = []
     while left:
         pick = _lex_pick(left, keys, tests, pos)
@@ -446,8 +448,8 @@ def select(samples: Mapping[str, PlanSample], settings: Optional[AssessmentConfi
     tests = _Tests(samples, settings, n_resamples)
     unrankable = _order(keys, [i for i in keys if keys[i].completed == 0], ("failure_probability",), pos)
     feasible: Optional[List[str]] = None
-    if strategy == "lexicographic":
-        ranking, key_seq = _lex_rank(keys, tests, pos), _LEX
+    if strategy == "lexicographic":  # the failure test needs no completed run: every plan is ranked
+        ranking, key_seq, unrankable = _lex_rank(keys, tests, pos), _LEX, []
     elif strategy == "mean_variance":
         ranking, key_seq = _order(keys, [i for i in keys if keys[i].completed > 0], ("score", "mean"), pos), ("score",)
     else:
@@ -459,8 +461,9 @@ def select(samples: Mapping[str, PlanSample], settings: Optional[AssessmentConfi
                       + "; ".join(f"{i}: {misses[i]}" for i in keys))
             return _no_choice(strategy, settings, keys, reason, rest + unrankable, feasible)
         ranking, key_seq = feasible + rest, ("mean",)
-    if not ranking:
-        return _no_choice(strategy, settings, keys, "no plan completed a run, none chosen", unrankable, feasible)
+    if not ranking or keys[ranking[0]].completed == 0:
+        return _no_choice(strategy, settings, keys, "no plan completed a run, none chosen", ranking + unrankable,
+                          feasible)
     chosen = ranking[0]
     contenders = feasible if feasible is not None else ranking
     runner = contenders[1] if len(contenders) > 1 else None

@@ -131,11 +131,17 @@ def test_identical_plans_are_never_separated():
 
 
 def test_a_plan_without_completed_runs_is_ranked_last_and_never_chosen():
-    sel = S.select({"broken": sample(np.full(5, 1.0), np.ones(5, bool)), "ok": sample(np.full(5, 50.0))})
-    assert sel.chosen == "ok" and sel.runner_up is None and sel.ranking == ["ok", "broken"]
-    assert "the only plan with a completed run" in sel.reason
-    none = S.select({"x": sample([1.0, 2.0], [True, True])})
-    assert none.chosen is None and "no plan completed a run" in none.reason
+    # Lexicographic: it is still the runner-up, separated on its failures (6 discordant pairs: p = 1/32).
+    plans = {"broken": sample(np.full(6, 1.0), np.ones(6, bool)), "ok": sample(np.full(6, 50.0))}
+    sel = S.select(plans)
+    assert (sel.chosen, sel.runner_up, sel.ranking) == ("ok", "broken", ["ok", "broken"])
+    assert sel.separated and sel.key == "failure_probability" and sel.p_value == pytest.approx(1 / 32)
+    assert sel.plans["broken"].cvar is None and sel.plans["broken"].mean is None
+    mv = S.select(plans, strategy="mean_variance")
+    assert (mv.chosen, mv.runner_up, mv.ranking) == ("ok", None, ["ok", "broken"])
+    assert "the only plan with a completed run" in mv.reason
+    none = S.select({"x": sample([1.0, 2.0], [True, True]), "y": sample([1.0], [True])})
+    assert none.chosen is None and "no plan completed a run" in none.reason and none.ranking == ["x", "y"]
 
 
 # --- mean-variance, constrained, Pareto ----------------------------------------------------------
@@ -291,3 +297,59 @@ def test_plan_sample_from_a_simulation_result():
     assert s.exec_time_s.tolist() == [0.0, 1.0, 2.0, 3.0] and s.run_index.tolist() == [0, 1, 2, 3]
     assert set(s.quantities) == set(RUN_ARRAYS) - {"exec_time_s"}
     assert s.values("energy_j").tolist() == arrays["energy_j"].tolist()
+
+
+# --- on real simulated runs ----------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def flown(tmp_path_factory):
+    """Two 20 m straight trajectories past a tank (test_simulate's scenario): 'clear' 2 m from its
+    surface, 'graze' 0.1 m from it, flown by the simulator with the same seed (common random numbers)."""
+    from test_simulate import MINI, straight
+    from riskplan import scenario
+
+    d = tmp_path_factory.mktemp("flown")
+    s = scenario.loads(MINI)
+    straight(d / "clear.json", (10.0, -3.0, -15.0), (-10.0, -3.0, -15.0), s)
+    straight(d / "graze.json", (10.0, -1.1, -15.0), (-10.0, -1.1, -15.0), s)
+    return s, d
+
+
+def _fly(flown, pid, runs):
+    from riskplan import simulate
+
+    s, d = flown
+    return simulate.simulate(s, d / f"{pid}.json", runs=runs, seed=3, workers=1)
+
+
+def test_selection_on_simulated_runs_separates_by_mcnemar(flown):
+    sims = {k: _fly(flown, k, 12) for k in ("clear", "graze")}
+    sel = S.select({k: S.PlanSample.from_simulation(r) for k, r in sims.items()})
+    f = {k: r.outcome != "completed" for k, r in sims.items()}
+    only_graze, only_clear = int(np.sum(f["graze"] & ~f["clear"])), int(np.sum(f["clear"] & ~f["graze"]))
+    assert only_graze >= 6 and only_clear == 0  # the grazing trajectory hits the tank on most runs
+    assert (sel.chosen, sel.separated, sel.key, sel.test) == ("clear", True, "failure_probability", "mcnemar-exact")
+    assert sel.p_value == pytest.approx(mcnemar_p(only_clear, only_graze))
+    # A collided run ends early: its time is not the mission's, so only completed runs count for the times.
+    assert sims["graze"].exec_time_s[f["graze"]].max() < sims["clear"].exec_time_s.min()
+    assert sel.plans["graze"].completed == 12 - int(f["graze"].sum())
+
+
+def test_allocation_on_simulated_runs(flown):
+    def more(pid, n):
+        have = counts[pid]
+        full = S.PlanSample.from_simulation(_fly(flown, pid, have + n))  # run i does not depend on the count
+        counts[pid] += n
+        keep = slice(have, have + n)
+        return S.PlanSample(exec_time_s=full.exec_time_s[keep], collided=full.collided[keep], failed=full.failed[keep],
+                            run_index=full.run_index[keep], quantities={k: v[keep] for k, v in full.quantities.items()})
+
+    counts = {"clear": 2, "graze": 2}
+    start = {k: S.PlanSample.from_simulation(_fly(flown, k, 2)) for k in counts}
+    a = S.allocate(start, more, budget_runs=40, batch_runs=4)
+    assert a.stopped == "separated" and a.selection.chosen == "clear" and a.added["clear"] == a.added["graze"]
+    assert sum(a.added.values()) < 40
+    # The runs allocate gathered are those of one simulation of as many runs.
+    n = a.samples["graze"].n
+    np.testing.assert_array_equal(a.samples["graze"].exec_time_s, _fly(flown, "graze", n).exec_time_s)
