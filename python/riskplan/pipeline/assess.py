@@ -61,15 +61,13 @@ def _proportion(flags: np.ndarray, confidence: float) -> Dict[str, Any]:
     return {"k": p.k, "n": p.n, "p": p.p, "low": p.ci.low, "high": p.ci.high}
 
 
-def _samples(store: Store, e: int, plans: List[PlanRecord], limits: Dict[str, int]):
+def _sample(runs: Dict[str, np.ndarray]):
+    """A plan's stored runs as a ``selection.PlanSample`` (run indices kept: runs pair by index)."""
     from riskplan import selection
 
-    out = {}
-    for r in plans:
-        runs = store.runs(e, r.plan_id, limit=limits[r.plan_id])
-        out[r.plan_id] = selection.PlanSample(exec_time_s=runs["exec_time_s"], collided=runs["collided"],
-                                              failed=runs["outcome"] != "completed")
-    return out, None
+    return selection.PlanSample(exec_time_s=runs["exec_time_s"], collided=runs["collided"],
+                                failed=runs["outcome"] != "completed", run_index=runs["run_index"],
+                                quantities={q: runs[q] for q in QUANTITIES if q != "exec_time_s"})
 
 
 def assess_and_report(pl, store: Store, e: int, plans: List[PlanRecord], runs: int):
@@ -79,81 +77,89 @@ def assess_and_report(pl, store: Store, e: int, plans: List[PlanRecord], runs: i
     from riskplan.pipeline.run import PipelineResult
 
     a = pl.s.assessment
-    strategy = pl.o.strategy or a.strategy
+    settings = a if pl.o.strategy is None else a.model_copy(update={"strategy": pl.o.strategy})
     adaptive = a.adaptive if pl.o.adaptive is None else bool(pl.o.adaptive)
     seed = pl.config["seed"]
+    # Runs per plan that count: the asked number, or more for the plans adaptive allocation extended.
     limits = {r.plan_id: runs for r in plans}
-    extra = store.document(e, "allocation") or {}
-    for pid, n in extra.get("runs", {}).items():
-        if pid in limits and adaptive:
-            limits[pid] = max(limits[pid], int(n))
-    settings = selection.settings_from_scenario(a, strategy=strategy)
+    if adaptive:
+        for pid, n in ((store.document(e, "allocation") or {}).get("runs") or {}).items():
+            if pid in limits:
+                limits[pid] = max(limits[pid], int(n))
 
     t0 = time.perf_counter()
+    allocation = None
     with pl.p.stage("assess") as st:
-        samples, _ = _samples(store, e, plans, limits)
+        samples = {r.plan_id: _sample(store.runs(e, r.plan_id, limit=limits[r.plan_id])) for r in plans}
         chosen = selection.select(samples, settings)
-        if adaptive and not chosen.separated:
-            chosen, limits = _allocate(pl, store, e, plans, samples, settings, limits, st)
-            store.put_document(e, "allocation", {"runs": limits})
-        per_plan = {}
-        for r in plans:
-            per_plan[r.plan_id] = plan_metrics(store.runs(e, r.plan_id, limit=limits[r.plan_id]), alpha=a.alpha,
-                                               confidence=a.confidence, seed=seed, bin_width_s=a.bin_width_s)
-        assessment = {"format": ASSESSMENT_FORMAT, "version": ASSESSMENT_VERSION, "quantity": "exec_time_s",
-                      "alpha": a.alpha, "confidence": a.confidence, "seed": seed, "db": pl.db_path,
-                      "experiment": e, "plans": per_plan, "selection": chosen.to_json_dict()}
+        if adaptive and not chosen.separated and chosen.chosen is not None and chosen.runner_up is not None:
+            st.note(f"{chosen.chosen} and {chosen.runner_up} not separated: more runs")
+            allocation = _allocate(pl, store, e, plans, samples, settings, limits, st)
+            chosen = allocation.selection
+            store.put_document(e, "allocation", {"runs": limits, "added": allocation.added,
+                                                 "stopped": allocation.stopped, "rounds": allocation.rounds})
+        per_plan = {r.plan_id: plan_metrics(store.runs(e, r.plan_id, limit=limits[r.plan_id]), alpha=settings.alpha,
+                                            confidence=settings.confidence, seed=settings.seed,
+                                            bin_width_s=settings.bin_width_s) for r in plans}
+        sel_doc = chosen.to_dict()
+        assessment = {"format": ASSESSMENT_FORMAT, "version": ASSESSMENT_VERSION, "quantity": settings.quantity,
+                      "alpha": settings.alpha, "confidence": settings.confidence, "seed": seed,
+                      "experiment": e, "plans": per_plan, "selection": sel_doc,
+                      "allocation": None if allocation is None else {"added": allocation.added,
+                                                                     "stopped": allocation.stopped,
+                                                                     "rounds": allocation.rounds}}
         store.put_document(e, "assessment", assessment)
-        store.put_document(e, "selection", chosen.to_json_dict())
+        store.put_document(e, "selection", sel_doc)
         write_json(pl.assessment_json, assessment)
     pl.times["assess"] = {"seconds": time.perf_counter() - t0, "skipped": False}
 
     selected_dir = _export(pl, plans, chosen)
+    store.put_document(e, "stages", pl.times)
     report_path = _report(pl, store, e)
-    pl.times.setdefault("simulate", {"seconds": 0.0, "skipped": True})
     store.put_document(e, "stages", pl.times)
     rows = _rows(plans, per_plan, chosen)
     return PipelineResult(out_dir=pl.out, db=pl.db_path, experiment_id=e, stages=dict(pl.times), rows=rows,
-                          selection=chosen.to_json_dict(), assessment=assessment, report=report_path,
+                          selection=sel_doc, assessment=assessment, report=report_path,
                           selected_dir=selected_dir, notes=pl.notes)
 
 
 def _allocate(pl, store, e, plans, samples, settings, limits, st):
     """Adaptive allocation: more runs for the contenders until the choice is separated from the
-    runner-up or the run budget is spent (``assessment.budget_runs``, ``batch_runs``)."""
+    runner-up or ``assessment.budget_runs`` runs are spent (``assessment.batch_runs`` per round)."""
     from riskplan import selection
     from riskplan.pipeline import executors
 
     by_id = {r.plan_id: r for r in plans}
-    a = pl.s.assessment
-    with executors.make_executor(pl.o.executor, pl.o.workers, pl.o.scheduler) as ex:
-        def sample_more(plan_id: str, n_total: int):
+    with executors.make_executor(pl.o.executor, pl.workers, pl.o.scheduler) as ex:
+        def sample_more(plan_id: str, n: int):
             r = by_id[plan_id]
-            executors.run_campaign(store, e, [(r.plan_id, r.trajectory_path, r.info["fix_actions"])], runs=n_total,
-                                   seed=pl.config["seed"], executor=ex, scenario=pl.scenario_path)
-            limits[plan_id] = n_total
-            runs = store.runs(e, plan_id, limit=n_total)
-            st.note(f"{plan_id}: {n_total} runs")
-            return selection.PlanSample(exec_time_s=runs["exec_time_s"], collided=runs["collided"],
-                                        failed=runs["outcome"] != "completed")
+            start = limits[plan_id]
+            executors.run_campaign(store, e, [(r.plan_id, r.trajectory_path, r.info["fix_actions"])],
+                                   runs=start + n, seed=pl.config["seed"], executor=ex, scenario=pl.scenario_path)
+            limits[plan_id] = start + n
+            runs = store.runs(e, plan_id, limit=start + n)
+            keep = runs["run_index"] >= start
+            st.note(f"{plan_id}: {start + n} runs")
+            return _sample({k: v[keep] for k, v in runs.items()})
 
-        chosen = selection.allocate(samples, settings, sample_more, budget_runs=a.budget_runs, batch_runs=a.batch_runs)
-    return chosen, limits
+        return selection.allocate(samples, sample_more, settings=settings)
 
 
 def _export(pl, plans: List[PlanRecord], chosen) -> Optional[str]:
-    """The chosen plan for a plan executor: ``selected/plan.json`` and UUV Simulator's waypoint YAML."""
+    """The chosen plan for a plan executor: ``selected/<id>.plan.json`` and UUV Simulator's
+    ``selected/waypoints_<id>.yaml``."""
     if chosen.chosen is None:
         return None
     from riskplan import export
 
     rec = next(r for r in plans if r.plan_id == chosen.chosen)
     folder = os.path.join(pl.out, "selected")
-    os.makedirs(folder, exist_ok=True)
     t0 = time.perf_counter()
     with pl.p.stage("export") as st:
-        export.write_plan(rec.trajectory_path, folder, plan_id=rec.plan_id, source=rec.source,
-                          max_speed_mps=pl.s.vehicle.max_speed_mps)
+        for old in os.listdir(folder) if os.path.isdir(folder) else ():  # an earlier choice's files
+            if old.endswith(".plan.json") or (old.startswith("waypoints_") and old.endswith(".yaml")):
+                os.unlink(os.path.join(folder, old))
+        export.export_plan(rec.trajectory_path, folder, source=rec.source)
         st.note(f"{rec.plan_id} -> {folder}")
     pl.times["export"] = {"seconds": time.perf_counter() - t0, "skipped": False}
     return folder

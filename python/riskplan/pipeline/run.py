@@ -163,6 +163,7 @@ class _Pipeline:
         os.makedirs(self.out, exist_ok=True)
         self.db_path = os.path.abspath(os.fspath(options.db)) if options.db else os.path.join(self.out, "riskplan.db")
         self.records = StageRecords(self.out, force=options.force)
+        self.workers = options.workers or os.cpu_count() or 1
         self.notes: List[str] = list(self.records.notes)
         self.times: Dict[str, Dict[str, Any]] = {}
         self.map_path = os.path.join(self.out, "map.ot")
@@ -256,7 +257,7 @@ class _Pipeline:
         self._file_stage("refine", self._inputs("refine", self.candidates_json, self.map_path), work)
 
     def routes(self) -> None:
-        if not getattr(self.s, "routes", None):
+        if not self.s.routes:
             self.times["routes"] = {"seconds": 0.0, "skipped": True}
             with self.p.stage("routes", skipped=True, reason="the scenario has no routes"):
                 pass
@@ -302,20 +303,18 @@ class _Pipeline:
             }
             records.append(PlanRecord(p.id, "planner", traj, _artifacts.sha256(traj), info))
         routes_json = os.path.join(self.routes_dir, "routes.json")
-        if getattr(self.s, "routes", None) and os.path.exists(routes_json):
-            from riskplan import routes
-
-            for r in routes.read_routes(routes_json):
-                if not r["ok"]:
-                    self.notes.append(f"route {r['id']} not simulated: its refinement failed ({r['reason']})")
+        if self.s.routes and os.path.exists(routes_json):
+            for r in _artifacts.read(routes_json, _artifacts.RoutesFile).routes:
+                if not r.ok:
+                    self.notes.append(f"route {r.id} not simulated: its refinement failed ({r.reason})")
                     continue
-                traj = _artifacts.resolve(routes_json, r["trajectory"])
-                info = {"label": r.get("name") or r["id"], "name": r.get("name"), "gammas": [], "actions": [],
-                        "planning_time_s": None, "high_level_length": None,
-                        "low_level_length_m": r["low_level_length_m"], "duration_s": r["duration_s"],
+                traj = _artifacts.resolve(routes_json, r.trajectory)
+                info = {"label": r.name, "name": r.name, "gammas": [], "actions": list(r.actions),
+                        "planning_time_s": None, "high_level_length": r.legs,
+                        "low_level_length_m": r.low_level_length_m, "duration_s": r.duration_s,
                         "expected_cost_s": None, "cost_variance_s2": None, "goal_probability": None,
                         "predicted": None, "fix_actions": self._fixes(traj), "refine_status": "ok"}
-                records.append(PlanRecord(r["id"], "route", traj, _artifacts.sha256(traj), info))
+                records.append(PlanRecord(r.id, "route", traj, _artifacts.sha256(traj), info))
         return records
 
     def _fixes(self, trajectory_path: str) -> List[int]:
@@ -340,8 +339,7 @@ class _Pipeline:
         self.config = {"scenario_path": self.scenario_path, "out_dir": self.out, "map_path": self.map_path,
                        "candidates_json": self.candidates_json,
                        "refine_json": os.path.join(self.refine_dir, "refine.json"),
-                       "routes_json": os.path.join(self.routes_dir, "routes.json") if getattr(self.s, "routes", None)
-                       else None, "calibration_json": None, "runs": runs, "seed": seed,
+                       "routes_json": os.path.join(self.routes_dir, "routes.json") if self.s.routes else None, "calibration_json": None, "runs": runs, "seed": seed,
                        "history_runs": list(range(min(self.o.history_runs, runs))), "quantity": "exec_time_s"}
         store.put_document(e, "config", self.config)
         missing = sum(runs - len([i for i in store.done_runs(e, r.plan_id) if i < runs]) for r in plans)
@@ -352,7 +350,7 @@ class _Pipeline:
             self.times["simulate"] = {"seconds": 0.0, "skipped": True}
             return e, plans, runs
         with self.p.stage("simulate", total=missing) as st:
-            with executors.make_executor(self.o.executor, self.o.workers, self.o.scheduler) as ex:
+            with executors.make_executor(self.o.executor, self.workers, self.o.scheduler) as ex:
                 executors.run_campaign(store, e, [(r.plan_id, r.trajectory_path, r.info["fix_actions"]) for r in plans],
                                        runs=runs, seed=seed, executor=ex, scenario=self.scenario_path,
                                        history_runs=self.config["history_runs"],
