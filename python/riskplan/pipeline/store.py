@@ -295,10 +295,12 @@ class Store:
                                 (experiment_id, plan_id))
         return {int(r[0]) for r in rows}
 
-    def add_runs(self, experiment_id: int, plan_id: str, rows: Mapping[str, Sequence[Any]]) -> int:
+    def add_runs(self, experiment_id: int, plan_id: str, rows: Mapping[str, Sequence[Any]],
+                 histories: Optional[Mapping[int, Mapping[str, Any]]] = None) -> int:
         """Store a batch of runs in one transaction: ``rows`` maps every name of :data:`RUN_COLUMNS`
-        to one value per run. A run index already stored is an error (nothing of the batch is
-        stored then). Returns the number of runs stored."""
+        to one value per run; ``histories`` (run index -> history, see :meth:`put_history`) are
+        stored (replaced) in the same transaction. A run index already stored is an error (nothing
+        of the batch is stored then). Returns the number of runs stored."""
         missing = [c for c in RUN_COLUMNS if c not in rows]
         if missing:
             raise StoreError(f"{self.path}: a batch of runs without the columns {missing}")
@@ -314,9 +316,12 @@ class Store:
             table.append(row)
         sql = (f"INSERT INTO runs (experiment_id, plan_id, {', '.join(RUN_COLUMNS)}) "
                f"VALUES ({', '.join('?' * (len(RUN_COLUMNS) + 2))})")
+        hist = [(experiment_id, plan_id, int(i), json_dumps(dict(self._checked_history(plan_id, int(i), h)), indent=None))
+                for i, h in sorted((histories or {}).items())]
         try:
             with self._transaction() as db:
                 db.executemany(sql, table)
+                db.executemany(_PUT_HISTORY, hist)
         except sqlite3.IntegrityError as e:
             raise StoreError(f"{self.path}: plan {plan_id!r}: a run of this batch is stored already, or the plan "
                              f"is not ({e})") from None
@@ -349,13 +354,15 @@ class Store:
     def put_history(self, experiment_id: int, plan_id: str, run_index: int, history: Mapping[str, Any]) -> None:
         """Store (replace) the flown state history of one run: ``history`` holds at least ``t_s``
         (one time per sample) and ``position_m`` (one [x, y, z] per sample), as lists."""
+        self._checked_history(plan_id, run_index, history)
+        with self._transaction() as db:
+            db.execute(_PUT_HISTORY, (experiment_id, plan_id, int(run_index), json_dumps(dict(history), indent=None)))
+
+    def _checked_history(self, plan_id: str, run_index: int, history: Mapping[str, Any]) -> Mapping[str, Any]:
         for k in ("t_s", "position_m"):
             if k not in history:
                 raise StoreError(f"{self.path}: plan {plan_id!r} run {run_index}: a history without {k!r}")
-        with self._transaction() as db:
-            db.execute("INSERT INTO histories (experiment_id, plan_id, run_index, json) VALUES (?, ?, ?, ?) "
-                       "ON CONFLICT (experiment_id, plan_id, run_index) DO UPDATE SET json = excluded.json",
-                       (experiment_id, plan_id, int(run_index), json_dumps(dict(history), indent=None)))
+        return history
 
     def histories(self, experiment_id: int, plan_id: str) -> Dict[int, Dict[str, Any]]:
         """The plan's stored run histories by run index (see :meth:`put_history`)."""
@@ -376,6 +383,10 @@ class Store:
         row = self._db.execute("SELECT json FROM documents WHERE experiment_id = ? AND kind = ?",
                                (experiment_id, kind)).fetchone()
         return None if row is None else json.loads(row[0])
+
+
+_PUT_HISTORY = ("INSERT INTO histories (experiment_id, plan_id, run_index, json) VALUES (?, ?, ?, ?) "
+                "ON CONFLICT (experiment_id, plan_id, run_index) DO UPDATE SET json = excluded.json")
 
 
 def _real(v: Any) -> Optional[float]:
