@@ -289,6 +289,31 @@ def test_a_worker_error_names_the_plan_and_run_and_keeps_finished_batches(gap, t
         assert st.done_runs(e, "P1") == {0, 1, 2} and st.done_runs(e, "BAD") == set()
 
 
+CUBE = "".join(f"v {x} {y} {z}\n" for x in (0, 1) for y in (0, 1) for z in (0, 1)) + "f 1 2 4\nf 1 4 3\nf 5 6 8\nf 5 8 7\n"
+
+
+def test_a_mesh_the_worker_cannot_reach_is_a_run_error_naming_it(gap, tmp_path):
+    """The scenario travels as text and its meshes by path: a worker that cannot read the mesh
+    (here: deleted after the plans were stored) names the plan, the run and the file."""
+    folder = tmp_path / "meshed"
+    folder.mkdir()
+    (folder / "block.obj").write_text(CUBE)
+    sc = folder / "gap.yaml"
+    sc.write_text(GAP.replace(
+        "\nmission:", "\n    - {name: block, kind: mesh, pose: [0.0, 8.0, -19.0, 0.0], dimensions: {path: block.obj}}"
+                      "\nmission:"))
+    scenario.load(sc)  # a valid scenario while the mesh is there
+    case = dict(gap, scenario=str(sc))
+    st, e = new_store(tmp_path / "mesh.db", case, gap["plans"][1:])
+    (folder / "block.obj").unlink()
+    with st:
+        with pytest.raises(ex.RunError) as ei:
+            ex.run_campaign(st, e, gap["plans"][1:], 3, SEED, ex.LocalExecutor(1))
+        msg = str(ei.value)
+        assert msg.startswith("plan S1 run 0: ScenarioError: ") and str(folder / "block.obj") in msg, msg
+        assert st.done_runs(e, "S1") == set()
+
+
 def test_campaign_input_errors(gap, tmp_path):
     st, e = new_store(tmp_path / "in.db", gap)
     with st:

@@ -140,7 +140,7 @@ class Batch:
 _CACHE_LOCK = threading.Lock()
 _SIMULATORS: "collections.OrderedDict[str, Any]" = collections.OrderedDict()
 _TRAJECTORIES: "collections.OrderedDict[str, Any]" = collections.OrderedDict()
-_MAX_SIMULATORS, _MAX_TRAJECTORIES = 2, 64
+_MAX_SIMULATORS, _MAX_TRAJECTORIES = 2, 16
 
 
 def _cached(cache: "collections.OrderedDict[str, Any]", key: str, limit: int, make: Callable[[], Any]) -> Any:

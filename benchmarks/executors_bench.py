@@ -1,0 +1,170 @@
+#!/usr/bin/env python3
+"""Executors benchmark (issue 16): one Monte Carlo campaign on every executor.
+
+    .venv/bin/python benchmarks/executors_bench.py [--refine-dir DIR] [--runs N] [--rounds N]
+        [--batch-runs N] [--batch-sweep N ...] [--json]
+
+On scenarios/tank_field.yaml and the refined candidates in ``--refine-dir`` (default
+out/tank_field/refine, from ``bash scripts/demo.sh``), the same campaign (every plan x ``--runs``
+runs, seed 1, into a new store each time) with
+
+- ``simulate-2``: the baseline, ``simulate.simulate(..., workers=2)`` per plan (the C++ thread pool
+  of ``riskplan simulate --workers 2``; nothing stored);
+- ``local-1``: ``LocalExecutor(1)`` (in this process);
+- ``local-2``: ``LocalExecutor(2)`` (two spawned processes);
+- ``dask-2``: ``DaskExecutor()`` on a LocalCluster of two single-threaded worker processes.
+
+Each configuration's wall time includes starting and closing its executor (its start-up is also
+given alone), so it is what ``riskplan run`` pays; its CPU time is that of this process and of the
+worker processes (reaped when the executor closes), which a loaded machine inflates less. Each round runs every configuration, in an
+order that rotates from round to round, so that the machine's load weighs on all alike; figures
+are medians over the rounds, with the 1-minute load average of each round. Every campaign's runs
+are checked to be bitwise those of the baseline. ``--batch-sweep`` also times local-2 with each
+batch size given (one round).
+"""
+
+import argparse
+import json
+import os
+import pathlib
+import statistics
+import sys
+import tempfile
+import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+
+from riskplan import _core, artifacts, scenario, simulate  # noqa: E402
+from riskplan.pipeline import executors as ex  # noqa: E402
+from riskplan.pipeline.store import RUN_REAL, PlanRecord, Store  # noqa: E402
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+SCENARIO = REPO / "scenarios" / "tank_field.yaml"
+SEED = 1
+
+
+def plans_of(refine_dir: pathlib.Path):
+    s = scenario.load(SCENARIO)
+    out = []
+    for t in sorted((refine_dir / "trajectories").glob("*.json")):
+        traj = _core.motion.Trajectory.load(str(t))
+        out.append((t.stem, str(t.resolve()), simulate.fix_actions(s, simulate.trajectory_model(str(t), traj))))
+    if not out:
+        sys.exit(f"executors_bench: no trajectories in {refine_dir}/trajectories (run `bash scripts/demo.sh` first)")
+    return out
+
+
+def cpu_s() -> float:
+    """CPU seconds of this process and of its finished (reaped) child processes."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
+
+
+def baseline(plans, runs):
+    t0, c0 = time.perf_counter(), cpu_s()
+    sims = {pid: simulate.simulate(SCENARIO, path, runs=runs, seed=SEED, workers=2) for pid, path, _ in plans}
+    return time.perf_counter() - t0, cpu_s() - c0, sims
+
+
+def campaign(plans, runs, executor, batch_runs, folder):
+    db = pathlib.Path(tempfile.mkdtemp(dir=folder)) / "bench.db"
+    with Store(db) as st:
+        e = st.experiment(key="bench", seed=SEED, name="tank_field", scenario_path=str(SCENARIO))
+        for pid, path, fixes in plans:
+            st.put_plan(e, PlanRecord(pid, "planner", path, artifacts.sha256(path), {"fix_actions": fixes}))
+        t0, c0 = time.perf_counter(), cpu_s()
+        executor.start()
+        started = time.perf_counter() - t0
+        r = ex.run_campaign(st, e, plans, runs, SEED, executor, batch_runs=batch_runs)
+        executor.close()
+        wall, cpu = time.perf_counter() - t0, cpu_s() - c0
+        stored = {pid: st.runs(e, pid) for pid, _, _ in plans}
+    return wall, cpu, started, r, stored
+
+
+def same(stored, sims) -> bool:
+    return all(np.array_equal(stored[p][c], sims[p].arrays[c], equal_nan=True) for p in sims for c in RUN_REAL) and \
+        all(list(stored[p]["outcome"]) == list(sims[p].outcome) for p in sims)
+
+
+def make(name):
+    return {"local-1": lambda: ex.LocalExecutor(1), "local-2": lambda: ex.LocalExecutor(2),
+            "dask-2": lambda: ex.DaskExecutor(None, 2)}[name]()
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--refine-dir", type=pathlib.Path, default=REPO / "out" / "tank_field" / "refine")
+    ap.add_argument("--runs", type=int, default=100)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--batch-runs", type=int, default=ex.DEFAULT_BATCH_RUNS)
+    ap.add_argument("--batch-sweep", type=int, nargs="*", default=[])
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args(argv)
+    plans = plans_of(a.refine_dir)
+    total = a.runs * len(plans)
+    names = ["simulate-2", "local-1", "local-2", "dask-2"]
+    times = {n: [] for n in names}
+    cpus = {n: [] for n in names}
+    starts = {n: [] for n in names}
+    loads, checks = [], []
+    with tempfile.TemporaryDirectory() as folder:
+        for k in range(a.rounds):
+            order = names[k % len(names):] + names[:k % len(names)]
+            sims = None
+            results = {}
+            for n in order:
+                if n == "simulate-2":
+                    wall, cpu, sims = baseline(plans, a.runs)
+                    times[n].append(wall)
+                    cpus[n].append(cpu)
+                    starts[n].append(0.0)
+                else:
+                    wall, cpu, started, r, stored = campaign(plans, a.runs, make(n), a.batch_runs, folder)
+                    assert r.stored_runs == total, r.to_json()
+                    times[n].append(wall)
+                    cpus[n].append(cpu)
+                    starts[n].append(started)
+                    results[n] = stored
+            checks.append(all(same(st, sims) for st in results.values()))
+            loads.append(os.getloadavg()[0])
+            print(f"round {k + 1}: " + ", ".join(f"{n} {times[n][-1]:.2f} s (CPU {cpus[n][-1]:.2f} s)" for n in names) +
+                  f"; load {loads[-1]:.2f}; bitwise equal: {checks[-1]}", file=sys.stderr)
+        sweep = {}
+        for b in a.batch_sweep:
+            wall, cpu, started, r, _ = campaign(plans, a.runs, make("local-2"), b, folder)
+            sweep[b] = {"wall_s": wall, "cpu_s": cpu, "runs_per_s": total / wall, "batches": r.submitted_batches}
+            print(f"local-2 batch_runs {b}: {wall:.2f} s, CPU {cpu:.2f} s ({r.submitted_batches} batches)",
+                  file=sys.stderr)
+    med = {n: statistics.median(v) for n, v in times.items()}
+    cmed = {n: statistics.median(v) for n, v in cpus.items()}
+    doc = {"plans": [p for p, _, _ in plans], "runs_per_plan": a.runs, "batch_runs": a.batch_runs, "rounds": a.rounds,
+           "load": loads, "bitwise_equal": all(checks),
+           "configs": {n: {"wall_s": med[n], "runs_per_s": total / med[n], "rounds_s": times[n],
+                           "cpu_s": cmed[n], "cpu_ms_per_run": 1e3 * cmed[n] / total, "rounds_cpu_s": cpus[n],
+                           "start_s": statistics.median(starts[n])} for n in names},
+           "dask_over_local": med["dask-2"] / med["local-2"], "dask_over_local_cpu": cmed["dask-2"] / cmed["local-2"], "local2_over_simulate2": med["local-2"] / med["simulate-2"],
+           "local1_over_local2": med["local-1"] / med["local-2"], "batch_sweep": sweep}
+    if a.json:
+        print(json.dumps(doc, indent=2))
+        return 0
+    print(f"{len(plans)} plans x {a.runs} runs, batch_runs {a.batch_runs}, {a.rounds} rounds (medians), "
+          f"load {min(loads):.2f}-{max(loads):.2f}, bitwise equal to the baseline: {doc['bitwise_equal']}")
+    print(f"{'config':<12}{'wall s':>10}{'runs/s':>10}{'start s':>10}{'CPU s':>10}{'CPU ms/run':>12}   rounds (wall s)")
+    for n in names:
+        c = doc["configs"][n]
+        print(f"{n:<12}{c['wall_s']:>10.2f}{c['runs_per_s']:>10.2f}{c['start_s']:>10.2f}{c['cpu_s']:>10.2f}"
+              f"{c['cpu_ms_per_run']:>12.1f}   " + " ".join(f"{t:.2f}" for t in c["rounds_s"]))
+    print(f"dask-2 / local-2: wall {doc['dask_over_local']:.3f}, CPU {doc['dask_over_local_cpu']:.3f}; "
+          f"local-2 / simulate-2: {doc['local2_over_simulate2']:.3f}; "
+          f"local-1 / local-2: {doc['local1_over_local2']:.3f}")
+    for b, v in sweep.items():
+        print(f"local-2, batch_runs {b}: {v['wall_s']:.2f} s, {v['runs_per_s']:.2f} runs/s, CPU {v['cpu_s']:.2f} s "
+              f"({v['batches']} batches)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
