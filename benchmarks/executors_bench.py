@@ -20,7 +20,7 @@ worker processes (reaped when the executor closes), which a loaded machine infla
 order that rotates from round to round, so that the machine's load weighs on all alike; figures
 are medians over the rounds, with the 1-minute load average of each round. Every campaign's runs
 are checked to be bitwise those of the baseline. ``--batch-sweep`` also times local-2 with each
-batch size given (one round).
+batch size given (one round). Last, the fixed costs of one batch (``per_batch``).
 """
 
 import argparse
@@ -89,6 +89,47 @@ def same(stored, sims) -> bool:
         all(list(stored[p]["outcome"]) == list(sims[p].outcome) for p in sims)
 
 
+def per_batch(plans, folder, repeats=3):
+    """The fixed costs of one batch of 10 runs of the first plan, in this process: pickling the
+    task, one store transaction, a worker's first trajectory parse and Simulator build; and 10
+    ``Simulator.run`` calls against one ``monte_carlo(threads=1)`` call (CPU, alternating)."""
+    import pickle
+
+    pid, path, fixes = plans[0]
+    b = ex.Batch(ex.ScenarioText.from_path(SCENARIO), ex.TrajectoryText.from_path(path), pid, tuple(range(10)), SEED,
+                 tuple(fixes))
+    out = {"batch_bytes": len(pickle.dumps(b))}
+    c = time.process_time()
+    for _ in range(50):
+        pickle.loads(pickle.dumps(b))
+    out["pickle_ms"] = (time.process_time() - c) / 50 * 1e3
+    c = time.process_time()
+    traj = _core.motion.Trajectory.from_json(b.trajectory.text, path)
+    out["parse_trajectory_ms"] = (time.process_time() - c) * 1e3
+    c = time.process_time()
+    sim = simulate.simulator(scenario.loads(b.scenario.text, source=b.scenario.source, base_dir=b.scenario.base_dir))
+    out["build_simulator_ms"] = (time.process_time() - c) * 1e3
+    rows = ex.run_batch(b)["rows"]
+    with Store(pathlib.Path(tempfile.mkdtemp(dir=folder)) / "tx.db") as st:
+        e = st.experiment(key="tx", seed=SEED, name="tx", scenario_path=str(SCENARIO))
+        st.put_plan(e, PlanRecord(pid, "planner", path, "0" * 64))
+        t0 = time.perf_counter()
+        for k in range(50):
+            st.add_runs(e, pid, dict(rows, run_index=[i + 10 * k for i in range(10)]))
+        out["store_batch_ms"] = (time.perf_counter() - t0) / 50 * 1e3
+    ratios = []
+    for _ in range(repeats):
+        c = time.process_time()
+        for i in range(10):
+            sim.run(traj, SEED, i, list(fixes))
+        loop = time.process_time() - c
+        c = time.process_time()
+        sim.monte_carlo(traj, 10, SEED, 1, fix_actions=list(fixes))
+        ratios.append(loop / (time.process_time() - c))
+    out["run_loop_over_monte_carlo_cpu"] = ratios
+    return out
+
+
 def make(name):
     return {"local-1": lambda: ex.LocalExecutor(1), "local-2": lambda: ex.LocalExecutor(2),
             "dask-2": lambda: ex.DaskExecutor(None, 2)}[name]()
@@ -132,6 +173,7 @@ def main(argv=None) -> int:
             loads.append(os.getloadavg()[0])
             print(f"round {k + 1}: " + ", ".join(f"{n} {times[n][-1]:.2f} s (CPU {cpus[n][-1]:.2f} s)" for n in names) +
                   f"; load {loads[-1]:.2f}; bitwise equal: {checks[-1]}", file=sys.stderr)
+        fixed = per_batch(plans, folder)
         sweep = {}
         for b in a.batch_sweep:
             wall, cpu, started, r, _ = campaign(plans, a.runs, make("local-2"), b, folder)
@@ -146,7 +188,7 @@ def main(argv=None) -> int:
                            "cpu_s": cmed[n], "cpu_ms_per_run": 1e3 * cmed[n] / total, "rounds_cpu_s": cpus[n],
                            "start_s": statistics.median(starts[n])} for n in names},
            "dask_over_local": med["dask-2"] / med["local-2"], "dask_over_local_cpu": cmed["dask-2"] / cmed["local-2"], "local2_over_simulate2": med["local-2"] / med["simulate-2"],
-           "local1_over_local2": med["local-1"] / med["local-2"], "batch_sweep": sweep}
+           "local1_over_local2": med["local-1"] / med["local-2"], "batch_sweep": sweep, "per_batch": fixed}
     if a.json:
         print(json.dumps(doc, indent=2))
         return 0
@@ -160,6 +202,10 @@ def main(argv=None) -> int:
     print(f"dask-2 / local-2: wall {doc['dask_over_local']:.3f}, CPU {doc['dask_over_local_cpu']:.3f}; "
           f"local-2 / simulate-2: {doc['local2_over_simulate2']:.3f}; "
           f"local-1 / local-2: {doc['local1_over_local2']:.3f}")
+    print(f"per batch of 10 runs of {doc['plans'][0]}: task {fixed['batch_bytes'] / 1e3:.0f} kB, pickle + unpickle "
+          f"{fixed['pickle_ms']:.2f} ms, store {fixed['store_batch_ms']:.2f} ms; once per worker: trajectory parse "
+          f"{fixed['parse_trajectory_ms']:.1f} ms, Simulator {fixed['build_simulator_ms']:.1f} ms; run() loop / "
+          f"monte_carlo CPU " + ", ".join(f"{r:.3f}" for r in fixed["run_loop_over_monte_carlo_cpu"]))
     for b, v in sweep.items():
         print(f"local-2, batch_runs {b}: {v['wall_s']:.2f} s, {v['runs_per_s']:.2f} runs/s, CPU {v['cpu_s']:.2f} s "
               f"({v['batches']} batches)")
