@@ -277,6 +277,76 @@ def test_ctrl_c_stores_the_finished_batches_and_resume_completes(gap, tmp_path):
             assert_runs_equal(stored_runs, ref[pid])
 
 
+SIGINT_CHILD = textwrap.dedent("""\
+    import json, sys, time
+    from riskplan.pipeline import executors as ex
+    from riskplan.pipeline.store import Store
+
+    def main():
+        db, plans, runs, seed = sys.argv[1], json.loads(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+        with Store(db) as st:
+            e = st.experiments()[0].id
+            try:
+                ex.run_campaign(st, e, plans, runs, seed, ex.LocalExecutor(2), batch_runs=2,
+                                progress=lambda d, t: time.sleep(0.1))
+            except KeyboardInterrupt:
+                print("interrupted", sum(len(st.done_runs(e, p[0])) for p in plans), flush=True)
+                return 130
+        return 0
+
+    if __name__ == "__main__":
+        sys.exit(main())
+    """)
+
+
+def test_sigint_to_the_process_group_stops_the_campaign_and_its_workers(gap, tmp_path):
+    """Ctrl-C on a terminal signals the whole process group: the workers ignore it, the campaign
+    stores what finished and re-raises, and no worker process is left behind."""
+    db = tmp_path / "sigint.db"
+    new_store(db, gap)[0].close()
+    script = tmp_path / "sigint.py"
+    script.write_text(SIGINT_CHILD)
+    p = subprocess.Popen([sys.executable, str(script), str(db), json.dumps(gap["plans"]), "200", str(SEED)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.monotonic() + 120
+        while sum(count_runs(db).values()) < 4 and p.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+        assert p.poll() is None, p.communicate()
+        os.killpg(p.pid, signal.SIGINT)
+        out, err = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait(30)
+    assert p.returncode == 130, (out, err)
+    assert "Traceback" not in err, err
+    stored = count_runs(db)
+    assert out.split() == ["interrupted", str(sum(stored.values()))] and sum(stored.values()) < 400, (out, stored)
+    assert all(n % 2 == 0 for n in stored.values()), stored
+    deadline = time.monotonic() + 20
+    while group_members(p.pid) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert group_members(p.pid) == [], "worker processes of the interrupted campaign are still running"
+
+
+def group_members(pgid):
+    """The live (not zombie) processes of a process group, from /proc."""
+    out = []
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open(f"/proc/{d}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:  # gone meanwhile
+            continue
+        if int(fields[2]) == pgid and fields[0] != "Z":
+            out.append(int(d))
+    return out
+
+
 def test_a_worker_error_names_the_plan_and_run_and_keeps_finished_batches(gap, tmp_path):
     (p1, t1, f1), (_, t2, _) = gap["plans"]
     bad = [(p1, t1, f1), ("BAD", t2, [7])]  # S1 has one action: a fix after action 7 is out of range

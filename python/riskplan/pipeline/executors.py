@@ -226,8 +226,9 @@ def run_batch(batch: Batch) -> Dict[str, Any]:
 
 
 def _worker_init() -> None:
-    """A local worker ignores SIGINT: Ctrl-C is the main process's to handle (it cancels what is
-    pending and stores what finished); a worker that took it would break the pool."""
+    """A local worker ignores SIGINT, which a terminal sends to the whole process group: Ctrl-C is
+    the main process's to handle (it cancels what is pending, stores what finished and stops the
+    workers)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
