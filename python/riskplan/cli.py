@@ -246,6 +246,15 @@ def _parser() -> argparse.ArgumentParser:
     cb.add_argument("--plot", metavar="FIG", help="draw the reliability diagram (predicted against observed) into FIG")
     cb.add_argument("--json", action="store_true", help="print the calibration document")
 
+    rp = command("report", help="the report of an experiment: figures and the risk metric table as one HTML page")
+    rp.add_argument("db", metavar="DB", help="the experiment store (riskplan.db from 'riskplan run')")
+    rp.add_argument("--html", metavar="FILE", help="write the page to FILE (default: DIR/report.html)")
+    rp.add_argument("--out", metavar="DIR", help="folder for report.html and the figures' PNG files (default: "
+                    "report/ beside DB; without --out, --html writes the page only)")
+    rp.add_argument("--experiment", type=_integer(1, 2**63 - 1), metavar="ID",
+                    help="the experiment's id in the store (default: the latest)")
+    rp.add_argument("--json", action="store_true", help="print where the files went and the report's notes as JSON")
+
     b = command("bench", help="the benchmark suite (see benchmarks/README.md)")
     b.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
     b.add_argument("--data", help="the data folder (default: the repository's data/)")
@@ -644,6 +653,26 @@ def _cmd_calibrate(a) -> int:
     return EXIT_OK
 
 
+def _cmd_report(a) -> int:
+    from riskplan import report
+
+    data = report.load(a.db, a.experiment)
+    out = a.out
+    if out is None and a.html is None:
+        out = os.path.join(os.path.dirname(os.path.abspath(a.db)), "report")
+    w = report.write_report(data, out, a.html)
+    if a.json:
+        _print_json({"db": a.db, "experiment": data.experiment.id, "html": w.html, "figures": w.figures,
+                     "notes": w.notes})
+        return EXIT_OK
+    for n in w.notes:
+        print(f"riskplan: note: {n}", file=sys.stderr)
+    print(f"report of experiment {data.experiment.id} ({data.experiment.name}, {len(data.plans)} plans): {w.html}")
+    if w.figures:
+        print(f"figures: {len(w.figures)} PNG files in {os.path.dirname(w.figures[0])}")
+    return EXIT_OK
+
+
 def _cmd_bench(a) -> int:
     from riskplan import bench
 
@@ -682,7 +711,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     commands = {"solve": _cmd_solve, "ground": _cmd_ground, "bench": _cmd_bench, "refine": _cmd_refine,
                 "sweep": lambda a: _cmd_sweep(a, sub.error), "map": lambda a: _cmd_map(a, sub.error),
                 "model": lambda a: _cmd_model(a, sub.error), "simulate": lambda a: _cmd_simulate(a, sub.error),
-                "calibrate": _cmd_calibrate}
+                "calibrate": _cmd_calibrate, "report": _cmd_report}
     budget = (_core.ppddl.GroundingBudgetExceeded, _core.mdp.SearchBudgetExceeded, _core.mdp.StateLimitExceeded)
     try:
         return commands[args.command](args)

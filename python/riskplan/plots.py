@@ -136,6 +136,15 @@ def plot_reliability(doc, path: Optional[Union[str, os.PathLike]] = None, title:
     Returns the Figure; with ``path`` it is written there atomically."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 5.5))
+    draw_reliability(ax, doc, title)
+    fig.tight_layout()
+    _save(fig, path)
+    return fig
+
+
+def draw_reliability(ax, doc, title: Optional[str] = None) -> None:
+    """Draw the reliability diagram of :func:`plot_reliability` into the matplotlib Axes ``ax``
+    (no pyplot: the report draws into its own ``matplotlib.figure.Figure``)."""
     flown = [e for e in doc.edges if e.observed is not None]
     xs = [e.predicted for e in flown]
     ys = [e.observed for e in flown]
@@ -154,6 +163,3 @@ def plot_reliability(doc, path: Optional[Union[str, os.PathLike]] = None, title:
     sm = doc.summary
     ax.set_title(title or f"{doc.scenario}: {sm.within} of {sm.flown} edges within the interval (red: outside)",
                  fontsize=9)
-    fig.tight_layout()
-    _save(fig, path)
-    return fig
