@@ -251,12 +251,14 @@ def test_exec_time_annotates_collisions_and_failures(campaign, data):
     fig = Figure()
     ax = fig.add_subplot()
     assert report.plot_exec_time(data, ax=ax) is fig
-    notes = [t.get_text() for t in ax.texts]
+    labels = [t.get_text().split("\n") for t in ax.get_xticklabels()]
     expected = []
     for p in campaign["plans"]:
         sim = campaign["sims"][p.plan_id]
-        expected.append(f"{int(sim.collided.sum())} coll.\n{int(np.sum(sim.outcome != 'completed'))} fail. / {sim.runs}")
-    assert notes == expected
+        star = " \u2605" if p.plan_id == data.chosen else ""
+        expected.append([p.plan_id + star, f"{int(sim.collided.sum())} coll., "
+                         f"{int(np.sum(sim.outcome != 'completed'))} fail. / {sim.runs}"])
+    assert labels == expected
     # P1 has enough completed runs for a violin, the others get box plots.
     assert len([c for c in ax.collections if c.__class__.__name__ in ("PolyCollection", "FillBetweenPolyCollection")]) == 1
 
@@ -288,7 +290,7 @@ def test_map_draws_every_planned_path_and_the_flown_runs(campaign, data):
         assert any(len(ln.get_xdata()) == len(path) and np.allclose(ln.get_xdata(), path[:, 0]) for ln in lines), p
     dashed = [ln for ln in lines if ln.get_linestyle() == "--"]
     assert len(dashed) == 1 and np.allclose(dashed[0].get_xdata(), data.paths["H1"][:, 0])  # the one route
-    flown = [ln for ln in lines if ln.get_linewidth() == 0.7]
+    flown = [ln for ln in lines if ln.get_color() == report.figures.FLOWN_COLOR]
     assert len(flown) == len(HISTORY_RUNS)  # the selected plan's histories
 
 

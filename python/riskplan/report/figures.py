@@ -16,11 +16,13 @@ import numpy as np
 from riskplan.report.data import ReportData
 
 __all__ = ["MissingData", "plan_colors", "plot_exec_time", "plot_map", "plot_gamma", "plot_predicted",
-           "plot_calibration", "plot_edge_calibration", "VIOLIN_MIN_RUNS"]
+           "plot_calibration", "plot_edge_calibration", "VIOLIN_MIN_RUNS", "exec_counts_label", "predicted_failure"]
 
 #: Fewer completed runs than this draw a box plot instead of a violin (a kernel estimate of a few
 #: points shows the kernel more than the data).
 VIOLIN_MIN_RUNS = 20
+#: The flown paths on the map: thin and dark, over the planned paths' colours.
+FLOWN_COLOR, FLOWN_LW = "#111111", 0.7
 
 _CANDIDATE_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#17becf", "#bcbd22", "#e377c2")
 _ROUTE_COLORS = ("#8c564b", "#7f7f7f", "#4b0082", "#006400", "#b8860b", "#2f4f4f")
@@ -64,11 +66,11 @@ def plan_colors(data: ReportData) -> Dict[str, str]:
     return out
 
 
-def _tick_labels(ax, data: ReportData, ids: List[str]) -> None:
-    """Mark the selected plan's tick label (bold, with a star) and the runner-up's (italic)."""
-    labels = []
-    for pid in ids:
-        labels.append(f"{pid} \u2605" if pid == data.chosen else pid)
+def _tick_labels(ax, data: ReportData, ids: List[str], extra: Optional[List[str]] = None) -> None:
+    """Mark the selected plan's tick label (bold, with a star) and the runner-up's (italic);
+    ``extra``: a second line under each label."""
+    labels = [(f"{pid} \u2605" if pid == data.chosen else pid) + (f"\n{extra[i]}" if extra else "")
+              for i, pid in enumerate(ids)]
     ax.set_xticks(range(len(ids)), labels)
     for t, pid in zip(ax.get_xticklabels(), ids):
         if pid == data.chosen:
@@ -78,6 +80,11 @@ def _tick_labels(ax, data: ReportData, ids: List[str]) -> None:
 
 
 # --- execution time per plan (the paper's Fig. 2) ------------------------------------------------
+
+
+def exec_counts_label(n: int, collided: int, failed: int) -> str:
+    """The line under a plan in :func:`plot_exec_time`: its collided and failed runs of all ``n``."""
+    return f"{collided} coll., {failed} fail. / {n}"
 
 
 def plot_exec_time(data: ReportData, ax=None):
@@ -114,17 +121,10 @@ def plot_exec_time(data: ReportData, ax=None):
     if nominal:
         ax.scatter([i for i, _ in nominal], [d for _, d in nominal], marker="D", s=26, color="black", zorder=4,
                    label="nominal duration of the trajectory")
-        ax.legend(loc="upper left", fontsize=_LEGEND)
-    _tick_labels(ax, data, ids)
+        ax.legend(loc="best", fontsize=_LEGEND)
+    _tick_labels(ax, data, ids, [exec_counts_label(*data.counts(pid)) for pid in ids])
     ax.set_xlim(-0.6, len(ids) - 0.4)
-    lo, hi = ax.get_ylim()
-    ax.set_ylim(lo, hi + 0.12 * (hi - lo))
-    for i, pid in enumerate(ids):
-        n, k, f = data.counts(pid)
-        ax.annotate(f"{k} coll.\n{f} fail. / {n}", (i, 1.0), xycoords=("data", "axes fraction"),
-                    xytext=(0, -3), textcoords="offset points", ha="center", va="top", fontsize=8,
-                    color="tab:red" if k else "0.3")
-    ax.set_xlabel("plan (\u2605 selected; routes are hand-written)")
+    ax.set_xlabel("plan (\u2605 selected); under each: collided and failed runs of all its runs")
     ax.set_ylabel("execution time of completed runs (s)")
     ax.set_title("Simulated execution time per plan")
     _style(ax)
@@ -174,6 +174,19 @@ def _flown_plans(data: ReportData) -> List[str]:
     return [pid for pid in data.plan_ids if data.histories.get(pid)]
 
 
+def _extent(data: ReportData, margin_m: float = 5.0) -> Optional[Tuple[float, float, float, float]]:
+    """(x0, y0, x1, y1) around the planned paths and the structures, ``margin_m`` wider; None without either."""
+    pts = [p[:, :2] for p in data.paths.values()]
+    for q in data.primitives or []:
+        lo, hi = q.aabb()
+        pts.append(np.array([[lo[0], lo[1]], [hi[0], hi[1]]]))
+    if not pts:
+        return None
+    xy = np.concatenate(pts)
+    lo, hi = xy.min(axis=0) - margin_m, xy.max(axis=0) + margin_m
+    return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+
 def plot_map(data: ReportData, ax=None, max_flown: int = 5):
     """Top-down map: the occupancy slice of the map at the mission depth (grey: occupied, light:
     unknown, white: free), the true structures' footprints (red outlines), every plan's planned
@@ -187,7 +200,11 @@ def plot_map(data: ReportData, ax=None, max_flown: int = 5):
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    fig, ax = _new(ax, (8.0, 7.2))
+    box = _extent(data)
+    aspect = 1.0 if box is None else (box[3] - box[1]) / max(box[2] - box[0], 1e-9)
+    # About 5.5 in of the width for the map, the rest for the legend; the height follows the map's aspect.
+    own = ax is None
+    fig, ax = _new(ax, (8.6, min(10.0, max(4.0, 5.5 * aspect + 1.0))))
     colors = plan_colors(data)
     handles = []
     m = data.map_slice
@@ -195,7 +212,7 @@ def plot_map(data: ReportData, ax=None, max_flown: int = 5):
         cmap = ListedColormap(["#e6e6e6", "#ffffff", "#4d4d4d"])
         ax.pcolormesh(m.x_edges, m.y_edges, m.state, cmap=cmap, vmin=-0.5, vmax=2.5, shading="flat",
                       rasterized=True, zorder=0)
-        handles += [Patch(facecolor="#4d4d4d", label=f"occupied (map slice z = {m.z_m:.2f} m)"),
+        handles += [Patch(facecolor="#4d4d4d", label=f"occupied at z = {m.z_m:.2f} m"),
                     Patch(facecolor="#e6e6e6", edgecolor="0.7", label="unknown")]
     for q in data.primitives or []:
         _footprint(ax, q, facecolor="none", edgecolor="#c0392b", lw=1.0, zorder=1)
@@ -219,19 +236,27 @@ def plot_map(data: ReportData, ax=None, max_flown: int = 5):
             pos = np.asarray(h.get("position_m", []), dtype=float)
             if pos.ndim != 2 or pos.shape[0] == 0:
                 continue
-            ax.plot(pos[:, 0], pos[:, 1], color=colors[pid], lw=0.7, alpha=0.75, zorder=5)
+            ax.plot(pos[:, 0], pos[:, 1], color=FLOWN_COLOR, lw=FLOWN_LW, alpha=0.8, zorder=5)
             flown += 1
     if flown:
-        handles.append(Line2D([], [], color="0.3", lw=0.7, label=f"flown paths ({flown} runs)"))
+        handles.append(Line2D([], [], color=FLOWN_COLOR, lw=FLOWN_LW,
+                              label=f"flown paths ({flown} runs of {', '.join(_flown_plans(data))})"))
     if data.paths:
         start = next(iter(data.paths.values()))[0]
         ax.plot(start[0], start[1], marker="o", color="black", ms=7, zorder=6, ls="none")
         handles.append(Line2D([], [], marker="o", color="black", ls="none", label="start"))
-    ax.set_aspect("equal", adjustable="datalim")
+    if box is not None:
+        ax.set_xlim(box[0], box[2])
+        ax.set_ylim(box[1], box[3])
+    ax.set_aspect("equal", adjustable="box")
     ax.set_xlabel("x east (m)")
     ax.set_ylabel("y north (m)")
-    ax.set_title("Top view: planned and flown paths over the occupancy map")
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=_LEGEND)
+    ax.set_title("Top view: planned and flown paths over the occupancy map"
+                 + (f" (slice z = {m.z_m:.2f} m)" if m is not None else ""))
+    if own:  # beside the map, in the space the constrained layout keeps for it
+        fig.legend(handles=handles, loc="outside right upper", fontsize=_LEGEND)
+    else:
+        ax.legend(handles=handles, loc="best", fontsize=_LEGEND)
     _style(ax)
     return fig
 
@@ -249,7 +274,7 @@ def plot_gamma(data: ReportData, ax=None):
     for i, p in enumerate(cands):
         g = np.asarray(p.info["gammas"], dtype=float)
         ax.scatter(g, np.full(g.size, i), marker="|", s=160, lw=1.6, color=colors[p.plan_id])
-        ax.annotate(f"{g.size} \u03b3", (1.0, i), xycoords=("axes fraction", "data"), xytext=(4, 0),
+        ax.annotate(f"{g.size} \u03b3 values", (1.0, i), xycoords=("axes fraction", "data"), xytext=(4, 0),
                     textcoords="offset points", va="center", fontsize=8, color="0.3")
     ax.set_yticks(range(len(cands)), [f"{p.plan_id} \u2605" if p.plan_id == data.chosen else p.plan_id for p in cands])
     ax.set_ylim(-0.6, len(cands) - 0.4)
@@ -279,19 +304,27 @@ def plot_predicted(data: ReportData, ax=None):
                           "predicted-against-simulated plot is left out")
     fig, ax = _new(ax, (7.5, 4.6))
     colors = plan_colors(data)
+    left, right = np.inf, -np.inf  # the x range: every run, and the predicted mass up to 99.9 %
     for pid in ids:
         pred = data.plan(pid).info["predicted"]
         v = np.asarray(pred["values_s"], dtype=float)
         pr = np.asarray(pred["probabilities"], dtype=float)
         order = np.argsort(v)
         if v.size:
-            _step(ax, v[order], np.cumsum(pr[order]), color=colors[pid], ls="--", lw=1.4)
+            cdf = np.cumsum(pr[order])
+            _step(ax, v[order], cdf, color=colors[pid], ls="--", lw=1.4)
+            k = min(int(np.searchsorted(cdf, 0.999 * cdf[-1])), v.size - 1)
+            left, right = min(left, v[order][0]), max(right, v[order][k])
         t = np.sort(data.completed_times(pid))
+        if t.size:
+            left, right = min(left, t[0]), max(right, t[-1])
         n = data.counts(pid)[0]
         if t.size:
             _step(ax, t, np.arange(1, t.size + 1) / n, color=colors[pid], ls="-", lw=1.6, label=pid)
         else:
             ax.plot([], [], color=colors[pid], label=f"{pid} (no completed run)")
+    if right > left:
+        ax.set_xlim(left - 0.03 * (right - left), right + 0.03 * (right - left))
     from matplotlib.lines import Line2D
 
     handles, _ = ax.get_legend_handles_labels()
@@ -322,8 +355,8 @@ def predicted_failure(info: dict) -> Optional[float]:
 
 def plot_calibration(data: ReportData, ax=None):
     """Predicted failure probability of each plan (:func:`predicted_failure`) against the observed
-    frequency of failed (filled) and collided (open) runs with their Wilson intervals, from the
-    assessment document. The diagonal is perfect calibration."""
+    frequency of failed runs (filled circles, with their Wilson intervals) and of collided runs
+    (crosses), from the assessment document. The diagonal is perfect calibration."""
     if data.assessment is None:
         raise MissingData("no assessment document: the calibration plot is left out")
     pts = []
@@ -339,23 +372,29 @@ def plot_calibration(data: ReportData, ax=None):
     colors = plan_colors(data)
     conf = data.assessment.get("confidence", 0.95)
     top = 0.05
+    names: Dict[Tuple[float, float], List[str]] = {}
     for pid, x, fail, coll in pts:
-        for prop, filled, dx in ((fail, True, 0.0), (coll, False, 0.0)):
+        for prop, failed in ((fail, True), (coll, False)):
             if not prop or prop.get("p") is None:
                 continue
             y, lo, hi = prop["p"], prop["low"], prop["high"]
             top = max(top, x, hi)
-            ax.errorbar([x + dx], [y], yerr=[[y - lo], [hi - y]], fmt="o" if filled else "s", ms=7 if filled else 6,
-                        color=colors[pid], mfc=colors[pid] if filled else "white", capsize=3, lw=1.0, zorder=3)
-        ax.annotate(pid, (x, (fail or coll or {}).get("p", 0.0)), xytext=(6, 4), textcoords="offset points",
-                    fontsize=8)
+            # Failures as filled circles with their interval; collisions as crosses on top (often the same runs).
+            ax.errorbar([x], [y], yerr=[[y - lo], [hi - y]] if failed else None, fmt="o" if failed else "x",
+                        ms=8 if failed else 7, mew=1.0 if failed else 1.8, color=colors[pid] if failed else "0.1",
+                        capsize=3, lw=1.0, zorder=3 if failed else 4)
+        spot = (round(x, 6), round((fail or coll or {}).get("p", 0.0), 6))
+        names.setdefault(spot, []).append(pid)
+    for (x, y), pids in names.items():  # plans at the same point share one label
+        ax.annotate(", ".join(pids), (x, y), xytext=(7, 4), textcoords="offset points", fontsize=8)
     ax.plot([0, top * 1.05], [0, top * 1.05], "k--", lw=0.8, zorder=1)
     ax.set_xlim(-0.02 * top, 1.05 * top)
     ax.set_ylim(-0.02 * top, 1.05 * top)
     from matplotlib.lines import Line2D
 
-    ax.legend(handles=[Line2D([], [], marker="o", color="0.3", ls="none", label="failed runs (not completed)"),
-                       Line2D([], [], marker="s", color="0.3", mfc="white", ls="none", label="collided runs"),
+    ax.legend(handles=[Line2D([], [], marker="o", color="0.3", ls="none", label="failed runs (not completed), with "
+                              "interval"),
+                       Line2D([], [], marker="x", color="0.1", mew=1.8, ls="none", label="collided runs"),
                        Line2D([], [], color="k", ls="--", lw=0.8, label="perfect calibration")], loc="upper left",
               fontsize=_LEGEND)
     ax.set_xlabel("predicted failure probability (MDP)")

@@ -35,7 +35,7 @@ class FigureSpec:
 FIGURES = (
     FigureSpec("exec_time", "Execution time per plan",
                "Execution time of the completed simulated runs of each plan (violins, or box plots with few runs; "
-               "bar: quartiles, dot: median; diamond: the trajectory's nominal duration). Above each plan: its "
+               "bar: quartiles, dot: median; diamond: the trajectory's nominal duration). Under each plan: its "
                "collided and failed (not completed) runs of all its runs. As the paper's Fig. 2.", _fig.plot_exec_time),
     FigureSpec("map", "Top view",
                "The occupancy map sliced at the mission depth, the true structures' footprints, every plan's planned "
@@ -66,7 +66,7 @@ class RenderedFigure:
 
 def _png(fig) -> bytes:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI)
+    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight", pad_inches=0.08)
     return buf.getvalue()
 
 
@@ -86,15 +86,18 @@ def render(data: ReportData) -> List[RenderedFigure]:
 
 
 _CSS = """
-body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1180px;margin:2em auto;padding:0 1em;color:#222;
+body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1400px;margin:2em auto;padding:0 1em;color:#222;
 line-height:1.4}
 h1{font-size:1.6em;margin-bottom:.2em}h2{font-size:1.2em;margin-top:1.8em;border-bottom:1px solid #ccc}
 .meta{color:#555;font-size:.9em}.meta code{font-size:.95em}
 table.metrics{border-collapse:collapse;font-size:.85em;margin:.6em 0}
 table.metrics th,table.metrics td{border-bottom:1px solid #ddd;padding:.3em .5em;text-align:right;vertical-align:top}
 table.metrics th{border-bottom:2px solid #444;background:#f4f4f4}
-table.metrics td.id,table.metrics td.plan{text-align:left}
-table.metrics td.plan{max-width:22em;font-size:.9em}
+table.metrics td.id,table.metrics td.plan,table.metrics th:nth-child(-n+2){text-align:left}
+table.metrics td.plan{min-width:14em;max-width:30em;font-size:.85em;color:#333}
+table.metrics td{white-space:nowrap}table.metrics td.plan,table.metrics td.mark{white-space:normal}
+table.metrics td.mark{min-width:6em;text-align:left}
+.scroll{overflow-x:auto}
 table.metrics tr.selected{background:#fff4c2;font-weight:bold}
 .unit,.ci{color:#666;font-weight:normal;font-size:.9em}
 figure{margin:1.2em 0}figure img{max-width:100%;border:1px solid #eee}
@@ -136,7 +139,7 @@ def _header(data: ReportData) -> str:
                      + (f" (strategy {_e(s['strategy'])})" if s.get("strategy") else "")
                      + (f"; runner-up {_e(s['runner_up'])}" if s.get("runner_up") else "")
                      + ("" if sep is None else f"; statistically separated from it: {'yes' if sep else 'no'}")
-                     + (f". {_e(s['reason'])}" if s.get("reason") else "") + "</p>")
+                     + "</p>" + (f"<p class=meta>Reason: {_e(s['reason'])}</p>" if s.get("reason") else ""))
     return "\n".join(lines)
 
 
@@ -166,7 +169,7 @@ def render_html(data: ReportData, rendered: Optional[List[RenderedFigure]] = Non
     parts = ["<!DOCTYPE html>", "<html lang=en><head><meta charset=utf-8>",
              f"<title>riskplan report: {_e(data.experiment.name)}</title>", f"<style>{_CSS}</style>",
              f"<script>{_SCRIPT}</script></head><body>", _header(data), "<h2>Risk metrics per plan</h2>",
-             _assessment_line(data), table_html(data)]
+             _assessment_line(data), f"<div class=scroll>{table_html(data)}</div>"]
     for r in rendered:
         if r.png is None:
             continue

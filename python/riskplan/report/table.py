@@ -10,7 +10,7 @@ from typing import Any, Dict, List, Optional
 
 from riskplan.report.data import ReportData
 
-__all__ = ["Row", "rows", "table_html", "COLUMNS"]
+__all__ = ["Row", "rows", "table_html", "plan_text", "COLUMNS"]
 
 
 @dataclass(frozen=True)
@@ -71,6 +71,17 @@ def _mark(data: ReportData, pid: str) -> str:
     return ", ".join(marks)
 
 
+def plan_text(info: Dict[str, Any]) -> str:
+    """The plan in one line: a route's name, else its actions without PPDDL's parentheses joined by
+    arrows, else its label."""
+    if info.get("name"):
+        return str(info["name"])
+    actions = info.get("actions") or []
+    if actions:
+        return " \u2192 ".join(str(a).strip("()") for a in actions)
+    return str(info.get("label") or "")
+
+
 def rows(data: ReportData) -> List[Row]:
     """One :class:`Row` per plan, in the store's order."""
     out = []
@@ -78,7 +89,7 @@ def rows(data: ReportData) -> List[Row]:
         info = p.info
         a = data.plan_assessment(p.plan_id) or {}
         sm = a.get("summary")
-        out.append(Row(plan_id=p.plan_id, label=info.get("name") or info.get("label") or "", source=p.source,
+        out.append(Row(plan_id=p.plan_id, label=plan_text(info), source=p.source,
                        gammas=_gammas(info.get("gammas") or []), planning_time_s=info.get("planning_time_s"),
                        high_level_length=info.get("high_level_length"),
                        low_level_length_m=info.get("low_level_length_m"), runs=data.counts(p.plan_id)[0],
@@ -95,7 +106,7 @@ def _num(x: Optional[float], digits: int = 4) -> str:
 def _prop(p: Optional[Dict[str, Any]]) -> str:
     if not p or p.get("p") is None:
         return "\u2013"
-    return f"{p['p']:.3f} <span class=ci>[{p['low']:.3f}, {p['high']:.3f}]</span>"
+    return f"{p['p']:.3f}<br><span class=ci>[{p['low']:.3f},&nbsp;{p['high']:.3f}]</span>"
 
 
 def table_html(data: ReportData) -> str:
@@ -119,7 +130,7 @@ def table_html(data: ReportData) -> str:
                  f"<td>{'&ndash;' if r.high_level_length is None else r.high_level_length}</td>",
                  f"<td>{_num(r.low_level_length_m)}</td>", f"<td>{r.runs}</td>", f"<td>{_num(r.mean)}</td>",
                  f"<td>{_num(r.variance)}</td>", f"<td>{_num(r.entropy_bits, 3)}</td>", f"<td>{_num(r.cvar)}</td>",
-                 f"<td>{_prop(r.collision)}</td>", f"<td>{_prop(r.failure)}</td>", f"<td>{html.escape(r.mark)}</td>"]
+                 f"<td>{_prop(r.collision)}</td>", f"<td>{_prop(r.failure)}</td>", f"<td class=mark>{html.escape(r.mark)}</td>"]
         body.append(f"<tr{cls} data-plan=\"{html.escape(r.plan_id)}\">" + "".join(cells) + "</tr>")
     return ("<table class=metrics><thead><tr>" + "".join(head) + "</tr></thead><tbody>\n" + "\n".join(body)
             + "\n</tbody></table>")
