@@ -11,6 +11,10 @@ DEBIAN_PACKAGES=(g++ cmake ninja-build pkg-config python3 python3-venv python3-d
 if [ "${RISKPLAN_WITH_FUZZ:-0}" = 1 ]; then
   DEBIAN_PACKAGES+=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
 fi
+# Headless Chromium opens the HTML report in tests/py/test_report.py (scripts/test.sh asks for it).
+if [ "${RISKPLAN_WITH_BROWSER:-0}" = 1 ]; then
+  DEBIAN_PACKAGES+=(chromium)
+fi
 
 missing=()
 for p in "${DEBIAN_PACKAGES[@]}"; do

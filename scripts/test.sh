@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Every test: the C++ suite (GoogleTest and the install consumer, through ctest), a short fuzz
-# run of the PPDDL reader, and the Python suite (pytest).
+# run of the PPDDL reader, and the Python suite (pytest; the report test opens its page in headless
+# Chromium, which setup.sh installs here and whose absence then fails that test instead of skipping it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-RISKPLAN_WITH_FUZZ=1 bash scripts/setup.sh
+RISKPLAN_WITH_FUZZ=1 RISKPLAN_WITH_BROWSER=1 bash scripts/setup.sh
 
 echo "== C++ build and ctest =="
 cmake --preset dev >/dev/null
@@ -14,4 +15,4 @@ echo "== fuzzing the PPDDL reader =="
 bash tests/fuzz/run_fuzz.sh "${RISKPLAN_FUZZ_SECONDS:-20}"
 
 echo "== pytest =="
-.venv/bin/python -m pytest tests/py -q
+RISKPLAN_TEST_SH=1 .venv/bin/python -m pytest tests/py -q
