@@ -212,7 +212,7 @@ def plot_map(data: ReportData, ax=None, max_flown: int = 5):
         cmap = ListedColormap(["#e6e6e6", "#ffffff", "#4d4d4d"])
         ax.pcolormesh(m.x_edges, m.y_edges, m.state, cmap=cmap, vmin=-0.5, vmax=2.5, shading="flat",
                       rasterized=True, zorder=0)
-        handles += [Patch(facecolor="#4d4d4d", label=f"occupied at z = {m.z_m:.2f} m"),
+        handles += [Patch(facecolor="#4d4d4d", label="occupied (sonar map)"),
                     Patch(facecolor="#e6e6e6", edgecolor="0.7", label="unknown")]
     for q in data.primitives or []:
         _footprint(ax, q, facecolor="none", edgecolor="#c0392b", lw=1.0, zorder=1)
@@ -251,10 +251,10 @@ def plot_map(data: ReportData, ax=None, max_flown: int = 5):
     ax.set_aspect("equal", adjustable="box")
     ax.set_xlabel("x east (m)")
     ax.set_ylabel("y north (m)")
-    ax.set_title("Top view: planned and flown paths over the occupancy map"
-                 + (f" (slice z = {m.z_m:.2f} m)" if m is not None else ""))
-    if own:  # beside the map, in the space the constrained layout keeps for it
-        fig.legend(handles=handles, loc="outside right upper", fontsize=_LEGEND)
+    ax.set_title("Top view: planned and flown paths" + (f" over the map at z = {m.z_m:.2f} m" if m is not None else ""))
+    if own:  # beside the map (the report saves with a tight bounding box, which takes the legend in)
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0,
+                  fontsize=_LEGEND)
     else:
         ax.legend(handles=handles, loc="best", fontsize=_LEGEND)
     _style(ax)
