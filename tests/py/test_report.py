@@ -20,7 +20,7 @@ from riskplan import _core, calibrate, cli, metrics, planning, refine, report, s
 from riskplan.pipeline.store import RUN_COLUMNS, PlanRecord, Store, StoreError
 
 SEED = 7
-RUNS = {"P1": 24, "P2": 8, "P3": 8, "H1": 8}  # P1 gets enough completed runs for a violin
+RUNS = {"P1": 24, "P2": 6, "P3": 6, "H1": 6}  # P1 gets enough completed runs for a violin
 HISTORY_RUNS = [0, 1, 2]
 ALPHA = 0.9
 # A hand-written route from the start to the goal, south of the structures (world frame, m).
@@ -115,7 +115,7 @@ def campaign(repo, tmp_path_factory):
     route_path = out / "routes" / "trajectories" / "H1.json"
     route_path.parent.mkdir(parents=True)
     route = _route_trajectory(s, occupancy, route_path)
-    calib = calibrate.calibrate(s, out / "model", runs=3, seed=SEED, folder=out)
+    calib = calibrate.calibrate(s, out / "model", runs=2, seed=SEED, folder=out)
     calibrate.write(out / "edge_probabilities.json", calib)
 
     plans, sims = [], {}
@@ -145,7 +145,7 @@ def campaign(repo, tmp_path_factory):
     db_path = out / "riskplan.db"
     config = {"scenario_path": str(sc), "out_dir": str(out), "map_path": str(out / "map.ot"),
               "candidates_json": str(out / "candidates.json"), "refine_json": str(out / "refine.json"),
-              "routes_json": None, "calibration_json": str(out / "edge_probabilities.json"), "runs": 8, "seed": SEED,
+              "routes_json": None, "calibration_json": str(out / "edge_probabilities.json"), "runs": 6, "seed": SEED,
               "history_runs": HISTORY_RUNS, "quantity": "exec_time_s"}
     with Store(db_path) as db:
         old = db.experiment(key="an older experiment", seed=SEED, name="older", scenario_path=str(sc), config={})

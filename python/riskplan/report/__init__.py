@@ -45,10 +45,13 @@ def write_report(data: ReportData, out_dir: Optional[Union[str, os.PathLike]] = 
                  html_path: Optional[Union[str, os.PathLike]] = None) -> Written:
     """Draw the figures once and write the page and the PNG files: the page to ``html_path``
     (default ``out_dir/report.html``), the figures to ``out_dir`` (none without ``out_dir``)."""
-    if out_dir is None and html_path is None:
+    if html_path is not None:
+        page = os.fspath(html_path)
+    elif out_dir is not None:
+        page = os.path.join(os.fspath(out_dir), "report.html")
+    else:
         raise ValueError("write_report: give out_dir or html_path")
     rendered = render(data)
-    page = os.fspath(html_path) if html_path is not None else os.path.join(os.fspath(out_dir), "report.html")
     write_html(data, page, rendered)
     figs = write_figures(data, out_dir, rendered) if out_dir is not None else []
     return Written(page, figs, list(data.notes) + [r.note for r in rendered if r.note])

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 
@@ -221,7 +221,7 @@ def mission_depth(data: ReportData) -> Optional[float]:
     return float(np.median(np.concatenate([p[:, 2] for p in pts])))
 
 
-def _slice(occ, path: str, z: float, lo: Sequence[float], hi: Sequence[float]) -> MapSlice:
+def _slice(occ, path: str, z: float, lo: np.ndarray, hi: np.ndarray) -> MapSlice:
     res = float(occ.resolution)
     step = res
     nx, ny = (max(1, int(np.ceil((hi[k] - lo[k]) / step))) for k in (0, 1))

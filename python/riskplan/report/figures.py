@@ -9,7 +9,7 @@ whose data are missing raises :class:`MissingData` with the note the page shows 
 from __future__ import annotations
 
 import math
-from typing import Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -206,7 +206,7 @@ def plot_map(data: ReportData, ax=None, max_flown: int = 5):
     own = ax is None
     fig, ax = _new(ax, (8.6, min(10.0, max(4.0, 5.5 * aspect + 1.0))))
     colors = plan_colors(data)
-    handles = []
+    handles: List[Any] = []
     m = data.map_slice
     if m is not None:
         cmap = ListedColormap(["#e6e6e6", "#ffffff", "#4d4d4d"])
