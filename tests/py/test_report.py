@@ -322,6 +322,19 @@ def test_predicted_curves_end_at_the_success_probabilities(campaign, data):
         assert ln.get_ydata()[-1] == pytest.approx(sum(pred["probabilities"]))
 
 
+def test_predicted_panels_one_per_candidate_with_both_means(campaign, data):
+    fig = report.plot_predicted(data)
+    panels = [a for a in fig.axes if a.get_visible()]
+    assert [a.get_title().split()[0] for a in panels] == ["P1", "P2", "P3"]
+    for a, pid in zip(panels, ["P1", "P2", "P3"]):
+        pred = data.plan(pid).info["predicted"]
+        v, pr = np.asarray(pred["values_s"]), np.asarray(pred["probabilities"])
+        sim = campaign["sims"][pid]
+        (text,) = a.texts
+        assert f"MDP {np.sum(v * pr) / np.sum(pr):.1f} s" in text.get_text()
+        assert f"simulated {np.mean(sim.exec_time_s[sim.outcome == 'completed']):.1f} s" in text.get_text()
+
+
 def test_the_users_backend_is_left_alone(campaign):
     """The report draws into its own Figures: a backend the user chose stays chosen (riskplan.plots'
     pyplot figures switch to Agg, the report's must not)."""

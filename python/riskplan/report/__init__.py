@@ -21,14 +21,15 @@ from typing import List, Optional, Union
 
 from riskplan.report.data import MapSlice, ReportData, ReportError, load, mission_depth
 from riskplan.report.figures import (MissingData, plan_colors, plot_calibration, plot_edge_calibration,
-                                     plot_exec_time, plot_gamma, plot_map, plot_predicted, predicted_failure)
+                                     plot_exec_time, plot_gamma, plot_map, plot_predicted, predicted_failure,
+                                     predicted_means)
 from riskplan.report.page import FIGURES, RenderedFigure, render, render_html, write_figures, write_html
 from riskplan.report.table import Row, rows, table_html
 
 __all__ = ["load", "ReportData", "ReportError", "MapSlice", "mission_depth", "MissingData", "plan_colors",
            "plot_exec_time", "plot_map", "plot_gamma", "plot_predicted", "plot_calibration", "plot_edge_calibration",
-           "predicted_failure", "FIGURES", "RenderedFigure", "render", "render_html", "write_html", "write_figures",
-           "Row", "rows", "table_html", "write_report", "Written"]
+           "predicted_failure", "predicted_means", "FIGURES", "RenderedFigure", "render", "render_html", "write_html",
+           "write_figures", "Row", "rows", "table_html", "write_report", "Written"]
 
 
 @dataclass(frozen=True)

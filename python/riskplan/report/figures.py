@@ -16,7 +16,7 @@ import numpy as np
 from riskplan.report.data import ReportData
 
 __all__ = ["MissingData", "plan_colors", "plot_exec_time", "plot_map", "plot_gamma", "plot_predicted",
-           "plot_calibration", "plot_edge_calibration", "VIOLIN_MIN_RUNS", "exec_counts_label", "predicted_failure"]
+           "plot_calibration", "plot_edge_calibration", "VIOLIN_MIN_RUNS", "exec_counts_label", "predicted_failure", "predicted_means"]
 
 #: Fewer completed runs than this draw a box plot instead of a violin (a kernel estimate of a few
 #: points shows the kernel more than the data).
@@ -293,49 +293,97 @@ def _step(ax, x, y, **kw) -> None:
     ax.step(np.concatenate([[x[0]], x]), np.concatenate([[0.0], y]), where="post", **kw)
 
 
+def _predicted_curves(ax, data: ReportData, pid: str, color: str, label: Optional[str]) -> Tuple[float, float]:
+    """Draw one candidate's predicted (dashed) and simulated (solid) curves of :func:`plot_predicted`;
+    returns the x range they need (every run, and the predicted mass up to 99.9 %)."""
+    left, right = np.inf, -np.inf
+    pred = data.plan(pid).info["predicted"]
+    v = np.asarray(pred["values_s"], dtype=float)
+    pr = np.asarray(pred["probabilities"], dtype=float)
+    order = np.argsort(v)
+    if v.size:
+        cdf = np.cumsum(pr[order])
+        _step(ax, v[order], cdf, color=color, ls="--", lw=1.4)
+        k = min(int(np.searchsorted(cdf, 0.999 * cdf[-1])), v.size - 1)
+        left, right = v[order][0], v[order][k]
+    t = np.sort(data.completed_times(pid))
+    n = data.counts(pid)[0]
+    if t.size:
+        left, right = min(left, t[0]), max(right, t[-1])
+        _step(ax, t, np.arange(1, t.size + 1) / n, color=color, ls="-", lw=1.6, label=label)
+    else:
+        ax.plot([], [], color=color, label=f"{label or pid} (no completed run)")
+    return float(left), float(right)
+
+
+def predicted_means(data: ReportData, pid: str) -> Tuple[Optional[float], Optional[float]]:
+    """(predicted, simulated) mean execution time (s) of the completed missions: the mean of the
+    predicted goal-reaching mass, and the mean of the completed runs (None where there is none)."""
+    pred = data.plan(pid).info.get("predicted") or {}
+    v = np.asarray(pred.get("values_s", []), dtype=float)
+    pr = np.asarray(pred.get("probabilities", []), dtype=float)
+    t = data.completed_times(pid)
+    return (float(v @ pr / pr.sum()) if pr.size and pr.sum() > 0 else None,
+            float(np.mean(t)) if t.size else None)
+
+
+def _predicted_legend(ax, handles, loc: str) -> None:
+    from matplotlib.lines import Line2D
+
+    handles = list(handles) + [Line2D([], [], color="0.3", ls="--", label="predicted (MDP)"),
+                               Line2D([], [], color="0.3", ls="-", label="simulated")]
+    ax.legend(handles=handles, loc=loc, fontsize=_LEGEND)
+
+
 def plot_predicted(data: ReportData, ax=None):
     """Per planner candidate, the execution time as the MDP predicts it (``info.predicted``,
     dashed) and as simulated (solid), both as P(completed and T <= t): the predicted CDF of the
     goal-reaching mass, and the empirical CDF of the completed runs scaled by their fraction of all
-    runs, so each curve ends at its success probability."""
+    runs, so each curve ends at its success probability. In a new Figure, one panel per candidate
+    side by side (shared axes) with both means; drawn into ``ax``, the candidates overlaid."""
     ids = [p.plan_id for p in data.plans if p.info.get("predicted") and data.counts(p.plan_id)[0] > 0]
     if not ids:
         raise MissingData("no candidate has a predicted distribution (info.predicted) and runs: the "
                           "predicted-against-simulated plot is left out")
-    fig, ax = _new(ax, (7.5, 4.6))
     colors = plan_colors(data)
-    left, right = np.inf, -np.inf  # the x range: every run, and the predicted mass up to 99.9 %
-    for pid in ids:
-        pred = data.plan(pid).info["predicted"]
-        v = np.asarray(pred["values_s"], dtype=float)
-        pr = np.asarray(pred["probabilities"], dtype=float)
-        order = np.argsort(v)
-        if v.size:
-            cdf = np.cumsum(pr[order])
-            _step(ax, v[order], cdf, color=colors[pid], ls="--", lw=1.4)
-            k = min(int(np.searchsorted(cdf, 0.999 * cdf[-1])), v.size - 1)
-            left, right = min(left, v[order][0]), max(right, v[order][k])
-        t = np.sort(data.completed_times(pid))
-        if t.size:
-            left, right = min(left, t[0]), max(right, t[-1])
-        n = data.counts(pid)[0]
-        if t.size:
-            _step(ax, t, np.arange(1, t.size + 1) / n, color=colors[pid], ls="-", lw=1.6, label=pid)
-        else:
-            ax.plot([], [], color=colors[pid], label=f"{pid} (no completed run)")
-    if right > left:
-        ax.set_xlim(left - 0.03 * (right - left), right + 0.03 * (right - left))
-    from matplotlib.lines import Line2D
+    ylabel = "P(mission completed and T \u2264 t)"
+    if ax is not None:
+        ranges = [_predicted_curves(ax, data, pid, colors[pid], pid) for pid in ids]
+        axes = [ax]
+        _predicted_legend(ax, ax.get_legend_handles_labels()[0], "lower right")
+        ax.set_title("Predicted (MDP) against simulated execution time")
+        ax.set_ylabel(ylabel)
+        fig = ax.figure
+    else:
+        from matplotlib.figure import Figure
 
-    handles, _ = ax.get_legend_handles_labels()
-    handles += [Line2D([], [], color="0.3", ls="--", label="predicted (MDP)"),
-                Line2D([], [], color="0.3", ls="-", label="simulated")]
-    ax.legend(handles=handles, loc="lower right", fontsize=_LEGEND)
-    ax.set_ylim(0.0, 1.04)
-    ax.set_xlabel("execution time t (s)")
-    ax.set_ylabel("P(mission completed and T \u2264 t)")
-    ax.set_title("Predicted (MDP) against simulated execution time")
-    _style(ax)
+        cols = min(3, len(ids))
+        rows = -(-len(ids) // cols)
+        fig = Figure(figsize=(3.6 * cols + 0.8, 3.1 * rows + 0.6), dpi=110, layout="constrained")
+        grid = fig.subplots(rows, cols, sharex=True, sharey=True, squeeze=False)
+        axes = [grid[i // cols][i % cols] for i in range(len(ids))]
+        for extra in grid.flat[len(ids):]:
+            extra.set_visible(False)
+        ranges = []
+        for a, pid in zip(axes, ids):
+            ranges.append(_predicted_curves(a, data, pid, colors[pid], None))
+            mp, ms = predicted_means(data, pid)
+            a.text(0.97, 0.04, "mean of completed missions\nMDP " + ("\u2013" if mp is None else f"{mp:.1f} s")
+                   + ", simulated " + ("\u2013" if ms is None else f"{ms:.1f} s"), transform=a.transAxes, ha="right",
+                   va="bottom", fontsize=8, bbox={"facecolor": "white", "alpha": 0.9, "edgecolor": "0.8"})
+            a.set_title(f"{pid} \u2605 (selected)" if pid == data.chosen else pid)
+        _predicted_legend(axes[0], [], "center right")
+        for r in range(rows):
+            grid[r][0].set_ylabel(ylabel if r == 0 else "")
+        fig.suptitle("Predicted (MDP) against simulated execution time per candidate", fontsize=11)
+    left = min(r[0] for r in ranges)
+    right = max(r[1] for r in ranges)
+    for a in axes:
+        if right > left:
+            a.set_xlim(left - 0.03 * (right - left), right + 0.03 * (right - left))
+        a.set_ylim(0.0, 1.04)
+        a.set_xlabel("execution time t (s)")
+        _style(a)
     return fig
 
 
