@@ -425,8 +425,12 @@ environment:
   water_density_kgpm3: 1025.0
   # The paper's Gazebo had no current. A mild one is kept so that the plans are judged with some
   # disturbance a real field has: 0.05 m/s towards the north-east (7 % of the cruise speed),
-  # varying by 0.02 m/s per axis over a minute.
-  current: {mean_mps: [0.035, 0.035, 0.0], sigma_mps: 0.02, vertical_sigma_mps: 0.0, correlation_time_s: 60.0}
+  # varying by 0.05 m/s per axis over a minute. With the reference governor's lag threshold at 0
+  # (simulation.controller), the gusts slow the vehicle and spread its execution time: on the
+  # default candidates a standard deviation of about 2 s (variance ~4 s^2, inside the paper's
+  # 0.2-13.8 s^2); at 0.02 m/s and a 0.1 m threshold completed runs took the nominal time to
+  # within 0.05 s, and the time metrics could not tell plans apart.
+  current: {mean_mps: [0.035, 0.035, 0.0], sigma_mps: 0.05, vertical_sigma_mps: 0.0, correlation_time_s: 60.0}
   # Dead reckoning from DVL and INS without GPS, the library's defaults (about 0.5 % of the
   # distance travelled), with a position fix at the end of each inspection (the structure seen).
   navigation:
@@ -451,3 +455,7 @@ simulation:
   runs: 200
   seed: 1
   workers: 0
+  controller:
+    # The reference time waits for the vehicle from the first centimetre of along-track lag, so a
+    # head current lengthens the mission instead of leaving the vehicle behind its reference.
+    governor_lag_start_m: 0.0

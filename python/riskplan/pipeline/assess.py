@@ -169,11 +169,11 @@ def _report(pl, store: Store, e: int) -> Optional[str]:
     from riskplan import report
 
     folder = os.path.join(pl.out, "report")
-    path = os.path.join(folder, "report.html")
     t0 = time.perf_counter()
     with pl.p.stage("report") as st:
-        data = report.load(store.path, e)
-        report.write_html(data, path)
+        written = report.write_report(report.load(store.path, e), folder)
+        path = written.html
+        pl.notes.extend(f"report: {n}" for n in written.notes)
         st.note(path)
     pl.times["report"] = {"seconds": time.perf_counter() - t0, "skipped": False}
     return path
@@ -209,14 +209,14 @@ def format_table(result) -> str:
     """The text table of a pipeline result (one row per plan; the chosen plan marked ``*``)."""
     sel = result.selection or {}
     alpha = result.assessment.get("alpha")
-    head = (f"{'':1} {'ID':<4} {'src':<7} {'plan':<34} {'plan s':>7} {'HL':>3} {'LL m':>6} {'runs':>5} "
+    head = (f"{'':1} {'ID':<4} {'src':<7} {'plan':<40} {'plan s':>7} {'HL':>3} {'LL m':>6} {'runs':>5} "
             f"{'mean s':>7} {'var s2':>8} {'H bits':>6} {'CVaR s':>7} {'P(coll) [95% CI]':>22}")
     lines = [head, "-" * len(head)]
     for r in result.rows:
-        label = r.label if len(r.label) <= 34 else r.label[:31] + "..."
+        label = r.label if len(r.label) <= 40 else r.label[:37] + "..."
         c = r.collision
         coll = "-" if c["p"] is None else f"{c['p']:.3f} [{c['low']:.3f}, {c['high']:.3f}]"
-        lines.append(f"{'*' if r.selected else '':1} {r.plan_id:<4} {r.source:<7} {label:<34} "
+        lines.append(f"{'*' if r.selected else '':1} {r.plan_id:<4} {r.source:<7} {label:<40} "
                      f"{_f(r.planning_time_s, '.3f'):>7} {r.high_level_length if r.high_level_length is not None else '-':>3} "
                      f"{_f(r.low_level_length_m, '.1f'):>6} {r.runs:>5} {_f(r.mean_s, '.1f'):>7} "
                      f"{_f(r.variance_s2, '.2f'):>8} {_f(r.entropy_bits, '.2f'):>6} {_f(r.cvar_s, '.1f'):>7} {coll:>22}")

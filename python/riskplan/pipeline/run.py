@@ -283,6 +283,7 @@ class _Pipeline:
         refine_json = os.path.join(self.refine_dir, "refine.json")
         rdoc = _artifacts.read(refine_json, _artifacts.RefineFile)
         records: List[PlanRecord] = []
+        roadmap = self._roadmap()
         for p in rdoc.plans:
             if not p.ok:
                 self.notes.append(f"{p.id} not simulated: its refinement failed ({p.reason})")
@@ -291,7 +292,7 @@ class _Pipeline:
             traj = _artifacts.resolve(refine_json, p.trajectory)
             predicted = getattr(c, "predicted", None)
             info = {
-                "label": c.schema_, "name": None, "gammas": list(c.gammas), "actions": list(c.actions),
+                "label": plan_label(roadmap, c.actions), "name": None, "gammas": list(c.gammas), "actions": list(c.actions),
                 "planning_time_s": solve_s * len(c.gammas) / n_gammas,
                 "high_level_length": len(c.actions), "low_level_length_m": p.low_level_length_m,
                 "duration_s": p.duration_s,
@@ -317,6 +318,11 @@ class _Pipeline:
                 records.append(PlanRecord(r.id, "route", traj, _artifacts.sha256(traj), info))
         return records
 
+    def _roadmap(self):
+        from riskplan import refine
+
+        return refine.load_roadmap(os.path.join(self.model_dir, "roadmap.json"))
+
     def _fixes(self, trajectory_path: str) -> List[int]:
         from riskplan import refine, simulate
 
@@ -341,7 +347,7 @@ class _Pipeline:
                        "refine_json": os.path.join(self.refine_dir, "refine.json"),
                        "routes_json": os.path.join(self.routes_dir, "routes.json") if self.s.routes else None, "calibration_json": None, "runs": runs, "seed": seed,
                        "history_runs": list(range(min(self.o.history_runs, runs))), "quantity": "exec_time_s"}
-        store.put_document(e, "config", self.config)
+        store.set_config(e, self.config)
         missing = sum(runs - len([i for i in store.done_runs(e, r.plan_id) if i < runs]) for r in plans)
         t0 = time.perf_counter()
         if missing == 0:
@@ -357,6 +363,31 @@ class _Pipeline:
                                        progress=lambda done, total: st.update(done, total))
         self.times["simulate"] = {"seconds": time.perf_counter() - t0, "skipped": False}
         return e, plans, runs
+
+
+def plan_label(roadmap, actions: Sequence[str]) -> str:
+    """A plan as the waypoints it visits, resolved through the roadmap's action table: ``start >
+    lg_tank* > ...`` (``*``: inspected there)."""
+    from riskplan import _core
+
+    names = [w.name for w in roadmap.waypoints]
+    table = {a.name.lower(): a for a in roadmap.actions}
+    seq: List[str] = []
+    for a in actions:
+        words = a.strip().strip("()").split()
+        act = table.get(words[0].lower() if words else "")
+        if act is None:  # refine has resolved every action already; keep the name if not
+            seq.append(a)
+            continue
+        if act.kind == _core.mapping.ActionKind.inspect:
+            if not seq or seq[-1] != names[act.waypoint]:
+                seq.append(names[act.waypoint])
+            seq[-1] += "*"
+        else:
+            if not seq:
+                seq.append(names[act.from_])
+            seq.append(names[act.to])
+    return " > ".join(seq)
 
 
 def _predicted_s(predicted: Any, unit: Optional[float]) -> Optional[Dict[str, Any]]:

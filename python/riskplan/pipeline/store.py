@@ -233,6 +233,15 @@ class Store:
                                 "FROM experiments ORDER BY id").fetchall()
         return [ExperimentRecord(int(r[0]), r[1], int(r[2]), r[3], r[4], r[5], r[6], json.loads(r[7])) for r in rows]
 
+    def set_config(self, experiment_id: int, config: Mapping[str, Any]) -> None:
+        """Replace the experiment's ``config`` (what the latest pipeline run used: folders, runs
+        asked, the artifacts the report reads)."""
+        with self._transaction() as db:
+            cur = db.execute("UPDATE experiments SET config_json = ? WHERE id = ?",
+                             (json_dumps(dict(config), indent=None), experiment_id))
+            if cur.rowcount != 1:
+                raise StoreError(f"{self.path}: no experiment {experiment_id}")
+
     def experiment_record(self, experiment_id: int) -> ExperimentRecord:
         for e in self.experiments():
             if e.id == experiment_id:
