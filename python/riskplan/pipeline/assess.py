@@ -223,5 +223,5 @@ def format_table(result) -> str:
     lines.append(f"CVaR at alpha = {alpha}; mean, variance (ddof 1), entropy (binned, bits) and CVaR of the execution "
                  "time over completed runs; P(coll) over all runs (Wilson interval).")
     if sel:
-        lines.append(f"selected: {sel.get('chosen')} ({sel.get('strategy')}); {sel.get('reason', '')}")
+        lines.append(f"selected: {sel.get('chosen') or 'none'} ({sel.get('strategy')}); {sel.get('reason', '')}")
     return "\n".join(lines)
