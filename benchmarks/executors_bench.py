@@ -8,8 +8,10 @@ On scenarios/tank_field.yaml and the refined candidates in ``--refine-dir`` (def
 out/tank_field/refine, from ``bash scripts/demo.sh``), the same campaign (every plan x ``--runs``
 runs, seed 1, into a new store each time) with
 
-- ``simulate-2``: the baseline, ``simulate.simulate(..., workers=2)`` per plan (the C++ thread pool
-  of ``riskplan simulate --workers 2``; nothing stored);
+- ``cli-simulate-2``: the baseline, ``riskplan simulate --workers 2`` per plan as a command (the
+  C++ thread pool, with the command's start-up and its CSV);
+- ``simulate-2``: the same in this process, ``simulate.simulate(..., workers=2)`` per plan (nothing
+  stored);
 - ``local-1``: ``LocalExecutor(1)`` (in this process);
 - ``local-2``: ``LocalExecutor(2)`` (two spawned processes);
 - ``dask-2``: ``DaskExecutor()`` on a LocalCluster of two single-threaded worker processes.
@@ -28,6 +30,7 @@ import json
 import os
 import pathlib
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -66,6 +69,17 @@ def baseline(plans, runs):
     t0, c0 = time.perf_counter(), cpu_s()
     sims = {pid: simulate.simulate(SCENARIO, path, runs=runs, seed=SEED, workers=2) for pid, path, _ in plans}
     return time.perf_counter() - t0, cpu_s() - c0, sims
+
+
+def cli_baseline(plans, runs, folder):
+    """``riskplan simulate --workers 2`` per plan, as a command (its start-up and CSV included)."""
+    exe = pathlib.Path(sys.executable).with_name("riskplan")
+    t0, c0 = time.perf_counter(), cpu_s()
+    for pid, path, _ in plans:
+        subprocess.run([str(exe), "simulate", str(SCENARIO), "--trajectory", path, "--runs", str(runs), "--workers",
+                        "2", "--seed", str(SEED), "--out", os.path.join(folder, f"{pid}.csv")], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.perf_counter() - t0, cpu_s() - c0
 
 
 def campaign(plans, runs, executor, batch_runs, folder):
@@ -146,7 +160,7 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     plans = plans_of(a.refine_dir)
     total = a.runs * len(plans)
-    names = ["simulate-2", "local-1", "local-2", "dask-2"]
+    names = ["cli-simulate-2", "simulate-2", "local-1", "local-2", "dask-2"]
     times = {n: [] for n in names}
     cpus = {n: [] for n in names}
     starts = {n: [] for n in names}
@@ -157,7 +171,12 @@ def main(argv=None) -> int:
             sims = None
             results = {}
             for n in order:
-                if n == "simulate-2":
+                if n == "cli-simulate-2":
+                    wall, cpu = cli_baseline(plans, a.runs, folder)
+                    times[n].append(wall)
+                    cpus[n].append(cpu)
+                    starts[n].append(0.0)
+                elif n == "simulate-2":
                     wall, cpu, sims = baseline(plans, a.runs)
                     times[n].append(wall)
                     cpus[n].append(cpu)
@@ -187,7 +206,9 @@ def main(argv=None) -> int:
            "configs": {n: {"wall_s": med[n], "runs_per_s": total / med[n], "rounds_s": times[n],
                            "cpu_s": cmed[n], "cpu_ms_per_run": 1e3 * cmed[n] / total, "rounds_cpu_s": cpus[n],
                            "start_s": statistics.median(starts[n])} for n in names},
-           "dask_over_local": med["dask-2"] / med["local-2"], "dask_over_local_cpu": cmed["dask-2"] / cmed["local-2"], "local2_over_simulate2": med["local-2"] / med["simulate-2"],
+           "dask_over_local": med["dask-2"] / med["local-2"], "dask_over_local_cpu": cmed["dask-2"] / cmed["local-2"],
+           "local2_over_cli": med["local-2"] / med["cli-simulate-2"],
+           "local2_over_simulate2": med["local-2"] / med["simulate-2"],
            "local1_over_local2": med["local-1"] / med["local-2"], "batch_sweep": sweep, "per_batch": fixed}
     if a.json:
         print(json.dumps(doc, indent=2))
@@ -200,7 +221,7 @@ def main(argv=None) -> int:
         print(f"{n:<12}{c['wall_s']:>10.2f}{c['runs_per_s']:>10.2f}{c['start_s']:>10.2f}{c['cpu_s']:>10.2f}"
               f"{c['cpu_ms_per_run']:>12.1f}   " + " ".join(f"{t:.2f}" for t in c["rounds_s"]))
     print(f"dask-2 / local-2: wall {doc['dask_over_local']:.3f}, CPU {doc['dask_over_local_cpu']:.3f}; "
-          f"local-2 / simulate-2: {doc['local2_over_simulate2']:.3f}; "
+          f"local-2 / cli-simulate-2: {doc['local2_over_cli']:.3f}; local-2 / simulate-2: {doc['local2_over_simulate2']:.3f}; "
           f"local-1 / local-2: {doc['local1_over_local2']:.3f}")
     print(f"per batch of 10 runs of {doc['plans'][0]}: task {fixed['batch_bytes'] / 1e3:.0f} kB, pickle + unpickle "
           f"{fixed['pickle_ms']:.2f} ms, store {fixed['store_batch_ms']:.2f} ms; once per worker: trajectory parse "
