@@ -403,6 +403,16 @@ def test_campaign_input_errors(gap, tmp_path):
         ex.LocalExecutor(0)
     with pytest.raises(ValueError, match="unknown executor 'ray'"):
         ex.make_executor("ray")
+    with pytest.raises(ValueError, match="--scheduler needs --executor dask"):
+        ex.make_executor("local", 2, "tcp://127.0.0.1:8786")
+
+
+def test_an_unreachable_scheduler_is_an_executor_error_naming_it():
+    pytest.importorskip("distributed")
+    exe = ex.DaskExecutor("tcp://127.0.0.1:9", timeout_s=1.0)  # the discard port: nothing listens
+    with pytest.raises(ex.ExecutorError, match=r"cannot reach the Dask scheduler tcp://127\.0\.0\.1:9"):
+        exe.start()
+    assert not exe.started
 
 
 def test_without_dask_riskplan_imports_and_the_dask_executor_says_how_to_install():
