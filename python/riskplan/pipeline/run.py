@@ -349,8 +349,9 @@ class _Pipeline:
                        "history_runs": list(range(min(self.o.history_runs, runs))), "quantity": "exec_time_s"}
         store.set_config(e, self.config)
         missing = sum(runs - len([i for i in store.done_runs(e, r.plan_id) if i < runs]) for r in plans)
+        histories = sum(len(set(self.config["history_runs"]) - set(store.histories(e, r.plan_id))) for r in plans)
         t0 = time.perf_counter()
-        if missing == 0:
+        if missing == 0 and histories == 0:
             with self.p.stage("simulate", skipped=True, reason=f"all {runs} runs of {len(plans)} plans stored"):
                 pass
             self.times["simulate"] = {"seconds": 0.0, "skipped": True}
