@@ -6,6 +6,7 @@ assessment by ``riskplan.metrics``, an edge calibration by ``riskplan.calibrate`
 in headless Chromium (every figure loaded, every plan in the table), the figures' content against
 the store, missing pieces as notes, and bad stores as one-line errors (exit 4)."""
 
+import dataclasses
 import json
 import os
 import re
@@ -256,11 +257,28 @@ def test_exec_time_annotates_collisions_and_failures(campaign, data):
     for p in campaign["plans"]:
         sim = campaign["sims"][p.plan_id]
         star = " \u2605" if p.plan_id == data.chosen else ""
-        expected.append([p.plan_id + star, f"{int(sim.collided.sum())} coll., "
+        expected.append([p.plan_id + star, f"{int(sim.collided.sum())} coll.",
                          f"{int(np.sum(sim.outcome != 'completed'))} fail. / {sim.runs}"])
     assert labels == expected
-    # P1 has enough completed runs for a violin, the others get box plots.
-    assert len([c for c in ax.collections if c.__class__.__name__ in ("PolyCollection", "FillBetweenPolyCollection")]) == 1
+    # Some plans have fewer than VIOLIN_MIN_RUNS completed runs: box plots for every plan.
+    assert not [c for c in ax.collections if c.__class__.__name__ in ("PolyCollection", "FillBetweenPolyCollection")]
+    assert len(ax.patches) == len(campaign["plans"])
+
+
+def test_exec_time_violins_when_every_plan_has_enough_runs(campaign, data):
+    from matplotlib.figure import Figure
+
+    only_p1 = dataclasses.replace(data, plans=[data.plan("P1")])
+    assert only_p1.completed_times("P1").size >= report.figures.VIOLIN_MIN_RUNS
+    fig = Figure()
+    ax = fig.add_subplot()
+    report.plot_exec_time(only_p1, ax=ax)
+    bodies = [c for c in ax.collections if c.__class__.__name__ in ("PolyCollection", "FillBetweenPolyCollection")]
+    assert len(bodies) == 1 and not ax.patches
+    t = only_p1.completed_times("P1")
+    # The violin spans the completed runs' range (a kernel estimate cut at the extremes).
+    ys = bodies[0].get_paths()[0].vertices[:, 1]
+    assert ys.min() == pytest.approx(t.min()) and ys.max() == pytest.approx(t.max())
 
 
 def test_map_slice_is_at_the_mission_depth_and_shows_the_structures(campaign, data):
@@ -333,6 +351,27 @@ def test_predicted_panels_one_per_candidate_with_both_means(campaign, data):
         (text,) = a.texts
         assert f"MDP {np.sum(v * pr) / np.sum(pr):.1f} s" in text.get_text()
         assert f"simulated {np.mean(sim.exec_time_s[sim.outcome == 'completed']):.1f} s" in text.get_text()
+
+
+def test_calibration_points_are_the_assessments_proportions(campaign, data):
+    from matplotlib.figure import Figure
+
+    fig = Figure()
+    ax = fig.add_subplot()
+    report.plot_calibration(data, ax=ax)
+    # One filled circle (failures) and one cross (collisions) per candidate; routes have no prediction.
+    points = [(ln.get_marker(), ln.get_xdata()[0], ln.get_ydata()[0]) for ln in ax.get_lines()
+              if ln.get_marker() in ("o", "x") and len(ln.get_xdata()) == 1]
+    want = []
+    for pid in ("P1", "P2", "P3"):
+        x = 1.0 - data.plan(pid).info["goal_probability"] if data.plan(pid).info["predicted"] is None else \
+            data.plan(pid).info["predicted"]["failure_probability"]
+        a = campaign["assessment"]["plans"][pid]
+        want += [("o", x, a["failure"]["p"]), ("x", x, a["collision"]["p"])]
+    assert [m for m, _, _ in sorted(points)] == [m for m, _, _ in sorted(want)]
+    assert np.allclose([xy for _, *xy in sorted(points)], [xy for _, *xy in sorted(want)])
+    # The tank field's model counts collisions as recoveries: the plot says why its x leaves them out.
+    assert data.collision_model == "recovery" and any("recovery" in t.get_text() for t in ax.texts)
 
 
 def test_the_users_backend_is_left_alone(campaign):

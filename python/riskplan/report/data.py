@@ -52,7 +52,8 @@ class ReportData:
     (``Store.runs``); ``histories[plan_id][run_index]`` the flown histories; ``paths[plan_id]`` the
     planned path (N x 3, m) from the plan's trajectory file; ``primitives`` the scenario's true
     structures (``riskplan.scenario.Primitive``); ``calibration`` the edge calibration document
-    (``riskplan.calibrate.CalibrationFile``). Every piece but the store's experiment and plans may be
+    (``riskplan.calibrate.CalibrationFile``); ``collision_model`` the scenario's ``model.collision``
+    ("recovery" or "dead_end"). Every piece but the store's experiment and plans may be
     missing (None or empty); ``notes`` say which and why."""
 
     db_path: str
@@ -67,6 +68,7 @@ class ReportData:
     map_slice: Optional[MapSlice] = None
     primitives: Optional[list] = None
     seafloor_z: Optional[float] = None
+    collision_model: Optional[str] = None
     calibration: Optional[Any] = None
     notes: List[str] = field(default_factory=list)
 
@@ -207,6 +209,7 @@ def _load_scene(data: ReportData, path: Optional[str]) -> None:
         s = _scenario.load(path)
         data.primitives = _scenario.scene_spec(s)
         data.seafloor_z = float(s.scene.seafloor_z)
+        data.collision_model = s.model.collision
     except Exception as ex:
         data.notes.append(f"cannot read the scenario {path}: {_problem(ex)}: the true structures are not drawn")
 

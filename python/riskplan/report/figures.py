@@ -83,25 +83,27 @@ def _tick_labels(ax, data: ReportData, ids: List[str], extra: Optional[List[str]
 
 
 def exec_counts_label(n: int, collided: int, failed: int) -> str:
-    """The line under a plan in :func:`plot_exec_time`: its collided and failed runs of all ``n``."""
-    return f"{collided} coll., {failed} fail. / {n}"
+    """The lines under a plan in :func:`plot_exec_time`: its collided and failed runs of all ``n``."""
+    return f"{collided} coll.\n{failed} fail. / {n}"
 
 
 def plot_exec_time(data: ReportData, ax=None):
-    """Execution time of the completed runs per plan: violins (box plots with fewer than
-    :data:`VIOLIN_MIN_RUNS` completed runs) with the median and quartiles, the nominal duration of
-    the plan's trajectory (diamond), and above each plan its collided and failed (not completed)
-    runs out of all its runs."""
+    """Execution time of the completed runs per plan: violins with the median and quartiles when
+    every plan has at least :data:`VIOLIN_MIN_RUNS` completed runs, box plots for all otherwise (one
+    kind per figure, so plans compare at a glance), the nominal duration of the plan's trajectory
+    (diamond), and under each plan its collided and failed (not completed) runs out of all its runs
+    (:func:`exec_counts_label`)."""
     ids = [pid for pid in data.plan_ids if data.counts(pid)[0] > 0]
     if not ids:
         raise MissingData("no runs in the store: the execution-time plot is left out")
-    fig, ax = _new(ax, (max(6.0, 1.0 + 0.9 * len(ids)), 4.6))
+    fig, ax = _new(ax, (max(6.0, 1.2 + 1.1 * len(ids)), 4.8))
     colors = plan_colors(data)
     times = [data.completed_times(pid) for pid in ids]
+    violins = all(t.size >= VIOLIN_MIN_RUNS for t in times)
     for i, (pid, t) in enumerate(zip(ids, times)):
         if t.size == 0:
             continue
-        if t.size >= VIOLIN_MIN_RUNS and float(np.ptp(t)) > 0.0:
+        if violins and float(np.ptp(t)) > 0.0:  # a constant sample has no density to draw
             v = ax.violinplot([t], positions=[i], widths=0.8, showextrema=False)
             for body in v["bodies"]:
                 body.set_facecolor(colors[pid])
@@ -445,6 +447,11 @@ def plot_calibration(data: ReportData, ax=None):
                        Line2D([], [], marker="x", color="0.1", mew=1.8, ls="none", label="collided runs"),
                        Line2D([], [], color="k", ls="--", lw=0.8, label="perfect calibration")], loc="upper left",
               fontsize=_LEGEND)
+    if data.collision_model == "recovery":
+        ax.text(0.97, 0.03, "model.collision = recovery: in the model a collision\ncosts recovery time, it does not "
+                "end the mission,\nso the predicted failures leave collisions out", transform=ax.transAxes,
+                ha="right", va="bottom", fontsize=8, color="0.3",
+                bbox={"facecolor": "white", "alpha": 0.9, "edgecolor": "0.8"})
     ax.set_xlabel("predicted failure probability (MDP)")
     ax.set_ylabel(f"observed frequency ({conf:.0%} Wilson interval)")
     ax.set_title("Calibration: predicted against simulated failure")
