@@ -20,6 +20,13 @@ PathLike = Union[str, os.PathLike]
 __all__ = ["atomic_write_bytes", "atomic_write_text", "json_dumps", "write_json", "read_json", "JsonFileError"]
 
 
+def _umask() -> int:
+    """The process's umask (read by setting it and setting it back)."""
+    m = os.umask(0o022)
+    os.umask(m)
+    return m
+
+
 def atomic_write_bytes(path: PathLike, data: bytes) -> None:
     """Write ``data`` to ``path`` atomically: the old file (if any) stays whole until the new
     one is complete on disk. An OSError names ``path`` (its ``filename``), not the temporary file."""
@@ -30,6 +37,12 @@ def atomic_write_bytes(path: PathLike, data: bytes) -> None:
     except OSError as e:  # no such folder, no permission: say which file could not be written
         raise OSError(e.errno, e.strerror, os.fspath(path)) from e
     try:
+        # mkstemp makes the file 0600; give it the mode the target has, or a new file's (umask).
+        try:
+            mode = os.stat(p).st_mode & 0o7777
+        except FileNotFoundError:
+            mode = 0o666 & ~_umask()
+        os.chmod(tmp, mode)
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()

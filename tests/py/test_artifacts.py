@@ -189,3 +189,24 @@ def test_refine_reports_a_bad_roadmap_in_one_line(repo, tmp_path):
     # Nothing but that line: loading the .ot map keeps OctoMap's own messages off stderr.
     assert r.stderr.strip().splitlines() == [f"riskplan: error: {model / 'roadmap.json'}: version 7 is newer than the 1 "
                                              "this riskplan reads"]
+
+
+def test_atomic_writes_keep_the_file_mode(tmp_path):
+    """A new file gets the mode the umask allows (not mkstemp's 0600), a replaced one keeps its own."""
+    import os
+    import stat
+
+    from riskplan import _io
+
+    old = os.umask(0o022)
+    try:
+        new = tmp_path / "new.json"
+        _io.write_json(new, {"a": 1})
+        assert stat.S_IMODE(new.stat().st_mode) == 0o644
+        kept = tmp_path / "kept.txt"
+        kept.write_text("x")
+        kept.chmod(0o640)
+        _io.atomic_write_text(kept, "y")
+        assert stat.S_IMODE(kept.stat().st_mode) == 0o640 and kept.read_text() == "y"
+    finally:
+        os.umask(old)
