@@ -243,3 +243,36 @@ def test_bad_command_lines_and_files(scenario_file, tmp_path):
     p = riskplan("run", scenario_file, "--runs", 2, "--out", tmp_path / "o2", "--db", store, check=False)
     assert p.returncode == 4 and str(store) in p.stderr and "Traceback" not in p.stderr
     assert store.read_text() == "not a database"  # nothing a user saved is overwritten
+
+
+def test_adaptive_allocation_gives_the_contenders_more_runs(tmp_path):
+    """A route that flies the planner's P1 by hand makes the same trajectory, so the two are never
+    separated: the allocation gives both runs until the budget is spent, and a second run reads
+    the allocation back instead of simulating again."""
+    sc = tmp_path / "gap.yaml"
+    sc.write_text(GAP + textwrap.indent(textwrap.dedent("""\
+          - {id: D1, name: the planner's P1 by hand,
+             legs: [{inspect: look}, {point: [1.0, 0.0, -15.0]}, {point: [-1.0, 0.0, -15.0]}]}
+        """), "  ") + "assessment: {adaptive: true, budget_runs: 8, batch_runs: 4}\n")
+    out = tmp_path / "out"
+    d = json.loads(riskplan("run", sc, "--runs", 6, "--workers", 1, "--out", out, "--json").stdout)
+    a = json.loads((out / "assessment.json").read_text())
+    assert a["allocation"] == {"added": {"P1": 4, "H1": 0, "D1": 4}, "stopped": "budget", "rounds": 1}
+    assert {p["plan_id"]: p["runs"] for p in d["plans"]} == {"P1": 10, "H1": 6, "D1": 10}
+    assert not d["selection"]["separated"]
+    got = stored(out / "riskplan.db")
+    assert [r[1] for r in got if r[0] == "D1"] == list(range(10))
+    assert [r[5:] for r in got if r[0] == "D1"] == [r[5:] for r in got if r[0] == "P1"]  # the same runs
+    again = json.loads(riskplan("run", sc, "--runs", 6, "--workers", 1, "--out", out, "--json").stdout)
+    assert again["stages"]["simulate"]["skipped"] and stored(out / "riskplan.db") == got
+    assert {p["plan_id"]: p["runs"] for p in again["plans"]} == {"P1": 10, "H1": 6, "D1": 10}
+
+
+def test_dask_executor_gives_the_same_store(first, scenario_file, tmp_path):
+    """--executor dask starts a LocalCluster of --workers workers; the runs equal the local ones."""
+    pytest.importorskip("distributed")
+    out, doc, _ = first
+    d = json.loads(riskplan("run", scenario_file, "--runs", 12, "--workers", 2, "--executor", "dask",
+                            "--out", tmp_path / "dask", "--json").stdout)
+    assert stored(tmp_path / "dask" / "riskplan.db") == stored(out / "riskplan.db")
+    assert d["selection"]["chosen"] == doc["selection"]["chosen"]

@@ -82,22 +82,30 @@ def assess_and_report(pl, store: Store, e: int, plans: List[PlanRecord], runs: i
     seed = pl.config["seed"]
     # Runs per plan that count: the asked number, or more for the plans adaptive allocation extended.
     limits = {r.plan_id: runs for r in plans}
-    if adaptive:
-        for pid, n in ((store.document(e, "allocation") or {}).get("runs") or {}).items():
+    before = (store.document(e, "allocation") or {}) if adaptive else {}
+    spent = {}  # runs an earlier allocation of this experiment added, per plan: the budget is for all
+    if before.get("runs_asked") == runs:
+        for pid, n in (before.get("runs") or {}).items():
             if pid in limits:
                 limits[pid] = max(limits[pid], int(n))
+        spent = {pid: int(n) for pid, n in (before.get("added") or {}).items() if pid in limits}
 
     t0 = time.perf_counter()
     allocation = None
     with pl.p.stage("assess") as st:
         samples = {r.plan_id: _sample(store.runs(e, r.plan_id, limit=limits[r.plan_id])) for r in plans}
         chosen = selection.select(samples, settings)
-        if adaptive and not chosen.separated and chosen.chosen is not None and chosen.runner_up is not None:
+        budget = settings.budget_runs - sum(spent.values())
+        if adaptive and not chosen.separated and chosen.chosen is not None and chosen.runner_up is not None \
+                and budget > 0:
             st.note(f"{chosen.chosen} and {chosen.runner_up} not separated: more runs")
-            allocation = _allocate(pl, store, e, plans, samples, settings, limits, st)
+            allocation = _allocate(pl, store, e, plans, samples, settings, limits, st, budget)
             chosen = allocation.selection
-            store.put_document(e, "allocation", {"runs": limits, "added": allocation.added,
+            added = {pid: spent.get(pid, 0) + n for pid, n in allocation.added.items()}
+            store.put_document(e, "allocation", {"runs_asked": runs, "runs": limits, "added": added,
                                                  "stopped": allocation.stopped, "rounds": allocation.rounds})
+        elif adaptive and spent:
+            allocation = _Earlier(before)
         per_plan = {r.plan_id: plan_metrics(store.runs(e, r.plan_id, limit=limits[r.plan_id]), alpha=settings.alpha,
                                             confidence=settings.confidence, seed=settings.seed,
                                             bin_width_s=settings.bin_width_s) for r in plans}
@@ -123,7 +131,14 @@ def assess_and_report(pl, store: Store, e: int, plans: List[PlanRecord], runs: i
                           selected_dir=selected_dir, notes=pl.notes)
 
 
-def _allocate(pl, store, e, plans, samples, settings, limits, st):
+class _Earlier:
+    """An allocation made by an earlier run of the same experiment (its budget spent)."""
+
+    def __init__(self, doc: Dict[str, Any]):
+        self.added, self.stopped, self.rounds = dict(doc["added"]), doc["stopped"], int(doc["rounds"])
+
+
+def _allocate(pl, store, e, plans, samples, settings, limits, st, budget: int):
     """Adaptive allocation: more runs for the contenders until the choice is separated from the
     runner-up or ``assessment.budget_runs`` runs are spent (``assessment.batch_runs`` per round)."""
     from riskplan import selection
@@ -142,7 +157,7 @@ def _allocate(pl, store, e, plans, samples, settings, limits, st):
             st.note(f"{plan_id}: {start + n} runs")
             return _sample({k: v[keep] for k, v in runs.items()})
 
-        return selection.allocate(samples, sample_more, settings=settings)
+        return selection.allocate(samples, sample_more, settings=settings, budget_runs=budget)
 
 
 def _export(pl, plans: List[PlanRecord], chosen) -> Optional[str]:
