@@ -3,7 +3,7 @@
 # pipeline, each stage reading the previous stage's artifact (docs/pipeline.md):
 #   map (sonar survey -> OctoMap) -> model (roadmap + PPDDL) -> gamma sweep (candidate plans) ->
 #   refinement of the candidates and of the paper's five hand-written routes (H1-H5) ->
-#   $RISKPLAN_RUNS Monte Carlo runs of every plan (default 50) in the true scene, into the SQLite
+#   $RISKPLAN_RUNS Monte Carlo runs of every plan (default 100) in the true scene, into the SQLite
 #   store -> metrics and selection -> the chosen plan for a plan executor -> the HTML report,
 # printing the table of plans (the paper's Table I, extended) and the selection.
 # Artifacts go to out/tank_field/ (or $RISKPLAN_OUT); a second run skips every stage whose inputs
@@ -12,4 +12,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 OUT=${RISKPLAN_OUT:-out/tank_field}
-.venv/bin/riskplan run scenarios/tank_field.yaml --runs "${RISKPLAN_RUNS:-50}" --out "$OUT" "$@"
+.venv/bin/riskplan run scenarios/tank_field.yaml --runs "${RISKPLAN_RUNS:-100}" --out "$OUT" "$@"

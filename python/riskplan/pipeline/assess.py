@@ -225,7 +225,7 @@ def format_table(result) -> str:
     sel = result.selection or {}
     alpha = result.assessment.get("alpha")
     head = (f"{'':1} {'ID':<4} {'src':<7} {'plan':<40} {'plan s':>7} {'HL':>3} {'LL m':>6} {'runs':>5} "
-            f"{'mean s':>7} {'var s2':>8} {'H bits':>6} {'CVaR s':>7} {'P(coll) [95% CI]':>22}")
+            f"{'mean s':>7} {'MDP s':>7} {'var s2':>8} {'H bits':>6} {'CVaR s':>7} {'P(coll) [95% CI]':>22}")
     lines = [head, "-" * len(head)]
     for r in result.rows:
         label = r.label if len(r.label) <= 40 else r.label[:37] + "..."
@@ -234,9 +234,10 @@ def format_table(result) -> str:
         lines.append(f"{'*' if r.selected else '':1} {r.plan_id:<4} {r.source:<7} {label:<40} "
                      f"{_f(r.planning_time_s, '.3f'):>7} {r.high_level_length if r.high_level_length is not None else '-':>3} "
                      f"{_f(r.low_level_length_m, '.1f'):>6} {r.runs:>5} {_f(r.mean_s, '.1f'):>7} "
-                     f"{_f(r.variance_s2, '.2f'):>8} {_f(r.entropy_bits, '.2f'):>6} {_f(r.cvar_s, '.1f'):>7} {coll:>22}")
+                     f"{_f(r.predicted_mean_s, '.1f'):>7} {_f(r.variance_s2, '.2f'):>8} {_f(r.entropy_bits, '.2f'):>6} {_f(r.cvar_s, '.1f'):>7} {coll:>22}")
     lines.append(f"CVaR at alpha = {alpha}; mean, variance (ddof 1), entropy (binned, bits) and CVaR of the execution "
-                 "time over completed runs; P(coll) over all runs (Wilson interval).")
+                 "time over completed runs; MDP s: the mean cost the model predicts for the plan (s); P(coll) over "
+                 "all runs (Wilson interval).")
     if sel:
         lines.append(f"selected: {sel.get('chosen') or 'none'} ({sel.get('strategy')}); {sel.get('reason', '')}")
     return "\n".join(lines)
