@@ -8,7 +8,7 @@ critical states as critical waypoints; a generated scenario needs waypoints >= 3
 rows that ask for more critical waypoints than that get as many as fit) and for the 100-waypoint,
 35-passage scenario, a scenario from :func:`riskplan.scenario_gen.generate_for_counts` (seed 1) runs
 through ``riskplan.pipeline.run`` (map, model, sweep, refinement, N simulated runs per candidate,
-selection). Printed per row: ID, waypoints and critical waypoints of the generated roadmap, the
+selection), with ``motion.unknown_space: map`` as in the default scenario. Printed per row: ID, waypoints and critical waypoints of the generated roadmap, the
 selected plan's length (high-level actions), the γ values that produced it (its range), the
 planning time (parse + ground + the whole 100-γ sweep, s; the paper's column is its planner's time
 for one plan), the number of candidates, and the wall time of the row. The paper's values are
@@ -25,7 +25,7 @@ import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from riskplan import artifacts, scenario, scenario_gen  # noqa: E402
+from riskplan import _core, artifacts, scenario, scenario_gen  # noqa: E402
 from riskplan.pipeline import run as pipeline  # noqa: E402
 
 #: The paper's Table II: (ID, depth [states], critical states, length, gamma, planning time s).
@@ -44,9 +44,17 @@ def row(base: pathlib.Path, rid: int, depth: int, crit: int, runs: int, workers:
     folder = base / f"s{rid}"
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "scenario.yaml"
-    scenario.dump(scenario_gen.generate_for_counts(waypoints=waypoints, critical=critical, seed=1), path)
+    d = scenario_gen.generate_for_counts(waypoints=waypoints, critical=critical, seed=1).to_dict()
+    # As the default scenario: the refiner treats never-observed water as the map does (risk: free),
+    # since the generated surveys leave the passages' far sides unobserved; the simulation flies
+    # in the true scene, so a path through an unseen obstacle shows as collisions.
+    d.setdefault("motion", {})["unknown_space"] = "map"
+    scenario.dump(scenario.from_dict(d), path)
     t0 = time.perf_counter()
-    r = pipeline.run(path, pipeline.RunOptions(runs=runs, workers=workers, out=folder / "out"))
+    try:
+        r = pipeline.run(path, pipeline.RunOptions(runs=runs, workers=workers, out=folder / "out"))
+    except _core.mapping.RoadmapError as e:  # the generated field has no roadmap from start to goal
+        return {"id": rid, "asked": [waypoints, critical], "error": str(e), "wall_s": time.perf_counter() - t0}
     wall = time.perf_counter() - t0
     mdoc = artifacts.read(folder / "out" / "model" / "model.json", artifacts.ModelFile)
     cands = artifacts.read(folder / "out" / "candidates.json", artifacts.CandidatesFile)
@@ -84,6 +92,9 @@ def main() -> int:
     print(f"{'ID':>3} {'wp':>4} {'crit':>4} {'cands':>5} {'sel':>4} {'len':>4} {'gamma range':>13} {'plan s':>7} "
           f"{'row s':>6} | paper: {'depth':>5} {'crit':>4} {'len':>4} {'gamma':>5} {'plan s':>6}")
     for r in rows:
+        if "error" in r:
+            print(f"{r['id']:>3} asked {r['asked'][0]} waypoints, {r['asked'][1]} critical: {r['error']}")
+            continue
         g = "-" if r["gamma_range"] is None else f"{r['gamma_range'][0]:.2f}-{r['gamma_range'][1]:.2f}"
         p = r["paper"]
         pv = lambda v, f: "-" if v is None else format(v, f)  # noqa: E731

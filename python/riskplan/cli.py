@@ -765,6 +765,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                 "model": lambda a: _cmd_model(a, sub.error), "simulate": lambda a: _cmd_simulate(a, sub.error),
                 "calibrate": _cmd_calibrate, "run": lambda a: _cmd_run(a, sub.error), "report": _cmd_report}
     budget = (_core.ppddl.GroundingBudgetExceeded, _core.mdp.SearchBudgetExceeded, _core.mdp.StateLimitExceeded)
+    from riskplan.pipeline import NoPlanError
+
     try:
         return commands[args.command](args)
     except KeyboardInterrupt:  # Ctrl-C; a running search stops at its next progress report
@@ -773,6 +775,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     except budget as e:
         print(_error_line(e), file=sys.stderr)
         return EXIT_BUDGET
+    except NoPlanError as e:  # riskplan run: no plan could be refined
+        print(_error_line(e), file=sys.stderr)
+        return EXIT_INFEASIBLE
     except _core.mapping.RoadmapError as e:  # a target or waypoint blocked or out of reach: no mission on this map
         print(_error_line(e), file=sys.stderr)
         return EXIT_INFEASIBLE

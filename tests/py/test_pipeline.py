@@ -276,3 +276,14 @@ def test_dask_executor_gives_the_same_store(first, scenario_file, tmp_path):
                             "--out", tmp_path / "dask", "--json").stdout)
     assert stored(tmp_path / "dask" / "riskplan.db") == stored(out / "riskplan.db")
     assert d["selection"]["chosen"] == doc["selection"]["chosen"]
+
+
+def test_no_refinable_plan_is_an_infeasible_problem(tmp_path):
+    """A vehicle sphere wider than the gap: the planner's plans through it cannot be refined, and
+    without a route there is nothing to simulate (exit 3, the reasons named), no traceback."""
+    sc = tmp_path / "gap.yaml"
+    text = GAP[:GAP.index("routes:")].replace("unknown_space: free", "unknown_space: free\n  margin_m: 1.5")
+    sc.write_text(text)
+    p = riskplan("run", sc, "--runs", 2, "--workers", 1, "--out", tmp_path / "o", check=False)
+    assert p.returncode == 3, p.stderr
+    assert "no plan to simulate" in p.stderr and "refinement failed" in p.stderr and "Traceback" not in p.stderr

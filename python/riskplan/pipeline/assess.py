@@ -240,4 +240,7 @@ def format_table(result) -> str:
                  "all runs (Wilson interval).")
     if sel:
         lines.append(f"selected: {sel.get('chosen') or 'none'} ({sel.get('strategy')}); {sel.get('reason', '')}")
+        front = sel.get("pareto_front") or []
+        lines.append(f"Pareto front (failure probability, CVaR, mean): {', '.join(front) if front else 'none'}; "
+                     f"ranking: {', '.join(sel.get('ranking') or [])}")
     return "\n".join(lines)

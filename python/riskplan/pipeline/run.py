@@ -26,11 +26,12 @@ import numpy as np
 from riskplan import artifacts as _artifacts
 from riskplan import scenario as _scenario
 from riskplan._io import write_json
+from riskplan.pipeline import NoPlanError
 from riskplan.pipeline.progress import StageProgress
 from riskplan.pipeline.stages import StageRecords, digest
 from riskplan.pipeline.store import PlanRecord, Store
 
-__all__ = ["RunOptions", "PipelineResult", "PlanRow", "run", "table", "STAGES", "experiment_key"]
+__all__ = ["NoPlanError", "RunOptions", "PipelineResult", "PlanRow", "run", "table", "STAGES", "experiment_key"]
 
 PathLike = Union[str, os.PathLike]
 
@@ -335,6 +336,9 @@ class _Pipeline:
         seed = self.s.simulation.seed if self.o.seed is None else int(self.o.seed)
         runs = self.s.simulation.runs if self.o.runs is None else int(self.o.runs)
         plans = self.plan_records()
+        if not plans:
+            raise NoPlanError(f"no plan to simulate: no candidate{' or route' if self.s.routes else ''} could be "
+                              "refined into a trajectory (" + "; ".join(self.notes[-5:]) + ")")
         e = store.experiment(key=experiment_key(self.s), seed=seed, name=self.s.name, scenario_path=self.scenario_path,
                              config={})
         for rec in plans:
