@@ -74,13 +74,14 @@ def main() -> int:
     ap.add_argument("--runs", type=int, default=20, help="simulated runs per candidate (default 20)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--quick", action="store_true", help=f"only the rows {QUICK}")
+    ap.add_argument("--rows", type=int, nargs="+", metavar="ID", help="only these rows (IDs 1-17)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--keep", help="keep the scenarios and outputs under this folder")
     a = ap.parse_args()
     base = pathlib.Path(a.keep) if a.keep else pathlib.Path(tempfile.mkdtemp(prefix="riskplan-table2-"))
     rows = []
     for rid, depth, crit, length, gamma, ptime in PAPER + EXTRA:
-        if a.quick and rid not in QUICK:
+        if (a.quick and rid not in QUICK) or (a.rows and rid not in a.rows):
             continue
         r = row(base, rid, depth, crit, a.runs, a.workers)
         r["paper"] = {"depth": depth, "critical": crit, "length": length, "gamma": gamma, "planning_time_s": ptime}
