@@ -299,6 +299,37 @@ SIGINT_CHILD = textwrap.dedent("""\
     """)
 
 
+EARLY_SIGINT_CHILD = textwrap.dedent("""\
+    import os, signal, sys, time
+    from riskplan.pipeline import executors as ex
+
+    if __name__ == "__main__":
+        e = ex.LocalExecutor(2)
+        e.start()
+        for _ in range(2):  # work for both workers, as a campaign's first batches would be
+            e._pool.submit(int)
+        time.sleep(0.3)  # the workers have started Python and are importing riskplan (about a second)
+        try:  # Ctrl-C while the workers are still importing riskplan
+            os.killpg(os.getpgid(0), signal.SIGINT)
+            time.sleep(10)
+        except KeyboardInterrupt:
+            pass
+        e.close()
+        print("closed", flush=True)
+    """)
+
+
+def test_sigint_while_the_workers_start_kills_none_of_them(tmp_path):
+    """The workers ignore SIGINT from their first instruction, not only once their initializer has
+    run: a Ctrl-C to the process group while they import leaves no traceback and a pool that closes."""
+    script = tmp_path / "early.py"
+    script.write_text(EARLY_SIGINT_CHILD)
+    p = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120,
+                       start_new_session=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    assert p.returncode == 0 and p.stdout.split() == ["closed"], (p.stdout, p.stderr)
+    assert "Traceback" not in p.stderr and "KeyboardInterrupt" not in p.stderr, p.stderr
+
+
 def test_sigint_to_the_process_group_stops_the_campaign_and_its_workers(gap, tmp_path):
     """Ctrl-C on a terminal signals the whole process group: the workers ignore it, the campaign
     stores what finished and re-raises, and no worker process is left behind."""

@@ -232,6 +232,25 @@ def _worker_init() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def _noop() -> None:
+    """A task that only makes the pool start a worker."""
+
+
+@contextlib.contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """SIGINT ignored for the moment the pool starts its worker processes: an ignored signal stays
+    ignored across exec, so a worker that is still importing (before :func:`_worker_init`) is not
+    killed by a Ctrl-C sent to the process group. The main thread only; elsewhere a no-op."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
 # --- executors ------------------------------------------------------------------------------------
 
 
@@ -337,6 +356,11 @@ class LocalExecutor(Executor):
             self._env.enter_context(_environment(THREAD_ENV))
             self._pool = _cf.ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"),
                                                  initializer=_worker_init)
+            # Every worker is started now (one submit starts one while none is idle), with SIGINT
+            # ignored from its first instruction; the no-op tasks finish once the workers are up.
+            with _sigint_ignored():
+                for _ in range(self.workers):
+                    self._pool.submit(_noop)
         super().start()
 
     def close(self, abort: bool = False) -> None:
