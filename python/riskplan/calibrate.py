@@ -29,6 +29,7 @@ import numpy as np
 from pydantic import Field, Strict, model_validator
 
 from riskplan import _core
+from riskplan import _frames
 from riskplan import artifacts as _artifacts
 from riskplan import scenario as _scenario
 from riskplan.metrics import wilson_interval  # re-exported: calibrate.wilson_interval is public
@@ -111,6 +112,34 @@ class CalibrationFile(Artifact):
     edges: List[EdgeCalibration]
     summary: CalibrationSummary
     warnings: List[Text]
+
+    def __repr__(self) -> str:
+        sm = self.summary
+        brier = "-" if sm.brier_predicted is None else f"{sm.brier_predicted:.3g}"
+        return (f"CalibrationFile({self.scenario}: {sm.flown} of {sm.edges} roadmap edges flown {self.runs} times each, "
+                f"seed {self.seed})\n  predicted within the {self.confidence:.0%} Wilson interval on {sm.within} of "
+                f"{sm.flown} edges; Brier score {brier}; {len(self.warnings)} warnings")
+
+    #: The columns of :meth:`to_dataframe`, after the index ``edge``.
+    DATAFRAME_COLUMNS: ClassVar[Tuple[str, ...]] = (
+        "a", "b", "action", "length_m", "min_clearance_m", "predicted", "nav_probability", "map_probability", "runs",
+        "collisions", "observed", "interval_low", "interval_high", "within", "sim_min_clearance_m", "mean_exec_time_s",
+        "reason")
+
+    def to_dataframe(self):
+        """One row per roadmap edge, indexed by ``edge``: its ends, length and clearance (m), the
+        predicted collision probability and its parts, the runs and collisions, the observed
+        frequency with its Wilson interval (``interval_low``, ``interval_high``; NaN for an edge not
+        flown, whose ``reason`` says why), the simulated clearance (m) and mean execution time (s).
+        Needs pandas (``pip install riskplan[pandas]``)."""
+        rows = []
+        for e in self.edges:
+            d = e.model_dump()
+            lo, hi = e.interval if e.interval is not None else (None, None)
+            d.pop("interval")
+            d.update(interval_low=lo, interval_high=hi)
+            rows.append(d)
+        return _frames.frame(rows, ("edge",) + self.DATAFRAME_COLUMNS, index="edge")
 
     @model_validator(mode="after")
     def _unique(self) -> "CalibrationFile":

@@ -9,6 +9,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Callable, Iterable, Optional, Sequence, Union
 
 from riskplan import _core
+from riskplan import _frames
 
 #: The solver's default dead-end penalty D (one source of truth: the C++ default).
 DEFAULT_DEAD_END_PENALTY: float = _core.mdp.SolveOptions().dead_end_penalty
@@ -140,6 +141,35 @@ class Solution:
         d["estimate"] = self.estimate.to_dict() if self.estimate is not None else None
         return d
 
+    def __repr__(self) -> str:
+        head = (f"Solution(gamma={self.gamma:g}, {self.status}, method {self.method}, {self.states} states"
+                + ("" if self.feasible else ", infeasible") + ")")
+        body = [f"expected cost {_frames.fmt(self.expected_cost)}, certainty equivalent "
+                f"{_frames.fmt(self.certainty_equivalent)}, goal probability {_frames.fmt(self.goal_probability)} "
+                f"(cost unit: {cost_unit_label(self.cost_unit_s)})",
+                f"bounds [{_frames.fmt(self.lower_bound)}, {_frames.fmt(self.upper_bound)}]"
+                + (f", stopped by {self.stopped_by}" if self.stopped_by else ""),
+                _frames.clip(f"plan ({len(self.plan)} actions): " + " -> ".join(self.plan))]
+        return _frames.lines(head, body)
+
+    def to_dataframe(self):
+        """One row of this solution's figures (``pandas.concat`` the rows of several solves): costs
+        in the model's cost units, and in seconds (``*_s``, NaN where the model states no unit);
+        the timings in seconds. Needs pandas (``pip install riskplan[pandas]``)."""
+        unit = self.cost_unit_s
+        sec = (lambda v: math.nan if v is None or unit is None else v * unit)  # noqa: E731
+        std = None if self.cost_variance is None else math.sqrt(max(self.cost_variance, 0.0))
+        row = {"gamma": self.gamma, "feasible": self.feasible, "status": self.status, "certified": self.certified,
+               "stopped_by": self.stopped_by, "method": self.method, "states": self.states, "actions": self.actions,
+               "transitions": self.transitions, "goal_probability": self.goal_probability,
+               "expected_cost": self.expected_cost, "cost_std": std, "certainty_equivalent": self.certainty_equivalent,
+               "lower_bound": self.lower_bound, "upper_bound": self.upper_bound, "gap": self.gap,
+               "expected_cost_s": sec(self.expected_cost), "cost_std_s": sec(std),
+               "certainty_equivalent_s": sec(self.certainty_equivalent), "plan_length": len(self.plan),
+               "plan": " -> ".join(self.plan)}
+        row.update({k: self.timings.get(k) for k in ("parse_s", "ground_s", "solve_s")})
+        return _frames.frame([row], list(row))
+
 
 @dataclass(frozen=True)
 class PredictedCost:
@@ -220,6 +250,21 @@ class Candidate:
                 "policy_states": self.policy_states,
                 "predicted": None if self.predicted is None else self.predicted.to_dict()}
 
+    def __repr__(self) -> str:
+        std = math.sqrt(max(self.cost_variance, 0.0)) if math.isfinite(self.cost_variance) else math.nan
+        return (f"Candidate {self.id}: E[C] {_frames.fmt(self.expected_cost)} (std {_frames.fmt(std)}), goal probability "
+                f"{_frames.fmt(self.goal_probability)}, optimal at {len(self.gammas)} gammas in "
+                f"{_frames.gamma_range(self.gammas)}, {len(self.plan)} actions\n  "
+                + _frames.clip(self.schema))
+
+    def to_dataframe(self):
+        """One row per gamma at which this candidate is optimal: ``gamma`` and the
+        ``certainty_equivalent`` there (in the model's cost units), ordered by gamma. Needs pandas
+        (``pip install riskplan[pandas]``)."""
+        rows = sorted(zip(self.gammas, self.certainty_equivalents))
+        return _frames.frame(({"gamma": g, "certainty_equivalent": ce} for g, ce in rows),
+                             ["gamma", "certainty_equivalent"])
+
 
 @dataclass(frozen=True)
 class Sweep:
@@ -246,6 +291,37 @@ class Sweep:
             "candidates": [c.to_dict() for c in self.candidates],
             "timings": dict(self.timings),
         }
+
+    def __repr__(self) -> str:
+        head = (f"Sweep: {len(self.candidates)} candidate plans over {len(self.gammas)} gammas "
+                f"({len(self.infeasible_gammas)} infeasible); costs in {cost_unit_label(self.cost_unit_s)}")
+        body = [f"{c.id}: E[C] {_frames.fmt(c.expected_cost)}, goal probability {_frames.fmt(c.goal_probability)}, "
+                f"gamma {_frames.gamma_range(c.gammas)}, {len(c.plan)} actions" for c in self.candidates[:8]]
+        return _frames.lines(head, body, len(self.candidates) - 8)
+
+    #: The columns of :meth:`to_dataframe`, after the index ``candidate``.
+    DATAFRAME_COLUMNS = ("schema", "plan_length", "n_gammas", "gamma_min", "gamma_max", "expected_cost", "cost_std",
+                         "goal_probability", "expected_cost_s", "cost_std_s", "policy_states",
+                         "predicted_failure_probability")
+
+    def to_dataframe(self):
+        """One row per candidate, indexed by its id (P1, P2, ...): the nominal plan (``schema``) and
+        its length, how many swept gammas chose it and their range, the expected cost and its
+        standard deviation in the model's cost units and in seconds (``*_s``; NaN where the model
+        states no unit), the goal probability, the policy's states and the predicted failure
+        probability (NaN where not computed). Needs pandas (``pip install riskplan[pandas]``)."""
+        unit = self.cost_unit_s
+        rows = []
+        for c in self.candidates:
+            std = math.sqrt(max(c.cost_variance, 0.0)) if math.isfinite(c.cost_variance) else math.nan
+            rows.append({"candidate": c.id, "schema": c.schema, "plan_length": len(c.plan), "n_gammas": len(c.gammas),
+                         "gamma_min": min(c.gammas), "gamma_max": max(c.gammas), "expected_cost": c.expected_cost,
+                         "cost_std": std, "goal_probability": c.goal_probability,
+                         "expected_cost_s": math.nan if unit is None else c.expected_cost * unit,
+                         "cost_std_s": math.nan if unit is None else std * unit, "policy_states": c.policy_states,
+                         "predicted_failure_probability": (math.nan if c.predicted is None
+                                                           else c.predicted.failure_probability)})
+        return _frames.frame(rows, ("candidate",) + self.DATAFRAME_COLUMNS, index="candidate")
 
 
 class Problem:

@@ -1,29 +1,57 @@
-"""Figures of planning and simulation results (matplotlib, optional: ``pip install riskplan[plot]``)."""
+"""Figures of planning and simulation results (matplotlib, optional: ``pip install riskplan[plot]``).
+
+Drawn with matplotlib's object-oriented API (``matplotlib.figure.Figure``; never ``pyplot`` or
+``matplotlib.use``), so the caller's backend is left as it is. Every ``plot_*`` function takes an
+optional ``ax`` to draw into (a new Figure when None) and returns the Figure; in a script that
+wants a window, pass Axes from ``matplotlib.pyplot.subplots`` and call ``pyplot.show()``.
+"""
 
 from __future__ import annotations
 
 import io
 import math
 import os
-from typing import Optional, Union
+from typing import Optional, Sequence, Tuple, Union
 
 from riskplan._io import atomic_write_bytes
 from riskplan.planning import Sweep, cost_unit_label
 
+__all__ = ["plot_sweep", "plot_runs", "plot_reliability", "draw_reliability"]
 
-def _pyplot():
+
+def _figure(figsize: Tuple[float, float], panels: int, width_ratios: Sequence[float]):
+    """A new Figure with ``panels`` Axes side by side (no pyplot: the backend stays the caller's)."""
     try:
-        import matplotlib
+        from matplotlib.figure import Figure
     except ImportError as e:  # the one optional dependency of the figures
         raise RuntimeError("plotting needs matplotlib: pip install 'riskplan[plot]' (or pip install matplotlib)") from e
-    matplotlib.use("Agg")  # files only, no display needed
-    import matplotlib.pyplot as plt
+    fig = Figure(figsize=figsize, layout="tight")
+    axes = fig.subplots(1, panels, gridspec_kw={"width_ratios": list(width_ratios)}, squeeze=False)[0]
+    return fig, list(axes)
 
-    return plt
+
+def _panels(ax, figsize: Tuple[float, float], width_ratios: Sequence[float]):
+    """The Figure and the Axes of a two-panel plot: a new Figure when ``ax`` is None; one Axes (the
+    first panel only, the second left out: None); or a pair of Axes (both panels, each where the
+    caller put it)."""
+    if ax is None:
+        fig, (a, b) = _figure(figsize, 2, width_ratios)
+        return fig, a, b, True
+    if isinstance(ax, (list, tuple)):
+        if len(ax) != 2:
+            raise ValueError(f"ax: expected one matplotlib Axes or a pair of them, got a sequence of {len(ax)}")
+        return ax[0].figure, ax[0], ax[1], False
+    return ax.figure, ax, None, False
+
+
+def _colors():
+    from matplotlib import rcParams
+
+    return rcParams["axes.prop_cycle"].by_key()["color"]
 
 
 def plot_sweep(sweep: Sweep, path: Optional[Union[str, os.PathLike]] = None, title: Optional[str] = None,
-               cost_unit: Optional[str] = None):
+               cost_unit: Optional[str] = None, ax=None):
     """The candidate plans of a gamma sweep: each candidate's certainty equivalent at the gammas
     for which it is optimal (left; at gamma = 1 it is the expected cost, and a risk-averse
     candidate takes over where the curve switches), and each candidate's expected cost with one
@@ -32,15 +60,15 @@ def plot_sweep(sweep: Sweep, path: Optional[Union[str, os.PathLike]] = None, tit
     ``cost_unit`` labels the cost axes (e.g. "min"; default: from ``sweep.cost_unit_s``, or "cost
     units of the model" when the model's files state none).
 
-    Returns the matplotlib Figure; with ``path`` it is also written there (PNG, SVG or PDF by the
-    file's extension), atomically (``riskplan._io``), so that a failed write leaves an earlier
-    figure as it was.
+    ``ax``: None (a new Figure with both panels), one matplotlib Axes (the left panel only) or a
+    pair of Axes (both panels). Returns the Figure (``ax``'s when given); with ``path`` it is also
+    written there (PNG, SVG or PDF by the file's extension), atomically (``riskplan._io``), so that
+    a failed write leaves an earlier figure as it was.
     """
-    plt = _pyplot()
     if cost_unit is None:
         cost_unit = cost_unit_label(sweep.cost_unit_s)
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [3, 2]})
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    fig, ax, bx, own = _panels(ax, (11, 4.2), (3, 2))
+    colors = _colors()
     for i, c in enumerate(sweep.candidates):
         pts = sorted(zip(c.gammas, c.certainty_equivalents))
         ax.plot([g for g, _ in pts], [ce for _, ce in pts], "o", ms=4, color=colors[i % len(colors)],
@@ -53,8 +81,19 @@ def plot_sweep(sweep: Sweep, path: Optional[Union[str, os.PathLike]] = None, tit
     ax.legend(fontsize=8, loc="best")
     if sweep.infeasible_gammas:
         ax.set_title(f"{len(sweep.infeasible_gammas)} gammas without a finite-utility policy (grey)", fontsize=9)
-
     ids = [c.id for c in sweep.candidates]
+    if bx is not None:
+        _sweep_bars(bx, sweep, ids, colors, cost_unit)
+    if own:
+        fig.suptitle(title or f"{len(ids)} candidate plans over {len(sweep.gammas)} gammas")
+    elif title:
+        ax.set_title(title)
+    _save(fig, path)
+    return fig
+
+
+def _sweep_bars(bx, sweep: Sweep, ids, colors, cost_unit: str) -> None:
+    """The right panel of :func:`plot_sweep`: expected cost with one standard deviation, goal probability."""
     means = [c.expected_cost for c in sweep.candidates]
     stds = [math.sqrt(max(c.cost_variance, 0.0)) if math.isfinite(c.cost_variance) else 0.0 for c in sweep.candidates]
     x = list(range(len(ids)))
@@ -65,10 +104,6 @@ def plot_sweep(sweep: Sweep, path: Optional[Union[str, os.PathLike]] = None, tit
     px.plot(x, [c.goal_probability for c in sweep.candidates], "k^--", ms=6, lw=1)
     px.set_ylabel("goal probability (triangles)")
     px.set_ylim(0, 1.05)
-    fig.suptitle(title or f"{len(ids)} candidate plans over {len(sweep.gammas)} gammas")
-    fig.tight_layout()
-    _save(fig, path)
-    return fig
 
 
 def _save(fig, path: Optional[Union[str, os.PathLike]]) -> None:
@@ -85,33 +120,51 @@ def _save(fig, path: Optional[Union[str, os.PathLike]]) -> None:
         raise OSError(e.errno, f"cannot write the figure {path}: {e.strerror or e}") from e
 
 
-def plot_runs(sim, trajectory, path: Optional[Union[str, os.PathLike]] = None, scenario=None, title: Optional[str] = None):
+def plot_runs(sim, trajectory, path: Optional[Union[str, os.PathLike]] = None, scenario=None, title: Optional[str] = None,
+              ax=None):
     """Simulated runs of one trajectory (``riskplan.simulate.Simulation`` with histories): the
     kept runs' true paths over the reference in a top view, with the scene's objects as their
     bounding circles when ``scenario`` is given (left), and each run's clearance over time with
-    the warning distance (right). Returns the Figure; with ``path`` it is written there
+    the warning distance (right). ``ax``: None (a new Figure), one Axes (the top view only) or a
+    pair (both panels). Returns the Figure (``ax``'s when given); with ``path`` it is written there
     atomically."""
-    plt = _pyplot()
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [1, 1]})
+    fig, ax, bx, own = _panels(ax, (12, 5), (1, 1))
     ref = trajectory.position
     ax.plot(ref[:, 0], ref[:, 1], "k--", lw=1.2, label=f"reference {trajectory.plan_id}", zorder=3)
     if scenario is not None:
+        from matplotlib.patches import Circle
+
         from riskplan.scenario import object_bounding_circles
 
         for name, (cx, cy, r) in object_bounding_circles(scenario).items():
-            ax.add_patch(plt.Circle((cx, cy), r, color="0.75", alpha=0.5, zorder=1))
+            ax.add_patch(Circle((cx, cy), r, color="0.75", alpha=0.5, zorder=1))
             ax.annotate(name, (cx, cy), fontsize=6, ha="center", color="0.3")
-    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colors = _colors()
     for j, (run, h) in enumerate(sorted(sim.histories.items())):
-        c = colors[j % len(colors)]
         pos = h.position_m
-        ax.plot(pos[:, 0], pos[:, 1], "-", lw=0.9, color=c, label=f"run {run}: {sim.outcome[run]}", zorder=2)
-        bx.plot(h.t_s, h.clearance_m, "-", lw=0.9, color=c, label=f"run {run}")
+        ax.plot(pos[:, 0], pos[:, 1], "-", lw=0.9, color=colors[j % len(colors)], label=f"run {run}: {sim.outcome[run]}",
+                zorder=2)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("x east (m)")
     ax.set_ylabel("y north (m)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="best")
+    if bx is not None:
+        _clearances(bx, sim, colors)
+    heading = title or (f"{sim.plan_id}: {len(sim.histories)} of {sim.runs} runs (seed {sim.seed}); "
+                        f"{int(sim.collided.sum())} collided")
+    if own:
+        fig.suptitle(heading)
+    else:
+        ax.set_title(heading, fontsize=9)
+    _save(fig, path)
+    return fig
+
+
+def _clearances(bx, sim, colors) -> None:
+    """The right panel of :func:`plot_runs`: each kept run's clearance over time, the warning distance."""
+    for j, (run, h) in enumerate(sorted(sim.histories.items())):
+        bx.plot(h.t_s, h.clearance_m, "-", lw=0.9, color=colors[j % len(colors)], label=f"run {run}")
     warning = getattr(sim, "warning_distance_m", None)
     if warning:
         bx.axhline(warning, color="tab:orange", lw=0.8, ls=":", label=f"warning {warning:g} m")
@@ -121,23 +174,19 @@ def plot_runs(sim, trajectory, path: Optional[Union[str, os.PathLike]] = None, s
     bx.set_ylim(bottom=min(0.0, bx.get_ylim()[0]))
     bx.grid(alpha=0.3)
     bx.legend(fontsize=7, loc="best")
-    k = int(sim.collided.sum())
-    fig.suptitle(title or f"{sim.plan_id}: {len(sim.histories)} of {sim.runs} runs (seed {sim.seed}); "
-                          f"{k} collided")
-    fig.tight_layout()
-    _save(fig, path)
-    return fig
 
 
-def plot_reliability(doc, path: Optional[Union[str, os.PathLike]] = None, title: Optional[str] = None):
+def plot_reliability(doc, path: Optional[Union[str, os.PathLike]] = None, title: Optional[str] = None, ax=None):
     """The reliability diagram of a calibration (``riskplan.calibrate.CalibrationFile``): each
     edge's predicted collision probability against the simulated frequency with its Wilson
     interval; points on the diagonal are calibrated, above it the model underestimates the risk.
-    Returns the Figure; with ``path`` it is written there atomically."""
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6, 5.5))
+    ``ax``: the Axes to draw into (None: a new Figure). Returns the Figure (``ax``'s when given);
+    with ``path`` it is written there atomically."""
+    if ax is None:
+        fig, (ax,) = _figure((6, 5.5), 1, (1,))
+    else:
+        fig = ax.figure
     draw_reliability(ax, doc, title)
-    fig.tight_layout()
     _save(fig, path)
     return fig
 

@@ -21,6 +21,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
+from riskplan import _frames
 from riskplan import _io
 from riskplan import metrics as _metrics
 from riskplan.scenario.assessment import QUANTITIES, AssessmentConfig
@@ -337,6 +338,42 @@ class Selection:
     def to_json(self, *, indent: Optional[int] = 2) -> str:
         """Strict JSON (RFC 8259: no NaN or Infinity, they become null)."""
         return _io.json_dumps(self.to_dict(), indent=indent)
+
+    def __repr__(self) -> str:
+        if self.chosen is None:
+            head = f"Selection ({self.strategy}): no plan chosen"
+        else:
+            versus = f" over {self.runner_up}" if self.runner_up else ""
+            how = (f"separated on {self.key} ({self.test}" + (f", p = {self.p_value:.3g}" if self.p_value is not None else "")
+                   + ")") if self.separated else "not statistically separated"
+            head = f"Selection ({self.strategy}): {self.chosen}{versus}, {how}"
+        body = [f"ranking {', '.join(self.ranking) or '-'}; Pareto front {', '.join(self.pareto_front) or '-'}",
+                _frames.clip(f"why: {self.reason}", 100)]
+        return _frames.lines(head, body)
+
+    def to_dataframe(self):
+        """One row per plan in ranking order, indexed by ``plan_id``: ``rank`` (1 first),
+        ``chosen``, ``pareto`` (on the front), ``feasible`` (``constrained`` only, else None), the
+        runs and completed runs, the failure and collision proportions with their Wilson intervals,
+        and the CVaR, mean and std of the settings' quantity over the completed runs, its unit in the
+        column names (``cvar_exec_time_s``, ``cvar_exec_time_s_low``, ...). Needs pandas
+        (``pip install riskplan[pandas]``)."""
+        q = self.settings.get("quantity", "exec_time_s")
+        cols = ["plan_id", "rank", "chosen", "pareto", "feasible", "runs", "completed", "failure_p", "failure_low",
+                "failure_high", "collision_p", "collision_low", "collision_high", f"cvar_{q}", f"cvar_{q}_low",
+                f"cvar_{q}_high", f"mean_{q}", f"mean_{q}_low", f"mean_{q}_high", f"std_{q}", "score"]
+        order = list(self.ranking) + [p for p in self.plans if p not in self.ranking]
+        rows = []
+        for i, pid in enumerate(order):
+            k = self.plans[pid]
+            rows.append(dict(zip(cols, [
+                pid, i + 1 if pid in self.ranking else None, pid == self.chosen, pid in self.pareto_front,
+                None if self.feasible is None else pid in self.feasible, k.n, k.completed, k.failure.p,
+                k.failure.ci.low, k.failure.ci.high, k.collision.p, k.collision.ci.low, k.collision.ci.high, k.cvar,
+                None if k.cvar_ci is None else k.cvar_ci.low, None if k.cvar_ci is None else k.cvar_ci.high, k.mean,
+                None if k.mean_ci is None else k.mean_ci.low, None if k.mean_ci is None else k.mean_ci.high, k.std,
+                k.score])))
+        return _frames.frame(rows, cols, index="plan_id")
 
 
 def pareto_front(keys: Mapping[str, PlanKeys]) -> List[str]:

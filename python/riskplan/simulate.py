@@ -32,6 +32,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from riskplan import _core
+from riskplan import _frames
 from riskplan import artifacts as _artifacts
 from riskplan import scenario as _scenario
 from riskplan._io import atomic_write_text
@@ -254,6 +255,29 @@ class Simulation:
 
     def outcome_counts(self) -> Dict[str, int]:
         return {k: int(np.count_nonzero(self.outcome == k)) for k in OUTCOMES}
+
+    def __repr__(self) -> str:
+        counts = ", ".join(f"{v} {k}" for k, v in self.outcome_counts().items() if v)
+        t = self.exec_time_s[self.outcome == "completed"] if self.runs else np.zeros(0)
+        head = (f"Simulation of {self.plan_id} ({self.scenario}): {self.runs} runs (seed {self.seed}), "
+                f"{counts or 'no runs'}; {int(np.count_nonzero(self.collided))} collided")
+        body = [f"nominal {self.duration_s:.1f} s over {self.length_m:.1f} m; completed runs' execution time "
+                + (f"mean {t.mean():.1f} s, {t.min():.1f}-{t.max():.1f} s" if t.size else "-"),
+                f"{self.simulated_s:.0f} s simulated in {self.wall_s:.1f} s ({self.real_time_factor:.0f}x real time); "
+                f"{len(self.histories)} histories kept, {len(self.incidents)} incidents"]
+        return _frames.lines(head, body)
+
+    def to_dataframe(self):
+        """One row per run, indexed by ``run`` (the runs CSV's columns, docs/formats.md): ``seed``,
+        ``outcome``, ``collided``, then the per-run quantities with their units in the names
+        (``exec_time_s``, ``min_clearance_m``, ``energy_j``, ...) and ``min_clearance_object``.
+        Needs pandas (``pip install riskplan[pandas]``)."""
+        pd = _frames.pandas()
+        cols = {"run": np.arange(self.runs), "seed": np.full(self.runs, self.seed), "outcome": np.asarray(self.outcome, dtype=str),
+                "collided": np.asarray(self.collided, dtype=bool)}
+        cols.update({k: np.asarray(self.arrays[k]) for k in RUN_ARRAYS})
+        cols["min_clearance_object"] = list(self.min_clearance_object)
+        return pd.DataFrame(cols, columns=list(RUN_COLUMNS)).set_index("run")
 
     def to_dict(self) -> dict:
         """The ``riskplan simulate --json`` document (docs/cli.md): the contract's ``runs``,

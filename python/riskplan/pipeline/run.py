@@ -23,6 +23,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from riskplan import _frames
 from riskplan import artifacts as _artifacts
 from riskplan import scenario as _scenario
 from riskplan._io import write_json
@@ -109,6 +110,43 @@ class PipelineResult:
     report: Optional[str] = None
     selected_dir: Optional[str] = None
     notes: List[str] = field(default_factory=list)
+
+    def __repr__(self) -> str:
+        sel = self.selection or {}
+        chosen = sel.get("chosen")
+        head = (f"PipelineResult: {len(self.rows)} plans, {sum(r.runs for r in self.rows)} runs, "
+                + (f"selected {chosen}" if chosen else "no plan selected") + f" (experiment {self.experiment_id})")
+        body = [f"{'*' if r.selected else ' '} {r.plan_id:<4} {r.source:<9} {r.runs:>4} runs, mean "
+                f"{_frames.fmt(r.mean_s, '.1f')} s, CVaR {_frames.fmt(r.cvar_s, '.1f')} s, failure "
+                f"{_frames.fmt(r.failure.get('p'), '.2f')}" for r in self.rows[:10]]
+        if sel.get("reason"):
+            body.append(_frames.clip(f"why: {sel['reason']}", 100))
+        body.append(f"out: {self.out_dir}" + (f"; report: {self.report}" if self.report else ""))
+        return _frames.lines(head, body, 0 if len(self.rows) <= 10 else len(self.rows) - 10)
+
+    #: The columns of :meth:`to_dataframe`, after the index ``plan_id``.
+    DATAFRAME_COLUMNS = ("source", "label", "selected", "runs", "planning_time_s", "high_level_length",
+                         "low_level_length_m", "mean_s", "variance_s2", "std_s", "entropy_bits", "cvar_s",
+                         "failure_k", "failure_p", "failure_low", "failure_high", "collision_k", "collision_p",
+                         "collision_low", "collision_high", "predicted_mean_s")
+
+    def to_dataframe(self):
+        """One row per plan (candidate or route), indexed by ``plan_id``: the table of
+        :func:`table` with the units in the column names (``mean_s``, ``variance_s2``, ``cvar_s``,
+        ``entropy_bits``, ...), the failure and collision proportions with their Wilson intervals
+        (``failure_p``, ``failure_low``, ``failure_high``; ``_k`` the runs counted), and
+        ``selected``. Missing figures are NaN. Needs pandas (``pip install riskplan[pandas]``)."""
+        rows = []
+        for r in self.rows:
+            d = {"plan_id": r.plan_id, "source": r.source, "label": r.label, "selected": r.selected, "runs": r.runs,
+                 "planning_time_s": r.planning_time_s, "high_level_length": r.high_level_length,
+                 "low_level_length_m": r.low_level_length_m, "mean_s": r.mean_s, "variance_s2": r.variance_s2,
+                 "std_s": None if r.variance_s2 is None else float(np.sqrt(max(r.variance_s2, 0.0))),
+                 "entropy_bits": r.entropy_bits, "cvar_s": r.cvar_s, "predicted_mean_s": r.predicted_mean_s}
+            for name, prop in (("failure", r.failure), ("collision", r.collision)):
+                d.update({f"{name}_{k}": prop.get(k) for k in ("k", "p", "low", "high")})
+            rows.append(d)
+        return _frames.frame(rows, ("plan_id",) + self.DATAFRAME_COLUMNS, index="plan_id")
 
 
 def _section(s: "_scenario.Scenario", name: str) -> Any:
