@@ -120,6 +120,8 @@ class CalibrationFile(Artifact):
                 f"seed {self.seed})\n  predicted within the {self.confidence:.0%} Wilson interval on {sm.within} of "
                 f"{sm.flown} edges; Brier score {brier}; {len(self.warnings)} warnings")
 
+    __str__ = __repr__  # print() shows the summary too, not pydantic's dump of every field
+
     #: The columns of :meth:`to_dataframe`, after the index ``edge``.
     DATAFRAME_COLUMNS: ClassVar[Tuple[str, ...]] = (
         "a", "b", "action", "length_m", "min_clearance_m", "predicted", "nav_probability", "map_probability", "runs",

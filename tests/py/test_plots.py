@@ -75,3 +75,82 @@ def test_the_cost_axes_carry_the_cost_unit(tank_sweep):
     ax, bx, _ = plot_sweep(tank_sweep, cost_unit="min").axes
     assert ax.get_ylabel().endswith("(min)") and bx.get_ylabel().startswith("expected cost (min;")
     assert ax.get_lines()[0].get_label().startswith(f"P1: E[C] {tank_sweep.candidates[0].expected_cost:.4g} min,")
+
+
+# --- every plot function leaves the user's backend alone and draws on the Axes it is given -----------
+
+
+@pytest.fixture(scope="module")
+def small_results(small_pipeline):
+    """From the small pipeline: a sweep of its model, a simulation with histories of its selected
+    plan, an edge calibration, and the report's data with that calibration."""
+    import dataclasses
+
+    from riskplan import _core, calibrate, report, simulate
+
+    sc, result = small_pipeline
+    sweep = riskplan.sweep([f"{result.out_dir}/model/domain.pddl", f"{result.out_dir}/model/problem.pddl"],
+                           samples=20, seed=4)
+    data = report.load(result.db)
+    chosen = next(p for p in data.plans if p.plan_id == result.selection["chosen"])
+    sim = simulate.simulate(sc, chosen.trajectory_path, runs=3, seed=3, workers=1, history_runs=[0, 1])
+    cal = calibrate.calibrate(sc, f"{result.out_dir}/model", runs=3, seed=5)
+    return {"scenario": riskplan.scenario.load(sc), "sweep": sweep, "sim": sim, "cal": cal,
+            "trajectory": _core.motion.Trajectory.load(chosen.trajectory_path),
+            "data": dataclasses.replace(data, calibration=cal)}
+
+
+@pytest.fixture
+def svg_backend():
+    """The user's choice of backend (svg: not the default of a headless process)."""
+    import matplotlib
+
+    before = matplotlib.get_backend()
+    matplotlib.use("svg")
+    yield "svg"
+    matplotlib.use(before)
+
+
+def test_every_plot_keeps_the_backend_and_draws_on_the_given_axes(small_results, svg_backend):
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    from riskplan import plots, report
+
+    r = small_results
+    sweep, sim, cal, traj, data = r["sweep"], r["sim"], r["cal"], r["trajectory"], r["data"]
+    # name -> (draw into ax, what the first panel must then hold)
+    one_panel = {
+        "plot_sweep": (lambda ax: plots.plot_sweep(sweep, ax=ax), lambda ax: len(ax.get_lines()) == len(sweep.candidates)),
+        "plot_runs": (lambda ax: plots.plot_runs(sim, traj, scenario=r["scenario"], ax=ax),
+                      lambda ax: len(ax.get_lines()) == 1 + len(sim.histories) and len(ax.patches) == 2),
+        "plot_reliability": (lambda ax: plots.plot_reliability(cal, ax=ax),
+                             lambda ax: len(ax.collections[-1].get_offsets()) == cal.summary.flown),
+    }
+    for name in ("plot_exec_time", "plot_map", "plot_gamma", "plot_predicted", "plot_calibration",
+                 "plot_edge_calibration"):
+        fn = getattr(report, name)
+        one_panel[name] = ((lambda fn: lambda ax: fn(data, ax=ax))(fn), lambda ax: ax.has_data())
+    assert set(one_panel) >= {n for n in dir(plots) if n.startswith("plot_")}
+    assert set(one_panel) >= {n for n in report.__all__ if n.startswith("plot_")}
+    for name, (draw, holds) in one_panel.items():
+        new = draw(None)
+        assert isinstance(new, Figure) and new.axes, name
+        assert new.canvas.manager is None, f"{name}: a pyplot-managed figure"  # never registered with pyplot
+        fig = Figure()
+        ax = fig.add_subplot()
+        assert draw(ax) is fig, name
+        assert holds(ax), name
+        assert matplotlib.get_backend() == svg_backend, f"{name} changed the backend"
+    # The two-panel plots draw both panels into a pair of Axes.
+    fig = Figure()
+    a, b = fig.subplots(1, 2)
+    assert plots.plot_sweep(sweep, ax=(a, b)) is fig
+    assert [p.get_height() for p in b.patches] == [c.expected_cost for c in sweep.candidates]
+    fig = Figure()
+    a, b = fig.subplots(1, 2)
+    assert plots.plot_runs(sim, traj, ax=[a, b]) is fig
+    assert len(b.get_lines()) >= len(sim.histories)
+    with pytest.raises(ValueError, match="ax: expected one matplotlib Axes or a pair"):
+        plots.plot_sweep(sweep, ax=(a, b, a))
+    assert matplotlib.get_backend() == svg_backend
