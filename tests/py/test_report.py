@@ -375,8 +375,9 @@ def test_calibration_points_are_the_assessments_proportions(campaign, data):
 
 
 def test_the_users_backend_is_left_alone(campaign):
-    """The report draws into its own Figures: a backend the user chose stays chosen (riskplan.plots'
-    pyplot figures switch to Agg, the report's must not)."""
+    """The report draws into its own Figures: a backend the user chose stays chosen (in a fresh
+    process, where nothing else has touched matplotlib; tests/py/test_plots.py checks every plot
+    function in this one)."""
     code = ("import matplotlib; matplotlib.use('svg'); from riskplan import report; "
             f"report.render(report.load({str(campaign['db'])!r})); print(matplotlib.get_backend())")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
