@@ -15,6 +15,10 @@ fi
 if [ "${RISKPLAN_WITH_BROWSER:-0}" = 1 ]; then
   DEBIAN_PACKAGES+=(chromium)
 fi
+# Doxygen reads the C++ headers for the reference docs (scripts/test.sh builds them).
+if [ "${RISKPLAN_WITH_DOCS:-0}" = 1 ]; then
+  DEBIAN_PACKAGES+=(doxygen)
+fi
 
 missing=()
 for p in "${DEBIAN_PACKAGES[@]}"; do
@@ -37,4 +41,8 @@ fi
 # in pyproject.toml: the committed stubs python/riskplan/_core/*.pyi are generated from its signatures.
 .venv/bin/python -m pip install -q "scikit-build-core>=0.10" "pybind11==3.1.0" "numpy>=1.23" "pytest>=7" "scipy>=1.15" pyyaml \
   "matplotlib>=3.6" "pydantic>=2.5"
-.venv/bin/python -m pip install -q --no-build-isolation ".[test]"
+extras=test
+if [ "${RISKPLAN_WITH_DOCS:-0}" = 1 ]; then
+  extras=test,docs
+fi
+.venv/bin/python -m pip install -q --no-build-isolation ".[$extras]"

@@ -25,7 +25,7 @@ from riskplan._options import cpp_fields
 SUBMODULES = ("mdp", "ppddl", "mapping", "motion", "sim")
 REPO = pathlib.Path(__file__).resolve().parents[2]
 STUBS = REPO / "python" / "riskplan" / "_core"
-REGENERATE = ".venv/bin/pybind11-stubgen riskplan._core -o python --exit-code  (from the repository root, after bash scripts/setup.sh; README, Python)"
+REGENERATE = ".venv/bin/pybind11-stubgen riskplan._core -o python --exit-code  (from the repository root, after bash scripts/setup.sh; docs/python.md, Type stubs)"
 #: Dunder methods the bindings define and document (__repr__ is only checked for C++ names).
 OWN_DUNDERS = {"__init__", "__str__", "__len__", "__copy__", "__deepcopy__", "__repr__"}
 
