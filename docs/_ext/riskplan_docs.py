@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
+import sys
 from typing import List
 
 from sphinx.application import Sphinx
@@ -36,7 +37,11 @@ def write_if_changed(path: str, text: str) -> None:
 
 
 def scenario_reference(app: Sphinx) -> None:
-    from riskplan.scenario import schema_reference
+    try:
+        from riskplan.scenario import schema_reference
+    except ImportError as e:
+        raise ExtensionError(f"riskplan docs: the scenario reference and the API pages need the riskplan package "
+                             f"installed in this Python (pip install '.[docs]'): {e}") from None
 
     write_if_changed(os.path.join(DOCS, "_generated", "scenario_keys.md"), schema_reference())
 
@@ -52,9 +57,12 @@ def doxyfile(out_dir: str) -> str:
         "STRIP_FROM_PATH": " ".join(f'"{p}"' for p in inputs),
         "STRIP_FROM_INC_PATH": " ".join(f'"{p}"' for p in inputs),
         "FILE_PATTERNS": "*.hpp",
+        "INPUT_FILTER": f'"{sys.executable} {os.path.join(DOCS, "_ext", "doxygen_filter.py")}"',
         "RECURSIVE": "YES",
         "EXTRACT_ALL": "YES",
         "EXTRACT_PRIVATE": "NO",
+        # Implementation helpers and the forward declarations of other libraries' types.
+        "EXCLUDE_SYMBOLS": "*::detail detail octomap std",
         "HIDE_UNDOC_MEMBERS": "NO",
         "GENERATE_XML": "YES",
         "GENERATE_HTML": "NO",

@@ -75,7 +75,8 @@ ExplicitMdp build_explicit(ImplicitModel& model, std::size_t state_limit, bool w
 /// The Markov chain reachable from the initial state under @p policy (model state -> action
 /// index, or -1 for none): one choice per non-goal state (or none for dead ends / -1), with the
 /// action and state labels. @p model_ids receives the model's StateId of each chain state.
-/// @throws StateLimitExceeded, std::invalid_argument for an out-of-range action index
+/// @throws StateLimitExceeded when more than @p state_limit states are reachable
+/// @throws std::invalid_argument for an out-of-range action index
 ExplicitMdp policy_chain(ImplicitModel& model, const std::function<int(StateId)>& policy,
                          std::size_t state_limit, std::vector<StateId>* model_ids = nullptr);
 

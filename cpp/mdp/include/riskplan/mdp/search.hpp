@@ -401,8 +401,9 @@ struct PreferredHeuristic {
 /// W / lambda for gamma < 1 (any lower bound on the expected cost is one, by Jensen's inequality;
 /// h = 0 is always admissible when costs are >= 0); the lower bound reported is only sound if it
 /// is.
-/// @throws std::invalid_argument for MaxProb mode or invalid options, StateLimitExceeded,
-/// SearchBudgetExceeded (at time_limit_s or expansion_limit, unless SearchOptions::anytime).
+/// @throws std::invalid_argument for MaxProb mode or invalid options
+/// @throws StateLimitExceeded when more than SearchOptions::state_limit states are expanded
+/// @throws SearchBudgetExceeded at time_limit_s or expansion_limit, unless SearchOptions::anytime
 SearchResult search(ImplicitModel& model, const Heuristic& h, const SolveOptions& opt, const SearchOptions& so);
 
 /// Seeded Monte Carlo runs of the determinization-replanning policy (SearchOptions::replan) from
