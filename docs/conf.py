@@ -51,6 +51,12 @@ autodoc_typehints_format = "short"
 # Docstrings cross-reference many types (NumPy arrays, pydantic models, the extension's classes)
 # that have no target page here; those references stay plain text instead of failing the build.
 nitpicky = False
+# Warnings kept out of -W, each for a reason:
+# - ref.python: a bare name in a docstring (`path`, `runs`) that several classes have as an
+#   attribute is ambiguous; it stays plain text, as with any unresolved name.
+# - misc.highlighting_failure: formats.md's JSON examples elide with "...", which is not JSON;
+#   they are shown unhighlighted.
+suppress_warnings = ["ref.python", "misc.highlighting_failure"]
 
 # Breathe: the XML that riskplan_docs runs Doxygen into before the build reads any page.
 breathe_projects = {"riskplan": os.path.join(DOCS, "_build", "doxygen", "xml")}

@@ -3,6 +3,7 @@
 - The scenario key reference: ``riskplan.scenario.schema_reference()`` (the generator behind
   ``python -m riskplan.scenario --readme``) is written to ``docs/_generated/scenario_keys.md``,
   which ``docs/scenarios.md`` includes; so the page always matches the pydantic models.
+- Docstrings: absolute values written ``|x|`` are escaped before reStructuredText reads them.
 - The C++ API: Doxygen reads the public headers (``cpp/<module>/include``) into XML under
   ``docs/_build/doxygen/xml``, which Breathe's directives in ``docs/api/cpp.md`` render.
 """
@@ -90,7 +91,16 @@ def run_doxygen(app: Sphinx) -> None:
         raise ExtensionError(f"riskplan docs: doxygen failed ({done.returncode}): {done.stderr.strip()}")
 
 
+def escape_bars(app: Sphinx, what: str, name: str, obj: object, options: object, lines: List[str]) -> None:
+    """The docstrings are plain text in which ``|x|`` is an absolute value or a norm, which
+    reStructuredText would read as a substitution: the bars are escaped (grid table rows and line blocks, ``| `` at the start, excepted)."""
+    for i, line in enumerate(lines):
+        if not line.lstrip().startswith(("| ", "+-", "+=")):
+            lines[i] = line.replace("|", "\\|")
+
+
 def setup(app: Sphinx):
+    app.connect("autodoc-process-docstring", escape_bars)
     app.connect("builder-inited", scenario_reference)
     app.connect("builder-inited", run_doxygen)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
