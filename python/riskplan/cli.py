@@ -1,17 +1,19 @@
 """The ``riskplan`` command (DESIGN §5; docs/cli.md is its contract). Every subcommand accepts
 ``--json``; an error is one line on stderr and an exit code that says what kind it was
-(:data:`EXIT_CODES`). Options are named as the C++ option fields they set, unit suffix included
-(``--time-limit-s`` sets ``SearchOptions.time_limit_s``), and out-of-range values are usage errors
-that name the option and its range."""
+(:data:`EXIT_CODES`), the same for every subcommand. Options are named as the C++ option fields they
+set, unit suffix included (``--time-limit-s`` sets ``SearchOptions.time_limit_s``), one meaning per
+name across subcommands, and out-of-range values are usage errors that name the option and its
+range; errors from the library are worded with the option or scenario key they concern."""
 
 from __future__ import annotations
 
 import argparse
 import math
 import os
+import re
 import sys
 import time
-from typing import Callable, List, Optional
+from typing import Callable, Dict, List, Optional, Tuple
 
 from riskplan import _core
 from riskplan._io import json_dumps
@@ -24,10 +26,11 @@ EXIT_USAGE = 2         #: the command line is wrong: unknown option, missing or 
 EXIT_INFEASIBLE = 3    #: the input is fine but has no solution: no policy of finite utility, a blocked target
 EXIT_BAD_INPUT = 4     #: a file cannot be read or written, or its content is wrong
 EXIT_BUDGET = 5        #: a time, memory, state or expansion budget stopped the work with nothing to return
-EXIT_INTERRUPTED = 130  #: Ctrl-C
+EXIT_INTERRUPTED = 130  #: Ctrl-C (128 + SIGINT, as a shell reports it)
+EXIT_BROKEN_PIPE = 141  #: stdout closed early (riskplan ... | head): 128 + SIGPIPE, as a shell reports it
 EXIT_CODES = {EXIT_OK: "success", EXIT_INTERNAL: "internal error", EXIT_USAGE: "usage error",
               EXIT_INFEASIBLE: "infeasible problem", EXIT_BAD_INPUT: "bad input", EXIT_BUDGET: "budget stop",
-              EXIT_INTERRUPTED: "interrupted"}
+              EXIT_INTERRUPTED: "interrupted", EXIT_BROKEN_PIPE: "output closed"}
 
 #: The C++ integer ranges the options end in (64-bit Linux, as the extension is built).
 SIZE_MAX = 2**64 - 1
@@ -37,6 +40,14 @@ UINT64_MAX = 2**64 - 1
 RENAMED = {"--time-limit": "--time-limit-s", "--incumbent-time-limit": "--incumbent-time-limit-s",
            "--memory-limit": "--memory-limit-gib", "--horizon": "--rollout-horizon",
            "--likely-ratio": "--replan-likely-ratio", "--no-relevance": "--no-relevance-analysis"}
+#: Options renamed in one subcommand so that a name means one thing everywhere: ``--seed`` is the
+#: experiment seed (solve's rollouts, simulate, calibrate, run); the other seeds have their own names.
+RENAMED_IN = {"sweep": {"--seed": "--gamma-seed"}, "map": {"--seed": "--sonar-seed"},
+              "model": {"--seed": "--sonar-seed"}}
+_SEED_WHY = {"--gamma-seed": "the seed of the gamma samples", "--sonar-seed": "the seed of the sonar noise"}
+#: What ``sweep`` does without --gammas or --samples: the paper's sweep.
+PAPER_SAMPLES = 100
+PAPER_GAMMA_RANGE = (0.4, 1.0)
 
 
 # --- argument types: out-of-range values are usage errors naming the option and the range ----------
@@ -90,8 +101,41 @@ _SEED = _integer(0, UINT64_MAX)
 _SECONDS = _number(0.0)
 _COUNT = _integer(0, SIZE_MAX)
 _POSITIVE_COUNT = _integer(1, SIZE_MAX)
-#: --memory-limit-gib in bytes must fit GroundOptions.memory_limit_bytes (std::size_t).
-_GIB = _number(0.0, float(SIZE_MAX >> 30))
+#: --memory-limit-gib in bytes must fit GroundOptions.memory_limit_bytes (std::size_t), and be 0 or at
+#: least the 1 MiB the grounder accepts.
+_GIB_RANGE = _number(0.0, float(SIZE_MAX >> 30))
+_MIN_GIB = 1.0 / 1024
+
+
+def _GIB(text: str) -> float:
+    v = _GIB_RANGE(text)
+    if 0 < v < _MIN_GIB:
+        raise argparse.ArgumentTypeError(f"expected 0 (none) or at least {_MIN_GIB:g} GiB (1 MiB), got {text}")
+    return v
+
+
+class _HelpFormatter(argparse.HelpFormatter):
+    """argparse's formatter, except that description and epilog lines indented by two spaces (the
+    examples) are kept as they are instead of being re-wrapped."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        paragraphs, out = text.split("\n"), []
+        for line in paragraphs:
+            out.append(indent + line if line.startswith("  ") or not line else super()._fill_text(line, width, indent))
+        return "\n".join(out)
+
+
+class _VersionAction(argparse.Action):
+    """--version: the package version and the git describe of its build (computed only when asked)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from riskplan._version import version_line
+
+        sys.stdout.write(version_line() + "\n")
+        parser.exit(EXIT_OK)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -99,6 +143,11 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str):  # noqa: D401 - argparse's hook
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
+def _add_quiet(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--quiet", "-q", action="store_true", help="no progress lines on stderr (warnings, notes and "
+                   "errors still go there)")
 
 
 def _add_solver_options(p: argparse.ArgumentParser) -> None:
@@ -122,20 +171,34 @@ def _add_solver_options(p: argparse.ArgumentParser) -> None:
                    help="wall-clock budget of each heuristic search in seconds (default 0: none); grounding "
                         "gets the same budget, except with --method explicit")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
+    _add_quiet(p)
+
+
+_EXIT_EPILOG = ("exit codes (the same for every command): 0 success, 1 internal error, 2 usage error, 3 infeasible "
+                "problem, 4 bad input, 5 budget stop, 130 interrupted (Ctrl-C), 141 output closed (| head); "
+                "docs/cli.md")
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = _Parser(prog="riskplan", description="Risk-averse mission planning for AUVs (docs/cli.md).",
-                 allow_abbrev=False)
+    ap = _Parser(prog="riskplan", description="Risk-averse mission planning for AUVs (docs/cli.md).\n"
+                 "Example:\n  riskplan run scenarios/tank_field.yaml --runs 100", epilog=_EXIT_EPILOG,
+                 allow_abbrev=False, formatter_class=_HelpFormatter)
+    ap.add_argument("--version", action=_VersionAction, help="print the version (and the git describe of the "
+                    "build, when known) and exit")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
 
     ap.commands = {}  # name -> the subcommand's parser (for its usage errors)
 
-    def command(name: str, **kw) -> argparse.ArgumentParser:
-        ap.commands[name] = sub.add_parser(name, allow_abbrev=False, **kw)
+    def command(name: str, example: str, **kw) -> argparse.ArgumentParser:
+        """A subcommand whose help ends with its example(s) (one per line) and the exit codes."""
+        epilog = "Example:\n" + "\n".join(f"  {e}" for e in example.split("\n")) + "\n\n" + _EXIT_EPILOG
+        kw.setdefault("description", kw.get("help"))
+        ap.commands[name] = sub.add_parser(name, allow_abbrev=False, epilog=epilog, formatter_class=_HelpFormatter,
+                                           **kw)
         return ap.commands[name]
 
-    s = command("solve", help="parse, ground and solve one risk parameter gamma")
+    s = command("solve", "riskplan solve scenarios/planning/tank_field/domain.pddl scenarios/planning/tank_field/problem.pddl --gamma 0.8",
+                help="parse, ground and solve one risk parameter gamma")
     s.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
     s.add_argument("--gamma", type=_GAMMA, default=1.0, help="risk parameter in (0, 1] (default 1: expected cost)")
     _add_solver_options(s)
@@ -156,52 +219,63 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--incumbent-time-limit-s", type=_SECONDS, default=None, metavar="S",
                    help="budget of what follows a stop (completing the incumbent, the runs); default: --time-limit-s")
 
-    w = command("sweep", help="candidate plans over many gamma (candidates.json with --out)")
+    w = command("sweep", "riskplan sweep scenarios/planning/tank_field/domain.pddl scenarios/planning/tank_field/problem.pddl --samples 100 --gamma-seed 1 "
+                "--out candidates.json", help="candidate plans over many gamma (candidates.json with --out)")
     w.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
     w.add_argument("--gammas", type=_GAMMA, nargs="+", metavar="G", help="explicit gamma values")
-    w.add_argument("--samples", type=_POSITIVE_COUNT, metavar="N", help="number of gamma samples")
+    w.add_argument("--samples", type=_POSITIVE_COUNT, metavar="N", help=f"number of gamma samples (default, without "
+                   f"--gammas: {PAPER_SAMPLES}, as in the paper)")
     w.add_argument("--gamma-range", type=_GAMMA, nargs=2, default=[0.4, 1.0], metavar=("LO", "HI"),
                    help="sampling interval [LO, HI) (default: 0.4 1, as in the paper)")
-    w.add_argument("--seed", type=_SEED, default=0, help="seed of the gamma samples (default 0)")
+    w.add_argument("--gamma-seed", type=_SEED, default=0, metavar="S", help="seed of the gamma samples (default 0)")
     w.add_argument("--out", metavar="FILE", help="write the candidates to FILE (candidates.json, docs/formats.md), "
                    "which 'riskplan refine --candidates' reads")
     w.add_argument("--plot", metavar="FIG", help="also draw the candidates (certainty equivalent over gamma, "
                    "expected cost and goal probability) into FIG (.png, .svg or .pdf; needs matplotlib)")
     _add_solver_options(w)
 
-    g = command("ground", help="ground a problem; optionally export the MDP to Storm's DRN format")
+    g = command("ground", "riskplan ground scenarios/planning/tank_field/domain.pddl scenarios/planning/tank_field/problem.pddl --drn tank_field.drn",
+                help="ground a problem; optionally export the MDP to Storm's DRN format")
     g.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
     g.add_argument("--drn", metavar="OUT", help="write the explicit MDP as a DRN file")
     g.add_argument("--dead-end-penalty", type=_number(0.0), default=DEFAULT_DEAD_END_PENALTY, metavar="D",
                    help=f"cost of the DRN's dead-end transitions (default: {DEFAULT_DEAD_END_PENALTY:g})")
-    g.add_argument("--costs", choices=["file", "unit"], default="file")
-    g.add_argument("--state-limit", type=_POSITIVE_COUNT, default=2_000_000, metavar="N")
+    g.add_argument("--costs", choices=["file", "unit"], default="file",
+                   help="action costs from the file (default) or 1 per action")
+    g.add_argument("--state-limit", type=_POSITIVE_COUNT, default=2_000_000, metavar="N",
+                   help="largest reachable state space built explicitly (default: 2000000); a larger one is "
+                        "reported as implicit, and cannot be exported with --drn")
     g.add_argument("--no-relevance-analysis", action="store_true", help="keep atoms and actions nothing reads")
     g.add_argument("--memory-limit-gib", type=_GIB, default=0.0, metavar="GIB",
                    help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
                         "an error naming the problem")
-    g.add_argument("--json", action="store_true")
+    g.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
 
-    mp = command("map", help="sonar survey of a scenario's scene into an occupancy map (.bt/.ot) and its map.json")
+    mp = command("map", "riskplan map scenarios/tank_field.yaml --out tank_field.ot --sonar-seed 1", help="sonar survey of a scenario's scene into an occupancy map (.bt/.ot) and its map.json")
     mp.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
     mp.add_argument("--out", required=True, metavar="MAP",
                     help="map file to write: .bt (free/occupied) or .ot (log-odds); map.json goes beside it")
-    mp.add_argument("--seed", type=_SEED, help="seed of the sonar noise (default: the scenario's sonar.seed)")
+    mp.add_argument("--sonar-seed", type=_SEED, metavar="S", help="seed of the sonar noise (default: the scenario's "
+                    "sonar.seed)")
     mp.add_argument("--no-quality", action="store_true", help="skip precision/recall against the true scene")
-    mp.add_argument("--json", action="store_true")
+    mp.add_argument("--json", action="store_true", help="print the map.json document")
+    _add_quiet(mp)
 
-    md = command("model", help="roadmap and PPDDL model of a scenario (from a map, or surveying first)")
+    md = command("model", "riskplan model scenarios/tank_field.yaml --map tank_field.ot --out-dir model", help="roadmap and PPDDL model of a scenario (from a map, or surveying first)")
     md.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
     md.add_argument("--map", metavar="MAP", help="occupancy map from 'riskplan map', with its map.json beside it "
                     "(default: survey now, saved as DIR/map.ot)")
     md.add_argument("--out-dir", required=True, metavar="DIR",
                     help="folder for domain.pddl, problem.pddl, roadmap.json and model.json")
-    md.add_argument("--seed", type=_SEED, help="seed of the sonar noise when surveying (not with --map)")
+    md.add_argument("--sonar-seed", type=_SEED, metavar="S", help="seed of the sonar noise when surveying (default: "
+                    "the scenario's sonar.seed; not with --map)")
     md.add_argument("--edge-probabilities", metavar="FILE", help="collision probabilities of the edges observed in "
                     "the simulation ('riskplan calibrate --out'), used instead of the formula for the edges it has")
-    md.add_argument("--json", action="store_true")
+    md.add_argument("--json", action="store_true", help="print the model.json document")
+    _add_quiet(md)
 
-    rf = command("refine", help="refine candidate plans into trajectories (OMPL + FCL paths, LIPB timing)")
+    rf = command("refine", "riskplan refine scenarios/tank_field.yaml --candidates candidates.json --out-dir refined",
+                 help="refine candidate plans into trajectories (OMPL + FCL paths, LIPB timing)")
     rf.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
     rf.add_argument("--candidates", metavar="FILE", help="refine exactly these plans (a candidates.json from "
                     "'riskplan sweep --out'), on the model and map they name (default: sweep now)")
@@ -210,9 +284,11 @@ def _parser() -> argparse.ArgumentParser:
     rf.add_argument("--map", metavar="MAP", help="occupancy map (default: the one the model names, else survey now)")
     rf.add_argument("--out-dir", required=True, metavar="DIR",
                     help="folder for trajectories/<id>.json and refine.json (and what the stages run here make)")
-    rf.add_argument("--json", action="store_true")
+    rf.add_argument("--json", action="store_true", help="print the refine.json document")
+    _add_quiet(rf)
 
-    sm = command("simulate", help="Monte Carlo runs of a trajectory in the scenario's true scene (riskplan::sim)")
+    sm = command("simulate", "riskplan simulate scenarios/tank_field.yaml --trajectory refined/trajectories/P1.json "
+                 "--runs 200 --seed 1 --out runs.csv", help="Monte Carlo runs of a trajectory in the scenario's true scene (riskplan::sim)")
     sm.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML): its scene, vehicle, environment and "
                     "simulation settings")
     sm.add_argument("--trajectory", required=True, metavar="FILE",
@@ -229,8 +305,10 @@ def _parser() -> argparse.ArgumentParser:
     sm.add_argument("--plot", metavar="FIG", help="draw the kept runs over the reference (top view) and their "
                     "clearance over time into FIG (.png, .svg or .pdf; needs matplotlib; default runs 0-4)")
     sm.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
+    _add_quiet(sm)
 
-    cb = command("calibrate", help="fly each roadmap edge in the simulation: predicted vs simulated collision "
+    cb = command("calibrate", "riskplan calibrate scenarios/tank_field.yaml --model-dir model --runs 100 "
+                 "--out edge_probabilities.json", help="fly each roadmap edge in the simulation: predicted vs simulated collision "
                  "probability")
     cb.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
     cb.add_argument("--model-dir", required=True, metavar="DIR", help="folder from 'riskplan model' (its roadmap.json "
@@ -245,12 +323,12 @@ def _parser() -> argparse.ArgumentParser:
                     "docs/formats.md), which 'riskplan model --edge-probabilities' reads")
     cb.add_argument("--plot", metavar="FIG", help="draw the reliability diagram (predicted against observed) into FIG")
     cb.add_argument("--json", action="store_true", help="print the calibration document")
+    _add_quiet(cb)
 
-    rn = command("run", help="the whole pipeline: map, model, sweep, refine, routes, simulate, assess, select, "
+    rn = command("run", "riskplan run scenarios/tank_field.yaml --runs 100 --workers 2", help="the whole pipeline: map, model, sweep, refine, routes, simulate, assess, select, "
                  "report", description="Run every stage on SCENARIO, each reading the previous stage's artifact in "
                  "--out; a stage whose inputs have not changed is not run again, and the simulation resumes from "
-                 "the runs the store holds (docs/pipeline.md). Example: riskplan run scenarios/tank_field.yaml "
-                 "--runs 100 --workers 2")
+                 "the runs the store holds (docs/pipeline.md).")
     rn.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
     rn.add_argument("--runs", type=_POSITIVE_COUNT, metavar="N", help="Monte Carlo runs per plan (default: "
                     "simulation.runs)")
@@ -270,10 +348,10 @@ def _parser() -> argparse.ArgumentParser:
                     help="allocate more runs to the two leading plans until the choice is separated or "
                     "assessment.budget_runs is spent (default: assessment.adaptive)")
     rn.add_argument("--force", action="store_true", help="run every stage, even those whose inputs have not changed")
-    rn.add_argument("--quiet", action="store_true", help="no progress display")
+    rn.add_argument("--quiet", "-q", action="store_true", help="no progress display")
     rn.add_argument("--json", action="store_true", help="print the result as one JSON object")
 
-    rp = command("report", help="the report of an experiment: figures and the risk metric table as one HTML page")
+    rp = command("report", "riskplan report out/tank_field/riskplan.db --out report", help="the report of an experiment: figures and the risk metric table as one HTML page")
     rp.add_argument("db", metavar="DB", help="the experiment store (riskplan.db from 'riskplan run')")
     rp.add_argument("--html", metavar="FILE", help="write the page to FILE (default: DIR/report.html)")
     rp.add_argument("--out", metavar="DIR", help="folder for report.html and the figures' PNG files (default: "
@@ -282,10 +360,10 @@ def _parser() -> argparse.ArgumentParser:
                     help="the experiment's id in the store (default: the latest)")
     rp.add_argument("--json", action="store_true", help="print where the files went and the report's notes as JSON")
 
-    b = command("bench", help="the benchmark suite (see benchmarks/README.md)")
+    b = command("bench", "riskplan bench --quick --no-corpus", help="the benchmark suite (see benchmarks/README.md)")
     b.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
-    b.add_argument("--data", help="the data folder (default: the repository's data/)")
-    b.add_argument("--json", action="store_true")
+    b.add_argument("--data", metavar="DIR", help="the data folder (default: the repository's data/)")
+    b.add_argument("--json", action="store_true", help="print the figures as one JSON object")
     b.add_argument("--no-corpus", action="store_true", help="skip the IPPC corpus pass")
     return ap
 
@@ -309,14 +387,27 @@ def _stderr_progress(message: str) -> None:
     print(f"riskplan: {message}", file=sys.stderr, flush=True)
 
 
+def _silent(message: str) -> None:
+    """The progress callback of --quiet: still called, so that Ctrl-C stops the work at its next report;
+    the notes and warnings that come through it are still printed."""
+    if message.startswith(("note:", "warning:")):
+        _stderr_progress(message)
+
+
+def _progress(a) -> Callable[[str], None]:
+    return _silent if a.quiet else _stderr_progress
+
+
 def _unit_line(cost_unit_s: Optional[float]) -> str:
     if cost_unit_s is None:
         return "costs in cost units of the model (its files do not state a unit)"
     return f"costs in {cost_unit_label(cost_unit_s)} (cost_unit_s = {cost_unit_s:g}, stated by the model's files)"
 
 
-def _search_progress_printer(time_limit_s: float):
+def _search_progress_printer(time_limit_s: float, quiet: bool = False):
     """Progress lines on stderr; the first one of a search without a budget says how to bound it."""
+    if quiet:
+        return _silent
     first = [time_limit_s <= 0]
 
     def report(message: str) -> None:
@@ -346,13 +437,20 @@ def _load(a, **kw):
 # --- subcommands ---------------------------------------------------------------------------------
 
 
-def _cmd_solve(a) -> int:
-    problem = _load(a, progress=_stderr_progress, time_limit_s=_grounding_budget(a))
+def _check_dead_ends(a, usage: Callable[[str], None]) -> None:
+    if a.dead_ends == "maxprob" and a.method == "search":
+        usage("argument --dead-ends: maxprob needs the goal probability of every state, which heuristic search does "
+              "not compute: use --method explicit or auto, or --dead-ends penalty")
+
+
+def _cmd_solve(a, usage: Callable[[str], None]) -> int:
+    _check_dead_ends(a, usage)
+    problem = _load(a, progress=_progress(a), time_limit_s=_grounding_budget(a))
     r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
               method=a.method, epsilon=a.epsilon, time_limit_s=a.time_limit_s, anytime=not a.no_anytime,
               expansion_limit=a.expansion_limit, rollouts=a.rollouts, rollout_horizon=a.rollout_horizon, seed=a.seed,
               incumbent_time_limit_s=a.incumbent_time_limit_s, replan_likely_ratio=a.replan_likely_ratio,
-              progress=_search_progress_printer(a.time_limit_s))
+              progress=_search_progress_printer(a.time_limit_s, a.quiet))
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings
@@ -369,7 +467,7 @@ def _print_solution(problem, r) -> None:
     print(f"problem {problem.problem_name} (domain {problem.domain_name}), gamma = {r.gamma:g}, "
           f"{r.method} model: {r.states} states, {r.actions} actions, {r.transitions} transitions")
     if not r.feasible:
-        print(f"infeasible: {r.message}")
+        print(f"infeasible: {_cli_message(r.message, 'solve')}")
         if r.min_feasible_gamma is not None:
             print(f"smallest feasible gamma found: {r.min_feasible_gamma:.6g}")
     else:
@@ -417,16 +515,20 @@ def _status_line(r) -> str:
 def _cmd_sweep(a, usage: Callable[[str], None]) -> int:
     from riskplan import artifacts
 
-    if a.gammas is None and a.samples is None:
-        usage("sweep needs --gammas G... or --samples N")
+    _check_dead_ends(a, usage)
     if a.gammas is not None and a.samples is not None:
         usage("give --gammas or --samples, not both")
-    if a.samples is not None and not a.gamma_range[0] < a.gamma_range[1]:
+    if a.gammas is None and not a.gamma_range[0] < a.gamma_range[1]:
         usage(f"argument --gamma-range: expected LO < HI, got {a.gamma_range[0]:g} {a.gamma_range[1]:g}")
-    problem = _load(a, progress=_stderr_progress, time_limit_s=_grounding_budget(a))
-    r = sweep(problem, a.gammas, samples=a.samples, gamma_range=tuple(a.gamma_range), seed=a.seed,
+    if a.gammas is None and a.samples is None:  # the paper's sweep; said on stderr, since nothing asked for it
+        a.samples = PAPER_SAMPLES
+        lo, hi = a.gamma_range
+        print(f"riskplan: note: neither --gammas nor --samples given: sampling {PAPER_SAMPLES} gammas in "
+              f"[{_show(lo)}, {_show(hi)}) with --gamma-seed {a.gamma_seed}, as in the paper", file=sys.stderr)
+    problem = _load(a, progress=_progress(a), time_limit_s=_grounding_budget(a))
+    r = sweep(problem, a.gammas, samples=a.samples, gamma_range=tuple(a.gamma_range), seed=a.gamma_seed,
               dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty, method=a.method, epsilon=a.epsilon,
-              time_limit_s=a.time_limit_s, progress=_stderr_progress)
+              time_limit_s=a.time_limit_s, progress=_progress(a))
     if a.plot:
         from riskplan.plots import plot_sweep
 
@@ -510,7 +612,7 @@ def _cmd_map(a, usage: Callable[[str], None]) -> int:
 
     if os.path.splitext(a.out)[1].lower() not in (".bt", ".ot"):
         usage(f"argument --out: expected a .bt or .ot file, got {a.out!r}")
-    occupancy, stats = model.build_map(a.scenario, a.seed, progress=model.stderr_progress, quality=not a.no_quality)
+    occupancy, stats = model.build_map(a.scenario, a.sonar_seed, progress=_progress(a), quality=not a.no_quality)
     doc = model.save_map(occupancy, stats, a.out)
     if a.json:
         _print_json(doc.document())
@@ -529,9 +631,9 @@ def _cmd_map(a, usage: Callable[[str], None]) -> int:
 def _cmd_model(a, usage: Callable[[str], None]) -> int:
     from riskplan import model
 
-    if a.seed is not None and a.map is not None:
-        usage("argument --seed: only without --map (the seed of a map is in its map.json)")
-    out = model.build_model(a.scenario, a.map, a.out_dir, seed=a.seed, progress=model.stderr_progress,
+    if a.sonar_seed is not None and a.map is not None:
+        usage("argument --sonar-seed: only without --map (the seed of a map is in its map.json)")
+    out = model.build_model(a.scenario, a.map, a.out_dir, seed=a.sonar_seed, progress=_progress(a),
                             edge_probabilities=a.edge_probabilities)
     for w in out["warnings"]:
         print(f"riskplan: warning: {w}", file=sys.stderr)
@@ -553,10 +655,12 @@ def _cmd_refine(a) -> int:
     from riskplan import model, refine
 
     out = refine.refine(a.scenario, a.model_dir, a.out_dir, map=a.map, candidates=a.candidates,
-                        progress=model.stderr_progress)
+                        progress=_progress(a))
+    # No plan refined: the mission has no trajectory on this map (each plan's reason says why).
+    code = EXIT_OK if any(p["ok"] for p in out["plans"]) else EXIT_INFEASIBLE
     if a.json:
         _print_json(out)
-        return EXIT_OK
+        return code
     header = (f"{'id':<4} {'ok':<3} {'length m':>9} {'duration s':>10} {'min clr m':>9} {'refine ms':>9}  "
               "trajectory / reason")
     print(header)
@@ -572,7 +676,7 @@ def _cmd_refine(a) -> int:
           f"refiner setup {t['setup_s']:.3f} s, refine (all plans) {t['refine_s']:.3f} s, total {t['total_s']:.3f} s")
     print(f"summary: {os.path.join(a.out_dir, 'refine.json')} "
           f"(candidates {os.path.normpath(os.path.join(a.out_dir, out['candidates']))})")
-    return EXIT_OK
+    return code
 
 
 class _RunProgress:
@@ -580,14 +684,15 @@ class _RunProgress:
     has taken a second (short work prints none). Ctrl-C raises KeyboardInterrupt in it, which stops
     the runs."""
 
-    def __init__(self, what: str):
+    def __init__(self, what: str, quiet: bool = False):
         self.what = what
+        self.quiet = quiet
         self.start = time.monotonic()
         self.last = self.start
 
     def __call__(self, done: int, total: int) -> None:
         now = time.monotonic()
-        if now - self.last >= 1.0:
+        if now - self.last >= 1.0 and not self.quiet:
             self.last = now
             _stderr_progress(f"{self.what}: {done}/{total} runs, {now - self.start:.0f} s")
 
@@ -607,7 +712,7 @@ def _cmd_simulate(a, usage: Callable[[str], None]) -> int:
         if h >= runs:
             usage(f"argument --history-runs: expected run indices in [0, {runs - 1}], got {h}")
     r = _simulate.simulate(s, a.trajectory, runs=runs, seed=a.seed, workers=a.workers, history_runs=keep,
-                           progress=_RunProgress(f"simulate {os.path.basename(a.trajectory)}"))
+                           progress=_RunProgress(f"simulate {os.path.basename(a.trajectory)}", a.quiet))
     for n in r.notes:
         print(f"riskplan: note: {n}", file=sys.stderr)
     # Every file is made in memory first, then written atomically: an error or Ctrl-C leaves none half-written.
@@ -661,8 +766,8 @@ def _cmd_calibrate(a) -> int:
     from riskplan import calibrate as _calibrate
 
     doc = _calibrate.calibrate(a.scenario, a.model_dir, runs=a.runs, seed=a.seed, workers=a.workers,
-                               confidence=a.confidence, progress=_stderr_progress,
-                               run_progress=_RunProgress("calibrate"),
+                               confidence=a.confidence, progress=_progress(a),
+                               run_progress=_RunProgress("calibrate", a.quiet),
                                folder=os.path.dirname(os.path.abspath(a.out)) if a.out else None)
     if a.plot:
         from riskplan.plots import plot_reliability
@@ -736,60 +841,119 @@ def _cmd_run(a, usage: Callable[[str], None]) -> int:
 # --- main ----------------------------------------------------------------------------------------
 
 
-def _renamed(argv: List[str]) -> Optional[str]:
+def _renamed(argv: List[str], commands: Dict[str, argparse.ArgumentParser]):
+    """(parser, message) for the first renamed option on the command line, else None: the old names
+    of every subcommand (RENAMED) and those of one subcommand (RENAMED_IN)."""
+    command = next((arg for arg in argv if not arg.startswith("-")), None)
+    local = RENAMED_IN.get(command, {})
     for arg in argv:
         if arg == "--":
             return None
         name = arg.split("=", 1)[0]
         if name in RENAMED:
-            return f"{name} is now {RENAMED[name]} (options take the names of the C++ settings, unit included)"
+            return None, f"{name} is now {RENAMED[name]} (options take the names of the C++ settings, unit included)"
+        if name in local:
+            new = local[name]
+            return commands[command], (f"{name} is now {new}, {_SEED_WHY[new]} (--seed is the experiment seed, of "
+                                       "solve's rollouts, simulate, calibrate and run)")
     return None
 
 
-def _error_line(e: BaseException) -> str:
+#: Library messages worded with C++ or Python names, as (regular expression, the command line's
+#: words), applied in order: the advice names the option to change.
+_CLI_WORDS: Tuple[Tuple["re.Pattern", str], ...] = tuple((re.compile(p), w) for p, w in (
+    (r"\(state_limit = (\d+)\)", r"(--state-limit \1)"),
+    (r"raise state_limit, or use heuristic search \(search\(\)\) which", "raise --state-limit, or use --method search, "
+     "which"),
+    (r"raise (SearchOptions\.)?state_limit", "raise --state-limit"),
+    (r"raise the expansion limit", "raise --expansion-limit"),
+    (r"raise the time limit \(GroundOptions\.time_limit_s, or the search time limit that the planner passes on\)",
+     "raise --time-limit-s"),
+    (r"raise the time limit", "raise --time-limit-s"),
+    (r"raise the memory limit \(GroundOptions\.memory_limit_bytes, 0 for none\)", "raise --memory-limit-gib (0: none)"),
+    (r"(search: )?SolveOptions\.dead_ends = MaxProb", "--dead-ends maxprob"),
+    (r"use build_explicit\(\) and solve\(\), or Penalty mode", "use --method explicit, or --dead-ends penalty"),
+    (r"\bincumbent_time_limit_s\b", "--incumbent-time-limit-s"),
+    (r"(?<![-.\w])time_limit_s\b", "--time-limit-s"),
+))
+#: Then, for the commands that read a scenario (which have none of those options): the PPDDL
+#: commands that do.
+_SCENARIO_WORDS: Tuple[Tuple["re.Pattern", str], ...] = tuple((re.compile(p), w) for p, w in (
+    (r"\(--state-limit (\d+)\)", r"(a state limit of \1)"),
+    (r"raise --state-limit, or use --method search,", "sweep the model's PPDDL files with 'riskplan sweep "
+     "--state-limit N' or '--method search',"),
+))
+_SCENARIO_COMMANDS = ("map", "model", "refine", "simulate", "calibrate", "run", "report")
+
+
+def _cli_message(message: str, command: str) -> str:
+    """``message`` (of the library) with the C++ or Python names it uses replaced by the command
+    line's option (for the PPDDL commands) or the scenario's key (for the scenario commands)."""
     from riskplan._options import scenario_keys
 
-    return f"riskplan: error: {scenario_keys(str(e))}"
+    message = scenario_keys(message)
+    for pattern, words in _CLI_WORDS:
+        message = pattern.sub(words, message)
+    if command in _SCENARIO_COMMANDS:
+        for pattern, words in _SCENARIO_WORDS:
+            message = pattern.sub(words, message)
+    return message
+
+
+def _quiet_stdout() -> None:
+    """After a broken pipe: point stdout at /dev/null, so that the interpreter's final flush of what
+    is still buffered does not fail again."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # stdout is not a file (a test's capture): nothing to flush there
+        pass
+    finally:
+        os.close(devnull)
 
 
 def main(argv: Optional[List[str]] = None) -> int:
     argv = sys.argv[1:] if argv is None else [str(x) for x in argv]
     ap = _parser()
-    moved = _renamed(argv)
+    moved = _renamed(argv, ap.commands)
     if moved:
-        ap.error(moved)
+        (moved[0] or ap).error(moved[1])
     args = ap.parse_args(argv)
     sub = ap.commands[args.command]
-    commands = {"solve": _cmd_solve, "ground": _cmd_ground, "bench": _cmd_bench, "refine": _cmd_refine,
+    commands = {"solve": lambda a: _cmd_solve(a, sub.error), "ground": _cmd_ground, "bench": _cmd_bench, "refine": _cmd_refine,
                 "sweep": lambda a: _cmd_sweep(a, sub.error), "map": lambda a: _cmd_map(a, sub.error),
                 "model": lambda a: _cmd_model(a, sub.error), "simulate": lambda a: _cmd_simulate(a, sub.error),
                 "calibrate": _cmd_calibrate, "run": lambda a: _cmd_run(a, sub.error), "report": _cmd_report}
     budget = (_core.ppddl.GroundingBudgetExceeded, _core.mdp.SearchBudgetExceeded, _core.mdp.StateLimitExceeded)
     from riskplan.pipeline import NoPlanError
 
+    def error(e: BaseException, code: int) -> int:
+        print(f"riskplan: error: {_cli_message(str(e), args.command)}", file=sys.stderr)
+        return code
+
     try:
-        return commands[args.command](args)
+        code = commands[args.command](args)
+        sys.stdout.flush()  # here, so that a closed pipe is met inside the handlers below
+        return code
+    except BrokenPipeError:  # riskplan ... | head: the reader has what it wanted
+        _quiet_stdout()
+        return EXIT_BROKEN_PIPE
     except KeyboardInterrupt:  # Ctrl-C; a running search stops at its next progress report
         print("riskplan: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     except budget as e:
-        print(_error_line(e), file=sys.stderr)
-        return EXIT_BUDGET
+        return error(e, EXIT_BUDGET)
     except NoPlanError as e:  # riskplan run: no plan could be refined
-        print(_error_line(e), file=sys.stderr)
-        return EXIT_INFEASIBLE
+        return error(e, EXIT_INFEASIBLE)
     except _core.mapping.RoadmapError as e:  # a target or waypoint blocked or out of reach: no mission on this map
-        print(_error_line(e), file=sys.stderr)
-        return EXIT_INFEASIBLE
+        return error(e, EXIT_INFEASIBLE)
     except _core.ppddl.ParseError as e:
         print(str(e), file=sys.stderr)
         return EXIT_BAD_INPUT
     except (ValueError, OSError) as e:
-        print(_error_line(e), file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return error(e, EXIT_BAD_INPUT)
     except RuntimeError as e:  # e.g. plotting without matplotlib
-        print(_error_line(e), file=sys.stderr)
-        return EXIT_INTERNAL
+        return error(e, EXIT_INTERNAL)
     except Exception as e:  # a bug: still one line, naming what failed
         print(f"riskplan: internal error: {type(e).__name__}: {e}", file=sys.stderr)
         return EXIT_INTERNAL

@@ -58,7 +58,7 @@ def chain(coarse, tmp_path_factory):
     out["map"] = strict(run("map", coarse, "--out", work / "map.ot", "--no-quality", "--json").stdout)
     out["model"] = strict(run("model", coarse, "--map", work / "map.ot", "--out-dir", work / "model", "--json").stdout)
     out["sweep"] = strict(run("sweep", work / "model" / "domain.pddl", work / "model" / "problem.pddl", "--samples", "100",
-                              "--gamma-range", "0.4", "1", "--seed", "1", "--out", work / "candidates.json",
+                              "--gamma-range", "0.4", "1", "--gamma-seed", "1", "--out", work / "candidates.json",
                               "--json").stdout)
     out["refine"] = strict(run("refine", coarse, "--candidates", work / "candidates.json", "--out-dir", work / "refine",
                                "--json").stdout)
@@ -90,14 +90,14 @@ def test_each_stage_prints_the_artifact_it_writes(chain):
 
 
 def test_model_without_a_map_saves_its_survey_beside_the_model(chain, coarse, tmp_path):
-    d = strict(run("model", coarse, "--out-dir", tmp_path / "m", "--seed", "1", "--json").stdout)
+    d = strict(run("model", coarse, "--out-dir", tmp_path / "m", "--sonar-seed", "1", "--json").stdout)
     assert d["map"] == "map.ot"
     info = artifacts.read(tmp_path / "m" / "map.json", artifacts.MapFile)
     assert (info.map, info.seed, info.quality.precision) == ("map.ot", 1, None)
     # The scenario's seed is 1 too: the same map as riskplan map's, hence the same model.
     assert (tmp_path / "m" / "map.ot").read_bytes() == (chain["work"] / "map.ot").read_bytes()
     assert (tmp_path / "m" / "domain.pddl").read_bytes() == (chain["work"] / "model" / "domain.pddl").read_bytes()
-    other = strict(run("model", coarse, "--out-dir", tmp_path / "m2", "--seed", "7", "--json").stdout)
+    other = strict(run("model", coarse, "--out-dir", tmp_path / "m2", "--sonar-seed", "7", "--json").stdout)
     assert artifacts.read(tmp_path / "m2" / "map.json", artifacts.MapFile).seed == 7
     assert (tmp_path / "m2" / "map.ot").read_bytes() != (tmp_path / "m" / "map.ot").read_bytes()
     assert other["waypoints"] >= len(scenario.load(coarse).waypoint_names())
@@ -132,7 +132,7 @@ def test_a_copied_folder_continues_the_pipeline_from_another_working_directory(c
     # Sweep the copied model with relative paths from another folder: candidates.json's paths are
     # relative to its own folder, not to the working directory.
     run("sweep", "../copy/model/domain.pddl", "../copy/model/problem.pddl", "--samples", "100", "--gamma-range", "0.4",
-        "1", "--seed", "1", "--out", "../copy/again.json", cwd=elsewhere)
+        "1", "--gamma-seed", "1", "--out", "../copy/again.json", cwd=elsewhere)
     again = strict((copy / "again.json").read_text())
     assert again["files"] == chain["sweep"]["files"] and again["model"] == "model/model.json"
     # The files in the other order are the same model.

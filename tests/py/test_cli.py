@@ -1,7 +1,10 @@
 """The riskplan command: JSON contract of DESIGN §5 (strict JSON, costs with their unit), human
 output, exit codes (docs/cli.md), option ranges and errors in one line."""
 
+import argparse
 import json
+import pathlib
+import shlex
 import subprocess
 import sys
 
@@ -38,7 +41,7 @@ def test_solve_json_fields(tank_field):
 
 
 def test_sweep_json_fields(tank_field):
-    d = strict(run("sweep", *tank_field, "--samples", "30", "--seed", "3", "--json").stdout)
+    d = strict(run("sweep", *tank_field, "--samples", "30", "--gamma-seed", "3", "--json").stdout)
     assert (d["format"], d["version"]) == ("riskplan.candidates", 2)
     assert len(d["candidates"]) >= 2
     for c in d["candidates"]:
@@ -54,7 +57,7 @@ def test_sweep_json_fields(tank_field):
 
 
 def test_sweep_human_table(tank_field):
-    out = run("sweep", *tank_field, "--samples", "100", "--seed", "1").stdout
+    out = run("sweep", *tank_field, "--samples", "100", "--gamma-seed", "1").stdout
     assert "distinct candidate plans" in out and "P1" in out and "P3" in out
 
 
@@ -75,7 +78,7 @@ def test_ground_exports_drn(tank_field, tmp_path):
 
 @pytest.mark.parametrize("args, fragment", [
     (("solve", "missing.pddl"), "missing.pddl"),
-    (("sweep", "{d}", "{p}"), "--gammas"),
+    (("sweep", "{d}", "{p}", "--gammas", "0.5", "--samples", "3"), "--gammas"),
     (("solve", "{d}", "{p}", "--gamma", "1.5"), "gamma"),
     (("solve", "{d}", "{d}"), "second domain"),
 ])
@@ -241,14 +244,14 @@ def one_usage_error(p, option):
     (("solve", "{d}", "{p}", "--memory-limit-gib", "17179869184"), "--memory-limit-gib",
      "expected a number in [0, 17179869183], got 17179869184"),  # more bytes than a std::size_t holds
     (("sweep", "{d}", "{p}", "--samples", "0"), "--samples", "expected an integer in [1, 18446744073709551615], got 0"),
-    (("sweep", "{d}", "{p}", "--samples", "5", "--seed", "-1"), "--seed", "got -1"),
+    (("sweep", "{d}", "{p}", "--samples", "5", "--gamma-seed", "-1"), "--gamma-seed", "got -1"),
     (("sweep", "{d}", "{p}", "--gammas", "0.5", "1.2"), "--gammas", "expected a number in (0, 1], got 1.2"),
     (("sweep", "{d}", "{p}", "--samples", "5", "--gamma-range", "0.8", "0.6"), "--gamma-range", "expected LO < HI"),
     (("ground", "{d}", "{p}", "--state-limit", "-4"), "--state-limit", "got -4"),
-    (("map", "{s}", "--out", "m.ot", "--seed", "-3"), "--seed", "expected an integer in [0, 18446744073709551615]"),
+    (("map", "{s}", "--out", "m.ot", "--sonar-seed", "-3"), "--sonar-seed", "expected an integer in [0, 18446744073709551615]"),
     (("map", "{s}", "--out", "m.png"), "--out", "expected a .bt or .ot file, got 'm.png'"),
-    (("model", "{s}", "--out-dir", "x", "--seed", "99999999999999999999999"), "--seed", "got 99999999999999999999999"),
-    (("model", "{s}", "--out-dir", "x", "--map", "m.ot", "--seed", "3"), "--seed", "only without --map"),
+    (("model", "{s}", "--out-dir", "x", "--sonar-seed", "99999999999999999999999"), "--sonar-seed", "got 99999999999999999999999"),
+    (("model", "{s}", "--out-dir", "x", "--map", "m.ot", "--sonar-seed", "3"), "--sonar-seed", "only without --map"),
 ])
 def test_out_of_range_options_are_usage_errors_naming_option_and_range(repo, tank_field, tmp_path, args, option, expected):
     scenario_file = repo / "scenarios" / "tank_field.yaml"
@@ -269,7 +272,7 @@ def test_renamed_options_say_their_new_name(tank_field, old, new):
 
 def test_exit_codes_tell_the_kinds_of_failure_apart(tank_field, tmp_path):
     assert cli.EXIT_CODES == {0: "success", 1: "internal error", 2: "usage error", 3: "infeasible problem",
-                              4: "bad input", 5: "budget stop", 130: "interrupted"}
+                              4: "bad input", 5: "budget stop", 130: "interrupted", 141: "output closed"}
     assert run("solve", *tank_field).returncode == cli.EXIT_OK
     assert run("solve", *tank_field, "--no-such-option", check=False).returncode == cli.EXIT_USAGE
     assert run("solve", *tank_field, "--gamma", "0.1", check=False).returncode == cli.EXIT_INFEASIBLE
@@ -296,3 +299,220 @@ def test_bench_json_is_strict(monkeypatch, capsys):
     monkeypatch.setattr(bench, "run", lambda **kw: {"cores": 2, "ratio": float("nan"), "speed": [float("inf"), 1.0]})
     assert bench.main(["--json"]) == 0
     assert strict(capsys.readouterr().out) == {"cores": 2, "ratio": None, "speed": [None, 1.0]}
+
+
+# --- issue 17: the command line for the people who use it -----------------------------------------
+
+
+def _options(parser):
+    """The parser's options (help excluded) and its positionals, as argparse actions."""
+    return [a for a in parser._actions if not isinstance(a, (argparse._HelpAction, argparse._SubParsersAction))]
+
+
+def test_every_option_has_help_and_every_subcommand_an_example():
+    ap = cli._parser()
+    assert set(ap.commands) == {"solve", "sweep", "ground", "map", "model", "refine", "simulate", "calibrate", "run",
+                                "report", "bench"}
+    for action in _options(ap):
+        assert action.help and action.help != argparse.SUPPRESS, action.option_strings
+    missing = []
+    for name, sub in ap.commands.items():
+        for action in _options(sub):
+            if not action.help or action.help == argparse.SUPPRESS:
+                missing.append(f"{name} {'/'.join(action.option_strings) or action.dest}")
+        # The example is a full command line of this subcommand, and every option it uses exists.
+        text = sub.format_help()
+        assert "Example:\n  riskplan " + name + " " in text, name
+        example = text.split("Example:\n  ", 1)[1].splitlines()[0].split()
+        known = {o for a in sub._actions for o in a.option_strings}
+        assert all(w in known for w in example if w.startswith("--")), (name, example)
+        assert "exit codes" in text
+    assert not missing, missing
+
+
+def test_every_option_name_has_one_meaning():
+    """An option name's help says the same thing (its defaults aside) in every subcommand that has it;
+    the seeds have one name each."""
+    ap = cli._parser()
+    seeds = {}
+    for name, sub in ap.commands.items():
+        for action in _options(sub):
+            for opt in action.option_strings:
+                if "seed" in opt:
+                    seeds.setdefault(opt, set()).add(name)
+    assert seeds == {"--seed": {"solve", "simulate", "calibrate", "run"}, "--gamma-seed": {"sweep"},
+                     "--sonar-seed": {"map", "model"}}
+    for name, sub in ap.commands.items():
+        for action in _options(sub):
+            if action.option_strings == ["--seed"]:
+                assert "experiment seed" in action.help or "seed of the runs" in action.help, (name, action.help)
+
+
+@pytest.mark.parametrize("command, new", [("sweep", "--gamma-seed"), ("map", "--sonar-seed"), ("model", "--sonar-seed")])
+def test_the_old_seed_names_say_their_new_name(repo, tank_field, tmp_path, command, new):
+    first = list(tank_field) if command == "sweep" else [repo / "scenarios" / "tank_field.yaml", "--out", "m.ot"]
+    for seed in (["--seed", "3"], ["--seed=3"]):
+        p = subprocess.run([sys.executable, "-m", "riskplan", command, *map(str, first), *seed], capture_output=True,
+                           text=True, timeout=120, cwd=tmp_path)
+        assert p.returncode == cli.EXIT_USAGE
+        line, = p.stderr.strip().splitlines()
+        assert line.startswith(f"riskplan {command}: error: --seed is now {new}, "), line
+        assert line.endswith(f"(see 'riskplan {command} --help')")
+    assert not list(tmp_path.iterdir())
+
+
+def test_version_names_the_package_and_its_build():
+    import re
+
+    import riskplan
+    from riskplan import _version
+
+    p = run("--version")
+    m = re.fullmatch(r"riskplan (\S+)( \(git (\S+)\))?\n", p.stdout)
+    assert m, p.stdout
+    assert m.group(1) == riskplan.__version__ == _version.package_version()
+    assert m.group(3) == _version.git_describe()
+    if m.group(3) is not None:  # a build from a git checkout: the describe names a commit of this repository
+        commit = m.group(3).removesuffix("-dirty").rsplit("-g", 1)[-1]
+        git = subprocess.run(["git", "-C", str(pathlib.Path(__file__).parent), "cat-file", "-e", f"{commit}^{{commit}}"],
+                             capture_output=True)
+        assert git.returncode == 0, commit
+
+
+def test_sweep_without_samples_or_gammas_is_the_papers_sweep_and_says_so(tank_field):
+    p = run("sweep", *tank_field, "--json")
+    note, = [line for line in p.stderr.splitlines() if line.strip()]
+    assert note == ("riskplan: note: neither --gammas nor --samples given: sampling 100 gammas in [0.4, 1) with "
+                    "--gamma-seed 0, as in the paper")
+    d = strict(p.stdout)
+    assert (d["settings"]["samples"], d["settings"]["gamma_range"], d["settings"]["seed"]) == (100, [0.4, 1.0], 0)
+    explicit = strict(run("sweep", *tank_field, "--samples", "100", "--gamma-range", "0.4", "1", "--gamma-seed", "0",
+                          "--json").stdout)
+    assert d["candidates"] == explicit["candidates"]
+    assert all(0.4 <= g < 1.0 for c in d["candidates"] for g in c["gammas"])
+    assert sum(len(c["gammas"]) for c in d["candidates"]) == 100
+
+
+def test_a_sweep_where_every_gamma_is_infeasible_exits_3(tank_field, tmp_path):
+    # The tank field's smallest feasible gamma is 10^(-2/3) = 0.215 (test_infeasible_gamma_exit_code).
+    out = tmp_path / "c.json"
+    for extra in ([], ["--json"]):
+        p = run("sweep", *tank_field, "--gammas", "0.1", "0.2", "--out", out, *extra, check=False)
+        assert p.returncode == cli.EXIT_INFEASIBLE, p.stderr
+        assert strict(out.read_text())["candidates"] == []
+    assert "2 gamma values had no policy of finite utility" in run("sweep", *tank_field, "--gammas", "0.1", "0.2",
+                                                                    check=False).stdout
+
+
+def test_output_into_a_closed_pipe_ends_quietly(tank_field):
+    """riskplan ... | head -1, where head has its line (the echo's) before riskplan writes: every
+    write meets a closed pipe. riskplan exits 141 (128 + SIGPIPE, as a shell reports a tool killed
+    by it) and prints nothing on stderr."""
+    cmd = " ".join(shlex.quote(str(a)) for a in [sys.executable, "-m", "riskplan", "sweep", *tank_field, "--samples",
+                                                  "30", "--quiet"])
+    p = subprocess.run(["bash", "-c", f"{{ echo first; {cmd}; }} | head -1; echo \"status ${{PIPESTATUS[0]}}\" >&2"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.stdout == "first\n"
+    assert p.stderr.splitlines() == [f"status {cli.EXIT_BROKEN_PIPE}"], p.stderr
+    assert cli.EXIT_BROKEN_PIPE == 141
+
+
+@pytest.mark.parametrize("args, expected", [
+    # The explicit model's state limit: the option to raise, and the method that needs none.
+    (("--method", "explicit", "--state-limit", "3"), "more than 3 states are reachable (--state-limit 3); raise "
+     "--state-limit, or use --method search, which expands only the states a good policy reaches"),
+    (("--expansion-limit", "1", "--no-anytime"), "; raise --expansion-limit or use a more informed heuristic"),
+])
+def test_library_messages_name_the_command_line_option(tank_field, args, expected):
+    p = run("solve", *tank_field, *args, check=False)
+    assert p.returncode == cli.EXIT_BUDGET
+    line, = p.stderr.strip().splitlines()
+    assert line.startswith("riskplan: error: ") and expected in line, line
+    for cpp in ("state_limit =", "search()", "Options.", "the expansion limit"):
+        assert cpp not in line
+
+
+@pytest.mark.parametrize("message, command, expected", [
+    ("grounding stopped at its time limit of 2 s after instantiating 5 ground actions; raise the time limit "
+     "(GroundOptions.time_limit_s, or the search time limit that the planner passes on) or simplify the problem",
+     "solve", "grounding stopped at its time limit of 2 s after instantiating 5 ground actions; raise --time-limit-s "
+     "or simplify the problem"),
+    ("x; raise the memory limit (GroundOptions.memory_limit_bytes, 0 for none) or simplify the problem", "ground",
+     "x; raise --memory-limit-gib (0: none) or simplify the problem"),
+    ("search: SolveOptions.dead_ends = MaxProb needs the maximal goal probability of every state, which requires an "
+     "explicit model; use build_explicit() and solve(), or Penalty mode", "sweep",
+     "--dead-ends maxprob needs the maximal goal probability of every state, which requires an explicit model; use "
+     "--method explicit, or --dead-ends penalty"),
+    ("time_limit_s reached before the bracket closed to epsilon", "solve",
+     "--time-limit-s reached before the bracket closed to epsilon"),
+    ("the checks ran out of incumbent_time_limit_s", "solve", "the checks ran out of --incumbent-time-limit-s"),
+    ("more than 9 states are reachable (state_limit = 9); raise state_limit, or use heuristic search (search()) which "
+     "expands only the states a good policy reaches", "run", "more than 9 states are reachable (a state limit of 9); "
+     "sweep the model's PPDDL files with 'riskplan sweep --state-limit N' or '--method search', which expands only the "
+     "states a good policy reaches"),
+])
+def test_library_wording_is_translated_to_options_and_keys(message, command, expected):
+    """The C++ messages (cpp/mdp/src/build.cpp, search.cpp, solve.cpp, cpp/ppddl/src/ground_support.cpp),
+    as the command line words them."""
+    assert cli._cli_message(message, command) == expected
+
+
+@pytest.mark.parametrize("args, option, expected", [
+    (("--dead-ends", "maxprob", "--method", "search"), "--dead-ends", "use --method explicit or auto"),
+    (("--memory-limit-gib", "0.0001"), "--memory-limit-gib", "expected 0 (none) or at least 0.000976562 GiB (1 MiB)"),
+])
+def test_options_the_library_would_refuse_are_usage_errors(tank_field, args, option, expected):
+    for command in ("solve", "sweep") if option == "--dead-ends" else ("solve", "ground"):
+        line = one_usage_error(run(command, *tank_field, *args, check=False), option)
+        assert expected in line and "Options" not in line, line
+
+
+@pytest.fixture(scope="module")
+def coarse(repo, tmp_path_factory):
+    """The default scenario with a coarse sonar (128 beams x 2 rays at 0.5 Hz): a survey of seconds."""
+    from riskplan import scenario
+
+    d = scenario.load(repo / "scenarios" / "tank_field.yaml").to_dict()
+    d["sonar"].update({"beams": 128, "elevation_rays": 2, "ping_rate_hz": 0.5})
+    path = tmp_path_factory.mktemp("scenario") / "coarse.yaml"
+    scenario.dump(scenario.from_dict(d, source=str(path), base_dir=str(path.parent)), path)
+    return path
+
+
+def test_quiet_leaves_out_the_progress_lines_and_nothing_else(coarse, tmp_path):
+    loud = run("map", coarse, "--out", tmp_path / "loud.ot", "--no-quality")
+    quiet = run("map", coarse, "--out", tmp_path / "quiet.ot", "--no-quality", "--quiet")
+    assert [l for l in loud.stderr.splitlines() if l.startswith("riskplan: sonar survey: ")], loud.stderr
+    assert quiet.stderr == ""
+    assert (tmp_path / "loud.ot").read_bytes() == (tmp_path / "quiet.ot").read_bytes()
+    strip = lambda out: [l for l in out.splitlines() if not l.startswith(("map ", "time:"))]  # noqa: E731
+    assert strip(loud.stdout) == strip(quiet.stdout)
+
+
+def test_quiet_is_offered_by_every_subcommand_that_prints_progress():
+    ap = cli._parser()
+    with_quiet = {name for name, sub in ap.commands.items() if any("--quiet" in a.option_strings for a in sub._actions)}
+    assert with_quiet == {"solve", "sweep", "map", "model", "refine", "simulate", "calibrate", "run"}
+
+
+def test_refine_with_no_plan_refined_exits_3(coarse, tmp_path):
+    """A margin of 2.5 m around a 0.4 m vehicle leaves the first inspection point of every candidate
+    within 2.9 m of an occupied voxel: no plan refines, so the mission has no trajectory (exit 3);
+    with the scenario's own margin they all refine (exit 0)."""
+    from riskplan import scenario
+
+    run("map", coarse, "--out", tmp_path / "map.ot", "--no-quality", "--quiet")
+    run("model", coarse, "--map", tmp_path / "map.ot", "--out-dir", tmp_path / "model", "--quiet")
+    run("sweep", tmp_path / "model" / "domain.pddl", tmp_path / "model" / "problem.pddl", "--samples", "20",
+        "--out", tmp_path / "candidates.json", "--quiet")
+    d = scenario.load(coarse).to_dict()
+    d["motion"]["margin_m"] = 2.5
+    fat = tmp_path / "fat.yaml"
+    scenario.dump(scenario.from_dict(d, source=str(fat), base_dir=str(fat.parent)), fat)
+    p = run("refine", fat, "--candidates", tmp_path / "candidates.json", "--out-dir", tmp_path / "r", "--json",
+            check=False)
+    assert p.returncode == cli.EXIT_INFEASIBLE, p.stderr
+    plans = strict(p.stdout)["plans"]
+    assert plans and all(not q["ok"] and "not free" in q["reason"] for q in plans)
+    ok = run("refine", coarse, "--candidates", tmp_path / "candidates.json", "--out-dir", tmp_path / "r2", "--json")
+    assert all(q["ok"] for q in strict(ok.stdout)["plans"])

@@ -53,7 +53,7 @@ def test_cli_sweep_plot(tank_field, tmp_path):
     import sys
 
     out = tmp_path / "s.svg"
-    p = subprocess.run([sys.executable, "-m", "riskplan", "sweep", *tank_field, "--samples", "30", "--seed", "3",
+    p = subprocess.run([sys.executable, "-m", "riskplan", "sweep", *tank_field, "--samples", "30", "--gamma-seed", "3",
                         "--plot", str(out)], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     assert f"figure: {out}" in p.stdout
