@@ -77,8 +77,13 @@ def _best_of(fn, repeats: int, clock=time.perf_counter) -> tuple:
     return best, out
 
 
+#: --quiet: no progress lines (set by main).
+_quiet = False
+
+
 def _progress(msg: str) -> None:
-    print(msg, file=sys.stderr, flush=True)
+    if not _quiet:
+        print(msg, file=sys.stderr, flush=True)
 
 
 def bench_seed(data: pathlib.Path, repeats: int) -> list:
@@ -519,10 +524,13 @@ def _print_corpus(rows: list) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="riskplan bench", description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats and smaller models")
-    ap.add_argument("--data", help="the data folder (default: the repository's data/)")
-    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--data", metavar="DIR", help="the data folder (default: the repository's data/)")
+    ap.add_argument("--json", action="store_true", help="print the figures as one JSON object")
     ap.add_argument("--no-corpus", action="store_true", help="skip the IPPC corpus pass")
+    ap.add_argument("--quiet", "-q", action="store_true", help="no progress lines on stderr")
     a = ap.parse_args(argv)
+    global _quiet
+    _quiet = a.quiet
     res = run(quick=a.quick, data=a.data, corpus=not a.no_corpus)
     if a.json:
         sys.stdout.write(json_dumps(res) + "\n")

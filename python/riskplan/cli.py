@@ -211,7 +211,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="Monte Carlo runs of a stopped search's incumbent (default 1000; 0: none)")
     s.add_argument("--rollout-horizon", type=_POSITIVE_COUNT, default=1000, metavar="N",
                    help="steps per run (default 1000)")
-    s.add_argument("--seed", type=_SEED, default=0, help="seed of the runs (default 0)")
+    s.add_argument("--seed", type=_SEED, default=0, help="experiment seed: of the rollouts (default 0)")
     s.add_argument("--replan-likely-ratio", type=_number(0.0, 1.0), default=0.5, metavar="R",
                    help="determinization replanning (the runs' policy where the incumbent's nominal path misses "
                         "the goal) plans first with the outcomes at least R times as likely as their action's most "
@@ -365,6 +365,7 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--data", metavar="DIR", help="the data folder (default: the repository's data/)")
     b.add_argument("--json", action="store_true", help="print the figures as one JSON object")
     b.add_argument("--no-corpus", action="store_true", help="skip the IPPC corpus pass")
+    _add_quiet(b)
     return ap
 
 
@@ -809,7 +810,7 @@ def _cmd_bench(a) -> int:
     from riskplan import bench
 
     argv = ((["--quick"] if a.quick else []) + (["--data", a.data] if a.data else []) + (["--json"] if a.json else [])
-            + (["--no-corpus"] if a.no_corpus else []))
+            + (["--no-corpus"] if a.no_corpus else []) + (["--quiet"] if a.quiet else []))
     return bench.main(argv)
 
 

@@ -345,7 +345,7 @@ def test_every_option_name_has_one_meaning():
     for name, sub in ap.commands.items():
         for action in _options(sub):
             if action.option_strings == ["--seed"]:
-                assert "experiment seed" in action.help or "seed of the runs" in action.help, (name, action.help)
+                assert "experiment seed" in action.help, (name, action.help)
 
 
 @pytest.mark.parametrize("command, new", [("sweep", "--gamma-seed"), ("map", "--sonar-seed"), ("model", "--sonar-seed")])
@@ -492,7 +492,7 @@ def test_quiet_leaves_out_the_progress_lines_and_nothing_else(coarse, tmp_path):
 def test_quiet_is_offered_by_every_subcommand_that_prints_progress():
     ap = cli._parser()
     with_quiet = {name for name, sub in ap.commands.items() if any("--quiet" in a.option_strings for a in sub._actions)}
-    assert with_quiet == {"solve", "sweep", "map", "model", "refine", "simulate", "calibrate", "run"}
+    assert with_quiet == {"solve", "sweep", "map", "model", "refine", "simulate", "calibrate", "run", "bench"}
 
 
 def test_refine_with_no_plan_refined_exits_3(coarse, tmp_path):
