@@ -197,7 +197,8 @@ def _parser() -> argparse.ArgumentParser:
                                            **kw)
         return ap.commands[name]
 
-    s = command("solve", "riskplan solve scenarios/planning/tank_field/domain.pddl scenarios/planning/tank_field/problem.pddl --gamma 0.8",
+    tank = "scenarios/planning/tank_field/domain.pddl scenarios/planning/tank_field/problem.pddl"
+    s = command("solve", f"riskplan solve {tank} --gamma 0.8",
                 help="parse, ground and solve one risk parameter gamma")
     s.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
     s.add_argument("--gamma", type=_GAMMA, default=1.0, help="risk parameter in (0, 1] (default 1: expected cost)")
@@ -219,13 +220,13 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--incumbent-time-limit-s", type=_SECONDS, default=None, metavar="S",
                    help="budget of what follows a stop (completing the incumbent, the runs); default: --time-limit-s")
 
-    w = command("sweep", "riskplan sweep scenarios/planning/tank_field/domain.pddl scenarios/planning/tank_field/problem.pddl --samples 100 --gamma-seed 1 "
-                "--out candidates.json", help="candidate plans over many gamma (candidates.json with --out)")
+    w = command("sweep", f"riskplan sweep {tank} --samples 100 --gamma-seed 1 --out candidates.json",
+                help="candidate plans over many gamma (candidates.json with --out)")
     w.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
     w.add_argument("--gammas", type=_GAMMA, nargs="+", metavar="G", help="explicit gamma values")
     w.add_argument("--samples", type=_POSITIVE_COUNT, metavar="N", help=f"number of gamma samples (default, without "
                    f"--gammas: {PAPER_SAMPLES}, as in the paper)")
-    w.add_argument("--gamma-range", type=_GAMMA, nargs=2, default=[0.4, 1.0], metavar=("LO", "HI"),
+    w.add_argument("--gamma-range", type=_GAMMA, nargs=2, default=list(PAPER_GAMMA_RANGE), metavar=("LO", "HI"),
                    help="sampling interval [LO, HI) (default: 0.4 1, as in the paper)")
     w.add_argument("--gamma-seed", type=_SEED, default=0, metavar="S", help="seed of the gamma samples (default 0)")
     w.add_argument("--out", metavar="FILE", help="write the candidates to FILE (candidates.json, docs/formats.md), "
@@ -234,7 +235,7 @@ def _parser() -> argparse.ArgumentParser:
                    "expected cost and goal probability) into FIG (.png, .svg or .pdf; needs matplotlib)")
     _add_solver_options(w)
 
-    g = command("ground", "riskplan ground scenarios/planning/tank_field/domain.pddl scenarios/planning/tank_field/problem.pddl --drn tank_field.drn",
+    g = command("ground", f"riskplan ground {tank} --drn tank_field.drn",
                 help="ground a problem; optionally export the MDP to Storm's DRN format")
     g.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
     g.add_argument("--drn", metavar="OUT", help="write the explicit MDP as a DRN file")
@@ -251,7 +252,8 @@ def _parser() -> argparse.ArgumentParser:
                         "an error naming the problem")
     g.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
 
-    mp = command("map", "riskplan map scenarios/tank_field.yaml --out tank_field.ot --sonar-seed 1", help="sonar survey of a scenario's scene into an occupancy map (.bt/.ot) and its map.json")
+    mp = command("map", "riskplan map scenarios/tank_field.yaml --out tank_field.ot --sonar-seed 1",
+                 help="sonar survey of a scenario's scene into an occupancy map (.bt/.ot) and its map.json")
     mp.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
     mp.add_argument("--out", required=True, metavar="MAP",
                     help="map file to write: .bt (free/occupied) or .ot (log-odds); map.json goes beside it")
@@ -261,7 +263,8 @@ def _parser() -> argparse.ArgumentParser:
     mp.add_argument("--json", action="store_true", help="print the map.json document")
     _add_quiet(mp)
 
-    md = command("model", "riskplan model scenarios/tank_field.yaml --map tank_field.ot --out-dir model", help="roadmap and PPDDL model of a scenario (from a map, or surveying first)")
+    md = command("model", "riskplan model scenarios/tank_field.yaml --map tank_field.ot --out-dir model",
+                 help="roadmap and PPDDL model of a scenario (from a map, or surveying first)")
     md.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
     md.add_argument("--map", metavar="MAP", help="occupancy map from 'riskplan map', with its map.json beside it "
                     "(default: survey now, saved as DIR/map.ot)")
@@ -288,7 +291,8 @@ def _parser() -> argparse.ArgumentParser:
     _add_quiet(rf)
 
     sm = command("simulate", "riskplan simulate scenarios/tank_field.yaml --trajectory refined/trajectories/P1.json "
-                 "--runs 200 --seed 1 --out runs.csv", help="Monte Carlo runs of a trajectory in the scenario's true scene (riskplan::sim)")
+                 "--runs 200 --seed 1 --out runs.csv",
+                 help="Monte Carlo runs of a trajectory in the scenario's true scene (riskplan::sim)")
     sm.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML): its scene, vehicle, environment and "
                     "simulation settings")
     sm.add_argument("--trajectory", required=True, metavar="FILE",
@@ -308,7 +312,8 @@ def _parser() -> argparse.ArgumentParser:
     _add_quiet(sm)
 
     cb = command("calibrate", "riskplan calibrate scenarios/tank_field.yaml --model-dir model --runs 100 "
-                 "--out edge_probabilities.json", help="fly each roadmap edge in the simulation: predicted vs simulated collision "
+                 "--out edge_probabilities.json",
+                 help="fly each roadmap edge in the simulation: predicted vs simulated collision "
                  "probability")
     cb.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
     cb.add_argument("--model-dir", required=True, metavar="DIR", help="folder from 'riskplan model' (its roadmap.json "
@@ -325,7 +330,8 @@ def _parser() -> argparse.ArgumentParser:
     cb.add_argument("--json", action="store_true", help="print the calibration document")
     _add_quiet(cb)
 
-    rn = command("run", "riskplan run scenarios/tank_field.yaml --runs 100 --workers 2", help="the whole pipeline: map, model, sweep, refine, routes, simulate, assess, select, "
+    rn = command("run", "riskplan run scenarios/tank_field.yaml --runs 100 --workers 2",
+                 help="the whole pipeline: map, model, sweep, refine, routes, simulate, assess, select, "
                  "report", description="Run every stage on SCENARIO, each reading the previous stage's artifact in "
                  "--out; a stage whose inputs have not changed is not run again, and the simulation resumes from "
                  "the runs the store holds (docs/pipeline.md).")
@@ -351,7 +357,8 @@ def _parser() -> argparse.ArgumentParser:
     rn.add_argument("--quiet", "-q", action="store_true", help="no progress display")
     rn.add_argument("--json", action="store_true", help="print the result as one JSON object")
 
-    rp = command("report", "riskplan report out/tank_field/riskplan.db --out report", help="the report of an experiment: figures and the risk metric table as one HTML page")
+    rp = command("report", "riskplan report out/tank_field/riskplan.db --out report",
+                 help="the report of an experiment: figures and the risk metric table as one HTML page")
     rp.add_argument("db", metavar="DB", help="the experiment store (riskplan.db from 'riskplan run')")
     rp.add_argument("--html", metavar="FILE", help="write the page to FILE (default: DIR/report.html)")
     rp.add_argument("--out", metavar="DIR", help="folder for report.html and the figures' PNG files (default: "
@@ -921,7 +928,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         (moved[0] or ap).error(moved[1])
     args = ap.parse_args(argv)
     sub = ap.commands[args.command]
-    commands = {"solve": lambda a: _cmd_solve(a, sub.error), "ground": _cmd_ground, "bench": _cmd_bench, "refine": _cmd_refine,
+    commands = {"solve": lambda a: _cmd_solve(a, sub.error), "ground": _cmd_ground, "bench": _cmd_bench,
+                "refine": _cmd_refine,
                 "sweep": lambda a: _cmd_sweep(a, sub.error), "map": lambda a: _cmd_map(a, sub.error),
                 "model": lambda a: _cmd_model(a, sub.error), "simulate": lambda a: _cmd_simulate(a, sub.error),
                 "calibrate": _cmd_calibrate, "run": lambda a: _cmd_run(a, sub.error), "report": _cmd_report}

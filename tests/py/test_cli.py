@@ -348,7 +348,8 @@ def test_every_option_name_has_one_meaning():
                 assert "experiment seed" in action.help, (name, action.help)
 
 
-@pytest.mark.parametrize("command, new", [("sweep", "--gamma-seed"), ("map", "--sonar-seed"), ("model", "--sonar-seed")])
+@pytest.mark.parametrize("command, new", [("sweep", "--gamma-seed"), ("map", "--sonar-seed"),
+                                          ("model", "--sonar-seed")])
 def test_the_old_seed_names_say_their_new_name(repo, tank_field, tmp_path, command, new):
     first = list(tank_field) if command == "sweep" else [repo / "scenarios" / "tank_field.yaml", "--out", "m.ot"]
     for seed in (["--seed", "3"], ["--seed=3"]):
@@ -374,8 +375,8 @@ def test_version_names_the_package_and_its_build():
     assert m.group(3) == _version.git_describe()
     if m.group(3) is not None:  # a build from a git checkout: the describe names a commit of this repository
         commit = m.group(3).removesuffix("-dirty").rsplit("-g", 1)[-1]
-        git = subprocess.run(["git", "-C", str(pathlib.Path(__file__).parent), "cat-file", "-e", f"{commit}^{{commit}}"],
-                             capture_output=True)
+        here = str(pathlib.Path(__file__).parent)
+        git = subprocess.run(["git", "-C", here, "cat-file", "-e", f"{commit}^{{commit}}"], capture_output=True)
         assert git.returncode == 0, commit
 
 
