@@ -180,7 +180,7 @@ _EXIT_EPILOG = ("exit codes (the same for every command): 0 success, 1 internal 
 
 
 def _parser() -> argparse.ArgumentParser:
-    ap = _Parser(prog="riskplan", description="Risk-averse mission planning for AUVs (docs/cli.md).\n"
+    ap = _Parser(prog="riskplan", description="Risk-averse mission planning for AUVs (docs/cli.md).\n\n"
                  "Example:\n  riskplan run scenarios/tank_field.yaml --runs 100", epilog=_EXIT_EPILOG,
                  allow_abbrev=False, formatter_class=_HelpFormatter)
     ap.add_argument("--version", action=_VersionAction, help="print the version (and the git describe of the "
@@ -212,7 +212,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="Monte Carlo runs of a stopped search's incumbent (default 1000; 0: none)")
     s.add_argument("--rollout-horizon", type=_POSITIVE_COUNT, default=1000, metavar="N",
                    help="steps per run (default 1000)")
-    s.add_argument("--seed", type=_SEED, default=0, help="experiment seed: of the rollouts (default 0)")
+    s.add_argument("--seed", type=_SEED, metavar="S", default=0, help="experiment seed: of the rollouts (default 0)")
     s.add_argument("--replan-likely-ratio", type=_number(0.0, 1.0), default=0.5, metavar="R",
                    help="determinization replanning (the runs' policy where the incumbent's nominal path misses "
                         "the goal) plans first with the outcomes at least R times as likely as their action's most "
@@ -300,8 +300,8 @@ def _parser() -> argparse.ArgumentParser:
     sm.add_argument("--runs", type=_POSITIVE_COUNT, metavar="N", help="runs (default: the scenario's simulation.runs)")
     sm.add_argument("--workers", type=_COUNT, metavar="K",
                     help="threads (default: simulation.workers; 0: all cores); the results do not depend on it")
-    sm.add_argument("--seed", type=_SEED, help="experiment seed (default: simulation.seed); run i's random streams "
-                    "come from the seed and i")
+    sm.add_argument("--seed", type=_SEED, metavar="S", help="experiment seed (default: simulation.seed); run i's "
+                    "random streams come from the seed and i")
     sm.add_argument("--out", metavar="CSV", help="write one row per run (docs/formats.md, runs CSV)")
     sm.add_argument("--history-runs", type=_COUNT, nargs="+", metavar="I",
                     help="keep the state history of these runs (for --history-out and --plot)")
@@ -320,7 +320,7 @@ def _parser() -> argparse.ArgumentParser:
                     "and map)")
     cb.add_argument("--runs", type=_POSITIVE_COUNT, default=100, metavar="N", help="runs per edge, flown from "
                     "its first waypoint to its second (default 100)")
-    cb.add_argument("--seed", type=_SEED, help="experiment seed (default: simulation.seed)")
+    cb.add_argument("--seed", type=_SEED, metavar="S", help="experiment seed (default: simulation.seed)")
     cb.add_argument("--workers", type=_COUNT, metavar="K", help="threads (default: simulation.workers; 0: all cores)")
     cb.add_argument("--confidence", type=_number(0.0, 1.0, lo_open=True, hi_open=True), default=0.95, metavar="C",
                     help="confidence of the Wilson intervals (default 0.95)")
@@ -347,7 +347,8 @@ def _parser() -> argparse.ArgumentParser:
     rn.add_argument("--db", metavar="FILE", help="the SQLite store (default OUT/riskplan.db); the same store and "
                     "seed resume an interrupted run")
     rn.add_argument("--out", metavar="DIR", help="output folder of every artifact (default out/<scenario name>)")
-    rn.add_argument("--seed", type=_SEED, help="experiment seed of the simulation (default: simulation.seed)")
+    rn.add_argument("--seed", type=_SEED, metavar="S", help="experiment seed of the simulation (default: "
+                    "simulation.seed)")
     rn.add_argument("--strategy", choices=("lexicographic", "mean_variance", "constrained"),
                     help="selection strategy (default: assessment.strategy)")
     rn.add_argument("--adaptive", action=argparse.BooleanOptionalAction, default=None,
