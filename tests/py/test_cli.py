@@ -517,3 +517,13 @@ def test_refine_with_no_plan_refined_exits_3(coarse, tmp_path):
     assert plans and all(not q["ok"] and "not free" in q["reason"] for q in plans)
     ok = run("refine", coarse, "--candidates", tmp_path / "candidates.json", "--out-dir", tmp_path / "r2", "--json")
     assert all(q["ok"] for q in strict(ok.stdout)["plans"])
+
+
+def test_docs_cli_md_names_every_option_of_every_subcommand(repo):
+    """docs/cli.md is the contract: an option the parser has and the page does not is a gap in it."""
+    text = (repo / "docs" / "cli.md").read_text()
+    ap = cli._parser()
+    missing = [f"{name} {opt}" for name, sub in ap.commands.items() for a in _options(sub)
+               for opt in a.option_strings if opt.startswith("--") and f"`{opt}" not in text]
+    assert not missing, missing
+    assert "`riskplan --version`" in text
