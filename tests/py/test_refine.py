@@ -141,7 +141,9 @@ def test_unrefinable_actions_are_reported_per_plan(repo, full_run, tmp_path):
     s["motion"]["margin_m"] = 0.7
     path = tmp_path / "wide.yaml"
     scenario.dump(scenario.from_dict(s, source=str(path), base_dir=str(repo / "scenarios")), path)
-    r = _run("refine", path, "--model-dir", out / "model", "--map", out / "map.ot", "--out-dir", tmp_path / "o", "--json")
+    r = _run("refine", path, "--model-dir", out / "model", "--map", out / "map.ot", "--out-dir", tmp_path / "o", "--json",
+             check=False)
+    assert r.returncode == 3, r.stderr  # no plan refined: infeasible (docs/cli.md, exit codes)
     e = json.loads(r.stdout)
     assert len(e["plans"]) == len(d["plans"])  # every plan reported
     for p in e["plans"]:
@@ -149,8 +151,9 @@ def test_unrefinable_actions_are_reported_per_plan(repo, full_run, tmp_path):
         assert p["actions"][p["failed_action"]] == "(move-start-lg_tank)"
         assert "move-start-lg_tank" in p["reason"] and "not free" in p["reason"]
         assert p["action_reports"][-1]["reason"]
-    human = _run("refine", path, "--model-dir", out / "model", "--map", out / "map.ot", "--out-dir", tmp_path / "o")
-    assert "move-start-lg_tank" in human.stdout
+    human = _run("refine", path, "--model-dir", out / "model", "--map", out / "map.ot", "--out-dir", tmp_path / "o",
+                 check=False)
+    assert human.returncode == 3 and "move-start-lg_tank" in human.stdout
 
 
 def test_bad_input_is_one_line_error(repo, full_run, tmp_path):
