@@ -4,6 +4,11 @@ find_package(Threads REQUIRED)
 # Boost's header-only libraries (target Boost::headers; Debian libboost-dev): Boost.Math in
 # riskplan::mdp's sources. Boost 1.70+ installs its CMake config (CMake 3.30+ has no FindBoost).
 find_package(Boost 1.70 REQUIRED CONFIG)
+# The rest serve riskplan::mapping, riskplan::motion and riskplan::sim only, which a planning-only
+# build (RISKPLAN_PLANNING_ONLY) leaves out.
+if(RISKPLAN_PLANNING_ONLY)
+  return()
+endif()
 # OctoMap 1.9.7 (targets octomap, octomath) and its dynamicEDT3D (target dynamicedt3d), Debian
 # liboctomap-dev libdynamicedt3d-dev; both export plain imported targets from their config files.
 find_package(octomap 1.9 REQUIRED CONFIG)

@@ -21,6 +21,21 @@ add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
   -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
   -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)
+# find_package(riskplan COMPONENTS planning) links riskplan::ppddl + riskplan::mdp where OctoMap, FCL,
+# OMPL and Bullet cannot be found: from this (static) build, and from a shared planning-only build.
+foreach(shared OFF ON)
+  if(shared)
+    set(_name install_consumer_planning_shared)
+  else()
+    set(_name install_consumer_planning)
+  endif()
+  add_test(NAME ${_name} COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR} -DSHARED=${shared}
+    -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_planning.cmake)
+  set_tests_properties(${_name} PROPERTIES LABELS install TIMEOUT 900)
+endforeach()
+# Both install the same build tree; run them one at a time.
+set_tests_properties(install_consumer install_consumer_planning PROPERTIES RESOURCE_LOCK riskplan_install)
 
 # riskplan::mapping; the save/load tests also run OctoMap's own tools (Debian octomap-tools).
 file(GLOB _mapping_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mapping/*.cpp)
