@@ -14,13 +14,17 @@ PY=${RISKPLAN_PYTHON:-python3}
 if [ ! -x build/wheel-venv/bin/python ]; then
   "$PY" -m venv build/wheel-venv
 fi
-build/wheel-venv/bin/python -m pip install -q --upgrade pip "auditwheel>=6" "patchelf>=0.14.5" >/dev/null
+# The build requirements as pinned in pyproject.toml, so the build runs without isolation and the include
+# paths stay the same between builds (ccache hits, incremental rebuilds).
+build/wheel-venv/bin/python -m pip install -q --upgrade pip "auditwheel>=6" "patchelf>=0.14.5" \
+  "scikit-build-core>=0.10" "pybind11==3.1.0" >/dev/null
 export PATH="$PWD/build/wheel-venv/bin:$PATH"
 
 rm -rf dist/raw dist/riskplan-*.whl
-# The build itself runs in pip's isolated environment from pyproject.toml's build requirements;
-# the CMake build directory (build/pip/<tag>) is reused, so a rebuild is incremental.
-build/wheel-venv/bin/python -m pip wheel . --no-deps -w dist/raw
+# Its own CMake build directory (build/wheel/<tag>), apart from setup.sh's build/pip, reused by the
+# next run, so a rebuild is incremental.
+build/wheel-venv/bin/python -m pip wheel . --no-deps --no-build-isolation -w dist/raw \
+  -C build-dir=build/wheel/{wheel_tag}
 
 raw=$(ls dist/raw/riskplan-*.whl)
 build/wheel-venv/bin/auditwheel show "$raw"

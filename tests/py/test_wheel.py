@@ -40,7 +40,8 @@ def installed(tmp_path_factory):
     vdir = work / "venv"
     venv.EnvBuilder(with_pip=True).create(vdir)
     env = clean_env(vdir)
-    subprocess.run([vdir / "bin" / "python", "-m", "pip", "install", "-q", wheels[-1]], check=True, env=env,
+    # The plot extra: the main job draws the report's figures with matplotlib.
+    subprocess.run([vdir / "bin" / "python", "-m", "pip", "install", "-q", f"{wheels[-1]}[plot]"], check=True, env=env,
                    cwd=work, timeout=600)
     return work, vdir, env
 
