@@ -21,6 +21,7 @@ histories together), so a process killed at any moment loses at most the batches
 
 from __future__ import annotations
 
+import abc
 import collections
 import concurrent.futures as _cf
 import contextlib
@@ -268,7 +269,7 @@ def _environment(values: Dict[str, str]) -> Iterator[None]:
                 os.environ[k] = v
 
 
-class Executor:
+class Executor(abc.ABC):
     """Where batches run. Use as a context manager (or :meth:`start` / :meth:`close`);
     :func:`run_campaign` starts and closes one that is not started yet, so a started executor can
     serve several campaigns (the selector's :func:`extend` calls)."""
@@ -293,13 +294,13 @@ class Executor:
         """Stop the workers (``abort``: without waiting for the batches they run)."""
         self.started = False
 
+    @abc.abstractmethod
     def submit(self, batch: Batch) -> Any:
         """A future of :func:`run_batch` (``batch``): ``done()``, ``result()``, ``cancel()``."""
-        raise NotImplementedError
 
+    @abc.abstractmethod
     def wait_first(self, futures: Sequence[Any]) -> Set[Any]:
         """Block until at least one of ``futures`` is done; the done ones."""
-        raise NotImplementedError
 
     def cancel(self, futures: Sequence[Any]) -> None:
         for f in futures:
