@@ -21,6 +21,11 @@ add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
   -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR}
   -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS install TIMEOUT 600)
+# The same consumer against a shared build of every module (BUILD_SHARED_LIBS=ON).
+add_test(NAME install_consumer_shared COMMAND ${CMAKE_COMMAND}
+  -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DGENERATOR=${CMAKE_GENERATOR} -DSHARED=ON
+  -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
+set_tests_properties(install_consumer_shared PROPERTIES LABELS install TIMEOUT 1200)
 # find_package(riskplan COMPONENTS planning) links riskplan::ppddl + riskplan::mdp where OctoMap, FCL,
 # OMPL and Bullet cannot be found: from this (static) build, and from a shared planning-only build.
 foreach(shared OFF ON)
