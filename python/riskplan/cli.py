@@ -462,6 +462,7 @@ def _cmd_solve(a, usage: Callable[[str], None]) -> int:
               progress=_search_progress_printer(a.time_limit_s, a.quiet))
     if a.json:
         d = r.to_dict()
+        d["message"] = _cli_message(d["message"], "solve")  # worded as on stderr: options, not fields
         d["warnings"] = problem.warnings
         _print_json(d)
     else:
