@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 DEBIAN_PACKAGES=(g++ cmake ninja-build pkg-config python3 python3-venv python3-dev
                  libeigen3-dev libgtest-dev libgmock-dev liboctomap-dev libdynamicedt3d-dev octomap-tools
                  libompl-dev libfcl-dev libboost-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-                 nlohmann-json3-dev libbullet-dev)
+                 nlohmann-json3-dev libbullet-dev ccache)
 if [ "${RISKPLAN_WITH_FUZZ:-0}" = 1 ]; then
   DEBIAN_PACKAGES+=(clang-14 libfuzzer-14-dev libclang-rt-14-dev)
 fi
@@ -30,6 +30,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+
+# Every C++ build (this pip build, the dev and asan presets of scripts/test.sh, scripts/wheel.sh)
+# compiles through ccache unless the user set another launcher, so a fresh clone on a machine
+# that has built riskplan before mostly hits the cache.
+export CMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER:-ccache}
 
 PY=${RISKPLAN_PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
