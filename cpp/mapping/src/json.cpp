@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_set>
 #include <utility>
 
 #include "riskplan/mapping/errors.hpp"
@@ -12,12 +13,22 @@
 namespace riskplan::mapping::json {
 namespace {
 
-/// One open container while parsing: a list counts its elements, an object remembers its keys.
+/// One open container while parsing: a list counts its elements, an object remembers its keys
+/// (hashed) and the last one.
 struct Frame {
   bool list = false;
   std::size_t index = 0;
-  std::vector<std::string> keys;
+  std::unordered_set<std::string> keys;
+  std::string last;
 };
+
+/// A key as messages show it: at most 60 bytes, cut at a UTF-8 character boundary.
+std::string shown_key(const std::string& k) {
+  if (k.size() <= 60) return k;
+  std::size_t n = 57;
+  while (n > 0 && (static_cast<unsigned char>(k[n]) & 0xC0) == 0x80) --n;
+  return k.substr(0, n) + "...";
+}
 
 /// The key path of the value being read inside the first `n` open containers.
 std::string path_of(const std::vector<Frame>& frames, std::size_t n) {
@@ -28,7 +39,7 @@ std::string path_of(const std::vector<Frame>& frames, std::size_t n) {
       p += "[" + std::to_string(f.index) + "]";
     } else if (!f.keys.empty()) {
       if (!p.empty()) p += '.';
-      p += f.keys.back();
+      p += shown_key(f.last);
     }
   }
   return p;
@@ -75,14 +86,17 @@ Json parse_tracked(const std::string& text, const std::string& file, int max_dep
         if (frames.size() >= static_cast<std::size_t>(max_depth))
           throw ArtifactError(file, path_of(frames, frames.size()),
                               "nested deeper than " + std::to_string(max_depth) + " levels (riskplan artifacts nest a few levels)");
-        frames.push_back(Frame{event == Event::array_start, 0, {}});
+        frames.push_back(Frame{event == Event::array_start, 0, {}, {}});
         break;
       case Event::key: {
         Frame& f = frames.back();
         const std::string& k = parsed.get_ref<const std::string&>();
-        if (std::find(f.keys.begin(), f.keys.end(), k) != f.keys.end())
-          throw ArtifactError(file, path_of(frames, frames.size() - 1), "the key '" + k + "' appears twice");
-        f.keys.push_back(k);
+        if (f.keys.size() >= kMaxKeys)
+          throw ArtifactError(file, path_of(frames, frames.size() - 1),
+                              "an object with more than " + std::to_string(kMaxKeys) + " keys (riskplan artifacts have a few dozen)");
+        if (!f.keys.insert(k).second)
+          throw ArtifactError(file, path_of(frames, frames.size() - 1), "the key '" + shown_key(k) + "' appears twice");
+        f.last = k;
         break;
       }
       case Event::object_end:
@@ -110,8 +124,8 @@ Json parse_tracked(const std::string& text, const std::string& file, int max_dep
 
 Json parse(const std::string& text, const std::string& file, int max_depth) {
   using Event = Json::parse_event_t;
-  // The fast pass limits the depth and counts each object's keys: fewer members than keys means a
-  // key came twice. nlohmann's parser is iterative, so a deep document cannot overflow the stack
+  // The fast pass limits the depth and the keys of each object, and counts them: fewer members
+  // than keys means a key came twice. nlohmann's parser is iterative, so a deep document cannot overflow the stack
   // before the limit is reached.
   std::vector<std::size_t> keys;
   const Json::parser_callback_t check = [&](int depth, Event event, Json& parsed) {
@@ -121,7 +135,10 @@ Json parse(const std::string& text, const std::string& file, int max_depth) {
         if (depth >= max_depth) throw Retrace{};
         keys.push_back(0);
         break;
-      case Event::key: ++keys.back(); break;
+      case Event::key:
+        // Before nlohmann inserts the key: its ordered objects insert in linear time.
+        if (++keys.back() > kMaxKeys) throw Retrace{};
+        break;
       case Event::object_end:
         if (parsed.size() != keys.back()) throw Retrace{};
         keys.pop_back();
@@ -177,7 +194,7 @@ void Node::only_keys(std::initializer_list<const char*> keys) const {
   if (!value_->is_object()) expected("an object");
   for (const auto& item : value_->items()) {
     const bool known = std::any_of(keys.begin(), keys.end(), [&](const char* k) { return item.key() == k; });
-    if (!known) fail("unknown key '" + item.key() + "'");
+    if (!known) fail("unknown key '" + shown_key(item.key()) + "'");
   }
 }
 
@@ -312,7 +329,7 @@ int check_header(const Node& root, const std::string& format, int newest) {
   if (!root.value().contains("format")) root.fail("no 'format' key: not a " + format + " document");
   const Node f = root["format"];
   const std::string& name = f.string();
-  if (name != format) root.fail("format '" + (name.size() <= 40 ? name : name.substr(0, 37) + "...") + "' is not '" + format + "'");
+  if (name != format) root.fail("format '" + shown_key(name) + "' is not '" + format + "'");
   const Node v = root["version"];
   const std::int64_t version = v.integer();
   if (version < 1) v.fail("expected an integer >= 1, got " + describe(v.value()));

@@ -3,6 +3,7 @@
 #include "riskplan/mapping/occupancy_map.hpp"
 
 #include <algorithm>
+#include <bitset>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -143,6 +144,7 @@ struct Header {
   std::string id;
   std::size_t size = 0;
   double res = 0.0;
+  std::size_t data_offset = 0;  ///< where the node data starts (after the 'data' line)
 };
 
 Header read_header(const std::string& data, const std::string& path, bool binary) {
@@ -158,20 +160,85 @@ Header read_header(const std::string& data, const std::string& path, bool binary
   while (std::getline(in, line)) {
     if (!line.empty() && line[0] == '#') continue;
     std::istringstream ls(line);
-    std::string key;
+    std::string key, extra;
     ls >> key;
-    if (key == "id") ls >> h.id;
-    else if (key == "size") have_size = static_cast<bool>(ls >> h.size);
-    else if (key == "res") have_res = static_cast<bool>(ls >> h.res);
+    // OctoMap reads the header token by token: a line with more than its key and value would
+    // make it start the node data elsewhere than here.
+    const auto one_value = [&](bool ok) {
+      if (!ok || ls >> extra)
+        throw MapFileError(path, "bad OctoMap header: expected '" + key + "' and one valid value on a line of its own, got '" +
+                                     line.substr(0, 40) + "'");
+      return true;
+    };
+    if (key == "id") one_value(static_cast<bool>(ls >> h.id));
+    else if (key == "size") have_size = one_value(static_cast<bool>(ls >> h.size));
+    else if (key == "res") have_res = one_value(static_cast<bool>(ls >> h.res));
     else if (key == "data") {
-      if (h.id.empty() || !have_size || !have_res || !(h.res > 0.0))
+      if (h.id.empty() || !have_size || !have_res || !(h.res > 0.0) || !std::isfinite(h.res))
         throw MapFileError(path, "bad OctoMap header: expected 'id', 'size' and a positive 'res' before 'data'");
+      const std::streamoff at = in.tellg();
+      h.data_offset = at < 0 ? data.size() : static_cast<std::size_t>(at);
       return h;
     } else if (!key.empty()) {
       throw MapFileError(path, "bad OctoMap header: unknown line '" + line.substr(0, 40) + "'");
     }
   }
   throw MapFileError(path, "bad OctoMap header: no 'data' line (truncated file?)");
+}
+
+/// Walks the node data as OctoMap's recursive readers will (`.ot`: per node a float and a byte of
+/// child bits; `.bt`: per node two bytes of 2-bit child codes, 11 = a child with children), with a
+/// stack of its own, and refuses data that would take them deeper than the tree's 16 levels (a
+/// stack overflow in OctoMap), past the end of the file, or to another node count than the header's.
+void check_node_data(const std::string& data, const Header& h, bool binary, const std::string& path) {
+  constexpr int kLeafDepth = 16;  // octomap::OcTree's tree_depth
+  const std::size_t node_bytes = binary ? 2 : 5;
+  struct Open {
+    int depth;
+    unsigned inner;  ///< children whose own data is still to read, one bit each
+  };
+  std::vector<Open> open;
+  std::size_t pos = h.data_offset, nodes = 1, read = 0;
+  // Reads the node at `depth` whose data starts at `pos` and opens it.
+  const auto read_node = [&](int depth) {
+    if (data.size() - pos < node_bytes)
+      throw MapFileError(path, "truncated or corrupt: the node data ends after " + std::to_string(read) + " of the " +
+                                   std::to_string(h.size) + " nodes the header announces");
+    const auto* b = reinterpret_cast<const unsigned char*>(data.data() + pos);
+    pos += node_bytes;
+    ++read;
+    unsigned children = 0, inner = 0;
+    if (binary) {
+      const unsigned codes = b[0] | (b[1] << 8u);  // child i: bits 2i, 2i+1
+      for (unsigned i = 0; i < 8; ++i) {
+        const unsigned code = (codes >> (2 * i)) & 3u;
+        if (code != 0) children |= 1u << i;
+        if (code == 3) inner |= 1u << i;
+      }
+    } else {
+      children = inner = b[4];
+    }
+    nodes += std::bitset<8>(children).count();
+    if (children != 0 && depth >= kLeafDepth)
+      throw MapFileError(path, "corrupt node data: a node at depth " + std::to_string(depth) + " has children (an OcTree has " +
+                                   std::to_string(kLeafDepth) + " levels)");
+    if (nodes > h.size)
+      throw MapFileError(path, "corrupt node data: more nodes than the " + std::to_string(h.size) + " the header announces");
+    open.push_back({depth, inner});
+  };
+  read_node(0);
+  while (!open.empty()) {
+    Open& top = open.back();
+    if (top.inner == 0) {
+      open.pop_back();
+      continue;
+    }
+    top.inner &= top.inner - 1;  // OctoMap reads the children in order: the lowest bit first
+    read_node(top.depth + 1);
+  }
+  if (nodes != h.size)
+    throw MapFileError(path, "truncated or corrupt: the header announces " + std::to_string(h.size) + " nodes, the data holds " +
+                                 std::to_string(nodes));
 }
 
 void apply_sensor_model(octomap::OcTree& tree, const SensorModel& m) {
@@ -421,10 +488,9 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
   const bool binary = ext == ".bt";
   const Header h = read_header(data, path, binary);
   if (h.id != "OcTree") throw MapFileError(path, "holds an octree of type '" + h.id + "', expected 'OcTree'");
-  // OctoMap's readers recurse on child bits read from the stream and do not stop at its end;
-  // zero padding (no children) makes a truncated file end the recursion, then the node count
-  // below catches it.
-  data.append(4096, '\0');
+  // OctoMap's readers recurse on child bits read from the stream, without a depth limit and
+  // without stopping at its end: they only get data that check_node_data walked to its end.
+  if (h.size > 0) check_node_data(data, h, binary, path);
   std::istringstream s(data);
   std::shared_ptr<octomap::OcTree> tree;
   QuietCerr quiet;

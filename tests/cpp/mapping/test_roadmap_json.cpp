@@ -276,6 +276,31 @@ TEST(RoadmapJson, SyntaxErrorsGiveLineAndColumn) {
             ": edges[0]: the key 'a' appears twice");
 }
 
+TEST(RoadmapJson, AnObjectOfManyKeysIsRefusedAtTheLimit) {
+  // 300,000 keys in one object: nlohmann's ordered objects insert in linear time, so reading them
+  // all took minutes; the reader stops at key 257. 256 keys (the limit) are read.
+  const auto stats = [](int n) {
+    std::string text = "{\"format\": \"riskplan.roadmap\", \"stats\": {";
+    for (int i = 0; i < n; ++i) text += (i ? ", \"k" : "\"k") + std::to_string(i) + "\": 0";
+    return text + "}}";
+  };
+  EXPECT_EQ(error_of_text(stats(300000)), ": stats: an object with more than 256 keys (riskplan artifacts have a few dozen)");
+  EXPECT_EQ(error_of_text(stats(256)), ": missing key 'version'");
+}
+
+TEST(RoadmapJson, LongKeysAreShortenedInMessages) {
+  // A key of 100,000 bytes is echoed as its first 57 bytes and "...", cut before a multi-byte
+  // UTF-8 character rather than inside it (the message stays valid UTF-8).
+  const std::string key = std::string(56, 'k') + "\xc3\xa9" + std::string(100000, 'x');
+  const std::string shown = std::string(56, 'k') + "...";
+  EXPECT_EQ(error_of_text("{\"format\": \"riskplan.roadmap\", \"stats\": {\"" + key + "\": 0, \"" + key + "\": 1}}"),
+            ": stats: the key '" + shown + "' appears twice");
+  EXPECT_EQ(error_of_text("{\"format\": \"" + key + "\"}"), ": format '" + shown + "' is not 'riskplan.roadmap'");
+  Json doc = Json::parse(with_table(hyphenated()).to_json());
+  doc["stats"][key] = 1;
+  EXPECT_EQ(error_of_text(doc.dump()), ": stats: unknown key '" + shown + "'");
+}
+
 TEST(RoadmapJson, DeepNestingIsRefusedNotACrash) {
   // 200,000 levels would overflow the stack of a recursive reader or destructor.
   const std::string deep = "{\"format\": \"riskplan.roadmap\", \"options\": " + std::string(200000, '[') + std::string(200000, ']') + "}";

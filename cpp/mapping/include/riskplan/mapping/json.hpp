@@ -25,11 +25,15 @@ using Json = nlohmann::ordered_json;
 
 /// The deepest nesting a riskplan artifact may have (the formats nest at most four levels).
 constexpr int kMaxDepth = 16;
+/// The most keys one object of an artifact may have (the formats' objects have a few dozen):
+/// nlohmann's ordered objects insert in linear time, so an object of a million keys would take
+/// hours to read.
+constexpr std::size_t kMaxKeys = 256;
 
 /// The document in `text`, which was read from `file` (named in messages). Throws ArtifactError
 /// (errors.hpp): "file:line:column: invalid JSON: ..." for a syntax error (NaN and Infinity are
-/// not JSON), "file: key: ..." for a container nested deeper than `max_depth` levels or an object
-/// with a key twice.
+/// not JSON), "file: key: ..." for a container nested deeper than `max_depth` levels, an object
+/// with a key twice or with more than kMaxKeys keys.
 Json parse(const std::string& text, const std::string& file, int max_depth = kMaxDepth);
 
 /// "null", "true", "3.5", "\"text\"" (long strings cut), "a list", "an object": a value in a message.
