@@ -44,6 +44,11 @@ void declare_exceptions(py::module_& m) {
   set_doc(grounding,
           "Grounding exceeded GroundOptions.time_limit_s or memory_limit_bytes (a RuntimeError); the message names "
           "the problem, the stage that was running and the ground actions instantiated so far.");
+  // Registered after its base, so that its translator is tried first.
+  auto size = py::register_exception<GroundingSizeExceeded>(m, "GroundingSizeExceeded", grounding.ptr());
+  set_doc(size,
+          "Grounding would instantiate more than GroundOptions.max_ground_actions ground actions (a "
+          "GroundingBudgetExceeded); the message names the action schema, the estimate or count and the limit.");
 }
 
 void declare_enums(py::module_& m) {
@@ -149,7 +154,8 @@ void define_grounding(py::module_& m) {
       });
 
   registered<GroundOptions>(m, "GroundOptions")
-      .def(py::init<>(), "The defaults: 2,000,000 states, relevance analysis, costs from the file, no budgets.")
+      .def(py::init<>(), "The defaults: 2,000,000 states, relevance analysis, costs from the file, at most "
+                         "20,000,000 ground actions, no time or memory budget.")
       .def_property("progress", &progress_get<GroundOptions, GroundProgress>, &progress_set<GroundOptions, GroundProgress>,
                     "callable(GroundProgress), called about every progress_interval_s seconds of a running "
                     "grounding (None: never); an exception it raises aborts grounding")
@@ -164,6 +170,9 @@ void define_grounding(py::module_& m) {
       .def_readwrite("memory_limit_bytes", &GroundOptions::memory_limit_bytes,
                      "memory budget of grounding in bytes (0: none, else at least 1 MiB), checked against an "
                      "estimate of the ground actions and compiled model; GroundingBudgetExceeded beyond")
+      .def_readwrite("max_ground_actions", &GroundOptions::max_ground_actions,
+                     "largest number of ground actions (0: none; default 20,000,000), checked "
+                     "before a schema is enumerated and while it is; GroundingSizeExceeded beyond")
       .def("validate", &GroundOptions::validate, "Raise ValueError naming a bad field.")
       .def("__repr__", [](py::object self) { return fields_repr(self); });
 

@@ -150,6 +150,13 @@ def _add_quiet(p: argparse.ArgumentParser) -> None:
                    "errors still go there)")
 
 
+def _add_max_ground_actions(p: argparse.ArgumentParser) -> None:
+    default = _core.ppddl.GroundOptions().max_ground_actions  # one definition: the C++ default
+    p.add_argument("--max-ground-actions", type=_COUNT, default=default, metavar="N",
+                   help=f"refuse to ground more than N ground actions (0: no limit; default {default}), checked "
+                        f"before an action's bindings are enumerated and while they are (exit {EXIT_BUDGET})")
+
+
 def _add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dead-ends", choices=["penalty", "maxprob"], default="penalty",
                    help="dead-end treatment (default: penalty)")
@@ -170,6 +177,7 @@ def _add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--time-limit-s", type=_SECONDS, default=0.0, metavar="S",
                    help="wall-clock budget of each heuristic search in seconds (default 0: none); grounding "
                         "gets the same budget, except with --method explicit")
+    _add_max_ground_actions(p)
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
     _add_quiet(p)
 
@@ -247,6 +255,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="largest reachable state space built explicitly (default: 2000000); a larger one is "
                         "reported as implicit, and cannot be exported with --drn")
     g.add_argument("--no-relevance-analysis", action="store_true", help="keep atoms and actions nothing reads")
+    _add_max_ground_actions(g)
     g.add_argument("--memory-limit-gib", type=_GIB, default=0.0, metavar="GIB",
                    help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
                         "an error naming the problem")
@@ -440,7 +449,8 @@ def _memory_budget(a) -> int:
 
 
 def _load(a, **kw):
-    return load(a.files, costs=a.costs, state_limit=a.state_limit, memory_limit_bytes=_memory_budget(a), **kw)
+    return load(a.files, costs=a.costs, state_limit=a.state_limit, memory_limit_bytes=_memory_budget(a),
+                max_ground_actions=a.max_ground_actions, **kw)
 
 
 # --- subcommands ---------------------------------------------------------------------------------
@@ -582,7 +592,7 @@ def _cmd_sweep(a, usage: Callable[[str], None]) -> int:
 def _cmd_ground(a) -> int:
     t0 = time.perf_counter()
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit, relevance_analysis=not a.no_relevance_analysis,
-                   memory_limit_bytes=_memory_budget(a))
+                   memory_limit_bytes=_memory_budget(a), max_ground_actions=a.max_ground_actions)
     m = problem.mdp()
     s = problem.stats
     out = {
@@ -880,6 +890,8 @@ _CLI_WORDS: Tuple[Tuple["re.Pattern", str], ...] = tuple((re.compile(p), w) for 
      "raise --time-limit-s"),
     (r"raise the time limit", "raise --time-limit-s"),
     (r"raise the memory limit \(GroundOptions\.memory_limit_bytes, 0 for none\)", "raise --memory-limit-gib (0: none)"),
+    (r"raise the ground action limit \(GroundOptions\.max_ground_actions, 0 for none\)",
+     "raise --max-ground-actions (0: none)"),
     (r"(search: )?SolveOptions\.dead_ends = MaxProb", "--dead-ends maxprob"),
     (r"use build_explicit\(\) and solve\(\), or Penalty mode", "use --method explicit, or --dead-ends penalty"),
     (r"\bincumbent_time_limit_s\b", "--incumbent-time-limit-s"),

@@ -399,6 +399,7 @@ def load(
     relevance_analysis: bool = True,
     time_limit_s: float = 0.0,
     memory_limit_bytes: int = 0,
+    max_ground_actions: Optional[int] = None,
     progress: Optional[Callable[[str], None]] = None,
 ) -> Problem:
     """Read one domain and one problem from PPDDL files and ground them.
@@ -420,6 +421,11 @@ def load(
         Budget of grounding in bytes (0: none), checked against a running estimate of what the
         ground actions and the compiled model take (``stats.estimated_bytes`` after a
         grounding); at least 1 MiB when set.
+    max_ground_actions : int, optional
+        Largest number of ground actions (0: none; None: the default of
+        ``GroundOptions.max_ground_actions``, 20,000,000),
+        checked before an action's bindings are enumerated (the product of its parameters'
+        object counts) and while they are.
     progress : callable, optional
         Called with one line of text about once a second while grounding runs (the stage and
         the ground actions so far), never for a grounding that ends sooner. An exception it
@@ -431,7 +437,9 @@ def load(
         With ``file``, ``line``, ``column`` and ``reason`` attributes.
     riskplan.GroundingBudgetExceeded
         When grounding takes longer than ``time_limit_s`` or its estimate exceeds
-        ``memory_limit_bytes`` (the message names the problem and the stage).
+        ``memory_limit_bytes`` (the message names the problem and the stage), or would make
+        more than ``max_ground_actions`` ground actions (``GroundingSizeExceeded``, naming the
+        action, the estimate and the limit).
     ValueError
         For files whose cost-unit comments disagree (:attr:`Problem.cost_unit_s`).
 
@@ -451,6 +459,8 @@ def load(
         raise ValueError(f"time_limit_s must be >= 0 seconds (0: none), got {time_limit_s}")
     g.time_limit_s = float(time_limit_s)
     g.memory_limit_bytes = _count("memory_limit_bytes", memory_limit_bytes)
+    if max_ground_actions is not None:
+        g.max_ground_actions = _count("max_ground_actions", max_ground_actions)
     if progress is not None:
         g.progress = _ground_progress(progress)
     options.ground = g

@@ -1,7 +1,7 @@
 """The C++ module ``riskplan::ppddl`` (library target ``riskplan::ppddl``, headers
 ``riskplan/ppddl/*.hpp``): reading PPDDL 1.0 (``parse_files``, ``parse_text``; ``ParseError``, a
 ValueError naming file, line and column), grounding with relevance analysis (``GroundOptions``,
-``GroundStats``; ``GroundingBudgetExceeded``, a RuntimeError), and the ``Planner``, which grounds
+``GroundStats``; ``GroundingBudgetExceeded``, a RuntimeError, and its ``GroundingSizeExceeded``), and the ``Planner``, which grounds
 a task once and solves one ``gamma`` (``PlanResult``) or sweeps many into distinct candidate plans
 (``SweepResult``, ``CandidatePlan``; ``sample_gammas``).
 
@@ -17,6 +17,7 @@ from riskplan._core.ppddl import (
     GroundProgress,
     GroundStats,
     GroundingBudgetExceeded,
+    GroundingSizeExceeded,
     HeuristicKind,
     ParseError,
     ParsedTask,
@@ -39,6 +40,7 @@ __all__ = [
     "GroundProgress",
     "GroundStats",
     "GroundingBudgetExceeded",
+    "GroundingSizeExceeded",
     "HeuristicKind",
     "ParseError",
     "ParsedTask",

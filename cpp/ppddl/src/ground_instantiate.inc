@@ -453,6 +453,26 @@ std::size_t Grounder::reserve_for(const Action& a, const std::vector<const std::
   return n;
 }
 
+// GroundOptions::max_ground_actions before the enumeration: where no static check can prune the
+// bindings of @p a, the product of its parameter domains is (up to preconditions that fold to
+// false) the number of ground actions it adds, so a schema that would exceed the limit is refused
+// before anything is allocated for it.
+void Grounder::check_binding_count(const Action& a, const std::vector<const std::vector<std::uint32_t>*>& domains,
+                                   const std::vector<std::vector<const Condition*>>& checks) const {
+  const std::size_t limit = opt_.max_ground_actions;
+  if (limit == 0) return;
+  for (std::size_t level = 1; level < checks.size(); ++level)  // checks[0] bind nothing: passed already
+    if (!checks[level].empty()) return;
+  std::size_t n = 1;
+  for (const auto* d : domains) {
+    if (d->empty()) return;
+    if (__builtin_mul_overflow(n, d->size(), &n)) n = std::numeric_limits<std::size_t>::max();
+  }
+  std::size_t total = 0;
+  if (__builtin_add_overflow(n, ground_.size(), &total)) total = std::numeric_limits<std::size_t>::max();
+  if (total > limit) throw GroundingSizeExceeded(limit, n, true, a.name, ground_.size(), problem_label());
+}
+
 // The number of leading parameters the precondition of @p a depends on: bindings that differ
 // in the others only (effect-only parameters) have the same precondition.
 std::size_t Grounder::precondition_depth(const Action& a) {
@@ -483,6 +503,7 @@ void Grounder::ground_schema(std::uint32_t schema) {
   // iterative enumeration
   std::vector<std::size_t> pos(k, 0);
   if (!passes(0)) return;
+  check_binding_count(a, domains, checks);
   const std::size_t expected = reserve_for(a, domains, checks);
   bool reserved_flat = false;  // flat_atoms_ reserved after the first flat action
   // The bindings that differ from the last ground action's in effect-only parameters reuse its
@@ -530,7 +551,9 @@ void Grounder::ground_schema(std::uint32_t schema) {
     return;
   }
   binding_.clear();
+  std::size_t steps = 0;  // of the enumeration: bindings that static checks prune take time too
   while (true) {
+    if (++steps % 4096 == 0) check_time();
     if (pos[depth] < domains[depth]->size()) {
       std::uint32_t o = (*domains[depth])[pos[depth]++];
       args[depth] = o;
@@ -572,6 +595,9 @@ void Grounder::add_action(std::uint32_t schema, const std::vector<std::uint32_t>
     throw std::length_error("grounding problem " + problem_label() +
                             ": more ground actions than 32-bit indices can hold (set GroundOptions.memory_limit_bytes "
                             "to stop such groundings early)");
+  if (opt_.max_ground_actions != 0 && ground_.size() >= opt_.max_ground_actions)
+    throw GroundingSizeExceeded(opt_.max_ground_actions, ground_.size() + 1, false, dom_.actions[schema].name,
+                                ground_.size(), problem_label());
   SchemaAction g;
   g.schema = schema;
   g.args = static_cast<std::uint32_t>(action_args_.size());

@@ -56,6 +56,34 @@ GroundingMemoryExceeded::GroundingMemoryExceeded(std::size_t limit, std::size_t 
       estimated_bytes(estimated),
       stage(stage_name) {}
 
+namespace {
+std::string grounding_size_message(std::size_t limit, std::size_t estimated, bool up_front, const std::string& action,
+                                   const std::string& problem) {
+  std::ostringstream os;
+  os << "grounding" << (problem.empty() ? "" : " problem " + problem) << " refused: action '" << action << "' ";
+  if (up_front) {
+    os << "has ";
+    if (estimated == std::numeric_limits<std::size_t>::max()) os << "more than " << estimated;
+    else os << estimated;
+    os << " bindings of its parameters (the product of their types' object counts), every one a ground action";
+  } else {
+    os << "brought the ground actions to " << estimated;
+  }
+  os << ", over the limit of " << limit
+     << " ground actions; raise the ground action limit (GroundOptions.max_ground_actions, 0 for none) or simplify "
+        "the problem";
+  return os.str();
+}
+}  // namespace
+
+GroundingSizeExceeded::GroundingSizeExceeded(std::size_t lim, std::size_t est, bool before, const std::string& act,
+                                             std::size_t actions, const std::string& prob)
+    : GroundingBudgetExceeded(grounding_size_message(lim, est, before, act, prob), 0.0, actions, prob),
+      limit(lim),
+      estimated(est),
+      up_front(before),
+      action(act) {}
+
 void GroundOptions::validate() const {
   if (state_limit == 0) throw std::invalid_argument("GroundOptions.state_limit must be positive");
   if (!(time_limit_s >= 0)) throw std::invalid_argument("GroundOptions.time_limit_s must be >= 0");

@@ -507,6 +507,8 @@ class Grounder {
   std::vector<std::vector<const Condition*>> static_checks(const Action& a) const;
   std::size_t reserve_for(const Action& a, const std::vector<const std::vector<std::uint32_t>*>& domains,
                           const std::vector<std::vector<const Condition*>>& checks);
+  void check_binding_count(const Action& a, const std::vector<const std::vector<std::uint32_t>*>& domains,
+                           const std::vector<std::vector<const Condition*>>& checks) const;
   static std::size_t precondition_depth(const Action& a);
 };
 

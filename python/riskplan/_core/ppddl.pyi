@@ -5,7 +5,7 @@ from __future__ import annotations
 import collections.abc
 import riskplan._core.mdp
 import typing
-__all__: list[str] = ['CandidatePlan', 'CostModel', 'Diagnostic', 'GroundOptions', 'GroundProgress', 'GroundStats', 'GroundingBudgetExceeded', 'HeuristicKind', 'ParseError', 'ParsedTask', 'PlanResult', 'Planner', 'PlannerOptions', 'SolveMethod', 'SweepResult', 'Timings', 'parse_files', 'parse_text', 'sample_gammas']
+__all__: list[str] = ['CandidatePlan', 'CostModel', 'Diagnostic', 'GroundOptions', 'GroundProgress', 'GroundStats', 'GroundingBudgetExceeded', 'GroundingSizeExceeded', 'HeuristicKind', 'ParseError', 'ParsedTask', 'PlanResult', 'Planner', 'PlannerOptions', 'SolveMethod', 'SweepResult', 'Timings', 'parse_files', 'parse_text', 'sample_gammas']
 class ParseError(ValueError):
     """
     PPDDL that cannot be read: a syntax or semantic error, a missing or second domain or problem, or a file that cannot be read (a ValueError). str() is 'file:line:column: reason'.
@@ -28,6 +28,10 @@ class ParseError(ValueError):
 class GroundingBudgetExceeded(RuntimeError):
     """
     Grounding exceeded GroundOptions.time_limit_s or memory_limit_bytes (a RuntimeError); the message names the problem, the stage that was running and the ground actions instantiated so far.
+    """
+class GroundingSizeExceeded(GroundingBudgetExceeded):
+    """
+    Grounding would instantiate more than GroundOptions.max_ground_actions ground actions (a GroundingBudgetExceeded); the message names the action schema, the estimate or count and the limit.
     """
 class CostModel:
     """
@@ -268,7 +272,7 @@ class GroundOptions:
     """
     def __init__(self) -> None:
         """
-        The defaults: 2,000,000 states, relevance analysis, costs from the file, no budgets.
+        The defaults: 2,000,000 states, relevance analysis, costs from the file, at most 20,000,000 ground actions, no time or memory budget.
         """
     def __repr__(self) -> str:
         ...
@@ -283,6 +287,14 @@ class GroundOptions:
         """
     @costs.setter
     def costs(self, arg0: CostModel) -> None:
+        ...
+    @property
+    def max_ground_actions(self) -> int:
+        """
+        largest number of ground actions (0: none; default 20,000,000), checked before a schema is enumerated and while it is; GroundingSizeExceeded beyond
+        """
+    @max_ground_actions.setter
+    def max_ground_actions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def memory_limit_bytes(self) -> int:

@@ -66,6 +66,10 @@ struct GroundProgress {
   std::size_t ground_actions = 0;  ///< ground actions instantiated so far
 };
 
+/// The default of GroundOptions::max_ground_actions: half again the largest grounding of the
+/// IPPC corpus (ippc2008 rectangle-tireworld p15, 13.1M ground actions, about 2.2 GB).
+inline constexpr std::size_t default_max_ground_actions = 20'000'000;
+
 struct GroundOptions {
   std::size_t state_limit = 2'000'000;  ///< for explicit builds (see explicit_state_limit users)
   /// Drop ground atoms that no goal, precondition or effect condition reads, and ground actions
@@ -96,6 +100,13 @@ struct GroundOptions {
   /// resident; GroundStats::estimated_bytes reports the estimate of a grounding that completed.
   /// Values between 1 and 1 MiB are rejected (surely a unit mistake).
   std::size_t memory_limit_bytes = 0;
+  /// Largest number of ground actions ground() instantiates (0: none); GroundingSizeExceeded
+  /// beyond. Checked before a schema's bindings are enumerated, against the product of its
+  /// parameters' domains (after type filtering) where no static precondition can prune them,
+  /// and while they are enumerated, against the running count. Unlike memory_limit_bytes this
+  /// has a default: a count of actions means the same on every machine, and without one a
+  /// 400-byte domain (eight parameters over thirty objects) exhausts any machine's memory.
+  std::size_t max_ground_actions = default_max_ground_actions;
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
 };
@@ -126,6 +137,21 @@ class GroundingMemoryExceeded : public GroundingBudgetExceeded {
   std::size_t limit_bytes;
   std::size_t estimated_bytes;  ///< the estimate that went over the limit
   std::string stage;            ///< e.g. "instantiating the actions"
+};
+
+/// Thrown when ground() would instantiate more than GroundOptions::max_ground_actions ground
+/// actions. A GroundingBudgetExceeded (with limit_s 0), so that callers handling the other
+/// budgets handle this one too.
+class GroundingSizeExceeded : public GroundingBudgetExceeded {
+ public:
+  /// @p estimated: the product of the parameter domains of @p action when @p up_front, else the
+  /// ground actions counted so far.
+  GroundingSizeExceeded(std::size_t limit, std::size_t estimated, bool up_front, const std::string& action,
+                        std::size_t ground_actions, const std::string& problem);
+  std::size_t limit;      ///< GroundOptions::max_ground_actions
+  std::size_t estimated;  ///< the estimate or count that went over it (saturated at SIZE_MAX)
+  bool up_front;          ///< refused before enumerating (the estimate), or while enumerating
+  std::string action;     ///< the action schema being grounded
 };
 
 /// What grounding found.
