@@ -72,6 +72,7 @@ void declare_classes(py::module_& m) {
   py::class_<Diagnostic>(m, "Diagnostic", "A non-fatal remark about sloppy PPDDL input that was read anyway.");
   py::class_<ParsedTask>(m, "ParsedTask", "A PPDDL domain and problem read from text.");
   py::class_<GroundProgress>(m, "GroundProgress", "Figures of a running grounding (GroundOptions.progress).");
+  py::class_<ParseOptions>(m, "ParseOptions", "Options of reading PPDDL files.");
   py::class_<GroundOptions>(m, "GroundOptions", "Options of grounding.");
   py::class_<GroundStats>(m, "GroundStats", "What grounding found.");
   py::class_<PlannerOptions>(m, "PlannerOptions", "Options of the Planner: grounding, criterion, search, method.");
@@ -104,13 +105,23 @@ void define_task(py::module_& m) {
                " warnings=" + std::to_string(t.warnings.size()) + ">";
       });
 
-  m.def("parse_files", &parse_files, py::arg("paths"), py::call_guard<py::gil_scoped_release>(),
+  registered<ParseOptions>(m, "ParseOptions")
+      .def(py::init<>(), "The defaults: files up to 256 MiB.")
+      .def_readwrite("max_file_bytes", &ParseOptions::max_file_bytes,
+                     "largest PPDDL file read, in bytes (0: none; default 268435456, 256 MiB); a larger one is a "
+                     "ParseError naming the file")
+      .def("__repr__", [](py::object self) { return fields_repr(self); });
+
+  m.def("parse_files", &parse_files, py::arg("paths"), py::arg_v("options", ParseOptions{}, "ParseOptions()"),
+        py::call_guard<py::gil_scoped_release>(),
         R"doc(Read and check one domain and one problem held between PPDDL files.
 
 Parameters
 ----------
 paths : list of str
     The files (a file may hold both, in either order, or only one of them).
+options : ParseOptions
+    The file size limit.
 
 Returns
 -------
@@ -120,7 +131,8 @@ Raises
 ------
 ParseError
     With file, line and column, for syntax and semantic errors, a missing or second domain or
-    problem, a problem naming another domain, and files that cannot be read.)doc");
+    problem, a problem naming another domain, names that are not UTF-8, and files that cannot
+    be read, are not regular files or are over options.max_file_bytes.)doc");
   m.def("parse_text", [](const std::string& text, const std::string& name) {
     return parse_sources({Source{name, text}});
   }, py::arg("text"), py::arg("name") = "<text>",
@@ -196,6 +208,7 @@ void define_grounding(py::module_& m) {
 void define_results(py::module_& m) {
   registered<PlannerOptions>(m, "PlannerOptions")
       .def(py::init<>(), "The defaults: automatic method, LM-cut, all cores.")
+      .def_readwrite("parse", &PlannerOptions::parse, "reading the files (ParseOptions; Planner.from_files)")
       .def_readwrite("ground", &PlannerOptions::ground, "grounding options (GroundOptions)")
       .def_readwrite("solve", &PlannerOptions::solve, "criterion options (SolveOptions; gamma is set per call)")
       .def_readwrite("search", &PlannerOptions::search, "heuristic-search options (SearchOptions)")

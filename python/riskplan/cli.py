@@ -150,11 +150,15 @@ def _add_quiet(p: argparse.ArgumentParser) -> None:
                    "errors still go there)")
 
 
-def _add_max_ground_actions(p: argparse.ArgumentParser) -> None:
+def _add_input_limits(p: argparse.ArgumentParser) -> None:
     default = _core.ppddl.GroundOptions().max_ground_actions  # one definition: the C++ default
     p.add_argument("--max-ground-actions", type=_COUNT, default=default, metavar="N",
                    help=f"refuse to ground more than N ground actions (0: no limit; default {default}), checked "
                         f"before an action's bindings are enumerated and while they are (exit {EXIT_BUDGET})")
+    max_bytes = _core.ppddl.ParseOptions().max_file_bytes
+    p.add_argument("--max-file-bytes", type=_COUNT, default=max_bytes, metavar="N",
+                   help=f"refuse a PPDDL file larger than N bytes (0: no limit; default {max_bytes}, 256 MiB; exit "
+                        f"{EXIT_BAD_INPUT})")
 
 
 def _add_solver_options(p: argparse.ArgumentParser) -> None:
@@ -177,7 +181,7 @@ def _add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--time-limit-s", type=_SECONDS, default=0.0, metavar="S",
                    help="wall-clock budget of each heuristic search in seconds (default 0: none); grounding "
                         "gets the same budget, except with --method explicit")
-    _add_max_ground_actions(p)
+    _add_input_limits(p)
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
     _add_quiet(p)
 
@@ -255,7 +259,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="largest reachable state space built explicitly (default: 2000000); a larger one is "
                         "reported as implicit, and cannot be exported with --drn")
     g.add_argument("--no-relevance-analysis", action="store_true", help="keep atoms and actions nothing reads")
-    _add_max_ground_actions(g)
+    _add_input_limits(g)
     g.add_argument("--memory-limit-gib", type=_GIB, default=0.0, metavar="GIB",
                    help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
                         "an error naming the problem")
@@ -450,7 +454,7 @@ def _memory_budget(a) -> int:
 
 def _load(a, **kw):
     return load(a.files, costs=a.costs, state_limit=a.state_limit, memory_limit_bytes=_memory_budget(a),
-                max_ground_actions=a.max_ground_actions, **kw)
+                max_ground_actions=a.max_ground_actions, max_file_bytes=a.max_file_bytes, **kw)
 
 
 # --- subcommands ---------------------------------------------------------------------------------
@@ -592,7 +596,8 @@ def _cmd_sweep(a, usage: Callable[[str], None]) -> int:
 def _cmd_ground(a) -> int:
     t0 = time.perf_counter()
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit, relevance_analysis=not a.no_relevance_analysis,
-                   memory_limit_bytes=_memory_budget(a), max_ground_actions=a.max_ground_actions)
+                   memory_limit_bytes=_memory_budget(a), max_ground_actions=a.max_ground_actions,
+                   max_file_bytes=a.max_file_bytes)
     m = problem.mdp()
     s = problem.stats
     out = {
@@ -890,6 +895,7 @@ _CLI_WORDS: Tuple[Tuple["re.Pattern", str], ...] = tuple((re.compile(p), w) for 
      "raise --time-limit-s"),
     (r"raise the time limit", "raise --time-limit-s"),
     (r"raise the memory limit \(GroundOptions\.memory_limit_bytes, 0 for none\)", "raise --memory-limit-gib (0: none)"),
+    (r"\(ParseOptions\.max_file_bytes, 0 for none\)", "(--max-file-bytes, 0: none)"),
     (r"raise the ground action limit \(GroundOptions\.max_ground_actions, 0 for none\)",
      "raise --max-ground-actions (0: none)"),
     (r"(search: )?SolveOptions\.dead_ends = MaxProb", "--dead-ends maxprob"),
@@ -970,7 +976,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     except _core.mapping.RoadmapError as e:  # a target or waypoint blocked or out of reach: no mission on this map
         return error(e, EXIT_INFEASIBLE)
     except _core.ppddl.ParseError as e:
-        print(str(e), file=sys.stderr)
+        print(_cli_message(str(e), args.command), file=sys.stderr)
         return EXIT_BAD_INPUT
     except (ValueError, OSError) as e:
         return error(e, EXIT_BAD_INPUT)

@@ -391,6 +391,19 @@ class Problem:
             raise
 
 
+def _check_file_name(path) -> None:
+    """A file name the C++ reader can take: a str that is valid UTF-8 (a name of other bytes comes
+    from the command line with its bytes escaped as surrogates, which cannot cross into C++)."""
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    try:
+        path.encode("utf-8")
+    except UnicodeEncodeError:
+        shown = ascii(path)
+        shown = shown if len(shown) <= 200 else shown[:200] + "..."
+        raise ValueError(f"cannot read file {shown}: the file name is not valid UTF-8 (rename the file)") from None
+
+
 def load(
     files: Union[str, os.PathLike, Iterable[Union[str, os.PathLike]]],
     *,
@@ -400,6 +413,7 @@ def load(
     time_limit_s: float = 0.0,
     memory_limit_bytes: int = 0,
     max_ground_actions: Optional[int] = None,
+    max_file_bytes: Optional[int] = None,
     progress: Optional[Callable[[str], None]] = None,
 ) -> Problem:
     """Read one domain and one problem from PPDDL files and ground them.
@@ -426,6 +440,9 @@ def load(
         ``GroundOptions.max_ground_actions``, 20,000,000),
         checked before an action's bindings are enumerated (the product of its parameters'
         object counts) and while they are.
+    max_file_bytes : int, optional
+        Largest PPDDL file read, in bytes (0: none; None: the default of
+        ``ParseOptions.max_file_bytes``, 256 MiB).
     progress : callable, optional
         Called with one line of text about once a second while grounding runs (the stage and
         the ground actions so far), never for a grounding that ends sooner. An exception it
@@ -450,7 +467,11 @@ def load(
     paths = [os.fspath(f) for f in files]
     if not paths:
         raise ValueError("load: at least one PPDDL file is required")
+    for p in paths:
+        _check_file_name(p)
     options = _core.ppddl.PlannerOptions()
+    if max_file_bytes is not None:
+        options.parse.max_file_bytes = _count("max_file_bytes", max_file_bytes)
     g = _core.ppddl.GroundOptions()
     g.costs = _choice("costs", costs, _COSTS)
     g.state_limit = _count("state_limit", state_limit, positive=True)

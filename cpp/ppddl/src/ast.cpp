@@ -1,6 +1,10 @@
 #include "riskplan/ppddl/ast.hpp"
 
+#include <algorithm>
 #include <cstddef>
+#include <string_view>
+
+#include "parser_internal.hpp"
 
 namespace riskplan::ppddl {
 
@@ -13,12 +17,35 @@ std::string SourceLocation::str() const {
   return out;
 }
 
-ParseError::ParseError(SourceLocation location, const std::string& message)
-    : std::runtime_error(location.str() + ": error: " + message),
-      location_(std::move(location)),
-      message_(message) {}
+namespace {
 
-std::string Diagnostic::str() const { return location.str() + ": warning: " + message; }
+/// @p message with every '...' span longer than 200 bytes shortened (names and paths that the
+/// messages quote: a 50 MB name must not be echoed whole).
+std::string shorten_quoted(const std::string& message) {
+  if (message.size() <= 200) return message;
+  std::string out;
+  std::size_t i = 0;
+  while (i < message.size()) {
+    const std::size_t open = message.find('\'', i);
+    const std::size_t close = open == std::string::npos ? open : message.find('\'', open + 1);
+    if (close == std::string::npos) break;
+    out.append(message, i, open + 1 - i);
+    out += detail::shorten(std::string_view(message).substr(open + 1, close - open - 1));
+    out += '\'';
+    i = close + 1;
+  }
+  out.append(message, std::min(i, message.size()), std::string::npos);
+  return out;
+}
+
+}  // namespace
+
+ParseError::ParseError(SourceLocation location, const std::string& message)
+    : std::runtime_error(location.str() + ": error: " + shorten_quoted(message)),
+      location_(std::move(location)),
+      message_(shorten_quoted(message)) {}
+
+std::string Diagnostic::str() const { return location.str() + ": warning: " + shorten_quoted(message); }
 
 std::string Rational::str() const {
   if (den == 1) return std::to_string(num);

@@ -1,7 +1,10 @@
 // parse_sources() and parse_files(): the reader (reader.cpp) on each source, one domain and one
 // problem among them, repeated declarations removed, then the checker (checker.cpp).
 
+#include <sys/stat.h>
+
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -68,9 +71,64 @@ std::string source_names(const std::vector<Source>& sources) {
   return out;
 }
 
+/// What a file that is not a regular file is, for the message.
+const char* file_kind(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+[[noreturn]] void file_error(const std::string& path, const std::string& what) {
+  throw ParseError(SourceLocation{path, 0, 0}, "cannot read file '" + detail::shorten(path) + "': " + what);
+}
+
+/// The text of the regular file @p path, at most @p limit bytes (0: any size).
+std::string read_file(const std::string& path, std::size_t limit) {
+  // stat() before opening: opening a FIFO would wait for a writer, and /dev/zero never ends.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int error = errno;
+    throw ParseError(SourceLocation{path, 0, 0},
+                     "cannot open file '" + detail::shorten(path) + "': " + std::strerror(error));
+  }
+  if (!S_ISREG(st.st_mode)) file_error(path, std::string(file_kind(st.st_mode)) + ", not a PPDDL file");
+  const auto too_large = [&](std::size_t size, bool at_least) {
+    file_error(path, std::string(at_least ? "more than " : "") + std::to_string(size) +
+                         " bytes, over the limit of " + std::to_string(limit) +
+                         " bytes of a PPDDL file (ParseOptions.max_file_bytes, 0 for none)");
+  };
+  if (limit != 0 && static_cast<std::uintmax_t>(st.st_size) > limit) too_large(static_cast<std::size_t>(st.st_size), false);
+  // C stdio rather than iostreams: a read error must be an error, not an exception of another type.
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) {
+    const int error = errno;
+    throw ParseError(SourceLocation{path, 0, 0},
+                     "cannot open file '" + detail::shorten(path) + "': " + std::strerror(error));
+  }
+  std::string text;
+  text.reserve(static_cast<std::size_t>(st.st_size));
+  char buffer[1 << 16];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) {
+    text.append(buffer, n);
+    if (limit != 0 && text.size() > limit) {  // it grew while read
+      std::fclose(f);
+      too_large(limit, true);
+    }
+  }
+  const bool failed = std::ferror(f) != 0;
+  const int error = errno;
+  std::fclose(f);
+  if (failed) file_error(path, std::strerror(error));
+  return text;
+}
+
 }  // namespace
 
-ParsedTask parse_sources(const std::vector<Source>& sources) {
+ParsedTask parse_sources(const std::vector<Source>& sources, const ParseOptions& /*options*/) {
   if (sources.empty()) throw ParseError(SourceLocation{"<no input>", 0, 0}, "no PPDDL sources given");
   ParsedTask task;
   std::vector<Domain> domains;
@@ -105,28 +163,12 @@ ParsedTask parse_sources(const std::vector<Source>& sources) {
   return task;
 }
 
-ParsedTask parse_files(const std::vector<std::string>& paths) {
+ParsedTask parse_files(const std::vector<std::string>& paths, const ParseOptions& options) {
   std::vector<Source> sources;
   sources.reserve(paths.size());
-  for (const std::string& path : paths) {
-    // C stdio rather than iostreams: reading a directory must be an error, not an exception of
-    // another type.
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) throw ParseError(SourceLocation{path, 0, 0}, "cannot open file '" + path + "': " + std::strerror(errno));
-    std::string text;
-    char buffer[1 << 16];
-    std::size_t n = 0;
-    while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
-    const bool failed = std::ferror(f) != 0;
-    const int error = errno;
-    std::fclose(f);
-    if (failed) {
-      throw ParseError(SourceLocation{path, 0, 0}, "cannot read file '" + path + "': " + std::strerror(error));
-    }
-    sources.push_back(Source{path, std::move(text)});
-  }
+  for (const std::string& path : paths) sources.push_back(Source{path, read_file(path, options.max_file_bytes)});
   if (sources.empty()) throw ParseError(SourceLocation{"<no input>", 0, 0}, "no PPDDL files given");
-  return parse_sources(sources);
+  return parse_sources(sources, options);
 }
 
 }  // namespace riskplan::ppddl

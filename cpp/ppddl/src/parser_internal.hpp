@@ -31,6 +31,41 @@ inline bool iequals(std::string_view a, std::string_view b) {
   return true;
 }
 
+/// @p s, or its first ~@p max bytes (not splitting a UTF-8 sequence) and "... (N bytes)" when it is
+/// longer: for input echoed in messages.
+inline std::string shorten(std::string_view s, std::size_t max = 200) {
+  if (s.size() <= max) return std::string(s);
+  std::size_t cut = max;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+  return std::string(s.substr(0, cut)) + "... (" + std::to_string(s.size()) + " bytes)";
+}
+
+/// The offset of the first byte of @p s that is not part of valid UTF-8 (overlong forms,
+/// surrogates and code points above U+10FFFF are invalid), or npos.
+inline std::size_t invalid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c >= 0xC2 && c <= 0xDF) n = 1;
+    else if (c >= 0xE0 && c <= 0xEF) n = 2, lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+    else if (c >= 0xF0 && c <= 0xF4) n = 3, lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+    else return i;
+    if (i + n >= s.size()) return i;  // truncated sequence
+    for (std::size_t k = 1; k <= n; ++k) {
+      const unsigned char b = static_cast<unsigned char>(s[i + k]);
+      if (k == 1 ? (b < lo || b > hi) : (b & 0xC0) != 0x80) return i;
+    }
+    i += n + 1;
+  }
+  return std::string_view::npos;
+}
+
 /// A number's first characters: a digit or '.', after an optional sign.
 inline bool looks_numeric(std::string_view s) {
   if (s.empty()) return false;

@@ -201,7 +201,7 @@ Planner::Planner(ParsedTask task, PlannerOptions options) : impl_(std::make_uniq
 
 Planner Planner::from_files(const std::vector<std::string>& paths, PlannerOptions options) {
   const auto t0 = Clock::now();
-  ParsedTask task = parse_files(paths);
+  ParsedTask task = parse_files(paths, options.parse);
   const double parse_s = seconds_since(t0);
   Planner p(std::move(task), std::move(options));
   p.impl_->setup.parse_s = parse_s;

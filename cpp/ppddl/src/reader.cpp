@@ -2,6 +2,7 @@
 // accepts) from tokens into the AST, syntax only (checker.cpp checks the meaning).
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 #include <unordered_set>
 #include <utility>
@@ -27,7 +28,22 @@ const std::vector<std::string>& known_requirements() {
 class Reader {
  public:
   Reader(const Source& source, std::vector<Diagnostic>& warnings)
-      : file_(source.name), tokens_(tokenize(source.text)), warnings_(warnings) {}
+      : file_(source.name), tokens_(tokenize(source.text)), warnings_(warnings) {
+    // Names become Python strings and JSON text: bytes that are not UTF-8 are refused here, where
+    // the file and line can be named, rather than failing to decode (or decoding two names to the
+    // same replacement text) later. Comments may hold any bytes.
+    for (const Token& t : tokens_) {
+      if (t.kind != Token::Kind::Symbol) continue;
+      const std::size_t bad = invalid_utf8(t.text);
+      if (bad == std::string_view::npos) continue;
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(static_cast<unsigned char>(t.text[bad])));
+      Token at = t;
+      at.column += static_cast<int>(bad);
+      fail(at, std::string("byte ") + hex + " in " + describe(t) +
+                   " is not valid UTF-8: PPDDL names must be ASCII or UTF-8 text");
+    }
+  }
 
   void read(std::vector<Domain>& domains, std::vector<ReadProblem>& problems) {
     while (peek().kind != Token::Kind::End) {

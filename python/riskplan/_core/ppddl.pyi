@@ -5,7 +5,7 @@ from __future__ import annotations
 import collections.abc
 import riskplan._core.mdp
 import typing
-__all__: list[str] = ['CandidatePlan', 'CostModel', 'Diagnostic', 'GroundOptions', 'GroundProgress', 'GroundStats', 'GroundingBudgetExceeded', 'GroundingSizeExceeded', 'HeuristicKind', 'ParseError', 'ParsedTask', 'PlanResult', 'Planner', 'PlannerOptions', 'SolveMethod', 'SweepResult', 'Timings', 'parse_files', 'parse_text', 'sample_gammas']
+__all__: list[str] = ['CandidatePlan', 'CostModel', 'Diagnostic', 'GroundOptions', 'GroundProgress', 'GroundStats', 'GroundingBudgetExceeded', 'GroundingSizeExceeded', 'HeuristicKind', 'ParseError', 'ParseOptions', 'ParsedTask', 'PlanResult', 'Planner', 'PlannerOptions', 'SolveMethod', 'SweepResult', 'Timings', 'parse_files', 'parse_text', 'sample_gammas']
 class ParseError(ValueError):
     """
     PPDDL that cannot be read: a syntax or semantic error, a missing or second domain or problem, or a file that cannot be read (a ValueError). str() is 'file:line:column: reason'.
@@ -266,6 +266,24 @@ class GroundProgress:
         """
         e.g. 'instantiating the actions'
         """
+class ParseOptions:
+    """
+    Options of reading PPDDL files.
+    """
+    def __init__(self) -> None:
+        """
+        The defaults: files up to 256 MiB.
+        """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def max_file_bytes(self) -> int:
+        """
+        largest PPDDL file read, in bytes (0: none; default 268435456, 256 MiB); a larger one is a ParseError naming the file
+        """
+    @max_file_bytes.setter
+    def max_file_bytes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class GroundOptions:
     """
     Options of grounding.
@@ -430,6 +448,14 @@ class PlannerOptions:
         """
     @method.setter
     def method(self, arg0: SolveMethod) -> None:
+        ...
+    @property
+    def parse(self) -> ParseOptions:
+        """
+        reading the files (ParseOptions; Planner.from_files)
+        """
+    @parse.setter
+    def parse(self, arg0: ParseOptions) -> None:
         ...
     @property
     def search(self) -> riskplan._core.mdp.SearchOptions:
@@ -824,7 +850,7 @@ class Planner:
         """
         the ParsedTask
         """
-def parse_files(paths: collections.abc.Sequence[str]) -> ParsedTask:
+def parse_files(paths: collections.abc.Sequence[str], options: ParseOptions = ...) -> ParsedTask:
     """
     Read and check one domain and one problem held between PPDDL files.
     
@@ -832,6 +858,8 @@ def parse_files(paths: collections.abc.Sequence[str]) -> ParsedTask:
     ----------
     paths : list of str
         The files (a file may hold both, in either order, or only one of them).
+    options : ParseOptions
+        The file size limit.
     
     Returns
     -------
@@ -841,7 +869,8 @@ def parse_files(paths: collections.abc.Sequence[str]) -> ParsedTask:
     ------
     ParseError
         With file, line and column, for syntax and semantic errors, a missing or second domain or
-        problem, a problem naming another domain, and files that cannot be read.
+        problem, a problem naming another domain, names that are not UTF-8, and files that cannot
+        be read, are not regular files or are over options.max_file_bytes.
     """
 def parse_text(text: str, name: str = '<text>') -> ParsedTask:
     """

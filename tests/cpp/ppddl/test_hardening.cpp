@@ -3,9 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
 #include <string>
 
 #include "test_ground_util.hpp"
+#include "test_parser_util.hpp"
 
 namespace riskplan::ppddl {
 namespace {
@@ -94,6 +100,101 @@ TEST(GroundLimits, PrunedEnumerationsAreCountedAsTheyGo) {
   }
   // a GroundingBudgetExceeded, like the time and memory budgets
   EXPECT_THROW(testing::ground_text(domain, problem, o), GroundingBudgetExceeded);
+}
+
+// --- reading ----------------------------------------------------------------------------------
+
+const char* const kTinyDomain = "(define (domain t) (:predicates (g)) (:action s :parameters () :effect (g)))";
+const char* const kTinyProblem = "(define (problem tp) (:domain t) (:init) (:goal (g)))";
+
+std::string temp_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+TEST(ParserFiles, DevZeroIsRefusedWithoutReadingIt) {
+  try {
+    parse_files({"/dev/zero"});
+    FAIL() << "expected ParseError";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.location().file, "/dev/zero");
+    EXPECT_NE(e.message().find("cannot read file '/dev/zero': a character device, not a PPDDL file"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ParserFiles, AFifoIsRefusedWithoutWaitingForAWriter) {
+  const std::string path = ::testing::TempDir() + "riskplan_fifo.pddl";
+  ::unlink(path.c_str());
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  try {
+    parse_files({path});
+    FAIL() << "expected ParseError";
+  } catch (const ParseError& e) {
+    EXPECT_NE(e.message().find("a FIFO, not a PPDDL file"), std::string::npos) << e.what();
+  }
+  ::unlink(path.c_str());
+}
+
+TEST(ParserFiles, FilesOverTheSizeLimitAreRefusedNamingTheLimit) {
+  const std::string domain = temp_file("riskplan_size_domain.pddl", kTinyDomain);
+  const std::string problem = temp_file("riskplan_size_problem.pddl", kTinyProblem);
+  const std::size_t size = std::string(kTinyDomain).size();
+  ParseOptions o;
+  o.max_file_bytes = size;  // exactly the size: read
+  EXPECT_EQ(parse_files({domain, problem}, o).domain.name, "t");
+  o.max_file_bytes = size - 1;
+  try {
+    parse_files({domain, problem}, o);
+    FAIL() << "expected ParseError";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.location().file, domain);
+    EXPECT_NE(e.message().find(std::to_string(size) + " bytes, over the limit of " + std::to_string(size - 1) +
+                               " bytes of a PPDDL file (ParseOptions.max_file_bytes"),
+              std::string::npos)
+        << e.what();
+  }
+  o.max_file_bytes = 0;  // none
+  EXPECT_EQ(parse_files({domain, problem}, o).problem.name, "tp");
+  EXPECT_EQ(ParseOptions{}.max_file_bytes, std::size_t{256} << 20);
+}
+
+TEST(ParserNames, BytesThatAreNotUtf8AreRefusedAtTheirPlace) {
+  const std::string domain = "(define (domain nu) (:predicates (g) (ok\xff)) (:action s :parameters () :effect (g)))";
+  testing::expect_error_at({Source{"d.pddl", domain}, Source{"p.pddl", kTinyProblem}}, "d.pddl", "\xff",
+                           "byte 0xFF in 'ok?' is not valid UTF-8: PPDDL names must be ASCII or UTF-8 text");
+  // a truncated sequence, an overlong form and a surrogate are not UTF-8 either
+  for (const char* bad : {"x\xc3", "x\xc0\xaf", "x\xed\xa0\x80"}) {
+    const std::string d = std::string("(define (domain nu) (:predicates (g) (") + bad +
+                          ")) (:action s :parameters () :effect (g)))";
+    EXPECT_THROW(parse_sources({Source{"d.pddl", d}, Source{"p.pddl", kTinyProblem}}), ParseError) << bad;
+  }
+}
+
+TEST(ParserNames, Utf8NamesAndNonUtf8CommentsAreRead) {
+  // "(\xc3\xa9t\xc3\xa9)" is "(été)"; the comment holds Latin-1 bytes, which are ignored.
+  const std::string domain =
+      "; r\xe9sum\xe9\n(define (domain u8) (:predicates (\xc3\xa9t\xc3\xa9)) (:action s :parameters () :effect "
+      "(\xc3\xa9t\xc3\xa9)))";
+  const std::string problem = "(define (problem up) (:domain u8) (:init) (:goal (\xc3\xa9t\xc3\xa9)))";
+  auto m = testing::ground_text(domain, problem);
+  auto ex = testing::explore(*m);
+  ASSERT_EQ(ex.size(), 2u);
+  EXPECT_EQ(ex.labels[0][0], "(s)");
+  EXPECT_TRUE(ex.goal[1]);
+}
+
+TEST(ParserNames, LongNamesAreShortenedInMessages) {
+  const std::string name(1'000'000, 'x');
+  const std::string problem = "(define (problem lp) (:domain " + name + ") (:init) (:goal (g)))";
+  const ParseError e = testing::parse_error({Source{"d.pddl", kTinyDomain}, Source{"p.pddl", problem}});
+  const std::string what = e.what();
+  EXPECT_LT(what.size(), 600u) << what.substr(0, 600);
+  EXPECT_NE(what.find("is for domain '" + std::string(200, 'x') + "... (1000000 bytes)', but the domain given is 't'"),
+            std::string::npos)
+      << what.substr(0, 600);
 }
 
 }  // namespace

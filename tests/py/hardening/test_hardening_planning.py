@@ -2,6 +2,7 @@
 cases_planning.py): each case's files are written here, its command is run, and its exit code and
 message are the ones the case declares."""
 
+import os
 import shlex
 import subprocess
 import sys
@@ -43,14 +44,35 @@ FILES = {
         "deep-problem.pddl": "(define (problem dp) (:domain dd) (:init) (:goal (g)))\n"},
 }
 
+TINY_DOMAIN = "(define (domain t) (:predicates (g)) (:action s :parameters () :effect (g)))\n"
+TINY_PROBLEM = "(define (problem tp) (:domain t) (:init) (:goal (g)))\n"
+FILES.update({
+    "ppddl-dev-zero": lambda: {"tiny-problem.pddl": TINY_PROBLEM},
+    "ppddl-file-over-size-limit": lambda: {"tiny-domain.pddl": TINY_DOMAIN, "tiny-problem.pddl": TINY_PROBLEM},
+    "ppddl-name-not-utf8": lambda: {
+        "latin-domain.pddl": b"(define (domain nu) (:predicates (g) (a\xff\xfe)) (:action s :parameters () "
+                             b":precondition (a\xff\xfe) :effect (g)))\n",
+        "latin-problem.pddl": b"(define (problem nup) (:domain nu) (:init (a\xff\xfe)) (:goal (g)))\n"},
+    "ppddl-file-name-not-utf8": lambda: {"\xff.pddl": TINY_DOMAIN, "tiny-problem.pddl": TINY_PROBLEM},
+    "ppddl-5mb-name": lambda: {"long-domain.pddl": "(define (domain " + "x" * 5_000_000 + ") (:predicates (g)))\n",
+                               "tiny-problem.pddl": TINY_PROBLEM},
+})
+
+
+def _raw(text):
+    """A name or argument of a case with its characters below U+0100 as the bytes of that value
+    (so that 'ÿ' in a case stands for the byte 0xFF)."""
+    return os.fsdecode(text.encode("latin-1"))
+
+
 CLI_CASES = [c for c in CASES if c["exit"] is not None]
 
 
 def run_case(case, folder):
     """Writes the case's files into ``folder`` and runs its command there."""
     for name, text in FILES[case["id"]]().items():
-        (folder / name).write_bytes(text if isinstance(text, bytes) else text.encode())
-    argv = shlex.split(case["how"])
+        (folder / _raw(name)).write_bytes(text if isinstance(text, bytes) else text.encode())
+    argv = [_raw(a) for a in shlex.split(case["how"])]
     assert argv[0] == "riskplan"
     return subprocess.run([sys.executable, "-m", "riskplan", *argv[1:]], cwd=folder, capture_output=True, timeout=120)
 

@@ -28,16 +28,31 @@ struct ParsedTask {
 /// stack overflow).
 inline constexpr int max_nesting_depth = 1000;
 
+/// The default of ParseOptions::max_file_bytes: 256 MiB, five times the largest PPDDL file the
+/// probe of issue 18 tried (50 MB), far above any shipped one (under 2 MB).
+inline constexpr std::size_t default_max_file_bytes = std::size_t{256} << 20;
+
+/// Options of parse_files() and parse_sources().
+struct ParseOptions {
+  /// Largest PPDDL file parse_files() reads, in bytes (0: none): a larger file (or one that grows
+  /// past it while read) is a ParseError naming the file, the size and this limit, before its text
+  /// is held in memory.
+  std::size_t max_file_bytes = default_max_file_bytes;
+};
+
 /// Reads and checks one domain and one problem held between the files (a file may hold both, in
 /// either order, or only one of them).
 /// @throws ParseError with file, line and column for syntax errors, semantic errors (undeclared
 ///   predicate, type, object or variable, wrong arity or argument type, bad probabilities,
-///   duplicate actions), a missing or second domain or problem, a problem naming another domain,
-///   and for files that cannot be read (naming the file).
-ParsedTask parse_files(const std::vector<std::string>& paths);
+///   duplicate actions, circular types), names that are not valid UTF-8, a missing or second
+///   domain or problem, a problem naming another domain, and for files that cannot be read, are
+///   not regular files (a directory, /dev/zero, a FIFO) or are larger than
+///   ParseOptions::max_file_bytes (naming the file). Names quoted in messages are shortened to
+///   about 200 bytes.
+ParsedTask parse_files(const std::vector<std::string>& paths, const ParseOptions& options = {});
 
 /// As parse_files, from text already in memory; Source::name is used in locations.
-ParsedTask parse_sources(const std::vector<Source>& sources);
+ParsedTask parse_sources(const std::vector<Source>& sources, const ParseOptions& options = {});
 
 /// One token of PPDDL text. `text` points into the tokenized string.
 struct Token {

@@ -33,6 +33,7 @@ enum class SolveMethod {
 };
 
 struct PlannerOptions {
+  ParseOptions parse;              ///< reading the files (Planner::from_files)
   GroundOptions ground;            ///< grounding (state limit of the explicit model, cost model)
   mdp::SolveOptions solve;         ///< criterion options; `solve.gamma` is overridden per call
   mdp::SearchOptions search;       ///< used when searching
