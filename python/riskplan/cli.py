@@ -17,7 +17,8 @@ from typing import Callable, Dict, List, Optional, Tuple
 
 from riskplan import _core
 from riskplan._io import json_dumps
-from riskplan.planning import DEFAULT_DEAD_END_PENALTY, cost_unit_label, load, solve, sweep
+from riskplan.planning import (DEFAULT_DEAD_END_PENALTY, MAX_EPSILON, cost_unit_label, goal_not_reached, load, solve,
+                               sweep)
 
 #: Exit codes (docs/cli.md).
 EXIT_OK = 0
@@ -173,8 +174,9 @@ def _add_solver_options(p: argparse.ArgumentParser) -> None:
                    help="action costs from the file (default) or 1 per action")
     p.add_argument("--state-limit", type=_POSITIVE_COUNT, default=2_000_000, metavar="N",
                    help="largest reachable state space built explicitly (default: 2000000)")
-    p.add_argument("--epsilon", type=_number(0.0, lo_open=True), default=1e-9,
-                   help="bound on the error of reported values, in cost units (default: 1e-9)")
+    p.add_argument("--epsilon", type=_number(0.0, MAX_EPSILON, lo_open=True), default=1e-9,
+                   help=f"bound on the error of reported values, in cost units, in (0, {MAX_EPSILON:g}] (default: "
+                        "1e-9)")
     p.add_argument("--memory-limit-gib", type=_GIB, default=0.0, metavar="GIB",
                    help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
                         "an error naming the problem")
@@ -474,18 +476,27 @@ def _cmd_solve(a, usage: Callable[[str], None]) -> int:
               expansion_limit=a.expansion_limit, rollouts=a.rollouts, rollout_horizon=a.rollout_horizon, seed=a.seed,
               incumbent_time_limit_s=a.incumbent_time_limit_s, replan_likely_ratio=a.replan_likely_ratio,
               progress=_search_progress_printer(a.time_limit_s, a.quiet))
+    # A policy that never reaches the goal is no plan: infeasible (exit 3), saying why.
+    unreached = goal_not_reached(r.goal_probability, a.dead_ends, a.dead_end_penalty) if r.feasible else None
+    if unreached:
+        unreached = _cli_message(unreached, "solve")
     if a.json:
         d = r.to_dict()
         d["warnings"] = problem.warnings
+        if unreached:
+            d["feasible"], d["message"] = False, unreached
         _print_json(d)
     else:
         for w in problem.warnings:
             print(w, file=sys.stderr)
-        _print_solution(problem, r)
+        _print_solution(problem, r, unreached)
+    if unreached:
+        print(f"riskplan: infeasible: {unreached}", file=sys.stderr)
+        return EXIT_INFEASIBLE
     return EXIT_OK if r.feasible else EXIT_INFEASIBLE
 
 
-def _print_solution(problem, r) -> None:
+def _print_solution(problem, r, unreached: Optional[str] = None) -> None:
     u = cost_unit_label(r.cost_unit_s)
     print(f"problem {problem.problem_name} (domain {problem.domain_name}), gamma = {r.gamma:g}, "
           f"{r.method} model: {r.states} states, {r.actions} actions, {r.transitions} transitions")
@@ -495,7 +506,7 @@ def _print_solution(problem, r) -> None:
             print(f"smallest feasible gamma found: {r.min_feasible_gamma:.6g}")
     else:
         print(_unit_line(r.cost_unit_s))
-        print(f"status                {_status_line(r)}")
+        print(f"status                {'infeasible: the goal is not reached' if unreached else _status_line(r)}")
         exact = "" if r.certified else "   (exact, of the returned policy)"
         if r.expected_cost is not None:
             print(f"goal probability      {_fmt(r.goal_probability)}{exact}")
@@ -561,7 +572,17 @@ def _cmd_sweep(a, usage: Callable[[str], None]) -> int:
     doc = artifacts.candidates_file(problem, r, folder, plot=a.plot)
     if a.out:
         artifacts.write(a.out, doc)
-    code = EXIT_OK if r.candidates else EXIT_INFEASIBLE
+    # Candidates that never reach the goal are no plans: each is warned about, and a sweep with no
+    # other candidate is infeasible (exit 3), as solve of such a gamma is.
+    unreached = [c for c in r.candidates if goal_not_reached(c.goal_probability, a.dead_ends, a.dead_end_penalty)]
+    for c in unreached:
+        why = _cli_message(goal_not_reached(c.goal_probability, a.dead_ends, a.dead_end_penalty), "sweep")
+        print(f"riskplan: warning: candidate {c.id} (gamma {min(c.gammas):.4g}-{max(c.gammas):.4g}): {why}",
+              file=sys.stderr)
+    code = EXIT_OK if len(r.candidates) > len(unreached) else EXIT_INFEASIBLE
+    if unreached and code == EXIT_INFEASIBLE:
+        print(f"riskplan: infeasible: no candidate plan reaches the goal ({len(unreached)} candidates, each with goal "
+              "probability 0)", file=sys.stderr)
     if a.json:
         _print_json(doc.document())
         return code
@@ -901,6 +922,7 @@ _CLI_WORDS: Tuple[Tuple["re.Pattern", str], ...] = tuple((re.compile(p), w) for 
     (r"(search: )?SolveOptions\.dead_ends = MaxProb", "--dead-ends maxprob"),
     (r"use build_explicit\(\) and solve\(\), or Penalty mode", "use --method explicit, or --dead-ends penalty"),
     (r"\bincumbent_time_limit_s\b", "--incumbent-time-limit-s"),
+    (r"\(dead_end_penalty\)", "(raise --dead-end-penalty)"),
     (r"(?<![-.\w])time_limit_s\b", "--time-limit-s"),
 ))
 #: Then, for the commands that read a scenario (which have none of those options): the PPDDL

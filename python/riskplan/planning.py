@@ -404,6 +404,24 @@ def _check_file_name(path) -> None:
         raise ValueError(f"cannot read file {shown}: the file name is not valid UTF-8 (rename the file)") from None
 
 
+#: The largest ``epsilon`` (absolute, in cost units) a solve accepts: beyond one cost unit (one
+#: action under unit costs) a "certified" optimum would certify nothing.
+MAX_EPSILON = 1.0
+
+
+def goal_not_reached(goal_probability: Optional[float], dead_ends: str, dead_end_penalty: float) -> Optional[str]:
+    """Why a feasible policy whose exact goal probability is 0 is no plan (None when it reaches the
+    goal, or its goal probability is not known): under ``"maxprob"`` no policy reaches the goal;
+    under ``"penalty"`` none does at a cost below the dead-end penalty."""
+    if goal_probability is None or goal_probability > 0.0:
+        return None
+    if dead_ends == "maxprob":
+        return "the goal cannot be reached from the initial state (its maximal probability is 0)"
+    return ("the optimal policy reaches the goal with probability 0: the goal cannot be reached from the initial "
+            f"state, or every way to it costs more than the dead-end penalty {float(dead_end_penalty):g} "
+            "(dead_end_penalty)")
+
+
 def load(
     files: Union[str, os.PathLike, Iterable[Union[str, os.PathLike]]],
     *,
@@ -593,8 +611,8 @@ def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method
         raise ValueError(f"time_limit_s must be >= 0 seconds (0: none), got {time_limit_s}")
     if not (math.isfinite(float(dead_end_penalty)) and float(dead_end_penalty) >= 0.0):
         raise ValueError(f"dead_end_penalty must be a finite number >= 0, got {dead_end_penalty}")
-    if not (math.isfinite(float(epsilon)) and float(epsilon) > 0.0):
-        raise ValueError(f"epsilon must be a finite number > 0, got {epsilon}")
+    if not (0.0 < float(epsilon) <= MAX_EPSILON):
+        raise ValueError(f"epsilon must be a number in (0, {MAX_EPSILON:g}], got {epsilon}")
     so = _core.mdp.SearchOptions()
     so.time_limit_s = float(time_limit_s)
     if progress is not None:

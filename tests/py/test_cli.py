@@ -237,7 +237,7 @@ def one_usage_error(p, option):
     (("solve", "{d}", "{p}", "--state-limit", "0"), "--state-limit", "expected an integer in [1, "),
     (("solve", "{d}", "{p}", "--gamma", "0"), "--gamma", "expected a number in (0, 1], got 0"),
     (("solve", "{d}", "{p}", "--gamma", "nan"), "--gamma", "got nan"),
-    (("solve", "{d}", "{p}", "--epsilon", "0"), "--epsilon", "expected a number > 0, got 0"),
+    (("solve", "{d}", "{p}", "--epsilon", "0"), "--epsilon", "expected a number in (0, 1], got 0"),
     (("solve", "{d}", "{p}", "--time-limit-s", "-1"), "--time-limit-s", "expected a number >= 0, got -1"),
     (("solve", "{d}", "{p}", "--incumbent-time-limit-s", "inf"), "--incumbent-time-limit-s", "got inf"),
     (("solve", "{d}", "{p}", "--dead-end-penalty", "-5"), "--dead-end-penalty", "expected a number >= 0, got -5"),

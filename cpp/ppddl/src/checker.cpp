@@ -6,6 +6,7 @@
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "parser_internal.hpp"
@@ -91,6 +92,7 @@ class Checker {
         if (p != "object") parents_.emplace(p, std::vector<std::string>{});
       }
     }
+    check_type_cycles();
     for (const TypedName& c : domain_.constants) {
       check_type_names(c.types, c.location, "constant '" + c.name + "'");
       if (!constants_.emplace(c.name, &c).second) {
@@ -107,6 +109,46 @@ class Checker {
       if (constants_.count(o.name)) fail(o.location, "object '" + o.name + "' repeats a domain constant");
       if (!objects_.emplace(o.name, &o).second) {
         fail(o.location, "object '" + o.name + "' declared twice (first at " + objects_[o.name]->location.str() + ")");
+      }
+    }
+  }
+
+  /// A type that is its own ancestor (`(:types a - b b - a)`, `a - a`) is an error at its first
+  /// declaration on the cycle, naming the cycle.
+  void check_type_cycles() {
+    std::unordered_map<std::string, int> state;  // 1 on the current path, 2 done
+    std::vector<std::string> path;
+    std::unordered_map<std::string, const TypedName*> declared;
+    for (const TypedName& t : domain_.types) declared.emplace(t.name, &t);
+    // Iterative depth-first search (a hierarchy may be deep): frames of (type, next parent).
+    for (const TypedName& root : domain_.types) {
+      if (state[root.name] == 2) continue;
+      std::vector<std::pair<std::string, std::size_t>> stack{{root.name, 0}};
+      state[root.name] = 1;
+      path.assign(1, root.name);
+      while (!stack.empty()) {
+        auto& [type, next] = stack.back();
+        const auto it = parents_.find(type);
+        if (it == parents_.end() || next >= it->second.size()) {
+          state[type] = 2;
+          stack.pop_back();
+          path.pop_back();
+          continue;
+        }
+        const std::string parent = it->second[next++];
+        if (parent == "object") continue;
+        if (state[parent] == 1) {
+          std::string cycle;
+          for (auto p = std::find(path.begin(), path.end(), parent); p != path.end(); ++p) cycle += *p + " - ";
+          const auto d = declared.find(parent);
+          fail(d != declared.end() ? d->second->location : root.location,
+               "circular types: " + cycle + parent + " (a type cannot be its own subtype)");
+        }
+        if (state[parent] == 0) {
+          state[parent] = 1;
+          path.push_back(parent);
+          stack.emplace_back(parent, 0);
+        }
       }
     }
   }

@@ -489,11 +489,20 @@ void Grounder::keep_reachable() {
 void Grounder::choose_cost_model(GroundStats& st) {
   int mode = 0;
   if (opt_.costs == CostModel::FromFile) {
-    bool any_tc = false, any_rw = false;
-    for (const auto& a : ground_) scan_costs(a, any_tc, any_rw);
-    if (prob_.metric.kind == Metric::Kind::MinimizeTotalCost && any_tc) mode = 1;
+    bool any_tc = false, any_rw = false;        // some reachable ground action has a non-zero amount
+    bool writes_tc = false, writes_rw = false;  // some reachable ground action's schema writes one
+    for (const auto& a : ground_) {
+      scan_costs(a, any_tc, any_rw);
+      writes_tc = writes_tc || schema_writes_tc_[a.schema];
+      writes_rw = writes_rw || schema_writes_rw_[a.schema];
+    }
+    // Non-zero amounts decide as before; a file whose cost or reward changes are all 0 has costs
+    // of 0 (unit costs only when no reachable action changes either).
+    if (prob_.metric.kind == Metric::Kind::MinimizeTotalCost && (any_tc || writes_tc)) mode = 1;
     else if (any_rw) mode = 2;
     else if (any_tc) mode = 1;
+    else if (writes_rw) mode = 2;
+    else if (writes_tc) mode = 1;
   }
   st.unit_costs = mode == 0;
   st.total_cost_costs = mode == 1;

@@ -44,8 +44,23 @@ void count_nodes(const GE& e, std::size_t& leaves, std::size_t& inner, std::size
 
 }  // namespace
 
+namespace {
+// Whether @p e changes the 0-ary fluent @p f somewhere (increase or decrease; by any amount, 0
+// included).
+bool writes_fluent(const Effect& e, const char* f) {
+  if ((e.kind == Effect::Kind::Increase || e.kind == Effect::Kind::Decrease) && e.atom.predicate == f) return true;
+  for (const auto& c : e.children)
+    if (writes_fluent(c, f)) return true;
+  return false;
+}
+}  // namespace
+
 void Grounder::instantiate() {
   setup();
+  for (const auto& a : dom_.actions) {
+    schema_writes_tc_.push_back(writes_fluent(a.effect, "total-cost"));
+    schema_writes_rw_.push_back(writes_fluent(a.effect, "reward"));
+  }
   for (std::uint32_t a = 0; a < dom_.actions.size(); ++a) ground_schema(a);
   context_ = "the goal";
   context_loc_ = prob_.goal.location;

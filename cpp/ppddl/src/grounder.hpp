@@ -165,6 +165,9 @@ class Grounder {
   GF goal_;                          // the goal condition (folded by fold_and_prune())
   std::vector<char> reached_;        // per atom: relaxed reachable from the initial state
   int cost_mode_ = 0;                // 0 unit costs, 1 total-cost, 2 reward
+  // Per action schema: its effect changes total-cost / reward (by any amount, 0 included), so
+  // that costs written as 0 are costs of 0, not the absence of costs (unit costs).
+  std::vector<char> schema_writes_tc_, schema_writes_rw_;
   std::vector<std::uint8_t> value_;  // per atom: 0 constant false, 1 constant true, 2 variable
   std::vector<char> relevant_;       // per atom: some goal, precondition or condition reads it
   std::size_t nonconstant_first_ = 0;  // reached atoms not constant after the first round

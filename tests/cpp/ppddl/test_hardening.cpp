@@ -197,5 +197,62 @@ TEST(ParserNames, LongNamesAreShortenedInMessages) {
       << what.substr(0, 600);
 }
 
+// --- silent wrong answers ------------------------------------------------------------------------
+
+TEST(ParserTypes, CircularTypesAreRefusedAtTheirDeclaration) {
+  const std::string domain = R"((define (domain c) (:requirements :typing)
+ (:types a - b
+         b - c
+         c - a)
+ (:predicates (g) (at ?x - a))
+ (:action s :parameters (?x - a) :precondition (at ?x) :effect (g))))";
+  const std::string problem = "(define (problem cp) (:domain c) (:objects x - a) (:init (at x)) (:goal (g)))";
+  const ParseError e = testing::parse_error({Source{"d.pddl", domain}, Source{"p.pddl", problem}});
+  EXPECT_EQ(e.location().file, "d.pddl");
+  EXPECT_EQ(e.location().line, 2);  // a, the first declared type of the cycle
+  EXPECT_NE(e.message().find("circular types: a - b - c - a"), std::string::npos) << e.what();
+  // a type that is its own parent, too
+  const std::string self = R"((define (domain c) (:requirements :typing) (:types a - a) (:predicates (g))
+ (:action s :parameters () :effect (g))))";
+  const ParseError e2 = testing::parse_error({Source{"d.pddl", self}, Source{"p.pddl", "(define (problem cp) (:domain c) (:init) (:goal (g)))"}});
+  EXPECT_NE(e2.message().find("circular types: a - a"), std::string::npos) << e2.what();
+  // a diamond is no cycle
+  const std::string diamond = R"((define (domain c) (:requirements :typing) (:types a - (either b c) b c - d)
+ (:predicates (g)) (:action s :parameters () :effect (g))))";
+  EXPECT_NO_THROW(parse_sources({Source{"d.pddl", diamond}, Source{"p.pddl", "(define (problem cp) (:domain c) (:init) (:goal (g)))"}}));
+}
+
+TEST(GroundCosts, CostsWrittenAsZeroAreZeroNotUnit) {
+  // Two steps to the goal, each `(increase (total-cost) 0)`: every outcome costs 0 (before, the
+  // file was taken to state no costs and each step cost 1, so E = 2).
+  const std::string domain = R"((define (domain z) (:requirements :action-costs)
+ (:predicates (a) (b) (g)) (:functions (total-cost))
+ (:action s1 :parameters () :precondition (a) :effect (and (b) (not (a)) (increase (total-cost) 0)))
+ (:action s2 :parameters () :precondition (b) :effect (and (g) (increase (total-cost) 0)))))";
+  const std::string problem = "(define (problem zp) (:domain z) (:init (a)) (:goal (g)) (:metric minimize (total-cost)))";
+  auto m = testing::ground_text(domain, problem);
+  EXPECT_FALSE(m->stats().unit_costs);
+  EXPECT_TRUE(m->stats().total_cost_costs);
+  auto ex = testing::explore(*m);
+  std::size_t outcomes = 0;
+  for (const auto& state : ex.actions)
+    for (const auto& action : state)
+      for (const auto& o : action) {
+        EXPECT_EQ(o.cost, 0.0);
+        ++outcomes;
+      }
+  EXPECT_GE(outcomes, 2u);
+  // the same with rewards changed by 0
+  const std::string rdomain = R"((define (domain z) (:requirements :rewards)
+ (:predicates (a) (g))
+ (:action s1 :parameters () :precondition (a) :effect (and (g) (decrease (reward) 0)))))";
+  auto r = testing::ground_text(rdomain, "(define (problem zp) (:domain z) (:init (a)) (:goal (g)))");
+  EXPECT_FALSE(r->stats().unit_costs);
+  EXPECT_TRUE(r->stats().reward_costs);
+  // and a file with no cost change at all still has unit costs
+  const std::string none = R"((define (domain z) (:predicates (a) (g)) (:action s1 :parameters () :precondition (a) :effect (g))))";
+  EXPECT_TRUE(testing::ground_text(none, "(define (problem zp) (:domain z) (:init (a)) (:goal (g)))")->stats().unit_costs);
+}
+
 }  // namespace
 }  // namespace riskplan::ppddl

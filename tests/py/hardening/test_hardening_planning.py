@@ -2,6 +2,7 @@
 cases_planning.py): each case's files are written here, its command is run, and its exit code and
 message are the ones the case declares."""
 
+import json
 import os
 import shlex
 import subprocess
@@ -58,6 +59,27 @@ FILES.update({
                                "tiny-problem.pddl": TINY_PROBLEM},
 })
 
+ZERO_DOMAIN = """(define (domain z) (:requirements :action-costs)
+ (:predicates (a) (b) (g)) (:functions (total-cost))
+ (:action s1 :parameters () :precondition (a) :effect (and (b) (not (a)) (increase (total-cost) 0)))
+ (:action s2 :parameters () :precondition (b) :effect (and (g) (increase (total-cost) 0))))
+"""
+UNREACHABLE = {"unreachable-domain.pddl": "(define (domain u) (:predicates (a) (g)) (:action s :parameters () "
+                                          ":precondition (a) :effect (not (a))))\n",
+               "unreachable-problem.pddl": "(define (problem up) (:domain u) (:init (a)) (:goal (g)))\n"}
+FILES.update({
+    "costs-all-zero": lambda: {"zero-domain.pddl": ZERO_DOMAIN, "zero-problem.pddl":
+                               "(define (problem zp) (:domain z) (:init (a)) (:goal (g)) (:metric minimize (total-cost)))"},
+    "goal-unreachable-solve": lambda: UNREACHABLE,
+    "goal-unreachable-sweep": lambda: UNREACHABLE,
+    "goal-unreachable-maxprob": lambda: UNREACHABLE,
+    "types-circular": lambda: {
+        "circular-domain.pddl": "(define (domain c) (:requirements :typing) (:types a - b b - a) (:predicates (g) "
+                                "(at ?x - a)) (:action s :parameters (?x - a) :precondition (at ?x) :effect (g)))\n",
+        "circular-problem.pddl": "(define (problem cp) (:domain c) (:objects x - a) (:init (at x)) (:goal (g)))\n"},
+    "epsilon-out-of-range": lambda: {"tiny-domain.pddl": TINY_DOMAIN, "tiny-problem.pddl": TINY_PROBLEM},
+})
+
 
 def _raw(text):
     """A name or argument of a case with its characters below U+0100 as the bytes of that value
@@ -92,6 +114,36 @@ def test_case(case, tmp_path):
     assert p.returncode == case["exit"], err
     assert case["message"] in err, err
     assert "Traceback" not in err
+    if case["exit"] == 0:
+        return
     lines = [line for line in err.splitlines() if "warning:" not in line]
     assert len(lines) == 1, err  # one line, never the echoed input at length
     assert len(lines[0]) < 1000, lines[0][:300]
+
+
+def test_zero_costs_are_zero(tmp_path):
+    # the analytic value: two steps of cost 0 (unit costs gave 2)
+    case = next(c for c in CASES if c["id"] == "costs-all-zero")
+    d = json.loads(run_case(case, tmp_path).stdout)
+    assert d["expected_cost"] == 0 and d["goal_probability"] == 1 and len(d["plan"]) == 2
+
+
+def test_unreachable_goal_json_says_infeasible(tmp_path):
+    case = next(c for c in CASES if c["id"] == "goal-unreachable-solve")
+    case = dict(case, how=case["how"] + " --json")
+    p = run_case(case, tmp_path)
+    d = json.loads(p.stdout)
+    assert p.returncode == 3 and d["feasible"] is False and d["goal_probability"] == 0
+    assert "probability 0" in d["message"] and "--dead-end-penalty" in d["message"]
+
+
+def test_epsilon_out_of_range_is_refused_by_the_library_too(tmp_path):
+    import riskplan
+
+    (tmp_path / "d.pddl").write_text(TINY_DOMAIN)
+    (tmp_path / "p.pddl").write_text(TINY_PROBLEM)
+    problem = riskplan.load([tmp_path / "d.pddl", tmp_path / "p.pddl"])
+    for bad in (1e10, 1.5, 0.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match=r"epsilon must be a number in \(0, 1\]"):
+            riskplan.solve(problem, 1.0, epsilon=bad)
+    assert riskplan.solve(problem, 1.0, epsilon=1.0).certified

@@ -28,7 +28,8 @@
 /// cost is minus the net reward change of the outcome (`(decrease (reward) c)` costs +c,
 /// `(increase (reward) r)` costs −r; conditional or probabilistic reward changes make the cost
 /// outcome-dependent, and costs may be negative); otherwise, if some action increases
-/// `total-cost`, that is the cost; if no action ever changes either, every action costs 1 (plan
+/// `total-cost`, that is the cost; a change by 0 counts as a change (costs written as 0 are
+/// costs of 0); if no reachable action ever changes either, every action costs 1 (plan
 /// length, as in the paper) and GroundStats::unit_costs is true. CostModel::Unit makes every
 /// action cost 1 regardless of the file. `(:goal-reward r)` is recorded in
 /// GroundStats::goal_reward but NOT added to any transition cost: it is paid exactly once by
