@@ -17,7 +17,8 @@ from typing import Callable, Dict, List, Optional, Tuple
 
 from riskplan import _core
 from riskplan._io import json_dumps
-from riskplan.planning import DEFAULT_DEAD_END_PENALTY, cost_unit_label, load, solve, sweep
+from riskplan.planning import (DEFAULT_DEAD_END_PENALTY, MAX_EPSILON, cost_unit_label, goal_not_reached, load, solve,
+                               sweep)
 
 #: Exit codes (docs/cli.md).
 EXIT_OK = 0
@@ -150,6 +151,17 @@ def _add_quiet(p: argparse.ArgumentParser) -> None:
                    "errors still go there)")
 
 
+def _add_input_limits(p: argparse.ArgumentParser) -> None:
+    default = _core.ppddl.GroundOptions().max_ground_actions  # one definition: the C++ default
+    p.add_argument("--max-ground-actions", type=_COUNT, default=default, metavar="N",
+                   help=f"refuse to ground more than N ground actions (0: no limit; default {default}), checked "
+                        f"before an action's bindings are enumerated and while they are (exit {EXIT_BUDGET})")
+    max_bytes = _core.ppddl.ParseOptions().max_file_bytes
+    p.add_argument("--max-file-bytes", type=_COUNT, default=max_bytes, metavar="N",
+                   help=f"refuse a PPDDL file larger than N bytes (0: no limit; default {max_bytes}, 256 MiB; exit "
+                        f"{EXIT_BAD_INPUT})")
+
+
 def _add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dead-ends", choices=["penalty", "maxprob"], default="penalty",
                    help="dead-end treatment (default: penalty)")
@@ -162,14 +174,16 @@ def _add_solver_options(p: argparse.ArgumentParser) -> None:
                    help="action costs from the file (default) or 1 per action")
     p.add_argument("--state-limit", type=_POSITIVE_COUNT, default=2_000_000, metavar="N",
                    help="largest reachable state space built explicitly (default: 2000000)")
-    p.add_argument("--epsilon", type=_number(0.0, lo_open=True), default=1e-9,
-                   help="bound on the error of reported values, in cost units (default: 1e-9)")
+    p.add_argument("--epsilon", type=_number(0.0, MAX_EPSILON, lo_open=True), default=1e-9,
+                   help=f"bound on the error of reported values, in cost units, in (0, {MAX_EPSILON:g}] (default: "
+                        "1e-9)")
     p.add_argument("--memory-limit-gib", type=_GIB, default=0.0, metavar="GIB",
                    help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
                         "an error naming the problem")
     p.add_argument("--time-limit-s", type=_SECONDS, default=0.0, metavar="S",
                    help="wall-clock budget of each heuristic search in seconds (default 0: none); grounding "
                         "gets the same budget, except with --method explicit")
+    _add_input_limits(p)
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
     _add_quiet(p)
 
@@ -247,6 +261,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="largest reachable state space built explicitly (default: 2000000); a larger one is "
                         "reported as implicit, and cannot be exported with --drn")
     g.add_argument("--no-relevance-analysis", action="store_true", help="keep atoms and actions nothing reads")
+    _add_input_limits(g)
     g.add_argument("--memory-limit-gib", type=_GIB, default=0.0, metavar="GIB",
                    help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
                         "an error naming the problem")
@@ -440,7 +455,8 @@ def _memory_budget(a) -> int:
 
 
 def _load(a, **kw):
-    return load(a.files, costs=a.costs, state_limit=a.state_limit, memory_limit_bytes=_memory_budget(a), **kw)
+    return load(a.files, costs=a.costs, state_limit=a.state_limit, memory_limit_bytes=_memory_budget(a),
+                max_ground_actions=a.max_ground_actions, max_file_bytes=a.max_file_bytes, **kw)
 
 
 # --- subcommands ---------------------------------------------------------------------------------
@@ -460,19 +476,28 @@ def _cmd_solve(a, usage: Callable[[str], None]) -> int:
               expansion_limit=a.expansion_limit, rollouts=a.rollouts, rollout_horizon=a.rollout_horizon, seed=a.seed,
               incumbent_time_limit_s=a.incumbent_time_limit_s, replan_likely_ratio=a.replan_likely_ratio,
               progress=_search_progress_printer(a.time_limit_s, a.quiet))
+    # A policy that never reaches the goal is no plan: infeasible (exit 3), saying why.
+    unreached = goal_not_reached(r.goal_probability, a.dead_ends, a.dead_end_penalty) if r.feasible else None
+    if unreached:
+        unreached = _cli_message(unreached, "solve")
     if a.json:
         d = r.to_dict()
         d["message"] = _cli_message(d["message"], "solve")  # worded as on stderr: options, not fields
         d["warnings"] = problem.warnings
+        if unreached:
+            d["feasible"], d["message"] = False, unreached
         _print_json(d)
     else:
         for w in problem.warnings:
             print(w, file=sys.stderr)
-        _print_solution(problem, r)
+        _print_solution(problem, r, unreached)
+    if unreached:
+        print(f"riskplan: infeasible: {unreached}", file=sys.stderr)
+        return EXIT_INFEASIBLE
     return EXIT_OK if r.feasible else EXIT_INFEASIBLE
 
 
-def _print_solution(problem, r) -> None:
+def _print_solution(problem, r, unreached: Optional[str] = None) -> None:
     u = cost_unit_label(r.cost_unit_s)
     print(f"problem {problem.problem_name} (domain {problem.domain_name}), gamma = {r.gamma:g}, "
           f"{r.method} model: {r.states} states, {r.actions} actions, {r.transitions} transitions")
@@ -482,7 +507,7 @@ def _print_solution(problem, r) -> None:
             print(f"smallest feasible gamma found: {r.min_feasible_gamma:.6g}")
     else:
         print(_unit_line(r.cost_unit_s))
-        print(f"status                {_status_line(r)}")
+        print(f"status                {'infeasible: the goal is not reached' if unreached else _status_line(r)}")
         exact = "" if r.certified else "   (exact, of the returned policy)"
         if r.expected_cost is not None:
             print(f"goal probability      {_fmt(r.goal_probability)}{exact}")
@@ -548,7 +573,17 @@ def _cmd_sweep(a, usage: Callable[[str], None]) -> int:
     doc = artifacts.candidates_file(problem, r, folder, plot=a.plot)
     if a.out:
         artifacts.write(a.out, doc)
-    code = EXIT_OK if r.candidates else EXIT_INFEASIBLE
+    # Candidates that never reach the goal are no plans: each is warned about, and a sweep with no
+    # other candidate is infeasible (exit 3), as solve of such a gamma is.
+    unreached = [c for c in r.candidates if goal_not_reached(c.goal_probability, a.dead_ends, a.dead_end_penalty)]
+    for c in unreached:
+        why = _cli_message(goal_not_reached(c.goal_probability, a.dead_ends, a.dead_end_penalty), "sweep")
+        print(f"riskplan: warning: candidate {c.id} (gamma {min(c.gammas):.4g}-{max(c.gammas):.4g}): {why}",
+              file=sys.stderr)
+    code = EXIT_OK if len(r.candidates) > len(unreached) else EXIT_INFEASIBLE
+    if unreached and code == EXIT_INFEASIBLE:
+        print(f"riskplan: infeasible: no candidate plan reaches the goal ({len(unreached)} candidates, each with goal "
+              "probability 0)", file=sys.stderr)
     if a.json:
         _print_json(doc.document())
         return code
@@ -583,7 +618,8 @@ def _cmd_sweep(a, usage: Callable[[str], None]) -> int:
 def _cmd_ground(a) -> int:
     t0 = time.perf_counter()
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit, relevance_analysis=not a.no_relevance_analysis,
-                   memory_limit_bytes=_memory_budget(a))
+                   memory_limit_bytes=_memory_budget(a), max_ground_actions=a.max_ground_actions,
+                   max_file_bytes=a.max_file_bytes)
     m = problem.mdp()
     s = problem.stats
     out = {
@@ -881,9 +917,13 @@ _CLI_WORDS: Tuple[Tuple["re.Pattern", str], ...] = tuple((re.compile(p), w) for 
      "raise --time-limit-s"),
     (r"raise the time limit", "raise --time-limit-s"),
     (r"raise the memory limit \(GroundOptions\.memory_limit_bytes, 0 for none\)", "raise --memory-limit-gib (0: none)"),
+    (r"\(ParseOptions\.max_file_bytes, 0 for none\)", "(--max-file-bytes, 0: none)"),
+    (r"raise the ground action limit \(GroundOptions\.max_ground_actions, 0 for none\)",
+     "raise --max-ground-actions (0: none)"),
     (r"(search: )?SolveOptions\.dead_ends = MaxProb", "--dead-ends maxprob"),
     (r"use build_explicit\(\) and solve\(\), or Penalty mode", "use --method explicit, or --dead-ends penalty"),
     (r"\bincumbent_time_limit_s\b", "--incumbent-time-limit-s"),
+    (r"\(dead_end_penalty\)", "(raise --dead-end-penalty)"),
     (r"(?<![-.\w])time_limit_s\b", "--time-limit-s"),
 ))
 #: Then, for the commands that read a scenario (which have none of those options): the PPDDL
@@ -959,7 +999,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     except _core.mapping.RoadmapError as e:  # a target or waypoint blocked or out of reach: no mission on this map
         return error(e, EXIT_INFEASIBLE)
     except _core.ppddl.ParseError as e:
-        print(str(e), file=sys.stderr)
+        print(_cli_message(str(e), args.command), file=sys.stderr)
         return EXIT_BAD_INPUT
     except (ValueError, OSError) as e:
         return error(e, EXIT_BAD_INPUT)

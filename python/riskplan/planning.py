@@ -391,6 +391,37 @@ class Problem:
             raise
 
 
+def _check_file_name(path) -> None:
+    """A file name the C++ reader can take: a str that is valid UTF-8 (a name of other bytes comes
+    from the command line with its bytes escaped as surrogates, which cannot cross into C++)."""
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    try:
+        path.encode("utf-8")
+    except UnicodeEncodeError:
+        shown = ascii(path)
+        shown = shown if len(shown) <= 200 else shown[:200] + "..."
+        raise ValueError(f"cannot read file {shown}: the file name is not valid UTF-8 (rename the file)") from None
+
+
+#: The largest ``epsilon`` (absolute, in cost units) a solve accepts: beyond one cost unit (one
+#: action under unit costs) a "certified" optimum would certify nothing.
+MAX_EPSILON = 1.0
+
+
+def goal_not_reached(goal_probability: Optional[float], dead_ends: str, dead_end_penalty: float) -> Optional[str]:
+    """Why a feasible policy whose exact goal probability is 0 is no plan (None when it reaches the
+    goal, or its goal probability is not known): under ``"maxprob"`` no policy reaches the goal;
+    under ``"penalty"`` none does at a cost below the dead-end penalty."""
+    if goal_probability is None or goal_probability > 0.0:
+        return None
+    if dead_ends == "maxprob":
+        return "the goal cannot be reached from the initial state (its maximal probability is 0)"
+    return ("the optimal policy reaches the goal with probability 0: the goal cannot be reached from the initial "
+            f"state, or every way to it costs more than the dead-end penalty {float(dead_end_penalty):g} "
+            "(dead_end_penalty)")
+
+
 def load(
     files: Union[str, os.PathLike, Iterable[Union[str, os.PathLike]]],
     *,
@@ -399,6 +430,8 @@ def load(
     relevance_analysis: bool = True,
     time_limit_s: float = 0.0,
     memory_limit_bytes: int = 0,
+    max_ground_actions: Optional[int] = None,
+    max_file_bytes: Optional[int] = None,
     progress: Optional[Callable[[str], None]] = None,
 ) -> Problem:
     """Read one domain and one problem from PPDDL files and ground them.
@@ -420,6 +453,14 @@ def load(
         Budget of grounding in bytes (0: none), checked against a running estimate of what the
         ground actions and the compiled model take (``stats.estimated_bytes`` after a
         grounding); at least 1 MiB when set.
+    max_ground_actions : int, optional
+        Largest number of ground actions (0: none; None: the default of
+        ``GroundOptions.max_ground_actions``, 20,000,000),
+        checked before an action's bindings are enumerated (the product of its parameters'
+        object counts) and while they are.
+    max_file_bytes : int, optional
+        Largest PPDDL file read, in bytes (0: none; None: the default of
+        ``ParseOptions.max_file_bytes``, 256 MiB).
     progress : callable, optional
         Called with one line of text about once a second while grounding runs (the stage and
         the ground actions so far), never for a grounding that ends sooner. An exception it
@@ -431,7 +472,9 @@ def load(
         With ``file``, ``line``, ``column`` and ``reason`` attributes.
     riskplan.GroundingBudgetExceeded
         When grounding takes longer than ``time_limit_s`` or its estimate exceeds
-        ``memory_limit_bytes`` (the message names the problem and the stage).
+        ``memory_limit_bytes`` (the message names the problem and the stage), or would make
+        more than ``max_ground_actions`` ground actions (``GroundingSizeExceeded``, naming the
+        action, the estimate and the limit).
     ValueError
         For files whose cost-unit comments disagree (:attr:`Problem.cost_unit_s`).
 
@@ -442,7 +485,11 @@ def load(
     paths = [os.fspath(f) for f in files]
     if not paths:
         raise ValueError("load: at least one PPDDL file is required")
+    for p in paths:
+        _check_file_name(p)
     options = _core.ppddl.PlannerOptions()
+    if max_file_bytes is not None:
+        options.parse.max_file_bytes = _count("max_file_bytes", max_file_bytes)
     g = _core.ppddl.GroundOptions()
     g.costs = _choice("costs", costs, _COSTS)
     g.state_limit = _count("state_limit", state_limit, positive=True)
@@ -451,6 +498,8 @@ def load(
         raise ValueError(f"time_limit_s must be >= 0 seconds (0: none), got {time_limit_s}")
     g.time_limit_s = float(time_limit_s)
     g.memory_limit_bytes = _count("memory_limit_bytes", memory_limit_bytes)
+    if max_ground_actions is not None:
+        g.max_ground_actions = _count("max_ground_actions", max_ground_actions)
     if progress is not None:
         g.progress = _ground_progress(progress)
     options.ground = g
@@ -562,8 +611,8 @@ def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method
         raise ValueError(f"time_limit_s must be >= 0 seconds (0: none), got {time_limit_s}")
     if not (math.isfinite(float(dead_end_penalty)) and float(dead_end_penalty) >= 0.0):
         raise ValueError(f"dead_end_penalty must be a finite number >= 0, got {dead_end_penalty}")
-    if not (math.isfinite(float(epsilon)) and float(epsilon) > 0.0):
-        raise ValueError(f"epsilon must be a finite number > 0, got {epsilon}")
+    if not (0.0 < float(epsilon) <= MAX_EPSILON):
+        raise ValueError(f"epsilon must be a number in (0, {MAX_EPSILON:g}], got {epsilon}")
     so = _core.mdp.SearchOptions()
     so.time_limit_s = float(time_limit_s)
     if progress is not None:

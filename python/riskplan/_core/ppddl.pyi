@@ -5,7 +5,7 @@ from __future__ import annotations
 import collections.abc
 import riskplan._core.mdp
 import typing
-__all__: list[str] = ['CandidatePlan', 'CostModel', 'Diagnostic', 'GroundOptions', 'GroundProgress', 'GroundStats', 'GroundingBudgetExceeded', 'HeuristicKind', 'ParseError', 'ParsedTask', 'PlanResult', 'Planner', 'PlannerOptions', 'SolveMethod', 'SweepResult', 'Timings', 'parse_files', 'parse_text', 'sample_gammas']
+__all__: list[str] = ['CandidatePlan', 'CostModel', 'Diagnostic', 'GroundOptions', 'GroundProgress', 'GroundStats', 'GroundingBudgetExceeded', 'GroundingSizeExceeded', 'HeuristicKind', 'ParseError', 'ParseOptions', 'ParsedTask', 'PlanResult', 'Planner', 'PlannerOptions', 'SolveMethod', 'SweepResult', 'Timings', 'parse_files', 'parse_text', 'sample_gammas']
 class ParseError(ValueError):
     """
     PPDDL that cannot be read: a syntax or semantic error, a missing or second domain or problem, or a file that cannot be read (a ValueError). str() is 'file:line:column: reason'.
@@ -28,6 +28,10 @@ class ParseError(ValueError):
 class GroundingBudgetExceeded(RuntimeError):
     """
     Grounding exceeded GroundOptions.time_limit_s or memory_limit_bytes (a RuntimeError); the message names the problem, the stage that was running and the ground actions instantiated so far.
+    """
+class GroundingSizeExceeded(GroundingBudgetExceeded):
+    """
+    Grounding would instantiate more than GroundOptions.max_ground_actions ground actions (a GroundingBudgetExceeded); the message names the action schema, the estimate or count and the limit.
     """
 class CostModel:
     """
@@ -262,13 +266,31 @@ class GroundProgress:
         """
         e.g. 'instantiating the actions'
         """
+class ParseOptions:
+    """
+    Options of reading PPDDL files.
+    """
+    def __init__(self) -> None:
+        """
+        The defaults: files up to 256 MiB.
+        """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def max_file_bytes(self) -> int:
+        """
+        largest PPDDL file read, in bytes (0: none; default 268435456, 256 MiB); a larger one is a ParseError naming the file
+        """
+    @max_file_bytes.setter
+    def max_file_bytes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
 class GroundOptions:
     """
     Options of grounding.
     """
     def __init__(self) -> None:
         """
-        The defaults: 2,000,000 states, relevance analysis, costs from the file, no budgets.
+        The defaults: 2,000,000 states, relevance analysis, costs from the file, at most 20,000,000 ground actions, no time or memory budget.
         """
     def __repr__(self) -> str:
         ...
@@ -283,6 +305,14 @@ class GroundOptions:
         """
     @costs.setter
     def costs(self, arg0: CostModel) -> None:
+        ...
+    @property
+    def max_ground_actions(self) -> int:
+        """
+        largest number of ground actions (0: none; default 20,000,000), checked before a schema is enumerated and while it is; GroundingSizeExceeded beyond
+        """
+    @max_ground_actions.setter
+    def max_ground_actions(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def memory_limit_bytes(self) -> int:
@@ -418,6 +448,14 @@ class PlannerOptions:
         """
     @method.setter
     def method(self, arg0: SolveMethod) -> None:
+        ...
+    @property
+    def parse(self) -> ParseOptions:
+        """
+        reading the files (ParseOptions; Planner.from_files)
+        """
+    @parse.setter
+    def parse(self, arg0: ParseOptions) -> None:
         ...
     @property
     def search(self) -> riskplan._core.mdp.SearchOptions:
@@ -812,7 +850,7 @@ class Planner:
         """
         the ParsedTask
         """
-def parse_files(paths: collections.abc.Sequence[str]) -> ParsedTask:
+def parse_files(paths: collections.abc.Sequence[str], options: ParseOptions = ...) -> ParsedTask:
     """
     Read and check one domain and one problem held between PPDDL files.
     
@@ -820,6 +858,8 @@ def parse_files(paths: collections.abc.Sequence[str]) -> ParsedTask:
     ----------
     paths : list of str
         The files (a file may hold both, in either order, or only one of them).
+    options : ParseOptions
+        The file size limit.
     
     Returns
     -------
@@ -829,7 +869,8 @@ def parse_files(paths: collections.abc.Sequence[str]) -> ParsedTask:
     ------
     ParseError
         With file, line and column, for syntax and semantic errors, a missing or second domain or
-        problem, a problem naming another domain, and files that cannot be read.
+        problem, a problem naming another domain, names that are not UTF-8, and files that cannot
+        be read, are not regular files or are over options.max_file_bytes.
     """
 def parse_text(text: str, name: str = '<text>') -> ParsedTask:
     """

@@ -1,0 +1,149 @@
+"""The planning commands on the bad inputs of issue 18's probe (tests/py/hardening/
+cases_planning.py): each case's files are written here, its command is run, and its exit code and
+message are the ones the case declares."""
+
+import json
+import os
+import shlex
+import subprocess
+import sys
+
+import pytest
+
+from cases_planning import CASES
+
+BLOW_DOMAIN = """(define (domain blow) (:requirements :typing)
+ (:types o) (:predicates (p ?a ?b ?c ?d ?e ?f ?g ?h - o) (done))
+ (:action big :parameters (?a ?b ?c ?d ?e ?f ?g ?h - o)
+  :precondition (not (done)) :effect (p ?a ?b ?c ?d ?e ?f ?g ?h)))
+"""
+
+
+def _objects(n):
+    return " ".join(f"o{i}" for i in range(n))
+
+
+def _pairs():
+    links = " ".join(f"(link o{i} o{j})" for i in range(10) for j in range(10) if i != j)
+    return {"pairs-domain.pddl": """(define (domain pairs) (:requirements :typing) (:types o)
+ (:predicates (link ?a ?b - o) (seen ?a ?b ?c - o) (done))
+ (:action go :parameters (?a ?b ?c - o) :precondition (link ?a ?b) :effect (seen ?a ?b ?c)))
+""", "pairs-problem.pddl": f"(define (problem pp) (:domain pairs) (:objects {_objects(10)} - o) (:init {links}) "
+                          "(:goal (done)))\n"}
+
+
+#: Per case id: the files its command reads (name -> text or bytes).
+FILES = {
+    "ground-eight-parameters-over-thirty-objects": lambda: {
+        "blow-domain.pddl": BLOW_DOMAIN,
+        "blow-problem.pddl": f"(define (problem bp) (:domain blow) (:objects {_objects(30)} - o) (:init) "
+                             "(:goal (done)))\n"},
+    "ground-action-limit-while-enumerating": _pairs,
+    "ppddl-nesting-100000-deep": lambda: {
+        "deep-domain.pddl": "(define (domain dd) (:predicates (g)) (:action s :parameters () :precondition "
+                            + "(and " * 100_000 + "(g)" + ")" * 100_000 + " :effect (g)))\n",
+        "deep-problem.pddl": "(define (problem dp) (:domain dd) (:init) (:goal (g)))\n"},
+}
+
+TINY_DOMAIN = "(define (domain t) (:predicates (g)) (:action s :parameters () :effect (g)))\n"
+TINY_PROBLEM = "(define (problem tp) (:domain t) (:init) (:goal (g)))\n"
+FILES.update({
+    "ppddl-dev-zero": lambda: {"tiny-problem.pddl": TINY_PROBLEM},
+    "ppddl-file-over-size-limit": lambda: {"tiny-domain.pddl": TINY_DOMAIN, "tiny-problem.pddl": TINY_PROBLEM},
+    "ppddl-name-not-utf8": lambda: {
+        "latin-domain.pddl": b"(define (domain nu) (:predicates (g) (a\xff\xfe)) (:action s :parameters () "
+                             b":precondition (a\xff\xfe) :effect (g)))\n",
+        "latin-problem.pddl": b"(define (problem nup) (:domain nu) (:init (a\xff\xfe)) (:goal (g)))\n"},
+    "ppddl-file-name-not-utf8": lambda: {"\xff.pddl": TINY_DOMAIN, "tiny-problem.pddl": TINY_PROBLEM},
+    "ppddl-5mb-name": lambda: {"long-domain.pddl": "(define (domain " + "x" * 5_000_000 + ") (:predicates (g)))\n",
+                               "tiny-problem.pddl": TINY_PROBLEM},
+})
+
+ZERO_DOMAIN = """(define (domain z) (:requirements :action-costs)
+ (:predicates (a) (b) (g)) (:functions (total-cost))
+ (:action s1 :parameters () :precondition (a) :effect (and (b) (not (a)) (increase (total-cost) 0)))
+ (:action s2 :parameters () :precondition (b) :effect (and (g) (increase (total-cost) 0))))
+"""
+UNREACHABLE = {"unreachable-domain.pddl": "(define (domain u) (:predicates (a) (g)) (:action s :parameters () "
+                                          ":precondition (a) :effect (not (a))))\n",
+               "unreachable-problem.pddl": "(define (problem up) (:domain u) (:init (a)) (:goal (g)))\n"}
+FILES.update({
+    "costs-all-zero": lambda: {"zero-domain.pddl": ZERO_DOMAIN, "zero-problem.pddl":
+                               "(define (problem zp) (:domain z) (:init (a)) (:goal (g)) (:metric minimize (total-cost)))"},
+    "goal-unreachable-solve": lambda: UNREACHABLE,
+    "goal-unreachable-sweep": lambda: UNREACHABLE,
+    "goal-unreachable-maxprob": lambda: UNREACHABLE,
+    "types-circular": lambda: {
+        "circular-domain.pddl": "(define (domain c) (:requirements :typing) (:types a - b b - a) (:predicates (g) "
+                                "(at ?x - a)) (:action s :parameters (?x - a) :precondition (at ?x) :effect (g)))\n",
+        "circular-problem.pddl": "(define (problem cp) (:domain c) (:objects x - a) (:init (at x)) (:goal (g)))\n"},
+    "epsilon-out-of-range": lambda: {"tiny-domain.pddl": TINY_DOMAIN, "tiny-problem.pddl": TINY_PROBLEM},
+})
+
+
+def _raw(text):
+    """A name or argument of a case with its characters below U+0100 as the bytes of that value
+    (so that 'ÿ' in a case stands for the byte 0xFF)."""
+    return os.fsdecode(text.encode("latin-1"))
+
+
+CLI_CASES = [c for c in CASES if c["exit"] is not None]
+
+
+def run_case(case, folder):
+    """Writes the case's files into ``folder`` and runs its command there."""
+    for name, text in FILES[case["id"]]().items():
+        (folder / _raw(name)).write_bytes(text if isinstance(text, bytes) else text.encode())
+    argv = [_raw(a) for a in shlex.split(case["how"])]
+    assert argv[0] == "riskplan"
+    return subprocess.run([sys.executable, "-m", "riskplan", *argv[1:]], cwd=folder, capture_output=True, timeout=120)
+
+
+def test_every_case_is_well_formed():
+    ids = [c["id"] for c in CASES]
+    assert len(set(ids)) == len(ids)
+    for c in CASES:
+        assert set(c) == {"id", "input", "how", "exit", "message", "test"}, c["id"]
+        assert c["exit"] is None or c["id"] in FILES, c["id"]
+
+
+@pytest.mark.parametrize("case", CLI_CASES, ids=[c["id"] for c in CLI_CASES])
+def test_case(case, tmp_path):
+    p = run_case(case, tmp_path)
+    err = p.stderr.decode("utf-8", errors="replace")
+    assert p.returncode == case["exit"], err
+    assert case["message"] in err, err
+    assert "Traceback" not in err
+    if case["exit"] == 0:
+        return
+    lines = [line for line in err.splitlines() if "warning:" not in line]
+    assert len(lines) == 1, err  # one line, never the echoed input at length
+    assert len(lines[0]) < 1000, lines[0][:300]
+
+
+def test_zero_costs_are_zero(tmp_path):
+    # the analytic value: two steps of cost 0 (unit costs gave 2)
+    case = next(c for c in CASES if c["id"] == "costs-all-zero")
+    d = json.loads(run_case(case, tmp_path).stdout)
+    assert d["expected_cost"] == 0 and d["goal_probability"] == 1 and len(d["plan"]) == 2
+
+
+def test_unreachable_goal_json_says_infeasible(tmp_path):
+    case = next(c for c in CASES if c["id"] == "goal-unreachable-solve")
+    case = dict(case, how=case["how"] + " --json")
+    p = run_case(case, tmp_path)
+    d = json.loads(p.stdout)
+    assert p.returncode == 3 and d["feasible"] is False and d["goal_probability"] == 0
+    assert "probability 0" in d["message"] and "--dead-end-penalty" in d["message"]
+
+
+def test_epsilon_out_of_range_is_refused_by_the_library_too(tmp_path):
+    import riskplan
+
+    (tmp_path / "d.pddl").write_text(TINY_DOMAIN)
+    (tmp_path / "p.pddl").write_text(TINY_PROBLEM)
+    problem = riskplan.load([tmp_path / "d.pddl", tmp_path / "p.pddl"])
+    for bad in (1e10, 1.5, 0.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match=r"epsilon must be a number in \(0, 1\]"):
+            riskplan.solve(problem, 1.0, epsilon=bad)
+    assert riskplan.solve(problem, 1.0, epsilon=1.0).certified
