@@ -408,11 +408,11 @@ void define_sonar(py::module_& m) {
           auto scan = std::make_shared<SonarScan>();
           {
             py::gil_scoped_release release;
-            *scan = sonar_survey(scene, sonar, p, seed, threads);
+            *scan = sonar_survey(scene, sonar, p, seed, threads, signal_check());
           }
           return scan;
         }, "scene"_a, "sonar"_a, "poses"_a, "seed"_a, "threads"_a = 0,
-        (std::string(R"doc(Ping from each pose.
+        (std::string(R"doc(Ping from each pose (Ctrl-C stops it within a few pings: KeyboardInterrupt).
 
 Parameters
 ----------
@@ -498,9 +498,12 @@ void define_occupancy_map(py::module_& m) {
              py::gil_scoped_release release;
              map.set_bounds(b);
            }, "mapped volume (min, max) (m) or None: voxels whose centre lies outside are dropped after each insertion")
-      .def("insert_scan", &OccupancyMap::insert_scan, "scan"_a, "dropouts_as_free"_a = false, "threads"_a = 0,
-           py::call_guard<py::gil_scoped_release>(),
-           (std::string(R"doc(Insert every ping of a survey, each as one insertPointCloud.
+      .def("insert_scan", [](OccupancyMap& map, const SonarScan& scan, bool dropouts_as_free, std::size_t threads) {
+             py::gil_scoped_release release;
+             map.insert_scan(scan, dropouts_as_free, threads, signal_check());
+           }, "scan"_a, "dropouts_as_free"_a = false, "threads"_a = 0,
+           (std::string(R"doc(Insert every ping of a survey, each as one insertPointCloud. Ctrl-C stops it within a
+few pings (KeyboardInterrupt; the map keeps the pings inserted so far).
 
 Parameters
 ----------

@@ -100,6 +100,16 @@ py::array_t<double> adopt(Eigen::Matrix<double, Eigen::Dynamic, Cols, Eigen::Row
   return py::array_t<double>({static_cast<py::ssize_t>(heap->rows()), static_cast<py::ssize_t>(Cols)}, heap->data(), owner);
 }
 
+/// A stop check for long C++ loops that run with the GIL released: it takes the GIL and lets a
+/// pending signal's Python handler run (Ctrl-C raises KeyboardInterrupt), rethrown as
+/// py::error_already_set so that the loop ends and Python sees the handler's exception.
+inline std::function<void()> signal_check() {
+  return [] {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  };
+}
+
 /// A progress callback: None from and to Python when there is none.
 template <typename Progress>
 using Callback = std::function<void(const Progress&)>;

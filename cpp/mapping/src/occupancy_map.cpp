@@ -339,24 +339,41 @@ void OccupancyMap::insert_ping(const Eigen::Vector3d& origin, const PointsRef& p
   impl_->inserted();
 }
 
-void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free, std::size_t threads) {
+void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free, std::size_t threads,
+                               const std::function<void()>& check) {
   check_scan(scan);
   const double max_range = insert_max_range(scan.max_range_m);
+  threads = detail::resolve_threads(threads);
+  try {
+    insert_pings(scan, dropouts_as_free, threads, check, max_range);
+  } catch (...) {
+    // A stop request or a failure: the map keeps the pings inserted so far, cropped to its
+    // volume (a second failure while cropping must not hide the first).
+    try {
+      impl_->inserted();
+    } catch (...) {
+    }
+    throw;
+  }
+  impl_->inserted();
+}
+
+void OccupancyMap::insert_pings(const SonarScan& scan, bool dropouts_as_free, std::size_t threads,
+                                const std::function<void()>& check, double max_range) {
   octomap::OcTree& tree = *impl_->tree;
   auto origin = [&](std::size_t p) { return to_point(scan.origins.row(static_cast<Eigen::Index>(p)).transpose()); };
-  threads = detail::resolve_threads(threads);
+  constexpr std::size_t kBatch = 8;  // pings per batch of the pipeline, and between two checks
   if (threads <= 1 || scan.pings < 2) {
     octomap::Pointcloud cloud;
     for (std::size_t p = 0; p < scan.pings; ++p) {
+      if (check && p % kBatch == 0) check();
       ping_cloud(scan, p, resolution(), dropouts_as_free, cloud);
       tree.insertPointCloud(cloud, origin(p), max_range);
     }
-    impl_->inserted();
     return;
   }
   // A two-stage pipeline: while this thread applies batch k's updates in ping order, the other
   // threads compute batch k + 1's key sets (ray tracing only reads the tree's geometry).
-  constexpr std::size_t kBatch = 8;
   std::vector<PingKeys> current(kBatch), next(kBatch);
   auto compute = [&](std::size_t first, std::vector<PingKeys>& out) {
     const std::size_t n = std::min(kBatch, scan.pings - first);
@@ -371,10 +388,12 @@ void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free, std
   };
   compute(0, current);
   for (std::size_t first = 0; first < scan.pings; first += kBatch) {
+    if (check) check();
     std::exception_ptr error;
-    std::thread worker;
+    std::vector<std::thread> worker;  // at most one; joined on every way out of this scope
+    detail::JoinAll join(worker);
     if (first + kBatch < scan.pings) {
-      worker = std::thread([&] {
+      worker.emplace_back([&] {
         try {
           compute(first + kBatch, next);
         } catch (...) {
@@ -384,11 +403,10 @@ void OccupancyMap::insert_scan(const SonarScan& scan, bool dropouts_as_free, std
     }
     const std::size_t n = std::min(kBatch, scan.pings - first);
     for (std::size_t i = 0; i < n; ++i) apply_keys(tree, current[i]);
-    if (worker.joinable()) worker.join();
+    if (!worker.empty()) worker.front().join();
     if (error) std::rethrow_exception(error);
     std::swap(current, next);
   }
-  impl_->inserted();
 }
 
 void OccupancyMap::save(const std::string& path) const {

@@ -94,7 +94,7 @@ Eigen::Matrix3d sonar_rotation(double yaw_rad, double pitch_rad) {
 
 SonarScan sonar_survey(const Scene& scene, const SonarModel& sonar,
                        const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 5, Eigen::RowMajor>>& poses,
-                       std::uint64_t seed, std::size_t threads) {
+                       std::uint64_t seed, std::size_t threads, const std::function<void()>& check) {
   sonar.validate();
   if (!poses.allFinite()) throw std::invalid_argument("sonar_survey: poses must be finite");
   const auto pings = static_cast<std::size_t>(poses.rows());
@@ -178,7 +178,7 @@ SonarScan sonar_survey(const Scene& scene, const SonarModel& sonar,
         scan.endpoints.row(row) = endpoint.transpose();
       }
     }
-  });
+  }, check);
   return scan;
 }
 

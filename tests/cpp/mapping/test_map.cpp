@@ -449,6 +449,31 @@ TEST(MapBaseline, InsertScanMatchesRawOctoMapForAnyThreadCount) {
   EXPECT_EQ(leaves(*ours_free.octree()), leaves(*raw_free.octree()));
 }
 
+TEST(MapInsert, AStopCheckEndsTheInsertionAndKeepsTheEarlierPings) {
+  // The check runs before every batch of 8 pings; throwing on its third call stops the insertion
+  // after 16 pings, for any thread count, with no thread left running (no std::terminate).
+  const SonarScan scan = sonar_survey(box_on_seafloor(), small_sonar(), survey(40), 3);
+  OccupancyMap prefix(0.5);
+  prefix.insert_scan(sonar_survey(box_on_seafloor(), small_sonar(), survey(40).topRows(16), 3));
+  ASSERT_GT(leaves(*prefix.octree()).size(), 100u);
+  for (std::size_t threads : {1u, 2u, 3u}) {
+    OccupancyMap m(0.5);
+    int calls = 0;
+    const auto stop_third = [&calls] {
+      if (++calls == 3) throw std::runtime_error("stop requested");
+    };
+    EXPECT_THROW(m.insert_scan(scan, false, threads, stop_third), std::runtime_error) << threads << " threads";
+    EXPECT_EQ(calls, 3);
+    EXPECT_EQ(leaves(*m.octree()), leaves(*prefix.octree())) << threads << " threads";
+  }
+  // A check that never throws changes nothing.
+  OccupancyMap all(0.5);
+  int calls = 0;
+  all.insert_scan(scan, false, 2, [&calls] { ++calls; });
+  EXPECT_EQ(calls, 5);
+  EXPECT_EQ(leaves(*all.octree()), leaves(*surveyed_map().octree()));
+}
+
 TEST(MapSensorModel, HitMissClampingAndThresholdAreTheConfiguredOnes) {
   SensorModel sm;
   sm.prob_hit = 0.9;

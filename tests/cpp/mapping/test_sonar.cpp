@@ -233,6 +233,25 @@ TEST(SonarDeterminism, BitIdenticalForAnyThreadCount) {
   EXPECT_NE(std::memcmp(other_seed.endpoints.data(), one.endpoints.data(), sizeof(double) * static_cast<std::size_t>(one.endpoints.size())), 0);
 }
 
+TEST(SonarSurvey, AStopCheckIsCalledBetweenPingsAndEndsTheSurvey) {
+  const Scene scene = field();
+  const SonarModel s;
+  const Poses poses = lawnmower(24);
+  // One thread: the check runs before each chunk of 2 pings.
+  int calls = 0;
+  const SonarScan all = sonar_survey(scene, s, poses, 5, 1, [&calls] { ++calls; });
+  EXPECT_EQ(calls, 12);
+  EXPECT_EQ(all.status, sonar_survey(scene, s, poses, 5, 1).status);
+  for (std::size_t threads : {1u, 2u, 4u}) {
+    int n = 0;
+    const auto stop_second = [&n] {
+      if (++n == 2) throw std::runtime_error("stop requested");
+    };
+    EXPECT_THROW(sonar_survey(scene, s, poses, 5, threads, stop_second), std::runtime_error) << threads << " threads";
+    EXPECT_EQ(n, 2);
+  }
+}
+
 TEST(SonarSurvey, PosesAlongAPolyline) {
   Points path(4, 3);
   path << 0, 0, 0, 10, 0, 0, 10, 10, 0, 10, 10, -4;

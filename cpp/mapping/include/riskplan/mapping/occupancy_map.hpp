@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -102,7 +103,11 @@ class OccupancyMap {
   /// count as clear water (what a sonar that cannot tell a lost echo from open water would do).
   /// With `threads` > 1 (0: all cores) the other threads trace the rays of the next pings while
   /// this one applies the updates in ping order: the map is identical for any thread count.
-  void insert_scan(const SonarScan& scan, bool dropouts_as_free = false, std::size_t threads = 0);
+  /// `check`, when set, is called on the calling thread every few pings; an exception it throws
+  /// (a stop request) ends the insertion once the other threads have joined, leaving the map with
+  /// the pings inserted so far.
+  void insert_scan(const SonarScan& scan, bool dropouts_as_free = false, std::size_t threads = 0,
+                   const std::function<void()>& check = {});
 
   /// Writes `.bt` (maximum-likelihood free/occupied, pruned copy; the live tree is untouched) or
   /// `.ot` (full log-odds) by the extension. The file is written next to its destination and
@@ -136,6 +141,8 @@ class OccupancyMap {
   std::shared_ptr<const octomap::OcTree> octree() const;
 
  private:
+  void insert_pings(const SonarScan& scan, bool dropouts_as_free, std::size_t threads, const std::function<void()>& check,
+                    double max_range);
   friend double octomap_insert_baseline_s(const SonarScan&, double, bool, OccupancyMap*);
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -93,10 +94,12 @@ struct SonarScan {
 
 /// Casts every ping of the survey. `poses` is (pings, 5): x, y, z, yaw, pitch (m, rad). The noise
 /// and dropout draws of ping i come from a SplitMix64 stream keyed by (seed, i) alone, so the
-/// result is bit-identical for any `threads` (0: all cores).
+/// result is bit-identical for any `threads` (0: all cores). `check`, when set, is called on the
+/// calling thread every couple of pings; an exception it throws (a stop request, e.g. Ctrl-C seen
+/// by the Python binding) ends the survey and propagates once every thread has joined.
 SonarScan sonar_survey(const Scene& scene, const SonarModel& sonar,
                        const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 5, Eigen::RowMajor>>& poses,
-                       std::uint64_t seed, std::size_t threads = 0);
+                       std::uint64_t seed, std::size_t threads = 0, const std::function<void()>& check = {});
 
 /// Poses (pings, 5) sampled along the polyline `path` (N, 3) every speed_mps / ping_rate_hz
 /// metres of arc length, starting at the first vertex; the heading follows the path (a vertical
