@@ -934,8 +934,11 @@ def main(argv: Optional[List[str]] = None) -> int:
                 "sweep": lambda a: _cmd_sweep(a, sub.error), "map": lambda a: _cmd_map(a, sub.error),
                 "model": lambda a: _cmd_model(a, sub.error), "simulate": lambda a: _cmd_simulate(a, sub.error),
                 "calibrate": _cmd_calibrate, "run": lambda a: _cmd_run(a, sub.error), "report": _cmd_report}
-    budget = (_core.ppddl.GroundingBudgetExceeded, _core.mdp.SearchBudgetExceeded, _core.mdp.StateLimitExceeded)
+    from riskplan.model import SurveyBudgetExceeded
     from riskplan.pipeline import NoPlanError
+
+    budget = (_core.ppddl.GroundingBudgetExceeded, _core.mdp.SearchBudgetExceeded, _core.mdp.StateLimitExceeded,
+              SurveyBudgetExceeded)
 
     def error(e: BaseException, code: int) -> int:
         print(f"riskplan: error: {_cli_message(str(e), args.command)}", file=sys.stderr)

@@ -45,8 +45,11 @@ from riskplan import _core
 from riskplan import artifacts as _artifacts
 from riskplan import scenario as _scenario
 from riskplan._options import fill
+from riskplan.scenario.settings import LawnmowerSurvey
 
 __all__ = [
+    "SurveyBudgetExceeded",
+    "survey_budget",
     "build_map",
     "save_map",
     "load_map",
@@ -66,6 +69,34 @@ __all__ = [
 
 #: Margin (m) around the scene's objects of the default mapped volume (``map.bounds: null``).
 MAP_BOUNDS_MARGIN_M = 5.0
+
+#: Bytes a survey keeps per beam of each ping (SonarScan: endpoint, true point, incidence angle,
+#: status and hit flags) and per ping (pose, origin).
+SCAN_BYTES_PER_BEAM = 58
+SCAN_BYTES_PER_PING = 64
+#: Bytes per octree leaf, OctoMap's nodes and child arrays included (about 54 measured on the
+#: tank_field maps at 0.5 and 0.25 m).
+OCTREE_BYTES_PER_LEAF = 64
+#: OctoMap's keys are 16 bits: an octree reaches this many voxels either side of the origin.
+OCTREE_HALF_KEYS = 32768
+
+
+class SurveyBudgetExceeded(ValueError):
+    """A survey that its scenario's limits refuse before it starts (``riskplan map`` exits 5).
+
+    Attributes
+    ----------
+    setting : str
+        The limit's scenario key (``map.max_memory_gib``, ``map.max_ray_steps``, ``sonar.max_rays``).
+    estimate, limit : float
+        The estimate and the limit, in the setting's unit.
+    """
+
+    def __init__(self, message: str, setting: str, estimate: float, limit: float):
+        super().__init__(message)
+        self.setting = setting
+        self.estimate = estimate
+        self.limit = limit
 
 Progress = Optional[Callable[[str], None]]
 ScenarioLike = Union[str, os.PathLike, "_scenario.Scenario"]
@@ -144,6 +175,101 @@ def map_bounds(s: "_scenario.Scenario", scene: Optional["_core.mapping.Scene"] =
             (float(hi[0]) + m, float(hi[1]) + m, 0.0))
 
 
+def _survey_length(s: "_scenario.Scenario", i: int) -> float:
+    """Length (m) of survey path ``i``, without building a lawnmower's legs (a tiny spacing would
+    make millions of them)."""
+    sv = s.survey_parts()[i]
+    if isinstance(sv, LawnmowerSurvey):
+        xmin, ymin, xmax, ymax = sv.bounds
+        n = math.floor((ymax - ymin) / sv.spacing + 1e-9) + 1
+        per_depth = n * (xmax - xmin) + (n - 1) * sv.spacing
+        last = (xmin if n % 2 == 0 else xmax, ymin + (n - 1) * sv.spacing)
+        between = sum(math.dist((*last, a), (xmin, ymin, b)) for a, b in zip(sv.depths, sv.depths[1:]))
+        return len(sv.depths) * per_depth + between
+    pts = s.survey_points(i)
+    return float(sum(math.dist(a, b) for a, b in zip(pts, pts[1:])))
+
+
+def survey_budget(s: "_scenario.Scenario", scene: Optional["_core.mapping.Scene"] = None, *, check: bool = True) -> dict:
+    """What the scenario's survey and map will take, estimated before the survey, and (with
+    ``check``) the check of the scenario's limits on it.
+
+    Returns ``pings``, ``rays`` (pings x beams x elevation rays, cast against the scene),
+    ``ray_steps`` (pings x beams x ``sonar.max_range_m`` / ``map.resolution_m``: the voxels the
+    insertion's rays visit), ``leaves`` (the octree's leaves: the mapped volume's voxels at the
+    resolution, or ``ray_steps`` if fewer), ``scan_bytes``, ``octree_bytes`` and ``memory_gib``.
+
+    Raises
+    ------
+    SurveyBudgetExceeded
+        (a ValueError) naming the setting, the estimate and the limit when the survey would
+        take more memory than ``map.max_memory_gib``, more voxel steps than
+        ``map.max_ray_steps`` or cast more rays than ``sonar.max_rays``.
+    ValueError
+        When the octree cannot hold the mapped volume or the survey path at ``map.resolution_m``
+        (OctoMap's 16-bit keys), or ``map.bounds`` leave out a point of the mission.
+    """
+    where = s.source or "scenario"
+    sonar, res = s.sonar, s.map.resolution_m
+    lo, hi = map_bounds(s, scene)
+    pings = 0
+    far = max(max(abs(v) for v in lo), max(abs(v) for v in hi))
+    for i, sv in enumerate(s.survey_parts()):
+        pings += math.floor(_survey_length(s, i) / (sv.speed_mps / sonar.ping_rate_hz) * (1.0 + 1e-12)) + 1
+        if not isinstance(sv, LawnmowerSurvey):
+            far = max(far, max(abs(c) for p in s.survey_points(i) for c in p))
+        else:
+            b = sv.bounds
+            far = max(far, *(abs(v) for v in b), *(abs(z) for z in sv.depths))
+    beams = sonar.beams
+    rays = float(pings) * beams * sonar.elevation_rays
+    ray_steps = float(pings) * beams * sonar.max_range_m / res
+    voxels = math.prod(max(1.0, (b - a) / res) for a, b in zip(lo, hi))
+    leaves = min(ray_steps, voxels)
+    scan_bytes = float(pings) * (beams * SCAN_BYTES_PER_BEAM + SCAN_BYTES_PER_PING)
+    octree_bytes = leaves * OCTREE_BYTES_PER_LEAF
+    gib = (scan_bytes + octree_bytes) / 2**30
+    out = {"pings": pings, "rays": rays, "ray_steps": ray_steps, "leaves": leaves, "scan_bytes": scan_bytes,
+           "octree_bytes": octree_bytes, "memory_gib": gib}
+    if not check:
+        return out
+    reach = res * OCTREE_HALF_KEYS
+    if far >= reach:
+        raise ValueError(f"{where}: map.resolution_m {res:g}: an octree of this resolution reaches {reach:.4g} m from the "
+                         f"origin, and the mapped volume or the survey reaches {far:.4g} m; expected a resolution of at "
+                         f"least {far / OCTREE_HALF_KEYS * 1.001:.3g} m")
+    if s.map.bounds is not None:
+        pts = [("mission.start", s.mission.start.position), ("mission.goal", s.mission.goal)]
+        pts += [(f"mission.targets[{i}] ({t.name})", t.pattern.waypoints()[0]) for i, t in enumerate(s.mission.targets)]
+        pts += [(f"roadmap.critical_waypoints[{i}] ({w.name})", w.position)
+                for i, w in enumerate(s.roadmap.critical_waypoints)]
+        for what, p in pts:
+            if any(not (a <= v <= b) for v, a, b in zip(p, lo, hi)):
+                raise ValueError(f"{where}: map.bounds {list(lo) + list(hi)} leave out {what} "
+                                 f"[{', '.join(f'{v:g}' for v in p)}]: expected a mapped volume that holds the start, "
+                                 "the goal, the targets and the critical waypoints (or map.bounds: null)")
+    shape = f"{pings} pings x {beams} beams"
+    if rays > sonar.max_rays:
+        raise SurveyBudgetExceeded(
+            f"{where}: the survey would cast {rays:.3g} rays ({shape} x {sonar.elevation_rays} elevation rays), more than "
+            f"sonar.max_rays {sonar.max_rays:.3g}: lower sonar.ping_rate_hz, sonar.beams or sonar.elevation_rays, raise "
+            "the survey's speed_mps, or raise sonar.max_rays", "sonar.max_rays", rays, sonar.max_rays)
+    if ray_steps > s.map.max_ray_steps:
+        raise SurveyBudgetExceeded(
+            f"{where}: inserting the survey would take {ray_steps:.3g} voxel steps ({shape} x sonar.max_range_m "
+            f"{sonar.max_range_m:g} m / map.resolution_m {res:g} m), more than map.max_ray_steps "
+            f"{s.map.max_ray_steps:.3g}: raise map.resolution_m, lower sonar.ping_rate_hz or sonar.beams, or raise "
+            "map.max_ray_steps", "map.max_ray_steps", ray_steps, s.map.max_ray_steps)
+    if gib > s.map.max_memory_gib:
+        raise SurveyBudgetExceeded(
+            f"{where}: the survey and its map would take about {gib:.3g} GiB (the scan of {shape}: "
+            f"{scan_bytes / 2**30:.3g} GiB; an octree of about {leaves:.3g} leaves at map.resolution_m {res:g} m: "
+            f"{octree_bytes / 2**30:.3g} GiB), more than map.max_memory_gib {s.map.max_memory_gib:g}: raise "
+            "map.resolution_m, lower sonar.ping_rate_hz or sonar.beams, give smaller map.bounds, or raise "
+            "map.max_memory_gib", "map.max_memory_gib", gib, s.map.max_memory_gib)
+    return out
+
+
 def _configure(occupancy: "_core.mapping.OccupancyMap", s: "_scenario.Scenario", scene=None) -> None:
     """Give a new map the scenario's sensor model and mapped volume (before the survey's pings)."""
     occupancy.sensor_model = sensor_model(s)
@@ -182,6 +308,7 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     t0 = time.perf_counter()
     scene = _scenario.build_scene(s)
     scene_s = time.perf_counter() - t0
+    survey_budget(s, scene)
     poses = survey_poses(s)
     _say(progress, f"sonar survey: {len(poses)} pings x {s.sonar.beams} beams x {s.sonar.elevation_rays} rays")
     t0 = time.perf_counter()
@@ -193,6 +320,11 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     _configure(occupancy, s, scene)
     occupancy.insert_scan(scan)
     insert_s = time.perf_counter() - t0
+    if occupancy.num_free + occupancy.num_occupied == 0:
+        lo, hi = occupancy.bounds
+        raise ValueError(f"{s.source or 'scenario'}: the survey observed nothing inside the mapped volume "
+                         f"{[float(v) for v in lo] + [float(v) for v in hi]} (map.bounds): expected a survey "
+                         "(sonar.survey) whose sonar sees into it")
     precision = recall = None
     quality_s = 0.0
     if quality:

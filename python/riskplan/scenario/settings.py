@@ -23,6 +23,10 @@ from riskplan.scenario.errors import FieldProblem
 from riskplan.scenario.simulation import VehicleConfig  # noqa: F401 - defined with the physics, re-exported here
 
 Tilt = Annotated[Number, Field(ge=-90.0, le=90.0)]
+
+#: Resource limits of the survey and the map (riskplan.model checks them before the survey).
+MAX_PING_RATE_HZ = 1000.0
+MAX_RESOLUTION_M = 10.0
 Probability = Annotated[Number, Field(ge=0.0, le=1.0)]
 OpenProbability = Annotated[Number, Field(gt=0.0, lt=1.0)]
 
@@ -126,13 +130,18 @@ class SonarConfig(Section):
     dropout_normal: Probability = Field(0.02, description="dropout probability at normal incidence")
     dropout_grazing: Probability = Field(0.95, description="dropout probability at grazing incidence (90 deg)")
     dropout_exponent: Number = Field(4.0, gt=0.0, description="shape of the growth of dropouts with the incidence angle")
-    ping_rate_hz: Number = Field(10.0, gt=0.0, description="pings per second along the survey path (Hz)")
+    ping_rate_hz: Number = Field(10.0, gt=0.0, le=MAX_PING_RATE_HZ,
+                                 description="pings per second along the survey path (Hz; multibeams ping at most a "
+                                             "few tens of Hz)")
     elevation_ambiguity: Bool = Field(
         False, description="true: a return is placed on the beam's centre axis (a 2-D imaging sonar)")
     mount: SonarMount = Field(SonarMount.model_construct(), description="mounting on the vehicle")
     survey: Surveys = Field(ApproachSurvey.model_construct(kind="approach"),
                             description="the survey path, or a list of survey paths flown in order (no pings between them)")
     seed: Integer = seed_field("seed of the sonar noise and dropouts (C++ std::uint64_t)")
+    max_rays: Number = Field(1e9, gt=0.0, description="limit on the rays the survey casts (pings x beams x "
+                                                       "elevation_rays, about 4 million a second): a survey that "
+                                                       "would cast more is refused before it starts")
 
     @model_validator(mode="after")
     def _ranges(self) -> "SonarConfig":
@@ -147,7 +156,7 @@ class SonarConfig(Section):
 class MapConfig(Section):
     """The occupancy map (OctoMap) built from the survey, and how its unknown voxels count."""
 
-    resolution_m: Number = Field(0.5, gt=0.0, description="voxel edge (m)")
+    resolution_m: Number = Field(0.5, gt=0.0, le=MAX_RESOLUTION_M, description="voxel edge (m)")
     unknown_space: Literal["risk", "free", "occupied"] = Field(
         "risk", description="how unobserved voxels count in the roadmap's collision model: 'risk' (occupied with "
                             "unknown_probability), 'free' or 'occupied'")
@@ -162,6 +171,14 @@ class MapConfig(Section):
     clamp_max: OpenProbability = Field(0.971, description="OctoMap upper clamping probability")
     occupancy_threshold: OpenProbability = Field(
         0.5, description="probability at which a voxel counts as occupied, in (clamp_min, clamp_max)")
+    max_memory_gib: Number = Field(
+        4.0, gt=0.0, description="limit on the memory of the survey and the octree (GiB), estimated before the survey "
+                                 "(58 bytes per beam of each ping, 64 per octree leaf: the mapped volume's voxels, or "
+                                 "the rays' voxel steps if fewer); a survey estimated above it is refused")
+    max_ray_steps: Number = Field(
+        1e10, gt=0.0, description="limit on the voxel steps of the insertion's rays (pings x beams x "
+                                  "sonar.max_range_m / resolution_m, some 10 million a second): a survey that would "
+                                  "take more is refused before it starts")
 
     @model_validator(mode="after")
     def _consistent(self) -> "MapConfig":
