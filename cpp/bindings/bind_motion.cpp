@@ -70,6 +70,9 @@ void define_options(py::module_& m) {
       .def_readwrite("corner_radius_m", &TimingOptions::corner_radius_m, "blend radius at corners (m; 0: stop at corners)")
       .def_readwrite("sample_rate_hz", &TimingOptions::sample_rate_hz, "trajectory sample rate (Hz)")
       .def_readwrite("profile_spacing_m", &TimingOptions::profile_spacing_m, "spacing of the speed-profile points (m)")
+      .def_readwrite("max_samples", &TimingOptions::max_samples,
+                     "limit on the trajectory's samples (duration x sample_rate_hz) and speed-profile points (length / "
+                     "profile_spacing_m), checked before they are made")
       .def("validate", &TimingOptions::validate, "Raise ValueError naming a bad field.")
       .def("clearance_speed", &TimingOptions::clearance_speed, "clearance_m"_a,
            numpy_doc("The clearance law v(c).", {{"clearance_m", "float", "clearance c (m)"}}, "float\n    m/s").c_str())

@@ -165,7 +165,9 @@ void define_vehicle(py::module_& m) {
       .def_readwrite("goal_tolerance_m", &SimOptions::goal_tolerance_m, "goal reached within this of the end (estimate, m)")
       .def_readwrite("cull", &SimOptions::cull, "broad-phase culling of the monitor (exact either way)")
       .def_readwrite("history_rate_hz", &SimOptions::history_rate_hz, "rate of History rows (Hz)")
-      .def_readwrite("max_speed_mps", &SimOptions::max_speed_mps, "above this speed a run is 'diverged' (m/s)");
+      .def_readwrite("max_speed_mps", &SimOptions::max_speed_mps, "above this speed a run is 'diverged' (m/s)")
+      .def_readwrite("max_excursion_m", &SimOptions::max_excursion_m,
+                     "farther than this from its reference position a run is 'diverged' (m)");
 
   auto cfg = registered<SimConfig>(m, "SimConfig");
   options_common(cfg, "SimConfig");

@@ -45,7 +45,7 @@ from riskplan import _core
 from riskplan import artifacts as _artifacts
 from riskplan import scenario as _scenario
 from riskplan._options import fill
-from riskplan.scenario.settings import LawnmowerSurvey
+from riskplan.scenario.settings import MAX_RESOLUTION_M, LawnmowerSurvey
 
 __all__ = [
     "SurveyBudgetExceeded",
@@ -54,6 +54,7 @@ __all__ = [
     "save_map",
     "load_map",
     "map_notes",
+    "check_map",
     "build_model",
     "read_model",
     "mission_spec",
@@ -396,6 +397,10 @@ def load_map(path: Union[str, os.PathLike]) -> Tuple["_core.mapping.OccupancyMap
         raise _artifacts.error(info_path, "map", f"describes {info.map!r}, not the map {os.path.basename(p)!r} "
                                                  f"(run 'riskplan map SCENARIO --out {p}' to make both)")
     occupancy = _core.mapping.OccupancyMap.load(p)
+    if not (0.0 < info.resolution_m <= MAX_RESOLUTION_M):
+        raise _artifacts.error(info_path, "resolution_m", f"{info.resolution_m:g} m: expected a resolution in (0, "
+                                                          f"{MAX_RESOLUTION_M:g}] m (the range of "
+                                                          "map.resolution_m)")
     if occupancy.resolution != info.resolution_m:
         raise _artifacts.error(info_path, "resolution_m", f"{info.resolution_m:g} m is not the resolution of "
                                                           f"{os.path.basename(p)} ({occupancy.resolution:g} m)")
@@ -408,12 +413,10 @@ def load_map(path: Union[str, os.PathLike]) -> Tuple["_core.mapping.OccupancyMap
 def map_notes(s: "_scenario.Scenario", info: "_artifacts.MapFile", info_path: str, scene=None) -> list:
     """Where the scenario's map settings disagree with the map.json of a map built before: one
     note naming each key (the map's own settings are used; ``riskplan map`` makes a map with the
-    scenario's). Empty when they agree."""
+    scenario's). Empty when they agree. (Another resolution is an error: :func:`check_map`.)"""
     diffs = []
     if s.name != info.scenario:
         diffs.append(f"scenario {info.scenario!r} (this one is {s.name!r})")
-    if s.map.resolution_m != info.resolution_m:
-        diffs.append(f"map.resolution_m {info.resolution_m:g} (the scenario's: {s.map.resolution_m:g})")
     for k in ("prob_hit", "prob_miss", "clamp_min", "clamp_max", "occupancy_threshold"):
         mine, theirs = getattr(s.map, k), getattr(info.sensor_model, k)
         if mine != theirs:
@@ -426,6 +429,41 @@ def map_notes(s: "_scenario.Scenario", info: "_artifacts.MapFile", info_path: st
         return []
     return [f"{info_path}: the map was made with " + "; ".join(diffs) + ": the map's own settings are used "
             "(run 'riskplan map' to make a map with the scenario's)"]
+
+
+#: Relative tolerance of the comparison of a map's resolution with the scenario's.
+RESOLUTION_RTOL = 1e-9
+
+
+def check_map(s: "_scenario.Scenario", occupancy: "_core.mapping.OccupancyMap", where: str,
+              info: Optional["_artifacts.MapFile"] = None) -> None:
+    """Refuse a map the scenario's model cannot be built on: another resolution than
+    ``map.resolution_m``, no observed voxel, or a mapped volume that leaves out a point of the
+    mission (start, goal, targets' entry points, critical waypoints). ``where`` names the map in
+    the messages (its map.json for a file, whose key is named too).
+
+    Raises ``riskplan._core.mapping.ArtifactError`` (a ValueError) for a map file, ValueError for
+    a map in memory."""
+    def fail(key: str, reason: str):
+        if info is not None:
+            raise _artifacts.error(where, key, reason)
+        raise ValueError(f"{where}: {reason}")
+
+    res = occupancy.resolution
+    if not math.isclose(res, s.map.resolution_m, rel_tol=RESOLUTION_RTOL, abs_tol=0.0):
+        fail("resolution_m", f"the map's resolution is {res:g} m: expected the scenario's map.resolution_m "
+                             f"({s.map.resolution_m:g} m; run 'riskplan map' to make a map with the scenario's)")
+    if occupancy.num_free + occupancy.num_occupied == 0:
+        fail("", "the map is empty (no observed voxel): expected a map of a survey that saw the mission's water")
+    b = occupancy.bounds
+    lo, hi = b if b is not None else occupancy.known_bounds
+    pts = [("mission.start", s.mission.start.position), ("mission.goal", s.mission.goal)]
+    pts += [(f"mission.targets[{i}] ({t.name})", t.pattern.waypoints()[0]) for i, t in enumerate(s.mission.targets)]
+    pts += [(f"roadmap.critical_waypoints[{i}] ({w.name})", w.position) for i, w in enumerate(s.roadmap.critical_waypoints)]
+    for what, p in pts:
+        if any(not (a <= v <= c) for v, a, c in zip(p, lo, hi)):
+            fail("bounds" if b is not None else "", f"the mapped volume {[float(v) for v in lo] + [float(v) for v in hi]} "
+                 f"leaves out {what} [{', '.join(f'{v:g}' for v in p)}]: expected a map that holds the mission")
 
 
 def inspection_duration_s(target: "_scenario.Target") -> float:
@@ -567,9 +605,11 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.mapping.Occup
         map_path = os.fspath(map)
         _say(progress, f"loading map {map_path}")
         occupancy, info = load_map(map_path)
+        check_map(s, occupancy, _artifacts.map_json_path(map_path), info)
         notes = map_notes(s, info, _artifacts.map_json_path(map_path))
     else:
         occupancy = map
+        check_map(s, occupancy, "the map given")
     map_s = time.perf_counter() - t0
     for n in notes:
         _say(progress, f"note: {n}")

@@ -282,11 +282,14 @@ def test_option_errors_name_the_scenario_key_not_the_cpp_field(default_scenario)
 
 
 def test_a_survey_with_too_many_pings_names_the_scenario_keys(default_scenario):
+    # sonar.ping_rate_hz is at most 1000 Hz: a crawling survey makes the pings instead.
     d = default_scenario.to_dict()
-    d["sonar"]["ping_rate_hz"] = 1e9
+    d["sonar"]["ping_rate_hz"] = 1000.0
+    survey = d["sonar"]["survey"]
+    (survey[0] if isinstance(survey, list) else survey)["speed_mps"] = 1e-6
     s = scenario.from_dict(d, source="big.yaml")
     with pytest.raises(ValueError) as e:
         model.survey_poses(s)
     speed = s.survey_parts()[0].speed_mps
-    assert str(e.value) == (f"big.yaml: sonar.survey.speed_mps {speed:g} with sonar.ping_rate_hz 1e+09 makes more than "
+    assert str(e.value) == (f"big.yaml: sonar.survey.speed_mps {speed:g} with sonar.ping_rate_hz 1000 makes more than "
                             "1e8 pings; raise sonar.survey.speed_mps or lower sonar.ping_rate_hz")

@@ -233,7 +233,7 @@ def test_error_unknown_nested_key():
 
 def test_error_wrong_type():
     e = _error(MINI.replace("resolution_m: 0.5", "resolution_m: fine"))
-    _assert_names(e, "map.resolution_m", "'fine'", "expected a number > 0", 18)
+    _assert_names(e, "map.resolution_m", "'fine'", "expected a number in (0, 10]", 18)
     e = _error(MINI.replace("inspectable: true", "inspectable: 1"))
     _assert_names(e, "scene.objects[0].inspectable", "got 1", "expected true or false", 8)
     e = _error(MINI.replace("goal: [-10.0, 0.0, -15.0]", "goal: [-10.0, 0.0]"))

@@ -459,6 +459,17 @@ OccupancyMap OccupancyMap::load(const std::string& path) {
   if (tree->size() != h.size)
     throw MapFileError(path, "truncated or corrupt: the header announces " + std::to_string(h.size) + " nodes, read " +
                                  std::to_string(tree->size()));
+  // A NaN log-odds is neither free nor occupied to every later check (and FCL skips what lies
+  // below such an inner node): refuse it, and infinite ones, naming the first voxel.
+  for (auto it = tree->begin_tree(), end = tree->end_tree(); it != end; ++it) {
+    const float v = it->getLogOdds();
+    if (std::isfinite(v)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    std::ostringstream where;
+    where << "corrupt: the node at (" << c.x() << ", " << c.y() << ", " << c.z() << ") (edge " << it.getSize()
+          << " m) has the log-odds " << v << ", expected a finite number";
+    throw MapFileError(path, where.str());
+  }
   OccupancyMap map(h.res);
   map.impl_ = std::make_unique<Impl>(std::move(tree));
   return map;

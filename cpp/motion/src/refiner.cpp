@@ -133,7 +133,9 @@ void HelixSpec::validate() const {
   if (!(radius_m > 0.0) || !std::isfinite(radius_m)) throw std::invalid_argument("HelixSpec.radius_m: expected > 0, got " + fmt(radius_m));
   if (!(turns > 0.0) || !std::isfinite(turns)) throw std::invalid_argument("HelixSpec.turns: expected > 0, got " + fmt(turns));
   if (!std::isfinite(dz_m)) throw std::invalid_argument("HelixSpec.dz_m: expected a finite value");
-  if (points < 2) throw std::invalid_argument("HelixSpec.points: expected at least 2, got " + std::to_string(points));
+  if (points < 2 || points > kMaxHelixPoints)
+    throw std::invalid_argument("HelixSpec.points: expected 2 to " + std::to_string(kMaxHelixPoints) + " vertices, got " +
+                                std::to_string(points));
   if (!std::isfinite(start_angle_rad)) throw std::invalid_argument("HelixSpec.start_angle_rad: expected a finite value");
   if (!(speed_mps > 0.0) || !std::isfinite(speed_mps)) throw std::invalid_argument("HelixSpec.speed_mps: expected > 0, got " + fmt(speed_mps));
 }
@@ -664,6 +666,30 @@ PlanResult Refiner::refine_plan(const std::string& plan_id, const std::vector<Ac
   res.trajectory = time_parameterize(runs, m.o.timing, cl, plan_id);
   for (const ActionSpec& a : actions) res.trajectory.action_names.push_back(a.name);
   res.timing_s = since(t_timing);
+  // A negative clearance means the trajectory passes through a voxel the distance field calls
+  // occupied although the collision checks found it free: the map disagrees with itself (a
+  // corrupt map). Never report such a plan as refined.
+  if (res.trajectory.min_clearance_m < 0.0) {
+    const Trajectory& tr = res.trajectory;
+    std::size_t worst = 0;
+    double worst_c = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < tr.size(); ++k) {
+      const double c = m.clearance(tr.position.row(static_cast<Eigen::Index>(k)).transpose());
+      if (c < worst_c) {
+        worst_c = c;
+        worst = k;
+      }
+    }
+    const auto action = static_cast<std::size_t>(tr.size() > 0 ? tr.action[worst] : 0);
+    res.failed_action = static_cast<long>(action);
+    res.reason = "action " + std::to_string(action) + " (" + actions[action].name + "): the trajectory's clearance is " +
+                 fmt(tr.min_clearance_m) + " m (near " + fmt_point(tr.position.row(static_cast<Eigen::Index>(worst)).transpose()) +
+                 "): it passes through a voxel the distance field finds occupied and the collision checks free "
+                 "(an inconsistent or corrupt map)";
+    res.trajectory = Trajectory{};
+    res.refine_s = since(t_plan);
+    return res;
+  }
   res.ok = true;
   res.refine_s = since(t_plan);
   return res;

@@ -58,6 +58,7 @@ void TimingOptions::validate() const {
   positive(max_accel_mps2, "max_accel_mps2");
   positive(sample_rate_hz, "sample_rate_hz");
   positive(profile_spacing_m, "profile_spacing_m");
+  if (max_samples < 1) throw std::invalid_argument("TimingOptions.max_samples: expected at least 1, got 0");
   if (cruise_speed_mps > max_speed_mps)
     throw std::invalid_argument("TimingOptions.cruise_speed_mps: expected at most max_speed_mps (" + fmt(max_speed_mps) + "), got " +
                                 fmt(cruise_speed_mps));
@@ -212,6 +213,13 @@ Trajectory time_parameterize(const std::vector<PathRun>& runs, const TimingOptio
     if (!nodes.empty() && (run.vertices.front() - nodes.back().p).norm() > 1e-6)
       throw std::invalid_argument("time_parameterize: run " + std::to_string(r) + " does not start where run " + std::to_string(r - 1) +
                                   " ends");
+    double run_length = 0.0;
+    for (std::size_t i = 0; i + 1 < run.vertices.size(); ++i) run_length += (run.vertices[i + 1] - run.vertices[i]).norm();
+    if (!(run_length / o.profile_spacing_m <= static_cast<double>(o.max_samples)))
+      throw std::invalid_argument("time_parameterize: run " + std::to_string(r) + " is " + fmt(run_length) +
+                                  " m long: " + fmt(run_length / o.profile_spacing_m) + " speed-profile points at " +
+                                  fmt(o.profile_spacing_m) + " m, more than TimingOptions.max_samples (" +
+                                  std::to_string(o.max_samples) + ")");
     const BlendedPath bp = blend_run(run, o);
     const std::size_t m = bp.points.size();
     std::vector<double> lim = bp.speed_limit;
@@ -282,7 +290,13 @@ Trajectory time_parameterize(const std::vector<PathRun>& runs, const TimingOptio
   tr.duration_s = t_now;
   tr.min_clearance_m = std::isfinite(min_c) ? min_c : std::numeric_limits<double>::quiet_NaN();
   // Samples at i / rate, and the end.
+  const double samples = t_now * o.sample_rate_hz + 2.0;
+  if (!(samples <= static_cast<double>(o.max_samples)))
+    throw std::invalid_argument("time_parameterize: the trajectory lasts " + fmt(t_now) + " s: " + fmt(samples) +
+                                " samples at sample_rate_hz " + fmt(o.sample_rate_hz) + " Hz, more than "
+                                "TimingOptions.max_samples (" + std::to_string(o.max_samples) + ")");
   std::vector<double> ts;
+  ts.reserve(static_cast<std::size_t>(samples));
   const double dt = 1.0 / o.sample_rate_hz;
   for (std::size_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;

@@ -159,6 +159,7 @@ void SimOptions::validate() const {
   positive("SimOptions.goal_tolerance_m", goal_tolerance_m);
   positive("SimOptions.history_rate_hz", history_rate_hz);
   positive("SimOptions.max_speed_mps", max_speed_mps);
+  positive("SimOptions.max_excursion_m", max_excursion_m);
 }
 
 void SimConfig::validate() const {

@@ -162,7 +162,7 @@ RunResult Simulator::run(const motion::Trajectory& trajectory, std::uint64_t see
     const Eigen::Vector3d next = vehicle.position();
     const Eigen::Vector3d velocity = vehicle.velocity();
     if (!next.allFinite() || !velocity.allFinite() || !vehicle.angular_velocity().allFinite() ||
-        velocity.norm() > opt.max_speed_mps) {
+        velocity.norm() > opt.max_speed_mps || (next - ref.position).norm() > opt.max_excursion_m) {
       outcome = Outcome::Diverged;
       result.exec_time_s = static_cast<double>(k + 1) * dt;
       break;

@@ -994,7 +994,8 @@ class OccupancyMap:
         """
     def insert_scan(self, scan: SonarScan, dropouts_as_free: bool = False, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         """
-        Insert every ping of a survey, each as one insertPointCloud.
+        Insert every ping of a survey, each as one insertPointCloud. Ctrl-C stops it within a
+        few pings (KeyboardInterrupt; the map keeps the pings inserted so far).
         
         Parameters
         ----------
@@ -2052,7 +2053,7 @@ def octomap_insert_baseline_s(scan: SonarScan, resolution_m: typing.SupportsFloa
     """
 def sonar_survey(scene: Scene, sonar: SonarModel, poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seed: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> SonarScan:
     """
-    Ping from each pose.
+    Ping from each pose (Ctrl-C stops it within a few pings: KeyboardInterrupt).
     
     Parameters
     ----------

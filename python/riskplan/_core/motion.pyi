@@ -87,6 +87,14 @@ class TimingOptions:
     def max_accel_mps2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_samples(self) -> int:
+        """
+        limit on the trajectory's samples (duration x sample_rate_hz) and speed-profile points (length / profile_spacing_m), checked before they are made
+        """
+    @max_samples.setter
+    def max_samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_speed_mps(self) -> float:
         """
         absolute speed limit (m/s)

@@ -630,6 +630,14 @@ class SimOptions:
     def history_rate_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_excursion_m(self) -> float:
+        """
+        farther than this from its reference position a run is 'diverged' (m)
+        """
+    @max_excursion_m.setter
+    def max_excursion_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_speed_mps(self) -> float:
         """
         above this speed a run is 'diverged' (m/s)

@@ -267,6 +267,11 @@ class MotionConfig(Section):
                                     description="LIPB corner blend radius r (m); blends use min(r, half of each segment)")
     sample_rate_hz: Number = Field(10.0, gt=0.0, description="trajectory sample rate (Hz)")
     max_clearance_m: Number = Field(5.0, gt=0.0, description="clearance queries are capped here (m)")
+    max_samples: Integer = Field(
+        10_000_000, ge=1, le=SIZE_MAX,
+        description="limit on a trajectory's samples (duration x sample_rate_hz) and speed-profile points (length / "
+                    "0.05 m), checked before they are made: a plan whose trajectory would have more is refused "
+                    "(C++ std::size_t)")
     helix_max_expansion_m: Number = Field(
         1.0, ge=0.0, description="a helix that is not free in the map is flown up to this much wider (m; 0: report it)")
     seed: Integer = seed_field("seed of the planning queries (C++ std::uint64_t)")

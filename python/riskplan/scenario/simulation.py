@@ -237,6 +237,9 @@ class SimulationConfig(Section):
     history_rate_hz: Positive = Field(10.0, description="rate of the state history of the runs that keep one (Hz)")
     max_speed_mps: Positive = Field(20.0, description="a run faster than this (or with a non-finite state) is "
                                                       "recorded as diverged (m/s)")
+    max_excursion_m: Positive = Field(100.0, description="a run whose vehicle strays farther than this from its "
+                                                         "reference position (flown off, sunk, surfaced) is recorded "
+                                                         "as diverged (m)")
     controller: ControllerConfig = Field(ControllerConfig.model_construct(), description="the tracking controller")
     runs: Integer = Field(100, ge=1, le=SIZE_MAX, description="Monte Carlo runs of riskplan simulate (C++ std::size_t)")
     seed: Integer = seed_field("experiment seed: run i's random streams come from it and i (C++ std::uint64_t)")

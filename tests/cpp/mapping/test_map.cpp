@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <iostream>
 #include <map>
 #include <random>
@@ -288,6 +290,37 @@ TEST(MapFiles, BadFilesGiveClearErrors) {
   EXPECT_THROW(m.save(dir.file("map.txt")), std::invalid_argument);
   EXPECT_THROW(m.save(dir.file("no/such/dir/map.bt")), MapFileError);
   EXPECT_THROW(m.save(dir.file("folder.ot")), MapFileError);
+}
+
+TEST(MapFiles, NonFiniteLogOddsAreRefusedNamingTheVoxel) {
+  // An .ot stores each node as its float log-odds and a child byte, depth first after "data\n":
+  // the root's value comes first, the last leaf's value is 5 bytes from the end.
+  TempDir dir;
+  surveyed_map().save(dir.file("good.ot"));
+  const std::string data = read_bytes(dir.file("good.ot"));
+  const std::size_t root = data.find("\ndata\n") + 6;
+  ASSERT_GT(root, 6u);
+  ASSERT_EQ(OccupancyMap::load(dir.file("good.ot")).num_occupied(), surveyed_map().num_occupied());
+  const auto with_value = [&](std::size_t at, float v, const char* name) {
+    std::string bad = data;
+    std::memcpy(&bad[at], &v, sizeof v);
+    write_text(dir.file(name), bad);
+    return dir.file(name);
+  };
+  try {
+    OccupancyMap::load(with_value(root, std::numeric_limits<float>::quiet_NaN(), "nan_root.ot"));
+    FAIL() << "a NaN log-odds was accepted";
+  } catch (const MapFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("nan_root.ot"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("has the log-odds nan, expected a finite number"), std::string::npos) << e.what();
+  }
+  try {
+    OccupancyMap::load(with_value(data.size() - 5, std::numeric_limits<float>::infinity(), "inf_leaf.ot"));
+    FAIL() << "an infinite log-odds was accepted";
+  } catch (const MapFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("has the log-odds inf"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(edge 0.5 m)"), std::string::npos) << e.what();
+  }
 }
 
 TEST(MapFiles, FailedSaveLeavesTheExistingFileIntact) {

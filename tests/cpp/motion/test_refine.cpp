@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 
 #include <octomap/OcTree.h>
@@ -153,6 +155,29 @@ TEST(Refiner, TargetInsideAnObstacleIsReported) {
   EXPECT_NE(res.reason.find("occupied voxel"), std::string::npos) << res.reason;
   // The refiner still works for the next plan.
   EXPECT_TRUE(r.refine_plan("Q", {ActionSpec::move("a", {2, 2, 3}, {5, 2, 3})}).ok);
+}
+
+TEST(Refiner, ANegativeClearanceIsNeverOk) {
+  // Inner nodes whose log-odds are NaN are "uncertain" to FCL, which skips what lies below them,
+  // while the distance field reads the occupied leaves: the straight move into the wall passes
+  // the collision checks with a negative clearance, and must be refused (not reported ok).
+  mapping::OccupancyMap corrupt = wall_map();
+  auto& tree = const_cast<octomap::OcTree&>(*corrupt.octree());
+  for (auto it = tree.begin_tree(), end = tree.end_tree(); it != end; ++it)
+    if (tree.nodeHasChildren(&*it)) it->setLogOdds(std::numeric_limits<float>::quiet_NaN());
+  RefineOptions o = options();
+  o.unknown_space = UnknownSpace::Free;
+  Refiner r(corrupt, o);
+  ASSERT_EQ(r.why_blocked({10, 2, 3}), "") << "FCL sees the wall: the corruption does not reach it";
+  const auto res = r.refine_plan("P", {ActionSpec::move("a", {2, 2, 3}, {5, 2, 3}), ActionSpec::move("through", {5, 2, 3}, {15, 2, 3})});
+  EXPECT_FALSE(res.ok);
+  EXPECT_EQ(res.failed_action, 1);
+  EXPECT_EQ(res.trajectory.size(), 0u);
+  EXPECT_NE(res.reason.find("action 1 (through): the trajectory's clearance is -"), std::string::npos) << res.reason;
+  EXPECT_NE(res.reason.find("inconsistent or corrupt map"), std::string::npos) << res.reason;
+  // The intact map: the same move is blocked by the collision checks, as before.
+  Refiner intact(wall_map(), o);
+  EXPECT_NE(intact.why_blocked({10, 2, 3}), "");
 }
 
 TEST(Refiner, NoPathWithinTheBudgetIsReported) {

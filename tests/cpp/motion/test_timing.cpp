@@ -187,6 +187,39 @@ TEST(Timing, BadOptionsNameTheField) {
   EXPECT_THROW(blend_run(bad, opts()), std::invalid_argument);
 }
 
+TEST(Timing, SampleAndProfileCountsAreBoundedBeforeTheyAreMade) {
+  // The check counts duration x rate + 2, at least the samples made (i / rate below the
+  // duration, and the end).
+  auto o = opts();
+  const Trajectory tr = time_parameterize({run({{0, 0, 0}, {20, 0, 0}})}, o, {});
+  ASSERT_EQ(tr.size(), static_cast<std::size_t>(std::ceil(tr.duration_s * o.sample_rate_hz - 1e-9)) + 1);
+  o.max_samples = static_cast<std::size_t>(std::ceil(tr.duration_s * o.sample_rate_hz + 2.0));
+  EXPECT_EQ(time_parameterize({run({{0, 0, 0}, {20, 0, 0}})}, o, {}).size(), tr.size());
+  o.max_samples = tr.size() - 1;
+  EXPECT_THROW(time_parameterize({run({{0, 0, 0}, {20, 0, 0}})}, o, {}), std::invalid_argument);
+  // A rate of 1e9 Hz would be some 1e10 samples.
+  o = opts();
+  o.sample_rate_hz = 1e9;
+  try {
+    time_parameterize({run({{0, 0, 0}, {20, 0, 0}})}, o, {});
+    FAIL() << "3.7e10 samples were not refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("samples at sample_rate_hz 1e+09 Hz, more than TimingOptions.max_samples (10000000)"),
+              std::string::npos) << e.what();
+  }
+  // A run of 1e6 m has 2e7 speed-profile points at 0.05 m: refused before the profile is made.
+  o = opts();
+  try {
+    time_parameterize({run({{0, 0, 0}, {1e6, 0, 0}})}, o, {});
+    FAIL() << "2e7 profile points were not refused";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2e+07 speed-profile points at 0.05 m, more than TimingOptions.max_samples"),
+              std::string::npos) << e.what();
+  }
+  o.max_samples = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
 TEST(TrajectoryJson, RoundTripIsExact) {
   const auto o = opts();
   Trajectory tr = time_parameterize({run({{0, 0.1, -3}, {4, 1.7, -3.3}, {6, -2, -1}})}, o, {}, "P7");

@@ -348,6 +348,30 @@ TEST(Simulator, DivergenceIsRecordedNotThrown) {
   EXPECT_LT(r.exec_time_s, 10.0);
 }
 
+TEST(Simulator, AnUnstableVehicleDivergesAndIsRecorded) {
+  // A vehicle of 1 g without added mass: the damping's explicit step (D dt / m far above 2)
+  // blows the state up within a few steps; the run ends "diverged" with finite figures, no throw.
+  mapping::Scene scene;
+  SimConfig c;
+  c.vehicle.mass_kg = 1e-3;
+  c.vehicle.inertia_kgm2 = Eigen::Vector3d::Constant(1e-6);
+  c.vehicle.added_mass.setZero();
+  const Simulator sim(scene, c);
+  const RunResult r = sim.run(straight({0, 0, -10}, {10, 0, -10}, 0.5), 1, 0);
+  EXPECT_EQ(r.outcome, Outcome::Diverged);
+  EXPECT_LT(r.exec_time_s, 5.0);
+  EXPECT_TRUE(std::isfinite(r.distance_m));
+  // Leaving the envelope around the reference is divergence too (here: any 1 mm off it).
+  SimConfig tight;
+  tight.options.max_excursion_m = 1e-3;
+  const RunResult off = Simulator(scene, tight).run(straight({0, 0, -10}, {10, 0, -10}, 0.5), 1, 0);
+  EXPECT_EQ(off.outcome, Outcome::Diverged);
+  // The default envelope leaves the same run completed.
+  EXPECT_EQ(Simulator(scene, SimConfig{}).run(straight({0, 0, -10}, {10, 0, -10}, 0.5), 1, 0).outcome, Outcome::Completed);
+  tight.options.max_excursion_m = 0.0;
+  EXPECT_THROW(tight.validate(), std::invalid_argument);
+}
+
 TEST(Simulator, StopFlagAndProgress) {
   const Field f;
   const Simulator sim(f.scene, f.config);

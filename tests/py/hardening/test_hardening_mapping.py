@@ -83,7 +83,7 @@ def test_every_case_has_a_test_here():
             name = test.split("::")[1].split("[")[0]
             assert name in names, c
             if "[" in test:
-                assert test.split("[")[1].rstrip("]") in SCENARIO_CASES, c
+                assert test.split("[")[1].rstrip("]") in {**SCENARIO_CASES, **MAP_CASES}, c
 
 
 @pytest.mark.parametrize("case_id", sorted(SCENARIO_CASES))
@@ -152,3 +152,125 @@ def test_ctrl_c_stops_the_map_within_a_second(tmp_path):
     assert err.strip().splitlines()[-1] == case["message"] and "Traceback" not in err, err
     assert late < 10.0, f"the map stopped {late:.1f} s after SIGINT"
     assert not out.exists()
+
+
+@pytest.fixture(scope="module")
+def base_map(tmp_path_factory):
+    """BASE's map (.ot) and its map.json, made once."""
+    from riskplan import model
+
+    d = tmp_path_factory.mktemp("base_map")
+    occupancy, stats = model.build_map(str(scenario(d, {})), quality=False)
+    model.save_map(occupancy, stats, d / "m.ot")
+    return d
+
+
+def _set_float(data: bytes, at: int, value: float) -> bytes:
+    import struct
+
+    return data[:at] + struct.pack("<f", value) + data[at + 4:]
+
+
+def _edit_json(path, **changes):
+    import json
+
+    doc = json.loads(path.read_text())
+    for k, v in changes.items():
+        doc[k] = v
+    path.write_text(json.dumps(doc))
+
+
+def _empty_map(d):
+    from riskplan import _core
+
+    _core.mapping.OccupancyMap(0.5).save(str(d / "m.ot"))
+
+
+# How each map case spoils a copy of BASE's map (d holds m.ot and m.json), and the scenario changes.
+MAP_CASES = {
+    "model-map-other-resolution": (lambda d: None, {"map.resolution_m": 1.0}),
+    "model-map-resolution-100x": (lambda d: ((d / "m.ot").write_bytes((d / "m.ot").read_bytes().replace(
+        b"\nres 0.5\n", b"\nres 50\n", 1)), _edit_json(d / "m.json", resolution_m=50.0)), {}),
+    "model-map-nan-log-odds": (lambda d: (d / "m.ot").write_bytes(_set_float(
+        (d / "m.ot").read_bytes(), (d / "m.ot").read_bytes().index(b"\ndata\n") + 6, float("nan"))), {}),
+    "model-map-inf-log-odds": (lambda d: (d / "m.ot").write_bytes(_set_float(
+        (d / "m.ot").read_bytes(), len((d / "m.ot").read_bytes()) - 5, float("inf"))), {}),
+    "model-map-empty": (_empty_map, {}),
+    "model-map-bounds-exclude-mission": (lambda d: _edit_json(
+        d / "m.json", bounds={"min_m": [-18.0, -10.0, -20.5], "max_m": [10.0, 10.0, 0.0]}), {}),
+}
+
+
+@pytest.mark.parametrize("case_id", sorted(MAP_CASES))
+def test_model_refuses_the_map(tmp_path, base_map, case_id):
+    import shutil
+
+    case = BY_ID[case_id]
+    spoil, changes = MAP_CASES[case_id]
+    for f in ("m.ot", "m.json"):
+        shutil.copy(base_map / f, tmp_path / f)
+    spoil(tmp_path)
+    p = riskplan("model", scenario(tmp_path, changes), "--map", tmp_path / "m.ot", "--out-dir", tmp_path / "model")
+    assert p.returncode == case["exit"], p.stderr
+    assert case["message"] in p.stderr, p.stderr
+    assert "Traceback" not in p.stderr and len(p.stderr.strip().splitlines()) <= 2, p.stderr
+    assert not (tmp_path / "model").exists() or not any((tmp_path / "model").iterdir())
+
+
+def test_the_unspoilt_map_gives_a_model(tmp_path, base_map):
+    # The same commands on the map as made succeed: the refusals above are the spoiling's.
+    p = riskplan("model", scenario(tmp_path, {}), "--map", base_map / "m.ot", "--out-dir", tmp_path / "model")
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "model" / "problem.pddl").is_file()
+
+
+def test_refine_bounds_the_samples_up_front(tmp_path):
+    case = BY_ID["refine-sample-rate-1e9"]
+    path = scenario(tmp_path, {"motion.sample_rate_hz": 1.0e9, "sweep.samples": 4})
+    p = riskplan("refine", path, "--out-dir", tmp_path / "out")
+    assert p.returncode == case["exit"], p.stderr
+    assert case["message"] in p.stderr and "samples at sample_rate_hz 1e+09 Hz" in p.stderr, p.stderr
+    assert "Traceback" not in p.stderr, p.stderr
+    assert not list((tmp_path / "out").glob("trajectories/*.json"))
+
+
+def _straight_trajectory(s, path):
+    """A 20 m straight move 4.75 m deep, above the tanks, refined on a map that knows two long rays
+    (every other voxel unknown, counted free)."""
+    import numpy as np
+
+    from riskplan import _core, refine
+
+    occ = _core.mapping.OccupancyMap(0.5)
+    occ.bounds = ((-30.0, -30.0, -20.0), (30.0, 30.0, 0.0))
+    occ.insert_ping((15.25, 0.25, -4.75), np.array([[-24.75, -6.25, -4.75], [-24.75, 6.25, -4.75]]), max_range_m=60.0)
+    opts = refine.refine_options(s)
+    opts.unknown_space = "free"
+    r = _core.motion.Refiner(occ, opts).refine_plan("S1", [_core.motion.ActionSpec.move("move-start-goal",
+                                                                                        (10.0, 0.25, -4.75),
+                                                                                        (-10.0, 0.25, -4.75))])
+    assert r.ok, r.reason
+    r.trajectory.save(str(path))
+
+
+def test_a_diverging_simulation_is_recorded_and_counted_as_failed(tmp_path):
+    from riskplan import scenario as sc
+    from riskplan import simulate
+    from riskplan.pipeline.assess import plan_metrics
+
+    case = BY_ID["simulate-diverging-vehicle"]
+    unstable = {"vehicle.mass_kg": 0.001, "vehicle.added_mass": [0.0] * 6, "simulation.runs": 3, "simulation.seed": 2}
+    traj = tmp_path / "S1.json"
+    _straight_trajectory(sc.load(scenario(tmp_path, {})), traj)
+    sim = simulate.simulate(scenario(tmp_path, unstable, "unstable.yaml"), traj, workers=1)
+    assert list(sim.outcome) == [case["message"]] * 3
+    assert all(t < 5.0 for t in sim.arrays["exec_time_s"])  # ended when it blew up, not at the timeout
+    stable = simulate.simulate(scenario(tmp_path, {"simulation.runs": 3, "simulation.seed": 2}, "stable.yaml"), traj,
+                               workers=1)
+    assert list(stable.outcome) == ["completed"] * 3
+    # The stored runs' metrics count a diverged run as a failure (and not as a collision).
+    import numpy as np
+
+    runs = {"outcome": np.asarray(sim.outcome), "collided": np.asarray(sim.collided), **sim.arrays}
+    m = plan_metrics(runs, alpha=0.05, confidence=0.95, seed=1, bin_width_s=None)
+    assert m["completed"] == 0 and m["failure"]["k"] == 3 and m["collision"]["k"] == 0

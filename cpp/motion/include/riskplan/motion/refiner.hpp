@@ -88,12 +88,16 @@ struct RefineOptions {
 
 /// A helical inspection (UUV Simulator's helical segment): `points` vertices at u = i / (points - 1) of
 ///   x = cx + r cos(2 pi n u + a0), y = cy + r sin(2 pi n u + a0), z = cz + u dz.
+/// Most vertices a helix may have (each is checked against the map, and a vertex list of 10^8
+/// would take gigabytes).
+constexpr int kMaxHelixPoints = 1'000'000;
+
 struct HelixSpec {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< m
   double radius_m = 4.0;        ///< > 0
   double turns = 4.0;           ///< n > 0
   double dz_m = -3.0;           ///< rise over the whole helix (m)
-  int points = 50;              ///< >= 2
+  int points = 50;              ///< 2 to kMaxHelixPoints
   double start_angle_rad = 0.0; ///< a0
   double speed_mps = 0.5;       ///< speed limit along the helix, > 0
   void validate() const;

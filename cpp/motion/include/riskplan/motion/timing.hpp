@@ -22,6 +22,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <cstddef>
+
 #include <Eigen/Geometry>
 
 #include "riskplan/motion/trajectory.hpp"
@@ -39,6 +41,10 @@ struct TimingOptions {
   double corner_radius_m = 10.0;     ///< LIPB blend radius r (UUV Simulator: 10 m), >= 0 (0: stop at corners)
   double sample_rate_hz = 10.0;      ///< trajectory sample rate, > 0
   double profile_spacing_m = 0.05;   ///< spacing of the speed-profile points along the path, > 0
+  /// Limit on the trajectory's samples (duration x sample_rate_hz) and on its speed-profile
+  /// points (length / profile_spacing_m), checked before they are made, >= 1: a helix of a
+  /// million turns or a rate of 1e9 Hz is refused with a message instead of exhausting memory.
+  std::size_t max_samples = 10'000'000;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
   /// v(c) of the clearance law (m/s).

@@ -161,6 +161,9 @@ struct SimOptions {
   bool cull = true;                   ///< broad-phase culling of the monitor (false: every object every step)
   double history_rate_hz = 10.0;      ///< rate of History rows (the last state is always recorded)
   double max_speed_mps = 20.0;        ///< above this (or non-finite state) the run is Diverged
+  /// A vehicle farther than this from its reference position (m) has left any sane envelope
+  /// (flown off, sunk through the seafloor, risen out of the water): the run is Diverged.
+  double max_excursion_m = 100.0;
   void validate() const;
 };
 
