@@ -242,13 +242,22 @@ TEST(SonarSurvey, AStopCheckIsCalledBetweenPingsAndEndsTheSurvey) {
   const SonarScan all = sonar_survey(scene, s, poses, 5, 1, [&calls] { ++calls; });
   EXPECT_EQ(calls, 12);
   EXPECT_EQ(all.status, sonar_survey(scene, s, poses, 5, 1).status);
-  for (std::size_t threads : {1u, 2u, 4u}) {
-    int n = 0;
-    const auto stop_second = [&n] {
-      if (++n == 2) throw std::runtime_error("stop requested");
+  // One thread: the second check stops it. More threads: the calling thread's first check (the
+  // others may take every chunk before its second one).
+  int n = 0;
+  const auto stop_second = [&n] {
+    if (++n == 2) throw std::runtime_error("stop requested");
+  };
+  EXPECT_THROW(sonar_survey(scene, s, poses, 5, 1, stop_second), std::runtime_error);
+  EXPECT_EQ(n, 2);
+  for (std::size_t threads : {2u, 4u}) {
+    int m = 0;
+    const auto stop_first = [&m] {
+      ++m;
+      throw std::runtime_error("stop requested");
     };
-    EXPECT_THROW(sonar_survey(scene, s, poses, 5, threads, stop_second), std::runtime_error) << threads << " threads";
-    EXPECT_EQ(n, 2);
+    EXPECT_THROW(sonar_survey(scene, s, poses, 5, threads, stop_first), std::runtime_error) << threads << " threads";
+    EXPECT_EQ(m, 1);
   }
 }
 
