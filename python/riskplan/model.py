@@ -45,12 +45,16 @@ from riskplan import _core
 from riskplan import artifacts as _artifacts
 from riskplan import scenario as _scenario
 from riskplan._options import fill
+from riskplan.scenario.settings import MAX_RESOLUTION_M, LawnmowerSurvey
 
 __all__ = [
+    "SurveyBudgetExceeded",
+    "survey_budget",
     "build_map",
     "save_map",
     "load_map",
     "map_notes",
+    "check_map",
     "build_model",
     "read_model",
     "mission_spec",
@@ -66,6 +70,34 @@ __all__ = [
 
 #: Margin (m) around the scene's objects of the default mapped volume (``map.bounds: null``).
 MAP_BOUNDS_MARGIN_M = 5.0
+
+#: Bytes a survey keeps per beam of each ping (SonarScan: endpoint, true point, incidence angle,
+#: status and hit flags) and per ping (pose, origin).
+SCAN_BYTES_PER_BEAM = 58
+SCAN_BYTES_PER_PING = 64
+#: Bytes per octree leaf, OctoMap's nodes and child arrays included (about 54 measured on the
+#: tank_field maps at 0.5 and 0.25 m).
+OCTREE_BYTES_PER_LEAF = 64
+#: OctoMap's keys are 16 bits: an octree reaches this many voxels either side of the origin.
+OCTREE_HALF_KEYS = 32768
+
+
+class SurveyBudgetExceeded(ValueError):
+    """A survey that its scenario's limits refuse before it starts (``riskplan map`` exits 5).
+
+    Attributes
+    ----------
+    setting : str
+        The limit's scenario key (``map.max_memory_gib``, ``map.max_ray_steps``, ``sonar.max_rays``).
+    estimate, limit : float
+        The estimate and the limit, in the setting's unit.
+    """
+
+    def __init__(self, message: str, setting: str, estimate: float, limit: float):
+        super().__init__(message)
+        self.setting = setting
+        self.estimate = estimate
+        self.limit = limit
 
 Progress = Optional[Callable[[str], None]]
 ScenarioLike = Union[str, os.PathLike, "_scenario.Scenario"]
@@ -144,6 +176,101 @@ def map_bounds(s: "_scenario.Scenario", scene: Optional["_core.mapping.Scene"] =
             (float(hi[0]) + m, float(hi[1]) + m, 0.0))
 
 
+def _survey_length(s: "_scenario.Scenario", i: int) -> float:
+    """Length (m) of survey path ``i``, without building a lawnmower's legs (a tiny spacing would
+    make millions of them)."""
+    sv = s.survey_parts()[i]
+    if isinstance(sv, LawnmowerSurvey):
+        xmin, ymin, xmax, ymax = sv.bounds
+        n = math.floor((ymax - ymin) / sv.spacing + 1e-9) + 1
+        per_depth = n * (xmax - xmin) + (n - 1) * sv.spacing
+        last = (xmin if n % 2 == 0 else xmax, ymin + (n - 1) * sv.spacing)
+        between = sum(math.dist((*last, a), (xmin, ymin, b)) for a, b in zip(sv.depths, sv.depths[1:]))
+        return len(sv.depths) * per_depth + between
+    pts = s.survey_points(i)
+    return float(sum(math.dist(a, b) for a, b in zip(pts, pts[1:])))
+
+
+def survey_budget(s: "_scenario.Scenario", scene: Optional["_core.mapping.Scene"] = None, *, check: bool = True) -> dict:
+    """What the scenario's survey and map will take, estimated before the survey, and (with
+    ``check``) the check of the scenario's limits on it.
+
+    Returns ``pings``, ``rays`` (pings x beams x elevation rays, cast against the scene),
+    ``ray_steps`` (pings x beams x ``sonar.max_range_m`` / ``map.resolution_m``: the voxels the
+    insertion's rays visit), ``leaves`` (the octree's leaves: the mapped volume's voxels at the
+    resolution, or ``ray_steps`` if fewer), ``scan_bytes``, ``octree_bytes`` and ``memory_gib``.
+
+    Raises
+    ------
+    SurveyBudgetExceeded
+        (a ValueError) naming the setting, the estimate and the limit when the survey would
+        take more memory than ``map.max_memory_gib``, more voxel steps than
+        ``map.max_ray_steps`` or cast more rays than ``sonar.max_rays``.
+    ValueError
+        When the octree cannot hold the mapped volume or the survey path at ``map.resolution_m``
+        (OctoMap's 16-bit keys), or ``map.bounds`` leave out a point of the mission.
+    """
+    where = s.source or "scenario"
+    sonar, res = s.sonar, s.map.resolution_m
+    lo, hi = map_bounds(s, scene)
+    pings = 0
+    far = max(max(abs(v) for v in lo), max(abs(v) for v in hi))
+    for i, sv in enumerate(s.survey_parts()):
+        pings += math.floor(_survey_length(s, i) / (sv.speed_mps / sonar.ping_rate_hz) * (1.0 + 1e-12)) + 1
+        if not isinstance(sv, LawnmowerSurvey):
+            far = max(far, max(abs(c) for p in s.survey_points(i) for c in p))
+        else:
+            b = sv.bounds
+            far = max(far, *(abs(v) for v in b), *(abs(z) for z in sv.depths))
+    beams = sonar.beams
+    rays = float(pings) * beams * sonar.elevation_rays
+    ray_steps = float(pings) * beams * sonar.max_range_m / res
+    voxels = math.prod(max(1.0, (b - a) / res) for a, b in zip(lo, hi))
+    leaves = min(ray_steps, voxels)
+    scan_bytes = float(pings) * (beams * SCAN_BYTES_PER_BEAM + SCAN_BYTES_PER_PING)
+    octree_bytes = leaves * OCTREE_BYTES_PER_LEAF
+    gib = (scan_bytes + octree_bytes) / 2**30
+    out = {"pings": pings, "rays": rays, "ray_steps": ray_steps, "leaves": leaves, "scan_bytes": scan_bytes,
+           "octree_bytes": octree_bytes, "memory_gib": gib}
+    if not check:
+        return out
+    reach = res * OCTREE_HALF_KEYS
+    if far >= reach:
+        raise ValueError(f"{where}: map.resolution_m {res:g}: an octree of this resolution reaches {reach:.4g} m from the "
+                         f"origin, and the mapped volume or the survey reaches {far:.4g} m; expected a resolution of at "
+                         f"least {far / OCTREE_HALF_KEYS * 1.001:.3g} m")
+    if s.map.bounds is not None:
+        pts = [("mission.start", s.mission.start.position), ("mission.goal", s.mission.goal)]
+        pts += [(f"mission.targets[{i}] ({t.name})", t.pattern.waypoints()[0]) for i, t in enumerate(s.mission.targets)]
+        pts += [(f"roadmap.critical_waypoints[{i}] ({w.name})", w.position)
+                for i, w in enumerate(s.roadmap.critical_waypoints)]
+        for what, p in pts:
+            if any(not (a <= v <= b) for v, a, b in zip(p, lo, hi)):
+                raise ValueError(f"{where}: map.bounds {list(lo) + list(hi)} leave out {what} "
+                                 f"[{', '.join(f'{v:g}' for v in p)}]: expected a mapped volume that holds the start, "
+                                 "the goal, the targets and the critical waypoints (or map.bounds: null)")
+    shape = f"{pings} pings x {beams} beams"
+    if rays > sonar.max_rays:
+        raise SurveyBudgetExceeded(
+            f"{where}: the survey would cast {rays:.3g} rays ({shape} x {sonar.elevation_rays} elevation rays), more than "
+            f"sonar.max_rays {sonar.max_rays:.3g}: lower sonar.ping_rate_hz, sonar.beams or sonar.elevation_rays, raise "
+            "the survey's speed_mps, or raise sonar.max_rays", "sonar.max_rays", rays, sonar.max_rays)
+    if ray_steps > s.map.max_ray_steps:
+        raise SurveyBudgetExceeded(
+            f"{where}: inserting the survey would take {ray_steps:.3g} voxel steps ({shape} x sonar.max_range_m "
+            f"{sonar.max_range_m:g} m / map.resolution_m {res:g} m), more than map.max_ray_steps "
+            f"{s.map.max_ray_steps:.3g}: raise map.resolution_m, lower sonar.ping_rate_hz or sonar.beams, or raise "
+            "map.max_ray_steps", "map.max_ray_steps", ray_steps, s.map.max_ray_steps)
+    if gib > s.map.max_memory_gib:
+        raise SurveyBudgetExceeded(
+            f"{where}: the survey and its map would take about {gib:.3g} GiB (the scan of {shape}: "
+            f"{scan_bytes / 2**30:.3g} GiB; an octree of about {leaves:.3g} leaves at map.resolution_m {res:g} m: "
+            f"{octree_bytes / 2**30:.3g} GiB), more than map.max_memory_gib {s.map.max_memory_gib:g}: raise "
+            "map.resolution_m, lower sonar.ping_rate_hz or sonar.beams, give smaller map.bounds, or raise "
+            "map.max_memory_gib", "map.max_memory_gib", gib, s.map.max_memory_gib)
+    return out
+
+
 def _configure(occupancy: "_core.mapping.OccupancyMap", s: "_scenario.Scenario", scene=None) -> None:
     """Give a new map the scenario's sensor model and mapped volume (before the survey's pings)."""
     occupancy.sensor_model = sensor_model(s)
@@ -182,6 +309,7 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     t0 = time.perf_counter()
     scene = _scenario.build_scene(s)
     scene_s = time.perf_counter() - t0
+    survey_budget(s, scene)
     poses = survey_poses(s)
     _say(progress, f"sonar survey: {len(poses)} pings x {s.sonar.beams} beams x {s.sonar.elevation_rays} rays")
     t0 = time.perf_counter()
@@ -193,6 +321,11 @@ def build_map(scenario: ScenarioLike, seed: Optional[int] = None, *, progress: P
     _configure(occupancy, s, scene)
     occupancy.insert_scan(scan)
     insert_s = time.perf_counter() - t0
+    if occupancy.num_free + occupancy.num_occupied == 0:
+        lo, hi = occupancy.bounds
+        raise ValueError(f"{s.source or 'scenario'}: the survey observed nothing inside the mapped volume "
+                         f"{[float(v) for v in lo] + [float(v) for v in hi]} (map.bounds): expected a survey "
+                         "(sonar.survey) whose sonar sees into it")
     precision = recall = None
     quality_s = 0.0
     if quality:
@@ -264,6 +397,10 @@ def load_map(path: Union[str, os.PathLike]) -> Tuple["_core.mapping.OccupancyMap
         raise _artifacts.error(info_path, "map", f"describes {info.map!r}, not the map {os.path.basename(p)!r} "
                                                  f"(run 'riskplan map SCENARIO --out {p}' to make both)")
     occupancy = _core.mapping.OccupancyMap.load(p)
+    if not (0.0 < info.resolution_m <= MAX_RESOLUTION_M):
+        raise _artifacts.error(info_path, "resolution_m", f"{info.resolution_m:g} m: expected a resolution in (0, "
+                                                          f"{MAX_RESOLUTION_M:g}] m (the range of "
+                                                          "map.resolution_m)")
     if occupancy.resolution != info.resolution_m:
         raise _artifacts.error(info_path, "resolution_m", f"{info.resolution_m:g} m is not the resolution of "
                                                           f"{os.path.basename(p)} ({occupancy.resolution:g} m)")
@@ -276,12 +413,10 @@ def load_map(path: Union[str, os.PathLike]) -> Tuple["_core.mapping.OccupancyMap
 def map_notes(s: "_scenario.Scenario", info: "_artifacts.MapFile", info_path: str, scene=None) -> list:
     """Where the scenario's map settings disagree with the map.json of a map built before: one
     note naming each key (the map's own settings are used; ``riskplan map`` makes a map with the
-    scenario's). Empty when they agree."""
+    scenario's). Empty when they agree. (Another resolution is an error: :func:`check_map`.)"""
     diffs = []
     if s.name != info.scenario:
         diffs.append(f"scenario {info.scenario!r} (this one is {s.name!r})")
-    if s.map.resolution_m != info.resolution_m:
-        diffs.append(f"map.resolution_m {info.resolution_m:g} (the scenario's: {s.map.resolution_m:g})")
     for k in ("prob_hit", "prob_miss", "clamp_min", "clamp_max", "occupancy_threshold"):
         mine, theirs = getattr(s.map, k), getattr(info.sensor_model, k)
         if mine != theirs:
@@ -294,6 +429,41 @@ def map_notes(s: "_scenario.Scenario", info: "_artifacts.MapFile", info_path: st
         return []
     return [f"{info_path}: the map was made with " + "; ".join(diffs) + ": the map's own settings are used "
             "(run 'riskplan map' to make a map with the scenario's)"]
+
+
+#: Relative tolerance of the comparison of a map's resolution with the scenario's.
+RESOLUTION_RTOL = 1e-9
+
+
+def check_map(s: "_scenario.Scenario", occupancy: "_core.mapping.OccupancyMap", where: str,
+              info: Optional["_artifacts.MapFile"] = None) -> None:
+    """Refuse a map the scenario's model cannot be built on: another resolution than
+    ``map.resolution_m``, no observed voxel, or a mapped volume that leaves out a point of the
+    mission (start, goal, targets' entry points, critical waypoints). ``where`` names the map in
+    the messages (its map.json for a file, whose key is named too).
+
+    Raises ``riskplan._core.mapping.ArtifactError`` (a ValueError) for a map file, ValueError for
+    a map in memory."""
+    def fail(key: str, reason: str):
+        if info is not None:
+            raise _artifacts.error(where, key, reason)
+        raise ValueError(f"{where}: {reason}")
+
+    res = occupancy.resolution
+    if not math.isclose(res, s.map.resolution_m, rel_tol=RESOLUTION_RTOL, abs_tol=0.0):
+        fail("resolution_m", f"the map's resolution is {res:g} m: expected the scenario's map.resolution_m "
+                             f"({s.map.resolution_m:g} m; run 'riskplan map' to make a map with the scenario's)")
+    if occupancy.num_free + occupancy.num_occupied == 0:
+        fail("", "the map is empty (no observed voxel): expected a map of a survey that saw the mission's water")
+    b = occupancy.bounds
+    lo, hi = b if b is not None else occupancy.known_bounds
+    pts = [("mission.start", s.mission.start.position), ("mission.goal", s.mission.goal)]
+    pts += [(f"mission.targets[{i}] ({t.name})", t.pattern.waypoints()[0]) for i, t in enumerate(s.mission.targets)]
+    pts += [(f"roadmap.critical_waypoints[{i}] ({w.name})", w.position) for i, w in enumerate(s.roadmap.critical_waypoints)]
+    for what, p in pts:
+        if any(not (a <= v <= c) for v, a, c in zip(p, lo, hi)):
+            fail("bounds" if b is not None else "", f"the mapped volume {[float(v) for v in lo] + [float(v) for v in hi]} "
+                 f"leaves out {what} [{', '.join(f'{v:g}' for v in p)}]: expected a map that holds the mission")
 
 
 def inspection_duration_s(target: "_scenario.Target") -> float:
@@ -435,9 +605,11 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.mapping.Occup
         map_path = os.fspath(map)
         _say(progress, f"loading map {map_path}")
         occupancy, info = load_map(map_path)
+        check_map(s, occupancy, _artifacts.map_json_path(map_path), info)
         notes = map_notes(s, info, _artifacts.map_json_path(map_path))
     else:
         occupancy = map
+        check_map(s, occupancy, "the map given")
     map_s = time.perf_counter() - t0
     for n in notes:
         _say(progress, f"note: {n}")

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <iostream>
 #include <map>
 #include <random>
@@ -290,6 +292,37 @@ TEST(MapFiles, BadFilesGiveClearErrors) {
   EXPECT_THROW(m.save(dir.file("folder.ot")), MapFileError);
 }
 
+TEST(MapFiles, NonFiniteLogOddsAreRefusedNamingTheVoxel) {
+  // An .ot stores each node as its float log-odds and a child byte, depth first after "data\n":
+  // the root's value comes first, the last leaf's value is 5 bytes from the end.
+  TempDir dir;
+  surveyed_map().save(dir.file("good.ot"));
+  const std::string data = read_bytes(dir.file("good.ot"));
+  const std::size_t root = data.find("\ndata\n") + 6;
+  ASSERT_GT(root, 6u);
+  ASSERT_EQ(OccupancyMap::load(dir.file("good.ot")).num_occupied(), surveyed_map().num_occupied());
+  const auto with_value = [&](std::size_t at, float v, const char* name) {
+    std::string bad = data;
+    std::memcpy(&bad[at], &v, sizeof v);
+    write_text(dir.file(name), bad);
+    return dir.file(name);
+  };
+  try {
+    OccupancyMap::load(with_value(root, std::numeric_limits<float>::quiet_NaN(), "nan_root.ot"));
+    FAIL() << "a NaN log-odds was accepted";
+  } catch (const MapFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("nan_root.ot"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("has the log-odds nan, expected a finite number"), std::string::npos) << e.what();
+  }
+  try {
+    OccupancyMap::load(with_value(data.size() - 5, std::numeric_limits<float>::infinity(), "inf_leaf.ot"));
+    FAIL() << "an infinite log-odds was accepted";
+  } catch (const MapFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("has the log-odds inf"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(edge 0.5 m)"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MapFiles, FailedSaveLeavesTheExistingFileIntact) {
   TempDir dir;
   OccupancyMap small(0.5);
@@ -447,6 +480,31 @@ TEST(MapBaseline, InsertScanMatchesRawOctoMapForAnyThreadCount) {
   octomap_insert_baseline_s(scan, 0.5, true, &raw_free);
   ours_free.insert_scan(scan, true, 2);
   EXPECT_EQ(leaves(*ours_free.octree()), leaves(*raw_free.octree()));
+}
+
+TEST(MapInsert, AStopCheckEndsTheInsertionAndKeepsTheEarlierPings) {
+  // The check runs before every batch of 8 pings; throwing on its third call stops the insertion
+  // after 16 pings, for any thread count, with no thread left running (no std::terminate).
+  const SonarScan scan = sonar_survey(box_on_seafloor(), small_sonar(), survey(40), 3);
+  OccupancyMap prefix(0.5);
+  prefix.insert_scan(sonar_survey(box_on_seafloor(), small_sonar(), survey(40).topRows(16), 3));
+  ASSERT_GT(leaves(*prefix.octree()).size(), 100u);
+  for (std::size_t threads : {1u, 2u, 3u}) {
+    OccupancyMap m(0.5);
+    int calls = 0;
+    const auto stop_third = [&calls] {
+      if (++calls == 3) throw std::runtime_error("stop requested");
+    };
+    EXPECT_THROW(m.insert_scan(scan, false, threads, stop_third), std::runtime_error) << threads << " threads";
+    EXPECT_EQ(calls, 3);
+    EXPECT_EQ(leaves(*m.octree()), leaves(*prefix.octree())) << threads << " threads";
+  }
+  // A check that never throws changes nothing.
+  OccupancyMap all(0.5);
+  int calls = 0;
+  all.insert_scan(scan, false, 2, [&calls] { ++calls; });
+  EXPECT_EQ(calls, 5);
+  EXPECT_EQ(leaves(*all.octree()), leaves(*surveyed_map().octree()));
 }
 
 TEST(MapSensorModel, HitMissClampingAndThresholdAreTheConfiguredOnes) {
