@@ -18,6 +18,9 @@ from typing import Callable, Dict, List, Optional, Tuple
 from riskplan import _core
 from riskplan._io import json_dumps
 from riskplan.planning import DEFAULT_DEAD_END_PENALTY, cost_unit_label, load, solve, sweep
+from riskplan.scenario.errors import MAX_ECHO, shorten
+from riskplan.scenario.settings import MAX_SWEEP_SAMPLES
+from riskplan.scenario.simulation import MAX_RUNS
 
 #: Exit codes (docs/cli.md).
 EXIT_OK = 0
@@ -101,6 +104,9 @@ _SEED = _integer(0, UINT64_MAX)
 _SECONDS = _number(0.0)
 _COUNT = _integer(0, SIZE_MAX)
 _POSITIVE_COUNT = _integer(1, SIZE_MAX)
+#: --runs and --samples have the bounds of the scenario's simulation.runs and sweep.samples.
+_RUNS = _integer(1, MAX_RUNS)
+_SAMPLES = _integer(1, MAX_SWEEP_SAMPLES)
 #: --memory-limit-gib in bytes must fit GroundOptions.memory_limit_bytes (std::size_t), and be 0 or at
 #: least the 1 MiB the grounder accepts.
 _GIB_RANGE = _number(0.0, float(SIZE_MAX >> 30))
@@ -112,6 +118,16 @@ def _GIB(text: str) -> float:
     if 0 < v < _MIN_GIB:
         raise argparse.ArgumentTypeError(f"expected 0 (none) or at least {_MIN_GIB:g} GiB (1 MiB), got {text}")
     return v
+
+
+def _figure(text: str) -> str:
+    """--plot FIG: a file name matplotlib can write (checked before any work is done)."""
+    from riskplan.plots import check_figure_path
+
+    try:
+        return check_figure_path(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
 
 
 class _HelpFormatter(argparse.HelpFormatter):
@@ -142,7 +158,7 @@ class _Parser(argparse.ArgumentParser):
     """argparse with usage errors in one line (and exit code EXIT_USAGE)."""
 
     def error(self, message: str):  # noqa: D401 - argparse's hook
-        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {_short(message)} (see '{self.prog} --help')\n")
 
 
 def _add_quiet(p: argparse.ArgumentParser) -> None:
@@ -224,14 +240,14 @@ def _parser() -> argparse.ArgumentParser:
                 help="candidate plans over many gamma (candidates.json with --out)")
     w.add_argument("files", nargs="+", metavar="FILES", help="PPDDL files (one domain and one problem)")
     w.add_argument("--gammas", type=_GAMMA, nargs="+", metavar="G", help="explicit gamma values")
-    w.add_argument("--samples", type=_POSITIVE_COUNT, metavar="N", help=f"number of gamma samples (default, without "
+    w.add_argument("--samples", type=_SAMPLES, metavar="N", help=f"number of gamma samples (default, without "
                    f"--gammas: {PAPER_SAMPLES}, as in the paper)")
     w.add_argument("--gamma-range", type=_GAMMA, nargs=2, default=list(PAPER_GAMMA_RANGE), metavar=("LO", "HI"),
                    help="sampling interval [LO, HI) (default: 0.4 1, as in the paper)")
     w.add_argument("--gamma-seed", type=_SEED, default=0, metavar="S", help="seed of the gamma samples (default 0)")
     w.add_argument("--out", metavar="FILE", help="write the candidates to FILE (candidates.json, docs/formats.md), "
                    "which 'riskplan refine --candidates' reads")
-    w.add_argument("--plot", metavar="FIG", help="also draw the candidates (certainty equivalent over gamma, "
+    w.add_argument("--plot", metavar="FIG", type=_figure, help="also draw the candidates (certainty equivalent over gamma, "
                    "expected cost and goal probability) into FIG (.png, .svg or .pdf; needs matplotlib)")
     _add_solver_options(w)
 
@@ -297,7 +313,7 @@ def _parser() -> argparse.ArgumentParser:
                     "simulation settings")
     sm.add_argument("--trajectory", required=True, metavar="FILE",
                     help="trajectory JSON from 'riskplan refine' (trajectories/<id>.json)")
-    sm.add_argument("--runs", type=_POSITIVE_COUNT, metavar="N", help="runs (default: the scenario's simulation.runs)")
+    sm.add_argument("--runs", type=_RUNS, metavar="N", help="runs (default: the scenario's simulation.runs)")
     sm.add_argument("--workers", type=_COUNT, metavar="K",
                     help="threads (default: simulation.workers; 0: all cores); the results do not depend on it")
     sm.add_argument("--seed", type=_SEED, metavar="S", help="experiment seed (default: simulation.seed); run i's "
@@ -306,7 +322,7 @@ def _parser() -> argparse.ArgumentParser:
     sm.add_argument("--history-runs", type=_COUNT, nargs="+", metavar="I",
                     help="keep the state history of these runs (for --history-out and --plot)")
     sm.add_argument("--history-out", metavar="NPZ", help="write the kept histories (NumPy .npz, docs/formats.md)")
-    sm.add_argument("--plot", metavar="FIG", help="draw the kept runs over the reference (top view) and their "
+    sm.add_argument("--plot", metavar="FIG", type=_figure, help="draw the kept runs over the reference (top view) and their "
                     "clearance over time into FIG (.png, .svg or .pdf; needs matplotlib; default runs 0-4)")
     sm.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
     _add_quiet(sm)
@@ -318,7 +334,7 @@ def _parser() -> argparse.ArgumentParser:
     cb.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
     cb.add_argument("--model-dir", required=True, metavar="DIR", help="folder from 'riskplan model' (its roadmap.json "
                     "and map)")
-    cb.add_argument("--runs", type=_POSITIVE_COUNT, default=100, metavar="N", help="runs per edge, flown from "
+    cb.add_argument("--runs", type=_RUNS, default=100, metavar="N", help="runs per edge, flown from "
                     "its first waypoint to its second (default 100)")
     cb.add_argument("--seed", type=_SEED, metavar="S", help="experiment seed (default: simulation.seed)")
     cb.add_argument("--workers", type=_COUNT, metavar="K", help="threads (default: simulation.workers; 0: all cores)")
@@ -326,7 +342,7 @@ def _parser() -> argparse.ArgumentParser:
                     help="confidence of the Wilson intervals (default 0.95)")
     cb.add_argument("--out", metavar="FILE", help="write the observed probabilities (edge_probabilities.json, "
                     "docs/formats.md), which 'riskplan model --edge-probabilities' reads")
-    cb.add_argument("--plot", metavar="FIG", help="draw the reliability diagram (predicted against observed) into FIG")
+    cb.add_argument("--plot", metavar="FIG", type=_figure, help="draw the reliability diagram (predicted against observed) into FIG")
     cb.add_argument("--json", action="store_true", help="print the calibration document")
     _add_quiet(cb)
 
@@ -336,7 +352,7 @@ def _parser() -> argparse.ArgumentParser:
                  "--out; a stage whose inputs have not changed is not run again, and the simulation resumes from "
                  "the runs the store holds (docs/pipeline.md).")
     rn.add_argument("scenario", metavar="SCENARIO", help="scenario file (YAML)")
-    rn.add_argument("--runs", type=_POSITIVE_COUNT, metavar="N", help="Monte Carlo runs per plan (default: "
+    rn.add_argument("--runs", type=_RUNS, metavar="N", help="Monte Carlo runs per plan (default: "
                     "simulation.runs)")
     rn.add_argument("--workers", type=_COUNT, default=0, metavar="K", help="worker processes (local) or Dask workers "
                     "of a LocalCluster (default 0: the machine's cores); the results do not depend on it")
@@ -466,7 +482,7 @@ def _cmd_solve(a, usage: Callable[[str], None]) -> int:
         _print_json(d)
     else:
         for w in problem.warnings:
-            print(w, file=sys.stderr)
+            print(_short(w), file=sys.stderr)
         _print_solution(problem, r)
     return EXIT_OK if r.feasible else EXIT_INFEASIBLE
 
@@ -552,7 +568,7 @@ def _cmd_sweep(a, usage: Callable[[str], None]) -> int:
         _print_json(doc.document())
         return code
     for w in problem.warnings:
-        print(w, file=sys.stderr)
+        print(_short(w), file=sys.stderr)
     u = cost_unit_label(r.cost_unit_s)
     print(f"problem {problem.problem_name}: {len(r.gammas)} gamma values in "
           f"[{min(r.gammas):.4g}, {max(r.gammas):.4g}] -> {len(r.candidates)} distinct candidate plans")
@@ -605,7 +621,7 @@ def _cmd_ground(a) -> int:
         _print_json(out)
     else:
         for w in problem.warnings:
-            print(w, file=sys.stderr)
+            print(_short(w), file=sys.stderr)
         if m is None:
             print(f"reachable state space exceeds {a.state_limit} states (implicit model only)")
         else:
@@ -645,7 +661,7 @@ def _cmd_model(a, usage: Callable[[str], None]) -> int:
     out = model.build_model(a.scenario, a.map, a.out_dir, seed=a.sonar_seed, progress=_progress(a),
                             edge_probabilities=a.edge_probabilities)
     for w in out["warnings"]:
-        print(f"riskplan: warning: {w}", file=sys.stderr)
+        print(f"riskplan: warning: {_short(w)}", file=sys.stderr)
     if a.json:
         _print_json(out)
         return EXIT_OK
@@ -723,7 +739,7 @@ def _cmd_simulate(a, usage: Callable[[str], None]) -> int:
     r = _simulate.simulate(s, a.trajectory, runs=runs, seed=a.seed, workers=a.workers, history_runs=keep,
                            progress=_RunProgress(f"simulate {os.path.basename(a.trajectory)}", a.quiet))
     for n in r.notes:
-        print(f"riskplan: note: {n}", file=sys.stderr)
+        print(f"riskplan: note: {_short(n)}", file=sys.stderr)
     # Every file is made in memory first, then written atomically: an error or Ctrl-C leaves none half-written.
     if a.plot:
         from riskplan.plots import plot_runs
@@ -807,7 +823,7 @@ def _cmd_report(a) -> int:
                      "notes": w.notes})
         return EXIT_OK
     for n in w.notes:
-        print(f"riskplan: note: {n}", file=sys.stderr)
+        print(f"riskplan: note: {_short(n)}", file=sys.stderr)
     print(f"report of experiment {data.experiment.id} ({data.experiment.name}, {len(data.plans)} plans): {w.html}")
     if w.figures:
         print(f"figures: {len(w.figures)} PNG files in {os.path.dirname(w.figures[0])}")
@@ -836,7 +852,7 @@ def _cmd_run(a, usage: Callable[[str], None]) -> int:
         _print_json(_run.result_dict(result))
         return EXIT_OK
     for n in result.notes:
-        print(f"riskplan: note: {n}", file=sys.stderr)
+        print(f"riskplan: note: {_short(n)}", file=sys.stderr)
     print(_run.table(result))
     times = ", ".join(f"{k} {'skipped' if v['skipped'] else format(v['seconds'], '.1f') + ' s'}"
                       for k, v in result.stages.items())
@@ -895,12 +911,26 @@ _SCENARIO_WORDS: Tuple[Tuple["re.Pattern", str], ...] = tuple((re.compile(p), w)
 _SCENARIO_COMMANDS = ("map", "model", "refine", "simulate", "calibrate", "run", "report")
 
 
+#: Longest error message printed (its start and end); the user input in it is cut first.
+MAX_MESSAGE = 4000
+_LONG_WORD = re.compile(r"\S{%d,}" % (MAX_ECHO + 1))
+
+
+def _short(message: str) -> str:
+    """``message`` with every run of more than MAX_ECHO non-blank characters (a name, a path or a
+    value it echoes) cut to MAX_ECHO, undecodable bytes of file names shown as U+FFFD, and the
+    whole at most MAX_MESSAGE characters."""
+    message = _LONG_WORD.sub(lambda m: shorten(m.group()), message)
+    return shorten(message, MAX_MESSAGE)
+
+
 def _cli_message(message: str, command: str) -> str:
     """``message`` (of the library) with the C++ or Python names it uses replaced by the command
-    line's option (for the PPDDL commands) or the scenario's key (for the scenario commands)."""
+    line's option (for the PPDDL commands) or the scenario's key (for the scenario commands), and
+    the user input it echoes shortened (:func:`_short`)."""
     from riskplan._options import scenario_keys
 
-    message = scenario_keys(message)
+    message = scenario_keys(_short(message))
     for pattern, words in _CLI_WORDS:
         message = pattern.sub(words, message)
     if command in _SCENARIO_COMMANDS:
@@ -958,14 +988,14 @@ def main(argv: Optional[List[str]] = None) -> int:
     except _core.mapping.RoadmapError as e:  # a target or waypoint blocked or out of reach: no mission on this map
         return error(e, EXIT_INFEASIBLE)
     except _core.ppddl.ParseError as e:
-        print(str(e), file=sys.stderr)
+        print(_short(str(e)), file=sys.stderr)
         return EXIT_BAD_INPUT
     except (ValueError, OSError) as e:
         return error(e, EXIT_BAD_INPUT)
     except RuntimeError as e:  # e.g. plotting without matplotlib
         return error(e, EXIT_INTERNAL)
     except Exception as e:  # a bug: still one line, naming what failed
-        print(f"riskplan: internal error: {type(e).__name__}: {e}", file=sys.stderr)
+        print(f"riskplan: internal error: {type(e).__name__}: {_short(str(e))}", file=sys.stderr)
         return EXIT_INTERNAL
 
 

@@ -16,7 +16,33 @@ from typing import Optional, Sequence, Tuple, Union
 from riskplan._io import atomic_write_bytes
 from riskplan.planning import Sweep, cost_unit_label
 
-__all__ = ["plot_sweep", "plot_runs", "plot_reliability", "draw_reliability"]
+__all__ = ["plot_sweep", "plot_runs", "plot_reliability", "draw_reliability", "check_figure_path"]
+
+
+def _formats() -> Sequence[str]:
+    """The file suffixes matplotlib can write (without the dot), or () without matplotlib."""
+    try:
+        from matplotlib.backend_bases import FigureCanvasBase
+    except ImportError:
+        return ()
+    return sorted(FigureCanvasBase.get_supported_filetypes())
+
+
+def check_figure_path(path: Union[str, os.PathLike]) -> str:
+    """``path`` as a figure file name, or a ValueError that says what is wrong with it: a folder, or
+    a suffix matplotlib cannot write (no suffix writes PNG)."""
+    from riskplan.scenario.errors import shorten
+
+    p = os.fsdecode(os.fspath(path))
+    formats = _formats()
+    expected = "a figure file name ending in " + (", ".join("." + f for f in formats) if formats else
+                                                  ".png, .svg or .pdf")
+    if os.path.isdir(p) or p.endswith(("/", os.sep)):
+        raise ValueError(f"expected {expected}, got the folder {shorten(p)!r}")
+    ext = os.path.splitext(p)[1].lstrip(".").lower()
+    if ext and formats and ext not in formats:
+        raise ValueError(f"expected {expected} (matplotlib's formats), got {shorten(p)!r}")
+    return p
 
 
 def _figure(figsize: Tuple[float, float], panels: int, width_ratios: Sequence[float]):
@@ -110,7 +136,7 @@ def _save(fig, path: Optional[Union[str, os.PathLike]]) -> None:
     """Write ``fig`` to ``path`` (format from the extension, PNG without one) atomically."""
     if path is None:
         return
-    path = os.fspath(path)
+    path = check_figure_path(path)
     ext = os.path.splitext(path)[1].lstrip(".").lower()
     buf = io.BytesIO()
     fig.savefig(buf, format=ext or None, dpi=120)

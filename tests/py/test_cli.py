@@ -243,7 +243,7 @@ def one_usage_error(p, option):
     (("solve", "{d}", "{p}", "--dead-end-penalty", "-5"), "--dead-end-penalty", "expected a number >= 0, got -5"),
     (("solve", "{d}", "{p}", "--memory-limit-gib", "17179869184"), "--memory-limit-gib",
      "expected a number in [0, 17179869183], got 17179869184"),  # more bytes than a std::size_t holds
-    (("sweep", "{d}", "{p}", "--samples", "0"), "--samples", "expected an integer in [1, 18446744073709551615], got 0"),
+    (("sweep", "{d}", "{p}", "--samples", "0"), "--samples", "expected an integer in [1, 100000], got 0"),
     (("sweep", "{d}", "{p}", "--samples", "5", "--gamma-seed", "-1"), "--gamma-seed", "got -1"),
     (("sweep", "{d}", "{p}", "--gammas", "0.5", "1.2"), "--gammas", "expected a number in (0, 1], got 1.2"),
     (("sweep", "{d}", "{p}", "--samples", "5", "--gamma-range", "0.8", "0.6"), "--gamma-range", "expected LO < HI"),

@@ -7,8 +7,9 @@ from typing import Literal, Optional
 
 from pydantic import Field, model_validator
 
-from riskplan.scenario.base import SIZE_MAX, Bool, Integer, Number, Section, seed_field
+from riskplan.scenario.base import Bool, Integer, Number, Section, seed_field
 from riskplan.scenario.errors import FieldProblem
+from riskplan.scenario.simulation import MAX_RUNS
 
 #: The per-run quantities a selection can rank by: costs, smaller is better (``riskplan.simulate.RUN_ARRAYS``).
 QUANTITIES = ("exec_time_s", "energy_j", "distance_m", "rms_tracking_error_m", "max_tracking_error_m")
@@ -44,9 +45,9 @@ class AssessmentConfig(Section):
                     "end of its bootstrap interval is within it (null: no bound)")
     adaptive: Bool = Field(False, description="give further runs to the chosen plan and the runner-up until they are "
                                               "separated or budget_runs is spent")
-    budget_runs: Integer = Field(200, ge=1, le=SIZE_MAX,
+    budget_runs: Integer = Field(200, ge=1, le=MAX_RUNS,
                                  description="adaptive: the most runs added, over all plans")
-    batch_runs: Integer = Field(20, ge=1, le=SIZE_MAX, description="adaptive: runs added to each contender per round")
+    batch_runs: Integer = Field(20, ge=1, le=MAX_RUNS, description="adaptive: runs added to each contender per round")
     bin_width_s: Optional[Number] = Field(
         None, gt=0.0, description="bin width of the entropy, in the unit of quantity (null: the Freedman-Diaconis "
                                   "rule, docs/metrics.md)")

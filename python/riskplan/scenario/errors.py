@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from typing import Any, Optional, Sequence, Union
 
 import yaml
@@ -76,6 +77,26 @@ def key_str(path: KeyPath) -> str:
         else:
             out += ("." if out else "") + str(p)
     return out
+
+
+#: Longest piece of user input (a name, a path, a value) a message echoes.
+MAX_ECHO = 200
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def shorten(text: str, limit: int = MAX_ECHO) -> str:
+    """``text`` as a message shows it: at most ``limit`` characters (its start and end, with the
+    number left out), and undecodable bytes of a file name (surrogate escapes) as U+FFFD."""
+    if len(text) > limit:
+        head, tail = limit - limit // 4 - 20, limit // 4
+        text = f"{text[:head]}...[{len(text) - head - tail} more characters]...{text[-tail:]}"
+    if _SURROGATE.search(text):
+        try:
+            raw = text.encode("utf-8", "surrogateescape")
+        except UnicodeEncodeError:  # a lone surrogate that is no escaped byte
+            raw = text.encode("utf-8", "replace")
+        text = raw.decode("utf-8", "replace")
+    return text
 
 
 def show(v: Any) -> str:

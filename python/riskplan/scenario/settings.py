@@ -22,6 +22,9 @@ from riskplan.scenario.base import (SIZE_MAX, Bool, Integer, Label, Name, Number
 from riskplan.scenario.errors import FieldProblem
 from riskplan.scenario.simulation import VehicleConfig  # noqa: F401 - defined with the physics, re-exported here
 
+#: Most gamma samples of a sweep: each is a solve of the model, and the paper's sweep takes 100.
+MAX_SWEEP_SAMPLES = 100_000
+
 Tilt = Annotated[Number, Field(ge=-90.0, le=90.0)]
 Probability = Annotated[Number, Field(ge=0.0, le=1.0)]
 OpenProbability = Annotated[Number, Field(gt=0.0, lt=1.0)]
@@ -260,7 +263,8 @@ class SweepConfig(Section):
 
     gamma_range: Tuple[Annotated[Number, Field(gt=0.0, le=1.0)], Annotated[Number, Field(gt=0.0, le=1.0)]] = Field(
         (0.4, 1.0), description="gamma samples are uniform in [lo, hi), 0 < lo < hi <= 1")
-    samples: Integer = Field(100, ge=1, le=SIZE_MAX, description="number of gamma samples (C++ std::size_t)")
+    samples: Integer = Field(100, ge=1, le=MAX_SWEEP_SAMPLES,
+                             description="number of gamma samples (each a solve of the model)")
     seed: Integer = seed_field("seed of the gamma samples (C++ std::uint64_t)")
     dead_ends: Literal["penalty", "maxprob"] = Field("penalty", description="dead-end treatment of the planner")
     dead_end_penalty: Number = Field(1000.0, gt=0.0, description="cost of entering a dead end in 'penalty' mode")

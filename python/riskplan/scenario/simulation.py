@@ -18,7 +18,7 @@ from typing import Annotated, Tuple
 
 from pydantic import Field, model_validator
 
-from riskplan.scenario.base import SIZE_MAX, Bool, Integer, Label, Name, Number, Section, Vec3, seed_field
+from riskplan.scenario.base import Bool, Integer, Label, Name, Number, Section, Vec3, seed_field
 from riskplan.scenario.errors import FieldProblem
 
 Positive = Annotated[Number, Field(gt=0.0)]
@@ -26,6 +26,11 @@ NonNegative = Annotated[Number, Field(ge=0.0)]
 PositiveVec3 = Tuple[Positive, Positive, Positive]
 #: Six values of a 6-DOF diagonal: surge, sway, heave (N s/m, ...), roll, pitch, yaw.
 Six = Tuple[NonNegative, NonNegative, NonNegative, NonNegative, NonNegative, NonNegative]
+#: Most Monte Carlo runs of one plan (or added by the adaptive assessment): every run keeps a row of
+#: results in memory and in the runs CSV.
+MAX_RUNS = 1_000_000
+#: Shortest physics step (s): a run of T seconds takes T / step_s steps.
+MIN_STEP_S = 1e-4
 _S45 = 0.7071067811865476  # cos 45 deg = sin 45 deg, as the C++ layout computes it
 
 
@@ -223,8 +228,8 @@ class SimulationConfig(Section):
     """How the simulation runs (``riskplan::sim::SimOptions``), the controller, and the Monte Carlo
     defaults of ``riskplan simulate`` (``--runs``, ``--seed``, ``--workers`` override them)."""
 
-    step_s: Annotated[Number, Field(gt=0.0, le=0.1)] = Field(0.01, description="fixed physics step (s; 0.01 as the "
-                                                                                "paper's Gazebo)")
+    step_s: Annotated[Number, Field(ge=MIN_STEP_S, le=0.1)] = Field(0.01, description="fixed physics step (s; 0.01 as "
+                                                                                       "the paper's Gazebo)")
     warning_distance_m: NonNegative = Field(1.0, description="a near miss is a clearance below this (m)")
     contact_ends_mission: Bool = Field(True, description="a contact with a structure ends the run (outcome collision)")
     timeout_factor: NonNegative = Field(2.0, description="a run times out after the trajectory's duration times this "
@@ -234,11 +239,12 @@ class SimulationConfig(Section):
                                                         "this of its last point (m)")
     cull: Bool = Field(True, description="broad-phase culling of the collision monitor (false: every object at every "
                                          "step; the same results, slower)")
-    history_rate_hz: Positive = Field(10.0, description="rate of the state history of the runs that keep one (Hz)")
+    history_rate_hz: Positive = Field(10.0, description="rate of the state history of the runs that keep one (Hz), "
+                                                        "<= 1 / step_s")
     max_speed_mps: Positive = Field(20.0, description="a run faster than this (or with a non-finite state) is "
                                                       "recorded as diverged (m/s)")
     controller: ControllerConfig = Field(ControllerConfig.model_construct(), description="the tracking controller")
-    runs: Integer = Field(100, ge=1, le=SIZE_MAX, description="Monte Carlo runs of riskplan simulate (C++ std::size_t)")
+    runs: Integer = Field(100, ge=1, le=MAX_RUNS, description="Monte Carlo runs of riskplan simulate")
     seed: Integer = seed_field("experiment seed: run i's random streams come from it and i (C++ std::uint64_t)")
     workers: Integer = Field(0, ge=0, le=1024, description="threads of the Monte Carlo (0: all cores); the results do "
                                                            "not depend on it")
@@ -248,4 +254,7 @@ class SimulationConfig(Section):
         if self.step_s * self.controller.rate_hz > 1.0 + 1e-9:
             raise FieldProblem(("controller", "rate_hz"), self.controller.rate_hz,
                                f"a rate <= 1 / step_s ({1.0 / self.step_s:g} Hz): one control update per step at most")
+        if self.step_s * self.history_rate_hz > 1.0 + 1e-9:
+            raise FieldProblem(("history_rate_hz",), self.history_rate_hz,
+                               f"a rate <= 1 / step_s ({1.0 / self.step_s:g} Hz): one history sample per step at most")
         return self

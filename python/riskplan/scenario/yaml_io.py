@@ -15,7 +15,14 @@ from pydantic import ValidationError
 from riskplan._io import atomic_write_text
 from riskplan.scenario import reference
 from riskplan.scenario.document import SCHEMA_VERSION, Scenario
-from riskplan.scenario.errors import FieldProblem, ScenarioError, key_str, show, value_at
+from riskplan.scenario.errors import FieldProblem, ScenarioError, key_str, shorten, show, value_at
+
+#: Limits of a scenario file, checked before it is validated: its size (bytes), the YAML nodes it
+#: expands to (an alias counted at every use, so that an alias bomb is refused before it is
+#: expanded) and how deep its mappings and lists nest (aliases expanded too).
+MAX_FILE_BYTES = 16 * 2**20
+MAX_NODES = 1_000_000
+MAX_DEPTH = 100
 
 #: Sections a file may not have yet: what will read them (riskplan reads no such key today).
 NOT_READ: Dict[str, str] = {}
@@ -70,7 +77,8 @@ class _Where:
     """Where the data came from: the source's name and the YAML mark of each key path."""
 
     def __init__(self, source: str, marks: Optional[Dict[tuple, Any]]):
-        self.source = source
+        self.path = source
+        self.source = shorten(source)
         self.marks = marks or {}
 
     def position(self, path: tuple) -> Tuple[Optional[int], Optional[int]]:
@@ -87,7 +95,7 @@ class _Where:
         key = key_str(path)
         line, col = self.position(at if at is not None else path)
         where = self.source + (f":{line}:{col}" if line is not None else "")
-        return ScenarioError(f"{where}: {key or '(document)'}: {problem}", path=self.source, key=key,
+        return ScenarioError(f"{where}: {shorten(key) or '(document)'}: {problem}", path=self.path, key=key,
                              line=line, column=col, value=value, expected=expected)
 
     def expected(self, path: tuple, value: Any, expected: str, hint: str = "") -> ScenarioError:
@@ -226,30 +234,109 @@ _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 def _compose(text: str, source: str) -> Tuple[Any, Dict[tuple, Any]]:
+    shown = shorten(source)
+
+    def fail(mark, what: str, expected: str) -> ScenarioError:
+        line = mark.line + 1 if mark is not None else None
+        col = mark.column + 1 if mark is not None else None
+        where = f"{shown}:{line}:{col}" if line is not None else shown
+        return ScenarioError(f"{where}: {what}", path=source, key="", line=line, column=col, value=None,
+                             expected=expected)
+
+    if len(text) > MAX_FILE_BYTES:
+        raise _too_large(source, f"{len(text)} characters")
+    bad = _SURROGATE.search(text)
+    if bad is not None:  # libyaml reads UTF-8: a lone surrogate (from a str, never from a file) has none
+        line = text.count("\n", 0, bad.start()) + 1
+        col = bad.start() - text.rfind("\n", 0, bad.start())
+        raise ScenarioError(f"{shown}:{line}:{col}: not valid text (the lone surrogate U+{ord(bad.group()):04X})",
+                            path=source, line=line, column=col, expected="valid YAML")
     loader = _LOADER(text)
     try:
         try:
             node = loader.get_single_node()
             marks: Dict[tuple, Any] = {}
             if node is not None:
+                _measure(node, fail)
                 marks[()] = node.start_mark
                 _walk(node, (), marks, source)
                 data = loader.construct_document(node)
             else:
                 data = None
         except yaml.MarkedYAMLError as e:
-            m = e.problem_mark or e.context_mark
-            line = m.line + 1 if m is not None else None
-            col = m.column + 1 if m is not None else None
+            if "maximum nesting depth" in (e.problem or ""):  # libyaml stops at 1000 levels
+                raise fail(e.problem_mark, f"mappings and lists nest deeper than the {MAX_DEPTH} levels of a "
+                                           f"scenario file (riskplan.scenario.yaml_io.MAX_DEPTH)",
+                           f"at most {MAX_DEPTH} levels") from None
             what = " ".join(x for x in (e.context, e.problem) if x)
-            where = f"{source}:{line}:{col}" if line is not None else source
-            raise ScenarioError(f"{where}: YAML syntax error: {what}", path=source, key="", line=line,
-                                column=col, value=None, expected="valid YAML") from None
+            raise fail(e.problem_mark or e.context_mark, f"YAML syntax error: {what}", "valid YAML") from None
+        except yaml.reader.ReaderError as e:  # a NUL byte or another character YAML does not allow
+            line = text.count("\n", 0, e.position) + 1
+            col = e.position - text.rfind("\n", 0, e.position)
+            char = e.character if isinstance(e.character, str) else chr(e.character)
+            raise ScenarioError(f"{shown}:{line}:{col}: YAML error: the character U+{ord(char):04X} is not allowed in "
+                                f"YAML ({e.reason}; remove it or write it as an escape in a double-quoted string)",
+                                path=source, line=line, column=col, value=None, expected="valid YAML") from None
         except yaml.YAMLError as e:
-            raise ScenarioError(f"{source}: YAML error: {e}", path=source, expected="valid YAML") from None
+            raise ScenarioError(f"{shown}: YAML error: {shorten(str(e))}", path=source,
+                                expected="valid YAML") from None
     finally:
         loader.dispose()
     return data, marks
+
+
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def _too_large(source: str, size: str) -> ScenarioError:
+    return ScenarioError(f"{shorten(source)}: the file is larger than {MAX_FILE_BYTES} bytes ({size}), the limit "
+                         f"of a scenario file (riskplan.scenario.yaml_io.MAX_FILE_BYTES)", path=source,
+                         expected=f"a file of at most {MAX_FILE_BYTES} bytes")
+
+
+def _children(node) -> list:
+    if isinstance(node, yaml.MappingNode):
+        return [x for kv in node.value for x in kv]
+    if isinstance(node, yaml.SequenceNode):
+        return node.value
+    return []
+
+
+def _measure(root, fail) -> None:
+    """Refuse a document that expands to more than MAX_NODES nodes, nests deeper than MAX_DEPTH or
+    holds itself (an alias inside its anchor's value), before anything walks the expansion:
+    composing shares an alias's node with its anchor, so this visits each node once."""
+    size: Dict[int, Tuple[int, int]] = {}  # id of a node -> (nodes, depth) of its expansion
+    ancestors = set()
+    stack = [(root, False)]
+    while stack:
+        node, done = stack.pop()
+        k = id(node)
+        if done:
+            kids = [size[id(c)] for c in _children(node)]
+            n = 1 + sum(c[0] for c in kids)
+            d = 1 + max((c[1] for c in kids), default=0)
+            ancestors.discard(k)
+            size[k] = (n, d)
+            if n > MAX_NODES:
+                raise fail(node.start_mark, f"this value expands to {n} YAML nodes (an alias counts as its anchor's "
+                                            f"value at every use), more than the {MAX_NODES} of a scenario file "
+                                            f"(riskplan.scenario.yaml_io.MAX_NODES)", f"at most {MAX_NODES} nodes")
+            if d > MAX_DEPTH:
+                raise fail(node.start_mark, f"mappings and lists nest {d} deep here (aliases expanded), deeper than "
+                                            f"the {MAX_DEPTH} levels of a scenario file "
+                                            f"(riskplan.scenario.yaml_io.MAX_DEPTH)", f"at most {MAX_DEPTH} levels")
+            continue
+        if k in size:
+            continue
+        ancestors.add(k)
+        stack.append((node, True))
+        for c in _children(node):
+            if id(c) in ancestors:
+                raise fail(node.start_mark, "an alias here refers to a mapping or list that contains it (a "
+                                            "recursive structure, which has no end)", "no recursive alias")
+            if id(c) not in size:
+                stack.append((c, False))
 
 
 def _walk(node, path: tuple, marks: Dict[tuple, Any], source: str) -> None:
@@ -262,7 +349,7 @@ def _walk(node, path: tuple, marks: Dict[tuple, Any], source: str) -> None:
             if key in seen:
                 line = k.start_mark.line + 1
                 ks = key_str(path + (key,))
-                raise ScenarioError(f"{source}:{line}:{k.start_mark.column + 1}: {ks}: duplicate key "
+                raise ScenarioError(f"{shorten(source)}:{line}:{k.start_mark.column + 1}: {shorten(ks)}: duplicate key "
                                     f"(first given on line {seen[key].line + 1})", path=source, key=ks,
                                     line=line, column=k.start_mark.column + 1, value=key,
                                     expected="each key once")
@@ -317,13 +404,26 @@ def load(path: Union[str, os.PathLike]) -> Scenario:
     Raises
     ------
     ScenarioError
-        For a file that does not follow the schema or is not valid YAML (also a ValueError).
+        For a file that does not follow the schema, is not valid YAML or UTF-8, or is over a limit
+        (MAX_FILE_BYTES, MAX_NODES, MAX_DEPTH) (also a ValueError).
     OSError
         When the file cannot be read.
     """
-    p = os.fspath(path)
-    with open(p, encoding="utf-8") as f:
-        text = f.read()
+    p = os.fsdecode(os.fspath(path))
+    shown = shorten(p)
+    with open(p, "rb") as f:
+        raw = f.read(MAX_FILE_BYTES + 1)  # no more: /dev/zero is a file too
+    if len(raw) > MAX_FILE_BYTES:
+        raise _too_large(p, "or more")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        start = raw.rfind(b"\n", 0, e.start) + 1
+        line = raw.count(b"\n", 0, e.start) + 1
+        col = len(raw[start:e.start].decode("utf-8", "replace")) + 1
+        raise ScenarioError(f"{shown}:{line}:{col}: not UTF-8 text (the byte 0x{raw[e.start]:02x}); a scenario file is "
+                            "UTF-8", path=p, line=line, column=col, value=None,
+                            expected="UTF-8 text") from None
     return loads(text, source=p, base_dir=os.path.dirname(os.path.abspath(p)))
 
 
