@@ -66,6 +66,13 @@ Voxels voxel_tuple(VoxelSet&& v) {
   return py::make_tuple(adopt<3>(std::move(v.centers)), adopt(std::move(v.probabilities)), adopt(std::move(v.sizes)));
 }
 
+/// `s` as a Python str, bytes that are not UTF-8 replaced by U+FFFD.
+py::object text(const std::string& s) {
+  PyObject* o = PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "replace");
+  if (o == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::object>(o);
+}
+
 /// MeshError and ArtifactError (ValueError) with their location, FileError (OSError) with .path and
 /// its MapFileError, RoadmapError (ValueError) with .waypoint.
 void declare_errors(py::module_& m) {
@@ -103,9 +110,11 @@ void declare_errors(py::module_& m) {
   defaults(artifact_error, {"file", "key", "reason"}, {"line", "column"});
   defaults(roadmap_error, {"waypoint"}, {});
   py::register_exception_translator([](std::exception_ptr p) {
-    // The instance of `type` with what() and the attributes set by `attrs`.
+    // The instance of `type` with what() and the attributes set by `attrs`. Messages and paths
+    // can hold bytes that are not UTF-8 (a file name, nlohmann's echo of the bad byte): they
+    // become U+FFFD rather than a UnicodeDecodeError in place of the error.
     auto raise = [](const py::object& type, const std::exception& e, const auto& attrs) {
-      py::object err = type(e.what());
+      py::object err = type(text(e.what()));
       attrs(err);
       PyErr_SetObject(type.ptr(), err.ptr());
     };
@@ -114,27 +123,27 @@ void declare_errors(py::module_& m) {
       if (p) std::rethrow_exception(p);
     } catch (const MeshError& e) {
       raise(type(mesh_error), e, [&](py::object& err) {
-        err.attr("file") = e.file();
+        err.attr("file") = text(e.file());
         err.attr("line") = e.line();
-        err.attr("reason") = e.reason();
+        err.attr("reason") = text(e.reason());
       });
     } catch (const MapFileError& e) {
-      raise(type(map_file_error), e, [&](py::object& err) { err.attr("path") = e.path(); });
+      raise(type(map_file_error), e, [&](py::object& err) { err.attr("path") = text(e.path()); });
     } catch (const FileError& e) {
       raise(type(file_error), e, [&](py::object& err) {
-        err.attr("path") = e.path();
-        err.attr("reason") = e.reason();
+        err.attr("path") = text(e.path());
+        err.attr("reason") = text(e.reason());
       });
     } catch (const ArtifactError& e) {
       raise(type(artifact_error), e, [&](py::object& err) {
-        err.attr("file") = e.file();
-        err.attr("key") = e.key();
+        err.attr("file") = text(e.file());
+        err.attr("key") = text(e.key());
         err.attr("line") = e.line();
         err.attr("column") = e.column();
-        err.attr("reason") = e.reason();
+        err.attr("reason") = text(e.reason());
       });
     } catch (const RoadmapError& e) {
-      raise(type(roadmap_error), e, [&](py::object& err) { err.attr("waypoint") = e.waypoint(); });
+      raise(type(roadmap_error), e, [&](py::object& err) { err.attr("waypoint") = text(e.waypoint()); });
     }
   });
 }

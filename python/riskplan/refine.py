@@ -124,7 +124,7 @@ def load_roadmap(path: PathLike) -> "_core.mapping.Roadmap":
     Raises ``_core.mapping.ArtifactError`` (a ValueError) naming the file and the key of what is wrong,
     ``_core.mapping.FileError`` (an OSError) when the file cannot be read.
     """
-    return _core.mapping.Roadmap.load(os.fspath(path))
+    return _core.mapping.Roadmap.load(os.fsencode(os.fspath(path)))  # bytes: any file name reaches C++
 
 
 def load_trajectory(path: PathLike) -> "_core.motion.Trajectory":
@@ -133,7 +133,7 @@ def load_trajectory(path: PathLike) -> "_core.motion.Trajectory":
     Raises ``_core.mapping.ArtifactError`` (a ValueError) naming the file and the key of what is wrong,
     ``_core.mapping.FileError`` (an OSError) when the file cannot be read.
     """
-    return _core.motion.Trajectory.load(os.fspath(path))
+    return _core.motion.Trajectory.load(os.fsencode(os.fspath(path)))
 
 
 def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[PathLike] = None,

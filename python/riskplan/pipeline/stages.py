@@ -18,7 +18,8 @@ import os
 from typing import Any, Dict, Iterable, List, Mapping, Optional
 
 from riskplan import artifacts as _artifacts
-from riskplan._io import write_json
+from riskplan._io import read_json, write_json
+from riskplan.scenario.errors import shorten
 
 __all__ = ["StageRecords", "digest", "FORMAT", "VERSION"]
 
@@ -44,17 +45,9 @@ class StageRecords:
         self.stages: Dict[str, Dict[str, Any]] = {}
         if os.path.exists(self.path):
             try:
-                with open(self.path, encoding="utf-8") as f:
-                    doc = json.load(f)
-                if doc.get("format") != FORMAT or doc.get("version") != VERSION:
-                    raise ValueError(f"format {doc.get('format')!r} version {doc.get('version')!r}, expected "
-                                     f"{FORMAT!r} version {VERSION}")
-                stages = doc.get("stages")
-                if not isinstance(stages, dict):
-                    raise ValueError("no 'stages' object")
-                self.stages = stages
+                self.stages = _read_stages(self.path)
             except (OSError, ValueError) as e:
-                self.notes.append(f"{self.path}: not used ({e}); every stage runs")
+                self.notes.append(f"{shorten(self.path)}: not used ({shorten(str(e), 400)}); every stage runs")
 
     def up_to_date(self, name: str, inputs: str) -> bool:
         """Whether stage ``name`` ran on these inputs and its outputs are unchanged."""
@@ -87,6 +80,24 @@ class StageRecords:
                              "finished_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
                              **dict(extra or {})}
         write_json(self.path, {"format": FORMAT, "version": VERSION, "stages": self.stages})
+
+
+def _read_stages(path: str) -> Dict[str, Dict[str, Any]]:
+    """The ``stages`` of a pipeline.json, or a ValueError saying why it cannot be used (strict JSON,
+    nested at most a few levels; each record an object whose ``outputs`` map paths to digests)."""
+    doc = read_json(path)
+    if not isinstance(doc, dict) or doc.get("format") != FORMAT or doc.get("version") != VERSION:
+        got = (f"format {shorten(repr(doc.get('format')), 60)} version {shorten(repr(doc.get('version')), 20)}"
+               if isinstance(doc, dict) else f"a JSON {type(doc).__name__}")
+        raise ValueError(f"{got}, expected {FORMAT!r} version {VERSION}")
+    stages = doc.get("stages")
+    if not isinstance(stages, dict):
+        raise ValueError("no 'stages' object")
+    for name, r in stages.items():
+        outputs = r.get("outputs") if isinstance(r, dict) else None
+        if not isinstance(outputs, dict) or not all(isinstance(v, str) for v in outputs.values()):
+            raise ValueError(f"stages.{shorten(name, 60)}: expected an object with 'outputs' (paths to SHA-256 digests)")
+    return stages
 
 
 def files_sha(paths: Iterable[str]) -> Dict[str, str]:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from typing import Dict, List, Optional, Sequence, Tuple
 
 from riskplan.scenario.base import Pose
+from riskplan.scenario.errors import shorten
 
 Vec3 = Tuple[float, float, float]
 
@@ -250,28 +251,43 @@ def mesh_vertices(path: str) -> Tuple[Vec3, ...]:
     return _read_mesh_vertices(path, st.st_mtime_ns, st.st_size)
 
 
+def _vertex(path: str, number: int, line: str, word: str) -> Vec3:
+    """The point of an OBJ ``v x y z`` or ASCII STL ``vertex x y z`` line, or a ValueError naming
+    the file and line."""
+    xs = line.split()
+    try:
+        v = (float(xs[1]), float(xs[2]), float(xs[3]))
+    except (IndexError, ValueError):
+        v = None
+    if v is None or not all(math.isfinite(c) for c in v):
+        raise ValueError(f"{shorten(path)}:{number}: expected '{word} X Y Z' with three finite numbers, got "
+                         f"{shorten(line.strip(), 80)!r}")
+    return v
+
+
 @functools.lru_cache(maxsize=64)
 def _read_mesh_vertices(path: str, _mtime_ns: int, _size: int) -> Tuple[Vec3, ...]:
     with open(path, "rb") as f:
         data = f.read()
     verts: List[Vec3] = []
     if path.lower().endswith(".obj"):
-        for line in data.decode("utf-8", "replace").splitlines():
+        for i, line in enumerate(data.decode("utf-8", "replace").splitlines()):
             if line.startswith("v "):
-                xs = line.split()
-                verts.append((float(xs[1]), float(xs[2]), float(xs[3])))
+                verts.append(_vertex(path, i + 1, line, "v"))
     else:
         head = data[:256].lstrip().lower()
         n = struct.unpack_from("<I", data, 80)[0] if len(data) >= 84 else 0
         if len(data) == 84 + 50 * n:
             for t in range(n):
                 vals = struct.unpack_from("<12f", data, 84 + 50 * t)
+                if not all(math.isfinite(c) for c in vals[3:]):
+                    raise ValueError(f"{shorten(path)}: triangle {t}: a vertex coordinate is not finite")
                 verts += [vals[3:6], vals[6:9], vals[9:12]]
         elif head.startswith(b"solid"):
-            for line in data.decode("utf-8", "replace").splitlines():
+            for i, line in enumerate(data.decode("utf-8", "replace").splitlines()):
                 xs = line.split()
                 if xs and xs[0] == "vertex":
-                    verts.append((float(xs[1]), float(xs[2]), float(xs[3])))
+                    verts.append(_vertex(path, i + 1, line, "vertex"))
     if not verts:
-        raise ValueError(f"{path}: no vertices found (expected an OBJ or STL mesh)")
+        raise ValueError(f"{shorten(path)}: no vertices found (expected an OBJ or STL mesh)")
     return tuple(verts)
