@@ -31,7 +31,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, Strict, Stri
 from riskplan import _core
 from riskplan._io import JsonFileError, read_json, write_json
 from riskplan.scenario.base import NAME_PATTERN, UINT64_MAX
-from riskplan.scenario.errors import key_str, value_at
+from riskplan.scenario.errors import key_str, shorten, value_at
 
 __all__ = [
     "Artifact", "MapFile", "ModelFile", "CandidatesFile", "RefineFile", "RouteDoc", "RoutesFile", "read", "write", "error",
@@ -521,9 +521,9 @@ def error(file: PathLike, key: str, reason: str, line: int = 0, column: int = 0)
     """A ``riskplan._core.mapping.ArtifactError`` (the C++ readers' error, a ValueError) with the same
     attributes: ``file``, ``key`` (the key path, "" for the document), ``line`` and ``column`` (of a
     syntax error, else 0) and ``reason``. The message reads ``FILE[:LINE:COLUMN]: [KEY: ]REASON``."""
-    f = os.fspath(file)
-    where = f + (f":{line}:{column}" if line else "")
-    e = _core.mapping.ArtifactError(f"{where}: {key}: {reason}" if key else f"{where}: {reason}")
+    f = os.fsdecode(os.fspath(file))
+    where = shorten(f) + (f":{line}:{column}" if line else "")
+    e = _core.mapping.ArtifactError(f"{where}: {shorten(key)}: {reason}" if key else f"{where}: {reason}")
     e.file, e.key, e.line, e.column, e.reason = f, key, line, column, reason
     return e
 
@@ -603,7 +603,7 @@ def _translate(exc: ValidationError, data: Any, file: str) -> "_core.mapping.Art
     if err["type"] == "missing":
         return error(file, key_str(loc[:-1]), f"missing key '{loc[-1]}'")
     if err["type"] == "extra_forbidden":
-        return error(file, key_str(loc[:-1]), f"unknown key '{loc[-1]}'")
+        return error(file, key_str(loc[:-1]), f"unknown key '{shorten(str(loc[-1]))}'")
     return error(file, key_str(loc), _reason(err, value_at(data, loc)))
 
 

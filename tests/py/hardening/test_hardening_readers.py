@@ -135,6 +135,7 @@ INPUTS = {
     "pipeline-json-a-list": ("pipeline_json", b"[1]"),
     "pipeline-json-deep": ("pipeline_json", b"[" * 100000 + b"]" * 100000),
     "pipeline-json-bad-record": ("pipeline_json", b'{"format": "riskplan.pipeline", "version": 1, "stages": {"map": []}}'),
+    "artifact-long-unknown-key": ("map_json", b'{"format": "riskplan.map", "version": 1, "' + b"k" * 1_000_000 + b'": 1}'),
     "stl-short-vertex-line": ("mesh_stl", b"solid t\nouter loop\nvertex 1 2\nendloop\nendsolid t\n"),
     "obj-nan-vertex": ("mesh_obj", b"v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
 }
@@ -155,4 +156,16 @@ def test_regression(case, tmp_path):
         return
     with pytest.raises(t.allowed) as e:
         t.read(path)
-    assert case["message"] in str(e.value)
+    assert case["message"] in str(e.value) and len(str(e.value)) < 1000, str(e.value)[:1000]
+
+
+@pytest.mark.parametrize("name", ["roadmap_json", "trajectory_json"])
+def test_non_utf8_file_name_reaches_the_cpp_reader(name, tmp_path):
+    """A file name with a byte that is not UTF-8 is read (the C++ reader gets the bytes) and named in
+    the error with U+FFFD."""
+    path = os.path.join(os.fsencode(str(tmp_path)), b"bad\xffname.json")
+    with open(path, "wb") as f:
+        f.write(b"{")
+    with pytest.raises(TARGETS[name].allowed) as e:
+        TARGETS[name].read(os.fsdecode(path))
+    assert "bad\ufffdname.json:1:2: invalid JSON" in str(e.value), str(e.value)

@@ -77,6 +77,13 @@ def _set_key(section, key, value):
     return edit
 
 
+def _long_domain_name(tmp_path):
+    src = REPO / "scenarios" / "planning" / "tank_field"
+    problem = (src / "problem.pddl").read_text().replace("(:domain tank-field)", "(:domain tank-field" + "x" * 1_000_000 + ")")
+    (tmp_path / "problem.pddl").write_text(problem)
+    return ["solve", str(src / "domain.pddl"), str(tmp_path / "problem.pddl"), "--gamma", "0.8"]
+
+
 BUILDERS = {
     "yaml-alias-bomb": _bomb,
     "yaml-recursive-alias": lambda t: _map(_scenario_file(t, "name: x\na: &x [1, *x]\n"), t),
@@ -89,6 +96,7 @@ BUILDERS = {
     "scenario-too-large": lambda t: _map(_scenario_file(t, "#" + "x" * (17 * 2**20) + "\n" + _shipped_text()), t),
     "scenario-dev-zero": lambda t: _map("/dev/zero", t),
     "scenario-long-key-echo": _with(lambda s: s.replace("\nmission:", "\n? " + "k" * 1_000_000 + "\n: 1\nmission:", 1)),
+    "ppddl-long-name-echo": _long_domain_name,
     "plot-to-folder": lambda t: ["simulate", str(SHIPPED), str(t / "P1.json"), "--plot", str(t)],
     "plot-unknown-suffix": lambda t: ["sweep", "d.ppddl", "p.ppddl", "--plot", "fig.tmp"],
     "sweep-samples-1e9": _with(_set_key("sweep", "samples", 1_000_000_000)),
