@@ -346,6 +346,17 @@ def _walk(node, path: tuple, marks: Dict[tuple, Any], source: str) -> None:
             key = k.value if isinstance(k, yaml.ScalarNode) else None
             if key == "<<":
                 continue
+            if isinstance(k, yaml.ScalarNode) and k.tag != "tag:yaml.org,2002:str":
+                # 1, 1.5, true, ~ as keys: YAML reads them as numbers, booleans and null, not names.
+                line, col = k.start_mark.line + 1, k.start_mark.column + 1
+                kind = k.tag.rsplit(":", 1)[-1]
+                what = {"int": "an integer", "float": "a number", "bool": "a boolean", "null": "null",
+                        "timestamp": "a date"}.get(kind, f"a {kind}")
+                ks = key_str(path)
+                raise ScenarioError(f"{shorten(source)}:{line}:{col}: {shorten(ks) or '(document)'}: expected a key that "
+                                    f"is a name, got {shorten(repr(key), 80)}, which YAML reads as {what} (quote it "
+                                    f"if it is meant)", path=source, key=ks, line=line, column=col, value=key,
+                                    expected="a key that is a name")
             if key in seen:
                 line = k.start_mark.line + 1
                 ks = key_str(path + (key,))

@@ -91,6 +91,7 @@ BUILDERS = {
     "yaml-nested-by-aliases": _deep_aliases,
     "yaml-nul-byte": _with(lambda s: s.replace("\nmission:", "\nx: \"a\x00b\"\nmission:", 1)),
     "yaml-control-character": _with(lambda s: "# bell \x07\n" + s),
+    "yaml-non-string-key": _with(lambda s: s.replace("\nmission:", "\nmission:\n  true: 1", 1)),
     "scenario-not-utf8": lambda t: _map(_scenario_file(t, b"description: caf\xe9\n" + _shipped_text().encode()), t),
     "scenario-file-name-not-utf8": _not_utf8_name,
     "scenario-too-large": lambda t: _map(_scenario_file(t, "#" + "x" * (17 * 2**20) + "\n" + _shipped_text()), t),
