@@ -297,25 +297,32 @@ def _too_large(source: str, size: str) -> ScenarioError:
 def _children(node) -> list:
     if isinstance(node, yaml.MappingNode):
         return [x for kv in node.value for x in kv]
-    if isinstance(node, yaml.SequenceNode):
-        return node.value
-    return []
+    return node.value
 
 
 def _measure(root, fail) -> None:
     """Refuse a document that expands to more than MAX_NODES nodes, nests deeper than MAX_DEPTH or
     holds itself (an alias inside its anchor's value), before anything walks the expansion:
     composing shares an alias's node with its anchor, so this visits each node once."""
-    size: Dict[int, Tuple[int, int]] = {}  # id of a node -> (nodes, depth) of its expansion
+    if isinstance(root, yaml.ScalarNode):
+        return
+    scalar = yaml.ScalarNode
+    size: Dict[int, Tuple[int, int]] = {}  # id of a collection node -> (nodes, depth) of its expansion
     ancestors = set()
     stack = [(root, False)]
     while stack:
         node, done = stack.pop()
         k = id(node)
         if done:
-            kids = [size[id(c)] for c in _children(node)]
-            n = 1 + sum(c[0] for c in kids)
-            d = 1 + max((c[1] for c in kids), default=0)
+            n, d = 1, 0
+            for c in _children(node):
+                if type(c) is scalar:
+                    n += 1
+                else:
+                    cn, cd = size[id(c)]
+                    n += cn
+                    d = cd if cd > d else d
+            d += 1
             ancestors.discard(k)
             size[k] = (n, d)
             if n > MAX_NODES:
@@ -332,11 +339,13 @@ def _measure(root, fail) -> None:
         ancestors.add(k)
         stack.append((node, True))
         for c in _children(node):
-            if id(c) in ancestors:
-                raise fail(node.start_mark, "an alias here refers to a mapping or list that contains it (a "
-                                            "recursive structure, which has no end)", "no recursive alias")
-            if id(c) not in size:
-                stack.append((c, False))
+            if type(c) is not scalar:
+                i = id(c)
+                if i in ancestors:
+                    raise fail(node.start_mark, "an alias here refers to a mapping or list that contains it (a "
+                                                "recursive structure, which has no end)", "no recursive alias")
+                if i not in size:
+                    stack.append((c, False))
 
 
 def _walk(node, path: tuple, marks: Dict[tuple, Any], source: str) -> None:
