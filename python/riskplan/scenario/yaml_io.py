@@ -141,6 +141,20 @@ def _unknown_key(path: tuple, parent: Optional[dict], where: _Where) -> Scenario
     return where.error(path, problem, name, expected)
 
 
+def _tagged(node: Optional[dict]) -> Optional[dict]:
+    """The tagged union at ``node``: itself, or the alternative of a one-or-list union (a survey, or
+    a list of surveys) that is one; None when there is none."""
+    if not node:
+        return None
+    if "discriminator" in node:
+        return node
+    for alt in node.get("oneOf") or node.get("anyOf") or ():
+        alt = reference.resolve(alt)
+        if "discriminator" in alt:
+            return alt
+    return None
+
+
 def _translate(exc: ValidationError, data: Any, where: _Where) -> ScenarioError:
     err = _pick(exc.errors(include_url=False))
     kind, ctx = err["type"], err.get("ctx") or {}
@@ -161,7 +175,8 @@ def _translate(exc: ValidationError, data: Any, where: _Where) -> ScenarioError:
         expected = reference.describe(node) if node is not None else "a value"
         return where.error(path, f"missing required key (expected {expected})", None, expected, at=path[:-1])
     if kind in ("union_tag_not_found", "union_tag_invalid"):
-        tag = node["discriminator"]["propertyName"] if node and "discriminator" in node else "kind"
+        node = _tagged(node)
+        tag = node["discriminator"]["propertyName"] if node else "kind"
         expected = "one of " + ", ".join(repr(t) for t in reference.tags(node)) if node else "a known kind"
         if kind == "union_tag_not_found":
             return where.error(path + (tag,), f"missing required key (expected {expected})", None, expected, at=path)

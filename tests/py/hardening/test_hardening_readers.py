@@ -9,6 +9,7 @@ import random
 import sys
 
 import pytest
+import yaml
 
 from cases_readers import CASES
 
@@ -120,6 +121,10 @@ def test_seeded_mutations(name, corpus, tmp_path):
         mutants = list(_byte_mutants(data, rng, n // 2))
         if seed.endswith(".json"):
             mutants += list(_json_mutants(data.decode("utf-8"), rng, n - n // 2))
+        elif seed.endswith(".yaml"):  # the same structural mutations, on the YAML's data
+            doc = json.dumps(yaml.safe_load(data))
+            mutants += [yaml.safe_dump(json.loads(m), sort_keys=False).encode()
+                        for m in _json_mutants(doc, rng, n - n // 2)]
         for m in mutants:
             exc = readers.run_one(t, m, str(tmp_path))
             if exc is not None:
@@ -128,7 +133,11 @@ def test_seeded_mutations(name, corpus, tmp_path):
 
 
 #: The input of each case of cases_readers.py: (target, bytes).
+_SHIPPED = open(os.path.join(str(readers.REPO), "scenarios", "tank_field.yaml"), "rb").read()
+
 INPUTS = {
+    # KeyError 'discriminator': the one-or-list survey union had no tag list of its own.
+    "scenario-survey-without-kind": ("scenario", _SHIPPED.replace(b"survey: {kind: lawnmower", b"survey: {kild: lawnmower")),
     # nlohmann's message echoes the bad byte: it reached Python as a UnicodeDecodeError, not the error.
     "roadmap-json-bad-utf8-key": ("roadmap_json", b'{"format": "riskplan.roadmap", "version": 1, "\xff": 1}'),
     "trajectory-json-bad-utf8-number": ("trajectory_json", b'{"format": "riskplan.trajectory", "version": 1, "t": [4.\xd6]}'),
