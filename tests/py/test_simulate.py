@@ -350,7 +350,7 @@ def test_bad_scenario_is_bad_input_naming_the_file_and_key(case, tmp_path):
 def test_ctrl_c_stops_the_runs_and_writes_nothing(case, tmp_path):
     out = tmp_path / "never.csv"
     p = subprocess.Popen([sys.executable, "-m", "riskplan", "simulate", str(case["scenario"]), "--trajectory",
-                          str(case["trajectory"]), "--runs", "10000000", "--out", str(out)],
+                          str(case["trajectory"]), "--runs", "1000000", "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          # a suite started from a background job inherits SIGINT ignored: reset it
                          preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))

@@ -1,15 +1,16 @@
 """Fuzz riskplan's Python readers with atheris (libFuzzer for Python); targets in readers.py.
 
     python tests/fuzz/py/fuzz_readers.py corpus DIR        # the seed corpus: run the pipeline once
-    python tests/fuzz/py/fuzz_readers.py brief [--seconds S] [--corpus DIR] [--targets a,b]
-    python tests/fuzz/py/fuzz_readers.py fuzz TARGET [libFuzzer options] [CORPUS_DIR ...]
+    python tests/fuzz/py/fuzz_readers.py brief [--seconds S] [--per-target] [--corpus DIR] [--targets a,b]
+    python tests/fuzz/py/fuzz_readers.py fuzz TARGET|all [libFuzzer options] [CORPUS_DIR ...]
 
-``brief`` runs every target for S seconds (default 2) in its own process, seeded from the
-shipped files and the corpus (made under build/fuzz-py/corpus when missing, reused after), and
-exits 1 when any target found an input whose error is not one its reader documents (the input is
-saved as build/fuzz-py/<target>/crash-*; add it to tests/py/hardening/test_hardening_readers.py).
-For hours: ``brief --seconds 3600`` (an hour per target), or ``fuzz TARGET -max_total_time=...``
-with a corpus folder that keeps what it finds.
+``brief`` fuzzes every target for S seconds (default 30) in one process (the target ``all``: an
+input's first byte picks the reader), or each in its own process for S seconds with
+``--per-target``, seeded from the shipped files and the corpus (made under build/fuzz-py/corpus
+when missing, reused after). It exits 1 when an input raised an error its reader does not
+document (saved as build/fuzz-py/<target>/crash-*; add it to
+tests/py/hardening/test_hardening_readers.py). For hours: ``brief --per-target --seconds 3600``,
+or ``fuzz TARGET -max_total_time=...`` with a corpus folder that keeps what it finds.
 """
 
 from __future__ import annotations
@@ -94,10 +95,17 @@ def fuzz(name: str, argv) -> None:
         import riskplan.pipeline.stages  # noqa: F401
         import riskplan.refine  # noqa: F401
         import riskplan.scenario  # noqa: F401
-    target = readers.targets()[name]
     folder = tempfile.mkdtemp(prefix=f"riskplan-fuzz-{name}-")
+    targets = readers.targets()
+    order = sorted(targets)
 
     def one(data: bytes) -> None:
+        if name == ALL:  # the first byte picks the target, the rest is its input
+            if not data:
+                return
+            target, data = targets[order[data[0] % len(order)]], data[1:]
+        else:
+            target = targets[name]
         exc = readers.run_one(target, data, folder)
         if exc is not None:
             raise exc
@@ -106,33 +114,50 @@ def fuzz(name: str, argv) -> None:
     atheris.Fuzz()
 
 
-def brief(seconds: float, corpus: str, names) -> int:
+#: The combined target: every reader in one process (one start-up), the input's first byte choosing it.
+ALL = "all"
+
+
+def _run(name: str, seeds, seconds: float) -> bool:
+    """Fuzz ``name`` for ``seconds`` from the seed files ``seeds`` ((prefix, path) pairs); True when
+    it found nothing."""
+    work = os.path.join(BUILD, name)
+    folder = os.path.join(work, "seeds")
+    shutil.rmtree(folder, ignore_errors=True)
+    os.makedirs(folder)
+    for i, (prefix, f) in enumerate(seeds):
+        with open(f, "rb") as src, open(os.path.join(folder, f"seed{i}"), "wb") as dst:
+            dst.write(prefix + src.read())
+    t0 = time.time()
+    p = subprocess.run([sys.executable, __file__, "fuzz", name, f"-max_total_time={int(seconds)}", "-timeout=20",
+                        "-rss_limit_mb=3072", "-max_len=262144", f"-artifact_prefix={work}/", folder],
+                       capture_output=True, text=True)
+    runs = [line.split()[0] for line in p.stderr.splitlines() if line.startswith("#") and " DONE " in line]
+    status = "ok" if p.returncode == 0 else f"FINDING (exit {p.returncode})"
+    print(f"{name}: {status}, {len(seeds)} seeds, {runs[-1][1:] + ' inputs, ' if runs else ''}"
+          f"{time.time() - t0:.1f} s")
+    if p.returncode != 0:
+        print(p.stderr[-3000:], file=sys.stderr)
+    return p.returncode == 0
+
+
+def brief(seconds: float, corpus: str, names, per_target: bool) -> int:
     corpus = _corpus(corpus)
+    order = sorted(readers.targets())
     found = []
+    seeds = {}
     for name in names:
-        t = readers.targets()[name]
-        work = os.path.join(BUILD, name)
-        seeds = os.path.join(work, "seeds")
-        shutil.rmtree(seeds, ignore_errors=True)
-        os.makedirs(seeds)
-        files = readers.seed_files(t, corpus)
-        if not files:
+        seeds[name] = readers.seed_files(readers.targets()[name], corpus)
+        if not seeds[name]:
             print(f"{name}: no seed files (corpus {corpus})", file=sys.stderr)
             found.append(name)
-            continue
-        for i, f in enumerate(files):
-            shutil.copy(f, os.path.join(seeds, f"seed{i}"))
-        t0 = time.time()
-        p = subprocess.run([sys.executable, __file__, "fuzz", name, f"-max_total_time={int(seconds)}", "-timeout=20",
-                            "-rss_limit_mb=3072", "-max_len=262144", f"-artifact_prefix={work}/", seeds],
-                           capture_output=True, text=True)
-        status = "ok" if p.returncode == 0 else f"FINDING (exit {p.returncode})"
-        print(f"{name}: {status}, {len(files)} seeds, {time.time() - t0:.1f} s")
-        if p.returncode != 0:
-            found.append(name)
-            print(p.stderr[-3000:], file=sys.stderr)
+    if per_target:
+        found += [n for n in names if seeds[n] and not _run(n, [(b"", f) for f in seeds[n]], seconds)]
+    elif not _run(ALL, [(bytes([order.index(n)]), f) for n in names for f in seeds[n]], seconds):
+        found.append(ALL)
     if found:
-        print(f"findings or errors in: {', '.join(found)} (inputs in {BUILD}/<target>/)", file=sys.stderr)
+        print(f"findings or errors in: {', '.join(found)} (inputs in {BUILD}/<target>/; with '{ALL}', the first "
+              f"byte picks the target: index into {order})", file=sys.stderr)
     return 1 if found else 0
 
 
@@ -145,7 +170,8 @@ def main() -> int:
     c = sub.add_parser("corpus", help="make the seed corpus in DIR")
     c.add_argument("dir")
     b = sub.add_parser("brief", help="run every target briefly")
-    b.add_argument("--seconds", type=float, default=2.0)
+    b.add_argument("--seconds", type=float, default=30.0, help="seconds of fuzzing (per target with --per-target)")
+    b.add_argument("--per-target", action="store_true", help="each target in its own process, --seconds each")
     b.add_argument("--corpus", default=os.path.join(BUILD, "corpus"))
     b.add_argument("--targets", default=",".join(readers.targets()))
     a = ap.parse_args()
@@ -156,7 +182,7 @@ def main() -> int:
     unknown = [n for n in names if n not in readers.targets()]
     if unknown:
         ap.error(f"unknown targets {unknown}; known: {', '.join(readers.targets())}")
-    return brief(a.seconds, a.corpus, names)
+    return brief(a.seconds, a.corpus, names, a.per_target)
 
 
 if __name__ == "__main__":
