@@ -132,9 +132,9 @@ def _run(name: str, seeds, seconds: float) -> bool:
     p = subprocess.run([sys.executable, __file__, "fuzz", name, f"-max_total_time={int(seconds)}", "-timeout=20",
                         "-rss_limit_mb=3072", "-max_len=262144", f"-artifact_prefix={work}/", folder],
                        capture_output=True, text=True)
-    runs = [line.split()[0] for line in p.stderr.splitlines() if line.startswith("#") and " DONE " in line]
+    runs = [line.split()[1] for line in p.stderr.splitlines() if line.startswith("Done ")]
     status = "ok" if p.returncode == 0 else f"FINDING (exit {p.returncode})"
-    print(f"{name}: {status}, {len(seeds)} seeds, {runs[-1][1:] + ' inputs, ' if runs else ''}"
+    print(f"{name}: {status}, {len(seeds)} seeds, {runs[-1] + ' inputs, ' if runs else ''}"
           f"{time.time() - t0:.1f} s")
     if p.returncode != 0:
         print(p.stderr[-3000:], file=sys.stderr)
