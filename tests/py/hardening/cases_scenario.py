@@ -46,7 +46,7 @@ CASES = [
          how="riskplan solve DOMAIN PROBLEM --gamma 0.8", exit=4, message="more characters]...",
          test=f"{_T}::test_cli_case[ppddl-long-name-echo]"),
     dict(id="plot-to-folder", input="`--plot` naming an existing folder",
-         how="riskplan simulate SCENARIO TRAJ --plot /tmp", exit=2,
+         how="riskplan simulate SCENARIO --trajectory P1.json --plot /tmp", exit=2,
          message="argument --plot: expected a figure file name ending in", test=f"{_T}::test_cli_case[plot-to-folder]"),
     dict(id="plot-unknown-suffix", input="`--plot fig.tmp` (a suffix matplotlib cannot write)",
          how="riskplan sweep DOMAIN PROBLEM --plot fig.tmp", exit=2, message="(matplotlib's formats), got 'fig.tmp'",

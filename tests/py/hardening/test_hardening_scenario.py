@@ -98,7 +98,7 @@ BUILDERS = {
     "scenario-dev-zero": lambda t: _map("/dev/zero", t),
     "scenario-long-key-echo": _with(lambda s: s.replace("\nmission:", "\n? " + "k" * 1_000_000 + "\n: 1\nmission:", 1)),
     "ppddl-long-name-echo": _long_domain_name,
-    "plot-to-folder": lambda t: ["simulate", str(SHIPPED), str(t / "P1.json"), "--plot", str(t)],
+    "plot-to-folder": lambda t: ["simulate", str(SHIPPED), "--trajectory", str(t / "P1.json"), "--plot", str(t)],
     "plot-unknown-suffix": lambda t: ["sweep", "d.ppddl", "p.ppddl", "--plot", "fig.tmp"],
     "sweep-samples-1e9": _with(_set_key("sweep", "samples", 1_000_000_000)),
     "history-rate-1e9": _with(_set_key("simulation", "history_rate_hz", 1e9)),
