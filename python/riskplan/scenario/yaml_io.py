@@ -397,6 +397,28 @@ def _walk(node, path: tuple, marks: Dict[tuple, Any], source: str) -> None:
             _walk(item, path + (i,), marks, source)
 
 
+def _measure_data(data: Any, where: _Where) -> None:
+    """MAX_NODES and MAX_DEPTH for plain data (a structure that holds itself exceeds MAX_NODES)."""
+    stack = [(data, (), 0)]
+    count = 0
+    while stack:
+        v, path, depth = stack.pop()
+        count += 1
+        if count > MAX_NODES:
+            raise where.error(path, f"the data has more than {MAX_NODES} values, the limit of a scenario "
+                                    f"(riskplan.scenario.yaml_io.MAX_NODES)", None, f"at most {MAX_NODES} values")
+        if isinstance(v, dict):
+            items = [(path + (k,), x) for k, x in v.items()]
+        elif isinstance(v, (list, tuple)):
+            items = [(path + (i,), x) for i, x in enumerate(v)]
+        else:
+            continue
+        if depth >= MAX_DEPTH:
+            raise where.error(path, f"mappings and lists nest deeper than the {MAX_DEPTH} levels of a scenario "
+                                    f"(riskplan.scenario.yaml_io.MAX_DEPTH)", None, f"at most {MAX_DEPTH} levels")
+        stack.extend((x, k, depth + 1) for k, x in items)
+
+
 def from_dict(data: Any, *, source: Optional[str] = None, base_dir: Optional[str] = None,
               _marks: Optional[Dict[tuple, Any]] = None) -> Scenario:
     """Validate plain data (as read from YAML) into a :class:`Scenario`.
@@ -411,6 +433,8 @@ def from_dict(data: Any, *, source: Optional[str] = None, base_dir: Optional[str
     """
     where = _Where(source or "<dict>", _marks)
     base = base_dir if base_dir is not None else os.getcwd()
+    if _marks is None:  # data not read by loads(): the limits of a file hold for it too
+        _measure_data(data, where)
     if not isinstance(data, dict):
         what = " (the document is empty)" if data is None else ""
         raise where.expected((), data, "a mapping with the scenario's sections" + what)

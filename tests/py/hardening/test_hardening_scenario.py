@@ -153,6 +153,27 @@ def test_lone_surrogate_in_text():
         S.loads("name: x\nabc: \ud800\n", source="s.yaml")
 
 
+def test_from_dict_limits():
+    """Plain data gets the limits of a file: a list nested 100,000 deep (a RecursionError in
+    validation before) and a dict that holds itself are refused naming the key path."""
+    case = BY_ID["from-dict-deep"]
+    deep = []
+    cur = deep
+    for _ in range(100_000):
+        cur.append([])
+        cur = cur[0]
+    with pytest.raises(S.ScenarioError, match=r"^<dict>: scene\[0\]") as e:
+        S.from_dict({"name": "x", "scene": deep})
+    assert case["message"] in str(e.value) and len(str(e.value)) < 600
+    loop = {"name": "x"}
+    loop["scene"] = loop
+    with pytest.raises(S.ScenarioError, match=r"^<dict>: scene\.scene") as e:
+        S.from_dict(loop)
+    assert case["message"] in str(e.value)
+    s = S.load(SHIPPED)
+    assert S.from_dict(s.to_dict(), base_dir=str(SHIPPED.parent)) == s
+
+
 def test_not_utf8_file_name_in_a_real_process(tmp_path):
     """The console gets the non-UTF-8 file name as U+FFFD (no UnicodeEncodeError, no traceback)."""
     argv = _not_utf8_name(tmp_path)
