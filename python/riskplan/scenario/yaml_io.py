@@ -472,8 +472,9 @@ def load(path: Union[str, os.PathLike]) -> Scenario:
     shown = shorten(p)
     with open(p, "rb") as f:
         raw = f.read(MAX_FILE_BYTES + 1)  # no more: /dev/zero is a file too
+        size = os.fstat(f.fileno()).st_size
     if len(raw) > MAX_FILE_BYTES:
-        raise _too_large(p, "or more")
+        raise _too_large(p, f"{size} bytes" if size > MAX_FILE_BYTES else "reading stopped there")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:
