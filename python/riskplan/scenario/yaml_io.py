@@ -15,7 +15,14 @@ from pydantic import ValidationError
 from riskplan._io import atomic_write_text
 from riskplan.scenario import reference
 from riskplan.scenario.document import SCHEMA_VERSION, Scenario
-from riskplan.scenario.errors import FieldProblem, ScenarioError, key_str, show, value_at
+from riskplan.scenario.errors import FieldProblem, ScenarioError, key_str, shorten, show, value_at
+
+#: Limits of a scenario file, checked before it is validated: its size (bytes), the YAML nodes it
+#: expands to (an alias counted at every use, so that an alias bomb is refused before it is
+#: expanded) and how deep its mappings and lists nest (aliases expanded too).
+MAX_FILE_BYTES = 16 * 2**20
+MAX_NODES = 1_000_000
+MAX_DEPTH = 100
 
 #: Sections a file may not have yet: what will read them (riskplan reads no such key today).
 NOT_READ: Dict[str, str] = {}
@@ -70,7 +77,8 @@ class _Where:
     """Where the data came from: the source's name and the YAML mark of each key path."""
 
     def __init__(self, source: str, marks: Optional[Dict[tuple, Any]]):
-        self.source = source
+        self.path = source
+        self.source = shorten(source)
         self.marks = marks or {}
 
     def position(self, path: tuple) -> Tuple[Optional[int], Optional[int]]:
@@ -87,7 +95,7 @@ class _Where:
         key = key_str(path)
         line, col = self.position(at if at is not None else path)
         where = self.source + (f":{line}:{col}" if line is not None else "")
-        return ScenarioError(f"{where}: {key or '(document)'}: {problem}", path=self.source, key=key,
+        return ScenarioError(f"{where}: {shorten(key) or '(document)'}: {problem}", path=self.path, key=key,
                              line=line, column=col, value=value, expected=expected)
 
     def expected(self, path: tuple, value: Any, expected: str, hint: str = "") -> ScenarioError:
@@ -133,6 +141,20 @@ def _unknown_key(path: tuple, parent: Optional[dict], where: _Where) -> Scenario
     return where.error(path, problem, name, expected)
 
 
+def _tagged(node: Optional[dict]) -> Optional[dict]:
+    """The tagged union at ``node``: itself, or the alternative of a one-or-list union (a survey, or
+    a list of surveys) that is one; None when there is none."""
+    if not node:
+        return None
+    if "discriminator" in node:
+        return node
+    for alt in node.get("oneOf") or node.get("anyOf") or ():
+        alt = reference.resolve(alt)
+        if "discriminator" in alt:
+            return alt
+    return None
+
+
 def _translate(exc: ValidationError, data: Any, where: _Where) -> ScenarioError:
     err = _pick(exc.errors(include_url=False))
     kind, ctx = err["type"], err.get("ctx") or {}
@@ -153,7 +175,8 @@ def _translate(exc: ValidationError, data: Any, where: _Where) -> ScenarioError:
         expected = reference.describe(node) if node is not None else "a value"
         return where.error(path, f"missing required key (expected {expected})", None, expected, at=path[:-1])
     if kind in ("union_tag_not_found", "union_tag_invalid"):
-        tag = node["discriminator"]["propertyName"] if node and "discriminator" in node else "kind"
+        node = _tagged(node)
+        tag = node["discriminator"]["propertyName"] if node else "kind"
         expected = "one of " + ", ".join(repr(t) for t in reference.tags(node)) if node else "a known kind"
         if kind == "union_tag_not_found":
             return where.error(path + (tag,), f"missing required key (expected {expected})", None, expected, at=path)
@@ -226,30 +249,118 @@ _LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 def _compose(text: str, source: str) -> Tuple[Any, Dict[tuple, Any]]:
+    shown = shorten(source)
+
+    def fail(mark, what: str, expected: str) -> ScenarioError:
+        line = mark.line + 1 if mark is not None else None
+        col = mark.column + 1 if mark is not None else None
+        where = f"{shown}:{line}:{col}" if line is not None else shown
+        return ScenarioError(f"{where}: {what}", path=source, key="", line=line, column=col, value=None,
+                             expected=expected)
+
+    if len(text) > MAX_FILE_BYTES:
+        raise _too_large(source, f"{len(text)} characters")
+    bad = _SURROGATE.search(text)
+    if bad is not None:  # libyaml reads UTF-8: a lone surrogate (from a str, never from a file) has none
+        line = text.count("\n", 0, bad.start()) + 1
+        col = bad.start() - text.rfind("\n", 0, bad.start())
+        raise ScenarioError(f"{shown}:{line}:{col}: not valid text (the lone surrogate U+{ord(bad.group()):04X})",
+                            path=source, line=line, column=col, expected="valid YAML")
     loader = _LOADER(text)
     try:
         try:
             node = loader.get_single_node()
             marks: Dict[tuple, Any] = {}
             if node is not None:
+                _measure(node, fail)
                 marks[()] = node.start_mark
                 _walk(node, (), marks, source)
                 data = loader.construct_document(node)
             else:
                 data = None
         except yaml.MarkedYAMLError as e:
-            m = e.problem_mark or e.context_mark
-            line = m.line + 1 if m is not None else None
-            col = m.column + 1 if m is not None else None
+            if "maximum nesting depth" in (e.problem or ""):  # libyaml stops at 1000 levels
+                raise fail(e.problem_mark, f"mappings and lists nest deeper than the {MAX_DEPTH} levels of a "
+                                           f"scenario file (riskplan.scenario.yaml_io.MAX_DEPTH)",
+                           f"at most {MAX_DEPTH} levels") from None
             what = " ".join(x for x in (e.context, e.problem) if x)
-            where = f"{source}:{line}:{col}" if line is not None else source
-            raise ScenarioError(f"{where}: YAML syntax error: {what}", path=source, key="", line=line,
-                                column=col, value=None, expected="valid YAML") from None
+            raise fail(e.problem_mark or e.context_mark, f"YAML syntax error: {what}", "valid YAML") from None
+        except yaml.reader.ReaderError as e:  # a NUL byte or another character YAML does not allow
+            line = text.count("\n", 0, e.position) + 1
+            col = e.position - text.rfind("\n", 0, e.position)
+            char = e.character if isinstance(e.character, str) else chr(e.character)
+            raise ScenarioError(f"{shown}:{line}:{col}: YAML error: the character U+{ord(char):04X} is not allowed in "
+                                f"YAML ({e.reason}; remove it or write it as an escape in a double-quoted string)",
+                                path=source, line=line, column=col, value=None, expected="valid YAML") from None
         except yaml.YAMLError as e:
-            raise ScenarioError(f"{source}: YAML error: {e}", path=source, expected="valid YAML") from None
+            raise ScenarioError(f"{shown}: YAML error: {shorten(str(e))}", path=source,
+                                expected="valid YAML") from None
     finally:
         loader.dispose()
     return data, marks
+
+
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def _too_large(source: str, size: str) -> ScenarioError:
+    return ScenarioError(f"{shorten(source)}: the file is larger than {MAX_FILE_BYTES} bytes ({size}), the limit "
+                         f"of a scenario file (riskplan.scenario.yaml_io.MAX_FILE_BYTES)", path=source,
+                         expected=f"a file of at most {MAX_FILE_BYTES} bytes")
+
+
+def _children(node) -> list:
+    if isinstance(node, yaml.MappingNode):
+        return [x for kv in node.value for x in kv]
+    return node.value
+
+
+def _measure(root, fail) -> None:
+    """Refuse a document that expands to more than MAX_NODES nodes, nests deeper than MAX_DEPTH or
+    holds itself (an alias inside its anchor's value), before anything walks the expansion:
+    composing shares an alias's node with its anchor, so this visits each node once."""
+    if isinstance(root, yaml.ScalarNode):
+        return
+    scalar = yaml.ScalarNode
+    size: Dict[int, Tuple[int, int]] = {}  # id of a collection node -> (nodes, depth) of its expansion
+    ancestors = set()
+    stack = [(root, False)]
+    while stack:
+        node, done = stack.pop()
+        k = id(node)
+        if done:
+            n, d = 1, 0
+            for c in _children(node):
+                if type(c) is scalar:
+                    n += 1
+                else:
+                    cn, cd = size[id(c)]
+                    n += cn
+                    d = cd if cd > d else d
+            d += 1
+            ancestors.discard(k)
+            size[k] = (n, d)
+            if n > MAX_NODES:
+                raise fail(node.start_mark, f"this value expands to {n} YAML nodes (an alias counts as its anchor's "
+                                            f"value at every use), more than the {MAX_NODES} of a scenario file "
+                                            f"(riskplan.scenario.yaml_io.MAX_NODES)", f"at most {MAX_NODES} nodes")
+            if d > MAX_DEPTH:
+                raise fail(node.start_mark, f"mappings and lists nest {d} deep here (aliases expanded), deeper than "
+                                            f"the {MAX_DEPTH} levels of a scenario file "
+                                            f"(riskplan.scenario.yaml_io.MAX_DEPTH)", f"at most {MAX_DEPTH} levels")
+            continue
+        if k in size:
+            continue
+        ancestors.add(k)
+        stack.append((node, True))
+        for c in _children(node):
+            if type(c) is not scalar:
+                i = id(c)
+                if i in ancestors:
+                    raise fail(node.start_mark, "an alias here refers to a mapping or list that contains it (a "
+                                                "recursive structure, which has no end)", "no recursive alias")
+                if i not in size:
+                    stack.append((c, False))
 
 
 def _walk(node, path: tuple, marks: Dict[tuple, Any], source: str) -> None:
@@ -259,10 +370,21 @@ def _walk(node, path: tuple, marks: Dict[tuple, Any], source: str) -> None:
             key = k.value if isinstance(k, yaml.ScalarNode) else None
             if key == "<<":
                 continue
+            if isinstance(k, yaml.ScalarNode) and k.tag != "tag:yaml.org,2002:str":
+                # 1, 1.5, true, ~ as keys: YAML reads them as numbers, booleans and null, not names.
+                line, col = k.start_mark.line + 1, k.start_mark.column + 1
+                kind = k.tag.rsplit(":", 1)[-1]
+                what = {"int": "an integer", "float": "a number", "bool": "a boolean", "null": "null",
+                        "timestamp": "a date"}.get(kind, f"a {kind}")
+                ks = key_str(path)
+                raise ScenarioError(f"{shorten(source)}:{line}:{col}: {shorten(ks) or '(document)'}: expected a key that "
+                                    f"is a name, got {shorten(repr(key), 80)}, which YAML reads as {what} (quote it "
+                                    f"if it is meant)", path=source, key=ks, line=line, column=col, value=key,
+                                    expected="a key that is a name")
             if key in seen:
                 line = k.start_mark.line + 1
                 ks = key_str(path + (key,))
-                raise ScenarioError(f"{source}:{line}:{k.start_mark.column + 1}: {ks}: duplicate key "
+                raise ScenarioError(f"{shorten(source)}:{line}:{k.start_mark.column + 1}: {shorten(ks)}: duplicate key "
                                     f"(first given on line {seen[key].line + 1})", path=source, key=ks,
                                     line=line, column=k.start_mark.column + 1, value=key,
                                     expected="each key once")
@@ -273,6 +395,28 @@ def _walk(node, path: tuple, marks: Dict[tuple, Any], source: str) -> None:
         for i, item in enumerate(node.value):
             marks[path + (i,)] = item.start_mark
             _walk(item, path + (i,), marks, source)
+
+
+def _measure_data(data: Any, where: _Where) -> None:
+    """MAX_NODES and MAX_DEPTH for plain data (a structure that holds itself exceeds MAX_NODES)."""
+    stack = [(data, (), 0)]
+    count = 0
+    while stack:
+        v, path, depth = stack.pop()
+        count += 1
+        if count > MAX_NODES:
+            raise where.error(path, f"the data has more than {MAX_NODES} values, the limit of a scenario "
+                                    f"(riskplan.scenario.yaml_io.MAX_NODES)", None, f"at most {MAX_NODES} values")
+        if isinstance(v, dict):
+            items = [(path + (k,), x) for k, x in v.items()]
+        elif isinstance(v, (list, tuple)):
+            items = [(path + (i,), x) for i, x in enumerate(v)]
+        else:
+            continue
+        if depth >= MAX_DEPTH:
+            raise where.error(path, f"mappings and lists nest deeper than the {MAX_DEPTH} levels of a scenario "
+                                    f"(riskplan.scenario.yaml_io.MAX_DEPTH)", None, f"at most {MAX_DEPTH} levels")
+        stack.extend((x, k, depth + 1) for k, x in items)
 
 
 def from_dict(data: Any, *, source: Optional[str] = None, base_dir: Optional[str] = None,
@@ -289,6 +433,8 @@ def from_dict(data: Any, *, source: Optional[str] = None, base_dir: Optional[str
     """
     where = _Where(source or "<dict>", _marks)
     base = base_dir if base_dir is not None else os.getcwd()
+    if _marks is None:  # data not read by loads(): the limits of a file hold for it too
+        _measure_data(data, where)
     if not isinstance(data, dict):
         what = " (the document is empty)" if data is None else ""
         raise where.expected((), data, "a mapping with the scenario's sections" + what)
@@ -317,13 +463,27 @@ def load(path: Union[str, os.PathLike]) -> Scenario:
     Raises
     ------
     ScenarioError
-        For a file that does not follow the schema or is not valid YAML (also a ValueError).
+        For a file that does not follow the schema, is not valid YAML or UTF-8, or is over a limit
+        (MAX_FILE_BYTES, MAX_NODES, MAX_DEPTH) (also a ValueError).
     OSError
         When the file cannot be read.
     """
-    p = os.fspath(path)
-    with open(p, encoding="utf-8") as f:
-        text = f.read()
+    p = os.fsdecode(os.fspath(path))
+    shown = shorten(p)
+    with open(p, "rb") as f:
+        raw = f.read(MAX_FILE_BYTES + 1)  # no more: /dev/zero is a file too
+        size = os.fstat(f.fileno()).st_size
+    if len(raw) > MAX_FILE_BYTES:
+        raise _too_large(p, f"{size} bytes" if size > MAX_FILE_BYTES else "reading stopped there")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        start = raw.rfind(b"\n", 0, e.start) + 1
+        line = raw.count(b"\n", 0, e.start) + 1
+        col = len(raw[start:e.start].decode("utf-8", "replace")) + 1
+        raise ScenarioError(f"{shown}:{line}:{col}: not UTF-8 text (the byte 0x{raw[e.start]:02x}); a scenario file is "
+                            "UTF-8", path=p, line=line, column=col, value=None,
+                            expected="UTF-8 text") from None
     return loads(text, source=p, base_dir=os.path.dirname(os.path.abspath(p)))
 
 
