@@ -533,3 +533,64 @@ def test_python_m_riskplan_does_not_run_again_in_a_spawned_worker():
             "runpy.run_module('riskplan.__main__', run_name='__mp_main__'); print('imported only')")
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert p.returncode == 0 and p.stdout.strip() == "imported only", (p.returncode, p.stdout, p.stderr)
+
+
+# --- a Dask worker killed mid-task ---------------------------------------------------------------
+
+
+def _kill_a_busy_worker(client, killed, stop):
+    """(A thread.) SIGKILL the worker process of the first batch seen running, once its batch has
+    run a while; record the worker, its pid, the batch's key and the key's scheduler state then."""
+    pids = client.run(os.getpid)  # worker address -> process id
+    while not stop.is_set():
+        busy = {w: keys for w, keys in client.processing().items() if keys}
+        if busy:
+            w = sorted(busy)[0]
+            key = list(busy[w])[0]
+            time.sleep(0.2)  # inside run_batch, well after its start
+            state = client.run_on_scheduler(lambda dask_scheduler: dask_scheduler.tasks[key].state
+                                            if key in dask_scheduler.tasks else None)
+            os.kill(pids[w], signal.SIGKILL)
+            killed.update(worker=w, pid=pids[w], key=key, state=state)
+            return
+        time.sleep(0.01)
+
+
+def test_a_dask_worker_killed_mid_task_has_its_task_rerun_without_duplicates(gap, tmp_path):
+    """SIGKILL of the worker process running a batch (on a real LocalCluster of processes): the
+    scheduler re-runs the batch on another worker, the campaign finishes, and the store holds every
+    run exactly once, bit for bit equal to a local run."""
+    import threading
+
+    distributed = pytest.importorskip("distributed")
+    runs, batch = 240, 120  # batches of a second or more: long enough to be caught running
+    ref_st, ref_e = new_store(tmp_path / "reference.db", gap)
+    with ref_st:
+        ex.run_campaign(ref_st, ref_e, gap["plans"], runs, SEED, ex.LocalExecutor(1), batch_runs=runs)
+        uninterrupted = all_runs(ref_st, ref_e, gap["plans"])
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    killed, stop = {}, threading.Event()
+    try:
+        with distributed.Client(cluster) as client:
+            killer = threading.Thread(target=_kill_a_busy_worker, args=(client, killed, stop), daemon=True)
+            killer.start()
+            st, e = new_store(tmp_path / "dask.db", gap)
+            with st:
+                r = ex.run_campaign(st, e, gap["plans"], runs, SEED, ex.DaskExecutor(cluster.scheduler_address),
+                                    batch_runs=batch)
+                stop.set()
+                killer.join(30)
+                # The batch was still running when its worker died (not finished and held in memory).
+                assert killed.get("state") == "processing", killed
+                assert (r.submitted_batches, r.stored_batches, r.stored_runs) == (4, 4, 2 * runs)
+                n = st._db.execute("SELECT COUNT(*), COUNT(DISTINCT plan_id || ':' || run_index) FROM runs").fetchone()
+                assert n == (2 * runs, 2 * runs)
+                resumed = all_runs(st, e, gap["plans"])
+            # The nanny replaced the killed worker process.
+            assert killed["pid"] not in client.run(os.getpid).values()
+    finally:
+        stop.set()
+        cluster.close()
+    for pid in resumed:
+        for c in RUN_COLUMNS:
+            assert np.array_equal(resumed[pid][c], uninterrupted[pid][c]), (pid, c)
