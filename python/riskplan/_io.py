@@ -9,15 +9,18 @@ and arrays become numbers and lists.
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
+import shutil
 import tempfile
-from typing import Any, Union
+from typing import Any, List, Optional, Union
 
 PathLike = Union[str, os.PathLike]
 
-__all__ = ["atomic_write_bytes", "atomic_write_text", "json_dumps", "write_json", "read_json", "JsonFileError"]
+__all__ = ["atomic_write_bytes", "atomic_write_text", "json_dumps", "write_json", "read_json", "JsonFileError",
+           "StagedOutputs"]
 
 
 def _umask() -> int:
@@ -59,6 +62,71 @@ def atomic_write_bytes(path: PathLike, data: bytes) -> None:
 def atomic_write_text(path: PathLike, text: str) -> None:
     """:func:`atomic_write_bytes` of ``text`` in UTF-8."""
     atomic_write_bytes(path, text.encode("utf-8"))
+
+
+class StagedOutputs:
+    """The files of one stage, written into a hidden folder inside ``folder`` and moved into place
+    together by :meth:`commit`: a later stage sees the old set or the new one, never a mix.
+
+    ``marker`` (a name in ``folder``) is the file that names the others (model.json, refine.json,
+    map.json): :meth:`commit` removes the old one first, moves every other staged file or folder
+    into place (data before the JSON files that describe it; a staged folder replaces the old folder
+    whole, so no stale file of an earlier run stays in it) and moves the marker last, so a process killed during the commit leaves no marker,
+    which the next stage refuses. Used as a context manager: leaving it by an exception (a full or
+    read-only disk, Ctrl-C) removes the staged files and keeps the old set as it was. ``create``:
+    make ``folder`` when it is missing (else that is an error naming it).
+    """
+
+    def __init__(self, folder: PathLike, marker: str, *, create: bool = True):
+        self.folder = os.path.abspath(os.fspath(folder))
+        self.marker = marker
+        if not create and not os.path.isdir(self.folder):
+            raise FileNotFoundError(errno.ENOENT, "cannot write: the folder does not exist", os.fspath(folder))
+        try:
+            os.makedirs(self.folder, exist_ok=True)
+            self.tmp: Optional[str] = tempfile.mkdtemp(prefix=".staging-", dir=self.folder)
+        except OSError as e:
+            raise OSError(e.errno, f"cannot write in the folder: {e.strerror}", self.folder) from None
+
+    def path(self, name: str) -> str:
+        """Where to write ``name`` (a path relative to ``folder``) now; its folders are made."""
+        assert self.tmp is not None, "StagedOutputs: used after commit or discard"
+        p = os.path.join(self.tmp, name)
+        os.makedirs(os.path.dirname(p), exist_ok=True)
+        return p
+
+    def final(self, name: str) -> str:
+        """Where ``name`` will be after :meth:`commit` (what the files name each other by)."""
+        return os.path.join(self.folder, name)
+
+    def commit(self) -> None:
+        assert self.tmp is not None, "StagedOutputs: committed twice"
+        names: List[str] = sorted(os.listdir(self.tmp))
+        if self.marker not in names:
+            raise FileNotFoundError(f"StagedOutputs: the marker {self.marker} was not written in {self.tmp}")
+        marker = self.final(self.marker)
+        if os.path.lexists(marker):
+            os.unlink(marker)
+        # Data before the JSON files that describe it (map.ot before map.json), the marker last.
+        order = sorted((n for n in names if n != self.marker), key=lambda n: (n.endswith(".json"), n))
+        for name in order + [self.marker]:
+            src, dst = os.path.join(self.tmp, name), self.final(name)
+            if os.path.isdir(src) and os.path.lexists(dst):
+                aside = os.path.join(self.tmp, f".old-{name}")
+                os.replace(dst, aside)  # the old folder goes whole (with the staging folder), the new one takes its place
+            os.replace(src, dst)
+        self.discard()
+
+    def discard(self) -> None:
+        tmp, self.tmp = self.tmp, None
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+    def __enter__(self) -> "StagedOutputs":
+        return self
+
+    def __exit__(self, kind, value, tb) -> None:
+        self.discard()
 
 
 def _plain(v: Any) -> Any:

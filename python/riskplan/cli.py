@@ -667,6 +667,10 @@ def _cmd_refine(a) -> int:
                         progress=_progress(a))
     # No plan refined: the mission has no trajectory on this map (each plan's reason says why).
     code = EXIT_OK if any(p["ok"] for p in out["plans"]) else EXIT_INFEASIBLE
+    if not out["plans"]:  # nothing to refine: the sweep found no feasible gamma
+        cands = os.path.normpath(os.path.join(a.out_dir, out["candidates"]))
+        print(f"riskplan: error: {cands}: no candidate plan to refine (the sweep found no feasible gamma); "
+              f"{os.path.join(a.out_dir, 'refine.json')} lists none", file=sys.stderr)
     if a.json:
         _print_json(out)
         return code

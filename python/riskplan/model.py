@@ -41,7 +41,7 @@ from typing import Callable, Optional, Tuple, Union
 
 import numpy as np
 
-from riskplan import _core
+from riskplan import _core, _io
 from riskplan import artifacts as _artifacts
 from riskplan import scenario as _scenario
 from riskplan._options import fill
@@ -226,13 +226,17 @@ def save_map(occupancy: "_core.mapping.OccupancyMap", stats: dict, path: Union[s
     the map.json document."""
     p = os.fspath(path)
     t0 = time.perf_counter()
-    occupancy.save(p)
     info_path = _artifacts.map_json_path(p)
-    save_s = time.perf_counter() - t0
-    timings = dict(stats["timings"], save_s=save_s, total_s=stats["timings"]["total_s"] + save_s)
-    doc = _artifacts.MapFile(**{**stats, "map": _artifacts.relative_path(p, os.path.dirname(os.path.abspath(p))),
-                                "timings": timings})
-    _artifacts.write(info_path, doc)
+    folder = os.path.dirname(os.path.abspath(p))
+    # The map and its map.json appear together or not at all (a full disk, Ctrl-C): map.json, which
+    # load_map needs, is moved into place last.
+    with _io.StagedOutputs(folder, os.path.basename(info_path), create=False) as staged:
+        occupancy.save(staged.path(os.path.basename(p)))
+        save_s = time.perf_counter() - t0
+        timings = dict(stats["timings"], save_s=save_s, total_s=stats["timings"]["total_s"] + save_s)
+        doc = _artifacts.MapFile(**{**stats, "map": _artifacts.relative_path(p, folder), "timings": timings})
+        _artifacts.write(staged.path(os.path.basename(info_path)), doc)
+        staged.commit()
     return doc
 
 
@@ -422,15 +426,27 @@ def build_model(scenario: ScenarioLike, map: Optional[Union["_core.mapping.Occup
     t_start = time.perf_counter()
     s = _as_scenario(scenario)
     out = os.fspath(out_dir)
-    os.makedirs(out, exist_ok=True)
-    paths = {k: os.path.join(out, f) for k, f in MODEL_FILES.items()}
+    # The model's files are written into a staging folder and moved into out together, model.json
+    # (which names the others and which every later stage reads first) last: an error, a full disk
+    # or Ctrl-C leaves the old model as it was, never new PPDDL beside an old roadmap.json.
+    with _io.StagedOutputs(out, MODEL_FILES["model"]) as staged:
+        doc = _build_model(s, map, out, staged, seed=seed, progress=progress, threads=threads,
+                           edge_probabilities=edge_probabilities, t_start=t_start)
+        staged.commit()
+    return doc
+
+
+def _build_model(s: "_scenario.Scenario", map, out: str, staged: "_io.StagedOutputs", *, seed, progress, threads,
+                 edge_probabilities, t_start: float) -> dict:
+    """:func:`build_model`'s work, its files written through ``staged``."""
+    paths = {k: staged.path(f) for k, f in MODEL_FILES.items()}
     notes = []
     map_path: Optional[str] = None
     t0 = time.perf_counter()
     if map is None:
         occupancy, stats = build_map(s, seed, progress=progress, quality=False, threads=threads)
-        map_path = os.path.join(out, "map.ot")
-        save_map(occupancy, stats, map_path)
+        map_path = os.path.join(out, "map.ot")  # where it will be; it is staged with the model
+        save_map(occupancy, stats, staged.path("map.ot"))
     elif isinstance(map, (str, os.PathLike)):
         map_path = os.fspath(map)
         _say(progress, f"loading map {map_path}")

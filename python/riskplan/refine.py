@@ -24,7 +24,7 @@ from typing import Dict, List, Optional, Union
 
 import numpy as np
 
-from riskplan import _core
+from riskplan import _core, _io
 from riskplan import artifacts as _artifacts
 from riskplan import model as _model
 from riskplan import planning as _planning
@@ -187,7 +187,19 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
     t_start = time.perf_counter()
     s = scenario if isinstance(scenario, _scenario.Scenario) else _scenario.load(scenario)
     out = os.fspath(out_dir)
-    os.makedirs(os.path.join(out, "trajectories"), exist_ok=True)
+    # trajectories/, refine.json and the candidates swept here are staged and moved into out
+    # together, refine.json last: an error, a full disk or Ctrl-C leaves the old set as it was, and
+    # the new trajectories/ replaces the old folder whole (no stale trajectory of an earlier run).
+    with _io.StagedOutputs(out, "refine.json") as staged:
+        doc = _refine(s, model_dir, out, staged, map=map, candidates=candidates, progress=progress, t_start=t_start)
+        staged.commit()
+    return doc
+
+
+def _refine(s: "_scenario.Scenario", model_dir, out: str, staged: "_io.StagedOutputs", *, map, candidates, progress,
+            t_start: float) -> dict:
+    """:func:`refine`'s work, its own files written through ``staged``."""
+    os.makedirs(staged.path("trajectories"), exist_ok=True)
     timings: Dict[str, float] = {"map_s": 0.0, "model_s": 0.0, "sweep_s": 0.0}
     cands = None
     if candidates is not None:
@@ -221,9 +233,9 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
         sw = s.sweep
         result = _planning.sweep(problem, samples=sw.samples, gamma_range=tuple(sw.gamma_range), seed=sw.seed,
                                  dead_ends=sw.dead_ends, dead_end_penalty=sw.dead_end_penalty)
-        cand_path = os.path.join(out, "candidates.json")
+        cand_path = staged.final("candidates.json")
         cands = _artifacts.candidates_file(problem, result, out)
-        _artifacts.write(cand_path, cands)
+        _artifacts.write(staged.path("candidates.json"), cands)
         timings["sweep_s"] = time.perf_counter() - t0
     specs = []  # every plan resolved through the action table before the first is refined
     for i, c in enumerate(cands.candidates):
@@ -237,19 +249,19 @@ def refine(scenario: Union[PathLike, "_scenario.Scenario"], model_dir: Optional[
     refiner = _core.motion.Refiner(occupancy, refine_options(s))
     timings["setup_s"] = refiner.setup_s
     t_refine = time.perf_counter()
-    plans = [_plan_entry(c, refiner.refine_plan(c.id, actions), out) for c, actions in zip(cands.candidates, specs)]
+    plans = [_plan_entry(c, refiner.refine_plan(c.id, actions), out, staged) for c, actions in zip(cands.candidates, specs)]
     timings["refine_s"] = time.perf_counter() - t_refine
     timings["total_s"] = time.perf_counter() - t_start
     doc = _artifacts.RefineFile(scenario=s.name, candidates=_artifacts.relative_path(cand_path, out),
                                 model=_artifacts.relative_path(model_json, out), map=_artifacts.relative_path(map_path, out),
                                 options=_options_dict(refiner.options), plans=plans, timings=timings)
-    _artifacts.write(os.path.join(out, "refine.json"), doc)
+    _artifacts.write(staged.path("refine.json"), doc)
     return doc.document()
 
 
-def _plan_entry(c: "_artifacts.CandidateDoc", r, out: str) -> dict:
+def _plan_entry(c: "_artifacts.CandidateDoc", r, out: str, staged: "_io.StagedOutputs") -> dict:
     """refine.json's entry of candidate ``c`` refined into ``r`` (a ``_core`` refine result); its
-    trajectory is saved in ``out/trajectories``."""
+    trajectory is saved as ``out/trajectories/<id>.json`` (staged)."""
     entry = {
         "id": c.id,
         "gamma_range": [min(c.gammas), max(c.gammas)],
@@ -270,8 +282,8 @@ def _plan_entry(c: "_artifacts.CandidateDoc", r, out: str) -> dict:
     }
     if r.ok:
         tr = r.trajectory
-        path = os.path.join(out, "trajectories", f"{c.id}.json")
-        tr.save(path)
+        path = staged.final(os.path.join("trajectories", f"{c.id}.json"))
+        tr.save(staged.path(os.path.join("trajectories", f"{c.id}.json")))
         entry.update(low_level_length_m=tr.length_m, duration_s=tr.duration_s,
                      min_clearance_m=_finite(tr.min_clearance_m), trajectory=_artifacts.relative_path(path, out))
     return entry

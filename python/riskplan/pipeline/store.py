@@ -160,6 +160,9 @@ class Store:
             self._db.execute("PRAGMA journal_mode = WAL")
             self._db.execute("PRAGMA synchronous = FULL")
             self._check_or_create()
+        except sqlite3.OperationalError as e:  # a read-only folder or file, a full disk: not the file's content
+            self._db.close()
+            raise OSError(f"{self.path}: cannot open the store for writing: {e}") from None
         except sqlite3.DatabaseError as e:
             self._db.close()
             raise StoreError(f"{self.path}: not a riskplan store ({e})") from None
@@ -198,19 +201,41 @@ class Store:
         self.close()
 
     class _Tx:
-        def __init__(self, db: sqlite3.Connection):
-            self.db = db
+        """One write transaction. A write the disk refuses (read-only, full: SQLite's
+        OperationalError) is rolled back and raised as an OSError naming the store; what earlier
+        transactions stored stays."""
+
+        def __init__(self, db: sqlite3.Connection, path: str):
+            self.db, self.path = db, path
+
+        def _failed(self, e: sqlite3.OperationalError) -> OSError:
+            return OSError(f"{self.path}: cannot write the store: {e} (what was stored before is kept)")
 
         def __enter__(self):
-            self.db.execute("BEGIN IMMEDIATE")
+            try:
+                self.db.execute("BEGIN IMMEDIATE")
+            except sqlite3.OperationalError as e:
+                raise self._failed(e) from None
             return self.db
 
         def __exit__(self, kind, value, tb):
-            self.db.execute("COMMIT" if kind is None else "ROLLBACK")
+            try:
+                self.db.execute("COMMIT" if kind is None else "ROLLBACK")
+            except sqlite3.OperationalError as e:
+                if self.db.in_transaction:
+                    try:
+                        self.db.execute("ROLLBACK")
+                    except sqlite3.Error:
+                        pass
+                if kind is None or issubclass(kind, sqlite3.OperationalError):
+                    raise self._failed(e) from None
+                return False
+            if kind is not None and issubclass(kind, sqlite3.OperationalError):
+                raise self._failed(value) from None
             return False
 
     def _transaction(self) -> "Store._Tx":
-        return Store._Tx(self._db)
+        return Store._Tx(self._db, self.path)
 
     # --- experiments --------------------------------------------------------------------------------
 
