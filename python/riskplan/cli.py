@@ -11,7 +11,9 @@ import argparse
 import math
 import os
 import re
+import signal
 import sys
+import threading
 import time
 from typing import Callable, Dict, List, Optional, Tuple
 
@@ -28,9 +30,20 @@ EXIT_BAD_INPUT = 4     #: a file cannot be read or written, or its content is wr
 EXIT_BUDGET = 5        #: a time, memory, state or expansion budget stopped the work with nothing to return
 EXIT_INTERRUPTED = 130  #: Ctrl-C (128 + SIGINT, as a shell reports it)
 EXIT_BROKEN_PIPE = 141  #: stdout closed early (riskplan ... | head): 128 + SIGPIPE, as a shell reports it
+EXIT_TERMINATED = 143  #: SIGTERM (kill, a scheduler's stop): 128 + SIGTERM, as a shell reports it
 EXIT_CODES = {EXIT_OK: "success", EXIT_INTERNAL: "internal error", EXIT_USAGE: "usage error",
               EXIT_INFEASIBLE: "infeasible problem", EXIT_BAD_INPUT: "bad input", EXIT_BUDGET: "budget stop",
-              EXIT_INTERRUPTED: "interrupted", EXIT_BROKEN_PIPE: "output closed"}
+              EXIT_INTERRUPTED: "interrupted", EXIT_BROKEN_PIPE: "output closed", EXIT_TERMINATED: "terminated"}
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread by :func:`_on_sigterm`: a KeyboardInterrupt, so that it
+    stops the work on every path Ctrl-C does (the progress callbacks of the C++ work, the campaign's
+    cancel-and-store) and leaves no half-written file; the command then exits 143."""
+
+
+def _on_sigterm(signum, frame) -> None:
+    raise Terminated()
 
 #: The C++ integer ranges the options end in (64-bit Linux, as the extension is built).
 SIZE_MAX = 2**64 - 1
@@ -175,8 +188,8 @@ def _add_solver_options(p: argparse.ArgumentParser) -> None:
 
 
 _EXIT_EPILOG = ("exit codes (the same for every command): 0 success, 1 internal error, 2 usage error, 3 infeasible "
-                "problem, 4 bad input, 5 budget stop, 130 interrupted (Ctrl-C), 141 output closed (| head); "
-                "docs/cli.md")
+                "problem, 4 bad input, 5 budget stop, 130 interrupted (Ctrl-C), 141 output closed (| head), "
+                "143 terminated (SIGTERM); docs/cli.md")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -945,6 +958,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"riskplan: error: {_cli_message(str(e), args.command)}", file=sys.stderr)
         return code
 
+    previous = _install_sigterm()
     try:
         code = commands[args.command](args)
         sys.stdout.flush()  # here, so that a closed pipe is met inside the handlers below
@@ -952,6 +966,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     except BrokenPipeError:  # riskplan ... | head: the reader has what it wanted
         _quiet_stdout()
         return EXIT_BROKEN_PIPE
+    except Terminated:  # SIGTERM: as Ctrl-C, with its own code
+        print("riskplan: terminated", file=sys.stderr)
+        return EXIT_TERMINATED
     except KeyboardInterrupt:  # Ctrl-C; a running search stops at its next progress report
         print("riskplan: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
@@ -971,6 +988,17 @@ def main(argv: Optional[List[str]] = None) -> int:
     except Exception as e:  # a bug: still one line, naming what failed
         print(f"riskplan: internal error: {type(e).__name__}: {e}", file=sys.stderr)
         return EXIT_INTERNAL
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _install_sigterm():
+    """SIGTERM raises :class:`Terminated` while a command runs (the main thread only; elsewhere, as
+    in a test calling main() from a thread, SIGTERM keeps its handler). Returns the old handler."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.signal(signal.SIGTERM, _on_sigterm)
 
 
 if __name__ == "__main__":

@@ -272,7 +272,8 @@ def test_renamed_options_say_their_new_name(tank_field, old, new):
 
 def test_exit_codes_tell_the_kinds_of_failure_apart(tank_field, tmp_path):
     assert cli.EXIT_CODES == {0: "success", 1: "internal error", 2: "usage error", 3: "infeasible problem",
-                              4: "bad input", 5: "budget stop", 130: "interrupted", 141: "output closed"}
+                              4: "bad input", 5: "budget stop", 130: "interrupted", 141: "output closed",
+                              143: "terminated"}
     assert run("solve", *tank_field).returncode == cli.EXIT_OK
     assert run("solve", *tank_field, "--no-such-option", check=False).returncode == cli.EXIT_USAGE
     assert run("solve", *tank_field, "--gamma", "0.1", check=False).returncode == cli.EXIT_INFEASIBLE

@@ -41,6 +41,21 @@ CASES = [
          "moved the new one (a half-done commit)", how="riskplan refine SC --model-dir OUT --out-dir R",
          exit=4, message="expected a folder written by 'riskplan model'",
          test=T + "test_a_model_folder_without_its_marker_is_refused"),
+] + [
+    dict(id=f"sigterm-{cmd}", input=f"SIGTERM to `riskplan {cmd}` while it works",
+         how=f"kill PID (riskplan {cmd} ...)", exit=143, message="riskplan: terminated",
+         test=T + f"test_sigterm_ends_the_command_cleanly[{cmd}]")
+    for cmd in ("map", "model", "sweep", "refine", "simulate", "run")
+] + [
+    dict(id="sigint-run", input="SIGINT (Ctrl-C) to `riskplan run` while it simulates with 2 workers",
+         how="kill -INT PID (riskplan run SC --workers 2)", exit=130, message="riskplan: interrupted",
+         test=T + "test_sigint_and_sigterm_to_run_keep_the_store_and_leave_no_worker[INT]"),
+    dict(id="sigterm-run-group", input="SIGTERM to the process group of `riskplan run` with 2 local workers",
+         how="kill -TERM -PGID (riskplan run SC --workers 2)", exit=143, message="riskplan: terminated",
+         test=T + "test_sigint_and_sigterm_to_run_keep_the_store_and_leave_no_worker[TERM]"),
+    dict(id="sigterm-run-main", input="SIGTERM to the main process of `riskplan run` with 2 local workers",
+         how="kill -TERM PID (riskplan run SC --workers 2)", exit=143, message="riskplan: terminated",
+         test=T + "test_sigint_and_sigterm_to_run_keep_the_store_and_leave_no_worker[TERM-main]"),
     dict(id="campaign-sigkill-resume", input="the campaign process and its workers killed (SIGKILL) mid-campaign, "
          "then run again", how="run_campaign(...) after SIGKILL", exit=None, message="",
          test="tests/py/test_executors.py::test_sigkill_then_resume_gives_exactly_the_uninterrupted_campaign"),

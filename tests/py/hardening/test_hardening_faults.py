@@ -8,12 +8,15 @@ code and message the test asserts."""
 import ctypes
 import json
 import os
+import pathlib
 import resource
 import shutil
 import signal
 import sqlite3
 import subprocess
 import sys
+import threading
+import time
 
 import pytest
 
@@ -21,6 +24,7 @@ from cases_faults import CASES
 from test_simulate import GAP
 
 CASE = {c["id"]: c for c in CASES}
+TANK_FIELD = pathlib.Path(__file__).resolve().parents[3] / "scenarios" / "planning" / "tank_field"
 
 
 # --- helpers ---------------------------------------------------------------------------------------
@@ -251,3 +255,127 @@ def test_a_model_folder_without_its_marker_is_refused(work):
     p = cli("refine", work / "gap.yaml", "--model-dir", work / "model", "--out-dir", work / "r2")
     check("model-killed-in-commit", p)
     assert not (work / "r2" / "refine.json").exists()
+
+
+# --- signals ---------------------------------------------------------------------------------------
+
+
+def default_signals():
+    """preexec_fn: SIGINT and SIGTERM as a shell's foreground job has them (a runner started with &
+    ignores SIGINT, and the child would inherit that); a session of its own (killpg)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    os.setsid()
+
+
+class Child:
+    """A riskplan command with its stderr read line by line in a thread."""
+
+    def __init__(self, args, cwd):
+        self.p = subprocess.Popen([sys.executable, "-m", "riskplan", *map(str, args)], cwd=cwd,
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                                  preexec_fn=default_signals)
+        self.lines = []
+        self.reader = threading.Thread(target=lambda: self.lines.extend(iter(self.p.stderr.readline, "")), daemon=True)
+        self.reader.start()
+
+    def wait_for(self, cond, timeout=120):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and self.p.poll() is None:
+            if cond():
+                return True
+            time.sleep(0.02)
+        return False
+
+    def finish(self, timeout=120):
+        try:
+            self.p.wait(timeout)
+        finally:
+            if self.p.poll() is None:
+                os.killpg(self.p.pid, signal.SIGKILL)
+                self.p.wait(30)
+        self.reader.join(10)
+        return self.p.returncode, "".join(self.lines)
+
+
+def _survey_scenario(work):
+    """gap.yaml with a survey of a few seconds (20 Hz pings), to be signalled during."""
+    text = GAP.replace("ping_rate_hz: 1.0", "ping_rate_hz: 20.0")
+    (work / "slow.yaml").write_text(text)
+    return "slow.yaml"
+
+
+#: per command: the arguments (in the work folder), when it is busy, and the outputs that must not exist after
+SIGNALLED = {
+    "map": (lambda w: ("map", _survey_scenario(w), "--out", "new.ot"), None, ("new.ot", "new.json")),
+    "model": (lambda w: ("model", _survey_scenario(w), "--out-dir", "newmodel"), None, ("newmodel",)),
+    "sweep": (lambda w: ("sweep", TANK_FIELD / "domain.pddl", TANK_FIELD / "problem.pddl", "--method", "search",
+                         "--samples", 100000, "--out", "c2.json"), 3.0, ("c2.json",)),  # no progress line: 3 s in
+    "refine": (lambda w: ("refine", _survey_scenario(w), "--out-dir", "newrefine"), None, ("newrefine/refine.json",)),
+    "simulate": (lambda w: ("simulate", "gap.yaml", "--trajectory", "refine/trajectories/P1.json", "--runs", 10000000,
+                            "--out", "runs.csv"), "runs,", ("runs.csv",)),
+    "run": (lambda w: ("run", "gap.yaml", "--runs", 100000, "--workers", 1, "--out", "newrun"), "db", ()),
+}
+
+
+@pytest.mark.parametrize("cmd", list(SIGNALLED))
+def test_sigterm_ends_the_command_cleanly(work, cmd):
+    make_args, busy, absent = SIGNALLED[cmd]
+    child = Child(make_args(work), work)
+    if busy == "db":
+        db = work / "newrun" / "riskplan.db"
+        ready = lambda: db.exists() and count_runs(db)[0] > 0  # noqa: E731
+    elif isinstance(busy, float):
+        t0 = time.monotonic()
+        ready = lambda: time.monotonic() - t0 > busy  # noqa: E731
+    else:
+        ready = lambda: any((busy or "") in line for line in child.lines)  # noqa: E731
+    caught = child.wait_for(ready)
+    assert caught, f"{cmd} finished or said nothing before it could be signalled: {''.join(child.lines)[-2000:]}"
+    child.p.send_signal(signal.SIGTERM)
+    code, err = child.finish()
+    p = subprocess.CompletedProcess(child.p.args, code, "", err)
+    check(f"sigterm-{cmd}", p)
+    for rel in absent:
+        assert not (work / rel).exists() or snapshot(work / rel) == {}, (cmd, rel, os.listdir(work))
+    assert leftovers(work) == [], leftovers(work)
+    if cmd == "run":
+        n, distinct = count_runs(work / "newrun" / "riskplan.db")
+        assert n == distinct > 0
+
+
+def group_members(pgid):
+    out = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/stat") as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[2]) == pgid and fields[0] != "Z":
+                out.append(int(d))
+    return out
+
+
+@pytest.mark.parametrize("sig", ["INT", "TERM", "TERM-main"])
+def test_sigint_and_sigterm_to_run_keep_the_store_and_leave_no_worker(work, sig):
+    """The whole process group signalled, as a terminal's Ctrl-C or a service manager's stop does (or,
+    TERM-main, the main process alone, as `kill PID`): the main process stores what finished and
+    stops its local workers; none is left behind."""
+    child = Child(("run", "gap.yaml", "--runs", 100000, "--workers", 2, "--out", "grp"), work)
+    db = work / "grp" / "riskplan.db"
+    assert child.wait_for(lambda: db.exists() and count_runs(db)[0] > 0), "".join(child.lines)[-2000:]
+    if sig == "TERM-main":
+        child.p.send_signal(signal.SIGTERM)
+    else:
+        os.killpg(child.p.pid, getattr(signal, f"SIG{sig}"))
+    code, err = child.finish()
+    case = {"INT": "sigint-run", "TERM": "sigterm-run-group", "TERM-main": "sigterm-run-main"}[sig]
+    check(case, subprocess.CompletedProcess([], code, "", err))
+    n, distinct = count_runs(db)
+    assert n == distinct > 0
+    deadline = time.monotonic() + 20
+    while group_members(child.p.pid) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert group_members(child.p.pid) == [], "worker processes are still running"
