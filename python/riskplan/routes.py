@@ -21,7 +21,7 @@ import os
 import time
 from typing import Callable, List, NamedTuple, Optional, Sequence, Tuple, Union
 
-from riskplan import _core
+from riskplan import _core, _io
 from riskplan import artifacts as _artifacts
 from riskplan import refine as _refine
 from riskplan import scenario as _scenario
@@ -135,31 +135,36 @@ def refine_routes(scenario: Union[PathLike, "_scenario.Scenario"], map_path: Pat
     if os.path.exists(os.path.join(out, "refine.json")):
         raise ValueError(f"{out}: the folder holds a refine.json, whose candidates' trajectories are "
                          "trajectories/<id>.json too: write the routes to a folder of their own (e.g. out/routes)")
-    os.makedirs(os.path.join(out, "trajectories"), exist_ok=True)
-    t0 = time.perf_counter()
-    occupancy, _ = _model.load_map(map_path)
-    map_s = time.perf_counter() - t0
-    refiner = _core.motion.Refiner(occupancy, _refine.refine_options(s))
-    t_refine = time.perf_counter()
-    entries = []
-    for k, route in enumerate(s.routes):
-        if progress:
-            progress(f"refining route {route.id} ({k + 1}/{len(s.routes)}): {route.name}")
-        entries.append(_route_entry(route, route_actions(s, route), refiner, out))
-    timings = {"map_s": map_s, "setup_s": refiner.setup_s, "refine_s": time.perf_counter() - t_refine}
-    timings["total_s"] = time.perf_counter() - t_start
-    doc = _artifacts.RoutesFile(scenario=s.name, map=_artifacts.relative_path(map_path, out),
-                                options=_refine._options_dict(refiner.options), routes=entries, timings=timings)
-    _artifacts.write(os.path.join(out, ROUTES_JSON), doc)
+    # trajectories/ and routes.json are staged and moved into out together, routes.json last
+    # (docs/pipeline.md, "Outputs appear together or not at all").
+    with _io.StagedOutputs(out, ROUTES_JSON) as staged:
+        os.makedirs(staged.path("trajectories"), exist_ok=True)
+        t0 = time.perf_counter()
+        occupancy, _ = _model.load_map(map_path)
+        map_s = time.perf_counter() - t0
+        refiner = _core.motion.Refiner(occupancy, _refine.refine_options(s))
+        t_refine = time.perf_counter()
+        entries = []
+        for k, route in enumerate(s.routes):
+            if progress:
+                progress(f"refining route {route.id} ({k + 1}/{len(s.routes)}): {route.name}")
+            entries.append(_route_entry(route, route_actions(s, route), refiner, out, staged))
+        timings = {"map_s": map_s, "setup_s": refiner.setup_s, "refine_s": time.perf_counter() - t_refine}
+        timings["total_s"] = time.perf_counter() - t_start
+        doc = _artifacts.RoutesFile(scenario=s.name, map=_artifacts.relative_path(map_path, out),
+                                    options=_refine._options_dict(refiner.options), routes=entries, timings=timings)
+        _artifacts.write(staged.path(ROUTES_JSON), doc)
+        staged.commit()
     return doc.document()
 
 
-def _route_entry(route: "_scenario.Route", ra: RouteActions, refiner: "_core.motion.Refiner", out: str) -> dict:
+def _route_entry(route: "_scenario.Route", ra: RouteActions, refiner: "_core.motion.Refiner", out: str,
+                 staged: "_io.StagedOutputs") -> dict:
     """routes.json's entry of one route: refine.json's plan entry (the same keys, the trajectory
     saved by the same code) with gamma_range null and the route's own keys."""
     result = refiner.refine_plan(route.id, ra.specs)
-    entry = _refine._plan_entry(_AsCandidate(route.id, (1.0,), ra.names), result, out)
-    path = None if entry["trajectory"] is None else os.path.join(out, entry["trajectory"])
+    entry = _refine._plan_entry(_AsCandidate(route.id, (1.0,), ra.names), result, out, staged)
+    path = None if entry["trajectory"] is None else staged.path(entry["trajectory"])
     entry.update(gamma_range=None, name=route.name, note=route.note, source="route",
                  trajectory_sha256=None if path is None else _artifacts.sha256(path), legs=len(route.legs),
                  waypoints=route.waypoint_count(), inspections=list(ra.inspections))
