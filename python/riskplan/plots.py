@@ -112,6 +112,10 @@ def _save(fig, path: Optional[Union[str, os.PathLike]]) -> None:
         return
     path = os.fspath(path)
     ext = os.path.splitext(path)[1].lstrip(".").lower()
+    formats = fig.canvas.get_supported_filetypes()
+    if ext and ext not in formats:
+        raise ValueError(f"cannot write the figure {path}: the extension .{ext} is not a figure format "
+                         f"(expected one of {', '.join('.' + f for f in sorted(formats))})")
     buf = io.BytesIO()
     fig.savefig(buf, format=ext or None, dpi=120)
     try:

@@ -379,3 +379,14 @@ def test_sigint_and_sigterm_to_run_keep_the_store_and_leave_no_worker(work, sig)
     while group_members(child.p.pid) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert group_members(child.p.pid) == [], "worker processes are still running"
+
+
+# --- figures ----------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("case", ["plot-to-a-folder", "plot-unknown-extension"])
+def test_a_figure_path_that_cannot_be_a_figure_is_named(tmp_path, case):
+    target = tmp_path if case == "plot-to-a-folder" else tmp_path / "sweep.tmp"
+    p = cli("sweep", TANK_FIELD / "domain.pddl", TANK_FIELD / "problem.pddl", "--samples", 5, "--plot", target)
+    check(case, p)
+    assert str(target) in p.stderr and os.listdir(tmp_path) == []
