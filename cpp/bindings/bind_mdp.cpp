@@ -180,6 +180,8 @@ void define_options(py::module_& m) {
       .def_readwrite("seed", &SearchOptions::seed, "seed of LRTDP's outcome sampling and of the anytime rollouts")
       .def_readwrite("epsilon", &SearchOptions::epsilon, "Bellman residual (cost units) of the search phase")
       .def_readwrite("time_limit_s", &SearchOptions::time_limit_s, "wall-clock budget in seconds (0: none)")
+      .def_readwrite("time_spent_s", &SearchOptions::time_spent_s,
+                     "seconds of time_limit_s already spent before the search (a caller's setup), >= 0")
       .def_readwrite("deep_passes", &SearchOptions::deep_passes,
                      "ILAO*: a pass goes on into the greedy successors of a state whose backup did not raise its value")
       .def_readwrite("expansion_limit", &SearchOptions::expansion_limit,

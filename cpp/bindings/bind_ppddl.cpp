@@ -44,6 +44,12 @@ void declare_exceptions(py::module_& m) {
   set_doc(grounding,
           "Grounding exceeded GroundOptions.time_limit_s or memory_limit_bytes (a RuntimeError); the message names "
           "the problem, the stage that was running and the ground actions instantiated so far.");
+  // Reading over its time limit: a GroundingBudgetExceeded in Python (the same budget, which
+  // Planner.from_files gives reading and grounding together), so that its handlers take it.
+  auto reading = py::register_exception<ParseBudgetExceeded>(m, "ParseBudgetExceeded", grounding.ptr());
+  set_doc(reading,
+          "Reading PPDDL files exceeded ParseOptions.time_limit_s (the grounding or search time limit that "
+          "Planner.from_files passes on); a GroundingBudgetExceeded. The message names the file being read.");
   // Registered after its base, so that its translator is tried first.
   auto size = py::register_exception<GroundingSizeExceeded>(m, "GroundingSizeExceeded", grounding.ptr());
   set_doc(size,
@@ -110,6 +116,9 @@ void define_task(py::module_& m) {
       .def_readwrite("max_file_bytes", &ParseOptions::max_file_bytes,
                      "largest PPDDL file read, in bytes (0: none; default 268435456, 256 MiB); a larger one is a "
                      "ParseError naming the file")
+      .def_readwrite("time_limit_s", &ParseOptions::time_limit_s,
+                     "wall-clock budget of reading in seconds (0: none; Planner.from_files then passes on the "
+                     "grounding or search budget); ParseBudgetExceeded beyond")
       .def("__repr__", [](py::object self) { return fields_repr(self); });
 
   m.def("parse_files", &parse_files, py::arg("paths"), py::arg_v("options", ParseOptions{}, "ParseOptions()"),
@@ -179,6 +188,8 @@ void define_grounding(py::module_& m) {
       .def_readwrite("costs", &GroundOptions::costs, "where action costs come from (CostModel)")
       .def_readwrite("time_limit_s", &GroundOptions::time_limit_s,
                      "wall-clock budget of grounding in seconds (0: none); GroundingBudgetExceeded beyond")
+      .def_readwrite("time_spent_s", &GroundOptions::time_spent_s,
+                     "seconds of time_limit_s already spent before grounding (reading the files), >= 0")
       .def_readwrite("memory_limit_bytes", &GroundOptions::memory_limit_bytes,
                      "memory budget of grounding in bytes (0: none, else at least 1 MiB), checked against an "
                      "estimate of the ground actions and compiled model; GroundingBudgetExceeded beyond")

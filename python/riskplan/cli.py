@@ -470,8 +470,11 @@ def _check_dead_ends(a, usage: Callable[[str], None]) -> None:
 
 def _cmd_solve(a, usage: Callable[[str], None]) -> int:
     _check_dead_ends(a, usage)
+    t0 = time.perf_counter()
     problem = _load(a, progress=_progress(a), time_limit_s=_grounding_budget(a))
-    r = solve(problem, a.gamma, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
+    # --time-limit-s covers reading and grounding too: the search gets what is left of it.
+    spent = time.perf_counter() - t0 if _grounding_budget(a) > 0 else 0.0
+    r = solve(problem, a.gamma, time_spent_s=spent, dead_ends=a.dead_ends, dead_end_penalty=a.dead_end_penalty,
               method=a.method, epsilon=a.epsilon, time_limit_s=a.time_limit_s, anytime=not a.no_anytime,
               expansion_limit=a.expansion_limit, rollouts=a.rollouts, rollout_horizon=a.rollout_horizon, seed=a.seed,
               incumbent_time_limit_s=a.incumbent_time_limit_s, replan_likely_ratio=a.replan_likely_ratio,
@@ -914,6 +917,8 @@ _CLI_WORDS: Tuple[Tuple["re.Pattern", str], ...] = tuple((re.compile(p), w) for 
     (r"raise the expansion limit", "raise --expansion-limit"),
     (r"raise the time limit \(GroundOptions\.time_limit_s, or the search time limit that the planner passes on\)",
      "raise --time-limit-s"),
+    (r"raise the time limit \(ParseOptions\.time_limit_s, or the grounding or search time limit that the planner "
+     r"passes on\)", "raise --time-limit-s"),
     (r"raise the time limit", "raise --time-limit-s"),
     (r"raise the memory limit \(GroundOptions\.memory_limit_bytes, 0 for none\)", "raise --memory-limit-gib (0: none)"),
     (r"\(ParseOptions\.max_file_bytes, 0 for none\)", "(--max-file-bytes, 0: none)"),

@@ -633,6 +633,10 @@ def _configure(problem: Problem, dead_ends: str, dead_end_penalty: float, method
         if not (0.0 <= ratio <= 1.0):
             raise ValueError(f"replan_likely_ratio must lie in [0, 1], got {anytime['replan_likely_ratio']}")
         so.replan_likely_ratio = ratio
+        spent = float(anytime.get("time_spent_s", 0.0))
+        if not (math.isfinite(spent) and spent >= 0.0):
+            raise ValueError(f"time_spent_s must be a finite number of seconds >= 0, got {anytime['time_spent_s']}")
+        so.time_spent_s = spent
     problem.planner.set_search_options(so)
     o = _core.mdp.SolveOptions()
     o.dead_ends = _choice("dead_ends", dead_ends, _DEAD_ENDS)
@@ -710,6 +714,7 @@ def solve(
     seed: int = 0,
     incumbent_time_limit_s: Optional[float] = None,
     replan_likely_ratio: float = 0.5,
+    time_spent_s: float = 0.0,
     progress: Optional[Callable[[str], None]] = None,
 ) -> Solution:
     """Solve for one risk parameter ``gamma`` in (0, 1] (1: minimum expected cost).
@@ -735,6 +740,9 @@ def solve(
     raises :class:`riskplan.SearchBudgetExceeded` instead, with its ``lower_bound``,
     ``states_expanded`` and ``stopped_by`` (as :class:`Solution`'s). A budget that runs out during
     grounding raises :class:`riskplan.GroundingBudgetExceeded`: there is no policy.
+    ``time_spent_s`` (>= 0) is time already spent against a search's ``time_limit_s`` (the
+    command line passes the seconds its :func:`load` took, so that one limit covers reading,
+    grounding and the search).
     Where the incumbent's nominal path misses the goal, the runs follow determinization replanning
     (``estimate.policy == "replan"``), which plans first with the outcomes at least
     ``replan_likely_ratio`` (in [0, 1]) times as likely as their action's most likely one that changes
@@ -752,7 +760,8 @@ def solve(
     _configure(p, dead_ends, dead_end_penalty, method, epsilon, time_limit_s,
                anytime={"anytime": anytime, "expansion_limit": expansion_limit, "rollouts": rollouts,
                         "rollout_horizon": rollout_horizon, "seed": seed,
-                        "incumbent_time_limit_s": incumbent_time_limit_s, "replan_likely_ratio": replan_likely_ratio},
+                        "incumbent_time_limit_s": incumbent_time_limit_s, "replan_likely_ratio": replan_likely_ratio,
+                        "time_spent_s": time_spent_s},
                progress=progress)
     return _solution(p.planner.solve(g), p.cost_unit_s)
 

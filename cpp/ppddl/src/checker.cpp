@@ -17,8 +17,8 @@ namespace {
 
 class Checker {
  public:
-  Checker(const Domain& domain, const Problem& problem, std::vector<Diagnostic>& warnings)
-      : domain_(domain), problem_(problem), warnings_(warnings) {}
+  Checker(const Domain& domain, const Problem& problem, std::vector<Diagnostic>& warnings, Deadline& deadline)
+      : domain_(domain), problem_(problem), warnings_(warnings), deadline_(deadline) {}
 
   void run() {
     check_declarations();
@@ -105,6 +105,7 @@ class Checker {
       if (functions_.count(p.name)) fail(p.location, "'" + p.name + "' is declared both as a predicate and a function");
     }
     for (const TypedName& o : problem_.objects) {
+      deadline_.check(stage_);
       check_type_names(o.types, o.location, "object '" + o.name + "'");
       if (constants_.count(o.name)) fail(o.location, "object '" + o.name + "' repeats a domain constant");
       if (!objects_.emplace(o.name, &o).second) {
@@ -344,7 +345,10 @@ class Checker {
   // --- problem and actions --------------------------------------------------------------------
   void check_problem() {
     in_domain_ = false;
-    for (const Atom& a : problem_.init) check_atom(a);
+    for (const Atom& a : problem_.init) {
+      deadline_.check(stage_);
+      check_atom(a);
+    }
     for (const FluentValue& fv : problem_.init_fluents) check_fluent(fv.fluent);
     check_condition(problem_.goal);
   }
@@ -367,6 +371,8 @@ class Checker {
   const Domain& domain_;
   const Problem& problem_;
   std::vector<Diagnostic>& warnings_;
+  Deadline& deadline_;
+  const std::string stage_ = "checking the problem";
   std::unordered_map<std::string, std::vector<std::string>> parents_;
   std::unordered_map<std::string, std::unordered_set<std::string>> ancestors_;
   std::unordered_map<std::string, const TypedName*> constants_;
@@ -380,8 +386,8 @@ class Checker {
 
 }  // namespace
 
-void check_task(const Domain& domain, const Problem& problem, std::vector<Diagnostic>& warnings) {
-  Checker(domain, problem, warnings).run();
+void check_task(const Domain& domain, const Problem& problem, std::vector<Diagnostic>& warnings, Deadline& deadline) {
+  Checker(domain, problem, warnings, deadline).run();
 }
 
 }  // namespace riskplan::ppddl::detail

@@ -2,6 +2,7 @@
 // validation of its options, and the exact rationals its probabilities are computed in.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <sstream>
@@ -87,6 +88,8 @@ GroundingSizeExceeded::GroundingSizeExceeded(std::size_t lim, std::size_t est, b
 void GroundOptions::validate() const {
   if (state_limit == 0) throw std::invalid_argument("GroundOptions.state_limit must be positive");
   if (!(time_limit_s >= 0)) throw std::invalid_argument("GroundOptions.time_limit_s must be >= 0");
+  if (!(time_spent_s >= 0) || !std::isfinite(time_spent_s))
+    throw std::invalid_argument("GroundOptions.time_spent_s must be finite and >= 0");
   if (progress && !(progress_interval_s > 0))
     throw std::invalid_argument("GroundOptions.progress_interval_s must be > 0 when progress is set");
   if (memory_limit_bytes != 0 && memory_limit_bytes < (std::size_t{1} << 20))

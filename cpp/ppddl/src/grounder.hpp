@@ -187,7 +187,7 @@ class Grounder {
     if (!(opt_.time_limit_s > 0 || opt_.progress) || ++ticks_ % every != 0) return;
     const auto now = std::chrono::steady_clock::now();
     const double elapsed = std::chrono::duration<double>(now - started_).count();
-    if (opt_.time_limit_s > 0 && elapsed > opt_.time_limit_s)
+    if (opt_.time_limit_s > 0 && elapsed + opt_.time_spent_s > opt_.time_limit_s)
       throw GroundingBudgetExceeded(opt_.time_limit_s, std::max(ground_.size(), instantiated_), problem_label(),
                                     stage_);
     if (opt_.progress && elapsed >= next_report_s_) {

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -25,13 +27,15 @@ using detail::ReadProblem;
 /// them), so that every object and constant appears once for the grounder. A name declared again
 /// with another type is an error.
 void remove_repeated_names(std::vector<TypedName>& names, const std::vector<TypedName>* earlier, const char* what,
-                           std::vector<Diagnostic>& warnings) {
+                           std::vector<Diagnostic>& warnings, detail::Deadline& deadline) {
   std::unordered_map<std::string, const TypedName*> first;
   if (earlier) {
     for (const TypedName& t : *earlier) first.emplace(t.name, &t);
   }
   std::vector<std::size_t> repeats;  // indices of the ignored repetitions, ascending
+  const std::string stage = std::string("checking the ") + what + "s";
   for (std::size_t i = 0; i < names.size(); ++i) {
+    deadline.check(stage);
     auto it = first.find(names[i].name);
     if (it == first.end()) {
       first.emplace(names[i].name, &names[i]);
@@ -128,12 +132,25 @@ std::string read_file(const std::string& path, std::size_t limit) {
 
 }  // namespace
 
-ParsedTask parse_sources(const std::vector<Source>& sources, const ParseOptions& /*options*/) {
+ParseBudgetExceeded::ParseBudgetExceeded(double limit, const std::string& stage_name)
+    : std::runtime_error([&] {
+        std::ostringstream os;
+        os << "reading the PPDDL files stopped at its time limit of " << limit << " s while " << stage_name
+           << "; raise the time limit (ParseOptions.time_limit_s, or the grounding or search time limit that the "
+              "planner passes on) or simplify the problem";
+        return os.str();
+      }()),
+      limit_s(limit),
+      stage(stage_name) {}
+
+ParsedTask parse_sources(const std::vector<Source>& sources, const ParseOptions& options) {
   if (sources.empty()) throw ParseError(SourceLocation{"<no input>", 0, 0}, "no PPDDL sources given");
+  if (!(options.time_limit_s >= 0)) throw std::invalid_argument("ParseOptions.time_limit_s must be >= 0");
+  detail::Deadline deadline(options.time_limit_s);
   ParsedTask task;
   std::vector<Domain> domains;
   std::vector<ReadProblem> problems;
-  for (const Source& source : sources) detail::read_source(source, task.warnings, domains, problems);
+  for (const Source& source : sources) detail::read_source(source, task.warnings, domains, problems, deadline);
   if (domains.size() > 1) {
     throw ParseError(domains[1].location, "a second domain '" + domains[1].name + "' (the first, '" + domains[0].name +
                                               "', is at " + domains[0].location.str() + "); give exactly one domain");
@@ -157,9 +174,9 @@ ParsedTask parse_sources(const std::vector<Source>& sources, const ParseOptions&
                                                            task.problem.domain_name + "', but the domain given is '" +
                                                            task.domain.name + "'");
   }
-  remove_repeated_names(task.domain.constants, nullptr, "constant", task.warnings);
-  remove_repeated_names(task.problem.objects, &task.domain.constants, "object", task.warnings);
-  detail::check_task(task.domain, task.problem, task.warnings);
+  remove_repeated_names(task.domain.constants, nullptr, "constant", task.warnings, deadline);
+  remove_repeated_names(task.problem.objects, &task.domain.constants, "object", task.warnings, deadline);
+  detail::check_task(task.domain, task.problem, task.warnings, deadline);
   return task;
 }
 

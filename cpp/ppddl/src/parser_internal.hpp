@@ -2,6 +2,7 @@
 // Shared by the PPDDL reader (reader.cpp: syntax), the checker (checker.cpp: semantics) and
 // parse_sources() (parser.cpp).
 
+#include <chrono>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -93,6 +94,23 @@ inline std::string join_types(const std::vector<std::string>& types) {
   return out + ")";
 }
 
+/// ParseOptions::time_limit_s while reading: check() looks at the clock every 4096 calls and
+/// throws ParseBudgetExceeded past the limit.
+class Deadline {
+ public:
+  explicit Deadline(double limit_s) : limit_s_(limit_s), start_(std::chrono::steady_clock::now()) {}
+  void check(const std::string& stage) {
+    if (limit_s_ <= 0 || (++calls_ & 4095) != 0) return;
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() > limit_s_)
+      throw ParseBudgetExceeded(limit_s_, stage);
+  }
+
+ private:
+  double limit_s_;
+  std::chrono::steady_clock::time_point start_;
+  std::size_t calls_ = 0;
+};
+
 /// A problem as read, with where its `:domain` name was written (for the mismatch error).
 struct ReadProblem {
   Problem problem;
@@ -102,10 +120,10 @@ struct ReadProblem {
 /// Reads the domains and problems of @p source (syntax only), appending them; warnings about
 /// sloppy input that is read anyway go to @p warnings. @throws ParseError.
 void read_source(const Source& source, std::vector<Diagnostic>& warnings, std::vector<Domain>& domains,
-                 std::vector<ReadProblem>& problems);
+                 std::vector<ReadProblem>& problems, Deadline& deadline);
 
 /// Checks @p domain and @p problem together (declarations, types, arities, scopes,
 /// probabilities). @throws ParseError naming the offending place.
-void check_task(const Domain& domain, const Problem& problem, std::vector<Diagnostic>& warnings);
+void check_task(const Domain& domain, const Problem& problem, std::vector<Diagnostic>& warnings, Deadline& deadline);
 
 }  // namespace riskplan::ppddl::detail

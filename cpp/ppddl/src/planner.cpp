@@ -105,6 +105,7 @@ std::vector<std::string> nominal_plan(const mdp::ExplicitMdp& chain, std::size_t
 }  // namespace
 
 void PlannerOptions::validate() const {
+  if (!(parse.time_limit_s >= 0)) throw std::invalid_argument("PlannerOptions.parse.time_limit_s must be >= 0");
   ground.validate();
   solve.validate();
   if (max_plan_length == 0) throw std::invalid_argument("PlannerOptions.max_plan_length must be positive");
@@ -200,9 +201,20 @@ Planner::Planner(ParsedTask task, PlannerOptions options) : impl_(std::make_uniq
 }
 
 Planner Planner::from_files(const std::vector<std::string>& paths, PlannerOptions options) {
+  options.validate();
+  // One limit covers reading and grounding: the grounding budget (or the search budget that
+  // grounding gets, as in the constructor) bounds reading too, and grounding counts its time.
+  double limit = options.ground.time_limit_s;
+  if (limit == 0 && options.method != SolveMethod::Explicit) limit = options.search.time_limit_s;
+  ParseOptions po = options.parse;
+  if (po.time_limit_s == 0) po.time_limit_s = limit;
   const auto t0 = Clock::now();
-  ParsedTask task = parse_files(paths, options.parse);
+  ParsedTask task = parse_files(paths, po);
   const double parse_s = seconds_since(t0);
+  if (options.parse.time_limit_s == 0 && limit > 0) {
+    options.ground.time_limit_s = limit;
+    options.ground.time_spent_s += parse_s;
+  }
   Planner p(std::move(task), std::move(options));
   p.impl_->setup.parse_s = parse_s;
   return p;

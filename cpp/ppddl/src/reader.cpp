@@ -27,8 +27,9 @@ const std::vector<std::string>& known_requirements() {
 
 class Reader {
  public:
-  Reader(const Source& source, std::vector<Diagnostic>& warnings)
-      : file_(source.name), tokens_(tokenize(source.text)), warnings_(warnings) {
+  Reader(const Source& source, std::vector<Diagnostic>& warnings, Deadline& deadline)
+      : file_(source.name), tokens_(tokenize(source.text)), warnings_(warnings), deadline_(deadline),
+        stage_("reading '" + shorten(source.name) + "'") {
     // Names become Python strings and JSON text: bytes that are not UTF-8 are refused here, where
     // the file and line can be named, rather than failing to decode (or decoding two names to the
     // same replacement text) later. Comments may hold any bytes.
@@ -73,6 +74,7 @@ class Reader {
     return tokens_[i];
   }
   const Token& next() {
+    deadline_.check(stage_);
     const Token& t = tokens_[pos_];
     if (t.kind != Token::Kind::End) ++pos_;
     return t;
@@ -701,13 +703,15 @@ class Reader {
   std::size_t pos_ = 0;
   int depth_ = 0;
   std::vector<Diagnostic>& warnings_;
+  Deadline& deadline_;
+  std::string stage_;  // for ParseBudgetExceeded
 };
 
 }  // namespace
 
 void read_source(const Source& source, std::vector<Diagnostic>& warnings, std::vector<Domain>& domains,
-                 std::vector<ReadProblem>& problems) {
-  Reader(source, warnings).read(domains, problems);
+                 std::vector<ReadProblem>& problems, Deadline& deadline) {
+  Reader(source, warnings, deadline).read(domains, problems);
 }
 
 }  // namespace riskplan::ppddl::detail

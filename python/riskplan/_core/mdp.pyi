@@ -589,6 +589,14 @@ class SearchOptions:
     @time_limit_s.setter
     def time_limit_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def time_spent_s(self) -> float:
+        """
+        seconds of time_limit_s already spent before the search (a caller's setup), >= 0
+        """
+    @time_spent_s.setter
+    def time_spent_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class RolloutEstimate:
     """
     Monte Carlo figures of an anytime incumbent; intervals are (low, high) at `confidence`.

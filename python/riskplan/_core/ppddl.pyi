@@ -5,7 +5,7 @@ from __future__ import annotations
 import collections.abc
 import riskplan._core.mdp
 import typing
-__all__: list[str] = ['CandidatePlan', 'CostModel', 'Diagnostic', 'GroundOptions', 'GroundProgress', 'GroundStats', 'GroundingBudgetExceeded', 'GroundingSizeExceeded', 'HeuristicKind', 'ParseError', 'ParseOptions', 'ParsedTask', 'PlanResult', 'Planner', 'PlannerOptions', 'SolveMethod', 'SweepResult', 'Timings', 'parse_files', 'parse_text', 'sample_gammas']
+__all__: list[str] = ['CandidatePlan', 'CostModel', 'Diagnostic', 'GroundOptions', 'GroundProgress', 'GroundStats', 'GroundingBudgetExceeded', 'GroundingSizeExceeded', 'HeuristicKind', 'ParseBudgetExceeded', 'ParseError', 'ParseOptions', 'ParsedTask', 'PlanResult', 'Planner', 'PlannerOptions', 'SolveMethod', 'SweepResult', 'Timings', 'parse_files', 'parse_text', 'sample_gammas']
 class ParseError(ValueError):
     """
     PPDDL that cannot be read: a syntax or semantic error, a missing or second domain or problem, or a file that cannot be read (a ValueError). str() is 'file:line:column: reason'.
@@ -28,6 +28,10 @@ class ParseError(ValueError):
 class GroundingBudgetExceeded(RuntimeError):
     """
     Grounding exceeded GroundOptions.time_limit_s or memory_limit_bytes (a RuntimeError); the message names the problem, the stage that was running and the ground actions instantiated so far.
+    """
+class ParseBudgetExceeded(GroundingBudgetExceeded):
+    """
+    Reading PPDDL files exceeded ParseOptions.time_limit_s (the grounding or search time limit that Planner.from_files passes on); a GroundingBudgetExceeded. The message names the file being read.
     """
 class GroundingSizeExceeded(GroundingBudgetExceeded):
     """
@@ -284,6 +288,14 @@ class ParseOptions:
     @max_file_bytes.setter
     def max_file_bytes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
+    @property
+    def time_limit_s(self) -> float:
+        """
+        wall-clock budget of reading in seconds (0: none; Planner.from_files then passes on the grounding or search budget); ParseBudgetExceeded beyond
+        """
+    @time_limit_s.setter
+    def time_limit_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class GroundOptions:
     """
     Options of grounding.
@@ -361,6 +373,14 @@ class GroundOptions:
         """
     @time_limit_s.setter
     def time_limit_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def time_spent_s(self) -> float:
+        """
+        seconds of time_limit_s already spent before grounding (reading the files), >= 0
+        """
+    @time_spent_s.setter
+    def time_spent_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class GroundStats:
     """

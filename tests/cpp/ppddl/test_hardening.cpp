@@ -254,5 +254,34 @@ TEST(GroundCosts, CostsWrittenAsZeroAreZeroNotUnit) {
   EXPECT_TRUE(testing::ground_text(none, "(define (problem zp) (:domain z) (:init (a)) (:goal (g)))")->stats().unit_costs);
 }
 
+// --- time limit ---------------------------------------------------------------------------------
+
+TEST(ParserBudget, ReadingStopsAtItsTimeLimitNamingTheFile) {
+  std::string init;
+  for (int i = 0; i < 20000; ++i) init += " (g" + std::to_string(i) + ")";
+  std::string preds;
+  for (int i = 0; i < 20000; ++i) preds += " (g" + std::to_string(i) + ")";
+  const std::string domain =
+      "(define (domain t) (:predicates (g)" + preds + ") (:action s :parameters () :effect (g)))";
+  const std::string problem = "(define (problem tp) (:domain t) (:init" + init + ") (:goal (g)))";
+  ParseOptions o;
+  o.time_limit_s = 1e-9;  // over at the first look at the clock, after 4096 tokens
+  try {
+    parse_sources({Source{"d.pddl", domain}, Source{"p.pddl", problem}}, o);
+    FAIL() << "expected ParseBudgetExceeded";
+  } catch (const ParseBudgetExceeded& e) {
+    EXPECT_EQ(e.limit_s, 1e-9);
+    EXPECT_EQ(e.stage, "reading 'd.pddl'");
+    EXPECT_NE(std::string(e.what()).find("reading the PPDDL files stopped at its time limit of 1e-09 s while "
+                                         "reading 'd.pddl'"),
+              std::string::npos)
+        << e.what();
+  }
+  o.time_limit_s = 0;  // none
+  EXPECT_EQ(parse_sources({Source{"d.pddl", domain}, Source{"p.pddl", problem}}, o).problem.init.size(), 20000u);
+  o.time_limit_s = -1;
+  EXPECT_THROW(parse_sources({Source{"d.pddl", domain}, Source{"p.pddl", problem}}, o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace riskplan::ppddl

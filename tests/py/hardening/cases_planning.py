@@ -58,4 +58,8 @@ CASES = [
     dict(id="epsilon-out-of-range", input="`--epsilon 1e10` (a bracket of any width would be certified)",
          how="riskplan solve tiny-domain.pddl tiny-problem.pddl --epsilon 1e10", exit=2,
          message="argument --epsilon: expected a number in (0, 1], got 1e10", test=f"{_T}[epsilon-out-of-range]"),
+    dict(id="time-limit-covers-reading", input="`--time-limit-s 1` on a 15 MB problem (500,000 objects and facts; "
+         "the probe: 22-33 s for a limit of 5 s on 50 MB)",
+         how="riskplan solve big-domain.pddl big-problem.pddl --time-limit-s 1", exit=5,
+         message="stopped at its time limit of 1 s", test=f"{_T}[time-limit-covers-reading] (and under 4 s)"),
 ]

@@ -7,6 +7,7 @@ import os
 import shlex
 import subprocess
 import sys
+import time
 
 import pytest
 
@@ -81,6 +82,22 @@ FILES.update({
 })
 
 
+def _big():
+    """500,000 objects in a chain of (link) facts: reading and checking take several seconds."""
+    n = 500_000
+    objects = " ".join(f"o{i}" for i in range(n))
+    links = "\n".join(f"  (link o{i} o{i + 1})" for i in range(n - 1))
+    return {"big-domain.pddl": """(define (domain big) (:requirements :typing) (:types o)
+ (:predicates (at ?x - o) (link ?x ?y - o) (g))
+ (:action go :parameters (?x ?y - o) :precondition (and (at ?x) (link ?x ?y)) :effect (and (not (at ?x)) (at ?y)))
+ (:action fin :parameters () :precondition (at o%d) :effect (g)))
+""" % (n - 1), "big-problem.pddl": f"(define (problem bigp) (:domain big) (:objects {objects} - o)\n (:init (at o0)\n"
+                                   f"{links})\n (:goal (g)))\n"}
+
+
+FILES["time-limit-covers-reading"] = _big
+
+
 def _raw(text):
     """A name or argument of a case with its characters below U+0100 as the bytes of that value
     (so that 'ÿ' in a case stands for the byte 0xFF)."""
@@ -92,11 +109,15 @@ CLI_CASES = [c for c in CASES if c["exit"] is not None]
 
 def run_case(case, folder):
     """Writes the case's files into ``folder`` and runs its command there."""
-    for name, text in FILES[case["id"]]().items():
+    files = FILES[case["id"]]()
+    for name, text in files.items():
         (folder / _raw(name)).write_bytes(text if isinstance(text, bytes) else text.encode())
     argv = [_raw(a) for a in shlex.split(case["how"])]
     assert argv[0] == "riskplan"
-    return subprocess.run([sys.executable, "-m", "riskplan", *argv[1:]], cwd=folder, capture_output=True, timeout=120)
+    t0 = time.monotonic()
+    p = subprocess.run([sys.executable, "-m", "riskplan", *argv[1:]], cwd=folder, capture_output=True, timeout=120)
+    p.seconds = time.monotonic() - t0  # of the command, Python's start included
+    return p
 
 
 def test_every_case_is_well_formed():
@@ -110,6 +131,8 @@ def test_every_case_is_well_formed():
 @pytest.mark.parametrize("case", CLI_CASES, ids=[c["id"] for c in CLI_CASES])
 def test_case(case, tmp_path):
     p = run_case(case, tmp_path)
+    if case["id"] == "time-limit-covers-reading":  # the limit and Python's start, well within 4 x the limit
+        assert p.seconds < 4.0, p.seconds
     err = p.stderr.decode("utf-8", errors="replace")
     assert p.returncode == case["exit"], err
     assert case["message"] in err, err

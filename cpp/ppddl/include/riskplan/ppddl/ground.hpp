@@ -82,6 +82,9 @@ struct GroundOptions {
   /// Planner gives grounding its search budget (SearchOptions::time_limit_s) when this is 0 and
   /// it may search, so that a time limit covers the whole of a solve.
   double time_limit_s = 0.0;
+  /// Seconds of time_limit_s already spent before ground() was called (>= 0): the Planner's
+  /// reading of the files, so that one limit covers reading and grounding.
+  double time_spent_s = 0.0;
   /// Called about every progress_interval_s of wall-clock time while ground() runs (never for a
   /// grounding that ends sooner); null: never. It changes nothing in the model. An exception it
   /// throws aborts grounding and propagates out of ground() (from Python: Ctrl-C).

@@ -3,6 +3,7 @@
 /// Reading PPDDL 1.0 text (as mdpsim accepts it) into the AST of ast.hpp, with semantic checks.
 
 #include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -38,6 +39,18 @@ struct ParseOptions {
   /// past it while read) is a ParseError naming the file, the size and this limit, before its text
   /// is held in memory.
   std::size_t max_file_bytes = default_max_file_bytes;
+  /// Wall-clock budget of reading and checking, in seconds (0: none); ParseBudgetExceeded beyond.
+  /// Planner::from_files gives reading its grounding budget when this is 0, and grounding what
+  /// is left of it, so that one limit covers both.
+  double time_limit_s = 0.0;
+};
+
+/// Thrown when reading exceeds ParseOptions::time_limit_s.
+class ParseBudgetExceeded : public std::runtime_error {
+ public:
+  ParseBudgetExceeded(double limit_s, const std::string& stage);
+  double limit_s;
+  std::string stage;  ///< e.g. "reading 'p15.pddl'"
 };
 
 /// Reads and checks one domain and one problem held between the files (a file may hold both, in
