@@ -28,6 +28,8 @@ step "C++ build under ASan + UBSan (asan preset)"
 cmake --preset asan >/dev/null
 cmake --build --preset asan
 step "ctest under ASan + UBSan (without the install tests)"
+# The preset leaves out the few tests that take minutes under the sanitizers (docs/hardening.md);
+# `ctest --preset asan-all` runs the whole suite.
 ctest --preset asan
 step "fuzzing every C++ reader"
 # Seconds per target (five targets); the same build as the asan ctest above.
