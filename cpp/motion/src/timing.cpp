@@ -127,9 +127,12 @@ BlendedPath blend_run(const PathRun& run_in, const TimingOptions& o) {
   std::vector<char> stop(n, 0);
   for (std::size_t i = 1; i + 1 < n; ++i) {
     const double r = run_in.corner_radius_m.empty() ? o.corner_radius_m : run_in.corner_radius_m[orig_vertex[i] - 1];
-    if (u[i - 1].dot(u[i]) > 1.0 - 1e-12) continue;  // straight through
+    const double turn = u[i - 1].dot(u[i]);
+    if (turn > 1.0 - 1e-12) continue;  // straight through
     d[i] = std::min({r, 0.5 * len[i - 1], 0.5 * len[i]});
-    if (d[i] <= 1e-9) {
+    // A reversal cannot be blended: the blend would stop dead at its apex (a cusp, where its
+    // tangent and curvature are 0/0), so the vehicle stops there as at any sharp corner.
+    if (d[i] <= 1e-9 || turn < -1.0 + 1e-12) {
       d[i] = 0.0;
       stop[i] = 1;
     }

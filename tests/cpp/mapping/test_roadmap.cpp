@@ -304,7 +304,8 @@ TEST(Roadmap, UnknownSpaceAsRiskFreeOrObstacle) {
   EXPECT_LE(er->map_probability, -std::expm1(-0.5 * er->length_m / risk_o.unknown_hazard_length_m) + 1e-12);
   EXPECT_GT(er->collision_probability, ef->collision_probability);
   risk_o.unknown_probability = 0.2;
-  const RoadmapEdge* er2 = find_edge(build_roadmap(partial, m, risk_o), "start", "east");
+  const Roadmap r2 = build_roadmap(partial, m, risk_o);  // kept: er2 points into it
+  const RoadmapEdge* er2 = find_edge(r2, "start", "east");
   ASSERT_NE(er2, nullptr);
   EXPECT_LT(er2->collision_probability, er->collision_probability);
   // Unknown space as obstacles: the east waypoint itself is not free.

@@ -37,7 +37,9 @@ RefineOptions options(PlannerKind k = PlannerKind::RRTConnect) {
   o.vehicle_radius_m = 0.4;
   o.margin_m = 0.1;
   o.planner = k;
-  o.time_limit_s = 5.0;
+  // The iteration cap ends the optimizing planners (deterministically); the time budget is only a
+  // backstop, generous enough for the sanitizer build, where a run takes several seconds.
+  o.time_limit_s = 60.0;
   o.max_iterations = 1500;
   o.seed = 7;
   return o;
@@ -99,6 +101,7 @@ TEST_P(PlannerTest, ThroughTheHoleCollisionFreeAndDeterministic) {
   (void)r.refine_plan("other", {ActionSpec::move("m", {3, 8, 3}, {17, 3, 2})});
   const auto b = r.refine_plan("P1", plan);
   ASSERT_TRUE(b.ok);
+  EXPECT_FALSE(b.actions[0].hit_time_limit);
   ASSERT_EQ(a.actions[0].path.size(), b.actions[0].path.size());
   for (std::size_t i = 0; i < a.actions[0].path.size(); ++i) EXPECT_EQ(a.actions[0].path[i], b.actions[0].path[i]);
   EXPECT_EQ(a.trajectory.position, b.trajectory.position);

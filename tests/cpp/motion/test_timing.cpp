@@ -170,6 +170,25 @@ TEST(Timing, HoldsAndRuns) {
   EXPECT_THROW(time_parameterize({a, run({{6, 0, 0}, {7, 0, 0}})}, o, {}), std::invalid_argument);
 }
 
+TEST(Timing, AReversalIsAStopNotACusp) {
+  // Out and straight back: a blend of the corner would have a cusp at its apex (tangent and
+  // curvature 0/0, NaN, found by UBSan in the refiner's clearance checks). The vehicle stops at
+  // the far end instead: every sample finite, the turn reached, never passed, at rest there.
+  const auto o = opts();
+  for (const double far : {5.0, 4.0, 3.3}) {
+    const Trajectory tr = time_parameterize({run({{0, 0, 0}, {far, 0, 0}, {0, 0, 0}})}, o, {});
+    EXPECT_NO_THROW(tr.validate());
+    EXPECT_TRUE(tr.position.allFinite());
+    EXPECT_TRUE(tr.velocity.allFinite());
+    check_dynamics(tr, o, 0.7);
+    Eigen::Index at = 0;
+    EXPECT_NEAR(tr.position.col(0).maxCoeff(&at), far, 0.01) << far;
+    EXPECT_LE(tr.position.col(0).maxCoeff(), far + 1e-9);
+    EXPECT_LE(tr.velocity.row(at).norm(), 0.05) << far;
+    EXPECT_NEAR(tr.position.col(1).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+  }
+}
+
 TEST(Timing, BadOptionsNameTheField) {
   auto o = opts();
   o.max_accel_mps2 = 0;

@@ -235,8 +235,11 @@ TEST(Planner, SearchCertifiesSlowlyConvergingEnvelopes) {
 TEST(Planner, SearchBudgetStopsWithALowerBound) {
   riskplan::ppddl::PlannerOptions o;
   o.method = riskplan::ppddl::SolveMethod::Search;
-  o.search.time_limit_s = 0.2;
+  // Ground without a budget and give the search its 0.2 s afterwards, so that the grounding's own
+  // speed (slower under the sanitizers) cannot use up the budget.
   auto p = Planner::from_files({kData + "/ippc/ippc2006-blocksworld/domain.pddl", kData + "/ippc/ippc2006-blocksworld/p07.pddl"}, o);
+  o.search.time_limit_s = 0.2;
+  p.set_search_options(o.search);
   try {
     (void)p.solve(1.0);
     FAIL() << "expected SearchBudgetExceeded";
