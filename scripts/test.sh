@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test: the C++ suite (GoogleTest and the install consumer, through ctest), the C++ suite
 # again under AddressSanitizer and UndefinedBehaviorSanitizer (the asan preset, clang-14), a short
-# fuzz run of every C++ reader (tests/fuzz/run_fuzz.sh, in the same sanitizer build), the
+# fuzz run of every C++ reader (tests/fuzz/run_fuzz.sh, in the same sanitizer build) and of every
+# Python reader (tests/fuzz/py, atheris), the
 # reference docs (Sphinx, warnings as errors), the portable wheel (scripts/wheel.sh, installed
 # and run by tests/py/test_wheel.py), and the Python suite (pytest; the report test opens its page
 # in headless Chromium, which setup.sh installs here and whose absence then fails that test
@@ -42,6 +43,10 @@ step "docs"
 step "portable wheel"
 # Incremental after the first build (build/wheel); tests/py/test_wheel.py installs it into a fresh venv.
 bash scripts/wheel.sh >/dev/null
+
+step "fuzzing every Python reader"
+# One atheris process over every reader (tests/fuzz/py/README.md); needs the installed package.
+.venv/bin/python tests/fuzz/py/fuzz_readers.py brief --seconds "${RISKPLAN_FUZZ_PY_SECONDS:-30}"
 
 step "pytest"
 RISKPLAN_TEST_SH=1 RISKPLAN_TEST_WHEEL=1 .venv/bin/python -m pytest tests/py -q
