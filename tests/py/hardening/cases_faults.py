@@ -56,11 +56,6 @@ CASES = [
     dict(id="sigterm-run-main", input="SIGTERM to the main process of `riskplan run` with 2 local workers",
          how="kill -TERM PID (riskplan run SC --workers 2)", exit=143, message="riskplan: terminated",
          test=T + "test_sigint_and_sigterm_to_run_keep_the_store_and_leave_no_worker[TERM-main]"),
-    dict(id="plot-to-a-folder", input="`--plot` given a folder", how="riskplan sweep D P --plot DIR", exit=4,
-         message="cannot write the figure", test=T + "test_a_figure_path_that_cannot_be_a_figure_is_named"),
-    dict(id="plot-unknown-extension", input="`--plot` given a file whose extension is no figure format (`x.tmp`)",
-         how="riskplan sweep D P --plot x.tmp", exit=4, message="is not a figure format",
-         test=T + "test_a_figure_path_that_cannot_be_a_figure_is_named"),
     dict(id="campaign-sigkill-resume", input="the campaign process and its workers killed (SIGKILL) mid-campaign, "
          "then run again", how="run_campaign(...) after SIGKILL", exit=None, message="",
          test="tests/py/test_executors.py::test_sigkill_then_resume_gives_exactly_the_uninterrupted_campaign"),

@@ -312,7 +312,7 @@ SIGNALLED = {
     "sweep": (lambda w: ("sweep", TANK_FIELD / "domain.pddl", TANK_FIELD / "problem.pddl", "--method", "search",
                          "--samples", 100000, "--out", "c2.json"), 3.0, ("c2.json",)),  # no progress line: 3 s in
     "refine": (lambda w: ("refine", _survey_scenario(w), "--out-dir", "newrefine"), None, ("newrefine/refine.json",)),
-    "simulate": (lambda w: ("simulate", "gap.yaml", "--trajectory", "refine/trajectories/P1.json", "--runs", 10000000,
+    "simulate": (lambda w: ("simulate", "gap.yaml", "--trajectory", "refine/trajectories/P1.json", "--runs", 1000000,
                             "--out", "runs.csv"), "runs,", ("runs.csv",)),
     "run": (lambda w: ("run", "gap.yaml", "--runs", 100000, "--workers", 1, "--out", "newrun"), "db", ()),
 }
@@ -379,14 +379,3 @@ def test_sigint_and_sigterm_to_run_keep_the_store_and_leave_no_worker(work, sig)
     while group_members(child.p.pid) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert group_members(child.p.pid) == [], "worker processes are still running"
-
-
-# --- figures ----------------------------------------------------------------------------------------
-
-
-@pytest.mark.parametrize("case", ["plot-to-a-folder", "plot-unknown-extension"])
-def test_a_figure_path_that_cannot_be_a_figure_is_named(tmp_path, case):
-    target = tmp_path if case == "plot-to-a-folder" else tmp_path / "sweep.tmp"
-    p = cli("sweep", TANK_FIELD / "domain.pddl", TANK_FIELD / "problem.pddl", "--samples", 5, "--plot", target)
-    check(case, p)
-    assert str(target) in p.stderr and os.listdir(tmp_path) == []

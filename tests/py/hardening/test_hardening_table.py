@@ -35,7 +35,9 @@ def test_every_case_is_a_row_and_names_a_test_that_exists():
             if path.startswith("ctest"):
                 continue
             source = (REPO / path).read_text(encoding="utf-8")
-            func = re.sub(r"\[.*\]$", "", name)
+            # The test's name, without its parameter id and any note or other test after it
+            # ("test_x[id] (why)", "test_x; ctest ...").
+            func = re.sub(r"\[.*$", "", re.split(r"[\s;,]", name)[0])
             assert re.search(rf"^def {re.escape(func)}\(", source, re.M), (area, c["id"], c["test"])
 
 
