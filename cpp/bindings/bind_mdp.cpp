@@ -406,11 +406,17 @@ ValueError
     For invalid options or model, or an unbounded optimum (a cycle that gains reward forever).)doc";
 
 void define_functions(py::module_& m) {
-  m.def("solve_mdp", static_cast<SolveResult (*)(const ExplicitMdp&, const SolveOptions&)>(&solve), py::arg("mdp"),
-        py::arg("options"), py::call_guard<py::gil_scoped_release>(), kSolveDoc);
-  m.def(
-      "solve_mdp", [](const PreparedMdp& pm, const SolveOptions& o) { return solve(pm, o); }, py::arg("mdp"),
-      py::arg("options"), py::call_guard<py::gil_scoped_release>(), kSolveDoc);
+  // Pending signal handlers run during the solve (Ctrl-C raises KeyboardInterrupt in it).
+  m.def("solve_mdp", [](const ExplicitMdp& mdp, SolveOptions o) {
+          o.interrupt = main_thread_signal_check();
+          py::gil_scoped_release release;
+          return solve(mdp, o);
+        }, py::arg("mdp"), py::arg("options"), kSolveDoc);
+  m.def("solve_mdp", [](const PreparedMdp& pm, SolveOptions o) {
+          o.interrupt = main_thread_signal_check();
+          py::gil_scoped_release release;
+          return solve(pm, o);
+        }, py::arg("mdp"), py::arg("options"), kSolveDoc);
   m.def("max_goal_probability", &max_goal_probability, py::arg("mdp"), py::arg("epsilon") = 1e-12,
         py::call_guard<py::gil_scoped_release>(),
         R"doc(The maximal goal probability per state and a policy attaining it (interval iteration).

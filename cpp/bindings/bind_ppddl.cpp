@@ -318,6 +318,16 @@ Returns
 list of float)doc");
 }
 
+/// For one call of Planner.solve or sweep: pending signal handlers run every few milliseconds
+/// of the solve (Ctrl-C raises KeyboardInterrupt in it), on the main thread.
+struct Interruptible {
+  Planner& p;
+  explicit Interruptible(Planner& planner) : p(planner) { p.set_interrupt(main_thread_signal_check()); }
+  ~Interruptible() { p.set_interrupt(nullptr); }
+  Interruptible(const Interruptible&) = delete;
+  Interruptible& operator=(const Interruptible&) = delete;
+};
+
 void define_planner(py::module_& m) {
   registered<Planner>(m, "Planner")
       .def(py::init([](const ParsedTask& task, const PlannerOptions& options) { return Planner(task, options); }),
@@ -359,7 +369,11 @@ ParseError
     For PPDDL that cannot be read.
 GroundingBudgetExceeded
     When grounding exceeds its time or memory budget.)doc")
-      .def("solve", &Planner::solve, py::arg("gamma"), py::call_guard<py::gil_scoped_release>(),
+      .def("solve", [](Planner& p, double gamma) {
+             Interruptible guard(p);
+             py::gil_scoped_release release;
+             return p.solve(gamma);
+           }, py::arg("gamma"),
            R"doc(Solve one risk parameter.
 
 Parameters
@@ -377,7 +391,11 @@ SearchBudgetExceeded
     When a search without SearchOptions.anytime exceeds its budget.
 StateLimitExceeded
     When the model is too large for the method.)doc")
-      .def("sweep", &Planner::sweep, py::arg("gammas"), py::call_guard<py::gil_scoped_release>(),
+      .def("sweep", [](Planner& p, const std::vector<double>& gammas) {
+             Interruptible guard(p);
+             py::gil_scoped_release release;
+             return p.sweep(gammas);
+           }, py::arg("gammas"),
            R"doc(Solve every gamma and group equal policies into candidate plans.
 
 Parameters

@@ -110,6 +110,14 @@ inline std::function<void()> signal_check() {
   };
 }
 
+/// signal_check() when called (with the GIL) on Python's main thread, the only one whose signal
+/// handlers run; else null, since a check from another thread would take the GIL for nothing.
+inline std::function<void()> main_thread_signal_check() {
+  const auto main_ident = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  if (PyThread_get_thread_ident() != main_ident) return nullptr;
+  return signal_check();
+}
+
 /// A progress callback: None from and to Python when there is none.
 template <typename Progress>
 using Callback = std::function<void(const Progress&)>;

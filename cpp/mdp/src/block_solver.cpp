@@ -13,6 +13,7 @@ void BlockSolver::set_time_limit(double seconds, std::chrono::steady_clock::time
 }
 
 std::vector<StateId> BlockSolver::solve(const Block& b, Values& out) {
+  interrupt();
   updates += kernel.fill(b);
   std::vector<double> vlo(b.ns), vhi(b.ns, kernel.maximize() ? 1.0 : kInf);
   std::vector<std::uint32_t> pol;
@@ -55,6 +56,7 @@ std::vector<StateId> BlockSolver::solve(const Block& b, Values& out) {
     const double tol = 1e-3 * target;
     std::vector<double> cand, steps, lcert;
     for (;;) {
+      interrupt();
       double delta;
       const auto sweep_start = std::chrono::steady_clock::now();
       if (mode == Mode::Log) {

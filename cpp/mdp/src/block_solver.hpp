@@ -12,6 +12,7 @@
 #include "certificates.hpp"
 #include "policy_eval.hpp"
 #include "solve_common.hpp"
+#include "interrupt.hpp"
 
 namespace riskplan::mdp::solver {
 
@@ -42,6 +43,7 @@ class BlockSolver {
   bool has_deadline = false;
   std::chrono::steady_clock::time_point deadline;
   bool feasibility_only = false;
+  detail::InterruptPoll interrupt;  // SolveOptions::interrupt, polled before every sweep
   // Work and outcome.
   std::size_t sweeps = 0;
   std::uint64_t updates = 0;

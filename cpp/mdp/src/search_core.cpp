@@ -78,6 +78,7 @@ bool Search::dead_region(StateId s) {
 }
 
 void Search::check_time() const {
+  interrupt(opt.interrupt);
   if (!stop_checks) {
     check_incumbent_time();
     return;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "detail.hpp"
+#include "interrupt.hpp"
 #include "riskplan/mdp/explicit_mdp.hpp"
 #include "riskplan/mdp/model.hpp"
 #include "riskplan/mdp/search.hpp"
@@ -182,6 +183,8 @@ struct Search {
   /// The state the search started from (SearchProgress::lower_bound), and the time of the next report.
   StateId root = 0;
   mutable std::chrono::steady_clock::time_point next_progress{};
+  /// SolveOptions::interrupt, polled wherever the budgets are checked (check_time).
+  mutable detail::InterruptPoll interrupt;
   /// What the search is doing, and the runs finished in the Rollouts phase (SearchProgress).
   SearchPhase phase = SearchPhase::Search;
   std::size_t runs_done = 0;
@@ -193,6 +196,7 @@ struct Search {
   /// decision evaluates the heuristic on every successor, which can take the whole budget
   /// (ippc2006 zenotravel p11: one decision, over a second), so a stage checks its share there.
   void check_incumbent_time() const {
+    interrupt(opt.interrupt);
     if (so.progress) report_progress();
     if (!incumbent_timed) return;
     const auto now = std::chrono::steady_clock::now();

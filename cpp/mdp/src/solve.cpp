@@ -55,6 +55,7 @@ void set_options(Solver& s, const SolveOptions& opt, double lambda, bool feasibi
   s.blocks.eps_int = opt.gamma < 1.0 ? lambda * opt.epsilon : opt.epsilon;
   s.blocks.max_sweeps = opt.max_sweeps;
   s.blocks.set_time_limit(opt.time_limit_s, started);
+  s.blocks.interrupt = detail::InterruptPoll(&opt.interrupt);
   s.blocks.feasibility_only = feasibility_only;
 }
 

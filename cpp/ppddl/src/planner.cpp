@@ -229,6 +229,8 @@ void Planner::set_solve_options(const mdp::SolveOptions& options) {
   impl_->options.solve = options;
 }
 
+void Planner::set_interrupt(std::function<void()> check) { impl_->options.solve.interrupt = std::move(check); }
+
 void Planner::set_method(SolveMethod method) { impl_->options.method = method; }
 
 void Planner::set_search_options(const mdp::SearchOptions& options) {
@@ -495,6 +497,7 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
       ~Restore() { so.lower_floor = nullptr; }
     } restore{impl_->options.search};
     for (const std::size_t i : order) {
+      if (opt.solve.interrupt) opt.solve.interrupt();
       impl_->last_search_lower.clear();
       impl_->options.search.lower_floor = floor.empty() ? nullptr : &floor;
       results[i] = solve(gammas[i]);
@@ -524,15 +527,26 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
       1, std::min<std::size_t>(opt.threads == 0 ? std::thread::hardware_concurrency() : opt.threads, chunks));
   std::atomic<std::size_t> next{0};
   std::vector<std::exception_ptr> errors(threads);
+  // Once one thread has failed (or its interrupt threw), the others end their solves too.
+  struct Cancelled {};
+  std::atomic<bool> cancelled{false};
   const mdp::PreparedMdp& pm = prepared_of(*impl_, *m);  // before the threads start
   auto work = [&](std::size_t t) {
     try {
+      // The caller's interrupt runs on the calling thread (t = 0) only: it may need that thread
+      // (Python's signal handlers run only on the main thread).
+      mdp::SolveOptions base = opt.solve;
+      base.interrupt = [&, t] {
+        if (cancelled.load(std::memory_order_relaxed)) throw Cancelled{};
+        if (t == 0 && opt.solve.interrupt) opt.solve.interrupt();
+      };
       mdp::SolveResult prev, cur;
       for (std::size_t c = next++; c < chunks; c = next++) {
         bool have_prev = false;
         for (std::size_t j = c * kChunk; j < std::min(n, (c + 1) * kChunk); ++j) {
           const std::size_t i = order[j];
-          mdp::SolveOptions so = opt.solve;
+          base.interrupt();  // also between gammas: a warm-started gamma is often only certified
+          mdp::SolveOptions so = base;
           so.gamma = gammas[i];
           results[i] = solve_on_explicit(pm, so, opt.max_plan_length, &impl_->labeler, have_prev ? &prev : nullptr, &cur);
           std::swap(prev, cur);
@@ -542,6 +556,7 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
     } catch (...) {
       errors[t] = std::current_exception();
       next = chunks;
+      cancelled = true;
     }
   };
   std::vector<std::thread> pool;
@@ -552,6 +567,8 @@ std::vector<PlanResult> Planner::solve_all(const std::vector<double>& gammas) {
     if (!e) continue;
     try {
       std::rethrow_exception(e);
+    } catch (const Cancelled&) {
+      continue;  // ended because another thread failed: that thread's error is the one to report
     } catch (const std::invalid_argument&) {
       // The solver's errors name states and choices by their labels: add them, solve again.
       if (impl_->mdp_labelled) throw;

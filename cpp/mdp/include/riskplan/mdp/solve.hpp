@@ -47,6 +47,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -74,6 +75,11 @@ struct SolveOptions {
   /// yet); 0: no limit. Checked every 8th sweep of a block.
   double time_limit_s = 0;
   bool find_min_gamma = true;         ///< when infeasible, bisect for the smallest feasible gamma
+  /// Called from the solving thread about every 5 ms of value iteration (and of a heuristic
+  /// search given these options, and between the gammas of a Planner's sweep); an exception it
+  /// throws ends the solve and reaches the caller. Python's bindings set one that runs pending
+  /// signal handlers, so that Ctrl-C or SIGTERM stops a long solve. Null: none.
+  std::function<void()> interrupt;
   /// Throws std::invalid_argument naming the field (gamma, dead_end_penalty, epsilon, max_sweeps,
   /// time_limit_s).
   void validate() const;

@@ -140,6 +140,10 @@ class Planner {
 
   /// Replaces the solve options (the grounding is kept). Throws std::invalid_argument.
   void set_solve_options(const mdp::SolveOptions& options);
+  /// Sets PlannerOptions::solve.interrupt (null: none), which solve(), solve_all() and sweep()
+  /// call every few milliseconds from the calling thread: what it throws ends them. The other
+  /// solve options are kept.
+  void set_interrupt(std::function<void()> check);
   /// Chooses explicit solving, heuristic search, or automatic choice.
   void set_method(SolveMethod method);
   /// Replaces the heuristic-search options (algorithm, limits, time budget).

@@ -1,0 +1,33 @@
+#pragma once
+// SolveOptions::interrupt polled from a long loop: called at most every kInterval of wall-clock
+// time, so that a check taking a lock (Python's GIL) costs nothing next to the work between calls.
+
+#include <chrono>
+#include <functional>
+
+namespace riskplan::mdp::detail {
+
+class InterruptPoll {
+ public:
+  static constexpr std::chrono::milliseconds kInterval{5};
+  explicit InterruptPoll(const std::function<void()>* check = nullptr) : check_(check) {}
+  /// Calls the check when one is set and kInterval has passed since the last call; whatever it
+  /// throws propagates.
+  void operator()() {
+    if (check_ != nullptr) (*this)(*check_);
+  }
+  /// The same with @p check given here (for owners that may move, such as a search's state).
+  void operator()(const std::function<void()>& check) {
+    if (!check) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_) return;
+    next_ = now + kInterval;
+    check();
+  }
+
+ private:
+  const std::function<void()>* check_;
+  std::chrono::steady_clock::time_point next_{};
+};
+
+}  // namespace riskplan::mdp::detail
