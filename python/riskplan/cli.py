@@ -191,6 +191,12 @@ def _add_input_limits(p: argparse.ArgumentParser) -> None:
                         f"{EXIT_BAD_INPUT})")
 
 
+def _add_time_limit(p: argparse.ArgumentParser, what: str) -> None:
+    """--time-limit-s, one definition for solve, sweep and ground; ``what`` says what it bounds."""
+    p.add_argument("--time-limit-s", type=_SECONDS, default=0.0, metavar="S",
+                   help=f"{what} (exit {EXIT_BUDGET} when it runs out with nothing to return)")
+
+
 def _add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dead-ends", choices=["penalty", "maxprob"], default="penalty",
                    help="dead-end treatment (default: penalty)")
@@ -209,9 +215,8 @@ def _add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--memory-limit-gib", type=_GIB, default=0.0, metavar="GIB",
                    help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
                         "an error naming the problem")
-    p.add_argument("--time-limit-s", type=_SECONDS, default=0.0, metavar="S",
-                   help="wall-clock budget of each heuristic search in seconds (default 0: none); grounding "
-                        "gets the same budget, except with --method explicit")
+    _add_time_limit(p, "wall-clock budget of each heuristic search in seconds (default 0: none); reading and "
+                       "grounding get the same budget, except with --method explicit")
     _add_input_limits(p)
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the human view")
     _add_quiet(p)
@@ -290,6 +295,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="largest reachable state space built explicitly (default: 2000000); a larger one is "
                         "reported as implicit, and cannot be exported with --drn")
     g.add_argument("--no-relevance-analysis", action="store_true", help="keep atoms and actions nothing reads")
+    _add_time_limit(g, "wall-clock budget of reading and grounding in seconds (default 0: none)")
     _add_input_limits(g)
     g.add_argument("--memory-limit-gib", type=_GIB, default=0.0, metavar="GIB",
                    help="memory budget of grounding in GiB (default 0: none): a larger estimate stops it with "
@@ -651,7 +657,8 @@ def _cmd_ground(a) -> int:
     t0 = time.perf_counter()
     problem = load(a.files, costs=a.costs, state_limit=a.state_limit, relevance_analysis=not a.no_relevance_analysis,
                    memory_limit_bytes=_memory_budget(a), max_ground_actions=a.max_ground_actions,
-                   max_file_bytes=a.max_file_bytes)
+                   max_file_bytes=a.max_file_bytes, time_limit_s=a.time_limit_s,
+                   progress=_silent)  # no progress lines, but Ctrl-C and SIGTERM stop grounding at its reports
     m = problem.mdp()
     s = problem.stats
     out = {

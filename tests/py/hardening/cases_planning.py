@@ -62,4 +62,18 @@ CASES = [
          "the probe: 22-33 s for a limit of 5 s on 50 MB)",
          how="riskplan solve big-domain.pddl big-problem.pddl --time-limit-s 1", exit=5,
          message="stopped at its time limit of 1 s", test=f"{_T}[time-limit-covers-reading] (and under 4 s)"),
+    dict(id="ground-time-limit", input="`riskplan ground` of a chain-shaped problem (50,000 objects in a chain of static "
+         "`(link ?x ?y)` facts: 2.5e9 bindings to check; without a limit still grounding after 30 s) with "
+         "`--time-limit-s 1`", how="riskplan ground chain-domain.pddl chain-problem.pddl --time-limit-s 1", exit=5,
+         message="stopped at its time limit of 1 s while instantiating the actions after instantiating",
+         test=f"{_T}[ground-time-limit] (and under 4 s)"),
+] + [
+    dict(id=f"{sig}-sweep-{method}", input=f"{sig.upper()} to `riskplan sweep --method {method}` while it solves (a "
+         f"generated model whose sweep takes over 10 s{', signalled in its value iteration' if method == 'explicit' else ''})",
+         how=f"kill -{sig[3:].upper()} PID (riskplan sweep reset-domain.pddl reset-problem.pddl --method {method} "
+             "--out c.json)", exit=code, message=f"riskplan: {words}",
+         test=f"tests/py/hardening/test_hardening_planning.py::test_signal_stops_the_sweep[{sig}-sweep-{method}] "
+              "(within 5 s of the signal, no candidates file)")
+    for sig, code, words, method in (("sigterm", 143, "terminated", "explicit"), ("sigint", 130, "interrupted", "explicit"),
+                                     ("sigterm", 143, "terminated", "search"))
 ]

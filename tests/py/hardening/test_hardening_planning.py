@@ -5,6 +5,7 @@ message are the ones the case declares."""
 import json
 import os
 import shlex
+import signal
 import subprocess
 import sys
 import time
@@ -82,20 +83,42 @@ FILES.update({
 })
 
 
-def _big():
-    """500,000 objects in a chain of (link) facts: reading and checking take several seconds."""
-    n = 500_000
+def _chain(n, name):
+    """n objects in a chain of static (link) facts: a `go` action over two of them checks n^2
+    bindings against those facts (500,000 objects: reading and checking alone take several
+    seconds)."""
     objects = " ".join(f"o{i}" for i in range(n))
     links = "\n".join(f"  (link o{i} o{i + 1})" for i in range(n - 1))
-    return {"big-domain.pddl": """(define (domain big) (:requirements :typing) (:types o)
+    return {f"{name}-domain.pddl": """(define (domain %s) (:requirements :typing) (:types o)
  (:predicates (at ?x - o) (link ?x ?y - o) (g))
  (:action go :parameters (?x ?y - o) :precondition (and (at ?x) (link ?x ?y)) :effect (and (not (at ?x)) (at ?y)))
  (:action fin :parameters () :precondition (at o%d) :effect (g)))
-""" % (n - 1), "big-problem.pddl": f"(define (problem bigp) (:domain big) (:objects {objects} - o)\n (:init (at o0)\n"
-                                   f"{links})\n (:goal (g)))\n"}
+""" % (name, n - 1), f"{name}-problem.pddl": f"(define (problem {name}p) (:domain {name}) (:objects {objects} - o)\n"
+                                              f" (:init (at o0)\n{links})\n (:goal (g)))\n"}
 
 
-FILES["time-limit-covers-reading"] = _big
+FILES["time-limit-covers-reading"] = lambda: _chain(500_000, "big")
+FILES["ground-time-limit"] = lambda: _chain(50_000, "chain")
+TIMED = ("time-limit-covers-reading", "ground-time-limit")  # a limit of 1 s: well within 4 s, Python's start included
+
+
+def _reset(k=13):
+    """k atoms set one at a time, each action failing with a probability that resets all of them
+    (distinct per action, so that no symmetry folds the 2^k states): every gamma below about
+    0.96 is infeasible and bisected for the smallest feasible one, which makes the 100-gamma
+    sweep's explicit value iteration take over 10 s (k = 12: 11 s, 14: 58 s)."""
+    resets = " ".join(f"(not (b{i}))" for i in range(k))
+    acts = "\n".join(f" (:action set{i} :parameters () :precondition (not (b{i})) :effect (probabilistic "
+                     f"{0.85 + 0.005 * i:.3f} (b{i}) {0.15 - 0.005 * i:.3f} (and {resets})))" for i in range(k))
+    atoms = " ".join(f"(b{i})" for i in range(k))
+    return {"reset-domain.pddl": "(define (domain reset) (:requirements :negative-preconditions :probabilistic-effects)"
+                                 f"\n (:predicates {atoms})\n{acts})\n",
+            "reset-problem.pddl": f"(define (problem resetp) (:domain reset) (:init) (:goal (and {atoms})))\n"}
+
+
+SIGNAL_CASES = [c for c in CASES if c["how"].startswith("kill ")]
+for _c in SIGNAL_CASES:
+    FILES[_c["id"]] = _reset
 
 
 def _raw(text):
@@ -104,7 +127,7 @@ def _raw(text):
     return os.fsdecode(text.encode("latin-1"))
 
 
-CLI_CASES = [c for c in CASES if c["exit"] is not None]
+CLI_CASES = [c for c in CASES if c["exit"] is not None and c not in SIGNAL_CASES]
 
 
 def run_case(case, folder):
@@ -131,7 +154,7 @@ def test_every_case_is_well_formed():
 @pytest.mark.parametrize("case", CLI_CASES, ids=[c["id"] for c in CLI_CASES])
 def test_case(case, tmp_path):
     p = run_case(case, tmp_path)
-    if case["id"] == "time-limit-covers-reading":  # the limit and Python's start, well within 4 x the limit
+    if case["id"] in TIMED:  # the limit and Python's start, well within 4 x the limit
         assert p.seconds < 4.0, p.seconds
     err = p.stderr.decode("utf-8", errors="replace")
     assert p.returncode == case["exit"], err
@@ -170,3 +193,45 @@ def test_epsilon_out_of_range_is_refused_by_the_library_too(tmp_path):
         with pytest.raises(ValueError, match=r"epsilon must be a number in \(0, 1\]"):
             riskplan.solve(problem, 1.0, epsilon=bad)
     assert riskplan.solve(problem, 1.0, epsilon=1.0).certified
+
+
+def _default_signals():
+    """preexec_fn: SIGINT and SIGTERM at their defaults, as for a shell's foreground job (a test
+    runner started with & ignores SIGINT, and the child would inherit that)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+@pytest.mark.parametrize("case", SIGNAL_CASES, ids=[c["id"] for c in SIGNAL_CASES])
+def test_signal_stops_the_sweep(case, tmp_path):
+    """The signal reaches a sweep in the middle of its solves (before, an explicit sweep noticed it
+    only when every gamma was solved): the exit code and line of the case, within 5 s of the
+    signal, and no candidates file."""
+    for name, text in FILES[case["id"]]().items():
+        (tmp_path / name).write_text(text)
+    command = case["how"].split("(", 1)[1].rstrip(")")
+    argv = shlex.split(command)
+    assert argv[0] == "riskplan"
+    sig = signal.SIGTERM if case["id"].startswith("sigterm") else signal.SIGINT
+    p = subprocess.Popen([sys.executable, "-m", "riskplan", *argv[1:]], cwd=tmp_path, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE, preexec_fn=_default_signals, bufsize=0)  # unbuffered: see communicate
+    try:
+        # The note on the default gammas comes once the signal handlers are in place, just before
+        # reading; then the model is small enough to read, ground and build within a second.
+        first = p.stderr.readline().decode()
+        assert "note: neither --gammas nor --samples given" in first, first
+        time.sleep(1.5)
+        assert p.poll() is None, "the sweep ended before the signal: the model is too small for this test"
+        p.send_signal(sig)
+        t0 = time.monotonic()
+        err = first + p.communicate(timeout=60)[1].decode()
+        seconds = time.monotonic() - t0
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait(30)
+    assert p.returncode == case["exit"], err
+    assert case["message"] in err, err
+    assert "Traceback" not in err, err
+    assert seconds < 5.0, seconds
+    assert not (tmp_path / "c.json").exists()
