@@ -751,7 +751,9 @@ def solve(
     ``progress``: called with one line of text about once a second while a search runs (states
     expanded, its value at the initial state so far) or an explicit model is built (states and transitions
     so far); an exception it raises, such as the KeyboardInterrupt of Ctrl-C, stops the solve and
-    propagates. (Grounding reports through :func:`load`'s ``progress``.)
+    propagates. (Grounding reports through :func:`load`'s ``progress``.) Without ``progress``, a
+    signal's Python handler still runs within milliseconds on the main thread (Ctrl-C raises
+    KeyboardInterrupt in the middle of a value iteration or a search).
     """
     p = _as_problem(problem)
     g = float(gamma)

@@ -56,9 +56,9 @@ std::vector<StateId> BlockSolver::solve(const Block& b, Values& out) {
     const double tol = 1e-3 * target;
     std::vector<double> cand, steps, lcert;
     for (;;) {
-      interrupt();
       double delta;
       const auto sweep_start = std::chrono::steady_clock::now();
+      interrupt.at(sweep_start);
       if (mode == Mode::Log) {
         delta = kernel.sweep_log(b, num.k_lo, vlo);
       } else {

@@ -18,14 +18,20 @@ class InterruptPoll {
   }
   /// The same with @p check given here (for owners that may move, such as a search's state).
   void operator()(const std::function<void()>& check) {
-    if (!check) return;
-    const auto now = std::chrono::steady_clock::now();
+    if (check) call_at(std::chrono::steady_clock::now(), check);
+  }
+  /// The same at a time @p now the caller has just read (no clock read of its own).
+  void at(std::chrono::steady_clock::time_point now) {
+    if (check_ != nullptr && *check_) call_at(now, *check_);
+  }
+
+ private:
+  void call_at(std::chrono::steady_clock::time_point now, const std::function<void()>& check) {
     if (now < next_) return;
     next_ = now + kInterval;
     check();
   }
 
- private:
   const std::function<void()>* check_;
   std::chrono::steady_clock::time_point next_{};
 };
