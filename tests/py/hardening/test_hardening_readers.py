@@ -89,17 +89,19 @@ def _byte_mutants(data: bytes, rng: random.Random, n: int):
 
 @pytest.fixture(scope="module")
 def corpus(small_pipeline):
-    """The folder of the small pipeline's run (its out/ holds every artifact), with the mesh seeds."""
-    folder = os.path.dirname(str(small_pipeline[0]))
+    """The folder of the small pipeline's run (its out/ holds every artifact), with the mesh seeds
+    and a calibration of its model (2 runs per edge: `run` makes none), as fuzz_readers.py's corpus."""
+    from riskplan import calibrate
+
+    scenario = str(small_pipeline[0])
+    folder = os.path.dirname(scenario)
     sys.path.insert(0, os.path.dirname(readers.__file__))
     import fuzz_readers
 
     fuzz_readers._meshes(folder)
+    doc = calibrate.calibrate(scenario, os.path.join(folder, "out", "model"), runs=2, workers=1, folder=folder)
+    calibrate.write(os.path.join(folder, "edge_probabilities.json"), doc)
     return folder
-
-
-#: Targets whose seeds the small pipeline does not make (calibration is not part of `run`).
-NO_SEED = {"edge_probabilities_json"}
 
 
 @pytest.mark.parametrize("name", sorted(TARGETS))
@@ -108,9 +110,6 @@ def test_seeded_mutations(name, corpus, tmp_path):
     errors may escape."""
     t = TARGETS[name]
     seeds = readers.seed_files(t, corpus)
-    if name in NO_SEED:
-        assert seeds == []
-        pytest.skip("no seed in the small pipeline's output (tests/fuzz/py/fuzz_readers.py corpus makes one)")
     assert seeds, name
     rng = random.Random(18)
     n = 120 if name == "scenario" else 250
